@@ -1,0 +1,40 @@
+#ifndef VISIM_PLUGINS_CONFIG_ERRORS_H_
+#define VISIM_PLUGINS_CONFIG_ERRORS_H_
+
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/strings/string_view.h"
+
+namespace visim {
+
+// Collects every problem found in one pass over a configuration, so a user can fix them all at
+// once. Each entry names the JSON path it concerns (`cameras[1].model.fx`).
+class ConfigErrors {
+ public:
+  void Add(absl::string_view path, absl::string_view message);
+
+  bool empty() const { return entries_.empty(); }
+  size_t size() const { return entries_.size(); }
+  // "path: message", one per entry, in the order found.
+  const std::vector<std::string>& entries() const { return entries_; }
+
+  // OK when empty; otherwise InvalidArgument listing every entry, introduced by `context`
+  // (usually the file name).
+  absl::Status ToStatus(absl::string_view context) const;
+
+ private:
+  std::vector<std::string> entries_;
+};
+
+// `JoinPath("cameras[1]", "model")` is "cameras[1].model"; an empty parent gives the key alone.
+std::string JoinPath(absl::string_view parent, absl::string_view key);
+// `IndexPath("cameras", 1)` is "cameras[1]".
+std::string IndexPath(absl::string_view parent, size_t index);
+// The path as shown in messages: "(root)" for the empty path.
+std::string DisplayPath(absl::string_view path);
+
+}  // namespace visim
+
+#endif  // VISIM_PLUGINS_CONFIG_ERRORS_H_

@@ -1,0 +1,162 @@
+#include "plugins/registry.h"
+
+#include <memory>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace visim {
+namespace {
+
+using ::testing::HasSubstr;
+
+// A category that exists only in this test.
+class Shape {
+ public:
+  static constexpr char kCategory[] = "test_shape";
+  static constexpr char kCategoryDescription[] = "shapes used by the registry test";
+  virtual ~Shape() = default;
+  virtual double Area() const = 0;
+};
+
+struct SquareParams {
+  double side = 1.0;
+  template <typename V>
+  void Fields(V& v) {
+    v("side", side, Field().Positive());
+  }
+};
+
+class Square : public Shape {
+ public:
+  using Params = SquareParams;
+  explicit Square(double side) : side_(side) {}
+  static absl::StatusOr<std::unique_ptr<Square>> Create(const Params& p) {
+    return std::make_unique<Square>(p.side);
+  }
+  double Area() const override { return side_ * side_; }
+
+ private:
+  double side_;
+};
+
+struct CircleParams {
+  double radius = 2.0;
+  template <typename V>
+  void Fields(V& v) {
+    v("radius", radius, Field().Required().Positive());
+  }
+};
+
+class Circle : public Shape {
+ public:
+  using Params = CircleParams;
+  explicit Circle(double r) : r_(r) {}
+  static absl::StatusOr<std::unique_ptr<Circle>> Create(const Params& p) {
+    return std::make_unique<Circle>(p.radius);
+  }
+  double Area() const override { return 3.0 * r_ * r_; }
+
+ private:
+  double r_;
+};
+
+VISIM_REGISTER_PLUGIN(Shape, Square, "square", "a square");
+VISIM_REGISTER_PLUGIN(Shape, Circle, "circle", "a circle with radius");
+
+// A container of shapes, to check that nested plugin errors are collected with their paths.
+struct DrawingParams {
+  std::vector<PluginSpec<Shape>> shapes;
+  template <typename V>
+  void Fields(V& v) {
+    v("shapes", shapes, Field().MinSize(1));
+  }
+};
+
+TEST(RegistryTest, CreatesRegisteredPluginFromJson) {
+  auto shape = Registry<Shape>::Get().Create({{"type", "square"}, {"side", 3.0}});
+  ASSERT_TRUE(shape.ok()) << shape.status();
+  EXPECT_DOUBLE_EQ((*shape)->Area(), 9.0);
+}
+
+TEST(RegistryTest, DefaultsFillMissingOptionalFields) {
+  auto shape = Registry<Shape>::Get().Create({{"type", "square"}});
+  ASSERT_TRUE(shape.ok()) << shape.status();
+  EXPECT_DOUBLE_EQ((*shape)->Area(), 1.0);
+}
+
+TEST(RegistryTest, UnknownTypeIsNotFoundAndListsEveryName) {
+  auto shape = Registry<Shape>::Get().Create({{"type", "hexagon"}}, "drawing.shape");
+  ASSERT_FALSE(shape.ok());
+  EXPECT_EQ(shape.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(shape.status().message(), HasSubstr("drawing.shape.type"));
+  EXPECT_THAT(shape.status().message(), HasSubstr("hexagon"));
+  EXPECT_THAT(shape.status().message(), HasSubstr("registered: circle, square"));
+}
+
+TEST(RegistryTest, MissingTypeIsAnError) {
+  auto shape = Registry<Shape>::Get().Create({{"side", 2.0}}, "s");
+  ASSERT_FALSE(shape.ok());
+  EXPECT_EQ(shape.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(shape.status().message(), HasSubstr("s.type"));
+}
+
+TEST(RegistryTest, DuplicateNameIsRejected) {
+  Registry<Shape>::Entry entry;
+  entry.name = "square";
+  const absl::Status status = Registry<Shape>::Get().Register(entry);
+  EXPECT_EQ(status.code(), absl::StatusCode::kAlreadyExists);
+  EXPECT_THAT(status.message(), HasSubstr("square"));
+}
+
+TEST(RegistryTest, NamesAreSorted) {
+  EXPECT_THAT(Registry<Shape>::Get().Names(), ::testing::ElementsAre("circle", "square"));
+}
+
+TEST(RegistryTest, BadPluginConfigNamesPath) {
+  auto shape = Registry<Shape>::Get().Create({{"type", "circle"}, {"radius", -1.0}}, "c");
+  ASSERT_FALSE(shape.ok());
+  EXPECT_EQ(shape.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(shape.status().message(), HasSubstr("c.radius"));
+}
+
+TEST(RegistryTest, NestedPluginErrorsAreAllCollectedWithPaths) {
+  nlohmann::json drawing = {
+      {"shapes",
+       {{{"type", "square"}, {"side", "big"}}, {{"type", "circle"}}, {{"type", "blob"}}}}};
+  auto params = ReadParams<DrawingParams>(drawing, "", "drawing.json");
+  ASSERT_FALSE(params.ok());
+  const std::string message(params.status().message());
+  EXPECT_THAT(message, HasSubstr("drawing.json: 3 errors"));
+  EXPECT_THAT(message, HasSubstr("shapes[0].side: expected a number"));
+  EXPECT_THAT(message, HasSubstr("shapes[1].radius: required value is missing"));
+  EXPECT_THAT(message, HasSubstr("shapes[2].type: unknown test_shape \"blob\""));
+}
+
+TEST(RegistryTest, ResolvedSpecShowsDefaults) {
+  auto params = ReadParams<DrawingParams>({{"shapes", {{{"type", "square"}}}}});
+  ASSERT_TRUE(params.ok()) << params.status();
+  const nlohmann::json resolved = WriteParams(*params);
+  EXPECT_EQ(resolved["shapes"][0]["side"], 1.0);
+  EXPECT_EQ(resolved["shapes"][0]["type"], "square");
+  auto shape = params->shapes[0].Create();
+  ASSERT_TRUE(shape.ok());
+}
+
+TEST(RegistryTest, CatalogListsCategoryWithDefaults) {
+  bool found = false;
+  for (const CategoryInfo& category : AllCategories()) {
+    if (category.name != "test_shape") continue;
+    found = true;
+    const auto plugins = category.list();
+    ASSERT_EQ(plugins.size(), 2u);
+    EXPECT_EQ(plugins[1].name, "square");
+    EXPECT_EQ(plugins[1].default_config["side"], 1.0);
+    EXPECT_EQ(plugins[1].default_config["type"], "square");
+  }
+  EXPECT_TRUE(found);
+  EXPECT_THAT(DescribeAllPlugins(), HasSubstr("a circle with radius"));
+}
+
+}  // namespace
+}  // namespace visim

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs every Debian package visim needs to build, test and plot. Safe to run twice;
+# works as root or through sudo. Nothing is downloaded outside Debian's archive.
+set -euo pipefail
+
+PACKAGES=(
+  bazel-bootstrap bazel-rules-java
+  g++ libeigen3-dev libabsl-dev nlohmann-json3-dev libopencv-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  python3 python3-matplotlib clang-format
+  slurmd slurmctld slurm-client munge
+)
+
+if [ "$(id -u)" -eq 0 ]; then
+  SUDO=()
+elif command -v sudo >/dev/null 2>&1; then
+  SUDO=(sudo)
+else
+  echo "setup.sh: needs root or sudo to install Debian packages" >&2
+  exit 1
+fi
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ "${#missing[@]}" -gt 0 ]; then
+  echo "setup.sh: installing ${missing[*]}"
+  "${SUDO[@]}" apt-get update -qq
+  "${SUDO[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "setup.sh: all packages present"
+fi

@@ -1,0 +1,61 @@
+#ifndef VISIM_TRAJECTORY_TRAJECTORY_H_
+#define VISIM_TRAJECTORY_TRAJECTORY_H_
+
+#include <string>
+#include <vector>
+
+#include "Eigen/Core"
+#include "absl/status/statusor.h"
+#include "absl/types/span.h"
+#include "trajectory/time.h"
+
+namespace visim {
+
+// How much of the kinematics an evaluation must produce; a scene without an IMU never pays for
+// second derivatives.
+enum class Derivatives { kPose = 0, kVelocity = 1, kAcceleration = 2 };
+
+// The state of the IMU frame I in the global frame G at one time (monogram notation).
+struct Kinematics {
+  Eigen::Matrix3d R_GI = Eigen::Matrix3d::Identity();  // orientation of I in G
+  Eigen::Vector3d p_GI = Eigen::Vector3d::Zero();      // position of I in G [m]
+  Eigen::Vector3d w_I = Eigen::Vector3d::Zero();       // angular velocity, in I [rad/s]
+  Eigen::Vector3d v_G = Eigen::Vector3d::Zero();       // velocity, in G [m/s]
+  Eigen::Vector3d alpha_I = Eigen::Vector3d::Zero();   // angular acceleration, in I [rad/s^2]
+  Eigen::Vector3d a_G = Eigen::Vector3d::Zero();       // acceleration, in G, no gravity [m/s^2]
+};
+
+// A continuous-time trajectory of the IMU frame: the ground truth of a simulation.
+class Trajectory {
+ public:
+  static constexpr char kCategory[] = "trajectory";
+  static constexpr char kCategoryDescription[] =
+      "continuous-time IMU trajectories (splines through recorded poses, analytic paths)";
+
+  virtual ~Trajectory() = default;
+
+  // Times at which the trajectory (with all derivatives) is defined.
+  virtual TimeRange valid_range() const = 0;
+
+  // Hot-path evaluation. Fills `out` up to `order` (fields beyond it are left untouched) and
+  // returns false, writing nothing, when `t` is outside valid_range().
+  virtual bool Evaluate(TimeNs t, Derivatives order, Kinematics* out) const = 0;
+
+  // The same for a non-decreasing run of times (an IMU stream); implementations reuse segment
+  // work between neighbouring times. Returns false if any time is outside the valid range.
+  virtual bool EvaluateSorted(absl::Span<const TimeNs> times, Derivatives order,
+                              Kinematics* out) const {
+    for (size_t i = 0; i < times.size(); ++i) {
+      if (!Evaluate(times[i], order, &out[i])) return false;
+    }
+    return true;
+  }
+
+  // Checked evaluation: OutOfRange names the time and the valid range.
+  absl::StatusOr<Kinematics> KinematicsAt(TimeNs t,
+                                          Derivatives order = Derivatives::kAcceleration) const;
+};
+
+}  // namespace visim
+
+#endif  // VISIM_TRAJECTORY_TRAJECTORY_H_

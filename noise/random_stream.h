@@ -1,0 +1,94 @@
+#ifndef VISIM_NOISE_RANDOM_STREAM_H_
+#define VISIM_NOISE_RANDOM_STREAM_H_
+
+// Reproducible random streams: no global RNG, one independent generator per (seed, stream name).
+//
+// Every value is bit-identical on any conforming compiler and standard library:
+// - the generator is xoshiro256** (integer arithmetic only);
+// - Uniform() scales the top 53 bits by 2^-53 (exact);
+// - Normal() is the inverse normal CDF of one uniform draw (Wichura's AS241, PPND16), evaluated with
+//   + - * / and sqrt only (all correctly rounded under IEEE 754) and a logarithm implemented here
+//   (frexp range reduction plus a fixed atanh series), compiled with -ffp-contract=off.
+// std::normal_distribution is avoided on purpose: its algorithm is implementation-defined.
+//
+// Stream derivation (documented so other tools can reproduce it):
+//   name_hash = FNV-1a-64(stream_name)       (offset 0xcbf29ce484222325, prime 0x100000001b3)
+//   z         = SplitMix64Mix(seed) ^ name_hash
+//   s[0..3]   = four successive SplitMix64 outputs starting from state z
+// so two names, or two seeds, give unrelated streams, and adding a stream never shifts another.
+
+#include <cstdint>
+
+#include "absl/strings/string_view.h"
+
+namespace visim {
+
+// The SplitMix64 finaliser (Steele, Lea, Flood 2014): a bijective 64-bit mixer.
+inline constexpr uint64_t SplitMix64Mix(uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+// The SplitMix64 generator step: advances `state` by the golden gamma and mixes it.
+inline constexpr uint64_t SplitMix64Next(uint64_t* state) {
+  *state += 0x9e3779b97f4a7c15ULL;
+  return SplitMix64Mix(*state);
+}
+
+// FNV-1a 64-bit hash of the bytes of `text`.
+uint64_t Fnv1a64(absl::string_view text);
+
+// Natural logarithm of a positive finite double, computed only with IEEE-exact operations so the
+// result is the same everywhere (std::log is not guaranteed to be). Accurate to ~1 ulp. Returns
+// -inf for 0 and NaN for negative or NaN input; +inf for +inf.
+double DeterministicLog(double x);
+
+// Inverse of the standard normal CDF (AS241 PPND16, relative accuracy ~1e-16) for p in (0, 1);
+// +-inf at p = 1 / 0 and NaN outside [0, 1].
+double NormalQuantile(double p);
+
+class RandomStream {
+ public:
+  // The stream of `stream_name` (e.g. "imu0", "cam1/pixel_noise") under `seed`.
+  RandomStream(uint64_t seed, absl::string_view stream_name);
+
+  // 64 uniformly distributed bits (xoshiro256**, Blackman & Vigna 2018).
+  uint64_t NextU64() {
+    const uint64_t result = Rotl(s_[1] * 5, 7) * 9;
+    const uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = Rotl(s_[3], 45);
+    return result;
+  }
+
+  // Uniform in [0, 1), a multiple of 2^-53.
+  double Uniform() { return static_cast<double>(NextU64() >> 11) * 0x1.0p-53; }
+  // Uniform in [lo, hi): lo + (hi - lo) * Uniform().
+  double Uniform(double lo, double hi);
+  // Standard normal. Consumes exactly one NextU64(), so the number of draws per value is fixed.
+  double Normal();
+  // Uniform integer in [0, n), without modulo bias (rejection). n must be > 0.
+  uint64_t UniformInt(uint64_t n);
+
+  // The generator state, e.g. to check that two streams differ or to snapshot and restore.
+  struct State {
+    uint64_t s[4];
+  };
+  State state() const { return State{{s_[0], s_[1], s_[2], s_[3]}}; }
+  // A stream resumed from a snapshot. The state must not be all zero.
+  static RandomStream FromState(const State& state);
+
+ private:
+  RandomStream() = default;
+  static constexpr uint64_t Rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  uint64_t s_[4];
+};
+
+}  // namespace visim
+
+#endif  // VISIM_NOISE_RANDOM_STREAM_H_

@@ -1,0 +1,62 @@
+#ifndef VISIM_SENSORS_CAMERA_MODEL_H_
+#define VISIM_SENSORS_CAMERA_MODEL_H_
+
+// The lens-model category: maps points in the camera frame C (x right, y down, z forward) to
+// pixels and back. Pixel coordinates follow OpenCV/OpenVINS: (0, 0) is the centre of the top-left
+// pixel's corner region, u grows right, v grows down.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "Eigen/Core"
+#include "absl/types/span.h"
+
+namespace visim {
+
+class CameraModel {
+ public:
+  static constexpr char kCategory[] = "camera_model";
+  static constexpr char kCategoryDescription[] =
+      "lens models: project 3D points in the camera frame to pixels (with Jacobian) and back";
+
+  virtual ~CameraModel() = default;
+
+  // Projects `p_C`. Returns the model's own validity (in front where the model needs it, inside
+  // the region where the distortion is one-to-one); image bounds are NOT part of it, see
+  // InImage(). `uv` (and `J_p` = d uv / d p_C when not null) are written only when valid.
+  virtual bool Project(const Eigen::Vector3d& p_C, Eigen::Vector2d* uv,
+                       Eigen::Matrix<double, 2, 3>* J_p = nullptr) const = 0;
+
+  // The unit bearing in C that projects to `uv`. False when `uv` is outside the model's image
+  // of its valid region, or when an iterative inverse does not converge.
+  virtual bool Unproject(const Eigen::Vector2d& uv, Eigen::Vector3d* bearing) const = 0;
+
+  // Hot path: projects every point with one virtual call. `valid[i]` is Project()'s validity
+  // AND InImage(); `uv[i]` is written for every point whose model validity holds.
+  virtual void ProjectBatch(absl::Span<const Eigen::Vector3d> p_C, Eigen::Vector2d* uv,
+                            uint8_t* valid) const = 0;
+
+  // Intrinsics in the order of the config: fx, fy, cx, cy, then the distortion array.
+  virtual std::vector<double> intrinsics() const = 0;
+  // The registered type name ("pinhole_radtan", ...).
+  virtual const char* type() const = 0;
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // Inside the image rectangle [0, width] x [0, height] (closed, as OpenVINS's simulator).
+  bool InImage(const Eigen::Vector2d& uv) const {
+    return uv.x() >= 0.0 && uv.x() <= width_ && uv.y() >= 0.0 && uv.y() <= height_;
+  }
+
+ protected:
+  CameraModel(int width, int height) : width_(width), height_(height) {}
+
+ private:
+  int width_;
+  int height_;
+};
+
+}  // namespace visim
+
+#endif  // VISIM_SENSORS_CAMERA_MODEL_H_

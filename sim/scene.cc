@@ -1,0 +1,37 @@
+#include "sim/scene.h"
+
+namespace visim {
+namespace {
+
+bool IsFileKey(const std::string& key) {
+  return key == "file" || (key.size() > 5 && key.compare(key.size() - 5, 5, "_file") == 0);
+}
+
+}  // namespace
+
+nlohmann::json ResolveRelativeFiles(const nlohmann::json& scene, const std::string& base_dir) {
+  if (base_dir.empty()) return scene;
+  if (scene.is_array()) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& e : scene) out.push_back(ResolveRelativeFiles(e, base_dir));
+    return out;
+  }
+  if (!scene.is_object()) return scene;
+  nlohmann::json out = nlohmann::json::object();
+  for (auto it = scene.begin(); it != scene.end(); ++it) {
+    if (IsFileKey(it.key()) && it->is_string()) {
+      const std::string value = it->get<std::string>();
+      out[it.key()] = (value.empty() || value[0] == '/') ? value : base_dir + "/" + value;
+    } else {
+      out[it.key()] = ResolveRelativeFiles(*it, base_dir);
+    }
+  }
+  return out;
+}
+
+absl::StatusOr<SceneParams> ReadScene(const nlohmann::json& scene, const std::string& source,
+                                      const std::string& base_dir) {
+  return ReadParams<SceneParams>(ResolveRelativeFiles(scene, base_dir), "", source);
+}
+
+}  // namespace visim

@@ -1,0 +1,95 @@
+#include "tools/cli.h"
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "absl/flags/parse.h"
+#include "absl/flags/reflection.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+
+namespace visim::cli {
+namespace {
+
+// Checks one "--name[=value]" argument against the registered flags; an error message or "".
+std::string CheckFlagArgument(const std::string& arg) {
+  std::string body = arg.substr(arg[1] == '-' ? 2 : 1);
+  std::string name = body, value;
+  const size_t eq = body.find('=');
+  const bool has_value = eq != std::string::npos;
+  if (has_value) {
+    name = body.substr(0, eq);
+    value = body.substr(eq + 1);
+  }
+  // Abseil's built-in usage flags are handled by ParseCommandLine itself.
+  if (name == "help" || name == "helpfull" || name == "helpshort" || name == "helppackage" ||
+      name == "version" || name == "only_check_args") {
+    return "";
+  }
+  absl::CommandLineFlag* flag = absl::FindCommandLineFlag(name);
+  if (flag == nullptr && absl::StartsWith(name, "no")) {
+    absl::CommandLineFlag* negated = absl::FindCommandLineFlag(name.substr(2));
+    if (negated != nullptr && negated->IsOfType<bool>() && !has_value) return "";
+  }
+  if (flag == nullptr) return absl::StrCat("unknown flag --", name);
+  if (!has_value) {
+    if (flag->IsOfType<bool>()) return "";
+    return absl::StrCat("flag --", name, " needs a value (--", name, "=...)");
+  }
+  std::string error;
+  const std::string saved = flag->CurrentValue();
+  if (!flag->ParseFrom(value, &error)) {
+    return absl::StrCat("bad value for --", name, ": ", error);
+  }
+  flag->ParseFrom(saved, &error);  // ParseCommandLine sets it for real below
+  return "";
+}
+
+}  // namespace
+
+bool ParseFlags(int argc, char** argv, const char* usage, std::vector<std::string>* positional) {
+  absl::SetProgramUsageMessage(usage);
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--") break;
+    if (arg.size() < 2 || arg[0] != '-') continue;
+    const std::string error = CheckFlagArgument(arg);
+    if (!error.empty()) {
+      std::fprintf(stderr, "%s: %s\n\n%s\n", argv[0], error.c_str(), usage);
+      return false;
+    }
+  }
+  std::vector<char*> rest = absl::ParseCommandLine(argc, argv);
+  positional->clear();
+  for (size_t i = 1; i < rest.size(); ++i) positional->push_back(rest[i]);
+  return true;
+}
+
+std::string ResolveUserPath(const std::string& path) {
+  if (path.empty() || path[0] == '/') return path;
+  const char* cwd = std::getenv("BUILD_WORKING_DIRECTORY");
+  if (cwd == nullptr || *cwd == '\0') return path;
+  return absl::StrCat(cwd, "/", path);
+}
+
+int ExitCodeFor(const absl::Status& status) {
+  switch (status.code()) {
+    case absl::StatusCode::kOk:
+      return kExitOk;
+    case absl::StatusCode::kInvalidArgument:
+    case absl::StatusCode::kNotFound:
+    case absl::StatusCode::kOutOfRange:
+    case absl::StatusCode::kFailedPrecondition:
+      return kExitBadInput;
+    default:
+      return kExitRuntimeFailure;
+  }
+}
+
+int Fail(const char* tool, const absl::Status& status) {
+  std::fprintf(stderr, "%s: %s\n", tool, std::string(status.message()).c_str());
+  return ExitCodeFor(status);
+}
+
+}  // namespace visim::cli

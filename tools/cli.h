@@ -1,0 +1,37 @@
+#ifndef VISIM_TOOLS_CLI_H_
+#define VISIM_TOOLS_CLI_H_
+
+// Shared command-line plumbing of the visim tools: strict flag parsing with the documented exit
+// codes, and paths relative to where the user ran `bazel run`.
+
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+
+namespace visim::cli {
+
+// Exit codes of every visim tool.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitRuntimeFailure = 1;
+inline constexpr int kExitBadInput = 2;  // bad usage, bad config, unreadable input
+
+// Parses the flags. An unknown flag or a value that does not parse prints `usage` and returns
+// false, so the tool can exit with kExitBadInput (Abseil's own parser would exit with 1).
+// Returns the positional arguments (program name excluded) in `positional`.
+bool ParseFlags(int argc, char** argv, const char* usage, std::vector<std::string>* positional);
+
+// `bazel run` starts a tool inside its runfiles tree; a relative path the user typed is meant
+// relative to the folder they typed it in (BUILD_WORKING_DIRECTORY).
+std::string ResolveUserPath(const std::string& path);
+
+// The exit code for a failed status: kExitBadInput for problems in what the user gave
+// (InvalidArgument, NotFound, OutOfRange, FailedPrecondition), else kExitRuntimeFailure.
+int ExitCodeFor(const absl::Status& status);
+
+// Prints "tool: message" to stderr and returns ExitCodeFor(status).
+int Fail(const char* tool, const absl::Status& status);
+
+}  // namespace visim::cli
+
+#endif  // VISIM_TOOLS_CLI_H_

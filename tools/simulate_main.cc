@@ -1,0 +1,90 @@
+// `simulate`: runs one scene end to end. Linked with a chosen set of plugins by the
+// visim_simulator() macro (tools/simulator.bzl); //tools:simulate links every built-in one.
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/strings/str_cat.h"
+#include "plugins/catalog.h"
+#include "plugins/json_file.h"
+#include "sim/default_scene.h"
+#include "sim/plugin_library.h"
+#include "sim/run.h"
+#include "sim/scene.h"
+#include "tools/cli.h"
+
+ABSL_FLAG(std::string, config, "", "scene JSON file; empty runs the embedded default scene");
+ABSL_FLAG(std::string, out, "visim_out", "output folder (replaced as a whole when the run succeeds)");
+ABSL_FLAG(bool, list_plugins, false, "print every plugin category, name, description and default");
+ABSL_FLAG(bool, print_config, false, "print the resolved scene config (defaults filled in) and exit");
+ABSL_FLAG(std::vector<std::string>, plugin, {}, "shared libraries of extra plugins to load first");
+ABSL_FLAG(int64_t, seed, -1, "if >= 0, overrides the scene's measurement seed");
+
+namespace {
+
+constexpr char kTool[] = "simulate";
+constexpr char kUsage[] =
+    "simulate [--config=scene.json] [--out=DIR] [--list_plugins] [--print_config] "
+    "[--plugin=lib.so,...] [--seed=N]\n"
+    "Exit codes: 0 ok, 2 bad usage / config / input, 1 runtime failure.";
+
+absl::StatusOr<visim::SceneParams> LoadScene(std::string* source) {
+  const std::string config = absl::GetFlag(FLAGS_config);
+  nlohmann::json scene;
+  std::string base_dir;
+  if (config.empty()) {
+    *source = "embedded default scene";
+    auto parsed = visim::ParseJson(visim::DefaultSceneJson(), *source);
+    if (!parsed.ok()) return parsed.status();
+    scene = *std::move(parsed);
+  } else {
+    *source = visim::cli::ResolveUserPath(config);
+    auto parsed = visim::ReadJsonFile(*source);
+    if (!parsed.ok()) return parsed.status();
+    scene = *std::move(parsed);
+    const size_t slash = source->find_last_of('/');
+    base_dir = slash == std::string::npos ? "." : source->substr(0, slash);
+  }
+  const int64_t seed = absl::GetFlag(FLAGS_seed);
+  if (seed >= 0 && scene.is_object()) scene["seeds"]["measurements"] = seed;
+  return visim::ReadScene(scene, *source, base_dir);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> positional;
+  if (!visim::cli::ParseFlags(argc, argv, kUsage, &positional)) return visim::cli::kExitBadInput;
+  if (!positional.empty()) {
+    std::fprintf(stderr, "%s: unexpected argument \"%s\"\n\n%s\n", kTool, positional[0].c_str(),
+                 kUsage);
+    return visim::cli::kExitBadInput;
+  }
+  for (const std::string& library : absl::GetFlag(FLAGS_plugin)) {
+    const absl::Status loaded = visim::LoadPluginLibrary(visim::cli::ResolveUserPath(library));
+    if (!loaded.ok()) return visim::cli::Fail(kTool, loaded);
+  }
+  if (absl::GetFlag(FLAGS_list_plugins)) {
+    std::fputs(visim::DescribeAllPlugins().c_str(), stdout);
+    return visim::cli::kExitOk;
+  }
+
+  std::string source;
+  auto scene = LoadScene(&source);
+  if (!scene.ok()) return visim::cli::Fail(kTool, scene.status());
+  if (absl::GetFlag(FLAGS_print_config)) {
+    std::printf("%s\n", visim::WriteParams(*scene).dump(2).c_str());
+    return visim::cli::kExitOk;
+  }
+
+  visim::RunOptions options;
+  options.out_dir = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_out));
+  options.progress = true;
+  auto summary = visim::RunScene(*scene, options);
+  if (!summary.ok()) return visim::cli::Fail(kTool, summary.status());
+  std::fprintf(stderr, "%s: %s -> %s\n", kTool, summary->one_line.c_str(),
+               options.out_dir.c_str());
+  return visim::cli::kExitOk;
+}

@@ -1,0 +1,87 @@
+#include "trajectory/decimal_time.h"
+
+#include <cstdint>
+#include <limits>
+#include <string>
+
+namespace visim {
+
+std::optional<TimeNs> ParseDecimalSecondsToNanos(absl::string_view text) {
+  size_t i = 0;
+  bool negative = false;
+  if (i < text.size() && (text[i] == '+' || text[i] == '-')) {
+    negative = text[i] == '-';
+    ++i;
+  }
+  // Collect the significant digits and where the decimal point sits.
+  std::string digits;
+  int point_position = -1;  // number of digits before the point
+  bool any_digit = false;
+  for (; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c >= '0' && c <= '9') {
+      digits.push_back(c);
+      any_digit = true;
+    } else if (c == '.' && point_position < 0) {
+      point_position = static_cast<int>(digits.size());
+    } else {
+      break;
+    }
+  }
+  if (!any_digit) return std::nullopt;
+  if (point_position < 0) point_position = static_cast<int>(digits.size());
+  int exponent = 0;
+  if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
+    ++i;
+    bool exp_negative = false;
+    if (i < text.size() && (text[i] == '+' || text[i] == '-')) {
+      exp_negative = text[i] == '-';
+      ++i;
+    }
+    if (i >= text.size()) return std::nullopt;
+    for (; i < text.size(); ++i) {
+      if (text[i] < '0' || text[i] > '9') return std::nullopt;
+      exponent = exponent * 10 + (text[i] - '0');
+      if (exponent > 100000) return std::nullopt;
+    }
+    if (exp_negative) exponent = -exponent;
+  }
+  if (i != text.size()) return std::nullopt;
+
+  // The value is 0.d1d2d3... * 10^(point_position + exponent) seconds; nanoseconds shift by 9.
+  const int integer_digits = point_position + exponent + 9;
+  __int128 value = 0;
+  const __int128 limit = static_cast<__int128>(std::numeric_limits<TimeNs>::max());
+  for (int d = 0; d < integer_digits; ++d) {
+    const int digit = d < static_cast<int>(digits.size()) ? digits[d] - '0' : 0;
+    value = value * 10 + digit;
+    if (value > limit) return std::nullopt;
+  }
+  // Round to nearest on the first dropped digit (ties away from zero).
+  const int first_dropped = integer_digits < 0 ? -1 : integer_digits;
+  if (first_dropped >= 0 && first_dropped < static_cast<int>(digits.size()) &&
+      digits[first_dropped] >= '5') {
+    value += 1;
+    if (value > limit) return std::nullopt;
+  }
+  return static_cast<TimeNs>(negative ? -value : value);
+}
+
+std::optional<TimeNs> ParseIntegerNanos(absl::string_view text) {
+  size_t i = 0;
+  bool negative = false;
+  if (i < text.size() && (text[i] == '+' || text[i] == '-')) {
+    negative = text[i] == '-';
+    ++i;
+  }
+  if (i == text.size()) return std::nullopt;
+  __int128 value = 0;
+  for (; i < text.size(); ++i) {
+    if (text[i] < '0' || text[i] > '9') return std::nullopt;
+    value = value * 10 + (text[i] - '0');
+    if (value > static_cast<__int128>(std::numeric_limits<TimeNs>::max())) return std::nullopt;
+  }
+  return static_cast<TimeNs>(negative ? -value : value);
+}
+
+}  // namespace visim

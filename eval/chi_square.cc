@@ -80,6 +80,14 @@ double NormalQuantile(double p) {
   return z;
 }
 
+double RegularizedGammaQ(double a, double x) {
+  VISIM_CHECK(a > 0.0) << "a = " << a;
+  if (x <= 0.0) return 1.0;
+  if (std::isinf(x)) return 0.0;
+  if (x < a + 1.0) return 1.0 - GammaPSeries(a, x);
+  return GammaQContinuedFraction(a, x);
+}
+
 double ChiSquareCdf(double x, double dof) {
   VISIM_CHECK(dof > 0.0) << "dof = " << dof;
   return RegularizedGammaP(0.5 * dof, 0.5 * x);
@@ -106,8 +114,12 @@ double ChiSquareQuantile(double p, double dof) {
     lo = hi;
     hi *= 2.0;
   }
+  // In the upper tail 1 - P loses digits; there f = P - p is evaluated as (1 - p) - Q, where
+  // 1 - p is exact for p >= 1/2.
+  const bool upper_tail = p > 0.5;
+  const double q = 1.0 - p;
   for (int i = 0; i < 200; ++i) {
-    const double f = RegularizedGammaP(a, y) - p;
+    const double f = upper_tail ? q - RegularizedGammaQ(a, y) : RegularizedGammaP(a, y) - p;
     if (f < 0.0) {
       lo = std::max(lo, y);
     } else {

@@ -6,6 +6,8 @@ namespace visim::eval {
 // Regularized lower incomplete gamma function P(a, x) = gamma(a, x) / Gamma(a), for a > 0 and
 // x >= 0 (a series for x < a + 1, a continued fraction otherwise; both to ~1e-15).
 double RegularizedGammaP(double a, double x);
+// Q(a, x) = 1 - P(a, x), accurate when small (the upper tail).
+double RegularizedGammaQ(double a, double x);
 
 // The standard normal quantile: z with Phi(z) = p, for 0 < p < 1 (full double precision).
 double NormalQuantile(double p);

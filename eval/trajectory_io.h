@@ -57,8 +57,7 @@ absl::StatusOr<TrajectoryFormat> DetectTrajectoryFormat(const std::string& path)
 // columns (8 or 20). Errors name the file and line: a value that does not parse or is not finite,
 // a time that does not increase, a quaternion whose norm is off by more than 1e-3 (smaller
 // defects are normalised), a covariance that is not positive definite, fewer than `min_poses`.
-absl::StatusOr<EvalTrajectory> ReadOpenVinsPathFile(const std::string& path,
-                                                    size_t min_poses = 2);
+absl::StatusOr<EvalTrajectory> ReadOpenVinsPathFile(const std::string& path, size_t min_poses = 2);
 
 // Reads an OpenVINS state file and, if `std_path` is not empty, its standard-deviation file,
 // which must have the same times line by line (diagonal covariances). Same checks as above.

@@ -98,13 +98,11 @@ double DeterministicLog(double x) {
   return dk * kLn2Hi - ((hfsq - (s * (hfsq + r) + dk * kLn2Lo)) - f);
 }
 
-double NormalQuantile(double p) {
-  if (!(p >= 0.0 && p <= 1.0)) return std::numeric_limits<double>::quiet_NaN();
-  const double q = p - 0.5;
-  if (std::fabs(q) <= 0.425) {
-    const double r = 0.180625 - q * q;
-    return q * Poly7(kA, r) / Poly7(kB, r);
-  }
+namespace {
+
+// The tails of AS241 (|p - 1/2| > 0.425, 15 % of the draws), kept out of line so that the
+// central rational function inlines into the sampling loops.
+[[gnu::noinline]] double NormalQuantileTail(double p, double q) {
   double r = q < 0.0 ? p : 1.0 - p;  // 1 - p is exact for p in [0.5, 1]
   if (r == 0.0) {
     return q < 0.0 ? -std::numeric_limits<double>::infinity()
@@ -120,6 +118,29 @@ double NormalQuantile(double p) {
     value = Poly7(kE, r) / Poly7(kF, r);
   }
   return q < 0.0 ? -value : value;
+}
+
+// p in [0, 1].
+inline double Quantile(double p) {
+  const double q = p - 0.5;
+  if (std::fabs(q) <= 0.425) {
+    const double r = 0.180625 - q * q;
+    return q * Poly7(kA, r) / Poly7(kB, r);
+  }
+  return NormalQuantileTail(p, q);
+}
+
+// p = (k + 1/2) 2^-52 with k the top 52 bits: exact, strictly inside (0, 1), symmetric about
+// 1/2, so the quantile is finite (|value| < 8.3) and the sign is unbiased.
+inline double UniformForQuantile(uint64_t bits) {
+  return (static_cast<double>(bits >> 12) + 0.5) * 0x1.0p-52;
+}
+
+}  // namespace
+
+double NormalQuantile(double p) {
+  if (!(p >= 0.0 && p <= 1.0)) return std::numeric_limits<double>::quiet_NaN();
+  return Quantile(p);
 }
 
 RandomStream::RandomStream(uint64_t seed, absl::string_view stream_name) {
@@ -138,11 +159,10 @@ RandomStream RandomStream::FromState(const State& state) {
 
 double RandomStream::Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
 
-double RandomStream::Normal() {
-  // p = (k + 1/2) 2^-52 with k the top 52 bits: exact, strictly inside (0, 1), symmetric about
-  // 1/2, so the quantile is finite (|value| < 8.3) and the sign is unbiased.
-  const double k = static_cast<double>(NextU64() >> 12);
-  return NormalQuantile((k + 0.5) * 0x1.0p-52);
+double RandomStream::Normal() { return Quantile(UniformForQuantile(NextU64())); }
+
+void RandomStream::Normals(double* out, int n) {
+  for (int i = 0; i < n; ++i) out[i] = Quantile(UniformForQuantile(NextU64()));
 }
 
 uint64_t RandomStream::UniformInt(uint64_t n) {

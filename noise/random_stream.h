@@ -72,6 +72,9 @@ class RandomStream {
   double Uniform(double lo, double hi);
   // Standard normal. Consumes exactly one NextU64(), so the number of draws per value is fixed.
   double Normal();
+  // Fills out[0..n) with standard normals: exactly the values of n Normal() calls, in order, but
+  // faster (the independent quantile evaluations overlap in the pipeline).
+  void Normals(double* out, int n);
   // Uniform integer in [0, n), without modulo bias (rejection). n must be > 0.
   uint64_t UniformInt(uint64_t n);
 

@@ -1,4 +1,4 @@
-# The simulation engine: scene config -> components, event loop, output sinks.
+# The simulation engine: scene config -> components, time-ordered event loop, output sinks.
 package(default_visibility = ["//visibility:public"])
 
 cc_library(
@@ -6,15 +6,30 @@ cc_library(
     srcs = ["scene.cc"],
     hdrs = ["scene.h"],
     deps = [
+        ":output_sink",
+        ":perturbation",
+        "//features:feature_map_generator",
+        "//noise:seed_set",
         "//plugins:registry",
+        "//sensors:camera_rig",
+        "//sensors:imu",
         "//trajectory",
         "@nlohmann_json//:json",
     ],
 )
 
+# configs/default.json compiled in, so `simulate` without --config needs no file.
+genrule(
+    name = "default_scene_source",
+    srcs = ["//configs:default.json"],
+    outs = ["default_scene.cc"],
+    cmd = "$(location embed_json.sh) $(location //configs:default.json) $@ DefaultSceneJson",
+    tools = ["embed_json.sh"],
+)
+
 cc_library(
     name = "default_scene",
-    srcs = ["default_scene.cc"],
+    srcs = [":default_scene_source"],
     hdrs = ["default_scene.h"],
 )
 
@@ -37,14 +52,98 @@ cc_library(
 )
 
 cc_library(
+    name = "text_writer",
+    srcs = ["text_writer.cc"],
+    hdrs = ["text_writer.h"],
+    deps = ["@absl"],
+)
+
+cc_library(
+    name = "sample_clock",
+    hdrs = ["sample_clock.h"],
+    deps = ["//trajectory:time"],
+)
+
+cc_library(
+    name = "start_rule",
+    srcs = ["start_rule.cc"],
+    hdrs = ["start_rule.h"],
+    deps = [
+        "//trajectory",
+        "@absl",
+    ],
+)
+
+cc_library(
+    name = "perturbation",
+    srcs = ["perturbation.cc"],
+    hdrs = ["perturbation.h"],
+    deps = [
+        "//noise:random_stream",
+        "//plugins:config",
+        "//trajectory:lie",
+        "@nlohmann_json//:json",
+    ],
+)
+
+cc_library(
+    name = "output_sink",
+    hdrs = ["output_sink.h"],
+    deps = [
+        "//trajectory",
+        "@absl",
+        "@nlohmann_json//:json",
+    ],
+)
+
+cc_library(
+    name = "progress_bar",
+    srcs = ["progress_bar.cc"],
+    hdrs = ["progress_bar.h"],
+)
+
+cc_library(
+    name = "camera_frame",
+    hdrs = ["camera_frame.h"],
+    deps = [
+        "//sensors:camera_rig",
+        "//trajectory:time",
+    ],
+)
+
+cc_library(
+    name = "simulator",
+    srcs = ["simulator.cc"],
+    hdrs = ["simulator.h"],
+    deps = [
+        ":camera_frame",
+        ":sample_clock",
+        ":output_sink",
+        "//features:feature_map",
+        "//features:feature_map_generator",
+        "//sensors:camera_rig",
+        ":scene",
+        ":start_rule",
+        "//noise:seed_set",
+        "//plugins:status",
+        "//sensors:imu",
+        "//trajectory",
+        "@absl",
+        "@eigen",
+        "@nlohmann_json//:json",
+    ],
+)
+
+cc_library(
     name = "run",
     srcs = ["run.cc"],
     hdrs = ["run.h"],
     deps = [
         ":atomic_file",
+        ":progress_bar",
         ":scene",
+        ":simulator",
         "//plugins:status",
-        "//trajectory",
         "@absl",
         "@nlohmann_json//:json",
     ],
@@ -54,5 +153,40 @@ cc_library(
 cc_library(
     name = "all_builtin_plugins",
     deps = [
+        "//features:all_feature_maps",
+        "//noise:all_imu_noise",
+        "//sim/outputs:all_outputs",
+        "//sensors:all_camera_models",
+        "//trajectory:all_trajectories",
     ],
 )
+
+# ---- IMU consistency check (noise-free IMU integrated back to the trajectory) ----
+
+cc_library(
+    name = "consistency",
+    srcs = ["consistency.cc"],
+    hdrs = ["consistency.h"],
+    deps = [
+        "//trajectory",
+        "//trajectory:lie",
+        "@absl",
+        "@eigen",
+        "@nlohmann_json//:json",
+    ],
+)
+
+cc_test(
+    name = "consistency_test",
+    srcs = ["test/consistency_test.cc"],
+    deps = [
+        ":consistency",
+        "//examples/custom_plugin:figure_eight",
+        "//plugins:registry",
+        "//trajectory:all_trajectories",
+        "//trajectory:bspline_se3",
+        "@gtest//:gtest_main",
+    ],
+)
+
+# ---- end IMU consistency check ----

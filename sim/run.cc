@@ -1,32 +1,93 @@
 #include "sim/run.h"
 
+#include <chrono>
+#include <vector>
+
 #include "absl/strings/str_cat.h"
 #include "plugins/status_macros.h"
 #include "sim/atomic_file.h"
+#include "sim/progress_bar.h"
+#include "sim/simulator.h"
 
 namespace visim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace
 
 absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& options) {
-  VISIM_ASSIGN_OR_RETURN(std::unique_ptr<Trajectory> trajectory,
-                         scene.trajectory.Create("trajectory"));
-  const TimeRange range = trajectory->valid_range();
+  const auto run_start = Clock::now();
+  VISIM_ASSIGN_OR_RETURN(std::unique_ptr<Simulator> sim, Simulator::Create(scene));
+
+  // Outputs are built and opened only when there is somewhere to write.
+  std::optional<StagedDirectory> out;
+  std::vector<std::unique_ptr<OutputSink>> sinks;
+  double output_s = 0.0;
+  if (!options.out_dir.empty()) {
+    VISIM_ASSIGN_OR_RETURN(StagedDirectory staged, StagedDirectory::Create(options.out_dir));
+    out.emplace(std::move(staged));
+    OutputContext context = sim->output_context();
+    context.dir = out->path();
+    for (size_t i = 0; i < scene.outputs.size(); ++i) {
+      VISIM_ASSIGN_OR_RETURN(std::unique_ptr<OutputSink> sink,
+                             scene.outputs[i].Create(IndexPath("outputs", i)));
+      VISIM_RETURN_IF_ERROR(sink->Open(context));
+      sinks.push_back(std::move(sink));
+    }
+  }
+
+  ProgressBar progress(absl::StrCat("visim ", scene.name), options.progress);
+  const double span = static_cast<double>(std::max<TimeNs>(1, sim->end_time() - sim->start_time()));
+  const auto loop_start = Clock::now();
+  Simulator::Event event;
+  int64_t events = 0;
+  while (sim->Next(&event)) {
+    if (event.imu != nullptr) {
+      for (auto& sink : sinks) sink->OnImu(*event.imu);
+      if ((++events & 0xfff) == 0) {
+        progress.Update(static_cast<double>(event.imu->t - sim->start_time()) / span);
+      }
+    } else {
+      for (auto& sink : sinks) sink->OnFrame(*event.frame);
+    }
+  }
+  progress.Finish();
+  const double loop_s = SecondsSince(loop_start);
 
   RunSummary summary;
-  summary.json["scene"] = scene.name;
-  summary.json["built"] = {{"trajectory", scene.trajectory.type()}};
-  summary.json["trajectory"] = {{"begin_ns", range.begin},
-                                {"end_ns", range.end},
-                                {"duration_s", NanosToSeconds(range.duration())}};
-  summary.one_line = absl::StrCat("scene \"", scene.name, "\": ", scene.trajectory.type(),
-                                  " trajectory, ", NanosToSeconds(range.duration()), " s");
+  summary.json = sim->Summary();
+  const auto close_start = Clock::now();
+  for (auto& sink : sinks) VISIM_RETURN_IF_ERROR(sink->Close(&summary.json["outputs"]));
+  output_s = SecondsSince(close_start);
+  nlohmann::json& times = summary.json["time_s"];
+  // The loop's time beyond what the simulator measured for its own stages is the sinks' share.
+  const double simulated_s = times.value("imu", 0.0) + times.value("cameras", 0.0);
+  times["output"] = output_s + std::max(0.0, loop_s - simulated_s);
+  times["total"] = SecondsSince(run_start);
 
-  if (!options.out_dir.empty()) {
-    VISIM_ASSIGN_OR_RETURN(StagedDirectory out, StagedDirectory::Create(options.out_dir));
-    VISIM_RETURN_IF_ERROR(WriteFileAtomically(out.path() + "/resolved_config.json",
+  const nlohmann::json& counts = summary.json["counts"];
+  summary.one_line = absl::StrCat("scene \"", scene.name, "\": ",
+                                  counts.value("imu_samples", int64_t{0}), " IMU samples, ",
+                                  counts.value("camera_frames", int64_t{0}), " camera frames, ",
+                                  counts.value("observations", int64_t{0}), " observations in ",
+                                  times["total"].get<double>(), " s");
+  if (out.has_value()) {
+    VISIM_RETURN_IF_ERROR(WriteFileAtomically(out->path() + "/resolved_config.json",
                                               WriteParams(scene).dump(2) + "\n"));
+    // Stage times differ from run to run; they go to their own file so that everything else in
+    // the folder is byte-identical for the same scene and seeds.
+    nlohmann::json deterministic = summary.json;
+    deterministic.erase("time_s");
     VISIM_RETURN_IF_ERROR(
-        WriteFileAtomically(out.path() + "/summary.json", summary.json.dump(2) + "\n"));
-    VISIM_RETURN_IF_ERROR(out.Commit());
+        WriteFileAtomically(out->path() + "/summary.json", deterministic.dump(2) + "\n"));
+    VISIM_RETURN_IF_ERROR(WriteFileAtomically(out->path() + "/timing.json",
+                                              summary.json["time_s"].dump(2) + "\n"));
+    VISIM_RETURN_IF_ERROR(out->Commit());
   }
   return summary;
 }

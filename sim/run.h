@@ -15,7 +15,9 @@ struct RunOptions {
 };
 
 struct RunSummary {
-  nlohmann::json json;    // also written as summary.json
+  // Counts, built components, outputs, and "time_s" per stage. Written as summary.json without
+  // "time_s" (so the folder is reproducible byte for byte) plus timing.json with it.
+  nlohmann::json json;
   std::string one_line;   // for the terminal
 };
 

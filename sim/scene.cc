@@ -9,6 +9,17 @@ bool IsFileKey(const std::string& key) {
 
 }  // namespace
 
+nlohmann::json SceneParams::DefaultOutputs() {
+  return nlohmann::json::array(
+      {{{"type", "euroc"}}, {{"type", "tum_groundtruth"}}, {{"type", "calibration"}}});
+}
+
+void SceneParams::Validate(const std::string& path, ConfigErrors* errors) const {
+  if (feature_map.has_value() && !cameras.has_value()) {
+    errors->Add(JoinPath(path, "feature_map"), "a feature map needs \"cameras\"");
+  }
+}
+
 nlohmann::json ResolveRelativeFiles(const nlohmann::json& scene, const std::string& base_dir) {
   if (base_dir.empty()) return scene;
   if (scene.is_array()) {
@@ -31,7 +42,16 @@ nlohmann::json ResolveRelativeFiles(const nlohmann::json& scene, const std::stri
 
 absl::StatusOr<SceneParams> ReadScene(const nlohmann::json& scene, const std::string& source,
                                       const std::string& base_dir) {
-  return ReadParams<SceneParams>(ResolveRelativeFiles(scene, base_dir), "", source);
+  nlohmann::json resolved = ResolveRelativeFiles(scene, base_dir);
+  // Filled in here rather than as a struct default so the resolved config shows every output's
+  // own defaults, and `"outputs": []` still means none.
+  if (resolved.is_object() && !resolved.contains("outputs")) {
+    resolved["outputs"] = SceneParams::DefaultOutputs();
+  }
+  if (resolved.is_object() && resolved.contains("cameras") && !resolved.contains("feature_map")) {
+    resolved["feature_map"] = {{"type", "random_rays"}};
+  }
+  return ReadParams<SceneParams>(resolved, "", source);
 }
 
 }  // namespace visim

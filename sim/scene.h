@@ -1,41 +1,64 @@
 #ifndef VISIM_SIM_SCENE_H_
 #define VISIM_SIM_SCENE_H_
 
-#include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "nlohmann/json.hpp"
+#include "noise/seed_set.h"
 #include "plugins/registry.h"
+#include "features/feature_map_generator.h"
+#include "sensors/camera_rig.h"
+#include "sensors/imu.h"
+#include "sim/output_sink.h"
+#include "sim/perturbation.h"
 #include "trajectory/trajectory.h"
 
 namespace visim {
 
-// OpenVINS's three seeds; Monte Carlo run k derives its seeds from these and k.
-struct SceneSeeds {
-  uint64_t state_init = 0;
-  uint64_t perturb = 0;
-  uint64_t measurements = 0;
-  template <typename V>
-  void Fields(V& v) {
-    v("state_init", state_init, Field().Doc("seed of the initial-state draws"));
-    v("perturb", perturb, Field().Doc("seed of the calibration perturbation"));
-    v("measurements", measurements, Field().Doc("seed of every measurement noise stream"));
-  }
-};
-
-// The whole scene a simulation runs: read strictly from JSON (see README, "Writing a scene").
+// The whole scene a simulation runs, read strictly from JSON (see README, "Writing a scene").
+// A missing `imu` or `cameras` section means the scene has no such sensor, and nothing of it
+// is built.
 struct SceneParams {
   std::string name = "scene";
   PluginSpec<Trajectory> trajectory;
-  SceneSeeds seeds;
+  std::optional<ImuParams> imu;
+  std::optional<CameraRigParams> cameras;
+  double camera_rate_hz = 10.0;
+  std::optional<PluginSpec<FeatureMapGenerator>> feature_map;
+  SeedSet seeds;
+  double start_distance_m = 1.1;
+  std::optional<double> start_rule_step_s;
+  std::optional<double> duration_s;
+  PerturbationParams perturbation;
+  std::vector<PluginSpec<OutputSink>> outputs;  // ReadScene fills DefaultOutputs() if absent
 
   template <typename V>
   void Fields(V& v) {
     v("name", name, Field().Doc("free text used in summaries"));
     v("trajectory", trajectory, Field().Required());
+    v("imu", imu, Field().Doc("the IMU; absent: no IMU"));
+    v("cameras", cameras, Field().Doc("the camera rig; absent: no cameras, no map"));
+    v("camera_rate_hz", camera_rate_hz,
+      Field().Positive().Doc("frame rate of cameras that do not set their own"));
+    v("feature_map", feature_map,
+      Field().Doc("map generator (default random_rays); only built with cameras"));
     v("seeds", seeds);
+    v("start_distance_m", start_distance_m,
+      Field().NonNegative().Doc("start once the path has moved this far (OpenVINS "
+                                "sim_distance_threshold); 0 starts at once"));
+    v("start_rule_step_s", start_rule_step_s,
+      Field().Positive().Doc("step of the start rule; default the first camera's period, or 0.1"));
+    v("duration_s", duration_s, Field().Positive().Doc("simulate at most this long after the start"));
+    v("perturbation", perturbation);
+    v("outputs", outputs, Field().Doc("dataset writers"));
   }
+
+  // EuRoC folder, TUM ground truth and calibration files.
+  static nlohmann::json DefaultOutputs();
+  void Validate(const std::string& path, ConfigErrors* errors) const;
 };
 
 // Reads a scene, reporting every problem at once (InvalidArgument naming `source` and the JSON
@@ -43,8 +66,8 @@ struct SceneParams {
 absl::StatusOr<SceneParams> ReadScene(const nlohmann::json& scene, const std::string& source,
                                       const std::string& base_dir);
 
-// Turns a relative file entry (`"file": "x.txt"`) of every object into `base_dir/x.txt`, so a
-// scene is independent of the directory a tool runs from.
+// Turns a relative file entry (`"file": "x.txt"`, `"points_file": ...`) of every object into
+// `base_dir/x.txt`, so a scene means the same from whatever folder a tool runs.
 nlohmann::json ResolveRelativeFiles(const nlohmann::json& scene, const std::string& base_dir);
 
 }  // namespace visim

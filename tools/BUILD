@@ -37,3 +37,99 @@ visim_simulator(
 )
 
 # ---- end simulate ----
+
+# ---- evaluate ----
+
+# Estimator evaluation against ground truth: ATE, RPE, NEES, Monte Carlo aggregate, plots.
+cc_binary(
+    name = "evaluate",
+    srcs = ["evaluate_main.cc"],
+    data = ["plot_errors.py"],
+    deps = [
+        ":cli",
+        "//eval:evaluation",
+        "//eval:monte_carlo",
+        "//eval:report",
+        "//eval:trajectory_io",
+        "@absl",
+        "@bazel_tools//tools/cpp/runfiles",
+    ],
+)
+
+# ---- end evaluate ----
+
+# ---- monte_carlo, report (batch/) ----
+
+# main() of monte_carlo; //tools:monte_carlo links it with every built-in plugin, tests link it
+# with their own plugins.
+cc_library(
+    name = "monte_carlo_main",
+    srcs = ["monte_carlo_main.cc"],
+    deps = [
+        ":cli",
+        "//batch:monte_carlo",
+        "//batch:plan",
+        "//batch:slurm",
+        "//batch:sweep",
+        "//plugins:json_file",
+        "//plugins:status",
+        "//sim:atomic_file",
+        "//sim:default_scene",
+        "//sim:plugin_library",
+        "@absl",
+    ],
+)
+
+cc_binary(
+    name = "monte_carlo",
+    linkopts = ["-rdynamic"],
+    deps = [
+        ":monte_carlo_main",
+        "//sim:all_builtin_plugins",
+    ],
+)
+
+exports_files(["plot_report.py"])
+
+cc_binary(
+    name = "report",
+    srcs = ["report_main.cc"],
+    data = ["plot_report.py"],
+    linkopts = ["-rdynamic"],
+    deps = [
+        ":cli",
+        "//batch:report",
+        "//batch:sweep",
+        "//plugins:json_file",
+        "//sim:all_builtin_plugins",
+        "//sim:plugin_library",
+        "@absl",
+    ],
+)
+
+# ---- end monte_carlo, report ----
+
+# ---- allan ----
+
+# Overlapping Allan deviation of a simulated static IMU or of an IMU log, with fits and a plot.
+cc_binary(
+    name = "allan",
+    srcs = ["allan_main.cc"],
+    data = ["allan_plot.py"],
+    deps = [
+        ":cli",
+        "//noise:all_imu_noise",
+        "//noise:allan",
+        "//noise:random_stream",
+        "//plugins:config",
+        "//plugins:json_file",
+        "//plugins:status",
+        "//sensors:imu",
+        "//sensors:imu_csv",
+        "//sensors:imu_static_trajectory",
+        "@absl",
+        "@bazel_tools//tools/cpp/runfiles",
+    ],
+)
+
+# ---- end allan ----

@@ -11,8 +11,295 @@ cc_library(
     srcs = ["trajectory.cc"],
     hdrs = ["trajectory.h"],
     deps = [
+        ":pose_file",
         ":time",
         "@absl",
         "@eigen",
+    ],
+)
+
+cc_library(
+    name = "lie",
+    srcs = ["lie.cc"],
+    hdrs = ["lie.h"],
+    deps = ["@eigen"],
+)
+
+cc_library(
+    name = "decimal_time",
+    srcs = ["decimal_time.cc"],
+    hdrs = ["decimal_time.h"],
+    deps = [
+        ":time",
+        "@absl",
+    ],
+)
+
+cc_library(
+    name = "pose_file",
+    srcs = ["pose_file.cc"],
+    hdrs = ["pose_file.h"],
+    deps = [
+        ":decimal_time",
+        ":time",
+        "@absl",
+        "@eigen",
+    ],
+)
+
+cc_library(
+    name = "fit_residual",
+    srcs = ["fit_residual.cc"],
+    hdrs = ["fit_residual.h"],
+    deps = [
+        ":lie",
+        ":pose_file",
+        ":trajectory",
+        "@absl",
+        "@eigen",
+    ],
+)
+
+cc_library(
+    name = "spline_basis",
+    hdrs = ["spline_basis.h"],
+    deps = ["@eigen"],
+)
+
+cc_library(
+    name = "bspline_split",
+    srcs = ["bspline_split.cc"],
+    hdrs = ["bspline_split.h"],
+    alwayslink = 1,
+    deps = [
+        ":control_points",
+        ":lie",
+        ":pose_file",
+        ":spline_basis",
+        ":trajectory",
+        ":uniform_knots",
+        "//plugins:config",
+        "//plugins:registry",
+        "//plugins:status",
+        "@absl",
+        "@eigen",
+    ],
+)
+
+# circle, lissajous and static.
+cc_library(
+    name = "analytic",
+    srcs = ["analytic.cc"],
+    hdrs = ["analytic.h"],
+    alwayslink = 1,
+    deps = [
+        ":trajectory",
+        "//plugins:config",
+        "//plugins:registry",
+        "@absl",
+        "@eigen",
+    ],
+)
+
+cc_library(
+    name = "feasibility",
+    srcs = ["feasibility.cc"],
+    hdrs = ["feasibility.h"],
+    deps = [
+        ":fit_residual",
+        ":lie",
+        ":trajectory",
+        "@absl",
+        "@eigen",
+        "@nlohmann_json//:json",
+    ],
+)
+
+# Every built-in trajectory plugin; linking this registers them all.
+cc_library(
+    name = "all_trajectories",
+    deps = [
+        ":analytic",
+        ":bspline_se3",
+        ":bspline_split",
+    ],
+)
+
+# ---- tests ----
+
+cc_test(
+    name = "lie_test",
+    srcs = ["test/lie_test.cc"],
+    deps = [
+        ":lie",
+        "@gtest//:gtest_main",
+    ],
+)
+
+cc_test(
+    name = "pose_file_test",
+    srcs = ["test/pose_file_test.cc"],
+    data = glob(["testdata/*.txt", "testdata/*.csv"]),
+    deps = [
+        ":decimal_time",
+        ":pose_file",
+        "@gtest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "uniform_knots",
+    hdrs = ["uniform_knots.h"],
+    deps = [":time"],
+)
+
+cc_library(
+    name = "control_points",
+    srcs = ["control_points.cc"],
+    hdrs = ["control_points.h"],
+    deps = [
+        ":lie",
+        ":pose_file",
+        ":uniform_knots",
+        "@absl",
+        "@eigen",
+    ],
+)
+
+cc_library(
+    name = "bspline_se3",
+    srcs = [
+        "bspline_se3.cc",
+        "bspline_se3_fit.cc",
+    ],
+    hdrs = ["bspline_se3.h"],
+    alwayslink = 1,
+    deps = [
+        ":control_points",
+        ":fit_residual",
+        ":lie",
+        ":pose_file",
+        ":trajectory",
+        ":uniform_knots",
+        "//plugins:config",
+        "//plugins:registry",
+        "//plugins:status",
+        "@absl",
+        "@eigen",
+    ],
+)
+
+cc_library(
+    name = "test_csv",
+    testonly = 1,
+    srcs = ["test/csv.cc"],
+    hdrs = ["test/csv.h"],
+    deps = ["@absl"],
+)
+
+cc_test(
+    name = "bspline_se3_golden_test",
+    srcs = ["test/bspline_se3_golden_test.cc"],
+    data = [
+        "testdata/bspline_tum_corridor_t0ns_qnorm_control_points_every4.csv",
+        "testdata/bspline_tum_corridor_t0ns_qnorm_every20.csv",
+        "testdata/tum_corridor1_t0ns_qnorm.txt",
+    ],
+    deps = [
+        ":bspline_se3",
+        ":test_csv",
+        "@gtest//:gtest_main",
+    ],
+)
+
+cc_test(
+    name = "bspline_se3_test",
+    srcs = [
+        "test/bspline_se3_test.cc",
+        "test/spline_test_util.h",
+    ],
+    data = ["testdata/tum_corridor1_t0ns_qnorm.txt"],
+    deps = [
+        ":bspline_se3",
+        ":pose_file",
+        "@gtest//:gtest_main",
+    ],
+)
+
+cc_test(
+    name = "analytic_test",
+    srcs = [
+        "test/analytic_test.cc",
+        "test/spline_test_util.h",
+    ],
+    deps = [
+        ":all_trajectories",
+        ":analytic",
+        ":bspline_se3",
+        ":feasibility",
+        ":lie",
+        "@gtest//:gtest_main",
+    ],
+)
+
+cc_test(
+    name = "bspline_split_test",
+    srcs = [
+        "test/bspline_split_test.cc",
+        "test/spline_test_util.h",
+    ],
+    data = ["testdata/tum_corridor1_t0ns_qnorm.txt"],
+    deps = [
+        ":analytic",
+        ":bspline_se3",
+        ":bspline_split",
+        ":spline_basis",
+        "@gtest//:gtest_main",
+    ],
+)
+
+cc_test(
+    name = "feasibility_test",
+    srcs = ["test/feasibility_test.cc"],
+    data = ["testdata/tum_corridor1_t0ns_qnorm.txt"],
+    deps = [
+        ":all_trajectories",
+        ":bspline_se3",
+        ":feasibility",
+        "@gtest//:gtest_main",
+    ],
+)
+
+# ---- benchmarks ----
+
+cc_binary(
+    name = "trajectory_benchmark",
+    srcs = ["benchmark/trajectory_benchmark.cc"],
+    data = ["testdata/tum_corridor1_t0ns_qnorm.txt"],
+    deps = [
+        ":analytic",
+        ":bspline_se3",
+        ":bspline_split",
+        ":pose_file",
+        "@benchmark//:benchmark_main",
+    ],
+)
+
+# Proves the benchmark still runs; timings come from the binary above.
+cc_test(
+    name = "trajectory_benchmark_smoke_test",
+    srcs = ["benchmark/trajectory_benchmark.cc"],
+    # The least-squares build takes seconds; it is left to the benchmark binary.
+    args = [
+        "--benchmark_min_time=0.001",
+        "--benchmark_filter=-LeastSquares",
+    ],
+    data = ["testdata/tum_corridor1_t0ns_qnorm.txt"],
+    deps = [
+        ":analytic",
+        ":bspline_se3",
+        ":bspline_split",
+        ":pose_file",
+        "@benchmark//:benchmark_main",
     ],
 )

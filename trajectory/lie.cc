@@ -9,6 +9,8 @@ namespace {
 // closed form loses digits to cancellation. Thresholds: the series' first dropped term is below
 // 1e-16 relative there, and the closed form's rounding error above it is below ~1e-12 relative.
 
+}  // namespace
+
 // sin(t) / t
 double SinOverT(double t) {
   if (t < 1e-4) {
@@ -36,6 +38,8 @@ double TMinusSinOverT3(double t) {
   }
   return (t - std::sin(t)) / (t2 * t);
 }
+
+namespace {
 
 // (1 - (t/2) cot(t/2)) / t^2, the coefficient of Hat(w)^2 in the inverse Jacobians; finite up to
 // and including pi (cot(pi/2) = 0), singular at 2 pi.

@@ -83,6 +83,13 @@ Matrix6d RightJacobianSE3(const Vector6d& xi);
 Matrix6d LeftJacobianInverseSE3(const Vector6d& xi);
 Matrix6d RightJacobianInverseSE3(const Vector6d& xi);
 
+// Scalar coefficients of the closed forms above, each with its series near zero, for code that
+// builds Exp itself from precomputed parts (the spline hot loops):
+// sin(t)/t, (1 - cos t)/t^2, (t - sin t)/t^3.
+double SinOverT(double t);
+double OneMinusCosOverT2(double t);
+double TMinusSinOverT3(double t);
+
 // Angle of the rotation R_a^T R_b in [0, pi] (robust near 0 and pi).
 double RotationAngleBetween(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b);
 

@@ -7,6 +7,7 @@
 #include "Eigen/Core"
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
+#include "trajectory/pose_file.h"
 #include "trajectory/time.h"
 
 namespace visim {
@@ -50,6 +51,12 @@ class Trajectory {
     }
     return true;
   }
+
+  // For reports (see feasibility.h): a spline's control poses, at their knot times rounded to
+  // whole ns (empty for analytic models), and the recorded poses it was built from (empty if
+  // none).
+  virtual std::vector<StampedPose> ControlPoses() const { return {}; }
+  virtual absl::Span<const StampedPose> SourcePoses() const { return {}; }
 
   // Checked evaluation: OutOfRange names the time and the valid range.
   absl::StatusOr<Kinematics> KinematicsAt(TimeNs t,

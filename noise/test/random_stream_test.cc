@@ -37,6 +37,14 @@ TEST(RandomStreamTest, SeedingAndNormalAreFrozen) {
   EXPECT_EQ(stream.Uniform(), 0x1.8fcbbd36f6e8p-5);
 }
 
+TEST(RandomStreamTest, BatchNormalsEqualSingleNormals) {
+  RandomStream a(3, "batch"), b(3, "batch");
+  std::vector<double> batch(1000);
+  a.Normals(batch.data(), 1000);
+  for (int i = 0; i < 1000; ++i) ASSERT_EQ(batch[i], b.Normal()) << i;
+  EXPECT_EQ(a.NextU64(), b.NextU64());
+}
+
 TEST(RandomStreamTest, SameSeedAndNameGiveIdenticalStreams) {
   RandomStream a(7, "cam0"), b(7, "cam0");
   for (int i = 0; i < 1000; ++i) ASSERT_EQ(a.NextU64(), b.NextU64());

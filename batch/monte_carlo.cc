@@ -1,0 +1,325 @@
+#include "batch/monte_carlo.h"
+
+#include <algorithm>
+#include <atomic>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "batch/progress.h"
+#include "plugins/json_file.h"
+#include "plugins/status_macros.h"
+#include "sim/atomic_file.h"
+#include "sim/run.h"
+#include "sim/scene.h"
+
+namespace visim::batch {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string BatchDir(const std::string& out_root, const PlannedBatch& batch) {
+  return batch.dir == "." ? out_root : absl::StrCat(out_root, "/", batch.dir);
+}
+
+bool RunIsComplete(const std::string& run_dir) {
+  std::error_code ec;
+  return fs::is_regular_file(run_dir + "/summary.json", ec);
+}
+
+// The run index of a staging leftover of the engine's StagedDirectory ("run_0007.partial-123",
+// "run_0007.old-123") or of an atomic file write, or -1 for any other name.
+int64_t LeftoverRunIndex(const std::string& name) {
+  if (name.rfind("run_", 0) != 0) return -1;
+  const size_t dot = name.find('.');
+  if (dot == std::string::npos) return -1;
+  const std::string suffix = name.substr(dot);
+  if (suffix.rfind(".partial-", 0) != 0 && suffix.rfind(".old-", 0) != 0) return -1;
+  const std::string digits = name.substr(4, dot - 4);
+  if (digits.empty() || digits.size() > 18) return -1;
+  int64_t index = 0;
+  for (char c : digits) {
+    if (c < '0' || c > '9') return -1;
+    index = index * 10 + (c - '0');
+  }
+  return index;
+}
+
+// Numeric leaves of `json` as "a.b.c" -> value; everything else is ignored (read defensively:
+// the engine decides which counts and stages it reports).
+void FlattenNumbers(const nlohmann::json& json, const std::string& prefix,
+                    std::map<std::string, double>* out) {
+  if (json.is_number()) {
+    (*out)[prefix] = json.get<double>();
+  } else if (json.is_object()) {
+    for (auto it = json.begin(); it != json.end(); ++it) {
+      FlattenNumbers(*it, prefix.empty() ? it.key() : absl::StrCat(prefix, ".", it.key()), out);
+    }
+  }
+}
+
+nlohmann::json Aggregate(const std::vector<nlohmann::json>& runs, const char* key) {
+  std::map<std::string, std::vector<double>> values;
+  for (const nlohmann::json& run : runs) {
+    if (!run.is_object() || !run.contains(key)) continue;
+    std::map<std::string, double> flat;
+    FlattenNumbers(run[key], "", &flat);
+    for (const auto& [name, value] : flat) values[name].push_back(value);
+  }
+  nlohmann::json out = nlohmann::json::object();
+  for (auto& [name, v] : values) {
+    double sum = 0.0;
+    for (double x : v) sum += x;
+    std::vector<double> sorted = v;
+    std::sort(sorted.begin(), sorted.end());
+    const size_t n = sorted.size();
+    const double median = n % 2 == 1 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+    out[name.empty() ? std::string(key) : name] = {{"runs", n},
+                                                   {"sum", sum},
+                                                   {"mean", sum / n},
+                                                   {"median", median},
+                                                   {"min", sorted.front()},
+                                                   {"max", sorted.back()}};
+  }
+  return out;
+}
+
+bool SameBatches(const BatchPlan& a, const BatchPlan& b) {
+  if (a.batches.size() != b.batches.size()) return false;
+  for (size_t i = 0; i < a.batches.size(); ++i) {
+    if (a.batches[i].name != b.batches[i].name || a.batches[i].dir != b.batches[i].dir ||
+        a.batches[i].scene != b.batches[i].scene) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+nlohmann::json WithoutTimings(const nlohmann::json& json) {
+  if (json.is_object()) {
+    nlohmann::json out = nlohmann::json::object();
+    for (auto it = json.begin(); it != json.end(); ++it) {
+      if (it.key() == "time_s") continue;
+      out[it.key()] = WithoutTimings(*it);
+    }
+    return out;
+  }
+  if (json.is_array()) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& e : json) out.push_back(WithoutTimings(e));
+    return out;
+  }
+  return json;
+}
+
+absl::Status WritePlan(const BatchPlan& plan, const std::string& out_root) {
+  VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(out_root));
+  const std::string path = out_root + "/batch_plan.json";
+  std::error_code ec;
+  if (fs::exists(path, ec)) {
+    absl::StatusOr<BatchPlan> existing = ReadPlan(path);
+    if (!existing.ok() || !SameBatches(*existing, plan)) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          out_root,
+          ": holds a batch of a different scene or sweep (see its batch_plan.json); resume only "
+          "with the same scene, or choose another --out"));
+    }
+  }
+  for (const PlannedBatch& batch : plan.batches) {
+    VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(BatchDir(out_root, batch)));
+  }
+  return WriteFileAtomically(path, PlanToJson(plan).dump(2) + "\n");
+}
+
+absl::StatusOr<BatchPlan> ReadPlan(const std::string& plan_path) {
+  VISIM_ASSIGN_OR_RETURN(nlohmann::json json, ReadJsonFile(plan_path));
+  return PlanFromJson(json, plan_path);
+}
+
+absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::string& out_root,
+                                          const ExecuteOptions& options) {
+  const int64_t total = plan.TotalRuns();
+  const int64_t end = options.end_item < 0 ? total : std::min(options.end_item, total);
+  if (options.first_item < 0 || options.first_item > end) {
+    return absl::InvalidArgumentError(absl::StrCat("work items [", options.first_item, ", ", end,
+                                                   ") are not within the plan's ", total));
+  }
+  ExecuteResult result;
+
+  // Leftovers of interrupted runs, only of the runs this call owns (another array task may be
+  // writing its own runs into the same folder right now).
+  std::map<size_t, std::set<int64_t>> owned;
+  for (int64_t item = options.first_item; item < end; ++item) {
+    const auto [b, k] = plan.Locate(item);
+    owned[b].insert(k);
+  }
+  for (const auto& [b, runs] : owned) {
+    const std::string dir = BatchDir(out_root, plan.batches[b]);
+    VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(dir));
+    std::error_code ec;
+    std::vector<fs::path> leftovers;
+    for (const fs::directory_entry& entry : fs::directory_iterator(dir, ec)) {
+      const int64_t k = LeftoverRunIndex(entry.path().filename().string());
+      if (k >= 0 && runs.count(k)) leftovers.push_back(entry.path());
+    }
+    for (const fs::path& p : leftovers) {
+      fs::remove_all(p, ec);
+      if (ec) {
+        return absl::FailedPreconditionError(
+            absl::StrCat(p.string(), ": cannot remove an interrupted run: ", ec.message()));
+      }
+      ++result.cleaned_leftovers;
+    }
+  }
+
+  struct Todo {
+    size_t batch;
+    int64_t run;
+    std::string dir;
+  };
+  std::vector<Todo> todo;
+  for (int64_t item = options.first_item; item < end; ++item) {
+    const auto [b, k] = plan.Locate(item);
+    const std::string run_dir = absl::StrCat(BatchDir(out_root, plan.batches[b]), "/",
+                                             RunFolderName(k, plan.batches[b].runs));
+    if (RunIsComplete(run_dir)) {
+      ++result.skipped;
+    } else {
+      todo.push_back({b, k, run_dir});
+    }
+  }
+
+  ProgressBar progress("monte_carlo", end - options.first_item, options.progress);
+  for (int64_t i = 0; i < result.skipped; ++i) progress.Advance(/*skipped=*/true);
+
+  std::atomic<size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::mutex error_mutex;
+  absl::Status first_error;
+  auto worker = [&] {
+    while (!failed.load()) {
+      const size_t i = next.fetch_add(1);
+      if (i >= todo.size()) return;
+      const Todo& t = todo[i];
+      const PlannedBatch& batch = plan.batches[t.batch];
+      const std::string where =
+          absl::StrCat(batch.name.empty() ? "" : batch.name + " ", "run ", t.run);
+      absl::Status status;
+      absl::StatusOr<SceneParams> scene = ReadScene(SceneJsonForRun(batch.scene, t.run), where, "");
+      if (!scene.ok()) {
+        status = scene.status();
+      } else {
+        RunOptions run_options;
+        run_options.out_dir = t.dir;
+        run_options.progress = false;
+        status = RunScene(*scene, run_options).status();
+      }
+      if (!status.ok()) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (first_error.ok()) {
+          first_error = absl::Status(status.code(), absl::StrCat(where, ": ", status.message()));
+        }
+        failed.store(true);
+        return;
+      }
+      progress.Advance();
+    }
+  };
+  const int threads = static_cast<int>(
+      std::max<size_t>(1, std::min<size_t>(std::max(options.jobs, 1), todo.size())));
+  if (threads == 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
+    for (std::thread& t : pool) t.join();
+  }
+  progress.Finish();
+  if (!first_error.ok()) return first_error;
+  result.ran = static_cast<int64_t>(todo.size());
+  return result;
+}
+
+nlohmann::json BatchSummaryJson(const PlannedBatch& batch,
+                                const std::vector<nlohmann::json>& run_summaries) {
+  nlohmann::json per_run = nlohmann::json::array();
+  for (int64_t k = 0; k < static_cast<int64_t>(run_summaries.size()); ++k) {
+    const nlohmann::json& s = run_summaries[k];
+    nlohmann::json entry = {{"run_index", k},
+                            {"dir", RunFolderName(k, batch.runs)},
+                            {"seeds", RunSeedsJson(batch.scene, k)}};
+    for (const char* key : {"counts", "time_s", "built"}) {
+      if (s.is_object() && s.contains(key)) entry[key] = s[key];
+    }
+    per_run.push_back(std::move(entry));
+  }
+  nlohmann::json out;
+  out["batch"] = batch.name;
+  out["scene"] = batch.scene.value("name", std::string());
+  out["runs"] = batch.runs;
+  out["seed_rule"] = "run k: seed = base + k * 0x9e3779b97f4a7c15 (mod 2^64)";
+  out["base_seeds"] = RunSeedsJson(batch.scene, 0);
+  out["base_seeds"].erase("run_index");
+  out["per_run"] = std::move(per_run);
+  out["aggregates"] = {{"counts", Aggregate(run_summaries, "counts")},
+                       {"time_s", Aggregate(run_summaries, "time_s")}};
+  return out;
+}
+
+absl::Status MergeSummaries(const BatchPlan& plan, const std::string& out_root) {
+  std::vector<std::string> missing;
+  std::vector<nlohmann::json> batch_summaries;
+  for (const PlannedBatch& batch : plan.batches) {
+    const std::string dir = BatchDir(out_root, batch);
+    std::vector<nlohmann::json> runs;
+    for (int64_t k = 0; k < batch.runs; ++k) {
+      const std::string run = RunFolderName(k, batch.runs);
+      const std::string path = absl::StrCat(dir, "/", run, "/summary.json");
+      absl::StatusOr<nlohmann::json> summary = ReadJsonFile(path);
+      if (!summary.ok()) {
+        missing.push_back(batch.dir == "." ? run : absl::StrCat(batch.dir, "/", run));
+        continue;
+      }
+      // Stage times live in timing.json beside the reproducible summary.json.
+      if (!summary->contains("time_s")) {
+        absl::StatusOr<nlohmann::json> timing =
+            ReadJsonFile(absl::StrCat(dir, "/", run, "/timing.json"));
+        if (timing.ok()) (*summary)["time_s"] = *std::move(timing);
+      }
+      runs.push_back(*std::move(summary));
+    }
+    if (!missing.empty()) continue;
+    nlohmann::json summary = BatchSummaryJson(batch, runs);
+    VISIM_RETURN_IF_ERROR(WriteFileAtomically(dir + "/batch_summary.json", summary.dump(2) + "\n"));
+    batch_summaries.push_back(std::move(summary));
+  }
+  if (!missing.empty()) {
+    const size_t shown = std::min<size_t>(missing.size(), 10);
+    return absl::FailedPreconditionError(absl::StrCat(
+        out_root, ": ", missing.size(), " run(s) not complete (",
+        absl::StrJoin(missing.begin(), missing.begin() + shown, ", "),
+        missing.size() > shown ? ", ..." : "", "); run the batch again to finish them"));
+  }
+  if (plan.batches.size() > 1 || plan.batches[0].dir != ".") {
+    nlohmann::json batches = nlohmann::json::array();
+    for (size_t i = 0; i < plan.batches.size(); ++i) {
+      batches.push_back({{"name", plan.batches[i].name},
+                         {"dir", plan.batches[i].dir},
+                         {"runs", plan.batches[i].runs},
+                         {"aggregates", batch_summaries[i]["aggregates"]}});
+    }
+    VISIM_RETURN_IF_ERROR(WriteFileAtomically(
+        out_root + "/sweep_summary.json", nlohmann::json({{"batches", batches}}).dump(2) + "\n"));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace visim::batch

@@ -1,0 +1,68 @@
+#ifndef VISIM_BATCH_MONTE_CARLO_H_
+#define VISIM_BATCH_MONTE_CARLO_H_
+
+// Runs the work items of a batch plan (see plan.h) and merges their summaries.
+//
+// Layout of an output root `DIR`:
+//   DIR/batch_plan.json                  the plan (scenes, run counts)
+//   DIR/<batch>/run_0007/                run 7's dataset folder, with its summary.json
+//   DIR/<batch>/batch_summary.json       per run: seeds, counts, timings; aggregates
+//   DIR/sweep_summary.json               with a sweep: the batches and their aggregates
+// Without a sweep <batch> is DIR itself.
+//
+// Each run folder is written by the engine through a staged folder (`run_0007.partial-PID`)
+// renamed into place when the run is complete, so "run_0007/summary.json exists" means the run
+// is complete. Executing skips complete runs and removes the staging leftovers of a killed run
+// before running it again; results do not depend on the number of threads or on how the items
+// are split between processes (Slurm array tasks), because every run depends only on its scene.
+
+#include <cstdint>
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "batch/plan.h"
+#include "nlohmann/json.hpp"
+
+namespace visim::batch {
+
+struct ExecuteOptions {
+  int jobs = 1;            // threads running runs concurrently
+  bool progress = false;   // progress bar on stderr (only drawn on a terminal)
+  int64_t first_item = 0;  // work items [first_item, end_item) of the plan
+  int64_t end_item = -1;   // -1: to the end
+};
+
+struct ExecuteResult {
+  int64_t ran = 0;
+  int64_t skipped = 0;            // found complete on disk
+  int64_t cleaned_leftovers = 0;  // staging folders of interrupted runs removed
+};
+
+// Writes (or checks) DIR/batch_plan.json: an existing plan must hold the same batches (names and
+// scenes); only the run counts may differ, so a batch can be extended. FailedPrecondition if the
+// folder holds a different batch.
+absl::Status WritePlan(const BatchPlan& plan, const std::string& out_root);
+absl::StatusOr<BatchPlan> ReadPlan(const std::string& plan_path);
+
+// Runs the selected work items, each into its run folder.
+absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::string& out_root,
+                                          const ExecuteOptions& options);
+
+// Reads the summary.json (and timing.json, the stage times) of every run of every batch and writes
+// each batch_summary.json (and sweep_summary.json for a sweep). FailedPrecondition listing the
+// missing runs if any is not complete. The result depends only on the run folders, so a local batch
+// and a Slurm batch with the same plan give the same files (wall-clock timings aside).
+absl::Status MergeSummaries(const BatchPlan& plan, const std::string& out_root);
+
+// The batch summary of one batch from its run summaries (exposed for tests).
+nlohmann::json BatchSummaryJson(const PlannedBatch& batch,
+                                const std::vector<nlohmann::json>& run_summaries);
+
+// `json` without any "time_s" member at any depth: what stays identical between two runs of the
+// same scene (for comparisons; the files themselves keep their timings).
+nlohmann::json WithoutTimings(const nlohmann::json& json);
+
+}  // namespace visim::batch
+
+#endif  // VISIM_BATCH_MONTE_CARLO_H_

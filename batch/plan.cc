@@ -1,0 +1,156 @@
+#include "batch/plan.h"
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "noise/seed_set.h"
+#include "plugins/config_errors.h"
+#include "plugins/params.h"
+#include "plugins/status_macros.h"
+
+namespace visim::batch {
+namespace {
+
+constexpr const char* kSeedKeys[] = {"state_init", "perturb", "measurements"};
+
+// Whether the engine's scene reads `seeds.run_index` (the SeedSet form). Older scenes only know
+// the three base seeds; runs are then expressed by deriving the seeds here, which gives the same
+// numbers since RunSeed(RunSeed(b, k), 0) == RunSeed(b, k).
+bool SceneHasRunIndex() {
+  static const bool has = [] {
+    const nlohmann::json defaults = WriteParams(SceneParams());
+    return defaults.contains("seeds") && defaults["seeds"].contains("run_index");
+  }();
+  return has;
+}
+
+uint64_t BaseSeed(const nlohmann::json& scene, const char* key) {
+  if (scene.contains("seeds") && scene["seeds"].is_object()) {
+    const nlohmann::json& seeds = scene["seeds"];
+    if (seeds.contains(key) && seeds[key].is_number_unsigned()) return seeds[key].get<uint64_t>();
+    if (seeds.contains(key) && seeds[key].is_number_integer()) {
+      return static_cast<uint64_t>(seeds[key].get<int64_t>());
+    }
+  }
+  const nlohmann::json defaults = WriteParams(SceneParams());
+  if (defaults.contains("seeds") && defaults["seeds"].contains(key)) {
+    return defaults["seeds"][key].get<uint64_t>();
+  }
+  return 0;
+}
+
+}  // namespace
+
+int64_t BatchPlan::TotalRuns() const {
+  int64_t total = 0;
+  for (const PlannedBatch& b : batches) total += b.runs;
+  return total;
+}
+
+std::pair<size_t, int64_t> BatchPlan::Locate(int64_t item) const {
+  VISIM_CHECK(item >= 0 && item < TotalRuns()) << "work item " << item << " out of range";
+  for (size_t b = 0; b < batches.size(); ++b) {
+    if (item < batches[b].runs) return {b, item};
+    item -= batches[b].runs;
+  }
+  return {0, 0};  // unreachable, see the check above
+}
+
+std::string RunFolderName(int64_t run_index, int64_t runs) {
+  int digits = 4;
+  for (int64_t limit = 10000; runs > limit && digits < 18; limit *= 10) ++digits;
+  return absl::StrFormat("run_%0*d", digits, run_index);
+}
+
+nlohmann::json SceneJsonForRun(const nlohmann::json& scene, int64_t run_index) {
+  nlohmann::json out = scene;
+  if (!out["seeds"].is_object()) out["seeds"] = nlohmann::json::object();
+  if (SceneHasRunIndex()) {
+    out["seeds"]["run_index"] = static_cast<uint64_t>(run_index);
+  } else {
+    for (const char* key : kSeedKeys) {
+      out["seeds"][key] = RunSeed(BaseSeed(scene, key), static_cast<uint64_t>(run_index));
+    }
+  }
+  return out;
+}
+
+nlohmann::json RunSeedsJson(const nlohmann::json& scene, int64_t run_index) {
+  nlohmann::json seeds = {{"run_index", run_index}};
+  for (const char* key : kSeedKeys) {
+    seeds[key] = RunSeed(BaseSeed(scene, key), static_cast<uint64_t>(run_index));
+  }
+  return seeds;
+}
+
+absl::StatusOr<BatchPlan> MakePlan(const nlohmann::json& scene, const std::string& source,
+                                   const std::string& base_dir,
+                                   const std::vector<SweepSetting>* sweep, int64_t runs) {
+  if (runs < 1) return absl::InvalidArgumentError("--runs must be at least 1");
+  if (!scene.is_object()) {
+    return absl::InvalidArgumentError(absl::StrCat(source, ": a scene is a JSON object"));
+  }
+  BatchPlan plan;
+  std::vector<std::string> errors;
+  auto add = [&](std::string name, std::string dir, const nlohmann::json& patched) {
+    PlannedBatch batch;
+    batch.name = std::move(name);
+    batch.dir = std::move(dir);
+    batch.scene = ResolveRelativeFiles(patched, base_dir);
+    batch.runs = runs;
+    const std::string where =
+        batch.name.empty() ? source : absl::StrCat(source, " with sweep setting ", batch.name);
+    absl::StatusOr<SceneParams> read = ReadScene(SceneJsonForRun(batch.scene, 0), where, "");
+    if (!read.ok()) errors.push_back(std::string(read.status().message()));
+    plan.batches.push_back(std::move(batch));
+  };
+  if (sweep == nullptr) {
+    add("", ".", scene);
+  } else {
+    for (const SweepSetting& setting : *sweep) {
+      add(setting.name, setting.name, ApplyMergePatch(scene, setting.patch));
+    }
+  }
+  if (!errors.empty()) return absl::InvalidArgumentError(absl::StrJoin(errors, "\n"));
+  return plan;
+}
+
+nlohmann::json PlanToJson(const BatchPlan& plan) {
+  nlohmann::json batches = nlohmann::json::array();
+  for (const PlannedBatch& b : plan.batches) {
+    batches.push_back({{"name", b.name}, {"dir", b.dir}, {"runs", b.runs}, {"scene", b.scene}});
+  }
+  return {{"batches", batches},
+          {"run_seed",
+           "run k uses seeds.run_index = k: seed = base + k * 0x9e3779b97f4a7c15 (mod 2^64)"}};
+}
+
+absl::StatusOr<BatchPlan> PlanFromJson(const nlohmann::json& json, const std::string& source) {
+  auto bad = [&](const std::string& what) {
+    return absl::InvalidArgumentError(absl::StrCat(source, ": not a batch plan: ", what));
+  };
+  if (!json.is_object() || !json.contains("batches") || !json["batches"].is_array()) {
+    return bad("no \"batches\" array");
+  }
+  BatchPlan plan;
+  for (size_t i = 0; i < json["batches"].size(); ++i) {
+    const nlohmann::json& b = json["batches"][i];
+    const std::string at = absl::StrCat("batches[", i, "]");
+    if (!b.is_object() || !b.contains("name") || !b["name"].is_string() || !b.contains("dir") ||
+        !b["dir"].is_string() || !b.contains("runs") || !b["runs"].is_number_integer() ||
+        !b.contains("scene") || !b["scene"].is_object()) {
+      return bad(at + " needs name, dir, runs and scene");
+    }
+    PlannedBatch batch;
+    batch.name = b["name"].get<std::string>();
+    batch.dir = b["dir"].get<std::string>();
+    batch.runs = b["runs"].get<int64_t>();
+    batch.scene = b["scene"];
+    if (batch.runs < 1) return bad(at + ".runs must be at least 1");
+    plan.batches.push_back(std::move(batch));
+  }
+  if (plan.batches.empty()) return bad("no batches");
+  return plan;
+}
+
+}  // namespace visim::batch

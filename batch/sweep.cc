@@ -1,0 +1,89 @@
+#include "batch/sweep.h"
+
+#include <set>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "plugins/config_errors.h"
+#include "plugins/json_file.h"
+
+namespace visim::batch {
+namespace {
+
+bool IsFolderName(const std::string& name) {
+  if (name.empty() || name == "." || name == "..") return false;
+  for (char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-' || c == '.';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+absl::StatusOr<std::vector<SweepSetting>> ParseSweep(const nlohmann::json& sweep,
+                                                     const std::string& source) {
+  ConfigErrors errors;
+  std::vector<SweepSetting> settings;
+  if (!sweep.is_array()) {
+    errors.Add("", "a sweep is a JSON array of merge-patch objects");
+    return errors.ToStatus(source);
+  }
+  if (sweep.empty()) errors.Add("", "the sweep is empty");
+  std::set<std::string> names;
+  for (size_t i = 0; i < sweep.size(); ++i) {
+    const nlohmann::json& entry = sweep[i];
+    const std::string path = absl::StrCat("[", i, "]");
+    if (!entry.is_object()) {
+      errors.Add(path, "expected an object (a merge patch or {\"name\", \"patch\"})");
+      continue;
+    }
+    SweepSetting setting;
+    setting.name = absl::StrFormat("setting_%03d", i);
+    if (entry.contains("patch")) {
+      // The named form; no scene has a top-level "patch" key, so this is unambiguous.
+      for (auto it = entry.begin(); it != entry.end(); ++it) {
+        if (it.key() != "name" && it.key() != "patch") {
+          errors.Add(absl::StrCat(path, ".", it.key()),
+                     "unknown key (a named sweep entry has only \"name\" and \"patch\")");
+        }
+      }
+      if (!entry["patch"].is_object()) {
+        errors.Add(path + ".patch", "expected an object");
+      } else {
+        setting.patch = entry["patch"];
+      }
+      if (entry.contains("name")) {
+        if (!entry["name"].is_string() || !IsFolderName(entry["name"].get<std::string>())) {
+          errors.Add(path + ".name",
+                     "expected a string of letters, digits, '_', '-' or '.' (it names a folder)");
+        } else {
+          setting.name = entry["name"].get<std::string>();
+        }
+      }
+    } else {
+      setting.patch = entry;
+    }
+    if (!names.insert(setting.name).second) {
+      errors.Add(path + ".name", absl::StrCat("duplicate setting name \"", setting.name, "\""));
+    }
+    settings.push_back(std::move(setting));
+  }
+  if (!errors.empty()) return errors.ToStatus(source);
+  return settings;
+}
+
+absl::StatusOr<std::vector<SweepSetting>> ReadSweepFile(const std::string& path) {
+  absl::StatusOr<nlohmann::json> sweep = ReadJsonFile(path);
+  if (!sweep.ok()) return sweep.status();
+  return ParseSweep(*sweep, path);
+}
+
+nlohmann::json ApplyMergePatch(const nlohmann::json& scene, const nlohmann::json& patch) {
+  nlohmann::json merged = scene;
+  merged.merge_patch(patch);
+  return merged;
+}
+
+}  // namespace visim::batch

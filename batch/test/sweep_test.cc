@@ -1,0 +1,60 @@
+#include "batch/sweep.h"
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace visim::batch {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(SweepTest, BareAndNamedPatchesExpandInOrder) {
+  const nlohmann::json sweep = nlohmann::json::parse(R"([
+    {"seeds": {"perturb": 1}},
+    {"name": "fast", "patch": {"trajectory": {"period_s": 5}}}
+  ])");
+  auto settings = ParseSweep(sweep, "sweep.json");
+  ASSERT_TRUE(settings.ok()) << settings.status();
+  ASSERT_EQ(settings->size(), 2u);
+  EXPECT_EQ((*settings)[0].name, "setting_000");
+  EXPECT_EQ((*settings)[0].patch, sweep[0]);
+  EXPECT_EQ((*settings)[1].name, "fast");
+  EXPECT_EQ((*settings)[1].patch, sweep[1]["patch"]);
+}
+
+TEST(SweepTest, MergePatchFollowsRfc7386) {
+  const nlohmann::json scene = nlohmann::json::parse(
+      R"({"name": "a", "trajectory": {"type": "t", "x": 1, "y": 2}, "list": [1, 2]})");
+  const nlohmann::json patch =
+      nlohmann::json::parse(R"({"trajectory": {"x": 5, "y": null}, "list": [3]})");
+  EXPECT_EQ(
+      ApplyMergePatch(scene, patch),
+      nlohmann::json::parse(R"({"name": "a", "trajectory": {"type": "t", "x": 5}, "list": [3]})"));
+}
+
+TEST(SweepTest, EveryProblemIsReportedWithItsPath) {
+  const nlohmann::json sweep = nlohmann::json::parse(R"([
+    3,
+    {"name": "a b", "patch": {}},
+    {"name": "x", "patch": []},
+    {"name": "dup", "patch": {}},
+    {"name": "dup", "patch": {}, "extra": 1}
+  ])");
+  auto settings = ParseSweep(sweep, "sweep.json");
+  ASSERT_FALSE(settings.ok());
+  const std::string message(settings.status().message());
+  EXPECT_THAT(message, HasSubstr("sweep.json"));
+  EXPECT_THAT(message, HasSubstr("[0]"));
+  EXPECT_THAT(message, HasSubstr("[1].name"));
+  EXPECT_THAT(message, HasSubstr("[2].patch"));
+  EXPECT_THAT(message, HasSubstr("duplicate setting name \"dup\""));
+  EXPECT_THAT(message, HasSubstr("[4].extra"));
+}
+
+TEST(SweepTest, NotAListIsAnError) {
+  EXPECT_FALSE(ParseSweep(nlohmann::json::object(), "s").ok());
+  EXPECT_FALSE(ParseSweep(nlohmann::json::array(), "s").ok());
+}
+
+}  // namespace
+}  // namespace visim::batch

@@ -1,0 +1,22 @@
+#ifndef VISIM_BATCH_TEST_TREE_COMPARE_H_
+#define VISIM_BATCH_TEST_TREE_COMPARE_H_
+
+#include <string>
+#include <vector>
+
+namespace visim::batch::testing {
+
+// Differences between two folder trees: files present in one only, and files whose bytes differ.
+// Files named summary.json or batch_summary.json are compared without their "time_s" members
+// (wall-clock timings, the only content that legitimately differs between two runs), and a run's
+// timing.json (its stage times) only has to exist in both. Top-level
+// entries named in `ignore` are skipped. Empty means identical.
+std::vector<std::string> CompareTrees(const std::string& a, const std::string& b,
+                                      const std::vector<std::string>& ignore = {});
+
+std::string ReadFileOrDie(const std::string& path);
+void WriteFileOrDie(const std::string& path, const std::string& content);
+
+}  // namespace visim::batch::testing
+
+#endif  // VISIM_BATCH_TEST_TREE_COMPARE_H_

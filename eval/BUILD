@@ -1,0 +1,221 @@
+# Evaluation of estimated trajectories against visim ground truth: readers, association,
+# alignment, ATE/RPE/NEES, Monte Carlo aggregation and result files. The tool is
+# //tools:evaluate.
+package(default_visibility = ["//visibility:public"])
+
+cc_library(
+    name = "chi_square",
+    srcs = ["chi_square.cc"],
+    hdrs = ["chi_square.h"],
+    deps = ["//plugins:status"],
+)
+
+cc_library(
+    name = "trajectory_io",
+    srcs = ["trajectory_io.cc"],
+    hdrs = ["trajectory_io.h"],
+    deps = [
+        "//plugins:status",
+        "//trajectory:pose_file",
+        "//trajectory:time",
+        "@absl",
+        "@eigen",
+    ],
+)
+
+cc_library(
+    name = "association",
+    srcs = ["association.cc"],
+    hdrs = ["association.h"],
+    deps = [
+        "//plugins:status",
+        "//trajectory:time",
+        "@absl",
+    ],
+)
+
+cc_library(
+    name = "alignment",
+    srcs = ["alignment.cc"],
+    hdrs = ["alignment.h"],
+    deps = [
+        "@absl",
+        "@eigen",
+    ],
+)
+
+cc_library(
+    name = "metrics",
+    srcs = ["metrics.cc"],
+    hdrs = ["metrics.h"],
+    deps = [
+        ":chi_square",
+        "//plugins:status",
+        "//trajectory:pose_file",
+        "@absl",
+        "@eigen",
+    ],
+)
+
+cc_library(
+    name = "evaluation",
+    srcs = ["evaluation.cc"],
+    hdrs = ["evaluation.h"],
+    deps = [
+        ":alignment",
+        ":association",
+        ":metrics",
+        ":trajectory_io",
+        "//plugins:status",
+        "//trajectory:time",
+        "@absl",
+    ],
+)
+
+cc_library(
+    name = "monte_carlo",
+    srcs = ["monte_carlo.cc"],
+    hdrs = ["monte_carlo.h"],
+    deps = [
+        ":chi_square",
+        ":evaluation",
+        "//plugins:status",
+        "@absl",
+    ],
+)
+
+cc_library(
+    name = "report",
+    srcs = ["report.cc"],
+    hdrs = ["report.h"],
+    deps = [
+        ":evaluation",
+        ":monte_carlo",
+        "@absl",
+        "@nlohmann_json//:json",
+    ],
+)
+
+# ---- tests ----
+
+cc_library(
+    name = "synthetic",
+    testonly = 1,
+    srcs = ["test/synthetic.cc"],
+    hdrs = ["test/synthetic.h"],
+    deps = [
+        ":trajectory_io",
+        "//trajectory:pose_file",
+        "@eigen",
+    ],
+)
+
+cc_test(
+    name = "chi_square_test",
+    srcs = ["test/chi_square_test.cc"],
+    deps = [
+        ":chi_square",
+        "@gtest//:gtest_main",
+    ],
+)
+
+cc_test(
+    name = "association_test",
+    srcs = ["test/association_test.cc"],
+    deps = [
+        ":association",
+        "@gtest//:gtest_main",
+    ],
+)
+
+cc_test(
+    name = "alignment_test",
+    srcs = ["test/alignment_test.cc"],
+    deps = [
+        ":alignment",
+        ":synthetic",
+        "@gtest//:gtest_main",
+    ],
+)
+
+cc_test(
+    name = "metrics_test",
+    srcs = ["test/metrics_test.cc"],
+    deps = [
+        ":evaluation",
+        ":metrics",
+        ":synthetic",
+        "@gtest//:gtest_main",
+    ],
+)
+
+cc_test(
+    name = "monte_carlo_test",
+    srcs = ["test/monte_carlo_test.cc"],
+    deps = [
+        ":evaluation",
+        ":monte_carlo",
+        ":synthetic",
+        "@gtest//:gtest_main",
+    ],
+)
+
+cc_test(
+    name = "trajectory_io_test",
+    srcs = ["test/trajectory_io_test.cc"],
+    data = glob(["testdata/**"]),
+    deps = [
+        ":trajectory_io",
+        "@gtest//:gtest_main",
+    ],
+)
+
+cc_test(
+    name = "report_test",
+    srcs = ["test/report_test.cc"],
+    deps = [
+        ":evaluation",
+        ":report",
+        ":synthetic",
+        "@gtest//:gtest_main",
+        "@nlohmann_json//:json",
+    ],
+)
+
+# Runs the built tool: exit codes, written files, the plot.
+cc_test(
+    name = "evaluate_tool_test",
+    srcs = ["test/evaluate_tool_test.cc"],
+    data = [
+        "//tools:evaluate",
+    ] + glob(["testdata/**"]),
+    deps = [
+        ":report",
+        ":synthetic",
+        "@bazel_tools//tools/cpp/runfiles",
+        "@gtest//:gtest_main",
+        "@nlohmann_json//:json",
+    ],
+)
+
+cc_test(
+    name = "metrics_benchmark_smoke_test",
+    srcs = ["test/metrics_benchmark.cc"],
+    args = ["--benchmark_min_time=0.001"],
+    deps = [
+        ":evaluation",
+        ":synthetic",
+        "@benchmark//:benchmark_main",
+    ],
+)
+
+cc_binary(
+    name = "metrics_benchmark",
+    testonly = 1,
+    srcs = ["test/metrics_benchmark.cc"],
+    deps = [
+        ":evaluation",
+        ":synthetic",
+        "@benchmark//:benchmark_main",
+    ],
+)

@@ -1,0 +1,52 @@
+#ifndef VISIM_EVAL_EVALUATION_H_
+#define VISIM_EVAL_EVALUATION_H_
+
+// Evaluation of one estimated trajectory against ground truth: association by time, alignment,
+// then the metrics of eval/metrics.h.
+
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "eval/alignment.h"
+#include "eval/metrics.h"
+#include "eval/trajectory_io.h"
+#include "trajectory/time.h"
+
+namespace visim::eval {
+
+struct EvaluationOptions {
+  AlignmentMethod alignment = AlignmentMethod::kSE3;
+  // Association window (eval/association.h); 20 ms as in ov_eval and the TUM tools.
+  TimeNs max_time_difference = 20 * 1000 * 1000;
+  // RPE segment lengths and end-point tolerance; ov_eval's defaults.
+  std::vector<double> rpe_lengths_m = {8.0, 16.0, 24.0, 32.0, 40.0, 48.0};
+  double rpe_tolerance_m = 0.5;
+  // Two-sided probability of the NEES chi-square bounds.
+  double confidence = 0.95;
+};
+
+struct RunEvaluation {
+  size_t estimate_poses = 0;
+  size_t ground_truth_poses = 0;
+  SimilarityTransform alignment;  // estimate frame -> ground-truth frame
+  MatchedTrajectories matched;    // associated pairs, estimate aligned into the ground-truth frame
+  std::vector<ErrorSample> series;
+  AteResult ate;
+  std::vector<RpeResult> rpe;
+  bool has_nees = false;
+  NeesResult nees;
+};
+
+// Maps an estimate into the ground-truth frame: p -> s R p + t, R_GI -> R R_GI. The position
+// covariance becomes s^2 R P R^T; the orientation covariance, a body-frame error, is unchanged.
+void ApplyAlignment(const SimilarityTransform& transform, MatchedTrajectories* matched);
+
+// InvalidArgument when fewer than 3 estimate stamps find a ground-truth stamp within the window,
+// or when the alignment is degenerate.
+absl::StatusOr<RunEvaluation> EvaluateRun(const EvalTrajectory& ground_truth,
+                                          const EvalTrajectory& estimate,
+                                          const EvaluationOptions& options);
+
+}  // namespace visim::eval
+
+#endif  // VISIM_EVAL_EVALUATION_H_

@@ -1,0 +1,213 @@
+// Runs the built `evaluate` tool as a user would: exit codes, the files it writes, the plot.
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "eval/evaluation.h"
+#include "eval/test/synthetic.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
+#include "tools/cpp/runfiles/runfiles.h"
+
+namespace visim::eval {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Result {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string TempPath(const std::string& name) {
+  return std::string(std::getenv("TEST_TMPDIR")) + "/" + name;
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+class EvaluateToolTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    std::string error;
+    runfiles_.reset(bazel::tools::cpp::runfiles::Runfiles::CreateForTest(&error));
+    ASSERT_NE(runfiles_, nullptr) << error;
+    tool_ = runfiles_->Rlocation("visim/tools/evaluate");
+
+    // Ground truth at 20 Hz; three runs with consistent covariances, in a frame rotated and
+    // shifted from the ground truth's.
+    const std::vector<StampedPose> gt = testing::MakeHelix(400, 50'000'000);
+    testing::WriteTumFile(TempPath("gt.txt"), gt);
+    const Eigen::Matrix3d R = testing::RotationFromVector(Eigen::Vector3d(0.1, -0.2, 0.9));
+    for (int r = 0; r < 3; ++r) {
+      testing::Gaussian noise(40 + r);
+      EvalTrajectory est;
+      for (const StampedPose& truth : gt) {
+        const Eigen::Matrix3d P_p = noise.Covariance(1e-4, 4e-4);
+        const Eigen::Matrix3d P_o = noise.Covariance(1e-6, 4e-6);
+        StampedPose pose = truth;
+        pose.p_GI -= P_p.llt().matrixL() * noise.Next3();
+        pose.q_GI =
+            truth.q_GI *
+            Eigen::Quaterniond(testing::RotationFromVector(-(P_o.llt().matrixL() * noise.Next3())));
+        est.poses.push_back(pose);
+        est.cov_position.push_back(R.transpose() * P_p * R);
+        est.cov_orientation.push_back(P_o);
+      }
+      est.poses = testing::Transform(est.poses, R.transpose(), Eigen::Vector3d(3, 2, 1));
+      testing::WriteOpenVinsPathFile(TempPath("est_" + std::to_string(r) + ".txt"), est);
+    }
+  }
+
+  static Result Run(const std::vector<std::string>& args) {
+    std::vector<std::string> argv = {tool_};
+    argv.insert(argv.end(), args.begin(), args.end());
+    std::vector<char*> c_argv;
+    for (std::string& a : argv) c_argv.push_back(a.data());
+    c_argv.push_back(nullptr);
+    const std::string out_path = TempPath("stdout.txt");
+    const std::string err_path = TempPath("stderr.txt");
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const int out = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(out, STDOUT_FILENO);
+      dup2(err, STDERR_FILENO);
+      execv(c_argv[0], c_argv.data());
+      _exit(127);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    Result result;
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    result.out = ReadAll(out_path);
+    result.err = ReadAll(err_path);
+    return result;
+  }
+
+  static std::unique_ptr<bazel::tools::cpp::runfiles::Runfiles> runfiles_;
+  static std::string tool_;
+};
+
+std::unique_ptr<bazel::tools::cpp::runfiles::Runfiles> EvaluateToolTest::runfiles_;
+std::string EvaluateToolTest::tool_;
+
+TEST_F(EvaluateToolTest, EvaluatesSeveralRunsAndPlots) {
+  const std::string out = TempPath("out_mc");
+  // Both spellings of a repeated flag: --est=FILE and --est FILE.
+  const Result r = Run({"--gt=" + TempPath("gt.txt"), "--est=" + TempPath("est_0.txt"), "--est",
+                        TempPath("est_1.txt"), "--est=" + TempPath("est_2.txt"), "--align=se3",
+                        "--rpe_lengths=2,5", "--out=" + out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("ATE pos"));
+  EXPECT_THAT(r.out, HasSubstr("over 3 runs"));
+
+  // The summary holds what the library computes from the same files.
+  const nlohmann::json summary = nlohmann::json::parse(ReadAll(out + "/summary.json"));
+  ASSERT_EQ(summary["runs"].size(), 3u);
+  const EvalTrajectory gt = *ReadTrajectory(TempPath("gt.txt"), TrajectoryFormat::kAuto);
+  EvaluationOptions options;
+  options.rpe_lengths_m = {2.0, 5.0};
+  const RunEvaluation run1 =
+      *EvaluateRun(gt, *ReadTrajectory(TempPath("est_1.txt"), TrajectoryFormat::kAuto), options);
+  EXPECT_EQ(summary["runs"][1]["ate"]["position_rmse_m"].get<double>(), run1.ate.position_rmse_m);
+  EXPECT_EQ(summary["runs"][1]["rpe"][1]["position_rmse_m"].get<double>(),
+            run1.rpe[1].position_rmse_m);
+  EXPECT_EQ(summary["runs"][1]["nees"]["mean_position"].get<double>(), run1.nees.mean_position);
+  // Consistent estimates: the Monte Carlo average NEES is near 3.
+  EXPECT_NEAR(summary["aggregate"]["anees"]["mean_position"].get<double>(), 3.0, 0.3);
+
+  for (const char* name : {"errors_0.csv", "errors_2.csv", "runs.csv", "anees.csv"}) {
+    EXPECT_FALSE(ReadAll(out + "/" + name).empty()) << name;
+  }
+  // A real PNG with content (an empty figure at this size is already tens of kB).
+  const std::string png = ReadAll(out + "/errors.png");
+  ASSERT_GT(png.size(), 10000u);
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+}
+
+TEST_F(EvaluateToolTest, PlotCanBeSkipped) {
+  const std::string out = TempPath("out_noplot");
+  const Result r = Run({"--gt=" + TempPath("gt.txt"), "--est=" + TempPath("est_0.txt"),
+                        "--align=posyaw", "--noplot", "--out=" + out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  struct stat info;
+  EXPECT_NE(stat((out + "/errors.png").c_str(), &info), 0);
+  EXPECT_FALSE(ReadAll(out + "/summary.json").empty());
+}
+
+TEST_F(EvaluateToolTest, BadUsageExitsWithTwo) {
+  const std::string gt = "--gt=" + TempPath("gt.txt");
+  const std::string est = "--est=" + TempPath("est_0.txt");
+  const std::string out = "--out=" + TempPath("out_bad");
+  struct Case {
+    std::vector<std::string> args;
+    const char* message;
+  };
+  const Case cases[] = {
+      {{est, out}, "--gt is required"},
+      {{gt, out}, "--est is required"},
+      {{gt, est}, "--out is required"},
+      {{gt, est, out, "--align=se2"}, "unknown alignment 'se2'"},
+      {{gt, est, out, "--format=kitti"}, "unknown trajectory format"},
+      {{gt, est, out, "--rpe_lengths=2,-1"}, "not a positive length"},
+      {{gt, est, out, "--no_such_flag=1"}, "unknown flag --no_such_flag"},
+      {{gt, est, out, "--est_std=" + TempPath("gt.txt")}, "ov_state format only"},
+      {{gt, est, out, "stray"}, "unexpected argument stray"},
+  };
+  for (const Case& c : cases) {
+    const Result r = Run(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.message << "\n" << r.err;
+    EXPECT_THAT(r.err, HasSubstr(c.message));
+  }
+}
+
+TEST_F(EvaluateToolTest, BadInputFilesExitWithTwoNamingTheLine) {
+  const std::string bad = TempPath("bad_est.txt");
+  std::ofstream(bad) << "# t x y z qx qy qz qw\n1.0 0 0 0 0 0 0 1\n2.0 0 0 0 0 0 0 1\n"
+                     << "3.0 0 0 x 0 0 0 1\n";
+  Result r = Run({"--gt=" + TempPath("gt.txt"), "--est=" + bad, "--format=ov_path",
+                  "--out=" + TempPath("out_badfile")});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("bad_est.txt:4: z 'x' is not a number"));
+
+  r = Run({"--gt=" + TempPath("missing.txt"), "--est=" + TempPath("est_0.txt"),
+           "--out=" + TempPath("out_missing")});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("missing.txt"));
+
+  // No common time base: nothing associates.
+  const std::string shifted = TempPath("shifted.txt");
+  std::vector<StampedPose> poses = testing::MakeHelix(50, 50'000'000, 900'000'000'000);
+  testing::WriteTumFile(shifted, poses);
+  r = Run({"--gt=" + TempPath("gt.txt"), "--est=" + shifted, "--out=" + TempPath("out_shift")});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("share a time base"));
+}
+
+TEST_F(EvaluateToolTest, UnwritableOutputIsARuntimeFailure) {
+  const std::string file = TempPath("a_file");
+  std::ofstream(file) << "not a folder";
+  const Result r = Run({"--gt=" + TempPath("gt.txt"), "--est=" + TempPath("est_0.txt"), "--noplot",
+                        "--out=" + file});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("a_file"));
+}
+
+}  // namespace
+}  // namespace visim::eval

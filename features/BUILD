@@ -1,0 +1,137 @@
+# The 3D point map: storage with a spatial index, the shared visibility rule, and map generators.
+package(default_visibility = ["//visibility:public"])
+
+cc_library(
+    name = "feature_map",
+    srcs = ["feature_map.cc"],
+    hdrs = ["feature_map.h"],
+    deps = [
+        "//plugins:status",
+        "@absl",
+        "@eigen",
+    ],
+)
+
+cc_library(
+    name = "map_camera",
+    hdrs = ["map_camera.h"],
+    deps = [
+        "@absl",
+        "@eigen",
+    ],
+)
+
+cc_library(
+    name = "visibility",
+    srcs = ["visibility.cc"],
+    hdrs = ["visibility.h"],
+    deps = [
+        ":feature_map",
+        ":map_camera",
+        "//plugins:status",
+        "@absl",
+        "@eigen",
+    ],
+)
+
+# The `feature_map` plugin category.
+cc_library(
+    name = "feature_map_generator",
+    hdrs = ["feature_map_generator.h"],
+    deps = [
+        ":feature_map",
+        ":map_camera",
+        "//trajectory",
+        "@absl",
+        "@eigen",
+    ],
+)
+
+cc_library(
+    name = "random_rays",
+    srcs = ["random_rays.cc"],
+    hdrs = ["random_rays.h"],
+    alwayslink = 1,
+    deps = [
+        ":feature_map_generator",
+        ":visibility",
+        "//noise:random_stream",
+        "//plugins:config",
+        "//plugins:registry",
+        "//plugins:status",
+        "@absl",
+    ],
+)
+
+cc_library(
+    name = "map_file",
+    srcs = ["map_file.cc"],
+    hdrs = ["map_file.h"],
+    alwayslink = 1,
+    deps = [
+        ":feature_map",
+        ":feature_map_generator",
+        "//plugins:config",
+        "//plugins:registry",
+        "@absl",
+    ],
+)
+
+# Every built-in map generator; link this to have them all registered.
+cc_library(
+    name = "all_feature_maps",
+    deps = [
+        ":map_file",
+        ":random_rays",
+    ],
+)
+
+# Test helpers: a circular analytic trajectory and two simple lenses (no sensors/ dependency).
+cc_library(
+    name = "test_scene",
+    testonly = 1,
+    hdrs = ["test/test_scene.h"],
+    deps = [
+        ":map_camera",
+        "//plugins:status",
+        "//trajectory",
+        "@absl",
+        "@eigen",
+    ],
+)
+
+cc_test(
+    name = "feature_map_test",
+    srcs = ["test/feature_map_test.cc"],
+    deps = [
+        ":feature_map",
+        ":test_scene",
+        ":visibility",
+        "//noise:random_stream",
+        "@gtest//:gtest_main",
+    ],
+)
+
+cc_test(
+    name = "random_rays_test",
+    srcs = ["test/random_rays_test.cc"],
+    deps = [
+        ":all_feature_maps",
+        ":feature_map_generator",
+        ":test_scene",
+        ":visibility",
+        "//plugins:registry",
+        "@gtest//:gtest_main",
+    ],
+)
+
+cc_test(
+    name = "map_file_test",
+    srcs = ["test/map_file_test.cc"],
+    deps = [
+        ":all_feature_maps",
+        ":map_file",
+        "//plugins:registry",
+        "@gtest//:gtest_main",
+    ],
+)

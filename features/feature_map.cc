@@ -1,0 +1,60 @@
+#include "features/feature_map.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "plugins/status_macros.h"
+
+namespace visim {
+
+FeatureMap::FeatureMap(double cell_size) : cell_size_(cell_size), inv_cell_size_(1.0 / cell_size) {
+  VISIM_CHECK(cell_size > 0.0 && std::isfinite(cell_size)) << "cell size " << cell_size;
+}
+
+Eigen::Vector3i FeatureMap::CellOf(const Eigen::Vector3d& p_G) const {
+  return (p_G * inv_cell_size_).array().floor().cast<int>();
+}
+
+int64_t FeatureMap::Key(const Eigen::Vector3i& cell) {
+  constexpr int64_t kMask = (int64_t{1} << kCellBits) - 1;
+  return ((static_cast<int64_t>(cell.x()) & kMask) << (2 * kCellBits)) |
+         ((static_cast<int64_t>(cell.y()) & kMask) << kCellBits) |
+         (static_cast<int64_t>(cell.z()) & kMask);
+}
+
+absl::Status FeatureMap::Add(uint64_t id, const Eigen::Vector3d& p_G) {
+  const double reach = std::ldexp(1.0, kCellBits - 1) * cell_size_;
+  if (!p_G.allFinite() || p_G.cwiseAbs().maxCoeff() >= reach) {
+    return absl::OutOfRangeError(absl::StrCat("map point ", id, " at (", p_G.x(), ", ", p_G.y(),
+                                              ", ", p_G.z(), ") is not finite or beyond +-",
+                                              reach, " m"));
+  }
+  if (positions_.size() >= std::numeric_limits<uint32_t>::max()) {
+    return absl::ResourceExhaustedError("feature map is full (2^32 - 1 points)");
+  }
+  const uint32_t index = static_cast<uint32_t>(positions_.size());
+  if (!index_of_id_.emplace(id, index).second) {
+    return absl::AlreadyExistsError(absl::StrCat("map point id ", id, " is used twice"));
+  }
+  positions_.push_back(p_G);
+  ids_.push_back(id);
+  max_id_ = std::max(max_id_, id);
+  const Eigen::Vector3i cell = CellOf(p_G);
+  auto [it, inserted] = cell_of_key_.emplace(Key(cell), static_cast<uint32_t>(cells_.size()));
+  if (inserted) cells_.push_back(Cell{cell, {}, {}});
+  cells_[it->second].points.push_back(index);
+  cells_[it->second].positions.push_back(p_G);
+  return absl::OkStatus();
+}
+
+int64_t FeatureMap::IndexOf(uint64_t id) const {
+  auto it = index_of_id_.find(id);
+  return it == index_of_id_.end() ? -1 : static_cast<int64_t>(it->second);
+}
+
+const FeatureMap::Cell* FeatureMap::FindCell(const Eigen::Vector3i& cell) const {
+  auto it = cell_of_key_.find(Key(cell));
+  return it == cell_of_key_.end() ? nullptr : &cells_[it->second];
+}
+
+}  // namespace visim

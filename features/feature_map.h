@@ -1,0 +1,86 @@
+#ifndef VISIM_FEATURES_FEATURE_MAP_H_
+#define VISIM_FEATURES_FEATURE_MAP_H_
+
+// The 3D point map: points with ids, plus a uniform hash grid over space so that a camera query
+// touches only the cells near its frustum (cost proportional to the points near the camera, not
+// to the map size).
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "Eigen/Core"
+#include "absl/container/flat_hash_map.h"
+#include "absl/status/status.h"
+
+namespace visim {
+
+class FeatureMap {
+ public:
+  // `cell_size` [m] is the edge of a grid cell; a few cells across a frustum's depth is a good
+  // trade between culling precision and the number of cells visited.
+  explicit FeatureMap(double cell_size = 2.0);
+
+  FeatureMap(FeatureMap&&) = default;
+  FeatureMap& operator=(FeatureMap&&) = default;
+
+  // Adds a point. AlreadyExists if `id` is taken, OutOfRange if the point is not finite or lies
+  // beyond the grid's reach (+-2^20 cells on each axis).
+  absl::Status Add(uint64_t id, const Eigen::Vector3d& p_G);
+
+  size_t size() const { return positions_.size(); }
+  bool empty() const { return positions_.empty(); }
+  // By dense index 0..size()-1 (insertion order).
+  const Eigen::Vector3d& position(size_t index) const { return positions_[index]; }
+  uint64_t id(size_t index) const { return ids_[index]; }
+  // Index of `id`, or -1.
+  int64_t IndexOf(uint64_t id) const;
+  // The largest id, or 0 for an empty map (ids made unique per camera offset by max_id() + 1).
+  uint64_t max_id() const { return max_id_; }
+  double cell_size() const { return cell_size_; }
+  size_t num_cells() const { return cells_.size(); }
+
+  // Grid cell of a point.
+  Eigen::Vector3i CellOf(const Eigen::Vector3d& p_G) const;
+  // Centre of a cell.
+  Eigen::Vector3d CellCenter(const Eigen::Vector3i& cell) const {
+    return (cell.cast<double>() + Eigen::Vector3d::Constant(0.5)) * cell_size_;
+  }
+  // A non-empty grid cell. Its points' positions are stored again inside the cell, contiguously,
+  // so a query streams through memory instead of gathering from the whole map.
+  struct Cell {
+    Eigen::Vector3i cell;
+    std::vector<uint32_t> points;             // indices into the map
+    std::vector<Eigen::Vector3d> positions;   // positions[i] == position(points[i])
+  };
+  // The cell, or null if it holds no point; valid until the next Add().
+  const Cell* FindCell(const Eigen::Vector3i& cell) const;
+  // Indices of the points in `cell` (null if none); valid until the next Add().
+  const std::vector<uint32_t>* PointsInCell(const Eigen::Vector3i& cell) const {
+    const Cell* c = FindCell(cell);
+    return c == nullptr ? nullptr : &c->points;
+  }
+
+  // Visits every non-empty cell: visit(const Cell&).
+  template <typename Visitor>
+  void ForEachCell(Visitor&& visit) const {
+    for (const Cell& c : cells_) visit(c);
+  }
+
+ private:
+  static constexpr int kCellBits = 21;
+  static int64_t Key(const Eigen::Vector3i& cell);
+
+  double cell_size_;
+  double inv_cell_size_;
+  std::vector<Eigen::Vector3d> positions_;
+  std::vector<uint64_t> ids_;
+  uint64_t max_id_ = 0;
+  absl::flat_hash_map<uint64_t, uint32_t> index_of_id_;
+  absl::flat_hash_map<int64_t, uint32_t> cell_of_key_;  // key -> index into cells_
+  std::vector<Cell> cells_;
+};
+
+}  // namespace visim
+
+#endif  // VISIM_FEATURES_FEATURE_MAP_H_

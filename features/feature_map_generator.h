@@ -1,0 +1,44 @@
+#ifndef VISIM_FEATURES_FEATURE_MAP_GENERATOR_H_
+#define VISIM_FEATURES_FEATURE_MAP_GENERATOR_H_
+
+// The map-generator category: builds the point map of a scene before the simulation runs.
+// Generators see the trajectory and the cameras only through the trajectory interface and
+// MapCamera (no sensor types), so features/ stays below sensors/.
+
+#include <cstdint>
+#include <vector>
+
+#include "Eigen/Core"
+#include "absl/status/statusor.h"
+#include "features/feature_map.h"
+#include "features/map_camera.h"
+#include "trajectory/trajectory.h"
+
+namespace visim {
+
+// One camera as a generator sees it: its lens and where it sits on the IMU (T_IC).
+struct MapGenerationCamera {
+  const MapCamera* camera = nullptr;
+  Eigen::Matrix3d R_IC = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_IC = Eigen::Vector3d::Zero();
+};
+
+struct MapGenerationContext {
+  const Trajectory* trajectory = nullptr;
+  std::vector<MapGenerationCamera> cameras;
+  uint64_t seed = 0;  // generators draw from RandomStream(seed, "<their name>")
+};
+
+class FeatureMapGenerator {
+ public:
+  static constexpr char kCategory[] = "feature_map";
+  static constexpr char kCategoryDescription[] =
+      "3D point maps: generated along the trajectory or loaded from a file";
+
+  virtual ~FeatureMapGenerator() = default;
+  virtual absl::StatusOr<FeatureMap> Generate(const MapGenerationContext& context) const = 0;
+};
+
+}  // namespace visim
+
+#endif  // VISIM_FEATURES_FEATURE_MAP_GENERATOR_H_

@@ -1,0 +1,29 @@
+#ifndef VISIM_FEATURES_MAP_CAMERA_H_
+#define VISIM_FEATURES_MAP_CAMERA_H_
+
+// What the map layer needs to know of a camera, without depending on the sensor layer: a lens it
+// can project through (one call per batch) and unproject with. sensors/ adapts its camera models
+// to it; tests can implement it directly.
+
+#include <cstdint>
+
+#include "Eigen/Core"
+#include "absl/types/span.h"
+
+namespace visim {
+
+class MapCamera {
+ public:
+  virtual ~MapCamera() = default;
+  virtual int width() const = 0;
+  virtual int height() const = 0;
+  // valid[i]: the lens model accepts p_C[i] AND its pixel lies in the image; uv[i] is then set.
+  virtual void ProjectBatch(absl::Span<const Eigen::Vector3d> p_C, Eigen::Vector2d* uv,
+                            uint8_t* valid) const = 0;
+  // Unit bearing in C of a pixel; false where the lens has none.
+  virtual bool Unproject(const Eigen::Vector2d& uv, Eigen::Vector3d* bearing_C) const = 0;
+};
+
+}  // namespace visim
+
+#endif  // VISIM_FEATURES_MAP_CAMERA_H_

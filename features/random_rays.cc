@@ -1,0 +1,79 @@
+#include "features/random_rays.h"
+
+#include "absl/strings/str_cat.h"
+#include "features/visibility.h"
+#include "noise/random_stream.h"
+#include "plugins/registry.h"
+#include "plugins/status_macros.h"
+
+namespace visim {
+namespace {
+
+// Redraws allowed per point before a camera is declared unable to produce points.
+constexpr int kMaxDrawsPerPoint = 1000;
+// Smallest Z of a unit bearing accepted for a new point (about 84 degrees off axis).
+constexpr double kMinBearingZ = 0.1;
+
+}  // namespace
+
+void RandomRaysParams::Validate(const std::string& path, ConfigErrors* errors) const {
+  if (!(max_depth >= min_depth)) {
+    errors->Add(JoinPath(path, "max_depth"),
+                absl::StrCat("must be >= min_depth (", min_depth, "), got ", max_depth));
+  }
+}
+
+absl::StatusOr<std::unique_ptr<RandomRaysGenerator>> RandomRaysGenerator::Create(
+    const Params& params) {
+  return std::unique_ptr<RandomRaysGenerator>(new RandomRaysGenerator(params));
+}
+
+absl::StatusOr<FeatureMap> RandomRaysGenerator::Generate(const MapGenerationContext& context) const {
+  VISIM_CHECK(context.trajectory != nullptr);
+  FeatureMap map(params_.cell_size);
+  RandomStream random(context.seed, "feature_map/random_rays");
+  const TimeRange range = context.trajectory->valid_range();
+  const TimeNs step = SecondsToNanos(params_.step_s);
+  if (step <= 0) return absl::InvalidArgumentError("random_rays step_s rounds to 0 ns");
+  uint64_t next_id = 0;
+  for (size_t c = 0; c < context.cameras.size(); ++c) {
+    const MapGenerationCamera& cam = context.cameras[c];
+    VISIM_CHECK(cam.camera != nullptr);
+    VisibilityQuery query(cam.camera, VisibilityLimits{0.1, params_.max_depth});
+    const double width = cam.camera->width(), height = cam.camera->height();
+    Kinematics k;
+    // Knot-like integer stepping: t_k = begin + k * step, never an accumulated sum.
+    for (int64_t i = 0;; ++i) {
+      const TimeNs t = range.begin + i * step;
+      if (t > range.end || !context.trajectory->Evaluate(t, Derivatives::kPose, &k)) break;
+      const Eigen::Matrix3d R_GC = k.R_GI * cam.R_IC;
+      const Eigen::Vector3d p_GC = k.p_GI + k.R_GI * cam.p_IC;
+      const int visible = static_cast<int>(query.Find(map, R_GC, p_GC).size());
+      for (int added = 0; added < params_.num_pts - visible; ++added) {
+        Eigen::Vector3d bearing;
+        for (int draws = 0;; ++draws) {
+          if (draws == kMaxDrawsPerPoint) {
+            return absl::FailedPreconditionError(absl::StrCat(
+                "random_rays: camera ", c, " gave no usable ray in ", kMaxDrawsPerPoint,
+                " random pixels (its lens cannot unproject its own image?)"));
+          }
+          const double u = random.Uniform(0.0, width);
+          const double v = random.Uniform(0.0, height);
+          if (cam.camera->Unproject(Eigen::Vector2d(u, v), &bearing) &&
+              bearing.z() >= kMinBearingZ * bearing.norm()) {
+            break;
+          }
+        }
+        const double depth = random.Uniform(params_.min_depth, params_.max_depth);
+        const Eigen::Vector3d p_C = bearing * (depth / bearing.z());
+        VISIM_RETURN_IF_ERROR(map.Add(next_id++, R_GC * p_C + p_GC));
+      }
+    }
+  }
+  return map;
+}
+
+}  // namespace visim
+
+VISIM_REGISTER_PLUGIN(visim::FeatureMapGenerator, visim::RandomRaysGenerator, "random_rays",
+                      "OpenVINS's map: points on random pixel rays wherever a camera sees too few");

@@ -1,0 +1,147 @@
+#include "features/feature_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "features/test/test_scene.h"
+#include "features/visibility.h"
+#include "gtest/gtest.h"
+#include "noise/random_stream.h"
+
+namespace visim {
+namespace {
+
+using testing::CircleTestTrajectory;
+using testing::ForwardCameraRotation;
+
+TEST(FeatureMap, StoresPointsWithIdsAndFindsThemByCell) {
+  FeatureMap map(1.0);
+  ASSERT_TRUE(map.Add(7, Eigen::Vector3d(0.5, 0.5, 0.5)).ok());
+  ASSERT_TRUE(map.Add(3, Eigen::Vector3d(-0.5, 2.5, 0.1)).ok());
+  ASSERT_TRUE(map.Add(9, Eigen::Vector3d(0.9, 0.1, 0.2)).ok());
+  EXPECT_EQ(map.size(), 3u);
+  EXPECT_EQ(map.max_id(), 9u);
+  EXPECT_EQ(map.IndexOf(3), 1);
+  EXPECT_EQ(map.IndexOf(4), -1);
+  EXPECT_EQ(map.id(2), 9u);
+  EXPECT_EQ(map.num_cells(), 2u);
+  EXPECT_EQ(map.CellOf(Eigen::Vector3d(-0.5, 2.5, 0.1)), Eigen::Vector3i(-1, 2, 0));
+  const std::vector<uint32_t>* cell = map.PointsInCell(Eigen::Vector3i(0, 0, 0));
+  ASSERT_NE(cell, nullptr);
+  EXPECT_EQ(*cell, (std::vector<uint32_t>{0, 2}));
+  EXPECT_EQ(map.PointsInCell(Eigen::Vector3i(5, 5, 5)), nullptr);
+}
+
+TEST(FeatureMap, RejectsDuplicateIdsAndNonFinitePoints) {
+  FeatureMap map;
+  ASSERT_TRUE(map.Add(1, Eigen::Vector3d::Zero()).ok());
+  EXPECT_EQ(map.Add(1, Eigen::Vector3d::Ones()).code(), absl::StatusCode::kAlreadyExists);
+  EXPECT_EQ(map.Add(2, Eigen::Vector3d(NAN, 0, 0)).code(), absl::StatusCode::kOutOfRange);
+  EXPECT_EQ(map.Add(3, Eigen::Vector3d(1e9, 0, 0)).code(), absl::StatusCode::kOutOfRange);
+  EXPECT_EQ(map.size(), 1u);
+}
+
+// Points scattered around the test circle (radius 10 m) and beyond.
+FeatureMap ScatteredMap(int n, double cell_size, uint64_t seed) {
+  FeatureMap map(cell_size);
+  RandomStream random(seed, "test_map");
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d p(random.Uniform(-18, 18), random.Uniform(-18, 18), random.Uniform(-2, 4));
+    VISIM_CHECK(map.Add(i, p).ok());
+  }
+  return map;
+}
+
+std::vector<uint32_t> SortedIndices(absl::Span<const VisiblePoint> points) {
+  std::vector<uint32_t> out;
+  for (const VisiblePoint& p : points) out.push_back(p.index);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The indexed query finds exactly the points the brute-force scan finds, for a narrow lens
+// (pyramid culling) and a 230-degree fisheye (slab-only fallback), over many poses and cell sizes.
+template <typename Camera>
+void ExpectIndexedQueryEqualsBruteForce(bool expect_bounded) {
+  Camera camera;
+  CircleTestTrajectory trajectory;
+  for (double cell_size : {0.5, 2.0, 5.0}) {
+    const FeatureMap map = ScatteredMap(20000, cell_size, 11);
+    VisibilityQuery query(&camera, VisibilityLimits{0.1, 7.0});
+    EXPECT_EQ(query.bounded(), expect_bounded);
+    size_t total = 0;
+    for (int k = 0; k < 120; ++k) {
+      Kinematics pose;
+      ASSERT_TRUE(trajectory.Evaluate(k * 500000000LL, Derivatives::kPose, &pose));
+      const Eigen::Matrix3d R_GC = pose.R_GI * ForwardCameraRotation();
+      const Eigen::Vector3d p_GC = pose.p_GI;
+      const std::vector<uint32_t> found = SortedIndices(query.Find(map, R_GC, p_GC));
+      const std::vector<uint32_t> expected = SortedIndices(query.FindBruteForce(map, R_GC, p_GC));
+      ASSERT_EQ(found, expected) << "cell " << cell_size << " pose " << k;
+      total += found.size();
+    }
+    EXPECT_GT(total, 120u * 50u);  // the scene is not trivially empty
+  }
+}
+
+TEST(VisibilityQuery, PinholeMatchesBruteForce) {
+  ExpectIndexedQueryEqualsBruteForce<testing::TestPinhole>(true);
+}
+
+TEST(VisibilityQuery, WideFisheyeMatchesBruteForce) {
+  ExpectIndexedQueryEqualsBruteForce<testing::TestFisheye>(false);
+}
+
+// Every result obeys the visibility rule, and carries the point in C and its pixel.
+TEST(VisibilityQuery, ResultsObeyTheVisibilityRule) {
+  testing::TestPinhole camera;
+  const FeatureMap map = ScatteredMap(20000, 2.0, 5);
+  VisibilityQuery query(&camera, VisibilityLimits{0.1, 7.0});
+  const Eigen::Matrix3d R_GC = ForwardCameraRotation();
+  const Eigen::Vector3d p_GC(10, 0, 1);
+  const auto visible = query.Find(map, R_GC, p_GC);
+  ASSERT_FALSE(visible.empty());
+  for (const VisiblePoint& v : visible) {
+    const Eigen::Vector3d p_C = R_GC.transpose() * (map.position(v.index) - p_GC);
+    EXPECT_LT((p_C - v.p_C).norm(), 1e-12);
+    EXPECT_GE(p_C.z(), 0.1);
+    EXPECT_LE(p_C.z(), 7.0);
+    EXPECT_NEAR(v.uv.x(), 400 * p_C.x() / p_C.z() + 320, 1e-9);
+    EXPECT_GE(v.uv.x(), 0);
+    EXPECT_LE(v.uv.x(), 640);
+    EXPECT_GE(v.uv.y(), 0);
+    EXPECT_LE(v.uv.y(), 480);
+  }
+}
+
+// The point of the index: on a long map, a query looks at the points near the camera only.
+TEST(VisibilityQuery, TouchesOnlyPointsNearTheFrustum) {
+  testing::TestPinhole camera;
+  FeatureMap map(2.0);
+  RandomStream random(3, "corridor");
+  for (int i = 0; i < 200000; ++i) {  // a 2 km corridor along x
+    ASSERT_TRUE(map.Add(i, Eigen::Vector3d(random.Uniform(0, 2000), random.Uniform(-5, 5),
+                                           random.Uniform(-3, 3))).ok());
+  }
+  VisibilityQuery query(&camera, VisibilityLimits{0.1, 7.0});
+  Eigen::Matrix3d R_GC;  // looking along +x
+  R_GC.col(0) = -Eigen::Vector3d::UnitY();
+  R_GC.col(1) = -Eigen::Vector3d::UnitZ();
+  R_GC.col(2) = Eigen::Vector3d::UnitX();
+  const auto visible = query.Find(map, R_GC, Eigen::Vector3d(1000, 0, 0));
+  EXPECT_GT(visible.size(), 100u);
+  // Candidates tested are within a small factor of the visible points, and far below the map.
+  EXPECT_LT(query.last_candidates(), 3 * visible.size());
+  EXPECT_LT(query.last_candidates(), map.size() / 100);
+}
+
+TEST(VisibilityQuery, EmptyMapGivesNothing) {
+  testing::TestPinhole camera;
+  FeatureMap map;
+  VisibilityQuery query(&camera, VisibilityLimits{});
+  EXPECT_TRUE(query.Find(map, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()).empty());
+}
+
+}  // namespace
+}  // namespace visim

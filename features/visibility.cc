@@ -1,0 +1,229 @@
+#include "features/visibility.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "plugins/status_macros.h"
+
+namespace visim {
+namespace {
+
+// Beyond this angle off axis a pyramid bound is useless (its far face grows without limit).
+const double kMinBoundedCosine = std::cos(85.0 * M_PI / 180.0);
+
+}  // namespace
+
+VisibilityQuery::VisibilityQuery(const MapCamera* camera, VisibilityLimits limits)
+    : camera_(camera), limits_(limits) {
+  VISIM_CHECK(camera != nullptr);
+  VISIM_CHECK(limits.min_depth > 0.0 && limits.max_depth >= limits.min_depth)
+      << "depth limits [" << limits.min_depth << ", " << limits.max_depth << "]";
+  ComputeFieldOfViewBounds();
+}
+
+void VisibilityQuery::ComputeFieldOfViewBounds() {
+  // Bearings that can be visible, found two ways so neither misses a part of the field of view:
+  // unprojected pixels of a dense grid over the image (the image border is where the extremes
+  // usually are), and directions over the sphere whose projection is valid and in the image
+  // (this catches a lens whose valid region ends inside the image, e.g. a radtan fold).
+  std::vector<Eigen::Vector3d> bearings;
+  const int n = 65;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const Eigen::Vector2d uv(camera_->width() * i / (n - 1.0), camera_->height() * j / (n - 1.0));
+      Eigen::Vector3d b;
+      if (camera_->Unproject(uv, &b)) bearings.push_back(b.normalized());
+    }
+  }
+  const int m = 40000;
+  std::vector<Eigen::Vector3d> directions(m);
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < m; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / m;
+    const double r = std::sqrt(1.0 - z * z);
+    directions[i] = Eigen::Vector3d(r * std::cos(golden * i), r * std::sin(golden * i), z);
+  }
+  std::vector<Eigen::Vector2d> uv(m);
+  std::vector<uint8_t> valid(m);
+  camera_->ProjectBatch(directions, uv.data(), valid.data());
+  for (int i = 0; i < m; ++i) {
+    if (valid[i]) bearings.push_back(directions[i]);
+  }
+
+  bounded_ = !bearings.empty();
+  x_min_ = y_min_ = std::numeric_limits<double>::infinity();
+  x_max_ = y_max_ = -std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& b : bearings) {
+    if (b.z() < kMinBoundedCosine) {
+      bounded_ = false;
+      return;
+    }
+    x_min_ = std::min(x_min_, b.x() / b.z());
+    x_max_ = std::max(x_max_, b.x() / b.z());
+    y_min_ = std::min(y_min_, b.y() / b.z());
+    y_max_ = std::max(y_max_, b.y() / b.z());
+  }
+  if (!bounded_) return;
+  // The samples are 1/64 of the image (or ~0.6 degrees) apart; a 3% margin plus 0.01 covers what
+  // lies between them many times over.
+  const double mx = 0.03 * (x_max_ - x_min_) + 0.01;
+  const double my = 0.03 * (y_max_ - y_min_) + 0.01;
+  x_min_ -= mx;
+  x_max_ += mx;
+  y_min_ -= my;
+  y_max_ += my;
+  side_normals_[0] = Eigen::Vector3d(1.0, 0.0, -x_max_).normalized();
+  side_normals_[1] = Eigen::Vector3d(-1.0, 0.0, x_min_).normalized();
+  side_normals_[2] = Eigen::Vector3d(0.0, 1.0, -y_max_).normalized();
+  side_normals_[3] = Eigen::Vector3d(0.0, -1.0, y_min_).normalized();
+}
+
+bool VisibilityQuery::InsidePyramid(const Eigen::Vector3d& p_C) const {
+  return p_C.x() <= x_max_ * p_C.z() && p_C.x() >= x_min_ * p_C.z() &&
+         p_C.y() <= y_max_ * p_C.z() && p_C.y() >= y_min_ * p_C.z();
+}
+
+template <typename CellVisitor>
+void VisibilityQuery::VisitCells(const FeatureMap& map, const Eigen::Matrix3d& R_CG,
+                                 const Eigen::Vector3d& p_GC, CellVisitor&& visit) const {
+  const double near = limits_.min_depth, far = limits_.max_depth;
+  // The frustum's planes in G, n . p + d <= 0 inside, with the half-extent of a cell box along
+  // each normal: a cell is skipped when its box lies wholly outside one plane. Computing them once
+  // per query keeps the per-cell test at a few multiply-adds, with no rotation.
+  const Eigen::Matrix3d R_GC = R_CG.transpose();
+  struct Plane {
+    Eigen::Vector3d n;
+    double d;
+    double half_extent;
+  };
+  Plane planes[6];
+  int num_planes = 0;
+  const double half = 0.5 * map.cell_size();
+  auto add_plane = [&](const Eigen::Vector3d& n_C, double offset_C) {
+    // Plane n_C . p_C + offset_C <= 0, with p_C = R_CG (p_G - p_GC).
+    Plane& p = planes[num_planes++];
+    p.n = R_GC * n_C;
+    p.d = offset_C - p.n.dot(p_GC);
+    p.half_extent = half * p.n.cwiseAbs().sum();
+  };
+  add_plane(-Eigen::Vector3d::UnitZ(), near);
+  add_plane(Eigen::Vector3d::UnitZ(), -far);
+  if (bounded_) {
+    for (const Eigen::Vector3d& n : side_normals_) add_plane(n, 0.0);
+  }
+  auto cell_may_intersect = [&](const Eigen::Vector3i& cell) {
+    const Eigen::Vector3d c = map.CellCenter(cell);
+    for (int i = 0; i < num_planes; ++i) {
+      if (planes[i].n.dot(c) + planes[i].d > planes[i].half_extent) return false;
+    }
+    return true;
+  };
+  if (!bounded_) {
+    map.ForEachCell([&](const FeatureMap::Cell& cell) {
+      if (cell_may_intersect(cell.cell)) visit(cell);
+    });
+    return;
+  }
+  // World box around the frustum's eight corners.
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (double z : {near, far}) {
+    for (double x : {x_min_, x_max_}) {
+      for (double y : {y_min_, y_max_}) {
+        const Eigen::Vector3d corner = R_GC * Eigen::Vector3d(x * z, y * z, z) + p_GC;
+        lo = lo.cwiseMin(corner);
+        hi = hi.cwiseMax(corner);
+      }
+    }
+  }
+  const Eigen::Vector3i c_lo = map.CellOf(lo), c_hi = map.CellOf(hi);
+  const Eigen::Vector3d extent = (c_hi - c_lo).cast<double>() + Eigen::Vector3d::Ones();
+  // A small map has fewer cells than the box: walk the map's cells instead.
+  if (extent.prod() > static_cast<double>(map.num_cells())) {
+    map.ForEachCell([&](const FeatureMap::Cell& cell) {
+      if ((cell.cell.array() >= c_lo.array()).all() && (cell.cell.array() <= c_hi.array()).all() &&
+          cell_may_intersect(cell.cell)) {
+        visit(cell);
+      }
+    });
+    return;
+  }
+  Eigen::Vector3i cell;
+  for (cell.x() = c_lo.x(); cell.x() <= c_hi.x(); ++cell.x()) {
+    for (cell.y() = c_lo.y(); cell.y() <= c_hi.y(); ++cell.y()) {
+      for (cell.z() = c_lo.z(); cell.z() <= c_hi.z(); ++cell.z()) {
+        if (!cell_may_intersect(cell)) continue;
+        const FeatureMap::Cell* found = map.FindCell(cell);
+        if (found != nullptr) visit(*found);
+      }
+    }
+  }
+}
+
+absl::Span<const VisiblePoint> VisibilityQuery::Find(const FeatureMap& map,
+                                                     const Eigen::Matrix3d& R_GC,
+                                                     const Eigen::Vector3d& p_GC) {
+  visible_.clear();
+  const Eigen::Matrix3d R_CG = R_GC.transpose();
+  const double near = limits_.min_depth, far = limits_.max_depth;
+  last_scanned_ = 0;
+  size_t m = 0;  // candidates so far
+  VisitCells(map, R_CG, p_GC, [&](const FeatureMap::Cell& cell) {
+    const size_t count = cell.points.size();
+    last_scanned_ += count;
+    if (candidate_p_C_.size() < m + count) {
+      const size_t grown = std::max(2 * candidate_p_C_.size(), m + count);
+      candidate_p_C_.resize(grown);
+      candidate_index_.resize(grown);
+    }
+    // Branch-free: every point is written, and kept (m advances) only inside the slab and the
+    // pyramid; the buffers never reallocate in steady state.
+    Eigen::Vector3d* out_p = candidate_p_C_.data();
+    uint32_t* out_i = candidate_index_.data();
+    for (size_t i = 0; i < count; ++i) {
+      const Eigen::Vector3d p_C = R_CG * (cell.positions[i] - p_GC);
+      out_p[m] = p_C;
+      out_i[m] = cell.points[i];
+      const bool keep = p_C.z() >= near && p_C.z() <= far && (!bounded_ || InsidePyramid(p_C));
+      m += keep;
+    }
+  });
+  num_candidates_ = m;
+  ProjectCandidates();
+  return visible_;
+}
+
+void VisibilityQuery::ProjectCandidates() {
+  const size_t n = num_candidates_;
+  if (candidate_uv_.size() < n) {
+    candidate_uv_.resize(n);
+    candidate_valid_.resize(n);
+  }
+  camera_->ProjectBatch(absl::MakeConstSpan(candidate_p_C_.data(), n), candidate_uv_.data(),
+                        candidate_valid_.data());
+  visible_.resize(n);
+  size_t m = 0;
+  for (size_t i = 0; i < n; ++i) {
+    visible_[m] = VisiblePoint{candidate_index_[i], candidate_p_C_[i], candidate_uv_[i]};
+    m += candidate_valid_[i] != 0;
+  }
+  visible_.resize(m);
+}
+
+std::vector<VisiblePoint> VisibilityQuery::FindBruteForce(const FeatureMap& map,
+                                                          const Eigen::Matrix3d& R_GC,
+                                                          const Eigen::Vector3d& p_GC) const {
+  std::vector<VisiblePoint> out;
+  const Eigen::Matrix3d R_CG = R_GC.transpose();
+  for (size_t i = 0; i < map.size(); ++i) {
+    const Eigen::Vector3d p_C = R_CG * (map.position(i) - p_GC);
+    if (p_C.z() < limits_.min_depth || p_C.z() > limits_.max_depth) continue;
+    Eigen::Vector2d uv;
+    uint8_t valid = 0;
+    camera_->ProjectBatch(absl::MakeConstSpan(&p_C, 1), &uv, &valid);
+    if (valid) out.push_back(VisiblePoint{static_cast<uint32_t>(i), p_C, uv});
+  }
+  return out;
+}
+
+}  // namespace visim

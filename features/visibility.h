@@ -1,0 +1,91 @@
+#ifndef VISIM_FEATURES_VISIBILITY_H_
+#define VISIM_FEATURES_VISIBILITY_H_
+
+// Which map points a camera sees from a pose: the one visibility rule shared by map generation
+// and by observation extraction.
+//
+// A point is visible when, in the camera frame C, its depth Z is in [min_depth, max_depth] and
+// the lens gives it a valid projection inside the image (OpenVINS's simulator rule; depth is Z,
+// as there).
+//
+// How it stays fast: at construction the camera's field of view is bounded by a pyramid
+// x/z in [x_min, x_max], y/z in [y_min, y_max] (found by sampling the lens both ways, with a
+// margin). A query visits only the grid cells of the map inside the world box around that
+// pyramid, rejects cells whose bounding sphere is outside one of its six planes, tests points
+// against the planes, and projects the survivors with one batch call. A lens whose in-image field
+// of view reaches 85 degrees off axis (a fisheye past 170 degrees) has no useful pyramid; then
+// every cell is tested against the depth slab only (correct, but O(map)).
+
+#include <cstdint>
+#include <vector>
+
+#include "Eigen/Core"
+#include "absl/types/span.h"
+#include "features/feature_map.h"
+#include "features/map_camera.h"
+
+namespace visim {
+
+struct VisibilityLimits {
+  double min_depth = 0.1;  // [m], Z in the camera frame
+  double max_depth = 7.0;  // [m]
+};
+
+struct VisiblePoint {
+  uint32_t index;         // into the FeatureMap
+  Eigen::Vector3d p_C;    // the point in the camera frame
+  Eigen::Vector2d uv;     // its true pixel
+};
+
+class VisibilityQuery {
+ public:
+  // `camera` must outlive the query.
+  VisibilityQuery(const MapCamera* camera, VisibilityLimits limits);
+
+  // Every point of `map` visible from the camera pose (R_GC, p_GC), in a deterministic order
+  // (cells in grid order, points in insertion order within a cell). The span is valid until the
+  // next call; buffers are reused, so steady-state queries do not allocate.
+  absl::Span<const VisiblePoint> Find(const FeatureMap& map, const Eigen::Matrix3d& R_GC,
+                                      const Eigen::Vector3d& p_GC);
+
+  // The same by testing every point (a reference for tests).
+  std::vector<VisiblePoint> FindBruteForce(const FeatureMap& map, const Eigen::Matrix3d& R_GC,
+                                           const Eigen::Vector3d& p_GC) const;
+
+  const VisibilityLimits& limits() const { return limits_; }
+  const MapCamera& camera() const { return *camera_; }
+  // False for lenses too wide for the pyramid (see above).
+  bool bounded() const { return bounded_; }
+  // Points tested in the last Find() (after cell culling): the work it did.
+  size_t last_candidates() const { return num_candidates_; }
+  // Points read from the visited cells in the last Find() (candidates are the ones that passed
+  // the depth slab and the pyramid).
+  size_t last_scanned() const { return last_scanned_; }
+
+ private:
+  void ComputeFieldOfViewBounds();
+  template <typename CellVisitor>
+  void VisitCells(const FeatureMap& map, const Eigen::Matrix3d& R_CG, const Eigen::Vector3d& p_GC,
+                  CellVisitor&& visit) const;
+  bool InsidePyramid(const Eigen::Vector3d& p_C) const;
+  void ProjectCandidates();
+
+  const MapCamera* camera_;
+  VisibilityLimits limits_;
+  bool bounded_ = false;
+  double x_min_ = 0, x_max_ = 0, y_min_ = 0, y_max_ = 0;  // normalised extents, with margin
+  // Outward unit normals of the four side planes (through the camera centre), in C.
+  Eigen::Vector3d side_normals_[4];
+
+  size_t last_scanned_ = 0;
+  size_t num_candidates_ = 0;
+  std::vector<uint32_t> candidate_index_;
+  std::vector<Eigen::Vector3d> candidate_p_C_;
+  std::vector<Eigen::Vector2d> candidate_uv_;
+  std::vector<uint8_t> candidate_valid_;
+  std::vector<VisiblePoint> visible_;
+};
+
+}  // namespace visim
+
+#endif  // VISIM_FEATURES_VISIBILITY_H_

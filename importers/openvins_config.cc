@@ -1,0 +1,216 @@
+#include "importers/openvins_config.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include "absl/strings/str_cat.h"
+#include "opencv2/core.hpp"
+
+namespace visim {
+namespace {
+
+// One YAML file open through OpenCV's FileStorage, with errors that name the file and key.
+class YamlFile {
+ public:
+  static absl::StatusOr<YamlFile> Open(const std::string& path) {
+    if (!std::ifstream(path).good()) {
+      return absl::NotFoundError(absl::StrCat(path, ": cannot open file"));
+    }
+    YamlFile file(path);
+    try {
+      file.storage_.open(path, cv::FileStorage::READ);
+    } catch (const cv::Exception& e) {
+      return absl::InvalidArgumentError(absl::StrCat(path, ": not a readable YAML file: ", e.msg));
+    }
+    if (!file.storage_.isOpened()) {
+      return absl::InvalidArgumentError(absl::StrCat(path, ": not a readable YAML file"));
+    }
+    return file;
+  }
+
+  cv::FileNode Root() const { return storage_.root(); }
+  const std::string& path() const { return path_; }
+
+  // Reads `node[key]` into `out` if present; a value of the wrong kind is an error.
+  template <typename T>
+  absl::Status Optional(const cv::FileNode& node, const std::string& key, const std::string& where,
+                        T* out) const {
+    const cv::FileNode value = node[key];
+    if (value.empty() || value.isNone()) return absl::OkStatus();
+    if constexpr (std::is_same_v<T, std::string>) {
+      if (!value.isString()) return Bad(where, key, "a string");
+      *out = static_cast<std::string>(value);
+    } else if constexpr (std::is_same_v<T, bool>) {
+      if (value.isString()) {
+        const std::string s = value;
+        if (s != "true" && s != "false") return Bad(where, key, "true or false");
+        *out = s == "true";
+      } else if (value.isInt()) {
+        *out = static_cast<int>(value) != 0;
+      } else {
+        return Bad(where, key, "true or false");
+      }
+    } else {
+      if (!value.isReal() && !value.isInt()) return Bad(where, key, "a number");
+      *out = static_cast<T>(static_cast<double>(value));
+    }
+    return absl::OkStatus();
+  }
+
+  // A numeric sequence of exactly `n` values (n = 0: any length).
+  absl::Status Numbers(const cv::FileNode& node, const std::string& key, const std::string& where,
+                       size_t n, bool required, std::vector<double>* out) const {
+    const cv::FileNode value = node[key];
+    if (value.empty() || value.isNone()) {
+      if (required) return absl::InvalidArgumentError(absl::StrCat(path_, ": ", where, key, " is missing"));
+      return absl::OkStatus();
+    }
+    if (!value.isSeq() || (n != 0 && value.size() != n)) {
+      return Bad(where, key, n == 0 ? "a list of numbers" : absl::StrCat("a list of ", n, " numbers"));
+    }
+    out->clear();
+    for (const cv::FileNode& e : value) {
+      if (!e.isReal() && !e.isInt()) return Bad(where, key, "a list of numbers");
+      out->push_back(static_cast<double>(e));
+    }
+    return absl::OkStatus();
+  }
+
+  // A matrix given as a list of rows.
+  template <int R, int C>
+  absl::Status Matrix(const cv::FileNode& node, const std::string& key, const std::string& where,
+                      Eigen::Matrix<double, R, C>* out) const {
+    const cv::FileNode value = node[key];
+    if (value.empty() || value.isNone()) return absl::OkStatus();
+    if (!value.isSeq() || value.size() != R) return Bad(where, key, absl::StrCat(R, " rows"));
+    for (int r = 0; r < R; ++r) {
+      const cv::FileNode row = value[r];
+      if (!row.isSeq() || row.size() != C) return Bad(where, key, absl::StrCat(R, " rows of ", C, " numbers"));
+      for (int c = 0; c < C; ++c) {
+        if (!row[c].isReal() && !row[c].isInt()) return Bad(where, key, "numbers");
+        (*out)(r, c) = static_cast<double>(row[c]);
+      }
+    }
+    return absl::OkStatus();
+  }
+
+ private:
+  explicit YamlFile(std::string path) : path_(std::move(path)) {}
+  absl::Status Bad(const std::string& where, const std::string& key, const std::string& what) const {
+    return absl::InvalidArgumentError(absl::StrCat(path_, ": ", where, key, ": expected ", what));
+  }
+
+  std::string path_;
+  cv::FileStorage storage_;
+};
+
+#define VISIM_YAML_TRY(expr)                  \
+  do {                                        \
+    const absl::Status s_ = (expr);           \
+    if (!s_.ok()) return s_;                  \
+  } while (false)
+
+absl::Status ReadImuChain(const std::string& path, OpenVinsImu* imu) {
+  auto file = YamlFile::Open(path);
+  if (!file.ok()) return file.status();
+  const cv::FileNode node = file->Root()["imu0"];
+  if (node.empty()) return absl::InvalidArgumentError(absl::StrCat(path, ": no imu0 entry"));
+  const std::string where = "imu0.";
+  VISIM_YAML_TRY(file->Optional(node, "gyroscope_noise_density", where, &imu->gyroscope_noise_density));
+  VISIM_YAML_TRY(file->Optional(node, "gyroscope_random_walk", where, &imu->gyroscope_random_walk));
+  VISIM_YAML_TRY(file->Optional(node, "accelerometer_noise_density", where,
+                                &imu->accelerometer_noise_density));
+  VISIM_YAML_TRY(file->Optional(node, "accelerometer_random_walk", where,
+                                &imu->accelerometer_random_walk));
+  VISIM_YAML_TRY(file->Optional(node, "model", where, &imu->model));
+  VISIM_YAML_TRY(file->Matrix(node, "Tw", where, &imu->Tw));
+  VISIM_YAML_TRY(file->Matrix(node, "Ta", where, &imu->Ta));
+  VISIM_YAML_TRY(file->Matrix(node, "R_IMUtoGYRO", where, &imu->R_IMUtoGYRO));
+  VISIM_YAML_TRY(file->Matrix(node, "R_IMUtoACC", where, &imu->R_IMUtoACC));
+  VISIM_YAML_TRY(file->Matrix(node, "Tg", where, &imu->Tg));
+  if (imu->model != "kalibr" && imu->model != "rpng") {
+    return absl::InvalidArgumentError(
+        absl::StrCat(path, ": imu0.model: \"", imu->model, "\" is not kalibr or rpng"));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ReadCameraChain(const std::string& path, int max_cameras,
+                             std::vector<OpenVinsCamera>* cameras) {
+  auto file = YamlFile::Open(path);
+  if (!file.ok()) return file.status();
+  for (int i = 0; i < max_cameras; ++i) {
+    OpenVinsCamera cam;
+    cam.name = absl::StrCat("cam", i);
+    const cv::FileNode node = file->Root()[cam.name];
+    if (node.empty()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ": max_cameras is ", max_cameras, " but there is no ", cam.name));
+    }
+    const std::string where = cam.name + ".";
+    VISIM_YAML_TRY(file->Optional(node, "distortion_model", where, &cam.distortion_model));
+    std::vector<double> values;
+    VISIM_YAML_TRY(file->Numbers(node, "intrinsics", where, 4, true, &values));
+    cam.intrinsics = Eigen::Vector4d(values[0], values[1], values[2], values[3]);
+    VISIM_YAML_TRY(file->Numbers(node, "distortion_coeffs", where, 4, true, &cam.distortion));
+    VISIM_YAML_TRY(file->Numbers(node, "resolution", where, 2, true, &values));
+    cam.width = static_cast<int>(values[0]);
+    cam.height = static_cast<int>(values[1]);
+    VISIM_YAML_TRY(file->Matrix(node, "T_imu_cam", where, &cam.T_imu_cam));
+    VISIM_YAML_TRY(file->Optional(node, "timeshift_cam_imu", where, &cam.timeshift_cam_imu));
+    if (cam.distortion_model != "radtan" && cam.distortion_model != "equidistant") {
+      return absl::InvalidArgumentError(absl::StrCat(path, ": ", where, "distortion_model: \"",
+                                                     cam.distortion_model,
+                                                     "\" is not radtan or equidistant"));
+    }
+    cameras->push_back(std::move(cam));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<OpenVinsConfig> ReadOpenVinsConfig(const std::string& estimator_config_path) {
+  auto file = YamlFile::Open(estimator_config_path);
+  if (!file.ok()) return file.status();
+  OpenVinsConfig config;
+  config.source = estimator_config_path;
+  const cv::FileNode root = file->Root();
+  VISIM_YAML_TRY(file->Optional(root, "gravity_mag", "", &config.gravity_mag));
+  VISIM_YAML_TRY(file->Optional(root, "use_stereo", "", &config.use_stereo));
+  VISIM_YAML_TRY(file->Optional(root, "max_cameras", "", &config.max_cameras));
+  VISIM_YAML_TRY(file->Optional(root, "num_pts", "", &config.num_pts));
+  VISIM_YAML_TRY(file->Optional(root, "sim_seed_state_init", "", &config.sim_seed_state_init));
+  VISIM_YAML_TRY(file->Optional(root, "sim_seed_preturb", "", &config.sim_seed_preturb));
+  VISIM_YAML_TRY(file->Optional(root, "sim_seed_measurements", "", &config.sim_seed_measurements));
+  VISIM_YAML_TRY(file->Optional(root, "sim_do_perturbation", "", &config.sim_do_perturbation));
+  VISIM_YAML_TRY(file->Optional(root, "sim_traj_path", "", &config.sim_traj_path));
+  VISIM_YAML_TRY(file->Optional(root, "sim_distance_threshold", "", &config.sim_distance_threshold));
+  VISIM_YAML_TRY(file->Optional(root, "sim_freq_cam", "", &config.sim_freq_cam));
+  VISIM_YAML_TRY(file->Optional(root, "sim_freq_imu", "", &config.sim_freq_imu));
+  VISIM_YAML_TRY(
+      file->Optional(root, "sim_min_feature_gen_dist", "", &config.sim_min_feature_gen_dist));
+  VISIM_YAML_TRY(
+      file->Optional(root, "sim_max_feature_gen_dist", "", &config.sim_max_feature_gen_dist));
+  if (config.max_cameras < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(estimator_config_path, ": max_cameras must be at least 1"));
+  }
+
+  std::string imu_file, imucam_file;
+  VISIM_YAML_TRY(file->Optional(root, "relative_config_imu", "", &imu_file));
+  VISIM_YAML_TRY(file->Optional(root, "relative_config_imucam", "", &imucam_file));
+  if (imu_file.empty() || imucam_file.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        estimator_config_path, ": relative_config_imu and relative_config_imucam are required"));
+  }
+  const std::string dir = std::filesystem::path(estimator_config_path).parent_path().string();
+  const auto beside = [&dir](const std::string& name) {
+    return dir.empty() ? name : dir + "/" + name;
+  };
+  VISIM_YAML_TRY(ReadImuChain(beside(imu_file), &config.imu));
+  VISIM_YAML_TRY(ReadCameraChain(beside(imucam_file), config.max_cameras, &config.cameras));
+  return config;
+}
+
+}  // namespace visim

@@ -1,0 +1,106 @@
+#ifndef VISIM_NOISE_UNITS_H_
+#define VISIM_NOISE_UNITS_H_
+
+// Conversions from datasheet units to the SI continuous-time units used inside visim, and the
+// rule for noise parameters that can be given under several keys (one unit each).
+
+#include <initializer_list>
+#include <optional>
+#include <string>
+
+#include "plugins/config_errors.h"
+#include "plugins/params.h"
+
+namespace visim {
+
+inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kRadPerDeg = kPi / 180.0;
+inline constexpr double kSecondsPerHour = 3600.0;
+inline constexpr double kSqrtSecondsPerHour = 60.0;  // sqrt(3600 s)
+
+// Angle random walk: deg/sqrt(h) -> rad/s/sqrt(Hz) (= rad/sqrt(s)).
+inline constexpr double kAngleRandomWalkDegPerSqrtHourToSi = kRadPerDeg / kSqrtSecondsPerHour;
+// Velocity random walk: m/s/sqrt(h) -> m/s^2/sqrt(Hz) (= m/s/sqrt(s)).
+inline constexpr double kVelocityRandomWalkMPerSPerSqrtHourToSi = 1.0 / kSqrtSecondsPerHour;
+// Bias (instability): deg/h -> rad/s.
+inline constexpr double kDegPerHourToRadPerSecond = kRadPerDeg / kSecondsPerHour;
+// Rate random walk: deg/h/sqrt(h) -> rad/s^2/sqrt(Hz) (= rad/s/sqrt(s)).
+inline constexpr double kRateRandomWalkDegPerHourPerSqrtHourToSi =
+    kDegPerHourToRadPerSecond / kSqrtSecondsPerHour;
+
+// One alternative key of a parameter: its value (if given) and the factor to SI.
+struct AlternativeUnit {
+  const char* key;
+  const std::optional<double>* value;
+  double to_si;
+};
+
+// The SI value of a parameter given either as `plain_key` (a plain field whose default 0 means
+// "not given") or as exactly one alternative key. Giving it under two keys is an error at `path`.
+double ResolveAlternatives(const std::string& path, const char* plain_key, double plain_value,
+                           std::initializer_list<AlternativeUnit> alternatives,
+                           ConfigErrors* errors);
+
+// The keys under which a white-noise density may be given (channel-neutral SI key, the Kalibr /
+// OpenVINS keys, and datasheet units). Call `Fields` from a plugin's own Fields.
+struct WhiteDensityKeys {
+  double noise_density = 0.0;  // [rad/s/sqrt(Hz)] or [m/s^2/sqrt(Hz)]
+  std::optional<double> gyroscope_noise_density;           // Kalibr [rad/s/sqrt(Hz)]
+  std::optional<double> accelerometer_noise_density;       // Kalibr [m/s^2/sqrt(Hz)]
+  std::optional<double> angle_random_walk_deg_per_sqrt_h;  // datasheet ARW
+  std::optional<double> velocity_random_walk_m_per_s_per_sqrt_h;  // datasheet VRW
+
+  template <typename V>
+  void Fields(V& v) {
+    v("noise_density", noise_density,
+      Field().NonNegative().Doc("white-noise density [rad/s/sqrt(Hz)] or [m/s^2/sqrt(Hz)]"));
+    v("gyroscope_noise_density", gyroscope_noise_density, Field().NonNegative());
+    v("accelerometer_noise_density", accelerometer_noise_density, Field().NonNegative());
+    v("angle_random_walk_deg_per_sqrt_h", angle_random_walk_deg_per_sqrt_h, Field().NonNegative());
+    v("velocity_random_walk_m_per_s_per_sqrt_h", velocity_random_walk_m_per_s_per_sqrt_h,
+      Field().NonNegative());
+  }
+  // The density in SI units; several keys given is an error (when `errors` is set).
+  double Si(const std::string& path, ConfigErrors* errors) const {
+    return ResolveAlternatives(
+        path, "noise_density", noise_density,
+        {{"gyroscope_noise_density", &gyroscope_noise_density, 1.0},
+         {"accelerometer_noise_density", &accelerometer_noise_density, 1.0},
+         {"angle_random_walk_deg_per_sqrt_h", &angle_random_walk_deg_per_sqrt_h,
+          kAngleRandomWalkDegPerSqrtHourToSi},
+         {"velocity_random_walk_m_per_s_per_sqrt_h", &velocity_random_walk_m_per_s_per_sqrt_h,
+          kVelocityRandomWalkMPerSPerSqrtHourToSi}},
+        errors);
+  }
+};
+
+// The keys under which a bias random-walk (diffusion) density may be given.
+struct RandomWalkKeys {
+  double random_walk = 0.0;  // [rad/s^2/sqrt(Hz)] or [m/s^3/sqrt(Hz)]
+  std::optional<double> gyroscope_random_walk;                  // Kalibr [rad/s^2/sqrt(Hz)]
+  std::optional<double> accelerometer_random_walk;              // Kalibr [m/s^3/sqrt(Hz)]
+  std::optional<double> rate_random_walk_deg_per_h_per_sqrt_h;  // datasheet RRW
+
+  template <typename V>
+  void Fields(V& v) {
+    v("random_walk", random_walk,
+      Field().NonNegative().Doc("bias diffusion density [rad/s^2/sqrt(Hz)] or [m/s^3/sqrt(Hz)]"));
+    v("gyroscope_random_walk", gyroscope_random_walk, Field().NonNegative());
+    v("accelerometer_random_walk", accelerometer_random_walk, Field().NonNegative());
+    v("rate_random_walk_deg_per_h_per_sqrt_h", rate_random_walk_deg_per_h_per_sqrt_h,
+      Field().NonNegative());
+  }
+  double Si(const std::string& path, ConfigErrors* errors) const {
+    return ResolveAlternatives(
+        path, "random_walk", random_walk,
+        {{"gyroscope_random_walk", &gyroscope_random_walk, 1.0},
+         {"accelerometer_random_walk", &accelerometer_random_walk, 1.0},
+         {"rate_random_walk_deg_per_h_per_sqrt_h", &rate_random_walk_deg_per_h_per_sqrt_h,
+          kRateRandomWalkDegPerHourPerSqrtHourToSi}},
+        errors);
+  }
+};
+
+}  // namespace visim
+
+#endif  // VISIM_NOISE_UNITS_H_

@@ -1,0 +1,222 @@
+#include "sensors/camera_rig.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "Eigen/Geometry"
+#include "absl/strings/str_cat.h"
+#include "plugins/status_macros.h"
+
+namespace visim {
+
+PluginSpec<CameraModel> CameraParams::DefaultModel() {
+  const auto* entry = Registry<CameraModel>::Get().Find("pinhole_radtan");
+  return PluginSpec<CameraModel>(entry != nullptr ? entry->default_config
+                                                  : nlohmann::json{{"type", "pinhole_radtan"}});
+}
+
+Eigen::Matrix4d CameraParams::DefaultExtrinsics() {
+  Eigen::Matrix4d T;
+  T << 0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975,  //
+      0.999557249008, 0.0149672133247, 0.025715529948, -0.064676986768,       //
+      -0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949,   //
+      0.0, 0.0, 0.0, 1.0;
+  return T;
+}
+
+void CameraParams::Validate(const std::string& path, ConfigErrors* errors) const {
+  const std::string p = JoinPath(path, "T_IC");
+  if (!T_IC.allFinite() || (T_IC.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9) {
+    errors->Add(p, "must be a finite rigid transform with last row [0, 0, 0, 1]");
+    return;
+  }
+  const Eigen::Matrix3d R = T_IC.topLeftCorner<3, 3>();
+  const double orthonormality = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (orthonormality > 1e-6 || R.determinant() < 0.0) {
+    errors->Add(p, absl::StrCat("rotation part is not a rotation (max |R^T R - I| = ",
+                                orthonormality, ", det = ", R.determinant(), ")"));
+  }
+}
+
+void CameraRigParams::Validate(const std::string& path, ConfigErrors* errors) const {
+  if (!(max_depth >= min_depth)) {
+    errors->Add(JoinPath(path, "max_depth"),
+                absl::StrCat("must be >= min_depth (", min_depth, "), got ", max_depth));
+  }
+  std::set<std::string> names;
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    const std::string name = cameras[i].name.empty() ? absl::StrCat("cam", i) : cameras[i].name;
+    if (!names.insert(name).second) {
+      errors->Add(JoinPath(IndexPath(JoinPath(path, "cameras"), i), "name"),
+                  absl::StrCat("camera name \"", name, "\" is used twice"));
+    }
+  }
+}
+
+absl::StatusOr<std::unique_ptr<CameraRig>> CameraRig::Create(const CameraRigParams& params,
+                                                             double default_rate_hz,
+                                                             uint64_t seed) {
+  {
+    ConfigErrors errors;
+    params.Validate("", &errors);
+    for (size_t i = 0; i < params.cameras.size(); ++i) {
+      params.cameras[i].Validate(IndexPath("cameras", i), &errors);
+    }
+    if (!errors.empty()) return errors.ToStatus("camera rig");
+  }
+  if (params.cameras.empty()) return absl::InvalidArgumentError("a camera rig needs a camera");
+  std::unique_ptr<CameraRig> rig(new CameraRig(params));
+  for (size_t i = 0; i < params.cameras.size(); ++i) {
+    const CameraParams& p = params.cameras[i];
+    const std::string path = IndexPath("cameras", i);
+    auto camera = std::unique_ptr<RigCamera>(new RigCamera());
+    camera->name_ = p.name.empty() ? absl::StrCat("cam", i) : p.name;
+    VISIM_ASSIGN_OR_RETURN(camera->model_, p.model.Create(JoinPath(path, "model")));
+    // Store an exact rotation: the config's is orthonormal only to its printed digits.
+    camera->R_IC_ =
+        Eigen::Quaterniond(Eigen::Matrix3d(p.T_IC.topLeftCorner<3, 3>())).normalized().toRotationMatrix();
+    camera->p_IC_ = p.T_IC.topRightCorner<3, 1>();
+    camera->rate_hz_ = p.rate_hz.value_or(default_rate_hz);
+    if (!(camera->rate_hz_ > 0.0)) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          JoinPath(path, "rate_hz"), ": no positive camera rate (scene default ", default_rate_hz, ")"));
+    }
+    camera->time_offset_ns_ = SecondsToNanos(p.time_offset_s);
+    camera->pixel_noise_sigma_ = p.pixel_noise_sigma;
+    CameraState state{std::move(camera), nullptr,
+                      RandomStream(seed, absl::StrCat(p.name.empty() ? absl::StrCat("cam", i) : p.name,
+                                                      "/pixel_noise"))};
+    state.query = std::make_unique<VisibilityQuery>(
+        state.camera.get(), VisibilityLimits{params.min_depth, params.max_depth});
+    rig->cameras_.push_back(std::move(state));
+  }
+  return rig;
+}
+
+std::vector<MapGenerationCamera> CameraRig::MapCameras() const {
+  std::vector<MapGenerationCamera> out;
+  for (const CameraState& s : cameras_) {
+    out.push_back(MapGenerationCamera{s.camera.get(), s.camera->R_IC(), s.camera->p_IC()});
+  }
+  return out;
+}
+
+std::vector<TimeNs> CameraRig::FrameStamps(int cam, TimeNs imu_begin, TimeNs imu_end) const {
+  const RigCamera& c = camera(cam);
+  std::vector<TimeNs> stamps;
+  const double period_ns = 1e9 / c.rate_hz();
+  for (int64_t k = 0;; ++k) {
+    const TimeNs t_imu = imu_begin + static_cast<TimeNs>(std::llround(k * period_ns));
+    if (t_imu > imu_end) break;
+    stamps.push_back(t_imu - c.time_offset_ns());
+  }
+  return stamps;
+}
+
+bool CameraRig::Observe(int cam, TimeNs t_cam, const Trajectory& trajectory, const FeatureMap& map,
+                        std::vector<CameraObservation>* out) {
+  Kinematics k;
+  if (!trajectory.Evaluate(ImuTime(cam, t_cam), Derivatives::kPose, &k)) {
+    out->clear();
+    return false;
+  }
+  ObserveAtPose(cam, t_cam, k.R_GI, k.p_GI, map, out);
+  return true;
+}
+
+void CameraRig::ObserveAtPose(int cam, TimeNs t_cam, const Eigen::Matrix3d& R_GI,
+                              const Eigen::Vector3d& p_GI, const FeatureMap& map,
+                              std::vector<CameraObservation>* out) {
+  CameraState& state = cameras_[cam];
+  const RigCamera& c = *state.camera;
+  const Eigen::Matrix3d R_GC = R_GI * c.R_IC();
+  const Eigen::Vector3d p_GC = p_GI + R_GI * c.p_IC();
+  const absl::Span<const VisiblePoint> visible = state.query->Find(map, R_GC, p_GC);
+  if (state.last_observed.size() < map.size()) state.last_observed.resize(map.size(), 0);
+  state.last_visible = visible.size();
+
+  Select(state, visible, map, &chosen_);
+
+  uint64_t id_offset = 0;
+  if (!params_.use_stereo) {
+    VISIM_CHECK(map.max_id() < std::numeric_limits<uint64_t>::max() / cameras_.size())
+        << "map ids too large to make them unique per camera";
+    id_offset = static_cast<uint64_t>(cam) * (map.max_id() + 1);
+  }
+  out->resize(chosen_.size());
+  const double sigma = c.pixel_noise_sigma();
+  for (size_t j = 0; j < chosen_.size(); ++j) {
+    const VisiblePoint& v = visible[chosen_[j]];
+    CameraObservation& o = (*out)[j];
+    o.camera_id = cam;
+    o.t = t_cam;
+    o.feature_id = map.id(v.index) + id_offset;
+    o.uv_true = v.uv;
+    // Two draws per observation, u then v, always (even for sigma 0): the stream's position
+    // depends only on the number of observations.
+    const double nu = state.noise.Normal();
+    const double nv = state.noise.Normal();
+    o.uv_noisy = v.uv + sigma * Eigen::Vector2d(nu, nv);
+    o.p_G = map.position(v.index);
+    state.last_observed[v.index] = state.frame_index + 1;
+  }
+  ++state.frame_index;
+}
+
+void CameraRig::Select(CameraState& state, absl::Span<const VisiblePoint> visible,
+                       const FeatureMap& map, std::vector<uint32_t>* chosen) {
+  const size_t n = visible.size();
+  const size_t limit = static_cast<size_t>(params_.num_pts);
+  chosen->clear();
+  if (n <= limit) {
+    for (size_t i = 0; i < n; ++i) chosen->push_back(static_cast<uint32_t>(i));
+    return;
+  }
+  std::vector<uint32_t>& order = state.order;
+  if (params_.selection == "openvins") {
+    order.resize(n);
+    for (size_t i = 0; i < n; ++i) order[i] = static_cast<uint32_t>(i);
+    std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+      return map.id(visible[a].index) < map.id(visible[b].index);
+    });
+    chosen->assign(order.begin(), order.begin() + limit);
+    return;
+  }
+  // spread: counting sort by (bucket, tracked first), then round-robin over the buckets.
+  const int cols = params_.grid_cols, rows = params_.grid_rows;
+  const size_t slots = 2 * static_cast<size_t>(cols) * rows;
+  std::vector<uint32_t>& start = state.bucket_start;
+  std::vector<uint32_t>& fill = state.bucket_fill;
+  start.assign(slots + 1, 0);
+  const double sx = cols / static_cast<double>(state.camera->width());
+  const double sy = rows / static_cast<double>(state.camera->height());
+  auto slot_of = [&](const VisiblePoint& v) {
+    const int bx = std::min(cols - 1, std::max(0, static_cast<int>(v.uv.x() * sx)));
+    const int by = std::min(rows - 1, std::max(0, static_cast<int>(v.uv.y() * sy)));
+    const bool tracked = state.last_observed[v.index] == state.frame_index && state.frame_index > 0;
+    return 2 * (by * cols + bx) + (tracked ? 0 : 1);
+  };
+  std::vector<uint32_t>& slot = state.slot;
+  slot.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    slot[i] = slot_of(visible[i]);
+    ++start[slot[i] + 1];
+  }
+  for (size_t s = 0; s < slots; ++s) start[s + 1] += start[s];
+  fill.assign(start.begin(), start.end() - 1);
+  order.resize(n);
+  for (size_t i = 0; i < n; ++i) order[fill[slot[i]]++] = static_cast<uint32_t>(i);
+  // Cursor per bucket over its two tiers (they are adjacent in `order`).
+  const size_t buckets = slots / 2;
+  fill.resize(buckets);
+  for (size_t b = 0; b < buckets; ++b) fill[b] = start[2 * b];
+  while (chosen->size() < limit) {
+    for (size_t b = 0; b < buckets && chosen->size() < limit; ++b) {
+      if (fill[b] < start[2 * b + 2]) chosen->push_back(order[fill[b]++]);
+    }
+  }
+}
+
+}  // namespace visim

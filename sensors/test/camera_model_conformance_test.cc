@@ -1,0 +1,186 @@
+// Generic checks every registered lens model must pass, built from its default config: this is
+// what catches a plugin whose maths or registration is broken, including user plugins linked in.
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "Eigen/Core"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "plugins/registry.h"
+#include "sensors/camera_model.h"
+
+namespace visim {
+namespace {
+
+// Directions spread evenly over the whole sphere (Fibonacci lattice), so the validity boundary of
+// every model (in front, past 90 degrees, near straight behind) is crossed.
+std::vector<Eigen::Vector3d> SphereDirections(int n) {
+  std::vector<Eigen::Vector3d> out;
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / n;
+    const double r = std::sqrt(1.0 - z * z);
+    out.emplace_back(r * std::cos(golden * i), r * std::sin(golden * i), z);
+  }
+  return out;
+}
+
+class CameraModelConformance : public ::testing::TestWithParam<std::string> {
+ protected:
+  // Pixels within ten image sizes of the image: the region any camera can use. Far beyond it
+  // (pinhole near 90 degrees, radtan at r = 8) pixels reach 1e6 px, where 1e-9 px is below one
+  // double ulp and central differences lose their accuracy.
+  bool NearImage(const Eigen::Vector2d& uv) const {
+    const double w = camera_->width(), h = camera_->height();
+    return uv.x() > -10 * w && uv.x() < 11 * w && uv.y() > -10 * h && uv.y() < 11 * h;
+  }
+
+  void SetUp() override {
+    const auto* entry = Registry<CameraModel>::Get().Find(GetParam());
+    ASSERT_NE(entry, nullptr);
+    auto created = Registry<CameraModel>::Get().Create(entry->default_config);
+    ASSERT_TRUE(created.ok()) << created.status();
+    camera_ = std::move(created).value();
+  }
+  std::unique_ptr<CameraModel> camera_;
+};
+
+TEST(CameraModelRegistry, EveryBuiltInModelIsRegistered) {
+  EXPECT_THAT(Registry<CameraModel>::Get().Names(),
+              ::testing::IsSupersetOf(
+                  {"double_sphere", "equidistant", "eucm", "pinhole", "pinhole_radtan"}));
+}
+
+// Pixel -> bearing -> pixel returns to the pixel within 1e-9 px wherever unprojection succeeds,
+// and unprojection succeeds on the principal point and on most of the image.
+TEST_P(CameraModelConformance, PixelRoundTripBelow1e9Px) {
+  const int n = 61;
+  int succeeded = 0;
+  double worst = 0.0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const Eigen::Vector2d uv(camera_->width() * i / (n - 1.0), camera_->height() * j / (n - 1.0));
+      Eigen::Vector3d bearing;
+      if (!camera_->Unproject(uv, &bearing)) continue;
+      ++succeeded;
+      EXPECT_NEAR(bearing.norm(), 1.0, 1e-12);
+      Eigen::Vector2d back;
+      // Validity consistency: a bearing the model produced is one it accepts.
+      ASSERT_TRUE(camera_->Project(bearing, &back)) << uv.transpose();
+      worst = std::max(worst, (back - uv).norm());
+      EXPECT_LT((back - uv).norm(), 1e-9) << uv.transpose();
+    }
+  }
+  EXPECT_GT(succeeded, n * n / 2);
+  RecordProperty("worst_px", std::to_string(worst));
+  const Eigen::Vector2d center(camera_->width() / 2.0, camera_->height() / 2.0);
+  Eigen::Vector3d bearing;
+  EXPECT_TRUE(camera_->Unproject(center, &bearing));
+}
+
+// Point -> pixel -> bearing gives the point's direction back wherever projection is valid,
+// over the whole sphere of directions and several depths.
+TEST_P(CameraModelConformance, PointRoundTripOverValidRegion) {
+  int valid = 0;
+  for (const Eigen::Vector3d& d : SphereDirections(4000)) {
+    for (double depth : {0.2, 3.0, 50.0}) {
+      const Eigen::Vector3d p = depth * d;
+      Eigen::Vector2d uv;
+      if (!camera_->Project(p, &uv) || !NearImage(uv)) continue;
+      ++valid;
+      Eigen::Vector3d bearing;
+      ASSERT_TRUE(camera_->Unproject(uv, &bearing)) << p.transpose() << " -> " << uv.transpose();
+      // 1e-9 px at a focal length of ~500 px is 2e-12 rad; allow for the conditioning of wide
+      // angles with 1e-10 rad.
+      EXPECT_LT((bearing - d).norm(), 1e-10) << p.transpose();
+      Eigen::Vector2d again;
+      ASSERT_TRUE(camera_->Project(bearing, &again));
+      EXPECT_LT((again - uv).norm(), 1e-9) << p.transpose();
+    }
+  }
+  EXPECT_GT(valid, 3 * 4000 / 3);  // every model covers at least the front hemisphere
+}
+
+// The Jacobian equals central differences (step 1e-6 of the point's distance; the difference's
+// own error is ~1e-8 relative) wherever the model is valid around the point.
+TEST_P(CameraModelConformance, JacobianMatchesCentralDifferences) {
+  int checked = 0;
+  for (const Eigen::Vector3d& d : SphereDirections(1500)) {
+    for (double depth : {0.5, 4.0}) {
+      const Eigen::Vector3d p = depth * d;
+      Eigen::Vector2d uv;
+      Eigen::Matrix<double, 2, 3> J;
+      if (!camera_->Project(p, &uv, &J) || !NearImage(uv)) continue;
+      Eigen::Vector2d uv_plain;
+      ASSERT_TRUE(camera_->Project(p, &uv_plain));
+      EXPECT_EQ(uv, uv_plain);
+      const double h = 1e-6 * depth;
+      Eigen::Matrix<double, 2, 3> numeric;
+      bool all_valid = true;
+      for (int k = 0; k < 3 && all_valid; ++k) {
+        Eigen::Vector2d plus, minus;
+        all_valid = camera_->Project(p + h * Eigen::Vector3d::Unit(k), &plus) &&
+                    camera_->Project(p - h * Eigen::Vector3d::Unit(k), &minus);
+        numeric.col(k) = (plus - minus) / (2.0 * h);
+      }
+      if (!all_valid) continue;
+      ++checked;
+      const double scale = std::max(1.0, J.cwiseAbs().maxCoeff());
+      EXPECT_LT((J - numeric).cwiseAbs().maxCoeff(), 1e-6 * scale)
+          << "at " << p.transpose() << "\nJ =\n" << J << "\nnumeric =\n" << numeric;
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+// The batch projection is exactly Project() plus the image bounds.
+TEST_P(CameraModelConformance, BatchMatchesSingleProjection) {
+  std::vector<Eigen::Vector3d> points;
+  for (const Eigen::Vector3d& d : SphereDirections(3000)) points.push_back(2.0 * d);
+  std::vector<Eigen::Vector2d> uv(points.size());
+  std::vector<uint8_t> valid(points.size());
+  camera_->ProjectBatch(points, uv.data(), valid.data());
+  int in_image = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    Eigen::Vector2d single;
+    const bool ok = camera_->Project(points[i], &single) && camera_->InImage(single);
+    ASSERT_EQ(static_cast<bool>(valid[i]), ok) << points[i].transpose();
+    if (ok) {
+      EXPECT_EQ(uv[i], single);
+      ++in_image;
+    }
+  }
+  EXPECT_GT(in_image, 0);
+}
+
+// On the optical axis every model maps to the principal point with a finite Jacobian, and the
+// principal point unprojects to the axis.
+TEST_P(CameraModelConformance, OpticalAxisMapsToPrincipalPoint) {
+  const std::vector<double> k = camera_->intrinsics();
+  Eigen::Vector2d uv;
+  Eigen::Matrix<double, 2, 3> J;
+  ASSERT_TRUE(camera_->Project(Eigen::Vector3d(0, 0, 2.5), &uv, &J));
+  EXPECT_NEAR(uv.x(), k[2], 1e-12);
+  EXPECT_NEAR(uv.y(), k[3], 1e-12);
+  EXPECT_TRUE(J.allFinite()) << J;
+  Eigen::Vector3d bearing;
+  ASSERT_TRUE(camera_->Unproject(Eigen::Vector2d(k[2], k[3]), &bearing));
+  EXPECT_LT((bearing - Eigen::Vector3d::UnitZ()).norm(), 1e-15);
+}
+
+TEST_P(CameraModelConformance, OriginIsNeverValid) {
+  Eigen::Vector2d uv;
+  EXPECT_FALSE(camera_->Project(Eigen::Vector3d::Zero(), &uv));
+}
+
+TEST_P(CameraModelConformance, ReportsItsRegisteredType) { EXPECT_EQ(camera_->type(), GetParam()); }
+
+INSTANTIATE_TEST_SUITE_P(AllRegistered, CameraModelConformance,
+                         ::testing::ValuesIn(Registry<CameraModel>::Get().Names()),
+                         [](const auto& info) { return info.param; });
+
+}  // namespace
+}  // namespace visim

@@ -1,0 +1,203 @@
+// "euroc": an EuRoC/ASL-style dataset folder.
+//   mav0/imu0/data.csv                       #timestamp [ns], w_RS_S_{x,y,z}, a_RS_S_{x,y,z}
+//   mav0/imu0/sensor.yaml
+//   mav0/state_groundtruth_estimate0/data.csv  p, q (w x y z), v, b_w, b_a at every IMU sample
+//   mav0/cam<i>/features.csv                 one row per observation (see README, "Outputs")
+//   mav0/cam<i>/sensor.yaml
+//   mav0/pointcloud0/data.csv                the feature map: id, x, y, z
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "plugins/registry.h"
+#include "plugins/status_macros.h"
+#include "sensors/camera_rig.h"
+#include "sensors/imu.h"
+#include "sim/camera_frame.h"
+#include "sim/atomic_file.h"
+#include "sim/output_sink.h"
+#include "sim/outputs/sensor_yaml.h"
+#include "sim/text_writer.h"
+
+namespace visim {
+namespace {
+
+struct EurocParams {
+  bool imu = true;
+  bool groundtruth = true;
+  bool features = true;
+  bool map = true;
+  template <typename V>
+  void Fields(V& v) {
+    v("imu", imu, Field().Doc("write mav0/imu0"));
+    v("groundtruth", groundtruth, Field().Doc("write mav0/state_groundtruth_estimate0"));
+    v("features", features, Field().Doc("write mav0/cam<i>/features.csv"));
+    v("map", map, Field().Doc("write mav0/pointcloud0/data.csv"));
+  }
+};
+
+class EurocOutput : public OutputSink {
+ public:
+  using Params = EurocParams;
+  static absl::StatusOr<std::unique_ptr<EurocOutput>> Create(const Params& params) {
+    return std::make_unique<EurocOutput>(params);
+  }
+  explicit EurocOutput(const Params& params) : params_(params) {}
+
+  absl::Status Open(const OutputContext& context) override {
+    context_ = context;
+    const std::string mav0 = context.dir + "/mav0";
+    if (context.imu != nullptr && params_.imu) {
+      VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(mav0 + "/imu0"));
+      VISIM_RETURN_IF_ERROR(imu_.Open(mav0 + "/imu0/data.csv"));
+      imu_.Append(
+          "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
+          "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]");
+      imu_.EndLine();
+      VISIM_RETURN_IF_ERROR(
+          WriteFileAtomically(mav0 + "/imu0/sensor.yaml", ImuSensorYaml(*context.imu)));
+    }
+    if (context.imu != nullptr && params_.groundtruth) {
+      VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(mav0 + "/state_groundtruth_estimate0"));
+      VISIM_RETURN_IF_ERROR(groundtruth_.Open(mav0 + "/state_groundtruth_estimate0/data.csv"));
+      groundtruth_.Append(
+          "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],"
+          "q_RS_z [],v_RS_R_x [m s^-1],v_RS_R_y [m s^-1],v_RS_R_z [m s^-1],"
+          "b_w_RS_S_x [rad s^-1],b_w_RS_S_y [rad s^-1],b_w_RS_S_z [rad s^-1],"
+          "b_a_RS_S_x [m s^-2],b_a_RS_S_y [m s^-2],b_a_RS_S_z [m s^-2]");
+      groundtruth_.EndLine();
+    }
+    return OpenCameras(mav0);
+  }
+
+  void OnImu(const ImuSample& s) override {
+    if (imu_.is_open()) {
+      imu_.AppendInt(s.t);
+      for (int i = 0; i < 3; ++i) {
+        imu_.Comma();
+        imu_.AppendDouble(s.wm[i]);
+      }
+      for (int i = 0; i < 3; ++i) {
+        imu_.Comma();
+        imu_.AppendDouble(s.am[i]);
+      }
+      imu_.EndLine();
+      ++imu_rows_;
+    }
+    if (groundtruth_.is_open()) {
+      Kinematics k;
+      context_.trajectory->Evaluate(s.t, Derivatives::kVelocity, &k);
+      Eigen::Quaterniond q(k.R_GI);
+      q.normalize();
+      if (q.w() < 0) q.coeffs() = -q.coeffs();  // one sign, so files diff cleanly
+      groundtruth_.AppendInt(s.t);
+      const double values[16] = {k.p_GI.x(),      k.p_GI.y(),      k.p_GI.z(),      q.w(),
+                                 q.x(),           q.y(),           q.z(),           k.v_G.x(),
+                                 k.v_G.y(),       k.v_G.z(),       s.bias_gyro.x(), s.bias_gyro.y(),
+                                 s.bias_gyro.z(), s.bias_accel.x(), s.bias_accel.y(), s.bias_accel.z()};
+      for (double v : values) {
+        groundtruth_.Comma();
+        groundtruth_.AppendDouble(v);
+      }
+      groundtruth_.EndLine();
+      ++groundtruth_rows_;
+    }
+  }
+
+  void OnFrame(const CameraFrame& frame) override { WriteFrame(frame); }
+
+  absl::Status Close(nlohmann::json* summary) override {
+    VISIM_RETURN_IF_ERROR(imu_.Close());
+    VISIM_RETURN_IF_ERROR(groundtruth_.Close());
+    VISIM_RETURN_IF_ERROR(CloseCameras());
+    nlohmann::json& me = (*summary)["euroc"];
+    me["imu_rows"] = imu_rows_;
+    me["groundtruth_rows"] = groundtruth_rows_;
+    me["feature_rows"] = feature_rows_;
+    me["map_rows"] = map_rows_;
+    return absl::OkStatus();
+  }
+
+ private:
+  absl::Status OpenCameras(const std::string& mav0);
+  void WriteFrame(const CameraFrame& frame);
+  absl::Status CloseCameras();
+
+  Params params_;
+  OutputContext context_;
+  TextWriter imu_;
+  TextWriter groundtruth_;
+  std::vector<std::unique_ptr<TextWriter>> features_;
+  int64_t imu_rows_ = 0, groundtruth_rows_ = 0, feature_rows_ = 0, map_rows_ = 0;
+};
+
+absl::Status EurocOutput::OpenCameras(const std::string& mav0) {
+  if (context_.cameras == nullptr) return absl::OkStatus();
+  const std::vector<CameraParams>& cameras = context_.cameras->cameras;
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    const std::string dir = absl::StrCat(mav0, "/cam", i);
+    VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(dir));
+    VISIM_RETURN_IF_ERROR(WriteFileAtomically(
+        dir + "/sensor.yaml",
+        CameraSensorYaml(context_.calibration_true["cameras"][i])));
+    auto writer = std::make_unique<TextWriter>();
+    if (params_.features) {
+      VISIM_RETURN_IF_ERROR(writer->Open(dir + "/features.csv"));
+      writer->Append(
+          "#timestamp [ns],feature_id,u [px],v [px],u_true [px],v_true [px],p_x [m],p_y [m],"
+          "p_z [m]");
+      writer->EndLine();
+    }
+    features_.push_back(std::move(writer));
+  }
+  if (params_.map && context_.map != nullptr) {
+    VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(mav0 + "/pointcloud0"));
+    TextWriter map;
+    VISIM_RETURN_IF_ERROR(map.Open(mav0 + "/pointcloud0/data.csv"));
+    map.Append("#id,p_x [m],p_y [m],p_z [m]");
+    map.EndLine();
+    for (size_t i = 0; i < context_.map->size(); ++i) {
+      map.AppendInt(static_cast<int64_t>(context_.map->id(i)));
+      const Eigen::Vector3d& p = context_.map->position(i);
+      for (int k = 0; k < 3; ++k) {
+        map.Comma();
+        map.AppendDouble(p[k]);
+      }
+      map.EndLine();
+      ++map_rows_;
+    }
+    VISIM_RETURN_IF_ERROR(map.Close());
+  }
+  return absl::OkStatus();
+}
+
+void EurocOutput::WriteFrame(const CameraFrame& frame) {
+  TextWriter& out = *features_[frame.camera_id];
+  if (!out.is_open()) return;
+  for (const CameraObservation& o : *frame.observations) {
+    out.AppendInt(frame.t_cam);
+    out.Comma();
+    out.AppendInt(static_cast<int64_t>(o.feature_id));
+    const double values[7] = {o.uv_noisy.x(), o.uv_noisy.y(), o.uv_true.x(), o.uv_true.y(),
+                              o.p_G.x(),      o.p_G.y(),      o.p_G.z()};
+    for (double v : values) {
+      out.Comma();
+      out.AppendDouble(v);
+    }
+    out.EndLine();
+  }
+  feature_rows_ += static_cast<int64_t>(frame.observations->size());
+}
+
+absl::Status EurocOutput::CloseCameras() {
+  for (auto& writer : features_) VISIM_RETURN_IF_ERROR(writer->Close());
+  return absl::OkStatus();
+}
+
+}  // namespace
+}  // namespace visim
+
+VISIM_REGISTER_PLUGIN(visim::OutputSink, visim::EurocOutput, "euroc",
+                      "EuRoC/ASL folder: imu0, ground truth, per-camera features, map, sensor.yaml");

@@ -1,0 +1,99 @@
+// "tum_groundtruth": the true trajectory as a TUM file (`t x y z qx qy qz qw`, t in seconds) at
+// a chosen rate over the simulated span, written with round-trip-exact numbers.
+
+#include <memory>
+
+#include "absl/strings/str_cat.h"
+#include "plugins/registry.h"
+#include "plugins/status_macros.h"
+#include "sim/output_sink.h"
+#include "sim/sample_clock.h"
+#include "sim/text_writer.h"
+
+namespace visim {
+namespace {
+
+struct TumGroundTruthParams {
+  double rate_hz = 100.0;
+  std::string file = "groundtruth_tum.txt";
+  template <typename V>
+  void Fields(V& v) {
+    v("rate_hz", rate_hz, Field().Positive().Max(1e6).Doc("poses per second"));
+    v("file", file, Field().Doc("file name inside the output folder"));
+  }
+};
+
+// Seconds with exactly nine decimals, so the nanosecond stamp survives the text round trip.
+void AppendSeconds(TimeNs t, std::string* out) {
+  if (t < 0) {
+    out->push_back('-');
+    t = -t;
+  }
+  AppendInt(out, t / kNanosPerSecond);
+  char fraction[11];
+  int64_t ns = t % kNanosPerSecond;
+  fraction[0] = '.';
+  for (int i = 9; i >= 1; --i) {
+    fraction[i] = static_cast<char>('0' + ns % 10);
+    ns /= 10;
+  }
+  out->append(fraction, 10);
+}
+
+class TumGroundTruthOutput : public OutputSink {
+ public:
+  using Params = TumGroundTruthParams;
+  static absl::StatusOr<std::unique_ptr<TumGroundTruthOutput>> Create(const Params& params) {
+    if (params.file.empty() || params.file.find('/') != std::string::npos) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("tum_groundtruth.file: \"", params.file, "\" must be a plain file name"));
+    }
+    return std::make_unique<TumGroundTruthOutput>(params);
+  }
+  explicit TumGroundTruthOutput(const Params& params) : params_(params) {}
+
+  absl::Status Open(const OutputContext& context) override {
+    context_ = context;
+    return absl::OkStatus();
+  }
+
+  // Independent of the measurement events: sampled from the trajectory at the end.
+  absl::Status Close(nlohmann::json* summary) override {
+    TextWriter out;
+    VISIM_RETURN_IF_ERROR(out.Open(context_.dir + "/" + params_.file));
+    out.Append("# t x y z qx qy qz qw  (visim ground truth, pose of the IMU in G)");
+    out.EndLine();
+    const SampleClock clock(context_.simulated.begin, params_.rate_hz);
+    int64_t rows = 0;
+    Kinematics k;
+    for (int64_t i = 0;; ++i) {
+      const TimeNs t = clock.At(i);
+      if (t > context_.simulated.end || !context_.trajectory->Evaluate(t, Derivatives::kPose, &k)) {
+        break;
+      }
+      Eigen::Quaterniond q(k.R_GI);
+      q.normalize();
+      if (q.w() < 0) q.coeffs() = -q.coeffs();
+      AppendSeconds(t, &out.buffer());
+      for (double v : {k.p_GI.x(), k.p_GI.y(), k.p_GI.z(), q.x(), q.y(), q.z(), q.w()}) {
+        out.Append(" ");
+        out.AppendDouble(v);
+      }
+      out.EndLine();
+      ++rows;
+    }
+    VISIM_RETURN_IF_ERROR(out.Close());
+    (*summary)["tum_groundtruth"] = {{"file", params_.file}, {"rows", rows}};
+    return absl::OkStatus();
+  }
+
+ private:
+  Params params_;
+  OutputContext context_;
+};
+
+}  // namespace
+}  // namespace visim
+
+VISIM_REGISTER_PLUGIN(visim::OutputSink, visim::TumGroundTruthOutput, "tum_groundtruth",
+                      "TUM pose file (t x y z qx qy qz qw) of the true trajectory at a chosen rate");

@@ -1,0 +1,44 @@
+#ifndef VISIM_SIM_PERTURBATION_H_
+#define VISIM_SIM_PERTURBATION_H_
+
+#include "nlohmann/json.hpp"
+#include "noise/random_stream.h"
+#include "plugins/params.h"
+
+namespace visim {
+
+// OpenVINS's `sim_do_perturbation`: the calibration handed to an estimator is the true one plus
+// Gaussian errors of these standard deviations (OpenVINS's magnitudes by default). The
+// measurements always use the true calibration; both are written out.
+struct PerturbationParams {
+  bool enabled = false;
+  double time_offset_s = 0.01;
+  double focal_center_px = 1.0;       // fx, fy, cx, cy
+  double distortion = 0.005;          // every distortion coefficient
+  double extrinsic_rotation_rad = 0.001;
+  double extrinsic_translation_m = 0.01;
+  double imu_intrinsics = 0.004;      // the used triangle of Tw and Ta, and R_IMUtoGYRO/ACC angles
+  double gravity_sensitivity = 0.004; // every entry of Tg
+
+  template <typename V>
+  void Fields(V& v) {
+    v("enabled", enabled, Field().Doc("write a perturbed calibration next to the true one"));
+    v("time_offset_s", time_offset_s, Field().NonNegative());
+    v("focal_center_px", focal_center_px, Field().NonNegative());
+    v("distortion", distortion, Field().NonNegative());
+    v("extrinsic_rotation_rad", extrinsic_rotation_rad, Field().NonNegative());
+    v("extrinsic_translation_m", extrinsic_translation_m, Field().NonNegative());
+    v("imu_intrinsics", imu_intrinsics, Field().NonNegative());
+    v("gravity_sensitivity", gravity_sensitivity, Field().NonNegative());
+  }
+};
+
+// Perturbs a calibration JSON ({"imu": {"intrinsics": {...}}, "cameras": [{"model": {...},
+// "T_IC": 4x4, "time_offset_s": x}, ...]}) in place, drawing from `stream` in a fixed order:
+// per camera time offset, fx fy cx cy, distortion, rotation (3), translation (3); then the IMU.
+void PerturbCalibration(const PerturbationParams& params, RandomStream* stream,
+                        nlohmann::json* calibration);
+
+}  // namespace visim
+
+#endif  // VISIM_SIM_PERTURBATION_H_

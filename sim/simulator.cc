@@ -1,0 +1,262 @@
+#include "sim/simulator.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "absl/strings/str_cat.h"
+#include "noise/seed_set.h"
+#include "plugins/status_macros.h"
+#include "sim/start_rule.h"
+
+namespace visim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+constexpr size_t kImuChunk = 256;
+constexpr TimeNs kDefaultStartRuleStep = 100000000;  // 0.1 s, OpenVINS's camera period
+
+}  // namespace
+
+Simulator::Simulator(const SceneParams& scene) : scene_(scene) {}
+Simulator::~Simulator() = default;
+
+absl::StatusOr<std::unique_ptr<Simulator>> Simulator::Create(const SceneParams& scene) {
+  std::unique_ptr<Simulator> sim(new Simulator(scene));
+  VISIM_RETURN_IF_ERROR(sim->Build());
+  return sim;
+}
+
+absl::Status Simulator::Build() {
+  auto t0 = Clock::now();
+  VISIM_ASSIGN_OR_RETURN(trajectory_, scene_.trajectory.Create("trajectory"));
+  time_trajectory_s_ = SecondsSince(t0);
+  const TimeRange range = trajectory_->valid_range();
+
+  // OpenVINS steps the start rule at the camera period.
+  TimeNs start_step = kDefaultStartRuleStep;
+  if (scene_.cameras.has_value()) {
+    const auto& first = scene_.cameras->cameras.front();
+    start_step = SecondsToNanos(1.0 / first.rate_hz.value_or(scene_.camera_rate_hz));
+  }
+  if (scene_.start_rule_step_s.has_value()) start_step = SecondsToNanos(*scene_.start_rule_step_s);
+  VISIM_ASSIGN_OR_RETURN(start_time_,
+                         FindStartTime(*trajectory_, scene_.start_distance_m, start_step));
+  end_time_ = range.end;
+  if (scene_.duration_s.has_value()) {
+    end_time_ = std::min(end_time_, start_time_ + SecondsToNanos(*scene_.duration_s));
+  }
+  context_.trajectory = trajectory_.get();
+  context_.simulated = {start_time_, end_time_};
+
+  nlohmann::json calibration = nlohmann::json::object();
+  if (scene_.imu.has_value()) {
+    const ImuParams& params = *scene_.imu;
+    // OpenVINS's first sample is one IMU period after the start.
+    const TimeNs first = start_time_ + SecondsToNanos(1.0 / params.rate_hz);
+    VISIM_ASSIGN_OR_RETURN(imu_, Imu::Create(params, MakeStream(scene_.seeds, SeedKind::kMeasurements, "imu0"),
+                                             first));
+    imu_buffer_.resize(kImuChunk);
+    bias_history_.resize(kBiasHistory);
+    imu_done_ = false;
+    context_.imu = &*scene_.imu;
+    calibration["imu"] = WriteParams(params);
+  }
+  if (scene_.cameras.has_value()) {
+    VISIM_RETURN_IF_ERROR(BuildCameras());
+    nlohmann::json cameras = nlohmann::json::array();
+    for (int cam = 0; cam < rig_->num_cameras(); ++cam) {
+      nlohmann::json camera = WriteParams(scene_.cameras->cameras[cam]);
+      camera["name"] = rig_->camera(cam).name();
+      camera["rate_hz"] = rig_->camera(cam).rate_hz();  // the effective rate
+      cameras.push_back(std::move(camera));
+    }
+    calibration["cameras"] = cameras;
+    calibration["use_stereo"] = scene_.cameras->use_stereo;
+  }
+  context_.calibration_true = calibration;
+  context_.calibration_perturbed = calibration;
+  RandomStream perturb_stream = MakeStream(scene_.seeds, SeedKind::kPerturb, "calibration");
+  PerturbCalibration(scene_.perturbation, &perturb_stream, &context_.calibration_perturbed);
+  return absl::OkStatus();
+}
+
+absl::Status Simulator::BuildCameras() {
+  const CameraRigParams& params = *scene_.cameras;
+  VISIM_ASSIGN_OR_RETURN(rig_, CameraRig::Create(params, scene_.camera_rate_hz,
+                                                 scene_.seeds.Seed(SeedKind::kMeasurements)));
+  // The map is drawn from the state-init seed, as OpenVINS draws its map points.
+  const auto t0 = Clock::now();
+  PluginSpec<FeatureMapGenerator> generator_spec = scene_.feature_map.value_or(
+      PluginSpec<FeatureMapGenerator>(nlohmann::json{{"type", "random_rays"}}));
+  VISIM_ASSIGN_OR_RETURN(std::unique_ptr<FeatureMapGenerator> generator,
+                         generator_spec.Create("feature_map"));
+  MapGenerationContext map_context;
+  map_context.trajectory = trajectory_.get();
+  map_context.cameras = rig_->MapCameras();
+  map_context.seed = scene_.seeds.Seed(SeedKind::kStateInit);
+  VISIM_ASSIGN_OR_RETURN(FeatureMap map, generator->Generate(map_context));
+  map_ = std::make_unique<FeatureMap>(std::move(map));
+  time_map_s_ = SecondsSince(t0);
+  context_.cameras = &*scene_.cameras;
+  context_.map = map_.get();
+
+  for (int cam = 0; cam < rig_->num_cameras(); ++cam) {
+    frame_clocks_.emplace_back(start_time_, rig_->camera(cam).rate_hz());
+  }
+  next_frame_.assign(rig_->num_cameras(), 1);  // OpenVINS's first frame is one period in
+  cameras_done_.assign(rig_->num_cameras(), false);
+  observations_.reserve(static_cast<size_t>(params.num_pts));
+  return absl::OkStatus();
+}
+
+TimeNs Simulator::NextFrameTime(int cam) const {
+  if (cameras_done_[cam]) return std::numeric_limits<TimeNs>::max();
+  return frame_clocks_[cam].At(next_frame_[cam]);
+}
+
+bool Simulator::EmitFrame(int cam, Event* event) {
+  const TimeNs t_imu = NextFrameTime(cam);
+  ++next_frame_[cam];
+  const TimeNs t_cam = t_imu - rig_->camera(cam).time_offset_ns();
+  const auto t0 = Clock::now();
+  const bool ok = t_imu <= end_time_ &&
+                  rig_->Observe(cam, t_cam, *trajectory_, *map_, &observations_);
+  time_cameras_s_ += SecondsSince(t0);
+  if (!ok) {
+    cameras_done_[cam] = true;
+    return false;
+  }
+  frame_ = CameraFrame{cam, t_cam, t_imu, &observations_};
+  event->frame = &frame_;
+  ++frame_count_;
+  observation_count_ += static_cast<int64_t>(observations_.size());
+  if (static_cast<int>(observations_.size()) < scene_.cameras->num_pts) ++frames_below_num_pts_;
+  return true;
+}
+
+bool Simulator::RefillImu() {
+  const auto t0 = Clock::now();
+  auto n = imu_->Generate(*trajectory_, absl::MakeSpan(imu_buffer_));
+  time_imu_s_ += SecondsSince(t0);
+  VISIM_CHECK(n.ok()) << n.status().message();
+  size_t count = *n;
+  // The scene's duration may end the stream before the trajectory does.
+  while (count > 0 && imu_buffer_[count - 1].t > end_time_) --count;
+  imu_next_ = 0;
+  imu_buffer_count_ = count;
+  if (count == 0) {
+    imu_done_ = true;
+    return false;
+  }
+  for (size_t i = 0; i < count; ++i) {
+    const ImuSample& s = imu_buffer_[i];
+    bias_history_[bias_written_ % kBiasHistory] = {s.t, s.bias_gyro, s.bias_accel};
+    ++bias_written_;
+  }
+  return true;
+}
+
+bool Simulator::Next(Event* event) {
+  event->imu = nullptr;
+  event->frame = nullptr;
+  while (true) {
+    if (!imu_done_ && imu_next_ >= imu_buffer_count_) RefillImu();
+    const TimeNs imu_time =
+        imu_done_ ? std::numeric_limits<TimeNs>::max() : imu_buffer_[imu_next_].t;
+    int camera = -1;
+    TimeNs camera_time = std::numeric_limits<TimeNs>::max();
+    for (size_t cam = 0; cam < next_frame_.size(); ++cam) {
+      const TimeNs t = NextFrameTime(static_cast<int>(cam));
+      if (t < camera_time) {
+        camera_time = t;
+        camera = static_cast<int>(cam);
+      }
+    }
+    if (imu_done_ && camera < 0) return false;
+    // At equal times the IMU sample goes first (OpenVINS's rule).
+    if (!imu_done_ && imu_time <= camera_time) {
+      event->imu = &imu_buffer_[imu_next_++];
+      ++imu_count_;
+      return true;
+    }
+    if (EmitFrame(camera, event)) return true;
+    // That camera has run out; look again.
+  }
+}
+
+absl::StatusOr<TrueState> Simulator::TrueStateAt(TimeNs t) const {
+  Kinematics k;
+  if (t < start_time_ || t > end_time_ || !trajectory_->Evaluate(t, Derivatives::kVelocity, &k)) {
+    return absl::OutOfRangeError(absl::StrCat("TrueStateAt: t = ", t,
+                                              " ns is outside the simulated span [", start_time_,
+                                              ", ", end_time_, "] ns"));
+  }
+  TrueState state;
+  state.t = t;
+  state.q_GI = Eigen::Quaterniond(k.R_GI).normalized();
+  state.p_GI = k.p_GI;
+  state.v_G = k.v_G;
+  state.w_I = k.w_I;
+  if (bias_written_ == 0) return state;  // no IMU sample yet: biases start at zero
+  const size_t oldest = bias_written_ > kBiasHistory ? bias_written_ - kBiasHistory : 0;
+  const BiasRecord& newest = bias_history_[(bias_written_ - 1) % kBiasHistory];
+  if (t > newest.t) {
+    return absl::OutOfRangeError(absl::StrCat("TrueStateAt: t = ", t,
+                                              " ns is after the newest IMU sample (", newest.t,
+                                              " ns); call Next() further first"));
+  }
+  const BiasRecord& first = bias_history_[oldest % kBiasHistory];
+  if (t < first.t) {
+    if (oldest == 0) return state;  // before the first sample the biases are the initial ones
+    return absl::OutOfRangeError(absl::StrCat("TrueStateAt: t = ", t,
+                                              " ns is older than the kept bias history"));
+  }
+  // Binary search in the ring for the last record with time <= t.
+  size_t lo = oldest, hi = bias_written_ - 1;
+  while (lo < hi) {
+    const size_t mid = lo + (hi - lo + 1) / 2;
+    if (bias_history_[mid % kBiasHistory].t <= t) lo = mid; else hi = mid - 1;
+  }
+  const BiasRecord& a = bias_history_[lo % kBiasHistory];
+  if (lo + 1 >= bias_written_ || a.t == t) {
+    state.bias_gyro = a.gyro;
+    state.bias_accel = a.accel;
+    return state;
+  }
+  const BiasRecord& b = bias_history_[(lo + 1) % kBiasHistory];
+  const double lambda = static_cast<double>(t - a.t) / static_cast<double>(b.t - a.t);
+  state.bias_gyro = (1 - lambda) * a.gyro + lambda * b.gyro;
+  state.bias_accel = (1 - lambda) * a.accel + lambda * b.accel;
+  return state;
+}
+
+nlohmann::json Simulator::Summary() const {
+  nlohmann::json built = {{"trajectory", scene_.trajectory.type()},
+                          {"imu", imu_ != nullptr},
+                          {"cameras", rig_ != nullptr ? rig_->num_cameras() : 0},
+                          {"feature_map", map_ != nullptr}};
+  nlohmann::json counts = {{"imu_samples", imu_count_},
+                           {"camera_frames", frame_count_},
+                           {"observations", observation_count_},
+                           {"frames_below_num_pts", frames_below_num_pts_},
+                           {"map_points", map_ != nullptr ? map_->size() : 0}};
+  nlohmann::json times = {{"trajectory", time_trajectory_s_},
+                          {"imu", time_imu_s_},
+                          {"map", time_map_s_},
+                          {"cameras", time_cameras_s_}};
+  nlohmann::json out = {{"scene", scene_.name},
+                        {"built", built},
+                        {"counts", counts},
+                        {"time_s", times},
+                        {"start_ns", start_time_},
+                        {"end_ns", end_time_}};
+  if (imu_ != nullptr) out["imu_report"] = imu_->Report();
+  return out;
+}
+
+}  // namespace visim

@@ -1,0 +1,123 @@
+#ifndef VISIM_SIM_SIMULATOR_H_
+#define VISIM_SIM_SIMULATOR_H_
+
+// The in-process event stream: what an estimator linked against visim consumes.
+//
+//   auto sim = Simulator::Create(scene);
+//   Simulator::Event e;
+//   while ((*sim)->Next(&e)) { if (e.imu) ...; else ... e.frame ...; }
+//
+// Order: by the IMU-clock time at which a measurement is taken. At equal times the IMU sample
+// comes first, then camera frames in camera order (OpenVINS's rule). Memory is bounded: samples
+// are generated in small chunks and frames one at a time; only the feature map grows with the
+// trajectory.
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "Eigen/Core"
+#include "Eigen/Geometry"
+#include "absl/status/statusor.h"
+#include "nlohmann/json.hpp"
+#include "features/feature_map.h"
+#include "sensors/camera_rig.h"
+#include "sensors/imu.h"
+#include "sim/camera_frame.h"
+#include "sim/sample_clock.h"
+#include "sim/output_sink.h"
+#include "sim/scene.h"
+#include "trajectory/trajectory.h"
+
+namespace visim {
+
+// The true state at a time, as OpenVINS's Simulator::get_state gives it.
+struct TrueState {
+  TimeNs t = 0;
+  Eigen::Quaterniond q_GI = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d p_GI = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_G = Eigen::Vector3d::Zero();
+  Eigen::Vector3d w_I = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bias_gyro = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bias_accel = Eigen::Vector3d::Zero();
+};
+
+class Simulator {
+ public:
+  struct Event {
+    const ImuSample* imu = nullptr;     // set for an IMU sample
+    const CameraFrame* frame = nullptr; // set for a camera frame
+  };
+
+  // Builds every component the scene needs, and nothing else: no map and no camera code without
+  // cameras, no second derivatives without an IMU.
+  static absl::StatusOr<std::unique_ptr<Simulator>> Create(const SceneParams& scene);
+  ~Simulator();
+
+  // The next measurement; false when the trajectory is exhausted (or the scene's duration is
+  // reached). The pointers stay valid until the next call.
+  bool Next(Event* event);
+
+  // True pose, velocity, angular velocity and biases at `t`. Biases are interpolated linearly
+  // between IMU samples (zero before the first); `t` must lie between the start time and the
+  // newest generated sample, and at most `kBiasHistory` samples back.
+  absl::StatusOr<TrueState> TrueStateAt(TimeNs t) const;
+  static constexpr size_t kBiasHistory = 4096;
+
+  const Trajectory& trajectory() const { return *trajectory_; }
+  TimeNs start_time() const { return start_time_; }
+  TimeNs end_time() const { return end_time_; }
+  // Everything an output sink may read (dir left empty).
+  const OutputContext& output_context() const { return context_; }
+  // Counts, built components and time per stage so far.
+  nlohmann::json Summary() const;
+
+ private:
+  explicit Simulator(const SceneParams& scene);
+  absl::Status Build();
+  bool RefillImu();
+  absl::Status BuildCameras();
+  // IMU-clock time of camera `cam`'s next frame (INT64_MAX when it has none left).
+  TimeNs NextFrameTime(int cam) const;
+  bool EmitFrame(int cam, Event* event);
+
+  SceneParams scene_;
+  std::unique_ptr<Trajectory> trajectory_;
+  TimeNs start_time_ = 0;
+  TimeNs end_time_ = 0;
+  OutputContext context_;
+
+  // IMU: generated in chunks, served one by one.
+  std::unique_ptr<Imu> imu_;
+  std::vector<ImuSample> imu_buffer_;
+  size_t imu_next_ = 0;
+  size_t imu_buffer_count_ = 0;
+  size_t imu_count_ = 0;
+  bool imu_done_ = true;
+  struct BiasRecord {
+    TimeNs t;
+    Eigen::Vector3d gyro, accel;
+  };
+  std::vector<BiasRecord> bias_history_;  // ring buffer
+  size_t bias_written_ = 0;
+
+  // Cameras: each on its own IMU-clock grid from the start time, frames made one at a time.
+  std::unique_ptr<CameraRig> rig_;
+  std::unique_ptr<FeatureMap> map_;
+  std::vector<SampleClock> frame_clocks_;
+  std::vector<int64_t> next_frame_;     // index on frame_clocks_[cam]
+  std::vector<bool> cameras_done_;
+  std::vector<CameraObservation> observations_;
+  CameraFrame frame_;
+  int64_t frame_count_ = 0;
+  int64_t observation_count_ = 0;
+  int64_t frames_below_num_pts_ = 0;
+
+  // Time per stage [s].
+  double time_trajectory_s_ = 0, time_imu_s_ = 0, time_map_s_ = 0, time_cameras_s_ = 0;
+};
+
+}  // namespace visim
+
+#endif  // VISIM_SIM_SIMULATOR_H_

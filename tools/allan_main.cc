@@ -1,0 +1,288 @@
+// Overlapping Allan deviation of a simulated static IMU or of an IMU log, with the fitted noise
+// terms, a CSV of the curves and a log-log plot.
+//
+//   bazel run //tools:allan -- --rate_hz=200 --duration_s=7200 --seed=3
+//   bazel run //tools:allan -- --imu_config=scene.json --duration_s=3600
+//   bazel run //tools:allan -- --input_csv=mav0/imu0/data.csv
+//
+// Writes allan.csv (tau and the Allan deviation of the six channels), allan_fit.csv (the fitted
+// white-noise density N at tau = 1 s, random walk K at tau = 3 s and bias instability B of each
+// channel) and allan.png.
+
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "noise/allan.h"
+#include "noise/random_stream.h"
+#include "plugins/json_file.h"
+#include "plugins/params.h"
+#include "plugins/status_macros.h"
+#include "sensors/imu.h"
+#include "sensors/imu_csv.h"
+#include "sensors/imu_static_trajectory.h"
+#include "tools/cli.h"
+#include "tools/cpp/runfiles/runfiles.h"
+
+ABSL_FLAG(std::string, input_csv, "",
+          "IMU log in the EuRoC imu0/data.csv layout; if empty, a static IMU is simulated");
+ABSL_FLAG(std::string, imu_config, "",
+          "JSON file with the IMU params (an object, or a scene with an \"imu\" block); "
+          "overrides the noise flags below");
+ABSL_FLAG(double, rate_hz, 400.0, "simulated IMU rate [Hz]");
+ABSL_FLAG(double, duration_s, 3600.0, "simulated duration [s]");
+ABSL_FLAG(double, gyro_noise_density, 1.6968e-4, "gyro white noise [rad/s/sqrt(Hz)]");
+ABSL_FLAG(double, gyro_random_walk, 1.9393e-5, "gyro bias random walk [rad/s^2/sqrt(Hz)]");
+ABSL_FLAG(double, accel_noise_density, 2.0e-3, "accel white noise [m/s^2/sqrt(Hz)]");
+ABSL_FLAG(double, accel_random_walk, 3.0e-3, "accel bias random walk [m/s^3/sqrt(Hz)]");
+ABSL_FLAG(uint64_t, seed, 0, "measurement seed of the simulated IMU (stream \"imu0\")");
+ABSL_FLAG(int, points_per_decade, 10, "cluster times per decade");
+ABSL_FLAG(std::string, out_csv, "allan.csv", "Allan deviation curves (fits go to *_fit.csv)");
+ABSL_FLAG(std::string, plot, "allan.png", "log-log plot; empty for none");
+ABSL_FLAG(std::string, python, "", "python interpreter with matplotlib (default: python3)");
+
+namespace {
+
+using visim::cli::kExitBadInput;
+using visim::cli::kExitOk;
+
+constexpr char kTool[] = "allan";
+constexpr char kUsage[] =
+    "Overlapping Allan deviation of a simulated static IMU or of an IMU CSV log.\n"
+    "usage: bazel run //tools:allan -- [--input_csv=imu.csv | --imu_config=imu.json | "
+    "--rate_hz=.. --duration_s=.. --gyro_noise_density=.. ...] [--out_csv=allan.csv] "
+    "[--plot=allan.png]";
+constexpr const char* kChannels[6] = {"gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y", "accel_z"};
+
+struct Signal {
+  std::vector<std::vector<double>> channels;  // 6 x n
+  double dt = 0.0;
+  std::string source;
+};
+
+absl::StatusOr<Signal> FromCsv(const std::string& path) {
+  VISIM_ASSIGN_OR_RETURN(visim::ImuLog log, visim::ReadEurocImuCsv(path));
+  if (log.t.size() < 10) return absl::InvalidArgumentError(path + ": fewer than 10 samples");
+  std::vector<visim::TimeNs> steps(log.t.size() - 1);
+  for (size_t i = 1; i < log.t.size(); ++i) steps[i - 1] = log.t[i] - log.t[i - 1];
+  std::vector<visim::TimeNs> sorted = steps;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  Signal s;
+  s.dt = visim::NanosToSeconds(sorted[sorted.size() / 2]);
+  // The Allan deviation assumes uniform sampling; report gaps rather than hide them.
+  const int64_t gaps = std::count_if(steps.begin(), steps.end(), [&](visim::TimeNs d) {
+    return visim::NanosToSeconds(d) > 1.5 * s.dt;
+  });
+  if (gaps > 0) {
+    std::fprintf(stderr, "%s: warning: %lld gaps longer than 1.5 sample intervals in %s\n", kTool,
+                 static_cast<long long>(gaps), path.c_str());
+  }
+  s.channels.assign(6, std::vector<double>(log.t.size()));
+  for (size_t i = 0; i < log.t.size(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      s.channels[a][i] = log.w[i][a];
+      s.channels[3 + a][i] = log.a[i][a];
+    }
+  }
+  s.source = absl::StrCat(path, " (", log.t.size(), " samples, median dt ", s.dt, " s)");
+  return s;
+}
+
+absl::StatusOr<visim::ImuParams> SimulationParams() {
+  const std::string config_path = absl::GetFlag(FLAGS_imu_config);
+  if (!config_path.empty()) {
+    const std::string resolved = visim::cli::ResolveUserPath(config_path);
+    VISIM_ASSIGN_OR_RETURN(nlohmann::json j, visim::ReadJsonFile(resolved));
+    const bool scene = j.is_object() && j.contains("imu");
+    return visim::ReadParams<visim::ImuParams>(scene ? j["imu"] : j, scene ? "imu" : "",
+                                               resolved);
+  }
+  visim::ImuParams params;
+  params.rate_hz = absl::GetFlag(FLAGS_rate_hz);
+  params.gyro_noise = {visim::PluginSpec<visim::NoiseProcess>(
+      {{"type", "openvins"},
+       {"noise_density", absl::GetFlag(FLAGS_gyro_noise_density)},
+       {"random_walk", absl::GetFlag(FLAGS_gyro_random_walk)}})};
+  params.accel_noise = {visim::PluginSpec<visim::NoiseProcess>(
+      {{"type", "openvins"},
+       {"noise_density", absl::GetFlag(FLAGS_accel_noise_density)},
+       {"random_walk", absl::GetFlag(FLAGS_accel_random_walk)}})};
+  // Through the strict reader, so bad flag values get the same messages as a config file.
+  return visim::ReadParams<visim::ImuParams>(visim::WriteParams(params), "", "flags");
+}
+
+absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_s) {
+  VISIM_ASSIGN_OR_RETURN(auto imu,
+                         visim::Imu::Create(params, visim::RandomStream(absl::GetFlag(FLAGS_seed), "imu0"), 0));
+  const int64_t n = static_cast<int64_t>(std::floor(duration_s * params.rate_hz));
+  if (n < 10) return absl::InvalidArgumentError("--duration_s gives fewer than 10 samples");
+  visim::ImuStaticTrajectory still({0, imu->SampleTime(n - 1)});
+  Signal s;
+  s.dt = imu->dt();
+  s.channels.assign(6, std::vector<double>(n));
+  std::vector<visim::ImuSample> batch(4096);
+  int64_t done = 0;
+  while (done < n) {
+    const size_t want = static_cast<size_t>(std::min<int64_t>(batch.size(), n - done));
+    VISIM_ASSIGN_OR_RETURN(size_t written, imu->Generate(still, absl::MakeSpan(batch.data(), want)));
+    if (written != want) return absl::InternalError("static trajectory ended early");
+    for (size_t i = 0; i < want; ++i) {
+      for (int a = 0; a < 3; ++a) {
+        s.channels[a][done + i] = batch[i].wm[a];
+        s.channels[3 + a][done + i] = batch[i].am[a];
+      }
+    }
+    done += static_cast<int64_t>(want);
+  }
+  s.source = absl::StrCat("simulated static IMU, ", params.rate_hz, " Hz, ", duration_s, " s (",
+                          n, " samples), seed ", absl::GetFlag(FLAGS_seed));
+  return s;
+}
+
+int RunProgram(const std::vector<std::string>& argv) {
+  const pid_t pid = fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    std::vector<char*> c_argv;
+    for (const std::string& a : argv) c_argv.push_back(const_cast<char*>(a.c_str()));
+    c_argv.push_back(nullptr);
+    execvp(c_argv[0], c_argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+absl::Status Plot(const char* argv0, const std::string& curve_csv, const std::string& fit_csv,
+                  const std::string& png) {
+  std::string error;
+  std::unique_ptr<bazel::tools::cpp::runfiles::Runfiles> runfiles(
+      bazel::tools::cpp::runfiles::Runfiles::Create(argv0, &error));
+  if (runfiles == nullptr) return absl::InternalError(absl::StrCat("no runfiles: ", error));
+  const std::string script = runfiles->Rlocation("visim/tools/allan_plot.py");
+  struct stat info;
+  if (script.empty() || stat(script.c_str(), &info) != 0) {
+    return absl::InternalError("tools/allan_plot.py is missing from the runfiles");
+  }
+  std::string python = absl::GetFlag(FLAGS_python);
+  if (python.empty()) python = "python3";
+  const int code = RunProgram({python, script, curve_csv, fit_csv, png});
+  if (code != 0) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "the plot script failed (exit ", code, "); is matplotlib installed? (--python, or --plot=)"));
+  }
+  return absl::OkStatus();
+}
+
+std::string FitCsvPath(const std::string& curve_csv) {
+  const std::string suffix = ".csv";
+  if (curve_csv.size() > suffix.size() &&
+      curve_csv.compare(curve_csv.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    return curve_csv.substr(0, curve_csv.size() - suffix.size()) + "_fit.csv";
+  }
+  return curve_csv + "_fit.csv";
+}
+
+int Run(int argc, char** argv) {
+  std::vector<std::string> positional;
+  if (!visim::cli::ParseFlags(argc, argv, kUsage, &positional)) return kExitBadInput;
+  if (!positional.empty()) {
+    std::fprintf(stderr, "%s: unexpected argument %s\n\n%s\n", kTool, positional[0].c_str(), kUsage);
+    return kExitBadInput;
+  }
+  const int per_decade = absl::GetFlag(FLAGS_points_per_decade);
+  if (per_decade < 1 || per_decade > 100) {
+    return visim::cli::Fail(kTool, absl::InvalidArgumentError("--points_per_decade must be in [1, 100]"));
+  }
+  absl::StatusOr<Signal> signal;
+  if (!absl::GetFlag(FLAGS_input_csv).empty()) {
+    signal = FromCsv(visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_input_csv)));
+  } else {
+    const double duration = absl::GetFlag(FLAGS_duration_s);
+    if (!(duration > 0.0 && duration <= 1e7)) {
+      return visim::cli::Fail(kTool, absl::InvalidArgumentError("--duration_s must be in (0, 1e7]"));
+    }
+    auto params = SimulationParams();
+    if (!params.ok()) return visim::cli::Fail(kTool, params.status());
+    signal = Simulate(*params, duration);
+  }
+  if (!signal.ok()) return visim::cli::Fail(kTool, signal.status());
+
+  const int64_t n = static_cast<int64_t>(signal->channels[0].size());
+  const std::vector<int64_t> sizes = visim::LogSpacedClusterSizes(n, per_decade);
+  std::vector<std::vector<visim::AllanPoint>> curves(6);
+  std::vector<visim::AllanNoiseFit> fits(6);
+  for (int c = 0; c < 6; ++c) {
+    curves[c] = visim::OverlappingAllanDeviation(signal->channels[c], signal->dt, sizes);
+    fits[c] = visim::FitAllanNoise(curves[c]);
+  }
+
+  std::printf("Allan deviation of %s\n\n", signal->source.c_str());
+  std::printf("%12s", "tau [s]");
+  for (const char* name : kChannels) std::printf(" %13s", name);
+  std::printf("\n");
+  for (size_t i = 0; i < curves[0].size(); ++i) {
+    std::printf("%12.5g", curves[0][i].tau);
+    for (int c = 0; c < 6; ++c) std::printf(" %13.6g", curves[c][i].adev);
+    std::printf("\n");
+  }
+  std::printf("\n%-8s %16s %16s %16s %12s\n", "channel", "N (tau=1s)", "K (tau=3s)",
+              "B (flat min)", "tau_B [s]");
+  std::printf("%-8s %16s %16s %16s\n", "", "[u/sqrt(Hz)]", "[u/s/sqrt(Hz)]", "[u]");
+  for (int c = 0; c < 6; ++c) {
+    std::printf("%-8s %16.6g %16.6g %16.6g %12.5g\n", kChannels[c], fits[c].white_density,
+                fits[c].random_walk, fits[c].bias_instability, fits[c].bias_instability_tau);
+  }
+  std::printf("(u = rad/s for gyro, m/s^2 for accel)\n");
+
+  const std::string curve_csv = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_out_csv));
+  const std::string fit_csv = FitCsvPath(curve_csv);
+  {
+    std::ofstream out(curve_csv);
+    out << "tau_s,m";
+    for (const char* name : kChannels) out << "," << name;
+    out << "\n";
+    for (size_t i = 0; i < curves[0].size(); ++i) {
+      out << absl::StrFormat("%.17g,%d", curves[0][i].tau, curves[0][i].m);
+      for (int c = 0; c < 6; ++c) out << absl::StrFormat(",%.17g", curves[c][i].adev);
+      out << "\n";
+    }
+    std::ofstream fit(fit_csv);
+    fit << "channel,white_density,random_walk,bias_instability,bias_instability_tau_s\n";
+    for (int c = 0; c < 6; ++c) {
+      fit << absl::StrFormat("%s,%.17g,%.17g,%.17g,%.17g\n", kChannels[c], fits[c].white_density,
+                             fits[c].random_walk, fits[c].bias_instability,
+                             fits[c].bias_instability_tau);
+    }
+    if (!out || !fit) {
+      return visim::cli::Fail(kTool, absl::PermissionDeniedError("cannot write " + curve_csv));
+    }
+  }
+  std::printf("\nwrote %s and %s\n", curve_csv.c_str(), fit_csv.c_str());
+  const std::string png = absl::GetFlag(FLAGS_plot);
+  if (!png.empty()) {
+    const std::string png_path = visim::cli::ResolveUserPath(png);
+    const absl::Status plotted = Plot(argv[0], curve_csv, fit_csv, png_path);
+    if (!plotted.ok()) return visim::cli::Fail(kTool, plotted);
+    std::printf("wrote %s\n", png_path.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return Run(argc, argv); }

@@ -1,0 +1,204 @@
+// `monte_carlo`: N runs of one scene (or of every setting of a sweep), locally on several threads
+// or as a Slurm job array, each run into its own dataset folder, plus batch summaries.
+// See batch/plan.h for the seeds of run k and batch/monte_carlo.h for the output layout.
+
+#include <unistd.h>
+
+#include <climits>
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/strings/str_cat.h"
+#include "batch/monte_carlo.h"
+#include "batch/plan.h"
+#include "batch/slurm.h"
+#include "batch/sweep.h"
+#include "plugins/json_file.h"
+#include "plugins/status_macros.h"
+#include "sim/atomic_file.h"
+#include "sim/default_scene.h"
+#include "sim/plugin_library.h"
+#include "tools/cli.h"
+
+ABSL_FLAG(std::string, config, "", "scene JSON file; empty runs the embedded default scene");
+ABSL_FLAG(int64_t, runs, 10, "runs per batch; run k uses seeds.run_index = k");
+ABSL_FLAG(std::string, out, "", "output folder (required); an existing batch there is resumed");
+ABSL_FLAG(int32_t, jobs, 0, "runs at a time on this machine; 0: one per core");
+ABSL_FLAG(std::string, sweep, "",
+          "JSON list of merge patches of the scene; each setting becomes one batch");
+ABSL_FLAG(std::vector<std::string>, plugin, {}, "shared libraries of extra plugins to load first");
+ABSL_FLAG(bool, slurm, false, "run as a Slurm job array instead of on this machine");
+ABSL_FLAG(int64_t, runs_per_task, 10, "--slurm: runs per array task");
+ABSL_FLAG(int32_t, max_parallel_tasks, 0, "--slurm: array tasks at a time (%K); 0: no limit");
+ABSL_FLAG(int32_t, slurm_cpus_per_task, 1, "--slurm: CPUs per task (the task's threads)");
+ABSL_FLAG(std::string, slurm_partition, "", "--slurm: partition; empty: the default one");
+ABSL_FLAG(std::string, slurm_time, "", "--slurm: time limit per task, e.g. 01:00:00");
+ABSL_FLAG(std::vector<std::string>, sbatch_args, {},
+          "--slurm: more #SBATCH directives, comma separated (e.g. --mem=2G)");
+ABSL_FLAG(std::string, sbatch, "sbatch", "--slurm: the sbatch command");
+ABSL_FLAG(bool, slurm_submit, true, "--slurm: submit the script (else only write it)");
+ABSL_FLAG(bool, slurm_wait, true,
+          "--slurm: wait for the array (sbatch --wait) and merge; else merge later with "
+          "--merge_only");
+ABSL_FLAG(bool, merge_only, false, "only build the batch summaries of the batch in --out");
+// Worker mode, used by the Slurm array tasks.
+ABSL_FLAG(std::string, plan, "", "worker mode: the batch_plan.json to run a block of");
+ABSL_FLAG(int64_t, task_index, -1, "worker mode: the array task index");
+
+namespace {
+
+constexpr char kTool[] = "monte_carlo";
+constexpr char kUsage[] =
+    "monte_carlo --out=DIR [--config=scene.json] [--runs=N] [--jobs=K] [--sweep=sweep.json]\n"
+    "            [--slurm [--runs_per_task=R] [--max_parallel_tasks=K] ...] [--merge_only]\n"
+    "Runs a scene N times (run k with seeds.run_index = k) into DIR/run_0000 ..., and writes\n"
+    "DIR/batch_summary.json. Running it again resumes: complete runs are kept.\n"
+    "Exit codes: 0 ok, 2 bad usage / config / input, 1 runtime failure.";
+
+absl::StatusOr<nlohmann::json> LoadSceneJson(std::string* source, std::string* base_dir) {
+  const std::string config = absl::GetFlag(FLAGS_config);
+  if (config.empty()) {
+    *source = "embedded default scene";
+    base_dir->clear();
+    return visim::ParseJson(visim::DefaultSceneJson(), *source);
+  }
+  *source = visim::cli::ResolveUserPath(config);
+  const size_t slash = source->find_last_of('/');
+  *base_dir = slash == std::string::npos ? "." : source->substr(0, slash);
+  return visim::ReadJsonFile(*source);
+}
+
+std::string SelfPath() {
+  char buffer[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
+  if (n <= 0) return "";
+  return std::string(buffer, n);
+}
+
+int Worker(const std::string& out_root) {
+  const std::string plan_path = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_plan));
+  auto plan = visim::batch::ReadPlan(plan_path);
+  if (!plan.ok()) return visim::cli::Fail(kTool, plan.status());
+  const int64_t task = absl::GetFlag(FLAGS_task_index);
+  const int64_t per_task = absl::GetFlag(FLAGS_runs_per_task);
+  if (task < 0 || per_task < 1) {
+    return visim::cli::Fail(kTool,
+                            absl::InvalidArgumentError("worker mode needs --task_index >= 0 and "
+                                                       "--runs_per_task >= 1"));
+  }
+  visim::batch::ExecuteOptions options;
+  options.jobs = std::max(1, absl::GetFlag(FLAGS_jobs));
+  options.first_item = std::min(task * per_task, plan->TotalRuns());
+  options.end_item = std::min((task + 1) * per_task, plan->TotalRuns());
+  auto result = visim::batch::ExecuteRuns(*plan, out_root, options);
+  if (!result.ok()) return visim::cli::Fail(kTool, result.status());
+  std::fprintf(stderr, "%s: task %lld: %lld run(s) done, %lld already complete\n", kTool,
+               static_cast<long long>(task), static_cast<long long>(result->ran),
+               static_cast<long long>(result->skipped));
+  return visim::cli::kExitOk;
+}
+
+int Merge(const visim::batch::BatchPlan& plan, const std::string& out_root) {
+  const absl::Status merged = visim::batch::MergeSummaries(plan, out_root);
+  if (!merged.ok()) return visim::cli::Fail(kTool, merged);
+  std::fprintf(stderr, "%s: %lld run(s) in %zu batch(es) -> %s\n", kTool,
+               static_cast<long long>(plan.TotalRuns()), plan.batches.size(), out_root.c_str());
+  return visim::cli::kExitOk;
+}
+
+int RunOnSlurm(const visim::batch::BatchPlan& plan, const std::string& out_root) {
+  visim::batch::SlurmJobOptions options;
+  options.worker_binary = SelfPath();
+  for (const std::string& library : absl::GetFlag(FLAGS_plugin)) {
+    options.worker_args.push_back("--plugin=" + visim::cli::ResolveUserPath(library));
+  }
+  options.runs_per_task = absl::GetFlag(FLAGS_runs_per_task);
+  options.max_parallel_tasks = absl::GetFlag(FLAGS_max_parallel_tasks);
+  options.cpus_per_task = absl::GetFlag(FLAGS_slurm_cpus_per_task);
+  options.partition = absl::GetFlag(FLAGS_slurm_partition);
+  options.time_limit = absl::GetFlag(FLAGS_slurm_time);
+  options.extra_sbatch = absl::GetFlag(FLAGS_sbatch_args);
+  auto script = visim::batch::SbatchScript(options, out_root, plan.TotalRuns());
+  if (!script.ok()) return visim::cli::Fail(kTool, script.status());
+  const std::string slurm_dir = out_root + "/slurm";
+  absl::Status status = visim::EnsureWritableDirectory(slurm_dir);
+  if (status.ok()) status = visim::WriteFileAtomically(slurm_dir + "/job.sbatch", *script);
+  if (!status.ok()) return visim::cli::Fail(kTool, status);
+  if (!absl::GetFlag(FLAGS_slurm_submit)) {
+    std::fprintf(stderr, "%s: wrote %s/job.sbatch (not submitted)\n", kTool, slurm_dir.c_str());
+    return visim::cli::kExitOk;
+  }
+  const bool wait = absl::GetFlag(FLAGS_slurm_wait);
+  status =
+      visim::batch::SubmitJobArray(absl::GetFlag(FLAGS_sbatch), slurm_dir + "/job.sbatch", wait);
+  if (!status.ok()) return visim::cli::Fail(kTool, status);
+  if (!wait) {
+    std::fprintf(stderr, "%s: submitted; when it is done run again with --merge_only --out=%s\n",
+                 kTool, out_root.c_str());
+    return visim::cli::kExitOk;
+  }
+  return Merge(plan, out_root);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> positional;
+  if (!visim::cli::ParseFlags(argc, argv, kUsage, &positional)) return visim::cli::kExitBadInput;
+  if (!positional.empty()) {
+    std::fprintf(stderr, "%s: unexpected argument \"%s\"\n\n%s\n", kTool, positional[0].c_str(),
+                 kUsage);
+    return visim::cli::kExitBadInput;
+  }
+  for (const std::string& library : absl::GetFlag(FLAGS_plugin)) {
+    const absl::Status loaded = visim::LoadPluginLibrary(visim::cli::ResolveUserPath(library));
+    if (!loaded.ok()) return visim::cli::Fail(kTool, loaded);
+  }
+  if (absl::GetFlag(FLAGS_out).empty()) {
+    std::fprintf(stderr, "%s: --out is required\n\n%s\n", kTool, kUsage);
+    return visim::cli::kExitBadInput;
+  }
+  const std::string out_root = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_out));
+
+  if (!absl::GetFlag(FLAGS_plan).empty()) return Worker(out_root);
+  if (absl::GetFlag(FLAGS_merge_only)) {
+    auto plan = visim::batch::ReadPlan(out_root + "/batch_plan.json");
+    if (!plan.ok()) return visim::cli::Fail(kTool, plan.status());
+    return Merge(*plan, out_root);
+  }
+
+  std::string source, base_dir;
+  auto scene = LoadSceneJson(&source, &base_dir);
+  if (!scene.ok()) return visim::cli::Fail(kTool, scene.status());
+  std::vector<visim::batch::SweepSetting> sweep;
+  const bool has_sweep = !absl::GetFlag(FLAGS_sweep).empty();
+  if (has_sweep) {
+    auto read =
+        visim::batch::ReadSweepFile(visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_sweep)));
+    if (!read.ok()) return visim::cli::Fail(kTool, read.status());
+    sweep = *std::move(read);
+  }
+  auto plan = visim::batch::MakePlan(*scene, source, base_dir, has_sweep ? &sweep : nullptr,
+                                     absl::GetFlag(FLAGS_runs));
+  if (!plan.ok()) return visim::cli::Fail(kTool, plan.status());
+  const absl::Status written = visim::batch::WritePlan(*plan, out_root);
+  if (!written.ok()) return visim::cli::Fail(kTool, written);
+
+  if (absl::GetFlag(FLAGS_slurm)) return RunOnSlurm(*plan, out_root);
+
+  visim::batch::ExecuteOptions options;
+  const int jobs = absl::GetFlag(FLAGS_jobs);
+  options.jobs = jobs > 0 ? jobs : std::max(1u, std::thread::hardware_concurrency());
+  options.progress = true;
+  auto result = visim::batch::ExecuteRuns(*plan, out_root, options);
+  if (!result.ok()) return visim::cli::Fail(kTool, result.status());
+  if (result->skipped > 0 || result->cleaned_leftovers > 0) {
+    std::fprintf(stderr, "%s: resumed: %lld run(s) were complete, %lld interrupted run(s) redone\n",
+                 kTool, static_cast<long long>(result->skipped),
+                 static_cast<long long>(result->cleaned_leftovers));
+  }
+  return Merge(*plan, out_root);
+}

@@ -1,0 +1,129 @@
+#ifndef VISIM_TRAJECTORY_BSPLINE_SE3_H_
+#define VISIM_TRAJECTORY_BSPLINE_SE3_H_
+
+// The coupled cumulative cubic B-spline on SE(3) (the one OpenVINS simulates with):
+//   T_GI(u) = T_{i-1} exp(b0(u) W_i) exp(b1(u) W_{i+1}) exp(b2(u) W_{i+2}),
+//   W_j = log(T_{j-1}^-1 T_j),  u = (t - t_i) / dt in [0, 1),
+// with b0 = (5 + 3u - 3u^2 + u^3) / 6, b1 = (1 + 3u + 3u^2 - 2u^3) / 6, b2 = u^3 / 6.
+// Control point j sits at knot t_0 + j dt. The logs are precomputed per knot, the segment is found
+// by integer arithmetic in O(1), and the derivatives come from the O(k) body-twist recursion
+// (Sommer et al. 2020), so no log is taken at evaluation time.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/types/span.h"
+#include "plugins/params.h"
+#include "trajectory/fit_residual.h"
+#include "trajectory/lie.h"
+#include "trajectory/pose_file.h"
+#include "trajectory/trajectory.h"
+#include "trajectory/uniform_knots.h"
+
+namespace visim {
+
+// How the control points are found from recorded poses.
+enum class SplineFit {
+  // OpenVINS: each control point is the SE(3) interpolation of the bracketing input poses at its
+  // knot time (the spline smooths, it does not pass through the poses).
+  kInterpolate,
+  // Control points chosen so the spline passes as close as possible to the input poses
+  // (weighted position and rotation residuals, Gauss-Newton on a banded system).
+  kLeastSquares,
+};
+
+struct SplineFitOptions {
+  SplineFit fit = SplineFit::kInterpolate;
+  std::optional<double> knot_spacing_s;  // default: mean input spacing floored at 0.05 s
+  double position_sigma_m = 0.001;       // least squares: residual weights 1 / sigma
+  double rotation_sigma_rad = 0.001;
+  int max_iterations = 8;
+};
+
+struct BsplineSe3Params {
+  std::string file;
+  std::string format = "tum";
+  std::optional<double> knot_spacing_s;
+  std::string fit = "interpolate";
+  double fit_position_sigma_m = 0.001;
+  double fit_rotation_sigma_rad = 0.001;
+  int fit_max_iterations = 8;
+
+  template <typename V>
+  void Fields(V& v) {
+    v("file", file, Field().Required().Doc("pose file (relative paths resolved by the caller)"));
+    v("format", format,
+      Field().OneOf({"tum", "euroc"}).Doc("tum: t x y z qx qy qz qw; euroc: CSV"));
+    v("knot_spacing_s", knot_spacing_s,
+      Field().Positive().Doc("control point spacing [s]; default mean input spacing, >= 0.05"));
+    v("fit", fit, Field().OneOf({"interpolate", "least_squares"}).Doc("interpolate: as OpenVINS"));
+    v("fit_position_sigma_m", fit_position_sigma_m, Field().Positive());
+    v("fit_rotation_sigma_rad", fit_rotation_sigma_rad, Field().Positive());
+    v("fit_max_iterations", fit_max_iterations, Field().Range(1, 100));
+  }
+};
+
+class BsplineSe3Trajectory : public Trajectory {
+ public:
+  using Params = BsplineSe3Params;
+
+  // Reads the pose file and builds the spline.
+  static absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> Create(const Params& params);
+  // From poses in memory (tests, tools).
+  static absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> FromPoses(
+      std::vector<StampedPose> poses, const SplineFitOptions& options = {});
+  // From control points directly: control point j at knot j of `knots`. InvalidArgument for fewer
+  // than 4 points or a rotation of more than 0.9 pi between neighbours.
+  static absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> FromControlPoints(
+      const UniformKnots& knots, std::vector<SE3d> control_points);
+
+  // [t_0 + 2 dt, t_0 + (M - 2) dt] rounded inwards to whole ns, as OpenVINS.
+  TimeRange valid_range() const override { return range_; }
+  bool Evaluate(TimeNs t, Derivatives order, Kinematics* out) const override {
+    return EvaluateAt(t, 0.0, order, out);
+  }
+  bool EvaluateSorted(absl::Span<const TimeNs> times, Derivatives order,
+                      Kinematics* out) const override;
+  // Evaluation at t + fraction_ns (fraction in [0, 1)): for comparisons with data sampled off the
+  // nanosecond grid.
+  bool EvaluateAt(TimeNs t, double fraction_ns, Derivatives order, Kinematics* out) const;
+
+  std::vector<StampedPose> ControlPoses() const override;
+  absl::Span<const StampedPose> SourcePoses() const override { return source_poses_; }
+
+  const UniformKnots& knots() const { return knots_; }
+  const std::vector<SE3d>& control_points() const { return control_; }
+  // Residual against the source poses (least-squares fits only; see feasibility.h otherwise).
+  const std::optional<SplineFitReport>& fit_report() const { return fit_report_; }
+
+ private:
+  // The log of T_{j-1}^-1 T_j and the parts of its exp that do not depend on the scale.
+  struct Increment {
+    Eigen::Vector3d w, v;   // twist
+    Eigen::Vector3d w_x_v;  // w x v
+    Eigen::Vector3d w_x_w_x_v;
+    double theta = 0.0;  // |w|
+  };
+
+  BsplineSe3Trajectory() = default;
+  void Precompute();
+  SE3d ScaledExp(const Increment& inc, double beta) const;
+
+  UniformKnots knots_;
+  std::vector<SE3d> control_;
+  std::vector<Increment> increments_;  // increments_[j] between control j-1 and j (j >= 1)
+  TimeRange range_;
+  double inv_dt_s_ = 0.0;
+  std::vector<StampedPose> source_poses_;
+  std::optional<SplineFitReport> fit_report_;
+
+  friend absl::Status FitSplineLeastSquares(const SplineFitOptions& options,
+                                            BsplineSe3Trajectory* spline);
+};
+
+}  // namespace visim
+
+#endif  // VISIM_TRAJECTORY_BSPLINE_SE3_H_

@@ -1,0 +1,205 @@
+#include "trajectory/bspline_split.h"
+
+#include <cmath>
+#include <utility>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "plugins/registry.h"
+#include "plugins/status_macros.h"
+#include "trajectory/control_points.h"
+#include "trajectory/spline_basis.h"
+
+namespace visim {
+namespace {
+
+constexpr double kMaxControlPointRotation = 0.9 * M_PI;
+
+// ceil / floor of origin + (m * num) / (2 den) for the half-spacing knot grid.
+TimeNs HalfSpacingCeil(const UniformKnots& k, int64_t m) {
+  const __int128 n = static_cast<__int128>(m) * k.numerator();
+  const __int128 d = 2 * static_cast<__int128>(k.denominator());
+  __int128 q = n / d;
+  if (n % d != 0 && n > 0) ++q;
+  return k.origin() + static_cast<TimeNs>(q);
+}
+TimeNs HalfSpacingFloor(const UniformKnots& k, int64_t m) {
+  const __int128 n = static_cast<__int128>(m) * k.numerator();
+  const __int128 d = 2 * static_cast<__int128>(k.denominator());
+  __int128 q = n / d;
+  if (n % d != 0 && n < 0) --q;
+  return k.origin() + static_cast<TimeNs>(q);
+}
+
+template <int K>
+class SplitSpline final : public BsplineSplitTrajectory {
+ public:
+  using Basis = SplineBasis<K>;
+
+  SplitSpline(const UniformKnots& knots, std::vector<SE3d> control) {
+    knots_ = knots;
+    control_ = std::move(control);
+    const int64_t m = static_cast<int64_t>(control_.size());
+    rot_increments_.assign(control_.size(), Eigen::Vector3d::Zero());
+    for (int64_t j = 1; j < m; ++j) {
+      rot_increments_[j] = LogSO3(control_[j - 1].R.transpose() * control_[j].R);
+    }
+    // Segment s covers x = (t - origin) / dt + K/2 in [s, s+1); valid s from K-1 to M-1.
+    range_.begin = HalfSpacingCeil(knots_, 2 * (K - 1) - K);
+    range_.end = HalfSpacingFloor(knots_, 2 * m - K);
+    inv_dt_s_ = 1.0 / knots_.spacing_s();
+  }
+
+  int order() const override { return K; }
+
+  bool Evaluate(TimeNs t, Derivatives order, Kinematics* out) const override {
+    return EvaluateInline(t, 0.0, order, out);
+  }
+  bool EvaluateAt(TimeNs t, double fraction_ns, Derivatives order, Kinematics* out) const override {
+    return EvaluateInline(t, fraction_ns, order, out);
+  }
+  bool EvaluateSorted(absl::Span<const TimeNs> times, Derivatives order,
+                      Kinematics* out) const override {
+    for (size_t i = 0; i < times.size(); ++i) {
+      if (!EvaluateInline(times[i], 0.0, order, &out[i])) return false;
+    }
+    return true;
+  }
+
+ private:
+  bool EvaluateInline(TimeNs t, double fraction_ns, Derivatives order, Kinematics* out) const {
+    int64_t s;
+    double u;
+    knots_.Locate(t, fraction_ns, K, &s, &u);
+    const int64_t m = static_cast<int64_t>(control_.size());
+    if (s < K - 1 || s > m) return false;
+    if (s == m) {
+      if (u > 0.0) return false;
+      s = m - 1;  // exactly at the end of the last segment
+      u = 1.0;
+    }
+    const int64_t a = s - K + 1;
+    typename Basis::Vector b, db, ddb, c, dc, ddc;
+    const bool need_velocity = order != Derivatives::kPose;
+    const bool need_acceleration = order == Derivatives::kAcceleration;
+    Basis::Evaluate(Basis::Blending(), u, &b, need_velocity ? &db : nullptr,
+                    need_acceleration ? &ddb : nullptr);
+    Basis::Evaluate(Basis::Cumulative(), u, &c, need_velocity ? &dc : nullptr,
+                    need_acceleration ? &ddc : nullptr);
+
+    Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = p, acc = p;
+    for (int j = 0; j < K; ++j) p += b[j] * control_[a + j].p;
+    Eigen::Matrix3d R = control_[a].R;
+    Eigen::Vector3d w = Eigen::Vector3d::Zero(), alpha = w;
+    for (int j = 1; j < K; ++j) {
+      const Eigen::Vector3d& d = rot_increments_[a + j];
+      const Eigen::Matrix3d A = ExpSO3(c[j] * d);
+      R = R * A;
+      if (need_velocity) {
+        // w_j = A^T w_{j-1} + c_j' d;  alpha_j = A^T alpha_{j-1} + c_j'' d + w_j x (c_j' d).
+        const Eigen::Vector3d rate = (dc[j] * inv_dt_s_) * d;
+        w = A.transpose() * w + rate;
+        if (need_acceleration) {
+          alpha = A.transpose() * alpha + (ddc[j] * inv_dt_s_ * inv_dt_s_) * d + w.cross(rate);
+        }
+      }
+    }
+    out->R_GI = R;
+    out->p_GI = p;
+    if (!need_velocity) return true;
+    for (int j = 0; j < K; ++j) v += db[j] * control_[a + j].p;
+    out->w_I = w;
+    out->v_G = inv_dt_s_ * v;
+    if (!need_acceleration) return true;
+    for (int j = 0; j < K; ++j) acc += ddb[j] * control_[a + j].p;
+    out->alpha_I = alpha;
+    out->a_G = (inv_dt_s_ * inv_dt_s_) * acc;
+    return true;
+  }
+
+  std::vector<Eigen::Vector3d> rot_increments_;  // [j]: log(R_{j-1}^T R_j)
+  double inv_dt_s_ = 0.0;
+};
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<BsplineSplitTrajectory>> BsplineSplitTrajectory::Create(
+    const Params& params) {
+  const size_t min_poses = static_cast<size_t>(params.order);
+  absl::StatusOr<std::vector<StampedPose>> poses = params.format == "euroc"
+                                                       ? ReadEurocPoseFile(params.file, min_poses)
+                                                       : ReadTumPoseFile(params.file, min_poses);
+  if (!poses.ok()) return poses.status();
+  auto spline = FromPoses(*std::move(poses), params.order, params.knot_spacing_s);
+  if (!spline.ok()) {
+    return absl::Status(spline.status().code(),
+                        absl::StrCat(params.file, ": ", spline.status().message()));
+  }
+  return spline;
+}
+
+absl::StatusOr<std::unique_ptr<BsplineSplitTrajectory>> BsplineSplitTrajectory::FromPoses(
+    std::vector<StampedPose> poses, int order, std::optional<double> knot_spacing_s) {
+  VISIM_ASSIGN_OR_RETURN(const UniformKnots knots, MeanSpacingKnots(poses, knot_spacing_s));
+  std::vector<SE3d> control =
+      SampleControlPoints(poses, knots, PoseInterpolation::kSplit, /*include_last_pose=*/true);
+  if (control.size() < static_cast<size_t>(order)) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "too few poses for an order-%d spline: %d poses over %.6f s give %d control points at a "
+        "spacing of %.6f s; %d are needed",
+        order, poses.size(), NanosToSeconds(poses.back().t - poses.front().t), control.size(),
+        knots.spacing_s(), order));
+  }
+  VISIM_ASSIGN_OR_RETURN(auto spline, FromControlPoints(order, knots, std::move(control)));
+  spline->source_poses_ = std::move(poses);
+  return spline;
+}
+
+absl::StatusOr<std::unique_ptr<BsplineSplitTrajectory>> BsplineSplitTrajectory::FromControlPoints(
+    int order, const UniformKnots& knots, std::vector<SE3d> control_points) {
+  if (order < 4 || order > 6) {
+    return absl::InvalidArgumentError(absl::StrCat("spline order must be 4, 5 or 6, got ", order));
+  }
+  if (control_points.size() < static_cast<size_t>(order)) {
+    return absl::InvalidArgumentError(absl::StrCat("an order-", order, " spline needs at least ",
+                                                   order, " control points, got ",
+                                                   control_points.size()));
+  }
+  for (size_t j = 1; j < control_points.size(); ++j) {
+    const double angle = RotationAngleBetween(control_points[j - 1].R, control_points[j].R);
+    if (!(angle <= kMaxControlPointRotation)) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "control points %d and %d (t = %.9f s and %.9f s after the start) differ by a rotation "
+          "of %.4f rad, more than 0.9 pi: the spline would turn the short way round; use a "
+          "smaller knot spacing",
+          j - 1, j, knots.KnotOffsetSeconds(j - 1), knots.KnotOffsetSeconds(j), angle));
+    }
+  }
+  switch (order) {
+    case 4:
+      return std::unique_ptr<BsplineSplitTrajectory>(
+          new SplitSpline<4>(knots, std::move(control_points)));
+    case 5:
+      return std::unique_ptr<BsplineSplitTrajectory>(
+          new SplitSpline<5>(knots, std::move(control_points)));
+    default:
+      return std::unique_ptr<BsplineSplitTrajectory>(
+          new SplitSpline<6>(knots, std::move(control_points)));
+  }
+}
+
+std::vector<StampedPose> BsplineSplitTrajectory::ControlPoses() const {
+  std::vector<StampedPose> poses(control_.size());
+  for (size_t j = 0; j < control_.size(); ++j) {
+    poses[j].t = knots_.KnotFloor(static_cast<int64_t>(j));
+    poses[j].q_GI = Eigen::Quaterniond(control_[j].R).normalized();
+    poses[j].p_GI = control_[j].p;
+  }
+  return poses;
+}
+
+}  // namespace visim
+
+VISIM_REGISTER_PLUGIN(visim::Trajectory, visim::BsplineSplitTrajectory, "bspline_split",
+                      "split SO(3) x R^3 uniform B-spline of order 4 to 6 through a pose file");

@@ -1,0 +1,161 @@
+#include "trajectory/pose_file.h"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+
+#include "absl/status/status.h"
+#include "absl/strings/ascii.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/string_view.h"
+#include "trajectory/decimal_time.h"
+
+namespace visim {
+namespace {
+
+// A quaternion whose norm is off by more than this is a broken file, not rounding in it.
+constexpr double kMaxQuaternionNormError = 1e-3;
+
+// The numbers of one line in file order, before checks that need the previous line.
+struct RawPose {
+  TimeNs t = 0;
+  double p[3] = {0, 0, 0};
+  double q_xyzw[4] = {0, 0, 0, 1};
+};
+
+// Parses one non-comment line into `pose`, or returns the problem (without file and line).
+using LineParser = std::function<absl::Status(absl::string_view line, RawPose* pose)>;
+
+absl::Status ParseFiniteDouble(absl::string_view token, absl::string_view what, double* out) {
+  if (!absl::SimpleAtod(token, out)) {
+    return absl::InvalidArgumentError(absl::StrCat(what, " \"", token, "\" is not a number"));
+  }
+  if (!std::isfinite(*out)) {
+    return absl::InvalidArgumentError(absl::StrCat("non-finite value ", token, " for ", what));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status CheckTimeToken(absl::string_view token, std::optional<TimeNs> parsed, TimeNs* out) {
+  if (parsed.has_value()) {
+    *out = *parsed;
+    return absl::OkStatus();
+  }
+  double value;
+  if (absl::SimpleAtod(token, &value) && !std::isfinite(value)) {
+    return absl::InvalidArgumentError(absl::StrCat("non-finite value ", token, " for the time"));
+  }
+  return absl::InvalidArgumentError(
+      absl::StrCat("time \"", token, "\" is not a number of the expected form or out of range"));
+}
+
+const char* const kPositionNames[3] = {"x", "y", "z"};
+
+absl::Status ParseTumLine(absl::string_view line, RawPose* pose) {
+  std::vector<absl::string_view> fields =
+      absl::StrSplit(line, absl::ByAnyChar(" \t"), absl::SkipEmpty());
+  if (fields.size() < 8) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "expected at least 8 space-separated values (t x y z qx qy qz qw), got ", fields.size()));
+  }
+  if (auto s = CheckTimeToken(fields[0], ParseDecimalSecondsToNanos(fields[0]), &pose->t);
+      !s.ok()) {
+    return s;
+  }
+  const char* const q_names[4] = {"qx", "qy", "qz", "qw"};
+  for (int k = 0; k < 3; ++k) {
+    if (auto s = ParseFiniteDouble(fields[1 + k], kPositionNames[k], &pose->p[k]); !s.ok())
+      return s;
+  }
+  for (int k = 0; k < 4; ++k) {
+    if (auto s = ParseFiniteDouble(fields[4 + k], q_names[k], &pose->q_xyzw[k]); !s.ok()) return s;
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ParseEurocLine(absl::string_view line, RawPose* pose) {
+  std::vector<absl::string_view> fields = absl::StrSplit(line, ',');
+  if (fields.size() < 8) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "expected at least 8 comma-separated values (timestamp, p_x, p_y, p_z, q_w, q_x, q_y, "
+        "q_z), got ",
+        fields.size()));
+  }
+  for (auto& f : fields) f = absl::StripAsciiWhitespace(f);
+  if (auto s = CheckTimeToken(fields[0], ParseIntegerNanos(fields[0]), &pose->t); !s.ok()) {
+    return s;
+  }
+  for (int k = 0; k < 3; ++k) {
+    if (auto s = ParseFiniteDouble(fields[1 + k], kPositionNames[k], &pose->p[k]); !s.ok())
+      return s;
+  }
+  // EuRoC writes the scalar first.
+  const char* const q_names[4] = {"q_w", "q_x", "q_y", "q_z"};
+  const int slot[4] = {3, 0, 1, 2};
+  for (int k = 0; k < 4; ++k) {
+    if (auto s = ParseFiniteDouble(fields[4 + k], q_names[k], &pose->q_xyzw[slot[k]]); !s.ok()) {
+      return s;
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::vector<StampedPose>> ReadPoseFile(const std::string& path, size_t min_poses,
+                                                      const LineParser& parse_line) {
+  std::ifstream file(path);
+  if (!file) return absl::NotFoundError(absl::StrCat(path, ": cannot open pose file"));
+  std::vector<StampedPose> poses;
+  std::string line;
+  int line_number = 0;
+  int previous_line = 0;
+  while (std::getline(file, line)) {
+    ++line_number;
+    const absl::string_view content = absl::StripAsciiWhitespace(line);
+    if (content.empty() || content[0] == '#') continue;
+    const auto error = [&](absl::string_view message) {
+      return absl::InvalidArgumentError(absl::StrCat(path, ":", line_number, ": ", message));
+    };
+    RawPose raw;
+    if (absl::Status s = parse_line(content, &raw); !s.ok()) return error(s.message());
+    if (!poses.empty() && raw.t <= poses.back().t) {
+      return error(absl::StrCat(raw.t == poses.back().t ? "duplicate" : "out-of-order",
+                                " timestamp ", raw.t, " ns: times must increase (previous pose at ",
+                                poses.back().t, " ns, line ", previous_line, ")"));
+    }
+    Eigen::Quaterniond q(raw.q_xyzw[3], raw.q_xyzw[0], raw.q_xyzw[1], raw.q_xyzw[2]);
+    const double norm = q.norm();
+    if (std::abs(norm - 1.0) > kMaxQuaternionNormError) {
+      return error(absl::StrCat("quaternion norm ", norm, " is off unit by more than ",
+                                kMaxQuaternionNormError));
+    }
+    q.coeffs() /= norm;
+    StampedPose pose;
+    pose.t = raw.t;
+    pose.q_GI = q;
+    pose.p_GI = Eigen::Vector3d(raw.p[0], raw.p[1], raw.p[2]);
+    poses.push_back(pose);
+    previous_line = line_number;
+  }
+  if (file.bad()) return absl::DataLossError(absl::StrCat(path, ": read error"));
+  if (poses.size() < min_poses) {
+    return absl::InvalidArgumentError(absl::StrCat(path, ":", line_number, ": only ", poses.size(),
+                                                   " poses, need at least ", min_poses));
+  }
+  return poses;
+}
+
+}  // namespace
+
+absl::StatusOr<std::vector<StampedPose>> ReadTumPoseFile(const std::string& path,
+                                                         size_t min_poses) {
+  return ReadPoseFile(path, min_poses, ParseTumLine);
+}
+
+absl::StatusOr<std::vector<StampedPose>> ReadEurocPoseFile(const std::string& path,
+                                                           size_t min_poses) {
+  return ReadPoseFile(path, min_poses, ParseEurocLine);
+}
+
+}  // namespace visim

@@ -1,0 +1,373 @@
+// Properties of the cumulative cubic SE(3) spline: derivatives, the numerical-stability cases,
+// exact time handling and the least-squares construction.
+
+#include "trajectory/bspline_se3.h"
+
+#include <cmath>
+#include <random>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "trajectory/pose_file.h"
+#include "trajectory/test/spline_test_util.h"
+
+namespace visim {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr char kCorridor[] = "trajectory/testdata/tum_corridor1_t0ns_qnorm.txt";
+
+std::unique_ptr<BsplineSe3Trajectory> Corridor(const SplineFitOptions& options = {}) {
+  auto poses = ReadTumPoseFile(kCorridor);
+  EXPECT_TRUE(poses.ok()) << poses.status();
+  auto spline = BsplineSe3Trajectory::FromPoses(*poses, options);
+  EXPECT_TRUE(spline.ok()) << spline.status();
+  return *std::move(spline);
+}
+
+// Random control points with rotation steps up to ~1.2 rad and 0.5 m (fast motion, far from the
+// small-angle branches).
+std::vector<SE3d> RandomControlPoints(int count, std::mt19937_64& rng, double max_angle = 1.2) {
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  std::vector<SE3d> control(1);
+  for (int j = 1; j < count; ++j) {
+    Vector6d xi;
+    xi << uni(rng), uni(rng), uni(rng), uni(rng), uni(rng), uni(rng);
+    xi.head<3>() *= max_angle / std::sqrt(3.0);
+    xi.tail<3>() *= 0.5;
+    control.push_back(control.back() * ExpSE3(xi));
+  }
+  return control;
+}
+
+auto Evaluator(const BsplineSe3Trajectory& spline) {
+  return [&spline](TimeNs t, double fraction, Kinematics* k) {
+    return spline.EvaluateAt(t, fraction, Derivatives::kAcceleration, k);
+  };
+}
+
+void ExpectDerivativesMatchFiniteDifferences(const BsplineSe3Trajectory& spline, int samples,
+                                             std::mt19937_64& rng) {
+  testing::DerivativeErrors e;
+  const TimeRange r = spline.valid_range();
+  const double h_ns = 1e4;  // 10 us
+  std::uniform_int_distribution<TimeNs> pick(r.begin + 30000, r.end - 30000);
+  for (int s = 0; s < samples; ++s) {
+    testing::AccumulateDerivativeErrors(Evaluator(spline), pick(rng), 0.0, h_ns, false, &e);
+  }
+  // Right at knots (not whole ns: the knot's fraction is passed exactly).
+  const UniformKnots& knots = spline.knots();
+  for (int64_t k = 3; k + 3 < static_cast<int64_t>(spline.control_points().size()); k += 7) {
+    const __int128 n = static_cast<__int128>(k) * knots.numerator();
+    const double fraction =
+        static_cast<double>(n % knots.denominator()) / static_cast<double>(knots.denominator());
+    testing::AccumulateDerivativeErrors(Evaluator(spline), knots.KnotFloor(k), fraction, h_ns, true,
+                                        &e);
+  }
+  // Second-order differences with a 10 us step: relative errors ~1e-8; a wrong term is O(1).
+  EXPECT_LE(e.w, 1e-7 * std::max(1.0, e.max_w)) << e.max_w;
+  EXPECT_LE(e.v, 1e-7 * std::max(1.0, e.max_v)) << e.max_v;
+  EXPECT_LE(e.alpha, 1e-6 * std::max(1.0, e.max_alpha)) << e.max_alpha;
+  EXPECT_LE(e.a, 1e-6 * std::max(1.0, e.max_a)) << e.max_a;
+}
+
+TEST(BsplineSe3Test, DerivativesMatchFiniteDifferencesOnCorridor) {
+  std::mt19937_64 rng(11);
+  ExpectDerivativesMatchFiniteDifferences(*Corridor(), 400, rng);
+}
+
+TEST(BsplineSe3Test, DerivativesMatchFiniteDifferencesOnFastRandomMotion) {
+  std::mt19937_64 rng(12);
+  auto spline = BsplineSe3Trajectory::FromControlPoints(UniformKnots::WholeNanos(1000, 100000000),
+                                                        RandomControlPoints(40, rng));
+  ASSERT_TRUE(spline.ok()) << spline.status();
+  ExpectDerivativesMatchFiniteDifferences(**spline, 400, rng);
+}
+
+// Equal increments W between all knots: exp(b0 W) exp(b1 W) exp(b2 W) = exp((1 + u) W), so the
+// body twist is exactly W / dt and the angular acceleration is zero.
+TEST(BsplineSe3Test, ConstantTwistGivesConstantRateAndZeroAngularAcceleration) {
+  Vector6d xi;
+  xi << 0.3, -0.2, 0.5, 0.4, 0.1, -0.05;
+  std::vector<SE3d> control(1,
+                            SE3d(ExpSO3(Eigen::Vector3d(0.1, 0.2, 0.3)), Eigen::Vector3d(1, 2, 3)));
+  for (int j = 1; j < 12; ++j) control.push_back(control.back() * ExpSE3(xi));
+  const TimeNs dt = 50000000;
+  auto spline = BsplineSe3Trajectory::FromControlPoints(UniformKnots::WholeNanos(0, dt), control);
+  ASSERT_TRUE(spline.ok());
+  const Eigen::Vector3d w_expected = xi.head<3>() / 0.05;
+  const Eigen::Vector3d nu = xi.tail<3>() / 0.05;  // body velocity
+  for (TimeNs t = (*spline)->valid_range().begin; t <= (*spline)->valid_range().end; t += 7777777) {
+    Kinematics k;
+    ASSERT_TRUE((*spline)->Evaluate(t, Derivatives::kAcceleration, &k));
+    EXPECT_LE((k.w_I - w_expected).norm(), 1e-12 * w_expected.norm()) << t;
+    EXPECT_LE(k.alpha_I.norm(), 1e-12 * w_expected.norm() / 0.05) << t;
+    EXPECT_LE((k.R_GI.transpose() * k.v_G - nu).norm(), 1e-12 * nu.norm()) << t;
+    EXPECT_LE((k.R_GI.transpose() * k.a_G - w_expected.cross(nu)).norm(),
+              1e-12 * w_expected.norm() * nu.norm())
+        << t;
+  }
+}
+
+TEST(BsplineSe3Test, StaticKnotsGiveZeroMotionAndNoNaN) {
+  const SE3d pose(ExpSO3(Eigen::Vector3d(0.4, -1.0, 2.0)), Eigen::Vector3d(5, -3, 1));
+  auto spline = BsplineSe3Trajectory::FromControlPoints(UniformKnots(7, 1000000001, 3),
+                                                        std::vector<SE3d>(6, pose));
+  ASSERT_TRUE(spline.ok());
+  for (TimeNs t = (*spline)->valid_range().begin; t <= (*spline)->valid_range().end;
+       t += 12345677) {
+    Kinematics k;
+    ASSERT_TRUE((*spline)->Evaluate(t, Derivatives::kAcceleration, &k));
+    EXPECT_LE((k.R_GI - pose.R).norm(), 1e-15);
+    EXPECT_LE((k.p_GI - pose.p).norm(), 1e-14);
+    // Zero up to the rounding of log(R^T R) for equal R (a bug would be O(1)).
+    ASSERT_TRUE(k.w_I.allFinite() && k.v_G.allFinite() && k.alpha_I.allFinite() &&
+                k.a_G.allFinite());
+    EXPECT_LE(k.w_I.norm(), 1e-15);
+    EXPECT_LE(k.v_G.norm(), 1e-14);
+    EXPECT_LE(k.alpha_I.norm(), 1e-14);
+    EXPECT_LE(k.a_G.norm(), 1e-13);
+  }
+}
+
+// With identity rotations the SE(3) spline is the ordinary uniform cubic B-spline in R^3.
+TEST(BsplineSe3Test, PureTranslationEqualsTheR3CubicBSpline) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> uni(-3.0, 3.0);
+  std::vector<SE3d> control;
+  for (int j = 0; j < 10; ++j) {
+    control.push_back(
+        SE3d(Eigen::Matrix3d::Identity(), Eigen::Vector3d(uni(rng), uni(rng), uni(rng))));
+  }
+  const double dt = 0.2;
+  auto spline =
+      BsplineSe3Trajectory::FromControlPoints(UniformKnots::WholeNanos(0, 200000000), control);
+  ASSERT_TRUE(spline.ok());
+  for (TimeNs t = (*spline)->valid_range().begin; t <= (*spline)->valid_range().end; t += 3333333) {
+    const int64_t i = t / 200000000;
+    const double u = (t - i * 200000000) * 1e-9 / dt;
+    const int64_t seg = std::min<int64_t>(i, 7);  // last segment M - 3
+    const double uu = i > 7 ? 1.0 : u;
+    // Uniform cubic basis on P_{i-1}, P_i, P_{i+1}, P_{i+2} and its derivatives.
+    const double B[4] = {std::pow(1 - uu, 3) / 6, (3 * uu * uu * uu - 6 * uu * uu + 4) / 6,
+                         (-3 * uu * uu * uu + 3 * uu * uu + 3 * uu + 1) / 6, uu * uu * uu / 6};
+    const double dB[4] = {-std::pow(1 - uu, 2) / 2, (9 * uu * uu - 12 * uu) / 6,
+                          (-9 * uu * uu + 6 * uu + 3) / 6, uu * uu / 2};
+    const double ddB[4] = {1 - uu, 3 * uu - 2, -3 * uu + 1, uu};
+    Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = p, a = p;
+    for (int j = 0; j < 4; ++j) {
+      p += B[j] * control[seg - 1 + j].p;
+      v += dB[j] / dt * control[seg - 1 + j].p;
+      a += ddB[j] / (dt * dt) * control[seg - 1 + j].p;
+    }
+    Kinematics k;
+    ASSERT_TRUE((*spline)->Evaluate(t, Derivatives::kAcceleration, &k));
+    EXPECT_LE((k.p_GI - p).norm(), 1e-13 * 10) << t;
+    EXPECT_LE((k.v_G - v).norm(), 1e-12 * 10) << t;
+    EXPECT_LE((k.a_G - a).norm(), 1e-12 * 100) << t;
+    EXPECT_LE((k.R_GI - Eigen::Matrix3d::Identity()).norm(), 0.0);
+    EXPECT_EQ(k.w_I, Eigen::Vector3d::Zero());
+  }
+}
+
+// Pose, velocity and acceleration are continuous across every knot of the corridor spline:
+// evaluated 1e-3 ns either side, they agree to 1e-9 of the largest value.
+TEST(BsplineSe3Test, C2ContinuousAcrossEveryKnot) {
+  auto spline = Corridor();
+  const UniformKnots& knots = spline->knots();
+  double jump_p = 0, jump_v = 0, jump_a = 0, jump_w = 0, jump_alpha = 0;
+  double max_p = 0, max_v = 0, max_a = 0, max_w = 0, max_alpha = 0;
+  const int64_t m = static_cast<int64_t>(spline->control_points().size());
+  for (int64_t k = 3; k < m - 2; ++k) {
+    const __int128 n = static_cast<__int128>(k) * knots.numerator();
+    const double fraction =
+        static_cast<double>(n % knots.denominator()) / static_cast<double>(knots.denominator());
+    const auto eval = Evaluator(*spline);
+    const Kinematics l = testing::At(eval, knots.KnotFloor(k), fraction, -1e-3);
+    const Kinematics r = testing::At(eval, knots.KnotFloor(k), fraction, 1e-3);
+    jump_p = std::max(jump_p, (l.p_GI - r.p_GI).norm());
+    jump_v = std::max(jump_v, (l.v_G - r.v_G).norm());
+    jump_a = std::max(jump_a, (l.a_G - r.a_G).norm());
+    jump_w = std::max(jump_w, (l.w_I - r.w_I).norm());
+    jump_alpha = std::max(jump_alpha, (l.alpha_I - r.alpha_I).norm());
+    max_p = std::max(max_p, l.p_GI.norm());
+    max_v = std::max(max_v, l.v_G.norm());
+    max_a = std::max(max_a, l.a_G.norm());
+    max_w = std::max(max_w, l.w_I.norm());
+    max_alpha = std::max(max_alpha, l.alpha_I.norm());
+  }
+  EXPECT_LE(jump_p, 1e-9 * max_p);
+  EXPECT_LE(jump_v, 1e-9 * max_v);
+  EXPECT_LE(jump_a, 1e-9 * max_a);
+  EXPECT_LE(jump_w, 1e-9 * max_w);
+  EXPECT_LE(jump_alpha, 1e-9 * max_alpha);
+}
+
+// Epoch-sized stamps (+1.7e9 s) change nothing: time is integer ns and knots are exact.
+TEST(BsplineSe3Test, ShiftingAllTimesByEpochGivesTheSameKinematics) {
+  auto poses = ReadTumPoseFile(kCorridor);
+  ASSERT_TRUE(poses.ok());
+  std::vector<StampedPose> shifted = *poses;
+  const TimeNs shift = 1700000000LL * kNanosPerSecond;
+  for (StampedPose& p : shifted) p.t += shift;
+  auto a = BsplineSe3Trajectory::FromPoses(*poses);
+  auto b = BsplineSe3Trajectory::FromPoses(shifted);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ((*b)->valid_range().begin, (*a)->valid_range().begin + shift);
+  std::mt19937_64 rng(14);
+  std::uniform_int_distribution<TimeNs> pick((*a)->valid_range().begin, (*a)->valid_range().end);
+  for (int s = 0; s < 2000; ++s) {
+    const TimeNs t = pick(rng);
+    Kinematics ka, kb;
+    ASSERT_TRUE((*a)->Evaluate(t, Derivatives::kAcceleration, &ka));
+    ASSERT_TRUE((*b)->Evaluate(t + shift, Derivatives::kAcceleration, &kb));
+    EXPECT_LE((ka.p_GI - kb.p_GI).norm(), 1e-9 * 42.0);
+    EXPECT_LE((ka.R_GI - kb.R_GI).norm(), 1e-9);
+    EXPECT_LE((ka.w_I - kb.w_I).norm(), 1e-9 * 4.2);
+    EXPECT_LE((ka.v_G - kb.v_G).norm(), 1e-9 * 1.8);
+    EXPECT_LE((ka.alpha_I - kb.alpha_I).norm(), 1e-9 * 29.0);
+    EXPECT_LE((ka.a_G - kb.a_G).norm(), 1e-9 * 10.5);
+  }
+}
+
+TEST(BsplineSe3Test, AlternatingQuaternionSignsGiveIdenticalOutput) {
+  auto poses = ReadTumPoseFile(kCorridor);
+  ASSERT_TRUE(poses.ok());
+  std::vector<StampedPose> flipped = *poses;
+  for (size_t i = 1; i < flipped.size(); i += 2) flipped[i].q_GI.coeffs() *= -1.0;
+  auto a = BsplineSe3Trajectory::FromPoses(*poses);
+  auto b = BsplineSe3Trajectory::FromPoses(flipped);
+  ASSERT_TRUE(a.ok() && b.ok());
+  for (TimeNs t = (*a)->valid_range().begin; t < (*a)->valid_range().end; t += 99999989) {
+    Kinematics ka, kb;
+    ASSERT_TRUE((*a)->Evaluate(t, Derivatives::kAcceleration, &ka));
+    ASSERT_TRUE((*b)->Evaluate(t, Derivatives::kAcceleration, &kb));
+    EXPECT_EQ(ka.R_GI, kb.R_GI);
+    EXPECT_EQ(ka.p_GI, kb.p_GI);
+    EXPECT_EQ(ka.w_I, kb.w_I);
+    EXPECT_EQ(ka.a_G, kb.a_G);
+  }
+}
+
+TEST(BsplineSe3Test, RotationOfMoreThanNineTenthsPiBetweenControlPointsIsRejected) {
+  std::vector<SE3d> control(6);
+  for (int j = 1; j < 6; ++j) {
+    control[j].R = ExpSO3(Eigen::Vector3d(0, 0, (j >= 3 ? 0.95 * M_PI : 0.0) + 0.1 * j));
+  }
+  auto spline =
+      BsplineSe3Trajectory::FromControlPoints(UniformKnots::WholeNanos(0, 50000000), control);
+  ASSERT_FALSE(spline.ok());
+  EXPECT_EQ(spline.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(spline.status().message()), HasSubstr("control points 2 and 3"));
+  EXPECT_THAT(std::string(spline.status().message()), HasSubstr("more than 0.9 pi"));
+
+  // The same through recorded poses: a 0.95 pi turn within one knot spacing.
+  std::vector<StampedPose> poses(8);
+  for (int i = 0; i < 8; ++i) {
+    poses[i].t = i * 50000000LL;
+    poses[i].q_GI = ExpQuaternion(Eigen::Vector3d(0, 0, i >= 4 ? 0.95 * M_PI : 0.0));
+  }
+  auto from_poses = BsplineSe3Trajectory::FromPoses(poses);
+  ASSERT_FALSE(from_poses.ok());
+  EXPECT_THAT(std::string(from_poses.status().message()), HasSubstr("more than 0.9 pi"));
+}
+
+TEST(BsplineSe3Test, TooFewPosesIsAnError) {
+  std::vector<StampedPose> poses(4);
+  for (int i = 0; i < 4; ++i) poses[i].t = i * 50000000LL;
+  auto spline = BsplineSe3Trajectory::FromPoses(poses);
+  ASSERT_FALSE(spline.ok());
+  EXPECT_THAT(std::string(spline.status().message()), HasSubstr("too few poses"));
+}
+
+TEST(BsplineSe3Test, EvaluationOutsideTheRangeIsAnError) {
+  auto spline = Corridor();
+  Kinematics k;
+  k.p_GI = Eigen::Vector3d(7, 7, 7);
+  EXPECT_FALSE(spline->Evaluate(0, Derivatives::kPose, &k));
+  EXPECT_EQ(k.p_GI, Eigen::Vector3d(7, 7, 7));  // untouched
+  auto checked = spline->KinematicsAt(spline->valid_range().end + 1);
+  EXPECT_EQ(checked.status().code(), absl::StatusCode::kOutOfRange);
+  std::vector<TimeNs> times = {spline->valid_range().begin, spline->valid_range().end + 1};
+  std::vector<Kinematics> out(2);
+  EXPECT_FALSE(spline->EvaluateSorted(times, Derivatives::kPose, out.data()));
+}
+
+TEST(BsplineSe3Test, SortedBatchEqualsSingleEvaluations) {
+  auto spline = Corridor();
+  std::vector<TimeNs> times;
+  for (TimeNs t = spline->valid_range().begin; t < spline->valid_range().begin + 2000000000;
+       t += 2500000) {
+    times.push_back(t);
+  }
+  std::vector<Kinematics> batch(times.size());
+  ASSERT_TRUE(spline->EvaluateSorted(times, Derivatives::kAcceleration, batch.data()));
+  for (size_t i = 0; i < times.size(); ++i) {
+    Kinematics k;
+    ASSERT_TRUE(spline->Evaluate(times[i], Derivatives::kAcceleration, &k));
+    EXPECT_EQ(k.p_GI, batch[i].p_GI);
+    EXPECT_EQ(k.a_G, batch[i].a_G);
+  }
+}
+
+// Poses sampled from a known spline are reproduced by the least-squares construction (same knot
+// spacing): the residual drops to rounding, far below the interpolating construction's.
+TEST(BsplineSe3Test, LeastSquaresFitRecoversTheGeneratingSpline) {
+  std::mt19937_64 rng(15);
+  const TimeNs dt = 100000000;
+  auto source = BsplineSe3Trajectory::FromControlPoints(UniformKnots::WholeNanos(0, dt),
+                                                        RandomControlPoints(30, rng, 0.3));
+  ASSERT_TRUE(source.ok());
+  std::vector<StampedPose> poses;
+  // Start on a knot so the fitted spline's knots coincide with the source's.
+  for (TimeNs t = 2 * dt; t <= (*source)->valid_range().end; t += dt / 10) {
+    Kinematics k;
+    ASSERT_TRUE((*source)->Evaluate(t, Derivatives::kPose, &k));
+    StampedPose p;
+    p.t = t;
+    p.q_GI = Eigen::Quaterniond(k.R_GI);
+    p.p_GI = k.p_GI;
+    poses.push_back(p);
+  }
+  SplineFitOptions options;
+  options.knot_spacing_s = 0.1;
+  auto interpolated = BsplineSe3Trajectory::FromPoses(poses, options);
+  ASSERT_TRUE(interpolated.ok()) << interpolated.status();
+  options.fit = SplineFit::kLeastSquares;
+  options.max_iterations = 20;
+  auto fitted = BsplineSe3Trajectory::FromPoses(poses, options);
+  ASSERT_TRUE(fitted.ok()) << fitted.status();
+  const SplineFitReport before = ComputeFitResidual(**interpolated, poses);
+  ASSERT_TRUE((*fitted)->fit_report().has_value());
+  const SplineFitReport& after = *(*fitted)->fit_report();
+  EXPECT_GT(after.residual_count, 150u);
+  EXPECT_GT(before.max_position_m, 1e-3);  // interpolation smooths
+  EXPECT_LE(after.max_position_m, 1e-8);
+  EXPECT_LE(after.max_rotation_rad, 1e-8);
+  EXPECT_LE(after.rmse_position_m, after.max_position_m);
+}
+
+// On real data the fit lowers the residual against the recorded poses.
+TEST(BsplineSe3Test, LeastSquaresFitReducesCorridorResidual) {
+  auto poses = ReadTumPoseFile(kCorridor);
+  ASSERT_TRUE(poses.ok());
+  std::vector<StampedPose> head(poses->begin(), poses->begin() + 600);  // 30 s keeps it quick
+  // Two poses per knot, so the fit is over-determined.
+  SplineFitOptions options;
+  options.knot_spacing_s = 0.1;
+  auto interpolated = BsplineSe3Trajectory::FromPoses(head, options);
+  options.fit = SplineFit::kLeastSquares;
+  auto fitted = BsplineSe3Trajectory::FromPoses(head, options);
+  ASSERT_TRUE(interpolated.ok() && fitted.ok());
+  const SplineFitReport before = ComputeFitResidual(**interpolated, head);
+  const SplineFitReport& after = *(*fitted)->fit_report();
+  EXPECT_LT(after.rmse_position_m, 0.5 * before.rmse_position_m);
+  EXPECT_LT(after.rmse_rotation_rad, 0.5 * before.rmse_rotation_rad);
+  std::printf("corridor head: interpolate rmse %.3g m %.3g rad; least squares %.3g m %.3g rad\n",
+              before.rmse_position_m, before.rmse_rotation_rad, after.rmse_position_m,
+              after.rmse_rotation_rad);
+}
+
+}  // namespace
+}  // namespace visim

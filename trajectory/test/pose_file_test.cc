@@ -1,0 +1,154 @@
+#include "trajectory/pose_file.h"
+
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "trajectory/decimal_time.h"
+
+namespace visim {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string WriteFile(const std::string& name, const std::string& contents) {
+  const char* dir = std::getenv("TEST_TMPDIR");
+  const std::string path = std::string(dir ? dir : ".") + "/" + name;
+  std::ofstream(path) << contents;
+  return path;
+}
+
+const char kTumHeader[] = "# t x y z qx qy qz qw\n";
+
+TEST(DecimalTimeTest, ParsesDecimalSecondsExactly) {
+  EXPECT_EQ(ParseDecimalSecondsToNanos("0.050001860"), 50001860);
+  EXPECT_EQ(ParseDecimalSecondsToNanos("1520621175.986759000"), 1520621175986759000);
+  EXPECT_EQ(ParseDecimalSecondsToNanos("299.259253502"), 299259253502);
+  EXPECT_EQ(ParseDecimalSecondsToNanos("12"), 12000000000);
+  EXPECT_EQ(ParseDecimalSecondsToNanos("-0.5"), -500000000);
+  EXPECT_EQ(ParseDecimalSecondsToNanos("+.25"), 250000000);
+  EXPECT_EQ(ParseDecimalSecondsToNanos("1.5e9"), 1500000000000000000);
+  EXPECT_EQ(ParseDecimalSecondsToNanos("15e-10"), 2);  // 1.5 ns rounds away from zero
+  EXPECT_EQ(ParseDecimalSecondsToNanos("0.050001859664916992"), 50001860);
+  EXPECT_EQ(ParseDecimalSecondsToNanos("0.0000000004"), 0);
+}
+
+TEST(DecimalTimeTest, RejectsMalformedAndOverflow) {
+  for (const char* bad :
+       {"", "-", ".", "1.2.3", "abc", "1e", "nan", "inf", "1x", "1e400", "9300000000"}) {
+    EXPECT_FALSE(ParseDecimalSecondsToNanos(bad).has_value()) << bad;
+  }
+  EXPECT_EQ(ParseIntegerNanos("1403636579758555392"), 1403636579758555392);
+  EXPECT_FALSE(ParseIntegerNanos("1.5").has_value());
+  EXPECT_FALSE(ParseIntegerNanos("99999999999999999999").has_value());
+}
+
+TEST(PoseFileTest, ReadsTumWithCommentsExtraColumnsAndSignFlips) {
+  const std::string path =
+      WriteFile("good.txt", std::string(kTumHeader) +
+                                "1520621175.986759000 1 2 3 0 0 0 1 9 9 9\n"
+                                "\n"
+                                "# a comment in the middle\n"
+                                "1520621176.000000001 1.5 2 3 0 0 -0.7071067811865476 "
+                                "-0.7071067811865476\n"
+                                "1520621176.1\t4 5 6 0 0 0 -1.0000001\n");
+  auto poses = ReadTumPoseFile(path);
+  ASSERT_TRUE(poses.ok()) << poses.status();
+  ASSERT_EQ(poses->size(), 3u);
+  EXPECT_EQ((*poses)[0].t, 1520621175986759000);
+  EXPECT_EQ((*poses)[1].t, 1520621176000000001);
+  EXPECT_EQ((*poses)[2].t, 1520621176100000000);
+  EXPECT_EQ((*poses)[0].p_GI, Eigen::Vector3d(1, 2, 3));
+  // Small norm defects are normalised.
+  EXPECT_NEAR((*poses)[2].q_GI.norm(), 1.0, 1e-15);
+  EXPECT_NEAR((*poses)[1].q_GI.z(), -std::sqrt(0.5), 1e-15);
+}
+
+TEST(PoseFileTest, ReadsTheCorridorReferenceFile) {
+  auto poses = ReadTumPoseFile("trajectory/testdata/tum_corridor1_t0ns_qnorm.txt");
+  ASSERT_TRUE(poses.ok()) << poses.status();
+  ASSERT_EQ(poses->size(), 5986u);
+  EXPECT_EQ(poses->front().t, 0);
+  EXPECT_EQ((*poses)[1].t, 50001860);
+  EXPECT_EQ(poses->back().t, 299259253502);
+}
+
+TEST(PoseFileTest, ReadsEuroc) {
+  const std::string path = WriteFile(
+      "good.csv",
+      "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], "
+      "q_RS_z [], v_RS_R_x [m s^-1]\n"
+      "1403636579758555392, 4.688319, -1.786938, 0.783338, 0.534108, -0.153029, -0.827383, "
+      "-0.082152, 0.1\n"
+      "1403636579763555584,4.688177,-1.786770,0.787350,-0.534640,0.152990,0.826976,0.082863\n");
+  auto poses = ReadEurocPoseFile(path);
+  ASSERT_TRUE(poses.ok()) << poses.status();
+  ASSERT_EQ(poses->size(), 2u);
+  EXPECT_EQ((*poses)[0].t, 1403636579758555392);
+  EXPECT_NEAR((*poses)[0].q_GI.w(), 0.534108 / 1.0000002, 1e-6);
+  EXPECT_NEAR((*poses)[0].q_GI.x(), -0.153029, 1e-6);
+  EXPECT_NEAR((*poses)[0].q_GI.z(), -0.082152, 1e-6);
+  EXPECT_DOUBLE_EQ((*poses)[1].p_GI.z(), 0.787350);
+}
+
+struct BadFileCase {
+  const char* name;
+  bool euroc;
+  const char* contents;
+  const char* expected;  // substring of the message, file:line included
+};
+
+class MalformedPoseFileTest : public ::testing::TestWithParam<BadFileCase> {};
+
+TEST_P(MalformedPoseFileTest, GivesClearErrorWithFileAndLine) {
+  const BadFileCase& c = GetParam();
+  const std::string path = WriteFile(std::string(c.name) + (c.euroc ? ".csv" : ".txt"), c.contents);
+  auto poses = c.euroc ? ReadEurocPoseFile(path, 2) : ReadTumPoseFile(path, 2);
+  ASSERT_FALSE(poses.ok());
+  EXPECT_EQ(poses.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(poses.status().message()), HasSubstr(path + c.expected));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllReaderErrors, MalformedPoseFileTest,
+    ::testing::Values(
+        BadFileCase{"nan_position", false, "# h\n0.0 0 0 0 0 0 0 1\n0.1 nan 0 0 0 0 0 1\n",
+                    ":3: non-finite value nan for x"},
+        BadFileCase{"inf_quaternion", false, "0.0 0 0 0 0 0 0 inf\n0.1 0 0 0 0 0 0 1\n",
+                    ":1: non-finite value inf for qw"},
+        BadFileCase{"nan_time", false, "nan 0 0 0 0 0 0 1\n",
+                    ":1: non-finite value nan for the time"},
+        BadFileCase{"duplicate_time", false,
+                    "0.0 0 0 0 0 0 0 1\n0.1 0 0 0 0 0 0 1\n0.100000000 0 0 0 0 0 0 1\n",
+                    ":3: duplicate timestamp 100000000 ns"},
+        BadFileCase{"out_of_order", false, "0.2 0 0 0 0 0 0 1\n# c\n0.1 0 0 0 0 0 0 1\n",
+                    ":3: out-of-order timestamp"},
+        BadFileCase{"bad_quaternion_norm", false, "0.0 0 0 0 0 0 0 1\n0.1 0 0 0 0 0 0 1.002\n",
+                    ":2: quaternion norm 1.002 is off unit"},
+        BadFileCase{"too_few_poses", false, "# only one\n0.0 0 0 0 0 0 0 1\n",
+                    ":2: only 1 poses, need at least 2"},
+        BadFileCase{"too_few_columns", false, "0.0 0 0 0 0 0 1\n", ":1: expected at least 8"},
+        BadFileCase{"not_a_number", false, "0.0 0 0 zero 0 0 0 1\n",
+                    ":1: z \"zero\" is not a number"},
+        BadFileCase{"euroc_nan", true, "#h\n1,0,0,0,1,0,0,0\n2,0,NaN,0,1,0,0,0\n",
+                    ":3: non-finite value NaN for y"},
+        BadFileCase{"euroc_duplicate", true, "1,0,0,0,1,0,0,0\n1,0,0,0,1,0,0,0\n",
+                    ":2: duplicate timestamp 1 ns"},
+        BadFileCase{"euroc_out_of_order", true, "5,0,0,0,1,0,0,0\n4,0,0,0,1,0,0,0\n",
+                    ":2: out-of-order timestamp 4 ns"},
+        BadFileCase{"euroc_norm", true, "1,0,0,0,0.99,0,0,0\n2,0,0,0,1,0,0,0\n",
+                    ":1: quaternion norm 0.99 is off unit"},
+        BadFileCase{"euroc_too_few", true, "#h\n1,0,0,0,1,0,0,0\n", ":2: only 1 poses"},
+        BadFileCase{"euroc_fractional_time", true, "1.5,0,0,0,1,0,0,0\n", ":1: time \"1.5\""}),
+    [](const ::testing::TestParamInfo<BadFileCase>& info) { return info.param.name; });
+
+TEST(PoseFileTest, MissingFileIsNotFound) {
+  auto poses = ReadTumPoseFile("no/such/file.txt");
+  EXPECT_EQ(poses.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(std::string(poses.status().message()), HasSubstr("no/such/file.txt"));
+}
+
+}  // namespace
+}  // namespace visim

@@ -178,3 +178,14 @@ cc_test(
         "@gtest//:gtest_main",
     ],
 )
+
+cc_test(
+    name = "monte_carlo_kill_test",
+    srcs = ["test/monte_carlo_kill_test.cc"],
+    data = [":monte_carlo_for_tests"],
+    deps = [
+        ":tree_compare",
+        "@absl",
+        "@gtest//:gtest_main",
+    ],
+)

@@ -26,8 +26,8 @@ absl::Status FeatureMap::Add(uint64_t id, const Eigen::Vector3d& p_G) {
   const double reach = std::ldexp(1.0, kCellBits - 1) * cell_size_;
   if (!p_G.allFinite() || p_G.cwiseAbs().maxCoeff() >= reach) {
     return absl::OutOfRangeError(absl::StrCat("map point ", id, " at (", p_G.x(), ", ", p_G.y(),
-                                              ", ", p_G.z(), ") is not finite or beyond +-",
-                                              reach, " m"));
+                                              ", ", p_G.z(), ") is not finite or beyond +-", reach,
+                                              " m"));
   }
   if (positions_.size() >= std::numeric_limits<uint32_t>::max()) {
     return absl::ResourceExhaustedError("feature map is full (2^32 - 1 points)");

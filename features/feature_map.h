@@ -19,7 +19,7 @@ class FeatureMap {
  public:
   // `cell_size` [m] is the edge of a grid cell; a few cells across a frustum's depth is a good
   // trade between culling precision and the number of cells visited.
-  explicit FeatureMap(double cell_size = 2.0);
+  explicit FeatureMap(double cell_size = 3.0);
 
   FeatureMap(FeatureMap&&) = default;
   FeatureMap& operator=(FeatureMap&&) = default;
@@ -50,8 +50,8 @@ class FeatureMap {
   // so a query streams through memory instead of gathering from the whole map.
   struct Cell {
     Eigen::Vector3i cell;
-    std::vector<uint32_t> points;             // indices into the map
-    std::vector<Eigen::Vector3d> positions;   // positions[i] == position(points[i])
+    std::vector<uint32_t> points;            // indices into the map
+    std::vector<Eigen::Vector3d> positions;  // positions[i] == position(points[i])
   };
   // The cell, or null if it holds no point; valid until the next Add().
   const Cell* FindCell(const Eigen::Vector3i& cell) const;

@@ -39,14 +39,16 @@ absl::StatusOr<FeatureMap> ReadMapFile(const std::string& path, double cell_size
         absl::StrSplit(content, absl::ByAnyChar(" \t,\r"), absl::SkipEmpty());
     if (fields.empty()) continue;
     if (fields.size() != 3 && fields.size() != 4) {
-      return LineError(path, line, absl::StrCat("expected `x y z` or `x y z id`, got ",
-                                                fields.size(), " columns"));
+      return LineError(
+          path, line,
+          absl::StrCat("expected `x y z` or `x y z id`, got ", fields.size(), " columns"));
     }
     const int has_id = fields.size() == 4 ? 1 : 0;
     if (with_ids == -1) with_ids = has_id;
     if (has_id != with_ids) {
-      return LineError(path, line, with_ids ? "this line has no id but earlier lines do"
-                                            : "this line has an id but earlier lines do not");
+      return LineError(path, line,
+                       with_ids ? "this line has no id but earlier lines do"
+                                : "this line has an id but earlier lines do not");
     }
     Eigen::Vector3d p;
     for (int i = 0; i < 3; ++i) {

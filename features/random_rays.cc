@@ -28,7 +28,8 @@ absl::StatusOr<std::unique_ptr<RandomRaysGenerator>> RandomRaysGenerator::Create
   return std::unique_ptr<RandomRaysGenerator>(new RandomRaysGenerator(params));
 }
 
-absl::StatusOr<FeatureMap> RandomRaysGenerator::Generate(const MapGenerationContext& context) const {
+absl::StatusOr<FeatureMap> RandomRaysGenerator::Generate(
+    const MapGenerationContext& context) const {
   VISIM_CHECK(context.trajectory != nullptr);
   FeatureMap map(params_.cell_size);
   RandomStream random(context.seed, "feature_map/random_rays");

@@ -29,13 +29,14 @@ struct RandomRaysParams {
   double min_depth = 5.0;
   double max_depth = 7.0;
   double step_s = 0.25;
-  double cell_size = 2.0;
+  double cell_size = 3.0;
 
   template <typename V>
   void Fields(V& v) {
     v("num_pts", num_pts, Field().Min(1).Doc("points each camera must see at every step"));
     v("min_depth", min_depth, Field().Min(0.1).Doc("nearest new point, Z in the camera [m]"));
-    v("max_depth", max_depth, Field().Positive().Doc("farthest new point and visibility limit [m]"));
+    v("max_depth", max_depth,
+      Field().Positive().Doc("farthest new point and visibility limit [m]"));
     v("step_s", step_s, Field().Positive().Doc("trajectory step between checks [s]"));
     v("cell_size", cell_size, Field().Positive().Doc("spatial index cell edge [m]"));
   }

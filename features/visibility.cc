@@ -27,13 +27,22 @@ void VisibilityQuery::ComputeFieldOfViewBounds() {
   // usually are), and directions over the sphere whose projection is valid and in the image
   // (this catches a lens whose valid region ends inside the image, e.g. a radtan fold).
   std::vector<Eigen::Vector3d> bearings;
-  const int n = 65;
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      const Eigen::Vector2d uv(camera_->width() * i / (n - 1.0), camera_->height() * j / (n - 1.0));
-      Eigen::Vector3d b;
-      if (camera_->Unproject(uv, &b)) bearings.push_back(b.normalized());
-    }
+  const double w = camera_->width(), h = camera_->height();
+  auto add_pixel = [&](double u, double v) {
+    Eigen::Vector3d b;
+    if (camera_->Unproject(Eigen::Vector2d(u, v), &b)) bearings.push_back(b.normalized());
+  };
+  const int border = 256;  // samples per image edge, where the extremes of x/z and y/z usually are
+  for (int i = 0; i <= border; ++i) {
+    const double s = static_cast<double>(i) / border;
+    add_pixel(s * w, 0.0);
+    add_pixel(s * w, h);
+    add_pixel(0.0, s * h);
+    add_pixel(w, s * h);
+  }
+  const int n = 17;  // and a coarse interior grid, for lenses whose extremes lie inside
+  for (int i = 1; i < n - 1; ++i) {
+    for (int j = 1; j < n - 1; ++j) add_pixel(w * i / (n - 1.0), h * j / (n - 1.0));
   }
   const int m = 40000;
   std::vector<Eigen::Vector3d> directions(m);
@@ -64,8 +73,8 @@ void VisibilityQuery::ComputeFieldOfViewBounds() {
     y_max_ = std::max(y_max_, b.y() / b.z());
   }
   if (!bounded_) return;
-  // The samples are 1/64 of the image (or ~0.6 degrees) apart; a 3% margin plus 0.01 covers what
-  // lies between them many times over.
+  // The border samples are 1/256 of an edge and the direction samples ~1 degree apart; a 3%
+  // margin plus 0.01 covers what lies between them many times over.
   const double mx = 0.03 * (x_max_ - x_min_) + 0.01;
   const double my = 0.03 * (y_max_ - y_min_) + 0.01;
   x_min_ -= mx;

@@ -32,9 +32,9 @@ struct VisibilityLimits {
 };
 
 struct VisiblePoint {
-  uint32_t index;         // into the FeatureMap
-  Eigen::Vector3d p_C;    // the point in the camera frame
-  Eigen::Vector2d uv;     // its true pixel
+  uint32_t index;       // into the FeatureMap
+  Eigen::Vector3d p_C;  // the point in the camera frame
+  Eigen::Vector2d uv;   // its true pixel
 };
 
 class VisibilityQuery {

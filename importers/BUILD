@@ -11,3 +11,32 @@ cc_library(
         "@opencv",
     ],
 )
+
+cc_library(
+    name = "openvins_scene",
+    srcs = ["openvins_scene.cc"],
+    hdrs = ["openvins_scene.h"],
+    deps = [
+        ":openvins_config",
+        "@eigen",
+        "@nlohmann_json//:json",
+    ],
+)
+
+cc_test(
+    name = "openvins_import_test",
+    srcs = ["test/openvins_import_test.cc"],
+    data = glob(["testdata/**"]) + [
+        "//configs:tum_corridor_mono.json",
+        "//configs:tum_corridor_stereo.json",
+        "//trajectory:testdata/tum_corridor1_t0ns_qnorm.txt",
+    ],
+    deps = [
+        ":openvins_config",
+        ":openvins_scene",
+        "//plugins:json_file",
+        "//sim:all_builtin_plugins",
+        "//sim:scene",
+        "@gtest//:gtest_main",
+    ],
+)

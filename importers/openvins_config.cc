@@ -156,7 +156,24 @@ absl::Status ReadCameraChain(const std::string& path, int max_cameras,
     VISIM_YAML_TRY(file->Numbers(node, "resolution", where, 2, true, &values));
     cam.width = static_cast<int>(values[0]);
     cam.height = static_cast<int>(values[1]);
-    VISIM_YAML_TRY(file->Matrix(node, "T_imu_cam", where, &cam.T_imu_cam));
+    // Kalibr writes T_cam_imu; OpenVINS's own files use T_imu_cam. One of them is required.
+    const bool has_imu_cam = !node["T_imu_cam"].empty();
+    const bool has_cam_imu = !node["T_cam_imu"].empty();
+    if (has_imu_cam == has_cam_imu) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          path, ": ", where, has_imu_cam ? "has both T_imu_cam and T_cam_imu"
+                                         : "needs T_imu_cam (or Kalibr's T_cam_imu)"));
+    }
+    if (has_imu_cam) {
+      VISIM_YAML_TRY(file->Matrix(node, "T_imu_cam", where, &cam.T_imu_cam));
+    } else {
+      Eigen::Matrix4d T_cam_imu = Eigen::Matrix4d::Identity();
+      VISIM_YAML_TRY(file->Matrix(node, "T_cam_imu", where, &T_cam_imu));
+      cam.T_imu_cam.setIdentity();
+      cam.T_imu_cam.topLeftCorner<3, 3>() = T_cam_imu.topLeftCorner<3, 3>().transpose();
+      cam.T_imu_cam.topRightCorner<3, 1>() =
+          -T_cam_imu.topLeftCorner<3, 3>().transpose() * T_cam_imu.topRightCorner<3, 1>();
+    }
     VISIM_YAML_TRY(file->Optional(node, "timeshift_cam_imu", where, &cam.timeshift_cam_imu));
     if (cam.distortion_model != "radtan" && cam.distortion_model != "equidistant") {
       return absl::InvalidArgumentError(absl::StrCat(path, ": ", where, "distortion_model: \"",
@@ -180,6 +197,7 @@ absl::StatusOr<OpenVinsConfig> ReadOpenVinsConfig(const std::string& estimator_c
   VISIM_YAML_TRY(file->Optional(root, "use_stereo", "", &config.use_stereo));
   VISIM_YAML_TRY(file->Optional(root, "max_cameras", "", &config.max_cameras));
   VISIM_YAML_TRY(file->Optional(root, "num_pts", "", &config.num_pts));
+  VISIM_YAML_TRY(file->Optional(root, "up_msckf_sigma_px", "", &config.up_msckf_sigma_px));
   VISIM_YAML_TRY(file->Optional(root, "sim_seed_state_init", "", &config.sim_seed_state_init));
   VISIM_YAML_TRY(file->Optional(root, "sim_seed_preturb", "", &config.sim_seed_preturb));
   VISIM_YAML_TRY(file->Optional(root, "sim_seed_measurements", "", &config.sim_seed_measurements));

@@ -19,7 +19,7 @@ struct OpenVinsCamera {
   std::vector<double> distortion;
   int width = 0;
   int height = 0;
-  Eigen::Matrix4d T_imu_cam = Eigen::Matrix4d::Identity();
+  Eigen::Matrix4d T_imu_cam = Eigen::Matrix4d::Identity();  // from T_imu_cam or Kalibr's T_cam_imu
   double timeshift_cam_imu = 0.0;  // Kalibr's; OpenVINS reads it as calib_camimu_dt
 };
 
@@ -42,6 +42,7 @@ struct OpenVinsConfig {
   bool use_stereo = true;
   int max_cameras = 1;
   int num_pts = 200;
+  double up_msckf_sigma_px = 1.0;  // the pixel noise the estimator assumes, and the simulator adds
   // Simulation keys (OpenVINS's defaults where a key is absent).
   int sim_seed_state_init = 0;
   int sim_seed_preturb = 0;

@@ -105,10 +105,9 @@ AllanNoiseFit FitAllanNoise(absl::Span<const AllanPoint> curve) {
   AllanNoiseFit fit;
   if (curve.empty()) return fit;
   // Bias instability: the flat minimum.
-  const auto min_it = std::min_element(curve.begin(), curve.end(),
-                                       [](const AllanPoint& a, const AllanPoint& b) {
-                                         return a.adev < b.adev;
-                                       });
+  const auto min_it =
+      std::min_element(curve.begin(), curve.end(),
+                       [](const AllanPoint& a, const AllanPoint& b) { return a.adev < b.adev; });
   fit.bias_instability = min_it->adev / kFlickerFactor;
   fit.bias_instability_tau = min_it->tau;
 
@@ -153,7 +152,8 @@ double GaussMarkovAllanVariance(double sigma, double tau, double t) {
     // Series of the bracket, x^3/3 - x^4/4 + 7x^5/60 - x^6/24 + 31x^7/2520 - ...: the closed
     // form cancels catastrophically for small x (its O(1) terms sum to ~x^3).
     return 2.0 * sigma * sigma * x *
-           (1.0 / 3.0 + x * (-1.0 / 4.0 + x * (7.0 / 60.0 + x * (-1.0 / 24.0 + x * 31.0 / 2520.0))));
+           (1.0 / 3.0 +
+            x * (-1.0 / 4.0 + x * (7.0 / 60.0 + x * (-1.0 / 24.0 + x * 31.0 / 2520.0))));
   }
   const double bracket = x - 1.5 + 2.0 * std::exp(-x) - 0.5 * std::exp(-2.0 * x);
   return 2.0 * sigma * sigma * bracket / (x * x);

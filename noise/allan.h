@@ -61,7 +61,8 @@ struct GaussMarkovFit {
   double sigma = 0.0;
   double tau = 0.0;
 };
-// Weighted least-squares fit of the sampled curve (log-spaced search over tau, sigma^2 in closed form).
+// Weighted least-squares fit of the sampled curve (log-spaced search over tau, sigma^2 in closed
+// form).
 GaussMarkovFit FitGaussMarkov(absl::Span<const AllanPoint> curve);
 
 }  // namespace visim

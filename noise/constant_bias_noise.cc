@@ -34,7 +34,8 @@ class ConstantBiasNoise : public NoiseProcess {
     if (params_.value.has_value()) {
       bias_ = *params_.value;
     } else {
-      for (int i = 0; i < 3; ++i) bias_[i] = params_.sigma == 0.0 ? 0.0 : params_.sigma * stream->Normal();
+      for (int i = 0; i < 3; ++i)
+        bias_[i] = params_.sigma == 0.0 ? 0.0 : params_.sigma * stream->Normal();
     }
   }
   void AddToSample(RandomStream*, Eigen::Vector3d* value, Eigen::Vector3d* bias) override {

@@ -26,8 +26,8 @@
 #include "Eigen/Core"
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
-#include "noise/random_stream.h"
 #include "nlohmann/json.hpp"
+#include "noise/random_stream.h"
 #include "plugins/registry.h"
 
 namespace visim {
@@ -46,8 +46,7 @@ class NoiseProcess {
 
   // Phase 1: corrupts the three axes of this sample in place. A process whose error is a bias
   // (state that an estimator would track) also adds it to `bias`, the ground-truth bias.
-  virtual void AddToSample(RandomStream* stream, Eigen::Vector3d* value,
-                           Eigen::Vector3d* bias) = 0;
+  virtual void AddToSample(RandomStream* stream, Eigen::Vector3d* value, Eigen::Vector3d* bias) = 0;
 
   // Phase 2: advances the process state to the next sample. Stateless processes do nothing.
   virtual void Propagate(RandomStream* stream) {}

@@ -62,7 +62,8 @@ class OpenVinsNoise : public NoiseProcess {
 
 }  // namespace
 
-VISIM_REGISTER_PLUGIN(NoiseProcess, OpenVinsNoise, "openvins",
-                      "OpenVINS's IMU noise: white noise + bias random walk, in its order of draws");
+VISIM_REGISTER_PLUGIN(
+    NoiseProcess, OpenVinsNoise, "openvins",
+    "OpenVINS's IMU noise: white noise + bias random walk, in its order of draws");
 
 }  // namespace visim

@@ -6,7 +6,8 @@
 // Every value is bit-identical on any conforming compiler and standard library:
 // - the generator is xoshiro256** (integer arithmetic only);
 // - Uniform() scales the top 53 bits by 2^-53 (exact);
-// - Normal() is the inverse normal CDF of one uniform draw (Wichura's AS241, PPND16), evaluated with
+// - Normal() is the inverse normal CDF of one uniform draw (Wichura's AS241, PPND16), evaluated
+// with
 //   + - * / and sqrt only (all correctly rounded under IEEE 754) and a logarithm implemented here
 //   (frexp range reduction plus a fixed atanh series), compiled with -ffp-contract=off.
 // std::normal_distribution is avoided on purpose: its algorithm is implementation-defined.

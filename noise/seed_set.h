@@ -33,7 +33,8 @@ struct SeedSet {
 
   template <typename V>
   void Fields(V& v) {
-    v("state_init", state_init, Field().Doc("seed of the initial state (OpenVINS sim_seed_state_init)"));
+    v("state_init", state_init,
+      Field().Doc("seed of the initial state (OpenVINS sim_seed_state_init)"));
     v("perturb", perturb, Field().Doc("seed of the calibration perturbation (sim_seed_preturb)"));
     v("measurements", measurements,
       Field().Doc("seed of the measurement noise (sim_seed_measurements)"));

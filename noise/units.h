@@ -44,7 +44,7 @@ double ResolveAlternatives(const std::string& path, const char* plain_key, doubl
 // The keys under which a white-noise density may be given (channel-neutral SI key, the Kalibr /
 // OpenVINS keys, and datasheet units). Call `Fields` from a plugin's own Fields.
 struct WhiteDensityKeys {
-  double noise_density = 0.0;  // [rad/s/sqrt(Hz)] or [m/s^2/sqrt(Hz)]
+  double noise_density = 0.0;                              // [rad/s/sqrt(Hz)] or [m/s^2/sqrt(Hz)]
   std::optional<double> gyroscope_noise_density;           // Kalibr [rad/s/sqrt(Hz)]
   std::optional<double> accelerometer_noise_density;       // Kalibr [m/s^2/sqrt(Hz)]
   std::optional<double> angle_random_walk_deg_per_sqrt_h;  // datasheet ARW
@@ -76,9 +76,9 @@ struct WhiteDensityKeys {
 
 // The keys under which a bias random-walk (diffusion) density may be given.
 struct RandomWalkKeys {
-  double random_walk = 0.0;  // [rad/s^2/sqrt(Hz)] or [m/s^3/sqrt(Hz)]
-  std::optional<double> gyroscope_random_walk;                  // Kalibr [rad/s^2/sqrt(Hz)]
-  std::optional<double> accelerometer_random_walk;              // Kalibr [m/s^3/sqrt(Hz)]
+  double random_walk = 0.0;                         // [rad/s^2/sqrt(Hz)] or [m/s^3/sqrt(Hz)]
+  std::optional<double> gyroscope_random_walk;      // Kalibr [rad/s^2/sqrt(Hz)]
+  std::optional<double> accelerometer_random_walk;  // Kalibr [m/s^3/sqrt(Hz)]
   std::optional<double> rate_random_walk_deg_per_h_per_sqrt_h;  // datasheet RRW
 
   template <typename V>

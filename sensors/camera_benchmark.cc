@@ -5,6 +5,7 @@
 //
 // Figures and the machine they came from: docs/performance/cameras.md.
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -22,6 +23,10 @@
 
 namespace visim {
 namespace {
+
+// With --benchmark_repetitions, also report the fastest repetition: on a shared machine the
+// minimum is the figure least disturbed by other jobs.
+double Min(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
 std::unique_ptr<CameraModel> MakeModel(const char* type) {
   auto model = Registry<CameraModel>::Get().Create({{"type", type}});
@@ -72,13 +77,14 @@ void BM_ProjectBatch(benchmark::State& state, const char* type) {
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-BENCHMARK_CAPTURE(BM_ProjectSingle, pinhole_radtan, "pinhole_radtan");
-BENCHMARK_CAPTURE(BM_ProjectSingle, equidistant, "equidistant");
-BENCHMARK_CAPTURE(BM_ProjectBatch, pinhole, "pinhole");
-BENCHMARK_CAPTURE(BM_ProjectBatch, pinhole_radtan, "pinhole_radtan");
-BENCHMARK_CAPTURE(BM_ProjectBatch, equidistant, "equidistant");
-BENCHMARK_CAPTURE(BM_ProjectBatch, double_sphere, "double_sphere");
-BENCHMARK_CAPTURE(BM_ProjectBatch, eucm, "eucm");
+BENCHMARK_CAPTURE(BM_ProjectSingle, pinhole_radtan, "pinhole_radtan")
+    ->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_ProjectSingle, equidistant, "equidistant")->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_ProjectBatch, pinhole, "pinhole")->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_ProjectBatch, pinhole_radtan, "pinhole_radtan")->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_ProjectBatch, equidistant, "equidistant")->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_ProjectBatch, double_sphere, "double_sphere")->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_ProjectBatch, eucm, "eucm")->ComputeStatistics("min", Min);
 
 std::unique_ptr<CameraRig> DefaultMonoRig() {
   auto params = ReadParams<CameraRigParams>(nlohmann::json::object(), "", "rig");
@@ -90,8 +96,10 @@ std::unique_ptr<CameraRig> DefaultMonoRig() {
 
 // Map generation (random_rays, OpenVINS defaults) plus every 10 Hz frame of one camera over the
 // whole trajectory: the camera work of an OpenVINS simulator run.
-void RunCameraWorkload(benchmark::State& state, const Trajectory& trajectory) {
-  auto generator = Registry<FeatureMapGenerator>::Get().Create({{"type", "random_rays"}});
+void RunCameraWorkload(benchmark::State& state, const Trajectory& trajectory,
+                       double cell_size = 3.0) {
+  auto generator = Registry<FeatureMapGenerator>::Get().Create(
+      {{"type", "random_rays"}, {"cell_size", cell_size}});
   VISIM_CHECK(generator.ok());
   size_t frames = 0, observations = 0, map_size = 0, candidates = 0, visible = 0, scanned = 0;
   std::vector<CameraObservation> frame;
@@ -128,9 +136,16 @@ void BM_TumCorridorMono(benchmark::State& state) {
   params.file = "trajectory/testdata/tum_corridor1_t0ns_qnorm.txt";
   auto spline = BsplineSe3Trajectory::Create(params);
   VISIM_CHECK(spline.ok()) << spline.status().message();
-  RunCameraWorkload(state, **spline);
+  RunCameraWorkload(state, **spline, state.range(0) / 10.0);
 }
-BENCHMARK(BM_TumCorridorMono)->Unit(benchmark::kMillisecond);
+// Argument: the map's grid cell size [dm] (3 m is random_rays' default).
+BENCHMARK(BM_TumCorridorMono)
+    ->Arg(20)
+    ->Arg(30)
+    ->Arg(40)
+    ->ArgName("cell_dm")
+    ->Unit(benchmark::kMillisecond)
+    ->ComputeStatistics("min", Min);
 
 // A udel_neighborhood-scale drive (1017 s, 9.2 km): a slowly winding road at ~9 m/s, the IMU
 // facing along it (x forward, z up). Synthetic because the real file is 4 MB; what matters for
@@ -152,7 +167,10 @@ void BM_UdelScaleMono(benchmark::State& state) {
   WindingRoad road;
   RunCameraWorkload(state, road);
 }
-BENCHMARK(BM_UdelScaleMono)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_UdelScaleMono)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->ComputeStatistics("min", Min);
 
 // Per-frame cost against map size: maps of 1e4 .. 1e6 points at the same density (a 10 x 6 m
 // corridor, 100 points per metre, so 0.1 .. 10 km long); the camera looks down the corridor from
@@ -164,7 +182,8 @@ void BM_FrameCostVsMapSize(benchmark::State& state) {
   RandomStream random(1, "benchmark_map");
   for (int64_t i = 0; i < n; ++i) {
     VISIM_CHECK(map.Add(i, Eigen::Vector3d(random.Uniform(0, length), random.Uniform(-5, 5),
-                                           random.Uniform(-3, 3))).ok());
+                                           random.Uniform(-3, 3)))
+                    .ok());
   }
   auto rig = DefaultMonoRig();
   // Turn the IMU so that the camera's optical axis points down the corridor (+x).
@@ -190,9 +209,10 @@ void BM_FrameCostVsMapSize(benchmark::State& state) {
   state.counters["scanned_per_frame"] = static_cast<double>(scanned) / frames;
 }
 BENCHMARK(BM_FrameCostVsMapSize)
-    ->ArgsProduct({{10000, 100000, 1000000}, {20, 30, 40}})
+    ->ArgsProduct({{10000, 100000, 1000000}, {30}})
     ->ArgNames({"points", "cell_dm"})
-    ->Unit(benchmark::kMicrosecond);
+    ->Unit(benchmark::kMicrosecond)
+    ->ComputeStatistics("min", Min);
 
 }  // namespace
 }  // namespace visim

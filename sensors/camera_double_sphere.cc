@@ -33,8 +33,8 @@ bool DoubleSphereCamera::UnprojectImpl(const Eigen::Vector2d& uv, Eigen::Vector3
   const double r2 = m.squaredNorm();
   // For alpha > 0.5 the image of the model is a disc of radius^2 1 / (2 alpha - 1).
   if (alpha_ > 0.5 && !(r2 < 1.0 / (2.0 * alpha_ - 1.0))) return false;
-  const double mz =
-      (1.0 - alpha_ * alpha_ * r2) / (alpha_ * std::sqrt(1.0 - (2.0 * alpha_ - 1.0) * r2) + 1.0 - alpha_);
+  const double mz = (1.0 - alpha_ * alpha_ * r2) /
+                    (alpha_ * std::sqrt(1.0 - (2.0 * alpha_ - 1.0) * r2) + 1.0 - alpha_);
   const double mz2 = mz * mz;
   const double k = (mz * xi_ + std::sqrt(mz2 + (1.0 - xi_ * xi_) * r2)) / (mz2 + r2);
   const Eigen::Vector3d b(k * m.x(), k * m.y(), k * mz - xi_);

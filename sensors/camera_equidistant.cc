@@ -24,8 +24,7 @@ EquidistantCamera::EquidistantCamera(const Params& p)
   max_theta_ = std::sqrt(fold_theta2);
 }
 
-absl::StatusOr<std::unique_ptr<EquidistantCamera>> EquidistantCamera::Create(
-    const Params& params) {
+absl::StatusOr<std::unique_ptr<EquidistantCamera>> EquidistantCamera::Create(const Params& params) {
   return std::unique_ptr<EquidistantCamera>(new EquidistantCamera(params));
 }
 

@@ -59,7 +59,8 @@ class EquidistantCamera : public CameraModelImpl<EquidistantCamera> {
     if (!(theta < T(max_theta_))) return false;
     const T theta2 = theta * theta;
     const T theta_d =
-        theta * (T(1.0) + theta2 * (T(k1_) + theta2 * (T(k2_) + theta2 * (T(k3_) + theta2 * T(k4_)))));
+        theta *
+        (T(1.0) + theta2 * (T(k1_) + theta2 * (T(k2_) + theta2 * (T(k3_) + theta2 * T(k4_)))));
     const T scale = theta_d / r;
     *uv = ToPixel(T(p.x() * scale), T(p.y() * scale));
     return true;

@@ -80,7 +80,11 @@ class CameraModelImpl : public CameraModel {
  protected:
   explicit CameraModelImpl(const CameraIntrinsicsParams& p)
       : CameraModel(p.width, p.height),
-        fx_(p.fx), fy_(p.fy), cx_(p.cx), cy_(p.cy), distortion_(p.distortion) {}
+        fx_(p.fx),
+        fy_(p.fy),
+        cx_(p.cx),
+        cy_(p.cy),
+        distortion_(p.distortion) {}
 
   // Pixel from normalised (distorted) image coordinates and back.
   template <typename T>

@@ -22,8 +22,8 @@ RadtanCamera::RadtanCamera(const Params& p)
       p1_(p.distortion[2]),
       p2_(p.distortion[3]),
       k3_(p.distortion.size() > 4 ? p.distortion[4] : 0.0) {
-  const double fold = camera_internal::FirstSignChange({1.0, 3.0 * k1_, 5.0 * k2_, 7.0 * k3_},
-                                                       kMaxSearchedR2);
+  const double fold =
+      camera_internal::FirstSignChange({1.0, 3.0 * k1_, 5.0 * k2_, 7.0 * k3_}, kMaxSearchedR2);
   max_r2_ = fold < kMaxSearchedR2 ? fold : std::numeric_limits<double>::infinity();
 }
 
@@ -44,9 +44,8 @@ bool RadtanCamera::UnprojectImpl(const Eigen::Vector2d& uv, Eigen::Vector3d* bea
     const double r2 = x * x + y * y;
     const double radial = 1.0 + r2 * (k1_ + r2 * (k2_ + r2 * k3_));
     const double d_radial = k1_ + r2 * (2.0 * k2_ + 3.0 * r2 * k3_);  // d radial / d r2
-    const Eigen::Vector2d distorted(
-        x * radial + 2.0 * p1_ * x * y + p2_ * (r2 + 2.0 * x * x),
-        y * radial + p1_ * (r2 + 2.0 * y * y) + 2.0 * p2_ * x * y);
+    const Eigen::Vector2d distorted(x * radial + 2.0 * p1_ * x * y + p2_ * (r2 + 2.0 * x * x),
+                                    y * radial + p1_ * (r2 + 2.0 * y * y) + 2.0 * p2_ * x * y);
     const Eigen::Vector2d residual = distorted - target;
     Eigen::Matrix2d J;
     J(0, 0) = radial + 2.0 * x * x * d_radial + 2.0 * p1_ * y + 6.0 * p2_ * x;

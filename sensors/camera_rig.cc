@@ -28,12 +28,14 @@ Eigen::Matrix4d CameraParams::DefaultExtrinsics() {
 
 void CameraParams::Validate(const std::string& path, ConfigErrors* errors) const {
   const std::string p = JoinPath(path, "T_IC");
-  if (!T_IC.allFinite() || (T_IC.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9) {
+  if (!T_IC.allFinite() ||
+      (T_IC.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9) {
     errors->Add(p, "must be a finite rigid transform with last row [0, 0, 0, 1]");
     return;
   }
   const Eigen::Matrix3d R = T_IC.topLeftCorner<3, 3>();
-  const double orthonormality = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  const double orthonormality =
+      (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (orthonormality > 1e-6 || R.determinant() < 0.0) {
     errors->Add(p, absl::StrCat("rotation part is not a rotation (max |R^T R - I| = ",
                                 orthonormality, ", det = ", R.determinant(), ")"));
@@ -75,19 +77,22 @@ absl::StatusOr<std::unique_ptr<CameraRig>> CameraRig::Create(const CameraRigPara
     camera->name_ = p.name.empty() ? absl::StrCat("cam", i) : p.name;
     VISIM_ASSIGN_OR_RETURN(camera->model_, p.model.Create(JoinPath(path, "model")));
     // Store an exact rotation: the config's is orthonormal only to its printed digits.
-    camera->R_IC_ =
-        Eigen::Quaterniond(Eigen::Matrix3d(p.T_IC.topLeftCorner<3, 3>())).normalized().toRotationMatrix();
+    camera->R_IC_ = Eigen::Quaterniond(Eigen::Matrix3d(p.T_IC.topLeftCorner<3, 3>()))
+                        .normalized()
+                        .toRotationMatrix();
     camera->p_IC_ = p.T_IC.topRightCorner<3, 1>();
     camera->rate_hz_ = p.rate_hz.value_or(default_rate_hz);
     if (!(camera->rate_hz_ > 0.0)) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          JoinPath(path, "rate_hz"), ": no positive camera rate (scene default ", default_rate_hz, ")"));
+      return absl::InvalidArgumentError(absl::StrCat(JoinPath(path, "rate_hz"),
+                                                     ": no positive camera rate (scene default ",
+                                                     default_rate_hz, ")"));
     }
     camera->time_offset_ns_ = SecondsToNanos(p.time_offset_s);
     camera->pixel_noise_sigma_ = p.pixel_noise_sigma;
-    CameraState state{std::move(camera), nullptr,
-                      RandomStream(seed, absl::StrCat(p.name.empty() ? absl::StrCat("cam", i) : p.name,
-                                                      "/pixel_noise"))};
+    CameraState state{
+        std::move(camera), nullptr,
+        RandomStream(
+            seed, absl::StrCat(p.name.empty() ? absl::StrCat("cam", i) : p.name, "/pixel_noise"))};
     state.query = std::make_unique<VisibilityQuery>(
         state.camera.get(), VisibilityLimits{params.min_depth, params.max_depth});
     rig->cameras_.push_back(std::move(state));

@@ -88,7 +88,8 @@ struct CameraRigParams {
     v("num_pts", num_pts, Field().Min(1).Doc("most observations per camera frame"));
     v("min_depth", min_depth, Field().Positive().Doc("nearest visible depth Z [m]"));
     v("max_depth", max_depth, Field().Positive().Doc("farthest visible depth Z [m]"));
-    v("selection", selection, Field().OneOf({"spread", "openvins"}).Doc("which points when too many"));
+    v("selection", selection,
+      Field().OneOf({"spread", "openvins"}).Doc("which points when too many"));
     v("grid_cols", grid_cols, Field().Min(1).Doc("spread: buckets across"));
     v("grid_rows", grid_rows, Field().Min(1).Doc("spread: buckets down"));
   }
@@ -97,11 +98,11 @@ struct CameraRigParams {
 
 struct CameraObservation {
   int camera_id = 0;
-  TimeNs t = 0;                   // frame stamp, camera clock
-  uint64_t feature_id = 0;        // see the id convention above
-  Eigen::Vector2d uv_noisy;       // the measurement
-  Eigen::Vector2d uv_true;        // ground truth pixel
-  Eigen::Vector3d p_G;            // ground truth point
+  TimeNs t = 0;              // frame stamp, camera clock
+  uint64_t feature_id = 0;   // see the id convention above
+  Eigen::Vector2d uv_noisy;  // the measurement
+  Eigen::Vector2d uv_true;   // ground truth pixel
+  Eigen::Vector3d p_G;       // ground truth point
 };
 
 // One camera of a built rig.
@@ -152,7 +153,9 @@ class CameraRig {
   std::vector<MapGenerationCamera> MapCameras() const;
 
   // IMU-clock time of the frame stamped t_cam: t_cam + time_offset.
-  TimeNs ImuTime(int cam, TimeNs t_cam) const { return t_cam + cameras_[cam].camera->time_offset_ns(); }
+  TimeNs ImuTime(int cam, TimeNs t_cam) const {
+    return t_cam + cameras_[cam].camera->time_offset_ns();
+  }
   // Stamps of camera `cam`'s frames whose IMU time lies in [imu_begin, imu_end]: IMU times
   // imu_begin + round(k * 1e9 / rate) ns (integer arithmetic, no accumulated sum).
   std::vector<TimeNs> FrameStamps(int cam, TimeNs imu_begin, TimeNs imu_end) const;
@@ -160,8 +163,9 @@ class CameraRig {
   // The observations of the frame stamped `t_cam` by camera `cam`, with the IMU at (R_GI, p_GI)
   // (the true pose at ImuTime(cam, t_cam)). Replaces the contents of `out`, reusing its storage.
   // Frames of one camera must be given in time order: noise draws and track continuity follow it.
-  void ObserveAtPose(int cam, TimeNs t_cam, const Eigen::Matrix3d& R_GI, const Eigen::Vector3d& p_GI,
-                     const FeatureMap& map, std::vector<CameraObservation>* out);
+  void ObserveAtPose(int cam, TimeNs t_cam, const Eigen::Matrix3d& R_GI,
+                     const Eigen::Vector3d& p_GI, const FeatureMap& map,
+                     std::vector<CameraObservation>* out);
   // The same, taking the pose from `trajectory` at ImuTime(cam, t_cam); false (and `out` empty)
   // when that time is outside the trajectory.
   bool Observe(int cam, TimeNs t_cam, const Trajectory& trajectory, const FeatureMap& map,

@@ -25,7 +25,8 @@ double UnusedTriangle(const Eigen::Matrix3d& m, bool lower) {
 
 void CheckRotation(const Eigen::Matrix3d& r, const std::string& path, ConfigErrors* errors) {
   // Config files print rotations with ~8 digits; anything worse than 1e-6 is not a rotation.
-  const double orthogonality = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  const double orthogonality =
+      (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (!(orthogonality <= 1e-6) || r.determinant() <= 0.0) {
     errors->Add(path, absl::StrCat("not a rotation matrix (|R^T R - I| = ", orthogonality,
                                    ", det = ", r.determinant(), ")"));
@@ -86,11 +87,11 @@ void ImuParams::Validate(const std::string& path, ConfigErrors* errors) const {
                    {"accelerometer_noise_density", "accelerometer_random_walk",
                     "velocity_random_walk_m_per_s_per_sqrt_h"},
                    errors);
-  CheckChannelKeys(accel_noise, JoinPath(path, "accel_noise"),
-                   {"gyroscope_noise_density", "gyroscope_random_walk",
-                    "angle_random_walk_deg_per_sqrt_h", "rate_random_walk_deg_per_h_per_sqrt_h",
-                    "bias_instability_deg_per_h"},
-                   errors);
+  CheckChannelKeys(
+      accel_noise, JoinPath(path, "accel_noise"),
+      {"gyroscope_noise_density", "gyroscope_random_walk", "angle_random_walk_deg_per_sqrt_h",
+       "rate_random_walk_deg_per_h_per_sqrt_h", "bias_instability_deg_per_h"},
+      errors);
 }
 
 std::vector<PluginSpec<NoiseProcess>> ImuParams::DefaultGyroNoise() {
@@ -112,8 +113,8 @@ absl::StatusOr<std::unique_ptr<Imu>> Imu::Create(const ImuParams& params, Random
   if (!errors.empty()) return errors.ToStatus("imu");
   VISIM_ASSIGN_OR_RETURN(NoiseChain gyro, NoiseChain::Create(params.gyro_noise, "gyro_noise"));
   VISIM_ASSIGN_OR_RETURN(NoiseChain accel, NoiseChain::Create(params.accel_noise, "accel_noise"));
-  return std::unique_ptr<Imu>(new Imu(params, std::move(stream), first_sample_time,
-                                      std::move(gyro), std::move(accel)));
+  return std::unique_ptr<Imu>(
+      new Imu(params, std::move(stream), first_sample_time, std::move(gyro), std::move(accel)));
 }
 
 Imu::Imu(const ImuParams& params, RandomStream stream, TimeNs first_sample_time, NoiseChain gyro,
@@ -145,8 +146,8 @@ TimeNs Imu::SampleTime(int64_t k) const {
 int64_t Imu::SamplesThrough(TimeNs t) const {
   if (t < next_time()) return 0;
   // Largest k with SampleTime(k) <= t: estimate, then correct by at most a step either way.
-  int64_t k = static_cast<int64_t>(static_cast<__int128>(t - first_sample_time_) * rate_ /
-                                   kNanosPerSecond);
+  int64_t k =
+      static_cast<int64_t>(static_cast<__int128>(t - first_sample_time_) * rate_ / kNanosPerSecond);
   while (SampleTime(k + 1) <= t) ++k;
   while (k >= next_index_ && SampleTime(k) > t) --k;
   return k - next_index_ + 1;

@@ -20,9 +20,9 @@
 #include "Eigen/Core"
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
+#include "nlohmann/json.hpp"
 #include "noise/noise_process.h"
 #include "noise/random_stream.h"
-#include "nlohmann/json.hpp"
 #include "plugins/params.h"
 #include "plugins/registry.h"
 #include "trajectory/time.h"
@@ -38,12 +38,14 @@ struct ImuIntrinsics {
   Eigen::Matrix3d Ta = Eigen::Matrix3d::Identity();           // accel scale / misalignment
   Eigen::Matrix3d R_IMUtoGYRO = Eigen::Matrix3d::Identity();  // v_GYRO = R_IMUtoGYRO v_I
   Eigen::Matrix3d R_IMUtoACC = Eigen::Matrix3d::Identity();   // v_ACC = R_IMUtoACC v_I
-  Eigen::Matrix3d Tg = Eigen::Matrix3d::Zero();               // gyro g-sensitivity [rad/s / (m/s^2)]
+  Eigen::Matrix3d Tg = Eigen::Matrix3d::Zero();  // gyro g-sensitivity [rad/s / (m/s^2)]
 
   template <typename V>
   void Fields(V& v) {
-    v("model", model, Field().OneOf({"kalibr", "calibrated", "rpng"}).Doc(
-                          "which triangle of Tw / Ta is used: kalibr lower, rpng upper"));
+    v("model", model,
+      Field()
+          .OneOf({"kalibr", "calibrated", "rpng"})
+          .Doc("which triangle of Tw / Ta is used: kalibr lower, rpng upper"));
     v("Tw", Tw, Field().Doc("gyro intrinsics (Kalibr gyroscopes M), Dw = Tw^-1"));
     v("Ta", Ta, Field().Doc("accel intrinsics (Kalibr accelerometers M), Da = Ta^-1"));
     v("R_IMUtoGYRO", R_IMUtoGYRO, Field().Doc("rotation IMU to gyro frame (Kalibr C_gyro_i)"));
@@ -79,10 +81,10 @@ struct ImuParams {
 // One IMU sample with its ground truth.
 struct ImuSample {
   TimeNs t = 0;
-  Eigen::Vector3d wm = Eigen::Vector3d::Zero();      // measured angular rate [rad/s]
-  Eigen::Vector3d am = Eigen::Vector3d::Zero();      // measured specific force [m/s^2]
-  Eigen::Vector3d w_true = Eigen::Vector3d::Zero();  // true w_I [rad/s]
-  Eigen::Vector3d f_true = Eigen::Vector3d::Zero();  // true f_I = R_GI^T (a_G + g) [m/s^2]
+  Eigen::Vector3d wm = Eigen::Vector3d::Zero();          // measured angular rate [rad/s]
+  Eigen::Vector3d am = Eigen::Vector3d::Zero();          // measured specific force [m/s^2]
+  Eigen::Vector3d w_true = Eigen::Vector3d::Zero();      // true w_I [rad/s]
+  Eigen::Vector3d f_true = Eigen::Vector3d::Zero();      // true f_I = R_GI^T (a_G + g) [m/s^2]
   Eigen::Vector3d bias_gyro = Eigen::Vector3d::Zero();   // true gyro bias in this sample
   Eigen::Vector3d bias_accel = Eigen::Vector3d::Zero();  // true accel bias in this sample
 };
@@ -130,7 +132,7 @@ class Imu {
   NoiseChain gyro_chain_;
   NoiseChain accel_chain_;
   int64_t next_index_ = 0;
-  std::vector<TimeNs> times_;       // scratch, kChunk
+  std::vector<TimeNs> times_;           // scratch, kChunk
   std::vector<Kinematics> kinematics_;  // scratch, kChunk
 };
 

@@ -36,13 +36,13 @@ absl::StatusOr<ImuLog> ReadEurocImuCsv(const std::string& path) {
     for (int i = 0; i < 6; ++i) {
       if (!absl::SimpleAtod(absl::StripAsciiWhitespace(cells[i + 1]), &v[i]) ||
           !std::isfinite(v[i])) {
-        return absl::InvalidArgumentError(
-            absl::StrCat(where(), "value ", i + 2, " \"", cells[i + 1], "\" is not a finite number"));
+        return absl::InvalidArgumentError(absl::StrCat(where(), "value ", i + 2, " \"",
+                                                       cells[i + 1], "\" is not a finite number"));
       }
     }
     if (!log.t.empty() && t <= log.t.back()) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(where(), "timestamp ", t, " does not increase (previous ", log.t.back(), ")"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          where(), "timestamp ", t, " does not increase (previous ", log.t.back(), ")"));
     }
     log.t.push_back(t);
     log.w.emplace_back(v[0], v[1], v[2]);

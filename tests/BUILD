@@ -22,3 +22,93 @@ cc_test(
         "@gtest//:gtest_main",
     ],
 )
+
+# ---- end-to-end correctness of the simulation engine (issue 6) ----
+
+cc_library(
+    name = "e2e_util",
+    testonly = 1,
+    srcs = ["e2e_util.cc"],
+    hdrs = ["e2e_util.h"],
+    deps = [
+        "//plugins:json_file",
+        "//sim:run",
+        "//sim:scene",
+        "@absl",
+        "@nlohmann_json//:json",
+    ],
+)
+
+# Example scenes and the trajectory file they name (relative to configs/).
+E2E_SCENE_DATA = [
+    "//configs:scenes",
+    "//trajectory:testdata/tum_corridor1_t0ns_qnorm.txt",
+]
+
+E2E_DEPS = [
+    ":e2e_util",
+    ":tool_runner",
+    "//plugins:json_file",
+    "//plugins:registry",
+    "//sim:all_builtin_plugins",
+    "//sim:run",
+    "//sim:scene",
+    "//sim:simulator",
+    "@absl",
+    "@eigen",
+    "@gtest//:gtest_main",
+    "@nlohmann_json//:json",
+]
+
+cc_test(
+    name = "e2e_outputs_test",
+    size = "medium",
+    srcs = ["e2e_outputs_test.cc"],
+    data = E2E_SCENE_DATA,
+    deps = E2E_DEPS + ["@opencv"],
+)
+
+cc_test(
+    name = "e2e_reproducibility_test",
+    size = "medium",
+    srcs = ["e2e_reproducibility_test.cc"],
+    data = E2E_SCENE_DATA,
+    deps = E2E_DEPS,
+)
+
+cc_test(
+    name = "e2e_consistency_test",
+    size = "medium",
+    srcs = ["e2e_consistency_test.cc"],
+    data = E2E_SCENE_DATA,
+    deps = E2E_DEPS + [
+        "//sensors:camera_model",
+        "//trajectory:lie",
+    ],
+)
+
+cc_test(
+    name = "e2e_golden_test",
+    size = "medium",
+    srcs = ["e2e_golden_test.cc"],
+    data = E2E_SCENE_DATA + ["testdata/e2e_imu_noisefree_tum_corridor_golden_trimmed.csv"],
+    deps = E2E_DEPS,
+)
+
+cc_test(
+    name = "e2e_bad_input_test",
+    size = "medium",
+    srcs = ["e2e_bad_input_test.cc"],
+    data = E2E_SCENE_DATA + ["//tools:simulate"],
+    deps = E2E_DEPS,
+)
+
+cc_test(
+    name = "e2e_event_stream_test",
+    size = "medium",
+    srcs = ["e2e_event_stream_test.cc"],
+    data = E2E_SCENE_DATA,
+    deps = E2E_DEPS,
+)
+
+# ---- end of end-to-end correctness ----

@@ -36,6 +36,20 @@ visim_simulator(
     plugins = ["//sim:all_builtin_plugins"],
 )
 
+cc_binary(
+    name = "import_openvins",
+    srcs = ["import_openvins_main.cc"],
+    deps = [
+        ":cli",
+        "//importers:openvins_config",
+        "//importers:openvins_scene",
+        "//sim:all_builtin_plugins",
+        "//sim:atomic_file",
+        "//sim:scene",
+        "@absl",
+    ],
+)
+
 # ---- end simulate ----
 
 # ---- evaluate ----

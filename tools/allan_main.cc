@@ -9,6 +9,7 @@
 // white-noise density N at tau = 1 s, random walk K at tau = 3 s and bias instability B of each
 // channel) and allan.png.
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -65,7 +66,8 @@ constexpr char kUsage[] =
     "usage: bazel run //tools:allan -- [--input_csv=imu.csv | --imu_config=imu.json | "
     "--rate_hz=.. --duration_s=.. --gyro_noise_density=.. ...] [--out_csv=allan.csv] "
     "[--plot=allan.png]";
-constexpr const char* kChannels[6] = {"gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y", "accel_z"};
+constexpr const char* kChannels[6] = {"gyro_x",  "gyro_y",  "gyro_z",
+                                      "accel_x", "accel_y", "accel_z"};
 
 struct Signal {
   std::vector<std::vector<double>> channels;  // 6 x n
@@ -107,8 +109,7 @@ absl::StatusOr<visim::ImuParams> SimulationParams() {
     const std::string resolved = visim::cli::ResolveUserPath(config_path);
     VISIM_ASSIGN_OR_RETURN(nlohmann::json j, visim::ReadJsonFile(resolved));
     const bool scene = j.is_object() && j.contains("imu");
-    return visim::ReadParams<visim::ImuParams>(scene ? j["imu"] : j, scene ? "imu" : "",
-                                               resolved);
+    return visim::ReadParams<visim::ImuParams>(scene ? j["imu"] : j, scene ? "imu" : "", resolved);
   }
   visim::ImuParams params;
   params.rate_hz = absl::GetFlag(FLAGS_rate_hz);
@@ -125,8 +126,9 @@ absl::StatusOr<visim::ImuParams> SimulationParams() {
 }
 
 absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_s) {
-  VISIM_ASSIGN_OR_RETURN(auto imu,
-                         visim::Imu::Create(params, visim::RandomStream(absl::GetFlag(FLAGS_seed), "imu0"), 0));
+  VISIM_ASSIGN_OR_RETURN(
+      auto imu,
+      visim::Imu::Create(params, visim::RandomStream(absl::GetFlag(FLAGS_seed), "imu0"), 0));
   const int64_t n = static_cast<int64_t>(std::floor(duration_s * params.rate_hz));
   if (n < 10) return absl::InvalidArgumentError("--duration_s gives fewer than 10 samples");
   visim::ImuStaticTrajectory still({0, imu->SampleTime(n - 1)});
@@ -137,7 +139,8 @@ absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_
   int64_t done = 0;
   while (done < n) {
     const size_t want = static_cast<size_t>(std::min<int64_t>(batch.size(), n - done));
-    VISIM_ASSIGN_OR_RETURN(size_t written, imu->Generate(still, absl::MakeSpan(batch.data(), want)));
+    VISIM_ASSIGN_OR_RETURN(size_t written,
+                           imu->Generate(still, absl::MakeSpan(batch.data(), want)));
     if (written != want) return absl::InternalError("static trajectory ended early");
     for (size_t i = 0; i < want; ++i) {
       for (int a = 0; a < 3; ++a) {
@@ -147,15 +150,24 @@ absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_
     }
     done += static_cast<int64_t>(want);
   }
-  s.source = absl::StrCat("simulated static IMU, ", params.rate_hz, " Hz, ", duration_s, " s (",
-                          n, " samples), seed ", absl::GetFlag(FLAGS_seed));
+  s.source = absl::StrCat("simulated static IMU, ", params.rate_hz, " Hz, ", duration_s, " s (", n,
+                          " samples), seed ", absl::GetFlag(FLAGS_seed));
   return s;
 }
 
-int RunProgram(const std::vector<std::string>& argv) {
+// Runs a program and waits; its exit code, or -1. `quiet` sends its output to /dev/null.
+int RunProgram(const std::vector<std::string>& argv, bool quiet = false) {
+  std::fflush(stdout);
   const pid_t pid = fork();
   if (pid < 0) return -1;
   if (pid == 0) {
+    if (quiet) {
+      const int null = open("/dev/null", O_WRONLY);
+      if (null >= 0) {
+        dup2(null, STDOUT_FILENO);
+        dup2(null, STDERR_FILENO);
+      }
+    }
     std::vector<char*> c_argv;
     for (const std::string& a : argv) c_argv.push_back(const_cast<char*>(a.c_str()));
     c_argv.push_back(nullptr);
@@ -178,12 +190,22 @@ absl::Status Plot(const char* argv0, const std::string& curve_csv, const std::st
   if (script.empty() || stat(script.c_str(), &info) != 0) {
     return absl::InternalError("tools/allan_plot.py is missing from the runfiles");
   }
+  // --python, else the first of python3 on PATH and the system python that has matplotlib (a
+  // pyenv or virtualenv python3 often lacks it).
   std::string python = absl::GetFlag(FLAGS_python);
-  if (python.empty()) python = "python3";
+  for (const char* candidate : {"python3", "/usr/bin/python3"}) {
+    if (!python.empty()) break;
+    if (RunProgram({candidate, "-c", "import matplotlib"}, /*quiet=*/true) == 0) python = candidate;
+  }
+  if (python.empty()) {
+    return absl::FailedPreconditionError(
+        "no python3 with matplotlib found (install python3-matplotlib, pass --python, or --plot=)");
+  }
   const int code = RunProgram({python, script, curve_csv, fit_csv, png});
   if (code != 0) {
-    return absl::FailedPreconditionError(absl::StrCat(
-        "the plot script failed (exit ", code, "); is matplotlib installed? (--python, or --plot=)"));
+    return absl::FailedPreconditionError(
+        absl::StrCat("the plot script failed (exit ", code,
+                     "); is matplotlib installed? (--python, or --plot=)"));
   }
   return absl::OkStatus();
 }
@@ -201,12 +223,14 @@ int Run(int argc, char** argv) {
   std::vector<std::string> positional;
   if (!visim::cli::ParseFlags(argc, argv, kUsage, &positional)) return kExitBadInput;
   if (!positional.empty()) {
-    std::fprintf(stderr, "%s: unexpected argument %s\n\n%s\n", kTool, positional[0].c_str(), kUsage);
+    std::fprintf(stderr, "%s: unexpected argument %s\n\n%s\n", kTool, positional[0].c_str(),
+                 kUsage);
     return kExitBadInput;
   }
   const int per_decade = absl::GetFlag(FLAGS_points_per_decade);
   if (per_decade < 1 || per_decade > 100) {
-    return visim::cli::Fail(kTool, absl::InvalidArgumentError("--points_per_decade must be in [1, 100]"));
+    return visim::cli::Fail(kTool,
+                            absl::InvalidArgumentError("--points_per_decade must be in [1, 100]"));
   }
   absl::StatusOr<Signal> signal;
   if (!absl::GetFlag(FLAGS_input_csv).empty()) {
@@ -214,7 +238,8 @@ int Run(int argc, char** argv) {
   } else {
     const double duration = absl::GetFlag(FLAGS_duration_s);
     if (!(duration > 0.0 && duration <= 1e7)) {
-      return visim::cli::Fail(kTool, absl::InvalidArgumentError("--duration_s must be in (0, 1e7]"));
+      return visim::cli::Fail(kTool,
+                              absl::InvalidArgumentError("--duration_s must be in (0, 1e7]"));
     }
     auto params = SimulationParams();
     if (!params.ok()) return visim::cli::Fail(kTool, params.status());
@@ -240,8 +265,8 @@ int Run(int argc, char** argv) {
     for (int c = 0; c < 6; ++c) std::printf(" %13.6g", curves[c][i].adev);
     std::printf("\n");
   }
-  std::printf("\n%-8s %16s %16s %16s %12s\n", "channel", "N (tau=1s)", "K (tau=3s)",
-              "B (flat min)", "tau_B [s]");
+  std::printf("\n%-8s %16s %16s %16s %12s\n", "channel", "N (tau=1s)", "K (tau=3s)", "B (flat min)",
+              "tau_B [s]");
   std::printf("%-8s %16s %16s %16s\n", "", "[u/sqrt(Hz)]", "[u/s/sqrt(Hz)]", "[u]");
   for (int c = 0; c < 6; ++c) {
     std::printf("%-8s %16.6g %16.6g %16.6g %12.5g\n", kChannels[c], fits[c].white_density,

@@ -19,6 +19,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
+import matplotlib.ticker  # noqa: E402
 
 
 def read_csv(path):
@@ -28,6 +29,16 @@ def read_csv(path):
 
 def column(rows, name):
     return [float(r[name]) for r in rows if r[name] != ""]
+
+
+def binned_rms(times, values, bin_s):
+    """RMS of `values` in consecutive bins of `bin_s` seconds (a readable line for dense data)."""
+    bins = {}
+    for t, v in zip(times, values):
+        bins.setdefault(int(t // bin_s), []).append(v)
+    keys = sorted(bins)
+    return ([(k + 0.5) * bin_s for k in keys],
+            [(sum(v * v for v in bins[k]) / len(bins[k])) ** 0.5 for k in keys])
 
 
 def plot_error_vs_runtime(rows, out):
@@ -44,6 +55,7 @@ def plot_error_vs_runtime(rows, out):
         ax.annotate(r["setting"], (t, e), textcoords="offset points", xytext=(5, 5), fontsize=8)
     if all(t > 0 for t in times):
         ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.FormatStrFormatter("%.2g"))
     if all(e > 0 for e in errors):
         ax.set_yscale("log")
     ax.set_xlabel("run time, total [s]")
@@ -57,24 +69,24 @@ def plot_error_vs_runtime(rows, out):
 
 
 def plot_error_over_time(rows, report_dir, out):
-    fig, (fit_ax, imu_ax) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    fig, (fit_ax, imu_ax) = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
     any_fit = False
     for r in rows:
         d = os.path.join(report_dir, r["setting"])
         fit = read_csv(os.path.join(d, "fit_errors.csv"))
         if fit:
             any_fit = True
-            fit_ax.plot(column(fit, "t_s"), column(fit, "position_error_m"), lw=0.8,
-                        label=r["setting"])
+            t, e = binned_rms(column(fit, "t_s"), column(fit, "position_error_m"), 1.0)
+            fit_ax.plot(t, e, lw=1.0, label=r["setting"])
         imu = read_csv(os.path.join(d, "consistency.csv"))
         if imu:
             imu_ax.plot(column(imu, "t_end_s"), column(imu, "position_error_m"), "-o", ms=3,
                         lw=0.8, label=r["setting"])
-    fit_ax.set_ylabel("fit position error [m]")
+    fit_ax.set_ylabel("fit position error [m]\n(RMS per 1 s)")
     fit_ax.set_title("Spline against the recorded poses")
     if any_fit:
         fit_ax.set_yscale("log")
-        fit_ax.legend(fontsize=8)
+        fit_ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     else:
         fit_ax.text(0.5, 0.5, "no recorded poses (analytic trajectory)", ha="center",
                     transform=fit_ax.transAxes)
@@ -82,7 +94,7 @@ def plot_error_over_time(rows, report_dir, out):
     imu_ax.set_ylabel("IMU end-pose position error [m]")
     imu_ax.set_xlabel("trajectory time [s]")
     imu_ax.set_title("Noise-free IMU integrated over each window")
-    imu_ax.legend(fontsize=8)
+    imu_ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     for ax in (fit_ax, imu_ax):
         ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()

@@ -1,4 +1,6 @@
 # Time, Lie groups, pose files and trajectory models.
+exports_files(["testdata/tum_corridor1_t0ns_qnorm.txt"])
+
 package(default_visibility = ["//visibility:public"])
 
 cc_library(

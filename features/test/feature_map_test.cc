@@ -47,7 +47,8 @@ FeatureMap ScatteredMap(int n, double cell_size, uint64_t seed) {
   FeatureMap map(cell_size);
   RandomStream random(seed, "test_map");
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d p(random.Uniform(-18, 18), random.Uniform(-18, 18), random.Uniform(-2, 4));
+    const Eigen::Vector3d p(random.Uniform(-18, 18), random.Uniform(-18, 18),
+                            random.Uniform(-2, 4));
     VISIM_CHECK(map.Add(i, p).ok());
   }
   return map;
@@ -122,7 +123,8 @@ TEST(VisibilityQuery, TouchesOnlyPointsNearTheFrustum) {
   RandomStream random(3, "corridor");
   for (int i = 0; i < 200000; ++i) {  // a 2 km corridor along x
     ASSERT_TRUE(map.Add(i, Eigen::Vector3d(random.Uniform(0, 2000), random.Uniform(-5, 5),
-                                           random.Uniform(-3, 3))).ok());
+                                           random.Uniform(-3, 3)))
+                    .ok());
   }
   VisibilityQuery query(&camera, VisibilityLimits{0.1, 7.0});
   Eigen::Matrix3d R_GC;  // looking along +x

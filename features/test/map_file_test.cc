@@ -21,7 +21,8 @@ std::string WriteFile(const std::string& name, const std::string& text) {
 }
 
 TEST(MapFile, ReadsPointsWithoutIdsInFileOrder) {
-  const std::string path = WriteFile("plain.txt", "# a map\n1 2 3\n\n4.5,5,6  # comment\n-1e-3\t0 2\n");
+  const std::string path =
+      WriteFile("plain.txt", "# a map\n1 2 3\n\n4.5,5,6  # comment\n-1e-3\t0 2\n");
   auto map = ReadMapFile(path);
   ASSERT_TRUE(map.ok()) << map.status();
   ASSERT_EQ(map->size(), 3u);

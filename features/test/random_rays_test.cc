@@ -29,7 +29,8 @@ TEST(RandomRays, EveryStepOfEveryCameraSeesAtLeastNumPts) {
   MapGenerationContext context;
   context.trajectory = &trajectory;
   const Eigen::Matrix3d R_back =
-      ForwardCameraRotation() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix();
+      ForwardCameraRotation() *
+      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix();
   context.cameras = {{&forward_lens, ForwardCameraRotation(), Eigen::Vector3d(0.1, 0, 0)},
                      {&backward_lens, R_back, Eigen::Vector3d(-0.1, 0, 0)}};
   context.seed = 42;
@@ -43,8 +44,7 @@ TEST(RandomRays, EveryStepOfEveryCameraSeesAtLeastNumPts) {
     for (TimeNs t = 0; t <= trajectory.valid_range().end; t += 250000000) {
       Kinematics k;
       ASSERT_TRUE(trajectory.Evaluate(t, Derivatives::kPose, &k));
-      const size_t seen =
-          query.Find(*map, k.R_GI * cam.R_IC, k.p_GI + k.R_GI * cam.p_IC).size();
+      const size_t seen = query.Find(*map, k.R_GI * cam.R_IC, k.p_GI + k.R_GI * cam.p_IC).size();
       EXPECT_GE(seen, 250u) << "t = " << t;
       ++steps;
     }
@@ -65,10 +65,12 @@ TEST(RandomRays, PointsLieAtTheConfiguredDepths) {
     }
   } still;
   testing::TestPinhole lens;
-  MapGenerationContext context{&still, {{&lens, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()}}, 1};
-  auto map = MakeGenerator({{"type", "random_rays"}, {"num_pts", 400}, {"min_depth", 2.0},
-                            {"max_depth", 3.0}})
-                 ->Generate(context);
+  MapGenerationContext context{
+      &still, {{&lens, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero()}}, 1};
+  auto map =
+      MakeGenerator(
+          {{"type", "random_rays"}, {"num_pts", 400}, {"min_depth", 2.0}, {"max_depth", 3.0}})
+          ->Generate(context);
   ASSERT_TRUE(map.ok()) << map.status();
   EXPECT_EQ(map->size(), 400u);  // the first step creates them all; later steps see them
   for (size_t i = 0; i < map->size(); ++i) {
@@ -80,7 +82,8 @@ TEST(RandomRays, PointsLieAtTheConfiguredDepths) {
 TEST(RandomRays, SameSeedSameMapOtherSeedOtherMap) {
   CircleTestTrajectory trajectory(10.0);
   testing::TestPinhole lens;
-  MapGenerationContext context{&trajectory, {{&lens, ForwardCameraRotation(), Eigen::Vector3d::Zero()}}, 7};
+  MapGenerationContext context{
+      &trajectory, {{&lens, ForwardCameraRotation(), Eigen::Vector3d::Zero()}}, 7};
   auto generator = MakeGenerator({{"type", "random_rays"}});
   auto a = generator->Generate(context);
   auto b = generator->Generate(context);

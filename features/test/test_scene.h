@@ -27,7 +27,8 @@ class CircleTestTrajectory : public Trajectory {
     if (!range_.Contains(t_ns)) return false;
     const double t = NanosToSeconds(t_ns);
     const double phi = 2.0 * M_PI * t / 40.0;
-    out->p_GI = Eigen::Vector3d(10.0 * std::cos(phi), 10.0 * std::sin(phi), 1.0 + 0.2 * std::sin(0.7 * t));
+    out->p_GI =
+        Eigen::Vector3d(10.0 * std::cos(phi), 10.0 * std::sin(phi), 1.0 + 0.2 * std::sin(0.7 * t));
     out->R_GI = (Eigen::AngleAxisd(phi + M_PI / 2, Eigen::Vector3d::UnitZ()) *
                  Eigen::AngleAxisd(0.05 * std::sin(t), Eigen::Vector3d::UnitY()) *
                  Eigen::AngleAxisd(0.03 * std::cos(1.3 * t), Eigen::Vector3d::UnitX()))

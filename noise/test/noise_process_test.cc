@@ -25,7 +25,8 @@ std::unique_ptr<NoiseProcess> Make(const nlohmann::json& config) {
 struct ProcessRun {
   std::vector<Eigen::Vector3d> values, biases;
 };
-ProcessRun RunProcess(NoiseProcess* p, double dt, int n, uint64_t seed = 1, Eigen::Vector3d signal = {}) {
+ProcessRun RunProcess(NoiseProcess* p, double dt, int n, uint64_t seed = 1,
+                      Eigen::Vector3d signal = {}) {
   RandomStream stream(seed, "test");
   p->Start(dt, &stream);
   ProcessRun run;
@@ -58,7 +59,8 @@ TEST(NoiseRegistryTest, AllBuiltInProcessesAreRegisteredAndBuildFromDefaults) {
   for (const char* name : {"constant_bias", "gauss_markov", "openvins", "quantization",
                            "random_walk", "saturation", "white"}) {
     ASSERT_NE(Registry<NoiseProcess>::Get().Find(name), nullptr) << name;
-    auto p = Registry<NoiseProcess>::Get().Create(Registry<NoiseProcess>::Get().Find(name)->default_config);
+    auto p = Registry<NoiseProcess>::Get().Create(
+        Registry<NoiseProcess>::Get().Find(name)->default_config);
     EXPECT_TRUE(p.ok()) << name << ": " << p.status();
   }
 }
@@ -118,7 +120,8 @@ TEST(GaussMarkovTest, ShortCorrelationTimeIsStableAndStationary) {
 // the driving noise is exact and the process is a random walk of density sigma sqrt(2 / tau).
 TEST(GaussMarkovTest, HugeCorrelationTimeBehavesAsRandomWalk) {
   const double dt = 0.01, tau = 1e15 * dt, sigma = 3e4;
-  auto p = Make({{"type", "gauss_markov"}, {"sigma", sigma}, {"tau", tau}, {"stationary_start", false}});
+  auto p =
+      Make({{"type", "gauss_markov"}, {"sigma", sigma}, {"tau", tau}, {"stationary_start", false}});
   const int n = 200000;
   const ProcessRun run = RunProcess(p.get(), dt, n);
   EXPECT_EQ(run.biases[0], Eigen::Vector3d::Zero());
@@ -208,7 +211,7 @@ TEST(SaturationTest, ClipsToTheRangeAndCounts) {
 TEST(UnitsTest, DatasheetConversionFactors) {
   EXPECT_NEAR(kAngleRandomWalkDegPerSqrtHourToSi, 2.908882086657216e-4, 1e-18);  // pi/180/60
   EXPECT_NEAR(kVelocityRandomWalkMPerSPerSqrtHourToSi, 1.0 / 60.0, 1e-18);
-  EXPECT_NEAR(kDegPerHourToRadPerSecond, 4.84813681109536e-6, 1e-19);           // pi/180/3600
+  EXPECT_NEAR(kDegPerHourToRadPerSecond, 4.84813681109536e-6, 1e-19);  // pi/180/3600
   EXPECT_NEAR(kRateRandomWalkDegPerHourPerSqrtHourToSi, 8.080228018492267e-8, 1e-21);
 }
 
@@ -240,9 +243,10 @@ TEST(UnitsTest, RateRandomWalkKey) {
                   {{"type", "random_walk"}, {"random_walk", 2.0 * M_PI / 180 / 3600 / 60}});
 }
 TEST(UnitsTest, KalibrKeys) {
-  ExpectSameDraws(
-      {{"type", "openvins"}, {"gyroscope_noise_density", 1.6968e-4}, {"gyroscope_random_walk", 1.9393e-5}},
-      {{"type", "openvins"}, {"noise_density", 1.6968e-4}, {"random_walk", 1.9393e-5}});
+  ExpectSameDraws({{"type", "openvins"},
+                   {"gyroscope_noise_density", 1.6968e-4},
+                   {"gyroscope_random_walk", 1.9393e-5}},
+                  {{"type", "openvins"}, {"noise_density", 1.6968e-4}, {"random_walk", 1.9393e-5}});
   ExpectSameDraws({{"type", "openvins"},
                    {"accelerometer_noise_density", 2e-3},
                    {"accelerometer_random_walk", 3e-3}},
@@ -270,7 +274,8 @@ TEST(NoiseConfigTest, RejectsBadValuesWithTheirPath) {
   for (const Case& c : cases) {
     auto p = Registry<NoiseProcess>::Get().Create(c.config, "imu.gyro_noise[2]");
     ASSERT_FALSE(p.ok()) << c.config.dump();
-    EXPECT_THAT(std::string(p.status().message()), HasSubstr("imu.gyro_noise[2]")) << c.config.dump();
+    EXPECT_THAT(std::string(p.status().message()), HasSubstr("imu.gyro_noise[2]"))
+        << c.config.dump();
     EXPECT_THAT(std::string(p.status().message()), HasSubstr(c.expected)) << c.config.dump();
   }
 }

@@ -64,7 +64,8 @@ TEST(DeterministicLogTest, AgreesWithLibmToTwoUlps) {
   RandomStream stream(1, "log_test");
   for (int i = 0; i < 200000; ++i) {
     // Log-uniform over the whole normal range and a few subnormals.
-    const double x = std::ldexp(1.0 + stream.Uniform(), static_cast<int>(stream.UniformInt(2080)) - 1060);
+    const double x =
+        std::ldexp(1.0 + stream.Uniform(), static_cast<int>(stream.UniformInt(2080)) - 1060);
     const double expected = std::log(x);
     const double got = DeterministicLog(x);
     const double ulp = std::nextafter(std::fabs(expected), INFINITY) - std::fabs(expected);

@@ -130,7 +130,9 @@ TEST_P(CameraModelConformance, JacobianMatchesCentralDifferences) {
       ++checked;
       const double scale = std::max(1.0, J.cwiseAbs().maxCoeff());
       EXPECT_LT((J - numeric).cwiseAbs().maxCoeff(), 1e-6 * scale)
-          << "at " << p.transpose() << "\nJ =\n" << J << "\nnumeric =\n" << numeric;
+          << "at " << p.transpose() << "\nJ =\n"
+          << J << "\nnumeric =\n"
+          << numeric;
     }
   }
   EXPECT_GT(checked, 1000);

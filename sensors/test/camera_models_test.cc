@@ -26,11 +26,15 @@ std::unique_ptr<CameraModel> MakeCamera(const nlohmann::json& config) {
   return std::move(camera).value();
 }
 
-const nlohmann::json kRadtanK3 = {{"type", "pinhole_radtan"}, {"width", 752},   {"height", 480},
-                                  {"fx", 458.654},            {"fy", 457.296},  {"cx", 367.215},
-                                  {"cy", 248.375},
-                                  {"distortion", {-0.28340811, 0.07395907, 0.00019359,
-                                                  1.76187114e-05, 0.0123}}};
+const nlohmann::json kRadtanK3 = {
+    {"type", "pinhole_radtan"},
+    {"width", 752},
+    {"height", 480},
+    {"fx", 458.654},
+    {"fy", 457.296},
+    {"cx", 367.215},
+    {"cy", 248.375},
+    {"distortion", {-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05, 0.0123}}};
 
 // Points spanning the field of view at several depths, all with Z > 0.
 std::vector<cv::Point3d> FrontPoints(double max_xy) {
@@ -59,8 +63,7 @@ void ExpectMatchesOpenCv(const CameraModel& camera, const std::vector<cv::Point3
 
 // pinhole_radtan is cv::projectPoints with (k1, k2, p1, p2[, k3]) to 1e-9 px on its valid region.
 TEST(RadtanCamera, EqualsOpenCvProjectPoints) {
-  for (const nlohmann::json& config :
-       {nlohmann::json{{"type", "pinhole_radtan"}}, kRadtanK3}) {
+  for (const nlohmann::json& config : {nlohmann::json{{"type", "pinhole_radtan"}}, kRadtanK3}) {
     auto camera = MakeCamera(config);
     const std::vector<double> k = camera->intrinsics();
     const cv::Matx33d K(k[0], 0, k[2], 0, k[1], k[3], 0, 0, 1);
@@ -153,11 +156,11 @@ void ExpectProjectionMatchesGolden(const CameraModel& camera, const std::vector<
 TEST(RadtanCamera, MatchesOpenVinsGoldenProjection) {
   const double fx = 458.654, fy = 457.296, k1 = -0.28340811, k2 = 0.07395907, p1 = 0.00019359,
                p2 = 1.76187114e-05;
-  ExpectProjectionMatchesGolden(
-      *MakeCamera({{"type", "pinhole_radtan"}}), ReadGolden("cam_radtan.csv"),
-      [&](double x, double y, double r2) {
-        return Eigen::Vector2d(fx * (x * (k1 + 2 * k2 * r2) + p2), fy * (y * (k1 + 2 * k2 * r2) + p1));
-      });
+  ExpectProjectionMatchesGolden(*MakeCamera({{"type", "pinhole_radtan"}}),
+                                ReadGolden("cam_radtan.csv"), [&](double x, double y, double r2) {
+                                  return Eigen::Vector2d(fx * (x * (k1 + 2 * k2 * r2) + p2),
+                                                         fy * (y * (k1 + 2 * k2 * r2) + p1));
+                                });
 }
 
 TEST(EquidistantCamera, MatchesOpenVinsGoldenProjection) {
@@ -242,8 +245,8 @@ TEST(RadtanCamera, UnprojectionThatCannotConvergeReportsFailure) {
   auto camera = MakeCamera({{"type", "pinhole_radtan"}, {"distortion", {-0.6, 0.0, 0.0, 0.0}}});
   Eigen::Vector3d b;
   EXPECT_FALSE(camera->Unproject(Eigen::Vector2d(367.215 + 458.654 * 0.6, 248.375), &b));
-  EXPECT_FALSE(camera->Unproject(Eigen::Vector2d(367.215 + 458.654 * 0.45,
-                                                 248.375 + 457.296 * 0.45), &b));
+  EXPECT_FALSE(
+      camera->Unproject(Eigen::Vector2d(367.215 + 458.654 * 0.45, 248.375 + 457.296 * 0.45), &b));
 }
 
 TEST(EquidistantCamera, UnprojectionThatCannotConvergeReportsFailure) {
@@ -327,8 +330,10 @@ TEST(DoubleSphereCamera, RejectsPointsOutsideItsValidCone) {
 
 TEST(EucmCamera, AlphaZeroIsThePinhole) {
   auto eucm = MakeCamera({{"type", "eucm"}, {"distortion", {0.0, 1.0}}});
-  auto pinhole = MakeCamera({{"type", "pinhole"}, {"fx", 460.76484651566468},
-                             {"fy", 459.4051018049483}, {"cx", 365.8937161309615},
+  auto pinhole = MakeCamera({{"type", "pinhole"},
+                             {"fx", 460.76484651566468},
+                             {"fy", 459.4051018049483},
+                             {"cx", 365.8937161309615},
                              {"cy", 249.33499869752445}});
   for (const cv::Point3d& p : FrontPoints(1.0)) {
     Eigen::Vector2d a, b;

@@ -72,7 +72,8 @@ FeatureMap MakeMap(const CameraRig& rig, const Trajectory& trajectory) {
 
 class CameraRigTest : public ::testing::Test {
  protected:
-  CameraRigTest() : trajectory_(30.0), rig_(MakeRig(StereoRigConfig())), map_(MakeMap(*rig_, trajectory_)) {}
+  CameraRigTest()
+      : trajectory_(30.0), rig_(MakeRig(StereoRigConfig())), map_(MakeMap(*rig_, trajectory_)) {}
 
   // Every frame of every camera over the trajectory.
   std::vector<CameraObservation> AllObservations() {
@@ -121,11 +122,10 @@ TEST_F(CameraRigTest, AtMostNumPtsPerFrameAndAllWhenFewer) {
     for (TimeNs t : rig_->FrameStamps(c, 0, trajectory_.valid_range().end)) {
       Kinematics k;
       ASSERT_TRUE(trajectory_.Evaluate(t, Derivatives::kPose, &k));
-      const size_t visible =
-          reference
-              .FindBruteForce(map_, k.R_GI * rig_->camera(c).R_IC(),
-                              k.p_GI + k.R_GI * rig_->camera(c).p_IC())
-              .size();
+      const size_t visible = reference
+                                 .FindBruteForce(map_, k.R_GI * rig_->camera(c).R_IC(),
+                                                 k.p_GI + k.R_GI * rig_->camera(c).p_IC())
+                                 .size();
       rig_->Observe(c, t, trajectory_, map_, &frame);
       EXPECT_EQ(frame.size(), std::min<size_t>(visible, 250));
       std::set<uint64_t> ids;

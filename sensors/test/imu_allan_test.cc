@@ -72,13 +72,13 @@ TEST(ImuAllanGaussMarkovTest, RecoversCorrelationTimeAndVariance) {
   const double sigma = 0.01, tau = 1.0;
   ImuParams params;
   params.rate_hz = 100;
-  params.gyro_noise = {PluginSpec<NoiseProcess>(
-      {{"type", "gauss_markov"}, {"sigma", sigma}, {"tau", tau}})};
+  params.gyro_noise = {
+      PluginSpec<NoiseProcess>({{"type", "gauss_markov"}, {"sigma", sigma}, {"tau", tau}})};
   params.accel_noise.clear();
   const auto channels = StaticImuChannels(params, 5000.0, /*seed=*/12);
   for (int c = 0; c < 3; ++c) {
-    const auto curve = OverlappingAllanDeviation(channels[c], 0.01,
-                                                 LogSpacedClusterSizes(channels[c].size()));
+    const auto curve =
+        OverlappingAllanDeviation(channels[c], 0.01, LogSpacedClusterSizes(channels[c].size()));
     const GaussMarkovFit fit = FitGaussMarkov(curve);
     EXPECT_NEAR(fit.tau, tau, 0.10 * tau) << "axis " << c;
     EXPECT_NEAR(fit.sigma * fit.sigma, sigma * sigma, 0.10 * sigma * sigma) << "axis " << c;

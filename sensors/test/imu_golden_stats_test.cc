@@ -131,8 +131,9 @@ TEST_F(ImuGoldenStatsTest, BiasRandomWalkMatchesOpenVinsModel) {
     const double white_var = std::pow(golden_["expected_white_std_" + name].get<double>(), 2);
     for (int a = 0; a < 3; ++a) {
       EXPECT_NEAR(d.mean[a], bs.mean[a], 4 * std::sqrt(white_var / n_)) << name << a;
-      EXPECT_NEAR(d.std[a] * d.std[a], white_var + bs.std[a] * bs.std[a],
-                  4 * white_var * std::sqrt(2.0 / n_) + 4 * std::sqrt(white_var / n_) * bs.std[a] * 2)
+      EXPECT_NEAR(
+          d.std[a] * d.std[a], white_var + bs.std[a] * bs.std[a],
+          4 * white_var * std::sqrt(2.0 / n_) + 4 * std::sqrt(white_var / n_) * bs.std[a] * 2)
           << name << a;
     }
   }

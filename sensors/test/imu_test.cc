@@ -82,9 +82,8 @@ ImuParams ReadImuParams(const nlohmann::json& j) {
 TEST(ImuTest, NoiseFreeEqualsAnalyticKinematicsExactly) {
   AnalyticTrajectory trajectory({0, 3 * kSecond});
   for (const ImuParams& params :
-       {NoiseFreeParams(),
-        ReadImuParams({{"gyro_noise", {{{"type", "openvins"}}}},
-                       {"accel_noise", {{{"type", "openvins"}}}}})}) {
+       {NoiseFreeParams(), ReadImuParams({{"gyro_noise", {{{"type", "openvins"}}}},
+                                          {"accel_noise", {{{"type", "openvins"}}}}})}) {
     auto imu = MakeImu(params, 0);
     const std::vector<ImuSample> samples = GenerateAll(imu.get(), trajectory, 2000, 100);
     ASSERT_EQ(samples.size(), 1201u);  // 0 .. 3 s at 400 Hz, both ends included
@@ -156,8 +155,10 @@ TEST(ImuTest, IntrinsicsFollowOpenVinsModel) {
   ImuParams params = NoiseFreeParams();
   params.intrinsics.Tw << 1.01, 0, 0, 0.002, 0.99, 0, -0.003, 0.001, 1.02;  // lower: kalibr
   params.intrinsics.Ta << 0.98, 0, 0, 0.004, 1.03, 0, 0.001, -0.002, 1.005;
-  params.intrinsics.R_IMUtoGYRO = Eigen::AngleAxisd(0.01, Eigen::Vector3d(0, 0.6, 0.8)).toRotationMatrix();
-  params.intrinsics.R_IMUtoACC = Eigen::AngleAxisd(-0.02, Eigen::Vector3d(1, 0, 0)).toRotationMatrix();
+  params.intrinsics.R_IMUtoGYRO =
+      Eigen::AngleAxisd(0.01, Eigen::Vector3d(0, 0.6, 0.8)).toRotationMatrix();
+  params.intrinsics.R_IMUtoACC =
+      Eigen::AngleAxisd(-0.02, Eigen::Vector3d(1, 0, 0)).toRotationMatrix();
   params.intrinsics.Tg << 1e-3, 2e-4, 0, 0, -1e-3, 3e-4, 5e-4, 0, 2e-3;
   auto imu = MakeImu(params, 0);
   const std::vector<ImuSample> samples = GenerateAll(imu.get(), trajectory, 100, 100);
@@ -245,7 +246,8 @@ TEST(ImuParamsTest, ReadsTheSceneConfigBlockAndWritesItBack) {
   const nlohmann::json config = {
       {"rate_hz", 200},
       {"gravity", 9.80665},
-      {"intrinsics", {{"model", "rpng"}, {"Tw", {{1.0, 0.01, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}}}}},
+      {"intrinsics",
+       {{"model", "rpng"}, {"Tw", {{1.0, 0.01, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}}}}},
       {"gyro_noise", {{{"type", "white"}, {"gyroscope_noise_density", 1e-4}}}},
       {"accel_noise",
        {{{"type", "openvins"}, {"accelerometer_noise_density", 2e-3}, {"random_walk", 1e-4}},
@@ -281,13 +283,14 @@ TEST(ImuParamsTest, BadConfigsNameTheirJsonPath) {
        "accel_noise[1].noise_density"},
       {{{"accel_noise", {{{"type", "white"}, {"gyroscope_noise_density", 1e-4}}}}},
        "accel_noise[0].gyroscope_noise_density"},
-      {{{"gyro_noise", {{{"type", "openvins"}, {"noise_density", 1e-4},
-                          {"gyroscope_noise_density", 1e-4}}}}},
+      {{{"gyro_noise",
+         {{{"type", "openvins"}, {"noise_density", 1e-4}, {"gyroscope_noise_density", 1e-4}}}}},
        "gyro_noise[0]: the same parameter is given under several keys"},
       {{{"gyro_noise", {{{"type", "pink"}}}}}, "gyro_noise[0].type"},
       {{{"intrinsics", {{"Tw", {{1.0, 0.01, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}}}}}},
        "intrinsics.Tw: must be lower triangular"},
-      {{{"intrinsics", {{"model", "rpng"}, {"Ta", {{1.0, 0.0, 0.0}, {0.1, 1.0, 0.0}, {0.0, 0.0, 1.0}}}}}},
+      {{{"intrinsics",
+         {{"model", "rpng"}, {"Ta", {{1.0, 0.0, 0.0}, {0.1, 1.0, 0.0}, {0.0, 0.0, 1.0}}}}}},
        "intrinsics.Ta: must be upper triangular"},
       {{{"intrinsics", {{"R_IMUtoACC", {{1.0, 0.1, 0.0}, {0.0, 1.0, 0.0}, {0.0, 0.0, 1.0}}}}}},
        "intrinsics.R_IMUtoACC: not a rotation"},
@@ -300,9 +303,11 @@ TEST(ImuParamsTest, BadConfigsNameTheirJsonPath) {
   }
   // Non-finite values cannot come from a JSON file but can from code.
   auto inf = ReadParams<ImuParams>(
-      {{"gyro_noise", {{{"type", "white"}, {"noise_density", std::numeric_limits<double>::infinity()}}}}});
+      {{"gyro_noise",
+        {{{"type", "white"}, {"noise_density", std::numeric_limits<double>::infinity()}}}}});
   ASSERT_FALSE(inf.ok());
-  EXPECT_THAT(std::string(inf.status().message()), HasSubstr("gyro_noise[0].noise_density: value must be finite"));
+  EXPECT_THAT(std::string(inf.status().message()),
+              HasSubstr("gyro_noise[0].noise_density: value must be finite"));
 }
 
 }  // namespace

@@ -1,0 +1,173 @@
+// Bad input to the `simulate` tool: a malformed scene, a missing trajectory file, an unwritable
+// output folder, a trajectory too short for the start rule, and an output that fails once the
+// run has begun writing. Each gives a clear error and a non-zero exit, and leaves the output
+// folder of an earlier run byte-identical (and no staging folder behind).
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <map>
+#include <set>
+#include <string>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/e2e_util.h"
+#include "tests/tool_runner.h"
+
+namespace visim::e2e {
+namespace {
+
+using ::testing::HasSubstr;
+using ::visim::testing::MakeTempDir;
+using ::visim::testing::ReadTextFile;
+using ::visim::testing::RunTool;
+using ::visim::testing::ToolResult;
+using ::visim::testing::WriteTextFile;
+
+constexpr char kSimulate[] = "tools/simulate";
+
+// The trajectory file the example scenes use, absolute (the scenes written here live in a
+// temporary folder).
+std::string TrajectoryFile() {
+  return std::filesystem::absolute("trajectory/testdata/tum_corridor1_t0ns_qnorm.txt").string();
+}
+
+std::string GoodScene() {
+  return R"({"trajectory": {"type": "bspline_se3", "file": ")" + TrajectoryFile() +
+         R"("}, "imu": {"rate_hz": 400}, "duration_s": 2.0})";
+}
+
+std::set<std::string> Listing(const std::string& dir) {
+  std::set<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    names.insert(e.path().filename().string());
+  }
+  return names;
+}
+
+class BadInputTest : public ::testing::Test {
+ protected:
+  // An earlier, successful run into dir_/out.
+  void SetUp() override {
+    dir_ = MakeTempDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    out_ = dir_ + "/out";
+    WriteTextFile(dir_ + "/good.json", GoodScene());
+    const ToolResult r = Simulate(dir_ + "/good.json", out_);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    before_ = ReadFolder(out_);
+    ASSERT_GE(before_.size(), 8u);
+    listing_ = Listing(dir_);
+  }
+
+  static ToolResult Simulate(const std::string& config, const std::string& out) {
+    return RunTool(std::string(kSimulate) + " --config=" + config + " --out=" + out);
+  }
+
+  // Runs `scene` (JSON text) into the earlier run's folder and expects a bad-input failure.
+  ToolResult FailWith(const std::string& scene) {
+    WriteTextFile(dir_ + "/bad.json", scene);
+    listing_.insert("bad.json");
+    return Simulate(dir_ + "/bad.json", out_);
+  }
+
+  void ExpectEarlierOutputIntact() {
+    const auto after = ReadFolder(out_);
+    ASSERT_EQ(after.size(), before_.size());
+    for (const auto& [path, bytes] : before_) {
+      auto it = after.find(path);
+      ASSERT_NE(it, after.end()) << path << " was removed";
+      EXPECT_TRUE(bytes == it->second) << path << " was changed";
+    }
+    EXPECT_EQ(Listing(dir_), listing_) << "files left beside the output folder";
+  }
+
+  std::string dir_, out_;
+  std::map<std::string, std::string> before_;
+  std::set<std::string> listing_;
+};
+
+TEST_F(BadInputTest, MalformedSceneNamesLineAndColumn) {
+  const ToolResult r = FailWith("{\n  \"trajectory\": {\"type\": \"bspline_se3\"\n  \"imu\": {}\n}\n");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("bad.json:3:"));
+  EXPECT_THAT(r.output, HasSubstr("malformed JSON"));
+  ExpectEarlierOutputIntact();
+}
+
+TEST_F(BadInputTest, InvalidValuesAreAllReportedWithTheirPaths) {
+  const ToolResult r = FailWith(R"({"trajectory": {"type": "bspline_se3", "file": ")" +
+                                TrajectoryFile() +
+                                R"("}, "imu": {"rate_hz": -400, "gravty": 9.81}})");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("imu.rate_hz"));
+  EXPECT_THAT(r.output, HasSubstr("imu.gravty: unknown key"));
+  ExpectEarlierOutputIntact();
+}
+
+TEST_F(BadInputTest, MissingTrajectoryFileIsNamed) {
+  const ToolResult r = FailWith(
+      R"({"trajectory": {"type": "bspline_se3", "file": "no_such_trajectory.txt"}, "imu": {}})");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("no_such_trajectory.txt: cannot open"));
+  ExpectEarlierOutputIntact();
+}
+
+TEST_F(BadInputTest, TrajectoryTooShortForTheStartRule) {
+  const ToolResult r = FailWith(R"({"trajectory": {"type": "bspline_se3", "file": ")" +
+                                TrajectoryFile() +
+                                R"("}, "imu": {}, "start_distance_m": 100000})");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("start_distance_m"));
+  EXPECT_THAT(r.output, HasSubstr("start rule"));
+  ExpectEarlierOutputIntact();
+}
+
+TEST_F(BadInputTest, OutputFailingAfterTheRunStartedLeavesNothingHalfWritten) {
+  // The TUM sink rejects a file name with a folder in it when it is built, i.e. after the
+  // staging folder exists and the EuRoC sink has opened its files.
+  const ToolResult r = FailWith(R"({"trajectory": {"type": "bspline_se3", "file": ")" +
+                                TrajectoryFile() +
+                                R"("}, "imu": {}, "duration_s": 2.0, "outputs": [{"type": "euroc"},
+                                   {"type": "tum_groundtruth", "file": "sub/gt.txt"}]})");
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("sub/gt.txt"));
+  ExpectEarlierOutputIntact();
+}
+
+TEST_F(BadInputTest, OutputBelowARegularFileIsUnwritable) {
+  WriteTextFile(dir_ + "/a_file", "not a folder");
+  listing_.insert("a_file");
+  const ToolResult r = Simulate(dir_ + "/good.json", dir_ + "/a_file/out");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("cannot create output folder"));
+  ExpectEarlierOutputIntact();
+  EXPECT_EQ(ReadTextFile(dir_ + "/a_file"), "not a folder");
+}
+
+TEST_F(BadInputTest, OutputThatIsARegularFileIsNotReplaced) {
+  WriteTextFile(dir_ + "/a_file", "not a folder");
+  listing_.insert("a_file");
+  const ToolResult r = Simulate(dir_ + "/good.json", dir_ + "/a_file");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("not a folder"));
+  EXPECT_EQ(ReadTextFile(dir_ + "/a_file"), "not a folder");
+  ExpectEarlierOutputIntact();
+}
+
+TEST_F(BadInputTest, ReadOnlyParentKeepsTheEarlierOutput) {
+  if (geteuid() == 0) {
+    GTEST_SKIP() << "file permissions do not bind root; the regular-file cases cover this";
+  }
+  std::filesystem::permissions(dir_, std::filesystem::perms::owner_write,
+                               std::filesystem::perm_options::remove);
+  const ToolResult r = Simulate(dir_ + "/good.json", out_);
+  std::filesystem::permissions(dir_, std::filesystem::perms::owner_write,
+                               std::filesystem::perm_options::add);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(dir_));
+  ExpectEarlierOutputIntact();
+}
+
+}  // namespace
+}  // namespace visim::e2e

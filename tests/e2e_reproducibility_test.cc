@@ -1,0 +1,153 @@
+// Reproducibility of whole output folders:
+// - the same scene and seeds give byte-identical folders (every file but timing.json);
+// - another measurement seed changes the noise (imu0 readings, the biases in the ground truth,
+//   the noisy pixels) and nothing else: poses, velocities, the map, the true pixels, the
+//   selection of observed points and the calibration stay byte for byte;
+// - another perturbation seed changes only the perturbed calibration;
+// - adding a camera (or any camera at all) leaves imu0/data.csv byte-identical.
+
+#include <algorithm>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_split.h"
+#include "gtest/gtest.h"
+#include "tests/e2e_util.h"
+#include "tests/tool_runner.h"
+
+namespace visim::e2e {
+namespace {
+
+using ::visim::testing::MakeTempDir;
+
+constexpr char kImu[] = "mav0/imu0/data.csv";
+constexpr char kGroundTruth[] = "mav0/state_groundtruth_estimate0/data.csv";
+
+std::map<std::string, std::string> RunFolder(const std::string& name, const nlohmann::json& patch) {
+  absl::StatusOr<SceneParams> scene = ExampleScene("tum_corridor_stereo", patch);
+  EXPECT_TRUE(scene.ok()) << scene.status();
+  if (!scene.ok()) return {};
+  const std::string dir = MakeTempDir(name) + "/out";
+  absl::StatusOr<RunSummary> run = RunInto(*scene, dir);
+  EXPECT_TRUE(run.ok()) << run.status();
+  std::map<std::string, std::string> files = ReadFolder(dir);
+  EXPECT_EQ(files.erase("timing.json"), 1u);
+  return files;
+}
+
+std::vector<std::vector<std::string>> Fields(const std::string& csv) {
+  std::vector<std::vector<std::string>> rows;
+  for (absl::string_view line : absl::StrSplit(csv, '\n', absl::SkipEmpty())) {
+    rows.push_back(absl::StrSplit(line, ','));
+  }
+  return rows;
+}
+
+nlohmann::json Patch(uint64_t measurements, uint64_t perturb) {
+  return {{"duration_s", 10.0},
+          {"seeds", {{"measurements", measurements}, {"perturb", perturb}}},
+          {"perturbation", {{"enabled", true}}}};
+}
+
+TEST(ReproducibilityTest, SameSceneAndSeedsGiveByteIdenticalFolders) {
+  const auto a = RunFolder("same_a", Patch(0, 0));
+  const auto b = RunFolder("same_b", Patch(0, 0));
+  ASSERT_GE(a.size(), 10u);
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [path, bytes] : a) {
+    auto other = b.find(path);
+    ASSERT_NE(other, b.end()) << path << " missing in the second run";
+    EXPECT_TRUE(bytes == other->second) << path << " differs between identical runs";
+  }
+}
+
+TEST(ReproducibilityTest, MeasurementSeedChangesOnlyTheNoise) {
+  const auto a = RunFolder("seed_0", Patch(0, 0));
+  const auto b = RunFolder("seed_1", Patch(1, 0));
+  ASSERT_EQ(a.size(), b.size());
+  std::vector<std::string> noisy = {kImu, kGroundTruth, "mav0/cam0/features.csv",
+                                    "mav0/cam1/features.csv", "resolved_config.json"};
+  for (const auto& [path, bytes] : a) {
+    ASSERT_TRUE(b.count(path)) << path;
+    if (std::find(noisy.begin(), noisy.end(), path) != noisy.end()) continue;
+    EXPECT_TRUE(bytes == b.at(path)) << path << " changed with the measurement seed";
+  }
+
+  // IMU readings: every row has its stamp, every row's readings differ.
+  const auto imu_a = Fields(a.at(kImu)), imu_b = Fields(b.at(kImu));
+  ASSERT_EQ(imu_a.size(), imu_b.size());
+  ASSERT_GT(imu_a.size(), 1000u);
+  for (size_t i = 1; i < imu_a.size(); ++i) {
+    ASSERT_EQ(imu_a[i][0], imu_b[i][0]) << "imu row " << i;
+    for (int c = 1; c <= 6; ++c) ASSERT_NE(imu_a[i][c], imu_b[i][c]) << "imu row " << i;
+  }
+
+  // Ground truth: stamps, positions, quaternions and velocities identical; the biases (the random
+  // walk of the measurement noise) differ after the first sample, whose bias is the initial 0.
+  const auto gt_a = Fields(a.at(kGroundTruth)), gt_b = Fields(b.at(kGroundTruth));
+  ASSERT_EQ(gt_a.size(), gt_b.size());
+  for (size_t i = 1; i < gt_a.size(); ++i) {
+    for (int c = 0; c <= 10; ++c) ASSERT_EQ(gt_a[i][c], gt_b[i][c]) << "gt row " << i << " col " << c;
+    if (i >= 2) {
+      for (int c = 11; c <= 16; ++c) ASSERT_NE(gt_a[i][c], gt_b[i][c]) << "gt row " << i;
+    }
+  }
+
+  // Features: the same observations (stamp, id, true pixel, point) with other noisy pixels.
+  for (const char* cam : {"mav0/cam0/features.csv", "mav0/cam1/features.csv"}) {
+    const auto fa = Fields(a.at(cam)), fb = Fields(b.at(cam));
+    ASSERT_EQ(fa.size(), fb.size()) << cam;
+    ASSERT_GT(fa.size(), 100u) << cam;
+    for (size_t i = 1; i < fa.size(); ++i) {
+      for (int c : {0, 1, 4, 5, 6, 7, 8}) ASSERT_EQ(fa[i][c], fb[i][c]) << cam << " row " << i;
+      ASSERT_NE(fa[i][2], fb[i][2]) << cam << " row " << i;
+      ASSERT_NE(fa[i][3], fb[i][3]) << cam << " row " << i;
+    }
+  }
+
+  // The resolved configs differ only in the seed.
+  auto config_a = nlohmann::json::parse(a.at("resolved_config.json"));
+  auto config_b = nlohmann::json::parse(b.at("resolved_config.json"));
+  EXPECT_EQ(config_b["seeds"]["measurements"], 1);
+  config_b["seeds"]["measurements"] = 0;
+  EXPECT_EQ(config_a, config_b);
+}
+
+TEST(ReproducibilityTest, PerturbSeedChangesOnlyThePerturbedCalibration) {
+  const auto a = RunFolder("perturb_0", Patch(0, 0));
+  const auto b = RunFolder("perturb_1", Patch(0, 1));
+  ASSERT_EQ(a.size(), b.size());
+  int changed = 0;
+  for (const auto& [path, bytes] : a) {
+    ASSERT_TRUE(b.count(path)) << path;
+    if (bytes == b.at(path)) continue;
+    ++changed;
+    const bool perturbed = path.find("perturbed") != std::string::npos;
+    EXPECT_TRUE(perturbed || path == "resolved_config.json")
+        << path << " changed with the perturbation seed";
+  }
+  EXPECT_GE(changed, 3);  // perturbed.json, imu_perturbed.yaml, camchain-imucam_perturbed.yaml
+  EXPECT_NE(a.at("calibration/perturbed.json"), b.at("calibration/perturbed.json"));
+}
+
+TEST(ReproducibilityTest, AddingACameraLeavesTheImuStreamByteIdentical) {
+  const nlohmann::json patch = {{"duration_s", 10.0}};
+  std::map<std::string, std::string> imu_files;
+  // The IMU-only scene steps the start rule at 0.1 s, as the cameras' period does.
+  for (const char* name : {"imu_only", "tum_corridor_mono", "tum_corridor_stereo",
+                           "tum_corridor_4cams"}) {
+    absl::StatusOr<SceneParams> scene = ExampleScene(name, patch);
+    ASSERT_TRUE(scene.ok()) << scene.status();
+    const std::string dir = MakeTempDir(name) + "/out";
+    ASSERT_TRUE(RunInto(*scene, dir).ok()) << name;
+    imu_files[name] = ReadFolder(dir)[kImu];
+    ASSERT_GT(imu_files[name].size(), 100000u) << name;
+  }
+  for (const auto& [name, bytes] : imu_files) {
+    EXPECT_TRUE(bytes == imu_files["tum_corridor_mono"]) << name << ": imu0/data.csv differs";
+  }
+}
+
+}  // namespace
+}  // namespace visim::e2e

@@ -1,0 +1,58 @@
+// `import_openvins`: turns an OpenVINS estimator config (with the Kalibr chain files it names)
+// into a visim scene, validated before it is written.
+//   bazel run //tools:import_openvins -- estimator_config.yaml --trajectory=poses.txt --out=scene.json
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "importers/openvins_config.h"
+#include "importers/openvins_scene.h"
+#include "sim/atomic_file.h"
+#include "sim/scene.h"
+#include "tools/cli.h"
+
+ABSL_FLAG(std::string, out, "", "scene JSON to write; empty prints it");
+ABSL_FLAG(std::string, trajectory, "",
+          "pose file for the scene (default: the config's sim_traj_path as written)");
+ABSL_FLAG(std::string, name, "imported_openvins", "scene name");
+
+namespace {
+
+constexpr char kTool[] = "import_openvins";
+constexpr char kUsage[] =
+    "import_openvins estimator_config.yaml [--trajectory=FILE] [--out=scene.json] [--name=NAME]\n"
+    "Exit codes: 0 ok, 2 bad usage or unreadable config, 1 runtime failure.";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> positional;
+  if (!visim::cli::ParseFlags(argc, argv, kUsage, &positional)) return visim::cli::kExitBadInput;
+  if (positional.size() != 1) {
+    std::fprintf(stderr, "%s: expected one estimator config file\n\n%s\n", kTool, kUsage);
+    return visim::cli::kExitBadInput;
+  }
+  auto config = visim::ReadOpenVinsConfig(visim::cli::ResolveUserPath(positional[0]));
+  if (!config.ok()) return visim::cli::Fail(kTool, config.status());
+
+  std::string trajectory = absl::GetFlag(FLAGS_trajectory);
+  if (!trajectory.empty()) trajectory = visim::cli::ResolveUserPath(trajectory);
+  const nlohmann::json scene =
+      visim::SceneFromOpenVins(*config, absl::GetFlag(FLAGS_name), trajectory);
+  // Validate what we produce, so an import never writes a scene that simulate would reject.
+  auto checked = visim::ReadScene(scene, "imported scene", "");
+  if (!checked.ok()) return visim::cli::Fail(kTool, checked.status());
+
+  const std::string text = scene.dump(2) + "\n";
+  const std::string out = absl::GetFlag(FLAGS_out);
+  if (out.empty()) {
+    std::fputs(text.c_str(), stdout);
+    return visim::cli::kExitOk;
+  }
+  const absl::Status written =
+      visim::WriteFileAtomically(visim::cli::ResolveUserPath(out), text);
+  if (!written.ok()) return visim::cli::Fail(kTool, written);
+  return visim::cli::kExitOk;
+}

@@ -190,3 +190,42 @@ cc_test(
 )
 
 # ---- end IMU consistency check ----
+
+# ---- engine benchmark ----
+
+cc_binary(
+    name = "engine_benchmark",
+    srcs = ["benchmark/engine_benchmark.cc"],
+    data = [
+        "//configs:scenes",
+        "//trajectory:testdata/tum_corridor1_t0ns_qnorm.txt",
+    ],
+    deps = [
+        ":all_builtin_plugins",
+        ":run",
+        ":scene",
+        "//plugins:json_file",
+        "@benchmark",
+    ],
+)
+
+# Proves the benchmark still runs: every case once, on 5 s of each scene.
+cc_test(
+    name = "engine_benchmark_smoke_test",
+    srcs = ["benchmark/engine_benchmark.cc"],
+    args = [
+        "--benchmark_min_time=0.001",
+        "--duration_s=5",
+    ],
+    data = [
+        "//configs:scenes",
+        "//trajectory:testdata/tum_corridor1_t0ns_qnorm.txt",
+    ],
+    deps = [
+        ":all_builtin_plugins",
+        ":run",
+        ":scene",
+        "//plugins:json_file",
+        "@benchmark",
+    ],
+)

@@ -112,3 +112,20 @@ cc_test(
 )
 
 # ---- end of end-to-end correctness ----
+
+cc_test(
+    name = "plugin_conformance_test",
+    srcs = ["plugin_conformance_test.cc"],
+    data = ["//trajectory:testdata/tum_corridor1_t0ns_qnorm.txt"],
+    deps = [
+        "//features:feature_map_generator",
+        "//noise:noise_process",
+        "//noise:random_stream",
+        "//plugins:registry",
+        "//sensors:camera_model",
+        "//sim:all_builtin_plugins",
+        "//sim:output_sink",
+        "//trajectory",
+        "@gtest//:gtest_main",
+    ],
+)

@@ -26,10 +26,12 @@ using ::testing::HasSubstr;
 using testing::ReadFileOrDie;
 using testing::WriteFileOrDie;
 
-// The example plugin keeps this test independent of the built-in trajectories.
+// The example plugin keeps this test independent of the built-in trajectories; the IMU's noise
+// makes every run's measurements depend on its seeds.
 const nlohmann::json kScene = nlohmann::json::parse(R"({
   "name": "mc_test",
   "trajectory": {"type": "figure_eight", "duration_s": 4.0},
+  "imu": {"rate_hz": 200},
   "seeds": {"state_init": 3, "perturb": 5, "measurements": 7}
 })");
 
@@ -89,9 +91,13 @@ TEST(MonteCarloTest, ResultsDoNotDependOnTheNumberOfJobsOrOnRunningAlone) {
   ASSERT_TRUE(RunScene(*scene, options).ok());
   EXPECT_THAT(CompareTrees(alone, one + "/run_0004"), ::testing::IsEmpty());
 
-  // Different runs really differ in their seeds (and so in their resolved configs).
+  // Different runs really differ: in their seeds, and in the noise of their measurements.
   EXPECT_NE(ReadFileOrDie(one + "/run_0000/resolved_config.json"),
             ReadFileOrDie(one + "/run_0001/resolved_config.json"));
+  const std::string imu = "/mav0/imu0/data.csv";
+  if (fs::exists(one + "/run_0000" + imu)) {
+    EXPECT_NE(ReadFileOrDie(one + "/run_0000" + imu), ReadFileOrDie(one + "/run_0001" + imu));
+  }
 }
 
 TEST(MonteCarloTest, BatchSummaryListsEveryRunWithSeedsAndAggregates) {

@@ -244,6 +244,7 @@ TEST(SlurmClusterTest, JobArrayBatchEqualsTheLocalBatchByteForByte) {
   WriteFileOrDie(work + "/scene.json", R"({
     "name": "slurm_test",
     "trajectory": {"type": "figure_eight", "duration_s": 3.0},
+    "imu": {"rate_hz": 400},
     "seeds": {"state_init": 1, "perturb": 2, "measurements": 3}
   })");
   WriteFileOrDie(work + "/sweep.json",

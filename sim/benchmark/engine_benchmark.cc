@@ -1,0 +1,114 @@
+// End-to-end cost of a scene: build (spline, map), IMU, cameras, and optionally writing the
+// EuRoC folder. Scenes are the example configs with their trajectory file replaced as needed.
+//
+//   bazel run //sim:engine_benchmark -- [--udel_file=udel_neighborhood.txt] [--duration_s=S]
+//
+// --udel_file adds the udel_neighborhood case (a 4 MB file not kept in the repo); --duration_s
+// shortens every scene (the smoke test uses it).
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "benchmark/benchmark.h"
+#include "plugins/json_file.h"
+#include "sim/run.h"
+#include "sim/scene.h"
+
+namespace visim {
+namespace {
+
+std::string g_udel_file;
+double g_duration_s = 0.0;
+
+SceneParams LoadScene(const std::string& config, const std::string& trajectory_file) {
+  auto json = ReadJsonFile(config);
+  if (!json.ok()) std::abort();
+  if (!trajectory_file.empty()) (*json)["trajectory"]["file"] = trajectory_file;
+  if (g_duration_s > 0) (*json)["duration_s"] = g_duration_s;
+  auto scene = ReadScene(*json, config, "configs");
+  if (!scene.ok()) {
+    std::fprintf(stderr, "%s\n", std::string(scene.status().message()).c_str());
+    std::abort();
+  }
+  return *scene;
+}
+
+void RunOnce(benchmark::State& state, const SceneParams& scene, bool write) {
+  RunOptions options;
+  const std::string out = std::filesystem::temp_directory_path().string() + "/visim_engine_bench";
+  if (write) options.out_dir = out;
+  int64_t observations = 0, imu = 0;
+  for (auto _ : state) {
+    auto summary = RunScene(scene, options);
+    if (!summary.ok()) {
+      state.SkipWithError(std::string(summary.status().message()).c_str());
+      return;
+    }
+    observations = summary->json["counts"]["observations"].get<int64_t>();
+    imu = summary->json["counts"]["imu_samples"].get<int64_t>();
+    const nlohmann::json& t = summary->json["time_s"];
+    for (const char* stage : {"trajectory", "map", "imu", "cameras", "output"}) {
+      state.counters[std::string("s_") + stage] = t.value(stage, 0.0);
+    }
+  }
+  state.counters["imu_samples"] = static_cast<double>(imu);
+  state.counters["observations"] = static_cast<double>(observations);
+  std::error_code ec;
+  std::filesystem::remove_all(out, ec);
+}
+
+void BM_TumCorridorMono_NoWrite(benchmark::State& state) {
+  RunOnce(state, LoadScene("configs/tum_corridor_mono.json", ""), false);
+}
+void BM_TumCorridorMono_WriteEuroc(benchmark::State& state) {
+  RunOnce(state, LoadScene("configs/tum_corridor_mono.json", ""), true);
+}
+void BM_TumCorridorStereo_NoWrite(benchmark::State& state) {
+  RunOnce(state, LoadScene("configs/tum_corridor_stereo.json", ""), false);
+}
+void BM_ImuOnly_NoWrite(benchmark::State& state) {
+  RunOnce(state, LoadScene("configs/imu_only.json", ""), false);
+}
+void BM_UdelNeighborhoodMono_NoWrite(benchmark::State& state) {
+  if (g_udel_file.empty()) {
+    state.SkipWithError("no --udel_file given");
+    return;
+  }
+  RunOnce(state, LoadScene("configs/tum_corridor_mono.json", g_udel_file), false);
+}
+
+BENCHMARK(BM_TumCorridorMono_NoWrite)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TumCorridorMono_WriteEuroc)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TumCorridorStereo_NoWrite)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ImuOnly_NoWrite)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_UdelNeighborhoodMono_NoWrite)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace visim
+
+int main(int argc, char** argv) {
+  // Our own flags first; the rest goes to Google Benchmark.
+  std::vector<char*> rest;
+  for (int i = 0; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--udel_file=", 12) == 0) {
+      visim::g_udel_file = argv[i] + 12;
+    } else if (std::strncmp(argv[i], "--duration_s=", 13) == 0) {
+      visim::g_duration_s = std::atof(argv[i] + 13);
+    } else {
+      rest.push_back(argv[i]);
+    }
+  }
+  // `bazel run` starts in the runfiles tree; the configs are there, a user's file is not.
+  if (const char* cwd = std::getenv("BUILD_WORKING_DIRECTORY");
+      cwd != nullptr && !visim::g_udel_file.empty() && visim::g_udel_file[0] != '/') {
+    visim::g_udel_file = std::string(cwd) + "/" + visim::g_udel_file;
+  }
+  int n = static_cast<int>(rest.size());
+  benchmark::Initialize(&n, rest.data());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,227 @@
+// Walks every plugin registered in the default simulator and checks that it builds from its
+// default config (plus a test file where the plugin needs one), that its default config resolves
+// to itself, and that it passes the generic checks of its category. A new category or plugin is
+// covered automatically; a category without checks here fails the test, so none slips through.
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <string>
+
+#include "features/feature_map_generator.h"
+#include "gtest/gtest.h"
+#include "noise/noise_process.h"
+#include "noise/random_stream.h"
+#include "plugins/catalog.h"
+#include "plugins/registry.h"
+#include "sensors/camera_model.h"
+#include "sim/output_sink.h"
+#include "trajectory/trajectory.h"
+
+namespace visim {
+namespace {
+
+constexpr char kPoseFile[] = "trajectory/testdata/tum_corridor1_t0ns_qnorm.txt";
+
+// A small point file for the map loader.
+std::string PointFile() {
+  const std::string path = ::testing::TempDir() + "/conformance_points.txt";
+  std::ofstream out(path);
+  for (int i = 0; i < 50; ++i) out << i * 0.1 << " " << -0.05 * i << " " << 5.0 + 0.01 * i << "\n";
+  return path;
+}
+
+// The default config, with the inputs some plugins cannot do without.
+nlohmann::json ConfigFor(const PluginInfo& plugin) {
+  nlohmann::json config = plugin.default_config;
+  for (const char* key : {"file", "path"}) {
+    if (config.contains(key) && config[key].is_string() && config[key].get<std::string>().empty()) {
+      config[key] = plugin.name == "from_file" ? PointFile() : kPoseFile;
+    }
+  }
+  return config;
+}
+
+bool Finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
+
+void CheckTrajectory(const nlohmann::json& config) {
+  auto made = Registry<Trajectory>::Get().Create(config, "trajectory");
+  ASSERT_TRUE(made.ok()) << made.status();
+  const Trajectory& trajectory = **made;
+  const TimeRange range = trajectory.valid_range();
+  ASSERT_GT(range.end, range.begin);
+  for (TimeNs t : {range.begin, range.begin + range.duration() / 3, range.end}) {
+    Kinematics k;
+    ASSERT_TRUE(trajectory.Evaluate(t, Derivatives::kAcceleration, &k)) << t;
+    EXPECT_TRUE(Finite(k.R_GI) && Finite(k.p_GI) && Finite(k.w_I) && Finite(k.v_G) &&
+                Finite(k.alpha_I) && Finite(k.a_G));
+    EXPECT_LT((k.R_GI.transpose() * k.R_GI - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(),
+              1e-12);
+  }
+  Kinematics outside;
+  EXPECT_FALSE(trajectory.Evaluate(range.end + 1, Derivatives::kPose, &outside));
+  EXPECT_FALSE(trajectory.KinematicsAt(range.begin - 1).ok());
+}
+
+void CheckCameraModel(const nlohmann::json& config) {
+  auto made = Registry<CameraModel>::Get().Create(config, "model");
+  ASSERT_TRUE(made.ok()) << made.status();
+  const CameraModel& camera = **made;
+  // A pixel off the centre: unproject, project back, and compare the Jacobian with central
+  // differences at that point.
+  const Eigen::Vector2d pixel(0.4 * camera.width(), 0.6 * camera.height());
+  Eigen::Vector3d bearing;
+  ASSERT_TRUE(camera.Unproject(pixel, &bearing));
+  const Eigen::Vector3d p = 3.0 * bearing;
+  Eigen::Vector2d uv;
+  Eigen::Matrix<double, 2, 3> J;
+  ASSERT_TRUE(camera.Project(p, &uv, &J));
+  EXPECT_LT((uv - pixel).norm(), 1e-9);
+  const double h = 1e-6;
+  for (int i = 0; i < 3; ++i) {
+    Eigen::Vector2d plus, minus;
+    ASSERT_TRUE(camera.Project(p + h * Eigen::Vector3d::Unit(i), &plus));
+    ASSERT_TRUE(camera.Project(p - h * Eigen::Vector3d::Unit(i), &minus));
+    EXPECT_LT(((plus - minus) / (2 * h) - J.col(i)).norm(), 1e-5 * (1.0 + J.col(i).norm()));
+  }
+}
+
+void CheckNoiseProcess(const nlohmann::json& config) {
+  auto made = Registry<NoiseProcess>::Get().Create(config, "noise");
+  ASSERT_TRUE(made.ok()) << made.status();
+  NoiseProcess& process = **made;
+  RandomStream stream(1, "conformance");
+  process.Start(0.0025, &stream);
+  for (int i = 0; i < 100; ++i) {
+    Eigen::Vector3d value(0.1, -0.2, 9.81), bias = Eigen::Vector3d::Zero();
+    process.AddToSample(&stream, &value, &bias);
+    EXPECT_TRUE(value.allFinite() && bias.allFinite());
+    process.Propagate(&stream);
+  }
+}
+
+// A forward-looking pinhole camera for the map generators.
+class TestCamera : public MapCamera {
+ public:
+  int width() const override { return 640; }
+  int height() const override { return 480; }
+  void ProjectBatch(absl::Span<const Eigen::Vector3d> p_C, Eigen::Vector2d* uv,
+                    uint8_t* valid) const override {
+    for (size_t i = 0; i < p_C.size(); ++i) {
+      valid[i] = p_C[i].z() > 1e-6;
+      if (!valid[i]) continue;
+      uv[i] = Eigen::Vector2d(400 * p_C[i].x() / p_C[i].z() + 320, 400 * p_C[i].y() / p_C[i].z() + 240);
+      valid[i] = uv[i].x() >= 0 && uv[i].x() <= 640 && uv[i].y() >= 0 && uv[i].y() <= 480;
+    }
+  }
+  bool Unproject(const Eigen::Vector2d& uv, Eigen::Vector3d* bearing) const override {
+    *bearing = Eigen::Vector3d((uv.x() - 320) / 400, (uv.y() - 240) / 400, 1).normalized();
+    return true;
+  }
+};
+
+void CheckFeatureMap(const nlohmann::json& config) {
+  auto made = Registry<FeatureMapGenerator>::Get().Create(config, "feature_map");
+  ASSERT_TRUE(made.ok()) << made.status();
+  auto trajectory = Registry<Trajectory>::Get().Create({{"type", "lissajous"}, {"duration_s", 5}});
+  ASSERT_TRUE(trajectory.ok()) << trajectory.status();
+  TestCamera camera;
+  MapGenerationContext context;
+  context.trajectory = trajectory->get();
+  MapGenerationCamera view;
+  view.camera = &camera;
+  view.R_IC << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // optical axis along the body's forward x
+  context.cameras.push_back(view);
+  auto map = (*made)->Generate(context);
+  ASSERT_TRUE(map.ok()) << map.status();
+  EXPECT_GT(map->size(), 0u);
+  for (size_t i = 0; i < map->size(); ++i) EXPECT_TRUE(map->position(i).allFinite());
+}
+
+void CheckOutput(const nlohmann::json& config) {
+  auto made = Registry<OutputSink>::Get().Create(config, "output");
+  ASSERT_TRUE(made.ok()) << made.status();
+  auto trajectory = Registry<Trajectory>::Get().Create({{"type", "static"}, {"duration_s", 1}});
+  ASSERT_TRUE(trajectory.ok());
+  const std::string dir = ::testing::TempDir() + "/conformance_out_" + config["type"].get<std::string>();
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  OutputContext context;
+  context.dir = dir;
+  context.trajectory = trajectory->get();
+  context.simulated = (*trajectory)->valid_range();
+  context.calibration_true = nlohmann::json::object();
+  context.calibration_perturbed = nlohmann::json::object();
+  ASSERT_TRUE((*made)->Open(context).ok());
+  nlohmann::json summary;
+  const absl::Status closed = (*made)->Close(&summary);
+  EXPECT_TRUE(closed.ok()) << closed;
+}
+
+struct CategoryChecks {
+  std::function<void(const nlohmann::json&)> check;
+  std::function<nlohmann::json(const nlohmann::json&, ConfigErrors*)> resolve;
+};
+
+template <typename Interface>
+CategoryChecks ChecksOf(void (*check)(const nlohmann::json&)) {
+  return {check, [](const nlohmann::json& config, ConfigErrors* errors) {
+            return Registry<Interface>::Get().Resolve(config, "", errors);
+          }};
+}
+
+const std::map<std::string, CategoryChecks>& Checks() {
+  static const auto* checks = new std::map<std::string, CategoryChecks>{
+      {Trajectory::kCategory, ChecksOf<Trajectory>(CheckTrajectory)},
+      {CameraModel::kCategory, ChecksOf<CameraModel>(CheckCameraModel)},
+      {NoiseProcess::kCategory, ChecksOf<NoiseProcess>(CheckNoiseProcess)},
+      {FeatureMapGenerator::kCategory, ChecksOf<FeatureMapGenerator>(CheckFeatureMap)},
+      {OutputSink::kCategory, ChecksOf<OutputSink>(CheckOutput)},
+  };
+  return *checks;
+}
+
+TEST(PluginConformanceTest, EveryCategoryHasChecksAndPlugins) {
+  const auto categories = AllCategories();
+  EXPECT_GE(categories.size(), Checks().size());
+  for (const CategoryInfo& category : categories) {
+    EXPECT_TRUE(Checks().count(category.name)) << "no conformance checks for " << category.name;
+    EXPECT_FALSE(category.list().empty()) << category.name;
+  }
+}
+
+TEST(PluginConformanceTest, EveryPluginBuildsFromItsDefaultsAndPassesItsCategoryChecks) {
+  int checked = 0;
+  for (const CategoryInfo& category : AllCategories()) {
+    auto check = Checks().find(category.name);
+    if (check == Checks().end()) continue;
+    for (const PluginInfo& plugin : category.list()) {
+      SCOPED_TRACE(category.name + "/" + plugin.name);
+      check->second.check(ConfigFor(plugin));
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 20);  // 5 trajectories, 5 lenses, 7 noise processes, 2 maps, 3 outputs
+}
+
+// Resolving a default config must give it back unchanged: what --list_plugins prints is what a
+// scene that names only the type (and the files it needs) gets.
+TEST(PluginConformanceTest, DefaultConfigsAreFixedPointsOfResolution) {
+  for (const CategoryInfo& category : AllCategories()) {
+    auto checks = Checks().find(category.name);
+    if (checks == Checks().end()) continue;
+    for (const PluginInfo& plugin : category.list()) {
+      SCOPED_TRACE(category.name + "/" + plugin.name);
+      const nlohmann::json config = ConfigFor(plugin);
+      ConfigErrors errors;
+      const nlohmann::json resolved = checks->second.resolve(config, &errors);
+      ASSERT_TRUE(errors.empty()) << errors.ToStatus("resolve");
+      EXPECT_EQ(resolved, config);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace visim

@@ -83,6 +83,7 @@ cc_test(
     data = E2E_SCENE_DATA,
     deps = E2E_DEPS + [
         "//sensors:camera_model",
+        "//sim:consistency",
         "//trajectory:lie",
     ],
 )
@@ -123,6 +124,7 @@ cc_test(
         "//noise:random_stream",
         "//plugins:registry",
         "//sensors:camera_model",
+        "//sim:consistency",
         "//sim:all_builtin_plugins",
         "//sim:output_sink",
         "//trajectory",

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 
 extern char** environ;
 
@@ -37,6 +38,19 @@ absl::StatusOr<int> RunCommand(const std::vector<std::string>& argv, bool quiet)
   }
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+absl::StatusOr<std::string> FindPlottingPython(const std::vector<std::string>& candidates) {
+  std::vector<std::string> tried;
+  for (const std::string& python : candidates) {
+    absl::StatusOr<int> probe = RunCommand({python, "-c", "import matplotlib"}, /*quiet=*/true);
+    if (probe.ok() && *probe == 0) return python;
+    tried.push_back(probe.ok() ? absl::StrCat(python, " has no matplotlib")
+                               : std::string(probe.status().message()));
+  }
+  return absl::FailedPreconditionError(absl::StrCat(
+      "no python with matplotlib (install Debian's python3-matplotlib): ",
+      absl::StrJoin(tried, "; ")));
 }
 
 }  // namespace visim::batch

@@ -169,25 +169,18 @@ std::string MarkdownTable(const ReportOptions& options, const std::vector<Report
 }
 
 absl::Status MakePlots(const ReportOptions& options) {
-  std::vector<std::string> tried;
-  for (const std::string& python : options.python) {
-    // Probe quietly first: a python3 without matplotlib is normal (e.g. a separate installation
-    // ahead of Debian's on the PATH), not worth a traceback.
-    absl::StatusOr<int> probe = RunCommand({python, "-c", "import matplotlib"}, /*quiet=*/true);
-    if (!probe.ok() || *probe != 0) {
-      tried.push_back(probe.ok() ? absl::StrCat(python, " has no matplotlib")
-                                 : std::string(probe.status().message()));
-      continue;
-    }
-    absl::StatusOr<int> code = RunCommand({python, options.plot_script, "--dir", options.out_dir});
-    if (code.ok() && *code == 0) return absl::OkStatus();
-    tried.push_back(code.ok() ? absl::StrCat(python, " exited with ", *code)
-                              : std::string(code.status().message()));
+  absl::StatusOr<std::string> python = FindPlottingPython(options.python);
+  if (!python.ok()) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("the tables are written, but no plots: ", python.status().message()));
   }
-  return absl::FailedPreconditionError(
-      absl::StrCat("the tables are written, but no plots (needs python3 with matplotlib, Debian's "
-                   "python3-matplotlib): ",
-                   absl::StrJoin(tried, "; ")));
+  absl::StatusOr<int> code = RunCommand({*python, options.plot_script, "--dir", options.out_dir});
+  if (!code.ok()) return code.status();
+  if (*code != 0) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "the tables are written, but the plot script exited with ", *code));
+  }
+  return absl::OkStatus();
 }
 
 }  // namespace

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "batch/command.h"
 #include "batch/sweep.h"
 #include "nlohmann/json.hpp"
 
@@ -40,7 +41,8 @@ struct ReportOptions {
   double gravity_without_imu = 9.81;
   bool write_datasets = true;  // run the scene into <setting>/run (else without writing)
   std::string plot_script;     // plot_report.py; empty: no plots
-  std::vector<std::string> python = {"python3"};  // interpreters tried in order for the plots
+  // Interpreters tried in order for the plots.
+  std::vector<std::string> python = DefaultPlottingPythons();
 };
 
 struct ReportRow {

@@ -172,7 +172,6 @@ void VisibilityQuery::VisitCells(const FeatureMap& map, const Eigen::Matrix3d& R
 absl::Span<const VisiblePoint> VisibilityQuery::Find(const FeatureMap& map,
                                                      const Eigen::Matrix3d& R_GC,
                                                      const Eigen::Vector3d& p_GC) {
-  visible_.clear();
   const Eigen::Matrix3d R_CG = R_GC.transpose();
   const double near = limits_.min_depth, far = limits_.max_depth;
   last_scanned_ = 0;
@@ -185,38 +184,55 @@ absl::Span<const VisiblePoint> VisibilityQuery::Find(const FeatureMap& map,
       candidate_p_C_.resize(grown);
       candidate_index_.resize(grown);
     }
-    // Branch-free: every point is written, and kept (m advances) only inside the slab and the
-    // pyramid; the buffers never reallocate in steady state.
+    // Branch-free: every point is written, and kept (k advances) only inside the slab and the
+    // pyramid; the buffers never reallocate in steady state. Everything the loop reads is copied
+    // into locals first: the stores through out_p could otherwise alias the captured pose, the
+    // limits and the members, and the compiler would reload them for every point.
     Eigen::Vector3d* out_p = candidate_p_C_.data();
     uint32_t* out_i = candidate_index_.data();
+    const Eigen::Vector3d* in_p = cell.positions.data();
+    const uint32_t* in_i = cell.points.data();
+    const Eigen::Matrix3d R = R_CG;
+    const Eigen::Vector3d t = p_GC;
+    const double z_lo = near, z_hi = far;
+    const double x_lo = x_min_, x_hi = x_max_, y_lo = y_min_, y_hi = y_max_;
+    const bool unbounded = !bounded_;
+    size_t k = m;
     for (size_t i = 0; i < count; ++i) {
-      const Eigen::Vector3d p_C = R_CG * (cell.positions[i] - p_GC);
-      out_p[m] = p_C;
-      out_i[m] = cell.points[i];
-      const bool keep = p_C.z() >= near && p_C.z() <= far && (!bounded_ || InsidePyramid(p_C));
-      m += keep;
+      const Eigen::Vector3d p_C = R * (in_p[i] - t);
+      out_p[k] = p_C;
+      out_i[k] = in_i[i];
+      const double x = p_C.x(), y = p_C.y(), z = p_C.z();
+      // InsidePyramid(p_C), spelled out with non-short-circuit & so it compiles without branches.
+      const bool in_pyramid = (x <= x_hi * z) & (x >= x_lo * z) & (y <= y_hi * z) & (y >= y_lo * z);
+      k += (z >= z_lo) & (z <= z_hi) & (unbounded | in_pyramid);
     }
+    m = k;
   });
   num_candidates_ = m;
   ProjectCandidates();
-  return visible_;
+  return absl::MakeConstSpan(visible_.data(), num_visible_);
 }
 
 void VisibilityQuery::ProjectCandidates() {
   const size_t n = num_candidates_;
+  // The buffers only grow (to the largest candidate count seen) and are never shrunk or cleared:
+  // resizing them per query would value-initialise (memset) every element first.
   if (candidate_uv_.size() < n) {
     candidate_uv_.resize(n);
     candidate_valid_.resize(n);
+    visible_.resize(n);
   }
   camera_->ProjectBatch(absl::MakeConstSpan(candidate_p_C_.data(), n), candidate_uv_.data(),
                         candidate_valid_.data());
-  visible_.resize(n);
+  // Branch-free compaction, as for the candidates.
+  VisiblePoint* out = visible_.data();
   size_t m = 0;
   for (size_t i = 0; i < n; ++i) {
-    visible_[m] = VisiblePoint{candidate_index_[i], candidate_p_C_[i], candidate_uv_[i]};
+    out[m] = VisiblePoint{candidate_index_[i], candidate_p_C_[i], candidate_uv_[i]};
     m += candidate_valid_[i] != 0;
   }
-  visible_.resize(m);
+  num_visible_ = m;
 }
 
 std::vector<VisiblePoint> VisibilityQuery::FindBruteForce(const FeatureMap& map,

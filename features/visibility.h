@@ -83,7 +83,8 @@ class VisibilityQuery {
   std::vector<Eigen::Vector3d> candidate_p_C_;
   std::vector<Eigen::Vector2d> candidate_uv_;
   std::vector<uint8_t> candidate_valid_;
-  std::vector<VisiblePoint> visible_;
+  std::vector<VisiblePoint> visible_;  // capacity buffer: the result is its first num_visible_
+  size_t num_visible_ = 0;
 };
 
 }  // namespace visim

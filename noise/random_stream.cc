@@ -1,6 +1,7 @@
 #include "noise/random_stream.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "plugins/status_macros.h"
@@ -15,6 +16,7 @@ namespace {
 constexpr double kLn2Hi = 6.93147180369123816490e-01;
 constexpr double kLn2Lo = 1.90821492927058770002e-10;
 constexpr double kSqrtHalf = 0.70710678118654752440;
+constexpr double kInvLn2 = 1.44269504088896338700e+00;
 
 // R(z) = sum_{k=1..11} 2 z^k / (2k + 1), the tail of 2 atanh(s) / s - 2 with z = s^2. For
 // |s| <= 3 - 2 sqrt(2) the first omitted term is below 2^-60 relative.
@@ -110,10 +112,41 @@ double DeterministicLog(double x) {
   return dk * kLn2Hi - ((hfsq - (s * (hfsq + r) + dk * kLn2Lo)) - f);
 }
 
+double DeterministicExp(double x) {
+  if (std::isnan(x)) return x;
+  // Beyond these exp overflows to +inf / underflows below half the smallest subnormal.
+  if (x > 709.782712893384) return std::numeric_limits<double>::infinity();
+  if (x < -745.2) return 0.0;
+  // x = k ln2 + r with |r| <= ln2 / 2 (a little more where x * (1/ln2) rounds). kLn2Hi has only
+  // 32 significant bits, so k * kLn2Hi and x - k * kLn2Hi are exact for |k| < 2^11.
+  const double k = std::floor(x * kInvLn2 + 0.5);  // floor is exact
+  const double hi = x - k * kLn2Hi;
+  const double lo = k * kLn2Lo;
+  const double r = hi - lo;
+  // exp(r) = 1 + r + r^2 T(r), T the Taylor tail up to r^14 / 14!: for |r| < 0.35 the first
+  // omitted term is below 2^-62 relative. Adding the small terms first keeps the error ~1 ulp.
+  double t = 1.0 / 87178291200.0;  // 1 / 14!
+  t = 1.0 / 6227020800.0 + r * t;
+  t = 1.0 / 479001600.0 + r * t;
+  t = 1.0 / 39916800.0 + r * t;
+  t = 1.0 / 3628800.0 + r * t;
+  t = 1.0 / 362880.0 + r * t;
+  t = 1.0 / 40320.0 + r * t;
+  t = 1.0 / 5040.0 + r * t;
+  t = 1.0 / 720.0 + r * t;
+  t = 1.0 / 120.0 + r * t;
+  t = 1.0 / 24.0 + r * t;
+  t = 1.0 / 6.0 + r * t;
+  t = 0.5 + r * t;
+  const double e = 1.0 + (hi - (lo - r * r * t));
+  // Scaling by 2^k is exact (or one correct rounding in the subnormal range).
+  return std::ldexp(e, static_cast<int>(k));
+}
+
 namespace {
 
-// The tails of AS241 (|p - 1/2| > 0.425, 15 % of the draws), kept out of line so that the
-// central rational function inlines into the sampling loops.
+// The tails of AS241 (|p - 1/2| > 0.425), kept out of line so that the central rational
+// function inlines.
 [[gnu::noinline]] double NormalQuantileTail(double p, double q) {
   double r = q < 0.0 ? p : 1.0 - p;  // 1 - p is exact for p in [0.5, 1]
   if (r == 0.0) {
@@ -142,18 +175,77 @@ inline double Quantile(double p) {
   return NormalQuantileTail(p, q);
 }
 
-// p = (k + 1/2) 2^-52 with k the top 52 bits: exact, strictly inside (0, 1), symmetric about
-// 1/2, so the quantile is finite (|value| < 8.3) and the sign is unbiased.
-inline double UniformForQuantile(uint64_t bits) {
-  return (static_cast<double>(bits >> 12) + 0.5) * 0x1.0p-52;
-}
-
 }  // namespace
 
 double NormalQuantile(double p) {
   if (!(p >= 0.0 && p <= 1.0)) return std::numeric_limits<double>::quiet_NaN();
   return Quantile(p);
 }
+
+namespace {
+
+#include "noise/ziggurat_tables.inc"
+
+// The ziggurat's use of one 64-bit draw: bits 0-7 pick the layer, bit 8 is the sign, bits 11-63
+// are the uniform position in the layer (as Uniform() would give), so the three are independent.
+struct ZigguratDraw {
+  explicit ZigguratDraw(uint64_t b)
+      : bits(b),
+        layer(static_cast<int>(b & 0xff)),
+        x(static_cast<double>(b >> 11) * 0x1.0p-53 * kZigguratX[b & 0xff]) {}
+  uint64_t bits;
+  int layer;
+  double x;  // in [0, X[layer])
+};
+
+// +x or -x by bit 8 of the draw: flipping the IEEE sign bit keeps the two halves exact mirrors
+// and avoids an unpredictable branch.
+inline double WithSign(double x, uint64_t bits) {
+  uint64_t word;
+  std::memcpy(&word, &x, sizeof(word));
+  word ^= (bits & 0x100) << 55;
+  std::memcpy(&x, &word, sizeof(word));
+  return x;
+}
+
+// A uniform in (0, 1], a multiple of 2^-53, so its logarithm is finite.
+inline double UniformOpenAtZero(RandomStream& stream) {
+  return (static_cast<double>(stream.NextU64() >> 11) + 1.0) * 0x1.0p-53;
+}
+
+// The rare paths (about 1.5 % of the first draws): the wedge of a layer (x beyond the next
+// layer's width: accept with probability (f(x) - F[i]) / (F[i+1] - F[i]) using one more
+// uniform), and the tail beyond r (Marsaglia 1964: x = -ln(U1) / r, y = -ln(U2), accept if
+// 2 y > x^2, giving r + x). A rejected wedge point restarts from a fresh draw, as the ziggurat
+// requires; the tail reuses the first draw's sign. Kept out of line so that the fast path
+// inlines into the sampling loops.
+[[gnu::noinline]] double ZigguratSlowPath(RandomStream& stream, ZigguratDraw d) {
+  while (true) {
+    const int i = d.layer;
+    if (i == 0) {
+      while (true) {
+        const double x = -DeterministicLog(UniformOpenAtZero(stream)) * kZigguratInvR;
+        const double y = -DeterministicLog(UniformOpenAtZero(stream));
+        if (y + y > x * x) return WithSign(kZigguratR + x, d.bits);
+      }
+    }
+    const double y = kZigguratF[i] + stream.Uniform() * (kZigguratF[i + 1] - kZigguratF[i]);
+    if (y < DeterministicExp(-0.5 * d.x * d.x)) return WithSign(d.x, d.bits);
+    d = ZigguratDraw(stream.NextU64());
+    if (d.x < kZigguratX[d.layer + 1]) return WithSign(d.x, d.bits);
+  }
+}
+
+// 256-layer ziggurat (Marsaglia & Tsang 2000). The fast path (98.5 % of the values) is one draw,
+// one table lookup, one multiplication and one comparison: x below the next layer's width lies
+// under the density everywhere in this layer's rectangle.
+inline double ZigguratNormal(RandomStream& stream) {
+  const ZigguratDraw d(stream.NextU64());
+  if (d.x < kZigguratX[d.layer + 1]) return WithSign(d.x, d.bits);
+  return ZigguratSlowPath(stream, d);
+}
+
+}  // namespace
 
 RandomStream::RandomStream(uint64_t seed, absl::string_view stream_name) {
   uint64_t z = SplitMix64Mix(seed) ^ Fnv1a64(stream_name);
@@ -171,10 +263,10 @@ RandomStream RandomStream::FromState(const State& state) {
 
 double RandomStream::Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
 
-double RandomStream::Normal() { return Quantile(UniformForQuantile(NextU64())); }
+double RandomStream::Normal() { return ZigguratNormal(*this); }
 
 void RandomStream::Normals(double* out, int n) {
-  for (int i = 0; i < n; ++i) out[i] = Quantile(UniformForQuantile(NextU64()));
+  for (int i = 0; i < n; ++i) out[i] = ZigguratNormal(*this);
 }
 
 uint64_t RandomStream::UniformInt(uint64_t n) {

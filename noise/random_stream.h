@@ -6,10 +6,12 @@
 // Every value is bit-identical on any conforming compiler and standard library:
 // - the generator is xoshiro256** (integer arithmetic only);
 // - Uniform() scales the top 53 bits by 2^-53 (exact);
-// - Normal() is the inverse normal CDF of one uniform draw (Wichura's AS241, PPND16), evaluated
-// with
-//   + - * / and sqrt only (all correctly rounded under IEEE 754) and a logarithm implemented here
-//   (frexp range reduction plus a fixed atanh series), compiled with -ffp-contract=off.
+// - Normal() is a 256-layer ziggurat (Marsaglia & Tsang 2000) whose tables are hex-float
+//   constants generated once (noise/gen_ziggurat_tables.py -> noise/ziggurat_tables.inc); its
+//   rare wedge and tail paths use + - * / and a logarithm and exponential implemented here
+//   (frexp / floor / ldexp range reduction, which are exact, plus fixed series), all correctly
+//   rounded under IEEE 754 and compiled with -ffp-contract=off; no inexact libm function is
+//   called.
 // std::normal_distribution is avoided on purpose: its algorithm is implementation-defined.
 //
 // Stream derivation (documented so other tools can reproduce it):
@@ -45,6 +47,10 @@ uint64_t Fnv1a64(absl::string_view text);
 // -inf for 0 and NaN for negative or NaN input; +inf for +inf.
 double DeterministicLog(double x);
 
+// e^x with IEEE-exact operations only, like DeterministicLog. Accurate to ~1 ulp. Returns +inf
+// above ~709.78, 0 below ~-745.2, NaN for NaN.
+double DeterministicExp(double x);
+
 // Inverse of the standard normal CDF (AS241 PPND16, relative accuracy ~1e-16) for p in (0, 1);
 // +-inf at p = 1 / 0 and NaN outside [0, 1].
 double NormalQuantile(double p);
@@ -71,10 +77,13 @@ class RandomStream {
   double Uniform() { return static_cast<double>(NextU64() >> 11) * 0x1.0p-53; }
   // Uniform in [lo, hi): lo + (hi - lo) * Uniform().
   double Uniform(double lo, double hi);
-  // Standard normal. Consumes exactly one NextU64(), so the number of draws per value is fixed.
+  // Standard normal (ziggurat, see above). Consumes a variable number of NextU64() draws: one
+  // for 98.5 % of the values, on average about 1.022 (a wedge test takes one more draw, a
+  // rejected point restarts, the tail beyond r = 3.654 takes two per attempt). Streams are per
+  // sensor, so only the stream's own later values depend on this.
   double Normal();
   // Fills out[0..n) with standard normals: exactly the values of n Normal() calls, in order, but
-  // faster (the independent quantile evaluations overlap in the pipeline).
+  // without a call per value.
   void Normals(double* out, int n);
   // Uniform integer in [0, n), without modulo bias (rejection). n must be > 0.
   uint64_t UniformInt(uint64_t n);

@@ -150,22 +150,30 @@ void CameraRig::ObserveAtPose(int cam, TimeNs t_cam, const Eigen::Matrix3d& R_GI
         << "map ids too large to make them unique per camera";
     id_offset = static_cast<uint64_t>(cam) * (map.max_id() + 1);
   }
-  out->resize(chosen_.size());
+  const size_t num_chosen = chosen_.size();
+  out->resize(num_chosen);
   const double sigma = c.pixel_noise_sigma();
-  for (size_t j = 0; j < chosen_.size(); ++j) {
-    const VisiblePoint& v = visible[chosen_[j]];
-    CameraObservation& o = (*out)[j];
-    o.camera_id = cam;
-    o.t = t_cam;
-    o.feature_id = map.id(v.index) + id_offset;
-    o.uv_true = v.uv;
-    // Two draws per observation, u then v, always (even for sigma 0): the stream's position
-    // depends only on the number of observations.
-    const double nu = state.noise.Normal();
-    const double nv = state.noise.Normal();
-    o.uv_noisy = v.uv + sigma * Eigen::Vector2d(nu, nv);
-    o.p_G = map.position(v.index);
-    state.last_observed[v.index] = state.frame_index + 1;
+  // Two draws per observation, u then v, always (even for sigma 0): the stream's position
+  // depends only on the number of observations. They are drawn a block at a time with Normals(),
+  // which gives exactly the values of successive Normal() calls, on the stack (no allocation).
+  constexpr size_t kBlock = 128;  // observations per block of draws
+  double noise[2 * kBlock];
+  for (size_t begin = 0; begin < num_chosen; begin += kBlock) {
+    const size_t end = std::min(num_chosen, begin + kBlock);
+    state.noise.Normals(noise, static_cast<int>(2 * (end - begin)));
+    for (size_t j = begin; j < end; ++j) {
+      const VisiblePoint& v = visible[chosen_[j]];
+      CameraObservation& o = (*out)[j];
+      o.camera_id = cam;
+      o.t = t_cam;
+      o.feature_id = map.id(v.index) + id_offset;
+      o.uv_true = v.uv;
+      const double nu = noise[2 * (j - begin)];
+      const double nv = noise[2 * (j - begin) + 1];
+      o.uv_noisy = v.uv + sigma * Eigen::Vector2d(nu, nv);
+      o.p_G = map.position(v.index);
+      state.last_observed[v.index] = state.frame_index + 1;
+    }
   }
   ++state.frame_index;
 }

@@ -84,7 +84,6 @@ cc_test(
     deps = E2E_DEPS + [
         "//sensors:camera_model",
         "//sim:consistency",
-        "//trajectory:lie",
     ],
 )
 

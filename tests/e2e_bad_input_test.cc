@@ -88,7 +88,8 @@ class BadInputTest : public ::testing::Test {
 };
 
 TEST_F(BadInputTest, MalformedSceneNamesLineAndColumn) {
-  const ToolResult r = FailWith("{\n  \"trajectory\": {\"type\": \"bspline_se3\"\n  \"imu\": {}\n}\n");
+  const ToolResult r =
+      FailWith("{\n  \"trajectory\": {\"type\": \"bspline_se3\"\n  \"imu\": {}\n}\n");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("bad.json:3:"));
   EXPECT_THAT(r.output, HasSubstr("malformed JSON"));
@@ -96,9 +97,9 @@ TEST_F(BadInputTest, MalformedSceneNamesLineAndColumn) {
 }
 
 TEST_F(BadInputTest, InvalidValuesAreAllReportedWithTheirPaths) {
-  const ToolResult r = FailWith(R"({"trajectory": {"type": "bspline_se3", "file": ")" +
-                                TrajectoryFile() +
-                                R"("}, "imu": {"rate_hz": -400, "gravty": 9.81}})");
+  const ToolResult r =
+      FailWith(R"({"trajectory": {"type": "bspline_se3", "file": ")" + TrajectoryFile() +
+               R"("}, "imu": {"rate_hz": -400, "gravty": 9.81}})");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("imu.rate_hz"));
   EXPECT_THAT(r.output, HasSubstr("imu.gravty: unknown key"));
@@ -115,8 +116,7 @@ TEST_F(BadInputTest, MissingTrajectoryFileIsNamed) {
 
 TEST_F(BadInputTest, TrajectoryTooShortForTheStartRule) {
   const ToolResult r = FailWith(R"({"trajectory": {"type": "bspline_se3", "file": ")" +
-                                TrajectoryFile() +
-                                R"("}, "imu": {}, "start_distance_m": 100000})");
+                                TrajectoryFile() + R"("}, "imu": {}, "start_distance_m": 100000})");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("start_distance_m"));
   EXPECT_THAT(r.output, HasSubstr("start rule"));
@@ -126,9 +126,9 @@ TEST_F(BadInputTest, TrajectoryTooShortForTheStartRule) {
 TEST_F(BadInputTest, OutputFailingAfterTheRunStartedLeavesNothingHalfWritten) {
   // The TUM sink rejects a file name with a folder in it when it is built, i.e. after the
   // staging folder exists and the EuRoC sink has opened its files.
-  const ToolResult r = FailWith(R"({"trajectory": {"type": "bspline_se3", "file": ")" +
-                                TrajectoryFile() +
-                                R"("}, "imu": {}, "duration_s": 2.0, "outputs": [{"type": "euroc"},
+  const ToolResult r =
+      FailWith(R"({"trajectory": {"type": "bspline_se3", "file": ")" + TrajectoryFile() +
+               R"("}, "imu": {}, "duration_s": 2.0, "outputs": [{"type": "euroc"},
                                    {"type": "tum_groundtruth", "file": "sub/gt.txt"}]})");
   EXPECT_NE(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("sub/gt.txt"));

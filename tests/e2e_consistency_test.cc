@@ -7,11 +7,17 @@
 // - the time-offset convention holds in the files: camera stamps are IMU-clock time minus
 //   time_offset_s, and the pixels match the pose at the IMU-clock time (not at the stamp).
 //
-// The integrator is written here rather than taken from sim/consistency.h: that library samples
-// the trajectory's own kinematics, while this test must integrate the IMU stream as written.
+// The integrator is written here: sim/consistency.h integrates the trajectory's own kinematics
+// (it serves as the reference of what the integrator reaches on a path), while this test must
+// integrate the IMU stream as written. Integrator: classical RK4 on (q_GI, v_G, p_GI) from sample
+// to sample, half-step inputs by 4-point Lagrange interpolation of the samples. At 400 Hz over
+// 1 s windows it reaches ~2e-12 m on a smooth analytic path and ~2e-5 m on the tum_corridor
+// spline (whose jerk jumps at the knots); a one-sample timing slip gives 3e-3 m and 4e-2 m.
 
 #include <cmath>
 #include <map>
+#include <memory>
+#include <vector>
 
 #include "Eigen/Geometry"
 #include "gtest/gtest.h"
@@ -21,7 +27,6 @@
 #include "sim/consistency.h"
 #include "tests/e2e_util.h"
 #include "tests/tool_runner.h"
-#include "trajectory/lie.h"
 
 namespace visim::e2e {
 namespace {
@@ -38,7 +43,8 @@ struct State {
 
 State GroundTruthState(const CsvTable& gt, size_t row) {
   const std::vector<double>& g = gt.values[row];
-  return {Eigen::Quaterniond(g[3], g[4], g[5], g[6]).normalized(), {g[0], g[1], g[2]},
+  return {Eigen::Quaterniond(g[3], g[4], g[5], g[6]).normalized(),
+          {g[0], g[1], g[2]},
           {g[7], g[8], g[9]}};
 }
 
@@ -75,9 +81,9 @@ State Rk4Step(const State& s, const std::vector<double>& prev, const std::vector
   const Derivative k3 = Rates(q + 0.5 * dt * k2.dq, s.v_G + 0.5 * dt * k2.dv, wh, fh);
   const Derivative k4 = Rates(q + dt * k3.dq, s.v_G + dt * k3.dv, w1, f1);
   State out;
-  out.q_GI = Eigen::Quaterniond(Eigen::Vector4d(
-                 q + dt / 6 * (k1.dq + 2 * k2.dq + 2 * k3.dq + k4.dq)))
-                 .normalized();
+  out.q_GI =
+      Eigen::Quaterniond(Eigen::Vector4d(q + dt / 6 * (k1.dq + 2 * k2.dq + 2 * k3.dq + k4.dq)))
+          .normalized();
   out.v_G = s.v_G + dt / 6 * (k1.dv + 2 * k2.dv + 2 * k3.dv + k4.dv);
   out.p_GI = s.p_GI + dt / 6 * (k1.dp + 2 * k2.dp + 2 * k3.dp + k4.dp);
   return out;
@@ -85,7 +91,9 @@ State Rk4Step(const State& s, const std::vector<double>& prev, const std::vector
 
 struct IntegrationErrors {
   int windows = 0;
-  double position_m = 0, rotation_rad = 0, velocity_m_s = 0;
+  double position_m = 0, rotation_rad = 0, velocity_m_s = 0;   // maxima over the windows
+  std::vector<int64_t> begin;                                  // per window
+  std::vector<double> window_position_m, window_rotation_rad;  // per window
 };
 
 // Integrates the written IMU stream over windows of `window` samples, each from the ground-truth
@@ -100,9 +108,12 @@ IntegrationErrors Integrate(const CsvTable& imu, const CsvTable& gt, double dt, 
       s = Rk4Step(s, imu.values[k - 1], imu.values[k], imu.values[k + 1], imu.values[k + 2], dt);
     }
     const State truth = GroundTruthState(gt, begin + window);
-    e.position_m = std::max(e.position_m, (s.p_GI - truth.p_GI).norm());
+    e.begin.push_back(imu.first[begin]);
+    e.window_position_m.push_back((s.p_GI - truth.p_GI).norm());
+    e.window_rotation_rad.push_back(s.q_GI.angularDistance(truth.q_GI));
+    e.position_m = std::max(e.position_m, e.window_position_m.back());
+    e.rotation_rad = std::max(e.rotation_rad, e.window_rotation_rad.back());
     e.velocity_m_s = std::max(e.velocity_m_s, (s.v_G - truth.v_G).norm());
-    e.rotation_rad = std::max(e.rotation_rad, s.q_GI.angularDistance(truth.q_GI));
     ++e.windows;
   }
   return e;
@@ -138,18 +149,31 @@ void CheckIntegration(const IntegrationCase& c) {
   }
   const double dt = 1.0 / scene->imu->rate_hz;
   const IntegrationErrors e = Integrate(*imu, *gt, dt, 400, 0);
-  {
-    auto trajectory = scene->trajectory.Create();
-    ASSERT_TRUE(trajectory.ok());
-    auto lib = CheckImuConsistency(**trajectory, {imu->first[1], imu->first.back()}, 400.0, 1.0, kGravity);
-    ASSERT_TRUE(lib.ok()) << lib.status();
-    std::printf("library: %zu windows max %.3g m %.3g rad %.3g m/s\n", lib->windows.size(), lib->max_position_error_m, lib->max_rotation_error_rad, lib->max_velocity_error_m_s);
+  // The same windows integrated by sim/consistency.h from the trajectory's own kinematics: what
+  // the integrator reaches on this path when its input is exact. The written stream must do as
+  // well, window by window (to rounding): so the residual is the integrator's, not the stream's.
+  absl::StatusOr<std::unique_ptr<Trajectory>> trajectory = scene->trajectory.Create();
+  ASSERT_TRUE(trajectory.ok()) << trajectory.status();
+  absl::StatusOr<ConsistencyReport> exact = CheckImuConsistency(
+      **trajectory, {imu->first[1], imu->first.back()}, scene->imu->rate_hz, 1.0, kGravity);
+  ASSERT_TRUE(exact.ok()) << exact.status();
+  ASSERT_GE(exact->windows.size(), static_cast<size_t>(e.windows) - 1);
+  // (Window 0 is left out: the library's first half step uses a one-sided stencil, the stream
+  // has the sample before it.)
+  for (size_t w = 0; w + 1 < static_cast<size_t>(e.windows); ++w) {
+    ASSERT_EQ(exact->windows[w].begin, e.begin[w]) << "window " << w;
+    if (w == 0) continue;
+    EXPECT_NEAR(e.window_position_m[w], exact->windows[w].position_error_m, 1e-10)
+        << "window " << w;
+    EXPECT_NEAR(e.window_rotation_rad[w], exact->windows[w].rotation_error_rad, 1e-11)
+        << "window " << w;
   }
   const IntegrationErrors slip = Integrate(*imu, *gt, dt, 400, 1);
-  std::printf("%s: RK4 + 4-point Lagrange midpoints at 400 Hz, %d windows of 1 s: max %.3g m, "
-              "%.3g rad, %.3g m/s (stream one sample late: %.3g m, %.3g rad, %.3g m/s)\n",
-              c.scene.c_str(), e.windows, e.position_m, e.rotation_rad, e.velocity_m_s,
-              slip.position_m, slip.rotation_rad, slip.velocity_m_s);
+  std::printf(
+      "%s: RK4 + 4-point Lagrange midpoints at 400 Hz, %d windows of 1 s: max %.3g m, "
+      "%.3g rad, %.3g m/s (stream one sample late: %.3g m, %.3g rad, %.3g m/s)\n",
+      c.scene.c_str(), e.windows, e.position_m, e.rotation_rad, e.velocity_m_s, slip.position_m,
+      slip.rotation_rad, slip.velocity_m_s);
   EXPECT_GE(e.windows, 19);
   EXPECT_LT(e.position_m, c.max_position_m);
   EXPECT_LT(e.velocity_m_s, c.max_velocity_m_s);
@@ -162,12 +186,15 @@ TEST(ConsistencyTest, NoiseFreeImuIntegratesBackToTheGroundTruthOnASmoothPath) {
   // The default scene's analytic Lissajous path (infinitely smooth), IMU only.
   CheckIntegration({"default",
                     {{"duration_s", 20.0}, {"cameras", nullptr}, {"feature_map", nullptr}},
-                    1e-8, 1e-8, 1e-9});
+                    2e-11,
+                    4e-11,
+                    1e-12});
 }
 
 TEST(ConsistencyTest, NoiseFreeImuIntegratesBackToTheGroundTruthOnTheTumSpline) {
   // tum_corridor: the cubic spline's jerk jumps at every knot (0.05 s apart), which the
-  // interpolated half-step inputs cannot follow, so the integrator reaches less here.
+  // interpolated half-step inputs cannot follow, so the integrator reaches less here (observed
+  // 1.8e-5 m, 3.7e-8 rad, 2.5e-5 m/s; the same with the exact kinematics, see above).
   CheckIntegration({"imu_only", {{"duration_s", 40.0}}, 5e-5, 8e-5, 1.5e-7});
 }
 
@@ -175,7 +202,7 @@ TEST(ConsistencyTest, NoiseFreeImuIntegratesBackToTheGroundTruthOnTheTumSpline) 
 
 struct ReprojectionStats {
   int64_t rows = 0;
-  double max_error_px = 0.0;        // with the pose at the IMU-clock time t_cam + offset
+  double max_error_px = 0.0;         // with the pose at the IMU-clock time t_cam + offset
   double max_error_at_stamp_px = 0;  // with the pose at the stamp t_cam itself
   double max_error_reversed_px = 0;  // with the pose at t_cam - offset (the opposite convention)
   bool noisy_equals_true = true;
@@ -184,7 +211,7 @@ struct ReprojectionStats {
 // Runs the mono scene with noise-free pixels and a time offset on cam0, and reprojects every
 // written observation from the written ground truth.
 void Reproject(double time_offset_s, ReprojectionStats* stats) {
-  nlohmann::json cameras = ExampleSceneJson("tum_corridor_mono")->at("cameras")["cameras"];
+  nlohmann::json cameras = ExampleSceneJson("tum_corridor_mono").value().at("cameras")["cameras"];
   cameras[0]["pixel_noise_sigma"] = 0.0;
   cameras[0]["time_offset_s"] = time_offset_s;
   const nlohmann::json patch = {{"duration_s", 5.0}, {"cameras", {{"cameras", cameras}}}};
@@ -202,8 +229,7 @@ void Reproject(double time_offset_s, ReprojectionStats* stats) {
   for (size_t i = 0; i < gt->rows(); ++i) gt_row[gt->first[i]] = i;
 
   // The lens and the extrinsics from the written calibration.
-  absl::StatusOr<nlohmann::json> calibration =
-      ReadJsonFile(dir + "/calibration/true.json");
+  absl::StatusOr<nlohmann::json> calibration = ReadJsonFile(dir + "/calibration/true.json");
   ASSERT_TRUE(calibration.ok()) << calibration.status();
   const nlohmann::json& camera = (*calibration)["cameras"][0];
   ASSERT_EQ(camera["time_offset_s"].get<double>(), time_offset_s);
@@ -240,10 +266,12 @@ void Reproject(double time_offset_s, ReprojectionStats* stats) {
     ASSERT_TRUE(project_at(t_imu, p_G, &projected)) << "no ground truth at " << t_imu;
     stats->max_error_px = std::max(stats->max_error_px, (projected - uv).norm());
     if (project_at(t_cam, p_G, &projected)) {
-      stats->max_error_at_stamp_px = std::max(stats->max_error_at_stamp_px, (projected - uv).norm());
+      stats->max_error_at_stamp_px =
+          std::max(stats->max_error_at_stamp_px, (projected - uv).norm());
     }
     if (project_at(t_cam - offset, p_G, &projected)) {
-      stats->max_error_reversed_px = std::max(stats->max_error_reversed_px, (projected - uv).norm());
+      stats->max_error_reversed_px =
+          std::max(stats->max_error_reversed_px, (projected - uv).norm());
     }
     ++stats->rows;
   }

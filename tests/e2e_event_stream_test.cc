@@ -33,7 +33,7 @@ std::unique_ptr<Simulator> MakeSimulator(const std::string& name, const nlohmann
 // cam0 (every 0.1 s), between the IMU and cam1 (every 1/30 s rounded to ns where it lands on the
 // 2.5 ms grid), and between both cameras (every 0.1 s).
 nlohmann::json TieScene() {
-  nlohmann::json cameras = ExampleSceneJson("tum_corridor_stereo")->at("cameras")["cameras"];
+  nlohmann::json cameras = ExampleSceneJson("tum_corridor_stereo").value().at("cameras")["cameras"];
   cameras[0]["time_offset_s"] = 0.004;
   cameras[1]["rate_hz"] = 30.0;
   return {{"duration_s", 4.0}, {"cameras", {{"cameras", cameras}}}};

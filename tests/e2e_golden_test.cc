@@ -19,9 +19,9 @@ namespace {
 
 constexpr char kGolden[] = "tests/testdata/e2e_imu_noisefree_tum_corridor_golden_trimmed.csv";
 constexpr int64_t kGoldenSamples = 116903;
-constexpr double kTimeTolerance = 2e-9;  // s
-constexpr double kGyroTolerance = 1e-7;  // rad/s
-constexpr double kAccelTolerance = 1e-6; // m/s^2
+constexpr double kTimeTolerance = 2e-9;   // s
+constexpr double kGyroTolerance = 1e-7;   // rad/s
+constexpr double kAccelTolerance = 1e-6;  // m/s^2
 
 TEST(GoldenTest, NoiseFreeImuMatchesOpenVins) {
   absl::StatusOr<CsvTable> golden = ReadCsv(kGolden);

@@ -12,7 +12,7 @@
 
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
-#include "opencv2/core/persistence.hpp"
+#include "opencv2/core.hpp"
 #include "plugins/json_file.h"
 #include "plugins/params.h"
 #include "tests/e2e_util.h"
@@ -29,9 +29,11 @@ struct ExampleCase {
   double duration_s;  // 0: the whole trajectory (cheap for the IMU-only scene)
 };
 
-std::string CaseName(const ::testing::TestParamInfo<ExampleCase>& info) {
-  return info.param.scene;
+void PrintTo(const ExampleCase& c, std::ostream* os) {
+  *os << c.scene << " (duration " << c.duration_s << " s)";
 }
+
+std::string CaseName(const ::testing::TestParamInfo<ExampleCase>& info) { return info.param.scene; }
 
 // Number of k >= 1 with start + round(k * 1e9 / rate) <= end.
 int64_t GridCount(int64_t start, int64_t end, double rate_hz) {
@@ -67,6 +69,25 @@ std::vector<std::vector<double>> Rows(const Eigen::Matrix4d& m) {
   }
   return out;
 }
+
+// Opens a YAML file the way a user's code would (cv::FileStorage, format detected from the file).
+// A file OpenCV refuses is a failure; its text is then read with a "%YAML:1.0" line put in front
+// (OpenCV needs that directive), so the checks of its contents still run.
+cv::FileStorage OpenYaml(const std::string& path) {
+  try {
+    cv::FileStorage fs(path, cv::FileStorage::READ);
+    if (fs.isOpened()) return fs;
+    ADD_FAILURE() << path << ": cv::FileStorage cannot open it";
+  } catch (const cv::Exception& e) {
+    ADD_FAILURE() << path << ": cv::FileStorage refuses it: " << e.what()
+                  << " (OpenCV reads YAML only after a \"%YAML:1.0\" first line)";
+  }
+  return cv::FileStorage("%YAML:1.0\n" + ReadTextFile(path),
+                         cv::FileStorage::READ | cv::FileStorage::MEMORY);
+}
+
+constexpr const char* kDensityKeys[] = {"gyroscope_noise_density", "gyroscope_random_walk",
+                                        "accelerometer_noise_density", "accelerometer_random_walk"};
 
 class ExampleSceneTest : public ::testing::TestWithParam<ExampleCase> {};
 
@@ -107,6 +128,7 @@ TEST_P(ExampleSceneTest, EveryOutputParsesAndMatchesTheSummary) {
   // ---- EuRoC imu0 and ground truth ----
   const std::string mav0 = dir + "/mav0";
   std::vector<int64_t> imu_times;
+  std::map<std::string, double> sensor_densities;  // from imu0/sensor.yaml
   if (scene->imu.has_value()) {
     absl::StatusOr<CsvTable> imu = ReadCsv(mav0 + "/imu0/data.csv");
     ASSERT_TRUE(imu.ok()) << imu.status();
@@ -134,10 +156,11 @@ TEST_P(ExampleSceneTest, EveryOutputParsesAndMatchesTheSummary) {
       ASSERT_NEAR(norm, 1.0, 1e-12) << "ground truth row " << i;
       ASSERT_GE(r[3], 0.0) << "quaternion sign, row " << i;
     }
-    cv::FileStorage yaml(mav0 + "/imu0/sensor.yaml", cv::FileStorage::READ);
+    cv::FileStorage yaml = OpenYaml(mav0 + "/imu0/sensor.yaml");
     ASSERT_TRUE(yaml.isOpened());
     EXPECT_EQ(yaml["rate_hz"].real(), scene->imu->rate_hz);
     EXPECT_EQ(yaml["sensor_type"].string(), "imu");
+    for (const char* key : kDensityKeys) sensor_densities[key] = yaml[key].real();
   } else {
     EXPECT_FALSE(std::filesystem::exists(mav0 + "/imu0"));
     EXPECT_FALSE(std::filesystem::exists(mav0 + "/state_groundtruth_estimate0"));
@@ -163,6 +186,7 @@ TEST_P(ExampleSceneTest, EveryOutputParsesAndMatchesTheSummary) {
   }
   int64_t observations = 0;
   int64_t frames_with_rows = 0;
+  int64_t full_frames = 0;  // frames with num_pts observations
   const int64_t max_id = map.empty() ? 0 : map.rbegin()->first;
   for (int cam = 0; cam < num_cameras; ++cam) {
     const CameraParams& camera = scene->cameras->cameras[cam];
@@ -201,11 +225,12 @@ TEST_P(ExampleSceneTest, EveryOutputParsesAndMatchesTheSummary) {
     }
     for (const auto& [t, ids] : ids_per_frame) {
       EXPECT_LE(static_cast<int>(ids.size()), scene->cameras->num_pts) << "frame " << t;
+      if (static_cast<int>(ids.size()) == scene->cameras->num_pts) ++full_frames;
     }
     frames_with_rows += static_cast<int64_t>(ids_per_frame.size());
     EXPECT_GT(ids_per_frame.size(), grid.size() / 2) << "cam" << cam << ": most frames see points";
 
-    cv::FileStorage yaml(cam_dir + "/sensor.yaml", cv::FileStorage::READ);
+    cv::FileStorage yaml = OpenYaml(cam_dir + "/sensor.yaml");
     ASSERT_TRUE(yaml.isOpened());
     EXPECT_EQ(yaml["sensor_type"].string(), "camera");
     EXPECT_EQ(yaml["rate_hz"].real(), rate);
@@ -222,6 +247,7 @@ TEST_P(ExampleSceneTest, EveryOutputParsesAndMatchesTheSummary) {
     }
     EXPECT_EQ(counts["camera_frames"].get<int64_t>(), expected_frames);
     EXPECT_LE(frames_with_rows, expected_frames);
+    EXPECT_EQ(counts["frames_below_num_pts"].get<int64_t>(), expected_frames - full_frames);
   } else {
     EXPECT_EQ(counts["camera_frames"].get<int64_t>(), 0);
   }
@@ -268,17 +294,18 @@ TEST_P(ExampleSceneTest, EveryOutputParsesAndMatchesTheSummary) {
   EXPECT_EQ(std::filesystem::exists(calib + "/camchain-imucam.yaml"), num_cameras > 0);
   if (scene->imu.has_value()) {
     EXPECT_EQ(truth["imu"], WriteParams(*scene->imu));
-    cv::FileStorage kalibr(calib + "/imu.yaml", cv::FileStorage::READ);
+    cv::FileStorage kalibr = OpenYaml(calib + "/imu.yaml");
     ASSERT_TRUE(kalibr.isOpened());
     const cv::FileNode imu0 = kalibr["imu0"];
     EXPECT_EQ(imu0["update_rate"].real(), scene->imu->rate_hz);
     EXPECT_EQ(YamlRows(imu0["T_i_b"]), Rows(Eigen::Matrix4d::Identity()));
     const auto& intrinsics = scene->imu->intrinsics;
-    for (const auto& [key, m] : {std::pair<const char*, const Eigen::Matrix3d*>{"Tw", &intrinsics.Tw},
-                                 {"Ta", &intrinsics.Ta},
-                                 {"R_IMUtoGYRO", &intrinsics.R_IMUtoGYRO},
-                                 {"R_IMUtoACC", &intrinsics.R_IMUtoACC},
-                                 {"Tg", &intrinsics.Tg}}) {
+    for (const auto& [key, m] :
+         {std::pair<const char*, const Eigen::Matrix3d*>{"Tw", &intrinsics.Tw},
+          {"Ta", &intrinsics.Ta},
+          {"R_IMUtoGYRO", &intrinsics.R_IMUtoGYRO},
+          {"R_IMUtoACC", &intrinsics.R_IMUtoACC},
+          {"Tg", &intrinsics.Tg}}) {
       const auto rows = YamlRows(imu0[key]);
       ASSERT_EQ(rows.size(), 3u) << key;
       for (int r = 0; r < 3; ++r) {
@@ -298,15 +325,11 @@ TEST_P(ExampleSceneTest, EveryOutputParsesAndMatchesTheSummary) {
         EXPECT_EQ(imu0[key].real(), processes[0][key].get<double>()) << key;
       }
     }
-    cv::FileStorage sensor(mav0 + "/imu0/sensor.yaml", cv::FileStorage::READ);
-    for (const char* key : {"gyroscope_noise_density", "gyroscope_random_walk",
-                            "accelerometer_noise_density", "accelerometer_random_walk"}) {
-      EXPECT_EQ(sensor[key].real(), imu0[key].real()) << key;
-    }
+    for (const char* key : kDensityKeys) EXPECT_EQ(sensor_densities[key], imu0[key].real()) << key;
   }
   if (num_cameras > 0) {
     ASSERT_EQ(truth["cameras"].size(), static_cast<size_t>(num_cameras));
-    cv::FileStorage kalibr(calib + "/camchain-imucam.yaml", cv::FileStorage::READ);
+    cv::FileStorage kalibr = OpenYaml(calib + "/camchain-imucam.yaml");
     ASSERT_TRUE(kalibr.isOpened());
     for (int cam = 0; cam < num_cameras; ++cam) {
       const CameraParams& camera = scene->cameras->cameras[cam];
@@ -317,7 +340,8 @@ TEST_P(ExampleSceneTest, EveryOutputParsesAndMatchesTheSummary) {
       EXPECT_EQ(YamlList(node["intrinsics"]),
                 (std::vector<double>{model["fx"], model["fy"], model["cx"], model["cy"]}));
       if (model.contains("distortion")) {
-        EXPECT_EQ(YamlList(node["distortion_coeffs"]), model["distortion"].get<std::vector<double>>());
+        EXPECT_EQ(YamlList(node["distortion_coeffs"]),
+                  model["distortion"].get<std::vector<double>>());
       }
       EXPECT_EQ(YamlList(node["resolution"]),
                 (std::vector<double>{model["width"].get<double>(), model["height"].get<double>()}));
@@ -349,8 +373,9 @@ TEST(ExampleSceneList, CoversEveryConfig) {
   for (const auto& entry : std::filesystem::directory_iterator("configs")) {
     if (entry.path().extension() == ".json") configs.insert(entry.path().stem().string());
   }
-  EXPECT_EQ(configs, (std::set<std::string>{"default", "imu_only", "camera_only", "tum_corridor_mono",
-                                            "tum_corridor_stereo", "tum_corridor_4cams"}));
+  EXPECT_EQ(configs,
+            (std::set<std::string>{"default", "imu_only", "camera_only", "tum_corridor_mono",
+                                   "tum_corridor_stereo", "tum_corridor_4cams"}));
 }
 
 }  // namespace

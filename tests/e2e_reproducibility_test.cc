@@ -88,7 +88,8 @@ TEST(ReproducibilityTest, MeasurementSeedChangesOnlyTheNoise) {
   const auto gt_a = Fields(a.at(kGroundTruth)), gt_b = Fields(b.at(kGroundTruth));
   ASSERT_EQ(gt_a.size(), gt_b.size());
   for (size_t i = 1; i < gt_a.size(); ++i) {
-    for (int c = 0; c <= 10; ++c) ASSERT_EQ(gt_a[i][c], gt_b[i][c]) << "gt row " << i << " col " << c;
+    for (int c = 0; c <= 10; ++c)
+      ASSERT_EQ(gt_a[i][c], gt_b[i][c]) << "gt row " << i << " col " << c;
     if (i >= 2) {
       for (int c = 11; c <= 16; ++c) ASSERT_NE(gt_a[i][c], gt_b[i][c]) << "gt row " << i;
     }
@@ -135,8 +136,8 @@ TEST(ReproducibilityTest, AddingACameraLeavesTheImuStreamByteIdentical) {
   const nlohmann::json patch = {{"duration_s", 10.0}};
   std::map<std::string, std::string> imu_files;
   // The IMU-only scene steps the start rule at 0.1 s, as the cameras' period does.
-  for (const char* name : {"imu_only", "tum_corridor_mono", "tum_corridor_stereo",
-                           "tum_corridor_4cams"}) {
+  for (const char* name :
+       {"imu_only", "tum_corridor_mono", "tum_corridor_stereo", "tum_corridor_4cams"}) {
     absl::StatusOr<SceneParams> scene = ExampleScene(name, patch);
     ASSERT_TRUE(scene.ok()) << scene.status();
     const std::string dir = MakeTempDir(name) + "/out";

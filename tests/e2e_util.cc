@@ -91,18 +91,20 @@ absl::StatusOr<CsvTable> ReadCsv(const std::string& path) {
   for (size_t i = 1; i < lines.size(); ++i) {
     const std::vector<std::string> fields = absl::StrSplit(lines[i], ',');
     if (fields.size() != width) {
-      return absl::InvalidArgumentError(absl::StrCat(path, ":", i + 1, ": ", fields.size(),
-                                                     " fields, the header has ", width));
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ":", i + 1, ": ", fields.size(), " fields, the header has ", width));
     }
     absl::StatusOr<int64_t> first = ParseInt(fields[0]);
-    if (!first.ok()) return absl::InvalidArgumentError(absl::StrCat(path, ":", i + 1, ": ",
-                                                                     first.status().message()));
+    if (!first.ok())
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ":", i + 1, ": ", first.status().message()));
     table.first.push_back(*first);
     std::vector<double> row(width - 1);
     for (size_t k = 1; k < width; ++k) {
       absl::StatusOr<double> v = ParseDouble(fields[k]);
-      if (!v.ok()) return absl::InvalidArgumentError(absl::StrCat(path, ":", i + 1, ": ",
-                                                                   v.status().message()));
+      if (!v.ok())
+        return absl::InvalidArgumentError(
+            absl::StrCat(path, ":", i + 1, ": ", v.status().message()));
       row[k - 1] = *v;
     }
     table.values.push_back(std::move(row));

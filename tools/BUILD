@@ -9,7 +9,10 @@ cc_library(
     name = "cli",
     srcs = ["cli.cc"],
     hdrs = ["cli.h"],
-    deps = ["@absl"],
+    deps = [
+        "@absl",
+        "@bazel_tools//tools/cpp/runfiles",
+    ],
 )
 
 # ---- simulate ----
@@ -66,7 +69,7 @@ cc_binary(
         "//eval:report",
         "//eval:trajectory_io",
         "@absl",
-        "@bazel_tools//tools/cpp/runfiles",
+        "//batch:command",
     ],
 )
 
@@ -142,7 +145,7 @@ cc_binary(
         "//sensors:imu_csv",
         "//sensors:imu_static_trajectory",
         "@absl",
-        "@bazel_tools//tools/cpp/runfiles",
+        "//batch:command",
     ],
 )
 

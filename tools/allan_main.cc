@@ -9,9 +9,6 @@
 // white-noise density N at tau = 1 s, random walk K at tau = 3 s and bias instability B of each
 // channel) and allan.png.
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -27,6 +24,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "batch/command.h"
 #include "noise/allan.h"
 #include "noise/random_stream.h"
 #include "plugins/json_file.h"
@@ -36,7 +34,6 @@
 #include "sensors/imu_csv.h"
 #include "sensors/imu_static_trajectory.h"
 #include "tools/cli.h"
-#include "tools/cpp/runfiles/runfiles.h"
 
 ABSL_FLAG(std::string, input_csv, "",
           "IMU log in the EuRoC imu0/data.csv layout; if empty, a static IMU is simulated");
@@ -155,57 +152,20 @@ absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_
   return s;
 }
 
-// Runs a program and waits; its exit code, or -1. `quiet` sends its output to /dev/null.
-int RunProgram(const std::vector<std::string>& argv, bool quiet = false) {
-  std::fflush(stdout);
-  const pid_t pid = fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    if (quiet) {
-      const int null = open("/dev/null", O_WRONLY);
-      if (null >= 0) {
-        dup2(null, STDOUT_FILENO);
-        dup2(null, STDERR_FILENO);
-      }
-    }
-    std::vector<char*> c_argv;
-    for (const std::string& a : argv) c_argv.push_back(const_cast<char*>(a.c_str()));
-    c_argv.push_back(nullptr);
-    execvp(c_argv[0], c_argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  if (waitpid(pid, &status, 0) != pid) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 absl::Status Plot(const char* argv0, const std::string& curve_csv, const std::string& fit_csv,
                   const std::string& png) {
-  std::string error;
-  std::unique_ptr<bazel::tools::cpp::runfiles::Runfiles> runfiles(
-      bazel::tools::cpp::runfiles::Runfiles::Create(argv0, &error));
-  if (runfiles == nullptr) return absl::InternalError(absl::StrCat("no runfiles: ", error));
-  const std::string script = runfiles->Rlocation("visim/tools/allan_plot.py");
-  struct stat info;
-  if (script.empty() || stat(script.c_str(), &info) != 0) {
-    return absl::InternalError("tools/allan_plot.py is missing from the runfiles");
-  }
-  // --python, else the first of python3 on PATH and the system python that has matplotlib (a
-  // pyenv or virtualenv python3 often lacks it).
-  std::string python = absl::GetFlag(FLAGS_python);
-  for (const char* candidate : {"python3", "/usr/bin/python3"}) {
-    if (!python.empty()) break;
-    if (RunProgram({candidate, "-c", "import matplotlib"}, /*quiet=*/true) == 0) python = candidate;
-  }
-  if (python.empty()) {
-    return absl::FailedPreconditionError(
-        "no python3 with matplotlib found (install python3-matplotlib, pass --python, or --plot=)");
-  }
-  const int code = RunProgram({python, script, curve_csv, fit_csv, png});
+  VISIM_ASSIGN_OR_RETURN(const std::string script,
+                         visim::cli::FindRunfile(argv0, "tools/allan_plot.py"));
+  const std::string requested = absl::GetFlag(FLAGS_python);
+  VISIM_ASSIGN_OR_RETURN(const std::string python,
+                         visim::batch::FindPlottingPython(
+                             requested.empty() ? visim::batch::DefaultPlottingPythons()
+                                               : std::vector<std::string>{requested}));
+  VISIM_ASSIGN_OR_RETURN(const int code,
+                         visim::batch::RunCommand({python, script, curve_csv, fit_csv, png}));
   if (code != 0) {
     return absl::FailedPreconditionError(
-        absl::StrCat("the plot script failed (exit ", code,
-                     "); is matplotlib installed? (--python, or --plot=)"));
+        absl::StrCat("the plot script failed (exit ", code, "); --plot= skips the plot"));
   }
   return absl::OkStatus();
 }

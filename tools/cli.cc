@@ -1,13 +1,17 @@
 #include "tools/cli.h"
 
 #include <cstdio>
+#include <unistd.h>
+
 #include <cstdlib>
+#include <memory>
 
 #include "absl/flags/parse.h"
 #include "absl/flags/reflection.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "tools/cpp/runfiles/runfiles.h"
 
 namespace visim::cli {
 namespace {
@@ -71,6 +75,20 @@ std::string ResolveUserPath(const std::string& path) {
   const char* cwd = std::getenv("BUILD_WORKING_DIRECTORY");
   if (cwd == nullptr || *cwd == '\0') return path;
   return absl::StrCat(cwd, "/", path);
+}
+
+absl::StatusOr<std::string> FindRunfile(const char* argv0, const std::string& workspace_path) {
+  std::string error;
+  std::unique_ptr<bazel::tools::cpp::runfiles::Runfiles> runfiles(
+      bazel::tools::cpp::runfiles::Runfiles::Create(argv0, &error));
+  if (runfiles == nullptr) {
+    return absl::InternalError(absl::StrCat("cannot find the tool's runfiles: ", error));
+  }
+  const std::string path = runfiles->Rlocation("visim/" + workspace_path);
+  if (path.empty() || access(path.c_str(), R_OK) != 0) {
+    return absl::InternalError(absl::StrCat(workspace_path, " is missing from the runfiles"));
+  }
+  return path;
 }
 
 int ExitCodeFor(const absl::Status& status) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 
 namespace visim::cli {
 
@@ -24,6 +25,10 @@ bool ParseFlags(int argc, char** argv, const char* usage, std::vector<std::strin
 // `bazel run` starts a tool inside its runfiles tree; a relative path the user typed is meant
 // relative to the folder they typed it in (BUILD_WORKING_DIRECTORY).
 std::string ResolveUserPath(const std::string& path);
+
+// The path of a data file shipped with the tool, e.g. "tools/plot_errors.py", found through the
+// binary's Bazel runfiles (works under bazel run, bazel test and from bazel-bin).
+absl::StatusOr<std::string> FindRunfile(const char* argv0, const std::string& workspace_path);
 
 // The exit code for a failed status: kExitBadInput for problems in what the user gave
 // (InvalidArgument, NotFound, OutOfRange, FailedPrecondition), else kExitRuntimeFailure.

@@ -5,9 +5,7 @@
 // plots error over time (with 3-sigma bounds when the estimates carry covariances).
 // Exit codes: 0 ok, 2 bad usage or bad input file, 1 runtime failure.
 
-#include <fcntl.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -24,12 +22,12 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
+#include "batch/command.h"
 #include "eval/evaluation.h"
 #include "eval/monte_carlo.h"
 #include "eval/report.h"
 #include "eval/trajectory_io.h"
 #include "tools/cli.h"
-#include "tools/cpp/runfiles/runfiles.h"
 
 ABSL_FLAG(std::string, gt, "", "ground-truth trajectory file (required)");
 ABSL_FLAG(std::string, est, "",
@@ -136,61 +134,6 @@ absl::Status MakeDirectories(const std::string& path) {
   return absl::OkStatus();
 }
 
-// Runs a program (looked up on PATH) with arguments, without a shell; its exit status or -1.
-int RunProgram(const std::vector<std::string>& argv, bool quiet) {
-  std::vector<char*> c_argv;
-  for (const std::string& a : argv) c_argv.push_back(const_cast<char*>(a.c_str()));
-  c_argv.push_back(nullptr);
-  std::fflush(stdout);
-  std::fflush(stderr);
-  const pid_t pid = fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    if (quiet) {
-      const int null = open("/dev/null", O_WRONLY);
-      if (null >= 0) {
-        dup2(null, STDOUT_FILENO);
-        dup2(null, STDERR_FILENO);
-      }
-    }
-    execvp(c_argv[0], c_argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  if (waitpid(pid, &status, 0) != pid) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-// The interpreter for the plot: --python, else the first of python3 (PATH) and Debian's system
-// python that can import matplotlib (a virtualenv or pyenv python3 often cannot).
-absl::StatusOr<std::string> FindPython() {
-  const std::string chosen = absl::GetFlag(FLAGS_python);
-  if (!chosen.empty()) return chosen;
-  for (const std::string candidate : {"python3", "/usr/bin/python3"}) {
-    if (RunProgram({candidate, "-c", "import matplotlib"}, /*quiet=*/true) == 0) {
-      return candidate;
-    }
-  }
-  return absl::FailedPreconditionError(
-      "no python3 with matplotlib found (install python3-matplotlib, pass --python, or "
-      "--noplot)");
-}
-
-absl::StatusOr<std::string> FindPlotScript(const char* argv0) {
-  std::string error;
-  std::unique_ptr<bazel::tools::cpp::runfiles::Runfiles> runfiles(
-      bazel::tools::cpp::runfiles::Runfiles::Create(argv0, &error));
-  if (runfiles == nullptr) {
-    return absl::InternalError(absl::StrCat("cannot find the runfiles: ", error));
-  }
-  const std::string path = runfiles->Rlocation("visim/tools/plot_errors.py");
-  struct stat info;
-  if (path.empty() || stat(path.c_str(), &info) != 0) {
-    return absl::InternalError("tools/plot_errors.py is missing from the runfiles");
-  }
-  return path;
-}
-
 int Run(int argc, char** argv) {
   std::vector<char*> args(argv, argv + argc);
   std::vector<std::string> est_paths = TakeRepeatedFlag("est", &args);
@@ -295,9 +238,12 @@ int Run(int argc, char** argv) {
   std::printf("%s", eval::FormatTable(est_paths, runs, aggregate).c_str());
 
   if (absl::GetFlag(FLAGS_plot)) {
-    auto python = FindPython();
+    const std::string requested = absl::GetFlag(FLAGS_python);
+    auto python = visim::batch::FindPlottingPython(
+        requested.empty() ? visim::batch::DefaultPlottingPythons()
+                          : std::vector<std::string>{requested});
     if (!python.ok()) return runtime_failure(python.status());
-    auto script = FindPlotScript(argv[0]);
+    auto script = visim::cli::FindRunfile(argv[0], "tools/plot_errors.py");
     if (!script.ok()) return runtime_failure(script.status());
     std::vector<std::string> command = {*python, *script, "--out",
                                         absl::StrCat(out, "/errors.png")};
@@ -306,10 +252,11 @@ int Run(int argc, char** argv) {
       command.push_back(anees_file);
     }
     for (const std::string& file : series_files) command.push_back(file);
-    const int status = RunProgram(command, /*quiet=*/false);
-    if (status != 0) {
+    const absl::StatusOr<int> status = visim::batch::RunCommand(command);
+    if (!status.ok()) return runtime_failure(status.status());
+    if (*status != 0) {
       return runtime_failure(
-          absl::InternalError(absl::StrCat("the plot script failed (exit status ", status, ")")));
+          absl::InternalError(absl::StrCat("the plot script failed (exit status ", *status, ")")));
     }
   }
   std::printf("results in %s\n", out.c_str());

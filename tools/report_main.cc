@@ -36,24 +36,6 @@ constexpr char kUsage[] =
     "DIR/error_vs_runtime.png and DIR/error_over_time.png.\n"
     "Exit codes: 0 ok, 2 bad usage / config / input, 1 runtime failure.";
 
-bool Readable(const std::string& path) { return access(path.c_str(), R_OK) == 0; }
-
-// The plot script from this binary's runfiles (bazel run, bazel test, or a copied runfiles tree).
-std::string DefaultPlotScript() {
-  const std::string rel = "visim/tools/plot_report.py";
-  std::vector<std::string> candidates;
-  for (const char* env : {"RUNFILES_DIR", "TEST_SRCDIR"}) {
-    if (const char* dir = std::getenv(env)) candidates.push_back(absl::StrCat(dir, "/", rel));
-  }
-  char self[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
-  if (n > 0) candidates.push_back(absl::StrCat(std::string(self, n), ".runfiles/", rel));
-  for (const std::string& c : candidates) {
-    if (Readable(c)) return c;
-  }
-  return "";
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -82,9 +64,10 @@ int main(int argc, char** argv) {
   options.consistency_window_s = absl::GetFlag(FLAGS_window_s);
   options.write_datasets = absl::GetFlag(FLAGS_datasets);
   if (absl::GetFlag(FLAGS_plots)) {
-    options.plot_script = absl::GetFlag(FLAGS_plot_script).empty()
-                              ? DefaultPlotScript()
-                              : visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_plot_script));
+    absl::StatusOr<std::string> script = visim::cli::FindRunfile(argv[0], "tools/plot_report.py");
+    options.plot_script = !absl::GetFlag(FLAGS_plot_script).empty()
+                              ? visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_plot_script))
+                              : script.value_or("");
     if (options.plot_script.empty()) {
       return visim::cli::Fail(
           kTool, absl::NotFoundError("plot_report.py not found next to the binary; pass "
@@ -93,9 +76,7 @@ int main(int argc, char** argv) {
     if (!absl::GetFlag(FLAGS_python).empty()) {
       options.python = {absl::GetFlag(FLAGS_python)};
     } else {
-      // The PATH's python3 may be a separate installation without matplotlib; Debian's has it
-      // once python3-matplotlib is installed.
-      options.python = {"python3", "/usr/bin/python3"};
+      options.python = visim::batch::DefaultPlottingPythons();
     }
   }
   auto rows = visim::batch::RunReport(options);

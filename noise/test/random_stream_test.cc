@@ -1,7 +1,10 @@
 #include "noise/random_stream.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <limits>
 #include <vector>
 
 #include "gtest/gtest.h"
@@ -31,17 +34,34 @@ TEST(RandomStreamTest, SeedingAndNormalAreFrozen) {
   const RandomStream::State s = stream.state();
   EXPECT_EQ(s.s[0], 0xdf6924816985c452ULL);
   EXPECT_EQ(stream.NextU64(), 0x12e5ef3903effdceULL);
-  // Exact (bit-for-bit) values: the normal transform uses IEEE-exact operations only.
-  EXPECT_EQ(stream.Normal(), 0x1.74ab93a9b4a47p-3);
-  EXPECT_EQ(stream.Normal(), -0x1.7367ae0dbf408p+1);
+  // Exact (bit-for-bit) values: the ziggurat's tables are fixed constants and its rare paths use
+  // IEEE-exact operations only.
+  EXPECT_EQ(stream.Normal(), -0x1.612bd6b1e068ap+0);
+  EXPECT_EQ(stream.Normal(), 0x1.b3ec3b5f7a257p-9);
   EXPECT_EQ(stream.Uniform(), 0x1.8fcbbd36f6e8p-5);
+  // A checksum over many values pins the wedge and tail paths too (they are taken by ~1.5 % of
+  // the values, so 100000 draws go through both hundreds of times).
+  uint64_t hash = 0xcbf29ce484222325ULL;
+  double sum = 0.0;
+  for (int i = 0; i < 100000; ++i) {
+    const double x = stream.Normal();
+    uint64_t word;
+    std::memcpy(&word, &x, sizeof(word));
+    hash = (hash ^ word) * 0x100000001b3ULL;
+    sum += x;
+  }
+  EXPECT_EQ(hash, 0x18488fc99b65edbfULL);
+  EXPECT_EQ(sum, 0x1.fd3ded8554572p+2);
+  EXPECT_EQ(stream.NextU64(), 0x5fac04be9a69df06ULL);
 }
 
 TEST(RandomStreamTest, BatchNormalsEqualSingleNormals) {
   RandomStream a(3, "batch"), b(3, "batch");
-  std::vector<double> batch(1000);
-  a.Normals(batch.data(), 1000);
-  for (int i = 0; i < 1000; ++i) ASSERT_EQ(batch[i], b.Normal()) << i;
+  // Enough values that the wedge and tail paths (variable draws) occur many times.
+  const int n = 200000;
+  std::vector<double> batch(n);
+  a.Normals(batch.data(), n);
+  for (int i = 0; i < n; ++i) ASSERT_EQ(batch[i], b.Normal()) << i;
   EXPECT_EQ(a.NextU64(), b.NextU64());
 }
 
@@ -77,6 +97,30 @@ TEST(DeterministicLogTest, AgreesWithLibmToTwoUlps) {
   EXPECT_EQ(DeterministicLog(INFINITY), INFINITY);
 }
 
+TEST(DeterministicExpTest, AgreesWithLibmToTwoUlps) {
+  RandomStream stream(1, "exp_test");
+  for (int i = 0; i < 200000; ++i) {
+    // Uniform over the whole finite range (including results in the subnormal range), and
+    // densely over the wedge arguments of the ziggurat, [-6.7, 0].
+    const double x = i % 2 == 0 ? stream.Uniform(-745.0, 709.7) : stream.Uniform(-6.7, 0.0);
+    const double expected = std::exp(x);
+    const double got = DeterministicExp(x);
+    const double ulp = std::max(std::nextafter(expected, INFINITY) - expected,
+                                std::numeric_limits<double>::denorm_min());
+    ASSERT_LE(std::fabs(got - expected), 2 * ulp) << "x=" << x;
+  }
+  EXPECT_EQ(DeterministicExp(0.0), 1.0);
+  EXPECT_EQ(DeterministicExp(-0.0), 1.0);
+  EXPECT_LE(std::fabs(DeterministicExp(1.0) - M_E), 0x1.0p-51);  // one ulp of e
+  EXPECT_EQ(DeterministicExp(710.0), INFINITY);
+  EXPECT_EQ(DeterministicExp(INFINITY), INFINITY);
+  EXPECT_EQ(DeterministicExp(-746.0), 0.0);
+  EXPECT_EQ(DeterministicExp(-INFINITY), 0.0);
+  EXPECT_TRUE(std::isnan(DeterministicExp(NAN)));
+  // Near the overflow threshold the result is still finite and accurate.
+  EXPECT_NEAR(DeterministicExp(709.78) / std::exp(709.78), 1.0, 1e-15);
+}
+
 // Phi(NormalQuantile(p)) must return p: this catches a wrong AS241 coefficient anywhere. A
 // relative error e of x moves Phi(x) by about x^2 e relative, hence the (1 + x^2) scaling; AS241
 // is good to ~1e-16 in x.
@@ -89,7 +133,7 @@ TEST(NormalQuantileTest, InvertsTheNormalCdf) {
   for (double p = 0.01; p < 0.99; p += 0.01) {
     EXPECT_NEAR(phi(NormalQuantile(p)), p, 1e-15) << "p=" << p;
   }
-  // The grid Normal() draws from is symmetric and 1 - p is exact on it, so the two tails mirror.
+  // On the grid (k + 1/2) 2^-52, 1 - p is exact, so the two tails mirror.
   for (double k : {0.0, 1.0, 12345.0, 1e9, 1e15, 2.2e15}) {
     const double p = (k + 0.5) * 0x1.0p-52;
     EXPECT_EQ(NormalQuantile(1.0 - p), -NormalQuantile(p)) << "k=" << k;
@@ -120,12 +164,92 @@ TEST(RandomStreamTest, NormalMomentsMatchStandardNormal) {
   EXPECT_NEAR(m4, 3.0, 5 * std::sqrt(96.0 / n));
 }
 
-TEST(RandomStreamTest, NormalTailFractionsMatch) {
-  // P(|X| > 3) = 2.6998e-3; with 1e6 draws the count is ~2700 +- 52.
+double NormalTailProbability(double t) { return 0.5 * std::erfc(t / std::sqrt(2.0)); }
+
+// Counts beyond k sigma, each side separately, for k = 1..6 over 1e8 values against the exact
+// normal CDF, within 5 binomial standard errors. Beyond 5 sigma 57 values are expected per side
+// (so the band is about +-65 %); beyond 6 sigma only 0.1 per side, so there the check is that at
+// most 4 appear (Poisson tail 4e-6). The ziggurat's tail path starts at r = 3.654, so k = 4, 5, 6
+// test it and k = 1..3 test the layers.
+TEST(RandomStreamTest, NormalTailFractionsMatchTheNormalCdfToSixSigma) {
   RandomStream stream(5, "tails");
-  int beyond3 = 0;
-  for (int i = 0; i < 1000000; ++i) beyond3 += std::fabs(stream.Normal()) > 3.0;
-  EXPECT_NEAR(beyond3, 2699.8, 5 * 52.0);
+  const int64_t n = 100000000;
+  int64_t above[7] = {0}, below[7] = {0};
+  for (int64_t i = 0; i < n; ++i) {
+    const double x = stream.Normal();
+    for (int k = 1; k <= 6; ++k) {
+      above[k] += x > k;
+      below[k] += x < -k;
+    }
+  }
+  for (int k = 1; k <= 5; ++k) {
+    const double p = NormalTailProbability(k);
+    const double expected = n * p, se = std::sqrt(n * p * (1 - p));
+    EXPECT_NEAR(above[k], expected, 5 * se) << "x > " << k;
+    EXPECT_NEAR(below[k], expected, 5 * se) << "x < -" << k;
+  }
+  EXPECT_LE(above[6] + below[6], 4);
+}
+
+// The distribution of the tail path itself: among values with |x| > r (the ziggurat's tail
+// start), the share beyond t must be Phi(-t) / Phi(-r): chi-square over 5 bins up to 4.7 sigma
+// and beyond (about 100 values expected in the last), with 4e7 values (~10000 in the tail).
+TEST(RandomStreamTest, NormalTailShapeBeyondTheZigguratBase) {
+  const double r = 3.6541528853610088;
+  const double edges[] = {r, 3.8, 4.0, 4.3, 4.7, INFINITY};
+  const int kBins = 5;  // 4 degrees of freedom: the 99.99 % quantile is 23.5
+  RandomStream stream(17, "tail_shape");
+  int64_t counts[kBins] = {0};
+  int64_t total = 0;
+  for (int i = 0; i < 40000000; ++i) {
+    const double a = std::fabs(stream.Normal());
+    if (a <= r) continue;
+    ++total;
+    for (int b = 0; b < kBins; ++b) counts[b] += a > edges[b] && a <= edges[b + 1];
+  }
+  ASSERT_GT(total, 9000);
+  double chi2 = 0;
+  for (int b = 0; b < kBins; ++b) {
+    const double p = (NormalTailProbability(edges[b]) -
+                      (std::isinf(edges[b + 1]) ? 0.0 : NormalTailProbability(edges[b + 1]))) /
+                     NormalTailProbability(r);
+    const double expected = total * p;
+    chi2 += (counts[b] - expected) * (counts[b] - expected) / expected;
+  }
+  EXPECT_LT(chi2, 23.5);
+}
+
+// Chi-square goodness of fit of 2e7 values over 92 bins: width 0.1 on [-4.5, 4.5] plus the two
+// tails (smallest expected count ~40). 91 degrees of freedom: the 99.99 % quantile is 149.9. A
+// wrong table entry moves a layer's mass by far more than the ~0.2 % relative per bin this
+// resolves.
+TEST(RandomStreamTest, NormalChiSquareGoodnessOfFit) {
+  RandomStream stream(77, "chi_square");
+  const int n = 20000000;
+  const int kInner = 90;
+  std::vector<int64_t> counts(kInner + 2, 0);
+  for (int i = 0; i < n; ++i) {
+    const double x = stream.Normal();
+    int bin;
+    if (x < -4.5) {
+      bin = 0;
+    } else if (x >= 4.5) {
+      bin = kInner + 1;
+    } else {
+      bin = 1 + std::min(kInner - 1, static_cast<int>((x + 4.5) * 10.0));
+    }
+    ++counts[bin];
+  }
+  auto cdf = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
+  double chi2 = 0;
+  for (int b = 0; b < kInner + 2; ++b) {
+    const double lo = b == 0 ? -INFINITY : -4.5 + 0.1 * (b - 1);
+    const double hi = b == kInner + 1 ? INFINITY : -4.5 + 0.1 * b;
+    const double expected =
+        n * ((std::isinf(hi) ? 1.0 : cdf(hi)) - (std::isinf(lo) ? 0.0 : cdf(lo)));
+    chi2 += (counts[b] - expected) * (counts[b] - expected) / expected;
+  }
+  EXPECT_LT(chi2, 149.9);
 }
 
 TEST(RandomStreamTest, UniformMomentsAndRange) {
@@ -190,6 +314,32 @@ TEST(RandomStreamTest, StreamsOfOneSeedAreIndependent) {
     }
     EXPECT_NEAR(cross / n, 0.0, 5 / std::sqrt(n)) << "lag " << lag;
     EXPECT_NEAR(auto_x / n, 0.0, 5 / std::sqrt(n)) << "lag " << lag;
+  }
+}
+
+// Successive values of one stream are independent in magnitude too, not just uncorrelated: the
+// ziggurat draws a variable number of words, so a large value (wedge or tail, extra draws) must
+// not make the next one larger or smaller. x^2 - 1 has mean 0 and variance 2, so the lag
+// products have standard error 2 / sqrt(n); the sign of the next value must not depend on the
+// size of this one either.
+TEST(RandomStreamTest, SuccessiveNormalsAreIndependentInMagnitude) {
+  RandomStream stream(10, "magnitude");
+  const int n = 1000000;
+  std::vector<double> x(n);
+  stream.Normals(x.data(), n);
+  for (int lag = 1; lag <= 3; ++lag) {
+    double squares = 0, sign_after_large = 0;
+    int64_t large = 0;
+    for (int i = lag; i < n; ++i) {
+      squares += (x[i] * x[i] - 1.0) * (x[i - lag] * x[i - lag] - 1.0);
+      if (std::fabs(x[i - lag]) > 2.0) {
+        ++large;
+        sign_after_large += x[i] > 0 ? 1.0 : -1.0;
+      }
+    }
+    EXPECT_NEAR(squares / n, 0.0, 5 * 2.0 / std::sqrt(n)) << "lag " << lag;
+    // About 45500 values follow one beyond 2 sigma; their signs are fair coins.
+    EXPECT_NEAR(sign_after_large / large, 0.0, 5 / std::sqrt(large)) << "lag " << lag;
   }
 }
 

@@ -53,7 +53,7 @@ std::string ImuSensorYaml(const ImuParams& imu) {
   const nlohmann::json gyro = ChainDensities(params["gyro_noise"]);
   const nlohmann::json accel = ChainDensities(params["accel_noise"]);
   return absl::StrCat(
-      "# Written by visim. Noise densities in continuous-time units.\n"
+      "%YAML:1.0\n# Written by visim. Noise densities in continuous-time units.\n"
       "sensor_type: imu\n"
       "comment: visim simulated IMU\n"
       "T_BS:\n  cols: 4\n  rows: 4\n  data: [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, "
@@ -98,7 +98,7 @@ std::string CameraSensorYaml(const nlohmann::json& camera) {
     absl::StrAppend(&distortion, distortion.empty() ? "" : ", ", Number(v.get<double>()));
   }
   return absl::StrCat(
-      "# Written by visim. T_BS is the camera in the IMU (body) frame.\n"
+      "%YAML:1.0\n# Written by visim. T_BS is the camera in the IMU (body) frame.\n"
       "sensor_type: camera\ncomment: ", camera.value("name", std::string("camera")), "\n",
       "T_BS:\n  cols: 4\n  rows: 4\n  data: [", t_bs, "]\n",
       "rate_hz: ", Number(camera.value("rate_hz", 0.0)), "\n",

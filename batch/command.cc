@@ -48,9 +48,9 @@ absl::StatusOr<std::string> FindPlottingPython(const std::vector<std::string>& c
     tried.push_back(probe.ok() ? absl::StrCat(python, " has no matplotlib")
                                : std::string(probe.status().message()));
   }
-  return absl::FailedPreconditionError(absl::StrCat(
-      "no python with matplotlib (install Debian's python3-matplotlib): ",
-      absl::StrJoin(tried, "; ")));
+  return absl::FailedPreconditionError(
+      absl::StrCat("no python with matplotlib (install Debian's python3-matplotlib): ",
+                   absl::StrJoin(tried, "; ")));
 }
 
 }  // namespace visim::batch

@@ -177,8 +177,8 @@ absl::Status MakePlots(const ReportOptions& options) {
   absl::StatusOr<int> code = RunCommand({*python, options.plot_script, "--dir", options.out_dir});
   if (!code.ok()) return code.status();
   if (*code != 0) {
-    return absl::FailedPreconditionError(absl::StrCat(
-        "the tables are written, but the plot script exited with ", *code));
+    return absl::FailedPreconditionError(
+        absl::StrCat("the tables are written, but the plot script exited with ", *code));
   }
   return absl::OkStatus();
 }

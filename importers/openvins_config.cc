@@ -62,11 +62,13 @@ class YamlFile {
                        size_t n, bool required, std::vector<double>* out) const {
     const cv::FileNode value = node[key];
     if (value.empty() || value.isNone()) {
-      if (required) return absl::InvalidArgumentError(absl::StrCat(path_, ": ", where, key, " is missing"));
+      if (required)
+        return absl::InvalidArgumentError(absl::StrCat(path_, ": ", where, key, " is missing"));
       return absl::OkStatus();
     }
     if (!value.isSeq() || (n != 0 && value.size() != n)) {
-      return Bad(where, key, n == 0 ? "a list of numbers" : absl::StrCat("a list of ", n, " numbers"));
+      return Bad(where, key,
+                 n == 0 ? "a list of numbers" : absl::StrCat("a list of ", n, " numbers"));
     }
     out->clear();
     for (const cv::FileNode& e : value) {
@@ -85,7 +87,8 @@ class YamlFile {
     if (!value.isSeq() || value.size() != R) return Bad(where, key, absl::StrCat(R, " rows"));
     for (int r = 0; r < R; ++r) {
       const cv::FileNode row = value[r];
-      if (!row.isSeq() || row.size() != C) return Bad(where, key, absl::StrCat(R, " rows of ", C, " numbers"));
+      if (!row.isSeq() || row.size() != C)
+        return Bad(where, key, absl::StrCat(R, " rows of ", C, " numbers"));
       for (int c = 0; c < C; ++c) {
         if (!row[c].isReal() && !row[c].isInt()) return Bad(where, key, "numbers");
         (*out)(r, c) = static_cast<double>(row[c]);
@@ -96,7 +99,8 @@ class YamlFile {
 
  private:
   explicit YamlFile(std::string path) : path_(std::move(path)) {}
-  absl::Status Bad(const std::string& where, const std::string& key, const std::string& what) const {
+  absl::Status Bad(const std::string& where, const std::string& key,
+                   const std::string& what) const {
     return absl::InvalidArgumentError(absl::StrCat(path_, ": ", where, key, ": expected ", what));
   }
 
@@ -104,10 +108,10 @@ class YamlFile {
   cv::FileStorage storage_;
 };
 
-#define VISIM_YAML_TRY(expr)                  \
-  do {                                        \
-    const absl::Status s_ = (expr);           \
-    if (!s_.ok()) return s_;                  \
+#define VISIM_YAML_TRY(expr)        \
+  do {                              \
+    const absl::Status s_ = (expr); \
+    if (!s_.ok()) return s_;        \
   } while (false)
 
 absl::Status ReadImuChain(const std::string& path, OpenVinsImu* imu) {
@@ -116,12 +120,13 @@ absl::Status ReadImuChain(const std::string& path, OpenVinsImu* imu) {
   const cv::FileNode node = file->Root()["imu0"];
   if (node.empty()) return absl::InvalidArgumentError(absl::StrCat(path, ": no imu0 entry"));
   const std::string where = "imu0.";
-  VISIM_YAML_TRY(file->Optional(node, "gyroscope_noise_density", where, &imu->gyroscope_noise_density));
+  VISIM_YAML_TRY(
+      file->Optional(node, "gyroscope_noise_density", where, &imu->gyroscope_noise_density));
   VISIM_YAML_TRY(file->Optional(node, "gyroscope_random_walk", where, &imu->gyroscope_random_walk));
   VISIM_YAML_TRY(file->Optional(node, "accelerometer_noise_density", where,
                                 &imu->accelerometer_noise_density));
-  VISIM_YAML_TRY(file->Optional(node, "accelerometer_random_walk", where,
-                                &imu->accelerometer_random_walk));
+  VISIM_YAML_TRY(
+      file->Optional(node, "accelerometer_random_walk", where, &imu->accelerometer_random_walk));
   VISIM_YAML_TRY(file->Optional(node, "model", where, &imu->model));
   VISIM_YAML_TRY(file->Matrix(node, "Tw", where, &imu->Tw));
   VISIM_YAML_TRY(file->Matrix(node, "Ta", where, &imu->Ta));
@@ -160,9 +165,10 @@ absl::Status ReadCameraChain(const std::string& path, int max_cameras,
     const bool has_imu_cam = !node["T_imu_cam"].empty();
     const bool has_cam_imu = !node["T_cam_imu"].empty();
     if (has_imu_cam == has_cam_imu) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          path, ": ", where, has_imu_cam ? "has both T_imu_cam and T_cam_imu"
-                                         : "needs T_imu_cam (or Kalibr's T_cam_imu)"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ": ", where,
+                       has_imu_cam ? "has both T_imu_cam and T_cam_imu"
+                                   : "needs T_imu_cam (or Kalibr's T_cam_imu)"));
     }
     if (has_imu_cam) {
       VISIM_YAML_TRY(file->Matrix(node, "T_imu_cam", where, &cam.T_imu_cam));
@@ -203,7 +209,8 @@ absl::StatusOr<OpenVinsConfig> ReadOpenVinsConfig(const std::string& estimator_c
   VISIM_YAML_TRY(file->Optional(root, "sim_seed_measurements", "", &config.sim_seed_measurements));
   VISIM_YAML_TRY(file->Optional(root, "sim_do_perturbation", "", &config.sim_do_perturbation));
   VISIM_YAML_TRY(file->Optional(root, "sim_traj_path", "", &config.sim_traj_path));
-  VISIM_YAML_TRY(file->Optional(root, "sim_distance_threshold", "", &config.sim_distance_threshold));
+  VISIM_YAML_TRY(
+      file->Optional(root, "sim_distance_threshold", "", &config.sim_distance_threshold));
   VISIM_YAML_TRY(file->Optional(root, "sim_freq_cam", "", &config.sim_freq_cam));
   VISIM_YAML_TRY(file->Optional(root, "sim_freq_imu", "", &config.sim_freq_imu));
   VISIM_YAML_TRY(

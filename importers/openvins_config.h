@@ -13,8 +13,8 @@
 namespace visim {
 
 struct OpenVinsCamera {
-  std::string name;              // cam0, cam1, ...
-  std::string distortion_model;  // radtan | equidistant
+  std::string name;                                      // cam0, cam1, ...
+  std::string distortion_model;                          // radtan | equidistant
   Eigen::Vector4d intrinsics = Eigen::Vector4d::Zero();  // fu, fv, cu, cv
   std::vector<double> distortion;
   int width = 0;

@@ -15,15 +15,15 @@ nlohmann::json Rows(const Eigen::Matrix<double, R, C>& m) {
 }
 
 nlohmann::json Camera(const OpenVinsCamera& cam, double pixel_sigma) {
-  nlohmann::json model = {{"type", cam.distortion_model == "equidistant" ? "equidistant"
-                                                                          : "pinhole_radtan"},
-                          {"width", cam.width},
-                          {"height", cam.height},
-                          {"fx", cam.intrinsics[0]},
-                          {"fy", cam.intrinsics[1]},
-                          {"cx", cam.intrinsics[2]},
-                          {"cy", cam.intrinsics[3]},
-                          {"distortion", cam.distortion}};
+  nlohmann::json model = {
+      {"type", cam.distortion_model == "equidistant" ? "equidistant" : "pinhole_radtan"},
+      {"width", cam.width},
+      {"height", cam.height},
+      {"fx", cam.intrinsics[0]},
+      {"fy", cam.intrinsics[1]},
+      {"cx", cam.intrinsics[2]},
+      {"cy", cam.intrinsics[3]},
+      {"distortion", cam.distortion}};
   return {{"name", cam.name},
           {"model", model},
           {"T_IC", Rows(cam.T_imu_cam)},
@@ -38,26 +38,26 @@ nlohmann::json SceneFromOpenVins(const OpenVinsConfig& config, const std::string
   const OpenVinsImu& imu = config.imu;
   nlohmann::json scene;
   scene["name"] = name;
-  scene["trajectory"] = {{"type", "bspline_se3"},
-                         {"file", trajectory_file.empty() ? config.sim_traj_path : trajectory_file}};
-  scene["imu"] = {
-      {"rate_hz", config.sim_freq_imu},
-      {"gravity", config.gravity_mag},
-      {"intrinsics",
-       {{"model", imu.model},
-        {"Tw", Rows(imu.Tw)},
-        {"Ta", Rows(imu.Ta)},
-        {"R_IMUtoGYRO", Rows(imu.R_IMUtoGYRO)},
-        {"R_IMUtoACC", Rows(imu.R_IMUtoACC)},
-        {"Tg", Rows(imu.Tg)}}},
-      {"gyro_noise",
-       {{{"type", "openvins"},
-         {"gyroscope_noise_density", imu.gyroscope_noise_density},
-         {"gyroscope_random_walk", imu.gyroscope_random_walk}}}},
-      {"accel_noise",
-       {{{"type", "openvins"},
-         {"accelerometer_noise_density", imu.accelerometer_noise_density},
-         {"accelerometer_random_walk", imu.accelerometer_random_walk}}}}};
+  scene["trajectory"] = {
+      {"type", "bspline_se3"},
+      {"file", trajectory_file.empty() ? config.sim_traj_path : trajectory_file}};
+  scene["imu"] = {{"rate_hz", config.sim_freq_imu},
+                  {"gravity", config.gravity_mag},
+                  {"intrinsics",
+                   {{"model", imu.model},
+                    {"Tw", Rows(imu.Tw)},
+                    {"Ta", Rows(imu.Ta)},
+                    {"R_IMUtoGYRO", Rows(imu.R_IMUtoGYRO)},
+                    {"R_IMUtoACC", Rows(imu.R_IMUtoACC)},
+                    {"Tg", Rows(imu.Tg)}}},
+                  {"gyro_noise",
+                   {{{"type", "openvins"},
+                     {"gyroscope_noise_density", imu.gyroscope_noise_density},
+                     {"gyroscope_random_walk", imu.gyroscope_random_walk}}}},
+                  {"accel_noise",
+                   {{{"type", "openvins"},
+                     {"accelerometer_noise_density", imu.accelerometer_noise_density},
+                     {"accelerometer_random_walk", imu.accelerometer_random_walk}}}}};
   nlohmann::json cameras = nlohmann::json::array();
   for (const OpenVinsCamera& cam : config.cameras) {
     cameras.push_back(Camera(cam, config.up_msckf_sigma_px));

@@ -55,19 +55,55 @@ struct Field {
   std::vector<std::string> one_of;
   std::string doc;
 
-  Field& Required() { required = true; return *this; }
-  Field& Min(double v) { min = v; min_exclusive = false; return *this; }
-  Field& Above(double v) { min = v; min_exclusive = true; return *this; }
-  Field& Max(double v) { max = v; max_exclusive = false; return *this; }
-  Field& Below(double v) { max = v; max_exclusive = true; return *this; }
+  Field& Required() {
+    required = true;
+    return *this;
+  }
+  Field& Min(double v) {
+    min = v;
+    min_exclusive = false;
+    return *this;
+  }
+  Field& Above(double v) {
+    min = v;
+    min_exclusive = true;
+    return *this;
+  }
+  Field& Max(double v) {
+    max = v;
+    max_exclusive = false;
+    return *this;
+  }
+  Field& Below(double v) {
+    max = v;
+    max_exclusive = true;
+    return *this;
+  }
   Field& Range(double lo, double hi) { return Min(lo).Max(hi); }
   Field& Positive() { return Above(0.0); }
   Field& NonNegative() { return Min(0.0); }
-  Field& Size(size_t n) { min_size = n; max_size = n; return *this; }
-  Field& SizeRange(size_t lo, size_t hi) { min_size = lo; max_size = hi; return *this; }
-  Field& MinSize(size_t n) { min_size = n; return *this; }
-  Field& OneOf(std::vector<std::string> names) { one_of = std::move(names); return *this; }
-  Field& Doc(std::string text) { doc = std::move(text); return *this; }
+  Field& Size(size_t n) {
+    min_size = n;
+    max_size = n;
+    return *this;
+  }
+  Field& SizeRange(size_t lo, size_t hi) {
+    min_size = lo;
+    max_size = hi;
+    return *this;
+  }
+  Field& MinSize(size_t n) {
+    min_size = n;
+    return *this;
+  }
+  Field& OneOf(std::vector<std::string> names) {
+    one_of = std::move(names);
+    return *this;
+  }
+  Field& Doc(std::string text) {
+    doc = std::move(text);
+    return *this;
+  }
 };
 
 // Checks the numeric bounds of `field`; reports a violation at `path`.
@@ -85,8 +121,9 @@ struct ParamCodec;  // Specialised below for each supported field type.
 template <typename T, typename = void>
 struct HasFields : std::false_type {};
 template <typename T>
-struct HasFields<T, std::void_t<decltype(std::declval<T&>().Fields(
-                        std::declval<struct FieldCounter&>()))>> : std::true_type {};
+struct HasFields<
+    T, std::void_t<decltype(std::declval<T&>().Fields(std::declval<struct FieldCounter&>()))>>
+    : std::true_type {};
 
 template <typename T, typename = void>
 struct HasValidate : std::false_type {};
@@ -211,8 +248,7 @@ struct ParamCodec<T, std::enable_if_t<std::is_integral_v<T> && !std::is_same_v<T
   static void Read(const nlohmann::json& j, const std::string& path, const Field& field, T* out,
                    ConfigErrors* errors) {
     // Integral values written as 400.0 are accepted; 400.5 is not.
-    if (!j.is_number() ||
-        (j.is_number_float() && std::trunc(j.get<double>()) != j.get<double>())) {
+    if (!j.is_number() || (j.is_number_float() && std::trunc(j.get<double>()) != j.get<double>())) {
       errors->Add(path, absl::StrCat("expected an integer, got ",
                                      j.is_number() ? j.dump() : JsonTypeName(j)));
       return;
@@ -225,7 +261,8 @@ struct ParamCodec<T, std::enable_if_t<std::is_integral_v<T> && !std::is_same_v<T
     }
     const size_t before = errors->size();
     CheckNumberBounds(as_double, field, path, errors);
-    if (errors->size() == before) *out = j.is_number_float() ? static_cast<T>(as_double) : j.get<T>();
+    if (errors->size() == before)
+      *out = j.is_number_float() ? static_cast<T>(as_double) : j.get<T>();
   }
   static nlohmann::json Write(T v) { return v; }
 };
@@ -257,8 +294,8 @@ struct ParamCodec<std::string> {
     std::string v = j.get<std::string>();
     if (!field.one_of.empty() &&
         std::find(field.one_of.begin(), field.one_of.end(), v) == field.one_of.end()) {
-      errors->Add(path, absl::StrCat("\"", v, "\" is not one of: ",
-                                     absl::StrJoin(field.one_of, ", ")));
+      errors->Add(path,
+                  absl::StrCat("\"", v, "\" is not one of: ", absl::StrJoin(field.one_of, ", ")));
       return;
     }
     *out = std::move(v);
@@ -355,10 +392,9 @@ struct ParamCodec<Eigen::Matrix<double, R, C, O, MR, MC>, std::enable_if_t<(R > 
       for (int r = 0; r < R; ++r) m(r, 0) = values[r];
     } else {
       if (!j.is_array() || j.size() != static_cast<size_t>(R)) {
-        errors->Add(path, absl::StrCat("expected a ", R, "x", C, " matrix as an array of ", R,
-                                       " rows, got ",
-                                       j.is_array() ? absl::StrCat(j.size(), " rows")
-                                                    : JsonTypeName(j)));
+        errors->Add(path, absl::StrCat(
+                              "expected a ", R, "x", C, " matrix as an array of ", R, " rows, got ",
+                              j.is_array() ? absl::StrCat(j.size(), " rows") : JsonTypeName(j)));
         return;
       }
       for (int r = 0; r < R; ++r) {

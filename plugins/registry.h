@@ -73,8 +73,8 @@ class Registry {
   absl::Status Register(Entry entry) {
     if (entry.name.empty()) return absl::InvalidArgumentError("plugin name is empty");
     if (entries_.count(entry.name)) {
-      return absl::AlreadyExistsError(absl::StrCat(Interface::kCategory, " plugin \"", entry.name,
-                                                   "\" is registered twice"));
+      return absl::AlreadyExistsError(
+          absl::StrCat(Interface::kCategory, " plugin \"", entry.name, "\" is registered twice"));
     }
     std::string name = entry.name;
     entries_.emplace(std::move(name), std::move(entry));
@@ -127,8 +127,8 @@ class Registry {
   const Entry* FindForConfig(const nlohmann::json& config, const std::string& path,
                              ConfigErrors* errors) const {
     if (!config.is_object()) {
-      errors->Add(path, absl::StrCat("expected a ", Interface::kCategory, " object with a \"type\", got ",
-                                     JsonTypeName(config)));
+      errors->Add(path, absl::StrCat("expected a ", Interface::kCategory,
+                                     " object with a \"type\", got ", JsonTypeName(config)));
       return nullptr;
     }
     auto type = config.find("type");
@@ -225,10 +225,10 @@ bool RegisterPlugin(const char* name, const char* description) {
 
 // Registers `Plugin` (which has `Params` and a static `Create(const Params&)`) under `name` in
 // the registry of `Interface`. Place it at namespace scope in the plugin's .cc file.
-#define VISIM_REGISTER_PLUGIN(Interface, Plugin, name, description)                        \
-  namespace {                                                                              \
-  [[maybe_unused]] const bool VISIM_REGISTER_CONCAT_(visim_registered_, __COUNTER__) =     \
-      ::visim::internal::RegisterPlugin<Interface, Plugin>(name, description);             \
+#define VISIM_REGISTER_PLUGIN(Interface, Plugin, name, description)                    \
+  namespace {                                                                          \
+  [[maybe_unused]] const bool VISIM_REGISTER_CONCAT_(visim_registered_, __COUNTER__) = \
+      ::visim::internal::RegisterPlugin<Interface, Plugin>(name, description);         \
   }
 
 #endif  // VISIM_PLUGINS_REGISTRY_H_

@@ -23,7 +23,7 @@ struct OutputContext {
   TimeRange simulated;  // first to last measurement time (IMU clock)
   const ImuParams* imu = nullptr;
   const CameraRigParams* cameras = nullptr;
-  const FeatureMap* map = nullptr;  // complete before the first frame
+  const FeatureMap* map = nullptr;       // complete before the first frame
   nlohmann::json calibration_true;       // {"imu": ..., "cameras": [...]}
   nlohmann::json calibration_perturbed;  // the same layout, perturbed (or equal to the true one)
 };

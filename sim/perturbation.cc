@@ -49,14 +49,16 @@ void PerturbCalibration(const PerturbationParams& params, RandomStream* stream,
     for (const char* key : {"Tw", "Ta"}) {
       for (int r = 0; r < 3; ++r) {
         for (int c = 0; c < 3; ++c) {
-          if (lower ? c <= r : c >= r) Jitter(&intrinsics[key][r][c], params.imu_intrinsics, stream);
+          if (lower ? c <= r : c >= r)
+            Jitter(&intrinsics[key][r][c], params.imu_intrinsics, stream);
         }
       }
     }
     JitterRotation(&intrinsics["R_IMUtoGYRO"], params.imu_intrinsics, stream);
     JitterRotation(&intrinsics["R_IMUtoACC"], params.imu_intrinsics, stream);
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) Jitter(&intrinsics["Tg"][r][c], params.gravity_sensitivity, stream);
+      for (int c = 0; c < 3; ++c)
+        Jitter(&intrinsics["Tg"][r][c], params.gravity_sensitivity, stream);
   }
 }
 

@@ -13,12 +13,12 @@ namespace visim {
 struct PerturbationParams {
   bool enabled = false;
   double time_offset_s = 0.01;
-  double focal_center_px = 1.0;       // fx, fy, cx, cy
-  double distortion = 0.005;          // every distortion coefficient
+  double focal_center_px = 1.0;  // fx, fy, cx, cy
+  double distortion = 0.005;     // every distortion coefficient
   double extrinsic_rotation_rad = 0.001;
   double extrinsic_translation_m = 0.01;
-  double imu_intrinsics = 0.004;      // the used triangle of Tw and Ta, and R_IMUtoGYRO/ACC angles
-  double gravity_sensitivity = 0.004; // every entry of Tg
+  double imu_intrinsics = 0.004;       // the used triangle of Tw and Ta, and R_IMUtoGYRO/ACC angles
+  double gravity_sensitivity = 0.004;  // every entry of Tg
 
   template <typename V>
   void Fields(V& v) {

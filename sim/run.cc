@@ -71,11 +71,11 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
   times["total"] = SecondsSince(run_start);
 
   const nlohmann::json& counts = summary.json["counts"];
-  summary.one_line = absl::StrCat("scene \"", scene.name, "\": ",
-                                  counts.value("imu_samples", int64_t{0}), " IMU samples, ",
-                                  counts.value("camera_frames", int64_t{0}), " camera frames, ",
-                                  counts.value("observations", int64_t{0}), " observations in ",
-                                  times["total"].get<double>(), " s");
+  summary.one_line =
+      absl::StrCat("scene \"", scene.name, "\": ", counts.value("imu_samples", int64_t{0}),
+                   " IMU samples, ", counts.value("camera_frames", int64_t{0}), " camera frames, ",
+                   counts.value("observations", int64_t{0}), " observations in ",
+                   times["total"].get<double>(), " s");
   if (out.has_value()) {
     VISIM_RETURN_IF_ERROR(WriteFileAtomically(out->path() + "/resolved_config.json",
                                               WriteParams(scene).dump(2) + "\n"));
@@ -85,8 +85,8 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
     deterministic.erase("time_s");
     VISIM_RETURN_IF_ERROR(
         WriteFileAtomically(out->path() + "/summary.json", deterministic.dump(2) + "\n"));
-    VISIM_RETURN_IF_ERROR(WriteFileAtomically(out->path() + "/timing.json",
-                                              summary.json["time_s"].dump(2) + "\n"));
+    VISIM_RETURN_IF_ERROR(
+        WriteFileAtomically(out->path() + "/timing.json", summary.json["time_s"].dump(2) + "\n"));
     VISIM_RETURN_IF_ERROR(out->Commit());
   }
   return summary;

@@ -18,7 +18,7 @@ struct RunSummary {
   // Counts, built components, outputs, and "time_s" per stage. Written as summary.json without
   // "time_s" (so the folder is reproducible byte for byte) plus timing.json with it.
   nlohmann::json json;
-  std::string one_line;   // for the terminal
+  std::string one_line;  // for the terminal
 };
 
 // Builds the scene's components and runs it, writing the outputs into options.out_dir.

@@ -16,14 +16,14 @@ class SampleClock {
   SampleClock(TimeNs start, double rate_hz) : start_(start), rate_hz_(rate_hz) {}
 
   TimeNs At(int64_t k) const {
-    return start_ + static_cast<TimeNs>(
-                        std::llround(static_cast<long double>(k) * 1e9L / rate_hz_));
+    return start_ +
+           static_cast<TimeNs>(std::llround(static_cast<long double>(k) * 1e9L / rate_hz_));
   }
   // The first k with At(k) > t.
   int64_t FirstAfter(TimeNs t) const {
     if (t < start_) return 0;
-    int64_t k = static_cast<int64_t>(
-        std::floor(static_cast<long double>(t - start_) * rate_hz_ / 1e9L));
+    int64_t k =
+        static_cast<int64_t>(std::floor(static_cast<long double>(t - start_) * rate_hz_ / 1e9L));
     while (At(k) <= t) ++k;
     while (k > 0 && At(k - 1) > t) --k;
     return k;

@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "features/feature_map_generator.h"
 #include "nlohmann/json.hpp"
 #include "noise/seed_set.h"
 #include "plugins/registry.h"
-#include "features/feature_map_generator.h"
 #include "sensors/camera_rig.h"
 #include "sensors/imu.h"
 #include "sim/output_sink.h"
@@ -51,7 +51,8 @@ struct SceneParams {
                                 "sim_distance_threshold); 0 starts at once"));
     v("start_rule_step_s", start_rule_step_s,
       Field().Positive().Doc("step of the start rule; default the first camera's period, or 0.1"));
-    v("duration_s", duration_s, Field().Positive().Doc("simulate at most this long after the start"));
+    v("duration_s", duration_s,
+      Field().Positive().Doc("simulate at most this long after the start"));
     v("perturbation", perturbation);
     v("outputs", outputs, Field().Doc("dataset writers"));
   }

@@ -58,8 +58,9 @@ absl::Status Simulator::Build() {
     const ImuParams& params = *scene_.imu;
     // OpenVINS's first sample is one IMU period after the start.
     const TimeNs first = start_time_ + SecondsToNanos(1.0 / params.rate_hz);
-    VISIM_ASSIGN_OR_RETURN(imu_, Imu::Create(params, MakeStream(scene_.seeds, SeedKind::kMeasurements, "imu0"),
-                                             first));
+    VISIM_ASSIGN_OR_RETURN(
+        imu_,
+        Imu::Create(params, MakeStream(scene_.seeds, SeedKind::kMeasurements, "imu0"), first));
     imu_buffer_.resize(kImuChunk);
     bias_history_.resize(kBiasHistory);
     imu_done_ = false;
@@ -124,8 +125,8 @@ bool Simulator::EmitFrame(int cam, Event* event) {
   ++next_frame_[cam];
   const TimeNs t_cam = t_imu - rig_->camera(cam).time_offset_ns();
   const auto t0 = Clock::now();
-  const bool ok = t_imu <= end_time_ &&
-                  rig_->Observe(cam, t_cam, *trajectory_, *map_, &observations_);
+  const bool ok =
+      t_imu <= end_time_ && rig_->Observe(cam, t_cam, *trajectory_, *map_, &observations_);
   time_cameras_s_ += SecondsSince(t0);
   if (!ok) {
     cameras_done_[cam] = true;
@@ -213,14 +214,17 @@ absl::StatusOr<TrueState> Simulator::TrueStateAt(TimeNs t) const {
   const BiasRecord& first = bias_history_[oldest % kBiasHistory];
   if (t < first.t) {
     if (oldest == 0) return state;  // before the first sample the biases are the initial ones
-    return absl::OutOfRangeError(absl::StrCat("TrueStateAt: t = ", t,
-                                              " ns is older than the kept bias history"));
+    return absl::OutOfRangeError(
+        absl::StrCat("TrueStateAt: t = ", t, " ns is older than the kept bias history"));
   }
   // Binary search in the ring for the last record with time <= t.
   size_t lo = oldest, hi = bias_written_ - 1;
   while (lo < hi) {
     const size_t mid = lo + (hi - lo + 1) / 2;
-    if (bias_history_[mid % kBiasHistory].t <= t) lo = mid; else hi = mid - 1;
+    if (bias_history_[mid % kBiasHistory].t <= t)
+      lo = mid;
+    else
+      hi = mid - 1;
   }
   const BiasRecord& a = bias_history_[lo % kBiasHistory];
   if (lo + 1 >= bias_written_ || a.t == t) {
@@ -249,12 +253,8 @@ nlohmann::json Simulator::Summary() const {
                           {"imu", time_imu_s_},
                           {"map", time_map_s_},
                           {"cameras", time_cameras_s_}};
-  nlohmann::json out = {{"scene", scene_.name},
-                        {"built", built},
-                        {"counts", counts},
-                        {"time_s", times},
-                        {"start_ns", start_time_},
-                        {"end_ns", end_time_}};
+  nlohmann::json out = {{"scene", scene_.name}, {"built", built},          {"counts", counts},
+                        {"time_s", times},      {"start_ns", start_time_}, {"end_ns", end_time_}};
   if (imu_ != nullptr) out["imu_report"] = imu_->Report();
   return out;
 }

@@ -20,13 +20,13 @@
 #include "Eigen/Core"
 #include "Eigen/Geometry"
 #include "absl/status/statusor.h"
-#include "nlohmann/json.hpp"
 #include "features/feature_map.h"
+#include "nlohmann/json.hpp"
 #include "sensors/camera_rig.h"
 #include "sensors/imu.h"
 #include "sim/camera_frame.h"
-#include "sim/sample_clock.h"
 #include "sim/output_sink.h"
+#include "sim/sample_clock.h"
 #include "sim/scene.h"
 #include "trajectory/trajectory.h"
 
@@ -46,8 +46,8 @@ struct TrueState {
 class Simulator {
  public:
   struct Event {
-    const ImuSample* imu = nullptr;     // set for an IMU sample
-    const CameraFrame* frame = nullptr; // set for a camera frame
+    const ImuSample* imu = nullptr;      // set for an IMU sample
+    const CameraFrame* frame = nullptr;  // set for a camera frame
   };
 
   // Builds every component the scene needs, and nothing else: no map and no camera code without
@@ -106,7 +106,7 @@ class Simulator {
   std::unique_ptr<CameraRig> rig_;
   std::unique_ptr<FeatureMap> map_;
   std::vector<SampleClock> frame_clocks_;
-  std::vector<int64_t> next_frame_;     // index on frame_clocks_[cam]
+  std::vector<int64_t> next_frame_;  // index on frame_clocks_[cam]
   std::vector<bool> cameras_done_;
   std::vector<CameraObservation> observations_;
   CameraFrame frame_;

@@ -19,10 +19,10 @@ absl::StatusOr<TimeNs> FindStartTime(const Trajectory& trajectory, double start_
     previous = k.p_GI;
     if (travelled > start_distance_m) return t;
   }
-  return absl::FailedPreconditionError(absl::StrCat(
-      "start_distance_m: the trajectory moves only ", travelled, " m in its ",
-      NanosToSeconds(range.duration()), " s, never the ", start_distance_m,
-      " m the start rule waits for (lower start_distance_m, or 0 to start at once)"));
+  return absl::FailedPreconditionError(
+      absl::StrCat("start_distance_m: the trajectory moves only ", travelled, " m in its ",
+                   NanosToSeconds(range.duration()), " s, never the ", start_distance_m,
+                   " m the start rule waits for (lower start_distance_m, or 0 to start at once)"));
 }
 
 }  // namespace visim

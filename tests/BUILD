@@ -130,3 +130,13 @@ cc_test(
         "@gtest//:gtest_main",
     ],
 )
+
+cc_test(
+    name = "allan_tool_test",
+    srcs = ["allan_tool_test.cc"],
+    data = ["//tools:allan"],
+    deps = [
+        ":tool_runner",
+        "@gtest//:gtest_main",
+    ],
+)

@@ -112,7 +112,8 @@ class TestCamera : public MapCamera {
     for (size_t i = 0; i < p_C.size(); ++i) {
       valid[i] = p_C[i].z() > 1e-6;
       if (!valid[i]) continue;
-      uv[i] = Eigen::Vector2d(400 * p_C[i].x() / p_C[i].z() + 320, 400 * p_C[i].y() / p_C[i].z() + 240);
+      uv[i] =
+          Eigen::Vector2d(400 * p_C[i].x() / p_C[i].z() + 320, 400 * p_C[i].y() / p_C[i].z() + 240);
       valid[i] = uv[i].x() >= 0 && uv[i].x() <= 640 && uv[i].y() >= 0 && uv[i].y() <= 480;
     }
   }
@@ -145,7 +146,8 @@ void CheckOutput(const nlohmann::json& config) {
   ASSERT_TRUE(made.ok()) << made.status();
   auto trajectory = Registry<Trajectory>::Get().Create({{"type", "static"}, {"duration_s", 1}});
   ASSERT_TRUE(trajectory.ok());
-  const std::string dir = ::testing::TempDir() + "/conformance_out_" + config["type"].get<std::string>();
+  const std::string dir =
+      ::testing::TempDir() + "/conformance_out_" + config["type"].get<std::string>();
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   OutputContext context;

@@ -27,7 +27,8 @@ TEST(SimulateToolTest, GoodConfigExitsZeroAndWritesOutputs) {
 
 TEST(SimulateToolTest, MalformedJsonExitsTwoWithLineAndColumn) {
   const std::string dir = MakeTempDir("malformed");
-  WriteTextFile(dir + "/scene.json", "{\n  \"trajectory\": {\"type\": \"figure_eight\"},\n  oops\n}");
+  WriteTextFile(dir + "/scene.json",
+                "{\n  \"trajectory\": {\"type\": \"figure_eight\"},\n  oops\n}");
   const ToolResult r = RunTool(std::string(kSimulate) + " --config=" + dir + "/scene.json");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("scene.json:3:3: malformed JSON"));
@@ -80,8 +81,8 @@ TEST(SimulateToolTest, ListPluginsShowsCategoriesNamesAndDefaults) {
 TEST(SimulateToolTest, PrintConfigShowsResolvedDefaults) {
   const std::string dir = MakeTempDir("print");
   WriteTextFile(dir + "/scene.json", R"({"trajectory": {"type": "figure_eight"}})");
-  const ToolResult r = RunTool(std::string(kFigureEightSimulate) + " --print_config --config=" +
-                               dir + "/scene.json");
+  const ToolResult r = RunTool(std::string(kFigureEightSimulate) +
+                               " --print_config --config=" + dir + "/scene.json");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("\"half_width_m\": 3.0"));
   EXPECT_THAT(r.output, HasSubstr("\"measurements\": 0"));

@@ -157,10 +157,10 @@ absl::Status Plot(const char* argv0, const std::string& curve_csv, const std::st
   VISIM_ASSIGN_OR_RETURN(const std::string script,
                          visim::cli::FindRunfile(argv0, "tools/allan_plot.py"));
   const std::string requested = absl::GetFlag(FLAGS_python);
-  VISIM_ASSIGN_OR_RETURN(const std::string python,
-                         visim::batch::FindPlottingPython(
-                             requested.empty() ? visim::batch::DefaultPlottingPythons()
-                                               : std::vector<std::string>{requested}));
+  VISIM_ASSIGN_OR_RETURN(
+      const std::string python,
+      visim::batch::FindPlottingPython(requested.empty() ? visim::batch::DefaultPlottingPythons()
+                                                         : std::vector<std::string>{requested}));
   VISIM_ASSIGN_OR_RETURN(const int code,
                          visim::batch::RunCommand({python, script, curve_csv, fit_csv, png}));
   if (code != 0) {

@@ -1,8 +1,8 @@
 #include "tools/cli.h"
 
-#include <cstdio>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 

@@ -239,9 +239,9 @@ int Run(int argc, char** argv) {
 
   if (absl::GetFlag(FLAGS_plot)) {
     const std::string requested = absl::GetFlag(FLAGS_python);
-    auto python = visim::batch::FindPlottingPython(
-        requested.empty() ? visim::batch::DefaultPlottingPythons()
-                          : std::vector<std::string>{requested});
+    auto python =
+        visim::batch::FindPlottingPython(requested.empty() ? visim::batch::DefaultPlottingPythons()
+                                                           : std::vector<std::string>{requested});
     if (!python.ok()) return runtime_failure(python.status());
     auto script = visim::cli::FindRunfile(argv[0], "tools/plot_errors.py");
     if (!script.ok()) return runtime_failure(script.status());

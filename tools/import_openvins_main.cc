@@ -1,6 +1,7 @@
 // `import_openvins`: turns an OpenVINS estimator config (with the Kalibr chain files it names)
 // into a visim scene, validated before it is written.
-//   bazel run //tools:import_openvins -- estimator_config.yaml --trajectory=poses.txt --out=scene.json
+//   bazel run //tools:import_openvins -- estimator_config.yaml --trajectory=poses.txt
+//   --out=scene.json
 
 #include <cstdio>
 #include <string>
@@ -51,8 +52,7 @@ int main(int argc, char** argv) {
     std::fputs(text.c_str(), stdout);
     return visim::cli::kExitOk;
   }
-  const absl::Status written =
-      visim::WriteFileAtomically(visim::cli::ResolveUserPath(out), text);
+  const absl::Status written = visim::WriteFileAtomically(visim::cli::ResolveUserPath(out), text);
   if (!written.ok()) return visim::cli::Fail(kTool, written);
   return visim::cli::kExitOk;
 }

@@ -16,9 +16,11 @@
 #include "tools/cli.h"
 
 ABSL_FLAG(std::string, config, "", "scene JSON file; empty runs the embedded default scene");
-ABSL_FLAG(std::string, out, "visim_out", "output folder (replaced as a whole when the run succeeds)");
+ABSL_FLAG(std::string, out, "visim_out",
+          "output folder (replaced as a whole when the run succeeds)");
 ABSL_FLAG(bool, list_plugins, false, "print every plugin category, name, description and default");
-ABSL_FLAG(bool, print_config, false, "print the resolved scene config (defaults filled in) and exit");
+ABSL_FLAG(bool, print_config, false,
+          "print the resolved scene config (defaults filled in) and exit");
 ABSL_FLAG(std::vector<std::string>, plugin, {}, "shared libraries of extra plugins to load first");
 ABSL_FLAG(int64_t, seed, -1, "if >= 0, overrides the scene's measurement seed");
 
@@ -84,7 +86,6 @@ int main(int argc, char** argv) {
   options.progress = true;
   auto summary = visim::RunScene(*scene, options);
   if (!summary.ok()) return visim::cli::Fail(kTool, summary.status());
-  std::fprintf(stderr, "%s: %s -> %s\n", kTool, summary->one_line.c_str(),
-               options.out_dir.c_str());
+  std::fprintf(stderr, "%s: %s -> %s\n", kTool, summary->one_line.c_str(), options.out_dir.c_str());
   return visim::cli::kExitOk;
 }

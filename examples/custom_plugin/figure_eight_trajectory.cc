@@ -14,10 +14,10 @@
 namespace visim_example {
 
 struct FigureEightParams {
-  double half_width_m = 3.0;   // x amplitude; the loop is half as wide in y
-  double period_s = 20.0;      // time for one full figure eight
-  double height_m = 1.5;       // constant z
-  double yaw_rate_rad_s = 0.1; // constant rotation about z
+  double half_width_m = 3.0;    // x amplitude; the loop is half as wide in y
+  double period_s = 20.0;       // time for one full figure eight
+  double height_m = 1.5;        // constant z
+  double yaw_rate_rad_s = 0.1;  // constant rotation about z
   double duration_s = 60.0;
 
   template <typename V>

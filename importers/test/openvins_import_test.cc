@@ -75,7 +75,8 @@ TEST(OpenVinsImportTest, EurocAndTumViImportAsValidScenes) {
   Eigen::Matrix4d T_CI;
   T_CI << -0.9995250378696743, 0.029615343885863205, -0.008522328211654736, 0.04727988224914392,
       0.0075019185074052044, -0.03439736061393144, -0.9993800792498829, -0.047443232143367084,
-      -0.02989013031643309, -0.998969345370175, 0.03415885127385616, -0.0681999605066297, 0, 0, 0, 1;
+      -0.02989013031643309, -0.998969345370175, 0.03415885127385616, -0.0681999605066297, 0, 0, 0,
+      1;
   EXPECT_LT((T_IC * T_CI - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff(), 1e-6);
 }
 
@@ -85,7 +86,8 @@ class BadConfigTest : public ::testing::Test {
     dir_ = ::testing::TempDir() + "/bad_openvins";
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
-    for (const char* f : {"estimator_config.yaml", "kalibr_imu_chain.yaml", "kalibr_imucam_chain.yaml"}) {
+    for (const char* f :
+         {"estimator_config.yaml", "kalibr_imu_chain.yaml", "kalibr_imucam_chain.yaml"}) {
       std::filesystem::copy_file(std::string("importers/testdata/rpng_sim/") + f, dir_ + "/" + f);
     }
   }

@@ -77,7 +77,8 @@ TEST(ParamsTest, UnknownKeyNamesPathAndKnownKeys) {
 }
 
 TEST(ParamsTest, WrongTypeNamesPath) {
-  EXPECT_THAT(ErrorOf({{"rate_hz", "fast"}}), HasSubstr("rate_hz: expected a number, got a string"));
+  EXPECT_THAT(ErrorOf({{"rate_hz", "fast"}}),
+              HasSubstr("rate_hz: expected a number, got a string"));
   EXPECT_THAT(ErrorOf({{"cameras", {{{"name", "a"}, {"model", {{"enabled", 1}}}}}}}),
               HasSubstr("cameras[0].model.enabled: expected a boolean"));
   EXPECT_THAT(ErrorOf({{"cameras", {{{"name", "a"}, {"model", {{"width", 10.5}}}}}}}),
@@ -94,12 +95,11 @@ TEST(ParamsTest, OutOfRangeNamesPath) {
 TEST(ParamsTest, ChoicesAndSizesAreChecked) {
   EXPECT_THAT(ErrorOf({{"cameras", {{{"name", "a"}, {"model", {{"model", "fisheye"}}}}}}}),
               HasSubstr("\"fisheye\" is not one of: radtan, equidistant"));
+  EXPECT_THAT(ErrorOf({{"cameras", {{{"name", "a"}, {"model", {{"distortion", {1.0, 2.0}}}}}}}}),
+              HasSubstr("cameras[0].model.distortion: expected at least 4 elements, got 2"));
   EXPECT_THAT(
-      ErrorOf({{"cameras", {{{"name", "a"}, {"model", {{"distortion", {1.0, 2.0}}}}}}}}),
-      HasSubstr("cameras[0].model.distortion: expected at least 4 elements, got 2"));
-  EXPECT_THAT(ErrorOf({{"cameras",
-                        {{{"name", "a"}, {"model", {{"distortion", {1.0, 2.0, "x", 4.0}}}}}}}}),
-              HasSubstr("cameras[0].model.distortion[2]: expected a number"));
+      ErrorOf({{"cameras", {{{"name", "a"}, {"model", {{"distortion", {1.0, 2.0, "x", 4.0}}}}}}}}),
+      HasSubstr("cameras[0].model.distortion[2]: expected a number"));
 }
 
 TEST(ParamsTest, MissingRequiredValueNamesPath) {
@@ -108,8 +108,9 @@ TEST(ParamsTest, MissingRequiredValueNamesPath) {
 }
 
 TEST(ParamsTest, MatrixShapeIsChecked) {
-  EXPECT_THAT(ErrorOf({{"cameras", {{{"name", "a"}, {"T_IC", {{1, 0, 0, 0}}}}}}}),
-              HasSubstr("cameras[0].T_IC: expected a 4x4 matrix as an array of 4 rows, got 1 rows"));
+  EXPECT_THAT(
+      ErrorOf({{"cameras", {{{"name", "a"}, {"T_IC", {{1, 0, 0, 0}}}}}}}),
+      HasSubstr("cameras[0].T_IC: expected a 4x4 matrix as an array of 4 rows, got 1 rows"));
   EXPECT_THAT(ErrorOf({{"cameras", {{{"name", "a"}, {"offset", {1, 2}}}}}}),
               HasSubstr("cameras[0].offset: expected 3 elements, got 2"));
 }
@@ -131,7 +132,8 @@ TEST(ParamsTest, CrossFieldValidationRunsAfterFieldsAreClean) {
 }
 
 TEST(ParamsTest, ResolvedConfigRoundTrips) {
-  auto p = ReadParams<RigParams>({{"cameras", {{{"name", "cam0"}, {"model", {{"timeoffset", 0.5}}}}}}});
+  auto p =
+      ReadParams<RigParams>({{"cameras", {{{"name", "cam0"}, {"model", {{"timeoffset", 0.5}}}}}}});
   ASSERT_TRUE(p.ok());
   const nlohmann::json resolved = WriteParams(*p);
   EXPECT_EQ(resolved["rate_hz"], 10.0);

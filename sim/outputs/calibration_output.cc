@@ -41,8 +41,8 @@ class CalibrationOutput : public OutputSink {
          {std::pair<const char*, const nlohmann::json*>{"true", &context_.calibration_true},
           std::pair<const char*, const nlohmann::json*>{"perturbed",
                                                         &context_.calibration_perturbed}}) {
-      VISIM_RETURN_IF_ERROR(WriteFileAtomically(absl::StrCat(dir, "/", name, ".json"),
-                                                calibration->dump(2) + "\n"));
+      VISIM_RETURN_IF_ERROR(
+          WriteFileAtomically(absl::StrCat(dir, "/", name, ".json"), calibration->dump(2) + "\n"));
       if (!params_.kalibr) continue;
       const std::string suffix = std::string(name) == "true" ? "" : "_perturbed";
       if (calibration->contains("imu")) {

@@ -15,8 +15,8 @@
 #include "plugins/status_macros.h"
 #include "sensors/camera_rig.h"
 #include "sensors/imu.h"
-#include "sim/camera_frame.h"
 #include "sim/atomic_file.h"
+#include "sim/camera_frame.h"
 #include "sim/output_sink.h"
 #include "sim/outputs/sensor_yaml.h"
 #include "sim/text_writer.h"
@@ -93,10 +93,22 @@ class EurocOutput : public OutputSink {
       q.normalize();
       if (q.w() < 0) q.coeffs() = -q.coeffs();  // one sign, so files diff cleanly
       groundtruth_.AppendInt(s.t);
-      const double values[16] = {k.p_GI.x(),      k.p_GI.y(),      k.p_GI.z(),      q.w(),
-                                 q.x(),           q.y(),           q.z(),           k.v_G.x(),
-                                 k.v_G.y(),       k.v_G.z(),       s.bias_gyro.x(), s.bias_gyro.y(),
-                                 s.bias_gyro.z(), s.bias_accel.x(), s.bias_accel.y(), s.bias_accel.z()};
+      const double values[16] = {k.p_GI.x(),
+                                 k.p_GI.y(),
+                                 k.p_GI.z(),
+                                 q.w(),
+                                 q.x(),
+                                 q.y(),
+                                 q.z(),
+                                 k.v_G.x(),
+                                 k.v_G.y(),
+                                 k.v_G.z(),
+                                 s.bias_gyro.x(),
+                                 s.bias_gyro.y(),
+                                 s.bias_gyro.z(),
+                                 s.bias_accel.x(),
+                                 s.bias_accel.y(),
+                                 s.bias_accel.z()};
       for (double v : values) {
         groundtruth_.Comma();
         groundtruth_.AppendDouble(v);
@@ -140,8 +152,7 @@ absl::Status EurocOutput::OpenCameras(const std::string& mav0) {
     const std::string dir = absl::StrCat(mav0, "/cam", i);
     VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(dir));
     VISIM_RETURN_IF_ERROR(WriteFileAtomically(
-        dir + "/sensor.yaml",
-        CameraSensorYaml(context_.calibration_true["cameras"][i])));
+        dir + "/sensor.yaml", CameraSensorYaml(context_.calibration_true["cameras"][i])));
     auto writer = std::make_unique<TextWriter>();
     if (params_.features) {
       VISIM_RETURN_IF_ERROR(writer->Open(dir + "/features.csv"));
@@ -199,5 +210,6 @@ absl::Status EurocOutput::CloseCameras() {
 }  // namespace
 }  // namespace visim
 
-VISIM_REGISTER_PLUGIN(visim::OutputSink, visim::EurocOutput, "euroc",
-                      "EuRoC/ASL folder: imu0, ground truth, per-camera features, map, sensor.yaml");
+VISIM_REGISTER_PLUGIN(
+    visim::OutputSink, visim::EurocOutput, "euroc",
+    "EuRoC/ASL folder: imu0, ground truth, per-camera features, map, sensor.yaml");

@@ -56,7 +56,8 @@ std::string ImuSensorYaml(const ImuParams& imu) {
       "%YAML:1.0\n# Written by visim. Noise densities in continuous-time units.\n"
       "sensor_type: imu\n"
       "comment: visim simulated IMU\n"
-      "T_BS:\n  cols: 4\n  rows: 4\n  data: [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, "
+      "T_BS:\n  cols: 4\n  rows: 4\n  data: [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, "
+      "1.0, "
       "0.0, 0.0, 0.0, 0.0, 1.0]\n",
       "rate_hz: ", Number(imu.rate_hz), "\n",
       "gyroscope_noise_density: ", Number(gyro["noise_density"].get<double>()), "\n",
@@ -79,19 +80,19 @@ std::string KalibrImuYaml(const nlohmann::json& imu) {
       "  gyroscope_noise_density: ", Number(gyro["noise_density"].get<double>()), "\n",
       "  gyroscope_random_walk: ", Number(gyro["random_walk"].get<double>()), "\n",
       "  rostopic: /imu0\n  time_offset: 0.0\n",
-      "  update_rate: ", Number(imu["rate_hz"].get<double>()), "\n",
-      "  model: \"", intr["model"].get<std::string>(), "\"\n",
-      "  Tw:\n", MatrixRows(intr["Tw"], "    "), "  R_IMUtoGYRO:\n",
-      MatrixRows(intr["R_IMUtoGYRO"], "    "), "  Ta:\n", MatrixRows(intr["Ta"], "    "),
-      "  R_IMUtoACC:\n", MatrixRows(intr["R_IMUtoACC"], "    "), "  Tg:\n",
-      MatrixRows(intr["Tg"], "    "));
+      "  update_rate: ", Number(imu["rate_hz"].get<double>()), "\n", "  model: \"",
+      intr["model"].get<std::string>(), "\"\n", "  Tw:\n", MatrixRows(intr["Tw"], "    "),
+      "  R_IMUtoGYRO:\n", MatrixRows(intr["R_IMUtoGYRO"], "    "), "  Ta:\n",
+      MatrixRows(intr["Ta"], "    "), "  R_IMUtoACC:\n", MatrixRows(intr["R_IMUtoACC"], "    "),
+      "  Tg:\n", MatrixRows(intr["Tg"], "    "));
 }
 
 std::string CameraSensorYaml(const nlohmann::json& camera) {
   const nlohmann::json& model = camera["model"];
   std::string t_bs;
   for (const auto& row : camera["T_IC"]) {
-    for (const auto& v : row) absl::StrAppend(&t_bs, t_bs.empty() ? "" : ", ", Number(v.get<double>()));
+    for (const auto& v : row)
+      absl::StrAppend(&t_bs, t_bs.empty() ? "" : ", ", Number(v.get<double>()));
   }
   std::string distortion;
   for (const auto& v : model.value("distortion", nlohmann::json::array())) {
@@ -99,12 +100,12 @@ std::string CameraSensorYaml(const nlohmann::json& camera) {
   }
   return absl::StrCat(
       "%YAML:1.0\n# Written by visim. T_BS is the camera in the IMU (body) frame.\n"
-      "sensor_type: camera\ncomment: ", camera.value("name", std::string("camera")), "\n",
-      "T_BS:\n  cols: 4\n  rows: 4\n  data: [", t_bs, "]\n",
-      "rate_hz: ", Number(camera.value("rate_hz", 0.0)), "\n",
-      "resolution: [", model.value("width", 0), ", ", model.value("height", 0), "]\n",
-      "camera_model: ", model.value("type", std::string()), "\n",
-      "intrinsics: [", Number(model.value("fx", 0.0)), ", ", Number(model.value("fy", 0.0)), ", ",
+      "sensor_type: camera\ncomment: ",
+      camera.value("name", std::string("camera")), "\n", "T_BS:\n  cols: 4\n  rows: 4\n  data: [",
+      t_bs, "]\n", "rate_hz: ", Number(camera.value("rate_hz", 0.0)), "\n", "resolution: [",
+      model.value("width", 0), ", ", model.value("height", 0), "]\n",
+      "camera_model: ", model.value("type", std::string()), "\n", "intrinsics: [",
+      Number(model.value("fx", 0.0)), ", ", Number(model.value("fy", 0.0)), ", ",
       Number(model.value("cx", 0.0)), ", ", Number(model.value("cy", 0.0)), "]\n",
       "distortion_coefficients: [", distortion, "]\n",
       "time_offset_s: ", Number(camera.value("time_offset_s", 0.0)), "\n");
@@ -120,8 +121,7 @@ std::string KalibrCamchainYaml(const nlohmann::json& cameras) {
     std::string camera_model = "pinhole", distortion_model = "none";
     std::vector<double> intrinsics, distortion;
     for (const char* key : {"fx", "fy", "cx", "cy"}) intrinsics.push_back(model.value(key, 0.0));
-    const std::vector<double> coefficients =
-        model.value("distortion", std::vector<double>());
+    const std::vector<double> coefficients = model.value("distortion", std::vector<double>());
     if (type == "pinhole_radtan") {
       distortion_model = "radtan";
       distortion = coefficients;
@@ -134,16 +134,17 @@ std::string KalibrCamchainYaml(const nlohmann::json& cameras) {
     }
     const auto list = [](const std::vector<double>& values) {
       std::string s = "[";
-      for (size_t k = 0; k < values.size(); ++k) absl::StrAppend(&s, k ? ", " : "", Number(values[k]));
+      for (size_t k = 0; k < values.size(); ++k)
+        absl::StrAppend(&s, k ? ", " : "", Number(values[k]));
       return s + "]";
     };
     absl::StrAppend(&out, "cam", i, ":\n  T_imu_cam:\n", MatrixRows(camera["T_IC"], "    "),
                     "  camera_model: ", camera_model, "\n  distortion_model: ", distortion_model,
-                    "\n  intrinsics: ", list(intrinsics), "\n  distortion_coeffs: ",
-                    list(distortion), "\n  resolution: [", model.value("width", 0), ", ",
-                    model.value("height", 0), "]\n  timeshift_cam_imu: ",
-                    Number(camera.value("time_offset_s", 0.0)), "\n  rostopic: /cam", i,
-                    "/image_raw\n");
+                    "\n  intrinsics: ", list(intrinsics),
+                    "\n  distortion_coeffs: ", list(distortion), "\n  resolution: [",
+                    model.value("width", 0), ", ", model.value("height", 0),
+                    "]\n  timeshift_cam_imu: ", Number(camera.value("time_offset_s", 0.0)),
+                    "\n  rostopic: /cam", i, "/image_raw\n");
   }
   return out;
 }

@@ -95,5 +95,6 @@ class TumGroundTruthOutput : public OutputSink {
 }  // namespace
 }  // namespace visim
 
-VISIM_REGISTER_PLUGIN(visim::OutputSink, visim::TumGroundTruthOutput, "tum_groundtruth",
-                      "TUM pose file (t x y z qx qy qz qw) of the true trajectory at a chosen rate");
+VISIM_REGISTER_PLUGIN(
+    visim::OutputSink, visim::TumGroundTruthOutput, "tum_groundtruth",
+    "TUM pose file (t x y z qx qy qz qw) of the true trajectory at a chosen rate");

@@ -1,0 +1,53 @@
+// The `allan` command line on a simulated static IMU: it recovers the configured white-noise
+// densities, writes its CSV files and the plot, and rejects bad input with exit code 2.
+
+#include <filesystem>
+#include <sstream>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/tool_runner.h"
+
+namespace visim::testing {
+namespace {
+
+constexpr char kAllan[] = "tools/allan";
+
+TEST(AllanToolTest, RecoversWhiteNoiseAndWritesCsvAndPlot) {
+  const std::string dir = MakeTempDir("allan");
+  // 2000 s at 100 Hz: the 1 s cluster has ~2000 independent averages per channel, so the
+  // estimated white density scatters by about 1.6 % / sqrt(2) -- the 3 % bound is ~3 sigma.
+  const ToolResult r = RunTool(std::string(kAllan) +
+                               " --rate_hz=100 --duration_s=2000 --gyro_noise_density=1e-3"
+                               " --accel_noise_density=2e-2 --out_csv=" + dir +
+                               "/allan.csv --plot=" + dir + "/allan.png");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::istringstream fits(ReadTextFile(dir + "/allan_fit.csv"));
+  std::string line;
+  std::getline(fits, line);  // header
+  int channels = 0;
+  while (std::getline(fits, line)) {
+    const size_t comma = line.find(',');
+    ASSERT_NE(comma, std::string::npos) << line;
+    const std::string name = line.substr(0, comma);
+    const double white = std::stod(line.substr(comma + 1));
+    const double expected = name.rfind("gyro", 0) == 0 ? 1e-3 : 2e-2;
+    EXPECT_NEAR(white, expected, 0.03 * expected) << name;
+    ++channels;
+  }
+  EXPECT_EQ(channels, 6);
+  EXPECT_GT(std::filesystem::file_size(dir + "/allan.csv"), 1000u);
+  ASSERT_TRUE(std::filesystem::exists(dir + "/allan.png")) << r.output;
+  EXPECT_EQ(ReadTextFile(dir + "/allan.png").substr(1, 3), "PNG");
+  EXPECT_GT(std::filesystem::file_size(dir + "/allan.png"), 10000u);
+}
+
+TEST(AllanToolTest, BadInputExitsTwo) {
+  EXPECT_EQ(RunTool(std::string(kAllan) + " --no_such_flag").exit_code, 2);
+  const ToolResult missing = RunTool(std::string(kAllan) + " --input_csv=/nonexistent/imu.csv");
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_THAT(missing.output, ::testing::HasSubstr("/nonexistent/imu.csv"));
+}
+
+}  // namespace
+}  // namespace visim::testing

@@ -31,17 +31,25 @@ absl::Status TextWriter::Open(const std::string& path) {
     return absl::FailedPreconditionError(
         absl::StrCat(path, ": cannot create: ", std::strerror(errno)));
   }
-  buffer_.reserve(kFlushBytes + 4096);
+  buffer_.resize(kFlushBytes + 64 * 1024);
+  used_ = 0;
   return absl::OkStatus();
 }
 
 void TextWriter::Flush() {
-  if (file_ != nullptr && status_.ok() && !buffer_.empty()) {
-    if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) {
+  if (file_ != nullptr && status_.ok() && used_ > 0) {
+    if (std::fwrite(buffer_.data(), 1, used_, file_) != used_) {
       status_ = absl::DataLossError(absl::StrCat(path_, ": write failed: ", std::strerror(errno)));
     }
   }
-  buffer_.clear();
+  used_ = 0;
+}
+
+void TextWriter::WriteThrough(absl::string_view text) {
+  if (file_ != nullptr && status_.ok() &&
+      std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
+    status_ = absl::DataLossError(absl::StrCat(path_, ": write failed: ", std::strerror(errno)));
+  }
 }
 
 absl::Status TextWriter::Close() {

@@ -227,6 +227,14 @@ void Reproject(double time_offset_s, ReprojectionStats* stats) {
   ASSERT_TRUE(features.ok()) << features.status();
   std::map<int64_t, size_t> gt_row;
   for (size_t i = 0; i < gt->rows(); ++i) gt_row[gt->first[i]] = i;
+  // The 3D points, by id, from the written map (one camera, so feature id = map id).
+  absl::StatusOr<CsvTable> cloud = ReadCsv(dir + "/mav0/pointcloud0/data.csv");
+  ASSERT_TRUE(cloud.ok()) << cloud.status();
+  std::map<int64_t, Eigen::Vector3d> points;
+  for (size_t i = 0; i < cloud->rows(); ++i) {
+    const std::vector<double>& c = cloud->values[i];
+    points[cloud->first[i]] = Eigen::Vector3d(c[0], c[1], c[2]);
+  }
 
   // The lens and the extrinsics from the written calibration.
   absl::StatusOr<nlohmann::json> calibration = ReadJsonFile(dir + "/calibration/true.json");
@@ -257,7 +265,9 @@ void Reproject(double time_offset_s, ReprojectionStats* stats) {
     const int64_t t_cam = features->first[i];
     const std::vector<double>& r = features->values[i];
     const Eigen::Vector2d uv(r[1], r[2]);
-    const Eigen::Vector3d p_G(r[5], r[6], r[7]);
+    const auto point = points.find(static_cast<int64_t>(r[0]));
+    ASSERT_NE(point, points.end()) << "row " << i << ": id not in the map";
+    const Eigen::Vector3d& p_G = point->second;
     // Stamps: IMU-clock frame times (start + k * 0.1 s) minus the offset.
     const int64_t t_imu = t_cam + offset;
     ASSERT_EQ((t_imu - start) % 100000000, 0) << "row " << i << ": t_imu " << t_imu;

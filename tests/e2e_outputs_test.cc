@@ -193,7 +193,7 @@ TEST_P(ExampleSceneTest, EveryOutputParsesAndMatchesTheSummary) {
     const std::string cam_dir = mav0 + "/cam" + std::to_string(cam);
     absl::StatusOr<CsvTable> features = ReadCsv(cam_dir + "/features.csv");
     ASSERT_TRUE(features.ok()) << features.status();
-    EXPECT_EQ(features->header.size(), 9u);
+    EXPECT_EQ(features->header.size(), 6u);
     observations += static_cast<int64_t>(features->rows());
     const double rate = camera.rate_hz.value_or(scene->camera_rate_hz);
     const int64_t offset = std::llround(camera.time_offset_s * 1e9);
@@ -213,7 +213,7 @@ TEST_P(ExampleSceneTest, EveryOutputParsesAndMatchesTheSummary) {
       const int64_t id = static_cast<int64_t>(r[0]);
       ASSERT_EQ(static_cast<double>(id), r[0]);
       ASSERT_TRUE(ids_per_frame[t].insert(id).second) << "id " << id << " twice in a frame";
-      // u_true, v_true inside the image; the point is the map point of that id.
+      // u_true, v_true inside the image; the id names a point of the map (pointcloud0).
       EXPECT_GE(r[3], 0.0);
       EXPECT_LE(r[3], width);
       EXPECT_GE(r[4], 0.0);
@@ -221,7 +221,6 @@ TEST_P(ExampleSceneTest, EveryOutputParsesAndMatchesTheSummary) {
       const int64_t map_id = scene->cameras->use_stereo ? id : id - cam * (max_id + 1);
       auto point = map.find(map_id);
       ASSERT_NE(point, map.end()) << "cam" << cam << " id " << id << " is not in the map";
-      ASSERT_EQ(Eigen::Vector3d(r[5], r[6], r[7]), point->second) << "id " << id;
     }
     for (const auto& [t, ids] : ids_per_frame) {
       EXPECT_LE(static_cast<int>(ids.size()), scene->cameras->num_pts) << "frame " << t;

@@ -95,13 +95,14 @@ TEST(ReproducibilityTest, MeasurementSeedChangesOnlyTheNoise) {
     }
   }
 
-  // Features: the same observations (stamp, id, true pixel, point) with other noisy pixels.
+  // Features: the same observations (stamp, id, true pixel) with other noisy pixels.
   for (const char* cam : {"mav0/cam0/features.csv", "mav0/cam1/features.csv"}) {
     const auto fa = Fields(a.at(cam)), fb = Fields(b.at(cam));
     ASSERT_EQ(fa.size(), fb.size()) << cam;
     ASSERT_GT(fa.size(), 100u) << cam;
     for (size_t i = 1; i < fa.size(); ++i) {
-      for (int c : {0, 1, 4, 5, 6, 7, 8}) ASSERT_EQ(fa[i][c], fb[i][c]) << cam << " row " << i;
+      ASSERT_EQ(fa[i].size(), 6u) << cam << " row " << i;
+      for (int c : {0, 1, 4, 5}) ASSERT_EQ(fa[i][c], fb[i][c]) << cam << " row " << i;
       ASSERT_NE(fa[i][2], fb[i][2]) << cam << " row " << i;
       ASSERT_NE(fa[i][3], fb[i][3]) << cam << " row " << i;
     }

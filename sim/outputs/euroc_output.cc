@@ -2,10 +2,12 @@
 //   mav0/imu0/data.csv                       #timestamp [ns], w_RS_S_{x,y,z}, a_RS_S_{x,y,z}
 //   mav0/imu0/sensor.yaml
 //   mav0/state_groundtruth_estimate0/data.csv  p, q (w x y z), v, b_w, b_a at every IMU sample
-//   mav0/cam<i>/features.csv                 one row per observation (see README, "Outputs")
+//   mav0/cam<i>/features.csv                 one row per observation: stamp, id, u, v, u_true,
+//                                            v_true; the 3D point is the id's pointcloud0 row
 //   mav0/cam<i>/sensor.yaml
 //   mav0/pointcloud0/data.csv                the feature map: id, x, y, z
 
+#include <charconv>
 #include <memory>
 #include <string>
 #include <vector>
@@ -157,8 +159,7 @@ absl::Status EurocOutput::OpenCameras(const std::string& mav0) {
     if (params_.features) {
       VISIM_RETURN_IF_ERROR(writer->Open(dir + "/features.csv"));
       writer->Append(
-          "#timestamp [ns],feature_id,u [px],v [px],u_true [px],v_true [px],p_x [m],p_y [m],"
-          "p_z [m]");
+          "#timestamp [ns],feature_id,u [px],v [px],u_true [px],v_true [px]");
       writer->EndLine();
     }
     features_.push_back(std::move(writer));
@@ -187,12 +188,14 @@ absl::Status EurocOutput::OpenCameras(const std::string& mav0) {
 void EurocOutput::WriteFrame(const CameraFrame& frame) {
   TextWriter& out = *features_[frame.camera_id];
   if (!out.is_open()) return;
+  // The stamp is the same on every row of the frame: format it once.
+  char stamp[24];
+  const size_t stamp_size = std::to_chars(stamp, stamp + sizeof(stamp), frame.t_cam).ptr - stamp;
   for (const CameraObservation& o : *frame.observations) {
-    out.AppendInt(frame.t_cam);
+    out.Append(absl::string_view(stamp, stamp_size));
     out.Comma();
     out.AppendInt(static_cast<int64_t>(o.feature_id));
-    const double values[7] = {o.uv_noisy.x(), o.uv_noisy.y(), o.uv_true.x(), o.uv_true.y(),
-                              o.p_G.x(),      o.p_G.y(),      o.p_G.z()};
+    const double values[4] = {o.uv_noisy.x(), o.uv_noisy.y(), o.uv_true.x(), o.uv_true.y()};
     for (double v : values) {
       out.Comma();
       out.AppendDouble(v);

@@ -24,20 +24,20 @@ struct TumGroundTruthParams {
 };
 
 // Seconds with exactly nine decimals, so the nanosecond stamp survives the text round trip.
-void AppendSeconds(TimeNs t, std::string* out) {
+void AppendSeconds(TimeNs t, TextWriter* out) {
   if (t < 0) {
-    out->push_back('-');
+    out->Char('-');
     t = -t;
   }
-  AppendInt(out, t / kNanosPerSecond);
-  char fraction[11];
+  out->AppendInt(t / kNanosPerSecond);
+  char fraction[10];
   int64_t ns = t % kNanosPerSecond;
   fraction[0] = '.';
   for (int i = 9; i >= 1; --i) {
     fraction[i] = static_cast<char>('0' + ns % 10);
     ns /= 10;
   }
-  out->append(fraction, 10);
+  out->Append(absl::string_view(fraction, 10));
 }
 
 class TumGroundTruthOutput : public OutputSink {
@@ -74,9 +74,9 @@ class TumGroundTruthOutput : public OutputSink {
       Eigen::Quaterniond q(k.R_GI);
       q.normalize();
       if (q.w() < 0) q.coeffs() = -q.coeffs();
-      AppendSeconds(t, &out.buffer());
+      AppendSeconds(t, &out);
       for (double v : {k.p_GI.x(), k.p_GI.y(), k.p_GI.z(), q.x(), q.y(), q.z(), q.w()}) {
-        out.Append(" ");
+        out.Char(' ');
         out.AppendDouble(v);
       }
       out.EndLine();

@@ -10,6 +10,7 @@ cc_library(
     srcs = ["cli.cc"],
     hdrs = ["cli.h"],
     deps = [
+        "//sim:plugin_library",
         "@absl",
         "@bazel_tools//tools/cpp/runfiles",
     ],
@@ -26,7 +27,6 @@ cc_library(
         "//plugins:json_file",
         "//plugins:registry",
         "//sim:default_scene",
-        "//sim:plugin_library",
         "//sim:run",
         "//sim:scene",
         "@absl",
@@ -92,7 +92,6 @@ cc_library(
         "//plugins:status",
         "//sim:atomic_file",
         "//sim:default_scene",
-        "//sim:plugin_library",
         "@absl",
     ],
 )
@@ -119,7 +118,6 @@ cc_binary(
         "//batch:sweep",
         "//plugins:json_file",
         "//sim:all_builtin_plugins",
-        "//sim:plugin_library",
         "@absl",
     ],
 )

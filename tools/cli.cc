@@ -11,6 +11,7 @@
 #include "absl/flags/usage.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "sim/plugin_library.h"
 #include "tools/cpp/runfiles/runfiles.h"
 
 namespace visim::cli {
@@ -68,6 +69,22 @@ bool ParseFlags(int argc, char** argv, const char* usage, std::vector<std::strin
   positional->clear();
   for (size_t i = 1; i < rest.size(); ++i) positional->push_back(rest[i]);
   return true;
+}
+
+bool CheckNoPositional(const char* tool, const std::vector<std::string>& positional,
+                       const char* usage) {
+  if (positional.empty()) return true;
+  std::fprintf(stderr, "%s: unexpected argument \"%s\"\n\n%s\n", tool, positional[0].c_str(),
+               usage);
+  return false;
+}
+
+absl::Status LoadPlugins(const std::vector<std::string>& libraries) {
+  for (const std::string& library : libraries) {
+    const absl::Status loaded = LoadPluginLibrary(ResolveUserPath(library));
+    if (!loaded.ok()) return loaded;
+  }
+  return absl::OkStatus();
 }
 
 std::string ResolveUserPath(const std::string& path) {

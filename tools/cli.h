@@ -22,6 +22,13 @@ inline constexpr int kExitBadInput = 2;  // bad usage, bad config, unreadable in
 // Returns the positional arguments (program name excluded) in `positional`.
 bool ParseFlags(int argc, char** argv, const char* usage, std::vector<std::string>* positional);
 
+// For tools that take no positional arguments: false (after printing the usage) if there are.
+bool CheckNoPositional(const char* tool, const std::vector<std::string>& positional,
+                       const char* usage);
+
+// Loads each `--plugin` shared library (paths as the user typed them); the first failure.
+absl::Status LoadPlugins(const std::vector<std::string>& libraries);
+
 // `bazel run` starts a tool inside its runfiles tree; a relative path the user typed is meant
 // relative to the folder they typed it in (BUILD_WORKING_DIRECTORY).
 std::string ResolveUserPath(const std::string& path);

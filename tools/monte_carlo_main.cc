@@ -20,7 +20,6 @@
 #include "plugins/status_macros.h"
 #include "sim/atomic_file.h"
 #include "sim/default_scene.h"
-#include "sim/plugin_library.h"
 #include "tools/cli.h"
 
 ABSL_FLAG(std::string, config, "", "scene JSON file; empty runs the embedded default scene");
@@ -148,15 +147,9 @@ int RunOnSlurm(const visim::batch::BatchPlan& plan, const std::string& out_root)
 int main(int argc, char** argv) {
   std::vector<std::string> positional;
   if (!visim::cli::ParseFlags(argc, argv, kUsage, &positional)) return visim::cli::kExitBadInput;
-  if (!positional.empty()) {
-    std::fprintf(stderr, "%s: unexpected argument \"%s\"\n\n%s\n", kTool, positional[0].c_str(),
-                 kUsage);
-    return visim::cli::kExitBadInput;
-  }
-  for (const std::string& library : absl::GetFlag(FLAGS_plugin)) {
-    const absl::Status loaded = visim::LoadPluginLibrary(visim::cli::ResolveUserPath(library));
-    if (!loaded.ok()) return visim::cli::Fail(kTool, loaded);
-  }
+  if (!visim::cli::CheckNoPositional(kTool, positional, kUsage)) return visim::cli::kExitBadInput;
+  const absl::Status loaded = visim::cli::LoadPlugins(absl::GetFlag(FLAGS_plugin));
+  if (!loaded.ok()) return visim::cli::Fail(kTool, loaded);
   if (absl::GetFlag(FLAGS_out).empty()) {
     std::fprintf(stderr, "%s: --out is required\n\n%s\n", kTool, kUsage);
     return visim::cli::kExitBadInput;

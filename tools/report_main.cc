@@ -14,7 +14,6 @@
 #include "batch/report.h"
 #include "batch/sweep.h"
 #include "plugins/json_file.h"
-#include "sim/plugin_library.h"
 #include "tools/cli.h"
 
 ABSL_FLAG(std::string, config, "", "scene JSON file (required)");
@@ -46,10 +45,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: --config, --sweep and --out are required\n\n%s\n", kTool, kUsage);
     return visim::cli::kExitBadInput;
   }
-  for (const std::string& library : absl::GetFlag(FLAGS_plugin)) {
-    const absl::Status loaded = visim::LoadPluginLibrary(visim::cli::ResolveUserPath(library));
-    if (!loaded.ok()) return visim::cli::Fail(kTool, loaded);
-  }
+  const absl::Status loaded = visim::cli::LoadPlugins(absl::GetFlag(FLAGS_plugin));
+  if (!loaded.ok()) return visim::cli::Fail(kTool, loaded);
   visim::batch::ReportOptions options;
   options.source = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_config));
   auto scene = visim::ReadJsonFile(options.source);

@@ -10,7 +10,6 @@
 #include "plugins/catalog.h"
 #include "plugins/json_file.h"
 #include "sim/default_scene.h"
-#include "sim/plugin_library.h"
 #include "sim/run.h"
 #include "sim/scene.h"
 #include "tools/cli.h"
@@ -59,15 +58,9 @@ absl::StatusOr<visim::SceneParams> LoadScene(std::string* source) {
 int main(int argc, char** argv) {
   std::vector<std::string> positional;
   if (!visim::cli::ParseFlags(argc, argv, kUsage, &positional)) return visim::cli::kExitBadInput;
-  if (!positional.empty()) {
-    std::fprintf(stderr, "%s: unexpected argument \"%s\"\n\n%s\n", kTool, positional[0].c_str(),
-                 kUsage);
-    return visim::cli::kExitBadInput;
-  }
-  for (const std::string& library : absl::GetFlag(FLAGS_plugin)) {
-    const absl::Status loaded = visim::LoadPluginLibrary(visim::cli::ResolveUserPath(library));
-    if (!loaded.ok()) return visim::cli::Fail(kTool, loaded);
-  }
+  if (!visim::cli::CheckNoPositional(kTool, positional, kUsage)) return visim::cli::kExitBadInput;
+  const absl::Status loaded = visim::cli::LoadPlugins(absl::GetFlag(FLAGS_plugin));
+  if (!loaded.ok()) return visim::cli::Fail(kTool, loaded);
   if (absl::GetFlag(FLAGS_list_plugins)) {
     std::fputs(visim::DescribeAllPlugins().c_str(), stdout);
     return visim::cli::kExitOk;

@@ -121,8 +121,7 @@ Imu::Imu(const ImuParams& params, RandomStream stream, TimeNs first_sample_time,
          NoiseChain accel)
     : params_(params),
       stream_(std::move(stream)),
-      first_sample_time_(first_sample_time),
-      rate_(static_cast<int64_t>(params.rate_hz)),
+      clock_(first_sample_time, params.rate_hz),
       dt_(1.0 / params.rate_hz),  // OpenVINS's dt
       identity_intrinsics_(params.intrinsics.IsIdentity()),
       gyro_matrix_(params.intrinsics.Tw * Orthonormalised(params.intrinsics.R_IMUtoGYRO)),
@@ -137,20 +136,11 @@ Imu::Imu(const ImuParams& params, RandomStream stream, TimeNs first_sample_time,
   accel_chain_.Start(dt_, &stream_);
 }
 
-TimeNs Imu::SampleTime(int64_t k) const {
-  // round(k * 1e9 / rate) in 128-bit integers: exact for any k, no accumulated t += dt.
-  const __int128 num = static_cast<__int128>(k) * 2 * kNanosPerSecond + rate_;
-  return first_sample_time_ + static_cast<TimeNs>(num / (2 * static_cast<__int128>(rate_)));
-}
+TimeNs Imu::SampleTime(int64_t k) const { return clock_.At(k); }
 
 int64_t Imu::SamplesThrough(TimeNs t) const {
   if (t < next_time()) return 0;
-  // Largest k with SampleTime(k) <= t: estimate, then correct by at most a step either way.
-  int64_t k =
-      static_cast<int64_t>(static_cast<__int128>(t - first_sample_time_) * rate_ / kNanosPerSecond);
-  while (SampleTime(k + 1) <= t) ++k;
-  while (k >= next_index_ && SampleTime(k) > t) --k;
-  return k - next_index_ + 1;
+  return clock_.FirstAfter(t) - next_index_;
 }
 
 absl::StatusOr<size_t> Imu::Generate(const Trajectory& trajectory, absl::Span<ImuSample> out) {

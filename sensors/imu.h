@@ -25,6 +25,7 @@
 #include "noise/random_stream.h"
 #include "plugins/params.h"
 #include "plugins/registry.h"
+#include "trajectory/sample_clock.h"
 #include "trajectory/time.h"
 #include "trajectory/trajectory.h"
 
@@ -122,8 +123,7 @@ class Imu {
 
   ImuParams params_;
   RandomStream stream_;
-  TimeNs first_sample_time_;
-  int64_t rate_;  // whole Hz
+  SampleClock clock_;  // from the first sample
   double dt_;
   bool identity_intrinsics_;
   Eigen::Matrix3d gyro_matrix_;   // Tw R_IMUtoGYRO

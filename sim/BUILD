@@ -59,12 +59,6 @@ cc_library(
 )
 
 cc_library(
-    name = "sample_clock",
-    hdrs = ["sample_clock.h"],
-    deps = ["//trajectory:time"],
-)
-
-cc_library(
     name = "start_rule",
     srcs = ["start_rule.cc"],
     hdrs = ["start_rule.h"],
@@ -117,7 +111,7 @@ cc_library(
     hdrs = ["simulator.h"],
     deps = [
         ":camera_frame",
-        ":sample_clock",
+        "//trajectory:sample_clock",
         ":output_sink",
         "//features:feature_map",
         "//features:feature_map_generator",

@@ -26,7 +26,7 @@
 #include "sensors/imu.h"
 #include "sim/camera_frame.h"
 #include "sim/output_sink.h"
-#include "sim/sample_clock.h"
+#include "trajectory/sample_clock.h"
 #include "sim/scene.h"
 #include "trajectory/trajectory.h"
 

@@ -9,6 +9,12 @@ cc_library(
 )
 
 cc_library(
+    name = "sample_clock",
+    hdrs = ["sample_clock.h"],
+    deps = [":time"],
+)
+
+cc_library(
     name = "trajectory",
     srcs = ["trajectory.cc"],
     hdrs = ["trajectory.h"],

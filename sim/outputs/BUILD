@@ -39,7 +39,7 @@ cc_library(
         "//plugins:registry",
         "//plugins:status",
         "//sim:output_sink",
-        "//sim:sample_clock",
+        "//trajectory:sample_clock",
         "//sim:text_writer",
     ],
     alwayslink = 1,

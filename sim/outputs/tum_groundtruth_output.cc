@@ -7,7 +7,7 @@
 #include "plugins/registry.h"
 #include "plugins/status_macros.h"
 #include "sim/output_sink.h"
-#include "sim/sample_clock.h"
+#include "trajectory/sample_clock.h"
 #include "sim/text_writer.h"
 
 namespace visim {

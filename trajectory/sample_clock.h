@@ -1,5 +1,5 @@
-#ifndef VISIM_SIM_SAMPLE_CLOCK_H_
-#define VISIM_SIM_SAMPLE_CLOCK_H_
+#ifndef VISIM_TRAJECTORY_SAMPLE_CLOCK_H_
+#define VISIM_TRAJECTORY_SAMPLE_CLOCK_H_
 
 #include <cmath>
 #include <cstdint>
@@ -34,8 +34,9 @@ class SampleClock {
  private:
   TimeNs start_;
   double rate_hz_;
+  int64_t whole_hz_;  // 0 when the rate is not a whole number of Hz
 };
 
 }  // namespace visim
 
-#endif  // VISIM_SIM_SAMPLE_CLOCK_H_
+#endif  // VISIM_TRAJECTORY_SAMPLE_CLOCK_H_

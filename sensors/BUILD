@@ -258,6 +258,7 @@ cc_library(
         "//plugins:registry",
         "//plugins:status",
         "//trajectory",
+        "//trajectory:sample_clock",
         "//trajectory:time",
         "@absl",
         "@eigen",

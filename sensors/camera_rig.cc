@@ -8,6 +8,7 @@
 #include "Eigen/Geometry"
 #include "absl/strings/str_cat.h"
 #include "plugins/status_macros.h"
+#include "trajectory/sample_clock.h"
 
 namespace visim {
 
@@ -111,9 +112,9 @@ std::vector<MapGenerationCamera> CameraRig::MapCameras() const {
 std::vector<TimeNs> CameraRig::FrameStamps(int cam, TimeNs imu_begin, TimeNs imu_end) const {
   const RigCamera& c = camera(cam);
   std::vector<TimeNs> stamps;
-  const double period_ns = 1e9 / c.rate_hz();
+  const SampleClock clock(imu_begin, c.rate_hz());  // the engine's frame grid
   for (int64_t k = 0;; ++k) {
-    const TimeNs t_imu = imu_begin + static_cast<TimeNs>(std::llround(k * period_ns));
+    const TimeNs t_imu = clock.At(k);
     if (t_imu > imu_end) break;
     stamps.push_back(t_imu - c.time_offset_ns());
   }

@@ -26,8 +26,8 @@
 #include "sensors/imu.h"
 #include "sim/camera_frame.h"
 #include "sim/output_sink.h"
-#include "trajectory/sample_clock.h"
 #include "sim/scene.h"
+#include "trajectory/sample_clock.h"
 #include "trajectory/trajectory.h"
 
 namespace visim {

@@ -19,8 +19,8 @@ TEST(AllanToolTest, RecoversWhiteNoiseAndWritesCsvAndPlot) {
   // estimated white density scatters by about 1.6 % / sqrt(2) -- the 3 % bound is ~3 sigma.
   const ToolResult r = RunTool(std::string(kAllan) +
                                " --rate_hz=100 --duration_s=2000 --gyro_noise_density=1e-3"
-                               " --accel_noise_density=2e-2 --out_csv=" + dir +
-                               "/allan.csv --plot=" + dir + "/allan.png");
+                               " --accel_noise_density=2e-2 --out_csv=" +
+                               dir + "/allan.csv --plot=" + dir + "/allan.png");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::istringstream fits(ReadTextFile(dir + "/allan_fit.csv"));
   std::string line;

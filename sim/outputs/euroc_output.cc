@@ -158,8 +158,7 @@ absl::Status EurocOutput::OpenCameras(const std::string& mav0) {
     auto writer = std::make_unique<TextWriter>();
     if (params_.features) {
       VISIM_RETURN_IF_ERROR(writer->Open(dir + "/features.csv"));
-      writer->Append(
-          "#timestamp [ns],feature_id,u [px],v [px],u_true [px],v_true [px]");
+      writer->Append("#timestamp [ns],feature_id,u [px],v [px],u_true [px],v_true [px]");
       writer->EndLine();
     }
     features_.push_back(std::move(writer));

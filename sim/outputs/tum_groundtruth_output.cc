@@ -7,8 +7,8 @@
 #include "plugins/registry.h"
 #include "plugins/status_macros.h"
 #include "sim/output_sink.h"
-#include "trajectory/sample_clock.h"
 #include "sim/text_writer.h"
+#include "trajectory/sample_clock.h"
 
 namespace visim {
 namespace {

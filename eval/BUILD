@@ -1,6 +1,8 @@
 # Evaluation of estimated trajectories against visim ground truth: readers, association,
 # alignment, ATE/RPE/NEES, Monte Carlo aggregation and result files. The tool is
 # //tools:evaluate.
+load("//tools:benchmark.bzl", "visim_benchmark")
+
 package(default_visibility = ["//visibility:public"])
 
 cc_library(
@@ -198,24 +200,12 @@ cc_test(
     ],
 )
 
-cc_test(
-    name = "metrics_benchmark_smoke_test",
-    srcs = ["test/metrics_benchmark.cc"],
-    args = ["--benchmark_min_time=0.001"],
-    deps = [
-        ":evaluation",
-        ":synthetic",
-        "@benchmark//:benchmark_main",
-    ],
-)
-
-cc_binary(
+visim_benchmark(
     name = "metrics_benchmark",
     testonly = 1,
     srcs = ["test/metrics_benchmark.cc"],
     deps = [
         ":evaluation",
         ":synthetic",
-        "@benchmark//:benchmark_main",
     ],
 )

@@ -1,4 +1,5 @@
 # Sensor models.
+load("//tools:benchmark.bzl", "visim_benchmark")
 load("//noise:build_defs.bzl", "DETERMINISTIC_COPTS")
 
 package(default_visibility = ["//visibility:public"])
@@ -91,7 +92,8 @@ cc_test(
     ],
 )
 
-cc_binary(
+# `bazel run //sensors:imu_benchmark` for the figures (docs/performance/imu.md).
+visim_benchmark(
     name = "imu_benchmark",
     srcs = ["test/imu_benchmark.cc"],
     data = ["//trajectory:testdata/tum_corridor1_t0ns_qnorm.txt"],
@@ -101,23 +103,6 @@ cc_binary(
         "//noise:all_imu_noise",
         "//trajectory:bspline_se3",
         "//trajectory:pose_file",
-        "@benchmark//:benchmark_main",
-    ],
-)
-
-# Proves the benchmark still runs (`bazel test`); figures come from the binary above.
-cc_test(
-    name = "imu_benchmark_smoke_test",
-    srcs = ["test/imu_benchmark.cc"],
-    args = ["--benchmark_min_time=0.001"],
-    data = ["//trajectory:testdata/tum_corridor1_t0ns_qnorm.txt"],
-    deps = [
-        ":imu",
-        ":imu_static_trajectory",
-        "//noise:all_imu_noise",
-        "//trajectory:bspline_se3",
-        "//trajectory:pose_file",
-        "@benchmark//:benchmark_main",
     ],
 )
 
@@ -281,7 +266,7 @@ cc_test(
 )
 
 # Camera speed: `bazel run //sensors:camera_benchmark` (figures in docs/performance/cameras.md).
-cc_binary(
+visim_benchmark(
     name = "camera_benchmark",
     srcs = ["camera_benchmark.cc"],
     data = ["//trajectory:testdata/tum_corridor1_t0ns_qnorm.txt"],
@@ -296,29 +281,6 @@ cc_binary(
         "//plugins:registry",
         "//trajectory",
         "//trajectory:bspline_se3",
-        "@benchmark//:benchmark_main",
-        "@eigen",
-    ],
-)
-
-# Proves the benchmark still runs (each case once or a few times); not a timing test.
-cc_test(
-    name = "camera_benchmark_smoke_test",
-    srcs = ["camera_benchmark.cc"],
-    args = ["--benchmark_min_time=0.001"],
-    data = ["//trajectory:testdata/tum_corridor1_t0ns_qnorm.txt"],
-    deps = [
-        ":all_camera_models",
-        ":camera_model",
-        ":camera_rig",
-        "//features:all_feature_maps",
-        "//features:feature_map",
-        "//features:feature_map_generator",
-        "//noise:random_stream",
-        "//plugins:registry",
-        "//trajectory",
-        "//trajectory:bspline_se3",
-        "@benchmark//:benchmark_main",
         "@eigen",
     ],
 )

@@ -1,4 +1,6 @@
 # The simulation engine: scene config -> components, time-ordered event loop, output sinks.
+load("//tools:benchmark.bzl", "visim_benchmark")
+
 package(default_visibility = ["//visibility:public"])
 
 cc_library(
@@ -187,39 +189,20 @@ cc_test(
 
 # ---- engine benchmark ----
 
-cc_binary(
+# Its own main() takes --udel_file and --duration_s; the smoke test runs 5 s of each scene.
+visim_benchmark(
     name = "engine_benchmark",
     srcs = ["benchmark/engine_benchmark.cc"],
     data = [
         "//configs:scenes",
         "//trajectory:testdata/tum_corridor1_t0ns_qnorm.txt",
     ],
+    main = False,
+    smoke_args = ["--duration_s=5"],
     deps = [
         ":all_builtin_plugins",
         ":run",
         ":scene",
         "//plugins:json_file",
-        "@benchmark",
-    ],
-)
-
-# Proves the benchmark still runs: every case once, on 5 s of each scene.
-cc_test(
-    name = "engine_benchmark_smoke_test",
-    srcs = ["benchmark/engine_benchmark.cc"],
-    args = [
-        "--benchmark_min_time=0.001",
-        "--duration_s=5",
-    ],
-    data = [
-        "//configs:scenes",
-        "//trajectory:testdata/tum_corridor1_t0ns_qnorm.txt",
-    ],
-    deps = [
-        ":all_builtin_plugins",
-        ":run",
-        ":scene",
-        "//plugins:json_file",
-        "@benchmark",
     ],
 )

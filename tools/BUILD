@@ -3,7 +3,10 @@ load("//tools:simulator.bzl", "visim_simulator")
 
 package(default_visibility = ["//visibility:public"])
 
-exports_files(["simulator.bzl"])
+exports_files([
+    "benchmark.bzl",
+    "simulator.bzl",
+])
 
 cc_library(
     name = "cli",

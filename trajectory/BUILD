@@ -1,4 +1,6 @@
 # Time, Lie groups, pose files and trajectory models.
+load("//tools:benchmark.bzl", "visim_benchmark")
+
 exports_files(["testdata/tum_corridor1_t0ns_qnorm.txt"])
 
 package(default_visibility = ["//visibility:public"])
@@ -280,34 +282,16 @@ cc_test(
 
 # ---- benchmarks ----
 
-cc_binary(
+visim_benchmark(
     name = "trajectory_benchmark",
     srcs = ["benchmark/trajectory_benchmark.cc"],
     data = ["testdata/tum_corridor1_t0ns_qnorm.txt"],
-    deps = [
-        ":analytic",
-        ":bspline_se3",
-        ":bspline_split",
-        ":pose_file",
-        "@benchmark//:benchmark_main",
-    ],
-)
-
-# Proves the benchmark still runs; timings come from the binary above.
-cc_test(
-    name = "trajectory_benchmark_smoke_test",
-    srcs = ["benchmark/trajectory_benchmark.cc"],
     # The least-squares build takes seconds; it is left to the benchmark binary.
-    args = [
-        "--benchmark_min_time=0.001",
-        "--benchmark_filter=-LeastSquares",
-    ],
-    data = ["testdata/tum_corridor1_t0ns_qnorm.txt"],
+    smoke_args = ["--benchmark_filter=-LeastSquares"],
     deps = [
         ":analytic",
         ":bspline_se3",
         ":bspline_split",
         ":pose_file",
-        "@benchmark//:benchmark_main",
     ],
 )

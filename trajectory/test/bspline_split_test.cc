@@ -125,8 +125,7 @@ TEST_P(SplitOrderTest, C2ContinuousAcrossEveryKnot) {
   const auto eval = [&](TimeNs t, double fraction, Kinematics* k) {
     return spline->EvaluateAt(t, fraction, Derivatives::kAcceleration, k);
   };
-  double jump_p = 0, jump_v = 0, jump_a = 0, jump_w = 0, jump_alpha = 0;
-  double max_p = 0, max_v = 0, max_a = 0, max_w = 0, max_alpha = 0;
+  testing::KnotJumps jumps;
   const int64_t m = static_cast<int64_t>(spline->control_points().size());
   for (int64_t s = K; s < m - 1; ++s) {
     // Knot s is at origin + (2 s - K) / 2 spacings.
@@ -136,22 +135,9 @@ TEST_P(SplitOrderTest, C2ContinuousAcrossEveryKnot) {
     const double fraction = static_cast<double>(n % d) / static_cast<double>(d);
     const Kinematics l = testing::At(eval, t, fraction, -1e-3);
     const Kinematics r = testing::At(eval, t, fraction, 1e-3);
-    jump_p = std::max(jump_p, (l.p_GI - r.p_GI).norm());
-    jump_v = std::max(jump_v, (l.v_G - r.v_G).norm());
-    jump_a = std::max(jump_a, (l.a_G - r.a_G).norm());
-    jump_w = std::max(jump_w, (l.w_I - r.w_I).norm());
-    jump_alpha = std::max(jump_alpha, (l.alpha_I - r.alpha_I).norm());
-    max_p = std::max(max_p, l.p_GI.norm());
-    max_v = std::max(max_v, l.v_G.norm());
-    max_a = std::max(max_a, l.a_G.norm());
-    max_w = std::max(max_w, l.w_I.norm());
-    max_alpha = std::max(max_alpha, l.alpha_I.norm());
+    jumps.Add(l, r);
   }
-  EXPECT_LE(jump_p, 1e-9 * max_p);
-  EXPECT_LE(jump_v, 1e-9 * max_v);
-  EXPECT_LE(jump_a, 1e-9 * max_a);
-  EXPECT_LE(jump_w, 1e-9 * max_w);
-  EXPECT_LE(jump_alpha, 1e-9 * max_alpha);
+  jumps.ExpectContinuous(1e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(Orders, SplitOrderTest, ::testing::Values(4, 5, 6));

@@ -65,6 +65,35 @@ void AccumulateDerivativeErrors(const Eval& eval, TimeNs t, double fraction, dou
   e->max_a = std::max(e->max_a, k.a_G.norm());
 }
 
+// Largest jump across knots (left vs right of each knot) per quantity, and the largest |value|
+// seen, for the C2-continuity tests.
+struct KnotJumps {
+  double p = 0, v = 0, a = 0, w = 0, alpha = 0;
+  double max_p = 0, max_v = 0, max_a = 0, max_w = 0, max_alpha = 0;
+
+  void Add(const Kinematics& l, const Kinematics& r) {
+    p = std::max(p, (l.p_GI - r.p_GI).norm());
+    v = std::max(v, (l.v_G - r.v_G).norm());
+    a = std::max(a, (l.a_G - r.a_G).norm());
+    w = std::max(w, (l.w_I - r.w_I).norm());
+    alpha = std::max(alpha, (l.alpha_I - r.alpha_I).norm());
+    max_p = std::max(max_p, l.p_GI.norm());
+    max_v = std::max(max_v, l.v_G.norm());
+    max_a = std::max(max_a, l.a_G.norm());
+    max_w = std::max(max_w, l.w_I.norm());
+    max_alpha = std::max(max_alpha, l.alpha_I.norm());
+  }
+
+  // Every jump at most `relative` times the largest value of its quantity.
+  void ExpectContinuous(double relative) const {
+    EXPECT_LE(p, relative * max_p);
+    EXPECT_LE(v, relative * max_v);
+    EXPECT_LE(a, relative * max_a);
+    EXPECT_LE(w, relative * max_w);
+    EXPECT_LE(alpha, relative * max_alpha);
+  }
+};
+
 }  // namespace visim::testing
 
 #endif  // VISIM_TRAJECTORY_TEST_SPLINE_TEST_UTIL_H_

@@ -1,11 +1,23 @@
 # The 3D point map: storage with a spatial index, the shared visibility rule, and map generators.
+load("//noise:build_defs.bzl", "DETERMINISTIC_COPTS")
+
 package(default_visibility = ["//visibility:public"])
+
+# The conservative single-precision first pass of a visibility query (SSE2 where available).
+cc_library(
+    name = "cell_scan",
+    srcs = ["cell_scan.cc"],
+    hdrs = ["cell_scan.h"],
+    copts = DETERMINISTIC_COPTS,
+    deps = ["@eigen"],
+)
 
 cc_library(
     name = "feature_map",
     srcs = ["feature_map.cc"],
     hdrs = ["feature_map.h"],
     deps = [
+        ":cell_scan",
         "//plugins:status",
         "@absl",
         "@eigen",
@@ -25,10 +37,13 @@ cc_library(
     name = "visibility",
     srcs = ["visibility.cc"],
     hdrs = ["visibility.h"],
+    copts = DETERMINISTIC_COPTS,
     deps = [
+        ":cell_scan",
         ":feature_map",
         ":map_camera",
         "//plugins:status",
+        "//simd:lanes",
         "@absl",
         "@eigen",
     ],
@@ -97,6 +112,17 @@ cc_library(
         "//trajectory",
         "@absl",
         "@eigen",
+    ],
+)
+
+cc_test(
+    name = "cell_scan_test",
+    srcs = ["test/cell_scan_test.cc"],
+    deps = [
+        ":cell_scan",
+        "//noise:random_stream",
+        "@eigen",
+        "@gtest//:gtest_main",
     ],
 )
 

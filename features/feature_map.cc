@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "features/cell_scan.h"
 #include "plugins/status_macros.h"
 
 namespace visim {
@@ -42,8 +43,19 @@ absl::Status FeatureMap::Add(uint64_t id, const Eigen::Vector3d& p_G) {
   const Eigen::Vector3i cell = CellOf(p_G);
   auto [it, inserted] = cell_of_key_.emplace(Key(cell), static_cast<uint32_t>(cells_.size()));
   if (inserted) cells_.push_back(Cell{cell, {}, {}});
-  cells_[it->second].points.push_back(index);
-  cells_[it->second].positions.push_back(p_G);
+  Cell& c = cells_[it->second];
+  c.points.push_back(index);
+  c.positions.push_back(p_G);
+  const size_t n = c.points.size();
+  if (c.local_x.size() < n) {
+    for (std::vector<float>* axis : {&c.local_x, &c.local_y, &c.local_z}) {
+      axis->resize(n + kCellScanLanes - 1, std::numeric_limits<float>::quiet_NaN());
+    }
+  }
+  const Eigen::Vector3d local = p_G - CellCenter(cell);
+  c.local_x[n - 1] = static_cast<float>(local.x());
+  c.local_y[n - 1] = static_cast<float>(local.y());
+  c.local_z[n - 1] = static_cast<float>(local.z());
   return absl::OkStatus();
 }
 

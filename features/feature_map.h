@@ -17,9 +17,14 @@ namespace visim {
 
 class FeatureMap {
  public:
-  // `cell_size` [m] is the edge of a grid cell; a few cells across a frustum's depth is a good
-  // trade between culling precision and the number of cells visited.
-  explicit FeatureMap(double cell_size = 3.0);
+  // The default edge of a grid cell [m]. A query pays per cell it visits (a hash lookup and a
+  // setup) and per point in those cells (a 4-wide float test, cell_scan.h); with OpenVINS's 5-7 m
+  // depths, 5 m cells cost least (camera_benchmark: tum_corridor and the udel-scale drive are
+  // both fastest near 5 m, and the per-frame cost stays flat as the map grows).
+  static constexpr double kDefaultCellSize = 5.0;
+
+  // `cell_size` [m] is the edge of a grid cell.
+  explicit FeatureMap(double cell_size = kDefaultCellSize);
 
   FeatureMap(FeatureMap&&) = default;
   FeatureMap& operator=(FeatureMap&&) = default;
@@ -52,6 +57,9 @@ class FeatureMap {
     Eigen::Vector3i cell;
     std::vector<uint32_t> points;            // indices into the map
     std::vector<Eigen::Vector3d> positions;  // positions[i] == position(points[i])
+    // positions[i] - CellCenter(cell) in single precision, one array per axis, padded with NaN to
+    // a multiple of kCellScanLanes: the input of a query's conservative first pass (cell_scan.h).
+    std::vector<float> local_x, local_y, local_z;
   };
   // The cell, or null if it holds no point; valid until the next Add().
   const Cell* FindCell(const Eigen::Vector3i& cell) const;

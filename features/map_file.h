@@ -18,11 +18,12 @@ namespace visim {
 
 // Errors name `path:line`: a wrong number of columns, a value that is not a finite number, a bad
 // or duplicate id, a mix of lines with and without ids, an empty file.
-absl::StatusOr<FeatureMap> ReadMapFile(const std::string& path, double cell_size = 3.0);
+absl::StatusOr<FeatureMap> ReadMapFile(const std::string& path,
+                                       double cell_size = FeatureMap::kDefaultCellSize);
 
 struct MapFromFileParams {
   std::string path;
-  double cell_size = 3.0;
+  double cell_size = FeatureMap::kDefaultCellSize;
   template <typename V>
   void Fields(V& v) {
     v("path", path, Field().Required().Doc("point file: x y z [id] per line"));

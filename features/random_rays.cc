@@ -49,7 +49,8 @@ absl::StatusOr<FeatureMap> RandomRaysGenerator::Generate(
       if (t > range.end || !context.trajectory->Evaluate(t, Derivatives::kPose, &k)) break;
       const Eigen::Matrix3d R_GC = k.R_GI * cam.R_IC;
       const Eigen::Vector3d p_GC = k.p_GI + k.R_GI * cam.p_IC;
-      const int visible = static_cast<int>(query.Find(map, R_GC, p_GC).size());
+      const int visible =
+          static_cast<int>(query.CountVisibleUpTo(map, R_GC, p_GC, params_.num_pts));
       for (int added = 0; added < params_.num_pts - visible; ++added) {
         Eigen::Vector3d bearing;
         for (int draws = 0;; ++draws) {

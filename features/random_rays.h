@@ -29,7 +29,7 @@ struct RandomRaysParams {
   double min_depth = 5.0;
   double max_depth = 7.0;
   double step_s = 0.25;
-  double cell_size = 3.0;
+  double cell_size = FeatureMap::kDefaultCellSize;
 
   template <typename V>
   void Fields(V& v) {

@@ -3,13 +3,41 @@
 #include <algorithm>
 #include <cmath>
 
+#include "features/cell_scan.h"
 #include "plugins/status_macros.h"
+#include "simd/lanes.h"
 
 namespace visim {
 namespace {
 
 // Beyond this angle off axis a pyramid bound is useless (its far face grows without limit).
 const double kMinBoundedCosine = std::cos(85.0 * M_PI / 180.0);
+// Candidates projected per batch: large enough to amortise the virtual call, small enough that a
+// count stops soon after it has seen enough.
+constexpr size_t kProjectionChunk = 64;
+
+// p_C = R_CG (p_G - p_GC), each row summed left to right: one rounding for the query's two-lane
+// pass and for the brute-force reference, so both give the same bits.
+class CameraFromWorld {
+ public:
+  CameraFromWorld(const Eigen::Matrix3d& R_CG, const Eigen::Vector3d& p_GC) : R_(R_CG), t_(p_GC) {}
+  template <typename T>
+  void Apply(const T& px, const T& py, const T& pz, T* x, T* y, T* z) const {
+    const T dx = px - t_.x(), dy = py - t_.y(), dz = pz - t_.z();
+    *x = R_(0, 0) * dx + R_(0, 1) * dy + R_(0, 2) * dz;
+    *y = R_(1, 0) * dx + R_(1, 1) * dy + R_(1, 2) * dz;
+    *z = R_(2, 0) * dx + R_(2, 1) * dy + R_(2, 2) * dz;
+  }
+  Eigen::Vector3d operator()(const Eigen::Vector3d& p_G) const {
+    Eigen::Vector3d p_C;
+    Apply(p_G.x(), p_G.y(), p_G.z(), &p_C.x(), &p_C.y(), &p_C.z());
+    return p_C;
+  }
+
+ private:
+  Eigen::Matrix3d R_;
+  Eigen::Vector3d t_;
+};
 
 }  // namespace
 
@@ -127,9 +155,10 @@ void VisibilityQuery::VisitCells(const FeatureMap& map, const Eigen::Matrix3d& R
     }
     return true;
   };
+  bool go_on = true;  // for the whole-map walks, which cannot return early
   if (!bounded_) {
     map.ForEachCell([&](const FeatureMap::Cell& cell) {
-      if (cell_may_intersect(cell.cell)) visit(cell);
+      if (go_on && cell_may_intersect(cell.cell)) go_on = visit(cell);
     });
     return;
   }
@@ -150,9 +179,9 @@ void VisibilityQuery::VisitCells(const FeatureMap& map, const Eigen::Matrix3d& R
   // A small map has fewer cells than the box: walk the map's cells instead.
   if (extent.prod() > static_cast<double>(map.num_cells())) {
     map.ForEachCell([&](const FeatureMap::Cell& cell) {
-      if ((cell.cell.array() >= c_lo.array()).all() && (cell.cell.array() <= c_hi.array()).all() &&
-          cell_may_intersect(cell.cell)) {
-        visit(cell);
+      if (go_on && (cell.cell.array() >= c_lo.array()).all() &&
+          (cell.cell.array() <= c_hi.array()).all() && cell_may_intersect(cell.cell)) {
+        go_on = visit(cell);
       }
     });
     return;
@@ -163,7 +192,7 @@ void VisibilityQuery::VisitCells(const FeatureMap& map, const Eigen::Matrix3d& R
       for (cell.z() = c_lo.z(); cell.z() <= c_hi.z(); ++cell.z()) {
         if (!cell_may_intersect(cell)) continue;
         const FeatureMap::Cell* found = map.FindCell(cell);
-        if (found != nullptr) visit(*found);
+        if (found != nullptr && !visit(*found)) return;
       }
     }
   }
@@ -172,64 +201,105 @@ void VisibilityQuery::VisitCells(const FeatureMap& map, const Eigen::Matrix3d& R
 absl::Span<const VisiblePoint> VisibilityQuery::Find(const FeatureMap& map,
                                                      const Eigen::Matrix3d& R_GC,
                                                      const Eigen::Vector3d& p_GC) {
-  const Eigen::Matrix3d R_CG = R_GC.transpose();
-  const double near = limits_.min_depth, far = limits_.max_depth;
-  last_scanned_ = 0;
-  size_t m = 0;  // candidates so far
-  VisitCells(map, R_CG, p_GC, [&](const FeatureMap::Cell& cell) {
-    const size_t count = cell.points.size();
-    last_scanned_ += count;
-    if (candidate_p_C_.size() < m + count) {
-      const size_t grown = std::max(2 * candidate_p_C_.size(), m + count);
-      candidate_p_C_.resize(grown);
-      candidate_index_.resize(grown);
-    }
-    // Branch-free: every point is written, and kept (k advances) only inside the slab and the
-    // pyramid; the buffers never reallocate in steady state. Everything the loop reads is copied
-    // into locals first: the stores through out_p could otherwise alias the captured pose, the
-    // limits and the members, and the compiler would reload them for every point.
-    Eigen::Vector3d* out_p = candidate_p_C_.data();
-    uint32_t* out_i = candidate_index_.data();
-    const Eigen::Vector3d* in_p = cell.positions.data();
-    const uint32_t* in_i = cell.points.data();
-    const Eigen::Matrix3d R = R_CG;
-    const Eigen::Vector3d t = p_GC;
-    const double z_lo = near, z_hi = far;
-    const double x_lo = x_min_, x_hi = x_max_, y_lo = y_min_, y_hi = y_max_;
-    const bool unbounded = !bounded_;
-    size_t k = m;
-    for (size_t i = 0; i < count; ++i) {
-      const Eigen::Vector3d p_C = R * (in_p[i] - t);
-      out_p[k] = p_C;
-      out_i[k] = in_i[i];
-      const double x = p_C.x(), y = p_C.y(), z = p_C.z();
-      // InsidePyramid(p_C), spelled out with non-short-circuit & so it compiles without branches.
-      const bool in_pyramid = (x <= x_hi * z) & (x >= x_lo * z) & (y <= y_hi * z) & (y >= y_lo * z);
-      k += (z >= z_lo) & (z <= z_hi) & (unbounded | in_pyramid);
-    }
-    m = k;
-  });
-  num_candidates_ = m;
-  ProjectCandidates();
+  Run(map, R_GC, p_GC, std::numeric_limits<size_t>::max());
   return absl::MakeConstSpan(visible_.data(), num_visible_);
 }
 
-void VisibilityQuery::ProjectCandidates() {
-  const size_t n = num_candidates_;
+size_t VisibilityQuery::CountVisibleUpTo(const FeatureMap& map, const Eigen::Matrix3d& R_GC,
+                                         const Eigen::Vector3d& p_GC, size_t enough) {
+  Run(map, R_GC, p_GC, enough);
+  return std::min(num_visible_, enough);
+}
+
+size_t VisibilityQuery::ExactTest(const Eigen::Matrix3d& R_CG, const Eigen::Vector3d& p_GC,
+                                  size_t begin, size_t end, size_t m) {
+  // Branch-free: every hit is written, and kept (k advances) only inside the slab and the
+  // pyramid. Everything the loop reads is copied into locals first: the stores through out_p
+  // could otherwise alias the pose, the limits and the members, and the compiler would reload
+  // them for every point.
+  const CameraFromWorld to_camera(R_CG, p_GC);
+  const double z_lo = limits_.min_depth, z_hi = limits_.max_depth;
+  const double x_lo = x_min_, x_hi = x_max_, y_lo = y_min_, y_hi = y_max_;
+  const bool unbounded = !bounded_;
+  const Eigen::Vector3d* in_p = hit_p_G_.data();
+  const uint32_t* in_i = hit_index_.data();
+  Eigen::Vector3d* out_p = candidate_p_C_.data();
+  uint32_t* out_i = candidate_index_.data();
+  size_t k = m;
+  for (size_t h = begin; h < end; ++h) {
+    const Eigen::Vector3d p_C = to_camera(in_p[h]);
+    out_p[k] = p_C;
+    out_i[k] = in_i[h];
+    const double x = p_C.x(), y = p_C.y(), z = p_C.z();
+    // InsidePyramid(p_C), spelled out with non-short-circuit & so it compiles without branches.
+    const bool in_pyramid = (x <= x_hi * z) & (x >= x_lo * z) & (y <= y_hi * z) & (y >= y_lo * z);
+    k += (z >= z_lo) & (z <= z_hi) & (unbounded | in_pyramid);
+  }
+  return k;
+}
+
+void VisibilityQuery::Run(const FeatureMap& map, const Eigen::Matrix3d& R_GC,
+                          const Eigen::Vector3d& p_GC, size_t enough) {
+  const Eigen::Matrix3d R_CG = R_GC.transpose();
+  const double near = limits_.min_depth, far = limits_.max_depth;
+  last_scanned_ = 0;
+  num_visible_ = 0;
+  size_t m = 0;  // candidates (hits that passed the exact test) so far
+  CellScanFrustum frustum = CellScanFrustumFor(R_CG, map.cell_size(), near, far, bounded_, x_min_,
+                                               x_max_, y_min_, y_max_);
+  size_t n = 0;  // hits of the float pass so far; [tested, n) await the exact test
+  size_t tested = 0;
+  auto test_and_project = [&] {
+    const size_t before = m;
+    m = ExactTest(R_CG, p_GC, tested, n, m);
+    tested = n;
+    ProjectCandidates(before, m);
+  };
+  VisitCells(map, R_CG, p_GC, [&](const FeatureMap::Cell& cell) {
+    const size_t count = cell.points.size();
+    last_scanned_ += count;
+    if (scan_hits_.size() < count + kCellScanLanes) scan_hits_.resize(count + kCellScanLanes);
+    if (hit_p_G_.size() < n + count) {
+      const size_t grown = std::max(2 * hit_p_G_.size(), n + count);
+      hit_p_G_.resize(grown);
+      hit_index_.resize(grown);
+      candidate_p_C_.resize(grown);
+      candidate_index_.resize(grown);
+    }
+    // Pass 1, float and conservative: which points may be inside (cell_scan.h).
+    SetCell(R_CG * (map.CellCenter(cell.cell) - p_GC), &frustum);
+    const uint32_t* hits = scan_hits_.data();
+    const size_t num_hits = ScanCell(frustum, cell.local_x.data(), cell.local_y.data(),
+                                     cell.local_z.data(), count, scan_hits_.data());
+    for (size_t h = 0; h < num_hits; ++h) {
+      hit_p_G_[n + h] = cell.positions[hits[h]];
+      hit_index_[n + h] = cell.points[hits[h]];
+    }
+    n += num_hits;
+    // Pass 2, exact, and the projection, a chunk at a time: in long flat loops (cells hold few
+    // points each), and so that a count can stop soon after it has seen `enough`.
+    if (n - tested >= kProjectionChunk) test_and_project();
+    return num_visible_ < enough;
+  });
+  if (tested < n) test_and_project();
+  num_candidates_ = m;
+}
+
+void VisibilityQuery::ProjectCandidates(size_t begin, size_t end) {
   // The buffers only grow (to the largest candidate count seen) and are never shrunk or cleared:
   // resizing them per query would value-initialise (memset) every element first.
-  if (candidate_uv_.size() < n) {
-    candidate_uv_.resize(n);
-    candidate_valid_.resize(n);
-    visible_.resize(n);
+  if (candidate_uv_.size() < end) {
+    candidate_uv_.resize(end);
+    candidate_valid_.resize(end);
   }
-  camera_->ProjectBatch(absl::MakeConstSpan(candidate_p_C_.data(), n), candidate_uv_.data(),
-                        candidate_valid_.data());
+  if (visible_.size() < num_visible_ + (end - begin)) visible_.resize(num_visible_ + end - begin);
+  camera_->ProjectBatch(absl::MakeConstSpan(candidate_p_C_.data() + begin, end - begin),
+                        candidate_uv_.data() + begin, candidate_valid_.data() + begin);
   // Branch-free compaction, as for the candidates.
   VisiblePoint* out = visible_.data();
-  size_t m = 0;
-  for (size_t i = 0; i < n; ++i) {
-    out[m] = VisiblePoint{candidate_index_[i], candidate_p_C_[i], candidate_uv_[i]};
+  size_t m = num_visible_;
+  for (size_t i = begin; i < end; ++i) {
+    out[m] = VisiblePoint{candidate_index_[i], candidate_uv_[i]};
     m += candidate_valid_[i] != 0;
   }
   num_visible_ = m;
@@ -239,14 +309,14 @@ std::vector<VisiblePoint> VisibilityQuery::FindBruteForce(const FeatureMap& map,
                                                           const Eigen::Matrix3d& R_GC,
                                                           const Eigen::Vector3d& p_GC) const {
   std::vector<VisiblePoint> out;
-  const Eigen::Matrix3d R_CG = R_GC.transpose();
+  const CameraFromWorld to_camera(R_GC.transpose(), p_GC);
   for (size_t i = 0; i < map.size(); ++i) {
-    const Eigen::Vector3d p_C = R_CG * (map.position(i) - p_GC);
+    const Eigen::Vector3d p_C = to_camera(map.position(i));
     if (p_C.z() < limits_.min_depth || p_C.z() > limits_.max_depth) continue;
     Eigen::Vector2d uv;
     uint8_t valid = 0;
     camera_->ProjectBatch(absl::MakeConstSpan(&p_C, 1), &uv, &valid);
-    if (valid) out.push_back(VisiblePoint{static_cast<uint32_t>(i), p_C, uv});
+    if (valid) out.push_back(VisiblePoint{static_cast<uint32_t>(i), uv});
   }
   return out;
 }

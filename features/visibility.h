@@ -11,10 +11,12 @@
 // How it stays fast: at construction the camera's field of view is bounded by a pyramid
 // x/z in [x_min, x_max], y/z in [y_min, y_max] (found by sampling the lens both ways, with a
 // margin). A query visits only the grid cells of the map inside the world box around that
-// pyramid, rejects cells whose bounding sphere is outside one of its six planes, tests points
-// against the planes, and projects the survivors with one batch call. A lens whose in-image field
-// of view reaches 85 degrees off axis (a fisheye past 170 degrees) has no useful pyramid; then
-// every cell is tested against the depth slab only (correct, but O(map)).
+// pyramid and rejects cells whose box is outside one of its six planes. The points of a cell
+// then go through two passes: a conservative 4-wide single-precision test against the slab and
+// the pyramid (cell_scan.h), and, for the few that pass, the exact double-precision transform
+// and test. The survivors are projected in batches (one virtual call each). A lens whose
+// in-image field of view reaches 85 degrees off axis (a fisheye past 170 degrees) has no useful
+// pyramid; then every cell is tested against the depth slab only (correct, but O(map)).
 
 #include <cstdint>
 #include <vector>
@@ -32,9 +34,8 @@ struct VisibilityLimits {
 };
 
 struct VisiblePoint {
-  uint32_t index;       // into the FeatureMap
-  Eigen::Vector3d p_C;  // the point in the camera frame
-  Eigen::Vector2d uv;   // its true pixel
+  uint32_t index;      // into the FeatureMap
+  Eigen::Vector2d uv;  // its true pixel
 };
 
 class VisibilityQuery {
@@ -48,6 +49,11 @@ class VisibilityQuery {
   absl::Span<const VisiblePoint> Find(const FeatureMap& map, const Eigen::Matrix3d& R_GC,
                                       const Eigen::Vector3d& p_GC);
 
+  // min(number of points Find() would return, enough), stopping the search as soon as it has seen
+  // `enough` (what a map generator asks: are there at least this many?).
+  size_t CountVisibleUpTo(const FeatureMap& map, const Eigen::Matrix3d& R_GC,
+                          const Eigen::Vector3d& p_GC, size_t enough);
+
   // The same by testing every point (a reference for tests).
   std::vector<VisiblePoint> FindBruteForce(const FeatureMap& map, const Eigen::Matrix3d& R_GC,
                                            const Eigen::Vector3d& p_GC) const;
@@ -56,7 +62,7 @@ class VisibilityQuery {
   const MapCamera& camera() const { return *camera_; }
   // False for lenses too wide for the pyramid (see above).
   bool bounded() const { return bounded_; }
-  // Points tested in the last Find() (after cell culling): the work it did.
+  // Points tested in the last query (after cell culling): the work it did.
   size_t last_candidates() const { return num_candidates_; }
   // Points read from the visited cells in the last Find() (candidates are the ones that passed
   // the depth slab and the pyramid).
@@ -64,11 +70,21 @@ class VisibilityQuery {
 
  private:
   void ComputeFieldOfViewBounds();
+  // Calls visit(const FeatureMap::Cell&) for every cell that may meet the frustum, in grid order,
+  // until it returns false.
   template <typename CellVisitor>
   void VisitCells(const FeatureMap& map, const Eigen::Matrix3d& R_CG, const Eigen::Vector3d& p_GC,
                   CellVisitor&& visit) const;
   bool InsidePyramid(const Eigen::Vector3d& p_C) const;
-  void ProjectCandidates();
+  // Find() into visible_, stopping once it holds at least `enough` points.
+  void Run(const FeatureMap& map, const Eigen::Matrix3d& R_GC, const Eigen::Vector3d& p_GC,
+           size_t enough);
+  // Appends to the candidates, from index m, the hits [begin, end) that pass the exact test;
+  // returns the new candidate count (m <= begin: the candidates never overtake the hits).
+  size_t ExactTest(const Eigen::Matrix3d& R_CG, const Eigen::Vector3d& p_GC, size_t begin,
+                   size_t end, size_t m);
+  // Projects candidates [begin, end) and appends the visible ones to visible_.
+  void ProjectCandidates(size_t begin, size_t end);
 
   const MapCamera* camera_;
   VisibilityLimits limits_;
@@ -79,6 +95,10 @@ class VisibilityQuery {
 
   size_t last_scanned_ = 0;
   size_t num_candidates_ = 0;
+  std::vector<uint32_t> scan_hits_;  // indices within a cell passing the float pass
+  // The points passing the float pass: position in G and map index.
+  std::vector<Eigen::Vector3d> hit_p_G_;
+  std::vector<uint32_t> hit_index_;
   std::vector<uint32_t> candidate_index_;
   std::vector<Eigen::Vector3d> candidate_p_C_;
   std::vector<Eigen::Vector2d> candidate_uv_;

@@ -127,6 +127,7 @@ cc_library(
     deps = [
         ":camera_model",
         "//plugins:config",
+        "//simd:lanes",
         "@absl",
         "@eigen",
     ],
@@ -137,6 +138,7 @@ cc_library(
     srcs = ["camera_pinhole.cc"],
     hdrs = ["camera_pinhole.h"],
     alwayslink = 1,
+    copts = DETERMINISTIC_COPTS,
     deps = [
         ":camera_model_impl",
         "//plugins:registry",
@@ -148,6 +150,7 @@ cc_library(
     srcs = ["camera_radtan.cc"],
     hdrs = ["camera_radtan.h"],
     alwayslink = 1,
+    copts = DETERMINISTIC_COPTS,
     deps = [
         ":camera_model_impl",
         "//plugins:registry",
@@ -159,6 +162,7 @@ cc_library(
     srcs = ["camera_equidistant.cc"],
     hdrs = ["camera_equidistant.h"],
     alwayslink = 1,
+    copts = DETERMINISTIC_COPTS,
     deps = [
         ":camera_model_impl",
         "//plugins:registry",
@@ -170,6 +174,7 @@ cc_library(
     srcs = ["camera_double_sphere.cc"],
     hdrs = ["camera_double_sphere.h"],
     alwayslink = 1,
+    copts = DETERMINISTIC_COPTS,
     deps = [
         ":camera_model_impl",
         "//plugins:registry",
@@ -181,6 +186,7 @@ cc_library(
     srcs = ["camera_eucm.cc"],
     hdrs = ["camera_eucm.h"],
     alwayslink = 1,
+    copts = DETERMINISTIC_COPTS,
     deps = [
         ":camera_model_impl",
         "//plugins:registry",

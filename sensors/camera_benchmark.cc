@@ -6,6 +6,7 @@
 // Figures and the machine they came from: docs/performance/cameras.md.
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -97,17 +98,23 @@ std::unique_ptr<CameraRig> DefaultMonoRig() {
 // Map generation (random_rays, OpenVINS defaults) plus every 10 Hz frame of one camera over the
 // whole trajectory: the camera work of an OpenVINS simulator run.
 void RunCameraWorkload(benchmark::State& state, const Trajectory& trajectory,
-                       double cell_size = 3.0) {
+                       double cell_size = FeatureMap::kDefaultCellSize) {
   auto generator = Registry<FeatureMapGenerator>::Get().Create(
       {{"type", "random_rays"}, {"cell_size", cell_size}});
   VISIM_CHECK(generator.ok());
   size_t frames = 0, observations = 0, map_size = 0, candidates = 0, visible = 0, scanned = 0;
+  double map_seconds = 0.0;
+  int64_t runs = 0;
   std::vector<CameraObservation> frame;
   frame.reserve(256);
   for (auto _ : state) {
     auto rig = DefaultMonoRig();  // fresh track state; construction is part of the run
     MapGenerationContext context{&trajectory, rig->MapCameras(), 0};
+    const auto map_start = std::chrono::steady_clock::now();
     auto map = (*generator)->Generate(context);
+    map_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - map_start).count();
+    ++runs;
     VISIM_CHECK(map.ok()) << map.status().message();
     const TimeRange range = trajectory.valid_range();
     frames = observations = candidates = visible = scanned = 0;
@@ -125,6 +132,8 @@ void RunCameraWorkload(benchmark::State& state, const Trajectory& trajectory,
   state.counters["frames"] = frames;
   state.counters["observations"] = observations;
   state.counters["map_points"] = map_size;
+  // The map generation's share of the time [ms] (the rest is the frames).
+  state.counters["map_ms"] = 1e3 * map_seconds / runs;
   state.counters["candidates_per_frame"] = static_cast<double>(candidates) / frames;
   state.counters["visible_per_frame"] = static_cast<double>(visible) / frames;
   state.counters["scanned_per_frame"] = static_cast<double>(scanned) / frames;
@@ -138,11 +147,12 @@ void BM_TumCorridorMono(benchmark::State& state) {
   VISIM_CHECK(spline.ok()) << spline.status().message();
   RunCameraWorkload(state, **spline, state.range(0) / 10.0);
 }
-// Argument: the map's grid cell size [dm] (3 m is random_rays' default).
+// Argument: the map's grid cell size [dm] (5 m is the default).
 BENCHMARK(BM_TumCorridorMono)
-    ->Arg(20)
     ->Arg(30)
     ->Arg(40)
+    ->Arg(50)
+    ->Arg(60)
     ->ArgName("cell_dm")
     ->Unit(benchmark::kMillisecond)
     ->ComputeStatistics("min", Min);
@@ -165,9 +175,12 @@ class WindingRoad : public Trajectory {
 
 void BM_UdelScaleMono(benchmark::State& state) {
   WindingRoad road;
-  RunCameraWorkload(state, road);
+  RunCameraWorkload(state, road, state.range(0) / 10.0);
 }
 BENCHMARK(BM_UdelScaleMono)
+    ->Arg(30)
+    ->Arg(50)
+    ->ArgName("cell_dm")
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->ComputeStatistics("min", Min);
@@ -209,7 +222,7 @@ void BM_FrameCostVsMapSize(benchmark::State& state) {
   state.counters["scanned_per_frame"] = static_cast<double>(scanned) / frames;
 }
 BENCHMARK(BM_FrameCostVsMapSize)
-    ->ArgsProduct({{10000, 100000, 1000000}, {30}})
+    ->ArgsProduct({{10000, 100000, 1000000}, {30, 50}})
     ->ArgNames({"points", "cell_dm"})
     ->Unit(benchmark::kMicrosecond)
     ->ComputeStatistics("min", Min);

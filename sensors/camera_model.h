@@ -33,7 +33,8 @@ class CameraModel {
   virtual bool Unproject(const Eigen::Vector2d& uv, Eigen::Vector3d* bearing) const = 0;
 
   // Hot path: projects every point with one virtual call. `valid[i]` is Project()'s validity
-  // AND InImage(); `uv[i]` is written for every point whose model validity holds.
+  // AND InImage(); `uv[i]` is Project()'s pixel (bit for bit) wherever the model validity holds,
+  // and may be overwritten with a meaningless value elsewhere.
   virtual void ProjectBatch(absl::Span<const Eigen::Vector3d> p_C, Eigen::Vector2d* uv,
                             uint8_t* valid) const = 0;
 

@@ -15,10 +15,10 @@
 #include "plugins/config_errors.h"
 #include "plugins/params.h"
 #include "sensors/camera_model.h"
+#include "simd/lanes.h"
 #include "unsupported/Eigen/AutoDiff"
 
 namespace visim {
-
 // Keys every model shares. `distortion`'s length and meaning are model specific; calibration
 // perturbation jitters fx, fy, cx, cy and distortion through exactly these names.
 struct CameraIntrinsicsParams {
@@ -41,9 +41,21 @@ struct CameraIntrinsicsParams {
   }
 };
 
+// A model provides
+//   template <typename T> bool ProjectT(const Eigen::Matrix<T, 3, 1>& p_C,
+//                                       Eigen::Matrix<T, 2, 1>* uv) const;
+// for T = double and for the automatic-differentiation scalar. A model whose projection needs
+// only + - * / and comparisons may also set kHasProjectLanes and provide
+//   simd::LaneMask ProjectLanes(const Lanes& X, const Lanes& Y, const Lanes& Z,
+//                                          Lanes* u, Lanes* v) const;
+// (ProjectT's validity per lane, pixels written for every lane), built from the same templated
+// steps as ProjectT so that both round identically: ProjectBatch() then gives bit for bit the
+// pixels of Project(), four points at a time.
 template <typename Derived>
 class CameraModelImpl : public CameraModel {
  public:
+  static constexpr bool kHasProjectLanes = false;
+
   bool Project(const Eigen::Vector3d& p_C, Eigen::Vector2d* uv,
                Eigen::Matrix<double, 2, 3>* J_p) const final {
     if (J_p == nullptr) return derived().ProjectT(p_C, uv);
@@ -66,9 +78,30 @@ class CameraModelImpl : public CameraModel {
   void ProjectBatch(absl::Span<const Eigen::Vector3d> p_C, Eigen::Vector2d* uv,
                     uint8_t* valid) const final {
     const Derived& d = derived();
-    for (size_t i = 0; i < p_C.size(); ++i) {
-      valid[i] = d.ProjectT(p_C[i], &uv[i]) && InImage(uv[i]);
+    size_t i = 0;
+    if constexpr (Derived::kHasProjectLanes) {
+      // Two points at a time, branch-free (about a fifth of a frame's candidates are invalid,
+      // at random, so per-point branches mispredict). Invalid lanes get meaningless pixels.
+      using simd::kLanes;
+      using simd::LaneMask;
+      using simd::Lanes;
+      static_assert(kLanes == 2, "the loads below fill two lanes");
+      const double w = width(), h = height();
+      for (; i + kLanes <= p_C.size(); i += kLanes) {
+        const Eigen::Vector3d* p = &p_C[i];
+        const Lanes X = {p[0].x(), p[1].x()};
+        const Lanes Y = {p[0].y(), p[1].y()};
+        const Lanes Z = {p[0].z(), p[1].z()};
+        Lanes u, v;
+        const LaneMask ok =
+            d.ProjectLanes(X, Y, Z, &u, &v) & (u >= 0.0) & (u <= w) & (v >= 0.0) & (v <= h);
+        for (int l = 0; l < kLanes; ++l) {
+          uv[i + l] = Eigen::Vector2d(u[l], v[l]);
+          valid[i + l] = ok[l] != 0;
+        }
+      }
     }
+    for (; i < p_C.size(); ++i) valid[i] = d.ProjectT(p_C[i], &uv[i]) && InImage(uv[i]);
   }
 
   std::vector<double> intrinsics() const final {

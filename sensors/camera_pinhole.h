@@ -26,14 +26,27 @@ class PinholeCamera : public CameraModelImpl<PinholeCamera> {
   template <typename T>
   bool ProjectT(const Eigen::Matrix<T, 3, 1>& p, Eigen::Matrix<T, 2, 1>* uv) const {
     if (!(p.z() > T(0.0))) return false;
-    const T inv_z = T(1.0) / p.z();
-    *uv = ToPixel(T(p.x() * inv_z), T(p.y() * inv_z));
+    ToPixelOf(p.x(), p.y(), p.z(), &(*uv)(0), &(*uv)(1));
     return true;
+  }
+  static constexpr bool kHasProjectLanes = true;
+  simd::LaneMask ProjectLanes(const simd::Lanes& X, const simd::Lanes& Y, const simd::Lanes& Z,
+                              simd::Lanes* u, simd::Lanes* v) const {
+    ToPixelOf(X, Y, Z, u, v);
+    return Z > 0.0;
   }
   bool UnprojectImpl(const Eigen::Vector2d& uv, Eigen::Vector3d* bearing) const;
 
  private:
   explicit PinholeCamera(const Params& p) : CameraModelImpl(p) {}
+
+  // Shared by ProjectT and ProjectLanes, so both round identically.
+  template <typename T>
+  void ToPixelOf(const T& X, const T& Y, const T& Z, T* u, T* v) const {
+    const T inv_z = 1.0 / Z;
+    *u = fx_ * (X * inv_z) + cx_;
+    *v = fy_ * (Y * inv_z) + cy_;
+  }
 };
 
 }  // namespace visim

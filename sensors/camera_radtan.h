@@ -37,22 +37,43 @@ class RadtanCamera : public CameraModelImpl<RadtanCamera> {
   template <typename T>
   bool ProjectT(const Eigen::Matrix<T, 3, 1>& p, Eigen::Matrix<T, 2, 1>* uv) const {
     if (!(p.z() > T(0.0))) return false;
-    const T inv_z = T(1.0) / p.z();
-    const T x = p.x() * inv_z;
-    const T y = p.y() * inv_z;
-    const T r2 = x * x + y * y;
+    T x, y, r2;
+    Normalize(p.x(), p.y(), p.z(), &x, &y, &r2);
     if (!(r2 < T(max_r2_))) return false;
-    const T radial = T(1.0) + r2 * (T(k1_) + r2 * (T(k2_) + r2 * T(k3_)));
-    const T xy = x * y;
-    const T xd = x * radial + T(2.0 * p1_) * xy + T(p2_) * (r2 + T(2.0) * x * x);
-    const T yd = y * radial + T(p1_) * (r2 + T(2.0) * y * y) + T(2.0 * p2_) * xy;
-    *uv = ToPixel(xd, yd);
+    DistortToPixel(x, y, r2, &(*uv)(0), &(*uv)(1));
     return true;
+  }
+  static constexpr bool kHasProjectLanes = true;
+  simd::LaneMask ProjectLanes(const simd::Lanes& X, const simd::Lanes& Y, const simd::Lanes& Z,
+                              simd::Lanes* u, simd::Lanes* v) const {
+    simd::Lanes x, y, r2;
+    Normalize(X, Y, Z, &x, &y, &r2);
+    DistortToPixel(x, y, r2, u, v);
+    return (Z > 0.0) & (r2 < max_r2_);
   }
   bool UnprojectImpl(const Eigen::Vector2d& uv, Eigen::Vector3d* bearing) const;
 
  private:
   explicit RadtanCamera(const Params& p);
+
+  // The two steps of a projection, shared by ProjectT (one point, double or automatic
+  // differentiation) and ProjectLanes (four points): one sequence of operations for both.
+  template <typename T>
+  static void Normalize(const T& X, const T& Y, const T& Z, T* x, T* y, T* r2) {
+    const T inv_z = 1.0 / Z;
+    *x = X * inv_z;
+    *y = Y * inv_z;
+    *r2 = *x * *x + *y * *y;
+  }
+  template <typename T>
+  void DistortToPixel(const T& x, const T& y, const T& r2, T* u, T* v) const {
+    const T radial = 1.0 + r2 * (k1_ + r2 * (k2_ + r2 * k3_));
+    const T xy = x * y;
+    const T xd = x * radial + (2.0 * p1_) * xy + p2_ * (r2 + 2.0 * x * x);
+    const T yd = y * radial + p1_ * (r2 + 2.0 * y * y) + (2.0 * p2_) * xy;
+    *u = fx_ * xd + cx_;
+    *v = fy_ * yd + cy_;
+  }
 
   double k1_, k2_, p1_, p2_, k3_;
   double max_r2_;

@@ -206,30 +206,49 @@ void CameraRig::Select(CameraState& state, absl::Span<const VisiblePoint> visibl
   start.assign(slots + 1, 0);
   const double sx = cols / static_cast<double>(state.camera->width());
   const double sy = rows / static_cast<double>(state.camera->height());
-  auto slot_of = [&](const VisiblePoint& v) {
+  // The loops below read and write through raw pointers held in locals: through the vectors,
+  // every store into a counter could alias the vectors' own pointers and the frame index, and
+  // the compiler would reload them for every point.
+  const uint32_t* last_observed = state.last_observed.data();
+  const uint32_t tracked_mark = state.frame_index;  // last_observed == frame_index: seen last frame
+  const bool any_tracked = state.frame_index > 0;
+  state.slot.resize(n);
+  order.resize(n);
+  uint32_t* slot = state.slot.data();
+  uint32_t* count = start.data();
+  for (size_t i = 0; i < n; ++i) {
+    const VisiblePoint& v = visible[i];
     const int bx = std::min(cols - 1, std::max(0, static_cast<int>(v.uv.x() * sx)));
     const int by = std::min(rows - 1, std::max(0, static_cast<int>(v.uv.y() * sy)));
-    const bool tracked = state.last_observed[v.index] == state.frame_index && state.frame_index > 0;
-    return 2 * (by * cols + bx) + (tracked ? 0 : 1);
-  };
-  std::vector<uint32_t>& slot = state.slot;
-  slot.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    slot[i] = slot_of(visible[i]);
-    ++start[slot[i] + 1];
+    const bool tracked = any_tracked & (last_observed[v.index] == tracked_mark);
+    slot[i] = 2 * (by * cols + bx) + (tracked ? 0 : 1);
+    ++count[slot[i] + 1];
   }
-  for (size_t s = 0; s < slots; ++s) start[s + 1] += start[s];
+  for (size_t s = 0; s < slots; ++s) count[s + 1] += count[s];
   fill.assign(start.begin(), start.end() - 1);
-  order.resize(n);
-  for (size_t i = 0; i < n; ++i) order[fill[slot[i]]++] = static_cast<uint32_t>(i);
+  uint32_t* next = fill.data();
+  uint32_t* sorted = order.data();
+  for (size_t i = 0; i < n; ++i) sorted[next[slot[i]]++] = static_cast<uint32_t>(i);
   // Cursor per bucket over its two tiers (they are adjacent in `order`).
   const size_t buckets = slots / 2;
   fill.resize(buckets);
-  for (size_t b = 0; b < buckets; ++b) fill[b] = start[2 * b];
-  while (chosen->size() < limit) {
-    for (size_t b = 0; b < buckets && chosen->size() < limit; ++b) {
-      if (fill[b] < start[2 * b + 2]) chosen->push_back(order[fill[b]++]);
+  std::vector<uint32_t>& active = state.active_buckets;  // buckets with points left, in order
+  active.clear();
+  for (size_t b = 0; b < buckets; ++b) {
+    fill[b] = start[2 * b];
+    if (fill[b] < start[2 * b + 2]) active.push_back(static_cast<uint32_t>(b));
+  }
+  // Round-robin: each round takes the next point of every bucket that has one left, in bucket
+  // order, and drops the buckets it empties; so the work is O(chosen + buckets) however unevenly
+  // the points are spread. Ends because n > limit.
+  while (true) {
+    size_t kept = 0;
+    for (const uint32_t b : active) {
+      chosen->push_back(order[fill[b]++]);
+      if (chosen->size() == limit) return;
+      if (fill[b] < start[2 * b + 2]) active[kept++] = b;
     }
+    active.resize(kept);
   }
 }
 

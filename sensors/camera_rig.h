@@ -190,6 +190,7 @@ class CameraRig {
     std::vector<uint32_t> slot;
     std::vector<uint32_t> bucket_start;
     std::vector<uint32_t> bucket_fill;
+    std::vector<uint32_t> active_buckets;
   };
 
   explicit CameraRig(const CameraRigParams& params) : params_(params) {}

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <vector>
 
 #include "features/test/test_scene.h"
@@ -61,8 +62,18 @@ std::vector<uint32_t> SortedIndices(absl::Span<const VisiblePoint> points) {
   return out;
 }
 
-// The indexed query finds exactly the points the brute-force scan finds, for a narrow lens
-// (pyramid culling) and a 230-degree fisheye (slab-only fallback), over many poses and cell sizes.
+// (index, u, v) sorted by index: compared with ==, so pixels must agree bit for bit.
+std::vector<std::tuple<uint32_t, double, double>> SortedPixels(
+    absl::Span<const VisiblePoint> points) {
+  std::vector<std::tuple<uint32_t, double, double>> out;
+  for (const VisiblePoint& p : points) out.emplace_back(p.index, p.uv.x(), p.uv.y());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The indexed query finds exactly the points the brute-force scan finds, with bit-identical
+// pixels, for a narrow lens (pyramid culling) and a 230-degree fisheye (slab-only fallback), over
+// many poses and cell sizes; a count up to n agrees with it.
 template <typename Camera>
 void ExpectIndexedQueryEqualsBruteForce(bool expect_bounded) {
   Camera camera;
@@ -77,10 +88,13 @@ void ExpectIndexedQueryEqualsBruteForce(bool expect_bounded) {
       ASSERT_TRUE(trajectory.Evaluate(k * 500000000LL, Derivatives::kPose, &pose));
       const Eigen::Matrix3d R_GC = pose.R_GI * ForwardCameraRotation();
       const Eigen::Vector3d p_GC = pose.p_GI;
-      const std::vector<uint32_t> found = SortedIndices(query.Find(map, R_GC, p_GC));
-      const std::vector<uint32_t> expected = SortedIndices(query.FindBruteForce(map, R_GC, p_GC));
+      const auto found = SortedPixels(query.Find(map, R_GC, p_GC));
+      const auto expected = SortedPixels(query.FindBruteForce(map, R_GC, p_GC));
       ASSERT_EQ(found, expected) << "cell " << cell_size << " pose " << k;
       total += found.size();
+      for (size_t enough : {size_t{1}, found.size() / 2, found.size(), found.size() + 1}) {
+        EXPECT_EQ(query.CountVisibleUpTo(map, R_GC, p_GC, enough), std::min(enough, found.size()));
+      }
     }
     EXPECT_GT(total, 120u * 50u);  // the scene is not trivially empty
   }
@@ -94,7 +108,31 @@ TEST(VisibilityQuery, WideFisheyeMatchesBruteForce) {
   ExpectIndexedQueryEqualsBruteForce<testing::TestFisheye>(false);
 }
 
-// Every result obeys the visibility rule, and carries the point in C and its pixel.
+// The depth limits are exact, whatever the float first pass rounds: points at exactly the nearest
+// and farthest depth are seen, points one ulp beyond are not, for cells of every size and far from
+// the origin (where a float coordinate alone would be off by millimetres).
+TEST(VisibilityQuery, DepthLimitsAreExact) {
+  testing::TestPinhole camera;
+  const Eigen::Vector3d p_GC(4096.0, -2048.0, 0.0);  // so that p_G - p_GC is exact
+  for (double cell_size : {0.5, 3.0, 10.0}) {
+    FeatureMap map(cell_size);
+    uint64_t id = 0;
+    for (double z : {0.1, 7.0}) {
+      for (double dz : {0.0, -1.0, 1.0}) {  // 0: on the limit; -1 / 1: one ulp nearer / farther
+        const double depth = dz == 0.0 ? z : std::nextafter(z, z + dz);
+        ASSERT_TRUE(map.Add(id++, p_GC + Eigen::Vector3d(0.0, 0.0, depth)).ok());
+      }
+    }
+    VisibilityQuery query(&camera, VisibilityLimits{0.1, 7.0});
+    // Camera axes aligned with G, so p_C = p_G - p_GC with no rounding at all.
+    const std::vector<uint32_t> found =
+        SortedIndices(query.Find(map, Eigen::Matrix3d::Identity(), p_GC));
+    // Ids 0, 1, 2: z = 0.1, just nearer, just farther; 3, 4, 5: z = 7, just nearer, just farther.
+    EXPECT_EQ(found, (std::vector<uint32_t>{0, 2, 3, 4})) << "cell " << cell_size;
+  }
+}
+
+// Every result obeys the visibility rule, and carries its pixel.
 TEST(VisibilityQuery, ResultsObeyTheVisibilityRule) {
   testing::TestPinhole camera;
   const FeatureMap map = ScatteredMap(20000, 2.0, 5);
@@ -105,7 +143,6 @@ TEST(VisibilityQuery, ResultsObeyTheVisibilityRule) {
   ASSERT_FALSE(visible.empty());
   for (const VisiblePoint& v : visible) {
     const Eigen::Vector3d p_C = R_GC.transpose() * (map.position(v.index) - p_GC);
-    EXPECT_LT((p_C - v.p_C).norm(), 1e-12);
     EXPECT_GE(p_C.z(), 0.1);
     EXPECT_LE(p_C.z(), 7.0);
     EXPECT_NEAR(v.uv.x(), 400 * p_C.x() / p_C.z() + 320, 1e-9);

@@ -43,7 +43,6 @@ cc_library(
         ":feature_map",
         ":map_camera",
         "//plugins:status",
-        "//simd:lanes",
         "@absl",
         "@eigen",
     ],

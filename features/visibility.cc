@@ -5,7 +5,6 @@
 
 #include "features/cell_scan.h"
 #include "plugins/status_macros.h"
-#include "simd/lanes.h"
 
 namespace visim {
 namespace {
@@ -16,22 +15,16 @@ const double kMinBoundedCosine = std::cos(85.0 * M_PI / 180.0);
 // count stops soon after it has seen enough.
 constexpr size_t kProjectionChunk = 64;
 
-// p_C = R_CG (p_G - p_GC), each row summed left to right: one rounding for the query's two-lane
-// pass and for the brute-force reference, so both give the same bits.
+// p_C = R_CG (p_G - p_GC), each row summed left to right, spelled out: the query's exact pass and
+// the brute-force reference round the same way, so they give the same bits.
 class CameraFromWorld {
  public:
   CameraFromWorld(const Eigen::Matrix3d& R_CG, const Eigen::Vector3d& p_GC) : R_(R_CG), t_(p_GC) {}
-  template <typename T>
-  void Apply(const T& px, const T& py, const T& pz, T* x, T* y, T* z) const {
-    const T dx = px - t_.x(), dy = py - t_.y(), dz = pz - t_.z();
-    *x = R_(0, 0) * dx + R_(0, 1) * dy + R_(0, 2) * dz;
-    *y = R_(1, 0) * dx + R_(1, 1) * dy + R_(1, 2) * dz;
-    *z = R_(2, 0) * dx + R_(2, 1) * dy + R_(2, 2) * dz;
-  }
   Eigen::Vector3d operator()(const Eigen::Vector3d& p_G) const {
-    Eigen::Vector3d p_C;
-    Apply(p_G.x(), p_G.y(), p_G.z(), &p_C.x(), &p_C.y(), &p_C.z());
-    return p_C;
+    const double dx = p_G.x() - t_.x(), dy = p_G.y() - t_.y(), dz = p_G.z() - t_.z();
+    return Eigen::Vector3d(R_(0, 0) * dx + R_(0, 1) * dy + R_(0, 2) * dz,
+                           R_(1, 0) * dx + R_(1, 1) * dy + R_(1, 2) * dz,
+                           R_(2, 0) * dx + R_(2, 1) * dy + R_(2, 2) * dz);
   }
 
  private:
@@ -113,11 +106,6 @@ void VisibilityQuery::ComputeFieldOfViewBounds() {
   side_normals_[1] = Eigen::Vector3d(-1.0, 0.0, x_min_).normalized();
   side_normals_[2] = Eigen::Vector3d(0.0, 1.0, -y_max_).normalized();
   side_normals_[3] = Eigen::Vector3d(0.0, -1.0, y_min_).normalized();
-}
-
-bool VisibilityQuery::InsidePyramid(const Eigen::Vector3d& p_C) const {
-  return p_C.x() <= x_max_ * p_C.z() && p_C.x() >= x_min_ * p_C.z() &&
-         p_C.y() <= y_max_ * p_C.z() && p_C.y() >= y_min_ * p_C.z();
 }
 
 template <typename CellVisitor>
@@ -231,7 +219,7 @@ size_t VisibilityQuery::ExactTest(const Eigen::Matrix3d& R_CG, const Eigen::Vect
     out_p[k] = p_C;
     out_i[k] = in_i[h];
     const double x = p_C.x(), y = p_C.y(), z = p_C.z();
-    // InsidePyramid(p_C), spelled out with non-short-circuit & so it compiles without branches.
+    // The pyramid test, with non-short-circuit & so that it compiles without branches.
     const bool in_pyramid = (x <= x_hi * z) & (x >= x_lo * z) & (y <= y_hi * z) & (y >= y_lo * z);
     k += (z >= z_lo) & (z <= z_hi) & (unbounded | in_pyramid);
   }
@@ -268,9 +256,9 @@ void VisibilityQuery::Run(const FeatureMap& map, const Eigen::Matrix3d& R_GC,
     }
     // Pass 1, float and conservative: which points may be inside (cell_scan.h).
     SetCell(R_CG * (map.CellCenter(cell.cell) - p_GC), &frustum);
-    const uint32_t* hits = scan_hits_.data();
+    uint32_t* hits = scan_hits_.data();
     const size_t num_hits = ScanCell(frustum, cell.local_x.data(), cell.local_y.data(),
-                                     cell.local_z.data(), count, scan_hits_.data());
+                                     cell.local_z.data(), count, hits);
     for (size_t h = 0; h < num_hits; ++h) {
       hit_p_G_[n + h] = cell.positions[hits[h]];
       hit_index_[n + h] = cell.points[hits[h]];

@@ -75,7 +75,6 @@ class VisibilityQuery {
   template <typename CellVisitor>
   void VisitCells(const FeatureMap& map, const Eigen::Matrix3d& R_CG, const Eigen::Vector3d& p_GC,
                   CellVisitor&& visit) const;
-  bool InsidePyramid(const Eigen::Vector3d& p_C) const;
   // Find() into visible_, stopping once it holds at least `enough` points.
   void Run(const FeatureMap& map, const Eigen::Matrix3d& R_GC, const Eigen::Vector3d& p_GC,
            size_t enough);

@@ -251,7 +251,9 @@ TEST_F(CameraRigTest, SpreadSelectionCoversTheImageAndIsDeterministic) {
       buckets.insert(static_cast<int>(o.uv_true.y() * 6 / 480) * 8 +
                      static_cast<int>(o.uv_true.x() * 8 / 752));
     }
-    if (a.size() == 48u) EXPECT_GE(buckets.size(), 20u);
+    if (a.size() == 48u) {
+      EXPECT_GE(buckets.size(), 20u);
+    }
   }
 }
 

@@ -236,13 +236,7 @@ bool BsplineSe3Trajectory::EvaluateSorted(absl::Span<const TimeNs> times, Deriva
 }
 
 std::vector<StampedPose> BsplineSe3Trajectory::ControlPoses() const {
-  std::vector<StampedPose> poses(control_.size());
-  for (size_t j = 0; j < control_.size(); ++j) {
-    poses[j].t = knots_.KnotFloor(static_cast<int64_t>(j));
-    poses[j].q_GI = Eigen::Quaterniond(control_[j].R).normalized();
-    poses[j].p_GI = control_[j].p;
-  }
-  return poses;
+  return StampedControlPoses(knots_, control_);
 }
 
 }  // namespace visim

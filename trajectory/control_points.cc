@@ -62,4 +62,15 @@ std::vector<SE3d> SampleControlPoints(absl::Span<const StampedPose> poses,
   return control;
 }
 
+std::vector<StampedPose> StampedControlPoses(const UniformKnots& knots,
+                                             const std::vector<SE3d>& control) {
+  std::vector<StampedPose> poses(control.size());
+  for (size_t j = 0; j < control.size(); ++j) {
+    poses[j].t = knots.KnotFloor(static_cast<int64_t>(j));
+    poses[j].q_GI = Eigen::Quaterniond(control[j].R).normalized();
+    poses[j].p_GI = control[j].p;
+  }
+  return poses;
+}
+
 }  // namespace visim

@@ -36,6 +36,11 @@ std::vector<SE3d> SampleControlPoints(absl::Span<const StampedPose> poses,
                                       const UniformKnots& knots, PoseInterpolation interpolation,
                                       bool include_last_pose);
 
+// The control points as poses stamped with their knot times (control point j at knot j), for
+// reports such as the feasibility check.
+std::vector<StampedPose> StampedControlPoses(const UniformKnots& knots,
+                                             const std::vector<SE3d>& control);
+
 }  // namespace visim
 
 #endif  // VISIM_TRAJECTORY_CONTROL_POINTS_H_

@@ -62,10 +62,10 @@ class VisibilityQuery {
   const MapCamera& camera() const { return *camera_; }
   // False for lenses too wide for the pyramid (see above).
   bool bounded() const { return bounded_; }
-  // Points tested in the last query (after cell culling): the work it did.
+  // The work of the last query (a count stops early, so it may have done less than Find()):
+  // points that passed the exact slab and pyramid test and were projected,
   size_t last_candidates() const { return num_candidates_; }
-  // Points read from the visited cells in the last Find() (candidates are the ones that passed
-  // the depth slab and the pyramid).
+  // and points read from the visited cells by the float pass.
   size_t last_scanned() const { return last_scanned_; }
 
  private:

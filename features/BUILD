@@ -3,13 +3,18 @@ load("//noise:build_defs.bzl", "DETERMINISTIC_COPTS")
 
 package(default_visibility = ["//visibility:public"])
 
-# The conservative single-precision first pass of a visibility query (SSE2 where available).
+# The conservative single-precision first pass of a visibility query (SSE2 or AVX2, chosen at
+# run time).
 cc_library(
     name = "cell_scan",
     srcs = ["cell_scan.cc"],
     hdrs = ["cell_scan.h"],
     copts = DETERMINISTIC_COPTS,
-    deps = ["@eigen"],
+    deps = [
+        "//plugins:status",
+        "//simd:isa",
+        "@eigen",
+    ],
 )
 
 cc_library(
@@ -28,6 +33,7 @@ cc_library(
     name = "map_camera",
     hdrs = ["map_camera.h"],
     deps = [
+        "//geometry:camera_from_world",
         "@absl",
         "@eigen",
     ],
@@ -42,6 +48,7 @@ cc_library(
         ":cell_scan",
         ":feature_map",
         ":map_camera",
+        "//geometry:camera_from_world",
         "//plugins:status",
         "@absl",
         "@eigen",

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
+#include "plugins/status_macros.h"
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
 #endif
 
 namespace visim {
@@ -15,18 +18,28 @@ namespace {
 // at most 2^-24 of max(|centre| + 2 cell sizes).
 constexpr double kRelativeMargin = 1e-5;
 
-// One lane of the test; the SIMD version performs exactly these operations in this order.
-template <bool kPyramid>
-bool PassesScalar(const CellScanFrustum& f, float lx, float ly, float lz) {
-  const float x = f.o[0] + f.r[0] * lx + f.r[1] * ly + f.r[2] * lz;
-  const float y = f.o[1] + f.r[3] * lx + f.r[4] * ly + f.r[5] * lz;
-  const float z = f.o[2] + f.r[6] * lx + f.r[7] * ly + f.r[8] * lz;
-  bool in = (z >= f.z_lo) & (z <= f.z_hi);
+// GCC/Clang vectors of 4 and 8 floats (one SSE and one AVX register). Arithmetic on them is the
+// same IEEE arithmetic as on a float, lane by lane; a comparison gives all ones where true.
+typedef float Floats4 __attribute__((vector_size(16)));
+typedef float Floats8 __attribute__((vector_size(32)));
+
+// The test, written once for T = float (one point) and T = FloatsN (N points): the same
+// operations in the same order for every T, so every implementation makes the same decisions.
+// Always inlined, so that the vector instantiations are compiled for their caller's instruction
+// set (and never passed by value between functions compiled for different ones). `Mask` is bool
+// for a float, an integer vector for a vector.
+template <bool kPyramid, typename T, typename Mask>
+__attribute__((always_inline)) inline void Inside(const CellScanFrustum& f, const T& lx,
+                                                  const T& ly, const T& lz, Mask* inside) {
+  const T x = f.o[0] + f.r[0] * lx + f.r[1] * ly + f.r[2] * lz;
+  const T y = f.o[1] + f.r[3] * lx + f.r[4] * ly + f.r[5] * lz;
+  const T z = f.o[2] + f.r[6] * lx + f.r[7] * ly + f.r[8] * lz;
+  Mask in = (z >= f.z_lo) & (z <= f.z_hi);
   if (kPyramid) {
     in &= (x - f.x_hi * z <= f.pyramid_margin) & (f.x_lo * z - x <= f.pyramid_margin) &
           (y - f.y_hi * z <= f.pyramid_margin) & (f.y_lo * z - y <= f.pyramid_margin);
   }
-  return in;
+  *inside = in;
 }
 
 template <bool kPyramid>
@@ -34,49 +47,81 @@ size_t ScanPortable(const CellScanFrustum& f, const float* x, const float* y, co
                     size_t count, uint32_t* hits) {
   size_t n = 0;
   for (size_t i = 0; i < count; ++i) {
+    bool in;
+    Inside<kPyramid>(f, x[i], y[i], z[i], &in);
     hits[n] = static_cast<uint32_t>(i);
-    n += PassesScalar<kPyramid>(f, x[i], y[i], z[i]);
+    n += in;
   }
   return n;
 }
 
-#if defined(__SSE2__)
-template <bool kPyramid>
-size_t ScanSse2(const CellScanFrustum& f, const float* x, const float* y, const float* z,
-                size_t count, uint32_t* hits) {
-  __m128 r[9];
-  for (int k = 0; k < 9; ++k) r[k] = _mm_set1_ps(f.r[k]);
-  const __m128 ox = _mm_set1_ps(f.o[0]), oy = _mm_set1_ps(f.o[1]), oz = _mm_set1_ps(f.o[2]);
-  const __m128 z_lo = _mm_set1_ps(f.z_lo), z_hi = _mm_set1_ps(f.z_hi);
-  const __m128 x_lo = _mm_set1_ps(f.x_lo), x_hi = _mm_set1_ps(f.x_hi);
-  const __m128 y_lo = _mm_set1_ps(f.y_lo), y_hi = _mm_set1_ps(f.y_hi);
-  const __m128 margin = _mm_set1_ps(f.pyramid_margin);
-  auto row = [](__m128 o, __m128 a, __m128 b, __m128 c, __m128 lx, __m128 ly, __m128 lz) {
-    return _mm_add_ps(_mm_add_ps(_mm_add_ps(o, _mm_mul_ps(a, lx)), _mm_mul_ps(b, ly)),
-                      _mm_mul_ps(c, lz));
-  };
-  size_t n = 0;
-  // Reads whole groups of four: the arrays are padded (with NaN) to a multiple of four.
-  for (size_t i = 0; i < count; i += kCellScanLanes) {
-    const __m128 lx = _mm_loadu_ps(x + i), ly = _mm_loadu_ps(y + i), lz = _mm_loadu_ps(z + i);
-    const __m128 px = row(ox, r[0], r[1], r[2], lx, ly, lz);
-    const __m128 py = row(oy, r[3], r[4], r[5], lx, ly, lz);
-    const __m128 pz = row(oz, r[6], r[7], r[8], lx, ly, lz);
-    __m128 in = _mm_and_ps(_mm_cmpge_ps(pz, z_lo), _mm_cmple_ps(pz, z_hi));
-    if (kPyramid) {
-      in = _mm_and_ps(in, _mm_cmple_ps(_mm_sub_ps(px, _mm_mul_ps(x_hi, pz)), margin));
-      in = _mm_and_ps(in, _mm_cmple_ps(_mm_sub_ps(_mm_mul_ps(x_lo, pz), px), margin));
-      in = _mm_and_ps(in, _mm_cmple_ps(_mm_sub_ps(py, _mm_mul_ps(y_hi, pz)), margin));
-      in = _mm_and_ps(in, _mm_cmple_ps(_mm_sub_ps(_mm_mul_ps(y_lo, pz), py), margin));
+// Lanes of a comparison result, one bit each.
+#if defined(__x86_64__) || defined(__i386__)
+inline unsigned LaneBits(Floats4 mask) { return _mm_movemask_ps(reinterpret_cast<__m128>(mask)); }
+__attribute__((target("avx2"))) inline unsigned LaneBits(Floats8 mask) {
+  return _mm256_movemask_ps(reinterpret_cast<__m256>(mask));
+}
+#endif
+
+// Compaction of four lanes without a branch per lane: for each 4-bit mask, the indices of its set
+// lanes, first, and how many there are.
+struct QuadCompaction {
+  uint32_t lanes[16][4];
+  uint32_t count[16];
+};
+constexpr QuadCompaction MakeQuadCompaction() {
+  QuadCompaction c{};
+  for (unsigned mask = 0; mask < 16; ++mask) {
+    for (unsigned lane = 0; lane < 4; ++lane) {
+      if (mask & (1u << lane)) c.lanes[mask][c.count[mask]++] = lane;
     }
-    // Branch-free compaction of the four lanes (about half pass, so a branch would mispredict).
-    const unsigned bits = static_cast<unsigned>(_mm_movemask_ps(in));
-    for (unsigned lane = 0; lane < kCellScanLanes; ++lane) {
-      hits[n] = static_cast<uint32_t>(i + lane);
-      n += (bits >> lane) & 1u;
+  }
+  return c;
+}
+constexpr QuadCompaction kQuadCompaction = MakeQuadCompaction();
+typedef uint32_t Indices4 __attribute__((vector_size(16)));
+
+// N points at a time over the padded arrays. About half the points pass, at random, so the
+// compaction is table-driven rather than a branch per lane: a whole quad of indices is stored and
+// the count advances by the quad's passing lanes (`hits` has room for the padded count).
+template <bool kPyramid, typename Floats>
+__attribute__((always_inline)) inline size_t ScanLanes(const CellScanFrustum& f, const float* x,
+                                                       const float* y, const float* z, size_t count,
+                                                       uint32_t* hits) {
+  constexpr size_t kWidth = sizeof(Floats) / sizeof(float);
+  static_assert(kCellScanLanes % kWidth == 0 && kWidth % 4 == 0, "whole quads, whole groups");
+  size_t n = 0;
+  for (size_t i = 0; i < count; i += kWidth) {
+    Floats lx, ly, lz;
+    std::memcpy(&lx, x + i, sizeof(Floats));
+    std::memcpy(&ly, y + i, sizeof(Floats));
+    std::memcpy(&lz, z + i, sizeof(Floats));
+    decltype(lx < lx) in;
+    Inside<kPyramid>(f, lx, ly, lz, &in);
+    const unsigned bits = LaneBits(reinterpret_cast<Floats>(in));
+    for (unsigned quad = 0; quad < kWidth / 4; ++quad) {
+      const unsigned mask = (bits >> (4 * quad)) & 15u;
+      Indices4 lanes;
+      std::memcpy(&lanes, kQuadCompaction.lanes[mask], sizeof(lanes));
+      lanes += static_cast<uint32_t>(i + 4 * quad);
+      std::memcpy(hits + n, &lanes, sizeof(lanes));
+      n += kQuadCompaction.count[mask];
     }
   }
   return n;
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+template <bool kPyramid>
+size_t ScanSse2(const CellScanFrustum& f, const float* x, const float* y, const float* z,
+                size_t count, uint32_t* hits) {
+  return ScanLanes<kPyramid, Floats4>(f, x, y, z, count, hits);
+}
+template <bool kPyramid>
+__attribute__((target("avx2"))) size_t ScanAvx2(const CellScanFrustum& f, const float* x,
+                                                const float* y, const float* z, size_t count,
+                                                uint32_t* hits) {
+  return ScanLanes<kPyramid, Floats8>(f, x, y, z, count, hits);
 }
 #endif
 
@@ -112,20 +157,36 @@ void SetCell(const Eigen::Vector3d& centre_C, CellScanFrustum* f) {
   f->pyramid_margin = f->pyramid ? static_cast<float>(e * (1.0 + f->max_slope)) : 0.0f;
 }
 
-size_t ScanCellPortable(const CellScanFrustum& f, const float* x, const float* y, const float* z,
-                        size_t count, uint32_t* hits) {
-  return f.pyramid ? ScanPortable<true>(f, x, y, z, count, hits)
-                   : ScanPortable<false>(f, x, y, z, count, hits);
+namespace {
+
+size_t Dispatch(simd::Isa isa, const CellScanFrustum& f, const float* x, const float* y,
+                const float* z, size_t count, uint32_t* hits) {
+  switch (isa) {
+#if defined(__x86_64__) || defined(__i386__)
+    case simd::Isa::kAvx2:
+      return f.pyramid ? ScanAvx2<true>(f, x, y, z, count, hits)
+                       : ScanAvx2<false>(f, x, y, z, count, hits);
+    case simd::Isa::kSse2:
+      return f.pyramid ? ScanSse2<true>(f, x, y, z, count, hits)
+                       : ScanSse2<false>(f, x, y, z, count, hits);
+#endif
+    default:
+      return f.pyramid ? ScanPortable<true>(f, x, y, z, count, hits)
+                       : ScanPortable<false>(f, x, y, z, count, hits);
+  }
+}
+
+}  // namespace
+
+size_t ScanCellWith(simd::Isa isa, const CellScanFrustum& f, const float* x, const float* y,
+                    const float* z, size_t count, uint32_t* hits) {
+  VISIM_CHECK(simd::IsaAvailable(isa)) << "cell scan instruction set not available here";
+  return Dispatch(isa, f, x, y, z, count, hits);
 }
 
 size_t ScanCell(const CellScanFrustum& f, const float* x, const float* y, const float* z,
                 size_t count, uint32_t* hits) {
-#if defined(__SSE2__)
-  return f.pyramid ? ScanSse2<true>(f, x, y, z, count, hits)
-                   : ScanSse2<false>(f, x, y, z, count, hits);
-#else
-  return ScanCellPortable(f, x, y, z, count, hits);
-#endif
+  return Dispatch(simd::ActiveIsa(), f, x, y, z, count, hits);
 }
 
 }  // namespace visim

@@ -15,12 +15,13 @@
 #include <cstdint>
 
 #include "Eigen/Core"
+#include "simd/isa.h"
 
 namespace visim {
 
-// Points per SIMD lane group; a cell's float arrays are padded with NaN to a multiple of it
-// (NaN fails every comparison, so padding never passes).
-constexpr size_t kCellScanLanes = 4;
+// A cell's float arrays are padded with NaN to a multiple of this many points, the widest lane
+// group (NaN fails every comparison, so padding never passes).
+constexpr size_t kCellScanLanes = 8;
 
 struct CellScanFrustum {
   float r[9];  // R_CG, row major
@@ -47,14 +48,15 @@ void SetCell(const Eigen::Vector3d& centre_C, CellScanFrustum* f);
 
 // Writes the index (< count) of every point that passes, in increasing order, to `hits`, and
 // returns how many did. x, y, z hold `count` points padded to a multiple of kCellScanLanes, and
-// `hits` has room for that padded count. Uses SSE2 where the target has it, else
-// ScanCellPortable.
+// `hits` has room for that padded count. Uses simd::ActiveIsa(): 8 points at a time with AVX2,
+// 4 with SSE2, else one at a time; every implementation makes the same decisions, and none uses
+// fused multiply-adds (which would round differently).
 size_t ScanCell(const CellScanFrustum& f, const float* x, const float* y, const float* z,
                 size_t count, uint32_t* hits);
 
-// The same decisions, one point at a time (the reference the SIMD version is tested against).
-size_t ScanCellPortable(const CellScanFrustum& f, const float* x, const float* y, const float* z,
-                        size_t count, uint32_t* hits);
+// ScanCell with a given implementation, which must be available (for tests and benchmarks).
+size_t ScanCellWith(simd::Isa isa, const CellScanFrustum& f, const float* x, const float* y,
+                    const float* z, size_t count, uint32_t* hits);
 
 }  // namespace visim
 

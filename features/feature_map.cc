@@ -1,5 +1,6 @@
 #include "features/feature_map.h"
 
+#include <atomic>
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
@@ -8,8 +9,53 @@
 
 namespace visim {
 
-FeatureMap::FeatureMap(double cell_size) : cell_size_(cell_size), inv_cell_size_(1.0 / cell_size) {
+FeatureMap::FeatureMap(double cell_size)
+    : cell_size_(cell_size), inv_cell_size_(1.0 / cell_size), stamp_(NewStamp()) {
   VISIM_CHECK(cell_size > 0.0 && std::isfinite(cell_size)) << "cell size " << cell_size;
+}
+
+// A moved map keeps its stamp (its cells did not move in memory); the source is left empty, with
+// a new one.
+FeatureMap::FeatureMap(FeatureMap&& other) noexcept
+    : cell_size_(other.cell_size_),
+      inv_cell_size_(other.inv_cell_size_),
+      stamp_(other.stamp_),
+      positions_(std::move(other.positions_)),
+      ids_(std::move(other.ids_)),
+      max_id_(other.max_id_),
+      index_of_id_(std::move(other.index_of_id_)),
+      cell_of_key_(std::move(other.cell_of_key_)),
+      cells_(std::move(other.cells_)) {
+  other.Clear();
+}
+
+FeatureMap& FeatureMap::operator=(FeatureMap&& other) noexcept {
+  cell_size_ = other.cell_size_;
+  inv_cell_size_ = other.inv_cell_size_;
+  stamp_ = other.stamp_;
+  positions_ = std::move(other.positions_);
+  ids_ = std::move(other.ids_);
+  max_id_ = other.max_id_;
+  index_of_id_ = std::move(other.index_of_id_);
+  cell_of_key_ = std::move(other.cell_of_key_);
+  cells_ = std::move(other.cells_);
+  other.Clear();
+  return *this;
+}
+
+void FeatureMap::Clear() {
+  positions_.clear();
+  ids_.clear();
+  max_id_ = 0;
+  index_of_id_.clear();
+  cell_of_key_.clear();
+  cells_.clear();
+  stamp_ = NewStamp();
+}
+
+uint64_t FeatureMap::NewStamp() {
+  static std::atomic<uint64_t> next{1};
+  return next.fetch_add(1, std::memory_order_relaxed);
 }
 
 Eigen::Vector3i FeatureMap::CellOf(const Eigen::Vector3d& p_G) const {
@@ -37,6 +83,7 @@ absl::Status FeatureMap::Add(uint64_t id, const Eigen::Vector3d& p_G) {
   if (!index_of_id_.emplace(id, index).second) {
     return absl::AlreadyExistsError(absl::StrCat("map point id ", id, " is used twice"));
   }
+  stamp_ = NewStamp();
   positions_.push_back(p_G);
   ids_.push_back(id);
   max_id_ = std::max(max_id_, id);

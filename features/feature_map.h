@@ -26,8 +26,8 @@ class FeatureMap {
   // `cell_size` [m] is the edge of a grid cell.
   explicit FeatureMap(double cell_size = kDefaultCellSize);
 
-  FeatureMap(FeatureMap&&) = default;
-  FeatureMap& operator=(FeatureMap&&) = default;
+  FeatureMap(FeatureMap&& other) noexcept;
+  FeatureMap& operator=(FeatureMap&& other) noexcept;
 
   // Adds a point. AlreadyExists if `id` is taken, OutOfRange if the point is not finite or lies
   // beyond the grid's reach (+-2^20 cells on each axis).
@@ -44,6 +44,9 @@ class FeatureMap {
   uint64_t max_id() const { return max_id_; }
   double cell_size() const { return cell_size_; }
   size_t num_cells() const { return cells_.size(); }
+  // Names this map's current contents: unique in the process, and new after every change, so a
+  // query can keep cell pointers from an earlier query while the stamp is unchanged.
+  uint64_t stamp() const { return stamp_; }
 
   // Grid cell of a point.
   Eigen::Vector3i CellOf(const Eigen::Vector3d& p_G) const;
@@ -79,8 +82,13 @@ class FeatureMap {
   static constexpr int kCellBits = 21;
   static int64_t Key(const Eigen::Vector3i& cell);
 
+  static uint64_t NewStamp();
+  // Empties the map (a moved-from map ends up so).
+  void Clear();
+
   double cell_size_;
   double inv_cell_size_;
+  uint64_t stamp_;
   std::vector<Eigen::Vector3d> positions_;
   std::vector<uint64_t> ids_;
   uint64_t max_id_ = 0;

@@ -5,10 +5,12 @@
 // can project through (one call per batch) and unproject with. sensors/ adapts its camera models
 // to it; tests can implement it directly.
 
+#include <cstddef>
 #include <cstdint>
 
 #include "Eigen/Core"
 #include "absl/types/span.h"
+#include "geometry/camera_from_world.h"
 
 namespace visim {
 
@@ -20,6 +22,17 @@ class MapCamera {
   // valid[i]: the lens model accepts p_C[i] AND its pixel lies in the image; uv[i] is then set.
   virtual void ProjectBatch(absl::Span<const Eigen::Vector3d> p_C, Eigen::Vector2d* uv,
                             uint8_t* valid) const = 0;
+  // The hot path of a visibility query, for the points *p_W[0..n) of the world frame: with
+  // p_C = to_camera(*p_W[i]), valid[i] is min_z <= p_C.z() <= max_z AND ProjectBatch's validity
+  // of p_C, and uv[i] its pixel. The default transforms and calls ProjectBatch; a lens can fuse
+  // the two.
+  virtual void ProjectFromWorld(const CameraFromWorld& to_camera, const Eigen::Vector3d* const* p_W,
+                                size_t n, double min_z, double max_z, Eigen::Vector2d* uv,
+                                uint8_t* valid) const {
+    ProjectFromWorldInChunks(to_camera, p_W, n, min_z, max_z, uv, valid,
+                             [this](absl::Span<const Eigen::Vector3d> p_C, Eigen::Vector2d* out,
+                                    uint8_t* ok) { ProjectBatch(p_C, out, ok); });
+  }
   // Unit bearing in C of a pixel; false where the lens has none.
   virtual bool Unproject(const Eigen::Vector2d& uv, Eigen::Vector3d* bearing_C) const = 0;
 };

@@ -11,26 +11,26 @@ namespace {
 
 // Beyond this angle off axis a pyramid bound is useless (its far face grows without limit).
 const double kMinBoundedCosine = std::cos(85.0 * M_PI / 180.0);
+// 40000 directions spread evenly over the unit sphere (a golden-angle spiral, about one degree
+// apart), computed once per process: every query's construction samples its lens along them.
+const std::vector<Eigen::Vector3d>& SphereDirections() {
+  static const std::vector<Eigen::Vector3d>* const directions = [] {
+    constexpr int kCount = 40000;
+    auto* d = new std::vector<Eigen::Vector3d>(kCount);
+    const double golden = M_PI * (3.0 - std::sqrt(5.0));
+    for (int i = 0; i < kCount; ++i) {
+      const double z = 1.0 - 2.0 * (i + 0.5) / kCount;
+      const double r = std::sqrt(1.0 - z * z);
+      (*d)[i] = Eigen::Vector3d(r * std::cos(golden * i), r * std::sin(golden * i), z);
+    }
+    return d;
+  }();
+  return *directions;
+}
+
 // Candidates projected per batch: large enough to amortise the virtual call, small enough that a
 // count stops soon after it has seen enough.
 constexpr size_t kProjectionChunk = 64;
-
-// p_C = R_CG (p_G - p_GC), each row summed left to right, spelled out: the query's exact pass and
-// the brute-force reference round the same way, so they give the same bits.
-class CameraFromWorld {
- public:
-  CameraFromWorld(const Eigen::Matrix3d& R_CG, const Eigen::Vector3d& p_GC) : R_(R_CG), t_(p_GC) {}
-  Eigen::Vector3d operator()(const Eigen::Vector3d& p_G) const {
-    const double dx = p_G.x() - t_.x(), dy = p_G.y() - t_.y(), dz = p_G.z() - t_.z();
-    return Eigen::Vector3d(R_(0, 0) * dx + R_(0, 1) * dy + R_(0, 2) * dz,
-                           R_(1, 0) * dx + R_(1, 1) * dy + R_(1, 2) * dz,
-                           R_(2, 0) * dx + R_(2, 1) * dy + R_(2, 2) * dz);
-  }
-
- private:
-  Eigen::Matrix3d R_;
-  Eigen::Vector3d t_;
-};
 
 }  // namespace
 
@@ -65,14 +65,8 @@ void VisibilityQuery::ComputeFieldOfViewBounds() {
   for (int i = 1; i < n - 1; ++i) {
     for (int j = 1; j < n - 1; ++j) add_pixel(w * i / (n - 1.0), h * j / (n - 1.0));
   }
-  const int m = 40000;
-  std::vector<Eigen::Vector3d> directions(m);
-  const double golden = M_PI * (3.0 - std::sqrt(5.0));
-  for (int i = 0; i < m; ++i) {
-    const double z = 1.0 - 2.0 * (i + 0.5) / m;
-    const double r = std::sqrt(1.0 - z * z);
-    directions[i] = Eigen::Vector3d(r * std::cos(golden * i), r * std::sin(golden * i), z);
-  }
+  const std::vector<Eigen::Vector3d>& directions = SphereDirections();
+  const int m = static_cast<int>(directions.size());
   std::vector<Eigen::Vector2d> uv(m);
   std::vector<uint8_t> valid(m);
   camera_->ProjectBatch(directions, uv.data(), valid.data());
@@ -110,7 +104,7 @@ void VisibilityQuery::ComputeFieldOfViewBounds() {
 
 template <typename CellVisitor>
 void VisibilityQuery::VisitCells(const FeatureMap& map, const Eigen::Matrix3d& R_CG,
-                                 const Eigen::Vector3d& p_GC, CellVisitor&& visit) const {
+                                 const Eigen::Vector3d& p_GC, CellVisitor&& visit) {
   const double near = limits_.min_depth, far = limits_.max_depth;
   // The frustum's planes in G, n . p + d <= 0 inside, with the half-extent of a cell box along
   // each normal: a cell is skipped when its box lies wholly outside one plane. Computing them once
@@ -174,15 +168,26 @@ void VisibilityQuery::VisitCells(const FeatureMap& map, const Eigen::Matrix3d& R
     });
     return;
   }
-  Eigen::Vector3i cell;
-  for (cell.x() = c_lo.x(); cell.x() <= c_hi.x(); ++cell.x()) {
-    for (cell.y() = c_lo.y(); cell.y() <= c_hi.y(); ++cell.y()) {
-      for (cell.z() = c_lo.z(); cell.z() <= c_hi.z(); ++cell.z()) {
-        if (!cell_may_intersect(cell)) continue;
-        const FeatureMap::Cell* found = map.FindCell(cell);
-        if (found != nullptr && !visit(*found)) return;
+  // The non-empty cells of the box, in grid order. Consecutive frames usually have the same box
+  // (10 Hz frames move ~0.1 m; cells are metres across), so the hash lookups are kept from the
+  // last query while the box and the map's contents are unchanged.
+  if (box_cells_stamp_ != map.stamp() || box_lo_ != c_lo || box_hi_ != c_hi) {
+    box_cells_.clear();
+    Eigen::Vector3i cell;
+    for (cell.x() = c_lo.x(); cell.x() <= c_hi.x(); ++cell.x()) {
+      for (cell.y() = c_lo.y(); cell.y() <= c_hi.y(); ++cell.y()) {
+        for (cell.z() = c_lo.z(); cell.z() <= c_hi.z(); ++cell.z()) {
+          const FeatureMap::Cell* found = map.FindCell(cell);
+          if (found != nullptr) box_cells_.push_back(found);
+        }
       }
     }
+    box_cells_stamp_ = map.stamp();
+    box_lo_ = c_lo;
+    box_hi_ = c_hi;
+  }
+  for (const FeatureMap::Cell* cell : box_cells_) {
+    if (cell_may_intersect(cell->cell) && !visit(*cell)) return;
   }
 }
 
@@ -199,59 +204,25 @@ size_t VisibilityQuery::CountVisibleUpTo(const FeatureMap& map, const Eigen::Mat
   return std::min(num_visible_, enough);
 }
 
-size_t VisibilityQuery::ExactTest(const Eigen::Matrix3d& R_CG, const Eigen::Vector3d& p_GC,
-                                  size_t begin, size_t end, size_t m) {
-  // Branch-free: every hit is written, and kept (k advances) only inside the slab and the
-  // pyramid. Everything the loop reads is copied into locals first: the stores through out_p
-  // could otherwise alias the pose, the limits and the members, and the compiler would reload
-  // them for every point.
-  const CameraFromWorld to_camera(R_CG, p_GC);
-  const double z_lo = limits_.min_depth, z_hi = limits_.max_depth;
-  const double x_lo = x_min_, x_hi = x_max_, y_lo = y_min_, y_hi = y_max_;
-  const bool unbounded = !bounded_;
-  const Eigen::Vector3d* in_p = hit_p_G_.data();
-  const uint32_t* in_i = hit_index_.data();
-  Eigen::Vector3d* out_p = candidate_p_C_.data();
-  uint32_t* out_i = candidate_index_.data();
-  size_t k = m;
-  for (size_t h = begin; h < end; ++h) {
-    const Eigen::Vector3d p_C = to_camera(in_p[h]);
-    out_p[k] = p_C;
-    out_i[k] = in_i[h];
-    const double x = p_C.x(), y = p_C.y(), z = p_C.z();
-    // The pyramid test, with non-short-circuit & so that it compiles without branches.
-    const bool in_pyramid = (x <= x_hi * z) & (x >= x_lo * z) & (y <= y_hi * z) & (y >= y_lo * z);
-    k += (z >= z_lo) & (z <= z_hi) & (unbounded | in_pyramid);
-  }
-  return k;
-}
-
 void VisibilityQuery::Run(const FeatureMap& map, const Eigen::Matrix3d& R_GC,
                           const Eigen::Vector3d& p_GC, size_t enough) {
   const Eigen::Matrix3d R_CG = R_GC.transpose();
+  to_camera_ = CameraFromWorld::Of(R_CG, p_GC);
   const double near = limits_.min_depth, far = limits_.max_depth;
   last_scanned_ = 0;
   num_visible_ = 0;
-  size_t m = 0;  // candidates (hits that passed the exact test) so far
+  size_t n = 0;          // candidates (points that passed the float pass) so far
+  size_t projected = 0;  // [projected, n) await the exact test
   CellScanFrustum frustum = CellScanFrustumFor(R_CG, map.cell_size(), near, far, bounded_, x_min_,
                                                x_max_, y_min_, y_max_);
-  size_t n = 0;  // hits of the float pass so far; [tested, n) await the exact test
-  size_t tested = 0;
-  auto test_and_project = [&] {
-    const size_t before = m;
-    m = ExactTest(R_CG, p_GC, tested, n, m);
-    tested = n;
-    ProjectCandidates(before, m);
-  };
   VisitCells(map, R_CG, p_GC, [&](const FeatureMap::Cell& cell) {
     const size_t count = cell.points.size();
     last_scanned_ += count;
     if (scan_hits_.size() < count + kCellScanLanes) scan_hits_.resize(count + kCellScanLanes);
-    if (hit_p_G_.size() < n + count) {
-      const size_t grown = std::max(2 * hit_p_G_.size(), n + count);
-      hit_p_G_.resize(grown);
-      hit_index_.resize(grown);
-      candidate_p_C_.resize(grown);
+    if (candidate_p_G_.size() < n + count) {
+      // Grown, never shrunk or cleared: resizing per query would value-initialise every element.
+      const size_t grown = std::max(2 * candidate_p_G_.size(), n + count);
+      candidate_p_G_.resize(grown);
       candidate_index_.resize(grown);
     }
     // Pass 1, float and conservative: which points may be inside (cell_scan.h).
@@ -259,36 +230,47 @@ void VisibilityQuery::Run(const FeatureMap& map, const Eigen::Matrix3d& R_GC,
     uint32_t* hits = scan_hits_.data();
     const size_t num_hits = ScanCell(frustum, cell.local_x.data(), cell.local_y.data(),
                                      cell.local_z.data(), count, hits);
+    const Eigen::Vector3d* positions = cell.positions.data();
+    const uint32_t* points = cell.points.data();
+    const Eigen::Vector3d** out_p = candidate_p_G_.data() + n;
+    uint32_t* out_i = candidate_index_.data() + n;
     for (size_t h = 0; h < num_hits; ++h) {
-      hit_p_G_[n + h] = cell.positions[hits[h]];
-      hit_index_[n + h] = cell.points[hits[h]];
+      out_p[h] = positions + hits[h];
+      out_i[h] = points[hits[h]];
     }
     n += num_hits;
-    // Pass 2, exact, and the projection, a chunk at a time: in long flat loops (cells hold few
-    // points each), and so that a count can stop soon after it has seen `enough`.
-    if (n - tested >= kProjectionChunk) test_and_project();
+    // Pass 2, exact: the depth test and the projection, fused in the lens's kernel, a chunk at a
+    // time: in long flat loops (cells hold few points each), and so that a count can stop soon
+    // after it has seen `enough`.
+    if (n - projected >= kProjectionChunk) {
+      ProjectCandidates(projected, n);
+      projected = n;
+    }
     return num_visible_ < enough;
   });
-  if (tested < n) test_and_project();
-  num_candidates_ = m;
+  if (projected < n) ProjectCandidates(projected, n);
+  num_candidates_ = n;
 }
 
 void VisibilityQuery::ProjectCandidates(size_t begin, size_t end) {
-  // The buffers only grow (to the largest candidate count seen) and are never shrunk or cleared:
-  // resizing them per query would value-initialise (memset) every element first.
   if (candidate_uv_.size() < end) {
     candidate_uv_.resize(end);
     candidate_valid_.resize(end);
   }
   if (visible_.size() < num_visible_ + (end - begin)) visible_.resize(num_visible_ + end - begin);
-  camera_->ProjectBatch(absl::MakeConstSpan(candidate_p_C_.data() + begin, end - begin),
-                        candidate_uv_.data() + begin, candidate_valid_.data() + begin);
-  // Branch-free compaction, as for the candidates.
+  camera_->ProjectFromWorld(to_camera_, candidate_p_G_.data() + begin, end - begin,
+                            limits_.min_depth, limits_.max_depth, candidate_uv_.data() + begin,
+                            candidate_valid_.data() + begin);
+  // Branch-free compaction (about a fifth of the candidates fail, at random): every candidate is
+  // written, and kept only when valid.
   VisiblePoint* out = visible_.data();
+  const uint32_t* index = candidate_index_.data();
+  const Eigen::Vector2d* uv = candidate_uv_.data();
+  const uint8_t* valid = candidate_valid_.data();
   size_t m = num_visible_;
   for (size_t i = begin; i < end; ++i) {
-    out[m] = VisiblePoint{candidate_index_[i], candidate_uv_[i]};
-    m += candidate_valid_[i] != 0;
+    out[m] = VisiblePoint{index[i], uv[i]};
+    m += valid[i] != 0;
   }
   num_visible_ = m;
 }
@@ -297,7 +279,8 @@ std::vector<VisiblePoint> VisibilityQuery::FindBruteForce(const FeatureMap& map,
                                                           const Eigen::Matrix3d& R_GC,
                                                           const Eigen::Vector3d& p_GC) const {
   std::vector<VisiblePoint> out;
-  const CameraFromWorld to_camera(R_GC.transpose(), p_GC);
+  // The independent reference: the scalar transform and one ProjectBatch call per point.
+  const CameraFromWorld to_camera = CameraFromWorld::Of(R_GC.transpose(), p_GC);
   for (size_t i = 0; i < map.size(); ++i) {
     const Eigen::Vector3d p_C = to_camera(map.position(i));
     if (p_C.z() < limits_.min_depth || p_C.z() > limits_.max_depth) continue;

@@ -25,6 +25,7 @@
 #include "absl/types/span.h"
 #include "features/feature_map.h"
 #include "features/map_camera.h"
+#include "geometry/camera_from_world.h"
 
 namespace visim {
 
@@ -63,7 +64,7 @@ class VisibilityQuery {
   // False for lenses too wide for the pyramid (see above).
   bool bounded() const { return bounded_; }
   // The work of the last query (a count stops early, so it may have done less than Find()):
-  // points that passed the exact slab and pyramid test and were projected,
+  // points that passed the float pass and were tested exactly (depth, projection),
   size_t last_candidates() const { return num_candidates_; }
   // and points read from the visited cells by the float pass.
   size_t last_scanned() const { return last_scanned_; }
@@ -74,15 +75,12 @@ class VisibilityQuery {
   // until it returns false.
   template <typename CellVisitor>
   void VisitCells(const FeatureMap& map, const Eigen::Matrix3d& R_CG, const Eigen::Vector3d& p_GC,
-                  CellVisitor&& visit) const;
+                  CellVisitor&& visit);
   // Find() into visible_, stopping once it holds at least `enough` points.
   void Run(const FeatureMap& map, const Eigen::Matrix3d& R_GC, const Eigen::Vector3d& p_GC,
            size_t enough);
-  // Appends to the candidates, from index m, the hits [begin, end) that pass the exact test;
-  // returns the new candidate count (m <= begin: the candidates never overtake the hits).
-  size_t ExactTest(const Eigen::Matrix3d& R_CG, const Eigen::Vector3d& p_GC, size_t begin,
-                   size_t end, size_t m);
-  // Projects candidates [begin, end) and appends the visible ones to visible_.
+  // Tests candidates [begin, end) exactly (depth and projection) and appends the visible ones to
+  // visible_.
   void ProjectCandidates(size_t begin, size_t end);
 
   const MapCamera* camera_;
@@ -92,14 +90,19 @@ class VisibilityQuery {
   // Outward unit normals of the four side planes (through the camera centre), in C.
   Eigen::Vector3d side_normals_[4];
 
+  // The non-empty cells of the last query's world box (VisitCells), valid while the map's stamp is
+  // box_cells_stamp_ (0: none yet; stamps start at 1).
+  uint64_t box_cells_stamp_ = 0;
+  Eigen::Vector3i box_lo_, box_hi_;
+  std::vector<const FeatureMap::Cell*> box_cells_;
+
   size_t last_scanned_ = 0;
   size_t num_candidates_ = 0;
   std::vector<uint32_t> scan_hits_;  // indices within a cell passing the float pass
-  // The points passing the float pass: position in G and map index.
-  std::vector<Eigen::Vector3d> hit_p_G_;
-  std::vector<uint32_t> hit_index_;
+  CameraFromWorld to_camera_;        // of the current query
+  // The points passing the float pass: where their position is stored (in a cell), map index.
+  std::vector<const Eigen::Vector3d*> candidate_p_G_;
   std::vector<uint32_t> candidate_index_;
-  std::vector<Eigen::Vector3d> candidate_p_C_;
   std::vector<Eigen::Vector2d> candidate_uv_;
   std::vector<uint8_t> candidate_valid_;
   std::vector<VisiblePoint> visible_;  // capacity buffer: the result is its first num_visible_

@@ -114,6 +114,7 @@ cc_library(
     name = "camera_model",
     hdrs = ["camera_model.h"],
     deps = [
+        "//geometry:camera_from_world",
         "@absl",
         "@eigen",
     ],
@@ -127,6 +128,7 @@ cc_library(
     deps = [
         ":camera_model",
         "//plugins:config",
+        "//simd:isa",
         "//simd:lanes",
         "@absl",
         "@eigen",
@@ -211,7 +213,9 @@ cc_test(
     deps = [
         ":all_camera_models",
         ":camera_model",
+        "//geometry:camera_from_world",
         "//plugins:registry",
+        "//simd:isa",
         "@eigen",
         "@gtest//:gtest_main",
     ],

@@ -5,12 +5,14 @@
 // pixels and back. Pixel coordinates follow OpenCV/OpenVINS: (0, 0) is the centre of the top-left
 // pixel's corner region, u grows right, v grows down.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "Eigen/Core"
 #include "absl/types/span.h"
+#include "geometry/camera_from_world.h"
 
 namespace visim {
 
@@ -37,6 +39,18 @@ class CameraModel {
   // and may be overwritten with a meaningless value elsewhere.
   virtual void ProjectBatch(absl::Span<const Eigen::Vector3d> p_C, Eigen::Vector2d* uv,
                             uint8_t* valid) const = 0;
+
+  // The hot path of a visibility query, for the points *p_W[0..n) of a world frame: with
+  // p_C = to_camera(*p_W[i]), valid[i] is min_z <= p_C.z() <= max_z AND ProjectBatch's validity
+  // of p_C, and uv[i] its pixel (bit for bit what ProjectBatch gives for that p_C). The default
+  // transforms and calls ProjectBatch; the built-in models fuse the two.
+  virtual void ProjectFromWorld(const CameraFromWorld& to_camera, const Eigen::Vector3d* const* p_W,
+                                size_t n, double min_z, double max_z, Eigen::Vector2d* uv,
+                                uint8_t* valid) const {
+    ProjectFromWorldInChunks(to_camera, p_W, n, min_z, max_z, uv, valid,
+                             [this](absl::Span<const Eigen::Vector3d> p_C, Eigen::Vector2d* out,
+                                    uint8_t* ok) { ProjectBatch(p_C, out, ok); });
+  }
 
   // Intrinsics in the order of the config: fx, fy, cx, cy, then the distortion array.
   virtual std::vector<double> intrinsics() const = 0;

@@ -15,6 +15,7 @@
 #include "plugins/config_errors.h"
 #include "plugins/params.h"
 #include "sensors/camera_model.h"
+#include "simd/isa.h"
 #include "simd/lanes.h"
 #include "unsupported/Eigen/AutoDiff"
 
@@ -45,12 +46,14 @@ struct CameraIntrinsicsParams {
 //   template <typename T> bool ProjectT(const Eigen::Matrix<T, 3, 1>& p_C,
 //                                       Eigen::Matrix<T, 2, 1>* uv) const;
 // for T = double and for the automatic-differentiation scalar. A model whose projection needs
-// only + - * / and comparisons may also set kHasProjectLanes and provide
-//   simd::LaneMask ProjectLanes(const Lanes& X, const Lanes& Y, const Lanes& Z,
-//                                          Lanes* u, Lanes* v) const;
+// only + - * / and comparisons may also set kHasProjectLanes and provide, for the lane types of
+// simd/lanes.h,
+//   template <typename L> VISIM_LANES_INLINE void ProjectLanes(
+//       const L& X, const L& Y, const L& Z, L* u, L* v, simd::MaskOf<L>* valid) const;
 // (ProjectT's validity per lane, pixels written for every lane), built from the same templated
-// steps as ProjectT so that both round identically: ProjectBatch() then gives bit for bit the
-// pixels of Project(), four points at a time.
+// steps as ProjectT so that both round identically: ProjectBatch() and ProjectFromWorld() then
+// give bit for bit the pixels of Project(), two points at a time, or four where the processor
+// has AVX2.
 template <typename Derived>
 class CameraModelImpl : public CameraModel {
  public:
@@ -77,31 +80,23 @@ class CameraModelImpl : public CameraModel {
 
   void ProjectBatch(absl::Span<const Eigen::Vector3d> p_C, Eigen::Vector2d* uv,
                     uint8_t* valid) const final {
-    const Derived& d = derived();
-    size_t i = 0;
+    const PointsInCamera points{p_C.data()};
     if constexpr (Derived::kHasProjectLanes) {
-      // Two points at a time, branch-free (about a fifth of a frame's candidates are invalid,
-      // at random, so per-point branches mispredict). Invalid lanes get meaningless pixels.
-      using simd::kLanes;
-      using simd::LaneMask;
-      using simd::Lanes;
-      static_assert(kLanes == 2, "the loads below fill two lanes");
-      const double w = width(), h = height();
-      for (; i + kLanes <= p_C.size(); i += kLanes) {
-        const Eigen::Vector3d* p = &p_C[i];
-        const Lanes X = {p[0].x(), p[1].x()};
-        const Lanes Y = {p[0].y(), p[1].y()};
-        const Lanes Z = {p[0].z(), p[1].z()};
-        Lanes u, v;
-        const LaneMask ok =
-            d.ProjectLanes(X, Y, Z, &u, &v) & (u >= 0.0) & (u <= w) & (v >= 0.0) & (v <= h);
-        for (int l = 0; l < kLanes; ++l) {
-          uv[i + l] = Eigen::Vector2d(u[l], v[l]);
-          valid[i + l] = ok[l] != 0;
-        }
-      }
+      if (simd::ActiveIsa() >= simd::Isa::kAvx2) return ProjectAvx2(points, p_C.size(), uv, valid);
+      return ProjectLoop<simd::Lanes>(points, p_C.size(), uv, valid);
     }
-    for (; i < p_C.size(); ++i) valid[i] = d.ProjectT(p_C[i], &uv[i]) && InImage(uv[i]);
+    ProjectLoop<double>(points, p_C.size(), uv, valid);
+  }
+
+  void ProjectFromWorld(const CameraFromWorld& to_camera, const Eigen::Vector3d* const* p_W,
+                        size_t n, double min_z, double max_z, Eigen::Vector2d* uv,
+                        uint8_t* valid) const final {
+    const PointsInWorld points{&to_camera, p_W, min_z, max_z};
+    if constexpr (Derived::kHasProjectLanes) {
+      if (simd::ActiveIsa() >= simd::Isa::kAvx2) return ProjectAvx2(points, n, uv, valid);
+      return ProjectLoop<simd::Lanes>(points, n, uv, valid);
+    }
+    ProjectLoop<double>(points, n, uv, valid);
   }
 
   std::vector<double> intrinsics() const final {
@@ -133,6 +128,94 @@ class CameraModelImpl : public CameraModel {
 
  private:
   const Derived& derived() const { return static_cast<const Derived&>(*this); }
+
+  // The two inputs of the batch loop. Each loads one point, or lanes of consecutive points, into
+  // camera-frame X, Y, Z, and gives the depth limits (none for camera-frame points).
+  struct PointsInCamera {
+    const Eigen::Vector3d* p_C;
+    static constexpr bool kDepthLimits = false;
+    template <typename L>
+    VISIM_LANES_INLINE void Load(size_t i, L* X, L* Y, L* Z) const {
+      const Eigen::Vector3d* p = p_C + i;
+      if constexpr (simd::LaneCount<L>() == 1) {
+        *X = p->x(), *Y = p->y(), *Z = p->z();
+      } else if constexpr (simd::LaneCount<L>() == 2) {
+        *X = L{p[0].x(), p[1].x()}, *Y = L{p[0].y(), p[1].y()}, *Z = L{p[0].z(), p[1].z()};
+      } else {
+        *X = L{p[0].x(), p[1].x(), p[2].x(), p[3].x()};
+        *Y = L{p[0].y(), p[1].y(), p[2].y(), p[3].y()};
+        *Z = L{p[0].z(), p[1].z(), p[2].z(), p[3].z()};
+      }
+    }
+  };
+  struct PointsInWorld {
+    const CameraFromWorld* to_camera;
+    const Eigen::Vector3d* const* p_W;
+    double min_z, max_z;
+    static constexpr bool kDepthLimits = true;
+    template <typename L>
+    VISIM_LANES_INLINE void Load(size_t i, L* X, L* Y, L* Z) const {
+      const Eigen::Vector3d* const* p = p_W + i;
+      L x, y, z;
+      if constexpr (simd::LaneCount<L>() == 1) {
+        x = p[0]->x(), y = p[0]->y(), z = p[0]->z();
+      } else if constexpr (simd::LaneCount<L>() == 2) {
+        x = L{p[0]->x(), p[1]->x()}, y = L{p[0]->y(), p[1]->y()}, z = L{p[0]->z(), p[1]->z()};
+      } else {
+        x = L{p[0]->x(), p[1]->x(), p[2]->x(), p[3]->x()};
+        y = L{p[0]->y(), p[1]->y(), p[2]->y(), p[3]->y()};
+        z = L{p[0]->z(), p[1]->z(), p[2]->z(), p[3]->z()};
+      }
+      to_camera->Apply(x, y, z, X, Y, Z);
+    }
+  };
+
+  // One point (L = double: ProjectT, so Project()'s pixel by construction) or one group of lanes
+  // (ProjectLanes, the same templated steps), with the image bounds and the depth limits.
+  // Branch-free for lanes: about a fifth of a frame's candidates are invalid, at random, so
+  // per-point branches would mispredict. Invalid lanes may get meaningless pixels.
+  template <typename L, typename Points>
+  VISIM_LANES_INLINE void ProjectGroup(const Points& points, size_t i,
+                                       Eigen::Vector2d* __restrict uv,
+                                       uint8_t* __restrict valid) const {
+    L X, Y, Z;
+    points.template Load<L>(i, &X, &Y, &Z);
+    if constexpr (simd::LaneCount<L>() == 1) {
+      Eigen::Vector2d pixel(0.0, 0.0);
+      bool ok = derived().ProjectT(Eigen::Vector3d(X, Y, Z), &pixel) && InImage(pixel);
+      if constexpr (Points::kDepthLimits) ok = ok && Z >= points.min_z && Z <= points.max_z;
+      uv[i] = pixel;
+      valid[i] = ok;
+    } else {
+      const double w = width(), h = height();
+      L u, v;
+      simd::MaskOf<L> ok;
+      derived().ProjectLanes(X, Y, Z, &u, &v, &ok);
+      ok &= (u >= 0.0) & (u <= w) & (v >= 0.0) & (v <= h);
+      if constexpr (Points::kDepthLimits) ok &= (Z >= points.min_z) & (Z <= points.max_z);
+      simd::StoreInterleaved(u, v, uv[i].data());
+      for (int l = 0; l < simd::LaneCount<L>(); ++l) valid[i + l] = ok[l] != 0;
+    }
+  }
+
+  // Whole groups of lanes, then the remaining points one at a time. `uv` and `valid` are
+  // __restrict: they alias nothing the loop reads.
+  template <typename L, typename Points>
+  VISIM_LANES_INLINE void ProjectLoop(const Points& points, size_t n,
+                                      Eigen::Vector2d* __restrict uv,
+                                      uint8_t* __restrict valid) const {
+    constexpr size_t kWidth = simd::LaneCount<L>();
+    size_t i = 0;
+    for (; i + kWidth <= n; i += kWidth) ProjectGroup<L>(points, i, uv, valid);
+    for (; i < n; ++i) ProjectGroup<double>(points, i, uv, valid);
+  }
+
+  // The loop compiled for AVX2, four points at a time (chosen at run time, simd/isa.h).
+  template <typename Points>
+  __attribute__((target("avx2"))) void ProjectAvx2(const Points& points, size_t n,
+                                                   Eigen::Vector2d* uv, uint8_t* valid) const {
+    ProjectLoop<simd::Lanes4>(points, n, uv, valid);
+  }
 };
 
 namespace camera_internal {

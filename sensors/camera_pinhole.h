@@ -30,10 +30,11 @@ class PinholeCamera : public CameraModelImpl<PinholeCamera> {
     return true;
   }
   static constexpr bool kHasProjectLanes = true;
-  simd::LaneMask ProjectLanes(const simd::Lanes& X, const simd::Lanes& Y, const simd::Lanes& Z,
-                              simd::Lanes* u, simd::Lanes* v) const {
+  template <typename L>
+  VISIM_LANES_INLINE void ProjectLanes(const L& X, const L& Y, const L& Z, L* u, L* v,
+                                       simd::MaskOf<L>* valid) const {
     ToPixelOf(X, Y, Z, u, v);
-    return Z > 0.0;
+    *valid = Z > 0.0;
   }
   bool UnprojectImpl(const Eigen::Vector2d& uv, Eigen::Vector3d* bearing) const;
 
@@ -42,7 +43,7 @@ class PinholeCamera : public CameraModelImpl<PinholeCamera> {
 
   // Shared by ProjectT and ProjectLanes, so both round identically.
   template <typename T>
-  void ToPixelOf(const T& X, const T& Y, const T& Z, T* u, T* v) const {
+  VISIM_LANES_INLINE void ToPixelOf(const T& X, const T& Y, const T& Z, T* u, T* v) const {
     const T inv_z = 1.0 / Z;
     *u = fx_ * (X * inv_z) + cx_;
     *v = fy_ * (Y * inv_z) + cy_;

@@ -44,12 +44,13 @@ class RadtanCamera : public CameraModelImpl<RadtanCamera> {
     return true;
   }
   static constexpr bool kHasProjectLanes = true;
-  simd::LaneMask ProjectLanes(const simd::Lanes& X, const simd::Lanes& Y, const simd::Lanes& Z,
-                              simd::Lanes* u, simd::Lanes* v) const {
-    simd::Lanes x, y, r2;
+  template <typename L>
+  VISIM_LANES_INLINE void ProjectLanes(const L& X, const L& Y, const L& Z, L* u, L* v,
+                                       simd::MaskOf<L>* valid) const {
+    L x, y, r2;
     Normalize(X, Y, Z, &x, &y, &r2);
     DistortToPixel(x, y, r2, u, v);
-    return (Z > 0.0) & (r2 < max_r2_);
+    *valid = (Z > 0.0) & (r2 < max_r2_);
   }
   bool UnprojectImpl(const Eigen::Vector2d& uv, Eigen::Vector3d* bearing) const;
 
@@ -57,16 +58,16 @@ class RadtanCamera : public CameraModelImpl<RadtanCamera> {
   explicit RadtanCamera(const Params& p);
 
   // The two steps of a projection, shared by ProjectT (one point, double or automatic
-  // differentiation) and ProjectLanes (four points): one sequence of operations for both.
+  // differentiation) and ProjectLanes (lanes of points): one sequence of operations for both.
   template <typename T>
-  static void Normalize(const T& X, const T& Y, const T& Z, T* x, T* y, T* r2) {
+  VISIM_LANES_INLINE static void Normalize(const T& X, const T& Y, const T& Z, T* x, T* y, T* r2) {
     const T inv_z = 1.0 / Z;
     *x = X * inv_z;
     *y = Y * inv_z;
     *r2 = *x * *x + *y * *y;
   }
   template <typename T>
-  void DistortToPixel(const T& x, const T& y, const T& r2, T* u, T* v) const {
+  VISIM_LANES_INLINE void DistortToPixel(const T& x, const T& y, const T& r2, T* u, T* v) const {
     const T radial = 1.0 + r2 * (k1_ + r2 * (k2_ + r2 * k3_));
     const T xy = x * y;
     const T xd = x * radial + (2.0 * p1_) * xy + p2_ * (r2 + 2.0 * x * x);

@@ -198,12 +198,11 @@ void CameraRig::Select(CameraState& state, absl::Span<const VisiblePoint> visibl
     chosen->assign(order.begin(), order.begin() + limit);
     return;
   }
-  // spread: counting sort by (bucket, tracked first), then round-robin over the buckets.
+  // spread: a stable counting sort by slot = (bucket, tracked first), then round-robin over the
+  // buckets.
   const int cols = params_.grid_cols, rows = params_.grid_rows;
-  const size_t slots = 2 * static_cast<size_t>(cols) * rows;
-  std::vector<uint32_t>& start = state.bucket_start;
-  std::vector<uint32_t>& fill = state.bucket_fill;
-  start.assign(slots + 1, 0);
+  const size_t buckets = static_cast<size_t>(cols) * rows;
+  const size_t slots = 2 * buckets;
   const double sx = cols / static_cast<double>(state.camera->width());
   const double sy = rows / static_cast<double>(state.camera->height());
   // The loops below read and write through raw pointers held in locals: through the vectors,
@@ -212,25 +211,29 @@ void CameraRig::Select(CameraState& state, absl::Span<const VisiblePoint> visibl
   const uint32_t* last_observed = state.last_observed.data();
   const uint32_t tracked_mark = state.frame_index;  // last_observed == frame_index: seen last frame
   const bool any_tracked = state.frame_index > 0;
+  std::vector<uint32_t>& start = state.bucket_start;
+  start.assign(slots + 1, 0);
   state.slot.resize(n);
   order.resize(n);
   uint32_t* slot = state.slot.data();
   uint32_t* count = start.data();
   for (size_t i = 0; i < n; ++i) {
     const VisiblePoint& v = visible[i];
+    // Visible pixels lie in [0, width] x [0, height]; the far edges belong to the last bucket.
     const int bx = std::min(cols - 1, std::max(0, static_cast<int>(v.uv.x() * sx)));
     const int by = std::min(rows - 1, std::max(0, static_cast<int>(v.uv.y() * sy)));
     const bool tracked = any_tracked & (last_observed[v.index] == tracked_mark);
     slot[i] = 2 * (by * cols + bx) + (tracked ? 0 : 1);
     ++count[slot[i] + 1];
   }
+  // Counts to first positions: slot s then occupies [start[s], start[s + 1]).
   for (size_t s = 0; s < slots; ++s) count[s + 1] += count[s];
+  std::vector<uint32_t>& fill = state.bucket_fill;
   fill.assign(start.begin(), start.end() - 1);
   uint32_t* next = fill.data();
   uint32_t* sorted = order.data();
   for (size_t i = 0; i < n; ++i) sorted[next[slot[i]]++] = static_cast<uint32_t>(i);
   // Cursor per bucket over its two tiers (they are adjacent in `order`).
-  const size_t buckets = slots / 2;
   fill.resize(buckets);
   std::vector<uint32_t>& active = state.active_buckets;  // buckets with points left, in order
   active.clear();
@@ -241,14 +244,23 @@ void CameraRig::Select(CameraState& state, absl::Span<const VisiblePoint> visibl
   // Round-robin: each round takes the next point of every bucket that has one left, in bucket
   // order, and drops the buckets it empties; so the work is O(chosen + buckets) however unevenly
   // the points are spread. Ends because n > limit.
+  chosen->resize(limit);
+  uint32_t* out = chosen->data();
+  uint32_t* cursor = fill.data();
+  const uint32_t* bucket_start = start.data();
+  uint32_t* live = active.data();
+  size_t num_live = active.size();
+  size_t taken = 0;
   while (true) {
     size_t kept = 0;
-    for (const uint32_t b : active) {
-      chosen->push_back(order[fill[b]++]);
-      if (chosen->size() == limit) return;
-      if (fill[b] < start[2 * b + 2]) active[kept++] = b;
+    for (size_t a = 0; a < num_live; ++a) {
+      const uint32_t b = live[a];
+      out[taken++] = sorted[cursor[b]++];
+      if (taken == limit) return;
+      live[kept] = b;
+      kept += cursor[b] < bucket_start[2 * b + 2];
     }
-    active.resize(kept);
+    num_live = kept;
   }
 }
 

@@ -123,6 +123,11 @@ class RigCamera : public MapCamera {
                     uint8_t* valid) const override {
     model_->ProjectBatch(p_C, uv, valid);
   }
+  void ProjectFromWorld(const CameraFromWorld& to_camera, const Eigen::Vector3d* const* p_W,
+                        size_t n, double min_z, double max_z, Eigen::Vector2d* uv,
+                        uint8_t* valid) const override {
+    model_->ProjectFromWorld(to_camera, p_W, n, min_z, max_z, uv, valid);
+  }
   bool Unproject(const Eigen::Vector2d& uv, Eigen::Vector3d* bearing) const override {
     return model_->Unproject(uv, bearing);
   }

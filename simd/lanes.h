@@ -1,11 +1,13 @@
 #ifndef VISIM_SIMD_LANES_H_
 #define VISIM_SIMD_LANES_H_
 
-// Two doubles as one value, through the GCC/Clang vector extension: one SSE2 register on x86-64,
-// one NEON register on ARM, with no intrinsics and no run-time dispatch. Arithmetic on it is the
-// same IEEE arithmetic as on a double, lane by lane, so code written once over a template T gives
-// bit-identical results for T = double and T = Lanes (with -ffp-contract=off, as everywhere that
-// results must be reproducible). Comparisons give a LaneMask: all ones (-1) where true, else 0.
+// Doubles as one value, through the GCC/Clang vector extension, with no intrinsics: Lanes holds
+// two (one SSE2 register on x86-64, one NEON register on ARM), Lanes4 four (one AVX register,
+// for code compiled for AVX2 and chosen at run time, see isa.h). Arithmetic on them is the same
+// IEEE arithmetic as on a double, lane by lane, so code written once over a template T gives
+// bit-identical results for T = double, Lanes and Lanes4 (with -ffp-contract=off, as everywhere
+// that results must be reproducible, and with no fused multiply-add instructions). Comparisons
+// give a mask of the same width: all ones (-1) where true, else 0.
 
 #include <cstdint>
 
@@ -15,6 +17,39 @@ namespace simd {
 typedef double Lanes __attribute__((vector_size(16)));
 typedef int64_t LaneMask __attribute__((vector_size(16)));
 constexpr int kLanes = sizeof(Lanes) / sizeof(double);
+
+typedef double Lanes4 __attribute__((vector_size(32)));
+typedef int64_t LaneMask4 __attribute__((vector_size(32)));
+
+// The mask type of a lane type (bool for a plain double).
+template <typename L>
+using MaskOf = decltype(L() < L());
+
+// Number of doubles in a lane type.
+template <typename L>
+constexpr int LaneCount() {
+  return sizeof(L) / sizeof(double);
+}
+
+// For the small templated steps of a lane loop: forces inlining into the caller, so that they are
+// compiled for the caller's instruction set (a loop compiled for AVX2 would otherwise call a copy
+// compiled for the baseline, and 32-byte vectors would cross that call in memory).
+#define VISIM_LANES_INLINE __attribute__((always_inline)) inline
+
+// Stores lanes a and b interleaved, a[0] b[0] a[1] b[1] ..., to out (e.g. u and v lanes as
+// consecutive pixels): two shuffles and whole-register stores instead of one store per lane.
+VISIM_LANES_INLINE void StoreInterleaved(const Lanes& a, const Lanes& b, double* out) {
+  const Lanes lo = __builtin_shuffle(a, b, LaneMask{0, 2});
+  const Lanes hi = __builtin_shuffle(a, b, LaneMask{1, 3});
+  __builtin_memcpy(out, &lo, sizeof(lo));
+  __builtin_memcpy(out + 2, &hi, sizeof(hi));
+}
+VISIM_LANES_INLINE void StoreInterleaved(const Lanes4& a, const Lanes4& b, double* out) {
+  const Lanes4 lo = __builtin_shuffle(a, b, LaneMask4{0, 4, 1, 5});
+  const Lanes4 hi = __builtin_shuffle(a, b, LaneMask4{2, 6, 3, 7});
+  __builtin_memcpy(out, &lo, sizeof(lo));
+  __builtin_memcpy(out + 4, &hi, sizeof(hi));
+}
 
 }  // namespace simd
 }  // namespace visim

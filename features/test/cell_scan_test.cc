@@ -18,7 +18,16 @@ bool PassesExactly(const Eigen::Matrix3d& R_CG, const Eigen::Vector3d& centre_C,
          p.y() <= y_hi * p.z() && p.y() >= y_lo * p.z();
 }
 
-// Random cells around a camera: the SIMD scan makes exactly the portable scan's decisions, and
+// The vector implementations this processor can run.
+std::vector<simd::Isa> AvailableIsas() {
+  std::vector<simd::Isa> out;
+  for (const simd::Isa isa : {simd::Isa::kSse2, simd::Isa::kAvx2}) {
+    if (simd::IsaAvailable(isa)) out.push_back(isa);
+  }
+  return out;
+}
+
+// Random cells around a camera: every vector scan makes exactly the portable scan's decisions, and
 // neither rejects a point the exact double test accepts, even for points placed right on the
 // frustum's faces (where float rounding decides).
 TEST(CellScan, SimdEqualsPortableAndNeverRejectsAVisiblePoint) {
@@ -68,15 +77,19 @@ TEST(CellScan, SimdEqualsPortableAndNeverRejectsAVisiblePoint) {
     CellScanFrustum f =
         CellScanFrustumFor(R_CG, cell_size, near, far, /*pyramid=*/true, x_lo, x_hi, y_lo, y_hi);
     SetCell(centre_C, &f);
-    std::vector<uint32_t> simd(padded), portable(padded);
-    const size_t n_simd = ScanCell(f, x.data(), y.data(), z.data(), count, simd.data());
-    const size_t n_portable =
-        ScanCellPortable(f, x.data(), y.data(), z.data(), count, portable.data());
-    simd.resize(n_simd);
-    portable.resize(n_portable);
-    ASSERT_EQ(simd, portable) << "trial " << trial;
+    std::vector<uint32_t> portable(padded);
+    portable.resize(ScanCellWith(simd::Isa::kPortable, f, x.data(), y.data(), z.data(), count,
+                                 portable.data()));
+    for (const simd::Isa isa : AvailableIsas()) {
+      std::vector<uint32_t> simd(padded);
+      simd.resize(ScanCellWith(isa, f, x.data(), y.data(), z.data(), count, simd.data()));
+      ASSERT_EQ(simd, portable) << "trial " << trial << " isa " << static_cast<int>(isa);
+    }
+    std::vector<uint32_t> best(padded);
+    best.resize(ScanCell(f, x.data(), y.data(), z.data(), count, best.data()));
+    ASSERT_EQ(best, portable) << "trial " << trial;
     std::vector<bool> hit(count, false);
-    for (uint32_t i : simd) {
+    for (uint32_t i : portable) {
       ASSERT_LT(i, count);
       hit[i] = true;
     }
@@ -105,12 +118,16 @@ TEST(CellScan, SlabOnly) {
   // z = 1 + local z: 0.6 in, 0.4 out, 2.0 in, far off to the side but in depth: in.
   std::vector<float> x = {0, 0, 0, 100, NAN}, y = {0, 0, 0, -100, NAN},
                      z = {-0.4f, -0.6f, 1, 0.4f, NAN};
-  x.resize(8, NAN);
-  y.resize(8, NAN);
-  z.resize(8, NAN);
-  std::vector<uint32_t> hits(8);
-  hits.resize(ScanCell(f, x.data(), y.data(), z.data(), 4, hits.data()));
-  EXPECT_EQ(hits, (std::vector<uint32_t>{0, 2, 3}));
+  x.resize(kCellScanLanes, NAN);
+  y.resize(kCellScanLanes, NAN);
+  z.resize(kCellScanLanes, NAN);
+  std::vector<simd::Isa> isas = AvailableIsas();
+  isas.push_back(simd::Isa::kPortable);
+  for (const simd::Isa isa : isas) {
+    std::vector<uint32_t> hits(kCellScanLanes);
+    hits.resize(ScanCellWith(isa, f, x.data(), y.data(), z.data(), 4, hits.data()));
+    EXPECT_EQ(hits, (std::vector<uint32_t>{0, 2, 3})) << "isa " << static_cast<int>(isa);
+  }
 }
 
 }  // namespace

@@ -108,6 +108,54 @@ TEST(VisibilityQuery, WideFisheyeMatchesBruteForce) {
   ExpectIndexedQueryEqualsBruteForce<testing::TestFisheye>(false);
 }
 
+// A query keeps the non-empty cells of its last world box between queries (consecutive frames
+// mostly share it). What it returns must still be the map as it is now: after points are added,
+// after another map is moved into the same object (same address, new contents), and when it
+// alternates between two maps.
+TEST(VisibilityQuery, SeesTheMapAsItIsNow) {
+  testing::TestPinhole camera;
+  CircleTestTrajectory trajectory;
+  Kinematics pose;
+  ASSERT_TRUE(trajectory.Evaluate(2000000000LL, Derivatives::kPose, &pose));
+  const Eigen::Matrix3d R_GC = pose.R_GI * ForwardCameraRotation();
+  const Eigen::Vector3d p_GC = pose.p_GI;
+  VisibilityQuery query(&camera, VisibilityLimits{0.1, 7.0});
+  auto expect_exact = [&](const FeatureMap& map, const char* when) -> size_t {
+    const auto found = SortedPixels(query.Find(map, R_GC, p_GC));
+    EXPECT_EQ(found, SortedPixels(query.FindBruteForce(map, R_GC, p_GC))) << when;
+    return found.size();
+  };
+  // Points everywhere but near the camera (so the map has more cells than the query's box, and
+  // the box is walked), a few in one cell ahead; then points in cells that were empty at the
+  // first query.
+  FeatureMap map(2.0);
+  RandomStream random(3, "test_map");
+  for (int i = 0; i < 5000; ++i) {
+    const Eigen::Vector3d p(random.Uniform(-18, 18), random.Uniform(-18, 18),
+                            random.Uniform(-2, 4));
+    if ((p - p_GC).norm() > 9.0) ASSERT_TRUE(map.Add(i, p).ok());
+  }
+  for (int i = 0; i < 20; ++i) {
+    ASSERT_TRUE(map.Add(10000 + i, p_GC + R_GC * Eigen::Vector3d(0.005 * i, 0.0, 3.0)).ok());
+  }
+  EXPECT_EQ(expect_exact(map, "first query"), 20u);
+  for (int i = 0; i < 100; ++i) {
+    ASSERT_TRUE(map.Add(20000 + i, p_GC + R_GC * Eigen::Vector3d(0.04 * i - 2.0, 0.3, 5.5)).ok());
+  }
+  EXPECT_EQ(expect_exact(map, "after adding points"), 120u);
+  map = ScatteredMap(5000, 5.0, 4);
+  const size_t moved_in = expect_exact(map, "after moving another map in");
+  FeatureMap moved_out = std::move(map);
+  EXPECT_EQ(expect_exact(moved_out, "the moved map"), moved_in);
+  EXPECT_EQ(expect_exact(map, "the emptied source"), 0u);
+  map = ScatteredMap(5000, 5.0, 4);
+  const FeatureMap other = ScatteredMap(3000, 5.0, 5);
+  for (int k = 0; k < 3; ++k) {
+    expect_exact(other, "other map");
+    expect_exact(map, "first map again");
+  }
+}
+
 // The depth limits are exact, whatever the float first pass rounds: points at exactly the nearest
 // and farthest depth are seen, points one ulp beyond are not, for cells of every size and far from
 // the origin (where a float coordinate alone would be off by millimetres).

@@ -7,10 +7,13 @@
 #include <vector>
 
 #include "Eigen/Core"
+#include "Eigen/Geometry"
+#include "geometry/camera_from_world.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "plugins/registry.h"
 #include "sensors/camera_model.h"
+#include "simd/isa.h"
 
 namespace visim {
 namespace {
@@ -138,24 +141,89 @@ TEST_P(CameraModelConformance, JacobianMatchesCentralDifferences) {
   EXPECT_GT(checked, 1000);
 }
 
-// The batch projection is exactly Project() plus the image bounds.
+// The instruction sets this processor has; the batch paths must agree on every one.
+std::vector<simd::Isa> AvailableIsas() {
+  std::vector<simd::Isa> out;
+  for (simd::Isa isa : {simd::Isa::kPortable, simd::Isa::kSse2, simd::Isa::kAvx2}) {
+    if (simd::IsaAvailable(isa)) out.push_back(isa);
+  }
+  return out;
+}
+
+// The batch projection is exactly Project() plus the image bounds, bit for bit, with every
+// instruction set (3001 points: whole lane groups and a remainder).
 TEST_P(CameraModelConformance, BatchMatchesSingleProjection) {
   std::vector<Eigen::Vector3d> points;
-  for (const Eigen::Vector3d& d : SphereDirections(3000)) points.push_back(2.0 * d);
-  std::vector<Eigen::Vector2d> uv(points.size());
-  std::vector<uint8_t> valid(points.size());
-  camera_->ProjectBatch(points, uv.data(), valid.data());
-  int in_image = 0;
-  for (size_t i = 0; i < points.size(); ++i) {
-    Eigen::Vector2d single;
-    const bool ok = camera_->Project(points[i], &single) && camera_->InImage(single);
-    ASSERT_EQ(static_cast<bool>(valid[i]), ok) << points[i].transpose();
-    if (ok) {
-      EXPECT_EQ(uv[i], single);
-      ++in_image;
+  for (const Eigen::Vector3d& d : SphereDirections(3001)) points.push_back(2.0 * d);
+  for (const simd::Isa isa : AvailableIsas()) {
+    simd::ScopedIsaCap cap(isa);
+    std::vector<Eigen::Vector2d> uv(points.size());
+    std::vector<uint8_t> valid(points.size());
+    camera_->ProjectBatch(points, uv.data(), valid.data());
+    int in_image = 0;
+    for (size_t i = 0; i < points.size(); ++i) {
+      Eigen::Vector2d single;
+      const bool ok = camera_->Project(points[i], &single) && camera_->InImage(single);
+      ASSERT_EQ(static_cast<bool>(valid[i]), ok)
+          << points[i].transpose() << " isa " << static_cast<int>(isa);
+      if (ok) {
+        ASSERT_EQ(uv[i], single) << " isa " << static_cast<int>(isa);
+        ++in_image;
+      }
+    }
+    EXPECT_GT(in_image, 0);
+  }
+}
+
+// The fused world-frame projection is exactly CameraFromWorld, the depth limits and Project()
+// plus the image bounds, bit for bit, with every instruction set: for points around a rotated,
+// offset camera, and for points right at and one ulp beyond both depth limits (through the
+// identity transform, which leaves finite coordinates unchanged).
+TEST_P(CameraModelConformance, ProjectFromWorldMatchesTransformAndProject) {
+  const double min_z = 0.1, max_z = 7.0;
+  const Eigen::Matrix3d R_CW =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.3, -1.0, 0.4).normalized()).toRotationMatrix();
+  const Eigen::Vector3d p_WC(2.0, -1.5, 0.7);
+  const CameraFromWorld posed = CameraFromWorld::Of(R_CW, p_WC);
+  const CameraFromWorld identity =
+      CameraFromWorld::Of(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+  std::vector<Eigen::Vector3d> around, at_limits;
+  int k = 0;
+  for (const Eigen::Vector3d& d : SphereDirections(3001)) {
+    around.push_back(R_CW.transpose() * ((0.05 + 8.0 * ((k++ % 97) / 96.0)) * d) + p_WC);
+  }
+  for (const double z : {min_z, max_z}) {
+    for (const double dz : {-1.0, 0.0, 1.0}) {
+      const double zz = dz < 0 ? std::nextafter(z, 0.0) : dz > 0 ? std::nextafter(z, 1e9) : z;
+      for (const double x : {-0.3, 0.0, 0.2}) at_limits.emplace_back(x * zz, 0.1 * zz, zz);
     }
   }
-  EXPECT_GT(in_image, 0);
+  for (const simd::Isa isa : AvailableIsas()) {
+    simd::ScopedIsaCap cap(isa);
+    for (const auto& [to_camera, points] :
+         {std::make_pair(posed, &around), std::make_pair(identity, &at_limits)}) {
+      std::vector<const Eigen::Vector3d*> p_W;
+      for (const Eigen::Vector3d& p : *points) p_W.push_back(&p);
+      std::vector<Eigen::Vector2d> uv(p_W.size());
+      std::vector<uint8_t> valid(p_W.size());
+      camera_->ProjectFromWorld(to_camera, p_W.data(), p_W.size(), min_z, max_z, uv.data(),
+                                valid.data());
+      int kept = 0;
+      for (size_t i = 0; i < p_W.size(); ++i) {
+        const Eigen::Vector3d p_C = to_camera(*p_W[i]);
+        Eigen::Vector2d single;
+        const bool ok = p_C.z() >= min_z && p_C.z() <= max_z && camera_->Project(p_C, &single) &&
+                        camera_->InImage(single);
+        ASSERT_EQ(static_cast<bool>(valid[i]), ok)
+            << p_C.transpose() << " isa " << static_cast<int>(isa);
+        if (ok) {
+          ASSERT_EQ(uv[i], single) << " isa " << static_cast<int>(isa);
+          ++kept;
+        }
+      }
+      EXPECT_GT(kept, 0);
+    }
+  }
 }
 
 // On the optical axis every model maps to the principal point with a finite Jacobian, and the

@@ -285,6 +285,49 @@ TEST_F(CameraRigTest, SpreadSelectionKeepsTrackedPoints) {
   EXPECT_LT(dropped, kept / 20);  // tracks survive while their point stays visible
 }
 
+// The spread selection is exactly its documented rule, written here the plain way: buckets of the
+// 8 x 6 grid, in each the points observed in the previous frame first, then the rest, both in the
+// query's order; then rounds over the buckets in order, one point from each that has one left.
+// (With no more than num_pts visible, all are reported in the query's order.)
+TEST_F(CameraRigTest, SpreadSelectionFollowsTheRoundRobinRule) {
+  const RigCamera& camera = rig_->camera(0);
+  VisibilityQuery query(&camera, VisibilityLimits{0.1, 7.0});
+  std::set<uint64_t> previous;
+  std::vector<CameraObservation> frame;
+  int frames_with_selection = 0;
+  for (TimeNs t : rig_->FrameStamps(0, 0, trajectory_.valid_range().end)) {
+    ASSERT_TRUE(rig_->Observe(0, t, trajectory_, map_, &frame));
+    Kinematics k;
+    trajectory_.Evaluate(t, Derivatives::kPose, &k);
+    const auto visible = query.Find(map_, k.R_GI * camera.R_IC(), k.p_GI + k.R_GI * camera.p_IC());
+    std::vector<std::vector<uint64_t>> queue(48);
+    for (int tier = 0; tier < 2; ++tier) {
+      for (const VisiblePoint& v : visible) {
+        const uint64_t id = map_.id(v.index);
+        if ((previous.count(id) ? 0 : 1) != tier) continue;
+        const int bx = std::min(7, static_cast<int>(v.uv.x() * 8 / camera.width()));
+        const int by = std::min(5, static_cast<int>(v.uv.y() * 6 / camera.height()));
+        queue[by * 8 + bx].push_back(id);
+      }
+    }
+    std::vector<uint64_t> expected;
+    if (visible.size() <= 250) {
+      for (const VisiblePoint& v : visible) expected.push_back(map_.id(v.index));
+    }
+    for (size_t round = 0; expected.size() < std::min<size_t>(250, visible.size()); ++round) {
+      for (const auto& q : queue) {
+        if (round < q.size() && expected.size() < 250) expected.push_back(q[round]);
+      }
+    }
+    std::vector<uint64_t> got;
+    for (const auto& o : frame) got.push_back(o.feature_id);
+    ASSERT_EQ(got, expected) << "frame at " << t << " ns";
+    frames_with_selection += visible.size() > 250;
+    previous = std::set<uint64_t>(got.begin(), got.end());
+  }
+  EXPECT_GT(frames_with_selection, 100);
+}
+
 TEST_F(CameraRigTest, OpenVinsSelectionKeepsLowestIds) {
   nlohmann::json config = StereoRigConfig();
   config["selection"] = "openvins";

@@ -1,5 +1,6 @@
 #include "features/feature_map.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 
@@ -22,6 +23,7 @@ FeatureMap::FeatureMap(FeatureMap&& other) noexcept
       stamp_(other.stamp_),
       positions_(std::move(other.positions_)),
       ids_(std::move(other.ids_)),
+      ids_ascending_(other.ids_ascending_),
       max_id_(other.max_id_),
       index_of_id_(std::move(other.index_of_id_)),
       cell_of_key_(std::move(other.cell_of_key_)),
@@ -35,6 +37,7 @@ FeatureMap& FeatureMap::operator=(FeatureMap&& other) noexcept {
   stamp_ = other.stamp_;
   positions_ = std::move(other.positions_);
   ids_ = std::move(other.ids_);
+  ids_ascending_ = other.ids_ascending_;
   max_id_ = other.max_id_;
   index_of_id_ = std::move(other.index_of_id_);
   cell_of_key_ = std::move(other.cell_of_key_);
@@ -46,6 +49,7 @@ FeatureMap& FeatureMap::operator=(FeatureMap&& other) noexcept {
 void FeatureMap::Clear() {
   positions_.clear();
   ids_.clear();
+  ids_ascending_ = true;
   max_id_ = 0;
   index_of_id_.clear();
   cell_of_key_.clear();
@@ -53,9 +57,9 @@ void FeatureMap::Clear() {
   stamp_ = NewStamp();
 }
 
-uint64_t FeatureMap::NewStamp() {
+FeatureMap::Stamp FeatureMap::NewStamp() {
   static std::atomic<uint64_t> next{1};
-  return next.fetch_add(1, std::memory_order_relaxed);
+  return Stamp{next.fetch_add(1, std::memory_order_relaxed), 0};
 }
 
 Eigen::Vector3i FeatureMap::CellOf(const Eigen::Vector3d& p_G) const {
@@ -80,10 +84,19 @@ absl::Status FeatureMap::Add(uint64_t id, const Eigen::Vector3d& p_G) {
     return absl::ResourceExhaustedError("feature map is full (2^32 - 1 points)");
   }
   const uint32_t index = static_cast<uint32_t>(positions_.size());
-  if (!index_of_id_.emplace(id, index).second) {
+  if (ids_ascending_ && !ids_.empty() && id <= ids_.back()) {
+    // The first id out of order: from now on ids are looked up in a hash map.
+    if (IndexOf(id) >= 0) {
+      return absl::AlreadyExistsError(absl::StrCat("map point id ", id, " is used twice"));
+    }
+    index_of_id_.reserve(ids_.size() + 1);
+    for (uint32_t i = 0; i < ids_.size(); ++i) index_of_id_.emplace(ids_[i], i);
+    ids_ascending_ = false;
+  }
+  if (!ids_ascending_ && !index_of_id_.emplace(id, index).second) {
     return absl::AlreadyExistsError(absl::StrCat("map point id ", id, " is used twice"));
   }
-  stamp_ = NewStamp();
+  ++stamp_.version;
   positions_.push_back(p_G);
   ids_.push_back(id);
   max_id_ = std::max(max_id_, id);
@@ -107,6 +120,10 @@ absl::Status FeatureMap::Add(uint64_t id, const Eigen::Vector3d& p_G) {
 }
 
 int64_t FeatureMap::IndexOf(uint64_t id) const {
+  if (ids_ascending_) {
+    const auto it = std::lower_bound(ids_.begin(), ids_.end(), id);
+    return it != ids_.end() && *it == id ? it - ids_.begin() : -1;
+  }
   auto it = index_of_id_.find(id);
   return it == index_of_id_.end() ? -1 : static_cast<int64_t>(it->second);
 }

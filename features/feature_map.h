@@ -45,8 +45,16 @@ class FeatureMap {
   double cell_size() const { return cell_size_; }
   size_t num_cells() const { return cells_.size(); }
   // Names this map's current contents: unique in the process, and new after every change, so a
-  // query can keep cell pointers from an earlier query while the stamp is unchanged.
-  uint64_t stamp() const { return stamp_; }
+  // query can keep cell pointers from an earlier query while the stamp is unchanged. An instance
+  // number, new for every constructed or emptied map (a process-wide atomic counter), and a
+  // version counted up by every Add() (a plain increment: Add() is the map generators' hot path).
+  struct Stamp {
+    uint64_t instance = 0;  // 0: no map
+    uint64_t version = 0;
+    bool operator==(const Stamp& o) const { return instance == o.instance && version == o.version; }
+    bool operator!=(const Stamp& o) const { return !(*this == o); }
+  };
+  Stamp stamp() const { return stamp_; }
 
   // Grid cell of a point.
   Eigen::Vector3i CellOf(const Eigen::Vector3d& p_G) const;
@@ -82,15 +90,19 @@ class FeatureMap {
   static constexpr int kCellBits = 21;
   static int64_t Key(const Eigen::Vector3i& cell);
 
-  static uint64_t NewStamp();
+  static Stamp NewStamp();
   // Empties the map (a moved-from map ends up so).
   void Clear();
 
   double cell_size_;
   double inv_cell_size_;
-  uint64_t stamp_;
+  Stamp stamp_;
   std::vector<Eigen::Vector3d> positions_;
   std::vector<uint64_t> ids_;
+  // While every id has been larger than the one before (as generators number them), ids_ is
+  // sorted: a duplicate is impossible and IndexOf() is a binary search, so no hash map is kept.
+  // The first id out of order builds index_of_id_, used from then on.
+  bool ids_ascending_ = true;
   uint64_t max_id_ = 0;
   absl::flat_hash_map<uint64_t, uint32_t> index_of_id_;
   absl::flat_hash_map<int64_t, uint32_t> cell_of_key_;  // key -> index into cells_

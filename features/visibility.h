@@ -91,8 +91,8 @@ class VisibilityQuery {
   Eigen::Vector3d side_normals_[4];
 
   // The non-empty cells of the last query's world box (VisitCells), valid while the map's stamp is
-  // box_cells_stamp_ (0: none yet; stamps start at 1).
-  uint64_t box_cells_stamp_ = 0;
+  // box_cells_stamp_ (instance 0 at first: no map has it).
+  FeatureMap::Stamp box_cells_stamp_;
   Eigen::Vector3i box_lo_, box_hi_;
   std::vector<const FeatureMap::Cell*> box_cells_;
 

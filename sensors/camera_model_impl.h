@@ -206,6 +206,12 @@ class CameraModelImpl : public CameraModel {
                                       uint8_t* __restrict valid) const {
     constexpr size_t kWidth = simd::LaneCount<L>();
     size_t i = 0;
+    // Two groups per iteration: their long dependency chains (a division, then the distortion
+    // polynomial) interleave.
+    for (; i + 2 * kWidth <= n; i += 2 * kWidth) {
+      ProjectGroup<L>(points, i, uv, valid);
+      ProjectGroup<L>(points, i + kWidth, uv, valid);
+    }
     for (; i + kWidth <= n; i += kWidth) ProjectGroup<L>(points, i, uv, valid);
     for (; i < n; ++i) ProjectGroup<double>(points, i, uv, valid);
   }

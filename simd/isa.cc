@@ -13,6 +13,11 @@ std::atomic<int> isa_cap{static_cast<int>(Isa::kAvx2)};
 }  // namespace
 
 bool IsaAvailable(Isa isa) {
+#if defined(__x86_64__) || defined(__i386__)
+  // Normally done by a constructor in libgcc; explicit, in case this runs during static
+  // initialisation, before that constructor.
+  __builtin_cpu_init();
+#endif
   switch (isa) {
     case Isa::kPortable:
       return true;

@@ -43,6 +43,30 @@ TEST(FeatureMap, RejectsDuplicateIdsAndNonFinitePoints) {
   EXPECT_EQ(map.size(), 1u);
 }
 
+// Ids are found and duplicates rejected both while ids arrive in increasing order (no hash map is
+// kept then) and after the first one out of order.
+TEST(FeatureMap, IdsWorkInAndOutOfOrder) {
+  FeatureMap map;
+  for (uint64_t id : {2, 5, 9, 40}) ASSERT_TRUE(map.Add(id, Eigen::Vector3d(id, 0, 0)).ok());
+  EXPECT_EQ(map.IndexOf(9), 2);
+  EXPECT_EQ(map.IndexOf(6), -1);
+  EXPECT_EQ(map.IndexOf(41), -1);
+  EXPECT_EQ(map.Add(5, Eigen::Vector3d::Zero()).code(), absl::StatusCode::kAlreadyExists);
+  EXPECT_EQ(map.Add(40, Eigen::Vector3d::Zero()).code(), absl::StatusCode::kAlreadyExists);
+  EXPECT_EQ(map.size(), 4u);
+  ASSERT_TRUE(map.Add(3, Eigen::Vector3d(3, 0, 0)).ok());  // out of order from here
+  ASSERT_TRUE(map.Add(100, Eigen::Vector3d(100, 0, 0)).ok());
+  EXPECT_EQ(map.Add(2, Eigen::Vector3d::Zero()).code(), absl::StatusCode::kAlreadyExists);
+  EXPECT_EQ(map.Add(100, Eigen::Vector3d::Zero()).code(), absl::StatusCode::kAlreadyExists);
+  for (uint64_t id : {2, 5, 9, 40, 3, 100}) {
+    ASSERT_GE(map.IndexOf(id), 0) << id;
+    EXPECT_EQ(map.id(map.IndexOf(id)), id);
+    EXPECT_EQ(map.position(map.IndexOf(id)).x(), static_cast<double>(id));
+  }
+  EXPECT_EQ(map.IndexOf(4), -1);
+  EXPECT_EQ(map.max_id(), 100u);
+}
+
 // Points scattered around the test circle (radius 10 m) and beyond.
 FeatureMap ScatteredMap(int n, double cell_size, uint64_t seed) {
   FeatureMap map(cell_size);

@@ -289,6 +289,7 @@ visim_benchmark(
         "//features:feature_map_generator",
         "//noise:random_stream",
         "//plugins:registry",
+        "//simd:isa",
         "//trajectory",
         "//trajectory:bspline_se3",
         "@eigen",

@@ -19,6 +19,7 @@
 #include "plugins/registry.h"
 #include "sensors/camera_model.h"
 #include "sensors/camera_rig.h"
+#include "simd/isa.h"
 #include "trajectory/bspline_se3.h"
 #include "trajectory/trajectory.h"
 
@@ -147,6 +148,16 @@ void BM_TumCorridorMono(benchmark::State& state) {
   VISIM_CHECK(spline.ok()) << spline.status().message();
   RunCameraWorkload(state, **spline, state.range(0) / 10.0);
 }
+// The same at 5 m cells with the hot loops held to SSE2 (what a processor without AVX2 runs).
+void BM_TumCorridorMonoSse2(benchmark::State& state) {
+  simd::ScopedIsaCap cap(simd::Isa::kSse2);
+  BM_TumCorridorMono(state);
+}
+BENCHMARK(BM_TumCorridorMonoSse2)
+    ->Arg(50)
+    ->ArgName("cell_dm")
+    ->Unit(benchmark::kMillisecond)
+    ->ComputeStatistics("min", Min);
 // Argument: the map's grid cell size [dm] (5 m is the default).
 BENCHMARK(BM_TumCorridorMono)
     ->Arg(30)

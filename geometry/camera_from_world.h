@@ -47,19 +47,19 @@ struct CameraFromWorld {
 };
 
 // ProjectFromWorld (map_camera.h, sensors/camera_model.h) for a lens that only has a batch
-// projection of camera-frame points, project_batch(absl::Span<const Eigen::Vector3d> p_C,
-// Eigen::Vector2d* uv, uint8_t* valid): transforms a chunk at a time into a stack buffer, projects
-// it, and applies the depth limits.
-template <typename ProjectBatchFn>
-void ProjectFromWorldInChunks(const CameraFromWorld& to_camera, const Eigen::Vector3d* const* p_W,
-                              size_t n, double min_z, double max_z, Eigen::Vector2d* uv,
-                              uint8_t* valid, const ProjectBatchFn& project_batch) {
+// projection of camera-frame points, lens.ProjectBatch(absl::Span<const Eigen::Vector3d> p_C,
+// Eigen::Vector2d* uv, uint8_t* valid): transforms a chunk at a time into a stack buffer,
+// projects it, and applies the depth limits.
+template <typename Lens>
+void ProjectFromWorldInChunks(const Lens& lens, const CameraFromWorld& to_camera,
+                              const Eigen::Vector3d* const* p_W, size_t n, double min_z,
+                              double max_z, Eigen::Vector2d* uv, uint8_t* valid) {
   constexpr size_t kChunk = 64;
   Eigen::Vector3d p_C[kChunk];
   for (size_t begin = 0; begin < n; begin += kChunk) {
     const size_t count = std::min(kChunk, n - begin);
     for (size_t i = 0; i < count; ++i) p_C[i] = to_camera(*p_W[begin + i]);
-    project_batch(absl::MakeConstSpan(p_C, count), uv + begin, valid + begin);
+    lens.ProjectBatch(absl::MakeConstSpan(p_C, count), uv + begin, valid + begin);
     for (size_t i = 0; i < count; ++i) {
       valid[begin + i] &= (p_C[i].z() >= min_z) & (p_C[i].z() <= max_z);
     }

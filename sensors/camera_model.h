@@ -47,9 +47,7 @@ class CameraModel {
   virtual void ProjectFromWorld(const CameraFromWorld& to_camera, const Eigen::Vector3d* const* p_W,
                                 size_t n, double min_z, double max_z, Eigen::Vector2d* uv,
                                 uint8_t* valid) const {
-    ProjectFromWorldInChunks(to_camera, p_W, n, min_z, max_z, uv, valid,
-                             [this](absl::Span<const Eigen::Vector3d> p_C, Eigen::Vector2d* out,
-                                    uint8_t* ok) { ProjectBatch(p_C, out, ok); });
+    ProjectFromWorldInChunks(*this, to_camera, p_W, n, min_z, max_z, uv, valid);
   }
 
   // Intrinsics in the order of the config: fx, fy, cx, cy, then the distortion array.

@@ -226,6 +226,59 @@ TEST_P(CameraModelConformance, ProjectFromWorldMatchesTransformAndProject) {
   }
 }
 
+// A lens written straight on CameraModel (as a user plugin may be) gets ProjectFromWorld from its
+// ProjectBatch: the same transform, depth limits and pixels, over more than one chunk.
+class PlainPinhole : public CameraModel {
+ public:
+  PlainPinhole() : CameraModel(640, 480) {}
+  bool Project(const Eigen::Vector3d& p, Eigen::Vector2d* uv,
+               Eigen::Matrix<double, 2, 3>* J) const override {
+    if (!(p.z() > 0) || J != nullptr) return false;
+    *uv = Eigen::Vector2d(400 * p.x() / p.z() + 320, 400 * p.y() / p.z() + 240);
+    return true;
+  }
+  bool Unproject(const Eigen::Vector2d&, Eigen::Vector3d*) const override { return false; }
+  void ProjectBatch(absl::Span<const Eigen::Vector3d> p, Eigen::Vector2d* uv,
+                    uint8_t* valid) const override {
+    for (size_t i = 0; i < p.size(); ++i)
+      valid[i] = Project(p[i], &uv[i], nullptr) && InImage(uv[i]);
+  }
+  std::vector<double> intrinsics() const override { return {400, 400, 320, 240}; }
+  const char* type() const override { return "plain_pinhole"; }
+};
+
+TEST(CameraModelDefaults, ProjectFromWorldComesFromProjectBatch) {
+  const PlainPinhole lens;
+  const CameraFromWorld to_camera =
+      CameraFromWorld::Of(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY()).toRotationMatrix(),
+                          Eigen::Vector3d(1, 2, 3));
+  // Directions around the camera centre at distances 0.3 .. 7.5 m: some nearer than the
+  // nearest depth, some farther than the farthest.
+  std::vector<Eigen::Vector3d> points;
+  int k = 0;
+  for (const Eigen::Vector3d& d : SphereDirections(1000)) {
+    points.push_back(Eigen::Vector3d(1, 2, 3) + (0.3 + 1.2 * (k++ % 7)) * d);
+  }
+  std::vector<const Eigen::Vector3d*> p_W;
+  for (const Eigen::Vector3d& p : points) p_W.push_back(&p);
+  std::vector<Eigen::Vector2d> uv(p_W.size());
+  std::vector<uint8_t> valid(p_W.size());
+  lens.ProjectFromWorld(to_camera, p_W.data(), p_W.size(), 0.5, 6.0, uv.data(), valid.data());
+  int kept = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d p_C = to_camera(points[i]);
+    Eigen::Vector2d single;
+    const bool ok = p_C.z() >= 0.5 && p_C.z() <= 6.0 && lens.Project(p_C, &single, nullptr) &&
+                    lens.InImage(single);
+    ASSERT_EQ(static_cast<bool>(valid[i]), ok) << i;
+    if (ok) {
+      EXPECT_EQ(uv[i], single);
+      ++kept;
+    }
+  }
+  EXPECT_GT(kept, 10);
+}
+
 // On the optical axis every model maps to the principal point with a finite Jacobian, and the
 // principal point unprojects to the axis.
 TEST_P(CameraModelConformance, OpticalAxisMapsToPrincipalPoint) {

@@ -2,7 +2,7 @@
 #define VISIM_FEATURES_CELL_SCAN_H_
 
 // The first, cheap pass of a visibility query over one grid cell: a conservative single-precision
-// test of the cell's points against the frustum, four points at a time.
+// test of the cell's points against the frustum, eight or four points at a time.
 //
 // A cell keeps its points' offsets from the cell centre as floats, one array per axis (12 bytes a
 // point, and an offset is at most a cell across, so float keeps it to ~1e-7 m). The test

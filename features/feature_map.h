@@ -18,8 +18,8 @@ namespace visim {
 class FeatureMap {
  public:
   // The default edge of a grid cell [m]. A query pays per cell it visits (a hash lookup and a
-  // setup) and per point in those cells (a 4-wide float test, cell_scan.h); with OpenVINS's 5-7 m
-  // depths, 5 m cells cost least (camera_benchmark: tum_corridor and the udel-scale drive are
+  // setup) and per point in those cells (a 4- or 8-wide float test, cell_scan.h); with OpenVINS's
+  // 5-7 m depths, 5 m cells cost least (camera_benchmark: tum_corridor and the udel-scale drive are
   // both fastest near 5 m, and the per-frame cost stays flat as the map grows).
   static constexpr double kDefaultCellSize = 5.0;
 

@@ -11,10 +11,13 @@
 // How it stays fast: at construction the camera's field of view is bounded by a pyramid
 // x/z in [x_min, x_max], y/z in [y_min, y_max] (found by sampling the lens both ways, with a
 // margin). A query visits only the grid cells of the map inside the world box around that
-// pyramid and rejects cells whose box is outside one of its six planes. The points of a cell
-// then go through two passes: a conservative 4-wide single-precision test against the slab and
-// the pyramid (cell_scan.h), and, for the few that pass, the exact double-precision transform
-// and test. The survivors are projected in batches (one virtual call each). A lens whose
+// pyramid and rejects cells whose box is outside one of its six planes (the non-empty cells of
+// the box are kept for the next query while the box and the map are unchanged). The points of a
+// cell then go through two passes: a conservative 8- or 4-wide single-precision test against the
+// slab and the pyramid (cell_scan.h), and, for the third or so that pass, the exact rule itself:
+// the double-precision transform (geometry/camera_from_world.h), the depth limits and the lens's
+// projection, fused in one lens kernel per batch of candidates (MapCamera::ProjectFromWorld, one
+// virtual call). The pyramid only bounds the image, so it is not tested exactly. A lens whose
 // in-image field of view reaches 85 degrees off axis (a fisheye past 170 degrees) has no useful
 // pyramid; then every cell is tested against the depth slab only (correct, but O(map)).
 

@@ -16,7 +16,6 @@ namespace simd {
 
 typedef double Lanes __attribute__((vector_size(16)));
 typedef int64_t LaneMask __attribute__((vector_size(16)));
-constexpr int kLanes = sizeof(Lanes) / sizeof(double);
 
 typedef double Lanes4 __attribute__((vector_size(32)));
 typedef int64_t LaneMask4 __attribute__((vector_size(32)));

@@ -204,6 +204,8 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
   std::atomic<bool> failed{false};
   std::mutex error_mutex;
   absl::Status first_error;
+  const int threads = static_cast<int>(
+      std::max<size_t>(1, std::min<size_t>(std::max(options.jobs, 1), todo.size())));
   auto worker = [&] {
     while (!failed.load()) {
       const size_t i = next.fetch_add(1);
@@ -220,6 +222,8 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
         RunOptions run_options;
         run_options.out_dir = t.dir;
         run_options.progress = false;
+        // Parallel runs already use the cores; a lone run may use the second one.
+        run_options.camera_lookahead = threads == 1;
         status = RunScene(*scene, run_options).status();
       }
       if (!status.ok()) {
@@ -233,8 +237,6 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
       progress.Advance();
     }
   };
-  const int threads = static_cast<int>(
-      std::max<size_t>(1, std::min<size_t>(std::max(options.jobs, 1), todo.size())));
   if (threads == 1) {
     worker();
   } else {

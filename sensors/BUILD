@@ -238,12 +238,30 @@ cc_test(
     ],
 )
 
+# The visibility of a camera's upcoming frames, on a second thread.
+cc_library(
+    name = "frame_lookahead",
+    srcs = ["frame_lookahead.cc"],
+    hdrs = ["frame_lookahead.h"],
+    linkopts = ["-pthread"],
+    deps = [
+        "//features:feature_map",
+        "//features:map_camera",
+        "//features:visibility",
+        "//plugins:status",
+        "//trajectory",
+        "//trajectory:time",
+        "@eigen",
+    ],
+)
+
 cc_library(
     name = "camera_rig",
     srcs = ["camera_rig.cc"],
     hdrs = ["camera_rig.h"],
     deps = [
         ":camera_model",
+        ":frame_lookahead",
         "//features:feature_map",
         "//features:feature_map_generator",
         "//features:map_camera",

@@ -97,9 +97,11 @@ std::unique_ptr<CameraRig> DefaultMonoRig() {
 }
 
 // Map generation (random_rays, OpenVINS defaults) plus every 10 Hz frame of one camera over the
-// whole trajectory: the camera work of an OpenVINS simulator run.
+// whole trajectory: the camera work of an OpenVINS simulator run. With `lookahead`, the frames'
+// visibility runs on a second thread (CameraRig::StartLookahead); the per-frame work counters
+// then stay 0 (they count this thread's queries).
 void RunCameraWorkload(benchmark::State& state, const Trajectory& trajectory,
-                       double cell_size = FeatureMap::kDefaultCellSize) {
+                       double cell_size = FeatureMap::kDefaultCellSize, bool lookahead = false) {
   auto generator = Registry<FeatureMapGenerator>::Get().Create(
       {{"type", "random_rays"}, {"cell_size", cell_size}});
   VISIM_CHECK(generator.ok());
@@ -119,7 +121,9 @@ void RunCameraWorkload(benchmark::State& state, const Trajectory& trajectory,
     VISIM_CHECK(map.ok()) << map.status().message();
     const TimeRange range = trajectory.valid_range();
     frames = observations = candidates = visible = scanned = 0;
-    for (TimeNs t : rig->FrameStamps(0, range.begin, range.end)) {
+    const std::vector<TimeNs> stamps = rig->FrameStamps(0, range.begin, range.end);
+    if (lookahead) rig->StartLookahead(0, stamps, trajectory, *map);
+    for (TimeNs t : stamps) {
       rig->Observe(0, t, trajectory, *map, &frame);
       ++frames;
       observations += frame.size();
@@ -148,6 +152,20 @@ void BM_TumCorridorMono(benchmark::State& state) {
   VISIM_CHECK(spline.ok()) << spline.status().message();
   RunCameraWorkload(state, **spline, state.range(0) / 10.0);
 }
+// The same at 5 m cells with the visibility of the frames on a second thread: wall-clock time, as
+// the CPU time of this thread alone would leave out the worker's.
+void BM_TumCorridorMonoLookahead(benchmark::State& state) {
+  BsplineSe3Params params;
+  params.file = "trajectory/testdata/tum_corridor1_t0ns_qnorm.txt";
+  auto spline = BsplineSe3Trajectory::Create(params);
+  VISIM_CHECK(spline.ok()) << spline.status().message();
+  RunCameraWorkload(state, **spline, FeatureMap::kDefaultCellSize, /*lookahead=*/true);
+}
+BENCHMARK(BM_TumCorridorMonoLookahead)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->ComputeStatistics("min", Min);
+
 // The same at 5 m cells with the hot loops held to SSE2 (what a processor without AVX2 runs).
 void BM_TumCorridorMonoSse2(benchmark::State& state) {
   simd::ScopedIsaCap cap(simd::Isa::kSse2);

@@ -121,8 +121,30 @@ std::vector<TimeNs> CameraRig::FrameStamps(int cam, TimeNs imu_begin, TimeNs imu
   return stamps;
 }
 
+void CameraRig::StartLookahead(int cam, std::vector<TimeNs> stamps, const Trajectory& trajectory,
+                               const FeatureMap& map) {
+  CameraState& state = cameras_[cam];
+  state.lookahead.reset();  // one at a time per camera
+  state.lookahead = std::make_unique<FrameLookahead>(
+      state.camera.get(), state.camera->R_IC(), state.camera->p_IC(), state.query->limits(),
+      state.camera->time_offset_ns(), std::move(stamps), &trajectory, &map);
+}
+
 bool CameraRig::Observe(int cam, TimeNs t_cam, const Trajectory& trajectory, const FeatureMap& map,
                         std::vector<CameraObservation>* out) {
+  FrameLookahead* lookahead = cameras_[cam].lookahead.get();
+  if (lookahead != nullptr && lookahead->trajectory() == &trajectory && lookahead->map() == &map) {
+    if (const FrameLookahead::Frame* frame = lookahead->Take(t_cam)) {
+      const bool has_pose = frame->has_pose;
+      if (has_pose) {
+        Report(cam, t_cam, frame->visible, map, out);
+      } else {
+        out->clear();
+      }
+      lookahead->Release();
+      return has_pose;
+    }
+  }
   Kinematics k;
   if (!trajectory.Evaluate(ImuTime(cam, t_cam), Derivatives::kPose, &k)) {
     out->clear();
@@ -139,7 +161,13 @@ void CameraRig::ObserveAtPose(int cam, TimeNs t_cam, const Eigen::Matrix3d& R_GI
   const RigCamera& c = *state.camera;
   const Eigen::Matrix3d R_GC = R_GI * c.R_IC();
   const Eigen::Vector3d p_GC = p_GI + R_GI * c.p_IC();
-  const absl::Span<const VisiblePoint> visible = state.query->Find(map, R_GC, p_GC);
+  Report(cam, t_cam, state.query->Find(map, R_GC, p_GC), map, out);
+}
+
+void CameraRig::Report(int cam, TimeNs t_cam, absl::Span<const VisiblePoint> visible,
+                       const FeatureMap& map, std::vector<CameraObservation>* out) {
+  CameraState& state = cameras_[cam];
+  const RigCamera& c = *state.camera;
   if (state.last_observed.size() < map.size()) state.last_observed.resize(map.size(), 0);
   state.last_visible = visible.size();
 

@@ -40,6 +40,7 @@
 #include "plugins/params.h"
 #include "plugins/registry.h"
 #include "sensors/camera_model.h"
+#include "sensors/frame_lookahead.h"
 #include "trajectory/time.h"
 #include "trajectory/trajectory.h"
 
@@ -176,7 +177,18 @@ class CameraRig {
   bool Observe(int cam, TimeNs t_cam, const Trajectory& trajectory, const FeatureMap& map,
                std::vector<CameraObservation>* out);
 
-  // Work of camera `cam`'s last frame: map points tested after cell culling, and points visible.
+  // Computes the visibility of camera `cam`'s frames stamped `stamps` (camera clock, in the order
+  // Observe() will be called for them) on a second thread, ahead of those calls
+  // (frame_lookahead.h). Observe() of these frames with this trajectory and map then only selects
+  // and draws noise; any other call works as without. Outputs are identical either way. The
+  // trajectory and map must outlive the rig (or the next StartLookahead / StopLookahead) and stay
+  // unchanged.
+  void StartLookahead(int cam, std::vector<TimeNs> stamps, const Trajectory& trajectory,
+                      const FeatureMap& map);
+  void StopLookahead(int cam) { cameras_[cam].lookahead.reset(); }
+
+  // Work of camera `cam`'s last frame computed on this thread (not by a lookahead): map points
+  // tested after cell culling, and points visible.
   size_t last_candidates(int cam) const { return cameras_[cam].query->last_candidates(); }
   size_t last_visible(int cam) const { return cameras_[cam].last_visible; }
   size_t last_scanned(int cam) const { return cameras_[cam].query->last_scanned(); }
@@ -196,9 +208,14 @@ class CameraRig {
     std::vector<uint32_t> bucket_start;
     std::vector<uint32_t> bucket_fill;
     std::vector<uint32_t> active_buckets;
+    // Last, so that it stops (and its thread lets go of the camera) before the rest is destroyed.
+    std::unique_ptr<FrameLookahead> lookahead;
   };
 
   explicit CameraRig(const CameraRigParams& params) : params_(params) {}
+  // The observations of a frame from its visible points: selection, noise, records.
+  void Report(int cam, TimeNs t_cam, absl::Span<const VisiblePoint> visible, const FeatureMap& map,
+              std::vector<CameraObservation>* out);
   // Indices into `visible` of the points to report, in report order.
   void Select(CameraState& state, absl::Span<const VisiblePoint> visible, const FeatureMap& map,
               std::vector<uint32_t>* chosen);

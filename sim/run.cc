@@ -22,7 +22,8 @@ double SecondsSince(Clock::time_point start) {
 
 absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& options) {
   const auto run_start = Clock::now();
-  VISIM_ASSIGN_OR_RETURN(std::unique_ptr<Simulator> sim, Simulator::Create(scene));
+  VISIM_ASSIGN_OR_RETURN(std::unique_ptr<Simulator> sim,
+                         Simulator::Create(scene, SimulatorOptions{options.camera_lookahead}));
 
   // Outputs are built and opened only when there is somewhere to write.
   std::optional<StagedDirectory> out;

@@ -10,8 +10,9 @@
 namespace visim {
 
 struct RunOptions {
-  std::string out_dir;    // replaced as a whole on success; empty writes nothing
-  bool progress = false;  // progress bar on stderr when it is a terminal
+  std::string out_dir;           // replaced as a whole on success; empty writes nothing
+  bool progress = false;         // progress bar on stderr when it is a terminal
+  bool camera_lookahead = true;  // SimulatorOptions::camera_lookahead
 };
 
 struct RunSummary {

@@ -22,11 +22,19 @@ constexpr TimeNs kDefaultStartRuleStep = 100000000;  // 0.1 s, OpenVINS's camera
 
 }  // namespace
 
-Simulator::Simulator(const SceneParams& scene) : scene_(scene) {}
-Simulator::~Simulator() = default;
+Simulator::Simulator(const SceneParams& scene, const SimulatorOptions& options)
+    : scene_(scene), options_(options) {}
 
-absl::StatusOr<std::unique_ptr<Simulator>> Simulator::Create(const SceneParams& scene) {
-  std::unique_ptr<Simulator> sim(new Simulator(scene));
+Simulator::~Simulator() {
+  // The lookahead threads read the map and the trajectory: stop them before those go.
+  if (rig_ != nullptr) {
+    for (int cam = 0; cam < rig_->num_cameras(); ++cam) rig_->StopLookahead(cam);
+  }
+}
+
+absl::StatusOr<std::unique_ptr<Simulator>> Simulator::Create(const SceneParams& scene,
+                                                             const SimulatorOptions& options) {
+  std::unique_ptr<Simulator> sim(new Simulator(scene, options));
   VISIM_RETURN_IF_ERROR(sim->Build());
   return sim;
 }
@@ -111,6 +119,16 @@ absl::Status Simulator::BuildCameras() {
   }
   next_frame_.assign(rig_->num_cameras(), 1);  // OpenVINS's first frame is one period in
   cameras_done_.assign(rig_->num_cameras(), false);
+  if (options_.camera_lookahead) {
+    // The stamps EmitFrame() will ask for, in its order.
+    for (int cam = 0; cam < rig_->num_cameras(); ++cam) {
+      std::vector<TimeNs> stamps;
+      for (int64_t k = next_frame_[cam]; frame_clocks_[cam].At(k) <= end_time_; ++k) {
+        stamps.push_back(frame_clocks_[cam].At(k) - rig_->camera(cam).time_offset_ns());
+      }
+      rig_->StartLookahead(cam, std::move(stamps), *trajectory_, *map_);
+    }
+  }
   observations_.reserve(static_cast<size_t>(params.num_pts));
   return absl::OkStatus();
 }

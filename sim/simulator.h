@@ -9,8 +9,8 @@
 //
 // Order: by the IMU-clock time at which a measurement is taken. At equal times the IMU sample
 // comes first, then camera frames in camera order (OpenVINS's rule). Memory is bounded: samples
-// are generated in small chunks and frames one at a time; only the feature map grows with the
-// trajectory.
+// are generated in small chunks and frames one at a time; only the feature map (and, with the
+// camera lookahead, a list of frame stamps, 8 bytes a frame) grows with the trajectory.
 
 #include <chrono>
 #include <memory>
@@ -43,6 +43,13 @@ struct TrueState {
   Eigen::Vector3d bias_accel = Eigen::Vector3d::Zero();
 };
 
+struct SimulatorOptions {
+  // Compute each camera's frame visibility on a second thread, ahead of the frames
+  // (CameraRig::StartLookahead). Outputs are identical either way; turn it off when other work
+  // already uses every core (Monte Carlo runs in parallel do).
+  bool camera_lookahead = true;
+};
+
 class Simulator {
  public:
   struct Event {
@@ -52,7 +59,8 @@ class Simulator {
 
   // Builds every component the scene needs, and nothing else: no map and no camera code without
   // cameras, no second derivatives without an IMU.
-  static absl::StatusOr<std::unique_ptr<Simulator>> Create(const SceneParams& scene);
+  static absl::StatusOr<std::unique_ptr<Simulator>> Create(const SceneParams& scene,
+                                                           const SimulatorOptions& options = {});
   ~Simulator();
 
   // The next measurement; false when the trajectory is exhausted (or the scene's duration is
@@ -74,7 +82,7 @@ class Simulator {
   nlohmann::json Summary() const;
 
  private:
-  explicit Simulator(const SceneParams& scene);
+  Simulator(const SceneParams& scene, const SimulatorOptions& options);
   absl::Status Build();
   bool RefillImu();
   absl::Status BuildCameras();
@@ -83,6 +91,7 @@ class Simulator {
   bool EmitFrame(int cam, Event* event);
 
   SceneParams scene_;
+  SimulatorOptions options_;
   std::unique_ptr<Trajectory> trajectory_;
   TimeNs start_time_ = 0;
   TimeNs end_time_ = 0;

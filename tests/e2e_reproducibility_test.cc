@@ -1,5 +1,6 @@
 // Reproducibility of whole output folders:
-// - the same scene and seeds give byte-identical folders (every file but timing.json);
+// - the same scene and seeds give byte-identical folders (every file but timing.json), with or
+//   without the camera lookahead thread;
 // - another measurement seed changes the noise (imu0 readings, the biases in the ground truth,
 //   the noisy pixels) and nothing else: poses, velocities, the map, the true pixels, the
 //   selection of observed points and the calibration stay byte for byte;
@@ -24,12 +25,13 @@ using ::visim::testing::MakeTempDir;
 constexpr char kImu[] = "mav0/imu0/data.csv";
 constexpr char kGroundTruth[] = "mav0/state_groundtruth_estimate0/data.csv";
 
-std::map<std::string, std::string> RunFolder(const std::string& name, const nlohmann::json& patch) {
+std::map<std::string, std::string> RunFolder(const std::string& name, const nlohmann::json& patch,
+                                             bool camera_lookahead = true) {
   absl::StatusOr<SceneParams> scene = ExampleScene("tum_corridor_stereo", patch);
   EXPECT_TRUE(scene.ok()) << scene.status();
   if (!scene.ok()) return {};
   const std::string dir = MakeTempDir(name) + "/out";
-  absl::StatusOr<RunSummary> run = RunInto(*scene, dir);
+  absl::StatusOr<RunSummary> run = RunInto(*scene, dir, camera_lookahead);
   EXPECT_TRUE(run.ok()) << run.status();
   std::map<std::string, std::string> files = ReadFolder(dir);
   EXPECT_EQ(files.erase("timing.json"), 1u);
@@ -59,6 +61,18 @@ TEST(ReproducibilityTest, SameSceneAndSeedsGiveByteIdenticalFolders) {
     auto other = b.find(path);
     ASSERT_NE(other, b.end()) << path << " missing in the second run";
     EXPECT_TRUE(bytes == other->second) << path << " differs between identical runs";
+  }
+}
+
+// Computing the frames' visibility on a second thread changes no byte.
+TEST(ReproducibilityTest, CameraLookaheadChangesNothing) {
+  const auto a = RunFolder("lookahead_off", Patch(0, 0), /*camera_lookahead=*/false);
+  const auto b = RunFolder("lookahead_on", Patch(0, 0), /*camera_lookahead=*/true);
+  ASSERT_GE(a.size(), 10u);
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [path, bytes] : a) {
+    ASSERT_TRUE(b.count(path)) << path;
+    EXPECT_TRUE(bytes == b.at(path)) << path << " differs with the camera lookahead";
   }
 }
 

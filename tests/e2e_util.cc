@@ -35,9 +35,11 @@ absl::StatusOr<SceneParams> ExampleScene(const std::string& name, const nlohmann
   return ReadScene(*scene, absl::StrCat(kConfigDir, "/", name, ".json"), kConfigDir);
 }
 
-absl::StatusOr<RunSummary> RunInto(const SceneParams& scene, const std::string& dir) {
+absl::StatusOr<RunSummary> RunInto(const SceneParams& scene, const std::string& dir,
+                                   bool camera_lookahead) {
   RunOptions options;
   options.out_dir = dir;
+  options.camera_lookahead = camera_lookahead;
   return RunScene(scene, options);
 }
 

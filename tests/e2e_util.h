@@ -26,7 +26,8 @@ absl::StatusOr<SceneParams> ExampleScene(const std::string& name,
                                          const nlohmann::json& patch = nlohmann::json::object());
 
 // Runs `scene` into `dir` (replacing it).
-absl::StatusOr<RunSummary> RunInto(const SceneParams& scene, const std::string& dir);
+absl::StatusOr<RunSummary> RunInto(const SceneParams& scene, const std::string& dir,
+                                   bool camera_lookahead = true);
 
 // Every regular file below `dir`, by path relative to `dir`, with its bytes.
 std::map<std::string, std::string> ReadFolder(const std::string& dir);

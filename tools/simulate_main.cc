@@ -22,6 +22,8 @@ ABSL_FLAG(bool, print_config, false,
           "print the resolved scene config (defaults filled in) and exit");
 ABSL_FLAG(std::vector<std::string>, plugin, {}, "shared libraries of extra plugins to load first");
 ABSL_FLAG(int64_t, seed, -1, "if >= 0, overrides the scene's measurement seed");
+ABSL_FLAG(bool, camera_lookahead, true,
+          "compute the cameras' frame visibility on a second thread (outputs are identical)");
 
 namespace {
 
@@ -77,6 +79,7 @@ int main(int argc, char** argv) {
   visim::RunOptions options;
   options.out_dir = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_out));
   options.progress = true;
+  options.camera_lookahead = absl::GetFlag(FLAGS_camera_lookahead);
   auto summary = visim::RunScene(*scene, options);
   if (!summary.ok()) return visim::cli::Fail(kTool, summary.status());
   std::fprintf(stderr, "%s: %s -> %s\n", kTool, summary->one_line.c_str(), options.out_dir.c_str());

@@ -328,6 +328,47 @@ TEST_F(CameraRigTest, SpreadSelectionFollowsTheRoundRobinRule) {
   EXPECT_GT(frames_with_selection, 100);
 }
 
+// The lookahead (visibility on a second thread) changes nothing: the same observations, bit for
+// bit, for both cameras of a stereo rig observed in turn, also when the caller skips frames,
+// asks for a frame not in the list, asks past the trajectory's end, and stops half way.
+TEST_F(CameraRigTest, LookaheadGivesIdenticalObservations) {
+  auto inline_rig = MakeRig(StereoRigConfig());
+  auto ahead_rig = MakeRig(StereoRigConfig());
+  const TimeNs end = trajectory_.valid_range().end;
+  std::vector<std::vector<TimeNs>> stamps(2);
+  for (int c = 0; c < 2; ++c) {
+    stamps[c] = inline_rig->FrameStamps(c, 0, end + 2000000000);  // past the end, too
+    ahead_rig->StartLookahead(c, stamps[c], trajectory_, map_);
+  }
+  std::vector<CameraObservation> a, b;
+  size_t compared = 0;
+  for (size_t k = 0; k < stamps[0].size(); ++k) {
+    for (int c = 0; c < 2; ++c) {
+      if (k % 17 == 5) continue;  // skipped frames
+      TimeNs t = stamps[c][k];
+      if (k % 23 == 7) t += 1234;  // a stamp the lookahead does not have
+      const bool ok_a = inline_rig->Observe(c, t, trajectory_, map_, &a);
+      const bool ok_b = ahead_rig->Observe(c, t, trajectory_, map_, &b);
+      ASSERT_EQ(ok_a, ok_b) << "camera " << c << " frame " << k;
+      ASSERT_EQ(a.size(), b.size()) << "camera " << c << " frame " << k;
+      for (size_t i = 0; i < a.size(); ++i) {
+        ASSERT_EQ(a[i].feature_id, b[i].feature_id);
+        ASSERT_EQ(a[i].t, b[i].t);
+        ASSERT_EQ(a[i].uv_noisy, b[i].uv_noisy);
+        ASSERT_EQ(a[i].uv_true, b[i].uv_true);
+        ASSERT_EQ(a[i].p_G, b[i].p_G);
+      }
+      compared += a.size();
+    }
+    if (k == stamps[0].size() / 2) ahead_rig->StopLookahead(1);  // the rest inline
+  }
+  EXPECT_GT(compared, 50000u);
+  // Destroying a rig whose lookahead is still ahead stops it.
+  auto abandoned = MakeRig(StereoRigConfig());
+  abandoned->StartLookahead(0, stamps[0], trajectory_, map_);
+  ASSERT_TRUE(abandoned->Observe(0, stamps[0][0], trajectory_, map_, &a));
+}
+
 TEST_F(CameraRigTest, OpenVinsSelectionKeepsLowestIds) {
   nlohmann::json config = StereoRigConfig();
   config["selection"] = "openvins";

@@ -64,8 +64,6 @@ void FrameLookahead::Work() {
     frame.has_pose = trajectory_->Evaluate(stamps_[k] + time_offset_ns_, Derivatives::kPose, &pose);
     frame.visible.clear();
     if (frame.has_pose) {
-      frame.R_GI = pose.R_GI;
-      frame.p_GI = pose.p_GI;
       const absl::Span<const VisiblePoint> visible =
           query.Find(*map_, pose.R_GI * R_IC_, pose.p_GI + pose.R_GI * p_IC_);
       frame.visible.assign(visible.begin(), visible.end());

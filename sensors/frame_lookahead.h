@@ -16,7 +16,6 @@
 
 #include <atomic>
 #include <cstddef>
-#include <memory>
 #include <thread>
 #include <vector>
 
@@ -34,8 +33,6 @@ class FrameLookahead {
   struct Frame {
     TimeNs t_cam = 0;
     bool has_pose = false;  // false when the trajectory has no pose at the frame's time
-    Eigen::Matrix3d R_GI;
-    Eigen::Vector3d p_GI;
     std::vector<VisiblePoint> visible;
   };
 

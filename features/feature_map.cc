@@ -17,21 +17,12 @@ FeatureMap::FeatureMap(double cell_size)
 
 // A moved map keeps its stamp (its cells did not move in memory); the source is left empty, with
 // a new one.
-FeatureMap::FeatureMap(FeatureMap&& other) noexcept
-    : cell_size_(other.cell_size_),
-      inv_cell_size_(other.inv_cell_size_),
-      stamp_(other.stamp_),
-      positions_(std::move(other.positions_)),
-      ids_(std::move(other.ids_)),
-      ids_ascending_(other.ids_ascending_),
-      max_id_(other.max_id_),
-      index_of_id_(std::move(other.index_of_id_)),
-      cell_of_key_(std::move(other.cell_of_key_)),
-      cells_(std::move(other.cells_)) {
-  other.Clear();
+FeatureMap::FeatureMap(FeatureMap&& other) noexcept : FeatureMap(other.cell_size_) {
+  *this = std::move(other);
 }
 
 FeatureMap& FeatureMap::operator=(FeatureMap&& other) noexcept {
+  if (this == &other) return *this;
   cell_size_ = other.cell_size_;
   inv_cell_size_ = other.inv_cell_size_;
   stamp_ = other.stamp_;

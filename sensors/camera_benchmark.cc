@@ -145,21 +145,22 @@ void RunCameraWorkload(benchmark::State& state, const Trajectory& trajectory,
 }
 
 // tum_corridor1 (299 s, 298 m) through the SE(3) B-spline, as OpenVINS simulates it.
-void BM_TumCorridorMono(benchmark::State& state) {
+std::unique_ptr<BsplineSe3Trajectory> TumCorridorSpline() {
   BsplineSe3Params params;
   params.file = "trajectory/testdata/tum_corridor1_t0ns_qnorm.txt";
   auto spline = BsplineSe3Trajectory::Create(params);
   VISIM_CHECK(spline.ok()) << spline.status().message();
-  RunCameraWorkload(state, **spline, state.range(0) / 10.0);
+  return std::move(spline).value();
+}
+
+void BM_TumCorridorMono(benchmark::State& state) {
+  RunCameraWorkload(state, *TumCorridorSpline(), state.range(0) / 10.0);
 }
 // The same at 5 m cells with the visibility of the frames on a second thread: wall-clock time, as
 // the CPU time of this thread alone would leave out the worker's.
 void BM_TumCorridorMonoLookahead(benchmark::State& state) {
-  BsplineSe3Params params;
-  params.file = "trajectory/testdata/tum_corridor1_t0ns_qnorm.txt";
-  auto spline = BsplineSe3Trajectory::Create(params);
-  VISIM_CHECK(spline.ok()) << spline.status().message();
-  RunCameraWorkload(state, **spline, FeatureMap::kDefaultCellSize, /*lookahead=*/true);
+  RunCameraWorkload(state, *TumCorridorSpline(), FeatureMap::kDefaultCellSize,
+                    /*lookahead=*/true);
 }
 BENCHMARK(BM_TumCorridorMonoLookahead)
     ->Unit(benchmark::kMillisecond)

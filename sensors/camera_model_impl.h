@@ -129,6 +129,20 @@ class CameraModelImpl : public CameraModel {
  private:
   const Derived& derived() const { return static_cast<const Derived&>(*this); }
 
+  // X, Y, Z lanes of the points at(0), at(1), ... (at(l) returns a const Eigen::Vector3d&).
+  template <typename L, typename At>
+  VISIM_LANES_INLINE static void Gather(const At& at, L* X, L* Y, L* Z) {
+    if constexpr (simd::LaneCount<L>() == 1) {
+      *X = at(0).x(), *Y = at(0).y(), *Z = at(0).z();
+    } else if constexpr (simd::LaneCount<L>() == 2) {
+      *X = L{at(0).x(), at(1).x()}, *Y = L{at(0).y(), at(1).y()}, *Z = L{at(0).z(), at(1).z()};
+    } else {
+      *X = L{at(0).x(), at(1).x(), at(2).x(), at(3).x()};
+      *Y = L{at(0).y(), at(1).y(), at(2).y(), at(3).y()};
+      *Z = L{at(0).z(), at(1).z(), at(2).z(), at(3).z()};
+    }
+  }
+
   // The two inputs of the batch loop. Each loads one point, or lanes of consecutive points, into
   // camera-frame X, Y, Z, and gives the depth limits (none for camera-frame points).
   struct PointsInCamera {
@@ -136,16 +150,7 @@ class CameraModelImpl : public CameraModel {
     static constexpr bool kDepthLimits = false;
     template <typename L>
     VISIM_LANES_INLINE void Load(size_t i, L* X, L* Y, L* Z) const {
-      const Eigen::Vector3d* p = p_C + i;
-      if constexpr (simd::LaneCount<L>() == 1) {
-        *X = p->x(), *Y = p->y(), *Z = p->z();
-      } else if constexpr (simd::LaneCount<L>() == 2) {
-        *X = L{p[0].x(), p[1].x()}, *Y = L{p[0].y(), p[1].y()}, *Z = L{p[0].z(), p[1].z()};
-      } else {
-        *X = L{p[0].x(), p[1].x(), p[2].x(), p[3].x()};
-        *Y = L{p[0].y(), p[1].y(), p[2].y(), p[3].y()};
-        *Z = L{p[0].z(), p[1].z(), p[2].z(), p[3].z()};
-      }
+      Gather([&](int l) -> const Eigen::Vector3d& { return p_C[i + l]; }, X, Y, Z);
     }
   };
   struct PointsInWorld {
@@ -155,17 +160,8 @@ class CameraModelImpl : public CameraModel {
     static constexpr bool kDepthLimits = true;
     template <typename L>
     VISIM_LANES_INLINE void Load(size_t i, L* X, L* Y, L* Z) const {
-      const Eigen::Vector3d* const* p = p_W + i;
       L x, y, z;
-      if constexpr (simd::LaneCount<L>() == 1) {
-        x = p[0]->x(), y = p[0]->y(), z = p[0]->z();
-      } else if constexpr (simd::LaneCount<L>() == 2) {
-        x = L{p[0]->x(), p[1]->x()}, y = L{p[0]->y(), p[1]->y()}, z = L{p[0]->z(), p[1]->z()};
-      } else {
-        x = L{p[0]->x(), p[1]->x(), p[2]->x(), p[3]->x()};
-        y = L{p[0]->y(), p[1]->y(), p[2]->y(), p[3]->y()};
-        z = L{p[0]->z(), p[1]->z(), p[2]->z(), p[3]->z()};
-      }
+      Gather([&](int l) -> const Eigen::Vector3d& { return *p_W[i + l]; }, &x, &y, &z);
       to_camera->Apply(x, y, z, X, Y, Z);
     }
   };

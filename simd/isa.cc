@@ -40,6 +40,14 @@ Isa BestIsa() {
   return best;
 }
 
+std::vector<Isa> AvailableIsas() {
+  std::vector<Isa> out;
+  for (const Isa isa : {Isa::kPortable, Isa::kSse2, Isa::kAvx2}) {
+    if (IsaAvailable(isa)) out.push_back(isa);
+  }
+  return out;
+}
+
 Isa ActiveIsa() {
   return static_cast<Isa>(
       std::min(static_cast<int>(BestIsa()), isa_cap.load(std::memory_order_relaxed)));

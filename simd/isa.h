@@ -7,6 +7,8 @@
 // same IEEE operations in the same order and none uses fused multiply-adds, so all give the same
 // bits; tests check that by running each.
 
+#include <vector>
+
 namespace visim {
 namespace simd {
 
@@ -17,6 +19,8 @@ enum class Isa { kPortable = 0, kSse2 = 1, kAvx2 = 2 };
 bool IsaAvailable(Isa isa);
 // The widest available.
 Isa BestIsa();
+// Every available one, narrowest first (tests run each).
+std::vector<Isa> AvailableIsas();
 // BestIsa(), or less under a ScopedIsaCap. Cheap enough to ask once per batch.
 Isa ActiveIsa();
 

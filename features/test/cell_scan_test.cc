@@ -18,15 +18,6 @@ bool PassesExactly(const Eigen::Matrix3d& R_CG, const Eigen::Vector3d& centre_C,
          p.y() <= y_hi * p.z() && p.y() >= y_lo * p.z();
 }
 
-// The vector implementations this processor can run.
-std::vector<simd::Isa> AvailableIsas() {
-  std::vector<simd::Isa> out;
-  for (const simd::Isa isa : {simd::Isa::kSse2, simd::Isa::kAvx2}) {
-    if (simd::IsaAvailable(isa)) out.push_back(isa);
-  }
-  return out;
-}
-
 // Random cells around a camera: every vector scan makes exactly the portable scan's decisions, and
 // neither rejects a point the exact double test accepts, even for points placed right on the
 // frustum's faces (where float rounding decides).
@@ -80,10 +71,10 @@ TEST(CellScan, SimdEqualsPortableAndNeverRejectsAVisiblePoint) {
     std::vector<uint32_t> portable(padded);
     portable.resize(ScanCellWith(simd::Isa::kPortable, f, x.data(), y.data(), z.data(), count,
                                  portable.data()));
-    for (const simd::Isa isa : AvailableIsas()) {
-      std::vector<uint32_t> simd(padded);
-      simd.resize(ScanCellWith(isa, f, x.data(), y.data(), z.data(), count, simd.data()));
-      ASSERT_EQ(simd, portable) << "trial " << trial << " isa " << static_cast<int>(isa);
+    for (const simd::Isa isa : simd::AvailableIsas()) {
+      std::vector<uint32_t> scanned(padded);
+      scanned.resize(ScanCellWith(isa, f, x.data(), y.data(), z.data(), count, scanned.data()));
+      ASSERT_EQ(scanned, portable) << "trial " << trial << " isa " << static_cast<int>(isa);
     }
     std::vector<uint32_t> best(padded);
     best.resize(ScanCell(f, x.data(), y.data(), z.data(), count, best.data()));
@@ -121,9 +112,7 @@ TEST(CellScan, SlabOnly) {
   x.resize(kCellScanLanes, NAN);
   y.resize(kCellScanLanes, NAN);
   z.resize(kCellScanLanes, NAN);
-  std::vector<simd::Isa> isas = AvailableIsas();
-  isas.push_back(simd::Isa::kPortable);
-  for (const simd::Isa isa : isas) {
+  for (const simd::Isa isa : simd::AvailableIsas()) {
     std::vector<uint32_t> hits(kCellScanLanes);
     hits.resize(ScanCellWith(isa, f, x.data(), y.data(), z.data(), 4, hits.data()));
     EXPECT_EQ(hits, (std::vector<uint32_t>{0, 2, 3})) << "isa " << static_cast<int>(isa);

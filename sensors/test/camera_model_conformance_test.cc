@@ -141,21 +141,12 @@ TEST_P(CameraModelConformance, JacobianMatchesCentralDifferences) {
   EXPECT_GT(checked, 1000);
 }
 
-// The instruction sets this processor has; the batch paths must agree on every one.
-std::vector<simd::Isa> AvailableIsas() {
-  std::vector<simd::Isa> out;
-  for (simd::Isa isa : {simd::Isa::kPortable, simd::Isa::kSse2, simd::Isa::kAvx2}) {
-    if (simd::IsaAvailable(isa)) out.push_back(isa);
-  }
-  return out;
-}
-
 // The batch projection is exactly Project() plus the image bounds, bit for bit, with every
 // instruction set (3001 points: whole lane groups and a remainder).
 TEST_P(CameraModelConformance, BatchMatchesSingleProjection) {
   std::vector<Eigen::Vector3d> points;
   for (const Eigen::Vector3d& d : SphereDirections(3001)) points.push_back(2.0 * d);
-  for (const simd::Isa isa : AvailableIsas()) {
+  for (const simd::Isa isa : simd::AvailableIsas()) {
     simd::ScopedIsaCap cap(isa);
     std::vector<Eigen::Vector2d> uv(points.size());
     std::vector<uint8_t> valid(points.size());
@@ -198,7 +189,7 @@ TEST_P(CameraModelConformance, ProjectFromWorldMatchesTransformAndProject) {
       for (const double x : {-0.3, 0.0, 0.2}) at_limits.emplace_back(x * zz, 0.1 * zz, zz);
     }
   }
-  for (const simd::Isa isa : AvailableIsas()) {
+  for (const simd::Isa isa : simd::AvailableIsas()) {
     simd::ScopedIsaCap cap(isa);
     for (const auto& [to_camera, points] :
          {std::make_pair(posed, &around), std::make_pair(identity, &at_limits)}) {

@@ -1,6 +1,8 @@
 #ifndef VISIM_SIM_OUTPUT_SINK_H_
 #define VISIM_SIM_OUTPUT_SINK_H_
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include "absl/status/status.h"
@@ -12,6 +14,19 @@ namespace visim {
 
 struct ImuSample;
 struct CameraFrame;
+
+// A rendered camera image, delivered after the CameraFrame of the same camera and stamp. The
+// pixels belong to the engine and are valid only during the call.
+struct CameraImage {
+  int camera_id = 0;
+  TimeNs t_cam = 0;  // the frame's stamp on the camera clock, equal to its CameraFrame's
+  int width = 0;
+  int height = 0;
+  int bits = 8;  // 8 (uint8_t pixels) or 16 (uint16_t pixels), one channel
+  const void* pixels = nullptr;
+  size_t stride_bytes = 0;  // bytes from one row to the next
+};
+
 struct ImuParams;
 struct CameraRigParams;
 class FeatureMap;
@@ -41,6 +56,8 @@ class OutputSink {
   virtual absl::Status Open(const OutputContext& context) = 0;
   virtual void OnImu(const ImuSample& sample) {}
   virtual void OnFrame(const CameraFrame& frame) {}
+  // Only when the scene renders images: called once per rendered frame, after its OnFrame.
+  virtual void OnImage(const CameraImage& image) {}
   // Finishes the files; adds what it wrote to `summary` (e.g. {"euroc": {"imu_rows": N}}).
   virtual absl::Status Close(nlohmann::json* summary) = 0;
 };

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 #include <string>
@@ -201,6 +202,28 @@ TEST_P(ExampleSceneTest, EveryOutputParsesAndMatchesTheSummary) {
     std::set<int64_t> grid;
     for (int64_t k = 1; k <= GridCount(start, end, rate); ++k) {
       grid.insert(start + std::llround(static_cast<long double>(k) * 1e9L / rate) - offset);
+    }
+    // data.csv lists every frame of the grid, also frames in which nothing was seen.
+    {
+      std::ifstream frame_list(cam_dir + "/data.csv");
+      ASSERT_TRUE(frame_list.is_open()) << cam_dir << "/data.csv";
+      std::string line;
+      ASSERT_TRUE(std::getline(frame_list, line));
+      EXPECT_EQ(line, "#timestamp [ns],filename");
+      std::vector<int64_t> listed;
+      while (std::getline(frame_list, line)) {
+        const size_t comma = line.find(',');
+        ASSERT_NE(comma, std::string::npos) << line;
+        const std::string stamp = line.substr(0, comma);
+        EXPECT_EQ(line.substr(comma + 1), stamp + ".png");
+        listed.push_back(std::stoll(stamp));
+      }
+      EXPECT_EQ(std::set<int64_t>(listed.begin(), listed.end()), grid) << "cam" << cam;
+      EXPECT_EQ(listed.size(), grid.size());
+      EXPECT_TRUE(std::is_sorted(listed.begin(), listed.end()));
+      EXPECT_EQ(
+          outputs["euroc"]["frame_rows"].get<int64_t>() >= static_cast<int64_t>(listed.size()),
+          true);
     }
     const int width = camera.model.config["width"].get<int>();
     const int height = camera.model.config["height"].get<int>();

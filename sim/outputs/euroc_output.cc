@@ -2,6 +2,9 @@
 //   mav0/imu0/data.csv                       #timestamp [ns], w_RS_S_{x,y,z}, a_RS_S_{x,y,z}
 //   mav0/imu0/sensor.yaml
 //   mav0/state_groundtruth_estimate0/data.csv  p, q (w x y z), v, b_w, b_a at every IMU sample
+//   mav0/cam<i>/data.csv                     every frame: #timestamp [ns],filename (EuRoC's
+//                                            frame list; filename is <stamp>.png, present
+//                                            under data/ only when images are rendered)
 //   mav0/cam<i>/features.csv                 one row per observation: stamp, id, u, v, u_true,
 //                                            v_true; the 3D point is the id's pointcloud0 row
 //   mav0/cam<i>/sensor.yaml
@@ -31,12 +34,15 @@ struct EurocParams {
   bool groundtruth = true;
   bool features = true;
   bool map = true;
+  bool frames = true;
   template <typename V>
   void Fields(V& v) {
     v("imu", imu, Field().Doc("write mav0/imu0"));
     v("groundtruth", groundtruth, Field().Doc("write mav0/state_groundtruth_estimate0"));
     v("features", features, Field().Doc("write mav0/cam<i>/features.csv"));
     v("map", map, Field().Doc("write mav0/pointcloud0/data.csv"));
+    v("frames", frames,
+      Field().Doc("write mav0/cam<i>/data.csv, every frame stamp (also frames with nothing seen)"));
   }
 };
 
@@ -131,6 +137,7 @@ class EurocOutput : public OutputSink {
     me["groundtruth_rows"] = groundtruth_rows_;
     me["feature_rows"] = feature_rows_;
     me["map_rows"] = map_rows_;
+    me["frame_rows"] = frame_rows_;
     return absl::OkStatus();
   }
 
@@ -144,7 +151,8 @@ class EurocOutput : public OutputSink {
   TextWriter imu_;
   TextWriter groundtruth_;
   std::vector<std::unique_ptr<TextWriter>> features_;
-  int64_t imu_rows_ = 0, groundtruth_rows_ = 0, feature_rows_ = 0, map_rows_ = 0;
+  std::vector<std::unique_ptr<TextWriter>> frames_;
+  int64_t imu_rows_ = 0, groundtruth_rows_ = 0, feature_rows_ = 0, map_rows_ = 0, frame_rows_ = 0;
 };
 
 absl::Status EurocOutput::OpenCameras(const std::string& mav0) {
@@ -162,6 +170,13 @@ absl::Status EurocOutput::OpenCameras(const std::string& mav0) {
       writer->EndLine();
     }
     features_.push_back(std::move(writer));
+    auto frame_list = std::make_unique<TextWriter>();
+    if (params_.frames) {
+      VISIM_RETURN_IF_ERROR(frame_list->Open(dir + "/data.csv"));
+      frame_list->Append("#timestamp [ns],filename");
+      frame_list->EndLine();
+    }
+    frames_.push_back(std::move(frame_list));
   }
   if (params_.map && context_.map != nullptr) {
     VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(mav0 + "/pointcloud0"));
@@ -185,13 +200,23 @@ absl::Status EurocOutput::OpenCameras(const std::string& mav0) {
 }
 
 void EurocOutput::WriteFrame(const CameraFrame& frame) {
-  TextWriter& out = *features_[frame.camera_id];
-  if (!out.is_open()) return;
   // The stamp is the same on every row of the frame: format it once.
   char stamp[24];
   const size_t stamp_size = std::to_chars(stamp, stamp + sizeof(stamp), frame.t_cam).ptr - stamp;
+  const absl::string_view stamp_text(stamp, stamp_size);
+  TextWriter& frame_list = *frames_[frame.camera_id];
+  if (frame_list.is_open()) {
+    frame_list.Append(stamp_text);
+    frame_list.Comma();
+    frame_list.Append(stamp_text);
+    frame_list.Append(".png");
+    frame_list.EndLine();
+    ++frame_rows_;
+  }
+  TextWriter& out = *features_[frame.camera_id];
+  if (!out.is_open()) return;
   for (const CameraObservation& o : *frame.observations) {
-    out.Append(absl::string_view(stamp, stamp_size));
+    out.Append(stamp_text);
     out.Comma();
     out.AppendInt(static_cast<int64_t>(o.feature_id));
     const double values[4] = {o.uv_noisy.x(), o.uv_noisy.y(), o.uv_true.x(), o.uv_true.y()};
@@ -206,6 +231,7 @@ void EurocOutput::WriteFrame(const CameraFrame& frame) {
 
 absl::Status EurocOutput::CloseCameras() {
   for (auto& writer : features_) VISIM_RETURN_IF_ERROR(writer->Close());
+  for (auto& writer : frames_) VISIM_RETURN_IF_ERROR(writer->Close());
   return absl::OkStatus();
 }
 

@@ -1,5 +1,6 @@
 # Monte Carlo batches (local threads or a Slurm job array), sweeps, and the error-against-run-time
 # report.
+load("//tools:testing.bzl", "visim_cc_test")
 package(default_visibility = ["//visibility:public"])
 
 cc_library(
@@ -8,7 +9,7 @@ cc_library(
     hdrs = ["sweep.h"],
     deps = [
         "//plugins:config",
-        "//plugins:json_file",
+        "//base:json_file",
         "@absl",
         "@nlohmann_json//:json",
     ],
@@ -22,7 +23,7 @@ cc_library(
         ":sweep",
         "//noise:seed_set",
         "//plugins:config",
-        "//plugins:status",
+        "//base:status",
         "//sim:scene",
         "@absl",
         "@nlohmann_json//:json",
@@ -42,9 +43,9 @@ cc_library(
     deps = [
         ":plan",
         ":progress",
-        "//plugins:json_file",
-        "//plugins:status",
-        "//sim:atomic_file",
+        "//base:json_file",
+        "//base:status",
+        "//io:atomic_file",
         "//sim:run",
         "//sim:scene",
         "@absl",
@@ -53,31 +54,24 @@ cc_library(
 )
 
 cc_library(
-    name = "command",
-    srcs = ["command.cc"],
-    hdrs = ["command.h"],
-    deps = ["@absl"],
-)
-
-cc_library(
     name = "slurm",
     srcs = ["slurm.cc"],
     hdrs = ["slurm.h"],
     deps = [
-        ":command",
+        "//io:subprocess",
         "@absl",
     ],
 )
 
 cc_library(
-    name = "report",
-    srcs = ["report.cc"],
-    hdrs = ["report.h"],
+    name = "fidelity_report",
+    srcs = ["fidelity_report.cc"],
+    hdrs = ["fidelity_report.h"],
     deps = [
-        ":command",
+        "//io:subprocess",
         ":sweep",
-        "//plugins:status",
-        "//sim:atomic_file",
+        "//base:status",
+        "//io:atomic_file",
         "//sim:consistency",
         "//sim:run",
         "//sim:scene",
@@ -102,7 +96,7 @@ cc_library(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "sweep_test",
     srcs = ["test/sweep_test.cc"],
     deps = [
@@ -111,8 +105,9 @@ cc_test(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "monte_carlo_test",
+    tier = "e2e",
     srcs = ["test/monte_carlo_test.cc"],
     deps = [
         ":monte_carlo",
@@ -121,7 +116,7 @@ cc_test(
         ":sweep",
         ":tree_compare",
         "//examples/custom_plugin:figure_eight",
-        "//plugins:json_file",
+        "//base:json_file",
         "//sim:all_builtin_plugins",
         "//sim:run",
         "//sim:scene",
@@ -143,8 +138,9 @@ cc_binary(
 
 # Brings up munge + slurmctld + slurmd on localhost (as root, outside the sandbox), runs a batch
 # as a job array and compares it with the local batch byte for byte.
-cc_test(
+visim_cc_test(
     name = "slurm_cluster_test",
+    tier = "slurm",
     srcs = ["test/slurm_cluster_test.cc"],
     data = [":monte_carlo_for_tests"],
     tags = [
@@ -159,15 +155,16 @@ cc_test(
     ],
 )
 
-cc_test(
-    name = "report_test",
-    srcs = ["test/report_test.cc"],
+visim_cc_test(
+    name = "fidelity_report_test",
+    tier = "e2e",
+    srcs = ["test/fidelity_report_test.cc"],
     data = ["//tools:plot_report.py"],
     deps = [
-        ":report",
+        ":fidelity_report",
         ":sweep",
         ":tree_compare",
-        "//plugins:json_file",
+        "//base:json_file",
         "//plugins:registry",
         "//sim:all_builtin_plugins",
         "//trajectory:all_trajectories",
@@ -179,8 +176,9 @@ cc_test(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "monte_carlo_kill_test",
+    tier = "e2e",
     srcs = ["test/monte_carlo_kill_test.cc"],
     data = [":monte_carlo_for_tests"],
     deps = [

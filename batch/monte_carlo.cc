@@ -12,10 +12,10 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "base/json_file.h"
+#include "base/status_macros.h"
 #include "batch/progress.h"
-#include "plugins/json_file.h"
-#include "plugins/status_macros.h"
-#include "sim/atomic_file.h"
+#include "io/atomic_file.h"
 #include "sim/run.h"
 #include "sim/scene.h"
 

@@ -3,10 +3,10 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "base/status_macros.h"
 #include "noise/seed_set.h"
 #include "plugins/config_errors.h"
 #include "plugins/params.h"
-#include "plugins/status_macros.h"
 
 namespace visim::batch {
 namespace {

@@ -2,7 +2,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
-#include "batch/command.h"
+#include "io/subprocess.h"
 
 namespace visim::batch {
 namespace {

@@ -4,8 +4,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "base/json_file.h"
 #include "plugins/config_errors.h"
-#include "plugins/json_file.h"
 
 namespace visim::batch {
 namespace {

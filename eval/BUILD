@@ -2,6 +2,7 @@
 # alignment, ATE/RPE/NEES, Monte Carlo aggregation and result files. The tool is
 # //tools:evaluate.
 load("//tools:benchmark.bzl", "visim_benchmark")
+load("//tools:testing.bzl", "visim_cc_test")
 
 package(default_visibility = ["//visibility:public"])
 
@@ -9,7 +10,7 @@ cc_library(
     name = "chi_square",
     srcs = ["chi_square.cc"],
     hdrs = ["chi_square.h"],
-    deps = ["//plugins:status"],
+    deps = ["//base:status"],
 )
 
 cc_library(
@@ -17,7 +18,8 @@ cc_library(
     srcs = ["trajectory_io.cc"],
     hdrs = ["trajectory_io.h"],
     deps = [
-        "//plugins:status",
+        "//trajectory:decimal_time",
+        "//base:status",
         "//trajectory:pose_file",
         "//trajectory:time",
         "@absl",
@@ -30,7 +32,7 @@ cc_library(
     srcs = ["association.cc"],
     hdrs = ["association.h"],
     deps = [
-        "//plugins:status",
+        "//base:status",
         "//trajectory:time",
         "@absl",
     ],
@@ -52,7 +54,7 @@ cc_library(
     hdrs = ["metrics.h"],
     deps = [
         ":chi_square",
-        "//plugins:status",
+        "//base:status",
         "//trajectory:pose_file",
         "@absl",
         "@eigen",
@@ -68,31 +70,32 @@ cc_library(
         ":association",
         ":metrics",
         ":trajectory_io",
-        "//plugins:status",
+        "//base:status",
         "//trajectory:time",
         "@absl",
     ],
 )
 
 cc_library(
-    name = "monte_carlo",
-    srcs = ["monte_carlo.cc"],
-    hdrs = ["monte_carlo.h"],
+    name = "monte_carlo_stats",
+    srcs = ["monte_carlo_stats.cc"],
+    hdrs = ["monte_carlo_stats.h"],
     deps = [
         ":chi_square",
         ":evaluation",
-        "//plugins:status",
+        "//base:status",
         "@absl",
     ],
 )
 
 cc_library(
-    name = "report",
-    srcs = ["report.cc"],
-    hdrs = ["report.h"],
+    name = "evaluation_report",
+    srcs = ["evaluation_report.cc"],
+    hdrs = ["evaluation_report.h"],
     deps = [
+        "//trajectory:decimal_time",
         ":evaluation",
-        ":monte_carlo",
+        ":monte_carlo_stats",
         "@absl",
         "@nlohmann_json//:json",
     ],
@@ -112,7 +115,7 @@ cc_library(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "chi_square_test",
     srcs = ["test/chi_square_test.cc"],
     deps = [
@@ -121,7 +124,7 @@ cc_test(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "association_test",
     srcs = ["test/association_test.cc"],
     deps = [
@@ -130,7 +133,7 @@ cc_test(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "alignment_test",
     srcs = ["test/alignment_test.cc"],
     deps = [
@@ -140,7 +143,7 @@ cc_test(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "metrics_test",
     srcs = ["test/metrics_test.cc"],
     deps = [
@@ -151,18 +154,18 @@ cc_test(
     ],
 )
 
-cc_test(
-    name = "monte_carlo_test",
-    srcs = ["test/monte_carlo_test.cc"],
+visim_cc_test(
+    name = "monte_carlo_stats_test",
+    srcs = ["test/monte_carlo_stats_test.cc"],
     deps = [
         ":evaluation",
-        ":monte_carlo",
+        ":monte_carlo_stats",
         ":synthetic",
         "@gtest//:gtest_main",
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "trajectory_io_test",
     srcs = ["test/trajectory_io_test.cc"],
     data = glob(["testdata/**"]),
@@ -172,12 +175,13 @@ cc_test(
     ],
 )
 
-cc_test(
-    name = "report_test",
-    srcs = ["test/report_test.cc"],
+visim_cc_test(
+    name = "evaluation_report_test",
+    srcs = ["test/evaluation_report_test.cc"],
     deps = [
+        "//trajectory:decimal_time",
         ":evaluation",
-        ":report",
+        ":evaluation_report",
         ":synthetic",
         "@gtest//:gtest_main",
         "@nlohmann_json//:json",
@@ -185,14 +189,15 @@ cc_test(
 )
 
 # Runs the built tool: exit codes, written files, the plot.
-cc_test(
+visim_cc_test(
     name = "evaluate_tool_test",
+    tier = "e2e",
     srcs = ["test/evaluate_tool_test.cc"],
     data = [
         "//tools:evaluate",
     ] + glob(["testdata/**"]),
     deps = [
-        ":report",
+        ":evaluation_report",
         ":synthetic",
         "@bazel_tools//tools/cpp/runfiles",
         "@gtest//:gtest_main",
@@ -203,7 +208,7 @@ cc_test(
 visim_benchmark(
     name = "metrics_benchmark",
     testonly = 1,
-    srcs = ["test/metrics_benchmark.cc"],
+    srcs = ["benchmark/metrics_benchmark.cc"],
     deps = [
         ":evaluation",
         ":synthetic",

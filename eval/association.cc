@@ -2,7 +2,7 @@
 
 #include <cstdlib>
 
-#include "plugins/status_macros.h"
+#include "base/status_macros.h"
 
 namespace visim::eval {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "plugins/status_macros.h"
+#include "base/status_macros.h"
 
 namespace visim::eval {
 namespace {

@@ -1,8 +1,8 @@
 #include "eval/evaluation.h"
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "eval/association.h"
-#include "plugins/status_macros.h"
 
 namespace visim::eval {
 namespace {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "plugins/status_macros.h"
+#include "base/status_macros.h"
 
 namespace visim::eval {
 namespace {

@@ -12,7 +12,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
-#include "plugins/status_macros.h"
+#include "base/status_macros.h"
+#include "trajectory/decimal_time.h"
 
 namespace visim::eval {
 namespace {
@@ -120,48 +121,9 @@ absl::Status CheckCount(const std::string& path, size_t count, size_t min_poses)
 }  // namespace
 
 bool ParseSecondsExactly(const std::string& text, TimeNs* out) {
-  if (text.empty()) return false;
-  if (text.find_first_of("eE") != std::string::npos) {
-    double seconds = 0.0;
-    if (!absl::SimpleAtod(text, &seconds) || !std::isfinite(seconds)) return false;
-    if (std::abs(seconds) > 9.2e9) return false;
-    *out = SecondsToNanos(seconds);
-    return true;
-  }
-  size_t i = 0;
-  bool negative = false;
-  if (text[i] == '-' || text[i] == '+') {
-    negative = text[i] == '-';
-    ++i;
-  }
-  int64_t whole = 0;
-  int whole_digits = 0;
-  for (; i < text.size() && absl::ascii_isdigit(text[i]); ++i, ++whole_digits) {
-    if (whole_digits >= 10) return false;  // beyond int64 nanoseconds
-    whole = whole * 10 + (text[i] - '0');
-  }
-  int64_t fraction = 0;
-  int fraction_digits = 0;
-  bool round_up = false;
-  if (i < text.size() && text[i] == '.') {
-    ++i;
-    for (; i < text.size() && absl::ascii_isdigit(text[i]); ++i, ++fraction_digits) {
-      if (fraction_digits < 9) {
-        fraction = fraction * 10 + (text[i] - '0');
-      } else if (fraction_digits == 9) {
-        round_up = text[i] >= '5';
-      }
-    }
-  }
-  if (i != text.size() || whole_digits + fraction_digits == 0) return false;
-  // Whole seconds that overflow int64 nanoseconds (about 292 years).
-  if (whole > (std::numeric_limits<int64_t>::max() - kNanosPerSecond) / kNanosPerSecond) {
-    return false;
-  }
-  for (int d = fraction_digits; d < 9; ++d) fraction *= 10;
-  int64_t nanos = whole * kNanosPerSecond + fraction + (round_up ? 1 : 0);
-  *out = negative ? -nanos : nanos;
-  return true;
+  const std::optional<TimeNs> t = ParseDecimalSecondsToNanos(text);
+  if (t.has_value()) *out = *t;
+  return t.has_value();
 }
 
 absl::StatusOr<TrajectoryFormat> ParseTrajectoryFormat(const std::string& name) {

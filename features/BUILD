@@ -1,5 +1,6 @@
 # The 3D point map: storage with a spatial index, the shared visibility rule, and map generators.
 load("//noise:build_defs.bzl", "DETERMINISTIC_COPTS")
+load("//tools:testing.bzl", "visim_cc_test")
 
 package(default_visibility = ["//visibility:public"])
 
@@ -11,7 +12,8 @@ cc_library(
     hdrs = ["cell_scan.h"],
     copts = DETERMINISTIC_COPTS,
     deps = [
-        "//plugins:status",
+        "//simd:lanes",
+        "//base:status",
         "//simd:isa",
         "@eigen",
     ],
@@ -23,7 +25,7 @@ cc_library(
     hdrs = ["feature_map.h"],
     deps = [
         ":cell_scan",
-        "//plugins:status",
+        "//base:status",
         "@absl",
         "@eigen",
     ],
@@ -45,11 +47,12 @@ cc_library(
     hdrs = ["visibility.h"],
     copts = DETERMINISTIC_COPTS,
     deps = [
+        "//geometry:sphere_directions",
         ":cell_scan",
         ":feature_map",
-        ":map_camera",
+        "//camera:camera_model",
         "//geometry:camera_from_world",
-        "//plugins:status",
+        "//base:status",
         "@absl",
         "@eigen",
     ],
@@ -61,7 +64,7 @@ cc_library(
     hdrs = ["feature_map_generator.h"],
     deps = [
         ":feature_map",
-        ":map_camera",
+        "//camera:camera_model",
         "//trajectory",
         "@absl",
         "@eigen",
@@ -79,7 +82,7 @@ cc_library(
         "//noise:random_stream",
         "//plugins:config",
         "//plugins:registry",
-        "//plugins:status",
+        "//base:status",
         "@absl",
     ],
 )
@@ -107,21 +110,21 @@ cc_library(
     ],
 )
 
-# Test helpers: a circular analytic trajectory and two simple lenses (no sensors/ dependency).
+# Test helpers: a circular analytic trajectory and two simple lenses written on the lens interface.
 cc_library(
     name = "test_scene",
     testonly = 1,
     hdrs = ["test/test_scene.h"],
     deps = [
-        ":map_camera",
-        "//plugins:status",
+        "//camera:camera_model",
+        "//base:status",
         "//trajectory",
         "@absl",
         "@eigen",
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "cell_scan_test",
     srcs = ["test/cell_scan_test.cc"],
     deps = [
@@ -132,7 +135,7 @@ cc_test(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "feature_map_test",
     srcs = ["test/feature_map_test.cc"],
     deps = [
@@ -144,7 +147,7 @@ cc_test(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "random_rays_test",
     srcs = ["test/random_rays_test.cc"],
     deps = [
@@ -157,7 +160,7 @@ cc_test(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "map_file_test",
     srcs = ["test/map_file_test.cc"],
     deps = [

@@ -4,7 +4,8 @@
 #include <cmath>
 #include <cstring>
 
-#include "plugins/status_macros.h"
+#include "base/status_macros.h"
+#include "simd/lanes.h"
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -18,10 +19,9 @@ namespace {
 // at most 2^-24 of max(|centre| + 2 cell sizes).
 constexpr double kRelativeMargin = 1e-5;
 
-// GCC/Clang vectors of 4 and 8 floats (one SSE and one AVX register). Arithmetic on them is the
-// same IEEE arithmetic as on a float, lane by lane; a comparison gives all ones where true.
-typedef float Floats4 __attribute__((vector_size(16)));
-typedef float Floats8 __attribute__((vector_size(32)));
+// Float lanes (simd/lanes.h): the same IEEE arithmetic as on a float, lane by lane.
+using simd::Floats4;
+using simd::Floats8;
 
 // The test, written once for T = float (one point) and T = FloatsN (N points): the same
 // operations in the same order for every T, so every implementation makes the same decisions.

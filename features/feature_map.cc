@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "features/cell_scan.h"
-#include "plugins/status_macros.h"
 
 namespace visim {
 

@@ -3,22 +3,22 @@
 
 // The map-generator category: builds the point map of a scene before the simulation runs.
 // Generators see the trajectory and the cameras only through the trajectory interface and
-// MapCamera (no sensor types), so features/ stays below sensors/.
+// the lens interface (camera/camera_model.h), so features/ stays below the rig.
 
 #include <cstdint>
 #include <vector>
 
 #include "Eigen/Core"
 #include "absl/status/statusor.h"
+#include "camera/camera_model.h"
 #include "features/feature_map.h"
-#include "features/map_camera.h"
 #include "trajectory/trajectory.h"
 
 namespace visim {
 
 // One camera as a generator sees it: its lens and where it sits on the IMU (T_IC).
 struct MapGenerationCamera {
-  const MapCamera* camera = nullptr;
+  const CameraModel* camera = nullptr;
   Eigen::Matrix3d R_IC = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p_IC = Eigen::Vector3d::Zero();
 };

@@ -1,10 +1,10 @@
 #include "features/random_rays.h"
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "features/visibility.h"
 #include "noise/random_stream.h"
 #include "plugins/registry.h"
-#include "plugins/status_macros.h"
 
 namespace visim {
 namespace {

@@ -2,29 +2,22 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
+#include "base/status_macros.h"
 #include "features/cell_scan.h"
-#include "plugins/status_macros.h"
+#include "geometry/sphere_directions.h"
 
 namespace visim {
 namespace {
 
 // Beyond this angle off axis a pyramid bound is useless (its far face grows without limit).
 const double kMinBoundedCosine = std::cos(85.0 * M_PI / 180.0);
-// 40000 directions spread evenly over the unit sphere (a golden-angle spiral, about one degree
-// apart), computed once per process: every query's construction samples its lens along them.
-const std::vector<Eigen::Vector3d>& SphereDirections() {
-  static const std::vector<Eigen::Vector3d>* const directions = [] {
-    constexpr int kCount = 40000;
-    auto* d = new std::vector<Eigen::Vector3d>(kCount);
-    const double golden = M_PI * (3.0 - std::sqrt(5.0));
-    for (int i = 0; i < kCount; ++i) {
-      const double z = 1.0 - 2.0 * (i + 0.5) / kCount;
-      const double r = std::sqrt(1.0 - z * z);
-      (*d)[i] = Eigen::Vector3d(r * std::cos(golden * i), r * std::sin(golden * i), z);
-    }
-    return d;
-  }();
+// 40000 directions spread evenly over the unit sphere (about one degree apart), computed once per
+// process: every query's construction samples its lens along them.
+const std::vector<Eigen::Vector3d>& LensSamplingDirections() {
+  static const std::vector<Eigen::Vector3d>* const directions =
+      new std::vector<Eigen::Vector3d>(SphereDirections(40000));
   return *directions;
 }
 
@@ -34,7 +27,7 @@ constexpr size_t kProjectionChunk = 64;
 
 }  // namespace
 
-VisibilityQuery::VisibilityQuery(const MapCamera* camera, VisibilityLimits limits)
+VisibilityQuery::VisibilityQuery(const CameraModel* camera, VisibilityLimits limits)
     : camera_(camera), limits_(limits) {
   VISIM_CHECK(camera != nullptr);
   VISIM_CHECK(limits.min_depth > 0.0 && limits.max_depth >= limits.min_depth)
@@ -65,7 +58,7 @@ void VisibilityQuery::ComputeFieldOfViewBounds() {
   for (int i = 1; i < n - 1; ++i) {
     for (int j = 1; j < n - 1; ++j) add_pixel(w * i / (n - 1.0), h * j / (n - 1.0));
   }
-  const std::vector<Eigen::Vector3d>& directions = SphereDirections();
+  const std::vector<Eigen::Vector3d>& directions = LensSamplingDirections();
   const int m = static_cast<int>(directions.size());
   std::vector<Eigen::Vector2d> uv(m);
   std::vector<uint8_t> valid(m);

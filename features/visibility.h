@@ -16,7 +16,7 @@
 // cell then go through two passes: a conservative 8- or 4-wide single-precision test against the
 // slab and the pyramid (cell_scan.h), and, for the third or so that pass, the exact rule itself:
 // the double-precision transform (geometry/camera_from_world.h), the depth limits and the lens's
-// projection, fused in one lens kernel per batch of candidates (MapCamera::ProjectFromWorld, one
+// projection, fused in one lens kernel per batch of candidates (CameraModel::ProjectFromWorld, one
 // virtual call). The pyramid only bounds the image, so it is not tested exactly. A lens whose
 // in-image field of view reaches 85 degrees off axis (a fisheye past 170 degrees) has no useful
 // pyramid; then every cell is tested against the depth slab only (correct, but O(map)).
@@ -26,8 +26,8 @@
 
 #include "Eigen/Core"
 #include "absl/types/span.h"
+#include "camera/camera_model.h"
 #include "features/feature_map.h"
-#include "features/map_camera.h"
 #include "geometry/camera_from_world.h"
 
 namespace visim {
@@ -45,7 +45,7 @@ struct VisiblePoint {
 class VisibilityQuery {
  public:
   // `camera` must outlive the query.
-  VisibilityQuery(const MapCamera* camera, VisibilityLimits limits);
+  VisibilityQuery(const CameraModel* camera, VisibilityLimits limits);
 
   // Every point of `map` visible from the camera pose (R_GC, p_GC), in a deterministic order
   // (cells in grid order, points in insertion order within a cell). The span is valid until the
@@ -63,7 +63,7 @@ class VisibilityQuery {
                                            const Eigen::Vector3d& p_GC) const;
 
   const VisibilityLimits& limits() const { return limits_; }
-  const MapCamera& camera() const { return *camera_; }
+  const CameraModel& camera() const { return *camera_; }
   // False for lenses too wide for the pyramid (see above).
   bool bounded() const { return bounded_; }
   // The work of the last query (a count stops early, so it may have done less than Find()):
@@ -86,7 +86,7 @@ class VisibilityQuery {
   // visible_.
   void ProjectCandidates(size_t begin, size_t end);
 
-  const MapCamera* camera_;
+  const CameraModel* camera_;
   VisibilityLimits limits_;
   bool bounded_ = false;
   double x_min_ = 0, x_max_ = 0, y_min_ = 0, y_max_ = 0;  // normalised extents, with margin

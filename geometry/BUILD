@@ -10,3 +10,9 @@ cc_library(
         "@eigen",
     ],
 )
+
+cc_library(
+    name = "sphere_directions",
+    hdrs = ["sphere_directions.h"],
+    deps = ["@eigen"],
+)

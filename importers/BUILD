@@ -1,4 +1,5 @@
 # Readers of other tools' configuration files (OpenVINS), turned into visim scenes by tools.
+load("//tools:testing.bzl", "visim_cc_test")
 package(default_visibility = ["//visibility:public"])
 
 cc_library(
@@ -23,7 +24,7 @@ cc_library(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "openvins_import_test",
     srcs = ["test/openvins_import_test.cc"],
     data = glob(["testdata/**"]) + [
@@ -34,7 +35,7 @@ cc_test(
     deps = [
         ":openvins_config",
         ":openvins_scene",
-        "//plugins:json_file",
+        "//base:json_file",
         "//sim:all_builtin_plugins",
         "//sim:scene",
         "@gtest//:gtest_main",

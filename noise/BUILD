@@ -1,5 +1,6 @@
 # Random streams and IMU noise processes.
 load("//noise:build_defs.bzl", "DETERMINISTIC_COPTS")
+load("//tools:testing.bzl", "visim_cc_test")
 
 package(default_visibility = ["//visibility:public"])
 
@@ -15,7 +16,7 @@ cc_library(
     hdrs = ["random_stream.h"],
     copts = DETERMINISTIC_COPTS,
     deps = [
-        "//plugins:status",
+        "//base:status",
         "@absl",
     ],
 )
@@ -32,7 +33,7 @@ cc_library(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "random_stream_test",
     size = "medium",
     srcs = ["test/random_stream_test.cc"],
@@ -42,7 +43,7 @@ cc_test(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "seed_set_test",
     srcs = ["test/seed_set_test.cc"],
     deps = [
@@ -71,7 +72,7 @@ cc_library(
         ":random_stream",
         "//plugins:config",
         "//plugins:registry",
-        "//plugins:status",
+        "//base:status",
         "@absl",
         "@eigen",
         "@nlohmann_json//:json",
@@ -114,7 +115,7 @@ cc_library(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "noise_process_test",
     srcs = ["test/noise_process_test.cc"],
     deps = [
@@ -131,12 +132,12 @@ cc_library(
     srcs = ["allan.cc"],
     hdrs = ["allan.h"],
     deps = [
-        "//plugins:status",
+        "//base:status",
         "@absl",
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "allan_test",
     srcs = ["test/allan_test.cc"],
     deps = [

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "plugins/status_macros.h"
+#include "base/status_macros.h"
 
 namespace visim {
 

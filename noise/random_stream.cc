@@ -4,7 +4,7 @@
 #include <cstring>
 #include <limits>
 
-#include "plugins/status_macros.h"
+#include "base/status_macros.h"
 
 // This file is compiled with -ffp-contract=off (see BUILD): every expression below rounds after
 // each operation, as written, on every compiler.

@@ -4,6 +4,7 @@
 // Conversions from datasheet units to the SI continuous-time units used inside visim, and the
 // rule for noise parameters that can be given under several keys (one unit each).
 
+#include <cmath>
 #include <initializer_list>
 #include <optional>
 #include <string>
@@ -13,8 +14,7 @@
 
 namespace visim {
 
-inline constexpr double kPi = 3.14159265358979323846;
-inline constexpr double kRadPerDeg = kPi / 180.0;
+inline constexpr double kRadPerDeg = M_PI / 180.0;
 inline constexpr double kSecondsPerHour = 3600.0;
 inline constexpr double kSqrtSecondsPerHour = 60.0;  // sqrt(3600 s)
 

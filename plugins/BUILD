@@ -1,12 +1,7 @@
-# The base layer: plugin registries, strict JSON config, status helpers. Depends on nothing else
-# in visim.
+# Plugin registries, strict JSON config, and loading plugins from shared libraries. Depends only
+# on base/.
+load("//tools:testing.bzl", "visim_cc_test")
 package(default_visibility = ["//visibility:public"])
-
-cc_library(
-    name = "status",
-    hdrs = ["status_macros.h"],
-    deps = ["@absl"],
-)
 
 cc_library(
     name = "config",
@@ -34,23 +29,13 @@ cc_library(
     ],
     deps = [
         ":config",
-        ":status",
+        "//base:status",
         "@absl",
         "@nlohmann_json//:json",
     ],
 )
 
-cc_library(
-    name = "json_file",
-    srcs = ["json_file.cc"],
-    hdrs = ["json_file.h"],
-    deps = [
-        "@absl",
-        "@nlohmann_json//:json",
-    ],
-)
-
-cc_test(
+visim_cc_test(
     name = "registry_test",
     srcs = ["test/registry_test.cc"],
     deps = [
@@ -59,7 +44,7 @@ cc_test(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "params_test",
     srcs = ["test/params_test.cc"],
     deps = [
@@ -68,11 +53,12 @@ cc_test(
     ],
 )
 
-cc_test(
-    name = "json_file_test",
-    srcs = ["test/json_file_test.cc"],
-    deps = [
-        ":json_file",
-        "@gtest//:gtest_main",
-    ],
+# dlopen of user plugin libraries (--plugin=lib.so): their registration lines land in the host's
+# registries.
+cc_library(
+    name = "plugin_library",
+    srcs = ["plugin_library.cc"],
+    hdrs = ["plugin_library.h"],
+    linkopts = ["-ldl"],
+    deps = ["@absl"],
 )

@@ -22,6 +22,7 @@
 // values, naming the JSON path of each, and collects all of them before returning.
 // `WriteParams` gives the resolved config (every field, defaults filled in).
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>

@@ -31,11 +31,11 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "base/status_macros.h"
 #include "nlohmann/json.hpp"
 #include "plugins/catalog.h"
 #include "plugins/config_errors.h"
 #include "plugins/params.h"
-#include "plugins/status_macros.h"
 
 namespace visim {
 

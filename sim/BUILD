@@ -1,5 +1,6 @@
 # The simulation engine: scene config -> components, time-ordered event loop, output sinks.
 load("//tools:benchmark.bzl", "visim_benchmark")
+load("//tools:testing.bzl", "visim_cc_test")
 
 package(default_visibility = ["//visibility:public"])
 
@@ -13,8 +14,8 @@ cc_library(
         "//features:feature_map_generator",
         "//noise:seed_set",
         "//plugins:registry",
-        "//sensors:camera_rig",
-        "//sensors:imu",
+        "//rig:camera_rig",
+        "//imu:imu",
         "//trajectory",
         "@nlohmann_json//:json",
     ],
@@ -33,31 +34,6 @@ cc_library(
     name = "default_scene",
     srcs = [":default_scene_source"],
     hdrs = ["default_scene.h"],
-)
-
-cc_library(
-    name = "plugin_library",
-    srcs = ["plugin_library.cc"],
-    hdrs = ["plugin_library.h"],
-    linkopts = ["-ldl"],
-    deps = ["@absl"],
-)
-
-cc_library(
-    name = "atomic_file",
-    srcs = ["atomic_file.cc"],
-    hdrs = ["atomic_file.h"],
-    deps = [
-        "//plugins:status",
-        "@absl",
-    ],
-)
-
-cc_library(
-    name = "text_writer",
-    srcs = ["text_writer.cc"],
-    hdrs = ["text_writer.h"],
-    deps = ["@absl"],
 )
 
 cc_library(
@@ -93,16 +69,10 @@ cc_library(
 )
 
 cc_library(
-    name = "progress_bar",
-    srcs = ["progress_bar.cc"],
-    hdrs = ["progress_bar.h"],
-)
-
-cc_library(
     name = "camera_frame",
     hdrs = ["camera_frame.h"],
     deps = [
-        "//sensors:camera_rig",
+        "//rig:camera_rig",
         "//trajectory:time",
     ],
 )
@@ -112,17 +82,18 @@ cc_library(
     srcs = ["simulator.cc"],
     hdrs = ["simulator.h"],
     deps = [
+        "//base:stopwatch",
         ":camera_frame",
         "//trajectory:sample_clock",
         ":output_sink",
         "//features:feature_map",
         "//features:feature_map_generator",
-        "//sensors:camera_rig",
+        "//rig:camera_rig",
         ":scene",
         ":start_rule",
         "//noise:seed_set",
-        "//plugins:status",
-        "//sensors:imu",
+        "//base:status",
+        "//imu:imu",
         "//trajectory",
         "@absl",
         "@eigen",
@@ -135,11 +106,12 @@ cc_library(
     srcs = ["run.cc"],
     hdrs = ["run.h"],
     deps = [
-        ":atomic_file",
-        ":progress_bar",
+        "//base:stopwatch",
+        "//io:atomic_file",
+        "//io:progress_bar",
         ":scene",
         ":simulator",
-        "//plugins:status",
+        "//base:status",
         "@absl",
         "@nlohmann_json//:json",
     ],
@@ -152,7 +124,7 @@ cc_library(
         "//features:all_feature_maps",
         "//noise:all_imu_noise",
         "//sim/outputs:all_outputs",
-        "//sensors:all_camera_models",
+        "//camera:all_camera_models",
         "//trajectory:all_trajectories",
     ],
 )
@@ -172,7 +144,7 @@ cc_library(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "consistency_test",
     srcs = ["test/consistency_test.cc"],
     deps = [
@@ -203,6 +175,6 @@ visim_benchmark(
         ":all_builtin_plugins",
         ":run",
         ":scene",
-        "//plugins:json_file",
+        "//base:json_file",
     ],
 )

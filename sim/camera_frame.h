@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "sensors/camera_rig.h"
+#include "rig/camera_rig.h"
 #include "trajectory/time.h"
 
 namespace visim {

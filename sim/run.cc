@@ -4,19 +4,16 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "plugins/status_macros.h"
-#include "sim/atomic_file.h"
-#include "sim/progress_bar.h"
+#include "base/status_macros.h"
+#include "base/stopwatch.h"
+#include "io/atomic_file.h"
+#include "io/progress_bar.h"
 #include "sim/simulator.h"
 
 namespace visim {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+using Clock = StopwatchClock;
 
 }  // namespace
 
@@ -58,6 +55,7 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
     }
   }
   progress.Finish();
+  VISIM_RETURN_IF_ERROR(sim->status());
   const double loop_s = SecondsSince(loop_start);
 
   RunSummary summary;

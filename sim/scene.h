@@ -7,11 +7,11 @@
 
 #include "absl/status/statusor.h"
 #include "features/feature_map_generator.h"
+#include "imu/imu.h"
 #include "nlohmann/json.hpp"
 #include "noise/seed_set.h"
 #include "plugins/registry.h"
-#include "sensors/camera_rig.h"
-#include "sensors/imu.h"
+#include "rig/camera_rig.h"
 #include "sim/output_sink.h"
 #include "sim/perturbation.h"
 #include "trajectory/trajectory.h"

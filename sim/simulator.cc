@@ -4,18 +4,15 @@
 #include <limits>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
+#include "base/stopwatch.h"
 #include "noise/seed_set.h"
-#include "plugins/status_macros.h"
 #include "sim/start_rule.h"
 
 namespace visim {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+using Clock = StopwatchClock;
 
 constexpr size_t kImuChunk = 256;
 constexpr TimeNs kDefaultStartRuleStep = 100000000;  // 0.1 s, OpenVINS's camera period
@@ -162,7 +159,11 @@ bool Simulator::RefillImu() {
   const auto t0 = Clock::now();
   auto n = imu_->Generate(*trajectory_, absl::MakeSpan(imu_buffer_));
   time_imu_s_ += SecondsSince(t0);
-  VISIM_CHECK(n.ok()) << n.status().message();
+  if (!n.ok()) {
+    status_ = n.status();
+    imu_done_ = true;
+    return false;
+  }
   size_t count = *n;
   // The scene's duration may end the stream before the trajectory does.
   while (count > 0 && imu_buffer_[count - 1].t > end_time_) --count;
@@ -185,6 +186,7 @@ bool Simulator::Next(Event* event) {
   event->frame = nullptr;
   while (true) {
     if (!imu_done_ && imu_next_ >= imu_buffer_count_) RefillImu();
+    if (!status_.ok()) return false;
     const TimeNs imu_time =
         imu_done_ ? std::numeric_limits<TimeNs>::max() : imu_buffer_[imu_next_].t;
     int camera = -1;

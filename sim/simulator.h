@@ -21,9 +21,9 @@
 #include "Eigen/Geometry"
 #include "absl/status/statusor.h"
 #include "features/feature_map.h"
+#include "imu/imu.h"
 #include "nlohmann/json.hpp"
-#include "sensors/camera_rig.h"
-#include "sensors/imu.h"
+#include "rig/camera_rig.h"
 #include "sim/camera_frame.h"
 #include "sim/output_sink.h"
 #include "sim/scene.h"
@@ -64,8 +64,12 @@ class Simulator {
   ~Simulator();
 
   // The next measurement; false when the trajectory is exhausted (or the scene's duration is
-  // reached). The pointers stay valid until the next call.
+  // reached), or when a component failed: then status() says why. The pointers stay valid until
+  // the next call.
   bool Next(Event* event);
+  // OK unless a component failed during Next() (e.g. a trajectory plugin that rejected times
+  // inside its own valid range). Sticky: once set, Next() returns false.
+  const absl::Status& status() const { return status_; }
 
   // True pose, velocity, angular velocity and biases at `t`. Biases are interpolated linearly
   // between IMU samples (zero before the first); `t` must lie between the start time and the
@@ -96,6 +100,7 @@ class Simulator {
   TimeNs start_time_ = 0;
   TimeNs end_time_ = 0;
   OutputContext context_;
+  absl::Status status_;
 
   // IMU: generated in chunks, served one by one.
   std::unique_ptr<Imu> imu_;

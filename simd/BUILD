@@ -1,5 +1,6 @@
 # Portable fixed-width SIMD values (GCC/Clang vector extension) and the run-time choice of
 # instruction set, shared by the hot loops.
+load("//tools:testing.bzl", "visim_cc_test")
 package(default_visibility = ["//visibility:public"])
 
 cc_library(
@@ -13,7 +14,7 @@ cc_library(
     hdrs = ["isa.h"],
 )
 
-cc_test(
+visim_cc_test(
     name = "isa_test",
     srcs = ["test/isa_test.cc"],
     deps = [

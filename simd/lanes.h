@@ -20,6 +20,11 @@ typedef int64_t LaneMask __attribute__((vector_size(16)));
 typedef double Lanes4 __attribute__((vector_size(32)));
 typedef int64_t LaneMask4 __attribute__((vector_size(32)));
 
+// The same for floats: 4 (one SSE register) and 8 (one AVX register), for single-precision first
+// passes that only need to be conservative.
+typedef float Floats4 __attribute__((vector_size(16)));
+typedef float Floats8 __attribute__((vector_size(32)));
+
 // The mask type of a lane type (bool for a plain double).
 template <typename L>
 using MaskOf = decltype(L() < L());

@@ -1,5 +1,6 @@
 # Tests that cross libraries: tools end to end, golden comparisons, numerical stability and the
 # plugin conformance suites.
+load("//tools:testing.bzl", "visim_cc_test")
 
 cc_library(
     name = "tool_runner",
@@ -9,8 +10,9 @@ cc_library(
     deps = ["@gtest//:gtest"],
 )
 
-cc_test(
+visim_cc_test(
     name = "simulate_tool_test",
+    tier = "e2e",
     srcs = ["simulate_tool_test.cc"],
     data = [
         "//examples/custom_plugin:figure_eight_plugin.so",
@@ -23,7 +25,7 @@ cc_test(
     ],
 )
 
-# ---- end-to-end correctness of the simulation engine (issue 6) ----
+# ---- end-to-end correctness of the simulation engine ----
 
 cc_library(
     name = "e2e_util",
@@ -31,7 +33,7 @@ cc_library(
     srcs = ["e2e_util.cc"],
     hdrs = ["e2e_util.h"],
     deps = [
-        "//plugins:json_file",
+        "//base:json_file",
         "//sim:run",
         "//sim:scene",
         "@absl",
@@ -48,7 +50,7 @@ E2E_SCENE_DATA = [
 E2E_DEPS = [
     ":e2e_util",
     ":tool_runner",
-    "//plugins:json_file",
+    "//base:json_file",
     "//plugins:registry",
     "//sim:all_builtin_plugins",
     "//sim:run",
@@ -60,52 +62,52 @@ E2E_DEPS = [
     "@nlohmann_json//:json",
 ]
 
-cc_test(
+visim_cc_test(
     name = "e2e_outputs_test",
-    size = "medium",
+    tier = "e2e",
     srcs = ["e2e_outputs_test.cc"],
     data = E2E_SCENE_DATA,
     deps = E2E_DEPS + ["@opencv"],
 )
 
-cc_test(
+visim_cc_test(
     name = "e2e_reproducibility_test",
-    size = "medium",
+    tier = "e2e",
     srcs = ["e2e_reproducibility_test.cc"],
     data = E2E_SCENE_DATA,
     deps = E2E_DEPS,
 )
 
-cc_test(
+visim_cc_test(
     name = "e2e_consistency_test",
-    size = "medium",
+    tier = "e2e",
     srcs = ["e2e_consistency_test.cc"],
     data = E2E_SCENE_DATA,
     deps = E2E_DEPS + [
-        "//sensors:camera_model",
+        "//camera:camera_model",
         "//sim:consistency",
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "e2e_golden_test",
-    size = "medium",
+    tier = "e2e",
     srcs = ["e2e_golden_test.cc"],
     data = E2E_SCENE_DATA + ["testdata/e2e_imu_noisefree_tum_corridor_golden_trimmed.csv"],
     deps = E2E_DEPS,
 )
 
-cc_test(
+visim_cc_test(
     name = "e2e_bad_input_test",
-    size = "medium",
+    tier = "e2e",
     srcs = ["e2e_bad_input_test.cc"],
     data = E2E_SCENE_DATA + ["//tools:simulate"],
     deps = E2E_DEPS,
 )
 
-cc_test(
+visim_cc_test(
     name = "e2e_event_stream_test",
-    size = "medium",
+    tier = "e2e",
     srcs = ["e2e_event_stream_test.cc"],
     data = E2E_SCENE_DATA,
     deps = E2E_DEPS,
@@ -113,16 +115,19 @@ cc_test(
 
 # ---- end of end-to-end correctness ----
 
-cc_test(
+visim_cc_test(
     name = "plugin_conformance_test",
+    size = "medium",
     srcs = ["plugin_conformance_test.cc"],
     data = ["//trajectory:testdata/tum_corridor1_t0ns_qnorm.txt"],
+    linkopts = ["-pthread"],
     deps = [
         "//features:feature_map_generator",
+        "//features:test_scene",
         "//noise:noise_process",
         "//noise:random_stream",
         "//plugins:registry",
-        "//sensors:camera_model",
+        "//camera:camera_model",
         "//sim:consistency",
         "//sim:all_builtin_plugins",
         "//sim:output_sink",
@@ -131,8 +136,9 @@ cc_test(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "allan_tool_test",
+    tier = "e2e",
     srcs = ["allan_tool_test.cc"],
     data = ["//tools:allan"],
     deps = [

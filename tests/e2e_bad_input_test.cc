@@ -3,9 +3,15 @@
 // run has begun writing. Each gives a clear error and a non-zero exit, and leaves the output
 // folder of an earlier run byte-identical (and no staging folder behind).
 
+#include <fcntl.h>
+#include <linux/fs.h>
+#include <sys/ioctl.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -155,15 +161,43 @@ TEST_F(BadInputTest, OutputThatIsARegularFileIsNotReplaced) {
   ExpectEarlierOutputIntact();
 }
 
-TEST_F(BadInputTest, ReadOnlyParentKeepsTheEarlierOutput) {
-  if (geteuid() == 0) {
-    GTEST_SKIP() << "file permissions do not bind root; the regular-file cases cover this";
+// Makes `dir` unwritable for this process, also as root: file permissions do not bind root, so
+// as root the folder gets the immutable attribute (which binds root too). Returns what undoes it.
+std::function<void()> MakeUnwritable(const std::string& dir) {
+  if (geteuid() != 0) {
+    std::filesystem::permissions(dir, std::filesystem::perms::owner_write,
+                                 std::filesystem::perm_options::remove);
+    return [dir] {
+      std::filesystem::permissions(dir, std::filesystem::perms::owner_write,
+                                   std::filesystem::perm_options::add);
+    };
   }
-  std::filesystem::permissions(dir_, std::filesystem::perms::owner_write,
-                               std::filesystem::perm_options::remove);
+  const int fd = open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  int flags = 0;
+  const bool set = fd >= 0 && ioctl(fd, FS_IOC_GETFLAGS, &flags) == 0 &&
+                   (flags |= FS_IMMUTABLE_FL, ioctl(fd, FS_IOC_SETFLAGS, &flags) == 0);
+  const int error = errno;
+  if (fd >= 0) close(fd);
+  if (!set) {
+    ADD_FAILURE() << "cannot make " << dir << " immutable as root (" << std::strerror(error)
+                  << "): run this test on a file system with the immutable attribute (ext4, xfs)";
+    return [] {};
+  }
+  return [dir] {
+    const int undo = open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+    int f = 0;
+    if (undo >= 0 && ioctl(undo, FS_IOC_GETFLAGS, &f) == 0) {
+      f &= ~FS_IMMUTABLE_FL;
+      ioctl(undo, FS_IOC_SETFLAGS, &f);
+    }
+    if (undo >= 0) close(undo);
+  };
+}
+
+TEST_F(BadInputTest, ReadOnlyParentKeepsTheEarlierOutput) {
+  const std::function<void()> restore = MakeUnwritable(dir_);
   const ToolResult r = Simulate(dir_ + "/good.json", out_);
-  std::filesystem::permissions(dir_, std::filesystem::perms::owner_write,
-                               std::filesystem::perm_options::add);
+  restore();
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr(dir_));
   ExpectEarlierOutputIntact();

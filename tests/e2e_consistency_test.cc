@@ -20,10 +20,10 @@
 #include <vector>
 
 #include "Eigen/Geometry"
+#include "base/json_file.h"
+#include "camera/camera_model.h"
 #include "gtest/gtest.h"
-#include "plugins/json_file.h"
 #include "plugins/registry.h"
-#include "sensors/camera_model.h"
 #include "sim/consistency.h"
 #include "tests/e2e_util.h"
 #include "tests/tool_runner.h"

@@ -4,21 +4,87 @@
 // - TrueStateAt at an IMU sample time returns that sample's true biases, and the pose, velocity
 //   and biases the EuRoC ground truth file holds for it; between samples the biases are linear;
 // - an IMU-only scene builds no map and no camera and emits no frame; a camera-only scene builds
-//   no IMU and emits no IMU sample.
+//   no IMU and emits no IMU sample;
+// - a trajectory plugin that fails mid-run (EvaluateSorted false inside its own valid range) ends
+//   the stream with an error status, and RunScene returns it: no abort.
 
 #include <cmath>
 #include <limits>
 #include <map>
 
 #include "gtest/gtest.h"
+#include "plugins/registry.h"
+#include "sim/run.h"
+#include "sim/scene.h"
 #include "sim/simulator.h"
 #include "tests/e2e_util.h"
 #include "tests/tool_runner.h"
+#include "trajectory/trajectory.h"
 
 namespace visim::e2e {
 namespace {
 
 using ::visim::testing::MakeTempDir;
+
+// A buggy user plugin: valid for 10 s, but its batch evaluation refuses every time after 2 s.
+struct RejectingTrajectoryParams {
+  template <typename V>
+  void Fields(V&) {}
+};
+
+class RejectingTrajectory : public Trajectory {
+ public:
+  using Params = RejectingTrajectoryParams;
+  static absl::StatusOr<std::unique_ptr<RejectingTrajectory>> Create(const Params&) {
+    return std::make_unique<RejectingTrajectory>();
+  }
+  TimeRange valid_range() const override { return {0, 10 * kNanosPerSecond}; }
+  bool Evaluate(TimeNs t, Derivatives, Kinematics* out) const override {
+    if (t < 0 || t > 10 * kNanosPerSecond) return false;
+    *out = Kinematics();
+    out->p_GI.x() = 0.5 * NanosToSeconds(t);
+    out->v_G.x() = 0.5;
+    return true;
+  }
+  bool EvaluateSorted(absl::Span<const TimeNs> times, Derivatives order,
+                      Kinematics* out) const override {
+    if (!times.empty() && times.back() > 2 * kNanosPerSecond) return false;
+    return Trajectory::EvaluateSorted(times, order, out);
+  }
+};
+
+}  // namespace
+}  // namespace visim::e2e
+
+VISIM_REGISTER_PLUGIN(visim::Trajectory, visim::e2e::RejectingTrajectory, "test_rejects_times",
+                      "test only: EvaluateSorted fails after 2 s");
+
+namespace visim::e2e {
+namespace {
+
+TEST(EventStreamTest, AFailingTrajectoryPluginEndsTheStreamWithAnError) {
+  const nlohmann::json json = {{"trajectory", {{"type", "test_rejects_times"}}},
+                               {"imu", nlohmann::json::object()},
+                               {"start_distance_m", 0.0},
+                               {"outputs", nlohmann::json::array()}};
+  absl::StatusOr<SceneParams> scene = ReadScene(json, "rejecting scene", "");
+  ASSERT_TRUE(scene.ok()) << scene.status();
+  absl::StatusOr<std::unique_ptr<Simulator>> sim = Simulator::Create(*scene);
+  ASSERT_TRUE(sim.ok()) << sim.status();
+  Simulator::Event event;
+  int64_t samples = 0;
+  while ((*sim)->Next(&event)) ++samples;
+  EXPECT_FALSE((*sim)->status().ok());
+  EXPECT_NE((*sim)->status().message().find("rejected times inside its own valid range"),
+            std::string::npos)
+      << (*sim)->status();
+  EXPECT_LE(samples, 2 * 400 + 1);  // nothing after the failure at 2 s (400 Hz default)
+  EXPECT_FALSE((*sim)->Next(&event)) << "the error is sticky";
+
+  absl::StatusOr<RunSummary> run = RunScene(*scene, RunOptions{});
+  EXPECT_FALSE(run.ok());
+  EXPECT_EQ(run.status().code(), absl::StatusCode::kInternal) << run.status();
+}
 
 std::unique_ptr<Simulator> MakeSimulator(const std::string& name, const nlohmann::json& patch) {
   absl::StatusOr<SceneParams> scene = ExampleScene(name, patch);

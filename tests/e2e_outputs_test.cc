@@ -11,10 +11,10 @@
 #include <set>
 #include <string>
 
+#include "base/json_file.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "opencv2/core.hpp"
-#include "plugins/json_file.h"
 #include "plugins/params.h"
 #include "tests/e2e_util.h"
 #include "tests/tool_runner.h"

@@ -7,7 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
-#include "plugins/json_file.h"
+#include "base/json_file.h"
 
 namespace visim::e2e {
 namespace {

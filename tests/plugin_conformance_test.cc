@@ -9,14 +9,17 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <thread>
+#include <vector>
 
+#include "camera/camera_model.h"
 #include "features/feature_map_generator.h"
+#include "features/test/test_scene.h"
 #include "gtest/gtest.h"
 #include "noise/noise_process.h"
 #include "noise/random_stream.h"
 #include "plugins/catalog.h"
 #include "plugins/registry.h"
-#include "sensors/camera_model.h"
 #include "sim/output_sink.h"
 #include "trajectory/trajectory.h"
 
@@ -63,6 +66,71 @@ void CheckTrajectory(const nlohmann::json& config) {
   Kinematics outside;
   EXPECT_FALSE(trajectory.Evaluate(range.end + 1, Derivatives::kPose, &outside));
   EXPECT_FALSE(trajectory.KinematicsAt(range.begin - 1).ok());
+  CheckTrajectoryConcurrently(trajectory);
+}
+
+// Runs `work(thread)` on two threads at once and on this thread alone; each returns what it
+// computed, which must not depend on the other thread (the plugin interfaces promise that const
+// methods may run concurrently). Under ThreadSanitizer a data race in the plugin fails the test.
+template <typename Result>
+void ExpectSameFromTwoThreads(const std::function<Result()>& work) {
+  const Result alone = work();
+  Result first, second;
+  std::thread a([&] { first = work(); });
+  std::thread b([&] { second = work(); });
+  a.join();
+  b.join();
+  EXPECT_TRUE(first == alone);
+  EXPECT_TRUE(second == alone);
+}
+
+void CheckTrajectoryConcurrently(const Trajectory& trajectory) {
+  const TimeRange range = trajectory.valid_range();
+  ExpectSameFromTwoThreads<std::vector<double>>([&] {
+    std::vector<double> values;
+    std::vector<TimeNs> times;
+    for (int i = 0; i <= 400; ++i) times.push_back(range.begin + range.duration() / 400 * i);
+    std::vector<Kinematics> sorted(times.size());
+    const bool ok = trajectory.EvaluateSorted(times, Derivatives::kAcceleration, sorted.data());
+    values.push_back(ok ? 1.0 : 0.0);
+    for (size_t i = 0; i < times.size(); ++i) {
+      Kinematics k;
+      if (!trajectory.Evaluate(times[i], Derivatives::kAcceleration, &k)) continue;
+      for (const Kinematics* x : {&k, &sorted[i]}) {
+        values.insert(values.end(), x->p_GI.data(), x->p_GI.data() + 3);
+        values.insert(values.end(), x->R_GI.data(), x->R_GI.data() + 9);
+        values.insert(values.end(), x->a_G.data(), x->a_G.data() + 3);
+        values.insert(values.end(), x->w_I.data(), x->w_I.data() + 3);
+      }
+    }
+    return values;
+  });
+}
+
+void CheckCameraModelConcurrently(const CameraModel& camera) {
+  ExpectSameFromTwoThreads<std::vector<double>>([&] {
+    std::vector<double> values;
+    std::vector<Eigen::Vector3d> points;
+    for (int i = 0; i < 200; ++i) {
+      Eigen::Vector3d bearing;
+      const Eigen::Vector2d pixel((i % 20 + 0.5) * camera.width() / 20.0,
+                                  (i / 20 + 0.5) * camera.height() / 10.0);
+      if (camera.Unproject(pixel, &bearing)) points.push_back((2.0 + 0.01 * i) * bearing);
+    }
+    std::vector<Eigen::Vector2d> uv(points.size());
+    std::vector<uint8_t> valid(points.size());
+    camera.ProjectBatch(points, uv.data(), valid.data());
+    for (size_t i = 0; i < points.size(); ++i) {
+      Eigen::Vector2d single;
+      Eigen::Matrix<double, 2, 3> J;
+      const bool projected = camera.Project(points[i], &single, &J);
+      values.push_back(projected);
+      if (projected) values.insert(values.end(), {single.x(), single.y(), J(0, 0), J(1, 2)});
+      values.push_back(valid[i]);
+      if (valid[i]) values.insert(values.end(), {uv[i].x(), uv[i].y()});
+    }
+    return values;
+  });
 }
 
 void CheckCameraModel(const nlohmann::json& config) {
@@ -86,6 +154,7 @@ void CheckCameraModel(const nlohmann::json& config) {
     ASSERT_TRUE(camera.Project(p - h * Eigen::Vector3d::Unit(i), &minus));
     EXPECT_LT(((plus - minus) / (2 * h) - J.col(i)).norm(), 1e-5 * (1.0 + J.col(i).norm()));
   }
+  CheckCameraModelConcurrently(camera);
 }
 
 void CheckNoiseProcess(const nlohmann::json& config) {
@@ -102,33 +171,12 @@ void CheckNoiseProcess(const nlohmann::json& config) {
   }
 }
 
-// A forward-looking pinhole camera for the map generators.
-class TestCamera : public MapCamera {
- public:
-  int width() const override { return 640; }
-  int height() const override { return 480; }
-  void ProjectBatch(absl::Span<const Eigen::Vector3d> p_C, Eigen::Vector2d* uv,
-                    uint8_t* valid) const override {
-    for (size_t i = 0; i < p_C.size(); ++i) {
-      valid[i] = p_C[i].z() > 1e-6;
-      if (!valid[i]) continue;
-      uv[i] =
-          Eigen::Vector2d(400 * p_C[i].x() / p_C[i].z() + 320, 400 * p_C[i].y() / p_C[i].z() + 240);
-      valid[i] = uv[i].x() >= 0 && uv[i].x() <= 640 && uv[i].y() >= 0 && uv[i].y() <= 480;
-    }
-  }
-  bool Unproject(const Eigen::Vector2d& uv, Eigen::Vector3d* bearing) const override {
-    *bearing = Eigen::Vector3d((uv.x() - 320) / 400, (uv.y() - 240) / 400, 1).normalized();
-    return true;
-  }
-};
-
 void CheckFeatureMap(const nlohmann::json& config) {
   auto made = Registry<FeatureMapGenerator>::Get().Create(config, "feature_map");
   ASSERT_TRUE(made.ok()) << made.status();
   auto trajectory = Registry<Trajectory>::Get().Create({{"type", "lissajous"}, {"duration_s", 5}});
   ASSERT_TRUE(trajectory.ok()) << trajectory.status();
-  TestCamera camera;
+  testing::TestPinhole camera;  // a forward-looking pinhole for the map generators
   MapGenerationContext context;
   context.trajectory = trajectory->get();
   MapGenerationCamera view;

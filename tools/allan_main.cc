@@ -24,15 +24,15 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "batch/command.h"
+#include "base/json_file.h"
+#include "base/status_macros.h"
+#include "imu/imu.h"
+#include "imu/imu_csv.h"
+#include "imu/imu_static_trajectory.h"
+#include "io/subprocess.h"
 #include "noise/allan.h"
 #include "noise/random_stream.h"
-#include "plugins/json_file.h"
 #include "plugins/params.h"
-#include "plugins/status_macros.h"
-#include "sensors/imu.h"
-#include "sensors/imu_csv.h"
-#include "sensors/imu_static_trajectory.h"
 #include "tools/cli.h"
 
 ABSL_FLAG(std::string, input_csv, "",
@@ -159,10 +159,10 @@ absl::Status Plot(const char* argv0, const std::string& curve_csv, const std::st
   const std::string requested = absl::GetFlag(FLAGS_python);
   VISIM_ASSIGN_OR_RETURN(
       const std::string python,
-      visim::batch::FindPlottingPython(requested.empty() ? visim::batch::DefaultPlottingPythons()
-                                                         : std::vector<std::string>{requested}));
+      visim::FindPlottingPython(requested.empty() ? visim::DefaultPlottingPythons()
+                                                  : std::vector<std::string>{requested}));
   VISIM_ASSIGN_OR_RETURN(const int code,
-                         visim::batch::RunCommand({python, script, curve_csv, fit_csv, png}));
+                         visim::RunCommand({python, script, curve_csv, fit_csv, png}));
   if (code != 0) {
     return absl::FailedPreconditionError(
         absl::StrCat("the plot script failed (exit ", code, "); --plot= skips the plot"));

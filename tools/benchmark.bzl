@@ -13,6 +13,8 @@ The smoke test `<name>_smoke_test` runs every case once (--benchmark_min_time=0.
 checks a time, figures come from the binary.
 """
 
+load("//tools:testing.bzl", "visim_cc_test")
+
 def visim_benchmark(name, srcs, deps, data = [], smoke_args = [], testonly = 0, main = True):
     benchmark = ["@benchmark//:benchmark_main" if main else "@benchmark"]
     native.cc_binary(
@@ -22,8 +24,9 @@ def visim_benchmark(name, srcs, deps, data = [], smoke_args = [], testonly = 0, 
         testonly = testonly,
         deps = deps + benchmark,
     )
-    native.cc_test(
+    visim_cc_test(
         name = name + "_smoke_test",
+        tier = "benchmark",
         srcs = srcs,
         args = ["--benchmark_min_time=0.001"] + smoke_args,
         data = data,

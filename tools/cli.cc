@@ -11,7 +11,7 @@
 #include "absl/flags/usage.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
-#include "sim/plugin_library.h"
+#include "plugins/plugin_library.h"
 #include "tools/cpp/runfiles/runfiles.h"
 
 namespace visim::cli {

@@ -22,11 +22,13 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
-#include "batch/command.h"
+#include "base/status_macros.h"
 #include "eval/evaluation.h"
-#include "eval/monte_carlo.h"
-#include "eval/report.h"
+#include "eval/evaluation_report.h"
+#include "eval/monte_carlo_stats.h"
 #include "eval/trajectory_io.h"
+#include "io/atomic_file.h"
+#include "io/subprocess.h"
 #include "tools/cli.h"
 
 ABSL_FLAG(std::string, gt, "", "ground-truth trajectory file (required)");
@@ -134,6 +136,113 @@ absl::Status MakeDirectories(const std::string& path) {
   return absl::OkStatus();
 }
 
+// What one invocation asked for, read and checked from the flags.
+struct Invocation {
+  std::vector<std::string> est_paths;
+  std::vector<std::string> std_paths;
+  eval::EvaluationOptions options;
+  eval::TrajectoryFormat est_format = eval::TrajectoryFormat::kAuto;
+  eval::TrajectoryFormat gt_format = eval::TrajectoryFormat::kAuto;
+};
+
+// The flags beyond the positional ones; InvalidArgument with the message for the user.
+absl::StatusOr<Invocation> ReadInvocation(std::vector<std::string> est_paths,
+                                          std::vector<std::string> std_paths) {
+  Invocation in;
+  if (absl::GetFlag(FLAGS_gt).empty()) return absl::InvalidArgumentError("--gt is required");
+  if (est_paths.empty()) return absl::InvalidArgumentError("--est is required");
+  if (absl::GetFlag(FLAGS_out).empty()) return absl::InvalidArgumentError("--out is required");
+  if (!std_paths.empty() && std_paths.size() != est_paths.size()) {
+    return absl::InvalidArgumentError(absl::StrCat(std_paths.size(), " --est_std files for ",
+                                                   est_paths.size(),
+                                                   " --est files; give one per estimate or none"));
+  }
+  in.est_paths = std::move(est_paths);
+  in.std_paths = std::move(std_paths);
+  eval::EvaluationOptions& options = in.options;
+  VISIM_ASSIGN_OR_RETURN(options.alignment, eval::ParseAlignmentMethod(absl::GetFlag(FLAGS_align)));
+  const double max_dt = absl::GetFlag(FLAGS_max_dt);
+  if (!(max_dt >= 0.0) || max_dt > 1e3) {
+    return absl::InvalidArgumentError("--max_dt must be in [0, 1000] s");
+  }
+  options.max_time_difference = visim::SecondsToNanos(max_dt);
+  VISIM_ASSIGN_OR_RETURN(options.rpe_lengths_m, ParseLengths(absl::GetFlag(FLAGS_rpe_lengths)));
+  options.rpe_tolerance_m = absl::GetFlag(FLAGS_rpe_tolerance);
+  if (!(options.rpe_tolerance_m > 0.0)) {
+    return absl::InvalidArgumentError("--rpe_tolerance must be positive");
+  }
+  options.confidence = absl::GetFlag(FLAGS_confidence);
+  if (!(options.confidence > 0.0 && options.confidence < 1.0)) {
+    return absl::InvalidArgumentError("--confidence must be in (0, 1)");
+  }
+  VISIM_ASSIGN_OR_RETURN(in.est_format, eval::ParseTrajectoryFormat(absl::GetFlag(FLAGS_format)));
+  VISIM_ASSIGN_OR_RETURN(in.gt_format, eval::ParseTrajectoryFormat(absl::GetFlag(FLAGS_gt_format)));
+  return in;
+}
+
+// Reads every estimate and evaluates it against `ground_truth`; an error names the file.
+absl::StatusOr<std::vector<eval::RunEvaluation>> EvaluateEstimates(
+    const Invocation& in, const eval::EvalTrajectory& ground_truth) {
+  std::vector<eval::RunEvaluation> runs;
+  for (size_t k = 0; k < in.est_paths.size(); ++k) {
+    const std::string std_path =
+        in.std_paths.empty() ? "" : visim::cli::ResolveUserPath(in.std_paths[k]);
+    VISIM_ASSIGN_OR_RETURN(eval::EvalTrajectory estimate,
+                           eval::ReadTrajectory(visim::cli::ResolveUserPath(in.est_paths[k]),
+                                                in.est_format, std_path));
+    auto run = eval::EvaluateRun(ground_truth, estimate, in.options);
+    if (!run.ok()) {
+      return absl::Status(run.status().code(),
+                          absl::StrCat(in.est_paths[k], ": ", run.status().message()));
+    }
+    runs.push_back(std::move(*run));
+  }
+  return runs;
+}
+
+// The result files in `out` (created if needed); summary.json is replaced atomically.
+absl::Status WriteResults(const std::string& out, const Invocation& in,
+                          const std::vector<eval::RunEvaluation>& runs,
+                          const eval::MonteCarloResult& aggregate,
+                          std::vector<std::string>* series_files) {
+  VISIM_RETURN_IF_ERROR(MakeDirectories(out));
+  for (size_t k = 0; k < runs.size(); ++k) {
+    series_files->push_back(absl::StrCat(out, "/errors_", k, ".csv"));
+    VISIM_RETURN_IF_ERROR(eval::WriteErrorSeriesCsv(series_files->back(), runs[k].series));
+  }
+  VISIM_RETURN_IF_ERROR(eval::WriteRunsCsv(absl::StrCat(out, "/runs.csv"), in.est_paths, runs));
+  if (aggregate.has_nees) {
+    VISIM_RETURN_IF_ERROR(eval::WriteAneesCsv(absl::StrCat(out, "/anees.csv"), aggregate.anees));
+  }
+  return visim::WriteFileAtomically(
+      absl::StrCat(out, "/summary.json"),
+      eval::SummaryJson(in.est_paths, runs, aggregate, in.options).dump(2) + "\n");
+}
+
+// errors.png from the written series, through the matplotlib script next to the binary.
+absl::Status Plot(const char* argv0, const std::string& out, bool has_nees,
+                  const std::vector<std::string>& series_files) {
+  const std::string requested = absl::GetFlag(FLAGS_python);
+  VISIM_ASSIGN_OR_RETURN(
+      std::string python,
+      visim::FindPlottingPython(requested.empty() ? visim::DefaultPlottingPythons()
+                                                  : std::vector<std::string>{requested}));
+  VISIM_ASSIGN_OR_RETURN(std::string script,
+                         visim::cli::FindRunfile(argv0, "tools/plot_errors.py"));
+  std::vector<std::string> command = {python, script, "--out", absl::StrCat(out, "/errors.png")};
+  if (has_nees) {
+    command.push_back("--anees");
+    command.push_back(absl::StrCat(out, "/anees.csv"));
+  }
+  for (const std::string& file : series_files) command.push_back(file);
+  VISIM_ASSIGN_OR_RETURN(int exit_code, visim::RunCommand(command));
+  if (exit_code != 0) {
+    return absl::InternalError(
+        absl::StrCat("the plot script failed (exit status ", exit_code, ")"));
+  }
+  return absl::OkStatus();
+}
+
 int Run(int argc, char** argv) {
   std::vector<char*> args(argv, argv + argc);
   std::vector<std::string> est_paths = TakeRepeatedFlag("est", &args);
@@ -142,121 +251,38 @@ int Run(int argc, char** argv) {
   if (!visim::cli::ParseFlags(static_cast<int>(args.size()), args.data(), kUsage, &positional)) {
     return kExitBadInput;
   }
-  auto usage_error = [](const std::string& message) {
-    std::fprintf(stderr, "%s: %s\n\n%s\n", kTool, message.c_str(), kUsage);
+  auto usage_error = [](absl::string_view message) {
+    std::fprintf(stderr, "%s: %s\n\n%s\n", kTool, std::string(message).c_str(), kUsage);
     return kExitBadInput;
   };
   if (!positional.empty()) return usage_error(absl::StrCat("unexpected argument ", positional[0]));
-  if (absl::GetFlag(FLAGS_gt).empty()) return usage_error("--gt is required");
-  if (est_paths.empty()) return usage_error("--est is required");
-  if (absl::GetFlag(FLAGS_out).empty()) return usage_error("--out is required");
-  if (!std_paths.empty() && std_paths.size() != est_paths.size()) {
-    return usage_error(absl::StrCat(std_paths.size(), " --est_std files for ", est_paths.size(),
-                                    " --est files; give one per estimate or none"));
-  }
+  absl::StatusOr<Invocation> in = ReadInvocation(std::move(est_paths), std::move(std_paths));
+  if (!in.ok()) return usage_error(in.status().message());
 
-  eval::EvaluationOptions options;
-  auto align = eval::ParseAlignmentMethod(absl::GetFlag(FLAGS_align));
-  if (!align.ok()) return usage_error(std::string(align.status().message()));
-  options.alignment = *align;
-  const double max_dt = absl::GetFlag(FLAGS_max_dt);
-  if (!(max_dt >= 0.0) || max_dt > 1e3) return usage_error("--max_dt must be in [0, 1000] s");
-  options.max_time_difference = visim::SecondsToNanos(max_dt);
-  auto lengths = ParseLengths(absl::GetFlag(FLAGS_rpe_lengths));
-  if (!lengths.ok()) return usage_error(std::string(lengths.status().message()));
-  options.rpe_lengths_m = *lengths;
-  options.rpe_tolerance_m = absl::GetFlag(FLAGS_rpe_tolerance);
-  if (!(options.rpe_tolerance_m > 0.0)) return usage_error("--rpe_tolerance must be positive");
-  options.confidence = absl::GetFlag(FLAGS_confidence);
-  if (!(options.confidence > 0.0 && options.confidence < 1.0)) {
-    return usage_error("--confidence must be in (0, 1)");
-  }
-  auto est_format = eval::ParseTrajectoryFormat(absl::GetFlag(FLAGS_format));
-  if (!est_format.ok()) return usage_error(std::string(est_format.status().message()));
-  auto gt_format = eval::ParseTrajectoryFormat(absl::GetFlag(FLAGS_gt_format));
-  if (!gt_format.ok()) return usage_error(std::string(gt_format.status().message()));
-
-  // Inputs: any problem here is the user's file.
+  // Inputs: any problem here is the user's file (exit 2).
   auto ground_truth =
-      eval::ReadTrajectory(visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_gt)), *gt_format);
+      eval::ReadTrajectory(visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_gt)), in->gt_format);
   if (!ground_truth.ok()) return visim::cli::Fail(kTool, ground_truth.status());
-  std::vector<eval::RunEvaluation> runs;
-  for (size_t k = 0; k < est_paths.size(); ++k) {
-    const std::string std_path = std_paths.empty() ? "" : visim::cli::ResolveUserPath(std_paths[k]);
-    auto estimate =
-        eval::ReadTrajectory(visim::cli::ResolveUserPath(est_paths[k]), *est_format, std_path);
-    if (!estimate.ok()) return visim::cli::Fail(kTool, estimate.status());
-    auto run = eval::EvaluateRun(*ground_truth, *estimate, options);
-    if (!run.ok()) {
-      return visim::cli::Fail(
-          kTool, absl::Status(run.status().code(),
-                              absl::StrCat(est_paths[k], ": ", run.status().message())));
-    }
-    runs.push_back(std::move(*run));
-  }
-  const eval::MonteCarloResult aggregate = eval::AggregateRuns(runs, options.confidence);
+  auto runs = EvaluateEstimates(*in, *ground_truth);
+  if (!runs.ok()) return visim::cli::Fail(kTool, runs.status());
+  const eval::MonteCarloResult aggregate = eval::AggregateRuns(*runs, in->options.confidence);
 
   // Outputs: a failure from here on is a runtime failure (exit 1).
-  const std::string out = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_out));
   auto runtime_failure = [](const absl::Status& status) {
     std::fprintf(stderr, "%s: %s\n", kTool, std::string(status.message()).c_str());
     return kExitRuntimeFailure;
   };
-  if (absl::Status s = MakeDirectories(out); !s.ok()) return runtime_failure(s);
+  const std::string out = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_out));
   std::vector<std::string> series_files;
-  for (size_t k = 0; k < runs.size(); ++k) {
-    series_files.push_back(absl::StrCat(out, "/errors_", k, ".csv"));
-    if (absl::Status s = eval::WriteErrorSeriesCsv(series_files.back(), runs[k].series); !s.ok()) {
-      return runtime_failure(s);
-    }
-  }
-  if (absl::Status s = eval::WriteRunsCsv(absl::StrCat(out, "/runs.csv"), est_paths, runs);
-      !s.ok()) {
+  if (absl::Status s = WriteResults(out, *in, *runs, aggregate, &series_files); !s.ok()) {
     return runtime_failure(s);
   }
-  const std::string anees_file = absl::StrCat(out, "/anees.csv");
-  if (aggregate.has_nees) {
-    if (absl::Status s = eval::WriteAneesCsv(anees_file, aggregate.anees); !s.ok()) {
-      return runtime_failure(s);
-    }
-  }
-  {
-    const std::string summary_file = absl::StrCat(out, "/summary.json");
-    std::FILE* f = std::fopen(summary_file.c_str(), "w");
-    if (f == nullptr) {
-      return runtime_failure(
-          absl::PermissionDeniedError(absl::StrCat("cannot write ", summary_file)));
-    }
-    const std::string text = eval::SummaryJson(est_paths, runs, aggregate, options).dump(2) + "\n";
-    const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-    if (std::fclose(f) != 0 || !written) {
-      return runtime_failure(absl::DataLossError(absl::StrCat("error writing ", summary_file)));
-    }
-  }
   std::printf("alignment %s, %zu ground-truth poses\n",
-              eval::AlignmentMethodName(options.alignment), ground_truth->poses.size());
-  std::printf("%s", eval::FormatTable(est_paths, runs, aggregate).c_str());
-
+              eval::AlignmentMethodName(in->options.alignment), ground_truth->poses.size());
+  std::printf("%s", eval::FormatTable(in->est_paths, *runs, aggregate).c_str());
   if (absl::GetFlag(FLAGS_plot)) {
-    const std::string requested = absl::GetFlag(FLAGS_python);
-    auto python =
-        visim::batch::FindPlottingPython(requested.empty() ? visim::batch::DefaultPlottingPythons()
-                                                           : std::vector<std::string>{requested});
-    if (!python.ok()) return runtime_failure(python.status());
-    auto script = visim::cli::FindRunfile(argv[0], "tools/plot_errors.py");
-    if (!script.ok()) return runtime_failure(script.status());
-    std::vector<std::string> command = {*python, *script, "--out",
-                                        absl::StrCat(out, "/errors.png")};
-    if (aggregate.has_nees) {
-      command.push_back("--anees");
-      command.push_back(anees_file);
-    }
-    for (const std::string& file : series_files) command.push_back(file);
-    const absl::StatusOr<int> status = visim::batch::RunCommand(command);
-    if (!status.ok()) return runtime_failure(status.status());
-    if (*status != 0) {
-      return runtime_failure(
-          absl::InternalError(absl::StrCat("the plot script failed (exit status ", *status, ")")));
+    if (absl::Status s = Plot(argv[0], out, aggregate.has_nees, series_files); !s.ok()) {
+      return runtime_failure(s);
     }
   }
   std::printf("results in %s\n", out.c_str());

@@ -10,7 +10,7 @@
 #include "absl/flags/flag.h"
 #include "importers/openvins_config.h"
 #include "importers/openvins_scene.h"
-#include "sim/atomic_file.h"
+#include "io/atomic_file.h"
 #include "sim/scene.h"
 #include "tools/cli.h"
 

@@ -12,13 +12,13 @@
 
 #include "absl/flags/flag.h"
 #include "absl/strings/str_cat.h"
+#include "base/json_file.h"
+#include "base/status_macros.h"
 #include "batch/monte_carlo.h"
 #include "batch/plan.h"
 #include "batch/slurm.h"
 #include "batch/sweep.h"
-#include "plugins/json_file.h"
-#include "plugins/status_macros.h"
-#include "sim/atomic_file.h"
+#include "io/atomic_file.h"
 #include "sim/default_scene.h"
 #include "tools/cli.h"
 

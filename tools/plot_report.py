@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Plots of the error-against-run-time report written by `report` (batch/report.h).
+"""Plots of the error-against-run-time report written by `report` (batch/fidelity_report.h).
 
     python3 plot_report.py --dir REPORT_DIR
 

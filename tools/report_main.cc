@@ -11,9 +11,9 @@
 
 #include "absl/flags/flag.h"
 #include "absl/strings/str_cat.h"
-#include "batch/report.h"
+#include "base/json_file.h"
+#include "batch/fidelity_report.h"
 #include "batch/sweep.h"
-#include "plugins/json_file.h"
 #include "tools/cli.h"
 
 ABSL_FLAG(std::string, config, "", "scene JSON file (required)");
@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
     if (!absl::GetFlag(FLAGS_python).empty()) {
       options.python = {absl::GetFlag(FLAGS_python)};
     } else {
-      options.python = visim::batch::DefaultPlottingPythons();
+      options.python = visim::DefaultPlottingPythons();
     }
   }
   auto rows = visim::batch::RunReport(options);

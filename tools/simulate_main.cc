@@ -7,8 +7,8 @@
 
 #include "absl/flags/flag.h"
 #include "absl/strings/str_cat.h"
+#include "base/json_file.h"
 #include "plugins/catalog.h"
-#include "plugins/json_file.h"
 #include "sim/default_scene.h"
 #include "sim/run.h"
 #include "sim/scene.h"
@@ -30,7 +30,7 @@ namespace {
 constexpr char kTool[] = "simulate";
 constexpr char kUsage[] =
     "simulate [--config=scene.json] [--out=DIR] [--list_plugins] [--print_config] "
-    "[--plugin=lib.so,...] [--seed=N]\n"
+    "[--plugin=lib.so,...] [--seed=N] [--camera_lookahead=false]\n"
     "Exit codes: 0 ok, 2 bad usage / config / input, 1 runtime failure.";
 
 absl::StatusOr<visim::SceneParams> LoadScene(std::string* source) {

@@ -1,5 +1,6 @@
 # Time, Lie groups, pose files and trajectory models.
 load("//tools:benchmark.bzl", "visim_benchmark")
+load("//tools:testing.bzl", "visim_cc_test")
 
 exports_files(["testdata/tum_corridor1_t0ns_qnorm.txt"])
 
@@ -90,7 +91,7 @@ cc_library(
         ":uniform_knots",
         "//plugins:config",
         "//plugins:registry",
-        "//plugins:status",
+        "//base:status",
         "@absl",
         "@eigen",
     ],
@@ -137,7 +138,7 @@ cc_library(
 
 # ---- tests ----
 
-cc_test(
+visim_cc_test(
     name = "lie_test",
     srcs = ["test/lie_test.cc"],
     deps = [
@@ -146,7 +147,7 @@ cc_test(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "pose_file_test",
     srcs = ["test/pose_file_test.cc"],
     data = glob(["testdata/*.txt", "testdata/*.csv"]),
@@ -193,7 +194,7 @@ cc_library(
         ":uniform_knots",
         "//plugins:config",
         "//plugins:registry",
-        "//plugins:status",
+        "//base:status",
         "@absl",
         "@eigen",
     ],
@@ -207,7 +208,7 @@ cc_library(
     deps = ["@absl"],
 )
 
-cc_test(
+visim_cc_test(
     name = "bspline_se3_golden_test",
     srcs = ["test/bspline_se3_golden_test.cc"],
     data = [
@@ -222,7 +223,7 @@ cc_test(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "bspline_se3_test",
     srcs = [
         "test/bspline_se3_test.cc",
@@ -236,7 +237,7 @@ cc_test(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "analytic_test",
     srcs = [
         "test/analytic_test.cc",
@@ -252,7 +253,7 @@ cc_test(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "bspline_split_test",
     srcs = [
         "test/bspline_split_test.cc",
@@ -268,7 +269,7 @@ cc_test(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "feasibility_test",
     srcs = ["test/feasibility_test.cc"],
     data = ["testdata/tum_corridor1_t0ns_qnorm.txt"],

@@ -6,8 +6,8 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "base/status_macros.h"
 #include "plugins/registry.h"
-#include "plugins/status_macros.h"
 #include "trajectory/control_points.h"
 #include "trajectory/spline_basis.h"
 

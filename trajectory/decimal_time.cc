@@ -84,4 +84,36 @@ std::optional<TimeNs> ParseIntegerNanos(absl::string_view text) {
   return static_cast<TimeNs>(negative ? -value : value);
 }
 
+size_t FormatDecimalSeconds(TimeNs t, char* out) {
+  char* p = out;
+  // In unsigned, so that INT64_MIN has a magnitude too.
+  uint64_t magnitude = static_cast<uint64_t>(t);
+  if (t < 0) {
+    *p++ = '-';
+    magnitude = 0 - magnitude;
+  }
+  const uint64_t ns_per_s = static_cast<uint64_t>(kNanosPerSecond);
+  uint64_t whole = magnitude / ns_per_s;
+  uint64_t fraction = magnitude % ns_per_s;
+  char reversed[20];
+  int n = 0;
+  do {
+    reversed[n++] = static_cast<char>('0' + whole % 10);
+    whole /= 10;
+  } while (whole > 0);
+  while (n > 0) *p++ = reversed[--n];
+  *p++ = '.';
+  for (int i = 8; i >= 0; --i) {
+    p[i] = static_cast<char>('0' + fraction % 10);
+    fraction /= 10;
+  }
+  p += 9;
+  return static_cast<size_t>(p - out);
+}
+
+std::string FormatDecimalSeconds(TimeNs t) {
+  char text[kMaxDecimalSecondsChars];
+  return std::string(text, FormatDecimalSeconds(t, text));
+}
+
 }  // namespace visim

@@ -1,7 +1,9 @@
 #ifndef VISIM_TRAJECTORY_DECIMAL_TIME_H_
 #define VISIM_TRAJECTORY_DECIMAL_TIME_H_
 
+#include <cstddef>
 #include <optional>
+#include <string>
 
 #include "absl/strings/string_view.h"
 #include "trajectory/time.h"
@@ -16,6 +18,14 @@ std::optional<TimeNs> ParseDecimalSecondsToNanos(absl::string_view text);
 
 // Parses a decimal integer (EuRoC nanosecond stamps); nullopt if malformed or out of range.
 std::optional<TimeNs> ParseIntegerNanos(absl::string_view text);
+
+// The inverse of ParseDecimalSecondsToNanos for whole nanoseconds: seconds with exactly nine
+// decimals ("-1.500000000"), so a stamp survives the text round trip. Every int64 fits in
+// kMaxDecimalSecondsChars characters; FormatDecimalSeconds(t, out) writes that many at most to
+// `out` and returns how many it wrote.
+inline constexpr size_t kMaxDecimalSecondsChars = 21;
+size_t FormatDecimalSeconds(TimeNs t, char* out);
+std::string FormatDecimalSeconds(TimeNs t);
 
 }  // namespace visim
 

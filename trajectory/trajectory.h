@@ -27,6 +27,13 @@ struct Kinematics {
 };
 
 // A continuous-time trajectory of the IMU frame: the ground truth of a simulation.
+//
+// Thread safety: once built, a trajectory is read concurrently. The engine calls its const
+// methods from several threads at once (the IMU stream on the main thread while each camera's
+// lookahead thread, and the renderer's rows, evaluate poses), so a const method must not modify
+// shared state (no unsynchronised caches or mutable scratch). //tests:plugin_conformance_test
+// drives every registered trajectory from two threads; run it under ThreadSanitizer
+// (`bazel test --config=tsan //tests:plugin_conformance_test`).
 class Trajectory {
  public:
   static constexpr char kCategory[] = "trajectory";

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 
+#include "base/json_file.h"
 #include "batch/plan.h"
 #include "batch/slurm.h"
 #include "batch/sweep.h"
@@ -13,7 +14,6 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "noise/seed_set.h"
-#include "plugins/json_file.h"
 #include "sim/run.h"
 #include "sim/scene.h"
 

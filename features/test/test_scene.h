@@ -3,14 +3,16 @@
 
 // Small stand-ins for tests of the map layer: an analytic trajectory and two ideal lenses.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "Eigen/Core"
 #include "Eigen/Geometry"
 #include "absl/types/span.h"
-#include "features/map_camera.h"
-#include "plugins/status_macros.h"
+#include "base/status_macros.h"
+#include "camera/camera_model.h"
 #include "trajectory/trajectory.h"
 
 namespace visim::testing {
@@ -50,47 +52,69 @@ inline Eigen::Matrix3d ForwardCameraRotation() {
 }
 
 // Ideal pinhole, 640 x 480, f = 400.
-class TestPinhole : public MapCamera {
+class TestPinhole : public CameraModel {
  public:
-  int width() const override { return 640; }
-  int height() const override { return 480; }
+  TestPinhole() : CameraModel(640, 480) {}
+  bool Project(const Eigen::Vector3d& p, Eigen::Vector2d* uv,
+               Eigen::Matrix<double, 2, 3>* J_p = nullptr) const override {
+    if (!(p.z() > 0)) return false;
+    *uv = Eigen::Vector2d(400 * p.x() / p.z() + 320, 400 * p.y() / p.z() + 240);
+    if (J_p != nullptr) {
+      *J_p << 400 / p.z(), 0, -400 * p.x() / (p.z() * p.z()), 0, 400 / p.z(),
+          -400 * p.y() / (p.z() * p.z());
+    }
+    return true;
+  }
   void ProjectBatch(absl::Span<const Eigen::Vector3d> p, Eigen::Vector2d* uv,
                     uint8_t* valid) const override {
-    for (size_t i = 0; i < p.size(); ++i) {
-      valid[i] = 0;
-      if (!(p[i].z() > 0)) continue;
-      uv[i] = Eigen::Vector2d(400 * p[i].x() / p[i].z() + 320, 400 * p[i].y() / p[i].z() + 240);
-      valid[i] = uv[i].x() >= 0 && uv[i].x() <= 640 && uv[i].y() >= 0 && uv[i].y() <= 480;
-    }
+    for (size_t i = 0; i < p.size(); ++i) valid[i] = Project(p[i], &uv[i]) && InImage(uv[i]);
   }
   bool Unproject(const Eigen::Vector2d& uv, Eigen::Vector3d* b) const override {
     *b = Eigen::Vector3d((uv.x() - 320) / 400, (uv.y() - 240) / 400, 1).normalized();
     return true;
   }
+  std::vector<double> intrinsics() const override { return {400, 400, 320, 240}; }
+  const char* type() const override { return "test_pinhole"; }
 };
 
 // Ideal equidistant fisheye r = f theta, 800 x 800, f = 200: sees up to 2 rad (115 degrees)
 // off axis in its corners, so visibility falls back to testing every cell.
-class TestFisheye : public MapCamera {
+class TestFisheye : public CameraModel {
  public:
-  int width() const override { return 800; }
-  int height() const override { return 800; }
+  TestFisheye() : CameraModel(800, 800) {}
+  bool Project(const Eigen::Vector3d& p, Eigen::Vector2d* uv,
+               Eigen::Matrix<double, 2, 3>* J_p = nullptr) const override {
+    if (!ProjectPoint(p, uv)) return false;
+    if (J_p != nullptr) {  // central differences: these tests need no exact Jacobian
+      const double h = 1e-6 * std::max(1.0, p.norm());
+      for (int k = 0; k < 3; ++k) {
+        Eigen::Vector2d plus, minus;
+        if (!ProjectPoint(p + h * Eigen::Vector3d::Unit(k), &plus) ||
+            !ProjectPoint(p - h * Eigen::Vector3d::Unit(k), &minus)) {
+          return false;
+        }
+        J_p->col(k) = (plus - minus) / (2 * h);
+      }
+    }
+    return true;
+  }
   void ProjectBatch(absl::Span<const Eigen::Vector3d> p, Eigen::Vector2d* uv,
                     uint8_t* valid) const override {
-    for (size_t i = 0; i < p.size(); ++i) {
-      valid[i] = 0;
-      const double r = p[i].head<2>().norm();
-      if (r == 0.0) {
-        if (p[i].z() > 0) {
-          uv[i] = Eigen::Vector2d(400, 400);
-          valid[i] = 1;
-        }
-        continue;
-      }
-      const double theta = std::atan2(r, p[i].z());
-      uv[i] = Eigen::Vector2d(400 + 200 * theta * p[i].x() / r, 400 + 200 * theta * p[i].y() / r);
-      valid[i] = uv[i].x() >= 0 && uv[i].x() <= 800 && uv[i].y() >= 0 && uv[i].y() <= 800;
+    for (size_t i = 0; i < p.size(); ++i) valid[i] = Project(p[i], &uv[i]) && InImage(uv[i]);
+  }
+  std::vector<double> intrinsics() const override { return {200, 200, 400, 400}; }
+  const char* type() const override { return "test_fisheye"; }
+
+ private:
+  static bool ProjectPoint(const Eigen::Vector3d& p, Eigen::Vector2d* uv) {
+    const double r = p.head<2>().norm();
+    if (r == 0.0) {
+      *uv = Eigen::Vector2d(400, 400);
+      return p.z() > 0;
     }
+    const double theta = std::atan2(r, p.z());
+    *uv = Eigen::Vector2d(400 + 200 * theta * p.x() / r, 400 + 200 * theta * p.y() / r);
+    return true;
   }
   bool Unproject(const Eigen::Vector2d& uv, Eigen::Vector3d* b) const override {
     const Eigen::Vector2d m = (uv - Eigen::Vector2d(400, 400)) / 200;

@@ -4,11 +4,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include "base/json_file.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "importers/openvins_config.h"
 #include "importers/openvins_scene.h"
-#include "plugins/json_file.h"
 #include "sim/scene.h"
 
 namespace visim {

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "base/json_file.h"
 #include "benchmark/benchmark.h"
-#include "plugins/json_file.h"
 #include "sim/run.h"
 #include "sim/scene.h"
 

@@ -4,9 +4,9 @@
 #include <memory>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
+#include "io/atomic_file.h"
 #include "plugins/registry.h"
-#include "plugins/status_macros.h"
-#include "sim/atomic_file.h"
 #include "sim/output_sink.h"
 #include "sim/outputs/sensor_yaml.h"
 

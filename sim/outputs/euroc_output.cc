@@ -16,15 +16,15 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
+#include "imu/imu.h"
+#include "io/atomic_file.h"
+#include "io/text_writer.h"
 #include "plugins/registry.h"
-#include "plugins/status_macros.h"
-#include "sensors/camera_rig.h"
-#include "sensors/imu.h"
-#include "sim/atomic_file.h"
+#include "rig/camera_rig.h"
 #include "sim/camera_frame.h"
 #include "sim/output_sink.h"
 #include "sim/outputs/sensor_yaml.h"
-#include "sim/text_writer.h"
 
 namespace visim {
 namespace {

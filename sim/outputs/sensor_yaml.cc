@@ -1,8 +1,8 @@
 #include "sim/outputs/sensor_yaml.h"
 
 #include "absl/strings/str_cat.h"
+#include "io/text_writer.h"
 #include "noise/units.h"
-#include "sim/text_writer.h"
 
 namespace visim {
 namespace {

@@ -6,8 +6,8 @@
 
 #include <string>
 
+#include "imu/imu.h"
 #include "nlohmann/json.hpp"
-#include "sensors/imu.h"
 
 namespace visim {
 

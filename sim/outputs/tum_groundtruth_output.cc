@@ -4,10 +4,11 @@
 #include <memory>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
+#include "io/text_writer.h"
 #include "plugins/registry.h"
-#include "plugins/status_macros.h"
 #include "sim/output_sink.h"
-#include "sim/text_writer.h"
+#include "trajectory/decimal_time.h"
 #include "trajectory/sample_clock.h"
 
 namespace visim {
@@ -22,23 +23,6 @@ struct TumGroundTruthParams {
     v("file", file, Field().Doc("file name inside the output folder"));
   }
 };
-
-// Seconds with exactly nine decimals, so the nanosecond stamp survives the text round trip.
-void AppendSeconds(TimeNs t, TextWriter* out) {
-  if (t < 0) {
-    out->Char('-');
-    t = -t;
-  }
-  out->AppendInt(t / kNanosPerSecond);
-  char fraction[10];
-  int64_t ns = t % kNanosPerSecond;
-  fraction[0] = '.';
-  for (int i = 9; i >= 1; --i) {
-    fraction[i] = static_cast<char>('0' + ns % 10);
-    ns /= 10;
-  }
-  out->Append(absl::string_view(fraction, 10));
-}
 
 class TumGroundTruthOutput : public OutputSink {
  public:
@@ -74,7 +58,8 @@ class TumGroundTruthOutput : public OutputSink {
       Eigen::Quaterniond q(k.R_GI);
       q.normalize();
       if (q.w() < 0) q.coeffs() = -q.coeffs();
-      AppendSeconds(t, &out);
+      char stamp[kMaxDecimalSecondsChars];
+      out.Append(absl::string_view(stamp, FormatDecimalSeconds(t, stamp)));
       for (double v : {k.p_GI.x(), k.p_GI.y(), k.p_GI.z(), q.x(), q.y(), q.z(), q.w()}) {
         out.Char(' ');
         out.AppendDouble(v);

@@ -8,8 +8,6 @@
 namespace visim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 Eigen::Vector3d RandomUnit(std::mt19937_64& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::Vector3d v(n(rng), n(rng), n(rng));
@@ -18,7 +16,7 @@ Eigen::Vector3d RandomUnit(std::mt19937_64& rng) {
 
 // The same rotation vector up to the pi ambiguity (w and -w at exactly pi).
 double RotationVectorDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::min((a - b).norm(), (a + b).norm() + (std::abs(a.norm() - kPi) < 1e-15 ? 0 : 1e9));
+  return std::min((a - b).norm(), (a + b).norm() + (std::abs(a.norm() - M_PI) < 1e-15 ? 0 : 1e9));
 }
 
 // Round trip Log(Exp(w)) = w to 1e-12 relative, for tiny angles where the series branches apply.
@@ -38,12 +36,12 @@ TEST(LieTest, ExpLogRoundTripNearPi) {
   std::mt19937_64 rng(2);
   for (double delta : {0.0, 1e-15, 1e-12, 1e-9, 1e-7, 1e-5, 1e-3, 3e-3, 1e-2}) {
     for (int k = 0; k < 20; ++k) {
-      const Eigen::Vector3d w = (kPi - delta) * RandomUnit(rng);
+      const Eigen::Vector3d w = (M_PI - delta) * RandomUnit(rng);
       const Eigen::Vector3d back = LogSO3(ExpSO3(w));
       ASSERT_TRUE(back.allFinite());
-      EXPECT_LE(RotationVectorDistance(back, w), 1e-12 * kPi) << "delta " << delta;
+      EXPECT_LE(RotationVectorDistance(back, w), 1e-12 * M_PI) << "delta " << delta;
       const Eigen::Vector3d back_q = LogQuaternion(ExpQuaternion(w));
-      EXPECT_LE(RotationVectorDistance(back_q, w), 1e-12 * kPi) << "delta " << delta;
+      EXPECT_LE(RotationVectorDistance(back_q, w), 1e-12 * M_PI) << "delta " << delta;
     }
   }
 }
@@ -60,17 +58,17 @@ TEST(LieTest, ExactZeroAndPiGiveNoNaN) {
   Eigen::Matrix3d Rpi = Eigen::Vector3d(-1, -1, 1).asDiagonal();
   const Eigen::Vector3d w = LogSO3(Rpi);
   ASSERT_TRUE(w.allFinite());
-  EXPECT_NEAR(std::abs(w.z()), kPi, 1e-15);
+  EXPECT_NEAR(std::abs(w.z()), M_PI, 1e-15);
   const Eigen::Quaterniond qpi(0.0, 0.0, 0.0, 1.0);
-  EXPECT_NEAR(LogQuaternion(qpi).norm(), kPi, 1e-15);
-  const Eigen::Vector3d wpi(0, 0, kPi);
+  EXPECT_NEAR(LogQuaternion(qpi).norm(), M_PI, 1e-15);
+  const Eigen::Vector3d wpi(0, 0, M_PI);
   EXPECT_TRUE(LeftJacobianInverseSO3(wpi).allFinite());
   EXPECT_TRUE(LogSE3(SE3d(Rpi, Eigen::Vector3d(1, 2, 3))).allFinite());
 }
 
 TEST(LieTest, QuaternionSignDoesNotMatter) {
   std::mt19937_64 rng(3);
-  for (double angle : {0.0, 1e-9, 0.3, 2.0, kPi - 1e-6}) {
+  for (double angle : {0.0, 1e-9, 0.3, 2.0, M_PI - 1e-6}) {
     const Eigen::Quaterniond q = ExpQuaternion(angle * RandomUnit(rng));
     const Eigen::Quaterniond minus_q(-q.w(), -q.x(), -q.y(), -q.z());
     EXPECT_LE((LogQuaternion(q) - LogQuaternion(minus_q)).norm(), 1e-15);
@@ -91,7 +89,7 @@ TEST(LieTest, SO3JacobiansMatchFiniteDifferences) {
   const double eps = 1e-6;
   // Angles straddle every series threshold of the coefficients (1e-4, 0.05, 0.2).
   for (double angle : {0.0, 1e-7, 1e-4 * (1 - 1e-9), 1e-4 * (1 + 1e-9), 0.05 * (1 - 1e-9),
-                       0.05 * (1 + 1e-9), 0.2, 1.0, 2.5, kPi - 1e-3}) {
+                       0.05 * (1 + 1e-9), 0.2, 1.0, 2.5, M_PI - 1e-3}) {
     const Eigen::Vector3d w = angle * RandomUnit(rng);
     Eigen::Matrix3d Jl_fd, Jr_fd;
     for (int k = 0; k < 3; ++k) {
@@ -136,7 +134,7 @@ Vector6d RandomTwist(std::mt19937_64& rng, double angle, double translation) {
 
 TEST(LieTest, SE3ExpLogRoundTrip) {
   std::mt19937_64 rng(6);
-  for (double angle : {0.0, 1e-12, 1e-6, 0.01, 0.5, 2.0, kPi - 1e-4}) {
+  for (double angle : {0.0, 1e-12, 1e-6, 0.01, 0.5, 2.0, M_PI - 1e-4}) {
     const Vector6d xi = RandomTwist(rng, angle, 2.0);
     EXPECT_LE((LogSE3(ExpSE3(xi)) - xi).norm(), 1e-12 * xi.norm()) << angle;
   }

@@ -1,0 +1,260 @@
+#include "eval/evaluation_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "trajectory/decimal_time.h"
+
+namespace visim::eval {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+// Shortest text that reads back to the same double; empty for NaN (no value).
+std::string Number(double v) {
+  if (std::isnan(v)) return "";
+  return absl::StrFormat("%.17g", v);
+}
+
+absl::Status WriteText(const std::string& path, const std::string& text) {
+  std::ofstream file(path, std::ios::trunc);
+  if (!file.is_open()) return absl::PermissionDeniedError(absl::StrCat("cannot write ", path));
+  file << text;
+  file.close();
+  if (!file) return absl::DataLossError(absl::StrCat("error writing ", path));
+  return absl::OkStatus();
+}
+
+// JSON has no NaN; a missing value is null.
+nlohmann::json JsonNumber(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  return v;
+}
+
+nlohmann::json SummaryToJson(const Summary& s) {
+  return {{"count", s.count},
+          {"mean", JsonNumber(s.mean)},
+          {"median", JsonNumber(s.median)},
+          {"min", JsonNumber(s.min)},
+          {"max", JsonNumber(s.max)}};
+}
+
+}  // namespace
+
+absl::Status WriteErrorSeriesCsv(const std::string& path, absl::Span<const ErrorSample> series) {
+  std::string text =
+      "t,t_rel,pos_err_x,pos_err_y,pos_err_z,pos_err,ori_err_x,ori_err_y,ori_err_z,ori_err,"
+      "pos_sigma_x,pos_sigma_y,pos_sigma_z,ori_sigma_x,ori_sigma_y,ori_sigma_z,nees_pos,"
+      "nees_ori\n";
+  const TimeNs t0 = series.empty() ? 0 : series.front().t;
+  for (const ErrorSample& s : series) {
+    const Eigen::Vector3d ori = s.orientation_error * kRadToDeg;
+    const Eigen::Vector3d ori_sigma = s.orientation_sigma * kRadToDeg;
+    absl::StrAppend(&text, FormatDecimalSeconds(s.t), ",", FormatDecimalSeconds(s.t - t0));
+    for (int k = 0; k < 3; ++k) absl::StrAppend(&text, ",", Number(s.position_error(k)));
+    absl::StrAppend(&text, ",", Number(s.position_error.norm()));
+    for (int k = 0; k < 3; ++k) absl::StrAppend(&text, ",", Number(ori(k)));
+    absl::StrAppend(&text, ",", Number(ori.norm()));
+    for (int k = 0; k < 3; ++k) absl::StrAppend(&text, ",", Number(s.position_sigma(k)));
+    for (int k = 0; k < 3; ++k) absl::StrAppend(&text, ",", Number(ori_sigma(k)));
+    absl::StrAppend(&text, ",", Number(s.nees_position), ",", Number(s.nees_orientation), "\n");
+  }
+  return WriteText(path, text);
+}
+
+absl::Status WriteAneesCsv(const std::string& path, const AneesSeries& anees) {
+  std::string text = "t,t_rel,anees_pos,anees_ori,lower,upper\n";
+  const TimeNs t0 = anees.t.empty() ? 0 : anees.t.front();
+  for (size_t i = 0; i < anees.t.size(); ++i) {
+    absl::StrAppend(&text, FormatDecimalSeconds(anees.t[i]), ",",
+                    FormatDecimalSeconds(anees.t[i] - t0), ",", Number(anees.position[i]), ",",
+                    Number(anees.orientation[i]), ",", Number(anees.per_time_bounds.lower), ",",
+                    Number(anees.per_time_bounds.upper), "\n");
+  }
+  return WriteText(path, text);
+}
+
+absl::Status WriteRunsCsv(const std::string& path, absl::Span<const std::string> names,
+                          absl::Span<const RunEvaluation> runs) {
+  std::vector<std::string> header = {"run",       "file",        "poses", "matched",
+                                     "ate_pos_m", "ate_ori_deg", "scale"};
+  if (!runs.empty()) {
+    for (const RpeResult& rpe : runs.front().rpe) {
+      const std::string length = absl::StrFormat("%g", rpe.length_m);
+      header.push_back(absl::StrCat("rpe_pos_m_", length));
+      header.push_back(absl::StrCat("rpe_ori_deg_", length));
+    }
+  }
+  header.push_back("nees_pos");
+  header.push_back("nees_ori");
+  std::string text = absl::StrCat(absl::StrJoin(header, ","), "\n");
+  for (size_t r = 0; r < runs.size(); ++r) {
+    const RunEvaluation& run = runs[r];
+    // A file name with a comma or quote is quoted as CSV wants.
+    std::string file = names[r];
+    if (file.find_first_of(",\"") != std::string::npos) {
+      std::string quoted = "\"";
+      for (char c : file) absl::StrAppend(&quoted, c == '"' ? "\"\"" : std::string(1, c));
+      file = quoted + "\"";
+    }
+    absl::StrAppend(&text, r, ",", file, ",", run.estimate_poses, ",", run.matched.gt.size(), ",",
+                    Number(run.ate.position_rmse_m), ",", Number(run.ate.orientation_rmse_deg), ",",
+                    Number(run.alignment.s));
+    for (const RpeResult& rpe : run.rpe) {
+      const bool any = rpe.segments > 0;
+      absl::StrAppend(&text, ",", any ? Number(rpe.position_rmse_m) : "", ",",
+                      any ? Number(rpe.orientation_rmse_deg) : "");
+    }
+    absl::StrAppend(&text, ",", run.has_nees ? Number(run.nees.mean_position) : "", ",",
+                    run.has_nees ? Number(run.nees.mean_orientation) : "", "\n");
+  }
+  return WriteText(path, text);
+}
+
+nlohmann::json SummaryJson(absl::Span<const std::string> names,
+                           absl::Span<const RunEvaluation> runs, const MonteCarloResult& aggregate,
+                           const EvaluationOptions& options) {
+  nlohmann::json json;
+  json["options"] = {{"alignment", AlignmentMethodName(options.alignment)},
+                     {"max_time_difference_s", NanosToSeconds(options.max_time_difference)},
+                     {"rpe_lengths_m", options.rpe_lengths_m},
+                     {"rpe_tolerance_m", options.rpe_tolerance_m},
+                     {"confidence", options.confidence}};
+  nlohmann::json run_list = nlohmann::json::array();
+  for (size_t r = 0; r < runs.size(); ++r) {
+    const RunEvaluation& run = runs[r];
+    nlohmann::json j;
+    j["file"] = names[r];
+    j["poses"] = run.estimate_poses;
+    j["ground_truth_poses"] = run.ground_truth_poses;
+    j["matched"] = run.matched.gt.size();
+    const Eigen::Quaterniond q(run.alignment.R);
+    j["alignment"] = {{"q_xyzw", {q.x(), q.y(), q.z(), q.w()}},
+                      {"t", {run.alignment.t.x(), run.alignment.t.y(), run.alignment.t.z()}},
+                      {"scale", run.alignment.s}};
+    j["ate"] = {{"position_rmse_m", run.ate.position_rmse_m},
+                {"orientation_rmse_deg", run.ate.orientation_rmse_deg}};
+    nlohmann::json rpe = nlohmann::json::array();
+    for (const RpeResult& r_ : run.rpe) {
+      rpe.push_back({{"length_m", r_.length_m},
+                     {"segments", r_.segments},
+                     {"position_mean_m", r_.position_mean_m},
+                     {"position_rmse_m", r_.position_rmse_m},
+                     {"orientation_mean_deg", r_.orientation_mean_deg},
+                     {"orientation_rmse_deg", r_.orientation_rmse_deg}});
+    }
+    j["rpe"] = rpe;
+    if (run.has_nees) {
+      j["nees"] = {{"samples", run.nees.samples},
+                   {"mean_position", run.nees.mean_position},
+                   {"mean_orientation", run.nees.mean_orientation},
+                   {"bounds", {run.nees.bounds.lower, run.nees.bounds.upper}}};
+    } else {
+      j["nees"] = nullptr;
+    }
+    run_list.push_back(j);
+  }
+  json["runs"] = run_list;
+
+  nlohmann::json agg;
+  agg["runs"] = aggregate.runs;
+  agg["ate_position_m"] = SummaryToJson(aggregate.ate_position_m);
+  agg["ate_orientation_deg"] = SummaryToJson(aggregate.ate_orientation_deg);
+  nlohmann::json rpe = nlohmann::json::array();
+  for (const MonteCarloRpe& r : aggregate.rpe) {
+    rpe.push_back({{"length_m", r.length_m},
+                   {"position_rmse_m", SummaryToJson(r.position_rmse_m)},
+                   {"orientation_rmse_deg", SummaryToJson(r.orientation_rmse_deg)}});
+  }
+  agg["rpe"] = rpe;
+  if (aggregate.has_nees) {
+    const AneesSeries& a = aggregate.anees;
+    agg["anees"] = {{"stamps", a.t.size()},
+                    {"per_time_bounds", {a.per_time_bounds.lower, a.per_time_bounds.upper}},
+                    {"position_inside_fraction", a.position_inside_fraction},
+                    {"orientation_inside_fraction", a.orientation_inside_fraction},
+                    {"mean_position", a.mean_position},
+                    {"mean_orientation", a.mean_orientation},
+                    {"mean_bounds", {a.mean_bounds.lower, a.mean_bounds.upper}}};
+  } else {
+    agg["anees"] = nullptr;
+  }
+  json["aggregate"] = agg;
+  return json;
+}
+
+std::string FormatTable(absl::Span<const std::string> names, absl::Span<const RunEvaluation> runs,
+                        const MonteCarloResult& aggregate) {
+  std::string out;
+  absl::StrAppend(
+      &out, absl::StrFormat("%-4s %7s %10s %11s", "run", "matched", "ATE pos[m]", "ATE ori[deg]"));
+  if (!runs.empty()) {
+    for (const RpeResult& rpe : runs.front().rpe) {
+      absl::StrAppend(&out,
+                      absl::StrFormat(" %15s", absl::StrFormat("RPE %gm [m/deg]", rpe.length_m)));
+    }
+  }
+  absl::StrAppend(&out, absl::StrFormat(" %9s %9s  %s\n", "NEES pos", "NEES ori", "file"));
+  for (size_t r = 0; r < runs.size(); ++r) {
+    const RunEvaluation& run = runs[r];
+    absl::StrAppend(&out, absl::StrFormat("%-4d %7d %10.4f %11.4f", r, run.matched.gt.size(),
+                                          run.ate.position_rmse_m, run.ate.orientation_rmse_deg));
+    for (const RpeResult& rpe : run.rpe) {
+      if (rpe.segments == 0) {
+        absl::StrAppend(&out, absl::StrFormat(" %15s", "-"));
+      } else {
+        absl::StrAppend(&out,
+                        absl::StrFormat(" %15s", absl::StrFormat("%.3f/%.3f", rpe.position_rmse_m,
+                                                                 rpe.orientation_rmse_deg)));
+      }
+    }
+    if (run.has_nees) {
+      absl::StrAppend(
+          &out, absl::StrFormat(" %9.3f %9.3f", run.nees.mean_position, run.nees.mean_orientation));
+    } else {
+      absl::StrAppend(&out, absl::StrFormat(" %9s %9s", "-", "-"));
+    }
+    absl::StrAppend(&out, "  ", names[r], "\n");
+  }
+  if (runs.size() == 1 && runs.front().has_nees) {
+    const NeesBounds& b = runs.front().nees.bounds;
+    absl::StrAppend(&out, absl::StrFormat("NEES bounds of the time average (independent samples):"
+                                          " [%.3f, %.3f], dimension 3\n",
+                                          b.lower, b.upper));
+  }
+  if (runs.size() > 1) {
+    absl::StrAppend(
+        &out, absl::StrFormat("over %d runs: ATE pos mean %.4f median %.4f m; ATE ori mean %.4f "
+                              "median %.4f deg\n",
+                              aggregate.runs, aggregate.ate_position_m.mean,
+                              aggregate.ate_position_m.median, aggregate.ate_orientation_deg.mean,
+                              aggregate.ate_orientation_deg.median));
+    for (const MonteCarloRpe& rpe : aggregate.rpe) {
+      if (rpe.position_rmse_m.count == 0) continue;
+      absl::StrAppend(
+          &out, absl::StrFormat("  RPE %gm: pos mean %.4f median %.4f m; ori mean "
+                                "%.4f median %.4f deg (%d runs)\n",
+                                rpe.length_m, rpe.position_rmse_m.mean, rpe.position_rmse_m.median,
+                                rpe.orientation_rmse_deg.mean, rpe.orientation_rmse_deg.median,
+                                rpe.position_rmse_m.count));
+    }
+    if (aggregate.has_nees) {
+      const AneesSeries& a = aggregate.anees;
+      absl::StrAppend(
+          &out, absl::StrFormat("  ANEES over %d stamps: pos %.3f ori %.3f (bounds of the mean "
+                                "[%.3f, %.3f]); per stamp within [%.3f, %.3f]: pos %.1f%% ori "
+                                "%.1f%%\n",
+                                a.t.size(), a.mean_position, a.mean_orientation,
+                                a.mean_bounds.lower, a.mean_bounds.upper, a.per_time_bounds.lower,
+                                a.per_time_bounds.upper, 100.0 * a.position_inside_fraction,
+                                100.0 * a.orientation_inside_fraction));
+    }
+  }
+  return out;
+}
+
+}  // namespace visim::eval

@@ -1,0 +1,122 @@
+#include "eval/evaluation_report.h"
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_split.h"
+#include "eval/evaluation.h"
+#include "eval/test/synthetic.h"
+#include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
+#include "trajectory/decimal_time.h"
+
+namespace visim::eval {
+namespace {
+
+std::string TempPath(const std::string& name) {
+  return std::string(std::getenv("TEST_TMPDIR")) + "/" + name;
+}
+
+std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
+  std::ifstream file(path);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(file, line)) rows.push_back(absl::StrSplit(line, ','));
+  return rows;
+}
+
+RunEvaluation MakeRun(bool with_covariance) {
+  testing::Gaussian noise(5);
+  EvalTrajectory gt, est;
+  gt.poses = testing::MakeHelix(50, 100'000'000);
+  est.poses = gt.poses;
+  for (StampedPose& p : est.poses) p.p_GI += 0.01 * noise.Next3();
+  if (with_covariance) {
+    est.cov_position.assign(50, 1e-4 * Eigen::Matrix3d::Identity());
+    est.cov_orientation.assign(50, 1e-6 * Eigen::Matrix3d::Identity());
+  }
+  EvaluationOptions options;
+  options.rpe_lengths_m = {1.0, 2.0};
+  return *EvaluateRun(gt, est, options);
+}
+
+TEST(ReportTest, ErrorSeriesCsvReadsBackTheSeries) {
+  const RunEvaluation run = MakeRun(true);
+  const std::string path = TempPath("errors.csv");
+  ASSERT_TRUE(WriteErrorSeriesCsv(path, run.series).ok());
+  const auto rows = ReadCsv(path);
+  ASSERT_EQ(rows.size(), run.series.size() + 1);
+  ASSERT_EQ(rows[0].size(), 18u);
+  EXPECT_EQ(rows[0][0], "t");
+  EXPECT_EQ(rows[0][17], "nees_ori");
+  for (size_t i = 0; i < run.series.size(); ++i) {
+    const auto& row = rows[i + 1];
+    ASSERT_EQ(row.size(), 18u);
+    EXPECT_EQ(row[0], FormatDecimalSeconds(run.series[i].t));
+    double v = 0.0;
+    // 17 significant digits: the doubles come back bit for bit.
+    ASSERT_TRUE(absl::SimpleAtod(row[2], &v));
+    EXPECT_EQ(v, run.series[i].position_error.x());
+    ASSERT_TRUE(absl::SimpleAtod(row[10], &v));
+    EXPECT_EQ(v, run.series[i].position_sigma.x());
+    ASSERT_TRUE(absl::SimpleAtod(row[16], &v));
+    EXPECT_EQ(v, run.series[i].nees_position);
+  }
+}
+
+TEST(ReportTest, ErrorSeriesWithoutCovarianceLeavesTheSigmaColumnsEmpty) {
+  const RunEvaluation run = MakeRun(false);
+  const std::string path = TempPath("plain.csv");
+  ASSERT_TRUE(WriteErrorSeriesCsv(path, run.series).ok());
+  const auto rows = ReadCsv(path);
+  ASSERT_EQ(rows[1].size(), 18u);
+  for (int k = 10; k < 18; ++k) EXPECT_EQ(rows[1][k], "") << k;
+  EXPECT_NE(rows[1][5], "");
+}
+
+TEST(ReportTest, SummaryJsonAndRunsCsvCarryTheRunValues) {
+  const std::vector<RunEvaluation> runs = {MakeRun(true), MakeRun(false)};
+  const std::vector<std::string> names = {"a.txt", "b,c.txt"};
+  const MonteCarloResult mc = AggregateRuns(runs, 0.95);
+  const nlohmann::json json = SummaryJson(names, runs, mc, EvaluationOptions{});
+  ASSERT_EQ(json["runs"].size(), 2u);
+  EXPECT_EQ(json["runs"][0]["file"], "a.txt");
+  EXPECT_EQ(json["runs"][0]["ate"]["position_rmse_m"].get<double>(), runs[0].ate.position_rmse_m);
+  EXPECT_EQ(json["runs"][0]["nees"]["mean_position"].get<double>(), runs[0].nees.mean_position);
+  EXPECT_TRUE(json["runs"][1]["nees"].is_null());
+  EXPECT_TRUE(json["aggregate"]["anees"].is_null());
+  EXPECT_EQ(json["aggregate"]["ate_position_m"]["mean"].get<double>(), mc.ate_position_m.mean);
+  EXPECT_EQ(json["options"]["alignment"], "se3");
+
+  const std::string path = TempPath("runs.csv");
+  ASSERT_TRUE(WriteRunsCsv(path, names, runs).ok());
+  std::ifstream file(path);
+  std::string header, first, second;
+  std::getline(file, header);
+  std::getline(file, first);
+  std::getline(file, second);
+  EXPECT_EQ(header,
+            "run,file,poses,matched,ate_pos_m,ate_ori_deg,scale,rpe_pos_m_1,rpe_ori_deg_1,"
+            "rpe_pos_m_2,rpe_ori_deg_2,nees_pos,nees_ori");
+  EXPECT_EQ(first.substr(0, 14), "0,a.txt,50,50,");
+  // A comma in a file name is quoted; no NEES leaves the cells empty.
+  EXPECT_EQ(second.substr(0, 18), "1,\"b,c.txt\",50,50,");
+  EXPECT_EQ(second.substr(second.size() - 2), ",,");
+
+  const std::string table = FormatTable(names, runs, mc);
+  EXPECT_NE(table.find("over 2 runs"), std::string::npos) << table;
+}
+
+TEST(ReportTest, FormatDecimalSecondsIsExact) {
+  EXPECT_EQ(FormatDecimalSeconds(1403636579763555584), "1403636579.763555584");
+  EXPECT_EQ(FormatDecimalSeconds(0), "0.000000000");
+  EXPECT_EQ(FormatDecimalSeconds(-1'500'000'000), "-1.500000000");
+  EXPECT_EQ(FormatDecimalSeconds(5), "0.000000005");
+}
+
+}  // namespace
+}  // namespace visim::eval

@@ -1,0 +1,50 @@
+#ifndef VISIM_IO_ATOMIC_FILE_H_
+#define VISIM_IO_ATOMIC_FILE_H_
+
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+
+namespace visim {
+
+// Writes `content` to `path` through a temporary file in the same directory and a rename, so a
+// reader (or a crash) never sees a half-written file and an older file survives a failure.
+absl::Status WriteFileAtomically(const std::string& path, absl::string_view content);
+
+// Creates `path` and its parents if missing; FailedPrecondition if it exists but is no folder or
+// cannot be written to.
+absl::Status EnsureWritableDirectory(const std::string& path);
+
+// An output folder written as a whole: files go into a staging folder beside the target, and
+// Commit() swaps it into place. If the run fails (or Commit is never called) the staging folder
+// is removed and whatever was at the target before is untouched.
+class StagedDirectory {
+ public:
+  // Checks that the parent of `target` is writable and creates the staging folder.
+  static absl::StatusOr<StagedDirectory> Create(const std::string& target);
+
+  StagedDirectory(StagedDirectory&& other) noexcept;
+  StagedDirectory& operator=(StagedDirectory&&) = delete;
+  ~StagedDirectory();
+
+  // Where to write: the staging folder.
+  const std::string& path() const { return staging_; }
+  const std::string& target() const { return target_; }
+
+  // Replaces the target by the staging folder (the old target is removed only after the new
+  // one is in place).
+  absl::Status Commit();
+
+ private:
+  StagedDirectory(std::string target, std::string staging)
+      : target_(std::move(target)), staging_(std::move(staging)) {}
+  std::string target_;
+  std::string staging_;
+  bool committed_ = false;
+};
+
+}  // namespace visim
+
+#endif  // VISIM_IO_ATOMIC_FILE_H_

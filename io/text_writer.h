@@ -1,0 +1,82 @@
+#ifndef VISIM_IO_TEXT_WRITER_H_
+#define VISIM_IO_TEXT_WRITER_H_
+
+#include <charconv>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/strings/string_view.h"
+
+namespace visim {
+
+// Appends the shortest decimal text that parses back to exactly `value` (std::to_chars), e.g.
+// 0.1 -> "0.1", 1e-300 -> "1e-300". Formatting is the dominant output cost, so no streams or
+// printf here.
+void AppendDouble(std::string* out, double value);
+void AppendInt(std::string* out, int64_t value);
+
+// A buffered text file for the output sinks: append, then Close(). Numbers are formatted
+// straight into the buffer (formatting is the dominant output cost, so no std::string or stream
+// in between). Errors are sticky and reported by Close(), so a hot loop need not check every line.
+class TextWriter {
+ public:
+  TextWriter() = default;
+  ~TextWriter();
+  TextWriter(const TextWriter&) = delete;
+  TextWriter& operator=(const TextWriter&) = delete;
+
+  absl::Status Open(const std::string& path);
+  bool is_open() const { return file_ != nullptr; }
+
+  void Append(absl::string_view text) {
+    if (used_ + text.size() > buffer_.size()) Flush();
+    if (text.size() > buffer_.size()) return WriteThrough(text);
+    std::memcpy(buffer_.data() + used_, text.data(), text.size());
+    used_ += text.size();
+  }
+  void AppendDouble(double v) {
+    Reserve(kMaxNumberChars);
+    used_ = std::to_chars(buffer_.data() + used_, buffer_.data() + buffer_.size(), v).ptr -
+            buffer_.data();
+  }
+  void AppendInt(int64_t v) {
+    Reserve(kMaxNumberChars);
+    used_ = std::to_chars(buffer_.data() + used_, buffer_.data() + buffer_.size(), v).ptr -
+            buffer_.data();
+  }
+  void Comma() { Char(','); }
+  void Char(char c) {
+    Reserve(1);
+    buffer_[used_++] = c;
+  }
+  void EndLine() {
+    Char('\n');
+    if (used_ >= kFlushBytes) Flush();
+  }
+
+  // Flushes and closes; the first error met while writing, if any.
+  absl::Status Close();
+
+ private:
+  static constexpr size_t kFlushBytes = 1 << 20;
+  static constexpr size_t kMaxNumberChars = 32;  // the longest double or int64 to_chars writes
+  void Reserve(size_t n) {
+    if (used_ + n > buffer_.size()) Flush();
+  }
+  void Flush();
+  void WriteThrough(absl::string_view text);
+
+  std::FILE* file_ = nullptr;
+  std::string path_;
+  std::vector<char> buffer_;
+  size_t used_ = 0;
+  absl::Status status_;
+};
+
+}  // namespace visim
+
+#endif  // VISIM_IO_TEXT_WRITER_H_

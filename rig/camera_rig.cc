@@ -1,0 +1,306 @@
+#include "rig/camera_rig.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "Eigen/Geometry"
+#include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
+#include "trajectory/sample_clock.h"
+
+namespace visim {
+
+PluginSpec<CameraModel> CameraParams::DefaultModel() {
+  const auto* entry = Registry<CameraModel>::Get().Find("pinhole_radtan");
+  return PluginSpec<CameraModel>(entry != nullptr ? entry->default_config
+                                                  : nlohmann::json{{"type", "pinhole_radtan"}});
+}
+
+Eigen::Matrix4d CameraParams::DefaultExtrinsics() {
+  Eigen::Matrix4d T;
+  T << 0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975,  //
+      0.999557249008, 0.0149672133247, 0.025715529948, -0.064676986768,       //
+      -0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949,   //
+      0.0, 0.0, 0.0, 1.0;
+  return T;
+}
+
+void CameraParams::Validate(const std::string& path, ConfigErrors* errors) const {
+  const std::string p = JoinPath(path, "T_IC");
+  if (!T_IC.allFinite() ||
+      (T_IC.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9) {
+    errors->Add(p, "must be a finite rigid transform with last row [0, 0, 0, 1]");
+    return;
+  }
+  const Eigen::Matrix3d R = T_IC.topLeftCorner<3, 3>();
+  const double orthonormality =
+      (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (orthonormality > 1e-6 || R.determinant() < 0.0) {
+    errors->Add(p, absl::StrCat("rotation part is not a rotation (max |R^T R - I| = ",
+                                orthonormality, ", det = ", R.determinant(), ")"));
+  }
+}
+
+void CameraRigParams::Validate(const std::string& path, ConfigErrors* errors) const {
+  if (!(max_depth >= min_depth)) {
+    errors->Add(JoinPath(path, "max_depth"),
+                absl::StrCat("must be >= min_depth (", min_depth, "), got ", max_depth));
+  }
+  std::set<std::string> names;
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    const std::string name = cameras[i].name.empty() ? absl::StrCat("cam", i) : cameras[i].name;
+    if (!names.insert(name).second) {
+      errors->Add(JoinPath(IndexPath(JoinPath(path, "cameras"), i), "name"),
+                  absl::StrCat("camera name \"", name, "\" is used twice"));
+    }
+  }
+}
+
+absl::StatusOr<std::unique_ptr<CameraRig>> CameraRig::Create(const CameraRigParams& params,
+                                                             double default_rate_hz,
+                                                             uint64_t seed) {
+  {
+    ConfigErrors errors;
+    params.Validate("", &errors);
+    for (size_t i = 0; i < params.cameras.size(); ++i) {
+      params.cameras[i].Validate(IndexPath("cameras", i), &errors);
+    }
+    if (!errors.empty()) return errors.ToStatus("camera rig");
+  }
+  if (params.cameras.empty()) return absl::InvalidArgumentError("a camera rig needs a camera");
+  std::unique_ptr<CameraRig> rig(new CameraRig(params));
+  for (size_t i = 0; i < params.cameras.size(); ++i) {
+    const CameraParams& p = params.cameras[i];
+    const std::string path = IndexPath("cameras", i);
+    auto camera = std::unique_ptr<RigCamera>(new RigCamera());
+    camera->name_ = p.name.empty() ? absl::StrCat("cam", i) : p.name;
+    VISIM_ASSIGN_OR_RETURN(camera->model_, p.model.Create(JoinPath(path, "model")));
+    // Store an exact rotation: the config's is orthonormal only to its printed digits.
+    camera->R_IC_ = Eigen::Quaterniond(Eigen::Matrix3d(p.T_IC.topLeftCorner<3, 3>()))
+                        .normalized()
+                        .toRotationMatrix();
+    camera->p_IC_ = p.T_IC.topRightCorner<3, 1>();
+    camera->rate_hz_ = p.rate_hz.value_or(default_rate_hz);
+    if (!(camera->rate_hz_ > 0.0)) {
+      return absl::InvalidArgumentError(absl::StrCat(JoinPath(path, "rate_hz"),
+                                                     ": no positive camera rate (scene default ",
+                                                     default_rate_hz, ")"));
+    }
+    camera->time_offset_ns_ = SecondsToNanos(p.time_offset_s);
+    camera->pixel_noise_sigma_ = p.pixel_noise_sigma;
+    CameraState state{
+        std::move(camera), nullptr,
+        RandomStream(
+            seed, absl::StrCat(p.name.empty() ? absl::StrCat("cam", i) : p.name, "/pixel_noise"))};
+    state.query = std::make_unique<VisibilityQuery>(
+        &state.camera->model(), VisibilityLimits{params.min_depth, params.max_depth});
+    rig->cameras_.push_back(std::move(state));
+  }
+  return rig;
+}
+
+std::vector<MapGenerationCamera> CameraRig::MapCameras() const {
+  std::vector<MapGenerationCamera> out;
+  for (const CameraState& s : cameras_) {
+    out.push_back(MapGenerationCamera{&s.camera->model(), s.camera->R_IC(), s.camera->p_IC()});
+  }
+  return out;
+}
+
+std::vector<TimeNs> CameraRig::FrameStamps(int cam, TimeNs imu_begin, TimeNs imu_end) const {
+  const RigCamera& c = camera(cam);
+  std::vector<TimeNs> stamps;
+  const SampleClock clock(imu_begin, c.rate_hz());  // the engine's frame grid
+  for (int64_t k = 0;; ++k) {
+    const TimeNs t_imu = clock.At(k);
+    if (t_imu > imu_end) break;
+    stamps.push_back(t_imu - c.time_offset_ns());
+  }
+  return stamps;
+}
+
+void CameraRig::StartLookahead(int cam, std::vector<TimeNs> stamps, const Trajectory& trajectory,
+                               const FeatureMap& map) {
+  CameraState& state = cameras_[cam];
+  state.lookahead.reset();  // one at a time per camera
+  state.lookahead = std::make_unique<FrameLookahead>(
+      &state.camera->model(), state.camera->R_IC(), state.camera->p_IC(), state.query->limits(),
+      state.camera->time_offset_ns(), std::move(stamps), &trajectory, &map);
+}
+
+bool CameraRig::Observe(int cam, TimeNs t_cam, const Trajectory& trajectory, const FeatureMap& map,
+                        std::vector<CameraObservation>* out) {
+  FrameLookahead* lookahead = cameras_[cam].lookahead.get();
+  if (lookahead != nullptr && lookahead->trajectory() == &trajectory && lookahead->map() == &map) {
+    if (const FrameLookahead::Frame* frame = lookahead->Take(t_cam)) {
+      const bool has_pose = frame->has_pose;
+      if (has_pose) {
+        Report(cam, t_cam, frame->visible, map, out);
+      } else {
+        out->clear();
+      }
+      lookahead->Release();
+      return has_pose;
+    }
+  }
+  Kinematics k;
+  if (!trajectory.Evaluate(ImuTime(cam, t_cam), Derivatives::kPose, &k)) {
+    out->clear();
+    return false;
+  }
+  ObserveAtPose(cam, t_cam, k.R_GI, k.p_GI, map, out);
+  return true;
+}
+
+void CameraRig::ObserveAtPose(int cam, TimeNs t_cam, const Eigen::Matrix3d& R_GI,
+                              const Eigen::Vector3d& p_GI, const FeatureMap& map,
+                              std::vector<CameraObservation>* out) {
+  CameraState& state = cameras_[cam];
+  const RigCamera& c = *state.camera;
+  const Eigen::Matrix3d R_GC = R_GI * c.R_IC();
+  const Eigen::Vector3d p_GC = p_GI + R_GI * c.p_IC();
+  Report(cam, t_cam, state.query->Find(map, R_GC, p_GC), map, out);
+}
+
+void CameraRig::Report(int cam, TimeNs t_cam, absl::Span<const VisiblePoint> visible,
+                       const FeatureMap& map, std::vector<CameraObservation>* out) {
+  CameraState& state = cameras_[cam];
+  const RigCamera& c = *state.camera;
+  if (state.last_observed.size() < map.size()) state.last_observed.resize(map.size(), 0);
+  state.last_visible = visible.size();
+
+  Select(state, visible, map, &chosen_);
+
+  uint64_t id_offset = 0;
+  if (!params_.use_stereo) {
+    VISIM_CHECK(map.max_id() < std::numeric_limits<uint64_t>::max() / cameras_.size())
+        << "map ids too large to make them unique per camera";
+    id_offset = static_cast<uint64_t>(cam) * (map.max_id() + 1);
+  }
+  const size_t num_chosen = chosen_.size();
+  out->resize(num_chosen);
+  const double sigma = c.pixel_noise_sigma();
+  // Two draws per observation, u then v, always (even for sigma 0): the stream's position
+  // depends only on the number of observations. They are drawn a block at a time with Normals(),
+  // which gives exactly the values of successive Normal() calls, on the stack (no allocation).
+  constexpr size_t kBlock = 128;  // observations per block of draws
+  double noise[2 * kBlock];
+  for (size_t begin = 0; begin < num_chosen; begin += kBlock) {
+    const size_t end = std::min(num_chosen, begin + kBlock);
+    state.noise.Normals(noise, static_cast<int>(2 * (end - begin)));
+    for (size_t j = begin; j < end; ++j) {
+      const VisiblePoint& v = visible[chosen_[j]];
+      CameraObservation& o = (*out)[j];
+      o.camera_id = cam;
+      o.t = t_cam;
+      o.feature_id = map.id(v.index) + id_offset;
+      o.uv_true = v.uv;
+      const double nu = noise[2 * (j - begin)];
+      const double nv = noise[2 * (j - begin) + 1];
+      o.uv_noisy = v.uv + sigma * Eigen::Vector2d(nu, nv);
+      o.p_G = map.position(v.index);
+      state.last_observed[v.index] = state.frame_index + 1;
+    }
+  }
+  ++state.frame_index;
+}
+
+void CameraRig::Select(CameraState& state, absl::Span<const VisiblePoint> visible,
+                       const FeatureMap& map, std::vector<uint32_t>* chosen) {
+  const size_t n = visible.size();
+  if (n <= static_cast<size_t>(params_.num_pts)) {
+    chosen->resize(n);
+    for (size_t i = 0; i < n; ++i) (*chosen)[i] = static_cast<uint32_t>(i);
+    return;
+  }
+  switch (selection_) {
+    case SelectionRule::kLowestId:
+      SelectLowestIds(state, visible, map, chosen);
+      return;
+    case SelectionRule::kSpread:
+      SelectSpread(state, visible, chosen);
+      return;
+  }
+}
+
+void CameraRig::SelectLowestIds(CameraState& state, absl::Span<const VisiblePoint> visible,
+                                const FeatureMap& map, std::vector<uint32_t>* chosen) const {
+  std::vector<uint32_t>& order = state.order;
+  order.resize(visible.size());
+  for (size_t i = 0; i < visible.size(); ++i) order[i] = static_cast<uint32_t>(i);
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    return map.id(visible[a].index) < map.id(visible[b].index);
+  });
+  chosen->assign(order.begin(), order.begin() + params_.num_pts);
+}
+
+void CameraRig::SelectSpread(CameraState& state, absl::Span<const VisiblePoint> visible,
+                             std::vector<uint32_t>* chosen) const {
+  // A stable counting sort by slot = (bucket, tracked first), then round-robin over the buckets.
+  const size_t n = visible.size();
+  const size_t limit = static_cast<size_t>(params_.num_pts);
+  const int cols = params_.grid_cols, rows = params_.grid_rows;
+  const size_t buckets = static_cast<size_t>(cols) * rows;
+  const size_t slots = 2 * buckets;
+  const double sx = cols / static_cast<double>(state.camera->model().width());
+  const double sy = rows / static_cast<double>(state.camera->model().height());
+  // The loops below read and write through raw pointers held in locals: through the vectors,
+  // every store into a counter could alias the vectors' own pointers and the frame index, and
+  // the compiler would reload them for every point.
+  const uint32_t* last_observed = state.last_observed.data();
+  const uint32_t tracked_mark = state.frame_index;  // last_observed == frame_index: seen last frame
+  const bool any_tracked = state.frame_index > 0;
+  state.slot_start.assign(slots + 1, 0);
+  state.slot.resize(n);
+  state.order.resize(n);
+  uint32_t* slot = state.slot.data();
+  uint32_t* start = state.slot_start.data();
+  for (size_t i = 0; i < n; ++i) {
+    const VisiblePoint& v = visible[i];
+    // Visible pixels lie in [0, width] x [0, height]; the far edges belong to the last bucket.
+    const int bx = std::min(cols - 1, std::max(0, static_cast<int>(v.uv.x() * sx)));
+    const int by = std::min(rows - 1, std::max(0, static_cast<int>(v.uv.y() * sy)));
+    const bool tracked = any_tracked & (last_observed[v.index] == tracked_mark);
+    slot[i] = 2 * (by * cols + bx) + (tracked ? 0 : 1);
+    ++start[slot[i] + 1];  // counts first; the prefix sum below turns them into positions
+  }
+  // Slot s then occupies [start[s], start[s + 1]) of `order`.
+  for (size_t s = 0; s < slots; ++s) start[s + 1] += start[s];
+  state.slot_next.assign(state.slot_start.begin(), state.slot_start.end() - 1);
+  uint32_t* next = state.slot_next.data();
+  uint32_t* sorted = state.order.data();
+  for (size_t i = 0; i < n; ++i) sorted[next[slot[i]]++] = static_cast<uint32_t>(i);
+  // One cursor per bucket over its two tiers (they are adjacent in `order`), and the buckets
+  // with points left, in bucket order.
+  state.bucket_cursor.resize(buckets);
+  uint32_t* cursor = state.bucket_cursor.data();
+  std::vector<uint32_t>& active = state.active_buckets;
+  active.clear();
+  for (size_t b = 0; b < buckets; ++b) {
+    cursor[b] = start[2 * b];
+    if (cursor[b] < start[2 * b + 2]) active.push_back(static_cast<uint32_t>(b));
+  }
+  // Round-robin: each round takes the next point of every bucket that has one left, in bucket
+  // order, and drops the buckets it empties; so the work is O(chosen + buckets) however unevenly
+  // the points are spread. Ends because n > limit.
+  chosen->resize(limit);
+  uint32_t* out = chosen->data();
+  uint32_t* live = active.data();
+  size_t num_live = active.size();
+  size_t taken = 0;
+  while (true) {
+    size_t kept = 0;
+    for (size_t a = 0; a < num_live; ++a) {
+      const uint32_t b = live[a];
+      out[taken++] = sorted[cursor[b]++];
+      if (taken == limit) return;
+      live[kept] = b;
+      kept += cursor[b] < start[2 * b + 2];
+    }
+    num_live = kept;
+  }
+}
+
+}  // namespace visim

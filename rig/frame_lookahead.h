@@ -1,0 +1,85 @@
+#ifndef VISIM_RIG_FRAME_LOOKAHEAD_H_
+#define VISIM_RIG_FRAME_LOOKAHEAD_H_
+
+// The visibility of a camera's upcoming frames, computed on a second thread.
+//
+// A frame's visible points depend only on its pose and the map, not on earlier frames (the
+// selection, the track state and the noise do, and stay on the caller's thread). So a worker can
+// run the visibility queries of the frames to come while the caller selects and draws noise for
+// the current one: on two cores the camera step then costs about the larger of the two parts
+// instead of their sum. The results are the same points in the same order as an inline query
+// gives, so outputs do not change.
+//
+// One producer (the worker), one consumer (the caller), a ring of kSlots frames: the worker runs
+// at most kSlots frames ahead. A side that waits yields; the worker, after a while, naps
+// (frame_lookahead.cc).
+
+#include <atomic>
+#include <cstddef>
+#include <thread>
+#include <vector>
+
+#include "Eigen/Core"
+#include "camera/camera_model.h"
+#include "features/feature_map.h"
+#include "features/visibility.h"
+#include "trajectory/time.h"
+#include "trajectory/trajectory.h"
+
+namespace visim {
+
+class FrameLookahead {
+ public:
+  struct Frame {
+    TimeNs t_cam = 0;
+    bool has_pose = false;  // false when the trajectory has no pose at the frame's time
+    std::vector<VisiblePoint> visible;
+  };
+
+  // Starts the worker on the frames stamped `stamps` (camera clock, increasing), each observed at
+  // IMU time stamp + time_offset_ns with the camera at (R_IC, p_IC) on the IMU. The camera,
+  // trajectory and map must outlive this object and stay unchanged.
+  FrameLookahead(const CameraModel* camera, const Eigen::Matrix3d& R_IC,
+                 const Eigen::Vector3d& p_IC, VisibilityLimits limits, TimeNs time_offset_ns,
+                 std::vector<TimeNs> stamps, const Trajectory* trajectory, const FeatureMap* map);
+  // Stops the worker and waits for it.
+  ~FrameLookahead();
+  FrameLookahead(const FrameLookahead&) = delete;
+  FrameLookahead& operator=(const FrameLookahead&) = delete;
+
+  // The frame stamped t_cam, waiting for the worker if needed, or null when t_cam is not among
+  // the frames still ahead. Frames before t_cam are dropped. Valid until Release().
+  const Frame* Take(TimeNs t_cam);
+  // Done with the frame Take() returned: its slot goes back to the worker.
+  void Release();
+
+  const Trajectory* trajectory() const { return trajectory_; }
+  const FeatureMap* map() const { return map_; }
+
+ private:
+  static constexpr size_t kSlots = 32;
+  void Work();
+
+  const CameraModel* camera_;
+  Eigen::Matrix3d R_IC_;
+  Eigen::Vector3d p_IC_;
+  VisibilityLimits limits_;
+  TimeNs time_offset_ns_;
+  std::vector<TimeNs> stamps_;
+  const Trajectory* trajectory_;
+  const FeatureMap* map_;
+
+  Frame slots_[kSlots];
+  // Frames [consumed_, produced_) are ready in slots_[k % kSlots]. Each side writes only its own
+  // counter (release) and reads the other's (acquire).
+  std::atomic<size_t> produced_{0};
+  std::atomic<size_t> consumed_{0};
+  std::atomic<bool> stop_{false};
+  size_t next_ = 0;  // consumer: index of the next frame not yet taken or dropped
+  bool holding_ = false;
+  std::thread worker_;
+};
+
+}  // namespace visim
+
+#endif  // VISIM_RIG_FRAME_LOOKAHEAD_H_

@@ -1,0 +1,426 @@
+// The camera rig against its contract: observations reproject exactly, obey the visibility
+// rule, carry noise of the configured sigma from independent streams, follow the time-offset
+// and id conventions, and respect the per-frame limit.
+
+#include "rig/camera_rig.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <set>
+#include <vector>
+
+#include "features/feature_map_generator.h"
+#include "features/test/test_scene.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "plugins/registry.h"
+
+namespace visim {
+namespace {
+
+using testing::CircleTestTrajectory;
+using testing::ForwardCameraRotation;
+
+Eigen::Matrix4d Extrinsics(const Eigen::Matrix3d& R_IC, const Eigen::Vector3d& p_IC) {
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = R_IC;
+  T.topRightCorner<3, 1>() = p_IC;
+  return T;
+}
+
+nlohmann::json ToJson(const Eigen::Matrix4d& T) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back({T(r, 0), T(r, 1), T(r, 2), T(r, 3)});
+  return rows;
+}
+
+// Two cameras looking forward-left and forward-right, different lenses.
+nlohmann::json StereoRigConfig() {
+  const Eigen::Matrix3d yaw_left =
+      Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  return {{"cameras",
+           {{{"name", "left"},
+             {"model", {{"type", "pinhole_radtan"}}},
+             {"T_IC", ToJson(Extrinsics(ForwardCameraRotation() * yaw_left.transpose(),
+                                        Eigen::Vector3d(0.05, 0.1, 0)))},
+             {"pixel_noise_sigma", 1.5}},
+            {{"name", "right"},
+             {"model", {{"type", "equidistant"}}},
+             {"T_IC", ToJson(Extrinsics(ForwardCameraRotation() * yaw_left,
+                                        Eigen::Vector3d(0.05, -0.1, 0)))},
+             {"pixel_noise_sigma", 1.5}}}}};
+}
+
+std::unique_ptr<CameraRig> MakeRig(const nlohmann::json& config, uint64_t seed = 3) {
+  auto params = ReadParams<CameraRigParams>(config, "", "rig");
+  VISIM_CHECK(params.ok()) << params.status().message();
+  auto rig = CameraRig::Create(*params, 10.0, seed);
+  VISIM_CHECK(rig.ok()) << rig.status().message();
+  return std::move(rig).value();
+}
+
+FeatureMap MakeMap(const CameraRig& rig, const Trajectory& trajectory) {
+  auto generator = Registry<FeatureMapGenerator>::Get().Create({{"type", "random_rays"}});
+  VISIM_CHECK(generator.ok());
+  MapGenerationContext context{&trajectory, rig.MapCameras(), 99};
+  auto map = (*generator)->Generate(context);
+  VISIM_CHECK(map.ok()) << map.status().message();
+  return std::move(map).value();
+}
+
+class CameraRigTest : public ::testing::Test {
+ protected:
+  CameraRigTest()
+      : trajectory_(30.0), rig_(MakeRig(StereoRigConfig())), map_(MakeMap(*rig_, trajectory_)) {}
+
+  // Every frame of every camera over the trajectory.
+  std::vector<CameraObservation> AllObservations() {
+    std::vector<CameraObservation> all, frame;
+    for (int c = 0; c < rig_->num_cameras(); ++c) {
+      for (TimeNs t : rig_->FrameStamps(c, 0, trajectory_.valid_range().end)) {
+        EXPECT_TRUE(rig_->Observe(c, t, trajectory_, map_, &frame));
+        all.insert(all.end(), frame.begin(), frame.end());
+      }
+    }
+    return all;
+  }
+
+  CircleTestTrajectory trajectory_;
+  std::unique_ptr<CameraRig> rig_;
+  FeatureMap map_;
+};
+
+// Each observation's true pixel is the projection of its 3D point from the true pose at the
+// frame's IMU time, within 1e-9 px, and the point obeys every visibility rule.
+TEST_F(CameraRigTest, ObservationsReprojectAndObeyVisibility) {
+  const std::vector<CameraObservation> all = AllObservations();
+  ASSERT_GT(all.size(), 50000u);
+  for (const CameraObservation& o : all) {
+    const RigCamera& cam = rig_->camera(o.camera_id);
+    Kinematics k;
+    ASSERT_TRUE(trajectory_.Evaluate(rig_->ImuTime(o.camera_id, o.t), Derivatives::kPose, &k));
+    const Eigen::Vector3d p_C =
+        (k.R_GI * cam.R_IC()).transpose() * (o.p_G - (k.p_GI + k.R_GI * cam.p_IC()));
+    ASSERT_GE(p_C.z(), 0.1);
+    ASSERT_LE(p_C.z(), 7.0);
+    Eigen::Vector2d uv;
+    ASSERT_TRUE(cam.model().Project(p_C, &uv));
+    ASSERT_TRUE(cam.model().InImage(uv));
+    ASSERT_LT((uv - o.uv_true).norm(), 1e-9);
+    ASSERT_EQ(o.p_G, map_.position(map_.IndexOf(o.feature_id)));  // stereo ids: the map's
+  }
+}
+
+// At most num_pts per frame; and every visible point is reported when there are fewer.
+TEST_F(CameraRigTest, AtMostNumPtsPerFrameAndAllWhenFewer) {
+  std::vector<CameraObservation> frame;
+  int full = 0;
+  for (int c = 0; c < 2; ++c) {
+    VisibilityQuery reference(&rig_->camera(c).model(), VisibilityLimits{0.1, 7.0});
+    for (TimeNs t : rig_->FrameStamps(c, 0, trajectory_.valid_range().end)) {
+      Kinematics k;
+      ASSERT_TRUE(trajectory_.Evaluate(t, Derivatives::kPose, &k));
+      const size_t visible = reference
+                                 .FindBruteForce(map_, k.R_GI * rig_->camera(c).R_IC(),
+                                                 k.p_GI + k.R_GI * rig_->camera(c).p_IC())
+                                 .size();
+      rig_->Observe(c, t, trajectory_, map_, &frame);
+      EXPECT_EQ(frame.size(), std::min<size_t>(visible, 250));
+      std::set<uint64_t> ids;
+      for (const auto& o : frame) ids.insert(o.feature_id);
+      EXPECT_EQ(ids.size(), frame.size());  // no point twice
+      full += visible > 250;
+    }
+  }
+  EXPECT_GT(full, 100);  // the limit was exercised
+}
+
+// Residuals uv_noisy - uv_true have the configured sigma (1.5 px) within 2 %, zero mean, and the
+// two cameras' noise is uncorrelated (|rho| < 0.01).
+TEST_F(CameraRigTest, PixelNoiseHasConfiguredSigmaAndIndependentStreams) {
+  // Same lens, same extrinsics, so both cameras observe the same points in the same order and
+  // their noise sequences can be paired one to one.
+  nlohmann::json config = StereoRigConfig();
+  config["cameras"][1]["model"] = config["cameras"][0]["model"];
+  config["cameras"][1]["T_IC"] = config["cameras"][0]["T_IC"];
+  auto rig = MakeRig(config);
+  std::vector<double> a, b;
+  std::vector<CameraObservation> f0, f1;
+  for (TimeNs t : rig->FrameStamps(0, 0, trajectory_.valid_range().end)) {
+    rig->Observe(0, t, trajectory_, map_, &f0);
+    rig->Observe(1, t, trajectory_, map_, &f1);
+    ASSERT_EQ(f0.size(), f1.size());
+    for (size_t i = 0; i < f0.size(); ++i) {
+      ASSERT_EQ(f0[i].feature_id, f1[i].feature_id);
+      ASSERT_EQ(f0[i].uv_true, f1[i].uv_true);
+      for (int d = 0; d < 2; ++d) {
+        a.push_back(f0[i].uv_noisy[d] - f0[i].uv_true[d]);
+        b.push_back(f1[i].uv_noisy[d] - f1[i].uv_true[d]);
+      }
+    }
+  }
+  ASSERT_GT(a.size(), 100000u);
+  auto mean = [](const std::vector<double>& x) {
+    double s = 0;
+    for (double v : x) s += v;
+    return s / x.size();
+  };
+  const double ma = mean(a), mb = mean(b);
+  double saa = 0, sbb = 0, sab = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    saa += (a[i] - ma) * (a[i] - ma);
+    sbb += (b[i] - mb) * (b[i] - mb);
+    sab += (a[i] - ma) * (b[i] - mb);
+  }
+  const double sigma_a = std::sqrt(saa / (a.size() - 1)), sigma_b = std::sqrt(sbb / (b.size() - 1));
+  EXPECT_NEAR(sigma_a, 1.5, 0.02 * 1.5);
+  EXPECT_NEAR(sigma_b, 1.5, 0.02 * 1.5);
+  EXPECT_NEAR(ma, 0.0, 5 * 1.5 / std::sqrt(a.size()));
+  EXPECT_LT(std::abs(sab / std::sqrt(saa * sbb)), 0.01);
+}
+
+// OpenVINS's calib_camimu_dt: t_imu = t_cam + dt. A frame stamped t_cam with dt = 0.05 s shows
+// the world from the pose at t_cam + 0.05 s: identical to a dt = 0 camera stamped 0.05 s later.
+TEST_F(CameraRigTest, TimeOffsetFollowsOpenVinsConvention) {
+  nlohmann::json config = StereoRigConfig();
+  config["cameras"].erase(1);
+  config["cameras"][0]["pixel_noise_sigma"] = 0.0;
+  config["num_pts"] = 100000;  // report every visible point, so frame history cannot matter
+  auto no_offset = MakeRig(config);
+  config["cameras"][0]["time_offset_s"] = 0.05;
+  auto with_offset = MakeRig(config);
+  EXPECT_EQ(with_offset->ImuTime(0, 1000000000), 1050000000);
+  const std::vector<TimeNs> stamps = with_offset->FrameStamps(0, 0, 3000000000);
+  ASSERT_EQ(stamps.size(), 31u);
+  EXPECT_EQ(stamps[0], -50000000);  // IMU-clock grid 0, 0.1 s, ...; stamps dt earlier
+  EXPECT_EQ(stamps[30], 2950000000);
+  std::vector<CameraObservation> a, b;
+  for (TimeNs t_cam : {1000000000LL, 2000000000LL}) {
+    ASSERT_TRUE(with_offset->Observe(0, t_cam, trajectory_, map_, &a));
+    ASSERT_TRUE(no_offset->Observe(0, t_cam + 50000000, trajectory_, map_, &b));
+    ASSERT_EQ(a.size(), b.size());
+    ASSERT_FALSE(a.empty());
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].t, t_cam);
+      EXPECT_EQ(a[i].feature_id, b[i].feature_id);
+      EXPECT_EQ(a[i].uv_true, b[i].uv_true);
+    }
+    // And it is not the pose at t_cam itself (the convention is not a no-op).
+    ASSERT_TRUE(no_offset->Observe(0, t_cam, trajectory_, map_, &b));
+    EXPECT_NE(a[0].uv_true, b[0].uv_true);
+  }
+}
+
+// use_stereo: one id per point in both cameras; without, camera i adds i * (max_id + 1).
+TEST_F(CameraRigTest, StereoSwitchControlsIds) {
+  nlohmann::json config = StereoRigConfig();
+  config["cameras"][1]["T_IC"] = config["cameras"][0]["T_IC"];
+  config["cameras"][1]["model"] = config["cameras"][0]["model"];
+  for (bool stereo : {true, false}) {
+    config["use_stereo"] = stereo;
+    auto rig = MakeRig(config);
+    std::vector<CameraObservation> f0, f1;
+    rig->Observe(0, 5000000000, trajectory_, map_, &f0);
+    rig->Observe(1, 5000000000, trajectory_, map_, &f1);
+    ASSERT_FALSE(f0.empty());
+    ASSERT_EQ(f0.size(), f1.size());
+    for (size_t i = 0; i < f0.size(); ++i) {
+      EXPECT_EQ(f1[i].feature_id, f0[i].feature_id + (stereo ? 0 : map_.max_id() + 1));
+      EXPECT_EQ(f1[i].p_G, f0[i].p_G);
+    }
+  }
+}
+
+// The default selection spreads points over the image: every bucket that has visible points
+// gets some, and the same run twice gives the same choice.
+TEST_F(CameraRigTest, SpreadSelectionCoversTheImageAndIsDeterministic) {
+  nlohmann::json config = StereoRigConfig();
+  config["num_pts"] = 48;  // one per bucket of the 8 x 6 grid
+  auto first = MakeRig(config);
+  auto second = MakeRig(config);
+  std::vector<CameraObservation> a, b;
+  for (TimeNs t : first->FrameStamps(0, 0, 10000000000)) {
+    first->Observe(0, t, trajectory_, map_, &a);
+    second->Observe(0, t, trajectory_, map_, &b);
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i].feature_id, b[i].feature_id);
+    std::set<int> buckets;
+    for (const auto& o : a) {
+      buckets.insert(static_cast<int>(o.uv_true.y() * 6 / 480) * 8 +
+                     static_cast<int>(o.uv_true.x() * 8 / 752));
+    }
+    if (a.size() == 48u) {
+      EXPECT_GE(buckets.size(), 20u);
+    }
+  }
+}
+
+// Tracks continue: a point observed in one frame and still visible in the next is kept.
+TEST_F(CameraRigTest, SpreadSelectionKeepsTrackedPoints) {
+  std::vector<CameraObservation> prev, cur;
+  int kept = 0, dropped = 0;
+  const auto stamps = rig_->FrameStamps(0, 0, trajectory_.valid_range().end);
+  VisibilityQuery reference(&rig_->camera(0).model(), VisibilityLimits{0.1, 7.0});
+  for (size_t f = 0; f < stamps.size(); ++f) {
+    rig_->Observe(0, stamps[f], trajectory_, map_, &cur);
+    if (f > 0) {
+      Kinematics k;
+      trajectory_.Evaluate(stamps[f], Derivatives::kPose, &k);
+      std::set<uint64_t> visible_ids, now;
+      for (const auto& v : reference.FindBruteForce(map_, k.R_GI * rig_->camera(0).R_IC(),
+                                                    k.p_GI + k.R_GI * rig_->camera(0).p_IC())) {
+        visible_ids.insert(map_.id(v.index));
+      }
+      for (const auto& o : cur) now.insert(o.feature_id);
+      for (const auto& o : prev) {
+        if (!visible_ids.count(o.feature_id)) continue;
+        (now.count(o.feature_id) ? kept : dropped)++;
+      }
+    }
+    std::swap(prev, cur);
+  }
+  EXPECT_GT(kept, 10000);
+  EXPECT_LT(dropped, kept / 20);  // tracks survive while their point stays visible
+}
+
+// The spread selection is exactly its documented rule, written here the plain way: buckets of the
+// 8 x 6 grid, in each the points observed in the previous frame first, then the rest, both in the
+// query's order; then rounds over the buckets in order, one point from each that has one left.
+// (With no more than num_pts visible, all are reported in the query's order.)
+TEST_F(CameraRigTest, SpreadSelectionFollowsTheRoundRobinRule) {
+  const RigCamera& camera = rig_->camera(0);
+  VisibilityQuery query(&camera.model(), VisibilityLimits{0.1, 7.0});
+  std::set<uint64_t> previous;
+  std::vector<CameraObservation> frame;
+  int frames_with_selection = 0;
+  for (TimeNs t : rig_->FrameStamps(0, 0, trajectory_.valid_range().end)) {
+    ASSERT_TRUE(rig_->Observe(0, t, trajectory_, map_, &frame));
+    Kinematics k;
+    trajectory_.Evaluate(t, Derivatives::kPose, &k);
+    const auto visible = query.Find(map_, k.R_GI * camera.R_IC(), k.p_GI + k.R_GI * camera.p_IC());
+    std::vector<std::vector<uint64_t>> queue(48);
+    for (int tier = 0; tier < 2; ++tier) {
+      for (const VisiblePoint& v : visible) {
+        const uint64_t id = map_.id(v.index);
+        if ((previous.count(id) ? 0 : 1) != tier) continue;
+        const int bx = std::min(7, static_cast<int>(v.uv.x() * 8 / camera.model().width()));
+        const int by = std::min(5, static_cast<int>(v.uv.y() * 6 / camera.model().height()));
+        queue[by * 8 + bx].push_back(id);
+      }
+    }
+    std::vector<uint64_t> expected;
+    if (visible.size() <= 250) {
+      for (const VisiblePoint& v : visible) expected.push_back(map_.id(v.index));
+    }
+    for (size_t round = 0; expected.size() < std::min<size_t>(250, visible.size()); ++round) {
+      for (const auto& q : queue) {
+        if (round < q.size() && expected.size() < 250) expected.push_back(q[round]);
+      }
+    }
+    std::vector<uint64_t> got;
+    for (const auto& o : frame) got.push_back(o.feature_id);
+    ASSERT_EQ(got, expected) << "frame at " << t << " ns";
+    frames_with_selection += visible.size() > 250;
+    previous = std::set<uint64_t>(got.begin(), got.end());
+  }
+  EXPECT_GT(frames_with_selection, 100);
+}
+
+// The lookahead (visibility on a second thread) changes nothing: the same observations, bit for
+// bit, for both cameras of a stereo rig observed in turn, also when the caller skips frames,
+// asks for a frame not in the list, asks past the trajectory's end, and stops half way.
+TEST_F(CameraRigTest, LookaheadGivesIdenticalObservations) {
+  auto inline_rig = MakeRig(StereoRigConfig());
+  auto ahead_rig = MakeRig(StereoRigConfig());
+  const TimeNs end = trajectory_.valid_range().end;
+  std::vector<std::vector<TimeNs>> stamps(2);
+  for (int c = 0; c < 2; ++c) {
+    stamps[c] = inline_rig->FrameStamps(c, 0, end + 2000000000);  // past the end, too
+    ahead_rig->StartLookahead(c, stamps[c], trajectory_, map_);
+  }
+  std::vector<CameraObservation> a, b;
+  size_t compared = 0;
+  for (size_t k = 0; k < stamps[0].size(); ++k) {
+    for (int c = 0; c < 2; ++c) {
+      if (k % 17 == 5) continue;  // skipped frames
+      TimeNs t = stamps[c][k];
+      if (k % 23 == 7) t += 1234;  // a stamp the lookahead does not have
+      const bool ok_a = inline_rig->Observe(c, t, trajectory_, map_, &a);
+      const bool ok_b = ahead_rig->Observe(c, t, trajectory_, map_, &b);
+      ASSERT_EQ(ok_a, ok_b) << "camera " << c << " frame " << k;
+      ASSERT_EQ(a.size(), b.size()) << "camera " << c << " frame " << k;
+      for (size_t i = 0; i < a.size(); ++i) {
+        ASSERT_EQ(a[i].feature_id, b[i].feature_id);
+        ASSERT_EQ(a[i].t, b[i].t);
+        ASSERT_EQ(a[i].uv_noisy, b[i].uv_noisy);
+        ASSERT_EQ(a[i].uv_true, b[i].uv_true);
+        ASSERT_EQ(a[i].p_G, b[i].p_G);
+      }
+      compared += a.size();
+    }
+    if (k == stamps[0].size() / 2) ahead_rig->StopLookahead(1);  // the rest inline
+  }
+  EXPECT_GT(compared, 50000u);
+  // Destroying a rig whose lookahead is still ahead stops it.
+  auto abandoned = MakeRig(StereoRigConfig());
+  abandoned->StartLookahead(0, stamps[0], trajectory_, map_);
+  ASSERT_TRUE(abandoned->Observe(0, stamps[0][0], trajectory_, map_, &a));
+}
+
+TEST_F(CameraRigTest, OpenVinsSelectionKeepsLowestIds) {
+  nlohmann::json config = StereoRigConfig();
+  config["selection"] = "openvins";
+  auto rig = MakeRig(config);
+  std::vector<CameraObservation> frame;
+  VisibilityQuery reference(&rig->camera(0).model(), VisibilityLimits{0.1, 7.0});
+  rig->Observe(0, 5000000000, trajectory_, map_, &frame);
+  Kinematics k;
+  trajectory_.Evaluate(5000000000, Derivatives::kPose, &k);
+  std::vector<uint64_t> ids;
+  for (const auto& v : reference.FindBruteForce(map_, k.R_GI * rig->camera(0).R_IC(),
+                                                k.p_GI + k.R_GI * rig->camera(0).p_IC())) {
+    ids.push_back(map_.id(v.index));
+  }
+  ASSERT_GT(ids.size(), 250u);
+  std::sort(ids.begin(), ids.end());
+  std::vector<uint64_t> got;
+  for (const auto& o : frame) got.push_back(o.feature_id);
+  EXPECT_EQ(got, std::vector<uint64_t>(ids.begin(), ids.begin() + 250));
+}
+
+TEST(CameraRigConfig, ErrorsNameTheirPaths) {
+  nlohmann::json config = StereoRigConfig();
+  config["cameras"][0]["T_IC"][0][0] = 2.0;  // not a rotation
+  config["cameras"][1]["name"] = "left";     // duplicate
+  config["cameras"][1]["model"]["distortion"] = {0.1};
+  auto params = ReadParams<CameraRigParams>(config, "", "rig");
+  ASSERT_FALSE(params.ok());
+  const std::string message(params.status().message());
+  EXPECT_THAT(message, ::testing::HasSubstr("cameras[1].model.distortion"));
+  config["cameras"][1]["model"]["distortion"] = {0.1, 0, 0, 0};
+  params = ReadParams<CameraRigParams>(config, "", "rig");
+  ASSERT_FALSE(params.ok());
+  EXPECT_THAT(std::string(params.status().message()), ::testing::HasSubstr("cameras[0].T_IC"));
+  // Cross-camera checks run once every camera reads cleanly.
+  config["cameras"][0]["T_IC"][0][0] = StereoRigConfig()["cameras"][0]["T_IC"][0][0];
+  params = ReadParams<CameraRigParams>(config, "", "rig");
+  ASSERT_FALSE(params.ok());
+  EXPECT_THAT(std::string(params.status().message()),
+              ::testing::HasSubstr("cameras[1].name: camera name \"left\" is used twice"));
+}
+
+TEST(CameraRigConfig, DefaultsAreOpenVinsRpngSimCam0) {
+  auto params = ReadParams<CameraRigParams>(nlohmann::json::object(), "", "rig");
+  ASSERT_TRUE(params.ok()) << params.status();
+  auto rig = CameraRig::Create(*params, 10.0, 0);
+  ASSERT_TRUE(rig.ok()) << rig.status();
+  EXPECT_STREQ((*rig)->camera(0).model().type(), "pinhole_radtan");
+  EXPECT_EQ((*rig)->camera(0).name(), "cam0");
+  EXPECT_EQ((*rig)->camera(0).rate_hz(), 10.0);
+  EXPECT_NEAR((*rig)->camera(0).p_IC().x(), -0.0216401454975, 1e-15);
+}
+
+}  // namespace
+}  // namespace visim

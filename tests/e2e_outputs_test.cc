@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <set>
 #include <string>
 
@@ -90,21 +91,62 @@ cv::FileStorage OpenYaml(const std::string& path) {
 constexpr const char* kDensityKeys[] = {"gyroscope_noise_density", "gyroscope_random_walk",
                                         "accelerometer_noise_density", "accelerometer_random_walk"};
 
-class ExampleSceneTest : public ::testing::TestWithParam<ExampleCase> {};
+class ExampleSceneTest : public ::testing::TestWithParam<ExampleCase> {
+ protected:
+  // One run per example scene, shared by the tests of that scene (each checks one output).
+  struct Run {
+    SceneParams scene;
+    std::string dir;
+    RunSummary summary;
+  };
+  static const Run* RunOf(const ExampleCase& param) {
+    static auto* runs = new std::map<std::string, std::unique_ptr<Run>>();
+    auto it = runs->find(param.scene);
+    if (it != runs->end()) return it->second.get();
+    nlohmann::json patch = nlohmann::json::object();
+    if (param.duration_s > 0) patch["duration_s"] = param.duration_s;
+    absl::StatusOr<SceneParams> scene = ExampleScene(param.scene, patch);
+    EXPECT_TRUE(scene.ok()) << scene.status();
+    if (!scene.ok()) return nullptr;
+    auto run = std::make_unique<Run>();
+    run->scene = *scene;
+    run->dir = MakeTempDir(param.scene) + "/out";
+    absl::StatusOr<RunSummary> summary = RunInto(*scene, run->dir);
+    EXPECT_TRUE(summary.ok()) << summary.status();
+    if (!summary.ok()) return nullptr;
+    run->summary = *std::move(summary);
+    return runs->emplace(param.scene, std::move(run)).first->second.get();
+  }
 
-TEST_P(ExampleSceneTest, EveryOutputParsesAndMatchesTheSummary) {
-  const ExampleCase& param = GetParam();
-  nlohmann::json patch = nlohmann::json::object();
-  if (param.duration_s > 0) patch["duration_s"] = param.duration_s;
-  absl::StatusOr<SceneParams> scene = ExampleScene(param.scene, patch);
-  ASSERT_TRUE(scene.ok()) << scene.status();
-  const std::string dir = MakeTempDir(param.scene) + "/out";
-  absl::StatusOr<RunSummary> run = RunInto(*scene, dir);
-  ASSERT_TRUE(run.ok()) << run.status();
+  void SetUp() override {
+    run_ = RunOf(GetParam());
+    ASSERT_NE(run_, nullptr);
+    summary_ = ParseJsonFileOrDie(run_->dir + "/summary.json");
+  }
 
+  const Run* run_ = nullptr;
+  nlohmann::json summary_;
+};
+
+// The names every check of one scene's folder reads.
+#define VISIM_EXAMPLE_RUN_LOCALS                                                           \
+  const ExampleCase& param = GetParam();                                                   \
+  (void)param;                                                                             \
+  const SceneParams* scene = &run_->scene;                                                 \
+  const std::string& dir = run_->dir;                                                      \
+  const nlohmann::json& summary = summary_;                                                \
+  const nlohmann::json& counts = summary["counts"];                                        \
+  const nlohmann::json& outputs = summary["outputs"];                                      \
+  const int64_t start = summary["start_ns"].get<int64_t>();                                \
+  const int64_t end = summary["end_ns"].get<int64_t>();                                    \
+  const int num_cameras = scene->cameras.has_value() ? scene->cameras->cameras.size() : 0; \
+  const std::string mav0 = dir + "/mav0";                                                  \
+  (void)counts, (void)outputs, (void)start, (void)end, (void)num_cameras, (void)mav0
+
+TEST_P(ExampleSceneTest, SummaryAndResolvedConfig) {
+  VISIM_EXAMPLE_RUN_LOCALS;
   // summary.json: the run's summary without the stage times, which live in timing.json.
-  const nlohmann::json summary = ParseJsonFileOrDie(dir + "/summary.json");
-  nlohmann::json expected_summary = run->json;
+  nlohmann::json expected_summary = run_->summary.json;
   expected_summary.erase("time_s");
   EXPECT_EQ(summary, expected_summary);
   const nlohmann::json timing = ParseJsonFileOrDie(dir + "/timing.json");
@@ -116,20 +158,14 @@ TEST_P(ExampleSceneTest, EveryOutputParsesAndMatchesTheSummary) {
   ASSERT_TRUE(reread.ok()) << reread.status();
   EXPECT_EQ(WriteParams(*reread), WriteParams(*scene));
 
-  const nlohmann::json& counts = summary["counts"];
   const nlohmann::json& built = summary["built"];
-  const nlohmann::json& outputs = summary["outputs"];
-  const int64_t start = summary["start_ns"].get<int64_t>();
-  const int64_t end = summary["end_ns"].get<int64_t>();
   EXPECT_EQ(built["imu"].get<bool>(), scene->imu.has_value());
-  const int num_cameras = scene->cameras.has_value() ? scene->cameras->cameras.size() : 0;
   EXPECT_EQ(built["cameras"].get<int>(), num_cameras);
   if (param.duration_s > 0) EXPECT_EQ(end - start, std::llround(param.duration_s * 1e9));
+}
 
-  // ---- EuRoC imu0 and ground truth ----
-  const std::string mav0 = dir + "/mav0";
-  std::vector<int64_t> imu_times;
-  std::map<std::string, double> sensor_densities;  // from imu0/sensor.yaml
+TEST_P(ExampleSceneTest, EurocImuAndGroundTruth) {
+  VISIM_EXAMPLE_RUN_LOCALS;
   if (scene->imu.has_value()) {
     absl::StatusOr<CsvTable> imu = ReadCsv(mav0 + "/imu0/data.csv");
     ASSERT_TRUE(imu.ok()) << imu.status();
@@ -144,7 +180,6 @@ TEST_P(ExampleSceneTest, EveryOutputParsesAndMatchesTheSummary) {
       ASSERT_EQ(imu->first[i], want) << "imu row " << i;
       for (double v : imu->values[i]) ASSERT_TRUE(std::isfinite(v)) << "imu row " << i;
     }
-    imu_times = imu->first;
 
     absl::StatusOr<CsvTable> gt = ReadCsv(mav0 + "/state_groundtruth_estimate0/data.csv");
     ASSERT_TRUE(gt.ok()) << gt.status();
@@ -161,14 +196,15 @@ TEST_P(ExampleSceneTest, EveryOutputParsesAndMatchesTheSummary) {
     ASSERT_TRUE(yaml.isOpened());
     EXPECT_EQ(yaml["rate_hz"].real(), scene->imu->rate_hz);
     EXPECT_EQ(yaml["sensor_type"].string(), "imu");
-    for (const char* key : kDensityKeys) sensor_densities[key] = yaml[key].real();
   } else {
     EXPECT_FALSE(std::filesystem::exists(mav0 + "/imu0"));
     EXPECT_FALSE(std::filesystem::exists(mav0 + "/state_groundtruth_estimate0"));
     EXPECT_EQ(counts["imu_samples"].get<int64_t>(), 0);
   }
+}
 
-  // ---- map and camera features ----
+TEST_P(ExampleSceneTest, EurocMapFramesAndFeatures) {
+  VISIM_EXAMPLE_RUN_LOCALS;
   std::map<int64_t, Eigen::Vector3d> map;
   if (num_cameras > 0) {
     absl::StatusOr<CsvTable> cloud = ReadCsv(mav0 + "/pointcloud0/data.csv");
@@ -276,7 +312,10 @@ TEST_P(ExampleSceneTest, EveryOutputParsesAndMatchesTheSummary) {
   for (int cam = num_cameras; cam < 5; ++cam) {
     EXPECT_FALSE(std::filesystem::exists(mav0 + "/cam" + std::to_string(cam)));
   }
+}
 
+TEST_P(ExampleSceneTest, TumGroundTruth) {
+  VISIM_EXAMPLE_RUN_LOCALS;
   // ---- TUM ground truth: 100 Hz from the start; equal to the EuRoC ground truth where their
   // times coincide. ----
   absl::StatusOr<std::vector<TumPose>> tum = ReadTum(dir + "/groundtruth_tum.txt");
@@ -305,8 +344,10 @@ TEST_P(ExampleSceneTest, EveryOutputParsesAndMatchesTheSummary) {
     ++compared;
   }
   if (scene->imu.has_value()) EXPECT_GE(compared, static_cast<int64_t>(tum->size()) - 2);
+}
 
-  // ---- calibration: JSON and Kalibr YAML ----
+TEST_P(ExampleSceneTest, Calibration) {
+  VISIM_EXAMPLE_RUN_LOCALS;
   const std::string calib = dir + "/calibration";
   const nlohmann::json truth = ParseJsonFileOrDie(calib + "/true.json");
   const nlohmann::json perturbed = ParseJsonFileOrDie(calib + "/perturbed.json");
@@ -347,7 +388,9 @@ TEST_P(ExampleSceneTest, EveryOutputParsesAndMatchesTheSummary) {
         EXPECT_EQ(imu0[key].real(), processes[0][key].get<double>()) << key;
       }
     }
-    for (const char* key : kDensityKeys) EXPECT_EQ(sensor_densities[key], imu0[key].real()) << key;
+    // The same densities as imu0/sensor.yaml.
+    cv::FileStorage sensor = OpenYaml(mav0 + "/imu0/sensor.yaml");
+    for (const char* key : kDensityKeys) EXPECT_EQ(sensor[key].real(), imu0[key].real()) << key;
   }
   if (num_cameras > 0) {
     ASSERT_EQ(truth["cameras"].size(), static_cast<size_t>(num_cameras));

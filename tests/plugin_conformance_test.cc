@@ -49,26 +49,6 @@ nlohmann::json ConfigFor(const PluginInfo& plugin) {
 
 bool Finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
 
-void CheckTrajectory(const nlohmann::json& config) {
-  auto made = Registry<Trajectory>::Get().Create(config, "trajectory");
-  ASSERT_TRUE(made.ok()) << made.status();
-  const Trajectory& trajectory = **made;
-  const TimeRange range = trajectory.valid_range();
-  ASSERT_GT(range.end, range.begin);
-  for (TimeNs t : {range.begin, range.begin + range.duration() / 3, range.end}) {
-    Kinematics k;
-    ASSERT_TRUE(trajectory.Evaluate(t, Derivatives::kAcceleration, &k)) << t;
-    EXPECT_TRUE(Finite(k.R_GI) && Finite(k.p_GI) && Finite(k.w_I) && Finite(k.v_G) &&
-                Finite(k.alpha_I) && Finite(k.a_G));
-    EXPECT_LT((k.R_GI.transpose() * k.R_GI - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(),
-              1e-12);
-  }
-  Kinematics outside;
-  EXPECT_FALSE(trajectory.Evaluate(range.end + 1, Derivatives::kPose, &outside));
-  EXPECT_FALSE(trajectory.KinematicsAt(range.begin - 1).ok());
-  CheckTrajectoryConcurrently(trajectory);
-}
-
 // Runs `work(thread)` on two threads at once and on this thread alone; each returns what it
 // computed, which must not depend on the other thread (the plugin interfaces promise that const
 // methods may run concurrently). Under ThreadSanitizer a data race in the plugin fails the test.
@@ -131,6 +111,26 @@ void CheckCameraModelConcurrently(const CameraModel& camera) {
     }
     return values;
   });
+}
+
+void CheckTrajectory(const nlohmann::json& config) {
+  auto made = Registry<Trajectory>::Get().Create(config, "trajectory");
+  ASSERT_TRUE(made.ok()) << made.status();
+  const Trajectory& trajectory = **made;
+  const TimeRange range = trajectory.valid_range();
+  ASSERT_GT(range.end, range.begin);
+  for (TimeNs t : {range.begin, range.begin + range.duration() / 3, range.end}) {
+    Kinematics k;
+    ASSERT_TRUE(trajectory.Evaluate(t, Derivatives::kAcceleration, &k)) << t;
+    EXPECT_TRUE(Finite(k.R_GI) && Finite(k.p_GI) && Finite(k.w_I) && Finite(k.v_G) &&
+                Finite(k.alpha_I) && Finite(k.a_G));
+    EXPECT_LT((k.R_GI.transpose() * k.R_GI - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(),
+              1e-12);
+  }
+  Kinematics outside;
+  EXPECT_FALSE(trajectory.Evaluate(range.end + 1, Derivatives::kPose, &outside));
+  EXPECT_FALSE(trajectory.KinematicsAt(range.begin - 1).ok());
+  CheckTrajectoryConcurrently(trajectory);
 }
 
 void CheckCameraModel(const nlohmann::json& config) {

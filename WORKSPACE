@@ -53,3 +53,8 @@ new_local_repository(
     build_file = "//third_party:benchmark.BUILD",
     path = "/usr",
 )
+
+# ROS 1 bag libraries, only when installed: @rosbag//:defs.bzl says whether they were found.
+load("//third_party/rosbag:rosbag_configure.bzl", "rosbag_configure")
+
+rosbag_configure(name = "rosbag")

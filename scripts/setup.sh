@@ -9,6 +9,9 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib clang-format
   slurmd slurmctld slurm-client munge
+  # ROS 1 bag output (the "rosbag" sink; visim builds without them, leaving that sink out)
+  libroscpp-core-dev libsensor-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libstd-msgs-dev
+  libroslz4-dev libbz2-dev python3-rosbag python3-numpy python3-opencv
 )
 
 if [ "$(id -u)" -eq 0 ]; then

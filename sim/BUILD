@@ -173,8 +173,10 @@ visim_benchmark(
     smoke_args = ["--duration_s=5"],
     deps = [
         ":all_builtin_plugins",
+        ":output_sink",
         ":run",
         ":scene",
         "//base:json_file",
+        "//plugins:registry",
     ],
 )

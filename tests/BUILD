@@ -1,5 +1,6 @@
 # Tests that cross libraries: tools end to end, golden comparisons, numerical stability and the
 # plugin conformance suites.
+load("@rosbag//:defs.bzl", "HAVE_ROSBAG")
 load("//tools:testing.bzl", "visim_cc_test")
 
 cc_library(
@@ -112,6 +113,25 @@ visim_cc_test(
     data = E2E_SCENE_DATA,
     deps = E2E_DEPS,
 )
+
+# The ROS bag output read back by Debian's python3-rosbag; only where the bag libraries are
+# installed (third_party/rosbag), as the sink itself.
+[visim_cc_test(
+    name = "e2e_rosbag_test",
+    size = "medium",
+    srcs = ["e2e_rosbag_test.cc"],
+    data = E2E_SCENE_DATA + [
+        "rosbag_check.py",
+        "//tools:simulate",
+    ],
+    tier = "e2e",
+    deps = E2E_DEPS + [
+        "//sensors:camera_rig",
+        "//sim:camera_frame",
+        "//sim:output_sink",
+        "@opencv",
+    ],
+) for _ in ([1] if HAVE_ROSBAG else [])]
 
 # ---- end of end-to-end correctness ----
 

@@ -14,6 +14,8 @@
 
 #include "base/json_file.h"
 #include "benchmark/benchmark.h"
+#include "plugins/registry.h"
+#include "sim/output_sink.h"
 #include "sim/run.h"
 #include "sim/scene.h"
 
@@ -23,10 +25,13 @@ namespace {
 std::string g_udel_file;
 double g_duration_s = 0.0;
 
-SceneParams LoadScene(const std::string& config, const std::string& trajectory_file) {
+// `outputs` replaces the scene's outputs unless null.
+SceneParams LoadScene(const std::string& config, const std::string& trajectory_file,
+                      const nlohmann::json& outputs = nullptr) {
   auto json = ReadJsonFile(config);
   if (!json.ok()) std::abort();
   if (!trajectory_file.empty()) (*json)["trajectory"]["file"] = trajectory_file;
+  if (!outputs.is_null()) (*json)["outputs"] = outputs;
   if (g_duration_s > 0) (*json)["duration_s"] = g_duration_s;
   auto scene = ReadScene(*json, config, "configs");
   if (!scene.ok()) {
@@ -66,6 +71,25 @@ void BM_TumCorridorMono_NoWrite(benchmark::State& state) {
 void BM_TumCorridorMono_WriteEuroc(benchmark::State& state) {
   RunOnce(state, LoadScene("configs/tum_corridor_mono.json", ""), true);
 }
+// The EuRoC folder alone against a bag of the same measurements (IMU, ground truth at every
+// IMU sample, features, plus per-frame CameraInfo), each compression.
+void BM_TumCorridorMono_WriteEurocFolderOnly(benchmark::State& state) {
+  RunOnce(state, LoadScene("configs/tum_corridor_mono.json", "", {{{"type", "euroc"}}}), true);
+}
+void WriteRosbag(benchmark::State& state, const char* compression) {
+  if (Registry<OutputSink>::Get().Find("rosbag") == nullptr) {
+    state.SkipWithError("built without the rosbag output (no ROS bag libraries)");
+    return;
+  }
+  // Ground truth as a pose (odometry off): the EuRoC folder writes no second copy either.
+  const nlohmann::json bag = {
+      {"type", "rosbag"}, {"compression", compression}, {"odometry_topic", ""}};
+  RunOnce(state, LoadScene("configs/tum_corridor_mono.json", "", nlohmann::json::array({bag})),
+          true);
+}
+void BM_TumCorridorMono_WriteRosbagLz4(benchmark::State& state) { WriteRosbag(state, "lz4"); }
+void BM_TumCorridorMono_WriteRosbagNone(benchmark::State& state) { WriteRosbag(state, "none"); }
+void BM_TumCorridorMono_WriteRosbagBz2(benchmark::State& state) { WriteRosbag(state, "bz2"); }
 void BM_TumCorridorStereo_NoWrite(benchmark::State& state) {
   RunOnce(state, LoadScene("configs/tum_corridor_stereo.json", ""), false);
 }
@@ -82,6 +106,10 @@ void BM_UdelNeighborhoodMono_NoWrite(benchmark::State& state) {
 
 BENCHMARK(BM_TumCorridorMono_NoWrite)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TumCorridorMono_WriteEuroc)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TumCorridorMono_WriteEurocFolderOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TumCorridorMono_WriteRosbagLz4)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TumCorridorMono_WriteRosbagNone)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TumCorridorMono_WriteRosbagBz2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TumCorridorStereo_NoWrite)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ImuOnly_NoWrite)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_UdelNeighborhoodMono_NoWrite)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -1,4 +1,7 @@
 # Output sinks (category "output"): one library per format; linking it registers it.
+load("@rosbag//:defs.bzl", "HAVE_ROSBAG")
+load("//tools:benchmark.bzl", "visim_benchmark")
+
 package(default_visibility = ["//visibility:public"])
 
 cc_library(
@@ -59,11 +62,60 @@ cc_library(
     alwayslink = 1,
 )
 
+# Only where Debian's ROS 1 bag libraries are installed (third_party/rosbag); elsewhere a scene
+# asking for "rosbag" gets the registry's unknown-type error listing the outputs that exist.
+[cc_library(
+    name = "bag_writer",
+    srcs = ["bag_writer.cc"],
+    hdrs = ["bag_writer.h"],
+    deps = [
+        "@absl",
+        "@rosbag",
+    ],
+) for _ in ([1] if HAVE_ROSBAG else [])]
+
+[cc_library(
+    name = "rosbag_output",
+    srcs = ["rosbag_output.cc"],
+    deps = [
+        ":bag_writer",
+        ":sensor_yaml",
+        "//plugins:registry",
+        "//plugins:status",
+        "//sensors:camera_model",
+        "//sensors:camera_rig",
+        "//sensors:imu",
+        "//sim:camera_frame",
+        "//sim:output_sink",
+        "@absl",
+        "@rosbag",
+    ],
+    alwayslink = 1,
+) for _ in ([1] if HAVE_ROSBAG else [])]
+
+# Memory of the bag sink over long streams (heap growth per MB written); smoke: 60 s only.
+[visim_benchmark(
+    name = "rosbag_benchmark",
+    srcs = ["rosbag_benchmark.cc"],
+    smoke_args = ["--benchmark_filter=BM_RosbagStreamMemory/60"],
+    deps = [
+        ":rosbag_output",
+        "//plugins:registry",
+        "//sensors:all_camera_models",
+        "//sensors:camera_rig",
+        "//sensors:imu",
+        "//sim:camera_frame",
+        "//sim:output_sink",
+        "//trajectory",
+        "//trajectory:analytic",
+    ],
+) for _ in ([1] if HAVE_ROSBAG else [])]
+
 cc_library(
     name = "all_outputs",
     deps = [
         ":calibration_output",
         ":euroc_output",
         ":tum_groundtruth_output",
-    ],
+    ] + ([":rosbag_output"] if HAVE_ROSBAG else []),
 )

@@ -126,7 +126,7 @@ visim_cc_test(
     ],
     tier = "e2e",
     deps = E2E_DEPS + [
-        "//sensors:camera_rig",
+        "//rig:camera_rig",
         "//sim:camera_frame",
         "//sim:output_sink",
         "@opencv",

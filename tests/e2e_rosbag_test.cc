@@ -18,12 +18,12 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "base/json_file.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "opencv2/imgcodecs.hpp"
-#include "plugins/json_file.h"
 #include "plugins/registry.h"
-#include "sensors/camera_rig.h"
+#include "rig/camera_rig.h"
 #include "sim/camera_frame.h"
 #include "sim/output_sink.h"
 #include "tests/e2e_util.h"

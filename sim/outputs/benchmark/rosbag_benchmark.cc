@@ -19,9 +19,9 @@
 #include <vector>
 
 #include "benchmark/benchmark.h"
+#include "imu/imu.h"
 #include "plugins/registry.h"
-#include "sensors/camera_rig.h"
-#include "sensors/imu.h"
+#include "rig/camera_rig.h"
 #include "sim/camera_frame.h"
 #include "sim/output_sink.h"
 #include "trajectory/trajectory.h"

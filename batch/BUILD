@@ -64,21 +64,138 @@ cc_library(
 )
 
 cc_library(
+    name = "error_stats",
+    srcs = ["error_stats.cc"],
+    hdrs = ["error_stats.h"],
+)
+
+cc_library(
+    name = "number_format",
+    hdrs = ["number_format.h"],
+    deps = ["@absl"],
+)
+
+cc_library(
+    name = "run_timer",
+    srcs = ["run_timer.cc"],
+    hdrs = ["run_timer.h"],
+)
+
+cc_library(
+    name = "dataset_csv",
+    srcs = ["dataset_csv.cc"],
+    hdrs = ["dataset_csv.h"],
+    deps = [
+        "//trajectory:time",
+        "@absl",
+        "@eigen",
+    ],
+)
+
+cc_library(
+    name = "reference_motion",
+    srcs = ["reference_motion.cc"],
+    hdrs = ["reference_motion.h"],
+    deps = [
+        "//trajectory",
+        "@eigen",
+    ],
+)
+
+cc_library(
+    name = "reference_suite",
+    srcs = ["reference_suite.cc"],
+    hdrs = ["reference_suite.h"],
+    deps = [
+        ":reference_motion",
+        "//noise:random_stream",
+        "//plugins:registry",
+        "//trajectory",
+        "//trajectory:lie",
+        "//trajectory:pose_file",
+        "@absl",
+        "@nlohmann_json//:json",
+    ],
+)
+
+cc_library(
+    name = "truth_error",
+    srcs = ["truth_error.cc"],
+    hdrs = ["truth_error.h"],
+    deps = [
+        ":dataset_csv",
+        ":error_stats",
+        ":number_format",
+        "//noise:units",
+        "//plugins:config",
+        "//base:status",
+        "//sim:scene",
+        "//trajectory",
+        "//trajectory:lie",
+        "@absl",
+        "@nlohmann_json//:json",
+    ],
+)
+
+cc_library(
+    name = "dead_reckoning",
+    srcs = ["dead_reckoning.cc"],
+    hdrs = ["dead_reckoning.h"],
+    deps = [
+        ":dataset_csv",
+        ":error_stats",
+        ":number_format",
+        "//trajectory:lie",
+        "@absl",
+    ],
+)
+
+cc_library(
+    name = "spline_dynamics",
+    srcs = ["spline_dynamics.cc"],
+    hdrs = ["spline_dynamics.h"],
+    deps = [
+        ":error_stats",
+        "//trajectory",
+        "@absl",
+    ],
+)
+
+cc_library(
     name = "fidelity_report",
     srcs = ["fidelity_report.cc"],
     hdrs = ["fidelity_report.h"],
     deps = [
         "//io:subprocess",
+        ":dataset_csv",
+        ":dead_reckoning",
+        ":error_stats",
+        ":number_format",
+        ":run_timer",
+        ":spline_dynamics",
         ":sweep",
+        ":truth_error",
         "//base:status",
         "//io:atomic_file",
-        "//sim:consistency",
         "//sim:run",
         "//sim:scene",
         "//trajectory",
         "//trajectory:lie",
         "@absl",
         "@nlohmann_json//:json",
+    ],
+)
+
+cc_library(
+    name = "reference_report",
+    srcs = ["reference_report.cc"],
+    hdrs = ["reference_report.h"],
+    deps = [
+        ":reference_suite",
+        ":fidelity_report",
+        "//base:status",
+        "//io:atomic_file",
+        "@absl",
     ],
 )
 
@@ -155,6 +272,19 @@ visim_cc_test(
     ],
 )
 
+cc_library(
+    name = "report_test_util",
+    testonly = 1,
+    srcs = ["test/report_test_util.cc"],
+    hdrs = ["test/report_test_util.h"],
+    deps = [
+        ":error_stats",
+        ":tree_compare",
+        "@absl",
+        "@gtest//:gtest",
+    ],
+)
+
 visim_cc_test(
     name = "fidelity_report_test",
     tier = "e2e",
@@ -162,6 +292,8 @@ visim_cc_test(
     data = ["//tools:plot_report.py"],
     deps = [
         ":fidelity_report",
+        ":reference_suite",
+        ":report_test_util",
         ":sweep",
         ":tree_compare",
         "//base:json_file",
@@ -183,6 +315,51 @@ visim_cc_test(
     data = [":monte_carlo_for_tests"],
     deps = [
         ":tree_compare",
+        "@absl",
+        "@gtest//:gtest_main",
+    ],
+)
+
+visim_cc_test(
+    name = "reference_motion_test",
+    srcs = ["test/reference_motion_test.cc"],
+    deps = [
+        ":reference_motion",
+        ":reference_suite",
+        "//trajectory:lie",
+        "//trajectory:all_trajectories",
+        "@gtest//:gtest_main",
+    ],
+)
+
+visim_cc_test(
+    name = "dynamics_test",
+    srcs = ["test/dynamics_test.cc"],
+    deps = [
+        ":dead_reckoning",
+        ":error_stats",
+        ":spline_dynamics",
+        "//plugins:registry",
+        "//trajectory:all_trajectories",
+        "//trajectory:lie",
+        "@gtest//:gtest_main",
+    ],
+)
+
+visim_cc_test(
+    name = "reference_report_test",
+    tier = "e2e",
+    srcs = ["test/reference_report_test.cc"],
+    data = ["//tools:plot_report.py"],
+    deps = [
+        ":reference_report",
+        ":reference_suite",
+        ":report_test_util",
+        ":tree_compare",
+        ":truth_error",
+        "//sim:all_builtin_plugins",
+        "//sim:scene",
+        "//trajectory:all_trajectories",
         "@absl",
         "@gtest//:gtest_main",
     ],

@@ -1,34 +1,70 @@
 #ifndef VISIM_BATCH_FIDELITY_REPORT_H_
 #define VISIM_BATCH_FIDELITY_REPORT_H_
 
-// The error-against-run-time report: one scene run over a sweep of settings (knot spacing, spline
-// type, OpenVINS sampling vs least-squares fit, IMU rate, map density ...), each a merge patch of
-// the scene (see sweep.h). For every setting it measures
-//   - the fit error: the trajectory against the recorded poses it was built from (position and
-//     rotation, RMSE and max, at every recorded pose inside the valid range); absent for
-//     trajectories without source poses (analytic models);
-//   - the IMU consistency: the noise-free IMU integrated over windows from the true state
-//     (sim/consistency.h), at the scene's IMU rate and gravity;
-//   - the run time per stage and in total, from the engine's run summary.
+// The fidelity report: one scene run over a sweep of settings (spline type and order, knot
+// spacing, OpenVINS sampling vs least-squares fit, IMU rate, map density ...), each a merge
+// patch of the scene (see sweep.h), scored so that an estimator developer can pick settings.
+// For every setting:
+//   - truth-referenced error (when the options carry the analytic truth, as the reference suite
+//     does, reference_suite.h): a noise-free run is written and read back, and its gyro, accel,
+//     ground-truth position and rotation at every IMU stamp and its true projections at every
+//     observation are compared with the truth (truth_error.h): RMSE, p99, max, and each as a
+//     multiple of the configured sensor noise per sample;
+//   - the fit residual against the recorded poses (position, rotation; RMSE and max), when the
+//     trajectory was built from poses;
+//   - the dynamics the trajectory implies (spline_dynamics.h): peak and p99 angular rate,
+//     acceleration and jerk, and the share of accelerometer power above a frequency;
+//   - the estimator-facing discretisation error (dead_reckoning.h): the written noise-free IMU
+//     dead-reckoned with the midpoint rule over windows (default 1 s and 10 s) from the written
+//     true state, against the written ground truth;
+//   - run time (run_timer.h), `repeat` times after one warm-up, min and median of CPU (user +
+//     sys) and wall, for the stages: trajectory build; simulation without output; the same with
+//     output writing; plus the engine's own per-stage wall clocks (median).
+// A setting that fails is a row marked failed with its message; the others still run and the
+// report is written. The Pareto front is taken on (median CPU time with output, error), where a
+// time counts as better only when it is faster by more than `pareto_time_tolerance` (so timing
+// noise does not flip the flags between reruns).
 // Outputs in the report folder:
-//   report.csv, report.md          one row per setting
-//   <setting>/fit_errors.csv       t_s, position_error_m, rotation_error_rad per recorded pose
-//   <setting>/consistency.csv      per window: t_begin_s, t_end_s, position/rotation/velocity
-//   <setting>/run/                 the dataset folder of the run (its summary and timing)
-//   error_vs_runtime.png, error_over_time.png   (plot script, python3-matplotlib)
-// The "error" of a setting (the y axis, and what the Pareto front is taken on) is the fit's
-// position RMSE when there are recorded poses, else the IMU consistency's max position error.
+//   report.csv, report.md              one row per setting
+//   <setting>/fit_errors.csv           t_s (from the first pose), position_error_m,
+//                                      rotation_error_deg per recorded pose
+//   <setting>/truth_errors.csv         per IMU stamp: t_s, gyro, accel, position, rotation error
+//   <setting>/dead_reckoning_<W>s.csv  per window: t_begin_s, t_end_s, position / rotation /
+//                                      velocity error
+//   <setting>/run/                     the noise-free dataset folder that was scored
+//   <setting>/error.txt                a failed setting's message
+//   error_vs_runtime.png, error_over_time.png   (plot_report.py, python3-matplotlib)
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "batch/error_stats.h"
+#include "batch/run_timer.h"
+#include "batch/spline_dynamics.h"
 #include "batch/sweep.h"
+#include "batch/truth_error.h"
 #include "io/subprocess.h"
 #include "nlohmann/json.hpp"
+#include "trajectory/trajectory.h"
 
 namespace visim::batch {
+
+// The error a setting is ranked by (the y axis of the plot, and the Pareto front's).
+enum class RankBy {
+  kAuto,                   // accel RMSE against the truth; else the fit position RMSE; else the
+                           // first dead-reckoning window's position RMS
+  kAccelRmse,              // truth: accelerometer RMSE [m/s^2]
+  kGyroRmse,               // truth: gyro RMSE [rad/s]
+  kPositionRmse,           // truth: ground-truth position RMSE [m]
+  kPixelRmse,              // truth: true-projection RMSE [px]
+  kFitPositionRmse,        // fit residual [m]
+  kJerkP99,                // implied dynamics [m/s^3]
+  kDeadReckoningPosition,  // first window length, position RMS [m]
+};
+absl::StatusOr<RankBy> ParseRankBy(const std::string& name);
 
 struct ReportOptions {
   nlohmann::json scene;
@@ -36,41 +72,68 @@ struct ReportOptions {
   std::string base_dir;  // relative files of the scene are resolved against it
   std::vector<SweepSetting> sweep;
   std::string out_dir;
-  double consistency_window_s = 1.0;
-  double imu_rate_hz_without_imu = 400.0;  // consistency rate of a scene without an IMU
+  std::string title;                  // report.md heading; default from the scene name
+  const Trajectory* truth = nullptr;  // analytic truth, not owned; null: truth unknown
+  int repeat = 3;
+  std::vector<double> dead_reckoning_windows_s = {1.0, 10.0};
+  double high_frequency_hz = 20.0;
+  double dynamics_rate_hz_without_imu = 400.0;  // rate of the dynamics without an IMU
   double gravity_without_imu = 9.81;
-  bool write_datasets = true;  // run the scene into <setting>/run (else without writing)
+  double pareto_time_tolerance = 0.2;  // relative
+  RankBy rank_by = RankBy::kAuto;
+  bool write_datasets = true;  // keep <setting>/run (it is written and scored either way)
   std::string plot_script;     // plot_report.py; empty: no plots
   // Interpreters tried in order for the plots.
   std::vector<std::string> python = DefaultPlottingPythons();
 };
 
+struct DeadReckoningSummary {
+  double window_s = 0.0;
+  ErrorStats position_m, rotation_deg, velocity_m_s;  // over the windows' end errors
+};
+
 struct ReportRow {
   std::string setting;
+  bool failed = false;
+  std::string message;  // why it failed
+  std::string trajectory_type;
+  std::string knot_spacing;  // as configured, with defaults; "-" for analytic models
   double imu_rate_hz = 0.0;
   size_t fit_poses = 0;  // 0: no recorded poses, the fit columns are empty
-  double fit_position_rmse_m = 0.0;
-  double fit_position_max_m = 0.0;
-  double fit_rotation_rmse_rad = 0.0;
-  double fit_rotation_max_rad = 0.0;
-  size_t imu_windows = 0;
-  double imu_position_max_m = 0.0;
-  double imu_position_rms_m = 0.0;
-  double imu_rotation_max_rad = 0.0;
-  // Stage times [s]; absent when the engine did not run (report) the stage.
-  std::optional<double> time_trajectory_s, time_imu_s, time_map_s, time_cameras_s, time_output_s;
-  double time_total_s = 0.0;
-  double error_m = 0.0;  // see the header comment
-  bool pareto = false;   // no other setting is both faster and more accurate
+  double fit_position_rmse_m = 0.0, fit_position_max_m = 0.0;
+  double fit_rotation_rmse_deg = 0.0, fit_rotation_max_deg = 0.0;
+  std::optional<SplineDynamics> dynamics;
+  std::optional<TruthErrors> truth;  // series_csv cleared (it is in truth_errors.csv)
+  std::vector<DeadReckoningSummary> dead_reckoning;
+  RepeatedTime time_trajectory, time_run, time_run_with_output;
+  // The engine's own per-stage wall clocks (trajectory, imu, map, cameras, output) of the runs
+  // with output, median.
+  std::map<std::string, double> engine_stage_wall_median_s;
+  std::string error_name;  // what `error` is
+  double error = 0.0;
+  bool pareto = false;
 };
 
 // Pareto flags for (time, error) points: a point is on the front unless another point is no
-// worse in both and better in one.
-std::vector<bool> ParetoFront(const std::vector<double>& time, const std::vector<double>& error);
+// worse in both and better in one, where a time is "no worse" up to a factor (1 + tolerance)
+// and "better" only below a factor 1 / (1 + tolerance).
+std::vector<bool> ParetoFront(const std::vector<double>& time, const std::vector<double>& error,
+                              double time_tolerance = 0.0);
 
-// Runs every setting and writes the report. The plots are made last; if no interpreter can make
-// them the tables are still written and the error says why.
+// Runs every setting and writes the report (also when some settings fail; see ReportRow). The
+// plots are made last; if no interpreter can make them the tables are still written and the
+// error says why. Errors only for what stops the whole report (no sweep, unwritable folder).
 absl::StatusOr<std::vector<ReportRow>> RunReport(const ReportOptions& options);
+
+// Runs options.plot_script on options.out_dir (RunReport does this last).
+absl::Status MakeReportPlots(const ReportOptions& options);
+
+// The report's tables (report.csv / report.md) for rows of one scene. `lead` columns come first
+// in the CSV (e.g. the reference case), the same for every row.
+std::string ReportCsv(const std::vector<ReportRow>& rows,
+                      const std::vector<std::pair<std::string, std::string>>& lead = {});
+std::string ReportMarkdownTable(const std::vector<ReportRow>& rows, bool with_truth,
+                                const ReportOptions& options);
 
 }  // namespace visim::batch
 

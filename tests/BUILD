@@ -11,6 +11,17 @@ cc_library(
 )
 
 visim_cc_test(
+    name = "report_tool_test",
+    tier = "e2e",
+    srcs = ["report_tool_test.cc"],
+    data = ["//tools:report"],
+    deps = [
+        ":tool_runner",
+        "@gtest//:gtest_main",
+    ],
+)
+
+visim_cc_test(
     name = "simulate_tool_test",
     tier = "e2e",
     srcs = ["simulate_tool_test.cc"],

@@ -112,16 +112,24 @@ cc_binary(
 
 exports_files(["plot_report.py"])
 
+exports_files(["report_reference_sweep.json"])
+
+# The reference suite's figure_eight case uses the example user plugin, so it is linked here.
 cc_binary(
     name = "report",
     srcs = ["report_main.cc"],
-    data = ["plot_report.py"],
+    data = [
+        "plot_report.py",
+        "report_reference_sweep.json",
+    ],
     linkopts = ["-rdynamic"],
     deps = [
         ":cli",
-        "//batch:fidelity_report",
-        "//batch:sweep",
         "//base:json_file",
+        "//batch:fidelity_report",
+        "//batch:reference_report",
+        "//batch:sweep",
+        "//examples/custom_plugin:figure_eight",
         "//sim:all_builtin_plugins",
         "@absl",
     ],

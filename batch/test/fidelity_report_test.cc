@@ -1,6 +1,8 @@
-// The error-against-run-time report: its table numbers are recomputed here from the files it
-// wrote, a finer knot spacing lowers the fit error on a smooth analytic trajectory, the Pareto
-// flags are right, and the plots are non-empty PNG images.
+// The fidelity report on recorded poses (truth unknown): its table numbers are recomputed here
+// from the files it wrote, a finer knot spacing lowers the fit error, the dead reckoning of the
+// written IMU falls with the IMU rate as a second-order integrator must, a failing setting is a
+// row while the others run, the Pareto flags are right and stable across reruns, and the plots
+// are PNG images.
 
 #include "batch/fidelity_report.h"
 
@@ -9,11 +11,14 @@
 #include <filesystem>
 #include <map>
 
+#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "base/json_file.h"
+#include "batch/reference_suite.h"
+#include "batch/test/report_test_util.h"
 #include "batch/test/tree_compare.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -28,83 +33,51 @@ namespace fs = std::filesystem;
 using testing::ReadFileOrDie;
 using testing::WriteFileOrDie;
 
-using CsvRow = std::map<std::string, std::string>;
-
-std::vector<CsvRow> ReadCsv(const std::string& path) {
-  const std::vector<std::string> lines =
-      absl::StrSplit(ReadFileOrDie(path), '\n', absl::SkipEmpty());
-  std::vector<CsvRow> rows;
-  const std::vector<std::string> header = absl::StrSplit(lines.at(0), ',');
-  for (size_t i = 1; i < lines.size(); ++i) {
-    const std::vector<std::string> cells = absl::StrSplit(lines[i], ',');
-    EXPECT_EQ(cells.size(), header.size()) << path << " line " << i + 1;
-    CsvRow row;
-    for (size_t c = 0; c < header.size() && c < cells.size(); ++c) row[header[c]] = cells[c];
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-double Number(const std::string& text) {
-  double v = 0.0;
-  EXPECT_TRUE(absl::SimpleAtod(text, &v)) << "not a number: \"" << text << "\"";
-  return v;
-}
-
 // The default Lissajous (smooth, 4 m / 3 m swings, 0.2-0.8 rad angle swings) sampled at 20 Hz
 // for 20 s: the "recorded poses" of the test.
 std::vector<StampedPose> SampledLissajous() {
   auto truth = Registry<Trajectory>::Get().Create(
       nlohmann::json::parse(R"({"type": "lissajous", "duration_s": 20})"), "t");
   EXPECT_TRUE(truth.ok());
-  std::vector<StampedPose> poses;
-  for (TimeNs t = 0; t <= 20 * kNanosPerSecond; t += kNanosPerSecond / 20) {
-    Kinematics k;
-    EXPECT_TRUE((*truth)->Evaluate(t, Derivatives::kPose, &k));
-    poses.push_back({t, Eigen::Quaterniond(k.R_GI), k.p_GI});
-  }
-  return poses;
+  PoseSampling sampling;
+  sampling.pose_rate_hz = 20.0;
+  return SamplePoses(**truth, sampling, "lissajous");
 }
 
-void WriteTum(const std::vector<StampedPose>& poses, const std::string& path) {
-  std::string text = "# t x y z qx qy qz qw\n";
-  for (const StampedPose& p : poses) {
-    text += absl::StrFormat("%d.%09d %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
-                            p.t / kNanosPerSecond, p.t % kNanosPerSecond, p.p_GI.x(), p.p_GI.y(),
-                            p.p_GI.z(), p.q_GI.x(), p.q_GI.y(), p.q_GI.z(), p.q_GI.w());
-  }
-  WriteFileOrDie(path, text);
+ReportOptions RecordedOptions(const std::string& dir) {
+  ReportOptions options;
+  options.scene = nlohmann::json::parse(R"({
+    "name": "report_test",
+    "trajectory": {"type": "bspline_se3", "file": "poses.txt"},
+    "imu": {"rate_hz": 1000}
+  })");
+  options.source = "report_test scene";
+  options.base_dir = dir + "/input";
+  auto sweep = ParseSweep(nlohmann::json::parse(R"([
+    {"name": "knots_0.5", "patch": {"trajectory": {"knot_spacing_s": 0.5}}},
+    {"name": "knots_0.1", "patch": {"trajectory": {"knot_spacing_s": 0.1}}},
+    {"name": "lsq_0.5", "patch": {"trajectory": {"knot_spacing_s": 0.5, "fit": "least_squares"}}},
+    {"name": "no_such_file", "patch": {"trajectory": {"file": "missing.txt"}}},
+    {"name": "typo", "patch": {"trajectory": {"knot_spacing": 0.1}}},
+    {"name": "knots_0.1_imu2000", "patch": {"trajectory": {"knot_spacing_s": 0.1},
+                                           "imu": {"rate_hz": 2000}}}
+  ])"),
+                          "sweep");
+  EXPECT_TRUE(sweep.ok()) << sweep.status();
+  options.sweep = *sweep;
+  options.repeat = 3;
+  return options;
 }
 
 class ReportTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    const char* tmp = std::getenv("TEST_TMPDIR");
-    dir_ = new std::string(std::string(tmp != nullptr ? tmp : "/tmp") + "/report_test");
-    fs::remove_all(*dir_);
+    dir_ = new std::string(TestDir("report_test"));
     fs::create_directories(*dir_ + "/input");
-    WriteTum(SampledLissajous(), *dir_ + "/input/poses.txt");
-
-    ReportOptions options;
-    options.scene = nlohmann::json::parse(R"({
-      "name": "report_test",
-      "trajectory": {"type": "bspline_se3", "file": "poses.txt"},
-      "imu": {"rate_hz": 200}
-    })");
-    options.source = "report_test scene";
-    options.base_dir = *dir_ + "/input";
-    auto sweep = ParseSweep(nlohmann::json::parse(R"([
-      {"name": "knots_0.5", "patch": {"trajectory": {"knot_spacing_s": 0.5}}},
-      {"name": "knots_0.1", "patch": {"trajectory": {"knot_spacing_s": 0.1}}},
-      {"name": "lsq_0.5", "patch": {"trajectory": {"knot_spacing_s": 0.5, "fit": "least_squares"}}},
-      {"name": "knots_0.1_imu400", "patch": {"trajectory": {"knot_spacing_s": 0.1},
-                                             "imu": {"rate_hz": 400}}}
-    ])"),
-                            "sweep");
-    ASSERT_TRUE(sweep.ok()) << sweep.status();
-    options.sweep = *sweep;
+    WriteFileOrDie(*dir_ + "/input/poses.txt", TumPoseText(SampledLissajous()));
+    ReportOptions options = RecordedOptions(*dir_);
     options.out_dir = *dir_ + "/out";
-    options.plot_script = std::string(std::getenv("TEST_SRCDIR")) + "/visim/tools/plot_report.py";
+    options.plot_script = PlotScript();
     options.python = {"python3", "/usr/bin/python3"};
     auto rows = RunReport(options);
     ASSERT_TRUE(rows.ok()) << rows.status();
@@ -115,6 +88,13 @@ class ReportTest : public ::testing::Test {
     delete dir_;
   }
   static std::string Out() { return *dir_ + "/out"; }
+  static const ReportRow& Row(const std::string& name) {
+    for (const ReportRow& r : *rows_) {
+      if (r.setting == name) return r;
+    }
+    ADD_FAILURE() << "no row " << name;
+    return rows_->front();
+  }
 
   static std::string* dir_;
   static std::vector<ReportRow>* rows_;
@@ -125,51 +105,56 @@ std::vector<ReportRow>* ReportTest::rows_ = nullptr;
 TEST_F(ReportTest, TableNumbersAreRecomputedFromTheWrittenSeries) {
   ASSERT_NE(rows_, nullptr);
   const std::vector<CsvRow> table = ReadCsv(Out() + "/report.csv");
-  ASSERT_EQ(table.size(), 4u);
+  ASSERT_EQ(table.size(), 6u);
   for (const CsvRow& row : table) {
+    if (row.at("status") != "ok") continue;
     const std::string dir = Out() + "/" + row.at("setting");
     SCOPED_TRACE(row.at("setting"));
     // Fit: RMSE and max of the per-pose series.
     const std::vector<CsvRow> fit = ReadCsv(dir + "/fit_errors.csv");
     ASSERT_GT(fit.size(), 300u);
     EXPECT_EQ(Number(row.at("fit_poses")), fit.size());
-    double sp = 0, sr = 0, mp = 0, mr = 0;
-    for (const CsvRow& f : fit) {
-      const double p = Number(f.at("position_error_m")), r = Number(f.at("rotation_error_rad"));
-      sp += p * p;
-      sr += r * r;
-      mp = std::max(mp, p);
-      mr = std::max(mr, r);
+    const ErrorStats p = StatsOf(fit, "position_error_m"), r = StatsOf(fit, "rotation_error_deg");
+    EXPECT_NEAR(Number(row.at("fit_position_rmse_m")), p.rmse, 1e-12 * p.rmse);
+    EXPECT_NEAR(Number(row.at("fit_rotation_rmse_deg")), r.rmse, 1e-12 * r.rmse);
+    EXPECT_EQ(Number(row.at("fit_position_max_m")), p.max);
+    EXPECT_EQ(Number(row.at("fit_rotation_max_deg")), r.max);
+    EXPECT_EQ(Number(row.at("error")), Number(row.at("fit_position_rmse_m")));
+    // Seconds since the first pose (the spline is valid from about 1 s after it).
+    EXPECT_GE(Number(fit.front().at("t_s")), 0.0);
+    EXPECT_LT(Number(fit.front().at("t_s")), 2.0);
+    // Dead reckoning: 1 s windows inside the spline's ~19 s, and 10 s windows.
+    for (const char* w : {"1", "10"}) {
+      const std::vector<CsvRow> windows =
+          ReadCsv(absl::StrCat(dir, "/dead_reckoning_", w, "s.csv"));
+      ASSERT_GE(windows.size(), std::string(w) == "1" ? 15u : 1u);
+      const ErrorStats s = StatsOf(windows, "position_error_m");
+      const std::string prefix = absl::StrCat("dead_reckoning_", w, "s_");
+      EXPECT_EQ(Number(row.at(prefix + "windows")), windows.size());
+      EXPECT_NEAR(Number(row.at(prefix + "position_rms_m")), s.rmse, 1e-12 * s.rmse);
+      EXPECT_EQ(Number(row.at(prefix + "position_max_m")), s.max);
+      for (const CsvRow& win : windows) {
+        EXPECT_NEAR(Number(win.at("t_end_s")) - Number(win.at("t_begin_s")), std::stod(w), 1e-9);
+      }
     }
-    EXPECT_NEAR(Number(row.at("fit_position_rmse_m")), std::sqrt(sp / fit.size()),
-                1e-12 * std::sqrt(sp / fit.size()));
-    EXPECT_NEAR(Number(row.at("fit_rotation_rmse_rad")), std::sqrt(sr / fit.size()),
-                1e-12 * std::sqrt(sr / fit.size()));
-    EXPECT_EQ(Number(row.at("fit_position_max_m")), mp);
-    EXPECT_EQ(Number(row.at("fit_rotation_max_rad")), mr);
-    EXPECT_EQ(Number(row.at("error_m")), Number(row.at("fit_position_rmse_m")));
-    // IMU consistency: max over the windows; 1 s windows inside the spline's ~19 s.
-    const std::vector<CsvRow> imu = ReadCsv(dir + "/consistency.csv");
-    EXPECT_GE(imu.size(), 18u);
-    EXPECT_EQ(Number(row.at("imu_windows")), imu.size());
-    double ip = 0, ir = 0;
-    for (const CsvRow& w : imu) {
-      ip = std::max(ip, Number(w.at("position_error_m")));
-      ir = std::max(ir, Number(w.at("rotation_error_rad")));
-      EXPECT_NEAR(Number(w.at("t_end_s")) - Number(w.at("t_begin_s")), 1.0, 1e-9);
+    // Run time: min <= median, CPU and wall both measured, for every stage.
+    for (const char* stage : {"time_trajectory", "time_run", "time_run_with_output"}) {
+      const std::string s = stage;
+      EXPECT_LE(Number(row.at(s + "_cpu_min_s")), Number(row.at(s + "_cpu_median_s")));
+      EXPECT_LE(Number(row.at(s + "_wall_min_s")), Number(row.at(s + "_wall_median_s")));
+      EXPECT_GT(Number(row.at(s + "_wall_min_s")), 0.0);
     }
-    EXPECT_EQ(Number(row.at("imu_position_max_m")), ip);
-    EXPECT_EQ(Number(row.at("imu_rotation_max_rad")), ir);
-    // Run time: the engine's total from the run folder's timing.json, when it writes one.
-    if (fs::exists(dir + "/run/timing.json")) {
-      auto timing = ReadJsonFile(dir + "/run/timing.json");
-      ASSERT_TRUE(timing.ok());
-      EXPECT_EQ(Number(row.at("time_total_s")), (*timing)["total"].get<double>());
-    }
-    EXPECT_GT(Number(row.at("time_total_s")), 0.0);
+    EXPECT_GT(Number(row.at("time_run_cpu_median_s")), 0.0);
+    EXPECT_EQ(Number(row.at("repeats")), 3.0);
+    // The engine's own stage clocks (no cameras in this scene: its camera stage takes 0 s).
+    EXPECT_GT(Number(row.at("engine_imu_wall_median_s")), 0.0);
+    EXPECT_GT(Number(row.at("engine_output_wall_median_s")), 0.0);
+    EXPECT_EQ(Number(row.at("engine_cameras_wall_median_s")), 0.0);
+    // The scored run is kept, and it is noise-free.
+    EXPECT_TRUE(fs::exists(dir + "/run/mav0/imu0/data.csv"));
   }
-  EXPECT_EQ(Number(table[0].at("imu_rate_hz")), 200.0);
-  EXPECT_EQ(Number(table[3].at("imu_rate_hz")), 400.0);
+  EXPECT_EQ(Number(table[0].at("imu_rate_hz")), 1000.0);
+  EXPECT_EQ(Number(table[5].at("imu_rate_hz")), 2000.0);
 }
 
 TEST_F(ReportTest, FitErrorAgreesWithTheTrajectoryLibrarysResidual) {
@@ -180,81 +165,140 @@ TEST_F(ReportTest, FitErrorAgreesWithTheTrajectoryLibrarysResidual) {
   auto spline = BsplineSe3Trajectory::FromPoses(poses, options);
   ASSERT_TRUE(spline.ok()) << spline.status();
   const SplineFitReport reference = ComputeFitResidual(**spline, poses);
-  const ReportRow& row = (*rows_)[0];
-  ASSERT_EQ(row.setting, "knots_0.5");
+  const ReportRow& row = Row("knots_0.5");
   EXPECT_EQ(row.fit_poses, reference.residual_count);
   EXPECT_NEAR(row.fit_position_rmse_m, reference.rmse_position_m, 1e-9 * reference.rmse_position_m);
   EXPECT_NEAR(row.fit_position_max_m, reference.max_position_m, 1e-9 * reference.max_position_m);
-  EXPECT_NEAR(row.fit_rotation_rmse_rad, reference.rmse_rotation_rad,
-              1e-9 * reference.rmse_rotation_rad);
+  EXPECT_NEAR(row.fit_rotation_rmse_deg, reference.rmse_rotation_rad * 180.0 / M_PI,
+              1e-9 * row.fit_rotation_rmse_deg);
+  EXPECT_EQ(row.knot_spacing, "0.5");
 }
 
 TEST_F(ReportTest, FinerKnotSpacingLowersTheFitError) {
-  ASSERT_NE(rows_, nullptr);
-  const ReportRow& coarse = (*rows_)[0];
-  const ReportRow& fine = (*rows_)[1];
-  ASSERT_EQ(coarse.setting, "knots_0.5");
-  ASSERT_EQ(fine.setting, "knots_0.1");
+  const ReportRow& coarse = Row("knots_0.5");
+  const ReportRow& fine = Row("knots_0.1");
   // The interpolating (OpenVINS) spline smooths over a knot interval: its error falls roughly
   // with the square of the spacing, so 5x finer knots must give well under half the error.
   EXPECT_LT(fine.fit_position_rmse_m, 0.5 * coarse.fit_position_rmse_m);
   EXPECT_LT(fine.fit_position_max_m, 0.5 * coarse.fit_position_max_m);
-  EXPECT_LT(fine.fit_rotation_rmse_rad, 0.5 * coarse.fit_rotation_rmse_rad);
+  EXPECT_LT(fine.fit_rotation_rmse_deg, 0.5 * coarse.fit_rotation_rmse_deg);
   // A least-squares fit at the coarse spacing beats interpolation at the same spacing.
-  EXPECT_LT((*rows_)[2].fit_position_rmse_m, coarse.fit_position_rmse_m);
-  std::printf("fit position RMSE: 0.5 s %.3g m, 0.1 s %.3g m, least squares 0.5 s %.3g m\n",
-              coarse.fit_position_rmse_m, fine.fit_position_rmse_m,
-              (*rows_)[2].fit_position_rmse_m);
+  EXPECT_LT(Row("lsq_0.5").fit_position_rmse_m, coarse.fit_position_rmse_m);
+}
+
+TEST_F(ReportTest, DeadReckoningOfTheWrittenImuFallsWithTheRateSquared) {
+  // Same trajectory, IMU at 1000 and 2000 Hz: the midpoint rule's error falls about 4x.
+  const ReportRow& slow = Row("knots_0.1");
+  const ReportRow& fast = Row("knots_0.1_imu2000");
+  ASSERT_EQ(slow.dead_reckoning.size(), 2u);
+  ASSERT_EQ(fast.dead_reckoning.size(), 2u);
+  const double ratio =
+      slow.dead_reckoning[0].position_m.rmse / fast.dead_reckoning[0].position_m.rmse;
+  EXPECT_GT(ratio, 3.0);
+  EXPECT_LT(ratio, 5.0);
+  std::printf("dead reckoning 1 s: 1000 Hz %.3g m, 2000 Hz %.3g m\n",
+              slow.dead_reckoning[0].position_m.rmse, fast.dead_reckoning[0].position_m.rmse);
+}
+
+TEST_F(ReportTest, FailingSettingsAreRowsAndTheOthersRun) {
+  const ReportRow& missing = Row("no_such_file");
+  EXPECT_TRUE(missing.failed);
+  EXPECT_THAT(missing.message, ::testing::HasSubstr("missing.txt"));
+  const ReportRow& typo = Row("typo");
+  EXPECT_TRUE(typo.failed);
+  EXPECT_THAT(typo.message, ::testing::HasSubstr("knot_spacing"));
+  int ok = 0;
+  for (const ReportRow& r : *rows_) ok += r.failed ? 0 : 1;
+  EXPECT_EQ(ok, 4);
+  const std::vector<CsvRow> table = ReadCsv(Out() + "/report.csv");
+  EXPECT_EQ(table[3].at("status"), "failed");
+  EXPECT_EQ(table[3].at("pareto"), "0");
+  EXPECT_THAT(ReadFileOrDie(Out() + "/no_such_file/error.txt"),
+              ::testing::HasSubstr("missing.txt"));
+  const std::string md = ReadFileOrDie(Out() + "/report.md");
+  EXPECT_THAT(md, ::testing::HasSubstr("**no_such_file** failed: "));
+  EXPECT_THAT(md, ::testing::HasSubstr("| FAILED |"));
 }
 
 TEST_F(ReportTest, ParetoFlagsMatchTheTable) {
   const std::vector<CsvRow> table = ReadCsv(Out() + "/report.csv");
+  const double f = 1.2;  // the default tolerance of 20 %
   for (size_t i = 0; i < table.size(); ++i) {
-    const double ti = Number(table[i].at("time_total_s")), ei = Number(table[i].at("error_m"));
+    if (table[i].at("status") != "ok") continue;
+    const double ti = Number(table[i].at("time_run_with_output_cpu_median_s"));
+    const double ei = Number(table[i].at("error"));
     bool dominated = false;
     for (size_t j = 0; j < table.size(); ++j) {
-      const double tj = Number(table[j].at("time_total_s")), ej = Number(table[j].at("error_m"));
-      dominated |= j != i && tj <= ti && ej <= ei && (tj < ti || ej < ei);
+      if (j == i || table[j].at("status") != "ok") continue;
+      const double tj = Number(table[j].at("time_run_with_output_cpu_median_s"));
+      const double ej = Number(table[j].at("error"));
+      dominated |= tj <= ti * f && ej <= ei && (tj * f < ti || ej < ei);
     }
     EXPECT_EQ(table[i].at("pareto"), dominated ? "0" : "1") << table[i].at("setting");
   }
   EXPECT_EQ(ParetoFront({1, 2, 3, 2}, {3, 2, 1, 3}), (std::vector<bool>{true, true, true, false}));
+  // Within the tolerance, the slightly slower but more accurate point wins; beyond it both stay.
+  EXPECT_EQ(ParetoFront({1.0, 1.1}, {2, 1}, 0.2), (std::vector<bool>{false, true}));
+  EXPECT_EQ(ParetoFront({1.0, 1.5}, {2, 1}, 0.2), (std::vector<bool>{true, true}));
+}
+
+TEST_F(ReportTest, TwoRerunsGiveTheSameParetoSet) {
+  // The same sweep again (timing noise differs, errors are bit-identical): the flags agree.
+  ReportOptions options = RecordedOptions(*dir_);
+  options.out_dir = *dir_ + "/rerun";
+  options.write_datasets = false;
+  auto rerun = RunReport(options);
+  ASSERT_TRUE(rerun.ok()) << rerun.status();
+  ASSERT_EQ(rerun->size(), rows_->size());
+  for (size_t i = 0; i < rows_->size(); ++i) {
+    SCOPED_TRACE((*rows_)[i].setting);
+    EXPECT_EQ((*rerun)[i].failed, (*rows_)[i].failed);
+    EXPECT_EQ((*rerun)[i].error, (*rows_)[i].error);
+    EXPECT_EQ((*rerun)[i].pareto, (*rows_)[i].pareto)
+        << "CPU " << (*rows_)[i].time_run_with_output.cpu_median_s << " s then "
+        << (*rerun)[i].time_run_with_output.cpu_median_s << " s";
+  }
+  for (size_t i = 0; i < rows_->size(); ++i) {
+    std::printf(
+        "%-18s CPU median %.4f s then %.4f s (no output %.4f, %.4f), error %.3g, "
+        "Pareto %d %d\n",
+        (*rows_)[i].setting.c_str(), (*rows_)[i].time_run_with_output.cpu_median_s,
+        (*rerun)[i].time_run_with_output.cpu_median_s, (*rows_)[i].time_run.cpu_median_s,
+        (*rerun)[i].time_run.cpu_median_s, (*rows_)[i].error, (*rows_)[i].pareto ? 1 : 0,
+        (*rerun)[i].pareto ? 1 : 0);
+  }
+  EXPECT_FALSE(fs::exists(*dir_ + "/rerun/knots_0.5/run"));  // --nodatasets
 }
 
 TEST_F(ReportTest, MarkdownShowsTheCsvNumbers) {
   const std::vector<CsvRow> table = ReadCsv(Out() + "/report.csv");
   const std::string md = ReadFileOrDie(Out() + "/report.md");
-  const std::vector<std::string> lines = absl::StrSplit(md, '\n');
+  // Columns of the table without truth: #, setting, knots, IMU Hz, fit pos RMSE, fit rot RMSE,
+  // 3 peak / p99, HF share, DR 1 s, DR 10 s, CPU, CPU no output, wall, Pareto, status.
   const std::vector<std::pair<int, const char*>> columns = {
-      {2, "fit_position_rmse_m"},  {3, "fit_position_max_m"}, {4, "fit_rotation_rmse_rad"},
-      {5, "fit_rotation_max_rad"}, {6, "imu_position_max_m"}, {7, "imu_rotation_max_rad"},
-      {13, "time_total_s"}};
+      {4, "fit_position_rmse_m"},
+      {5, "fit_rotation_rmse_deg"},
+      {9, "accel_power_above_share"},
+      {10, "dead_reckoning_1s_position_rms_m"},
+      {12, "time_run_with_output_cpu_median_s"},
+      {13, "time_run_cpu_median_s"},
+      {14, "time_run_with_output_wall_median_s"}};
   for (const CsvRow& row : table) {
-    const std::string prefix = "| " + row.at("setting") + " |";
-    const std::string* line = nullptr;
-    for (const std::string& l : lines) {
-      if (l.rfind(prefix, 0) == 0) line = &l;
-    }
-    ASSERT_NE(line, nullptr) << row.at("setting");
-    std::vector<std::string> cells = absl::StrSplit(*line, '|');
-    cells.erase(cells.begin());  // before the first '|'
+    if (row.at("status") != "ok") continue;
+    const std::vector<std::string> cells = TableCells(md, row.at("setting"));
+    ASSERT_FALSE(cells.empty()) << row.at("setting");
     for (const auto& [index, name] : columns) {
       const double csv = Number(row.at(name));
-      const double shown = Number(std::string(absl::StripAsciiWhitespace(cells.at(index))));
-      EXPECT_NEAR(shown, csv, 5e-3 * std::abs(csv)) << row.at("setting") << " " << name;
+      EXPECT_NEAR(Number(cells.at(index)), csv, 5e-3 * std::abs(csv))
+          << row.at("setting") << " " << name;
     }
-    EXPECT_EQ(std::string(absl::StripAsciiWhitespace(cells.at(14))),
-              row.at("pareto") == "1" ? "yes" : "");
+    EXPECT_EQ(cells.at(15), row.at("pareto") == "1" ? "yes" : "");
   }
 }
 
 TEST_F(ReportTest, PlotsAreNonEmptyPngImages) {
   for (const char* name : {"error_vs_runtime.png", "error_over_time.png"}) {
-    const std::string path = Out() + "/" + name;
-    ASSERT_TRUE(fs::exists(path)) << name;
-    const std::string bytes = ReadFileOrDie(path);
-    EXPECT_GT(bytes.size(), 10000u) << name;  // a drawn figure, not an empty canvas
-    EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << name;
+    ExpectPng(Out() + "/" + name);
   }
 }
 

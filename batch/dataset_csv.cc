@@ -1,0 +1,96 @@
+#include "batch/dataset_csv.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
+
+namespace visim::batch {
+namespace {
+
+// Calls `row(line_number, integer first column, the other columns)` for every data line
+// ('#' lines are the header) of a CSV with at least `columns` columns.
+template <typename RowFn>
+absl::Status ForEachRow(const std::string& path, size_t columns, RowFn row) {
+  std::ifstream in(path);
+  if (!in) return absl::NotFoundError(absl::StrCat(path, ": cannot open"));
+  std::string line;
+  std::vector<double> values;
+  for (size_t number = 1; std::getline(in, line); ++number) {
+    const absl::string_view text = absl::StripAsciiWhitespace(line);
+    if (text.empty() || text[0] == '#') continue;
+    const std::vector<absl::string_view> cells = absl::StrSplit(text, ',');
+    if (cells.size() < columns) {
+      return absl::InvalidArgumentError(absl::StrCat(path, ":", number, ": expected ", columns,
+                                                     " columns, found ", cells.size()));
+    }
+    int64_t first = 0;
+    if (!absl::SimpleAtoi(absl::StripAsciiWhitespace(cells[0]), &first)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ":", number, ": not an integer: \"", cells[0], "\""));
+    }
+    values.resize(columns - 1);
+    for (size_t c = 1; c < columns; ++c) {
+      if (!absl::SimpleAtod(absl::StripAsciiWhitespace(cells[c]), &values[c - 1])) {
+        return absl::InvalidArgumentError(absl::StrCat(path, ":", number, ": column ", c + 1,
+                                                       " is not a number: \"", cells[c], "\""));
+      }
+    }
+    row(first, values);
+  }
+  return absl::OkStatus();
+}
+
+Eigen::Vector3d Vec3(const std::vector<double>& v, size_t at) {
+  return Eigen::Vector3d(v[at], v[at + 1], v[at + 2]);
+}
+
+}  // namespace
+
+absl::StatusOr<std::vector<ImuRecord>> ReadImuCsv(const std::string& path) {
+  std::vector<ImuRecord> out;
+  absl::Status status = ForEachRow(path, 7, [&](int64_t t, const std::vector<double>& v) {
+    out.push_back({t, Vec3(v, 0), Vec3(v, 3)});
+  });
+  if (!status.ok()) return status;
+  return out;
+}
+
+absl::StatusOr<std::vector<GroundTruthRecord>> ReadGroundTruthCsv(const std::string& path) {
+  std::vector<GroundTruthRecord> out;
+  absl::Status status = ForEachRow(path, 17, [&](int64_t t, const std::vector<double>& v) {
+    GroundTruthRecord r;
+    r.t = t;
+    r.p_GI = Vec3(v, 0);
+    r.q_GI = Eigen::Quaterniond(v[3], v[4], v[5], v[6]).normalized();  // w x y z
+    r.v_G = Vec3(v, 7);
+    r.bias_gyro = Vec3(v, 10);
+    r.bias_accel = Vec3(v, 13);
+    out.push_back(r);
+  });
+  if (!status.ok()) return status;
+  return out;
+}
+
+absl::StatusOr<std::vector<FeatureRecord>> ReadFeaturesCsv(const std::string& path) {
+  std::vector<FeatureRecord> out;
+  absl::Status status = ForEachRow(path, 6, [&](int64_t t, const std::vector<double>& v) {
+    out.push_back(
+        {t, static_cast<int64_t>(v[0]), Eigen::Vector2d(v[1], v[2]), Eigen::Vector2d(v[3], v[4])});
+  });
+  if (!status.ok()) return status;
+  return out;
+}
+
+absl::StatusOr<std::map<int64_t, Eigen::Vector3d>> ReadPointCloudCsv(const std::string& path) {
+  std::map<int64_t, Eigen::Vector3d> out;
+  absl::Status status =
+      ForEachRow(path, 4, [&](int64_t id, const std::vector<double>& v) { out[id] = Vec3(v, 0); });
+  if (!status.ok()) return status;
+  return out;
+}
+
+}  // namespace visim::batch

@@ -1,0 +1,66 @@
+// The report tool end to end: `report --suite=reference` runs the chosen cases (figure_eight
+// from the example plugin linked into the tool), writes the tables and plots per case, keeps
+// going past a failing setting and says so in its exit code; bad usage exits 2.
+
+#include <filesystem>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/tool_runner.h"
+
+namespace visim::testing {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(ReportToolTest, ReferenceSuiteWithAFailingSettingWritesTheReportAndExits1) {
+  const std::string dir = MakeTempDir("report_tool");
+  WriteTextFile(dir + "/sweep.json", R"([
+    {"name": "se3_0.05", "patch": {"trajectory": {"knot_spacing_s": 0.05}}},
+    {"name": "bad_order", "patch": {"trajectory": {"type": "bspline_split", "order": 9}}},
+    {"name": "split_k6_0.05", "patch": {"trajectory": {"type": "bspline_split", "order": 6,
+                                                       "knot_spacing_s": 0.05}}}
+  ])");
+  const ToolResult result = RunTool(
+      "tools/report --suite=reference --cases=fast_spin,figure_eight --duration_s=4 --repeat=1 "
+      "--sweep=" +
+      dir + "/sweep.json --out=" + dir + "/rep");
+  EXPECT_EQ(result.exit_code, 1) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("2 failed: figure_eight/bad_order, fast_spin/bad_order"));
+  const std::string md = ReadTextFile(dir + "/rep/report.md");
+  EXPECT_THAT(md, HasSubstr("## fast_spin"));
+  EXPECT_THAT(md, HasSubstr("## figure_eight"));
+  EXPECT_THAT(md, HasSubstr("**bad_order** failed: "));
+  EXPECT_THAT(md, HasSubstr("| 3 | split_k6_0.05 | 0.05 | 400 |"));
+  for (const char* c : {"fast_spin", "figure_eight"}) {
+    for (const char* png : {"error_vs_runtime.png", "error_over_time.png"}) {
+      EXPECT_TRUE(std::filesystem::exists(dir + "/rep/" + c + "/" + png)) << c << " " << png;
+    }
+  }
+}
+
+TEST(ReportToolTest, AllSettingsOkExits0) {
+  const std::string dir = MakeTempDir("report_tool_ok");
+  WriteTextFile(dir + "/sweep.json",
+                R"([{"name": "se3", "patch": {"trajectory": {"knot_spacing_s": 0.1}}}])");
+  const ToolResult result = RunTool(
+      "tools/report --suite=reference --cases=handheld_walk --duration_s=3 --repeat=1 "
+      "--noplots --sweep=" +
+      dir + "/sweep.json --out=" + dir + "/rep");
+  EXPECT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_THAT(ReadTextFile(dir + "/rep/report.csv"), HasSubstr("handheld_walk,se3,ok,"));
+}
+
+TEST(ReportToolTest, BadUsageExits2) {
+  EXPECT_EQ(RunTool("tools/report --suite=moon --out=/tmp/x").exit_code, 2);
+  EXPECT_EQ(RunTool("tools/report --out=/tmp/x").exit_code, 2);  // no --config / --sweep
+  const ToolResult unknown =
+      RunTool("tools/report --suite=reference --cases=moon_landing --noplots --out=" +
+              MakeTempDir("report_tool_bad"));
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
+  EXPECT_THAT(unknown.output, HasSubstr("fast_spin"));
+  EXPECT_EQ(RunTool("tools/report --suite=reference --rank_by=speed --out=/tmp/x").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace visim::testing

@@ -53,3 +53,15 @@ new_local_repository(
     build_file = "//third_party:benchmark.BUILD",
     path = "/usr",
 )
+
+new_local_repository(
+    name = "embree",
+    build_file = "//third_party:embree.BUILD",
+    path = "/usr",
+)
+
+new_local_repository(
+    name = "tinyobjloader",
+    build_file = "//third_party:tinyobjloader.BUILD",
+    path = "/usr",
+)

@@ -16,6 +16,8 @@
 
 namespace visim {
 
+class World;  // world/world.h: the layer above builds the generators that read it
+
 // One camera as a generator sees it: its lens and where it sits on the IMU (T_IC).
 struct MapGenerationCamera {
   const CameraModel* camera = nullptr;
@@ -27,6 +29,7 @@ struct MapGenerationContext {
   const Trajectory* trajectory = nullptr;
   std::vector<MapGenerationCamera> cameras;
   uint64_t seed = 0;  // generators draw from RandomStream(seed, "<their name>")
+  const World* world = nullptr;  // the scene's textured world, when it has one
 };
 
 class FeatureMapGenerator {

@@ -6,7 +6,7 @@ set -euo pipefail
 PACKAGES=(
   bazel-bootstrap bazel-rules-java
   g++ libeigen3-dev libabsl-dev nlohmann-json3-dev libopencv-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libembree-dev libtinyobjloader-dev
   python3 python3-matplotlib clang-format
   slurmd slurmctld slurm-client munge
 )

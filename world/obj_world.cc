@@ -1,0 +1,131 @@
+// "obj_mesh": a triangle mesh from a Wavefront OBJ file (tinyobjloader) with its MTL materials.
+// Each material becomes one surface; its `map_Kd` image (read by OpenCV, converted to grey) is
+// the texture, repeated outside [0, 1]; a material without one gets a 1 x 1 texture of its Kd
+// grey. Faces without texture coordinates sample the texture's centre. Polygons are triangulated.
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "Eigen/Geometry"
+#include "absl/strings/str_cat.h"
+#include "opencv2/imgcodecs.hpp"
+#include "plugins/registry.h"
+#include "tiny_obj_loader.h"
+#include "world/world.h"
+
+namespace visim {
+namespace {
+
+struct ObjWorldParams {
+  std::string file;
+  Eigen::Matrix4d T_GM = Eigen::Matrix4d::Identity();
+  double scale = 1.0;
+  template <typename V>
+  void Fields(V& v) {
+    v("file", file, Field().Required().Doc("the .obj file (its .mtl and images beside it)"));
+    v("T_GM", T_GM, Field().Doc("pose of the mesh frame M in G, 4x4 rows"));
+    v("scale", scale, Field().Positive().Doc("mesh units to metres, applied before T_GM"));
+  }
+};
+
+uint8_t GreyOf(const tinyobj::real_t rgb[3]) {
+  const double grey = 0.299 * rgb[0] + 0.587 * rgb[1] + 0.114 * rgb[2];
+  return static_cast<uint8_t>(std::clamp(grey, 0.0, 1.0) * 255.0 + 0.5);
+}
+
+class ObjWorld : public World {
+ public:
+  using Params = ObjWorldParams;
+  static absl::StatusOr<std::unique_ptr<ObjWorld>> Create(const Params& params) {
+    std::unique_ptr<ObjWorld> world(new ObjWorld());
+    absl::Status status = world->Load(params);
+    if (!status.ok()) return status;
+    return world;
+  }
+
+ private:
+  absl::Status Load(const Params& p) {
+    tinyobj::ObjReaderConfig config;
+    config.triangulate = true;
+    config.vertex_color = false;
+    config.mtl_search_path = std::filesystem::path(p.file).parent_path().string();
+    tinyobj::ObjReader reader;
+    if (!reader.ParseFromFile(p.file, config)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(p.file, ": cannot read the OBJ file: ", reader.Error()));
+    }
+    const tinyobj::attrib_t& attrib = reader.GetAttrib();
+    const auto& materials = reader.GetMaterials();
+    // One texture per material, plus a mid-grey one for faces without a material.
+    for (size_t m = 0; m < materials.size(); ++m) {
+      const tinyobj::material_t& mat = materials[m];
+      if (mat.diffuse_texname.empty()) {
+        textures_.emplace_back(1, 1, std::vector<uint8_t>{GreyOf(mat.diffuse)},
+                               Texture::Wrap::kRepeat);
+        continue;
+      }
+      const std::string image_file = config.mtl_search_path + "/" + mat.diffuse_texname;
+      cv::Mat image = cv::imread(image_file, cv::IMREAD_GRAYSCALE);
+      if (image.empty()) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            p.file, ": material \"", mat.name, "\": cannot read texture ", image_file));
+      }
+      std::vector<uint8_t> pixels(image.begin<uint8_t>(), image.end<uint8_t>());
+      textures_.emplace_back(image.cols, image.rows, std::move(pixels), Texture::Wrap::kRepeat);
+    }
+    const int untextured = static_cast<int>(textures_.size());
+    textures_.emplace_back(1, 1, std::vector<uint8_t>{128}, Texture::Wrap::kRepeat);
+
+    const Eigen::Matrix3d R = p.T_GM.topLeftCorner<3, 3>() * p.scale;
+    const Eigen::Vector3d t = p.T_GM.topRightCorner<3, 1>();
+    std::map<int, size_t> surface_of_material;
+    for (const tinyobj::shape_t& shape : reader.GetShapes()) {
+      const auto& mesh = shape.mesh;
+      for (size_t f = 0; f < mesh.num_face_vertices.size(); ++f) {
+        if (mesh.num_face_vertices[f] != 3) {
+          return absl::InvalidArgumentError(
+              absl::StrCat(p.file, ": shape \"", shape.name, "\" face ", f, " is not a triangle"));
+        }
+        const int material = mesh.material_ids[f];
+        const int texture = material >= 0 ? material : untextured;
+        auto [it, added] = surface_of_material.emplace(texture, surfaces_.size());
+        if (added) {
+          Surface s;
+          s.name = material >= 0 ? materials[material].name : "untextured";
+          s.texture = texture;
+          surfaces_.push_back(std::move(s));
+        }
+        Surface& s = surfaces_[it->second];
+        std::array<uint32_t, 3> tri;
+        std::array<Eigen::Vector2f, 3> st;
+        for (int k = 0; k < 3; ++k) {
+          const tinyobj::index_t index = mesh.indices[3 * f + k];
+          const Eigen::Vector3d v(attrib.vertices[3 * index.vertex_index],
+                                  attrib.vertices[3 * index.vertex_index + 1],
+                                  attrib.vertices[3 * index.vertex_index + 2]);
+          tri[k] = static_cast<uint32_t>(s.vertices.size());
+          s.vertices.push_back((R * v + t).cast<float>());
+          st[k] = index.texcoord_index >= 0
+                      ? Eigen::Vector2f(attrib.texcoords[2 * index.texcoord_index],
+                                        1.0f - attrib.texcoords[2 * index.texcoord_index + 1])
+                      : Eigen::Vector2f(0.5f, 0.5f);
+        }
+        s.triangles.push_back(tri);
+        s.st.push_back(st);
+      }
+    }
+    if (surfaces_.empty()) return absl::InvalidArgumentError(absl::StrCat(p.file, ": no faces"));
+    Finish();
+    return absl::OkStatus();
+  }
+};
+
+}  // namespace
+}  // namespace visim
+
+VISIM_REGISTER_PLUGIN(visim::World, visim::ObjWorld, "obj_mesh",
+                      "a triangle mesh from an OBJ file, textured by its MTL images");

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "Eigen/Core"
+#include "Eigen/Geometry"
 #include "world/texture.h"
 
 namespace visim {

@@ -1,0 +1,87 @@
+# Rendering camera images of the world (category "renderer"). Only scenes with a "render" block
+# build a renderer; the interface carries no ray-tracing dependency.
+load("//tools:benchmark.bzl", "visim_benchmark")
+
+package(default_visibility = ["//visibility:public"])
+
+cc_library(
+    name = "image_renderer",
+    hdrs = ["image_renderer.h"],
+    deps = [
+        "//sensors:camera_model",
+        "//trajectory",
+        "//world",
+        "@absl",
+        "@eigen",
+    ],
+)
+
+cc_library(
+    name = "camera_rays",
+    srcs = ["camera_rays.cc"],
+    hdrs = ["camera_rays.h"],
+    deps = ["//sensors:camera_model"],
+)
+
+cc_library(
+    name = "row_workers",
+    srcs = ["row_workers.cc"],
+    hdrs = ["row_workers.h"],
+    linkopts = ["-lpthread"],
+)
+
+cc_library(
+    name = "camera_effects",
+    srcs = ["camera_effects.cc"],
+    hdrs = ["camera_effects.h"],
+    deps = [
+        "//plugins:config",
+        "@absl",
+    ],
+)
+
+cc_library(
+    name = "embree_renderer",
+    srcs = ["embree_renderer.cc"],
+    alwayslink = 1,
+    deps = [
+        ":camera_effects",
+        ":camera_rays",
+        ":image_renderer",
+        ":row_workers",
+        "//noise:random_stream",
+        "//plugins:registry",
+        "//plugins:status",
+        "@absl",
+        "@embree",
+    ],
+)
+
+cc_library(
+    name = "render_test_util",
+    testonly = 1,
+    srcs = ["test/render_test_util.cc"],
+    hdrs = ["test/render_test_util.h"],
+    deps = [
+        ":image_renderer",
+        "//plugins:registry",
+        "//plugins:status",
+        "//world",
+        "//world:procedural_texture",
+        "@nlohmann_json//:json",
+    ],
+)
+
+cc_test(
+    name = "embree_renderer_test",
+    srcs = ["test/embree_renderer_test.cc"],
+    deps = [
+        ":embree_renderer",
+        ":render_test_util",
+        "//plugins:registry",
+        "//sensors:all_camera_models",
+        "//world:box_worlds",
+        "@gtest//:gtest_main",
+        "@opencv",
+    ],
+)

@@ -1,0 +1,72 @@
+#ifndef VISIM_RENDER_IMAGE_RENDERER_H_
+#define VISIM_RENDER_IMAGE_RENDERER_H_
+
+// The renderer category: camera images of a World seen through the rig's own lens models along
+// the true trajectory. The engine builds one only when the scene has a "render" block, so a scene
+// without images links no ray tracer at run time and pays nothing.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "Eigen/Core"
+#include "absl/status/status.h"
+#include "sensors/camera_model.h"
+#include "trajectory/time.h"
+#include "trajectory/trajectory.h"
+#include "world/world.h"
+
+namespace visim {
+
+// One camera as the renderer sees it: a lens and where it sits on the IMU (T_IC).
+struct RenderCamera {
+  std::string name;  // names its image-noise stream "<name>/image_noise"
+  const CameraModel* lens = nullptr;
+  Eigen::Matrix3d R_IC = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_IC = Eigen::Vector3d::Zero();
+};
+
+// Everything a renderer draws from; the pointers outlive the renderer.
+struct RenderSetup {
+  const World* world = nullptr;
+  const Trajectory* trajectory = nullptr;
+  std::vector<RenderCamera> cameras;
+  uint64_t seed = 0;  // the scene's measurement seed
+};
+
+// One rendered frame. `linear` is the scene radiance per pixel before the camera effects that
+// follow the optics (vignetting and the sensor: gain, noise, response, quantisation), averaged
+// over the exposure's sub-frames; `pixels` is the output image, 8 or 16 bit.
+struct RenderedImage {
+  int width = 0, height = 0;
+  int bits = 8;
+  std::vector<float> linear;
+  std::vector<uint8_t> pixels;  // row-major, width * bytes_per_pixel per row
+  int bytes_per_pixel() const { return bits == 16 ? 2 : 1; }
+  size_t stride_bytes() const { return static_cast<size_t>(width) * bytes_per_pixel(); }
+};
+
+class ImageRenderer {
+ public:
+  static constexpr char kCategory[] = "renderer";
+  static constexpr char kCategoryDescription[] =
+      "camera images rendered from the scene's world (ray casting, camera effects)";
+
+  virtual ~ImageRenderer() = default;
+
+  // Builds the acceleration structures and per-camera ray caches. InvalidArgument for a config
+  // that does not fit the setup (e.g. a camera name that the rig lacks).
+  virtual absl::Status Prepare(const RenderSetup& setup) = 0;
+
+  // Whether camera `cam` (index into RenderSetup::cameras) is rendered at all.
+  virtual bool Renders(int cam) const = 0;
+
+  // Renders camera `cam`'s frame whose stamp row is exposed (its exposure centre) at IMU time
+  // `t_imu`. False when a pose it needs lies outside the trajectory. Frames of one camera must
+  // come in time order (the image-noise stream follows it). Not thread-safe: one caller.
+  virtual bool Render(int cam, TimeNs t_imu, RenderedImage* out) = 0;
+};
+
+}  // namespace visim
+
+#endif  // VISIM_RENDER_IMAGE_RENDERER_H_

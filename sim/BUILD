@@ -16,7 +16,9 @@ cc_library(
         "//plugins:registry",
         "//rig:camera_rig",
         "//imu:imu",
+        "//render:image_renderer",
         "//trajectory",
+        "//world",
         "@nlohmann_json//:json",
     ],
 )
@@ -123,9 +125,11 @@ cc_library(
     deps = [
         "//features:all_feature_maps",
         "//noise:all_imu_noise",
+        "//render:embree_renderer",
         "//sim/outputs:all_outputs",
         "//camera:all_camera_models",
         "//trajectory:all_trajectories",
+        "//world:all_worlds",
     ],
 )
 

@@ -52,6 +52,9 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
       }
     } else {
       for (auto& sink : sinks) sink->OnFrame(*event.frame);
+      if (event.image != nullptr) {
+        for (auto& sink : sinks) sink->OnImage(*event.image);
+      }
     }
   }
   progress.Finish();
@@ -65,7 +68,8 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
   output_s = SecondsSince(close_start);
   nlohmann::json& times = summary.json["time_s"];
   // The loop's time beyond what the simulator measured for its own stages is the sinks' share.
-  const double simulated_s = times.value("imu", 0.0) + times.value("cameras", 0.0);
+  const double simulated_s =
+      times.value("imu", 0.0) + times.value("cameras", 0.0) + times.value("render", 0.0);
   times["output"] = output_s + std::max(0.0, loop_s - simulated_s);
   times["total"] = SecondsSince(run_start);
 

@@ -9,14 +9,22 @@ bool IsFileKey(const std::string& key) {
 
 }  // namespace
 
-nlohmann::json SceneParams::DefaultOutputs() {
-  return nlohmann::json::array(
+nlohmann::json SceneParams::DefaultOutputs(bool with_images) {
+  nlohmann::json outputs = nlohmann::json::array(
       {{{"type", "euroc"}}, {{"type", "tum_groundtruth"}}, {{"type", "calibration"}}});
+  if (with_images) outputs.push_back({{"type", "euroc_images"}});
+  return outputs;
 }
 
 void SceneParams::Validate(const std::string& path, ConfigErrors* errors) const {
   if (feature_map.has_value() && !cameras.has_value()) {
     errors->Add(JoinPath(path, "feature_map"), "a feature map needs \"cameras\"");
+  }
+  if (render.has_value() && !cameras.has_value()) {
+    errors->Add(JoinPath(path, "render"), "rendering images needs \"cameras\"");
+  }
+  if (render.has_value() && !world.has_value()) {
+    errors->Add(JoinPath(path, "render"), "rendering images needs a \"world\"");
   }
 }
 
@@ -46,7 +54,7 @@ absl::StatusOr<SceneParams> ReadScene(const nlohmann::json& scene, const std::st
   // Filled in here rather than as a struct default so the resolved config shows every output's
   // own defaults, and `"outputs": []` still means none.
   if (resolved.is_object() && !resolved.contains("outputs")) {
-    resolved["outputs"] = SceneParams::DefaultOutputs();
+    resolved["outputs"] = SceneParams::DefaultOutputs(resolved.contains("render"));
   }
   if (resolved.is_object() && resolved.contains("cameras") && !resolved.contains("feature_map")) {
     resolved["feature_map"] = {{"type", "random_rays"}};

@@ -11,10 +11,12 @@
 #include "nlohmann/json.hpp"
 #include "noise/seed_set.h"
 #include "plugins/registry.h"
+#include "render/image_renderer.h"
 #include "rig/camera_rig.h"
 #include "sim/output_sink.h"
 #include "sim/perturbation.h"
 #include "trajectory/trajectory.h"
+#include "world/world.h"
 
 namespace visim {
 
@@ -28,6 +30,8 @@ struct SceneParams {
   std::optional<CameraRigParams> cameras;
   double camera_rate_hz = 10.0;
   std::optional<PluginSpec<FeatureMapGenerator>> feature_map;
+  std::optional<PluginSpec<World>> world;
+  std::optional<PluginSpec<ImageRenderer>> render;
   SeedSet seeds;
   double start_distance_m = 1.1;
   std::optional<double> start_rule_step_s;
@@ -45,6 +49,11 @@ struct SceneParams {
       Field().Positive().Doc("frame rate of cameras that do not set their own"));
     v("feature_map", feature_map,
       Field().Doc("map generator (default random_rays); only built with cameras"));
+    v("world", world,
+      Field().Doc("textured scene geometry (world category); absent: no world is built"));
+    v("render", render,
+      Field().Doc("camera images of the world (renderer category); absent: no images, no "
+                  "renderer is built"));
     v("seeds", seeds);
     v("start_distance_m", start_distance_m,
       Field().NonNegative().Doc("start once the path has moved this far (OpenVINS "
@@ -57,8 +66,9 @@ struct SceneParams {
     v("outputs", outputs, Field().Doc("dataset writers"));
   }
 
-  // EuRoC folder, TUM ground truth and calibration files.
-  static nlohmann::json DefaultOutputs();
+  // EuRoC folder, TUM ground truth and calibration files (and the EuRoC images when
+  // `with_images`).
+  static nlohmann::json DefaultOutputs(bool with_images = false);
   void Validate(const std::string& path, ConfigErrors* errors) const;
 };
 

@@ -72,8 +72,14 @@ absl::Status Simulator::Build() {
     context_.imu = &*scene_.imu;
     calibration["imu"] = WriteParams(params);
   }
+  if (scene_.world.has_value()) {
+    const auto t_world = Clock::now();
+    VISIM_ASSIGN_OR_RETURN(world_, scene_.world->Create("world"));
+    time_world_s_ = SecondsSince(t_world);
+  }
   if (scene_.cameras.has_value()) {
     VISIM_RETURN_IF_ERROR(BuildCameras());
+    if (scene_.render.has_value()) VISIM_RETURN_IF_ERROR(BuildRenderer());
     nlohmann::json cameras = nlohmann::json::array();
     for (int cam = 0; cam < rig_->num_cameras(); ++cam) {
       nlohmann::json camera = WriteParams(scene_.cameras->cameras[cam]);
@@ -105,6 +111,7 @@ absl::Status Simulator::BuildCameras() {
   map_context.trajectory = trajectory_.get();
   map_context.cameras = rig_->MapCameras();
   map_context.seed = scene_.seeds.Seed(SeedKind::kStateInit);
+  map_context.world = world_.get();
   VISIM_ASSIGN_OR_RETURN(FeatureMap map, generator->Generate(map_context));
   map_ = std::make_unique<FeatureMap>(std::move(map));
   time_map_s_ = SecondsSince(t0);
@@ -130,6 +137,23 @@ absl::Status Simulator::BuildCameras() {
   return absl::OkStatus();
 }
 
+absl::Status Simulator::BuildRenderer() {
+  const auto t0 = Clock::now();
+  VISIM_ASSIGN_OR_RETURN(renderer_, scene_.render->Create("render"));
+  RenderSetup setup;
+  setup.world = world_.get();
+  setup.trajectory = trajectory_.get();
+  setup.seed = scene_.seeds.Seed(SeedKind::kMeasurements);
+  for (int cam = 0; cam < rig_->num_cameras(); ++cam) {
+    const RigCamera& camera = rig_->camera(cam);
+    setup.cameras.push_back(RenderCamera{camera.name(), &camera.model(), camera.R_IC(),
+                                         camera.p_IC()});
+  }
+  VISIM_RETURN_IF_ERROR(renderer_->Prepare(setup));
+  time_render_s_ += SecondsSince(t0);
+  return absl::OkStatus();
+}
+
 TimeNs Simulator::NextFrameTime(int cam) const {
   if (cameras_done_[cam]) return std::numeric_limits<TimeNs>::max();
   return frame_clocks_[cam].At(next_frame_[cam]);
@@ -146,6 +170,21 @@ bool Simulator::EmitFrame(int cam, Event* event) {
   if (!ok) {
     cameras_done_[cam] = true;
     return false;
+  }
+  if (renderer_ != nullptr && renderer_->Renders(cam)) {
+    const auto t_render = Clock::now();
+    const bool rendered = renderer_->Render(cam, t_imu, &rendered_);
+    time_render_s_ += SecondsSince(t_render);
+    // An exposure or rolling shutter reaching past the trajectory's end: the camera stops here,
+    // so every listed frame has its image.
+    if (!rendered) {
+      cameras_done_[cam] = true;
+      return false;
+    }
+    image_ = CameraImage{cam,          t_cam, rendered_.width, rendered_.height, rendered_.bits,
+                         rendered_.pixels.data(), rendered_.stride_bytes()};
+    event->image = &image_;
+    ++image_count_;
   }
   frame_ = CameraFrame{cam, t_cam, t_imu, &observations_};
   event->frame = &frame_;
@@ -184,6 +223,7 @@ bool Simulator::RefillImu() {
 bool Simulator::Next(Event* event) {
   event->imu = nullptr;
   event->frame = nullptr;
+  event->image = nullptr;
   while (true) {
     if (!imu_done_ && imu_next_ >= imu_buffer_count_) RefillImu();
     if (!status_.ok()) return false;
@@ -263,16 +303,21 @@ nlohmann::json Simulator::Summary() const {
   nlohmann::json built = {{"trajectory", scene_.trajectory.type()},
                           {"imu", imu_ != nullptr},
                           {"cameras", rig_ != nullptr ? rig_->num_cameras() : 0},
-                          {"feature_map", map_ != nullptr}};
+                          {"feature_map", map_ != nullptr},
+                          {"world", scene_.world.has_value() ? scene_.world->type() : "none"},
+                          {"render", renderer_ != nullptr}};
   nlohmann::json counts = {{"imu_samples", imu_count_},
                            {"camera_frames", frame_count_},
                            {"observations", observation_count_},
                            {"frames_below_num_pts", frames_below_num_pts_},
-                           {"map_points", map_ != nullptr ? map_->size() : 0}};
+                           {"map_points", map_ != nullptr ? map_->size() : 0},
+                           {"images", image_count_}};
   nlohmann::json times = {{"trajectory", time_trajectory_s_},
                           {"imu", time_imu_s_},
                           {"map", time_map_s_},
-                          {"cameras", time_cameras_s_}};
+                          {"cameras", time_cameras_s_},
+                          {"world", time_world_s_},
+                          {"render", time_render_s_}};
   nlohmann::json out = {{"scene", scene_.name}, {"built", built},          {"counts", counts},
                         {"time_s", times},      {"start_ns", start_time_}, {"end_ns", end_time_}};
   if (imu_ != nullptr) out["imu_report"] = imu_->Report();

@@ -10,7 +10,9 @@
 // Order: by the IMU-clock time at which a measurement is taken. At equal times the IMU sample
 // comes first, then camera frames in camera order (OpenVINS's rule). Memory is bounded: samples
 // are generated in small chunks and frames one at a time; only the feature map (and, with the
-// camera lookahead, a list of frame stamps, 8 bytes a frame) grows with the trajectory.
+// camera lookahead, a list of frame stamps, 8 bytes a frame) grows with the trajectory. With a
+// "render" block, each rendered frame's image comes with its frame event (Event::image); one
+// image is held at a time.
 
 #include <chrono>
 #include <memory>
@@ -55,6 +57,9 @@ class Simulator {
   struct Event {
     const ImuSample* imu = nullptr;      // set for an IMU sample
     const CameraFrame* frame = nullptr;  // set for a camera frame
+    // With a "render" block: the frame's rendered image (camera clock stamp t_cam), when that
+    // camera renders; null otherwise. Valid until the next call.
+    const CameraImage* image = nullptr;
   };
 
   // Builds every component the scene needs, and nothing else: no map and no camera code without
@@ -82,6 +87,8 @@ class Simulator {
   TimeNs end_time() const { return end_time_; }
   // Everything an output sink may read (dir left empty).
   const OutputContext& output_context() const { return context_; }
+  // The scene's world, or null without one.
+  const World* world() const { return world_.get(); }
   // Counts, built components and time per stage so far.
   nlohmann::json Summary() const;
 
@@ -90,6 +97,7 @@ class Simulator {
   absl::Status Build();
   bool RefillImu();
   absl::Status BuildCameras();
+  absl::Status BuildRenderer();
   // IMU-clock time of camera `cam`'s next frame (INT64_MAX when it has none left).
   TimeNs NextFrameTime(int cam) const;
   bool EmitFrame(int cam, Event* event);
@@ -128,8 +136,16 @@ class Simulator {
   int64_t observation_count_ = 0;
   int64_t frames_below_num_pts_ = 0;
 
+  // World and images: built only when the scene has them.
+  std::unique_ptr<World> world_;
+  std::unique_ptr<ImageRenderer> renderer_;
+  RenderedImage rendered_;
+  CameraImage image_;
+  int64_t image_count_ = 0;
+
   // Time per stage [s].
   double time_trajectory_s_ = 0, time_imu_s_ = 0, time_map_s_ = 0, time_cameras_s_ = 0;
+  double time_world_s_ = 0, time_render_s_ = 0;
 };
 
 }  // namespace visim

@@ -60,9 +60,24 @@ cc_library(
 )
 
 cc_library(
+    name = "euroc_images_output",
+    srcs = ["euroc_images_output.cc"],
+    linkopts = ["-lpthread"],
+    deps = [
+        "//plugins:registry",
+        "//plugins:status",
+        "//sim:atomic_file",
+        "//sim:output_sink",
+        "@opencv",
+    ],
+    alwayslink = 1,
+)
+
+cc_library(
     name = "all_outputs",
     deps = [
         ":calibration_output",
+        ":euroc_images_output",
         ":euroc_output",
         ":tum_groundtruth_output",
     ],

@@ -85,3 +85,19 @@ cc_test(
         "@opencv",
     ],
 )
+
+cc_test(
+    name = "klt_tracking_test",
+    size = "medium",
+    srcs = ["test/klt_tracking_test.cc"],
+    deps = [
+        ":embree_renderer",
+        ":render_test_util",
+        "//plugins:registry",
+        "//sensors:all_camera_models",
+        "//world:box_worlds",
+        "@gtest//:gtest_main",
+        "@opencv",
+        "@opencv//:video",
+    ],
+)

@@ -28,7 +28,7 @@ struct MapGenerationCamera {
 struct MapGenerationContext {
   const Trajectory* trajectory = nullptr;
   std::vector<MapGenerationCamera> cameras;
-  uint64_t seed = 0;  // generators draw from RandomStream(seed, "<their name>")
+  uint64_t seed = 0;             // generators draw from RandomStream(seed, "<their name>")
   const World* world = nullptr;  // the scene's textured world, when it has one
 };
 

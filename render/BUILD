@@ -41,12 +41,25 @@ cc_library(
 )
 
 cc_library(
+    name = "embree_scene",
+    srcs = ["embree_scene.cc"],
+    hdrs = ["embree_scene.h"],
+    deps = [
+        "//world",
+        "@absl",
+        "@eigen",
+        "@embree",
+    ],
+)
+
+cc_library(
     name = "embree_renderer",
     srcs = ["embree_renderer.cc"],
     alwayslink = 1,
     deps = [
         ":camera_effects",
         ":camera_rays",
+        ":embree_scene",
         ":image_renderer",
         ":row_workers",
         "//noise:random_stream",
@@ -99,5 +112,21 @@ cc_test(
         "@gtest//:gtest_main",
         "@opencv",
         "@opencv//:video",
+    ],
+)
+
+visim_benchmark(
+    name = "render_benchmark",
+    testonly = 1,
+    srcs = ["benchmark/render_benchmark.cc"],
+    deps = [
+        ":camera_rays",
+        ":embree_renderer",
+        ":embree_scene",
+        ":render_test_util",
+        "//plugins:registry",
+        "//plugins:status",
+        "//sensors:all_camera_models",
+        "//world:box_worlds",
     ],
 )

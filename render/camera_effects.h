@@ -38,7 +38,8 @@ struct CameraEffectsParams {
 
   template <typename V>
   void Fields(V& v) {
-    v("exposure_s", exposure_s, Field().NonNegative().Doc("exposure time; > 0 renders motion blur"));
+    v("exposure_s", exposure_s,
+      Field().NonNegative().Doc("exposure time; > 0 renders motion blur"));
     v("subframes", subframes, Field().Range(1, 64).Doc("poses sampled over the exposure"));
     v("line_delay_s", line_delay_s, Field().NonNegative().Doc("rolling shutter: time per row"));
     v("stamp_row", stamp_row, Field().OneOf({"first", "middle"}).Doc("row the stamp refers to"));

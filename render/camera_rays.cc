@@ -11,7 +11,8 @@ namespace {
 // The angle between the bearings of two pixel centres, or -1 when either has none.
 double AngleBetween(const CameraModel& lens, double u0, double v0, double u1, double v1) {
   Eigen::Vector3d a, b;
-  if (!lens.Unproject(Eigen::Vector2d(u0, v0), &a) || !lens.Unproject(Eigen::Vector2d(u1, v1), &b)) {
+  if (!lens.Unproject(Eigen::Vector2d(u0, v0), &a) ||
+      !lens.Unproject(Eigen::Vector2d(u1, v1), &b)) {
     return -1.0;
   }
   return std::atan2(a.cross(b).norm(), a.dot(b));
@@ -44,8 +45,8 @@ CameraRays::CameraRays(const CameraModel& lens, int supersampling)
       // The larger of the angles to the right and down neighbours (the left / up one at the
       // last column / row), so the footprint is never underestimated.
       const double du = c + 1 < width_ ? 1.0 : -1.0, dv = r + 1 < height_ ? 1.0 : -1.0;
-      const double angle = std::max(AngleBetween(lens, c, r, c + du, r),
-                                    AngleBetween(lens, c, r, c, r + dv));
+      const double angle =
+          std::max(AngleBetween(lens, c, r, c + du, r), AngleBetween(lens, c, r, c, r + dv));
       pixel_angle_[static_cast<size_t>(r) * width_ + c] = static_cast<float>(std::max(angle, 0.0));
       radius2_[static_cast<size_t>(r) * width_ + c] =
           static_cast<float>(((c - cx) * (c - cx) + (r - cy) * (r - cy)) / corner2);

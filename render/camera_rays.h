@@ -29,7 +29,9 @@ class CameraRays {
     return &bearings_[3 * (static_cast<size_t>(r) * samples_per_row() + k)];
   }
   // The angle [rad] between the rays of neighbouring pixels at pixel (c, r).
-  float pixel_angle(int c, int r) const { return pixel_angle_[static_cast<size_t>(r) * width_ + c]; }
+  float pixel_angle(int c, int r) const {
+    return pixel_angle_[static_cast<size_t>(r) * width_ + c];
+  }
   // Squared distance of pixel (c, r) from the image centre over that of a corner (for
   // vignetting), in [0, 1].
   float radius2(int c, int r) const { return radius2_[static_cast<size_t>(r) * width_ + c]; }

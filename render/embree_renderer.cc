@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "plugins/status_macros.h"
 #include "render/camera_effects.h"
 #include "render/camera_rays.h"
+#include "render/embree_scene.h"
 #include "render/image_renderer.h"
 #include "render/row_workers.h"
 
@@ -46,6 +48,19 @@ struct EmbreeRendererParams {
 constexpr int kPacket = 16;
 constexpr int kRowBlock = 4;
 
+// log2(x) for x >= 1 to about 0.01 (a mip level needs no more): the float's exponent plus a
+// quadratic in its mantissa. Integer and float arithmetic only, so the same on every machine.
+inline float MipLevelOf(float x) {
+  uint32_t bits;
+  std::memcpy(&bits, &x, sizeof(bits));
+  const float exponent = static_cast<float>(static_cast<int>(bits >> 23) - 127);
+  bits = (bits & 0x007fffffu) | 0x3f800000u;
+  float m;
+  std::memcpy(&m, &bits, sizeof(m));
+  m -= 1.0f;  // in [0, 1)
+  return exponent + m * (1.3465f - 0.3465f * m);
+}
+
 struct Pose {
   Eigen::Matrix3f R_GC;
   Eigen::Vector3f p_GC;
@@ -56,11 +71,6 @@ class EmbreeRenderer : public ImageRenderer {
   using Params = EmbreeRendererParams;
   static absl::StatusOr<std::unique_ptr<EmbreeRenderer>> Create(const Params& params) {
     return std::unique_ptr<EmbreeRenderer>(new EmbreeRenderer(params));
-  }
-
-  ~EmbreeRenderer() override {
-    if (scene_ != nullptr) rtcReleaseScene(scene_);
-    if (device_ != nullptr) rtcReleaseDevice(device_);
   }
 
   absl::Status Prepare(const RenderSetup& setup) override {
@@ -77,7 +87,7 @@ class EmbreeRenderer : public ImageRenderer {
                                                        ")"));
       }
     }
-    VISIM_RETURN_IF_ERROR(BuildScene(*setup.world));
+    VISIM_ASSIGN_OR_RETURN(scene_, EmbreeScene::Create(*setup.world, params_.threads));
     cameras_.clear();
     for (const RenderCamera& c : setup.cameras) {
       CameraState state;
@@ -153,46 +163,6 @@ class EmbreeRenderer : public ImageRenderer {
 
   explicit EmbreeRenderer(const Params& params) : params_(params) {}
 
-  absl::Status BuildScene(const World& world) {
-    const std::string config = absl::StrCat("threads=", params_.threads);
-    device_ = rtcNewDevice(config.c_str());
-    if (device_ == nullptr) return absl::InternalError("rtcNewDevice failed");
-    scene_ = rtcNewScene(device_);
-    rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
-    normals_.clear();
-    for (size_t s = 0; s < world.surfaces().size(); ++s) {
-      const Surface& surface = world.surfaces()[s];
-      RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-      auto* vertices = static_cast<float*>(
-          rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                  3 * sizeof(float), surface.vertices.size()));
-      for (size_t v = 0; v < surface.vertices.size(); ++v) {
-        for (int i = 0; i < 3; ++i) vertices[3 * v + i] = surface.vertices[v][i];
-      }
-      auto* indices = static_cast<unsigned*>(
-          rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                  3 * sizeof(unsigned), surface.triangles.size()));
-      std::vector<Eigen::Vector3f> normals(surface.triangles.size());
-      for (size_t t = 0; t < surface.triangles.size(); ++t) {
-        const auto& tri = surface.triangles[t];
-        for (int i = 0; i < 3; ++i) indices[3 * t + i] = tri[i];
-        const Eigen::Vector3f& a = surface.vertices[tri[0]];
-        normals[t] = (surface.vertices[tri[1]] - a)
-                         .cross(surface.vertices[tri[2]] - a)
-                         .normalized();
-      }
-      normals_.push_back(std::move(normals));
-      rtcCommitGeometry(geometry);
-      rtcAttachGeometryByID(scene_, geometry, static_cast<unsigned>(s));
-      rtcReleaseGeometry(geometry);
-    }
-    rtcCommitScene(scene_);
-    if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) {
-      return absl::InternalError("Embree failed to build the world's scene");
-    }
-    return absl::OkStatus();
-  }
-
   // Adds the radiance of every sample of row `r`, seen from `pose`, to accum[pixel].
   void RenderRow(const CameraRays& rays, int r, const Pose& pose, float* accum) const {
     const World& world = *setup_.world;
@@ -226,7 +196,7 @@ class EmbreeRenderer : public ImageRenderer {
         packet.ray.flags[i] = 0;
         packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
       }
-      rtcIntersect16(valid, scene_, &context, &packet);
+      rtcIntersect16(valid, scene_->scene(), &context, &packet);
       for (int i = 0; i < count; ++i) {
         const int pixel = (k0 + i) / spp;
         if (valid[i] == 0) continue;  // no ray: black
@@ -241,15 +211,14 @@ class EmbreeRenderer : public ImageRenderer {
         const auto& st = surface.st[prim];
         const float s = (1.0f - u - v) * st[0].x() + u * st[1].x() + v * st[2].x();
         const float t = (1.0f - u - v) * st[0].y() + u * st[1].y() + v * st[2].y();
-        const Eigen::Vector3f& normal = normals_[geom][prim];
-        const float cosine = std::abs(normal.x() * packet.ray.dir_x[i] +
-                                      normal.y() * packet.ray.dir_y[i] +
-                                      normal.z() * packet.ray.dir_z[i]);
-        const float footprint_m = packet.ray.tfar[i] *
-                                  rays.pixel_angle(pixel, r) /
+        const Eigen::Vector3f& normal = scene_->normal(geom, prim);
+        const float cosine =
+            std::abs(normal.x() * packet.ray.dir_x[i] + normal.y() * packet.ray.dir_y[i] +
+                     normal.z() * packet.ray.dir_z[i]);
+        const float footprint_m = packet.ray.tfar[i] * rays.pixel_angle(pixel, r) /
                                   (static_cast<float>(n) * std::sqrt(std::max(cosine, 1e-3f)));
         const float texels = footprint_m * world.TexelsPerMetre(geom, prim);
-        const float lod = texels > 1.0f ? std::log2(texels) : 0.0f;
+        const float lod = texels > 1.0f ? MipLevelOf(texels) : 0.0f;
         accum[pixel] += world.textures()[surface.texture].Sample(s, t, lod);
       }
     }
@@ -285,9 +254,7 @@ class EmbreeRenderer : public ImageRenderer {
 
   Params params_;
   RenderSetup setup_;
-  RTCDevice device_ = nullptr;
-  RTCScene scene_ = nullptr;
-  std::vector<std::vector<Eigen::Vector3f>> normals_;
+  std::unique_ptr<EmbreeScene> scene_;
   std::vector<CameraState> cameras_;
   std::unique_ptr<RowWorkers> workers_;
   std::vector<Pose> poses_;

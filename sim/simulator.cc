@@ -146,8 +146,8 @@ absl::Status Simulator::BuildRenderer() {
   setup.seed = scene_.seeds.Seed(SeedKind::kMeasurements);
   for (int cam = 0; cam < rig_->num_cameras(); ++cam) {
     const RigCamera& camera = rig_->camera(cam);
-    setup.cameras.push_back(RenderCamera{camera.name(), &camera.model(), camera.R_IC(),
-                                         camera.p_IC()});
+    setup.cameras.push_back(
+        RenderCamera{camera.name(), &camera.model(), camera.R_IC(), camera.p_IC()});
   }
   VISIM_RETURN_IF_ERROR(renderer_->Prepare(setup));
   time_render_s_ += SecondsSince(t0);
@@ -181,8 +181,13 @@ bool Simulator::EmitFrame(int cam, Event* event) {
       cameras_done_[cam] = true;
       return false;
     }
-    image_ = CameraImage{cam,          t_cam, rendered_.width, rendered_.height, rendered_.bits,
-                         rendered_.pixels.data(), rendered_.stride_bytes()};
+    image_ = CameraImage{cam,
+                         t_cam,
+                         rendered_.width,
+                         rendered_.height,
+                         rendered_.bits,
+                         rendered_.pixels.data(),
+                         rendered_.stride_bytes()};
     event->image = &image_;
     ++image_count_;
   }
@@ -312,12 +317,9 @@ nlohmann::json Simulator::Summary() const {
                            {"frames_below_num_pts", frames_below_num_pts_},
                            {"map_points", map_ != nullptr ? map_->size() : 0},
                            {"images", image_count_}};
-  nlohmann::json times = {{"trajectory", time_trajectory_s_},
-                          {"imu", time_imu_s_},
-                          {"map", time_map_s_},
-                          {"cameras", time_cameras_s_},
-                          {"world", time_world_s_},
-                          {"render", time_render_s_}};
+  nlohmann::json times = {
+      {"trajectory", time_trajectory_s_}, {"imu", time_imu_s_},     {"map", time_map_s_},
+      {"cameras", time_cameras_s_},       {"world", time_world_s_}, {"render", time_render_s_}};
   nlohmann::json out = {{"scene", scene_.name}, {"built", built},          {"counts", counts},
                         {"time_s", times},      {"start_ns", start_time_}, {"end_ns", end_time_}};
   if (imu_ != nullptr) out["imu_report"] = imu_->Report();

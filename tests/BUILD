@@ -146,3 +146,13 @@ visim_cc_test(
         "@gtest//:gtest_main",
     ],
 )
+
+# Rendered images through the engine (world, renderer, euroc_images sink, stream).
+cc_test(
+    name = "e2e_render_test",
+    size = "medium",
+    srcs = ["e2e_render_test.cc"],
+    data = E2E_SCENE_DATA,
+    tags = ["e2e"],
+    deps = E2E_DEPS + ["@opencv"],
+)

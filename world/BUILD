@@ -78,3 +78,18 @@ cc_library(
         ":obj_world",
     ],
 )
+
+cc_test(
+    name = "world_test",
+    srcs = ["test/world_test.cc"],
+    deps = [
+        ":all_worlds",
+        ":procedural_texture",
+        ":texture",
+        ":world",
+        "//features:feature_map_generator",
+        "//plugins:registry",
+        "@gtest//:gtest_main",
+        "@opencv",
+    ],
+)

@@ -77,9 +77,9 @@ class FromWorldGenerator : public FeatureMapGenerator {
     }
     if (area <= 0.0 || texel_area_weighted <= 0.0) return {};
     const double texels_per_m = texel_area_weighted / area;
-    const int level = std::clamp(
-        static_cast<int>(std::lround(std::log2(params_.detection_m * texels_per_m))), 0,
-        texture.num_levels() - 1);
+    const int level =
+        std::clamp(static_cast<int>(std::lround(std::log2(params_.detection_m * texels_per_m))), 0,
+                   texture.num_levels() - 1);
     const int w = texture.level_width(level), h = texture.level_height(level);
     if (w < 8 || h < 8) return {};
     const cv::Mat image(h, w, CV_8UC1, const_cast<uint8_t*>(texture.level_pixels(level)));

@@ -71,8 +71,8 @@ class ObjWorld : public World {
       const std::string image_file = config.mtl_search_path + "/" + mat.diffuse_texname;
       cv::Mat image = cv::imread(image_file, cv::IMREAD_GRAYSCALE);
       if (image.empty()) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            p.file, ": material \"", mat.name, "\": cannot read texture ", image_file));
+        return absl::InvalidArgumentError(absl::StrCat(p.file, ": material \"", mat.name,
+                                                       "\": cannot read texture ", image_file));
       }
       std::vector<uint8_t> pixels(image.begin<uint8_t>(), image.end<uint8_t>());
       textures_.emplace_back(image.cols, image.rows, std::move(pixels), Texture::Wrap::kRepeat);

@@ -30,7 +30,8 @@ float ValueNoise(uint64_t key, int cell, int x, int y) {
 // Octave cell sizes in texels: 1 m, halving, down to 4 texels.
 std::vector<int> OctaveCells(double texels_per_m) {
   std::vector<int> cells;
-  for (double cell = texels_per_m; cell >= 4.0; cell *= 0.5) cells.push_back(static_cast<int>(cell));
+  for (double cell = texels_per_m; cell >= 4.0; cell *= 0.5)
+    cells.push_back(static_cast<int>(cell));
   if (cells.empty()) cells.push_back(4);
   return cells;
 }
@@ -62,12 +63,15 @@ void PaintBlobs(RandomStream* random, double texels_per_m, int width, int height
       const double hh = 0.5 * size_m * texels_per_m * random->Uniform(0.4, 1.0);
       const float grey = static_cast<float>(random->Uniform(0.05, 0.95));
       const bool disk = random->Uniform() < 0.3;
-      const int x0 = std::max(0, static_cast<int>(cx - hw)), x1 = std::min(width, static_cast<int>(cx + hw) + 1);
-      const int y0 = std::max(0, static_cast<int>(cy - hh)), y1 = std::min(height, static_cast<int>(cy + hh) + 1);
+      const int x0 = std::max(0, static_cast<int>(cx - hw)),
+                x1 = std::min(width, static_cast<int>(cx + hw) + 1);
+      const int y0 = std::max(0, static_cast<int>(cy - hh)),
+                y1 = std::min(height, static_cast<int>(cy + hh) + 1);
       for (int y = y0; y < y1; ++y) {
         for (int x = x0; x < x1; ++x) {
           const double dx = (x + 0.5 - cx) / hw, dy = (y + 0.5 - cy) / hh;
-          const bool inside = disk ? dx * dx + dy * dy <= 1.0 : (dx >= -1.0 && dx < 1.0 && dy >= -1.0 && dy < 1.0);
+          const bool inside =
+              disk ? dx * dx + dy * dy <= 1.0 : (dx >= -1.0 && dx < 1.0 && dy >= -1.0 && dy < 1.0);
           if (inside) (*v)[static_cast<size_t>(y) * width + x] = grey;
         }
       }
@@ -78,13 +82,13 @@ void PaintBlobs(RandomStream* random, double texels_per_m, int width, int height
 }  // namespace
 
 std::vector<uint8_t> MakeProceduralTexture(const ProceduralTextureParams& params, uint64_t seed,
-                                           const std::string& surface_name, int width,
-                                           int height) {
+                                           const std::string& surface_name, int width, int height) {
   const size_t n = static_cast<size_t>(width) * height;
   const std::string& pattern = params.pattern;
   const uint64_t key = SplitMix64Mix(seed) ^ Fnv1a64(surface_name);
   std::vector<float> v(n, pattern == "blobs" || pattern == "checker" ? 0.5f : 0.0f);
-  if (pattern == "noise" || pattern == "mixed") FillNoise(key, params.texels_per_m, width, height, &v);
+  if (pattern == "noise" || pattern == "mixed")
+    FillNoise(key, params.texels_per_m, width, height, &v);
   if (pattern == "blobs" || pattern == "mixed") {
     RandomStream random(seed, "world/" + surface_name + "/blobs");
     PaintBlobs(&random, params.texels_per_m, width, height, &v);

@@ -34,8 +34,7 @@ struct ProceduralTextureParams {
 // The texels (row-major, width x height) of a surface `width / texels_per_m` by
 // `height / texels_per_m` metres.
 std::vector<uint8_t> MakeProceduralTexture(const ProceduralTextureParams& params, uint64_t seed,
-                                           const std::string& surface_name, int width,
-                                           int height);
+                                           const std::string& surface_name, int width, int height);
 
 }  // namespace visim
 

@@ -22,10 +22,10 @@ namespace visim {
 // One textured triangle mesh.
 struct Surface {
   std::string name;
-  std::vector<Eigen::Vector3f> vertices;             // in G [m]
-  std::vector<std::array<uint32_t, 3>> triangles;    // vertex indices, any winding
-  std::vector<std::array<Eigen::Vector2f, 3>> st;    // texture coordinates of each corner
-  int texture = 0;                                   // index into World::textures()
+  std::vector<Eigen::Vector3f> vertices;           // in G [m]
+  std::vector<std::array<uint32_t, 3>> triangles;  // vertex indices, any winding
+  std::vector<std::array<Eigen::Vector2f, 3>> st;  // texture coordinates of each corner
+  int texture = 0;                                 // index into World::textures()
 };
 
 class World {

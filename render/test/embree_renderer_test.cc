@@ -73,8 +73,8 @@ TEST(EmbreeRenderer, TexturedPlaneMatchesWarpPerspective) {
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
       if (inside.at<uint8_t>(r, c) != 255) continue;
-      const double d = std::abs(static_cast<double>(image.pixels[r * w + c]) -
-                                expected.at<uint8_t>(r, c));
+      const double d =
+          std::abs(static_cast<double>(image.pixels[r * w + c]) - expected.at<uint8_t>(r, c));
       sum += d;
       big += d > 2.0;
       ++n;
@@ -90,13 +90,14 @@ TEST(EmbreeRenderer, MotionBlurIsTheMeanOfItsSubframes) {
   const int tw = 512, th = 512;
   QuadWorld world(Eigen::Vector3f(3, -4, -4), Eigen::Vector3f(0, 8, 0), Eigen::Vector3f(0, 0, 8),
                   tw, th, SmoothTexels(tw, th, 3));
-  LinearTrajectory trajectory(LookAlongX(), Eigen::Vector3d::Zero(), Eigen::Vector3d(0.3, 1.5, 0.2));
+  LinearTrajectory trajectory(LookAlongX(), Eigen::Vector3d::Zero(),
+                              Eigen::Vector3d(0.3, 1.5, 0.2));
   auto lens = MakePinhole(160, 120, 140.0);
   const double exposure = 0.06;
   const int subframes = 5;
-  auto blurred = MakeRenderer(
-      R"({"effects": {"exposure_s": 0.06, "subframes": 5}, "supersampling": 2})", world,
-      trajectory, *lens);
+  auto blurred =
+      MakeRenderer(R"({"effects": {"exposure_s": 0.06, "subframes": 5}, "supersampling": 2})",
+                   world, trajectory, *lens);
   auto sharp = MakeRenderer(R"({"supersampling": 2})", world, trajectory, *lens);
   const TimeNs t = 500000000;
   RenderedImage image;
@@ -156,16 +157,17 @@ std::vector<uint8_t> RenderRoomFisheye(int threads, int frames) {
   auto world = Registry<World>::Get().Create(
       nlohmann::json{{"type", "room"}, {"texture", {{"texels_per_m", 50}}}});
   EXPECT_TRUE(world.ok()) << world.status().message();
-  LinearTrajectory trajectory(LookAlongX(), Eigen::Vector3d(0, 0, 1.5), Eigen::Vector3d(0.5, 0.2, 0));
+  LinearTrajectory trajectory(LookAlongX(), Eigen::Vector3d(0, 0, 1.5),
+                              Eigen::Vector3d(0.5, 0.2, 0));
   // Equidistant fisheye: 200 degrees across the image circle of radius 150 px.
   auto lens = MakeLens(R"({"type": "equidistant", "width": 320, "height": 320, "fx": 86,
                            "fy": 86, "cx": 159.5, "cy": 159.5, "distortion": [0, 0, 0, 0]})");
-  auto renderer = MakeRenderer(
-      absl::StrCat(R"({"supersampling": 2, "threads": )", threads,
-                   R"(, "effects": {"shot_noise": true, "read_noise_electrons": 5,
+  auto renderer =
+      MakeRenderer(absl::StrCat(R"({"supersampling": 2, "threads": )", threads,
+                                R"(, "effects": {"shot_noise": true, "read_noise_electrons": 5,
                    "exposure_s": 0.01, "subframes": 2, "line_delay_s": 2e-5, "vignetting": 0.3,
                    "gamma": 2.2}})"),
-      **world, trajectory, *lens, 11);
+                   **world, trajectory, *lens, 11);
   std::vector<uint8_t> all;
   RenderedImage image;
   for (int k = 0; k < frames; ++k) {

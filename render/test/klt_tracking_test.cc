@@ -123,9 +123,10 @@ TEST(RenderedSequence, OpenCvKltTracksAgreeWithTheTrueGeometry) {
   const double p90 = errors[errors.size() * 9 / 10];
   RecordProperty("median_px", std::to_string(median));
   EXPECT_LE(median, 0.2) << "median reprojection error [px]; 90th percentile " << p90;
-  std::printf("KLT over %d frames: %zu (track, frame) pairs, %d tracks alive, median %.3f px, "
-              "90th percentile %.3f px\n",
-              frames, errors.size(), surviving, median, p90);
+  std::printf(
+      "KLT over %d frames: %zu (track, frame) pairs, %d tracks alive, median %.3f px, "
+      "90th percentile %.3f px\n",
+      frames, errors.size(), surviving, median, p90);
 }
 
 }  // namespace

@@ -9,8 +9,7 @@ namespace visim {
 namespace testing {
 
 QuadWorld::QuadWorld(const Eigen::Vector3f& corner, const Eigen::Vector3f& u,
-                     const Eigen::Vector3f& v, int width, int height,
-                     std::vector<uint8_t> texels) {
+                     const Eigen::Vector3f& v, int width, int height, std::vector<uint8_t> texels) {
   textures_.emplace_back(width, height, std::move(texels), Texture::Wrap::kClamp);
   Surface s;
   s.name = "quad";

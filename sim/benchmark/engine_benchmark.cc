@@ -50,7 +50,7 @@ void RunOnce(benchmark::State& state, const SceneParams& scene, bool write) {
     observations = summary->json["counts"]["observations"].get<int64_t>();
     imu = summary->json["counts"]["imu_samples"].get<int64_t>();
     const nlohmann::json& t = summary->json["time_s"];
-    for (const char* stage : {"trajectory", "map", "imu", "cameras", "output"}) {
+    for (const char* stage : {"trajectory", "map", "imu", "cameras", "world", "render", "output"}) {
       state.counters[std::string("s_") + stage] = t.value(stage, 0.0);
     }
   }
@@ -65,6 +65,10 @@ void BM_TumCorridorMono_NoWrite(benchmark::State& state) {
 }
 void BM_TumCorridorMono_WriteEuroc(benchmark::State& state) {
   RunOnce(state, LoadScene("configs/tum_corridor_mono.json", ""), true);
+}
+// The tum_corridor trajectory in a textured room with cam0 images at 10 Hz, PNGs written.
+void BM_TumCorridorImages_WriteEuroc(benchmark::State& state) {
+  RunOnce(state, LoadScene("configs/tum_corridor_images.json", ""), true);
 }
 void BM_TumCorridorStereo_NoWrite(benchmark::State& state) {
   RunOnce(state, LoadScene("configs/tum_corridor_stereo.json", ""), false);
@@ -82,6 +86,10 @@ void BM_UdelNeighborhoodMono_NoWrite(benchmark::State& state) {
 
 BENCHMARK(BM_TumCorridorMono_NoWrite)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TumCorridorMono_WriteEuroc)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TumCorridorImages_WriteEuroc)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 BENCHMARK(BM_TumCorridorStereo_NoWrite)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ImuOnly_NoWrite)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_UdelNeighborhoodMono_NoWrite)->Unit(benchmark::kMillisecond)->UseRealTime();

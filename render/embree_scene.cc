@@ -1,0 +1,53 @@
+#include "render/embree_scene.h"
+
+#include <string>
+
+#include "Eigen/Geometry"
+#include "absl/strings/str_cat.h"
+
+namespace visim {
+
+EmbreeScene::~EmbreeScene() {
+  if (scene_ != nullptr) rtcReleaseScene(scene_);
+  if (device_ != nullptr) rtcReleaseDevice(device_);
+}
+
+absl::StatusOr<std::unique_ptr<EmbreeScene>> EmbreeScene::Create(const World& world, int threads) {
+  std::unique_ptr<EmbreeScene> out(new EmbreeScene());
+  const std::string config = absl::StrCat("threads=", threads);
+  out->device_ = rtcNewDevice(config.c_str());
+  if (out->device_ == nullptr) return absl::InternalError("rtcNewDevice failed");
+  out->scene_ = rtcNewScene(out->device_);
+  rtcSetSceneBuildQuality(out->scene_, RTC_BUILD_QUALITY_HIGH);
+  for (size_t s = 0; s < world.surfaces().size(); ++s) {
+    const Surface& surface = world.surfaces()[s];
+    RTCGeometry geometry = rtcNewGeometry(out->device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* vertices = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                3 * sizeof(float), surface.vertices.size()));
+    for (size_t v = 0; v < surface.vertices.size(); ++v) {
+      for (int i = 0; i < 3; ++i) vertices[3 * v + i] = surface.vertices[v][i];
+    }
+    auto* indices = static_cast<unsigned*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                3 * sizeof(unsigned), surface.triangles.size()));
+    std::vector<Eigen::Vector3f> normals(surface.triangles.size());
+    for (size_t t = 0; t < surface.triangles.size(); ++t) {
+      const auto& tri = surface.triangles[t];
+      for (int i = 0; i < 3; ++i) indices[3 * t + i] = tri[i];
+      const Eigen::Vector3f& a = surface.vertices[tri[0]];
+      normals[t] = (surface.vertices[tri[1]] - a).cross(surface.vertices[tri[2]] - a).normalized();
+    }
+    out->normals_.push_back(std::move(normals));
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometryByID(out->scene_, geometry, static_cast<unsigned>(s));
+    rtcReleaseGeometry(geometry);
+  }
+  rtcCommitScene(out->scene_);
+  if (rtcGetDeviceError(out->device_) != RTC_ERROR_NONE) {
+    return absl::InternalError("Embree failed to build the world's scene");
+  }
+  return out;
+}
+
+}  // namespace visim

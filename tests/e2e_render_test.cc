@@ -1,0 +1,165 @@
+// Rendered images end to end: the example image scenes run through the engine write one PNG per
+// listed frame (read back by OpenCV's imread), byte-identical for 1 and 2 render threads and run
+// to run; the in-process stream hands out the same frames' images; the from_world map lies on
+// the world's surfaces; a render block without a world is a config error.
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+
+#include "absl/strings/str_cat.h"
+#include "gtest/gtest.h"
+#include "opencv2/imgcodecs.hpp"
+#include "sim/simulator.h"
+#include "tests/e2e_util.h"
+
+namespace visim {
+namespace {
+
+using e2e::ExampleScene;
+using e2e::ReadCsv;
+using e2e::ReadFolder;
+using e2e::RunInto;
+
+std::string TempDir(const std::string& name) {
+  const char* tmp = std::getenv("TEST_TMPDIR");
+  return std::string(tmp != nullptr ? tmp : "/tmp") + "/" + name;
+}
+
+// The mono image scene, 3 s, with coarser textures so the test builds its world quickly.
+nlohmann::json ShortPatch(int threads) {
+  return {{"duration_s", 3.0},
+          {"world", {{"texture", {{"texels_per_m", 40}}}}},
+          {"render", {{"threads", threads}}}};
+}
+
+TEST(E2eRender, OnePngPerListedFrameReadableByOpenCv) {
+  auto scene = ExampleScene("tum_corridor_images", ShortPatch(2));
+  ASSERT_TRUE(scene.ok()) << scene.status().message();
+  const std::string dir = TempDir("render_mono");
+  auto summary = RunInto(*scene, dir);
+  ASSERT_TRUE(summary.ok()) << summary.status().message();
+  const nlohmann::json& counts = summary->json["counts"];
+  EXPECT_TRUE(summary->json["built"]["render"].get<bool>());
+  EXPECT_EQ(summary->json["built"]["world"], "room");
+  const int64_t frames = counts["camera_frames"].get<int64_t>();
+  ASSERT_GE(frames, 25);
+  EXPECT_EQ(counts["images"].get<int64_t>(), frames);
+  EXPECT_EQ(summary->json["outputs"]["euroc_images"]["cam0"].get<int64_t>(), frames);
+
+  // EuRoC's frame list: `#timestamp [ns],filename`, the file named <stamp>.png.
+  std::ifstream list(dir + "/mav0/cam0/data.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(list, line));
+  EXPECT_EQ(line, "#timestamp [ns],filename");
+  std::vector<std::string> stamps;
+  while (std::getline(list, line)) {
+    const size_t comma = line.find(',');
+    ASSERT_NE(comma, std::string::npos) << line;
+    EXPECT_EQ(line.substr(comma + 1), line.substr(0, comma) + ".png");
+    stamps.push_back(line.substr(0, comma));
+  }
+  ASSERT_EQ(static_cast<int64_t>(stamps.size()), frames);
+  int64_t pngs = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir + "/mav0/cam0/data")) {
+    pngs += entry.path().extension() == ".png";
+  }
+  EXPECT_EQ(pngs, frames);
+  for (const std::string& stamp : stamps) {
+    const std::string png = absl::StrCat(dir, "/mav0/cam0/data/", stamp, ".png");
+    const cv::Mat image = cv::imread(png, cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(image.empty()) << png;
+    EXPECT_EQ(image.cols, 752);
+    EXPECT_EQ(image.rows, 480);
+    EXPECT_EQ(image.type(), CV_8UC1);
+    // A textured room fills the view: no black holes, real contrast.
+    cv::Scalar mean, stddev;
+    cv::meanStdDev(image, mean, stddev);
+    EXPECT_GT(stddev[0], 20.0) << png;
+    EXPECT_EQ(cv::countNonZero(image == 0), 0) << png;
+  }
+
+  // The from_world map lies on the room's faces: one coordinate of each point on a face plane.
+  auto points = ReadCsv(dir + "/mav0/pointcloud0/data.csv");
+  ASSERT_TRUE(points.ok()) << points.status().message();
+  ASSERT_GT(points->rows(), 1000u);
+  const double lo[3] = {-44.0, -11.0, 0.0}, hi[3] = {8.5, 4.5, 3.5};
+  for (size_t p = 0; p < points->rows(); ++p) {
+    bool on_face = false;
+    for (int i = 0; i < 3; ++i) {
+      const double x = points->values[p][i];
+      on_face |= std::abs(x - lo[i]) < 1e-5 || std::abs(x - hi[i]) < 1e-5;
+      EXPECT_GE(x, lo[i] - 1e-5);
+      EXPECT_LE(x, hi[i] + 1e-5);
+    }
+    EXPECT_TRUE(on_face) << "point " << points->first[p];
+  }
+}
+
+TEST(E2eRender, ByteIdenticalForOneAndTwoThreadsAndAcrossRuns) {
+  auto one = ExampleScene("tum_corridor_stereo_fisheye_images",
+                          {{"duration_s", 1.0},
+                           {"world", {{"texture", {{"texels_per_m", 40}}}}},
+                           {"render", {{"threads", 1}}}});
+  auto two = ExampleScene("tum_corridor_stereo_fisheye_images",
+                          {{"duration_s", 1.0},
+                           {"world", {{"texture", {{"texels_per_m", 40}}}}},
+                           {"render", {{"threads", 2}}}});
+  ASSERT_TRUE(one.ok()) << one.status().message();
+  ASSERT_TRUE(two.ok()) << two.status().message();
+  ASSERT_TRUE(RunInto(*one, TempDir("render_t1")).ok());
+  ASSERT_TRUE(RunInto(*two, TempDir("render_t2")).ok());
+  ASSERT_TRUE(RunInto(*two, TempDir("render_t2b")).ok());
+  auto a = ReadFolder(TempDir("render_t1")), b = ReadFolder(TempDir("render_t2")),
+       c = ReadFolder(TempDir("render_t2b"));
+  for (auto* folder : {&a, &b, &c}) {
+    folder->erase("timing.json");
+    folder->erase("resolved_config.json");  // names the thread count
+  }
+  int images = 0;
+  for (const auto& [path, bytes] : a) images += path.find("/data/") != std::string::npos;
+  EXPECT_GE(images, 2 * 9) << "both fisheye cameras write images";
+  EXPECT_TRUE(a == b) << "1 vs 2 threads";
+  EXPECT_TRUE(b == c) << "run to run";
+}
+
+TEST(E2eRender, StreamHandsOutEachRenderedFrame) {
+  auto scene =
+      ExampleScene("tum_corridor_images", {{"duration_s", 1.0},
+                                           {"imu", nullptr},
+                                           {"world", {{"texture", {{"texels_per_m", 40}}}}},
+                                           {"render", {{"effects", {{"bits", 16}}}}}});
+  ASSERT_TRUE(scene.ok()) << scene.status().message();
+  auto sim = Simulator::Create(*scene);
+  ASSERT_TRUE(sim.ok()) << sim.status().message();
+  Simulator::Event event;
+  int frames = 0;
+  while ((*sim)->Next(&event)) {
+    ASSERT_NE(event.frame, nullptr);
+    ASSERT_NE(event.image, nullptr);
+    EXPECT_EQ(event.image->t_cam, event.frame->t_cam);
+    EXPECT_EQ(event.image->camera_id, 0);
+    EXPECT_EQ(event.image->bits, 16);
+    EXPECT_EQ(event.image->stride_bytes, 752u * 2);
+    ++frames;
+  }
+  EXPECT_GE(frames, 9);
+}
+
+TEST(E2eRender, RenderWithoutWorldIsAConfigError) {
+  auto scene = ExampleScene("tum_corridor_images", {{"world", nullptr}, {"feature_map", nullptr}});
+  ASSERT_FALSE(scene.ok());
+  EXPECT_NE(std::string(scene.status().message()).find("render"), std::string::npos)
+      << scene.status().message();
+  // And a feature-only scene builds no world and no renderer.
+  auto plain = ExampleScene("tum_corridor_mono", {{"duration_s", 0.5}});
+  ASSERT_TRUE(plain.ok());
+  auto sim = Simulator::Create(*plain);
+  ASSERT_TRUE(sim.ok());
+  EXPECT_EQ((*sim)->world(), nullptr);
+  EXPECT_FALSE((*sim)->Summary()["built"]["render"].get<bool>());
+}
+
+}  // namespace
+}  // namespace visim

@@ -128,10 +128,12 @@ visim_cc_test(
         "//noise:random_stream",
         "//plugins:registry",
         "//camera:camera_model",
+        "//render:image_renderer",
         "//sim:consistency",
         "//sim:all_builtin_plugins",
         "//sim:output_sink",
         "//trajectory",
+        "//world",
         "@gtest//:gtest_main",
     ],
 )

@@ -20,8 +20,10 @@
 #include "noise/random_stream.h"
 #include "plugins/catalog.h"
 #include "plugins/registry.h"
+#include "render/image_renderer.h"
 #include "sim/output_sink.h"
 #include "trajectory/trajectory.h"
+#include "world/world.h"
 
 namespace visim {
 namespace {
@@ -36,15 +38,35 @@ std::string PointFile() {
   return path;
 }
 
+// A textured-less quad mesh for the OBJ world.
+std::string ObjFile() {
+  const std::string path = ::testing::TempDir() + "/conformance_quad.obj";
+  std::ofstream(path) << "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3 4\n";
+  return path;
+}
+
 // The default config, with the inputs some plugins cannot do without.
 nlohmann::json ConfigFor(const PluginInfo& plugin) {
   nlohmann::json config = plugin.default_config;
   for (const char* key : {"file", "path"}) {
     if (config.contains(key) && config[key].is_string() && config[key].get<std::string>().empty()) {
-      config[key] = plugin.name == "from_file" ? PointFile() : kPoseFile;
+      config[key] = plugin.name == "from_file"  ? PointFile()
+                    : plugin.name == "obj_mesh" ? ObjFile()
+                                                : kPoseFile;
     }
   }
   return config;
+}
+
+// The default room, for the plugins that read a world.
+const World& TestWorld() {
+  static const World* world = [] {
+    auto made =
+        Registry<World>::Get().Create({{"type", "room"}, {"texture", {{"texels_per_m", 20}}}});
+    EXPECT_TRUE(made.ok()) << made.status();
+    return made->release();
+  }();
+  return *world;
 }
 
 bool Finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
@@ -183,6 +205,7 @@ void CheckFeatureMap(const nlohmann::json& config) {
   view.camera = &camera;
   view.R_IC << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // optical axis along the body's forward x
   context.cameras.push_back(view);
+  context.world = &TestWorld();
   auto map = (*made)->Generate(context);
   ASSERT_TRUE(map.ok()) << map.status();
   EXPECT_GT(map->size(), 0u);
@@ -210,6 +233,66 @@ void CheckOutput(const nlohmann::json& config) {
   EXPECT_TRUE(closed.ok()) << closed;
 }
 
+// A world is valid geometry, and its const methods give the same answers from several threads.
+void CheckWorld(const nlohmann::json& config) {
+  auto made = Registry<World>::Get().Create(config, "world");
+  ASSERT_TRUE(made.ok()) << made.status();
+  const World& world = **made;
+  ASSERT_FALSE(world.surfaces().empty());
+  ASSERT_FALSE(world.textures().empty());
+  for (size_t s = 0; s < world.surfaces().size(); ++s) {
+    const Surface& surface = world.surfaces()[s];
+    for (const Eigen::Vector3f& v : surface.vertices) EXPECT_TRUE(v.allFinite());
+    for (size_t t = 0; t < surface.triangles.size(); ++t)
+      EXPECT_GE(world.TexelsPerMetre(s, t), 0)  // 0: no texture coordinates;
+  }
+  auto samples = [&world] {
+    std::vector<float> out;
+    for (const Texture& texture : world.textures()) {
+      for (int i = 0; i < 2000; ++i) out.push_back(texture.Sample(i * 7e-4f, i * 3e-4f, i * 1e-3f));
+    }
+    return out;
+  };
+  const std::vector<float> alone = samples();
+  std::vector<float> a, b;
+  std::thread ta([&] { a = samples(); }), tb([&] { b = samples(); });
+  ta.join();
+  tb.join();
+  EXPECT_EQ(a, alone);
+  EXPECT_EQ(b, alone);
+}
+
+// A renderer draws the default room through a pinhole from inside it.
+void CheckRenderer(const nlohmann::json& config) {
+  auto made = Registry<ImageRenderer>::Get().Create(config, "render");
+  ASSERT_TRUE(made.ok()) << made.status();
+  auto trajectory = Registry<Trajectory>::Get().Create(
+      {{"type", "static"}, {"duration_s", 1}, {"position", {0, 0, 1.5}}});
+  ASSERT_TRUE(trajectory.ok()) << trajectory.status();
+  auto lens = Registry<CameraModel>::Get().Create({{"type", "pinhole"},
+                                                   {"width", 64},
+                                                   {"height", 48},
+                                                   {"fx", 50},
+                                                   {"fy", 50},
+                                                   {"cx", 31.5},
+                                                   {"cy", 23.5}});
+  ASSERT_TRUE(lens.ok()) << lens.status();
+  RenderSetup setup;
+  setup.world = &TestWorld();
+  setup.trajectory = trajectory->get();
+  setup.cameras = {RenderCamera{"cam0", lens->get()}};
+  ASSERT_TRUE((*made)->Prepare(setup).ok());
+  ASSERT_TRUE((*made)->Renders(0));
+  RenderedImage image;
+  ASSERT_TRUE((*made)->Render(0, (*trajectory)->valid_range().begin, &image));
+  EXPECT_EQ(image.width, 64);
+  EXPECT_EQ(image.height, 48);
+  EXPECT_EQ(image.pixels.size(), image.stride_bytes() * 48);
+  int lit = 0;
+  for (float v : image.linear) lit += v > 0.0f;
+  EXPECT_EQ(lit, 64 * 48) << "every ray from inside the room hits a textured face";
+}
+
 struct CategoryChecks {
   std::function<void(const nlohmann::json&)> check;
   std::function<nlohmann::json(const nlohmann::json&, ConfigErrors*)> resolve;
@@ -229,6 +312,8 @@ const std::map<std::string, CategoryChecks>& Checks() {
       {NoiseProcess::kCategory, ChecksOf<NoiseProcess>(CheckNoiseProcess)},
       {FeatureMapGenerator::kCategory, ChecksOf<FeatureMapGenerator>(CheckFeatureMap)},
       {OutputSink::kCategory, ChecksOf<OutputSink>(CheckOutput)},
+      {World::kCategory, ChecksOf<World>(CheckWorld)},
+      {ImageRenderer::kCategory, ChecksOf<ImageRenderer>(CheckRenderer)},
   };
   return *checks;
 }
@@ -253,7 +338,8 @@ TEST(PluginConformanceTest, EveryPluginBuildsFromItsDefaultsAndPassesItsCategory
       ++checked;
     }
   }
-  EXPECT_GE(checked, 20);  // 5 trajectories, 5 lenses, 7 noise processes, 2 maps, 3 outputs
+  // 5 trajectories, 5 lenses, 7 noise processes, 3 maps, 4 outputs, 4 worlds, 1 renderer
+  EXPECT_GE(checked, 29);
 }
 
 // Resolving a default config must give it back unchanged: what --list_plugins prints is what a

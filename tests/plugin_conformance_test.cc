@@ -243,8 +243,8 @@ void CheckWorld(const nlohmann::json& config) {
   for (size_t s = 0; s < world.surfaces().size(); ++s) {
     const Surface& surface = world.surfaces()[s];
     for (const Eigen::Vector3f& v : surface.vertices) EXPECT_TRUE(v.allFinite());
-    for (size_t t = 0; t < surface.triangles.size(); ++t)
-      EXPECT_GE(world.TexelsPerMetre(s, t), 0)  // 0: no texture coordinates;
+    // 0 where a mesh has no texture coordinates.
+    for (size_t t = 0; t < surface.triangles.size(); ++t) EXPECT_GE(world.TexelsPerMetre(s, t), 0);
   }
   auto samples = [&world] {
     std::vector<float> out;

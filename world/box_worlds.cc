@@ -2,7 +2,8 @@
 //   room:         floor, ceiling and four walls of the box [min, max];
 //   corridor:     floor, ceiling and the two walls along x (the ends stay open);
 //   ground_walls: the floor and four walls, open to the sky.
-// Each face is one quad (two triangles) with its own texture, drawn from (seed, face name).
+// Each face is one quad (two triangles, or strips of `segment_m`) with its own texture, drawn
+// from (seed, face name).
 
 #include <array>
 #include <cmath>
@@ -24,12 +25,16 @@ struct BoxWorldParams {
   std::array<double, 3> min = {-5.0, -5.0, 0.0};
   std::array<double, 3> max = {5.0, 5.0, 3.0};
   uint64_t seed = 0;
+  double segment_m = 0.0;
   ProceduralTextureParams texture;
   template <typename V>
   void Fields(V& v) {
     v("min", min, Field().Doc("lower box corner in G [m]"));
     v("max", max, Field().Doc("upper box corner in G [m]"));
     v("seed", seed, Field().Doc("seed of the procedural textures"));
+    v("segment_m", segment_m,
+      Field().NonNegative().Doc("split each face into strips this long along its longer edge "
+                                "(same texture); 0: one quad per face"));
     v("texture", texture);
   }
   void Validate(const std::string& path, ConfigErrors* errors) const {
@@ -96,10 +101,27 @@ class BoxWorld : public World {
                            Texture::Wrap::kClamp);
     Surface s;
     s.name = name;
-    s.vertices = {corner, corner + u, corner + u + v, corner + v};
-    s.triangles = {{0, 1, 2}, {0, 2, 3}};
-    const Eigen::Vector2f st00(0, 0), st10(1, 0), st11(1, 1), st01(0, 1);
-    s.st = {{st00, st10, st11}, {st00, st11, st01}};
+    // Strips along the longer edge; s runs along u, t along v either way.
+    const bool along_u = u.norm() >= v.norm();
+    const double length = along_u ? u.norm() : v.norm();
+    const int strips =
+        p.segment_m > 0.0 ? std::max(1, static_cast<int>(std::ceil(length / p.segment_m))) : 1;
+    for (int k = 0; k < strips; ++k) {
+      const float a = static_cast<float>(k) / strips, b = static_cast<float>(k + 1) / strips;
+      // The strip's corners as (fraction along u, fraction along v).
+      std::array<Eigen::Vector2f, 4> c = {Eigen::Vector2f(a, 0.f), Eigen::Vector2f(b, 0.f),
+                                          Eigen::Vector2f(b, 1.f), Eigen::Vector2f(a, 1.f)};
+      if (!along_u) {
+        for (Eigen::Vector2f& f : c) f = Eigen::Vector2f(f.y(), f.x());
+        std::swap(c[1], c[3]);  // keep the winding
+      }
+      const uint32_t first = static_cast<uint32_t>(s.vertices.size());
+      for (const Eigen::Vector2f& f : c) s.vertices.push_back(corner + f.x() * u + f.y() * v);
+      s.triangles.push_back({first, first + 1, first + 2});
+      s.triangles.push_back({first, first + 2, first + 3});
+      s.st.push_back({c[0], c[1], c[2]});
+      s.st.push_back({c[0], c[2], c[3]});
+    }
     s.texture = static_cast<int>(textures_.size()) - 1;
     surfaces_.push_back(std::move(s));
   }

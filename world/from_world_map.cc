@@ -82,7 +82,8 @@ class FromWorldGenerator : public FeatureMapGenerator {
                    texture.num_levels() - 1);
     const int w = texture.level_width(level), h = texture.level_height(level);
     if (w < 8 || h < 8) return {};
-    const cv::Mat image(h, w, CV_8UC1, const_cast<uint8_t*>(texture.level_pixels(level)));
+    std::vector<uint8_t> texels = texture.LevelImage(level);
+    const cv::Mat image(h, w, CV_8UC1, texels.data());
     const double level_texels_per_m = texels_per_m * w / texture.width();
     std::vector<cv::Point2f> corners;
     const int max_corners = static_cast<int>(std::ceil(params_.points_per_m2 * area));

@@ -5,8 +5,9 @@
 #include <utility>
 
 namespace visim {
+
 Texture::Texture(int width, int height, std::vector<uint8_t> pixels, Wrap wrap) : wrap_(wrap) {
-  levels_.push_back(Level{width, height, static_cast<float>(width), static_cast<float>(height),
+  levels_.push_back(Level{width, height, static_cast<float>(width), static_cast<float>(height), 0,
                           std::move(pixels)});
   while (levels_.back().width > 1 || levels_.back().height > 1) {
     const Level& fine = levels_.back();
@@ -29,6 +30,27 @@ Texture::Texture(int width, int height, std::vector<uint8_t> pixels, Wrap wrap) 
     }
     levels_.push_back(std::move(coarse));
   }
+  for (Level& level : levels_) {
+    level.tiles_x = (level.width + 7) / 8;
+    const int tiles_y = (level.height + 7) / 8;
+    std::vector<uint8_t> tiled(static_cast<size_t>(level.tiles_x) * tiles_y * 64, 0);
+    for (int y = 0; y < level.height; ++y) {
+      for (int x = 0; x < level.width; ++x) {
+        tiled[Index(level, x, y)] = level.pixels[static_cast<size_t>(y) * level.width + x];
+      }
+    }
+    level.pixels = std::move(tiled);
+  }
+}
+
+std::vector<uint8_t> Texture::LevelImage(int level) const {
+  const Level& l = levels_[level];
+  std::vector<uint8_t> image(static_cast<size_t>(l.width) * l.height);
+  for (int y = 0; y < l.height; ++y) {
+    for (int x = 0; x < l.width; ++x)
+      image[static_cast<size_t>(y) * l.width + x] = Texel(level, x, y);
+  }
+  return image;
 }
 
 }  // namespace visim

@@ -6,7 +6,9 @@
 // Texture coordinates (s, t) span [0, 1] over the image: s grows to the right, t grows DOWN the
 // image rows (an OBJ file's `vt` has its v growing up; its loader flips it). Texel (i, j) covers
 // [i, i + 1) x [j, j + 1) in level-0 texel units, so its centre is at s = (i + 0.5) / width.
-// Intensities are linear radiance in [0, 1], stored as 8-bit.
+// Intensities are linear radiance in [0, 1], stored as 8-bit, each level in 8 x 8 texel tiles of
+// 64 bytes: a bilinear sample's four texels then usually share one cache line, where rows of a
+// long wall's texture would be kilobytes apart.
 
 #include <cstddef>
 #include <cstdint>
@@ -27,7 +29,12 @@ class Texture {
   int height() const { return levels_.empty() ? 0 : levels_[0].height; }
   int num_levels() const { return static_cast<int>(levels_.size()); }
   Wrap wrap() const { return wrap_; }
-  const uint8_t* level_pixels(int level) const { return levels_[level].pixels.data(); }
+  // Texel (x, y) of a level (0 <= x < level_width, 0 <= y < level_height).
+  uint8_t Texel(int level, int x, int y) const {
+    return levels_[level].pixels[Index(levels_[level], x, y)];
+  }
+  // A level as a row-major image (a copy).
+  std::vector<uint8_t> LevelImage(int level) const;
   int level_width(int level) const { return levels_[level].width; }
   int level_height(int level) const { return levels_[level].height; }
 
@@ -40,8 +47,12 @@ class Texture {
   struct Level {
     int width = 0, height = 0;
     float width_f = 0, height_f = 0;
-    std::vector<uint8_t> pixels;
+    int tiles_x = 0;
+    std::vector<uint8_t> pixels;  // tiled
   };
+  static size_t Index(const Level& l, int x, int y) {
+    return ((static_cast<size_t>(y >> 3) * l.tiles_x + (x >> 3)) << 6) + ((y & 7) << 3) + (x & 7);
+  }
   int Address(int i, int n) const;
 
   std::vector<Level> levels_;
@@ -70,9 +81,9 @@ inline float Texture::SampleLevel(int level, float s, float t) const {
   const float ax = x - static_cast<float>(ix), ay = y - static_cast<float>(iy);
   const int x0 = Address(ix, l.width), x1 = Address(ix + 1, l.width);
   const int y0 = Address(iy, l.height), y1 = Address(iy + 1, l.height);
-  const uint8_t* row0 = l.pixels.data() + static_cast<size_t>(y0) * l.width;
-  const uint8_t* row1 = l.pixels.data() + static_cast<size_t>(y1) * l.width;
-  const float a = row0[x0], b = row0[x1], c = row1[x0], d = row1[x1];
+  const uint8_t* p = l.pixels.data();
+  const float a = p[Index(l, x0, y0)], b = p[Index(l, x1, y0)];
+  const float c = p[Index(l, x0, y1)], d = p[Index(l, x1, y1)];
   const float top = a + ax * (b - a);
   const float bottom = c + ax * (d - c);
   return (top + ay * (bottom - top)) * (1.0f / 255.0f);

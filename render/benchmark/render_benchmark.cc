@@ -1,5 +1,6 @@
 // The renderer at 1 sample per pixel against a bare Embree packet loop over the same world, in
-// the same run: 752 x 480 primary rays (EuRoC's radtan cam0) down the built-in 100 m corridor.
+// the same run: 752 x 480 primary rays (EuRoC's radtan cam0) down the built-in 100 m corridor,
+// as 8 triangles (argument 0: one quad per face) and as 800 (argument 1: 1 m strips).
 //
 //   bazel run //render:render_benchmark
 //
@@ -22,7 +23,7 @@ namespace visim {
 namespace {
 
 struct Setup {
-  std::unique_ptr<World> world;
+  std::unique_ptr<World> world[2];
   std::unique_ptr<CameraModel> lens;
   std::unique_ptr<testing::LinearTrajectory> trajectory;
 };
@@ -31,9 +32,12 @@ struct Setup {
 const Setup& TheSetup() {
   static const Setup* setup = [] {
     auto* s = new Setup();
-    auto world = Registry<World>::Get().Create(nlohmann::json{{"type", "corridor"}});
-    VISIM_CHECK(world.ok()) << world.status().message();
-    s->world = std::move(world).value();
+    for (int i = 0; i < 2; ++i) {
+      auto world = Registry<World>::Get().Create(
+          nlohmann::json{{"type", "corridor"}, {"segment_m", i == 0 ? 0.0 : 1.0}});
+      VISIM_CHECK(world.ok()) << world.status().message();
+      s->world[i] = std::move(world).value();
+    }
     s->lens = testing::MakeLens(R"({"type": "pinhole_radtan", "width": 752, "height": 480,
         "fx": 458.654, "fy": 457.296, "cx": 367.215, "cy": 248.375,
         "distortion": [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]})");
@@ -50,7 +54,8 @@ const Setup& TheSetup() {
 
 void BM_BareIntersect16(benchmark::State& state) {
   const Setup& s = TheSetup();
-  auto scene = EmbreeScene::Create(*s.world, 1);
+  const World& world = *s.world[state.range(0)];
+  auto scene = EmbreeScene::Create(world, 1);
   VISIM_CHECK(scene.ok());
   const CameraRays rays(*s.lens, 1);
   Kinematics k;
@@ -97,15 +102,17 @@ void BM_BareIntersect16(benchmark::State& state) {
     benchmark::DoNotOptimize(hits);
   }
   state.counters["rays"] = n;
+  state.counters["triangles"] = static_cast<double>(world.num_triangles());
   state.SetItemsProcessed(state.iterations() * n);
 }
 
 void BM_Render(benchmark::State& state) {
   const Setup& s = TheSetup();
-  const int supersampling = static_cast<int>(state.range(0));
+  const World& world = *s.world[state.range(0)];
+  const int supersampling = static_cast<int>(state.range(1));
   auto renderer =
       testing::MakeRenderer(absl::StrCat(R"({"threads": 1, "supersampling": )", supersampling, "}"),
-                            *s.world, *s.trajectory, *s.lens);
+                            world, *s.trajectory, *s.lens);
   RenderedImage image;
   TimeNs t = 0;
   for (auto _ : state) {
@@ -115,11 +122,12 @@ void BM_Render(benchmark::State& state) {
   }
   const int64_t rays = static_cast<int64_t>(752) * 480 * supersampling * supersampling;
   state.counters["rays"] = static_cast<double>(rays);
+  state.counters["triangles"] = static_cast<double>(world.num_triangles());
   state.SetItemsProcessed(state.iterations() * rays);
 }
 
-BENCHMARK(BM_BareIntersect16)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Render)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BareIntersect16)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Render)->Args({0, 1})->Args({1, 1})->Args({1, 2})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace visim

@@ -33,7 +33,7 @@ TEST(Texture, MipPyramidAndSampling) {
   EXPECT_EQ(t.level_width(1), 4);
   EXPECT_EQ(t.level_height(2), 1);
   // Level 1 texel (0, 0) is the rounded mean of level 0's top-left 2x2.
-  EXPECT_EQ(t.level_pixels(1)[0], (0 + 8 + 64 + 72 + 2) / 4);
+  EXPECT_EQ(t.Texel(1, 0, 0), (0 + 8 + 64 + 72 + 2) / 4);
   // At a texel centre the bilinear sample is the texel; half way it is the mean.
   EXPECT_FLOAT_EQ(t.SampleLevel(0, 2.5f / 8, 1.5f / 4), texels[1 * 8 + 2] / 255.0f);
   EXPECT_FLOAT_EQ(t.SampleLevel(0, 3.0f / 8, 1.5f / 4), (texels[10] + texels[11]) / 510.0f);
@@ -59,8 +59,9 @@ TEST(ProceduralTexture, SeededDeterministicWithCornersAtEveryScale) {
   // Shi-Tomasi corners on the full texture and on its 1/4 and 1/16 mip levels.
   const Texture texture(w, h, a, Texture::Wrap::kClamp);
   for (int level : {0, 2, 4}) {
+    std::vector<uint8_t> texels = texture.LevelImage(level);
     const cv::Mat image(texture.level_height(level), texture.level_width(level), CV_8UC1,
-                        const_cast<uint8_t*>(texture.level_pixels(level)));
+                        texels.data());
     std::vector<cv::Point2f> corners;
     cv::goodFeaturesToTrack(image, corners, 1000, 0.05, 3);
     EXPECT_GE(corners.size(), level == 4 ? 40u : 200u) << "level " << level;
@@ -129,9 +130,9 @@ TEST(ObjWorld, MaterialsTexturesAndPlacement) {
   EXPECT_EQ(texture.height(), 2);
   // OBJ's vt v grows up: vt (0, 0) is the image's bottom-left texel (row 1).
   EXPECT_FLOAT_EQ(tiles.st[0][0].y(), 1.0f);
-  EXPECT_EQ(texture.level_pixels(0)[4], 120);
+  EXPECT_EQ(texture.Texel(0, 0, 1), 120);
   const Surface& plain = (*world)->surfaces()[1];
-  EXPECT_NEAR((*world)->textures()[plain.texture].level_pixels(0)[0], 128, 1);  // Kd 0.5
+  EXPECT_NEAR((*world)->textures()[plain.texture].Texel(0, 0, 0), 128, 1);  // Kd 0.5
 }
 
 TEST(ObjWorld, ErrorsNameTheFile) {

@@ -1,6 +1,7 @@
 # Rendering camera images of the world (category "renderer"). Only scenes with a "render" block
 # build a renderer; the interface carries no ray-tracing dependency.
 load("//tools:benchmark.bzl", "visim_benchmark")
+load("//tools:testing.bzl", "visim_cc_test")
 
 package(default_visibility = ["//visibility:public"])
 
@@ -8,7 +9,7 @@ cc_library(
     name = "image_renderer",
     hdrs = ["image_renderer.h"],
     deps = [
-        "//sensors:camera_model",
+        "//camera:camera_model",
         "//trajectory",
         "//world",
         "@absl",
@@ -20,7 +21,7 @@ cc_library(
     name = "camera_rays",
     srcs = ["camera_rays.cc"],
     hdrs = ["camera_rays.h"],
-    deps = ["//sensors:camera_model"],
+    deps = ["//camera:camera_model"],
 )
 
 cc_library(
@@ -64,7 +65,7 @@ cc_library(
         ":row_workers",
         "//noise:random_stream",
         "//plugins:registry",
-        "//plugins:status",
+        "//base:status",
         "@absl",
         "@embree",
     ],
@@ -78,28 +79,28 @@ cc_library(
     deps = [
         ":image_renderer",
         "//plugins:registry",
-        "//plugins:status",
+        "//base:status",
         "//world",
         "//world:procedural_texture",
         "@nlohmann_json//:json",
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "embree_renderer_test",
     srcs = ["test/embree_renderer_test.cc"],
     deps = [
         ":embree_renderer",
         ":render_test_util",
         "//plugins:registry",
-        "//sensors:all_camera_models",
+        "//camera:all_camera_models",
         "//world:box_worlds",
         "@gtest//:gtest_main",
         "@opencv",
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "klt_tracking_test",
     size = "medium",
     srcs = ["test/klt_tracking_test.cc"],
@@ -107,7 +108,7 @@ cc_test(
         ":embree_renderer",
         ":render_test_util",
         "//plugins:registry",
-        "//sensors:all_camera_models",
+        "//camera:all_camera_models",
         "//world:box_worlds",
         "@gtest//:gtest_main",
         "@opencv",
@@ -125,8 +126,8 @@ visim_benchmark(
         ":embree_scene",
         ":render_test_util",
         "//plugins:registry",
-        "//plugins:status",
-        "//sensors:all_camera_models",
+        "//base:status",
+        "//camera:all_camera_models",
         "//world:box_worlds",
     ],
 )

@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "sensors/camera_model.h"
+#include "camera/camera_model.h"
 
 namespace visim {
 

@@ -16,10 +16,10 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "base/status_macros.h"
 #include "embree3/rtcore.h"
 #include "noise/random_stream.h"
 #include "plugins/registry.h"
-#include "plugins/status_macros.h"
 #include "render/camera_effects.h"
 #include "render/camera_rays.h"
 #include "render/embree_scene.h"

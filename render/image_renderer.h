@@ -11,7 +11,7 @@
 
 #include "Eigen/Core"
 #include "absl/status/status.h"
-#include "sensors/camera_model.h"
+#include "camera/camera_model.h"
 #include "trajectory/time.h"
 #include "trajectory/trajectory.h"
 #include "world/world.h"

@@ -150,11 +150,10 @@ visim_cc_test(
 )
 
 # Rendered images through the engine (world, renderer, euroc_images sink, stream).
-cc_test(
+visim_cc_test(
     name = "e2e_render_test",
-    size = "medium",
     srcs = ["e2e_render_test.cc"],
     data = E2E_SCENE_DATA,
-    tags = ["e2e"],
+    tier = "e2e",
     deps = E2E_DEPS + ["@opencv"],
 )

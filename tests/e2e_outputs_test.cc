@@ -429,7 +429,9 @@ INSTANTIATE_TEST_SUITE_P(Configs, ExampleSceneTest,
                                            ExampleCase{"camera_only", 20.0},
                                            ExampleCase{"tum_corridor_mono", 20.0},
                                            ExampleCase{"tum_corridor_stereo", 20.0},
-                                           ExampleCase{"tum_corridor_4cams", 20.0}),
+                                           ExampleCase{"tum_corridor_4cams", 20.0},
+                                           ExampleCase{"tum_corridor_images", 1.0},
+                                           ExampleCase{"tum_corridor_stereo_fisheye_images", 1.0}),
                          CaseName);
 
 // Every scene in configs/ is covered above (a new example scene must be added to the list).
@@ -440,7 +442,8 @@ TEST(ExampleSceneList, CoversEveryConfig) {
   }
   EXPECT_EQ(configs,
             (std::set<std::string>{"default", "imu_only", "camera_only", "tum_corridor_mono",
-                                   "tum_corridor_stereo", "tum_corridor_4cams"}));
+                                   "tum_corridor_stereo", "tum_corridor_4cams",
+                                   "tum_corridor_images", "tum_corridor_stereo_fisheye_images"}));
 }
 
 }  // namespace

@@ -1,4 +1,6 @@
 # The world category: textured scene geometry that camera images are rendered from.
+load("//tools:testing.bzl", "visim_cc_test")
+
 package(default_visibility = ["//visibility:public"])
 
 cc_library(
@@ -13,7 +15,7 @@ cc_library(
     hdrs = ["world.h"],
     deps = [
         ":texture",
-        "//plugins:status",
+        "//base:status",
         "@eigen",
     ],
 )
@@ -63,7 +65,7 @@ cc_library(
         ":world",
         "//features:feature_map_generator",
         "//plugins:registry",
-        "//plugins:status",
+        "//base:status",
         "@absl",
         "@opencv",
     ],
@@ -79,7 +81,7 @@ cc_library(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "world_test",
     srcs = ["test/world_test.cc"],
     deps = [

@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "features/feature_map_generator.h"
 #include "opencv2/imgproc.hpp"
 #include "plugins/registry.h"
-#include "plugins/status_macros.h"
 #include "world/world.h"
 
 namespace visim {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "plugins/status_macros.h"
+#include "base/status_macros.h"
 
 namespace visim {
 

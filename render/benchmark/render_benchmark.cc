@@ -12,9 +12,9 @@
 #include <memory>
 #include <vector>
 
+#include "base/status_macros.h"
 #include "benchmark/benchmark.h"
 #include "plugins/registry.h"
-#include "plugins/status_macros.h"
 #include "render/camera_rays.h"
 #include "render/embree_scene.h"
 #include "render/test/render_test_util.h"

@@ -1,8 +1,8 @@
 #include "render/test/render_test_util.h"
 
+#include "base/status_macros.h"
 #include "nlohmann/json.hpp"
 #include "plugins/registry.h"
-#include "plugins/status_macros.h"
 #include "world/procedural_texture.h"
 
 namespace visim {

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "Eigen/Core"
+#include "camera/camera_model.h"
 #include "render/image_renderer.h"
-#include "sensors/camera_model.h"
 #include "trajectory/trajectory.h"
 #include "world/world.h"
 

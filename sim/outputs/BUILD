@@ -65,8 +65,8 @@ cc_library(
     linkopts = ["-lpthread"],
     deps = [
         "//plugins:registry",
-        "//plugins:status",
-        "//sim:atomic_file",
+        "//base:status",
+        "//io:atomic_file",
         "//sim:output_sink",
         "@opencv",
     ],

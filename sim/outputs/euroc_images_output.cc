@@ -13,10 +13,10 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
+#include "io/atomic_file.h"
 #include "opencv2/imgcodecs.hpp"
 #include "plugins/registry.h"
-#include "plugins/status_macros.h"
-#include "sim/atomic_file.h"
 #include "sim/output_sink.h"
 
 namespace visim {

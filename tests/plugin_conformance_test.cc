@@ -58,6 +58,8 @@ nlohmann::json ConfigFor(const PluginInfo& plugin) {
   return config;
 }
 
+void CheckTrajectoryConcurrently(const Trajectory& trajectory);
+
 // The default room, for the plugins that read a world.
 const World& TestWorld() {
   static const World* world = [] {
@@ -253,13 +255,7 @@ void CheckWorld(const nlohmann::json& config) {
     }
     return out;
   };
-  const std::vector<float> alone = samples();
-  std::vector<float> a, b;
-  std::thread ta([&] { a = samples(); }), tb([&] { b = samples(); });
-  ta.join();
-  tb.join();
-  EXPECT_EQ(a, alone);
-  EXPECT_EQ(b, alone);
+  ExpectSameFromTwoThreads<std::vector<float>>(samples);
 }
 
 // A renderer draws the default room through a pinhole from inside it.

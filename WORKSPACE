@@ -58,3 +58,15 @@ new_local_repository(
 load("//third_party/rosbag:rosbag_configure.bzl", "rosbag_configure")
 
 rosbag_configure(name = "rosbag")
+
+new_local_repository(
+    name = "embree",
+    build_file = "//third_party:embree.BUILD",
+    path = "/usr",
+)
+
+new_local_repository(
+    name = "tinyobjloader",
+    build_file = "//third_party:tinyobjloader.BUILD",
+    path = "/usr",
+)

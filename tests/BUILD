@@ -159,10 +159,12 @@ visim_cc_test(
         "//noise:random_stream",
         "//plugins:registry",
         "//camera:camera_model",
+        "//render:image_renderer",
         "//sim:consistency",
         "//sim:all_builtin_plugins",
         "//sim:output_sink",
         "//trajectory",
+        "//world",
         "@gtest//:gtest_main",
     ],
 )
@@ -176,4 +178,13 @@ visim_cc_test(
         ":tool_runner",
         "@gtest//:gtest_main",
     ],
+)
+
+# Rendered images through the engine (world, renderer, euroc_images sink, stream).
+visim_cc_test(
+    name = "e2e_render_test",
+    srcs = ["e2e_render_test.cc"],
+    data = E2E_SCENE_DATA,
+    tier = "e2e",
+    deps = E2E_DEPS + ["@opencv"],
 )

@@ -55,7 +55,7 @@ void RunOnce(benchmark::State& state, const SceneParams& scene, bool write) {
     observations = summary->json["counts"]["observations"].get<int64_t>();
     imu = summary->json["counts"]["imu_samples"].get<int64_t>();
     const nlohmann::json& t = summary->json["time_s"];
-    for (const char* stage : {"trajectory", "map", "imu", "cameras", "output"}) {
+    for (const char* stage : {"trajectory", "map", "imu", "cameras", "world", "render", "output"}) {
       state.counters[std::string("s_") + stage] = t.value(stage, 0.0);
     }
   }
@@ -90,6 +90,10 @@ void WriteRosbag(benchmark::State& state, const char* compression) {
 void BM_TumCorridorMono_WriteRosbagLz4(benchmark::State& state) { WriteRosbag(state, "lz4"); }
 void BM_TumCorridorMono_WriteRosbagNone(benchmark::State& state) { WriteRosbag(state, "none"); }
 void BM_TumCorridorMono_WriteRosbagBz2(benchmark::State& state) { WriteRosbag(state, "bz2"); }
+// The tum_corridor trajectory in a textured room with cam0 images at 10 Hz, PNGs written.
+void BM_TumCorridorImages_WriteEuroc(benchmark::State& state) {
+  RunOnce(state, LoadScene("configs/tum_corridor_images.json", ""), true);
+}
 void BM_TumCorridorStereo_NoWrite(benchmark::State& state) {
   RunOnce(state, LoadScene("configs/tum_corridor_stereo.json", ""), false);
 }
@@ -110,6 +114,10 @@ BENCHMARK(BM_TumCorridorMono_WriteEurocFolderOnly)->Unit(benchmark::kMillisecond
 BENCHMARK(BM_TumCorridorMono_WriteRosbagLz4)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TumCorridorMono_WriteRosbagNone)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TumCorridorMono_WriteRosbagBz2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TumCorridorImages_WriteEuroc)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 BENCHMARK(BM_TumCorridorStereo_NoWrite)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ImuOnly_NoWrite)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_UdelNeighborhoodMono_NoWrite)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -112,9 +112,24 @@ cc_library(
 ) for _ in ([1] if HAVE_ROSBAG else [])]
 
 cc_library(
+    name = "euroc_images_output",
+    srcs = ["euroc_images_output.cc"],
+    linkopts = ["-lpthread"],
+    deps = [
+        "//plugins:registry",
+        "//base:status",
+        "//io:atomic_file",
+        "//sim:output_sink",
+        "@opencv",
+    ],
+    alwayslink = 1,
+)
+
+cc_library(
     name = "all_outputs",
     deps = [
         ":calibration_output",
+        ":euroc_images_output",
         ":euroc_output",
         ":tum_groundtruth_output",
     ] + ([":rosbag_output"] if HAVE_ROSBAG else []),

@@ -45,6 +45,16 @@ bool DoubleSphereCamera::UnprojectImpl(const Eigen::Vector2d& uv, Eigen::Vector3
   return true;
 }
 
+LensNames DoubleSphereCamera::names() const {
+  // OpenVINS and ROS have no double-sphere lens: those names stay empty.
+  LensNames names;
+  names.kalibr_camera_model = "ds";
+  names.kalibr_distortion_model = "none";
+  names.kalibr_leading_intrinsics = 2;
+  names.euroc_distortion_model = "none";
+  return names;
+}
+
 }  // namespace visim
 
 VISIM_REGISTER_PLUGIN(visim::CameraModel, visim::DoubleSphereCamera, "double_sphere",

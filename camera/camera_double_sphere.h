@@ -37,6 +37,7 @@ class DoubleSphereCamera : public CameraModelImpl<DoubleSphereCamera> {
   using Params = DoubleSphereParams;
   static absl::StatusOr<std::unique_ptr<DoubleSphereCamera>> Create(const Params& params);
   const char* type() const override { return "double_sphere"; }
+  LensNames names() const override;
 
   template <typename T>
   bool ProjectT(const Eigen::Matrix<T, 3, 1>& p, Eigen::Matrix<T, 2, 1>* uv) const {

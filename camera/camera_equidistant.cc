@@ -59,6 +59,16 @@ bool EquidistantCamera::UnprojectImpl(const Eigen::Vector2d& uv, Eigen::Vector3d
   return false;
 }
 
+LensNames EquidistantCamera::names() const {
+  LensNames names;
+  names.kalibr_camera_model = "pinhole";
+  names.kalibr_distortion_model = "equidistant";
+  names.openvins_distortion_model = "equidistant";
+  names.euroc_distortion_model = "equidistant";
+  names.ros_distortion_model = "equidistant";
+  return names;
+}
+
 }  // namespace visim
 
 VISIM_REGISTER_PLUGIN(visim::CameraModel, visim::EquidistantCamera, "equidistant",

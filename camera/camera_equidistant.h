@@ -37,6 +37,7 @@ class EquidistantCamera : public CameraModelImpl<EquidistantCamera> {
   using Params = EquidistantParams;
   static absl::StatusOr<std::unique_ptr<EquidistantCamera>> Create(const Params& params);
   const char* type() const override { return "equidistant"; }
+  LensNames names() const override;
 
   // Largest valid angle from the optical axis [rad].
   double max_theta() const { return max_theta_; }

@@ -43,6 +43,16 @@ bool EucmCamera::UnprojectImpl(const Eigen::Vector2d& uv, Eigen::Vector3d* beari
   return true;
 }
 
+LensNames EucmCamera::names() const {
+  // OpenVINS and ROS have no EUCM lens: those names stay empty.
+  LensNames names;
+  names.kalibr_camera_model = "eucm";
+  names.kalibr_distortion_model = "none";
+  names.kalibr_leading_intrinsics = 2;
+  names.euroc_distortion_model = "none";
+  return names;
+}
+
 }  // namespace visim
 
 VISIM_REGISTER_PLUGIN(visim::CameraModel, visim::EucmCamera, "eucm",

@@ -34,6 +34,7 @@ class EucmCamera : public CameraModelImpl<EucmCamera> {
   using Params = EucmParams;
   static absl::StatusOr<std::unique_ptr<EucmCamera>> Create(const Params& params);
   const char* type() const override { return "eucm"; }
+  LensNames names() const override;
 
   template <typename T>
   bool ProjectT(const Eigen::Matrix<T, 3, 1>& p, Eigen::Matrix<T, 2, 1>* uv) const {

@@ -16,7 +16,35 @@
 
 namespace visim {
 
-//
+// How tools outside visim name a lens. Each lens declares its own; a writer of a format refuses a
+// lens whose name for that format is empty rather than writing it as some other model.
+struct LensNames {
+  // Kalibr's camera_model ("pinhole", "ds", "eucm", ...) and distortion_model ("radtan",
+  // "equidistant", "none"). Kalibr lists the projection parameters of ds and eucm (xi alpha;
+  // alpha beta) in `intrinsics` before fu fv pu pv: that many leading entries of the distortion
+  // array go there instead of into distortion_coeffs.
+  std::string kalibr_camera_model;
+  std::string kalibr_distortion_model;
+  int kalibr_leading_intrinsics = 0;
+  // OpenVINS's distortion_model ("radtan" or "equidistant", always four coefficients); empty
+  // where OpenVINS has no such lens.
+  std::string openvins_distortion_model;
+  // EuRoC sensor.yaml's distortion_model ("radial-tangential", "equidistant", ...).
+  std::string euroc_distortion_model;
+  // ROS sensor_msgs/CameraInfo distortion_model ("plumb_bob", "equidistant"); empty where ROS has
+  // no name for the lens.
+  std::string ros_distortion_model;
+};
+
+// One intrinsic that a calibration perturbation may jitter: a key of the lens's config, the
+// element of an array key (-1 for a plain number), and which perturbation magnitude applies.
+struct LensIntrinsic {
+  enum class Kind { kPixels, kDistortion };
+  std::string key;
+  int index = -1;
+  Kind kind = Kind::kPixels;
+};
+
 // This is the one lens interface: the map layer (visibility queries, map generators), the rig and
 // the renderer all use it directly. A lens plugin implements it (camera_model_impl.h does most of
 // the work for scalar-templated models; features/test/test_scene.h shows a lens written on it
@@ -65,6 +93,13 @@ class CameraModel {
   virtual std::vector<double> intrinsics() const = 0;
   // The registered type name ("pinhole_radtan", ...).
   virtual const char* type() const = 0;
+
+  // The lens's names in other tools' files. The default names nothing, so a lens that does not
+  // declare them cannot be written to a calibration file (the writer says so).
+  virtual LensNames names() const { return {}; }
+  // The intrinsics a calibration perturbation jitters, in the order it draws them. The default
+  // declares none, so perturbing such a lens is an error rather than a silent no-op.
+  virtual std::vector<LensIntrinsic> perturbable_intrinsics() const { return {}; }
 
   int width() const { return width_; }
   int height() const { return height_; }

@@ -20,8 +20,8 @@
 #include "unsupported/Eigen/AutoDiff"
 
 namespace visim {
-// Keys every model shares. `distortion`'s length and meaning are model specific; calibration
-// perturbation jitters fx, fy, cx, cy and distortion through exactly these names.
+// Keys every model shares. `distortion`'s length and meaning are model specific; the built-in
+// models declare fx, fy, cx, cy and every distortion entry as their perturbable intrinsics.
 struct CameraIntrinsicsParams {
   int width = 752;
   int height = 480;
@@ -102,6 +102,17 @@ class CameraModelImpl : public CameraModel {
   std::vector<double> intrinsics() const final {
     std::vector<double> out = {fx_, fy_, cx_, cy_};
     out.insert(out.end(), distortion_.begin(), distortion_.end());
+    return out;
+  }
+
+  // fx, fy, cx, cy (pixels), then every distortion coefficient: the config's own keys.
+  std::vector<LensIntrinsic> perturbable_intrinsics() const final {
+    std::vector<LensIntrinsic> out;
+    for (const char* key : {"fx", "fy", "cx", "cy"})
+      out.push_back({key, -1, LensIntrinsic::Kind::kPixels});
+    for (size_t i = 0; i < distortion_.size(); ++i) {
+      out.push_back({"distortion", static_cast<int>(i), LensIntrinsic::Kind::kDistortion});
+    }
     return out;
   }
 

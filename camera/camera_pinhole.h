@@ -22,6 +22,7 @@ class PinholeCamera : public CameraModelImpl<PinholeCamera> {
   using Params = PinholeParams;
   static absl::StatusOr<std::unique_ptr<PinholeCamera>> Create(const Params& params);
   const char* type() const override { return "pinhole"; }
+  LensNames names() const override;
 
   template <typename T>
   bool ProjectT(const Eigen::Matrix<T, 3, 1>& p, Eigen::Matrix<T, 2, 1>* uv) const {

@@ -67,6 +67,16 @@ bool RadtanCamera::UnprojectImpl(const Eigen::Vector2d& uv, Eigen::Vector3d* bea
   return false;
 }
 
+LensNames RadtanCamera::names() const {
+  LensNames names;
+  names.kalibr_camera_model = "pinhole";
+  names.kalibr_distortion_model = "radtan";
+  names.openvins_distortion_model = "radtan";
+  names.euroc_distortion_model = "radial-tangential";
+  names.ros_distortion_model = "plumb_bob";
+  return names;
+}
+
 }  // namespace visim
 
 VISIM_REGISTER_PLUGIN(visim::CameraModel, visim::RadtanCamera, "pinhole_radtan",

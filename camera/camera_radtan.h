@@ -30,6 +30,7 @@ class RadtanCamera : public CameraModelImpl<RadtanCamera> {
   using Params = RadtanParams;
   static absl::StatusOr<std::unique_ptr<RadtanCamera>> Create(const Params& params);
   const char* type() const override { return "pinhole_radtan"; }
+  LensNames names() const override;
 
   // Largest valid r^2 = (X^2 + Y^2) / Z^2 (infinity when the distortion never folds).
   double max_r2() const { return max_r2_; }

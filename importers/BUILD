@@ -2,6 +2,12 @@
 load("//tools:testing.bzl", "visim_cc_test")
 package(default_visibility = ["//visibility:public"])
 
+# OpenVINS's own configs, unedited (testdata/README.md).
+filegroup(
+    name = "testdata",
+    srcs = glob(["testdata/**"]),
+)
+
 cc_library(
     name = "openvins_config",
     srcs = ["openvins_config.cc"],

@@ -9,6 +9,21 @@
 namespace visim {
 namespace {
 
+// The text of a string scalar without an inline comment. YAML ends a plain scalar where " #"
+// starts a comment, and OpenVINS's own configs put one after most values
+// ("use_stereo: true # if we have ..."), but OpenCV's FileStorage keeps it in the string.
+std::string ScalarText(const cv::FileNode& value) {
+  std::string s = value;
+  for (size_t i = 1; i < s.size(); ++i) {
+    if (s[i] == '#' && (s[i - 1] == ' ' || s[i - 1] == '\t')) {
+      s.resize(i);
+      break;
+    }
+  }
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.pop_back();
+  return s;
+}
+
 // One YAML file open through OpenCV's FileStorage, with errors that name the file and key.
 class YamlFile {
  public:
@@ -39,10 +54,10 @@ class YamlFile {
     if (value.empty() || value.isNone()) return absl::OkStatus();
     if constexpr (std::is_same_v<T, std::string>) {
       if (!value.isString()) return Bad(where, key, "a string");
-      *out = static_cast<std::string>(value);
+      *out = ScalarText(value);
     } else if constexpr (std::is_same_v<T, bool>) {
       if (value.isString()) {
-        const std::string s = value;
+        const std::string s = ScalarText(value);
         if (s != "true" && s != "false") return Bad(where, key, "true or false");
         *out = s == "true";
       } else if (value.isInt()) {

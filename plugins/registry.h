@@ -92,11 +92,13 @@ class Registry {
     return it == entries_.end() ? nullptr : &it->second;
   }
 
-  // Validates `config` (an object with a "type") and returns it resolved. Problems, including an
+  // Validates `spec` (an object with a "type", or a bare type name, which means that plugin with
+  // its defaults) and returns it resolved. Problems, including an
   // unknown type (with the list of every registered name), are added to `errors`; the result is
   // then null.
-  nlohmann::json Resolve(const nlohmann::json& config, const std::string& path,
+  nlohmann::json Resolve(const nlohmann::json& spec, const std::string& path,
                          ConfigErrors* errors) const {
+    const nlohmann::json config = Expanded(spec);
     const Entry* entry = FindForConfig(config, path, errors);
     if (entry == nullptr) return nullptr;
     const size_t before = errors->size();
@@ -104,9 +106,11 @@ class Registry {
     return errors->size() == before ? resolved : nlohmann::json();
   }
 
-  // Validates and builds. NotFound for an unknown type, InvalidArgument for a bad config.
-  absl::StatusOr<std::unique_ptr<Interface>> Create(const nlohmann::json& config,
+  // Validates and builds (`spec` as for Resolve). NotFound for an unknown type, InvalidArgument for
+  // a bad config.
+  absl::StatusOr<std::unique_ptr<Interface>> Create(const nlohmann::json& spec,
                                                     const std::string& path = "") const {
+    const nlohmann::json config = Expanded(spec);
     ConfigErrors errors;
     const Entry* entry = FindForConfig(config, path, &errors);
     if (entry == nullptr) {
@@ -124,11 +128,17 @@ class Registry {
  private:
   Registry() = default;
 
+  // A bare type name ("euroc") stands for {"type": "euroc"}: the plugin with its defaults.
+  static nlohmann::json Expanded(const nlohmann::json& spec) {
+    return spec.is_string() ? nlohmann::json{{"type", spec}} : spec;
+  }
+
   const Entry* FindForConfig(const nlohmann::json& config, const std::string& path,
                              ConfigErrors* errors) const {
     if (!config.is_object()) {
       errors->Add(path, absl::StrCat("expected a ", Interface::kCategory,
-                                     " object with a \"type\", got ", JsonTypeName(config)));
+                                     " object with a \"type\" (or a bare type name), got ",
+                                     JsonTypeName(config)));
       return nullptr;
     }
     auto type = config.find("type");

@@ -173,12 +173,11 @@ void CameraRig::Report(int cam, TimeNs t_cam, absl::Span<const VisiblePoint> vis
 
   Select(state, visible, map, &chosen_);
 
-  uint64_t id_offset = 0;
-  if (!params_.use_stereo) {
-    VISIM_CHECK(map.max_id() < std::numeric_limits<uint64_t>::max() / cameras_.size())
-        << "map ids too large to make them unique per camera";
-    id_offset = static_cast<uint64_t>(cam) * (map.max_id() + 1);
-  }
+  VISIM_CHECK(map.max_id() < (std::numeric_limits<uint64_t>::max() - params_.id_offset) /
+                                 (params_.use_stereo ? 1 : cameras_.size()))
+      << "map ids plus id_offset too large to make them unique per camera";
+  uint64_t id_offset = params_.id_offset;
+  if (!params_.use_stereo) id_offset += static_cast<uint64_t>(cam) * (map.max_id() + 1);
   const size_t num_chosen = chosen_.size();
   out->resize(num_chosen);
   const double sigma = c.pixel_noise_sigma();

@@ -12,6 +12,7 @@
 // - Feature ids: with use_stereo, a map point keeps its map id in every camera (OpenVINS
 //   use_stereo); without, camera i reports id + i * (map.max_id() + 1) (OpenVINS adds
 //   i * map size; equal for the generated maps, whose ids are 0..N-1), so ids never collide.
+//   `id_offset` is added to every id on top (the map's own ids stay as they are).
 // - Pixel noise: Gaussian, sigma pixel_noise_sigma per axis, from the camera's own stream
 //   RandomStream(seed, "<camera name>/pixel_noise"): independent between cameras (OpenVINS gives
 //   every camera the same sequence) and unchanged when another camera is added.
@@ -80,6 +81,7 @@ struct CameraRigParams {
   std::string selection = "spread";
   int grid_cols = 8;
   int grid_rows = 6;
+  uint64_t id_offset = 0;
 
   template <typename V>
   void Fields(V& v) {
@@ -92,6 +94,9 @@ struct CameraRigParams {
       Field().OneOf({"spread", "openvins"}).Doc("which points when too many"));
     v("grid_cols", grid_cols, Field().Min(1).Doc("spread: buckets across"));
     v("grid_rows", grid_rows, Field().Min(1).Doc("spread: buckets down"));
+    v("id_offset", id_offset,
+      Field().Doc("added to every feature id written (OpenVINS reserves ids up to 4 x num_aruco "
+                  "for ArUco tags)"));
   }
   void Validate(const std::string& path, ConfigErrors* errors) const;
 };

@@ -53,8 +53,25 @@ cc_library(
     deps = [
         "//noise:random_stream",
         "//plugins:config",
+        "//plugins:registry",
+        "//plugins:status",
+        "//sensors:camera_model",
+        "//sensors:imu",
         "//trajectory:lie",
+        "@absl",
         "@nlohmann_json//:json",
+    ],
+)
+
+cc_test(
+    name = "perturbation_test",
+    srcs = ["test/perturbation_test.cc"],
+    deps = [
+        ":perturbation",
+        "//plugins:registry",
+        "//sensors:all_camera_models",
+        "//sensors:camera_model",
+        "@gtest//:gtest_main",
     ],
 )
 

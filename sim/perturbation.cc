@@ -1,5 +1,13 @@
 #include "sim/perturbation.h"
 
+#include <memory>
+#include <string>
+
+#include "absl/strings/str_cat.h"
+#include "plugins/registry.h"
+#include "plugins/status_macros.h"
+#include "sensors/camera_model.h"
+#include "sensors/imu.h"
 #include "trajectory/lie.h"
 
 namespace visim {
@@ -21,21 +29,47 @@ void JitterRotation(nlohmann::json* rows, double sigma, RandomStream* stream) {
     for (int j = 0; j < 3; ++j) (*rows)[i][j] = r(i, j);
 }
 
+// Jitters the intrinsics the lens of `model` declares, then builds the perturbed lens through
+// the registry so that its own checks run on the new values.
+absl::Status PerturbLens(const PerturbationParams& params, const std::string& path,
+                         RandomStream* stream, nlohmann::json* model) {
+  const Registry<CameraModel>& registry = Registry<CameraModel>::Get();
+  VISIM_ASSIGN_OR_RETURN(const std::unique_ptr<CameraModel> lens, registry.Create(*model, path));
+  const std::vector<LensIntrinsic> intrinsics = lens->perturbable_intrinsics();
+  if (intrinsics.empty()) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        path, ": lens \"", lens->type(),
+        "\" declares no perturbable intrinsics (CameraModel::perturbable_intrinsics())"));
+  }
+  for (const LensIntrinsic& intrinsic : intrinsics) {
+    const double sigma =
+        intrinsic.kind == LensIntrinsic::Kind::kPixels ? params.focal_center_px : params.distortion;
+    nlohmann::json& value =
+        intrinsic.index < 0 ? (*model)[intrinsic.key] : (*model)[intrinsic.key][intrinsic.index];
+    Jitter(&value, sigma, stream);
+  }
+  const absl::StatusOr<std::unique_ptr<CameraModel>> perturbed = registry.Create(*model, path);
+  if (!perturbed.ok()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("the perturbed calibration is not a valid lens (lower "
+                     "perturbation.focal_center_px / distortion): ",
+                     perturbed.status().message()));
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
-void PerturbCalibration(const PerturbationParams& params, RandomStream* stream,
-                        nlohmann::json* calibration) {
-  if (!params.enabled) return;
+absl::Status PerturbCalibration(const PerturbationParams& params, RandomStream* stream,
+                                nlohmann::json* calibration) {
+  if (!params.enabled) return absl::OkStatus();
   if (calibration->contains("cameras")) {
-    for (nlohmann::json& camera : (*calibration)["cameras"]) {
+    nlohmann::json& cameras = (*calibration)["cameras"];
+    for (size_t i = 0; i < cameras.size(); ++i) {
+      nlohmann::json& camera = cameras[i];
       Jitter(&camera["time_offset_s"], params.time_offset_s, stream);
-      nlohmann::json& model = camera["model"];
-      for (const char* key : {"fx", "fy", "cx", "cy"}) {
-        if (model.contains(key)) Jitter(&model[key], params.focal_center_px, stream);
-      }
-      if (model.contains("distortion")) {
-        for (nlohmann::json& d : model["distortion"]) Jitter(&d, params.distortion, stream);
-      }
+      VISIM_RETURN_IF_ERROR(
+          PerturbLens(params, absl::StrCat("cameras[", i, "].model"), stream, &camera["model"]));
       // T_IC's rotation, then its translation (OpenVINS perturbs R_ItoC on the left; for T_IC
       // that is a right perturbation of R_IC, equivalent in distribution).
       nlohmann::json& t = camera["T_IC"];
@@ -59,7 +93,13 @@ void PerturbCalibration(const PerturbationParams& params, RandomStream* stream,
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c)
         Jitter(&intrinsics["Tg"][r][c], params.gravity_sensitivity, stream);
+    const absl::StatusOr<ImuParams> perturbed = ReadParams<ImuParams>((*calibration)["imu"], "imu");
+    if (!perturbed.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "the perturbed calibration is not a valid IMU: ", perturbed.status().message()));
+    }
   }
+  return absl::OkStatus();
 }
 
 }  // namespace visim

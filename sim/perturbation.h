@@ -1,6 +1,7 @@
 #ifndef VISIM_SIM_PERTURBATION_H_
 #define VISIM_SIM_PERTURBATION_H_
 
+#include "absl/status/status.h"
 #include "nlohmann/json.hpp"
 #include "noise/random_stream.h"
 #include "plugins/params.h"
@@ -33,11 +34,15 @@ struct PerturbationParams {
   }
 };
 
-// Perturbs a calibration JSON ({"imu": {"intrinsics": {...}}, "cameras": [{"model": {...},
-// "T_IC": 4x4, "time_offset_s": x}, ...]}) in place, drawing from `stream` in a fixed order:
-// per camera time offset, fx fy cx cy, distortion, rotation (3), translation (3); then the IMU.
-void PerturbCalibration(const PerturbationParams& params, RandomStream* stream,
-                        nlohmann::json* calibration);
+// Perturbs a calibration JSON ({"imu": {...}, "cameras": [{"model": {...}, "T_IC": 4x4,
+// "time_offset_s": x}, ...]}) in place, drawing from `stream` in a fixed order: per camera the
+// time offset, the intrinsics its lens declares (CameraModel::perturbable_intrinsics(): fx fy cx
+// cy, then the distortion, for the built-in lenses), rotation (3), translation (3); then the IMU.
+// The perturbed lenses and IMU are checked again by their own rules: InvalidArgument names the
+// value the perturbation pushed out of range (e.g. an EUCM alpha outside [0, 1]), and
+// FailedPrecondition names a lens that declares no perturbable intrinsics.
+absl::Status PerturbCalibration(const PerturbationParams& params, RandomStream* stream,
+                                nlohmann::json* calibration);
 
 }  // namespace visim
 

@@ -87,7 +87,8 @@ absl::Status Simulator::Build() {
   context_.calibration_true = calibration;
   context_.calibration_perturbed = calibration;
   RandomStream perturb_stream = MakeStream(scene_.seeds, SeedKind::kPerturb, "calibration");
-  PerturbCalibration(scene_.perturbation, &perturb_stream, &context_.calibration_perturbed);
+  VISIM_RETURN_IF_ERROR(
+      PerturbCalibration(scene_.perturbation, &perturb_stream, &context_.calibration_perturbed));
   return absl::OkStatus();
 }
 

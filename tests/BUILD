@@ -70,6 +70,25 @@ visim_cc_test(
     deps = E2E_DEPS + ["@opencv"],
 )
 
+# Calibration files read by PyYAML, OpenCV and the Kalibr/OpenVINS/EuRoC format checks; the
+# unedited OpenVINS configs imported and run; the reference readers.
+visim_cc_test(
+    name = "calibration_readers_test",
+    tier = "e2e",
+    srcs = ["calibration_readers_test.cc"],
+    data = E2E_SCENE_DATA + [
+        "check_calibration_files.py",
+        "//importers:testdata",
+        "//tools:visim_reader.py",
+    ],
+    deps = E2E_DEPS + [
+        "//camera:camera_model_impl",
+        "//importers:openvins_config",
+        "//importers:openvins_scene",
+        "//reader:visim_folder",
+    ],
+)
+
 visim_cc_test(
     name = "e2e_reproducibility_test",
     tier = "e2e",

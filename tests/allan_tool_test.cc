@@ -1,8 +1,11 @@
 // The `allan` command line on a simulated static IMU: it recovers the configured white-noise
-// densities, writes its CSV files and the plot, and rejects bad input with exit code 2.
+// densities, writes its CSV files (with the configured values) and the plot, labels B as
+// derived, and rejects bad input with exit code 2.
 
 #include <filesystem>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -33,9 +36,19 @@ TEST(AllanToolTest, RecoversWhiteNoiseAndWritesCsvAndPlot) {
     const double white = std::stod(line.substr(comma + 1));
     const double expected = name.rfind("gyro", 0) == 0 ? 1e-3 : 2e-2;
     EXPECT_NEAR(white, expected, 0.03 * expected) << name;
+    // The configured values ride along (columns 6 and 7): N as given, K the flag default.
+    std::vector<std::string> fields;
+    std::stringstream row(line);
+    for (std::string f; std::getline(row, f, ',');) fields.push_back(f);
+    ASSERT_EQ(fields.size(), 7u) << line;
+    EXPECT_EQ(std::stod(fields[5]), expected) << name;
+    EXPECT_EQ(std::stod(fields[6]), name.rfind("gyro", 0) == 0 ? 1.9393e-5 : 3.0e-3) << name;
     ++channels;
   }
   EXPECT_EQ(channels, 6);
+  // B is labelled as derived from the curve, not as a modelled bias instability.
+  EXPECT_THAT(r.output, ::testing::HasSubstr("B derived"));
+  EXPECT_THAT(r.output, ::testing::HasSubstr("N configured"));
   EXPECT_GT(std::filesystem::file_size(dir + "/allan.csv"), 1000u);
   ASSERT_TRUE(std::filesystem::exists(dir + "/allan.png")) << r.output;
   EXPECT_EQ(ReadTextFile(dir + "/allan.png").substr(1, 3), "PNG");

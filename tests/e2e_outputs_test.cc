@@ -346,6 +346,7 @@ TEST_P(ExampleSceneTest, TumGroundTruth) {
   if (scene->imu.has_value()) EXPECT_GE(compared, static_cast<int64_t>(tum->size()) - 2);
 }
 
+// Calibration: JSON and OpenVINS chain YAML (the Kalibr layout: check_calibration_files.py).
 TEST_P(ExampleSceneTest, Calibration) {
   VISIM_EXAMPLE_RUN_LOCALS;
   const std::string calib = dir + "/calibration";
@@ -357,7 +358,7 @@ TEST_P(ExampleSceneTest, Calibration) {
   EXPECT_EQ(std::filesystem::exists(calib + "/camchain-imucam.yaml"), num_cameras > 0);
   if (scene->imu.has_value()) {
     EXPECT_EQ(truth["imu"], WriteParams(*scene->imu));
-    cv::FileStorage kalibr = OpenYaml(calib + "/imu.yaml");
+    cv::FileStorage kalibr = OpenYaml(calib + "/kalibr_imu_chain.yaml");  // OpenVINS layout
     ASSERT_TRUE(kalibr.isOpened());
     const cv::FileNode imu0 = kalibr["imu0"];
     EXPECT_EQ(imu0["update_rate"].real(), scene->imu->rate_hz);
@@ -394,7 +395,7 @@ TEST_P(ExampleSceneTest, Calibration) {
   }
   if (num_cameras > 0) {
     ASSERT_EQ(truth["cameras"].size(), static_cast<size_t>(num_cameras));
-    cv::FileStorage kalibr = OpenYaml(calib + "/camchain-imucam.yaml");
+    cv::FileStorage kalibr = OpenYaml(calib + "/kalibr_imucam_chain.yaml");  // OpenVINS layout
     ASSERT_TRUE(kalibr.isOpened());
     for (int cam = 0; cam < num_cameras; ++cam) {
       const CameraParams& camera = scene->cameras->cameras[cam];
@@ -416,7 +417,7 @@ TEST_P(ExampleSceneTest, Calibration) {
     EXPECT_TRUE(kalibr["cam" + std::to_string(num_cameras)].empty());
   }
   if (!scene->perturbation.enabled) {
-    for (const char* name : {"imu", "camchain-imucam"}) {
+    for (const char* name : {"imu", "camchain-imucam", "kalibr_imu_chain", "kalibr_imucam_chain"}) {
       const std::string a = ReadTextFile(calib + "/" + name + ".yaml");
       EXPECT_EQ(a, ReadTextFile(calib + "/" + name + "_perturbed.yaml")) << name;
     }

@@ -110,7 +110,10 @@ cc_binary(
     ],
 )
 
-exports_files(["plot_report.py"])
+exports_files([
+    "plot_report.py",
+    "visim_reader.py",
+])
 
 cc_binary(
     name = "report",
@@ -147,6 +150,7 @@ cc_binary(
         "//imu:imu",
         "//imu:imu_csv",
         "//imu:imu_static_trajectory",
+        "//sim/outputs:sensor_yaml",
         "@absl",
         "//io:subprocess",
     ],

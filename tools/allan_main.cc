@@ -6,8 +6,9 @@
 //   bazel run //tools:allan -- --input_csv=mav0/imu0/data.csv
 //
 // Writes allan.csv (tau and the Allan deviation of the six channels), allan_fit.csv (the fitted
-// white-noise density N at tau = 1 s, random walk K at tau = 3 s and bias instability B of each
-// channel) and allan.png.
+// white-noise density N at tau = 1 s, random walk K at tau = 3 s and the bias instability B
+// derived from the flat minimum of each channel, plus the configured N and K of a simulated IMU)
+// and allan.png.
 
 #include <unistd.h>
 
@@ -33,6 +34,7 @@
 #include "noise/allan.h"
 #include "noise/random_stream.h"
 #include "plugins/params.h"
+#include "sim/outputs/sensor_yaml.h"
 #include "tools/cli.h"
 
 ABSL_FLAG(std::string, input_csv, "",
@@ -70,6 +72,11 @@ struct Signal {
   std::vector<std::vector<double>> channels;  // 6 x n
   double dt = 0.0;
   std::string source;
+  // The white-noise density and random walk the IMU was configured with, per channel, when
+  // the signal was simulated (unknown for a log).
+  bool configured_known = false;
+  double configured_white[6] = {};
+  double configured_walk[6] = {};
 };
 
 absl::StatusOr<Signal> FromCsv(const std::string& path) {
@@ -149,6 +156,14 @@ absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_
   }
   s.source = absl::StrCat("simulated static IMU, ", params.rate_hz, " Hz, ", duration_s, " s (", n,
                           " samples), seed ", absl::GetFlag(FLAGS_seed));
+  const nlohmann::json json = visim::WriteParams(params);
+  const nlohmann::json chains[2] = {visim::ChainDensities(json["gyro_noise"]),
+                                    visim::ChainDensities(json["accel_noise"])};
+  s.configured_known = true;
+  for (int c = 0; c < 6; ++c) {
+    s.configured_white[c] = chains[c / 3]["noise_density"].get<double>();
+    s.configured_walk[c] = chains[c / 3]["random_walk"].get<double>();
+  }
   return s;
 }
 
@@ -225,13 +240,24 @@ int Run(int argc, char** argv) {
     for (int c = 0; c < 6; ++c) std::printf(" %13.6g", curves[c][i].adev);
     std::printf("\n");
   }
-  std::printf("\n%-8s %16s %16s %16s %12s\n", "channel", "N (tau=1s)", "K (tau=3s)", "B (flat min)",
-              "tau_B [s]");
-  std::printf("%-8s %16s %16s %16s\n", "", "[u/sqrt(Hz)]", "[u/s/sqrt(Hz)]", "[u]");
+  // N and K are fitted to the curve's -1/2 and +1/2 slopes; B is only derived from its flattest
+  // point, so it reads as a bias instability only for an IMU that has one.
+  std::printf("\n%-8s %14s %14s %14s %14s %16s %12s\n", "channel", "N (tau=1s)", "N configured",
+              "K (tau=3s)", "K configured", "B derived", "tau_B [s]");
+  std::printf("%-8s %14s %14s %14s %14s %16s\n", "", "[u/sqrt(Hz)]", "", "[u/s/sqrt(Hz)]", "",
+              "(flat min) [u]");
+  const auto configured = [&](const double* values, int c) {
+    return signal->configured_known ? absl::StrFormat("%.6g", values[c]) : std::string("-");
+  };
   for (int c = 0; c < 6; ++c) {
-    std::printf("%-8s %16.6g %16.6g %16.6g %12.5g\n", kChannels[c], fits[c].white_density,
-                fits[c].random_walk, fits[c].bias_instability, fits[c].bias_instability_tau);
+    std::printf("%-8s %14.6g %14s %14.6g %14s %16.6g %12.5g\n", kChannels[c], fits[c].white_density,
+                configured(signal->configured_white, c).c_str(), fits[c].random_walk,
+                configured(signal->configured_walk, c).c_str(), fits[c].bias_instability,
+                fits[c].bias_instability_tau);
   }
+  std::printf(
+      "B derived: the flat minimum of the curve / 0.664, not a modelled bias instability unless\n"
+      "the IMU's noise chain has one; \"-\": not known for a log.\n");
   std::printf("(u = rad/s for gyro, m/s^2 for accel)\n");
 
   const std::string curve_csv = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_out_csv));
@@ -247,11 +273,16 @@ int Run(int argc, char** argv) {
       out << "\n";
     }
     std::ofstream fit(fit_csv);
-    fit << "channel,white_density,random_walk,bias_instability,bias_instability_tau_s\n";
+    fit << "channel,white_density,random_walk,bias_instability,bias_instability_tau_s,"
+           "configured_white_density,configured_random_walk\n";
     for (int c = 0; c < 6; ++c) {
-      fit << absl::StrFormat("%s,%.17g,%.17g,%.17g,%.17g\n", kChannels[c], fits[c].white_density,
-                             fits[c].random_walk, fits[c].bias_instability,
-                             fits[c].bias_instability_tau);
+      fit << absl::StrFormat(
+          "%s,%.17g,%.17g,%.17g,%.17g,%s,%s\n", kChannels[c], fits[c].white_density,
+          fits[c].random_walk, fits[c].bias_instability, fits[c].bias_instability_tau,
+          signal->configured_known ? absl::StrFormat("%.17g", signal->configured_white[c])
+                                   : std::string(),
+          signal->configured_known ? absl::StrFormat("%.17g", signal->configured_walk[c])
+                                   : std::string());
     }
     if (!out || !fit) {
       return visim::cli::Fail(kTool, absl::PermissionDeniedError("cannot write " + curve_csv));

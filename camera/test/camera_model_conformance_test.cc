@@ -284,6 +284,25 @@ TEST_P(CameraModelConformance, OriginIsNeverValid) {
 
 TEST_P(CameraModelConformance, ReportsItsRegisteredType) { EXPECT_EQ(camera_->type(), GetParam()); }
 
+// The calibration writers and the perturbation refuse a lens that leaves these out.
+TEST_P(CameraModelConformance, NamesItselfAndDeclaresItsPerturbableIntrinsics) {
+  const LensNames names = camera_->names();
+  EXPECT_FALSE(names.kalibr_camera_model.empty());
+  EXPECT_FALSE(names.kalibr_distortion_model.empty());
+  EXPECT_FALSE(names.euroc_distortion_model.empty());
+  const size_t distortion = camera_->intrinsics().size() - 4;
+  EXPECT_LE(static_cast<size_t>(names.kalibr_leading_intrinsics), distortion);
+  const std::vector<LensIntrinsic> intrinsics = camera_->perturbable_intrinsics();
+  EXPECT_EQ(intrinsics.size(), camera_->intrinsics().size());
+  for (const LensIntrinsic& intrinsic : intrinsics) EXPECT_FALSE(intrinsic.key.empty());
+}
+
+TEST(CameraModelDefaults, ALensNamesNothingUnlessItSaysSo) {
+  const PlainPinhole lens;
+  EXPECT_TRUE(lens.names().kalibr_camera_model.empty());
+  EXPECT_TRUE(lens.perturbable_intrinsics().empty());
+}
+
 INSTANTIATE_TEST_SUITE_P(AllRegistered, CameraModelConformance,
                          ::testing::ValuesIn(Registry<CameraModel>::Get().Names()),
                          [](const auto& info) { return info.param; });

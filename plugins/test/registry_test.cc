@@ -143,6 +143,23 @@ TEST(RegistryTest, ResolvedSpecShowsDefaults) {
   ASSERT_TRUE(shape.ok());
 }
 
+TEST(RegistryTest, ABareTypeNameIsThatPluginWithItsDefaults) {
+  auto params =
+      ReadParams<DrawingParams>({{"shapes", {"square", {{"type", "circle"}, {"radius", 2.0}}}}});
+  ASSERT_TRUE(params.ok()) << params.status();
+  const nlohmann::json resolved = WriteParams(*params);
+  EXPECT_EQ(resolved["shapes"][0], Registry<Shape>::Get().Find("square")->default_config);
+  auto square = Registry<Shape>::Get().Create("square");
+  ASSERT_TRUE(square.ok()) << square.status();
+  EXPECT_DOUBLE_EQ((*square)->Area(), 1.0);
+  auto unknown = Registry<Shape>::Get().Create("blob", "s");
+  EXPECT_EQ(unknown.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(unknown.status().message(), HasSubstr("s.type: unknown test_shape \"blob\""));
+  auto number = Registry<Shape>::Get().Create(3, "s");
+  EXPECT_EQ(number.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(number.status().message(), HasSubstr("or a bare type name"));
+}
+
 TEST(RegistryTest, CatalogListsCategoryWithDefaults) {
   bool found = false;
   for (const CategoryInfo& category : AllCategories()) {

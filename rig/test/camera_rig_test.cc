@@ -233,6 +233,26 @@ TEST_F(CameraRigTest, StereoSwitchControlsIds) {
   }
 }
 
+// id_offset moves every reported id (OpenVINS keeps low ids for ArUco tags); nothing else changes.
+TEST_F(CameraRigTest, IdOffsetIsAddedToEveryId) {
+  nlohmann::json config = StereoRigConfig();
+  config["use_stereo"] = false;
+  auto plain = MakeRig(config);
+  config["id_offset"] = 4000;
+  auto offset = MakeRig(config);
+  for (int cam = 0; cam < 2; ++cam) {
+    std::vector<CameraObservation> a, b;
+    plain->Observe(cam, 5000000000, trajectory_, map_, &a);
+    offset->Observe(cam, 5000000000, trajectory_, map_, &b);
+    ASSERT_FALSE(a.empty());
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(b[i].feature_id, a[i].feature_id + 4000);
+      EXPECT_EQ(b[i].uv_noisy, a[i].uv_noisy);
+    }
+  }
+}
+
 // The default selection spreads points over the image: every bucket that has visible points
 // gets some, and the same run twice gives the same choice.
 TEST_F(CameraRigTest, SpreadSelectionCoversTheImageAndIsDeterministic) {

@@ -7,9 +7,13 @@ cc_library(
     hdrs = ["sensor_yaml.h"],
     deps = [
         "//noise:units",
+        "//base:status",
+        "//camera:camera_model",
         "//imu:imu",
         "//io:text_writer",
+        "//plugins:registry",
         "@absl",
+        "@eigen",
         "@nlohmann_json//:json",
     ],
 )

@@ -1,7 +1,11 @@
-// "calibration": the true and the perturbed calibration, as visim JSON and as Kalibr YAML
-// (`imu.yaml`, `camchain-imucam.yaml`), in `calibration/`. Without perturbation both are equal.
+// "calibration": the true and the perturbed calibration, as visim JSON, as Kalibr YAML
+// (`imu.yaml`, `camchain-imucam.yaml`) and as OpenVINS's chain files (`kalibr_imu_chain.yaml`,
+// `kalibr_imucam_chain.yaml`), in `calibration/`. Without perturbation both are equal. The YAML
+// texts are made when the sink opens, so a lens no format can name fails the run before it starts.
 
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
@@ -15,9 +19,13 @@ namespace {
 
 struct CalibrationParams {
   bool kalibr = true;
+  bool openvins = true;
   template <typename V>
   void Fields(V& v) {
     v("kalibr", kalibr, Field().Doc("also write Kalibr imu.yaml / camchain-imucam.yaml"));
+    v("openvins", openvins,
+      Field().Doc("also write OpenVINS kalibr_imu_chain.yaml / kalibr_imucam_chain.yaml (an "
+                  "error for a lens OpenVINS has no model for)"));
   }
 };
 
@@ -30,42 +38,59 @@ class CalibrationOutput : public OutputSink {
   explicit CalibrationOutput(const Params& params) : params_(params) {}
 
   absl::Status Open(const OutputContext& context) override {
-    context_ = context;
+    dir_ = context.dir + "/calibration";
+    for (const auto& [name, calibration] :
+         {std::pair<std::string, const nlohmann::json*>{"true", &context.calibration_true},
+          {"perturbed", &context.calibration_perturbed}}) {
+      VISIM_RETURN_IF_ERROR(AddFiles(name, *calibration));
+    }
     return absl::OkStatus();
   }
 
   absl::Status Close(nlohmann::json* summary) override {
-    const std::string dir = context_.dir + "/calibration";
-    VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(dir));
-    for (const auto& [name, calibration] :
-         {std::pair<const char*, const nlohmann::json*>{"true", &context_.calibration_true},
-          std::pair<const char*, const nlohmann::json*>{"perturbed",
-                                                        &context_.calibration_perturbed}}) {
-      VISIM_RETURN_IF_ERROR(
-          WriteFileAtomically(absl::StrCat(dir, "/", name, ".json"), calibration->dump(2) + "\n"));
-      if (!params_.kalibr) continue;
-      const std::string suffix = std::string(name) == "true" ? "" : "_perturbed";
-      if (calibration->contains("imu")) {
-        VISIM_RETURN_IF_ERROR(WriteFileAtomically(absl::StrCat(dir, "/imu", suffix, ".yaml"),
-                                                  KalibrImuYaml((*calibration)["imu"])));
-      }
-      if (calibration->contains("cameras")) {
-        VISIM_RETURN_IF_ERROR(
-            WriteFileAtomically(absl::StrCat(dir, "/camchain-imucam", suffix, ".yaml"),
-                                KalibrCamchainYaml((*calibration)["cameras"])));
-      }
+    VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(dir_));
+    for (const auto& [name, text] : files_) {
+      VISIM_RETURN_IF_ERROR(WriteFileAtomically(absl::StrCat(dir_, "/", name), text));
     }
     (*summary)["calibration"] = {{"folder", "calibration"}};
     return absl::OkStatus();
   }
 
  private:
+  // The files of one calibration ("true" or "perturbed"); YAML names get "_perturbed".
+  absl::Status AddFiles(const std::string& name, const nlohmann::json& calibration) {
+    files_.emplace_back(name + ".json", calibration.dump(2) + "\n");
+    const std::string suffix = name == "true" ? ".yaml" : "_perturbed.yaml";
+    const bool imu = calibration.contains("imu"), cameras = calibration.contains("cameras");
+    if (params_.kalibr && imu)
+      files_.emplace_back("imu" + suffix, KalibrImuYaml(calibration["imu"]));
+    if (params_.kalibr && cameras) {
+      VISIM_ASSIGN_OR_RETURN(std::string text, KalibrCamchainYaml(calibration["cameras"]));
+      files_.emplace_back("camchain-imucam" + suffix, std::move(text));
+    }
+    if (params_.openvins && imu) {
+      files_.emplace_back("kalibr_imu_chain" + suffix, OpenVinsImuChainYaml(calibration["imu"]));
+    }
+    if (params_.openvins && cameras) {
+      absl::StatusOr<std::string> text = OpenVinsImucamChainYaml(calibration["cameras"]);
+      if (!text.ok()) {
+        return absl::Status(text.status().code(),
+                            absl::StrCat("calibration output: ", text.status().message(),
+                                         " (set \"openvins\": false to skip OpenVINS's files)"));
+      }
+      files_.emplace_back("kalibr_imucam_chain" + suffix, *std::move(text));
+    }
+    return absl::OkStatus();
+  }
+
   Params params_;
-  OutputContext context_;
+  std::string dir_;
+  std::vector<std::pair<std::string, std::string>> files_;  // name, text
 };
 
 }  // namespace
 }  // namespace visim
 
-VISIM_REGISTER_PLUGIN(visim::OutputSink, visim::CalibrationOutput, "calibration",
-                      "true and perturbed calibration as JSON and Kalibr YAML");
+VISIM_REGISTER_PLUGIN(
+    visim::OutputSink, visim::CalibrationOutput, "calibration",
+    "true and perturbed calibration as JSON, Kalibr YAML and OpenVINS chain YAML");

@@ -161,8 +161,9 @@ absl::Status EurocOutput::OpenCameras(const std::string& mav0) {
   for (size_t i = 0; i < cameras.size(); ++i) {
     const std::string dir = absl::StrCat(mav0, "/cam", i);
     VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(dir));
-    VISIM_RETURN_IF_ERROR(WriteFileAtomically(
-        dir + "/sensor.yaml", CameraSensorYaml(context_.calibration_true["cameras"][i])));
+    VISIM_ASSIGN_OR_RETURN(const std::string sensor_yaml,
+                           CameraSensorYaml(context_.calibration_true["cameras"][i]));
+    VISIM_RETURN_IF_ERROR(WriteFileAtomically(dir + "/sensor.yaml", sensor_yaml));
     auto writer = std::make_unique<TextWriter>();
     if (params_.features) {
       VISIM_RETURN_IF_ERROR(writer->Open(dir + "/features.csv"));
@@ -184,8 +185,10 @@ absl::Status EurocOutput::OpenCameras(const std::string& mav0) {
     VISIM_RETURN_IF_ERROR(map.Open(mav0 + "/pointcloud0/data.csv"));
     map.Append("#id,p_x [m],p_y [m],p_z [m]");
     map.EndLine();
+    // The ids the cameras report for the points (use_stereo: equal; else camera 0's).
+    const uint64_t id_offset = context_.cameras != nullptr ? context_.cameras->id_offset : 0;
     for (size_t i = 0; i < context_.map->size(); ++i) {
-      map.AppendInt(static_cast<int64_t>(context_.map->id(i)));
+      map.AppendInt(static_cast<int64_t>(context_.map->id(i) + id_offset));
       const Eigen::Vector3d& p = context_.map->position(i);
       for (int k = 0; k < 3; ++k) {
         map.Comma();

@@ -1,8 +1,15 @@
 #include "sim/outputs/sensor_yaml.h"
 
+#include <memory>
+#include <vector>
+
+#include "Eigen/Geometry"
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
+#include "camera/camera_model.h"
 #include "io/text_writer.h"
 #include "noise/units.h"
+#include "plugins/registry.h"
 
 namespace visim {
 namespace {
@@ -13,16 +20,42 @@ std::string Number(double v) {
   return s;
 }
 
-std::string MatrixRows(const nlohmann::json& rows, const char* indent) {
+std::string List(const std::vector<double>& values) {
+  std::string s = "[";
+  for (size_t k = 0; k < values.size(); ++k) absl::StrAppend(&s, k ? ", " : "", Number(values[k]));
+  return s + "]";
+}
+
+std::string MatrixRows(const Eigen::MatrixXd& m, const char* indent) {
   std::string out;
-  for (const auto& row : rows) {
+  for (int r = 0; r < m.rows(); ++r) {
     absl::StrAppend(&out, indent, "- [");
-    for (size_t i = 0; i < row.size(); ++i) {
-      absl::StrAppend(&out, i ? ", " : "", Number(row[i].get<double>()));
-    }
+    for (int c = 0; c < m.cols(); ++c) absl::StrAppend(&out, c ? ", " : "", Number(m(r, c)));
     absl::StrAppend(&out, "]\n");
   }
   return out;
+}
+
+Eigen::MatrixXd FromRows(const nlohmann::json& rows) {
+  Eigen::MatrixXd m(rows.size(), rows.empty() ? 0 : rows[0].size());
+  for (int r = 0; r < m.rows(); ++r)
+    for (int c = 0; c < m.cols(); ++c) m(r, c) = rows[r][c].get<double>();
+  return m;
+}
+
+// EuRoC's `cols/rows/data` form of a 4x4 matrix, row-major.
+std::string EurocMatrix(const Eigen::Matrix4d& m) {
+  std::vector<double> data;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) data.push_back(m(r, c));
+  return absl::StrCat("  cols: 4\n  rows: 4\n  data: ", List(data), "\n");
+}
+
+Eigen::Matrix4d Inverse(const Eigen::Matrix4d& T) {
+  Eigen::Matrix4d inv = Eigen::Matrix4d::Identity();
+  inv.topLeftCorner<3, 3>() = T.topLeftCorner<3, 3>().transpose();
+  inv.topRightCorner<3, 1>() = -T.topLeftCorner<3, 3>().transpose() * T.topRightCorner<3, 1>();
+  return inv;
 }
 
 // Reads the density keys of one noise process config with the noise library's own key rules
@@ -34,6 +67,108 @@ double DensityOf(const nlohmann::json& process) {
   ParamReader reader(process, "", &errors);
   keys.Fields(reader);
   return keys.Si("", nullptr);
+}
+
+// One camera of a calibration: its lens, built through the registry from the calibration's own
+// config, the names the lens declares and its extrinsics.
+struct CalibratedCamera {
+  std::unique_ptr<CameraModel> lens;
+  LensNames names;
+  Eigen::Matrix4d T_IC;
+  const nlohmann::json* json = nullptr;
+};
+
+absl::StatusOr<CalibratedCamera> LoadCamera(const nlohmann::json& camera, size_t index) {
+  const std::string path = absl::StrCat("cameras[", index, "].model");
+  CalibratedCamera out;
+  VISIM_ASSIGN_OR_RETURN(out.lens, Registry<CameraModel>::Get().Create(camera["model"], path));
+  out.names = out.lens->names();
+  out.T_IC = FromRows(camera["T_IC"]);
+  out.json = &camera;
+  if (out.names.kalibr_camera_model.empty() || out.names.kalibr_distortion_model.empty()) {
+    return absl::FailedPreconditionError(
+        absl::StrCat(path, ": lens \"", out.lens->type(),
+                     "\" declares no Kalibr camera_model/distortion_model (CameraModel::names()), "
+                     "so no calibration file can name it"));
+  }
+  return out;
+}
+
+absl::StatusOr<std::vector<CalibratedCamera>> LoadCameras(const nlohmann::json& cameras) {
+  std::vector<CalibratedCamera> out;
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    VISIM_ASSIGN_OR_RETURN(CalibratedCamera camera, LoadCamera(cameras[i], i));
+    out.push_back(std::move(camera));
+  }
+  return out;
+}
+
+// The lens's distortion coefficients in a four-coefficient format (radial-tangential or
+// equidistant): a lens without distortion (the pinhole) writes four zeros.
+absl::StatusOr<std::vector<double>> FourCoefficients(const CalibratedCamera& camera,
+                                                     const char* format) {
+  const std::vector<double> k = camera.lens->intrinsics();
+  std::vector<double> d(k.begin() + 4, k.end());
+  if (d.empty()) d.assign(4, 0.0);
+  if (d.size() != 4) {
+    return absl::FailedPreconditionError(absl::StrCat("lens \"", camera.lens->type(), "\" has ",
+                                                      d.size(), " coefficients; ", format,
+                                                      " takes four"));
+  }
+  return d;
+}
+
+// Kalibr's split of the parameters: `intrinsics` holds the leading projection parameters
+// (ds: xi alpha; eucm: alpha beta), then fu fv pu pv; `distortion_coeffs` the rest.
+void KalibrIntrinsics(const CalibratedCamera& camera, std::vector<double>* intrinsics,
+                      std::vector<double>* distortion) {
+  const std::vector<double> k = camera.lens->intrinsics();
+  const auto lead = k.begin() + 4 + camera.names.kalibr_leading_intrinsics;
+  intrinsics->assign(k.begin() + 4, lead);
+  intrinsics->insert(intrinsics->end(), k.begin(), k.begin() + 4);
+  distortion->assign(lead, k.end());
+}
+
+// Whether the fields of view of two cameras share a point: some pixel of a 16 x 16 grid over
+// `a`'s image, at 0.5, 2, 8 or 32 m along its ray, lands in `b`'s image (or the same from b to a).
+// This is what Kalibr's cam_overlaps lists.
+bool SeesInto(const CalibratedCamera& a, const CalibratedCamera& b) {
+  const Eigen::Matrix4d T_CbCa = Inverse(b.T_IC) * a.T_IC;
+  constexpr int kGrid = 16;
+  for (int i = 0; i < kGrid; ++i) {
+    for (int j = 0; j < kGrid; ++j) {
+      const Eigen::Vector2d uv((i + 0.5) * a.lens->width() / kGrid,
+                               (j + 0.5) * a.lens->height() / kGrid);
+      Eigen::Vector3d bearing;
+      if (!a.lens->Unproject(uv, &bearing)) continue;
+      for (double distance : {0.5, 2.0, 8.0, 32.0}) {
+        const Eigen::Vector3d p_Cb =
+            T_CbCa.topLeftCorner<3, 3>() * (distance * bearing) + T_CbCa.topRightCorner<3, 1>();
+        Eigen::Vector2d pixel;
+        if (b.lens->Project(p_Cb, &pixel) && b.lens->InImage(pixel)) return true;
+      }
+    }
+  }
+  return false;
+}
+
+std::string Overlaps(const std::vector<CalibratedCamera>& cameras, size_t i) {
+  std::string out = "[";
+  bool first = true;
+  for (size_t j = 0; j < cameras.size(); ++j) {
+    if (j == i || !(SeesInto(cameras[i], cameras[j]) || SeesInto(cameras[j], cameras[i]))) continue;
+    absl::StrAppend(&out, first ? "" : ", ", j);
+    first = false;
+  }
+  return out + "]";
+}
+
+std::string Resolution(const CalibratedCamera& camera) {
+  return absl::StrCat("[", camera.lens->width(), ", ", camera.lens->height(), "]");
+}
+
+double TimeOffset(const CalibratedCamera& camera) {
+  return camera.json->value("time_offset_s", 0.0);
 }
 
 }  // namespace
@@ -53,98 +188,114 @@ std::string ImuSensorYaml(const ImuParams& imu) {
   const nlohmann::json gyro = ChainDensities(params["gyro_noise"]);
   const nlohmann::json accel = ChainDensities(params["accel_noise"]);
   return absl::StrCat(
-      "%YAML:1.0\n# Written by visim. Noise densities in continuous-time units.\n"
-      "sensor_type: imu\n"
-      "comment: visim simulated IMU\n"
-      "T_BS:\n  cols: 4\n  rows: 4\n  data: [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, "
-      "1.0, "
-      "0.0, 0.0, 0.0, 0.0, 1.0]\n",
-      "rate_hz: ", Number(imu.rate_hz), "\n",
+      kYamlHeader, "# Written by visim. Noise densities in continuous-time units.\n",
+      "sensor_type: imu\ncomment: visim simulated IMU\nT_BS:\n",
+      EurocMatrix(Eigen::Matrix4d::Identity()), "rate_hz: ", Number(imu.rate_hz), "\n",
       "gyroscope_noise_density: ", Number(gyro["noise_density"].get<double>()), "\n",
       "gyroscope_random_walk: ", Number(gyro["random_walk"].get<double>()), "\n",
       "accelerometer_noise_density: ", Number(accel["noise_density"].get<double>()), "\n",
       "accelerometer_random_walk: ", Number(accel["random_walk"].get<double>()), "\n");
 }
 
+absl::StatusOr<std::string> CameraSensorYaml(const nlohmann::json& camera) {
+  VISIM_ASSIGN_OR_RETURN(const CalibratedCamera cam, LoadCamera(camera, 0));
+  std::vector<double> intrinsics, distortion;
+  KalibrIntrinsics(cam, &intrinsics, &distortion);
+  const std::string& model = cam.names.euroc_distortion_model;
+  if (model == "radial-tangential" || model == "equidistant") {
+    VISIM_ASSIGN_OR_RETURN(distortion, FourCoefficients(cam, "EuRoC's sensor.yaml"));
+  }
+  return absl::StrCat(
+      kYamlHeader,
+      "# Written by visim. T_BS is the camera in the IMU (body) frame.\n"
+      "sensor_type: camera\ncomment: ",
+      camera.value("name", std::string("camera")), "\nT_BS:\n", EurocMatrix(cam.T_IC),
+      "rate_hz: ", Number(camera.value("rate_hz", 0.0)), "\nresolution: ", Resolution(cam),
+      "\ncamera_model: ", cam.names.kalibr_camera_model, "\nintrinsics: ", List(intrinsics),
+      "\ndistortion_model: ", model, "\ndistortion_coefficients: ", List(distortion),
+      "\ntime_offset_s: ", Number(TimeOffset(cam)), "\n");
+}
+
 std::string KalibrImuYaml(const nlohmann::json& imu) {
+  const nlohmann::json gyro = ChainDensities(imu["gyro_noise"]);
+  const nlohmann::json accel = ChainDensities(imu["accel_noise"]);
+  return absl::StrCat(
+      kYamlHeader, "# Written by visim (Kalibr imu.yaml). Noise densities in continuous time.\n",
+      "accelerometer_noise_density: ", Number(accel["noise_density"].get<double>()), "\n",
+      "accelerometer_random_walk: ", Number(accel["random_walk"].get<double>()), "\n",
+      "gyroscope_noise_density: ", Number(gyro["noise_density"].get<double>()), "\n",
+      "gyroscope_random_walk: ", Number(gyro["random_walk"].get<double>()), "\n",
+      "rostopic: /imu0\n", "update_rate: ", Number(imu["rate_hz"].get<double>()), "\n");
+}
+
+std::string OpenVinsImuChainYaml(const nlohmann::json& imu) {
   const nlohmann::json gyro = ChainDensities(imu["gyro_noise"]);
   const nlohmann::json accel = ChainDensities(imu["accel_noise"]);
   const nlohmann::json& intr = imu["intrinsics"];
   return absl::StrCat(
-      "%YAML:1.0\n# Written by visim (Kalibr / OpenVINS imu chain layout).\n\nimu0:\n"
-      "  T_i_b:\n",
-      MatrixRows(nlohmann::json::array({{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}),
-                 "    "),
+      kYamlHeader, "# Written by visim (OpenVINS kalibr_imu_chain.yaml).\nimu0:\n  T_i_b:\n",
+      MatrixRows(Eigen::Matrix4d::Identity(), "    "),
       "  accelerometer_noise_density: ", Number(accel["noise_density"].get<double>()), "\n",
       "  accelerometer_random_walk: ", Number(accel["random_walk"].get<double>()), "\n",
       "  gyroscope_noise_density: ", Number(gyro["noise_density"].get<double>()), "\n",
       "  gyroscope_random_walk: ", Number(gyro["random_walk"].get<double>()), "\n",
       "  rostopic: /imu0\n  time_offset: 0.0\n",
       "  update_rate: ", Number(imu["rate_hz"].get<double>()), "\n", "  model: \"",
-      intr["model"].get<std::string>(), "\"\n", "  Tw:\n", MatrixRows(intr["Tw"], "    "),
-      "  R_IMUtoGYRO:\n", MatrixRows(intr["R_IMUtoGYRO"], "    "), "  Ta:\n",
-      MatrixRows(intr["Ta"], "    "), "  R_IMUtoACC:\n", MatrixRows(intr["R_IMUtoACC"], "    "),
-      "  Tg:\n", MatrixRows(intr["Tg"], "    "));
+      intr["model"].get<std::string>(), "\"\n", "  Tw:\n", MatrixRows(FromRows(intr["Tw"]), "    "),
+      "  R_IMUtoGYRO:\n", MatrixRows(FromRows(intr["R_IMUtoGYRO"]), "    "), "  Ta:\n",
+      MatrixRows(FromRows(intr["Ta"]), "    "), "  R_IMUtoACC:\n",
+      MatrixRows(FromRows(intr["R_IMUtoACC"]), "    "), "  Tg:\n",
+      MatrixRows(FromRows(intr["Tg"]), "    "));
 }
 
-std::string CameraSensorYaml(const nlohmann::json& camera) {
-  const nlohmann::json& model = camera["model"];
-  std::string t_bs;
-  for (const auto& row : camera["T_IC"]) {
-    for (const auto& v : row)
-      absl::StrAppend(&t_bs, t_bs.empty() ? "" : ", ", Number(v.get<double>()));
-  }
-  std::string distortion;
-  for (const auto& v : model.value("distortion", nlohmann::json::array())) {
-    absl::StrAppend(&distortion, distortion.empty() ? "" : ", ", Number(v.get<double>()));
-  }
-  return absl::StrCat(
-      "%YAML:1.0\n# Written by visim. T_BS is the camera in the IMU (body) frame.\n"
-      "sensor_type: camera\ncomment: ",
-      camera.value("name", std::string("camera")), "\n", "T_BS:\n  cols: 4\n  rows: 4\n  data: [",
-      t_bs, "]\n", "rate_hz: ", Number(camera.value("rate_hz", 0.0)), "\n", "resolution: [",
-      model.value("width", 0), ", ", model.value("height", 0), "]\n",
-      "camera_model: ", model.value("type", std::string()), "\n", "intrinsics: [",
-      Number(model.value("fx", 0.0)), ", ", Number(model.value("fy", 0.0)), ", ",
-      Number(model.value("cx", 0.0)), ", ", Number(model.value("cy", 0.0)), "]\n",
-      "distortion_coefficients: [", distortion, "]\n",
-      "time_offset_s: ", Number(camera.value("time_offset_s", 0.0)), "\n");
-}
-
-std::string KalibrCamchainYaml(const nlohmann::json& cameras) {
-  std::string out = "%YAML:1.0\n# Written by visim (Kalibr camchain-imucam layout).\n\n";
-  for (size_t i = 0; i < cameras.size(); ++i) {
-    const nlohmann::json& camera = cameras[i];
-    const nlohmann::json& model = camera["model"];
-    const std::string type = model.value("type", std::string());
-    // Kalibr names: camera_model + distortion_model; ds/eucm put their two parameters first.
-    std::string camera_model = "pinhole", distortion_model = "none";
+absl::StatusOr<std::string> KalibrCamchainYaml(const nlohmann::json& cameras) {
+  VISIM_ASSIGN_OR_RETURN(const std::vector<CalibratedCamera> cams, LoadCameras(cameras));
+  std::string out = absl::StrCat(
+      kYamlHeader,
+      "# Written by visim (Kalibr camchain-imucam.yaml). T_cam_imu takes IMU coordinates to\n"
+      "# camera coordinates; T_cn_cnm1 takes the previous camera's coordinates to this one's.\n");
+  for (size_t i = 0; i < cams.size(); ++i) {
+    const CalibratedCamera& cam = cams[i];
     std::vector<double> intrinsics, distortion;
-    for (const char* key : {"fx", "fy", "cx", "cy"}) intrinsics.push_back(model.value(key, 0.0));
-    const std::vector<double> coefficients = model.value("distortion", std::vector<double>());
-    if (type == "pinhole_radtan") {
-      distortion_model = "radtan";
-      distortion = coefficients;
-    } else if (type == "equidistant") {
-      distortion_model = "equidistant";
-      distortion = coefficients;
-    } else if (type == "double_sphere" || type == "eucm") {
-      camera_model = type == "double_sphere" ? "ds" : "eucm";
-      intrinsics.insert(intrinsics.begin(), coefficients.begin(), coefficients.end());
+    KalibrIntrinsics(cam, &intrinsics, &distortion);
+    absl::StrAppend(&out, "cam", i, ":\n  T_cam_imu:\n", MatrixRows(Inverse(cam.T_IC), "    "));
+    if (i > 0) {
+      absl::StrAppend(&out, "  T_cn_cnm1:\n",
+                      MatrixRows(Inverse(cam.T_IC) * cams[i - 1].T_IC, "    "));
     }
-    const auto list = [](const std::vector<double>& values) {
-      std::string s = "[";
-      for (size_t k = 0; k < values.size(); ++k)
-        absl::StrAppend(&s, k ? ", " : "", Number(values[k]));
-      return s + "]";
-    };
-    absl::StrAppend(&out, "cam", i, ":\n  T_imu_cam:\n", MatrixRows(camera["T_IC"], "    "),
-                    "  camera_model: ", camera_model, "\n  distortion_model: ", distortion_model,
-                    "\n  intrinsics: ", list(intrinsics),
-                    "\n  distortion_coeffs: ", list(distortion), "\n  resolution: [",
-                    model.value("width", 0), ", ", model.value("height", 0),
-                    "]\n  timeshift_cam_imu: ", Number(camera.value("time_offset_s", 0.0)),
-                    "\n  rostopic: /cam", i, "/image_raw\n");
+    absl::StrAppend(&out, "  cam_overlaps: ", Overlaps(cams, i),
+                    "\n  camera_model: ", cam.names.kalibr_camera_model,
+                    "\n  distortion_coeffs: ", List(distortion),
+                    "\n  distortion_model: ", cam.names.kalibr_distortion_model,
+                    "\n  intrinsics: ", List(intrinsics), "\n  resolution: ", Resolution(cam),
+                    "\n  rostopic: /cam", i,
+                    "/image_raw\n  timeshift_cam_imu: ", Number(TimeOffset(cam)), "\n");
+  }
+  return out;
+}
+
+absl::StatusOr<std::string> OpenVinsImucamChainYaml(const nlohmann::json& cameras) {
+  VISIM_ASSIGN_OR_RETURN(const std::vector<CalibratedCamera> cams, LoadCameras(cameras));
+  std::string out = absl::StrCat(
+      kYamlHeader,
+      "# Written by visim (OpenVINS kalibr_imucam_chain.yaml). T_imu_cam is the camera in the\n"
+      "# IMU frame (R_CtoI, p_CinI).\n");
+  for (size_t i = 0; i < cams.size(); ++i) {
+    const CalibratedCamera& cam = cams[i];
+    if (cam.names.openvins_distortion_model.empty()) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "cameras[", i, "].model: OpenVINS has no model for lens \"", cam.lens->type(), "\""));
+    }
+    VISIM_ASSIGN_OR_RETURN(const std::vector<double> distortion,
+                           FourCoefficients(cam, "OpenVINS's kalibr_imucam_chain.yaml"));
+    const std::vector<double> k = cam.lens->intrinsics();
+    absl::StrAppend(&out, "cam", i, ":\n  T_imu_cam:\n", MatrixRows(cam.T_IC, "    "),
+                    "  cam_overlaps: ", Overlaps(cams, i), "\n  camera_model: pinhole",
+                    "\n  distortion_coeffs: ", List(distortion),
+                    "\n  distortion_model: ", cam.names.openvins_distortion_model,
+                    "\n  intrinsics: ", List({k[0], k[1], k[2], k[3]}),
+                    "\n  resolution: ", Resolution(cam), "\n  rostopic: /cam", i,
+                    "/image_raw\n  timeshift_cam_imu: ", Number(TimeOffset(cam)), "\n");
   }
   return out;
 }

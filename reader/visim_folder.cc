@@ -1,0 +1,132 @@
+#include "reader/visim_folder.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
+
+namespace visim {
+namespace {
+
+// The rows of a visim CSV ('#' header lines skipped): the integer first field and `columns - 1`
+// numbers. A file that does not exist gives no rows.
+struct CsvRow {
+  int64_t first = 0;
+  std::vector<double> values;
+};
+
+absl::StatusOr<std::vector<CsvRow>> ReadCsv(const std::string& path, size_t columns) {
+  std::vector<CsvRow> rows;
+  std::ifstream in(path);
+  if (!in) return rows;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::vector<absl::string_view> fields = absl::StrSplit(line, ',');
+    CsvRow row;
+    bool ok = fields.size() >= columns && absl::SimpleAtoi(fields[0], &row.first);
+    for (size_t k = 1; ok && k < columns; ++k) {
+      double v = 0.0;
+      ok = absl::SimpleAtod(fields[k], &v);
+      row.values.push_back(v);
+    }
+    if (!ok) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ":", number, ": expected ", columns, " numeric fields"));
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+// time_offset_s of a camera's sensor.yaml (0 when absent), in ns.
+absl::StatusOr<int64_t> TimeOffsetNs(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    absl::string_view rest = line;
+    if (!absl::ConsumePrefix(&rest, "time_offset_s:")) continue;
+    double seconds = 0.0;
+    if (!absl::SimpleAtod(absl::StripAsciiWhitespace(rest), &seconds)) {
+      return absl::InvalidArgumentError(absl::StrCat(path, ":", number, ": bad time_offset_s"));
+    }
+    return static_cast<int64_t>(std::llround(seconds * 1e9));
+  }
+  return 0;
+}
+
+}  // namespace
+
+absl::StatusOr<TrueStateRecord> VisimFolder::InitialState() const {
+  if (imu.empty()) return absl::NotFoundError("no IMU samples");
+  for (const TrueStateRecord& state : groundtruth) {
+    if (state.t_ns == imu.front().t_ns) return state;
+  }
+  return absl::NotFoundError("no ground-truth row at the first IMU stamp");
+}
+
+absl::StatusOr<VisimFolder> ReadVisimFolder(const std::string& dir) {
+  const std::string mav0 = dir + "/mav0";
+  if (!std::filesystem::is_directory(mav0)) {
+    return absl::NotFoundError(absl::StrCat(mav0, ": not a visim output folder"));
+  }
+  VisimFolder out;
+  absl::StatusOr<std::vector<CsvRow>> imu = ReadCsv(mav0 + "/imu0/data.csv", 7);
+  if (!imu.ok()) return imu.status();
+  for (const CsvRow& r : *imu) {
+    out.imu.push_back({r.first, Eigen::Vector3d(r.values[0], r.values[1], r.values[2]),
+                       Eigen::Vector3d(r.values[3], r.values[4], r.values[5])});
+  }
+  absl::StatusOr<std::vector<CsvRow>> gt =
+      ReadCsv(mav0 + "/state_groundtruth_estimate0/data.csv", 17);
+  if (!gt.ok()) return gt.status();
+  for (const CsvRow& r : *gt) {
+    const std::vector<double>& v = r.values;
+    TrueStateRecord s;
+    s.t_ns = r.first;
+    s.p_GI = Eigen::Vector3d(v[0], v[1], v[2]);
+    s.q_GI = Eigen::Quaterniond(v[3], v[4], v[5], v[6]);  // w x y z
+    s.v_GI = Eigen::Vector3d(v[7], v[8], v[9]);
+    s.gyro_bias = Eigen::Vector3d(v[10], v[11], v[12]);
+    s.accel_bias = Eigen::Vector3d(v[13], v[14], v[15]);
+    out.groundtruth.push_back(s);
+  }
+  std::map<int64_t, FrameEvent> events;  // by IMU-clock time
+  for (int cam = 0; std::filesystem::is_directory(absl::StrCat(mav0, "/cam", cam)); ++cam) {
+    const std::string cam_dir = absl::StrCat(mav0, "/cam", cam);
+    absl::StatusOr<int64_t> offset = TimeOffsetNs(cam_dir + "/sensor.yaml");
+    if (!offset.ok()) return offset.status();
+    absl::StatusOr<std::vector<CsvRow>> stamps = ReadCsv(cam_dir + "/data.csv", 1);
+    if (!stamps.ok()) return stamps.status();
+    absl::StatusOr<std::vector<CsvRow>> features = ReadCsv(cam_dir + "/features.csv", 4);
+    if (!features.ok()) return features.status();
+    // features.csv rows are grouped by frame, in frame order.
+    size_t next = 0;
+    for (const CsvRow& stamp : *stamps) {
+      FrameRecord frame;
+      frame.camera = cam;
+      frame.stamp_ns = stamp.first;
+      for (; next < features->size() && (*features)[next].first == stamp.first; ++next) {
+        const std::vector<double>& v = (*features)[next].values;
+        // Ids pass through a double: exact below 2^53.
+        frame.features.push_back({static_cast<uint64_t>(v[0]), Eigen::Vector2d(v[1], v[2])});
+      }
+      FrameEvent& event = events[stamp.first + *offset];
+      event.t_imu_ns = stamp.first + *offset;
+      event.frames.push_back(std::move(frame));
+    }
+    if (next != features->size()) {
+      return absl::InvalidArgumentError(absl::StrCat(cam_dir, "/features.csv: row ", next + 1,
+                                                     " has a stamp that is not in data.csv order"));
+    }
+  }
+  for (auto& [t, event] : events) out.frame_events.push_back(std::move(event));
+  return out;
+}
+
+}  // namespace visim

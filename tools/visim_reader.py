@@ -1,0 +1,116 @@
+"""A reference reader of a visim output folder for an estimator's file-based runner (numpy).
+
+    import visim_reader
+    run = visim_reader.load("visim_out")
+    run.initial_state            # the ground-truth row at the first IMU stamp
+    for kind, t_ns, data in run.events():
+        ...                      # ("imu", t, row of imu) or ("frames", t, {camera: Frame})
+
+IMU samples and frames come in time order on the IMU clock (the IMU sample first at equal
+times, as the simulator hands them out); frames of several cameras taken at the same IMU time are
+joined into one event, the stereo join: a camera's stamp plus its time_offset_s (sensor.yaml) is
+its IMU-clock time.
+"""
+
+import os
+from dataclasses import dataclass, field
+
+import numpy as np
+import yaml
+
+
+@dataclass
+class Frame:
+    camera: int
+    stamp_ns: int  # on the camera's clock, as in mav0/cam<i>/data.csv
+    ids: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    uv: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # noisy pixels
+
+
+@dataclass
+class Run:
+    imu_t_ns: np.ndarray       # (N,) int64
+    imu: np.ndarray            # (N, 6): w_x w_y w_z [rad/s], a_x a_y a_z [m/s^2]
+    groundtruth_t_ns: np.ndarray
+    groundtruth: np.ndarray    # (N, 16): p (3), q (w x y z), v (3), b_w (3), b_a (3)
+    frames: dict               # IMU-clock time [ns] -> {camera: Frame}
+
+    @property
+    def initial_state(self):
+        """(t_ns, row) of the ground truth at the first IMU stamp, what initialises an estimator."""
+        if len(self.imu_t_ns) == 0:
+            return None
+        i = int(np.searchsorted(self.groundtruth_t_ns, self.imu_t_ns[0]))
+        if i >= len(self.groundtruth_t_ns) or self.groundtruth_t_ns[i] != self.imu_t_ns[0]:
+            raise ValueError("no ground-truth row at the first IMU stamp")
+        return int(self.groundtruth_t_ns[i]), self.groundtruth[i]
+
+    def events(self):
+        """("imu", t_ns, row) and ("frames", t_ns, {camera: Frame}) in time order."""
+        frame_times = sorted(self.frames)
+        i = j = 0
+        while i < len(self.imu_t_ns) or j < len(frame_times):
+            if j == len(frame_times) or (i < len(self.imu_t_ns)
+                                         and self.imu_t_ns[i] <= frame_times[j]):
+                yield "imu", int(self.imu_t_ns[i]), self.imu[i]
+                i += 1
+            else:
+                yield "frames", frame_times[j], self.frames[frame_times[j]]
+                j += 1
+
+
+def _csv(path, columns):
+    """Stamps (exact int64) and the other columns of a visim CSV with a '#' header."""
+    if not os.path.exists(path):
+        return np.zeros(0, dtype=np.int64), np.zeros((0, columns - 1))
+    stamps = np.loadtxt(path, delimiter=",", comments="#", usecols=0, dtype=np.int64, ndmin=1)
+    if columns == 1:
+        return stamps, np.zeros((len(stamps), 0))
+    values = np.loadtxt(path, delimiter=",", comments="#", usecols=range(1, columns), ndmin=2)
+    return stamps, values
+
+
+def load(folder):
+    mav0 = os.path.join(folder, "mav0")
+    imu_t, imu = _csv(os.path.join(mav0, "imu0", "data.csv"), 7)
+    gt_t, gt = _csv(os.path.join(mav0, "state_groundtruth_estimate0", "data.csv"), 17)
+    frames = {}
+    cam = 0
+    while os.path.isdir(os.path.join(mav0, f"cam{cam}")):
+        cam_dir = os.path.join(mav0, f"cam{cam}")
+        with open(os.path.join(cam_dir, "sensor.yaml")) as f:
+            offset_ns = round(yaml.safe_load(f).get("time_offset_s", 0.0) * 1e9)
+        stamps, _ = _csv(os.path.join(cam_dir, "data.csv"), 1)
+        obs_t, obs = _csv(os.path.join(cam_dir, "features.csv"), 6)
+        # features.csv rows are grouped by frame, in frame order.
+        starts = np.searchsorted(obs_t, stamps, side="left")
+        ends = np.searchsorted(obs_t, stamps, side="right")
+        for stamp, a, b in zip(stamps, starts, ends):
+            frame = Frame(cam, int(stamp), obs[a:b, 0].astype(np.int64), obs[a:b, 1:3])
+            frames.setdefault(int(stamp) + offset_ns, {})[cam] = frame
+        cam += 1
+    return Run(imu_t, imu, gt_t, gt, frames)
+
+
+def main(argv):
+    """Prints what the reader found in a folder as JSON (used by the tests)."""
+    import json
+    run = load(argv[1])
+    times = [t for _, t, _ in run.events()]
+    frames = [f for fs in run.frames.values() for f in fs.values()]
+    initial = run.initial_state
+    print(json.dumps({
+        "imu_samples": len(run.imu_t_ns),
+        "camera_frames": len(frames),
+        "frame_events": len(run.frames),
+        "joined_events": sum(1 for fs in run.frames.values() if len(fs) > 1),
+        "observations": int(sum(len(f.ids) for f in frames)),
+        "time_ordered": bool(all(a <= b for a, b in zip(times, times[1:]))),
+        "initial_t_ns": initial[0] if initial else None,
+        "first_imu_t_ns": int(run.imu_t_ns[0]) if len(run.imu_t_ns) else None,
+    }))
+
+
+if __name__ == "__main__":
+    import sys
+    main(sys.argv)

@@ -54,23 +54,23 @@ cc_library(
         "//noise:random_stream",
         "//plugins:config",
         "//plugins:registry",
-        "//plugins:status",
-        "//sensors:camera_model",
-        "//sensors:imu",
+        "//base:status",
+        "//camera:camera_model",
+        "//imu:imu",
         "//trajectory:lie",
         "@absl",
         "@nlohmann_json//:json",
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "perturbation_test",
     srcs = ["test/perturbation_test.cc"],
     deps = [
         ":perturbation",
         "//plugins:registry",
-        "//sensors:all_camera_models",
-        "//sensors:camera_model",
+        "//camera:all_camera_models",
+        "//camera:camera_model",
         "@gtest//:gtest_main",
     ],
 )

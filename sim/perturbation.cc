@@ -4,10 +4,10 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
+#include "camera/camera_model.h"
+#include "imu/imu.h"
 #include "plugins/registry.h"
-#include "plugins/status_macros.h"
-#include "sensors/camera_model.h"
-#include "sensors/imu.h"
 #include "trajectory/lie.h"
 
 namespace visim {

@@ -10,13 +10,13 @@
 #include <memory>
 #include <sstream>
 
+#include "camera/camera_model_impl.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "importers/openvins_config.h"
 #include "importers/openvins_scene.h"
 #include "plugins/registry.h"
 #include "reader/visim_folder.h"
-#include "sensors/camera_model_impl.h"
 #include "sim/output_sink.h"
 #include "tests/e2e_util.h"
 #include "tests/tool_runner.h"

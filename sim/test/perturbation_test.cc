@@ -3,10 +3,10 @@
 
 #include "sim/perturbation.h"
 
+#include "camera/camera_model.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "plugins/registry.h"
-#include "sensors/camera_model.h"
 
 namespace visim {
 namespace {

@@ -55,8 +55,25 @@ cc_library(
     deps = [
         "//noise:random_stream",
         "//plugins:config",
+        "//plugins:registry",
+        "//base:status",
+        "//camera:camera_model",
+        "//imu:imu",
         "//trajectory:lie",
+        "@absl",
         "@nlohmann_json//:json",
+    ],
+)
+
+visim_cc_test(
+    name = "perturbation_test",
+    srcs = ["test/perturbation_test.cc"],
+    deps = [
+        ":perturbation",
+        "//plugins:registry",
+        "//camera:all_camera_models",
+        "//camera:camera_model",
+        "@gtest//:gtest_main",
     ],
 )
 

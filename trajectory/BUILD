@@ -26,6 +26,7 @@ cc_library(
         ":time",
         "@absl",
         "@eigen",
+        "@nlohmann_json//:json",
     ],
 )
 
@@ -68,6 +69,7 @@ cc_library(
         ":trajectory",
         "@absl",
         "@eigen",
+        "@nlohmann_json//:json",
     ],
 )
 
@@ -75,6 +77,22 @@ cc_library(
     name = "spline_basis",
     hdrs = ["spline_basis.h"],
     deps = ["@eigen"],
+)
+
+# The pose-file keys, knot-spacing choice, checks and notes both spline plugins share.
+cc_library(
+    name = "spline_input",
+    srcs = ["spline_input.cc"],
+    hdrs = ["spline_input.h"],
+    deps = [
+        ":control_points",
+        ":pose_file",
+        ":uniform_knots",
+        "//plugins:config",
+        "//plugins:status",
+        "@absl",
+        "@nlohmann_json//:json",
+    ],
 )
 
 cc_library(
@@ -87,6 +105,7 @@ cc_library(
         ":lie",
         ":pose_file",
         ":spline_basis",
+        ":spline_input",
         ":trajectory",
         ":uniform_knots",
         "//plugins:config",
@@ -117,6 +136,7 @@ cc_library(
     srcs = ["feasibility.cc"],
     hdrs = ["feasibility.h"],
     deps = [
+        ":control_points",
         ":fit_residual",
         ":lie",
         ":trajectory",
@@ -190,6 +210,7 @@ cc_library(
         ":fit_residual",
         ":lie",
         ":pose_file",
+        ":spline_input",
         ":trajectory",
         ":uniform_knots",
         "//plugins:config",
@@ -294,5 +315,20 @@ visim_benchmark(
         ":bspline_se3",
         ":bspline_split",
         ":pose_file",
+    ],
+)
+
+cc_test(
+    name = "spline_input_test",
+    srcs = ["test/spline_input_test.cc"],
+    deps = [
+        ":all_trajectories",
+        ":bspline_se3",
+        ":bspline_split",
+        ":control_points",
+        ":spline_input",
+        "//plugins:registry",
+        "@absl",
+        "@gtest//:gtest_main",
     ],
 )

@@ -15,71 +15,61 @@ namespace visim {
 // Declared as a friend in the header; defined in bspline_se3_fit.cc.
 absl::Status FitSplineLeastSquares(const SplineFitOptions& options, BsplineSe3Trajectory* spline);
 
-namespace {
-
-// Rotations of more than this between neighbouring control points make log() pick the short way
-// round, so the spline would turn the wrong way.
-constexpr double kMaxControlPointRotation = 0.9 * M_PI;
-
-}  // namespace
-
 absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> BsplineSe3Trajectory::Create(
     const Params& params) {
-  absl::StatusOr<std::vector<StampedPose>> poses = params.format == "euroc"
-                                                       ? ReadEurocPoseFile(params.file, 4)
-                                                       : ReadTumPoseFile(params.file, 4);
-  if (!poses.ok()) return poses.status();
+  SplineBuildNotes file_notes;
+  VISIM_ASSIGN_OR_RETURN(std::vector<StampedPose> poses,
+                         ReadSplineInput(params.input, 4, &file_notes));
   SplineFitOptions options;
-  options.knot_spacing_s = params.knot_spacing_s;
+  static_cast<SplineSourceOptions&>(options) = params.input.SourceOptions();
   options.fit = params.fit == "least_squares" ? SplineFit::kLeastSquares : SplineFit::kInterpolate;
   options.position_sigma_m = params.fit_position_sigma_m;
   options.rotation_sigma_rad = params.fit_rotation_sigma_rad;
   options.max_iterations = params.fit_max_iterations;
-  auto spline = FromPoses(*std::move(poses), options);
-  if (!spline.ok()) {
-    return absl::Status(spline.status().code(),
-                        absl::StrCat(params.file, ": ", spline.status().message()));
-  }
+  options.smoothness_weight = params.fit_smoothness_weight;
+  VISIM_ASSIGN_OR_RETURN(auto spline, FromPoses(std::move(poses), options));
+  spline->notes_.MergeFileNotes(file_notes);
   return spline;
 }
 
 absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> BsplineSe3Trajectory::FromPoses(
     std::vector<StampedPose> poses, const SplineFitOptions& options) {
-  VISIM_ASSIGN_OR_RETURN(const UniformKnots knots, MeanSpacingKnots(poses, options.knot_spacing_s));
+  SplineBuildNotes notes;
+  const int64_t multiple =
+      options.fit == SplineFit::kLeastSquares ? SplineFitOptions::kLeastSquaresKnotMultiple : 1;
+  VISIM_ASSIGN_OR_RETURN(const UniformKnots knots, KnotsForPoses(poses, options, multiple, &notes));
   // OpenVINS builds its pose table without the last input row; keep that for compatibility.
   const absl::Span<const StampedPose> table(poses.data(), poses.size() - 1);
   std::vector<SE3d> control = SampleControlPoints(table, knots, PoseInterpolation::kSE3, false);
   if (control.size() < 4) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "too few poses for a cubic spline: %d poses over %.6f s give %d control points at a "
-        "spacing of %.6f s; 4 are needed",
-        poses.size(), NanosToSeconds(poses.back().t - poses.front().t), control.size(),
-        knots.spacing_s()));
+    return AtSource(
+        options.source,
+        absl::InvalidArgumentError(absl::StrFormat(
+            "too few poses for a cubic spline: %d poses over %.6f s give %d control points at a "
+            "spacing of %.6f s; 4 are needed",
+            poses.size(), NanosToSeconds(poses.back().t - poses.front().t), control.size(),
+            knots.spacing_s())));
   }
-  VISIM_ASSIGN_OR_RETURN(auto spline, FromControlPoints(knots, std::move(control)));
+  VISIM_RETURN_IF_ERROR(CheckControlRotationSteps(control, knots, options.max_rotation_step_rad,
+                                                  options.source, poses));
+  VISIM_ASSIGN_OR_RETURN(
+      auto spline, FromControlPoints(knots, std::move(control), options.max_rotation_step_rad));
+  spline->notes_ = std::move(notes);
   spline->source_poses_ = std::move(poses);
   if (options.fit == SplineFit::kLeastSquares) {
-    VISIM_RETURN_IF_ERROR(FitSplineLeastSquares(options, spline.get()));
+    VISIM_RETURN_IF_ERROR(AtSource(options.source, FitSplineLeastSquares(options, spline.get())));
   }
   return spline;
 }
 
 absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> BsplineSe3Trajectory::FromControlPoints(
-    const UniformKnots& knots, std::vector<SE3d> control_points) {
+    const UniformKnots& knots, std::vector<SE3d> control_points, double max_rotation_step_rad) {
   if (control_points.size() < 4) {
     return absl::InvalidArgumentError(absl::StrCat(
         "a cubic spline needs at least 4 control points, got ", control_points.size()));
   }
-  for (size_t j = 1; j < control_points.size(); ++j) {
-    const double angle = RotationAngleBetween(control_points[j - 1].R, control_points[j].R);
-    if (!(angle <= kMaxControlPointRotation)) {
-      return absl::InvalidArgumentError(absl::StrFormat(
-          "control points %d and %d (t = %.9f s and %.9f s after the start) differ by a rotation "
-          "of %.4f rad, more than 0.9 pi: the spline would turn the short way round; use a "
-          "smaller knot spacing",
-          j - 1, j, knots.KnotOffsetSeconds(j - 1), knots.KnotOffsetSeconds(j), angle));
-    }
-  }
+  VISIM_RETURN_IF_ERROR(
+      CheckControlRotationSteps(control_points, knots, max_rotation_step_rad, "", {}));
   std::unique_ptr<BsplineSe3Trajectory> spline(new BsplineSe3Trajectory());
   spline->knots_ = knots;
   spline->control_ = std::move(control_points);
@@ -237,6 +227,12 @@ bool BsplineSe3Trajectory::EvaluateSorted(absl::Span<const TimeNs> times, Deriva
 
 std::vector<StampedPose> BsplineSe3Trajectory::ControlPoses() const {
   return StampedControlPoses(knots_, control_);
+}
+
+nlohmann::json BsplineSe3Trajectory::BuildReport() const {
+  nlohmann::json report = notes_.ToJson();
+  if (fit_report_.has_value()) report["fit"] = fit_report_->ToJson();
+  return report;
 }
 
 }  // namespace visim

@@ -17,9 +17,11 @@
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "plugins/params.h"
+#include "trajectory/control_points.h"
 #include "trajectory/fit_residual.h"
 #include "trajectory/lie.h"
 #include "trajectory/pose_file.h"
+#include "trajectory/spline_input.h"
 #include "trajectory/trajectory.h"
 #include "trajectory/uniform_knots.h"
 
@@ -35,34 +37,44 @@ enum class SplineFit {
   kLeastSquares,
 };
 
-struct SplineFitOptions {
+// knot_spacing_s (default: the mean input spacing floored at 0.05 s; for a least-squares fit
+// twice that, so that the fit smooths rather than interpolates), the rotation-step bound and the
+// source name come from SplineSourceOptions.
+struct SplineFitOptions : SplineSourceOptions {
   SplineFit fit = SplineFit::kInterpolate;
-  std::optional<double> knot_spacing_s;  // default: mean input spacing floored at 0.05 s
-  double position_sigma_m = 0.001;       // least squares: residual weights 1 / sigma
+  double position_sigma_m = 0.001;  // least squares: residual weights 1 / sigma
   double rotation_sigma_rad = 0.001;
   int max_iterations = 8;
+  // Least squares: weight of the jerk regulariser, the third difference of neighbouring control
+  // points (position / position_sigma_m, rotation / rotation_sigma_rad), one residual per knot.
+  // 0 fits the data alone.
+  double smoothness_weight = 0.1;
+  // A least-squares default spacing is this many default (interpolating) spacings.
+  static constexpr int kLeastSquaresKnotMultiple = 2;
 };
 
 struct BsplineSe3Params {
-  std::string file;
-  std::string format = "tum";
-  std::optional<double> knot_spacing_s;
+  SplineInputParams input;
   std::string fit = "interpolate";
   double fit_position_sigma_m = 0.001;
   double fit_rotation_sigma_rad = 0.001;
   int fit_max_iterations = 8;
+  double fit_smoothness_weight = 0.1;
 
   template <typename V>
   void Fields(V& v) {
-    v("file", file, Field().Required().Doc("pose file (relative paths resolved by the caller)"));
-    v("format", format,
-      Field().OneOf({"tum", "euroc"}).Doc("tum: t x y z qx qy qz qw; euroc: CSV"));
-    v("knot_spacing_s", knot_spacing_s,
-      Field().Positive().Doc("control point spacing [s]; default mean input spacing, >= 0.05"));
-    v("fit", fit, Field().OneOf({"interpolate", "least_squares"}).Doc("interpolate: as OpenVINS"));
+    input.Fields(v);
+    v("fit", fit,
+      Field()
+          .OneOf({"interpolate", "least_squares"})
+          .Doc("interpolate: as OpenVINS; "
+               "least_squares: default knots twice "
+               "as coarse, jerk-regularised"));
     v("fit_position_sigma_m", fit_position_sigma_m, Field().Positive());
     v("fit_rotation_sigma_rad", fit_rotation_sigma_rad, Field().Positive());
     v("fit_max_iterations", fit_max_iterations, Field().Range(1, 100));
+    v("fit_smoothness_weight", fit_smoothness_weight,
+      Field().NonNegative().Doc("least squares: weight of the jerk regulariser (0: none)"));
   }
 };
 
@@ -76,9 +88,10 @@ class BsplineSe3Trajectory : public Trajectory {
   static absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> FromPoses(
       std::vector<StampedPose> poses, const SplineFitOptions& options = {});
   // From control points directly: control point j at knot j of `knots`. InvalidArgument for fewer
-  // than 4 points or a rotation of more than 0.9 pi between neighbours.
+  // than 4 points or a rotation step above `max_rotation_step_rad` between neighbours.
   static absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> FromControlPoints(
-      const UniformKnots& knots, std::vector<SE3d> control_points);
+      const UniformKnots& knots, std::vector<SE3d> control_points,
+      double max_rotation_step_rad = kMaxRotationStepRad);
 
   // [t_0 + 2 dt, t_0 + (M - 2) dt] rounded inwards to whole ns, as OpenVINS.
   TimeRange valid_range() const override { return range_; }
@@ -93,6 +106,7 @@ class BsplineSe3Trajectory : public Trajectory {
 
   std::vector<StampedPose> ControlPoses() const override;
   absl::Span<const StampedPose> SourcePoses() const override { return source_poses_; }
+  nlohmann::json BuildReport() const override;
 
   const UniformKnots& knots() const { return knots_; }
   const std::vector<SE3d>& control_points() const { return control_; }
@@ -119,6 +133,7 @@ class BsplineSe3Trajectory : public Trajectory {
   double inv_dt_s_ = 0.0;
   std::vector<StampedPose> source_poses_;
   std::optional<SplineFitReport> fit_report_;
+  SplineBuildNotes notes_;
 
   friend absl::Status FitSplineLeastSquares(const SplineFitOptions& options,
                                             BsplineSe3Trajectory* spline);

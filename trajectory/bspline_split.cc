@@ -14,8 +14,6 @@
 namespace visim {
 namespace {
 
-constexpr double kMaxControlPointRotation = 0.9 * M_PI;
-
 // ceil / floor of origin + (m * num) / (2 den) for the half-spacing knot grid.
 TimeNs HalfSpacingCeil(const UniformKnots& k, int64_t m) {
   const __int128 n = static_cast<__int128>(m) * k.numerator();
@@ -126,38 +124,49 @@ class SplitSpline final : public BsplineSplitTrajectory {
 
 absl::StatusOr<std::unique_ptr<BsplineSplitTrajectory>> BsplineSplitTrajectory::Create(
     const Params& params) {
-  const size_t min_poses = static_cast<size_t>(params.order);
-  absl::StatusOr<std::vector<StampedPose>> poses = params.format == "euroc"
-                                                       ? ReadEurocPoseFile(params.file, min_poses)
-                                                       : ReadTumPoseFile(params.file, min_poses);
-  if (!poses.ok()) return poses.status();
-  auto spline = FromPoses(*std::move(poses), params.order, params.knot_spacing_s);
-  if (!spline.ok()) {
-    return absl::Status(spline.status().code(),
-                        absl::StrCat(params.file, ": ", spline.status().message()));
-  }
+  SplineBuildNotes file_notes;
+  VISIM_ASSIGN_OR_RETURN(
+      std::vector<StampedPose> poses,
+      ReadSplineInput(params.input, static_cast<size_t>(params.order), &file_notes));
+  VISIM_ASSIGN_OR_RETURN(auto spline,
+                         FromPoses(std::move(poses), params.order, params.input.SourceOptions()));
+  spline->notes_.MergeFileNotes(file_notes);
   return spline;
 }
 
 absl::StatusOr<std::unique_ptr<BsplineSplitTrajectory>> BsplineSplitTrajectory::FromPoses(
     std::vector<StampedPose> poses, int order, std::optional<double> knot_spacing_s) {
-  VISIM_ASSIGN_OR_RETURN(const UniformKnots knots, MeanSpacingKnots(poses, knot_spacing_s));
+  SplineSourceOptions options;
+  options.knot_spacing_s = knot_spacing_s;
+  return FromPoses(std::move(poses), order, options);
+}
+
+absl::StatusOr<std::unique_ptr<BsplineSplitTrajectory>> BsplineSplitTrajectory::FromPoses(
+    std::vector<StampedPose> poses, int order, const SplineSourceOptions& options) {
+  SplineBuildNotes notes;
+  VISIM_ASSIGN_OR_RETURN(const UniformKnots knots, KnotsForPoses(poses, options, 1, &notes));
   std::vector<SE3d> control =
       SampleControlPoints(poses, knots, PoseInterpolation::kSplit, /*include_last_pose=*/true);
   if (control.size() < static_cast<size_t>(order)) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "too few poses for an order-%d spline: %d poses over %.6f s give %d control points at a "
-        "spacing of %.6f s; %d are needed",
-        order, poses.size(), NanosToSeconds(poses.back().t - poses.front().t), control.size(),
-        knots.spacing_s(), order));
+    return AtSource(options.source,
+                    absl::InvalidArgumentError(absl::StrFormat(
+                        "too few poses for an order-%d spline: %d poses over %.6f s give %d "
+                        "control points at a spacing of %.6f s; %d are needed",
+                        order, poses.size(), NanosToSeconds(poses.back().t - poses.front().t),
+                        control.size(), knots.spacing_s(), order)));
   }
-  VISIM_ASSIGN_OR_RETURN(auto spline, FromControlPoints(order, knots, std::move(control)));
+  VISIM_RETURN_IF_ERROR(CheckControlRotationSteps(control, knots, options.max_rotation_step_rad,
+                                                  options.source, poses));
+  VISIM_ASSIGN_OR_RETURN(auto spline, FromControlPoints(order, knots, std::move(control),
+                                                        options.max_rotation_step_rad));
+  spline->notes_ = std::move(notes);
   spline->source_poses_ = std::move(poses);
   return spline;
 }
 
 absl::StatusOr<std::unique_ptr<BsplineSplitTrajectory>> BsplineSplitTrajectory::FromControlPoints(
-    int order, const UniformKnots& knots, std::vector<SE3d> control_points) {
+    int order, const UniformKnots& knots, std::vector<SE3d> control_points,
+    double max_rotation_step_rad) {
   if (order < 4 || order > 6) {
     return absl::InvalidArgumentError(absl::StrCat("spline order must be 4, 5 or 6, got ", order));
   }
@@ -166,16 +175,8 @@ absl::StatusOr<std::unique_ptr<BsplineSplitTrajectory>> BsplineSplitTrajectory::
                                                    order, " control points, got ",
                                                    control_points.size()));
   }
-  for (size_t j = 1; j < control_points.size(); ++j) {
-    const double angle = RotationAngleBetween(control_points[j - 1].R, control_points[j].R);
-    if (!(angle <= kMaxControlPointRotation)) {
-      return absl::InvalidArgumentError(absl::StrFormat(
-          "control points %d and %d (t = %.9f s and %.9f s after the start) differ by a rotation "
-          "of %.4f rad, more than 0.9 pi: the spline would turn the short way round; use a "
-          "smaller knot spacing",
-          j - 1, j, knots.KnotOffsetSeconds(j - 1), knots.KnotOffsetSeconds(j), angle));
-    }
-  }
+  VISIM_RETURN_IF_ERROR(
+      CheckControlRotationSteps(control_points, knots, max_rotation_step_rad, "", {}));
   switch (order) {
     case 4:
       return std::unique_ptr<BsplineSplitTrajectory>(

@@ -16,26 +16,23 @@
 
 #include "absl/status/statusor.h"
 #include "plugins/params.h"
+#include "trajectory/control_points.h"
 #include "trajectory/lie.h"
 #include "trajectory/pose_file.h"
+#include "trajectory/spline_input.h"
 #include "trajectory/trajectory.h"
 #include "trajectory/uniform_knots.h"
 
 namespace visim {
 
 struct BsplineSplitParams {
-  std::string file;
-  std::string format = "tum";
+  SplineInputParams input;
   int order = 4;
-  std::optional<double> knot_spacing_s;
 
   template <typename V>
   void Fields(V& v) {
-    v("file", file, Field().Required().Doc("pose file (relative paths resolved by the caller)"));
-    v("format", format, Field().OneOf({"tum", "euroc"}));
+    input.Fields(v);
     v("order", order, Field().Range(4, 6).Doc("spline order K (degree K-1)"));
-    v("knot_spacing_s", knot_spacing_s,
-      Field().Positive().Doc("control point spacing [s]; default mean input spacing, >= 0.05"));
   }
 };
 
@@ -44,14 +41,17 @@ class BsplineSplitTrajectory : public Trajectory {
   using Params = BsplineSplitParams;
 
   static absl::StatusOr<std::unique_ptr<BsplineSplitTrajectory>> Create(const Params& params);
-  // Control points at the knots of MeanSpacingKnots (rotation slerp, position linear between the
+  // Control points at the knots of ChooseKnots (rotation slerp, position linear between the
   // bracketing poses).
+  static absl::StatusOr<std::unique_ptr<BsplineSplitTrajectory>> FromPoses(
+      std::vector<StampedPose> poses, int order, const SplineSourceOptions& options);
   static absl::StatusOr<std::unique_ptr<BsplineSplitTrajectory>> FromPoses(
       std::vector<StampedPose> poses, int order, std::optional<double> knot_spacing_s = {});
   // Control point j at time knots.origin + j spacing. InvalidArgument for fewer than `order`
-  // points, an order outside 4..6, or more than 0.9 pi between neighbours.
+  // points, an order outside 4..6, or a rotation step above `max_rotation_step_rad`.
   static absl::StatusOr<std::unique_ptr<BsplineSplitTrajectory>> FromControlPoints(
-      int order, const UniformKnots& knots, std::vector<SE3d> control_points);
+      int order, const UniformKnots& knots, std::vector<SE3d> control_points,
+      double max_rotation_step_rad = kMaxRotationStepRad);
 
   virtual int order() const = 0;
   // Evaluation at t + fraction_ns (fraction in [0, 1)), for data off the nanosecond grid.
@@ -62,6 +62,7 @@ class BsplineSplitTrajectory : public Trajectory {
   TimeRange valid_range() const override { return range_; }
   absl::Span<const StampedPose> SourcePoses() const override { return source_poses_; }
   std::vector<StampedPose> ControlPoses() const override;
+  nlohmann::json BuildReport() const override { return notes_.ToJson(); }
 
  protected:
   BsplineSplitTrajectory() = default;
@@ -69,6 +70,7 @@ class BsplineSplitTrajectory : public Trajectory {
   std::vector<SE3d> control_;
   TimeRange range_;
   std::vector<StampedPose> source_poses_;
+  SplineBuildNotes notes_;
 };
 
 }  // namespace visim

@@ -1,27 +1,74 @@
 #include "trajectory/control_points.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 
 namespace visim {
+namespace {
 
-absl::StatusOr<UniformKnots> MeanSpacingKnots(absl::Span<const StampedPose> poses,
-                                              std::optional<double> override_s) {
+std::vector<TimeNs> Intervals(absl::Span<const StampedPose> poses) {
+  std::vector<TimeNs> d;
+  d.reserve(poses.size());
+  for (size_t i = 1; i < poses.size(); ++i) d.push_back(poses[i].t - poses[i - 1].t);
+  return d;
+}
+
+// "file:line: " when both are known, "file: " or "" otherwise.
+std::string Where(const std::string& source, int line) {
+  if (source.empty()) return line > 0 ? absl::StrCat("line ", line, ": ") : "";
+  return line > 0 ? absl::StrCat(source, ":", line, ": ") : absl::StrCat(source, ": ");
+}
+
+constexpr double kDegPerRad = 180.0 / M_PI;
+
+std::string AmbiguityNote(double angle, double bound) {
+  return absl::StrFormat(
+      "%.1f deg, above the %.0f deg bound: a step this large is ambiguous (it may as well be "
+      "%.1f deg the other way) and the spline would turn the short way round",
+      angle * kDegPerRad, bound * kDegPerRad, 360.0 - angle * kDegPerRad);
+}
+
+}  // namespace
+
+const char* KnotSpacingChoice::RuleName() const {
+  switch (rule) {
+    case Rule::kFixed:
+      return "fixed";
+    case Rule::kMedian:
+      return "median";
+    default:
+      return "mean_floored";
+  }
+}
+
+absl::StatusOr<UniformKnots> ChooseKnots(absl::Span<const StampedPose> poses,
+                                         const KnotSpacingChoice& choice) {
   if (poses.size() < 2) {
     return absl::InvalidArgumentError(
         absl::StrCat("a spline needs at least 2 poses, got ", poses.size()));
   }
   const TimeNs origin = poses.front().t;
-  if (override_s.has_value()) {
-    if (!(*override_s > 0.0) || !std::isfinite(*override_s)) {
+  if (choice.rule == KnotSpacingChoice::Rule::kFixed) {
+    if (!(choice.fixed_s > 0.0) || !std::isfinite(choice.fixed_s)) {
       return absl::InvalidArgumentError(
-          absl::StrCat("knot spacing must be positive, got ", *override_s, " s"));
+          absl::StrCat("knot spacing must be positive, got ", choice.fixed_s, " s"));
     }
-    const TimeNs spacing = SecondsToNanos(*override_s);
+    const TimeNs spacing = SecondsToNanos(choice.fixed_s);
     if (spacing < 1) return absl::InvalidArgumentError("knot spacing is below 1 ns");
     return UniformKnots::WholeNanos(origin, spacing);
+  }
+  if (choice.rule == KnotSpacingChoice::Rule::kMedian) {
+    std::vector<TimeNs> d = Intervals(poses);
+    const size_t half = d.size() / 2;
+    std::nth_element(d.begin(), d.begin() + half, d.end());
+    const TimeNs upper = d[half];
+    if (d.size() % 2 == 1) return UniformKnots::WholeNanos(origin, upper);
+    const TimeNs lower = *std::max_element(d.begin(), d.begin() + half);
+    return UniformKnots(origin, lower + upper, 2);  // the exact mean of the two middle ones
   }
   // OpenVINS's floor of 0.05 s on the mean spacing.
   constexpr TimeNs kMinSpacing = 50000000;
@@ -31,6 +78,87 @@ absl::StatusOr<UniformKnots> MeanSpacingKnots(absl::Span<const StampedPose> pose
     return UniformKnots::WholeNanos(origin, kMinSpacing);
   }
   return UniformKnots(origin, span, intervals);
+}
+
+InputSpacing MeasureInputSpacing(absl::Span<const StampedPose> poses) {
+  InputSpacing s;
+  if (poses.size() < 2) return s;
+  const std::vector<TimeNs> d = Intervals(poses);
+  std::vector<TimeNs> sorted = d;
+  std::sort(sorted.begin(), sorted.end());
+  const size_t n = sorted.size();
+  const double median_ns =
+      n % 2 == 1
+          ? static_cast<double>(sorted[n / 2])
+          : 0.5 * (static_cast<double>(sorted[n / 2 - 1]) + static_cast<double>(sorted[n / 2]));
+  s.intervals = static_cast<int64_t>(n);
+  s.median_s = median_ns * 1e-9;
+  s.min_s = NanosToSeconds(sorted.front());
+  s.max_s = NanosToSeconds(sorted.back());
+  double worst_ratio = 1.0;
+  for (size_t i = 0; i < d.size(); ++i) {
+    const double value = static_cast<double>(d[i]);
+    const double ratio = std::max(value / median_ns, median_ns / value);
+    if (ratio > InputSpacing::kIrregularRatio) ++s.irregular_intervals;
+    if (ratio > worst_ratio) {
+      worst_ratio = ratio;
+      s.worst_interval_s = value * 1e-9;
+      s.worst_line = poses[i + 1].line;
+    }
+  }
+  return s;
+}
+
+std::string InputSpacing::Warning(const std::string& source) const {
+  if (!irregular()) return "";
+  return absl::StrFormat(
+      "%sirregular input spacing: %d of %d pose intervals lie outside [1/%.1f, %.1f] x the "
+      "median %.6f s (min %.6f s, max %.6f s; the worst, %.6f s, ends at this line); a uniform "
+      "spline is too fine across the gaps and too coarse where the poses are dense: resample the "
+      "poses uniformly or set knot_spacing_s to the coarsest spacing you trust",
+      Where(source, worst_line), irregular_intervals, intervals, kIrregularRatio, kIrregularRatio,
+      median_s, min_s, max_s, worst_interval_s);
+}
+
+absl::Status CheckPoseRotationSteps(absl::Span<const StampedPose> poses, double max_step_rad,
+                                    const std::string& source) {
+  for (size_t i = 1; i < poses.size(); ++i) {
+    const double angle = RotationAngleBetween(poses[i - 1].q_GI.toRotationMatrix(),
+                                              poses[i].q_GI.toRotationMatrix());
+    if (angle > max_step_rad) {
+      const std::string previous = poses[i - 1].line > 0 ? absl::StrCat("line ", poses[i - 1].line)
+                                                         : absl::StrCat("pose ", i - 1);
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "%sthe rotation from the previous pose (%s, %.6f s earlier) is %s; record or resample "
+          "the poses at a finer rate (or raise max_rotation_step_deg if the motion really is "
+          "this fast and you are sure of its direction)",
+          Where(source, poses[i].line), previous, NanosToSeconds(poses[i].t - poses[i - 1].t),
+          AmbiguityNote(angle, max_step_rad)));
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status CheckControlRotationSteps(absl::Span<const SE3d> control, const UniformKnots& knots,
+                                       double max_step_rad, const std::string& source,
+                                       absl::Span<const StampedPose> poses) {
+  for (size_t j = 1; j < control.size(); ++j) {
+    const double angle = RotationAngleBetween(control[j - 1].R, control[j].R);
+    if (!(angle <= max_step_rad)) {
+      // The first input pose at or after the later control point's knot, for file:line.
+      const TimeNs knot = knots.KnotCeil(static_cast<int64_t>(j));
+      const auto after = std::lower_bound(poses.begin(), poses.end(), knot,
+                                          [](const StampedPose& p, TimeNs t) { return p.t < t; });
+      const int line = after != poses.end() ? after->line : 0;
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "%scontrol points %d and %d (t = %.9f s and %.9f s after the start) differ by a "
+          "rotation of %s; use a smaller knot_spacing_s, or record or resample the poses at a "
+          "finer rate",
+          Where(source, line), j - 1, j, knots.KnotOffsetSeconds(static_cast<int64_t>(j) - 1),
+          knots.KnotOffsetSeconds(static_cast<int64_t>(j)), AmbiguityNote(angle, max_step_rad)));
+    }
+  }
+  return absl::OkStatus();
 }
 
 std::vector<SE3d> SampleControlPoints(absl::Span<const StampedPose> poses,

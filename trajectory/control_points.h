@@ -2,8 +2,10 @@
 #define VISIM_TRAJECTORY_CONTROL_POINTS_H_
 
 #include <optional>
+#include <string>
 #include <vector>
 
+#include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "trajectory/lie.h"
@@ -12,12 +14,75 @@
 
 namespace visim {
 
-// The knot spacing OpenVINS uses: the mean spacing of the input times, (t_last - t_first) /
-// (N - 1) kept as an exact fraction of nanoseconds, floored at 0.05 s. `override_s` replaces it
-// (rounded to whole ns). The origin is the first input time. InvalidArgument for fewer than two
-// poses or a non-positive override.
-absl::StatusOr<UniformKnots> MeanSpacingKnots(absl::Span<const StampedPose> poses,
-                                              std::optional<double> override_s);
+// How a spline's knot spacing is chosen from its input poses.
+struct KnotSpacingChoice {
+  enum class Rule {
+    kMeanFloored,  // OpenVINS: the mean input spacing, floored at 0.05 s (the default)
+    kFixed,        // `fixed_s`, rounded to whole ns
+    kMedian,       // "auto": the median input spacing (robust to gaps, no floor)
+  };
+  Rule rule = Rule::kMeanFloored;
+  double fixed_s = 0.0;
+
+  KnotSpacingChoice() = default;
+  // Implicit on purpose: `options.knot_spacing_s = 0.1` and an unset optional read naturally.
+  KnotSpacingChoice(double seconds) : rule(Rule::kFixed), fixed_s(seconds) {}  // NOLINT
+  KnotSpacingChoice(std::optional<double> seconds)                             // NOLINT
+      : rule(seconds.has_value() ? Rule::kFixed : Rule::kMeanFloored),
+        fixed_s(seconds.value_or(0.0)) {}
+  static KnotSpacingChoice Median() {
+    KnotSpacingChoice c;
+    c.rule = Rule::kMedian;
+    return c;
+  }
+  // "mean_floored", "fixed" or "median", for reports.
+  const char* RuleName() const;
+};
+
+// The knots of `choice` with the origin at the first input time. The mean spacing
+// (t_last - t_first) / (N - 1) and the median of an even count are kept as exact fractions of
+// nanoseconds. InvalidArgument for fewer than two poses or a non-positive fixed spacing.
+absl::StatusOr<UniformKnots> ChooseKnots(absl::Span<const StampedPose> poses,
+                                         const KnotSpacingChoice& choice);
+
+// The spacing of the input times, to warn about irregular files: a uniform spline over 20-200 ms
+// input is as coarse as its knots in the dense parts and too fine across the gaps.
+struct InputSpacing {
+  double median_s = 0.0, min_s = 0.0, max_s = 0.0;
+  int64_t intervals = 0;
+  // Intervals shorter than median / kIrregularRatio or longer than median * kIrregularRatio.
+  int64_t irregular_intervals = 0;
+  double worst_interval_s = 0.0;  // the one farthest from the median (by ratio)
+  int worst_line = 0;             // line of the pose that ends it (0: not from a file)
+  static constexpr double kIrregularRatio = 1.5;
+
+  bool irregular() const { return irregular_intervals > 0; }
+  // One line for stderr and summaries; empty when the spacing is regular.
+  std::string Warning(const std::string& source) const;
+};
+InputSpacing MeasureInputSpacing(absl::Span<const StampedPose> poses);
+
+// The largest rotation allowed between neighbouring poses or control points. A step of theta
+// cannot be told from one of 360 deg - theta the other way, and log() always takes the short way;
+// 120 deg keeps a margin of 2:1 against that alias (a 200 deg step looks like 160 deg) and still
+// passes a 2000 deg/s spin at 50 ms steps (100 deg).
+constexpr double kMaxRotationStepRad = 2.0 * M_PI / 3.0;
+
+// What a spline built from poses needs besides them.
+struct SplineSourceOptions {
+  KnotSpacingChoice knot_spacing_s;
+  double max_rotation_step_rad = kMaxRotationStepRad;
+  std::string source;  // the pose file, for file:line in errors; empty for poses from memory
+};
+
+// The one check of rotation steps that every spline type runs. `source` names the pose file (may
+// be empty) and `poses` the input, for file:line in the message (may be empty).
+// InvalidArgument naming the first step above `max_step_rad`, its size, and what to do.
+absl::Status CheckPoseRotationSteps(absl::Span<const StampedPose> poses, double max_step_rad,
+                                    const std::string& source);
+absl::Status CheckControlRotationSteps(absl::Span<const SE3d> control, const UniformKnots& knots,
+                                       double max_step_rad, const std::string& source,
+                                       absl::Span<const StampedPose> poses);
 
 // How a control point between two bracketing input poses a (before) and b (after) is formed.
 enum class PoseInterpolation {

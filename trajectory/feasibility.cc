@@ -3,22 +3,77 @@
 #include <algorithm>
 #include <cmath>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_replace.h"
+#include "trajectory/control_points.h"
 #include "trajectory/lie.h"
 
 namespace visim {
+namespace {
+
+// Tracks one quantity's peak and its samples over the limit.
+void Observe(double value, TimeNs t, DynamicsPeak* peak) {
+  if (value > peak->peak) {
+    peak->peak = value;
+    peak->peak_t = t;
+  }
+  if (value > peak->limit) {
+    if (peak->samples_over == 0) peak->first_over_t = t;
+    ++peak->samples_over;
+  }
+}
+
+// What to check when a quantity is over its limit.
+const char* Advice(const std::string& name) {
+  if (name == "acceleration" || name == "jerk" || name == "speed") {
+    return "check the input poses for jumps (a teleport) or use a larger knot spacing";
+  }
+  return "check the input for fast spins or rotation jumps, or the platform's limits";
+}
+
+double Finite(double v) { return std::isfinite(v) ? v : 0.0; }
+
+}  // namespace
+
+nlohmann::json DynamicsPeak::ToJson() const {
+  nlohmann::json j = {{"peak", peak}, {"peak_t_ns", peak_t}, {"samples_over", samples_over}};
+  j["limit"] = std::isfinite(limit) ? nlohmann::json(limit) : nlohmann::json();
+  if (samples_over > 0) j["first_over_t_ns"] = first_over_t;
+  return j;
+}
+
+bool FeasibilityReport::over_limits() const {
+  return std::any_of(peaks.begin(), peaks.end(),
+                     [](const DynamicsPeak& p) { return p.samples_over > 0; });
+}
 
 FeasibilityReport AnalyzeFeasibility(const Trajectory& trajectory,
                                      const FeasibilityOptions& options) {
   FeasibilityReport report;
-  const TimeRange range = trajectory.valid_range();
+  const TimeRange range = options.range.value_or(trajectory.valid_range());
+  report.begin = range.begin;
+  report.end = range.end;
   report.duration_s = NanosToSeconds(range.duration());
+  const DynamicsLimits& limits = options.limits;
+  report.peaks = {
+      {"speed", "m/s", 0.0, range.begin, limits.max_speed_m_s},
+      {"angular_rate", "rad/s", 0.0, range.begin, limits.max_angular_rate_rad_s},
+      {"acceleration", "m/s^2", 0.0, range.begin, limits.max_acceleration_m_s2},
+      {"angular_acceleration", "rad/s^2", 0.0, range.begin, limits.max_angular_acceleration_rad_s2},
+      {"jerk", "m/s^3", 0.0, range.begin, limits.max_jerk_m_s3},
+  };
+  DynamicsPeak& speed = report.peaks[0];
+  DynamicsPeak& rate = report.peaks[1];
+  DynamicsPeak& acceleration = report.peaks[2];
+  DynamicsPeak& angular_acceleration = report.peaks[3];
+  DynamicsPeak& jerk = report.peaks[4];
 
   // Kinematics on a regular grid (plus the end point).
   const TimeNs step = std::max<TimeNs>(1, options.sample_step_ns);
   Kinematics k, previous;
+  TimeNs previous_t = range.begin;
   bool have_previous = false;
-  TimeNs worst_acceleration_t = range.begin, worst_rate_t = range.begin;
   for (TimeNs t = range.begin;; t = std::min(t + step, range.end)) {
     if (!trajectory.Evaluate(t, Derivatives::kAcceleration, &k)) {
       report.errors.push_back(
@@ -31,49 +86,50 @@ FeasibilityReport AnalyzeFeasibility(const Trajectory& trajectory,
           absl::StrFormat("non-finite kinematics at t = %.9f s", NanosToSeconds(t)));
       break;
     }
-    if (have_previous) report.path_length_m += (k.p_GI - previous.p_GI).norm();
-    report.max_speed_m_s = std::max(report.max_speed_m_s, k.v_G.norm());
-    if (k.w_I.norm() > report.max_angular_rate_rad_s) {
-      report.max_angular_rate_rad_s = k.w_I.norm();
-      worst_rate_t = t;
+    ++report.samples;
+    Observe(k.v_G.norm(), t, &speed);
+    Observe(k.w_I.norm(), t, &rate);
+    Observe(k.a_G.norm(), t, &acceleration);
+    Observe(k.alpha_I.norm(), t, &angular_acceleration);
+    if (have_previous) {
+      report.path_length_m += (k.p_GI - previous.p_GI).norm();
+      if (t > previous_t) {
+        Observe((k.a_G - previous.a_G).norm() / NanosToSeconds(t - previous_t), t, &jerk);
+      }
     }
-    if (k.a_G.norm() > report.max_acceleration_m_s2) {
-      report.max_acceleration_m_s2 = k.a_G.norm();
-      worst_acceleration_t = t;
-    }
-    report.max_angular_acceleration_rad_s2 =
-        std::max(report.max_angular_acceleration_rad_s2, k.alpha_I.norm());
     previous = k;
+    previous_t = t;
     have_previous = true;
     if (t == range.end) break;
   }
+  report.max_speed_m_s = speed.peak;
+  report.max_angular_rate_rad_s = rate.peak;
+  report.max_acceleration_m_s2 = acceleration.peak;
+  report.max_angular_acceleration_rad_s2 = angular_acceleration.peak;
+  report.max_jerk_m_s3 = jerk.peak;
 
   const std::vector<StampedPose> control = trajectory.ControlPoses();
   report.control_point_count = control.size();
   for (size_t j = 1; j < control.size(); ++j) {
-    const double angle = RotationAngleBetween(control[j - 1].q_GI.toRotationMatrix(),
-                                              control[j].q_GI.toRotationMatrix());
-    report.max_control_point_rotation_rad = std::max(report.max_control_point_rotation_rad, angle);
-    if (angle > options.max_control_point_rotation_rad) {
-      report.errors.push_back(absl::StrFormat(
-          "control points %d and %d (t = %.6f s) differ by %.4f rad, more than 0.9 pi: the spline "
-          "turns the short way round between them; use a smaller knot spacing",
-          j - 1, j, NanosToSeconds(control[j].t), angle));
-    }
+    report.max_control_point_rotation_rad =
+        std::max(report.max_control_point_rotation_rad,
+                 RotationAngleBetween(control[j - 1].q_GI.toRotationMatrix(),
+                                      control[j].q_GI.toRotationMatrix()));
+  }
+  // The same check the spline constructions run, for models that do not run it themselves.
+  const absl::Status steps =
+      CheckPoseRotationSteps(control, options.max_control_point_rotation_rad, "");
+  if (!steps.ok()) {
+    report.errors.push_back(absl::StrCat("control points: ", steps.message()));
   }
 
-  if (report.max_acceleration_m_s2 > options.plausible_acceleration_m_s2) {
+  for (const DynamicsPeak& p : report.peaks) {
+    if (p.samples_over == 0) continue;
     report.warnings.push_back(absl::StrFormat(
-        "implausible acceleration %.1f m/s^2 at t = %.6f s (above %.1f): check the input poses "
-        "for jumps or use a larger knot spacing",
-        report.max_acceleration_m_s2, NanosToSeconds(worst_acceleration_t),
-        options.plausible_acceleration_m_s2));
-  }
-  if (report.max_angular_rate_rad_s > options.plausible_angular_rate_rad_s) {
-    report.warnings.push_back(
-        absl::StrFormat("implausible angular rate %.1f rad/s at t = %.6f s (above %.1f)",
-                        report.max_angular_rate_rad_s, NanosToSeconds(worst_rate_t),
-                        options.plausible_angular_rate_rad_s));
+        "implausible %s %.1f %s at t = %.6f s (limit %.1f; %d of %d samples over it, the first "
+        "at t = %.6f s): %s",
+        absl::StrReplaceAll(p.name, {{"_", " "}}), p.peak, p.unit, NanosToSeconds(p.peak_t),
+        p.limit, p.samples_over, report.samples, NanosToSeconds(p.first_over_t), Advice(p.name)));
   }
 
   const absl::Span<const StampedPose> source = trajectory.SourcePoses();
@@ -82,25 +138,27 @@ FeasibilityReport AnalyzeFeasibility(const Trajectory& trajectory,
 }
 
 nlohmann::json FeasibilityReport::ToJson() const {
+  nlohmann::json peak_json = nlohmann::json::object();
+  for (const DynamicsPeak& p : peaks) peak_json[p.name] = p.ToJson();
   nlohmann::json j = {
+      {"begin_ns", begin},
+      {"end_ns", end},
       {"duration_s", duration_s},
+      {"samples", samples},
       {"path_length_m", path_length_m},
       {"max_speed_m_s", max_speed_m_s},
       {"max_angular_rate_rad_s", max_angular_rate_rad_s},
       {"max_acceleration_m_s2", max_acceleration_m_s2},
       {"max_angular_acceleration_rad_s2", max_angular_acceleration_rad_s2},
+      {"max_jerk_m_s3", Finite(max_jerk_m_s3)},
+      {"peaks", peak_json},
       {"control_point_count", control_point_count},
       {"max_control_point_rotation_rad", max_control_point_rotation_rad},
       {"errors", errors},
       {"warnings", warnings},
       {"ok", ok()},
   };
-  if (fit.has_value()) {
-    j["fit"] = {
-        {"residual_count", fit->residual_count},     {"rmse_position_m", fit->rmse_position_m},
-        {"max_position_m", fit->max_position_m},     {"rmse_rotation_rad", fit->rmse_rotation_rad},
-        {"max_rotation_rad", fit->max_rotation_rad}, {"iterations", fit->iterations}};
-  }
+  if (fit.has_value()) j["fit"] = fit->ToJson();
   return j;
 }
 

@@ -29,4 +29,10 @@ SplineFitReport ComputeFitResidual(const Trajectory& trajectory,
   return report;
 }
 
+nlohmann::json SplineFitReport::ToJson() const {
+  return {{"residual_count", residual_count},     {"rmse_position_m", rmse_position_m},
+          {"max_position_m", max_position_m},     {"rmse_rotation_rad", rmse_rotation_rad},
+          {"max_rotation_rad", max_rotation_rad}, {"iterations", iterations}};
+}
+
 }  // namespace visim

@@ -4,6 +4,7 @@
 #include <cstddef>
 
 #include "absl/types/span.h"
+#include "nlohmann/json.hpp"
 #include "trajectory/pose_file.h"
 #include "trajectory/trajectory.h"
 
@@ -17,6 +18,8 @@ struct SplineFitReport {
   double max_position_m = 0.0;
   double rmse_rotation_rad = 0.0;  // angle of R_trajectory^T R_recorded
   double max_rotation_rad = 0.0;
+
+  nlohmann::json ToJson() const;
 };
 
 // Residual of `trajectory` at every pose of `poses` inside its valid range.

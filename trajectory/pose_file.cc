@@ -15,9 +15,6 @@
 namespace visim {
 namespace {
 
-// A quaternion whose norm is off by more than this is a broken file, not rounding in it.
-constexpr double kMaxQuaternionNormError = 1e-3;
-
 // The numbers of one line in file order, before checks that need the previous line.
 struct RawPose {
   TimeNs t = 0;
@@ -102,8 +99,13 @@ absl::Status ParseEurocLine(absl::string_view line, RawPose* pose) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<std::vector<StampedPose>> ReadPoseFile(const std::string& path, size_t min_poses,
-                                                      const LineParser& parse_line) {
+absl::StatusOr<std::vector<StampedPose>> ReadPoses(const std::string& path,
+                                                   const PoseFileOptions& options,
+                                                   const LineParser& parse_line,
+                                                   PoseFileNotes* notes) {
+  PoseFileNotes local_notes;
+  if (notes == nullptr) notes = &local_notes;
+  *notes = PoseFileNotes();
   std::ifstream file(path);
   if (!file) return absl::NotFoundError(absl::StrCat(path, ": cannot open pose file"));
   std::vector<StampedPose> poses;
@@ -126,22 +128,31 @@ absl::StatusOr<std::vector<StampedPose>> ReadPoseFile(const std::string& path, s
     }
     Eigen::Quaterniond q(raw.q_xyzw[3], raw.q_xyzw[0], raw.q_xyzw[1], raw.q_xyzw[2]);
     const double norm = q.norm();
-    if (std::abs(norm - 1.0) > kMaxQuaternionNormError) {
-      return error(absl::StrCat("quaternion norm ", norm, " is off unit by more than ",
-                                kMaxQuaternionNormError));
+    const double norm_error = std::abs(norm - 1.0);
+    if (!(norm_error <= options.quaternion_norm_tolerance)) {
+      return error(absl::StrCat(
+          "quaternion norm ", norm, " is off unit by more than ", options.quaternion_norm_tolerance,
+          norm_error <= 0.1 ? " (quaternion_norm_tolerance accepts and normalises such rows)"
+                            : ""));
+    }
+    if (norm_error > PoseFileOptions::kSilentQuaternionNormError) ++notes->renormalised_count;
+    if (norm_error > notes->worst_norm_error) {
+      notes->worst_norm_error = norm_error;
+      notes->worst_norm_line = line_number;
     }
     q.coeffs() /= norm;
     StampedPose pose;
     pose.t = raw.t;
     pose.q_GI = q;
     pose.p_GI = Eigen::Vector3d(raw.p[0], raw.p[1], raw.p[2]);
+    pose.line = line_number;
     poses.push_back(pose);
     previous_line = line_number;
   }
   if (file.bad()) return absl::DataLossError(absl::StrCat(path, ": read error"));
-  if (poses.size() < min_poses) {
+  if (poses.size() < options.min_poses) {
     return absl::InvalidArgumentError(absl::StrCat(path, ":", line_number, ": only ", poses.size(),
-                                                   " poses, need at least ", min_poses));
+                                                   " poses, need at least ", options.min_poses));
   }
   return poses;
 }
@@ -150,12 +161,27 @@ absl::StatusOr<std::vector<StampedPose>> ReadPoseFile(const std::string& path, s
 
 absl::StatusOr<std::vector<StampedPose>> ReadTumPoseFile(const std::string& path,
                                                          size_t min_poses) {
-  return ReadPoseFile(path, min_poses, ParseTumLine);
+  PoseFileOptions options;
+  options.min_poses = min_poses;
+  return ReadPoses(path, options, ParseTumLine, nullptr);
 }
 
 absl::StatusOr<std::vector<StampedPose>> ReadEurocPoseFile(const std::string& path,
                                                            size_t min_poses) {
-  return ReadPoseFile(path, min_poses, ParseEurocLine);
+  PoseFileOptions options;
+  options.min_poses = min_poses;
+  return ReadPoses(path, options, ParseEurocLine, nullptr);
+}
+
+absl::StatusOr<std::vector<StampedPose>> ReadPoseFile(const std::string& path,
+                                                      const std::string& format,
+                                                      const PoseFileOptions& options,
+                                                      PoseFileNotes* notes) {
+  if (format != "tum" && format != "euroc") {
+    return absl::InvalidArgumentError(
+        absl::StrCat("pose file format must be \"tum\" or \"euroc\", got \"", format, "\""));
+  }
+  return ReadPoses(path, options, format == "euroc" ? ParseEurocLine : ParseTumLine, notes);
 }
 
 }  // namespace visim

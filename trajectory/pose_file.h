@@ -16,12 +16,31 @@ struct StampedPose {
   TimeNs t = 0;
   Eigen::Quaterniond q_GI = Eigen::Quaterniond::Identity();  // unit, Hamilton
   Eigen::Vector3d p_GI = Eigen::Vector3d::Zero();
+  int line = 0;  // 1-based line in the file it was read from (0: not from a file), for errors
+};
+
+// How strictly a pose file is read.
+struct PoseFileOptions {
+  size_t min_poses = 2;
+  // A quaternion whose norm is off unit by more than this is an error naming its line. Defects
+  // up to kSilentQuaternionNormError are rounding and are normalised silently; larger ones (up
+  // to the tolerance) are normalised too, and the reader reports the worst.
+  double quaternion_norm_tolerance = kSilentQuaternionNormError;
+  static constexpr double kSilentQuaternionNormError = 1e-3;
+};
+
+// What a reader noticed in a file it accepted.
+struct PoseFileNotes {
+  int renormalised_count = 0;     // quaternions off unit by more than the silent bound
+  double worst_norm_error = 0.0;  // largest | |q| - 1 | of the file
+  int worst_norm_line = 0;        // its line
 };
 
 // Reads a TUM / OpenVINS pose file: `t x y z qx qy qz qw` per line, space separated, `#`
 // comments, extra trailing columns ignored; `t` in seconds, parsed exactly to nanoseconds.
 // Errors name the file and line: a non-finite value, a time that does not increase, a quaternion
-// whose norm is off by more than 1e-3 (smaller defects are normalised), too few poses.
+// whose norm is off by more than the tolerance (1e-3 by default; smaller defects are normalised),
+// too few poses.
 absl::StatusOr<std::vector<StampedPose>> ReadTumPoseFile(const std::string& path,
                                                          size_t min_poses = 2);
 
@@ -29,6 +48,13 @@ absl::StatusOr<std::vector<StampedPose>> ReadTumPoseFile(const std::string& path
 // the same checks.
 absl::StatusOr<std::vector<StampedPose>> ReadEurocPoseFile(const std::string& path,
                                                            size_t min_poses = 2);
+
+// Either format ("tum" or "euroc") with explicit options; `notes` (optional) receives what was
+// noticed in an accepted file.
+absl::StatusOr<std::vector<StampedPose>> ReadPoseFile(const std::string& path,
+                                                      const std::string& format,
+                                                      const PoseFileOptions& options,
+                                                      PoseFileNotes* notes = nullptr);
 
 }  // namespace visim
 

@@ -7,6 +7,7 @@
 #include "Eigen/Core"
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
+#include "nlohmann/json.hpp"
 #include "trajectory/pose_file.h"
 #include "trajectory/time.h"
 
@@ -64,6 +65,9 @@ class Trajectory {
   // none).
   virtual std::vector<StampedPose> ControlPoses() const { return {}; }
   virtual absl::Span<const StampedPose> SourcePoses() const { return {}; }
+  // What a construction from data chose and noticed, for summary.json: e.g. the knot spacing and
+  // {"warnings": [...]}, one line each. Empty for models with nothing to say.
+  virtual nlohmann::json BuildReport() const { return nlohmann::json::object(); }
 
   // Checked evaluation: OutOfRange names the time and the valid range.
   absl::StatusOr<Kinematics> KinematicsAt(TimeNs t,

@@ -236,7 +236,7 @@ TEST(BsplineSe3Test, AlternatingQuaternionSignsGiveIdenticalOutput) {
   }
 }
 
-TEST(BsplineSe3Test, RotationOfMoreThanNineTenthsPiBetweenControlPointsIsRejected) {
+TEST(BsplineSe3Test, RotationStepAboveTheBoundBetweenControlPointsIsRejected) {
   std::vector<SE3d> control(6);
   for (int j = 1; j < 6; ++j) {
     control[j].R = ExpSO3(Eigen::Vector3d(0, 0, (j >= 3 ? 0.95 * M_PI : 0.0) + 0.1 * j));
@@ -246,7 +246,7 @@ TEST(BsplineSe3Test, RotationOfMoreThanNineTenthsPiBetweenControlPointsIsRejecte
   ASSERT_FALSE(spline.ok());
   EXPECT_EQ(spline.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(std::string(spline.status().message()), HasSubstr("control points 2 and 3"));
-  EXPECT_THAT(std::string(spline.status().message()), HasSubstr("more than 0.9 pi"));
+  EXPECT_THAT(std::string(spline.status().message()), HasSubstr("176.7 deg, above the 120 deg"));
 
   // The same through recorded poses: a 0.95 pi turn within one knot spacing.
   std::vector<StampedPose> poses(8);
@@ -256,7 +256,9 @@ TEST(BsplineSe3Test, RotationOfMoreThanNineTenthsPiBetweenControlPointsIsRejecte
   }
   auto from_poses = BsplineSe3Trajectory::FromPoses(poses);
   ASSERT_FALSE(from_poses.ok());
-  EXPECT_THAT(std::string(from_poses.status().message()), HasSubstr("more than 0.9 pi"));
+  EXPECT_THAT(std::string(from_poses.status().message()),
+              HasSubstr("the rotation from the previous pose (pose 3, 0.050000 s earlier) is "
+                        "171.0 deg, above the 120 deg bound"));
 }
 
 TEST(BsplineSe3Test, TooFewPosesIsAnError) {

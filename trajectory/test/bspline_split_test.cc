@@ -188,7 +188,8 @@ TEST(BsplineSplitTest, RejectsBadOrderAndLargeRotation) {
   auto spline =
       BsplineSplitTrajectory::FromControlPoints(5, UniformKnots::WholeNanos(0, 1000), control);
   ASSERT_FALSE(spline.ok());
-  EXPECT_THAT(std::string(spline.status().message()), ::testing::HasSubstr("more than 0.9 pi"));
+  EXPECT_THAT(std::string(spline.status().message()),
+              ::testing::HasSubstr("171.0 deg, above the 120 deg bound"));
   auto from_json = Registry<Trajectory>::Get().Create(
       {{"type", "bspline_split"}, {"file", kCorridor}, {"order", 7}}, "trajectory");
   ASSERT_FALSE(from_json.ok());

@@ -67,8 +67,8 @@ TEST(FeasibilityTest, LargeControlPointRotationIsAnErrorAndHighAccelerationAWarn
   const FeasibilityReport report = AnalyzeFeasibility(WrongWayTrajectory());
   EXPECT_FALSE(report.ok());
   ASSERT_EQ(report.errors.size(), 1u);
-  EXPECT_THAT(report.errors[0], HasSubstr("control points 1 and 2"));
-  EXPECT_THAT(report.errors[0], HasSubstr("more than 0.9 pi"));
+  EXPECT_THAT(report.errors[0], HasSubstr("control points: "));
+  EXPECT_THAT(report.errors[0], HasSubstr("(pose 1, 0.000000 s earlier) is 171.0 deg"));
   ASSERT_EQ(report.warnings.size(), 1u);
   EXPECT_THAT(report.warnings[0], HasSubstr("implausible acceleration 100.0 m/s^2"));
   EXPECT_NEAR(report.path_length_m, 50.0, 1e-9);

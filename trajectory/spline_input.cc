@@ -1,0 +1,118 @@
+#include "trajectory/spline_input.h"
+
+#include "absl/strings/str_format.h"
+#include "plugins/status_macros.h"
+
+namespace visim {
+
+void ParamCodec<KnotSpacingChoice>::Read(const nlohmann::json& j, const std::string& path,
+                                         const Field& field, KnotSpacingChoice* out,
+                                         ConfigErrors* errors) {
+  if (j.is_null()) {
+    *out = KnotSpacingChoice();
+    return;
+  }
+  if (j.is_string()) {
+    if (j.get<std::string>() != "auto") {
+      errors->Add(path, absl::StrCat("expected a number of seconds or \"auto\", got ", j.dump()));
+      return;
+    }
+    *out = KnotSpacingChoice::Median();
+    return;
+  }
+  double seconds = 0.0;
+  const size_t before = errors->size();
+  ParamCodec<double>::Read(j, path, field, &seconds, errors);
+  if (errors->size() == before) *out = KnotSpacingChoice(seconds);
+}
+
+nlohmann::json ParamCodec<KnotSpacingChoice>::Write(const KnotSpacingChoice& v) {
+  switch (v.rule) {
+    case KnotSpacingChoice::Rule::kFixed:
+      return v.fixed_s;
+    case KnotSpacingChoice::Rule::kMedian:
+      return "auto";
+    default:
+      return nullptr;
+  }
+}
+
+void SplineBuildNotes::Describe(absl::Span<const StampedPose> poses, const UniformKnots& knots) {
+  knot_spacing_s = knots.spacing_s();
+  input_spacing = MeasureInputSpacing(poses);
+  if (input_spacing.irregular()) warnings.push_back(input_spacing.Warning(source));
+}
+
+void SplineBuildNotes::MergeFileNotes(const SplineBuildNotes& file) {
+  pose_file = file.pose_file;
+  warnings.insert(warnings.begin(), file.warnings.begin(), file.warnings.end());
+}
+
+SplineSourceOptions SplineInputParams::SourceOptions() const {
+  SplineSourceOptions options;
+  options.knot_spacing_s = knot_spacing_s;
+  options.max_rotation_step_rad = max_rotation_step_deg * M_PI / 180.0;
+  options.source = file;
+  return options;
+}
+
+nlohmann::json SplineBuildNotes::ToJson() const {
+  return {
+      {"knot_spacing_s", knot_spacing_s},
+      {"knot_spacing_rule", knot_choice.RuleName()},
+      {"input_spacing",
+       {{"median_s", input_spacing.median_s},
+        {"min_s", input_spacing.min_s},
+        {"max_s", input_spacing.max_s},
+        {"intervals", input_spacing.intervals},
+        {"irregular_intervals", input_spacing.irregular_intervals}}},
+      {"quaternions_renormalised", pose_file.renormalised_count},
+      {"worst_quaternion_norm_error", pose_file.worst_norm_error},
+      {"warnings", warnings},
+  };
+}
+
+absl::StatusOr<std::vector<StampedPose>> ReadSplineInput(const SplineInputParams& params,
+                                                         size_t min_poses,
+                                                         SplineBuildNotes* notes) {
+  PoseFileOptions options;
+  options.min_poses = min_poses;
+  options.quaternion_norm_tolerance = params.quaternion_norm_tolerance;
+  notes->source = params.file;
+  notes->knot_choice = params.knot_spacing_s;
+  VISIM_ASSIGN_OR_RETURN(std::vector<StampedPose> poses,
+                         ReadPoseFile(params.file, params.format, options, &notes->pose_file));
+  if (notes->pose_file.renormalised_count > 0) {
+    notes->warnings.push_back(absl::StrFormat(
+        "%s:%d: %d quaternions were off unit by more than %g and were normalised; the worst, "
+        "| |q| - 1 | = %.3g, is on this line",
+        params.file, notes->pose_file.worst_norm_line, notes->pose_file.renormalised_count,
+        PoseFileOptions::kSilentQuaternionNormError, notes->pose_file.worst_norm_error));
+  }
+  return poses;
+}
+
+absl::Status AtSource(const std::string& source, const absl::Status& status) {
+  if (source.empty() || status.ok()) return status;
+  return absl::Status(status.code(), absl::StrCat(source, ": ", status.message()));
+}
+
+absl::StatusOr<UniformKnots> KnotsForPoses(absl::Span<const StampedPose> poses,
+                                           const SplineSourceOptions& options,
+                                           int64_t default_multiple, SplineBuildNotes* notes) {
+  VISIM_RETURN_IF_ERROR(
+      CheckPoseRotationSteps(poses, options.max_rotation_step_rad, options.source));
+  absl::StatusOr<UniformKnots> knots = ChooseKnots(poses, options.knot_spacing_s);
+  if (!knots.ok()) return AtSource(options.source, knots.status());
+  if (options.knot_spacing_s.rule == KnotSpacingChoice::Rule::kMeanFloored &&
+      default_multiple != 1) {
+    *knots =
+        UniformKnots(knots->origin(), knots->numerator() * default_multiple, knots->denominator());
+  }
+  notes->source = options.source;
+  notes->knot_choice = options.knot_spacing_s;
+  notes->Describe(poses, *knots);
+  return knots;
+}
+
+}  // namespace visim

@@ -9,6 +9,7 @@ cc_library(
     srcs = ["scene.cc"],
     hdrs = ["scene.h"],
     deps = [
+        ":dynamics_guard",
         ":output_sink",
         ":perturbation",
         "//features:feature_map_generator",
@@ -17,6 +18,23 @@ cc_library(
         "//rig:camera_rig",
         "//imu:imu",
         "//trajectory",
+        "@nlohmann_json//:json",
+    ],
+)
+
+# The dynamics check every run makes on the simulated span (limits, warn / error / clip).
+cc_library(
+    name = "dynamics_guard",
+    srcs = ["dynamics_guard.cc"],
+    hdrs = ["dynamics_guard.h"],
+    deps = [
+        "//plugins:config",
+        "//plugins:registry",
+        "//imu:imu",
+        "//trajectory",
+        "//trajectory:feasibility",
+        "@absl",
+        "@eigen",
         "@nlohmann_json//:json",
     ],
 )
@@ -84,6 +102,7 @@ cc_library(
     deps = [
         "//base:stopwatch",
         ":camera_frame",
+        ":dynamics_guard",
         "//trajectory:sample_clock",
         ":output_sink",
         "//features:feature_map",
@@ -176,5 +195,20 @@ visim_benchmark(
         ":run",
         ":scene",
         "//base:json_file",
+    ],
+)
+
+visim_cc_test(
+    name = "dynamics_guard_test",
+    srcs = ["test/dynamics_guard_test.cc"],
+    data = ["//trajectory:testdata/tum_corridor1_t0ns_qnorm.txt"],
+    deps = [
+        ":all_builtin_plugins",
+        ":dynamics_guard",
+        ":run",
+        ":scene",
+        ":simulator",
+        "@absl",
+        "@gtest//:gtest_main",
     ],
 )

@@ -60,6 +60,7 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
 
   RunSummary summary;
   summary.json = sim->Summary();
+  summary.warnings = sim->Warnings();
   const auto close_start = Clock::now();
   for (auto& sink : sinks) VISIM_RETURN_IF_ERROR(sink->Close(&summary.json["outputs"]));
   output_s = SecondsSince(close_start);

@@ -2,6 +2,7 @@
 #define VISIM_SIM_RUN_H_
 
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "nlohmann/json.hpp"
@@ -20,6 +21,8 @@ struct RunSummary {
   // "time_s" (so the folder is reproducible byte for byte) plus timing.json with it.
   nlohmann::json json;
   std::string one_line;  // for the terminal
+  // What the run noticed (Simulator::Warnings), one line each, for stderr; also in the json.
+  std::vector<std::string> warnings;
 };
 
 // Builds the scene's components and runs it, writing the outputs into options.out_dir.

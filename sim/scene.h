@@ -12,6 +12,7 @@
 #include "noise/seed_set.h"
 #include "plugins/registry.h"
 #include "rig/camera_rig.h"
+#include "sim/dynamics_guard.h"
 #include "sim/output_sink.h"
 #include "sim/perturbation.h"
 #include "trajectory/trajectory.h"
@@ -33,6 +34,7 @@ struct SceneParams {
   std::optional<double> start_rule_step_s;
   std::optional<double> duration_s;
   PerturbationParams perturbation;
+  DynamicsGuardParams dynamics;
   std::vector<PluginSpec<OutputSink>> outputs;  // ReadScene fills DefaultOutputs() if absent
 
   template <typename V>
@@ -54,6 +56,8 @@ struct SceneParams {
     v("duration_s", duration_s,
       Field().Positive().Doc("simulate at most this long after the start"));
     v("perturbation", perturbation);
+    v("dynamics", dynamics,
+      Field().Doc("limits the simulated motion is checked against, and what to do over them"));
     v("outputs", outputs, Field().Doc("dataset writers"));
   }
 

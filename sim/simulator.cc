@@ -57,6 +57,12 @@ absl::Status Simulator::Build() {
   }
   context_.trajectory = trajectory_.get();
   context_.simulated = {start_time_, end_time_};
+  t0 = Clock::now();
+  VISIM_ASSIGN_OR_RETURN(
+      DynamicsGuard guard,
+      DynamicsGuard::Create(scene_.dynamics, scene_.imu, *trajectory_, {start_time_, end_time_}));
+  dynamics_.emplace(std::move(guard));
+  time_trajectory_s_ += SecondsSince(t0);
 
   nlohmann::json calibration = nlohmann::json::object();
   if (scene_.imu.has_value()) {
@@ -173,6 +179,9 @@ bool Simulator::RefillImu() {
     imu_done_ = true;
     return false;
   }
+  if (dynamics_->clips()) {
+    for (size_t i = 0; i < count; ++i) dynamics_->Clip(&imu_buffer_[i]);
+  }
   for (size_t i = 0; i < count; ++i) {
     const ImuSample& s = imu_buffer_[i];
     bias_history_[bias_written_ % kBiasHistory] = {s.t, s.bias_gyro, s.bias_accel};
@@ -276,7 +285,24 @@ nlohmann::json Simulator::Summary() const {
   nlohmann::json out = {{"scene", scene_.name}, {"built", built},          {"counts", counts},
                         {"time_s", times},      {"start_ns", start_time_}, {"end_ns", end_time_}};
   if (imu_ != nullptr) out["imu_report"] = imu_->Report();
+  const nlohmann::json build = trajectory_->BuildReport();
+  if (!build.empty()) out["trajectory_build"] = build;
+  out["feasibility"] = dynamics_->ToJson();
+  out["warnings"] = Warnings();
   return out;
+}
+
+std::vector<std::string> Simulator::Warnings() const {
+  std::vector<std::string> warnings;
+  const nlohmann::json build = trajectory_->BuildReport();
+  if (build.contains("warnings")) {
+    for (const auto& w : build["warnings"]) warnings.push_back(w.get<std::string>());
+  }
+  for (const std::string& w : dynamics_->warnings()) warnings.push_back("trajectory: " + w);
+  if (imu_ != nullptr) {
+    for (std::string& w : SaturationWarnings(imu_->Report())) warnings.push_back(std::move(w));
+  }
+  return warnings;
 }
 
 }  // namespace visim

@@ -25,6 +25,7 @@
 #include "nlohmann/json.hpp"
 #include "rig/camera_rig.h"
 #include "sim/camera_frame.h"
+#include "sim/dynamics_guard.h"
 #include "sim/output_sink.h"
 #include "sim/scene.h"
 #include "trajectory/sample_clock.h"
@@ -82,8 +83,12 @@ class Simulator {
   TimeNs end_time() const { return end_time_; }
   // Everything an output sink may read (dir left empty).
   const OutputContext& output_context() const { return context_; }
-  // Counts, built components and time per stage so far.
+  // Counts, built components, the trajectory's build report, the dynamics check, the warnings and
+  // time per stage so far.
   nlohmann::json Summary() const;
+  // One line each: what the trajectory construction noticed, each dynamics limit exceeded, and
+  // (once samples exist) noise processes that clipped more than 1 % of them.
+  std::vector<std::string> Warnings() const;
 
  private:
   Simulator(const SceneParams& scene, const SimulatorOptions& options);
@@ -97,6 +102,7 @@ class Simulator {
   SceneParams scene_;
   SimulatorOptions options_;
   std::unique_ptr<Trajectory> trajectory_;
+  std::optional<DynamicsGuard> dynamics_;
   TimeNs start_time_ = 0;
   TimeNs end_time_ = 0;
   OutputContext context_;

@@ -1,7 +1,8 @@
 // Bad input to the `simulate` tool: a malformed scene, a missing trajectory file, an unwritable
-// output folder, a trajectory too short for the start rule, and an output that fails once the
-// run has begun writing. Each gives a clear error and a non-zero exit, and leaves the output
-// folder of an earlier run byte-identical (and no staging folder behind).
+// output folder, a trajectory too short for the start rule, a trajectory over the platform's
+// limits with "on_violation": "error", and an output that fails once the run has begun writing.
+// Each gives a clear error and a non-zero exit, and leaves the output folder of an earlier run
+// byte-identical (and no staging folder behind).
 
 #include <fcntl.h>
 #include <linux/fs.h>
@@ -201,6 +202,47 @@ TEST_F(BadInputTest, ReadOnlyParentKeepsTheEarlierOutput) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr(dir_));
   ExpectEarlierOutputIntact();
+}
+
+// 20 s at 20 Hz along x with a 1000 m jump at 10 s (a teleport between two poses 50 ms apart).
+std::string TeleportPoses(const std::string& dir) {
+  std::string text = "# t x y z qx qy qz qw\n";
+  for (int i = 0; i <= 400; ++i) {
+    const double t = 0.05 * i;
+    text +=
+        std::to_string(t) + " " + std::to_string(t + (i >= 200 ? 1000.0 : 0.0)) + " 0 1 0 0 0 1\n";
+  }
+  WriteTextFile(dir + "/teleport.txt", text);
+  return dir + "/teleport.txt";
+}
+
+std::string TeleportScene(const std::string& poses, const std::string& on_violation) {
+  return R"({"trajectory": {"type": "bspline_se3", "file": ")" + poses +
+         R"("}, "imu": {"rate_hz": 200}, "start_distance_m": 0, "dynamics": {"on_violation": ")" +
+         on_violation + R"("}})";
+}
+
+TEST_F(BadInputTest, TeleportWithOnViolationErrorIsRefused) {
+  const std::string poses = TeleportPoses(dir_);
+  listing_.insert("teleport.txt");
+  const ToolResult r = FailWith(TeleportScene(poses, "error"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("implausible acceleration"));
+  EXPECT_THAT(r.output, HasSubstr("on_violation"));
+  ExpectEarlierOutputIntact();
+}
+
+// The default ("warn") runs, with one warning line on stderr, and the summary records it.
+TEST_F(BadInputTest, TeleportIsWarnedOnStderr) {
+  const std::string poses = TeleportPoses(dir_);
+  WriteTextFile(dir_ + "/warn.json", TeleportScene(poses, "warn"));
+  const ToolResult r = Simulate(dir_ + "/warn.json", dir_ + "/warn_out");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const std::string line = "simulate: warning: trajectory: implausible acceleration";
+  const size_t first = r.output.find(line);
+  ASSERT_NE(first, std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find(line, first + 1), std::string::npos) << "one line per kind";
+  EXPECT_THAT(ReadTextFile(dir_ + "/warn_out/summary.json"), HasSubstr("implausible acceleration"));
 }
 
 }  // namespace

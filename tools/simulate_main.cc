@@ -82,6 +82,9 @@ int main(int argc, char** argv) {
   options.camera_lookahead = absl::GetFlag(FLAGS_camera_lookahead);
   auto summary = visim::RunScene(*scene, options);
   if (!summary.ok()) return visim::cli::Fail(kTool, summary.status());
+  for (const std::string& warning : summary->warnings) {
+    std::fprintf(stderr, "%s: warning: %s\n", kTool, warning.c_str());
+  }
   std::fprintf(stderr, "%s: %s -> %s\n", kTool, summary->one_line.c_str(), options.out_dir.c_str());
   return visim::cli::kExitOk;
 }

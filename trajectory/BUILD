@@ -89,7 +89,7 @@ cc_library(
         ":pose_file",
         ":uniform_knots",
         "//plugins:config",
-        "//plugins:status",
+        "//base:status",
         "@absl",
         "@nlohmann_json//:json",
     ],
@@ -198,6 +198,16 @@ cc_library(
 )
 
 cc_library(
+    name = "se3_segment_jacobian",
+    srcs = ["se3_segment_jacobian.cc"],
+    hdrs = ["se3_segment_jacobian.h"],
+    deps = [
+        ":lie",
+        "@eigen",
+    ],
+)
+
+cc_library(
     name = "bspline_se3",
     srcs = [
         "bspline_se3.cc",
@@ -210,6 +220,7 @@ cc_library(
         ":fit_residual",
         ":lie",
         ":pose_file",
+        ":se3_segment_jacobian",
         ":spline_input",
         ":trajectory",
         ":uniform_knots",
@@ -253,6 +264,7 @@ visim_cc_test(
     data = ["testdata/tum_corridor1_t0ns_qnorm.txt"],
     deps = [
         ":bspline_se3",
+        ":feasibility",
         ":pose_file",
         "@gtest//:gtest_main",
     ],
@@ -307,9 +319,10 @@ visim_cc_test(
 visim_benchmark(
     name = "trajectory_benchmark",
     srcs = ["benchmark/trajectory_benchmark.cc"],
-    data = ["testdata/tum_corridor1_t0ns_qnorm.txt"],
-    # The least-squares build takes seconds; it is left to the benchmark binary.
-    smoke_args = ["--benchmark_filter=-LeastSquares"],
+    data = [
+        "testdata/tum_corridor1_t0ns_qnorm.txt",
+        "testdata/udel_arl_short_3400.txt",
+    ],
     deps = [
         ":analytic",
         ":bspline_se3",
@@ -318,7 +331,7 @@ visim_benchmark(
     ],
 )
 
-cc_test(
+visim_cc_test(
     name = "spline_input_test",
     srcs = ["test/spline_input_test.cc"],
     deps = [
@@ -329,6 +342,15 @@ cc_test(
         ":spline_input",
         "//plugins:registry",
         "@absl",
+        "@gtest//:gtest_main",
+    ],
+)
+
+visim_cc_test(
+    name = "se3_segment_jacobian_test",
+    srcs = ["test/se3_segment_jacobian_test.cc"],
+    deps = [
+        ":se3_segment_jacobian",
         "@gtest//:gtest_main",
     ],
 )

@@ -35,12 +35,28 @@ absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> BsplineSe3Trajectory::Crea
 absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> BsplineSe3Trajectory::FromPoses(
     std::vector<StampedPose> poses, const SplineFitOptions& options) {
   SplineBuildNotes notes;
-  const int64_t multiple =
-      options.fit == SplineFit::kLeastSquares ? SplineFitOptions::kLeastSquaresKnotMultiple : 1;
-  VISIM_ASSIGN_OR_RETURN(const UniformKnots knots, KnotsForPoses(poses, options, multiple, &notes));
+  const bool coarser_default = options.fit == SplineFit::kLeastSquares &&
+                               options.knot_spacing_s.rule == KnotSpacingChoice::Rule::kMeanFloored;
+  VISIM_ASSIGN_OR_RETURN(
+      UniformKnots knots,
+      KnotsForPoses(poses, options,
+                    coarser_default ? SplineFitOptions::kLeastSquaresKnotMultiple : 1, &notes));
   // OpenVINS builds its pose table without the last input row; keep that for compatibility.
   const absl::Span<const StampedPose> table(poses.data(), poses.size() - 1);
   std::vector<SE3d> control = SampleControlPoints(table, knots, PoseInterpolation::kSE3, false);
+  if (coarser_default &&
+      !CheckControlRotationSteps(control, knots, options.max_rotation_step_rad, "", {}).ok()) {
+    // The coarser default knots would alias a fast turn that the poses themselves resolve (they
+    // passed the step check): fall back to the pose spacing rather than refuse a good file.
+    const double coarse_s = knots.spacing_s();
+    notes = SplineBuildNotes();
+    VISIM_ASSIGN_OR_RETURN(knots, KnotsForPoses(poses, options, 1, &notes));
+    notes.warnings.push_back(absl::StrFormat(
+        "%sleast squares: knots at %.6f s would put more than the rotation bound between control "
+        "points; using the pose spacing %.6f s instead (set knot_spacing_s to choose)",
+        options.source.empty() ? "" : options.source + ": ", coarse_s, knots.spacing_s()));
+    control = SampleControlPoints(table, knots, PoseInterpolation::kSE3, false);
+  }
   if (control.size() < 4) {
     return AtSource(
         options.source,

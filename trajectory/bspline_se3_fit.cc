@@ -1,24 +1,28 @@
 // The least-squares construction of BsplineSe3Trajectory: control points chosen so the spline
-// passes as close as possible to the recorded poses.
+// passes close to the recorded poses while staying smooth.
 //
-// Levenberg-Marquardt on the control points T_j <- T_j exp(d_j). Each pose residual
-// [(p(t) - p_meas) / sigma_p; log(R_meas^T R(t)) / sigma_r] depends on the 4 control points of its
-// segment, so the normal equations are block-banded (bandwidth 4 blocks of 6) and a sparse
-// Cholesky solves them in O(M). The 6x24 Jacobian of a residual is taken by forward differences
-// of the exact spline formula: construction time only, and the fixed point of the iteration does
-// not depend on the Jacobian's accuracy.
+// Levenberg-Marquardt on the control points T_j <- T_j exp(d_j), minimising
+//   sum over poses   |[(p(t) - p_meas) / sigma_p; log(R_meas^T R(t)) / sigma_r]|^2
+// + sum over knots   w^2 |[third difference of rotation / sigma_r; of position / sigma_p]|^2.
+// The second sum is the jerk regulariser: the third difference of neighbouring control points is
+// the jerk of the spline times dt^3 (rotation: the second difference of the increments
+// log(R_{j-1}^T R_j)). Every residual depends on four consecutive control points, so the normal
+// equations are banded (24 scalars either side of the diagonal) and a band Cholesky solves them
+// in O(M). Jacobians are analytic (se3_segment_jacobian.h).
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
-#include "Eigen/Sparse"
-#include "Eigen/SparseCholesky"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "trajectory/bspline_se3.h"
+#include "trajectory/se3_segment_jacobian.h"
 
 namespace visim {
 namespace {
+
+using Jacobian = Eigen::Matrix<double, 6, 24>;
 
 struct PoseResidualBlock {
   int64_t first_control;  // i - 1
@@ -27,38 +31,144 @@ struct PoseResidualBlock {
   Eigen::Vector3d p_meas;
 };
 
-// The spline pose from its four control points (the same formula as the fast path, written from
-// scratch because the control points change under the perturbations).
-SE3d SegmentPose(const SE3d* c, double u) {
-  const double u2 = u * u, u3 = u2 * u;
-  const double b0 = (5.0 + 3.0 * u - 3.0 * u2 + u3) / 6.0;
-  const double b1 = (1.0 + 3.0 * u + 3.0 * u2 - 2.0 * u3) / 6.0;
-  const double b2 = u3 / 6.0;
-  return c[0] * ExpSE3(b0 * LogSE3(c[0].inverse() * c[1])) *
-         ExpSE3(b1 * LogSE3(c[1].inverse() * c[2])) * ExpSE3(b2 * LogSE3(c[2].inverse() * c[3]));
-}
-
-Vector6d Residual(const SE3d& T, const PoseResidualBlock& block, double wp, double wr) {
-  Vector6d r;
-  r.head<3>() = wp * (T.p - block.p_meas);
-  r.tail<3>() = wr * LogSO3(block.R_meas.transpose() * T.R);
-  return r;
-}
-
-double TotalCost(const std::vector<SE3d>& control, const std::vector<PoseResidualBlock>& blocks,
-                 double wp, double wr) {
-  double cost = 0.0;
-  for (const PoseResidualBlock& b : blocks) {
-    cost += Residual(SegmentPose(&control[b.first_control], b.u), b, wp, wr).squaredNorm();
+// A symmetric positive definite matrix with half-bandwidth kBand, lower band stored row by row.
+class BandMatrix {
+ public:
+  static constexpr int kBand = 23;  // four 6-blocks: column offsets 0..23
+  explicit BandMatrix(int n) : n_(n), a_(static_cast<size_t>(n) * (kBand + 1), 0.0) {}
+  int size() const { return n_; }
+  double& at(int i, int j) { return a_[static_cast<size_t>(i) * (kBand + 1) + (i - j)]; }
+  double at(int i, int j) const { return a_[static_cast<size_t>(i) * (kBand + 1) + (i - j)]; }
+  // Adds J^T J of a residual block over the 24 unknowns starting at `base`.
+  void AddGram(int base, const Jacobian& J) {
+    const Eigen::Matrix<double, 24, 24> H = J.transpose() * J;
+    for (int r = 0; r < 24; ++r) {
+      for (int c = 0; c <= r; ++c) at(base + r, base + c) += H(r, c);
+    }
   }
-  return cost;
+  // In-place Cholesky (L L^T); false if not positive definite.
+  bool Factor() {
+    for (int i = 0; i < n_; ++i) {
+      const int lo = std::max(0, i - kBand);
+      for (int j = lo; j <= i; ++j) {
+        double sum = at(i, j);
+        for (int k = std::max(lo, j - kBand); k < j; ++k) sum -= at(i, k) * at(j, k);
+        if (i == j) {
+          if (!(sum > 0.0)) return false;
+          at(i, i) = std::sqrt(sum);
+        } else {
+          at(i, j) = sum / at(j, j);
+        }
+      }
+    }
+    return true;
+  }
+  // Solves L L^T x = b after Factor().
+  Eigen::VectorXd Solve(Eigen::VectorXd x) const {
+    for (int i = 0; i < n_; ++i) {
+      for (int k = std::max(0, i - kBand); k < i; ++k) x[i] -= at(i, k) * x[k];
+      x[i] /= at(i, i);
+    }
+    for (int i = n_ - 1; i >= 0; --i) {
+      for (int k = i + 1; k <= std::min(n_ - 1, i + kBand); ++k) x[i] -= at(k, i) * x[k];
+      x[i] /= at(i, i);
+    }
+    return x;
+  }
+
+ private:
+  int n_;
+  std::vector<double> a_;
+};
+
+class LeastSquaresProblem {
+ public:
+  LeastSquaresProblem(const SplineFitOptions& options, std::vector<PoseResidualBlock> blocks)
+      : wp_(1.0 / options.position_sigma_m),
+        wr_(1.0 / options.rotation_sigma_rad),
+        ws_(options.smoothness_weight),
+        blocks_(std::move(blocks)) {}
+
+  // The cost, and (when H and g are given) the Gauss-Newton system H, g = J^T r.
+  double Evaluate(const std::vector<SE3d>& control, BandMatrix* H, Eigen::VectorXd* g) const {
+    double cost = 0.0;
+    Jacobian J;
+    Vector6d r;
+    for (const PoseResidualBlock& block : blocks_) {
+      cost += PoseResidual(&control[block.first_control], block, H ? &J : nullptr, &r);
+      if (H != nullptr) Accumulate(6 * block.first_control, J, r, H, g);
+    }
+    if (ws_ > 0.0) {
+      for (size_t j = 0; j + 3 < control.size(); ++j) {
+        cost += JerkResidual(&control[j], H ? &J : nullptr, &r);
+        if (H != nullptr) Accumulate(static_cast<int>(6 * j), J, r, H, g);
+      }
+    }
+    return cost;
+  }
+
+ private:
+  static void Accumulate(int base, const Jacobian& J, const Vector6d& r, BandMatrix* H,
+                         Eigen::VectorXd* g) {
+    H->AddGram(base, J);
+    g->segment<24>(base) += J.transpose() * r;
+  }
+
+  double PoseResidual(const SE3d* c, const PoseResidualBlock& block, Jacobian* J,
+                      Vector6d* r) const {
+    Jacobian E;
+    const SE3d T = SegmentPoseWithJacobian(c, block.u, J ? &E : nullptr);
+    const Eigen::Vector3d rot = LogSO3(block.R_meas.transpose() * T.R);
+    r->head<3>() = wp_ * (T.p - block.p_meas);
+    r->tail<3>() = wr_ * rot;
+    if (J != nullptr) {
+      // T <- T exp([phi; rho]): p moves by R rho, log(R_meas^T R) by Jr^-1 phi.
+      Eigen::Matrix<double, 6, 6> D = Eigen::Matrix<double, 6, 6>::Zero();
+      D.block<3, 3>(0, 3) = wp_ * T.R;
+      D.block<3, 3>(3, 0) = wr_ * RightJacobianInverseSO3(rot);
+      *J = D * E;
+    }
+    return r->squaredNorm();
+  }
+
+  // Third difference of control points c[0..3].
+  double JerkResidual(const SE3d* c, Jacobian* J, Vector6d* r) const {
+    const double sp = ws_ * wp_, sr = ws_ * wr_;
+    Eigen::Vector3d w[3];  // w[k] = log(R_k^T R_{k+1})
+    for (int k = 0; k < 3; ++k) w[k] = LogSO3(c[k].R.transpose() * c[k + 1].R);
+    r->head<3>() = sp * (c[3].p - 3.0 * c[2].p + 3.0 * c[1].p - c[0].p);
+    r->tail<3>() = sr * (w[2] - 2.0 * w[1] + w[0]);
+    if (J != nullptr) {
+      J->setZero();
+      const double position_coefficient[4] = {-1.0, 3.0, -3.0, 1.0};
+      for (int k = 0; k < 4; ++k) {
+        J->block<3, 3>(0, 6 * k + 3) = sp * position_coefficient[k] * c[k].R;
+      }
+      const double increment_coefficient[3] = {1.0, -2.0, 1.0};
+      for (int k = 0; k < 3; ++k) {
+        // d w_k = Jr^-1(w_k) phi_{k+1} - Jl^-1(w_k) phi_k.
+        const double s = sr * increment_coefficient[k];
+        J->block<3, 3>(3, 6 * (k + 1)) += s * RightJacobianInverseSO3(w[k]);
+        J->block<3, 3>(3, 6 * k) -= s * LeftJacobianInverseSO3(w[k]);
+      }
+    }
+    return r->squaredNorm();
+  }
+
+  double wp_, wr_, ws_;
+  std::vector<PoseResidualBlock> blocks_;
+};
+
+bool RotationStepsWithin(const std::vector<SE3d>& control, double bound) {
+  for (size_t j = 1; j < control.size(); ++j) {
+    if (!(RotationAngleBetween(control[j - 1].R, control[j].R) <= bound)) return false;
+  }
+  return true;
 }
 
 }  // namespace
 
 absl::Status FitSplineLeastSquares(const SplineFitOptions& options, BsplineSe3Trajectory* spline) {
-  const double wp = 1.0 / options.position_sigma_m;
-  const double wr = 1.0 / options.rotation_sigma_rad;
   std::vector<SE3d> control = spline->control_;
   const int64_t m = static_cast<int64_t>(control.size());
   const int n = static_cast<int>(6 * m);
@@ -76,59 +186,38 @@ absl::Status FitSplineLeastSquares(const SplineFitOptions& options, BsplineSe3Tr
     blocks.push_back({i - 1, u, pose.q_GI.toRotationMatrix(), pose.p_GI});
   }
   if (blocks.empty()) return absl::InvalidArgumentError("least-squares fit: no pose in range");
+  const LeastSquaresProblem problem(options, std::move(blocks));
 
-  double cost = TotalCost(control, blocks, wp, wr);
+  double cost = problem.Evaluate(control, nullptr, nullptr);
   // Damping relative to the data weights; it also holds control points that no residual sees
   // (the first one, before the valid range) where they are.
-  double lambda = 1e-6 * std::min(wp * wp, wr * wr);
-  constexpr double kStep = 1e-7;
+  double lambda = 1e-6 * std::min(1.0 / (options.position_sigma_m * options.position_sigma_m),
+                                  1.0 / (options.rotation_sigma_rad * options.rotation_sigma_rad));
   int iterations = 0;
-  std::vector<Eigen::Triplet<double>> triplets;
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
     ++iterations;
-    // Accumulate J^T J (per 24x24 block) and J^T r.
+    BandMatrix H(n);
     Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
-    std::vector<Eigen::Matrix<double, 24, 24>> hessian_blocks(blocks.size());
-    for (size_t b = 0; b < blocks.size(); ++b) {
-      const PoseResidualBlock& block = blocks[b];
-      SE3d c[4] = {control[block.first_control], control[block.first_control + 1],
-                   control[block.first_control + 2], control[block.first_control + 3]};
-      const Vector6d r0 = Residual(SegmentPose(c, block.u), block, wp, wr);
-      Eigen::Matrix<double, 6, 24> J;
-      for (int k = 0; k < 24; ++k) {
-        const SE3d saved = c[k / 6];
-        c[k / 6] = saved * ExpSE3(kStep * Vector6d::Unit(k % 6));
-        J.col(k) = (Residual(SegmentPose(c, block.u), block, wp, wr) - r0) / kStep;
-        c[k / 6] = saved;
-      }
-      hessian_blocks[b] = J.transpose() * J;
-      g.segment<24>(6 * block.first_control) += J.transpose() * r0;
-    }
-    // Try steps with increasing damping until the cost goes down.
+    problem.Evaluate(control, &H, &g);
+    // Try steps with increasing damping until the cost goes down. A step that would put more
+    // than the rotation bound between neighbours is refused like a worse cost: the spline could
+    // not represent it (its increments are logs), so the fit stays on the unambiguous side.
     bool improved = false;
     for (int attempt = 0; attempt < 10 && !improved; ++attempt) {
-      triplets.clear();
-      for (size_t b = 0; b < blocks.size(); ++b) {
-        const int base = static_cast<int>(6 * blocks[b].first_control);
-        for (int r = 0; r < 24; ++r) {
-          for (int c = 0; c <= r; ++c) {  // lower triangle is all SimplicialLDLT reads
-            triplets.emplace_back(base + r, base + c, hessian_blocks[b](r, c));
-          }
-        }
+      BandMatrix damped = H;
+      for (int k = 0; k < n; ++k) damped.at(k, k) += lambda;
+      if (!damped.Factor()) {
+        lambda *= 10.0;
+        continue;
       }
-      for (int k = 0; k < n; ++k) triplets.emplace_back(k, k, lambda);
-      Eigen::SparseMatrix<double> H(n, n);
-      H.setFromTriplets(triplets.begin(), triplets.end());
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> solver(H);
-      if (solver.info() != Eigen::Success) {
-        return absl::InternalError("least-squares fit: normal equations could not be factored");
-      }
-      const Eigen::VectorXd delta = solver.solve(-g);
+      const Eigen::VectorXd delta = damped.Solve(-g);
       std::vector<SE3d> candidate = control;
       for (int64_t j = 0; j < m; ++j) {
         candidate[j] = candidate[j] * ExpSE3(delta.segment<6>(6 * j));
       }
-      const double new_cost = TotalCost(candidate, blocks, wp, wr);
+      const double new_cost = RotationStepsWithin(candidate, options.max_rotation_step_rad)
+                                  ? problem.Evaluate(candidate, nullptr, nullptr)
+                                  : INFINITY;
       if (new_cost < cost) {
         const double relative_decrease = (cost - new_cost) / std::max(cost, 1e-300);
         control = std::move(candidate);
@@ -143,7 +232,8 @@ absl::Status FitSplineLeastSquares(const SplineFitOptions& options, BsplineSe3Tr
     if (!improved) break;  // at the minimum to rounding
   }
 
-  auto refit = BsplineSe3Trajectory::FromControlPoints(spline->knots_, std::move(control));
+  auto refit = BsplineSe3Trajectory::FromControlPoints(spline->knots_, std::move(control),
+                                                       options.max_rotation_step_rad);
   if (!refit.ok()) {
     return absl::Status(refit.status().code(),
                         absl::StrCat("least-squares fit: ", refit.status().message()));

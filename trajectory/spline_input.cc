@@ -1,7 +1,7 @@
 #include "trajectory/spline_input.h"
 
 #include "absl/strings/str_format.h"
-#include "plugins/status_macros.h"
+#include "base/status_macros.h"
 
 namespace visim {
 

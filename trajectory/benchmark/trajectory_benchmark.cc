@@ -20,16 +20,20 @@ namespace visim {
 namespace {
 
 constexpr char kCorridor[] = "trajectory/testdata/tum_corridor1_t0ns_qnorm.txt";
+// 3400 poses at 20 Hz of a recorded MAV flight, for the least-squares construction.
+constexpr char kUdelArl[] = "trajectory/testdata/udel_arl_short_3400.txt";
+
+std::vector<StampedPose>* ReadOrDie(const char* path) {
+  auto p = ReadTumPoseFile(path);
+  if (!p.ok()) {
+    std::fprintf(stderr, "%s\n", std::string(p.status().message()).c_str());
+    std::abort();
+  }
+  return new std::vector<StampedPose>(*std::move(p));
+}
 
 const std::vector<StampedPose>& CorridorPoses() {
-  static const auto* poses = [] {
-    auto p = ReadTumPoseFile(kCorridor);
-    if (!p.ok()) {
-      std::fprintf(stderr, "%s\n", std::string(p.status().message()).c_str());
-      std::abort();
-    }
-    return new std::vector<StampedPose>(*std::move(p));
-  }();
+  static const auto* poses = ReadOrDie(kCorridor);
   return *poses;
 }
 
@@ -165,14 +169,23 @@ void BM_BsplineSplit4_BuildFromPoses(benchmark::State& state) {
     benchmark::DoNotOptimize(spline);
   }
 }
+// The least-squares construction with its defaults (knots at twice the pose spacing, jerk
+// regulariser, analytic Jacobians); range(0) = 0: the corridor's 5986 poses, 1: the MAV's 3400.
 void BM_BsplineSe3_LeastSquaresBuildFromPoses(benchmark::State& state) {
-  const std::vector<StampedPose>& poses = CorridorPoses();
+  static const auto* udel = ReadOrDie(kUdelArl);
+  const std::vector<StampedPose>& poses = state.range(0) == 0 ? CorridorPoses() : *udel;
   SplineFitOptions options;
   options.fit = SplineFit::kLeastSquares;
   for (auto _ : state) {
     auto spline = BsplineSe3Trajectory::FromPoses(poses, options);
     benchmark::DoNotOptimize(spline);
-    if (spline.ok()) state.counters["iterations"] = (*spline)->fit_report()->iterations;
+    if (!spline.ok()) {
+      state.SkipWithError(std::string(spline.status().message()).c_str());
+      break;
+    }
+    state.counters["poses"] = static_cast<double>(poses.size());
+    state.counters["iterations"] = (*spline)->fit_report()->iterations;
+    state.counters["rmse_mm"] = 1e3 * (*spline)->fit_report()->rmse_position_m;
   }
 }
 void BM_ReadTumPoseFile(benchmark::State& state) {
@@ -184,7 +197,12 @@ void BM_ReadTumPoseFile(benchmark::State& state) {
 BENCHMARK(BM_BsplineSe3_LoadAndBuild)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BsplineSe3_BuildFromPoses)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BsplineSplit4_BuildFromPoses)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_BsplineSe3_LeastSquaresBuildFromPoses)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_BsplineSe3_LeastSquaresBuildFromPoses)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 BENCHMARK(BM_ReadTumPoseFile)->Unit(benchmark::kMillisecond);
 
 }  // namespace

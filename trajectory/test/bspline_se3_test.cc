@@ -8,6 +8,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "trajectory/feasibility.h"
 #include "trajectory/pose_file.h"
 #include "trajectory/test/spline_test_util.h"
 
@@ -324,6 +325,7 @@ TEST(BsplineSe3Test, LeastSquaresFitRecoversTheGeneratingSpline) {
   ASSERT_TRUE(interpolated.ok()) << interpolated.status();
   options.fit = SplineFit::kLeastSquares;
   options.max_iterations = 20;
+  options.smoothness_weight = 0.0;  // the data alone: the generating spline is the minimum
   auto fitted = BsplineSe3Trajectory::FromPoses(poses, options);
   ASSERT_TRUE(fitted.ok()) << fitted.status();
   const SplineFitReport before = ComputeFitResidual(**interpolated, poses);
@@ -355,6 +357,66 @@ TEST(BsplineSe3Test, LeastSquaresFitReducesCorridorResidual) {
   std::printf("corridor head: interpolate rmse %.3g m %.3g rad; least squares %.3g m %.3g rad\n",
               before.rmse_position_m, before.rmse_rotation_rad, after.rmse_position_m,
               after.rmse_rotation_rad);
+}
+
+// Yaw steps of 60 to 115 degrees per 50 ms pose (all below the bound): the least-squares fit
+// must not die on them. Its default knots (twice the pose spacing) would alias the turn, so it
+// falls back to the pose spacing with a warning; and its iterations never leave the bound.
+TEST(BsplineSe3Test, LeastSquaresSurvivesFastTurnsThePosesResolve) {
+  std::vector<StampedPose> poses(60);
+  double yaw = 0.0;
+  for (int i = 0; i < 60; ++i) {
+    poses[i].t = i * 50000000LL;
+    poses[i].q_GI = ExpQuaternion(Eigen::Vector3d(0, 0, yaw));
+    poses[i].p_GI = Eigen::Vector3d(0.1 * i, 0, 0);
+    yaw += (87.5 + 27.5 * std::sin(0.7 * i)) * M_PI / 180.0;
+  }
+  SplineFitOptions options;
+  options.fit = SplineFit::kLeastSquares;
+  auto fitted = BsplineSe3Trajectory::FromPoses(poses, options);
+  ASSERT_TRUE(fitted.ok()) << fitted.status();
+  EXPECT_NEAR((*fitted)->knots().spacing_s(), 0.05, 1e-12);
+  const nlohmann::json report = (*fitted)->BuildReport();
+  ASSERT_EQ(report["warnings"].size(), 1u) << report.dump(2);
+  EXPECT_THAT(report["warnings"][0].get<std::string>(), HasSubstr("using the pose spacing"));
+  const std::vector<SE3d>& control = (*fitted)->control_points();
+  for (size_t j = 1; j < control.size(); ++j) {
+    EXPECT_LE(RotationAngleBetween(control[j - 1].R, control[j].R), kMaxRotationStepRad);
+  }
+  ASSERT_TRUE(report.contains("fit"));
+  EXPECT_LT(report["fit"]["rmse_rotation_rad"].get<double>(), 0.05);
+}
+
+// Noisy "mocap" poses of a smooth circle at 100 Hz: the jerk regulariser lowers the spline's
+// jerk, and the fit still follows the poses to about the noise.
+TEST(BsplineSe3Test, JerkRegulariserSmoothsNoisyPoses) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.001);
+  std::vector<StampedPose> poses;
+  for (int i = 0; i <= 1000; ++i) {
+    const double t = 0.01 * i;
+    StampedPose p;
+    p.t = 10000000LL * i;
+    p.p_GI = Eigen::Vector3d(2.0 * std::cos(0.5 * t) + noise(rng),
+                             2.0 * std::sin(0.5 * t) + noise(rng), 1.0 + noise(rng));
+    p.q_GI = ExpQuaternion(Eigen::Vector3d(noise(rng), noise(rng), 0.5 * t + noise(rng)));
+    poses.push_back(p);
+  }
+  SplineFitOptions options;
+  options.fit = SplineFit::kLeastSquares;
+  options.knot_spacing_s = 0.05;
+  double previous_jerk = INFINITY;
+  for (double weight : {0.0, 1.0, 10.0}) {
+    options.smoothness_weight = weight;
+    auto fitted = BsplineSe3Trajectory::FromPoses(poses, options);
+    ASSERT_TRUE(fitted.ok()) << fitted.status();
+    const FeasibilityReport f = AnalyzeFeasibility(**fitted);
+    std::printf("smoothness weight %g: max jerk %.3g m/s^3, rmse %.3g m\n", weight, f.max_jerk_m_s3,
+                (*fitted)->fit_report()->rmse_position_m);
+    EXPECT_LT(f.max_jerk_m_s3, 0.8 * previous_jerk) << weight;
+    EXPECT_LT((*fitted)->fit_report()->rmse_position_m, 0.003) << weight;
+    previous_jerk = f.max_jerk_m_s3;
+  }
 }
 
 }  // namespace

@@ -175,7 +175,7 @@ TEST(SplineInputTest, KnotSpacingKeyReadsNumberAutoOrNothing) {
     EXPECT_EQ(written.contains("knot_spacing_s") ? written["knot_spacing_s"] : nlohmann::json(),
               expected);
   }
-  for (const nlohmann::json bad :
+  for (const nlohmann::json& bad :
        {nlohmann::json("fast"), nlohmann::json(-1.0), nlohmann::json(true)}) {
     auto params = ReadParams<SplineInputParams>({{"file", "x.txt"}, {"knot_spacing_s", bad}});
     ASSERT_FALSE(params.ok()) << bad.dump();

@@ -1,0 +1,142 @@
+#include "sim/dynamics_guard.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+
+namespace visim {
+namespace {
+
+constexpr double kDefaultGyroRange = 2000.0 * M_PI / 180.0;  // rad/s
+constexpr double kDefaultAccelRange = 16.0 * 9.80665;        // m/s^2
+
+// The platforms' limits. A handheld rig (walking, turning by hand), an aggressive multirotor,
+// a road car; values are generous plausibility bounds, not typical values.
+DynamicsLimits PlatformLimits(const std::string& platform) {
+  DynamicsLimits l;  // custom: today's plausibility bounds
+  if (platform == "handheld") {
+    l.max_speed_m_s = 3.0;
+    l.max_angular_rate_rad_s = 10.0;
+    l.max_acceleration_m_s2 = 20.0;
+    l.max_angular_acceleration_rad_s2 = 200.0;
+  } else if (platform == "mav") {
+    l.max_speed_m_s = 25.0;
+    l.max_angular_rate_rad_s = 20.0;
+    l.max_acceleration_m_s2 = 40.0;
+    l.max_angular_acceleration_rad_s2 = 500.0;
+  } else if (platform == "car") {
+    l.max_speed_m_s = 70.0;
+    l.max_angular_rate_rad_s = 3.0;
+    l.max_acceleration_m_s2 = 15.0;
+    l.max_angular_acceleration_rad_s2 = 50.0;
+  }
+  return l;
+}
+
+// The range of the first saturation process in a noise chain, if any.
+std::optional<double> SaturationRange(const std::vector<PluginSpec<NoiseProcess>>& chain) {
+  for (const auto& spec : chain) {
+    if (spec.type() == "saturation" && spec.config.contains("range")) {
+      return spec.config["range"].get<double>();
+    }
+  }
+  return std::nullopt;
+}
+
+bool ClipAxes(double range, Eigen::Vector3d* v) {
+  bool clipped = false;
+  for (int i = 0; i < 3; ++i) {
+    const double c = std::clamp((*v)[i], -range, range);
+    clipped |= c != (*v)[i];
+    (*v)[i] = c;
+  }
+  return clipped;
+}
+
+}  // namespace
+
+DynamicsLimits DynamicsGuardParams::Limits() const {
+  DynamicsLimits l = PlatformLimits(platform);
+  if (max_speed_m_s) l.max_speed_m_s = *max_speed_m_s;
+  if (max_angular_rate_rad_s) l.max_angular_rate_rad_s = *max_angular_rate_rad_s;
+  if (max_acceleration_m_s2) l.max_acceleration_m_s2 = *max_acceleration_m_s2;
+  if (max_angular_acceleration_rad_s2) {
+    l.max_angular_acceleration_rad_s2 = *max_angular_acceleration_rad_s2;
+  }
+  if (max_jerk_m_s3) l.max_jerk_m_s3 = *max_jerk_m_s3;
+  return l;
+}
+
+absl::StatusOr<DynamicsGuard> DynamicsGuard::Create(const DynamicsGuardParams& params,
+                                                    const std::optional<ImuParams>& imu,
+                                                    const Trajectory& trajectory, TimeRange span) {
+  DynamicsGuard guard;
+  guard.params_ = params;
+  FeasibilityOptions options;
+  options.range = span;
+  options.limits = params.Limits();
+  guard.report_ = AnalyzeFeasibility(trajectory, options);
+  if (!guard.report_.ok()) {
+    return absl::FailedPreconditionError(absl::StrCat("the trajectory fails the dynamics check: ",
+                                                      absl::StrJoin(guard.report_.errors, "; ")));
+  }
+  if (params.on_violation == "error" && guard.report_.over_limits()) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "the trajectory exceeds the limits of platform \"", params.platform,
+        "\" (dynamics.on_violation = \"error\"): ", absl::StrJoin(guard.report_.warnings, "; ")));
+  }
+  guard.clip_ = params.on_violation == "clip" && imu.has_value();
+  if (imu.has_value()) {
+    guard.gyro_range_ = params.gyro_range_rad_s.value_or(
+        SaturationRange(imu->gyro_noise).value_or(kDefaultGyroRange));
+    guard.accel_range_ = params.accel_range_m_s2.value_or(
+        SaturationRange(imu->accel_noise).value_or(kDefaultAccelRange));
+  }
+  return guard;
+}
+
+void DynamicsGuard::Clip(ImuSample* sample) {
+  const bool gyro = ClipAxes(gyro_range_, &sample->wm);
+  const bool accel = ClipAxes(accel_range_, &sample->am);
+  clipped_samples_ += gyro || accel;
+}
+
+nlohmann::json DynamicsGuard::ToJson() const {
+  nlohmann::json j = report_.ToJson();
+  j["platform"] = params_.platform;
+  j["on_violation"] = params_.on_violation;
+  j["over_limits"] = report_.over_limits();
+  if (clip_) {
+    j["clip"] = {{"gyro_range_rad_s", gyro_range_},
+                 {"accel_range_m_s2", accel_range_},
+                 {"clipped_samples", clipped_samples_}};
+  }
+  return j;
+}
+
+std::vector<std::string> SaturationWarnings(const nlohmann::json& imu_report, double share) {
+  std::vector<std::string> warnings;
+  const int64_t samples = imu_report.value("samples", int64_t{0});
+  if (samples <= 0) return warnings;
+  for (const char* chain : {"gyro_noise", "accel_noise"}) {
+    if (!imu_report.contains(chain)) continue;
+    const nlohmann::json& processes = imu_report[chain];
+    for (size_t i = 0; i < processes.size(); ++i) {
+      const int64_t clipped = processes[i].value("clipped_samples", int64_t{0});
+      const double fraction = static_cast<double>(clipped) / static_cast<double>(samples);
+      if (fraction <= share) continue;
+      warnings.push_back(absl::StrFormat(
+          "imu.%s[%d] (%s) clipped %.1f %% of the samples (%d of %d): the motion exceeds the "
+          "sensor range; raise the range or check the trajectory",
+          chain, i, processes[i].value("type", std::string("?")), 100.0 * fraction, clipped,
+          samples));
+    }
+  }
+  return warnings;
+}
+
+}  // namespace visim

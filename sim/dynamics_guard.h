@@ -1,0 +1,94 @@
+#ifndef VISIM_SIM_DYNAMICS_GUARD_H_
+#define VISIM_SIM_DYNAMICS_GUARD_H_
+
+// The dynamics guard every simulation runs: the feasibility check (trajectory/feasibility.h) on
+// the span actually simulated, against the limits of a platform, and what to do when the
+// trajectory exceeds them (warn, refuse, or clip the IMU measurements to the sensor's range).
+//
+//   "dynamics": {"platform": "mav", "on_violation": "warn", "max_acceleration_m_s2": 40}
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "nlohmann/json.hpp"
+#include "plugins/params.h"
+#include "imu/imu.h"
+#include "trajectory/feasibility.h"
+#include "trajectory/trajectory.h"
+
+namespace visim {
+
+struct DynamicsGuardParams {
+  std::string platform = "custom";
+  std::string on_violation = "warn";
+  // Each overrides the platform's value.
+  std::optional<double> max_speed_m_s;
+  std::optional<double> max_angular_rate_rad_s;
+  std::optional<double> max_acceleration_m_s2;
+  std::optional<double> max_angular_acceleration_rad_s2;
+  std::optional<double> max_jerk_m_s3;
+  // The IMU's measurement range for on_violation = "clip"; default a saturation process's range
+  // in the IMU's noise chain, else 2000 deg/s and 16 g (a common MEMS range).
+  std::optional<double> gyro_range_rad_s;
+  std::optional<double> accel_range_m_s2;
+
+  template <typename V>
+  void Fields(V& v) {
+    v("platform", platform,
+      Field()
+          .OneOf({"custom", "handheld", "mav", "car"})
+          .Doc("limit preset; custom: 15 rad/s and 50 m/s^2 only (see README)"));
+    v("on_violation", on_violation,
+      Field()
+          .OneOf({"warn", "error", "clip"})
+          .Doc("over a limit: warn on stderr, refuse the run, or clip the IMU measurements to the "
+               "sensor range (with a count)"));
+    v("max_speed_m_s", max_speed_m_s, Field().Positive());
+    v("max_angular_rate_rad_s", max_angular_rate_rad_s, Field().Positive());
+    v("max_acceleration_m_s2", max_acceleration_m_s2,
+      Field().Positive().Doc("kinematic acceleration, gravity not included"));
+    v("max_angular_acceleration_rad_s2", max_angular_acceleration_rad_s2, Field().Positive());
+    v("max_jerk_m_s3", max_jerk_m_s3, Field().Positive());
+    v("gyro_range_rad_s", gyro_range_rad_s, Field().Positive().Doc("clip: gyro range per axis"));
+    v("accel_range_m_s2", accel_range_m_s2,
+      Field().Positive().Doc("clip: accelerometer range per axis (specific force)"));
+  }
+
+  // The platform's limits with the explicit values applied.
+  DynamicsLimits Limits() const;
+};
+
+class DynamicsGuard {
+ public:
+  // Checks `trajectory` over `span`. FailedPrecondition when on_violation is "error" and a limit
+  // is exceeded, or when the feasibility check finds an error (naming every one).
+  static absl::StatusOr<DynamicsGuard> Create(const DynamicsGuardParams& params,
+                                              const std::optional<ImuParams>& imu,
+                                              const Trajectory& trajectory, TimeRange span);
+
+  const FeasibilityReport& report() const { return report_; }
+  bool clips() const { return clip_; }
+  // Clips one sample's measurements to the IMU range (on_violation = "clip"), counting it.
+  void Clip(ImuSample* sample);
+  // One line per quantity over its limit.
+  const std::vector<std::string>& warnings() const { return report_.warnings; }
+  // The "feasibility" block of summary.json.
+  nlohmann::json ToJson() const;
+
+ private:
+  DynamicsGuardParams params_;
+  FeasibilityReport report_;
+  bool clip_ = false;
+  double gyro_range_ = 0.0, accel_range_ = 0.0;
+  int64_t clipped_samples_ = 0;
+};
+
+// Warnings for noise processes that clipped more than `share` of the samples (a saturation
+// range below the motion), from Imu::Report().
+std::vector<std::string> SaturationWarnings(const nlohmann::json& imu_report, double share = 0.01);
+
+}  // namespace visim
+
+#endif  // VISIM_SIM_DYNAMICS_GUARD_H_

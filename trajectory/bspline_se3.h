@@ -48,7 +48,7 @@ struct SplineFitOptions : SplineSourceOptions {
   // Least squares: weight of the jerk regulariser, the third difference of neighbouring control
   // points (position / position_sigma_m, rotation / rotation_sigma_rad), one residual per knot.
   // 0 fits the data alone.
-  double smoothness_weight = 1.0;
+  double smoothness_weight = 0.1;
   // A least-squares default spacing is this many default (interpolating) spacings.
   static constexpr int kLeastSquaresKnotMultiple = 2;
 };
@@ -59,7 +59,7 @@ struct BsplineSe3Params {
   double fit_position_sigma_m = 0.001;
   double fit_rotation_sigma_rad = 0.001;
   int fit_max_iterations = 8;
-  double fit_smoothness_weight = 1.0;
+  double fit_smoothness_weight = 0.1;
 
   template <typename V>
   void Fields(V& v) {

@@ -406,7 +406,7 @@ TEST(BsplineSe3Test, JerkRegulariserSmoothsNoisyPoses) {
   options.fit = SplineFit::kLeastSquares;
   options.knot_spacing_s = 0.05;
   double previous_jerk = INFINITY;
-  for (double weight : {0.0, 1.0, 10.0}) {
+  for (double weight : {0.0, 0.1, 1.0, 10.0}) {
     options.smoothness_weight = weight;
     auto fitted = BsplineSe3Trajectory::FromPoses(poses, options);
     ASSERT_TRUE(fitted.ok()) << fitted.status();

@@ -419,5 +419,25 @@ TEST(BsplineSe3Test, JerkRegulariserSmoothsNoisyPoses) {
   }
 }
 
+// Quaternion signs need no unwrapping: the fit works on rotation matrices, so a file whose
+// every other quaternion is negated (q and -q, as some exporters write them) fits identically.
+TEST(BsplineSe3Test, LeastSquaresIgnoresQuaternionSigns) {
+  auto poses = ReadTumPoseFile(kCorridor);
+  ASSERT_TRUE(poses.ok());
+  std::vector<StampedPose> head(poses->begin(), poses->begin() + 400);
+  std::vector<StampedPose> flipped = head;
+  for (size_t i = 0; i < flipped.size(); i += 2) flipped[i].q_GI.coeffs() *= -1.0;
+  SplineFitOptions options;
+  options.fit = SplineFit::kLeastSquares;
+  auto a = BsplineSe3Trajectory::FromPoses(head, options);
+  auto b = BsplineSe3Trajectory::FromPoses(flipped, options);
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_EQ((*a)->control_points().size(), (*b)->control_points().size());
+  for (size_t j = 0; j < (*a)->control_points().size(); ++j) {
+    EXPECT_LT(((*a)->control_points()[j].matrix() - (*b)->control_points()[j].matrix()).norm(),
+              1e-12);
+  }
+}
+
 }  // namespace
 }  // namespace visim

@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "imu/imu.h"
 #include "nlohmann/json.hpp"
 #include "plugins/params.h"
-#include "imu/imu.h"
 #include "trajectory/feasibility.h"
 #include "trajectory/trajectory.h"
 

@@ -9,6 +9,7 @@ cc_library(
     srcs = ["scene.cc"],
     hdrs = ["scene.h"],
     deps = [
+        ":dynamics_guard",
         ":output_sink",
         ":perturbation",
         "//features:feature_map_generator",
@@ -19,6 +20,23 @@ cc_library(
         "//render:image_renderer",
         "//trajectory",
         "//world",
+        "@nlohmann_json//:json",
+    ],
+)
+
+# The dynamics check every run makes on the simulated span (limits, warn / error / clip).
+cc_library(
+    name = "dynamics_guard",
+    srcs = ["dynamics_guard.cc"],
+    hdrs = ["dynamics_guard.h"],
+    deps = [
+        "//plugins:config",
+        "//plugins:registry",
+        "//imu:imu",
+        "//trajectory",
+        "//trajectory:feasibility",
+        "@absl",
+        "@eigen",
         "@nlohmann_json//:json",
     ],
 )
@@ -103,6 +121,7 @@ cc_library(
     deps = [
         "//base:stopwatch",
         ":camera_frame",
+        ":dynamics_guard",
         "//trajectory:sample_clock",
         ":output_sink",
         "//features:feature_map",
@@ -199,5 +218,20 @@ visim_benchmark(
         ":scene",
         "//base:json_file",
         "//plugins:registry",
+    ],
+)
+
+visim_cc_test(
+    name = "dynamics_guard_test",
+    srcs = ["test/dynamics_guard_test.cc"],
+    data = ["//trajectory:testdata/tum_corridor1_t0ns_qnorm.txt"],
+    deps = [
+        ":all_builtin_plugins",
+        ":dynamics_guard",
+        ":run",
+        ":scene",
+        ":simulator",
+        "@absl",
+        "@gtest//:gtest_main",
     ],
 )

@@ -13,6 +13,7 @@
 #include "plugins/registry.h"
 #include "render/image_renderer.h"
 #include "rig/camera_rig.h"
+#include "sim/dynamics_guard.h"
 #include "sim/output_sink.h"
 #include "sim/perturbation.h"
 #include "trajectory/trajectory.h"
@@ -37,6 +38,7 @@ struct SceneParams {
   std::optional<double> start_rule_step_s;
   std::optional<double> duration_s;
   PerturbationParams perturbation;
+  DynamicsGuardParams dynamics;
   std::vector<PluginSpec<OutputSink>> outputs;  // ReadScene fills DefaultOutputs() if absent
 
   template <typename V>
@@ -63,6 +65,8 @@ struct SceneParams {
     v("duration_s", duration_s,
       Field().Positive().Doc("simulate at most this long after the start"));
     v("perturbation", perturbation);
+    v("dynamics", dynamics,
+      Field().Doc("limits the simulated motion is checked against, and what to do over them"));
     v("outputs", outputs, Field().Doc("dataset writers"));
   }
 

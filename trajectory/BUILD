@@ -26,6 +26,7 @@ cc_library(
         ":time",
         "@absl",
         "@eigen",
+        "@nlohmann_json//:json",
     ],
 )
 
@@ -68,6 +69,7 @@ cc_library(
         ":trajectory",
         "@absl",
         "@eigen",
+        "@nlohmann_json//:json",
     ],
 )
 
@@ -75,6 +77,22 @@ cc_library(
     name = "spline_basis",
     hdrs = ["spline_basis.h"],
     deps = ["@eigen"],
+)
+
+# The pose-file keys, knot-spacing choice, checks and notes both spline plugins share.
+cc_library(
+    name = "spline_input",
+    srcs = ["spline_input.cc"],
+    hdrs = ["spline_input.h"],
+    deps = [
+        ":control_points",
+        ":pose_file",
+        ":uniform_knots",
+        "//plugins:config",
+        "//base:status",
+        "@absl",
+        "@nlohmann_json//:json",
+    ],
 )
 
 cc_library(
@@ -87,6 +105,7 @@ cc_library(
         ":lie",
         ":pose_file",
         ":spline_basis",
+        ":spline_input",
         ":trajectory",
         ":uniform_knots",
         "//plugins:config",
@@ -117,6 +136,7 @@ cc_library(
     srcs = ["feasibility.cc"],
     hdrs = ["feasibility.h"],
     deps = [
+        ":control_points",
         ":fit_residual",
         ":lie",
         ":trajectory",
@@ -178,6 +198,16 @@ cc_library(
 )
 
 cc_library(
+    name = "se3_segment_jacobian",
+    srcs = ["se3_segment_jacobian.cc"],
+    hdrs = ["se3_segment_jacobian.h"],
+    deps = [
+        ":lie",
+        "@eigen",
+    ],
+)
+
+cc_library(
     name = "bspline_se3",
     srcs = [
         "bspline_se3.cc",
@@ -190,6 +220,8 @@ cc_library(
         ":fit_residual",
         ":lie",
         ":pose_file",
+        ":se3_segment_jacobian",
+        ":spline_input",
         ":trajectory",
         ":uniform_knots",
         "//plugins:config",
@@ -232,6 +264,7 @@ visim_cc_test(
     data = ["testdata/tum_corridor1_t0ns_qnorm.txt"],
     deps = [
         ":bspline_se3",
+        ":feasibility",
         ":pose_file",
         "@gtest//:gtest_main",
     ],
@@ -286,13 +319,38 @@ visim_cc_test(
 visim_benchmark(
     name = "trajectory_benchmark",
     srcs = ["benchmark/trajectory_benchmark.cc"],
-    data = ["testdata/tum_corridor1_t0ns_qnorm.txt"],
-    # The least-squares build takes seconds; it is left to the benchmark binary.
-    smoke_args = ["--benchmark_filter=-LeastSquares"],
+    data = [
+        "testdata/tum_corridor1_t0ns_qnorm.txt",
+        "testdata/udel_arl_short_3400.txt",
+    ],
     deps = [
         ":analytic",
         ":bspline_se3",
         ":bspline_split",
         ":pose_file",
+    ],
+)
+
+visim_cc_test(
+    name = "spline_input_test",
+    srcs = ["test/spline_input_test.cc"],
+    deps = [
+        ":all_trajectories",
+        ":bspline_se3",
+        ":bspline_split",
+        ":control_points",
+        ":spline_input",
+        "//plugins:registry",
+        "@absl",
+        "@gtest//:gtest_main",
+    ],
+)
+
+visim_cc_test(
+    name = "se3_segment_jacobian_test",
+    srcs = ["test/se3_segment_jacobian_test.cc"],
+    deps = [
+        ":se3_segment_jacobian",
+        "@gtest//:gtest_main",
     ],
 )

@@ -12,6 +12,8 @@ PACKAGES=(
   # ROS 1 bag output (the "rosbag" sink; visim builds without them, leaving that sink out)
   libroscpp-core-dev libsensor-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libstd-msgs-dev
   libroslz4-dev libbz2-dev python3-rosbag python3-numpy python3-opencv
+  # Readers somebody else wrote, for the format tests (PyYAML and OpenCV FileStorage)
+  python3-yaml
 )
 
 if [ "$(id -u)" -eq 0 ]; then

@@ -214,7 +214,8 @@ def check_camera(i, features, infos, mav0):
         expect(list(info.K) == [fx, 0, cx, 0, fy, cy, 0, 0, 1], "cam%d: K %r" % (i, info.K))
         expect((info.width, info.height) == (width, height), "cam%d: size" % i)
         d = numbers(yaml["distortion_coefficients"])
-        if yaml["camera_model"] == "equidistant":
+        # EuRoC's sensor.yaml names the lens by camera_model (pinhole) plus distortion_model.
+        if yaml.get("distortion_model") == "equidistant":
             expect(info.distortion_model == "equidistant" and list(info.D) == d, "cam%d: D" % i)
         else:
             expect(info.distortion_model == "plumb_bob" and

@@ -172,8 +172,9 @@ TEST_F(ReferenceReportTest, TheAnalyticMotionItselfScoresZero) {
 
 TEST(ReferenceReportOverfitTest, LeastSquaresOnNoisyMocapFitsBetterButIsWorseInJerkAndTruth) {
   // Lissajous poses at 100 Hz with 1 mm / 1 mrad mocap noise. A least-squares fit at 50 ms knots
-  // follows the poses more closely than the OpenVINS sampling, i.e. it copies more of the noise:
-  // the report must show that as higher jerk and a larger error against the truth.
+  // without the smoothness term follows the poses more closely than the OpenVINS sampling, i.e.
+  // it copies more of the noise: the report must show that as higher jerk and a larger error
+  // against the truth.
   const std::string dir = TestDir("reference_overfit_test");
   ReferenceReportOptions options;
   options.out_dir = dir;
@@ -185,7 +186,8 @@ TEST(ReferenceReportOverfitTest, LeastSquaresOnNoisyMocapFitsBetterButIsWorseInJ
   options.report.sweep = Sweep(R"([
     {"name": "interpolate", "patch": {"trajectory": {"knot_spacing_s": 0.05}}},
     {"name": "least_squares", "patch": {"trajectory": {"knot_spacing_s": 0.05,
-                                                       "fit": "least_squares"}}}
+                                                       "fit": "least_squares",
+                                                       "fit_smoothness_weight": 0}}}
   ])");
   auto results = RunReferenceReport(options);
   ASSERT_TRUE(results.ok()) << results.status();

@@ -147,7 +147,7 @@ void RunCameraWorkload(benchmark::State& state, const Trajectory& trajectory,
 // tum_corridor1 (299 s, 298 m) through the SE(3) B-spline, as OpenVINS simulates it.
 std::unique_ptr<BsplineSe3Trajectory> TumCorridorSpline() {
   BsplineSe3Params params;
-  params.file = "trajectory/testdata/tum_corridor1_t0ns_qnorm.txt";
+  params.input.file = "trajectory/testdata/tum_corridor1_t0ns_qnorm.txt";
   auto spline = BsplineSe3Trajectory::Create(params);
   VISIM_CHECK(spline.ok()) << spline.status().message();
   return std::move(spline).value();

@@ -26,6 +26,7 @@ namespace visim::e2e {
 namespace {
 
 using ::testing::HasSubstr;
+using ::visim::testing::Listing;
 using ::visim::testing::MakeTempDir;
 using ::visim::testing::ReadTextFile;
 using ::visim::testing::RunTool;
@@ -43,14 +44,6 @@ std::string TrajectoryFile() {
 std::string GoodScene() {
   return R"({"trajectory": {"type": "bspline_se3", "file": ")" + TrajectoryFile() +
          R"("}, "imu": {"rate_hz": 400}, "duration_s": 2.0})";
-}
-
-std::set<std::string> Listing(const std::string& dir) {
-  std::set<std::string> names;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    names.insert(e.path().filename().string());
-  }
-  return names;
 }
 
 class BadInputTest : public ::testing::Test {

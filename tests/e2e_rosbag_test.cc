@@ -34,6 +34,7 @@ namespace {
 
 using ::testing::HasSubstr;
 using ::testing::Not;
+using ::visim::testing::Listing;
 using ::visim::testing::MakeTempDir;
 using ::visim::testing::RunTool;
 using ::visim::testing::ToolResult;
@@ -216,14 +217,6 @@ TEST(RosbagTest, UnknownCompressionIsRejected) {
 }
 
 // ---- failures through the simulate tool: the earlier output folder survives ----
-
-std::set<std::string> Listing(const std::string& dir) {
-  std::set<std::string> names;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    names.insert(e.path().filename().string());
-  }
-  return names;
-}
 
 class RosbagFailureTest : public ::testing::Test {
  protected:

@@ -42,4 +42,12 @@ std::string ReadTextFile(const std::string& path) {
   return s.str();
 }
 
+std::set<std::string> Listing(const std::string& dir) {
+  std::set<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    names.insert(e.path().filename().string());
+  }
+  return names;
+}
+
 }  // namespace visim::testing

@@ -1,6 +1,7 @@
 #ifndef VISIM_TESTS_TOOL_RUNNER_H_
 #define VISIM_TESTS_TOOL_RUNNER_H_
 
+#include <set>
 #include <string>
 
 namespace visim::testing {
@@ -22,6 +23,10 @@ void WriteTextFile(const std::string& path, const std::string& content);
 
 // The whole file as a string ("" when missing).
 std::string ReadTextFile(const std::string& path);
+
+// The names of the entries of folder `dir` (not recursive), e.g. to show that a failed run left
+// nothing beside its output folder.
+std::set<std::string> Listing(const std::string& dir);
 
 }  // namespace visim::testing
 

@@ -23,7 +23,8 @@
 // A setting that fails is a row marked failed with its message; the others still run and the
 // report is written. The Pareto front is taken on (median CPU time with output, error), where a
 // time counts as better only when it is faster by more than `pareto_time_tolerance` (so timing
-// noise does not flip the flags between reruns).
+// noise well inside the tolerance does not flip the flags between reruns; two settings whose
+// times differ by about the tolerance can still swap, as any threshold on a measured time can).
 // Outputs in the report folder:
 //   report.csv, report.md              one row per setting
 //   <setting>/fit_errors.csv           t_s (from the first pose), position_error_m,

@@ -242,31 +242,51 @@ TEST_F(ReportTest, ParetoFlagsMatchTheTable) {
   EXPECT_EQ(ParetoFront({1.0, 1.5}, {2, 1}, 0.2), (std::vector<bool>{true, true}));
 }
 
-TEST_F(ReportTest, TwoRerunsGiveTheSameParetoSet) {
-  // The same sweep again (timing noise differs, errors are bit-identical): the flags agree.
+// The flags of one run, recomputed from that run's own median CPU times and errors.
+std::vector<bool> FrontFromRows(const std::vector<ReportRow>& rows) {
+  std::vector<double> time, error;
+  for (const ReportRow& r : rows) {
+    if (r.failed) continue;
+    time.push_back(r.time_run_with_output.cpu_median_s);
+    error.push_back(r.error);
+  }
+  return ParetoFront(time, error, ReportOptions().pareto_time_tolerance);
+}
+
+std::vector<bool> FlagsOfOkRows(const std::vector<ReportRow>& rows) {
+  std::vector<bool> flags;
+  for (const ReportRow& r : rows) {
+    if (!r.failed) flags.push_back(r.pareto);
+  }
+  return flags;
+}
+
+TEST_F(ReportTest, ARerunGivesBitIdenticalErrorsAndAFrontTrueToItsOwnTimes) {
+  // The same sweep again. The errors are bit-identical; the times are measured and differ, so
+  // the flags are checked against each run's own times (a setting whose time lies about the
+  // tolerance from another's may swap between runs), and the most accurate setting, which no
+  // time can dominate, is on the front in both.
   ReportOptions options = RecordedOptions(*dir_);
   options.out_dir = *dir_ + "/rerun";
   options.write_datasets = false;
   auto rerun = RunReport(options);
   ASSERT_TRUE(rerun.ok()) << rerun.status();
   ASSERT_EQ(rerun->size(), rows_->size());
+  size_t most_accurate = rows_->size();
   for (size_t i = 0; i < rows_->size(); ++i) {
     SCOPED_TRACE((*rows_)[i].setting);
     EXPECT_EQ((*rerun)[i].failed, (*rows_)[i].failed);
     EXPECT_EQ((*rerun)[i].error, (*rows_)[i].error);
-    EXPECT_EQ((*rerun)[i].pareto, (*rows_)[i].pareto)
-        << "CPU " << (*rows_)[i].time_run_with_output.cpu_median_s << " s then "
-        << (*rerun)[i].time_run_with_output.cpu_median_s << " s";
+    if ((*rows_)[i].failed) continue;
+    if (most_accurate == rows_->size() || (*rows_)[i].error < (*rows_)[most_accurate].error) {
+      most_accurate = i;
+    }
   }
-  for (size_t i = 0; i < rows_->size(); ++i) {
-    std::printf(
-        "%-18s CPU median %.4f s then %.4f s (no output %.4f, %.4f), error %.3g, "
-        "Pareto %d %d\n",
-        (*rows_)[i].setting.c_str(), (*rows_)[i].time_run_with_output.cpu_median_s,
-        (*rerun)[i].time_run_with_output.cpu_median_s, (*rows_)[i].time_run.cpu_median_s,
-        (*rerun)[i].time_run.cpu_median_s, (*rows_)[i].error, (*rows_)[i].pareto ? 1 : 0,
-        (*rerun)[i].pareto ? 1 : 0);
-  }
+  ASSERT_LT(most_accurate, rows_->size());
+  EXPECT_TRUE((*rows_)[most_accurate].pareto);
+  EXPECT_TRUE((*rerun)[most_accurate].pareto);
+  EXPECT_EQ(FlagsOfOkRows(*rows_), FrontFromRows(*rows_));
+  EXPECT_EQ(FlagsOfOkRows(*rerun), FrontFromRows(*rerun));
   EXPECT_FALSE(fs::exists(*dir_ + "/rerun/knots_0.5/run"));  // --nodatasets
 }
 

@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_replace.h"
+#include "base/json_file.h"
 #include "base/status_macros.h"
 #include "batch/dataset_csv.h"
 #include "batch/dead_reckoning.h"
@@ -54,6 +55,22 @@ std::string KnotSpacing(const SceneParams& scene) {
   if (!config.contains("knot_spacing_s")) return "-";
   const nlohmann::json& k = config["knot_spacing_s"];
   return k.is_number() ? ShortNumber(k.get<double>()) : k.dump();
+}
+
+// What the run's summary.json says about the trajectory it simulated: the knot spacing used and
+// the dynamics limits exceeded.
+absl::Status ReadTrajectoryChecks(const std::string& run_dir, ReportRow* row) {
+  VISIM_ASSIGN_OR_RETURN(const nlohmann::json summary, ReadJsonFile(run_dir + "/summary.json"));
+  const nlohmann::json build = summary.value("trajectory_build", nlohmann::json::object());
+  if (build.contains("knot_spacing_s") && build["knot_spacing_s"].is_number()) {
+    row->knot_spacing_used_s = build["knot_spacing_s"].get<double>();
+  }
+  const nlohmann::json peaks = summary.value("feasibility", nlohmann::json::object())
+                                   .value("peaks", nlohmann::json::object());
+  for (const auto& [quantity, peak] : peaks.items()) {
+    if (peak.value("samples_over", int64_t{0}) > 0) row->over_limits.push_back(quantity);
+  }
+  return absl::OkStatus();
 }
 
 // The noise-free run, read back: truth errors and dead reckoning.
@@ -160,6 +177,7 @@ absl::Status MeasureSetting(const ReportOptions& options, const SweepSetting& se
   RunOptions run_options;
   run_options.out_dir = run_dir;
   VISIM_RETURN_IF_ERROR(RunScene(noise_free, run_options).status());
+  VISIM_RETURN_IF_ERROR(ReadTrajectoryChecks(run_dir, row));
   VISIM_RETURN_IF_ERROR(ScoreWrittenRun(options, scene, run_dir, dir, row));
   if (!options.write_datasets) std::filesystem::remove_all(run_dir);
 
@@ -217,6 +235,7 @@ void AddTime(const std::string& name, const RepeatedTime& t, bool has, Columns* 
   auto v = [has](double x) { return has ? std::optional<double>(x) : std::nullopt; };
   out->push_back({name + "_cpu_min_s", v(t.cpu_min_s)});
   out->push_back({name + "_cpu_median_s", v(t.cpu_median_s)});
+  out->push_back({name + "_cpu_max_s", v(t.cpu_max_s)});
   out->push_back({name + "_wall_min_s", v(t.wall_min_s)});
   out->push_back({name + "_wall_median_s", v(t.wall_median_s)});
 }
@@ -315,6 +334,7 @@ Columns NumericColumns(const ReportRow& r, const std::vector<double>& windows) {
   c.push_back({"time_output_cpu_median_s",
                opt(true, r.time_run_with_output.cpu_median_s - r.time_run.cpu_median_s)});
   c.push_back({"repeats", opt(true, r.time_run.repeats)});
+  c.push_back({"knot_spacing_used_s", r.knot_spacing_used_s});
   c.push_back({"error", opt(!r.error_name.empty(), r.error)});
   return c;
 }
@@ -377,18 +397,29 @@ absl::StatusOr<RankBy> ParseRankBy(const std::string& name) {
                                                  "\" (one of: ", absl::StrJoin(names, ", "), ")"));
 }
 
-std::vector<bool> ParetoFront(const std::vector<double>& time, const std::vector<double>& error,
+std::vector<bool> ParetoFront(const std::vector<TimeSpread>& time, const std::vector<double>& error,
                               double time_tolerance) {
   const double f = 1.0 + time_tolerance;
+  // a's time is better than b's: faster beyond the tolerance and beyond the repeats' spread.
+  auto faster = [f](const TimeSpread& a, const TimeSpread& b) {
+    return a.median * f < b.median && a.max < b.min;
+  };
   std::vector<bool> front(time.size(), true);
   for (size_t i = 0; i < time.size(); ++i) {
     for (size_t j = 0; j < time.size() && front[i]; ++j) {
-      const bool no_worse = time[j] <= time[i] * f && error[j] <= error[i];
-      const bool better = time[j] * f < time[i] || error[j] < error[i];
+      const bool no_worse = !faster(time[i], time[j]) && error[j] <= error[i];
+      const bool better = faster(time[j], time[i]) || error[j] < error[i];
       if (j != i && no_worse && better) front[i] = false;
     }
   }
   return front;
+}
+
+std::vector<bool> ParetoFront(const std::vector<double>& time, const std::vector<double>& error,
+                              double time_tolerance) {
+  std::vector<TimeSpread> spread;
+  for (double t : time) spread.push_back({t, t, t});
+  return ParetoFront(spread, error, time_tolerance);
 }
 
 std::string ReportCsv(const std::vector<ReportRow>& rows,
@@ -408,7 +439,7 @@ std::string ReportCsv(const std::vector<ReportRow>& rows,
   absl::StrAppend(&csv, "setting,status,trajectory_type,knot_spacing_s");
   for (const auto& [name, value] : NumericColumns(rows[0], windows))
     absl::StrAppend(&csv, ",", name);
-  absl::StrAppend(&csv, ",error_name,pareto,message\n");
+  absl::StrAppend(&csv, ",error_name,pareto,over_limits,message\n");
   for (const ReportRow& r : rows) {
     for (const auto& [name, value] : lead) absl::StrAppend(&csv, value, ",");
     absl::StrAppend(&csv, r.setting, ",", r.failed ? "failed" : "ok", ",", r.trajectory_type, ",",
@@ -416,9 +447,17 @@ std::string ReportCsv(const std::vector<ReportRow>& rows,
     for (const auto& [name, value] : NumericColumns(r, windows)) {
       absl::StrAppend(&csv, ",", value.has_value() ? ExactNumber(*value) : "");
     }
-    absl::StrAppend(&csv, ",", r.error_name, ",", r.pareto ? 1 : 0, ",", CsvText(r.message), "\n");
+    absl::StrAppend(&csv, ",", r.error_name, ",", r.pareto ? 1 : 0, ",",
+                    absl::StrJoin(r.over_limits, ";"), ",", CsvText(r.message), "\n");
   }
   return csv;
+}
+
+// The configured knot spacing, and the one used where they differ ("auto", the floor).
+std::string KnotCell(const ReportRow& r) {
+  if (!r.knot_spacing_used_s.has_value()) return r.knot_spacing;
+  const std::string used = ShortNumber(*r.knot_spacing_used_s);
+  return used == r.knot_spacing ? used : absl::StrCat(r.knot_spacing, " → ", used);
 }
 
 std::string ReportMarkdownTable(const std::vector<ReportRow>& rows, bool with_truth,
@@ -449,7 +488,7 @@ std::string ReportMarkdownTable(const std::vector<ReportRow>& rows, bool with_tr
   for (size_t i = 0; i < rows.size(); ++i) {
     const ReportRow& r = rows[i];
     const Columns c = NumericColumns(r, windows);
-    std::vector<std::string> cells = {absl::StrCat(i + 1), r.setting, r.knot_spacing,
+    std::vector<std::string> cells = {absl::StrCat(i + 1), r.setting, KnotCell(r),
                                       r.failed ? "-" : absl::StrCat(r.imu_rate_hz)};
     if (with_truth) {
       cells.push_back(WithRatio(c, "gyro_error_rad_s_rmse", "gyro_error_rmse_in_noise"));
@@ -475,7 +514,10 @@ std::string ReportMarkdownTable(const std::vector<ReportRow>& rows, bool with_tr
     cells.push_back(Cell(Find(c, "time_run_cpu_median_s")));
     cells.push_back(Cell(Find(c, "time_run_with_output_wall_median_s")));
     cells.push_back(r.pareto ? "yes" : "");
-    cells.push_back(r.failed ? "FAILED" : "ok");
+    cells.push_back(r.failed ? "FAILED"
+                    : r.over_limits.empty()
+                        ? "ok"
+                        : absl::StrCat("over limits: ", absl::StrJoin(r.over_limits, ", ")));
     md += absl::StrCat("| ", absl::StrJoin(cells, " | "), " |\n");
     if (r.failed) absl::StrAppend(&failures, "- **", r.setting, "** failed: ", r.message, "\n");
   }
@@ -515,7 +557,8 @@ absl::StatusOr<std::vector<ReportRow>> RunReport(const ReportOptions& options) {
       std::fprintf(stderr, "report: setting %s failed: %s\n", setting.c_str(), row.message.c_str());
     }
   }
-  std::vector<double> time, error;
+  std::vector<TimeSpread> time;
+  std::vector<double> error;
   std::vector<size_t> ranked;
   for (size_t i = 0; i < rows.size(); ++i) {
     ReportRow& r = rows[i];
@@ -525,7 +568,8 @@ absl::StatusOr<std::vector<ReportRow>> RunReport(const ReportOptions& options) {
     r.error_name = e->first;
     r.error = e->second;
     ranked.push_back(i);
-    time.push_back(r.time_run_with_output.cpu_median_s);
+    const RepeatedTime& t = r.time_run_with_output;
+    time.push_back({t.cpu_median_s, t.cpu_min_s, t.cpu_max_s});
     error.push_back(r.error);
   }
   const std::vector<bool> front = ParetoFront(time, error, options.pareto_time_tolerance);
@@ -555,7 +599,8 @@ absl::StatusOr<std::vector<ReportRow>> RunReport(const ReportOptions& options) {
       "the run with output, median of ",
       std::max(1, options.repeat), " repeats. Pareto on (median CPU, ",
       rows.empty() || ranked.empty() ? "error" : rows[ranked[0]].error_name, "), times within ",
-      options.pareto_time_tolerance * 100, " % counting as equal.\n\n");
+      options.pareto_time_tolerance * 100,
+      " % of each other, or whose repeats overlap, counting as equal.\n\n");
   md += "![error against run time](error_vs_runtime.png)\n\n";
   md += "![error over time](error_over_time.png)\n";
   VISIM_RETURN_IF_ERROR(WriteFileAtomically(options.out_dir + "/report.md", md));

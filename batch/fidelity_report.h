@@ -99,6 +99,12 @@ struct ReportRow {
   std::string message;  // why it failed
   std::string trajectory_type;
   std::string knot_spacing;  // as configured, with defaults; "-" for analytic models
+  // The spacing the spline was built with (from the run's summary.json trajectory_build: "auto"
+  // and the floor resolved); nullopt for analytic models.
+  std::optional<double> knot_spacing_used_s;
+  // The dynamics limits the simulated trajectory exceeds (summary.json feasibility peaks with
+  // samples over their limit), e.g. "acceleration"; empty when the motion is within them.
+  std::vector<std::string> over_limits;
   double imu_rate_hz = 0.0;
   size_t fit_poses = 0;  // 0: no recorded poses, the fit columns are empty
   double fit_position_rmse_m = 0.0, fit_position_max_m = 0.0;
@@ -115,9 +121,21 @@ struct ReportRow {
   bool pareto = false;
 };
 
+// A measured time: the median of the repeats and their range.
+struct TimeSpread {
+  double median = 0.0, min = 0.0, max = 0.0;
+};
+
 // Pareto flags for (time, error) points: a point is on the front unless another point is no
-// worse in both and better in one, where a time is "no worse" up to a factor (1 + tolerance)
-// and "better" only below a factor 1 / (1 + tolerance).
+// worse in both and better in one. Errors are compared exactly (they are bit-identical run to
+// run). A time is "better" only when its median is below a factor 1 / (1 + tolerance) of the
+// other's AND its slowest repeat is faster than the other's fastest; otherwise the two times
+// count as equal. So noise that makes the repeats overlap turns a comparison into a tie that
+// the error decides, which keeps the front the same across reruns unless two settings' times
+// are both well separated in one run and within noise in the other.
+std::vector<bool> ParetoFront(const std::vector<TimeSpread>& time, const std::vector<double>& error,
+                              double time_tolerance);
+// The same for exact times (no spread).
 std::vector<bool> ParetoFront(const std::vector<double>& time, const std::vector<double>& error,
                               double time_tolerance = 0.0);
 

@@ -43,6 +43,7 @@ RepeatedTime Summarize(const std::vector<CpuWall>& runs) {
   out.cpu_min_s = *std::min_element(cpu.begin(), cpu.end());
   out.wall_min_s = *std::min_element(wall.begin(), wall.end());
   out.cpu_median_s = Median(cpu);
+  out.cpu_max_s = *std::max_element(cpu.begin(), cpu.end());
   out.wall_median_s = Median(wall);
   return out;
 }

@@ -31,11 +31,12 @@ class StageTimer {
 
 struct RepeatedTime {
   int repeats = 0;
-  double cpu_min_s = 0.0, cpu_median_s = 0.0;
+  double cpu_min_s = 0.0, cpu_median_s = 0.0, cpu_max_s = 0.0;
   double wall_min_s = 0.0, wall_median_s = 0.0;
 };
 
-// Min and median (the mean of the middle two for an even count) of each clock.
+// Min and median (the mean of the middle two for an even count) of each clock, and the CPU
+// maximum (the spread of the repeats, which the Pareto front treats as noise).
 RepeatedTime Summarize(const std::vector<CpuWall>& runs);
 
 }  // namespace visim::batch

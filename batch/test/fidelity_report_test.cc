@@ -60,7 +60,9 @@ ReportOptions RecordedOptions(const std::string& dir) {
     {"name": "no_such_file", "patch": {"trajectory": {"file": "missing.txt"}}},
     {"name": "typo", "patch": {"trajectory": {"knot_spacing": 0.1}}},
     {"name": "knots_0.1_imu2000", "patch": {"trajectory": {"knot_spacing_s": 0.1},
-                                           "imu": {"rate_hz": 2000}}}
+                                           "imu": {"rate_hz": 2000}}},
+    {"name": "knots_auto_slow_limit", "patch": {"trajectory": {"knot_spacing_s": "auto"},
+                                               "dynamics": {"max_speed_m_s": 0.5}}}
   ])"),
                           "sweep");
   EXPECT_TRUE(sweep.ok()) << sweep.status();
@@ -105,7 +107,7 @@ std::vector<ReportRow>* ReportTest::rows_ = nullptr;
 TEST_F(ReportTest, TableNumbersAreRecomputedFromTheWrittenSeries) {
   ASSERT_NE(rows_, nullptr);
   const std::vector<CsvRow> table = ReadCsv(Out() + "/report.csv");
-  ASSERT_EQ(table.size(), 6u);
+  ASSERT_EQ(table.size(), 7u);
   for (const CsvRow& row : table) {
     if (row.at("status") != "ok") continue;
     const std::string dir = Out() + "/" + row.at("setting");
@@ -141,6 +143,7 @@ TEST_F(ReportTest, TableNumbersAreRecomputedFromTheWrittenSeries) {
     for (const char* stage : {"time_trajectory", "time_run", "time_run_with_output"}) {
       const std::string s = stage;
       EXPECT_LE(Number(row.at(s + "_cpu_min_s")), Number(row.at(s + "_cpu_median_s")));
+      EXPECT_LE(Number(row.at(s + "_cpu_median_s")), Number(row.at(s + "_cpu_max_s")));
       EXPECT_LE(Number(row.at(s + "_wall_min_s")), Number(row.at(s + "_wall_median_s")));
       EXPECT_GT(Number(row.at(s + "_wall_min_s")), 0.0);
     }
@@ -209,7 +212,7 @@ TEST_F(ReportTest, FailingSettingsAreRowsAndTheOthersRun) {
   EXPECT_THAT(typo.message, ::testing::HasSubstr("knot_spacing"));
   int ok = 0;
   for (const ReportRow& r : *rows_) ok += r.failed ? 0 : 1;
-  EXPECT_EQ(ok, 4);
+  EXPECT_EQ(ok, 5);
   const std::vector<CsvRow> table = ReadCsv(Out() + "/report.csv");
   EXPECT_EQ(table[3].at("status"), "failed");
   EXPECT_EQ(table[3].at("pareto"), "0");
@@ -220,19 +223,41 @@ TEST_F(ReportTest, FailingSettingsAreRowsAndTheOthersRun) {
   EXPECT_THAT(md, ::testing::HasSubstr("| FAILED |"));
 }
 
+TEST_F(ReportTest, TheKnotSpacingUsedAndTheLimitsExceededAreInTheTables) {
+  // "auto" is the input's median spacing (20 Hz poses: 0.05 s); the Lissajous reaches about
+  // 2 m/s, over the 0.5 m/s limit of that setting only.
+  const std::vector<CsvRow> table = ReadCsv(Out() + "/report.csv");
+  std::map<std::string, CsvRow> by_name;
+  for (const CsvRow& row : table) by_name[row.at("setting")] = row;
+  EXPECT_EQ(by_name.at("knots_auto_slow_limit").at("knot_spacing_s"), "\"auto\"");
+  EXPECT_NEAR(Number(by_name.at("knots_auto_slow_limit").at("knot_spacing_used_s")), 0.05, 1e-12);
+  EXPECT_EQ(by_name.at("knots_auto_slow_limit").at("over_limits"), "speed");
+  EXPECT_EQ(Number(by_name.at("knots_0.5").at("knot_spacing_used_s")), 0.5);
+  EXPECT_EQ(by_name.at("knots_0.5").at("over_limits"), "");
+  const std::string md = ReadFileOrDie(Out() + "/report.md");
+  EXPECT_THAT(md, ::testing::HasSubstr("| \"auto\" → 0.05 |"));
+  EXPECT_THAT(md, ::testing::HasSubstr("| over limits: speed |"));
+}
+
 TEST_F(ReportTest, ParetoFlagsMatchTheTable) {
   const std::vector<CsvRow> table = ReadCsv(Out() + "/report.csv");
   const double f = 1.2;  // the default tolerance of 20 %
+  auto time = [](const CsvRow& row, const std::string& stat) {
+    return Number(row.at("time_run_with_output_cpu_" + stat + "_s"));
+  };
+  // a faster than b: by more than the tolerance in the median and beyond the repeats' spread.
+  auto faster = [&](const CsvRow& a, const CsvRow& b) {
+    return time(a, "median") * f < time(b, "median") && time(a, "max") < time(b, "min");
+  };
   for (size_t i = 0; i < table.size(); ++i) {
     if (table[i].at("status") != "ok") continue;
-    const double ti = Number(table[i].at("time_run_with_output_cpu_median_s"));
     const double ei = Number(table[i].at("error"));
     bool dominated = false;
     for (size_t j = 0; j < table.size(); ++j) {
       if (j == i || table[j].at("status") != "ok") continue;
-      const double tj = Number(table[j].at("time_run_with_output_cpu_median_s"));
       const double ej = Number(table[j].at("error"));
-      dominated |= tj <= ti * f && ej <= ei && (tj * f < ti || ej < ei);
+      dominated |=
+          !faster(table[i], table[j]) && ej <= ei && (faster(table[j], table[i]) || ej < ei);
     }
     EXPECT_EQ(table[i].at("pareto"), dominated ? "0" : "1") << table[i].at("setting");
   }
@@ -240,14 +265,22 @@ TEST_F(ReportTest, ParetoFlagsMatchTheTable) {
   // Within the tolerance, the slightly slower but more accurate point wins; beyond it both stay.
   EXPECT_EQ(ParetoFront({1.0, 1.1}, {2, 1}, 0.2), (std::vector<bool>{false, true}));
   EXPECT_EQ(ParetoFront({1.0, 1.5}, {2, 1}, 0.2), (std::vector<bool>{true, true}));
+  // Medians 1.5x apart, but the repeats overlap: a tie in time, so the error decides.
+  const std::vector<TimeSpread> overlapping = {{1.0, 0.9, 1.6}, {1.5, 1.4, 2.0}};
+  EXPECT_EQ(ParetoFront(overlapping, {2, 1}, 0.2), (std::vector<bool>{false, true}));
+  // Separated repeats: the faster, less accurate point stays on the front.
+  const std::vector<TimeSpread> separated = {{1.0, 0.9, 1.1}, {1.5, 1.4, 2.0}};
+  EXPECT_EQ(ParetoFront(separated, {2, 1}, 0.2), (std::vector<bool>{true, true}));
 }
 
 // The flags of one run, recomputed from that run's own median CPU times and errors.
 std::vector<bool> FrontFromRows(const std::vector<ReportRow>& rows) {
-  std::vector<double> time, error;
+  std::vector<TimeSpread> time;
+  std::vector<double> error;
   for (const ReportRow& r : rows) {
     if (r.failed) continue;
-    time.push_back(r.time_run_with_output.cpu_median_s);
+    const RepeatedTime& t = r.time_run_with_output;
+    time.push_back({t.cpu_median_s, t.cpu_min_s, t.cpu_max_s});
     error.push_back(r.error);
   }
   return ParetoFront(time, error, ReportOptions().pareto_time_tolerance);

@@ -29,5 +29,15 @@ visim_cc_test(
 
 cc_library(
     name = "stopwatch",
+    srcs = ["stopwatch.cc"],
     hdrs = ["stopwatch.h"],
+)
+
+visim_cc_test(
+    name = "stopwatch_test",
+    srcs = ["test/stopwatch_test.cc"],
+    deps = [
+        ":stopwatch",
+        "@gtest//:gtest_main",
+    ],
 )

@@ -79,6 +79,7 @@ cc_library(
     name = "run_timer",
     srcs = ["run_timer.cc"],
     hdrs = ["run_timer.h"],
+    deps = ["//base:stopwatch"],
 )
 
 cc_library(

@@ -99,13 +99,13 @@ absl::Status ScoreWrittenRun(const ReportOptions& options, const SceneParams& sc
   return absl::OkStatus();
 }
 
-// The stages the engine times itself (sim/run.h "time_s"), wall clock.
+// The stages the engine times itself (sim/run.h "time_s": wall, and "<stage>_cpu").
 constexpr const char* kEngineStages[] = {"trajectory", "imu", "map", "cameras", "output"};
 
 absl::Status TimeRuns(const ReportOptions& options, const SceneParams& scene,
                       const std::string& dir, ReportRow* row) {
   std::vector<CpuWall> build, run, run_output;
-  std::map<std::string, std::vector<CpuWall>> engine;  // wall only: the engine's own stage clocks
+  std::map<std::string, std::vector<CpuWall>> engine;  // the engine's own stage clocks
   const std::string scratch = dir + "/.timing_run";
   // One untimed run first: the first run of a setting pays for page faults, file-system
   // caches and lazily loaded code, which would otherwise dominate a short run's time.
@@ -114,27 +114,28 @@ absl::Status TimeRuns(const ReportOptions& options, const SceneParams& scene,
   VISIM_RETURN_IF_ERROR(RunScene(scene, warm_up).status());
   for (int r = 0; r < std::max(1, options.repeat); ++r) {
     {
-      const StageTimer timer;
+      const Stopwatch timer(Stopwatch::Cpu::kProcess);
       VISIM_ASSIGN_OR_RETURN(std::unique_ptr<Trajectory> trajectory,
                              scene.trajectory.Create("trajectory"));
       build.push_back(timer.Elapsed());
     }
     // Alternating with and without output spreads a change of machine load over both.
     {
-      const StageTimer timer;
+      const Stopwatch timer(Stopwatch::Cpu::kProcess);
       VISIM_RETURN_IF_ERROR(RunScene(scene, RunOptions{}).status());
       run.push_back(timer.Elapsed());
     }
     {
       RunOptions with_output;
       with_output.out_dir = scratch;
-      const StageTimer timer;
+      const Stopwatch timer(Stopwatch::Cpu::kProcess);
       VISIM_ASSIGN_OR_RETURN(RunSummary summary, RunScene(scene, with_output));
       run_output.push_back(timer.Elapsed());
       for (const char* stage : kEngineStages) {
         const nlohmann::json& times = summary.json["time_s"];
-        if (times.contains(stage) && times[stage].is_number()) {
-          engine[stage].push_back({0.0, times[stage].get<double>()});
+        const std::string cpu = absl::StrCat(stage, "_cpu");
+        if (times.contains(stage) && times[stage].is_number() && times.contains(cpu)) {
+          engine[stage].push_back({times[cpu].get<double>(), times[stage].get<double>()});
         }
       }
     }
@@ -145,7 +146,7 @@ absl::Status TimeRuns(const ReportOptions& options, const SceneParams& scene,
   row->time_run = Summarize(run);
   row->time_run_with_output = Summarize(run_output);
   for (const auto& [stage, times] : engine) {
-    row->engine_stage_wall_median_s[stage] = Summarize(times).wall_median_s;
+    row->engine_stage_time[stage] = Summarize(times);
   }
   return absl::OkStatus();
 }
@@ -326,10 +327,12 @@ Columns NumericColumns(const ReportRow& r, const std::vector<double>& windows) {
   AddTime("time_run", r.time_run, ok, &c);
   AddTime("time_run_with_output", r.time_run_with_output, ok, &c);
   for (const char* stage : kEngineStages) {
-    const auto it = r.engine_stage_wall_median_s.find(stage);
+    const auto it = r.engine_stage_time.find(stage);
+    const bool has = it != r.engine_stage_time.end();
     c.push_back({absl::StrCat("engine_", stage, "_wall_median_s"),
-                 it == r.engine_stage_wall_median_s.end() ? std::nullopt
-                                                          : std::optional<double>(it->second)});
+                 opt(has, has ? it->second.wall_median_s : 0.0)});
+    c.push_back({absl::StrCat("engine_", stage, "_cpu_median_s"),
+                 opt(has, has ? it->second.cpu_median_s : 0.0)});
   }
   c.push_back({"time_output_cpu_median_s",
                opt(true, r.time_run_with_output.cpu_median_s - r.time_run.cpu_median_s)});

@@ -113,9 +113,9 @@ struct ReportRow {
   std::optional<TruthErrors> truth;  // series_csv cleared (it is in truth_errors.csv)
   std::vector<DeadReckoningSummary> dead_reckoning;
   RepeatedTime time_trajectory, time_run, time_run_with_output;
-  // The engine's own per-stage wall clocks (trajectory, imu, map, cameras, output) of the runs
-  // with output, median.
-  std::map<std::string, double> engine_stage_wall_median_s;
+  // The engine's own per-stage clocks (trajectory, imu, map, cameras, output: wall, and CPU of
+  // the thread that ran the stage) of the runs with output.
+  std::map<std::string, RepeatedTime> engine_stage_time;
   std::string error_name;  // what `error` is
   double error = 0.0;
   bool pareto = false;

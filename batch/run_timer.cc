@@ -1,13 +1,9 @@
 #include "batch/run_timer.h"
 
-#include <sys/resource.h>
-
 #include <algorithm>
 
 namespace visim::batch {
 namespace {
-
-double Seconds(const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * t.tv_usec; }
 
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -16,20 +12,6 @@ double Median(std::vector<double> v) {
 }
 
 }  // namespace
-
-double ProcessCpuSeconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return Seconds(usage.ru_utime) + Seconds(usage.ru_stime);
-}
-
-StageTimer::StageTimer()
-    : cpu_start_(ProcessCpuSeconds()), wall_start_(std::chrono::steady_clock::now()) {}
-
-CpuWall StageTimer::Elapsed() const {
-  return {ProcessCpuSeconds() - cpu_start_,
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count()};
-}
 
 RepeatedTime Summarize(const std::vector<CpuWall>& runs) {
   RepeatedTime out;

@@ -1,33 +1,16 @@
 #ifndef VISIM_BATCH_RUN_TIMER_H_
 #define VISIM_BATCH_RUN_TIMER_H_
 
-// Run time a decision can rest on: CPU time of the whole process (getrusage RUSAGE_SELF, user +
-// system, so worker threads count) next to wall time, and repeats summarised by min and median.
-// CPU time is what other work on a loaded machine steals least from; the median of a few
+// Run time a decision can rest on: CPU time of the whole process (user + system, so worker
+// threads count; base/stopwatch.h) next to wall time, and repeats summarised by min, median and
+// max. CPU time is what other work on a loaded machine steals least from; the median of a few
 // repeats is robust to one disturbed run.
 
-#include <chrono>
 #include <vector>
 
+#include "base/stopwatch.h"
+
 namespace visim::batch {
-
-struct CpuWall {
-  double cpu_s = 0.0;
-  double wall_s = 0.0;
-};
-
-// Process CPU seconds (user + system) so far.
-double ProcessCpuSeconds();
-
-class StageTimer {
- public:
-  StageTimer();
-  CpuWall Elapsed() const;
-
- private:
-  double cpu_start_;
-  std::chrono::steady_clock::time_point wall_start_;
-};
 
 struct RepeatedTime {
   int repeats = 0;

@@ -13,6 +13,7 @@ cc_library(
     linkopts = ["-pthread"],
     deps = [
         "//base:status",
+        "//base:stopwatch",
         "//camera:camera_model",
         "//features:feature_map",
         "//features:visibility",

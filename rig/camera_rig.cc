@@ -123,11 +123,26 @@ std::vector<TimeNs> CameraRig::FrameStamps(int cam, TimeNs imu_begin, TimeNs imu
 
 void CameraRig::StartLookahead(int cam, std::vector<TimeNs> stamps, const Trajectory& trajectory,
                                const FeatureMap& map) {
+  StopLookahead(cam);  // one at a time per camera
   CameraState& state = cameras_[cam];
-  state.lookahead.reset();  // one at a time per camera
   state.lookahead = std::make_unique<FrameLookahead>(
       &state.camera->model(), state.camera->R_IC(), state.camera->p_IC(), state.query->limits(),
       state.camera->time_offset_ns(), std::move(stamps), &trajectory, &map);
+}
+
+void CameraRig::StopLookahead(int cam) {
+  std::unique_ptr<FrameLookahead>& lookahead = cameras_[cam].lookahead;
+  if (lookahead == nullptr) return;
+  stopped_lookahead_cpu_s_ += lookahead->WorkerCpuSeconds();
+  lookahead.reset();
+}
+
+double CameraRig::LookaheadCpuSeconds() const {
+  double cpu_s = stopped_lookahead_cpu_s_;
+  for (const CameraState& state : cameras_) {
+    if (state.lookahead != nullptr) cpu_s += state.lookahead->WorkerCpuSeconds();
+  }
+  return cpu_s;
 }
 
 bool CameraRig::Observe(int cam, TimeNs t_cam, const Trajectory& trajectory, const FeatureMap& map,

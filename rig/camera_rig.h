@@ -173,7 +173,9 @@ class CameraRig {
   // unchanged.
   void StartLookahead(int cam, std::vector<TimeNs> stamps, const Trajectory& trajectory,
                       const FeatureMap& map);
-  void StopLookahead(int cam) { cameras_[cam].lookahead.reset(); }
+  void StopLookahead(int cam);
+  // CPU seconds used by the lookahead workers so far, of running and stopped ones.
+  double LookaheadCpuSeconds() const;
 
   // Work of camera `cam`'s last frame computed on this thread (not by a lookahead): map points
   // tested after cell culling, and points visible.
@@ -206,6 +208,8 @@ class CameraRig {
 
   // CameraRigParams::selection, decided once at Create.
   enum class SelectionRule { kSpread, kLowestId };
+
+  double stopped_lookahead_cpu_s_ = 0.0;
 
   explicit CameraRig(const CameraRigParams& params)
       : params_(params),

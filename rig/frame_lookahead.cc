@@ -1,9 +1,13 @@
 #include "rig/frame_lookahead.h"
 
+#include <pthread.h>
+#include <time.h>
+
 #include <chrono>
 #include <utility>
 
 #include "base/status_macros.h"
+#include "base/stopwatch.h"
 
 namespace visim {
 namespace {
@@ -39,7 +43,25 @@ FrameLookahead::FrameLookahead(const CameraModel* camera, const Eigen::Matrix3d&
       trajectory_(trajectory),
       map_(map) {
   VISIM_CHECK(camera != nullptr && trajectory != nullptr && map != nullptr);
-  worker_ = std::thread([this] { Work(); });
+  worker_ = std::thread([this] {
+    Work();
+    worker_cpu_at_finish_s_.store(ThreadCpuSeconds(), std::memory_order_relaxed);
+    worker_finished_.store(true, std::memory_order_release);
+  });
+  worker_clock_valid_ = pthread_getcpuclockid(worker_.native_handle(), &worker_clock_) == 0;
+}
+
+double FrameLookahead::WorkerCpuSeconds() const {
+  if (!worker_finished_.load(std::memory_order_acquire)) {
+    timespec t{};
+    // Fails only when the thread has just ended; then the recorded figure below is set.
+    if (worker_clock_valid_ && clock_gettime(worker_clock_, &t) == 0 &&
+        !worker_finished_.load(std::memory_order_acquire)) {
+      return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+    }
+    while (!worker_finished_.load(std::memory_order_acquire)) std::this_thread::yield();
+  }
+  return worker_cpu_at_finish_s_.load(std::memory_order_relaxed);
 }
 
 FrameLookahead::~FrameLookahead() {

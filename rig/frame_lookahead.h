@@ -14,6 +14,8 @@
 // at most kSlots frames ahead. A side that waits yields; the worker, after a while, naps
 // (frame_lookahead.cc).
 
+#include <time.h>
+
 #include <atomic>
 #include <cstddef>
 #include <thread>
@@ -56,6 +58,9 @@ class FrameLookahead {
   const Trajectory* trajectory() const { return trajectory_; }
   const FeatureMap* map() const { return map_; }
 
+  // CPU seconds the worker thread has used so far (queries and waiting), for timing.json.
+  double WorkerCpuSeconds() const;
+
  private:
   static constexpr size_t kSlots = 32;
   void Work();
@@ -75,6 +80,11 @@ class FrameLookahead {
   std::atomic<size_t> produced_{0};
   std::atomic<size_t> consumed_{0};
   std::atomic<bool> stop_{false};
+  // The worker's CPU seconds once it has finished (its clock is gone with the thread).
+  std::atomic<bool> worker_finished_{false};
+  std::atomic<double> worker_cpu_at_finish_s_{0.0};
+  clockid_t worker_clock_{};  // the running worker's CPU clock
+  bool worker_clock_valid_ = false;
   size_t next_ = 0;  // consumer: index of the next frame not yet taken or dropped
   bool holding_ = false;
   std::thread worker_;

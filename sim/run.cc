@@ -19,13 +19,14 @@ using Clock = StopwatchClock;
 
 absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& options) {
   const auto run_start = Clock::now();
+  const double run_start_cpu_s = ProcessCpuSeconds();
   VISIM_ASSIGN_OR_RETURN(std::unique_ptr<Simulator> sim,
                          Simulator::Create(scene, SimulatorOptions{options.camera_lookahead}));
 
   // Outputs are built and opened only when there is somewhere to write.
   std::optional<StagedDirectory> out;
   std::vector<std::unique_ptr<OutputSink>> sinks;
-  double output_s = 0.0;
+  CpuWall output;
   if (!options.out_dir.empty()) {
     VISIM_ASSIGN_OR_RETURN(StagedDirectory staged, StagedDirectory::Create(options.out_dir));
     out.emplace(std::move(staged));
@@ -41,7 +42,7 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
 
   ProgressBar progress(absl::StrCat("visim ", scene.name), options.progress);
   const double span = static_cast<double>(std::max<TimeNs>(1, sim->end_time() - sim->start_time()));
-  const auto loop_start = Clock::now();
+  const Stopwatch loop_clock;
   Simulator::Event event;
   int64_t events = 0;
   while (sim->Next(&event)) {
@@ -59,20 +60,28 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
   }
   progress.Finish();
   VISIM_RETURN_IF_ERROR(sim->status());
-  const double loop_s = SecondsSince(loop_start);
+  const CpuWall loop = loop_clock.Elapsed();
 
   RunSummary summary;
   summary.json = sim->Summary();
   summary.warnings = sim->Warnings();
-  const auto close_start = Clock::now();
+  const Stopwatch close_clock;
   for (auto& sink : sinks) VISIM_RETURN_IF_ERROR(sink->Close(&summary.json["outputs"]));
-  output_s = SecondsSince(close_start);
+  output = close_clock.Elapsed();
   nlohmann::json& times = summary.json["time_s"];
-  // The loop's time beyond what the simulator measured for its own stages is the sinks' share.
-  const double simulated_s =
-      times.value("imu", 0.0) + times.value("cameras", 0.0) + times.value("render", 0.0);
-  times["output"] = output_s + std::max(0.0, loop_s - simulated_s);
+  // The loop's time beyond what the simulator measured for its own stages is the sinks' share
+  // (the sinks run on this thread, so its CPU clock is theirs too).
+  auto stage_sum = [&times](const char* suffix) {
+    double sum = 0.0;
+    for (const char* stage : {"imu", "cameras", "render"}) {
+      sum += times.value(absl::StrCat(stage, suffix), 0.0);
+    }
+    return sum;
+  };
+  times["output"] = output.wall_s + std::max(0.0, loop.wall_s - stage_sum(""));
+  times["output_cpu"] = output.cpu_s + std::max(0.0, loop.cpu_s - stage_sum("_cpu"));
   times["total"] = SecondsSince(run_start);
+  times["total_cpu"] = ProcessCpuSeconds() - run_start_cpu_s;
 
   const nlohmann::json& counts = summary.json["counts"];
   summary.one_line =

@@ -12,8 +12,6 @@
 namespace visim {
 namespace {
 
-using Clock = StopwatchClock;
-
 constexpr size_t kImuChunk = 256;
 constexpr TimeNs kDefaultStartRuleStep = 100000000;  // 0.1 s, OpenVINS's camera period
 
@@ -37,9 +35,9 @@ absl::StatusOr<std::unique_ptr<Simulator>> Simulator::Create(const SceneParams& 
 }
 
 absl::Status Simulator::Build() {
-  auto t0 = Clock::now();
+  Stopwatch build_clock;
   VISIM_ASSIGN_OR_RETURN(trajectory_, scene_.trajectory.Create("trajectory"));
-  time_trajectory_s_ = SecondsSince(t0);
+  time_trajectory_ = build_clock.Elapsed();
   const TimeRange range = trajectory_->valid_range();
 
   // OpenVINS steps the start rule at the camera period.
@@ -57,12 +55,12 @@ absl::Status Simulator::Build() {
   }
   context_.trajectory = trajectory_.get();
   context_.simulated = {start_time_, end_time_};
-  t0 = Clock::now();
+  const Stopwatch guard_clock;
   VISIM_ASSIGN_OR_RETURN(
       DynamicsGuard guard,
       DynamicsGuard::Create(scene_.dynamics, scene_.imu, *trajectory_, {start_time_, end_time_}));
   dynamics_.emplace(std::move(guard));
-  time_trajectory_s_ += SecondsSince(t0);
+  time_trajectory_ += guard_clock.Elapsed();
 
   nlohmann::json calibration = nlohmann::json::object();
   if (scene_.imu.has_value()) {
@@ -79,9 +77,9 @@ absl::Status Simulator::Build() {
     calibration["imu"] = WriteParams(params);
   }
   if (scene_.world.has_value()) {
-    const auto t_world = Clock::now();
+    const Stopwatch world_clock;
     VISIM_ASSIGN_OR_RETURN(world_, scene_.world->Create("world"));
-    time_world_s_ = SecondsSince(t_world);
+    time_world_ = world_clock.Elapsed();
   }
   if (scene_.cameras.has_value()) {
     VISIM_RETURN_IF_ERROR(BuildCameras());
@@ -109,7 +107,7 @@ absl::Status Simulator::BuildCameras() {
   VISIM_ASSIGN_OR_RETURN(rig_, CameraRig::Create(params, scene_.camera_rate_hz,
                                                  scene_.seeds.Seed(SeedKind::kMeasurements)));
   // The map is drawn from the state-init seed, as OpenVINS draws its map points.
-  const auto t0 = Clock::now();
+  const Stopwatch map_clock;
   PluginSpec<FeatureMapGenerator> generator_spec = scene_.feature_map.value_or(
       PluginSpec<FeatureMapGenerator>(nlohmann::json{{"type", "random_rays"}}));
   VISIM_ASSIGN_OR_RETURN(std::unique_ptr<FeatureMapGenerator> generator,
@@ -121,7 +119,7 @@ absl::Status Simulator::BuildCameras() {
   map_context.world = world_.get();
   VISIM_ASSIGN_OR_RETURN(FeatureMap map, generator->Generate(map_context));
   map_ = std::make_unique<FeatureMap>(std::move(map));
-  time_map_s_ = SecondsSince(t0);
+  time_map_ = map_clock.Elapsed();
   context_.cameras = &*scene_.cameras;
   context_.map = map_.get();
 
@@ -145,7 +143,7 @@ absl::Status Simulator::BuildCameras() {
 }
 
 absl::Status Simulator::BuildRenderer() {
-  const auto t0 = Clock::now();
+  const Stopwatch render_clock;
   VISIM_ASSIGN_OR_RETURN(renderer_, scene_.render->Create("render"));
   RenderSetup setup;
   setup.world = world_.get();
@@ -157,7 +155,7 @@ absl::Status Simulator::BuildRenderer() {
         RenderCamera{camera.name(), &camera.model(), camera.R_IC(), camera.p_IC()});
   }
   VISIM_RETURN_IF_ERROR(renderer_->Prepare(setup));
-  time_render_s_ += SecondsSince(t0);
+  time_render_ += render_clock.Elapsed();
   return absl::OkStatus();
 }
 
@@ -170,18 +168,18 @@ bool Simulator::EmitFrame(int cam, Event* event) {
   const TimeNs t_imu = NextFrameTime(cam);
   ++next_frame_[cam];
   const TimeNs t_cam = t_imu - rig_->camera(cam).time_offset_ns();
-  const auto t0 = Clock::now();
+  const Stopwatch camera_clock;
   const bool ok =
       t_imu <= end_time_ && rig_->Observe(cam, t_cam, *trajectory_, *map_, &observations_);
-  time_cameras_s_ += SecondsSince(t0);
+  time_cameras_ += camera_clock.Elapsed();
   if (!ok) {
     cameras_done_[cam] = true;
     return false;
   }
   if (renderer_ != nullptr && renderer_->Renders(cam)) {
-    const auto t_render = Clock::now();
+    const Stopwatch render_clock;
     const bool rendered = renderer_->Render(cam, t_imu, &rendered_);
-    time_render_s_ += SecondsSince(t_render);
+    time_render_ += render_clock.Elapsed();
     // An exposure or rolling shutter reaching past the trajectory's end: the camera stops here,
     // so every listed frame has its image.
     if (!rendered) {
@@ -207,9 +205,9 @@ bool Simulator::EmitFrame(int cam, Event* event) {
 }
 
 bool Simulator::RefillImu() {
-  const auto t0 = Clock::now();
+  const Stopwatch imu_clock;
   auto n = imu_->Generate(*trajectory_, absl::MakeSpan(imu_buffer_));
-  time_imu_s_ += SecondsSince(t0);
+  time_imu_ += imu_clock.Elapsed();
   if (!n.ok()) {
     status_ = n.status();
     imu_done_ = true;
@@ -327,9 +325,17 @@ nlohmann::json Simulator::Summary() const {
                            {"frames_below_num_pts", frames_below_num_pts_},
                            {"map_points", map_ != nullptr ? map_->size() : 0},
                            {"images", image_count_}};
-  nlohmann::json times = {
-      {"trajectory", time_trajectory_s_}, {"imu", time_imu_s_},     {"map", time_map_s_},
-      {"cameras", time_cameras_s_},       {"world", time_world_s_}, {"render", time_render_s_}};
+  // Wall seconds per stage, and "<stage>_cpu" the CPU seconds of the thread that ran it; the
+  // camera lookahead's workers (queries and waiting) as "lookahead_cpu".
+  nlohmann::json times = nlohmann::json::object();
+  const std::pair<const char*, const CpuWall*> stages[] = {
+      {"trajectory", &time_trajectory_}, {"imu", &time_imu_},     {"map", &time_map_},
+      {"cameras", &time_cameras_},       {"world", &time_world_}, {"render", &time_render_}};
+  for (const auto& [stage, t] : stages) {
+    times[stage] = t->wall_s;
+    times[absl::StrCat(stage, "_cpu")] = t->cpu_s;
+  }
+  times["lookahead_cpu"] = rig_ != nullptr ? rig_->LookaheadCpuSeconds() : 0.0;
   nlohmann::json out = {{"scene", scene_.name}, {"built", built},          {"counts", counts},
                         {"time_s", times},      {"start_ns", start_time_}, {"end_ns", end_time_}};
   if (imu_ != nullptr) out["imu_report"] = imu_->Report();

@@ -22,6 +22,7 @@
 #include "Eigen/Core"
 #include "Eigen/Geometry"
 #include "absl/status/statusor.h"
+#include "base/stopwatch.h"
 #include "features/feature_map.h"
 #include "imu/imu.h"
 #include "nlohmann/json.hpp"
@@ -149,9 +150,9 @@ class Simulator {
   CameraImage image_;
   int64_t image_count_ = 0;
 
-  // Time per stage [s].
-  double time_trajectory_s_ = 0, time_imu_s_ = 0, time_map_s_ = 0, time_cameras_s_ = 0;
-  double time_world_s_ = 0, time_render_s_ = 0;
+  // Wall and CPU time per stage [s]; CPU of the engine's thread (the lookahead workers' CPU is
+  // reported on its own).
+  CpuWall time_trajectory_, time_imu_, time_map_, time_cameras_, time_world_, time_render_;
 };
 
 }  // namespace visim

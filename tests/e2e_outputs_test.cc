@@ -151,6 +151,16 @@ TEST_P(ExampleSceneTest, SummaryAndResolvedConfig) {
   EXPECT_EQ(summary, expected_summary);
   const nlohmann::json timing = ParseJsonFileOrDie(dir + "/timing.json");
   EXPECT_TRUE(timing.contains("total")) << timing.dump();
+  // Every stage has its wall and its CPU time; the stages on the engine's thread add up to no
+  // more than the process's CPU (clock granularity aside).
+  double stage_cpu_s = 0.0;
+  for (const char* stage : {"trajectory", "imu", "map", "cameras", "world", "render", "output"}) {
+    ASSERT_TRUE(timing.contains(stage) && timing.contains(std::string(stage) + "_cpu"))
+        << stage << ": " << timing.dump();
+    stage_cpu_s += timing[std::string(stage) + "_cpu"].get<double>();
+  }
+  EXPECT_LE(stage_cpu_s, timing["total_cpu"].get<double>() + 1e-3) << timing.dump();
+  EXPECT_GE(timing["lookahead_cpu"].get<double>(), 0.0);
 
   // resolved_config.json reads back into the same scene.
   const nlohmann::json resolved = ParseJsonFileOrDie(dir + "/resolved_config.json");
@@ -161,7 +171,9 @@ TEST_P(ExampleSceneTest, SummaryAndResolvedConfig) {
   const nlohmann::json& built = summary["built"];
   EXPECT_EQ(built["imu"].get<bool>(), scene->imu.has_value());
   EXPECT_EQ(built["cameras"].get<int>(), num_cameras);
-  if (param.duration_s > 0) EXPECT_EQ(end - start, std::llround(param.duration_s * 1e9));
+  if (param.duration_s > 0) {
+    EXPECT_EQ(end - start, std::llround(param.duration_s * 1e9));
+  }
 }
 
 TEST_P(ExampleSceneTest, EurocImuAndGroundTruth) {
@@ -266,7 +278,9 @@ TEST_P(ExampleSceneTest, EurocMapFramesAndFeatures) {
     std::map<int64_t, std::set<int64_t>> ids_per_frame;
     for (size_t i = 0; i < features->rows(); ++i) {
       const int64_t t = features->first[i];
-      if (i > 0) ASSERT_GE(t, features->first[i - 1]) << "cam" << cam << " row " << i;
+      if (i > 0) {
+        ASSERT_GE(t, features->first[i - 1]) << "cam" << cam << " row " << i;
+      }
       ASSERT_TRUE(grid.count(t)) << "cam" << cam << " stamp " << t << " is off the frame grid";
       const std::vector<double>& r = features->values[i];
       const int64_t id = static_cast<int64_t>(r[0]);
@@ -343,7 +357,9 @@ TEST_P(ExampleSceneTest, TumGroundTruth) {
     }
     ++compared;
   }
-  if (scene->imu.has_value()) EXPECT_GE(compared, static_cast<int64_t>(tum->size()) - 2);
+  if (scene->imu.has_value()) {
+    EXPECT_GE(compared, static_cast<int64_t>(tum->size()) - 2);
+  }
 }
 
 // Calibration: JSON and OpenVINS chain YAML (the Kalibr layout: check_calibration_files.py).
@@ -352,7 +368,9 @@ TEST_P(ExampleSceneTest, Calibration) {
   const std::string calib = dir + "/calibration";
   const nlohmann::json truth = ParseJsonFileOrDie(calib + "/true.json");
   const nlohmann::json perturbed = ParseJsonFileOrDie(calib + "/perturbed.json");
-  if (!scene->perturbation.enabled) EXPECT_EQ(truth, perturbed);
+  if (!scene->perturbation.enabled) {
+    EXPECT_EQ(truth, perturbed);
+  }
   EXPECT_EQ(truth.contains("imu"), scene->imu.has_value());
   EXPECT_EQ(std::filesystem::exists(calib + "/imu.yaml"), scene->imu.has_value());
   EXPECT_EQ(std::filesystem::exists(calib + "/camchain-imucam.yaml"), num_cameras > 0);

@@ -152,6 +152,11 @@ TEST_F(ReportTest, TableNumbersAreRecomputedFromTheWrittenSeries) {
     // The engine's own stage clocks (no cameras in this scene: its camera stage takes 0 s).
     EXPECT_GT(Number(row.at("engine_imu_wall_median_s")), 0.0);
     EXPECT_GT(Number(row.at("engine_output_wall_median_s")), 0.0);
+    EXPECT_GT(Number(row.at("engine_imu_cpu_median_s")), 0.0);
+    EXPECT_GT(Number(row.at("engine_output_cpu_median_s")), 0.0);
+    // A stage's CPU on its own thread cannot much exceed the whole run's (clock granularity).
+    EXPECT_LE(Number(row.at("engine_imu_cpu_median_s")),
+              Number(row.at("time_run_with_output_cpu_max_s")) + 1e-3);
     EXPECT_EQ(Number(row.at("engine_cameras_wall_median_s")), 0.0);
     // The scored run is kept, and it is noise-free.
     EXPECT_TRUE(fs::exists(dir + "/run/mav0/imu0/data.csv"));

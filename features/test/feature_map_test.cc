@@ -157,7 +157,9 @@ TEST(VisibilityQuery, SeesTheMapAsItIsNow) {
   for (int i = 0; i < 5000; ++i) {
     const Eigen::Vector3d p(random.Uniform(-18, 18), random.Uniform(-18, 18),
                             random.Uniform(-2, 4));
-    if ((p - p_GC).norm() > 9.0) ASSERT_TRUE(map.Add(i, p).ok());
+    if ((p - p_GC).norm() > 9.0) {
+      ASSERT_TRUE(map.Add(i, p).ok());
+    }
   }
   for (int i = 0; i < 20; ++i) {
     ASSERT_TRUE(map.Add(10000 + i, p_GC + R_GC * Eigen::Vector3d(0.005 * i, 0.0, 3.0)).ok());

@@ -380,9 +380,18 @@ TEST_F(CameraRigTest, LookaheadGivesIdenticalObservations) {
       }
       compared += a.size();
     }
-    if (k == stamps[0].size() / 2) ahead_rig->StopLookahead(1);  // the rest inline
+    if (k == stamps[0].size() / 2) {
+      const double cpu_before_stop_s = ahead_rig->LookaheadCpuSeconds();
+      ahead_rig->StopLookahead(1);  // the rest inline
+      // A stopped worker's CPU stays counted.
+      EXPECT_GE(ahead_rig->LookaheadCpuSeconds(), cpu_before_stop_s);
+    }
   }
   EXPECT_GT(compared, 50000u);
+  // The workers ran the queries of every frame: their CPU time shows (camera 0's worker has
+  // finished its list by now, camera 1's was stopped).
+  EXPECT_GT(ahead_rig->LookaheadCpuSeconds(), 0.0);
+  EXPECT_EQ(inline_rig->LookaheadCpuSeconds(), 0.0);
   // Destroying a rig whose lookahead is still ahead stops it.
   auto abandoned = MakeRig(StereoRigConfig());
   abandoned->StartLookahead(0, stamps[0], trajectory_, map_);

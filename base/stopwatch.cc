@@ -1,0 +1,34 @@
+#include "base/stopwatch.h"
+
+#include <sys/resource.h>
+#include <time.h>
+
+namespace visim {
+namespace {
+
+double Seconds(const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * t.tv_usec; }
+
+}  // namespace
+
+double ProcessCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return Seconds(usage.ru_utime) + Seconds(usage.ru_stime);
+}
+
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+Stopwatch::Stopwatch(Cpu cpu)
+    : cpu_(cpu), cpu_start_(CpuNow()), wall_start_(StopwatchClock::now()) {}
+
+double Stopwatch::CpuNow() const {
+  return cpu_ == Cpu::kThread ? ThreadCpuSeconds() : ProcessCpuSeconds();
+}
+
+CpuWall Stopwatch::Elapsed() const { return {CpuNow() - cpu_start_, SecondsSince(wall_start_)}; }
+
+}  // namespace visim

@@ -18,12 +18,14 @@
 
 namespace visim {
 
-// One camera as the renderer sees it: a lens and where it sits on the IMU (T_IC).
+// One camera as the renderer sees it: a lens, where it sits on the IMU (T_IC), and the time from
+// one of its frames to the next (the optical flow's target frame).
 struct RenderCamera {
   std::string name;  // names its image-noise stream "<name>/image_noise"
   const CameraModel* lens = nullptr;
   Eigen::Matrix3d R_IC = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p_IC = Eigen::Vector3d::Zero();
+  TimeNs frame_period_ns = 0;
 };
 
 // Everything a renderer draws from; the pointers outlive the renderer.
@@ -37,11 +39,21 @@ struct RenderSetup {
 // One rendered frame. `linear` is the scene radiance per pixel before the camera effects that
 // follow the optics (vignetting and the sensor: gain, noise, response, quantisation), averaged
 // over the exposure's sub-frames; `pixels` is the output image, 8 or 16 bit.
+//
+// The ground-truth geometry, when the renderer is asked for it, is that of the ray through each
+// pixel's centre (uv = (c, r)) at the pose of the row's stamp (no blur, no supersampling):
+// `depth_m` the z coordinate in the camera frame of the surface it hits (0 where it hits none),
+// and `flow_px` (u, v per pixel) the displacement to where that surface point projects in the
+// camera's next frame (frame_period_ns later, with the same row timing), NaN where the point is
+// hidden there by other geometry or the lens cannot project it. Both are row-major, width
+// values (pairs for flow) per row, and empty when not asked for.
 struct RenderedImage {
   int width = 0, height = 0;
   int bits = 8;
   std::vector<float> linear;
   std::vector<uint8_t> pixels;  // row-major, width * bytes_per_pixel per row
+  std::vector<float> depth_m;
+  std::vector<float> flow_px;
   int bytes_per_pixel() const { return bits == 16 ? 2 : 1; }
   size_t stride_bytes() const { return static_cast<size_t>(width) * bytes_per_pixel(); }
 };

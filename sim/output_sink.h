@@ -25,6 +25,10 @@ struct CameraImage {
   int bits = 8;  // 8 (uint8_t pixels) or 16 (uint16_t pixels), one channel
   const void* pixels = nullptr;
   size_t stride_bytes = 0;  // bytes from one row to the next
+  // The renderer's ground truth when its `depth` / `flow` are on, else null: width x height
+  // depths [m] and (u, v) flows [px] to the next frame, row-major (render/image_renderer.h).
+  const float* depth_m = nullptr;
+  const float* flow_px = nullptr;
 };
 
 struct ImuParams;

@@ -151,8 +151,8 @@ absl::Status Simulator::BuildRenderer() {
   setup.seed = scene_.seeds.Seed(SeedKind::kMeasurements);
   for (int cam = 0; cam < rig_->num_cameras(); ++cam) {
     const RigCamera& camera = rig_->camera(cam);
-    setup.cameras.push_back(
-        RenderCamera{camera.name(), &camera.model(), camera.R_IC(), camera.p_IC()});
+    setup.cameras.push_back(RenderCamera{camera.name(), &camera.model(), camera.R_IC(),
+                                         camera.p_IC(), SecondsToNanos(1.0 / camera.rate_hz())});
   }
   VISIM_RETURN_IF_ERROR(renderer_->Prepare(setup));
   time_render_ += render_clock.Elapsed();
@@ -192,7 +192,9 @@ bool Simulator::EmitFrame(int cam, Event* event) {
                          rendered_.height,
                          rendered_.bits,
                          rendered_.pixels.data(),
-                         rendered_.stride_bytes()};
+                         rendered_.stride_bytes(),
+                         rendered_.depth_m.empty() ? nullptr : rendered_.depth_m.data(),
+                         rendered_.flow_px.empty() ? nullptr : rendered_.flow_px.data()};
     event->image = &image_;
     ++image_count_;
   }

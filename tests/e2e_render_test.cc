@@ -3,11 +3,16 @@
 // to run; the in-process stream hands out the same frames' images; the from_world map lies on
 // the world's surfaces; a render block without a world is a config error.
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <string>
 
+#include "Eigen/Core"
 #include "absl/strings/str_cat.h"
 #include "gtest/gtest.h"
 #include "opencv2/imgcodecs.hpp"
@@ -95,6 +100,85 @@ TEST(E2eRender, OnePngPerListedFrameReadableByOpenCv) {
     }
     EXPECT_TRUE(on_face) << "point " << points->first[p];
   }
+}
+
+// A KITTI flow PNG pixel (OpenCV order B, G, R = valid, v, u), or nullopt where invalid.
+std::optional<Eigen::Vector2d> KittiFlow(const cv::Mat& flow, int c, int r) {
+  const cv::Vec3w& p = flow.at<cv::Vec3w>(r, c);
+  if (p[0] == 0) return std::nullopt;
+  return Eigen::Vector2d((p[2] - 32768.0) / 64.0, (p[1] - 32768.0) / 64.0);
+}
+
+TEST(E2eRender, DepthAndFlowPngsAgreeWithTheFeatureTracks) {
+  // Two independent paths to one geometry: the sparse features project map points through the
+  // lens; the flow casts a ray through each pixel centre and projects its hit into the next
+  // frame. A feature seen in consecutive frames at uv_true then uv_true' must find, at uv_true,
+  // the flow (interpolated between the four pixel centres around it) uv_true' - uv_true.
+  nlohmann::json patch = ShortPatch(2);
+  patch["duration_s"] = 1.5;
+  patch["render"]["depth"] = true;
+  patch["render"]["flow"] = true;
+  auto scene = ExampleScene("tum_corridor_images", patch);
+  ASSERT_TRUE(scene.ok()) << scene.status().message();
+  const std::string dir = TempDir("render_depth_flow");
+  auto summary = RunInto(*scene, dir);
+  ASSERT_TRUE(summary.ok()) << summary.status().message();
+  const int64_t frames = summary->json["counts"]["camera_frames"].get<int64_t>();
+  EXPECT_EQ(summary->json["outputs"]["euroc_images"]["depth_images"].get<int64_t>(), frames);
+  EXPECT_EQ(summary->json["outputs"]["euroc_images"]["flow_images"].get<int64_t>(), frames);
+
+  auto features = ReadCsv(dir + "/mav0/cam0/features.csv");
+  ASSERT_TRUE(features.ok()) << features.status().message();
+  // Per frame stamp: feature id -> uv_true.
+  std::map<int64_t, std::map<int64_t, Eigen::Vector2d>> tracks;
+  for (size_t i = 0; i < features->rows(); ++i) {
+    const std::vector<double>& v = features->values[i];
+    tracks[features->first[i]][static_cast<int64_t>(v[0])] = Eigen::Vector2d(v[3], v[4]);
+  }
+  ASSERT_GE(static_cast<int64_t>(tracks.size()), frames - 1);
+  std::vector<double> errors;
+  for (auto it = tracks.begin(); std::next(it) != tracks.end(); ++it) {
+    const auto& next = std::next(it)->second;
+    const std::string stamp = absl::StrCat(it->first);
+    const cv::Mat depth =
+        cv::imread(absl::StrCat(dir, "/mav0/cam0/depth/", stamp, ".png"), cv::IMREAD_UNCHANGED);
+    const cv::Mat flow =
+        cv::imread(absl::StrCat(dir, "/mav0/cam0/flow/", stamp, ".png"), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(depth.type(), CV_16UC1) << stamp;
+    ASSERT_EQ(flow.type(), CV_16UC3) << stamp;
+    // The room encloses the camera: a depth for nearly every pixel, within the room's size.
+    EXPECT_GT(cv::countNonZero(depth), depth.total() * 95 / 100) << stamp;
+    double max_mm = 0.0;
+    cv::minMaxLoc(depth, nullptr, &max_mm);
+    EXPECT_LT(max_mm, 60000.0) << stamp;
+    for (const auto& [id, uv] : it->second) {
+      const auto seen = next.find(id);
+      if (seen == next.end()) continue;
+      const int c0 = static_cast<int>(std::floor(uv.x())),
+                r0 = static_cast<int>(std::floor(uv.y()));
+      if (c0 < 0 || r0 < 0 || c0 + 1 >= flow.cols || r0 + 1 >= flow.rows) continue;
+      const double a = uv.x() - c0, b = uv.y() - r0;
+      Eigen::Vector2d interpolated = Eigen::Vector2d::Zero();
+      bool all_valid = true;
+      for (int dr = 0; dr < 2; ++dr) {
+        for (int dc = 0; dc < 2; ++dc) {
+          const auto f = KittiFlow(flow, c0 + dc, r0 + dr);
+          all_valid &= f.has_value();
+          if (f.has_value()) interpolated += (dc ? a : 1 - a) * (dr ? b : 1 - b) * *f;
+        }
+      }
+      if (all_valid) errors.push_back((uv + interpolated - seen->second).norm());
+    }
+  }
+  ASSERT_GT(errors.size(), 500u);
+  std::sort(errors.begin(), errors.end());
+  const double median = errors[errors.size() / 2], p95 = errors[errors.size() * 95 / 100];
+  std::printf("flow against feature tracks: %zu tracks, median %.4f px, p95 %.4f px\n",
+              errors.size(), median, p95);
+  // The PNG rounds to 1/64 px (up to 0.011 px per vector); the bilinear interpolation of a
+  // smooth flow adds little (measured: median 0.004 px, p95 0.007 px).
+  EXPECT_LT(median, 0.01);
+  EXPECT_LT(p95, 0.02);
 }
 
 TEST(E2eRender, ByteIdenticalForOneAndTwoThreadsAndAcrossRuns) {

@@ -86,6 +86,104 @@ TEST(EmbreeRenderer, TexturedPlaneMatchesWarpPerspective) {
   EXPECT_LT(big, n / 1000) << "pixels off by more than 2 grey levels";
 }
 
+TEST(EmbreeRenderer, DepthAndFlowFollowTheGeometryAndHonourOcclusion) {
+  // The tilted camera above the floor of the first test, moving 6 cm sideways per frame, with a
+  // 0.3 m square card 1 m above the floor that hides parts of the floor in the next frame. The
+  // expected depth and flow come from intersecting each pixel's pinhole ray with the two planes
+  // here, in double precision, and the occlusion from where the next camera's line of sight to
+  // the floor point crosses the card's plane.
+  const Eigen::Vector3f corner(-2, -2, 0), U(4, 0, 0), V(0, 4, 0);
+  QuadWorld world(corner, U, V, 64, 64, SmoothTexels(64, 64, 3));
+  const Eigen::Vector3d card_corner(0.0, -0.1, 1.0), card_u(0.3, 0, 0), card_v(0, 0.3, 0);
+  world.AddQuad(card_corner.cast<float>(), card_u.cast<float>(), card_v.cast<float>());
+  Eigen::Matrix3d R_GC;
+  R_GC.col(0) << 1, 0, 0;
+  R_GC.col(1) << 0, -1, 0;
+  R_GC.col(2) << 0, 0, -1;
+  R_GC = R_GC * Eigen::AngleAxisd(20.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Vector3d p_GC(0.1, -0.2, 2.0), velocity(0.6, 0.3, 0.0);
+  const TimeNs period = 100000000;  // 0.1 s
+  LinearTrajectory trajectory(R_GC, p_GC, velocity);
+  const int w = 320, h = 240;
+  const double f = 300.0, cx = 0.5 * (w - 1), cy = 0.5 * (h - 1);
+  auto lens = MakePinhole(w, h, f);
+  // Supersampling: the geometry still comes from the pixel centres.
+  auto renderer = MakeRenderer(R"({"threads": 2, "supersampling": 2, "depth": true, "flow": true})",
+                               world, trajectory, *lens, 0, period);
+  RenderedImage image;
+  ASSERT_TRUE(renderer->Render(0, 0, &image));
+  ASSERT_EQ(image.depth_m.size(), static_cast<size_t>(w * h));
+  ASSERT_EQ(image.flow_px.size(), static_cast<size_t>(2 * w * h));
+
+  const Eigen::Vector3d p_now = p_GC, p_next = p_now + velocity * 0.1;
+  // Where the ray from `origin` along `dir` meets the plane z_G = height, and whether that point
+  // lies on the card (with `margin` [m] kept away from its edges; negative margin: grown).
+  auto on_plane = [](const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double height) {
+    return (height - origin.z()) / dir.z();
+  };
+  auto on_card = [&](const Eigen::Vector3d& q, double margin) {
+    const Eigen::Vector3d d = q - card_corner;
+    return d.x() > margin && d.x() < card_u.x() - margin && d.y() > margin &&
+           d.y() < card_v.y() - margin;
+  };
+  int floor_pixels = 0, card_pixels = 0, hidden = 0, flowed = 0;
+  double worst_depth = 0.0, worst_flow = 0.0;
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      const Eigen::Vector3d b((c - cx) / f, (r - cy) / f, 1.0);  // z_C = 1
+      const Eigen::Vector3d dir = R_GC * b;
+      const double s_floor = on_plane(p_now, dir, 0.0), s_card = on_plane(p_now, dir, 1.0);
+      const Eigen::Vector3d q_card = p_now + s_card * dir;
+      // Pixels whose ray passes within 1 mm of the card's edge are ambiguous: skipped.
+      if (on_card(q_card, -1e-3) && !on_card(q_card, 1e-3)) continue;
+      const bool card = on_card(q_card, 0.0);
+      const double s = card ? s_card : s_floor;
+      const Eigen::Vector3d p_G = p_now + s * dir;
+      if (!card && (std::abs(p_G.x()) > 1.99 || std::abs(p_G.y()) > 1.99)) continue;
+      (card ? card_pixels : floor_pixels) += 1;
+      const double depth = image.depth_m[r * w + c];
+      worst_depth = std::max(worst_depth, std::abs(depth - s));  // z_C = s as b.z = 1
+      const float u = image.flow_px[2 * (r * w + c)], v = image.flow_px[2 * (r * w + c) + 1];
+      // Hidden next frame: the line of sight from the next camera crosses the card first.
+      const Eigen::Vector3d sight = p_G - p_next;
+      const double lambda = (1.0 - p_next.z()) / sight.z();
+      const Eigen::Vector3d crossing = p_next + lambda * sight;
+      const bool behind_card = !card && lambda > 0.0 && lambda < 1.0;
+      if (behind_card && on_card(crossing, -1e-3) && !on_card(crossing, 1e-3)) continue;
+      if (behind_card && on_card(crossing, 0.0)) {
+        ++hidden;
+        EXPECT_TRUE(std::isnan(u) && std::isnan(v)) << "hidden pixel " << c << ", " << r;
+        continue;
+      }
+      const Eigen::Vector3d p_C = R_GC.transpose() * sight;
+      const Eigen::Vector2d expected(f * p_C.x() / p_C.z() + cx - c,
+                                     f * p_C.y() / p_C.z() + cy - r);
+      ASSERT_TRUE(std::isfinite(u) && std::isfinite(v)) << "visible pixel " << c << ", " << r;
+      worst_flow = std::max(worst_flow, (Eigen::Vector2d(u, v) - expected).norm());
+      ++flowed;
+    }
+  }
+  EXPECT_GT(floor_pixels, w * h / 2);
+  EXPECT_GT(card_pixels, 500);
+  EXPECT_GT(hidden, 500);
+  EXPECT_GT(flowed, w * h / 2);
+  // Float rays and hit points: about 1e-6 relative to 2-4 m.
+  EXPECT_LT(worst_depth, 1e-4) << "m";
+  EXPECT_LT(worst_flow, 5e-3) << "px";
+}
+
+TEST(EmbreeRenderer, WithoutDepthOrFlowThereIsNone) {
+  const Eigen::Vector3f corner(-2, -2, 0), U(4, 0, 0), V(0, 4, 0);
+  QuadWorld world(corner, U, V, 64, 64, SmoothTexels(64, 64, 3));
+  LinearTrajectory trajectory(LookAlongX(), Eigen::Vector3d(0, 0, 1), Eigen::Vector3d::Zero());
+  auto lens = MakePinhole(64, 48, 50.0);
+  auto renderer = MakeRenderer(R"({"threads": 1})", world, trajectory, *lens);
+  RenderedImage image;
+  ASSERT_TRUE(renderer->Render(0, 1000, &image));
+  EXPECT_TRUE(image.depth_m.empty());
+  EXPECT_TRUE(image.flow_px.empty());
+}
+
 TEST(EmbreeRenderer, MotionBlurIsTheMeanOfItsSubframes) {
   const int tw = 512, th = 512;
   QuadWorld world(Eigen::Vector3f(3, -4, -4), Eigen::Vector3f(0, 8, 0), Eigen::Vector3f(0, 0, 8),

@@ -11,8 +11,13 @@ namespace testing {
 QuadWorld::QuadWorld(const Eigen::Vector3f& corner, const Eigen::Vector3f& u,
                      const Eigen::Vector3f& v, int width, int height, std::vector<uint8_t> texels) {
   textures_.emplace_back(width, height, std::move(texels), Texture::Wrap::kClamp);
+  AddQuad(corner, u, v);
+}
+
+void QuadWorld::AddQuad(const Eigen::Vector3f& corner, const Eigen::Vector3f& u,
+                        const Eigen::Vector3f& v) {
   Surface s;
-  s.name = "quad";
+  s.name = "quad" + std::to_string(surfaces_.size());
   s.vertices = {corner, corner + u, corner + u + v, corner + v};
   s.triangles = {{0, 1, 2}, {0, 2, 3}};
   const Eigen::Vector2f a(0, 0), b(1, 0), c(1, 1), d(0, 1);
@@ -51,7 +56,7 @@ std::unique_ptr<CameraModel> MakePinhole(int width, int height, double f) {
 
 std::unique_ptr<ImageRenderer> MakeRenderer(const std::string& config, const World& world,
                                             const Trajectory& trajectory, const CameraModel& lens,
-                                            uint64_t seed) {
+                                            uint64_t seed, TimeNs frame_period_ns) {
   nlohmann::json j = nlohmann::json::parse(config);
   j["type"] = "embree";
   auto renderer = Registry<ImageRenderer>::Get().Create(j);
@@ -60,6 +65,7 @@ std::unique_ptr<ImageRenderer> MakeRenderer(const std::string& config, const Wor
   setup.world = &world;
   setup.trajectory = &trajectory;
   setup.cameras = {RenderCamera{"cam0", &lens}};
+  setup.cameras[0].frame_period_ns = frame_period_ns;
   setup.seed = seed;
   const absl::Status status = (*renderer)->Prepare(setup);
   VISIM_CHECK(status.ok()) << status.message();

@@ -22,6 +22,8 @@ class QuadWorld : public World {
  public:
   QuadWorld(const Eigen::Vector3f& corner, const Eigen::Vector3f& u, const Eigen::Vector3f& v,
             int width, int height, std::vector<uint8_t> texels);
+  // One more quad with the same texture.
+  void AddQuad(const Eigen::Vector3f& corner, const Eigen::Vector3f& u, const Eigen::Vector3f& v);
 };
 
 // The pose R_GI, p_GI(t) = p0 + velocity * t (t in seconds from 0), for 1000 s.
@@ -46,7 +48,7 @@ std::unique_ptr<CameraModel> MakePinhole(int width, int height, double f);
 // (T_IC identity).
 std::unique_ptr<ImageRenderer> MakeRenderer(const std::string& config, const World& world,
                                             const Trajectory& trajectory, const CameraModel& lens,
-                                            uint64_t seed = 0);
+                                            uint64_t seed = 0, TimeNs frame_period_ns = 100000000);
 
 // Smooth multi-scale texels, for comparisons that must not alias.
 std::vector<uint8_t> SmoothTexels(int width, int height, uint64_t seed);

@@ -2,7 +2,16 @@
 // (the file names the euroc sink's mav0/cam<i>/data.csv lists), 8- or 16-bit grey PNGs written
 // by OpenCV's imwrite. Images stream to disk: a writer thread encodes them while the engine
 // renders the next ones, with at most `in_flight` frames queued (memory stays bounded).
+//
+// When the renderer gives ground-truth geometry (render.depth / render.flow), it goes beside:
+//   mav0/cam<i>/depth/<t_cam ns>.png  16-bit grey, z depth in millimetres (TUM RGB-D's layout
+//                                     with a factor of 1000), 0 = no surface, behind the camera
+//                                     or beyond 65.535 m
+//   mav0/cam<i>/flow/<t_cam ns>.png   the KITTI optical-flow PNG: 16-bit, channels R, G, B =
+//                                     u * 64 + 2^15, v * 64 + 2^15, valid (1 or 0)
 
+#include <algorithm>
+#include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <map>
@@ -56,6 +65,14 @@ class EurocImagesOutput : public OutputSink {
       if (!folder_error_.ok()) return;
     }
     ++it->second;
+    if (added && image.depth_m != nullptr) {
+      folder_error_ =
+          EnsureWritableDirectory(absl::StrCat(dir_, "/cam", image.camera_id, "/depth"));
+    }
+    if (added && image.flow_px != nullptr && folder_error_.ok()) {
+      folder_error_ = EnsureWritableDirectory(absl::StrCat(dir_, "/cam", image.camera_id, "/flow"));
+    }
+    if (!folder_error_.ok()) return;
     Job job;
     job.path = absl::StrCat(dir_, "/cam", image.camera_id, "/data/", image.t_cam, ".png");
     std::unique_lock<std::mutex> lock(mutex_);
@@ -69,6 +86,16 @@ class EurocImagesOutput : public OutputSink {
     const int type = image.bits == 16 ? CV_16UC1 : CV_8UC1;
     cv::Mat(image.height, image.width, type, const_cast<void*>(image.pixels), image.stride_bytes)
         .copyTo(job.image);
+    if (image.depth_m != nullptr) {
+      job.depth_path = absl::StrCat(dir_, "/cam", image.camera_id, "/depth/", image.t_cam, ".png");
+      EncodeDepth(image, &job.depth);
+      ++depth_images_;
+    }
+    if (image.flow_px != nullptr) {
+      job.flow_path = absl::StrCat(dir_, "/cam", image.camera_id, "/flow/", image.t_cam, ".png");
+      EncodeFlow(image, &job.flow);
+      ++flow_images_;
+    }
     lock.lock();
     queue_.push_back(std::move(job));
     lock.unlock();
@@ -86,6 +113,8 @@ class EurocImagesOutput : public OutputSink {
       total += count;
     }
     me["images"] = total;
+    if (depth_images_ > 0) me["depth_images"] = depth_images_;
+    if (flow_images_ > 0) me["flow_images"] = flow_images_;
     return absl::OkStatus();
   }
 
@@ -93,7 +122,39 @@ class EurocImagesOutput : public OutputSink {
   struct Job {
     std::string path;
     cv::Mat image;
+    std::string depth_path, flow_path;  // empty: none
+    cv::Mat depth, flow;
   };
+
+  // Millimetres, rounded; 0 where there is no depth or it does not fit 16 bits.
+  static void EncodeDepth(const CameraImage& image, cv::Mat* out) {
+    out->create(image.height, image.width, CV_16UC1);
+    for (int r = 0; r < image.height; ++r) {
+      const float* z = image.depth_m + static_cast<size_t>(r) * image.width;
+      uint16_t* row = out->ptr<uint16_t>(r);
+      for (int c = 0; c < image.width; ++c) {
+        const double mm = std::round(static_cast<double>(z[c]) * 1000.0);
+        row[c] = mm > 0.0 && mm <= 65535.0 ? static_cast<uint16_t>(mm) : 0;
+      }
+    }
+  }
+
+  // KITTI's flow PNG; OpenCV stores channels as B, G, R, so the Mat holds (valid, v, u).
+  static void EncodeFlow(const CameraImage& image, cv::Mat* out) {
+    out->create(image.height, image.width, CV_16UC3);
+    auto encode = [](float f) {
+      return static_cast<uint16_t>(std::clamp(std::round(f * 64.0 + 32768.0), 0.0, 65535.0));
+    };
+    for (int r = 0; r < image.height; ++r) {
+      const float* f = image.flow_px + 2 * static_cast<size_t>(r) * image.width;
+      cv::Vec3w* row = out->ptr<cv::Vec3w>(r);
+      for (int c = 0; c < image.width; ++c) {
+        const float u = f[2 * c], v = f[2 * c + 1];
+        const bool valid = std::isfinite(u) && std::isfinite(v);
+        row[c] = valid ? cv::Vec3w(1, encode(v), encode(u)) : cv::Vec3w(0, 0, 0);
+      }
+    }
+  }
 
   void WriteLoop() {
     const std::vector<int> options = {cv::IMWRITE_PNG_COMPRESSION, params_.png_compression};
@@ -106,9 +167,17 @@ class EurocImagesOutput : public OutputSink {
         job = std::move(queue_.front());
         queue_.pop_front();
       }
-      const bool ok = cv::imwrite(job.path, job.image, options);
+      std::string failed;
+      if (!cv::imwrite(job.path, job.image, options)) failed = job.path;
+      if (!job.depth_path.empty() && !cv::imwrite(job.depth_path, job.depth, options)) {
+        failed = job.depth_path;
+      }
+      if (!job.flow_path.empty() && !cv::imwrite(job.flow_path, job.flow, options)) {
+        failed = job.flow_path;
+      }
       std::lock_guard<std::mutex> lock(mutex_);
-      if (!ok && write_error_.empty()) write_error_ = absl::StrCat("cannot write ", job.path);
+      if (!failed.empty() && write_error_.empty())
+        write_error_ = absl::StrCat("cannot write ", failed);
       free_.push_back(std::move(job.image));
       room_.notify_one();
     }
@@ -127,6 +196,7 @@ class EurocImagesOutput : public OutputSink {
   Params params_;
   std::string dir_;
   std::map<int, int64_t> images_per_camera_;
+  int64_t depth_images_ = 0, flow_images_ = 0;
   absl::Status folder_error_;
   std::thread writer_;
   std::mutex mutex_;

@@ -3,7 +3,6 @@
 #include <pthread.h>
 #include <time.h>
 
-#include <chrono>
 #include <utility>
 
 #include "base/status_macros.h"
@@ -12,21 +11,14 @@
 namespace visim {
 namespace {
 
-// Waits until done() holds, yielding. With `nap`, after a while it sleeps in short naps instead:
-// the worker, when it is a whole ring ahead of a caller busy elsewhere (writing files), should not
-// keep a core busy. The caller never naps: it waits only for a frame in progress, microseconds
-// away, and a nap of the worker cannot make it wait (the ring holds far more frames than the
-// caller can use up in one nap).
+// The caller waits only for a frame in progress, microseconds away: it yields until done().
 template <typename Done>
-void WaitUntil(const Done& done, bool nap) {
-  for (int spins = 0; !done(); ++spins) {
-    if (nap && spins >= 256) {
-      std::this_thread::sleep_for(std::chrono::microseconds(20));
-    } else {
-      std::this_thread::yield();
-    }
-  }
+void YieldUntil(const Done& done) {
+  while (!done()) std::this_thread::yield();
 }
+
+// Yields the worker tries before it sleeps on a full ring.
+constexpr int kSpinsBeforeSleep = 16;
 
 }  // namespace
 
@@ -65,7 +57,8 @@ double FrameLookahead::WorkerCpuSeconds() const {
 }
 
 FrameLookahead::~FrameLookahead() {
-  stop_.store(true, std::memory_order_relaxed);
+  stop_.store(true);
+  WakeWorker();
   worker_.join();
 }
 
@@ -73,12 +66,7 @@ void FrameLookahead::Work() {
   // The worker's own query: its buffers and its cached cells are its own.
   VisibilityQuery query(camera_, limits_);
   for (size_t k = 0; k < stamps_.size(); ++k) {
-    WaitUntil(
-        [&] {
-          return stop_.load(std::memory_order_relaxed) ||
-                 k - consumed_.load(std::memory_order_acquire) < kSlots;
-        },
-        /*nap=*/true);
+    WaitForFreeSlot(k);
     if (stop_.load(std::memory_order_relaxed)) return;
     Frame& frame = slots_[k % kSlots];
     frame.t_cam = stamps_[k];
@@ -98,12 +86,12 @@ const FrameLookahead::Frame* FrameLookahead::Take(TimeNs t_cam) {
   VISIM_CHECK(!holding_) << "FrameLookahead::Take() twice without Release()";
   while (next_ < stamps_.size() && stamps_[next_] < t_cam) {
     // A frame the caller skipped: wait until it is ready, then give its slot back.
-    WaitUntil([&] { return produced_.load(std::memory_order_acquire) > next_; }, /*nap=*/false);
+    YieldUntil([&] { return produced_.load(std::memory_order_acquire) > next_; });
     ++next_;
-    consumed_.store(next_, std::memory_order_release);
+    FreeSlot();
   }
   if (next_ >= stamps_.size() || stamps_[next_] != t_cam) return nullptr;
-  WaitUntil([&] { return produced_.load(std::memory_order_acquire) > next_; }, /*nap=*/false);
+  YieldUntil([&] { return produced_.load(std::memory_order_acquire) > next_; });
   holding_ = true;
   return &slots_[next_ % kSlots];
 }
@@ -112,7 +100,39 @@ void FrameLookahead::Release() {
   VISIM_CHECK(holding_) << "FrameLookahead::Release() without Take()";
   holding_ = false;
   ++next_;
-  consumed_.store(next_, std::memory_order_release);
+  FreeSlot();
+}
+
+// A worker a whole ring ahead sleeps until the caller has freed half the ring, instead of
+// polling: while the caller writes files for seconds, a worker napping 20 us at a time woke ~10^4
+// times a second and spent more CPU than the queries it takes off the caller; waking it for
+// every freed slot would cost a context switch per frame. So it sleeps until consumed_ reaches
+// `wake_at_consumed_` and then fills half a ring in one go. The handshake: the worker announces
+// its sleep, then tests the ring (inside wait); the caller frees a slot, then tests for a
+// sleeper. Both are sequentially consistent, so one of them sees the other.
+void FrameLookahead::WaitForFreeSlot(size_t k) {
+  auto free = [&] { return stop_.load() || k - consumed_.load() < kSlots; };
+  for (int spins = 0; spins < kSpinsBeforeSleep; ++spins) {
+    if (free()) return;
+    std::this_thread::yield();
+  }
+  const size_t wake_at = k + 1 - kSlots / 2;
+  auto half_free = [&] { return stop_.load() || consumed_.load() >= wake_at; };
+  std::unique_lock<std::mutex> lock(sleep_mutex_);
+  wake_at_consumed_.store(wake_at);
+  worker_sleeping_.store(true);
+  slot_freed_.wait(lock, half_free);
+  worker_sleeping_.store(false);
+}
+
+void FrameLookahead::FreeSlot() {
+  consumed_.store(next_);
+  if (worker_sleeping_.load() && next_ >= wake_at_consumed_.load()) WakeWorker();
+}
+
+void FrameLookahead::WakeWorker() {
+  std::lock_guard<std::mutex> lock(sleep_mutex_);
+  slot_freed_.notify_one();
 }
 
 }  // namespace visim

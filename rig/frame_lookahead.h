@@ -11,13 +11,15 @@
 // gives, so outputs do not change.
 //
 // One producer (the worker), one consumer (the caller), a ring of kSlots frames: the worker runs
-// at most kSlots frames ahead. A side that waits yields; the worker, after a while, naps
-// (frame_lookahead.cc).
+// at most kSlots frames ahead. The caller, waiting for a frame, yields; the worker, on a full
+// ring, yields a little and then sleeps until the caller frees a slot (frame_lookahead.cc).
 
 #include <time.h>
 
 #include <atomic>
+#include <condition_variable>
 #include <cstddef>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -64,6 +66,12 @@ class FrameLookahead {
  private:
   static constexpr size_t kSlots = 32;
   void Work();
+  // Worker: returns once frame k has a free slot (or on stop); on a full ring it sleeps until
+  // half of it is free.
+  void WaitForFreeSlot(size_t k);
+  // Caller: gives slot next_ - 1 back (consumed_ = next_) and wakes a sleeping worker.
+  void FreeSlot();
+  void WakeWorker();
 
   const CameraModel* camera_;
   Eigen::Matrix3d R_IC_;
@@ -80,6 +88,10 @@ class FrameLookahead {
   std::atomic<size_t> produced_{0};
   std::atomic<size_t> consumed_{0};
   std::atomic<bool> stop_{false};
+  std::atomic<bool> worker_sleeping_{false};
+  std::atomic<size_t> wake_at_consumed_{0};  // a sleeping worker wants consumed_ >= this
+  std::mutex sleep_mutex_;
+  std::condition_variable slot_freed_;
   // The worker's CPU seconds once it has finished (its clock is gone with the thread).
   std::atomic<bool> worker_finished_{false};
   std::atomic<double> worker_cpu_at_finish_s_{0.0};

@@ -8,11 +8,29 @@ cc_library(
     deps = ["@absl"],
 )
 
+# Input values echoed in messages are cut to a readable length.
+cc_library(
+    name = "echo",
+    srcs = ["echo.cc"],
+    hdrs = ["echo.h"],
+    deps = ["@absl"],
+)
+
+# Opening a file a user named: folders and missing files get their own messages.
+cc_library(
+    name = "input_file",
+    srcs = ["input_file.cc"],
+    hdrs = ["input_file.h"],
+    deps = ["@absl"],
+)
+
 cc_library(
     name = "json_file",
     srcs = ["json_file.cc"],
     hdrs = ["json_file.h"],
     deps = [
+        ":echo",
+        ":input_file",
         "@absl",
         "@nlohmann_json//:json",
     ],
@@ -38,6 +56,15 @@ visim_cc_test(
     srcs = ["test/stopwatch_test.cc"],
     deps = [
         ":stopwatch",
+        "@gtest//:gtest_main",
+    ],
+)
+
+visim_cc_test(
+    name = "echo_test",
+    srcs = ["test/echo_test.cc"],
+    deps = [
+        ":echo",
         "@gtest//:gtest_main",
     ],
 )

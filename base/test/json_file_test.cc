@@ -39,5 +39,78 @@ TEST(JsonFileTest, ReadsFile) {
   EXPECT_EQ((*j)["k"][1], 2);
 }
 
+TEST(JsonFileTest, DeepNestingIsAnErrorNotACrash) {
+  // 30000 levels overflowed the stack of code that walks the value recursively.
+  const std::string deep = "{\"a\": " + std::string(30000, '[') + std::string(30000, ']') + "}";
+  auto j = ParseJson(deep, "deep.json");
+  ASSERT_FALSE(j.ok());
+  EXPECT_EQ(j.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(j.status().message(), HasSubstr("deep.json:1:"));
+  EXPECT_THAT(j.status().message(), HasSubstr("nested deeper than 256"));
+}
+
+TEST(JsonFileTest, NestingUpToTheCapIsAccepted) {
+  const std::string ok(kMaxJsonDepth, '[');
+  auto j = ParseJson(ok + std::string(kMaxJsonDepth, ']'), "ok.json");
+  EXPECT_TRUE(j.ok()) << j.status();
+  auto too_deep = ParseJson(ok + "[" + std::string(kMaxJsonDepth + 1, ']'), "x.json");
+  EXPECT_FALSE(too_deep.ok());
+}
+
+TEST(JsonFileTest, NumberBeyondDoubleRangeNamesPosition) {
+  // Was an uncaught nlohmann out_of_range exception: the tool aborted.
+  auto j = ParseJson("{\n  \"camera_rate_hz\": 1e999\n}", "scene.json");
+  ASSERT_FALSE(j.ok());
+  EXPECT_EQ(j.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(j.status().message(), HasSubstr("scene.json:2:21: number 1e999"));
+  auto negative = ParseJson("[-1e999]", "n.json");
+  EXPECT_THAT(negative.status().message(), HasSubstr("n.json:1:2: number -1e999"));
+  auto long_integer = ParseJson("[" + std::string(400, '9') + "]", "i.json");
+  EXPECT_THAT(long_integer.status().message(), HasSubstr("beyond the range"));
+  EXPECT_TRUE(ParseJson("[1e308, 1e-400, -0.0, 12345678901234567890123]", "ok.json").ok());
+}
+
+TEST(JsonFileTest, DuplicateKeyNamesBothPositions) {
+  auto j = ParseJson("{\n  \"a\": 1,\n  \"b\": {\"a\": 2},\n  \"a\": 3\n}", "dup.json");
+  ASSERT_FALSE(j.ok());
+  EXPECT_EQ(j.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(j.status().message(),
+              HasSubstr("dup.json:4:3: duplicate key \"a\" (first at dup.json:2:3)"));
+}
+
+TEST(JsonFileTest, DuplicateKeyWithEscapesIsFound) {
+  auto j = ParseJson("{\"a\": 1, \"\\u0061\": 2}", "dup.json");
+  ASSERT_FALSE(j.ok());
+  EXPECT_THAT(j.status().message(), HasSubstr("duplicate key \"a\""));
+}
+
+TEST(JsonFileTest, SameKeyInDifferentObjectsAndStringsAreFine) {
+  auto j = ParseJson(
+      "[{\"a\": 1}, {\"a\": 2}, {\"s\": \"\\\"a\\\": {\", \"t\": \"a\"},"
+      " /* \"a\": 1, \"a\": 2 */ {\"a\": [\"a\", \"a\"]}]",
+      "ok.json");
+  EXPECT_TRUE(j.ok()) << j.status();
+}
+
+TEST(JsonFileTest, LongTokensAreNotEchoedInFull) {
+  const std::string token(1 << 20, 'x');
+  auto j = ParseJson("{\"a\": " + token + "}", "big.json");
+  ASSERT_FALSE(j.ok());
+  EXPECT_LT(j.status().message().size(), 600u) << j.status().message().substr(0, 600);
+}
+
+TEST(JsonFileTest, DirectoryIsNamedAsSuch) {
+  auto j = ReadJsonFile(::testing::TempDir());
+  ASSERT_FALSE(j.ok());
+  EXPECT_EQ(j.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(j.status().message(), HasSubstr("is a directory"));
+}
+
+TEST(JsonFileTest, ByteOrderMarkIsAccepted) {
+  auto j = ParseJson("\xEF\xBB\xBF{\"a\": 1}", "bom.json");
+  ASSERT_TRUE(j.ok()) << j.status();
+  EXPECT_EQ((*j)["a"], 1);
+}
+
 }  // namespace
 }  // namespace visim

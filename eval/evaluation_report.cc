@@ -35,6 +35,10 @@ nlohmann::json JsonNumber(double v) {
   return v;
 }
 
+nlohmann::json NullUnless(bool known, double value) {
+  return known ? JsonNumber(value) : nlohmann::json(nullptr);
+}
+
 nlohmann::json SummaryToJson(const Summary& s) {
   return {{"count", s.count},
           {"mean", JsonNumber(s.mean)},
@@ -140,12 +144,15 @@ nlohmann::json SummaryJson(absl::Span<const std::string> names,
                 {"orientation_rmse_deg", run.ate.orientation_rmse_deg}};
     nlohmann::json rpe = nlohmann::json::array();
     for (const RpeResult& r_ : run.rpe) {
+      // No segment of this length: the errors are unknown, not zero (runs.csv leaves them
+      // empty likewise).
+      const bool any = r_.segments > 0;
       rpe.push_back({{"length_m", r_.length_m},
                      {"segments", r_.segments},
-                     {"position_mean_m", r_.position_mean_m},
-                     {"position_rmse_m", r_.position_rmse_m},
-                     {"orientation_mean_deg", r_.orientation_mean_deg},
-                     {"orientation_rmse_deg", r_.orientation_rmse_deg}});
+                     {"position_mean_m", NullUnless(any, r_.position_mean_m)},
+                     {"position_rmse_m", NullUnless(any, r_.position_rmse_m)},
+                     {"orientation_mean_deg", NullUnless(any, r_.orientation_mean_deg)},
+                     {"orientation_rmse_deg", NullUnless(any, r_.orientation_rmse_deg)}});
     }
     j["rpe"] = rpe;
     if (run.has_nees) {
@@ -166,9 +173,13 @@ nlohmann::json SummaryJson(absl::Span<const std::string> names,
   agg["ate_orientation_deg"] = SummaryToJson(aggregate.ate_orientation_deg);
   nlohmann::json rpe = nlohmann::json::array();
   for (const MonteCarloRpe& r : aggregate.rpe) {
-    rpe.push_back({{"length_m", r.length_m},
-                   {"position_rmse_m", SummaryToJson(r.position_rmse_m)},
-                   {"orientation_rmse_deg", SummaryToJson(r.orientation_rmse_deg)}});
+    // No run had a segment of this length: null rather than statistics of nothing.
+    const bool any = r.position_rmse_m.count > 0;
+    rpe.push_back(
+        {{"length_m", r.length_m},
+         {"position_rmse_m", any ? SummaryToJson(r.position_rmse_m) : nlohmann::json(nullptr)},
+         {"orientation_rmse_deg",
+          any ? SummaryToJson(r.orientation_rmse_deg) : nlohmann::json(nullptr)}});
   }
   agg["rpe"] = rpe;
   if (aggregate.has_nees) {

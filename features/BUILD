@@ -83,6 +83,7 @@ cc_library(
         "//plugins:config",
         "//plugins:registry",
         "//base:status",
+        "//trajectory:time",
         "@absl",
     ],
 )

@@ -70,6 +70,13 @@ absl::StatusOr<FeatureMap> RandomRaysGenerator::Generate(
         const Eigen::Vector3d p_C = bearing * (depth / bearing.z());
         VISIM_RETURN_IF_ERROR(map.Add(next_id++, R_GC * p_C + p_GC));
       }
+      if (map.size() > kMaxMapPoints) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "random_rays: the map grew beyond ", kMaxMapPoints, " points (about ",
+            kMaxMapPoints * kBytesPerMapPoint / 1e9, " GB) at ", NanosToSeconds(t - range.begin),
+            " s of ", NanosToSeconds(range.end - range.begin),
+            " s: lower num_pts, raise step_s or shorten the trajectory"));
+      }
     }
   }
   return map;

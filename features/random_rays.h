@@ -21,8 +21,17 @@
 #include "features/feature_map_generator.h"
 #include "plugins/config_errors.h"
 #include "plugins/params.h"
+#include "trajectory/time.h"
 
 namespace visim {
+
+// Bound of num_pts: far beyond what a frame uses, low enough that a typo is an error.
+inline constexpr double kMaxNewPointsPerStep = 1e5;
+
+// Largest map the generator builds, and what a point costs (position, id, index entry): a
+// runaway scene stops with a message instead of exhausting memory.
+inline constexpr size_t kMaxMapPoints = 50'000'000;
+inline constexpr double kBytesPerMapPoint = 64.0;
 
 struct RandomRaysParams {
   int num_pts = 250;
@@ -33,11 +42,13 @@ struct RandomRaysParams {
 
   template <typename V>
   void Fields(V& v) {
-    v("num_pts", num_pts, Field().Min(1).Doc("points each camera must see at every step"));
+    v("num_pts", num_pts,
+      Field().Range(1, kMaxNewPointsPerStep).Doc("points each camera must see at every step"));
     v("min_depth", min_depth, Field().Min(0.1).Doc("nearest new point, Z in the camera [m]"));
     v("max_depth", max_depth,
       Field().Positive().Doc("farthest new point and visibility limit [m]"));
-    v("step_s", step_s, Field().Positive().Doc("trajectory step between checks [s]"));
+    v("step_s", step_s,
+      Field().Positive().Max(kMaxSeconds).Doc("trajectory step between checks [s]"));
     v("cell_size", cell_size, Field().Positive().Doc("spatial index cell edge [m]"));
   }
   void Validate(const std::string& path, ConfigErrors* errors) const;

@@ -57,6 +57,10 @@ struct ImuIntrinsics {
   bool IsIdentity() const;
 };
 
+// Upper bound of rate_hz: beyond any real IMU (the fastest sample at tens of kHz), low enough
+// that a typo (1e9) is an error instead of gigabytes of samples.
+inline constexpr double kMaxImuRateHz = 1e5;
+
 struct ImuParams {
   double rate_hz = 400.0;  // a whole number of Hz
   double gravity = 9.81;   // [m/s^2], along +z of G
@@ -66,7 +70,8 @@ struct ImuParams {
 
   template <typename V>
   void Fields(V& v) {
-    v("rate_hz", rate_hz, Field().Positive().Max(1e9).Doc("sample rate, a whole number [Hz]"));
+    v("rate_hz", rate_hz,
+      Field().Positive().Max(kMaxImuRateHz).Doc("sample rate, a whole number [Hz]"));
     v("gravity", gravity, Field().NonNegative().Doc("gravity magnitude [m/s^2]"));
     v("intrinsics", intrinsics);
     v("gyro_noise", gyro_noise, Field().Doc("noise chain of the gyro, applied in order"));

@@ -7,6 +7,7 @@ cc_library(
     srcs = ["atomic_file.cc"],
     hdrs = ["atomic_file.h"],
     deps = [
+        "//base:echo",
         "//base:status",
         "@absl",
     ],

@@ -1,13 +1,19 @@
 #include "io/atomic_file.h"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "base/echo.h"
 #include "base/status_macros.h"
 
 namespace visim {
@@ -47,7 +53,54 @@ absl::Status EnsureWritableDirectory(const std::string& path) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<StagedDirectory> StagedDirectory::Create(const std::string& target) {
+namespace {
+
+// OK when `dir` is missing, empty or holds the output marker; else what is there.
+absl::Status CheckReplaceable(const std::string& dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return absl::OkStatus();
+  if (std::filesystem::exists(std::filesystem::path(dir) / StagedDirectory::kOutputMarker, ec)) {
+    return absl::OkStatus();
+  }
+  std::vector<std::string> names;
+  size_t count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    if (names.size() < 3) names.push_back(entry.path().filename().string());
+    ++count;
+  }
+  if (count == 0) return absl::OkStatus();
+  std::sort(names.begin(), names.end());
+  return absl::FailedPreconditionError(absl::StrCat(
+      dir, ": exists and is not a visim output (no ", StagedDirectory::kOutputMarker, "; it holds ",
+      count, count == 1 ? " entry: " : " entries, e.g. ", EchoValue(absl::StrJoin(names, ", ")),
+      "); not replacing it: choose another --out, or pass --overwrite to replace it"));
+}
+
+// Removes `target`.partial-PID (and .old-PID) folders left by processes that no longer exist
+// (killed with SIGKILL, or a power cut): they can hold gigabytes. A live PID's folder is kept,
+// since another run may be writing it.
+void SweepStaleStagingFolders(const std::string& target) {
+  std::error_code ec;
+  const std::filesystem::path target_path = std::filesystem::absolute(target, ec);
+  const std::string base = target_path.filename().string();
+  for (const auto& entry : std::filesystem::directory_iterator(target_path.parent_path(), ec)) {
+    const std::string name = entry.path().filename().string();
+    for (const std::string suffix : {".partial-", ".old-"}) {
+      const std::string prefix = base + suffix;
+      if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+      const std::string pid_text = name.substr(prefix.size());
+      if (pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
+      const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
+      if (pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH)) continue;
+      std::error_code ignored;
+      std::filesystem::remove_all(entry.path(), ignored);
+    }
+  }
+}
+
+}  // namespace
+
+absl::StatusOr<StagedDirectory> StagedDirectory::Create(const std::string& target, bool overwrite) {
   std::string clean = target;
   while (clean.size() > 1 && clean.back() == '/') clean.pop_back();
   if (clean.empty()) return absl::InvalidArgumentError("output folder name is empty");
@@ -56,8 +109,10 @@ absl::StatusOr<StagedDirectory> StagedDirectory::Create(const std::string& targe
     return absl::FailedPreconditionError(
         absl::StrCat(clean, ": exists and is not a folder; not replacing it"));
   }
+  if (!overwrite) VISIM_RETURN_IF_ERROR(CheckReplaceable(clean));
   const std::filesystem::path parent = std::filesystem::absolute(clean, ec).parent_path();
   VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(parent.string()));
+  SweepStaleStagingFolders(clean);
   const std::string staging = absl::StrCat(clean, ".partial-", getpid());
   std::filesystem::remove_all(staging, ec);
   if (!std::filesystem::create_directory(staging, ec)) {

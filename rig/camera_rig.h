@@ -46,6 +46,12 @@
 
 namespace visim {
 
+// Upper bounds of the rig's sizes: far beyond any real sensor, low enough that a typo (1e9)
+// is an error instead of an allocation that exhausts memory.
+inline constexpr double kMaxCameraRateHz = 1e4;
+inline constexpr double kMaxObservationsPerFrame = 1e5;
+inline constexpr double kMaxGridCells = 1000;  // buckets per image side
+
 struct CameraParams {
   std::string name;  // default "cam<index>"
   PluginSpec<CameraModel> model = DefaultModel();
@@ -59,9 +65,12 @@ struct CameraParams {
     v("name", name, Field().Doc("camera name (default cam<index>); names its noise stream"));
     v("model", model, Field().Doc("lens model plugin (camera_model category)"));
     v("T_IC", T_IC, Field().Doc("camera in IMU, 4x4 rows (Kalibr T_imu_cam)"));
-    v("rate_hz", rate_hz, Field().Positive().Doc("frame rate [Hz]; default: the scene's"));
+    v("rate_hz", rate_hz,
+      Field().Positive().Max(kMaxCameraRateHz).Doc("frame rate [Hz]; default: the scene's"));
     v("time_offset_s", time_offset_s,
-      Field().Doc("OpenVINS calib_camimu_dt: t_imu = t_cam + time_offset_s [s]"));
+      Field()
+          .Range(-kMaxSeconds, kMaxSeconds)
+          .Doc("OpenVINS calib_camimu_dt: t_imu = t_cam + time_offset_s [s]"));
     v("pixel_noise_sigma", pixel_noise_sigma, Field().NonNegative().Doc("pixel noise [px]"));
   }
   void Validate(const std::string& path, ConfigErrors* errors) const;
@@ -87,13 +96,14 @@ struct CameraRigParams {
   void Fields(V& v) {
     v("cameras", cameras, Field().MinSize(1));
     v("use_stereo", use_stereo, Field().Doc("one id per map point across cameras"));
-    v("num_pts", num_pts, Field().Min(1).Doc("most observations per camera frame"));
+    v("num_pts", num_pts,
+      Field().Range(1, kMaxObservationsPerFrame).Doc("most observations per camera frame"));
     v("min_depth", min_depth, Field().Positive().Doc("nearest visible depth Z [m]"));
     v("max_depth", max_depth, Field().Positive().Doc("farthest visible depth Z [m]"));
     v("selection", selection,
       Field().OneOf({"spread", "openvins"}).Doc("which points when too many"));
-    v("grid_cols", grid_cols, Field().Min(1).Doc("spread: buckets across"));
-    v("grid_rows", grid_rows, Field().Min(1).Doc("spread: buckets down"));
+    v("grid_cols", grid_cols, Field().Range(1, kMaxGridCells).Doc("spread: buckets across"));
+    v("grid_rows", grid_rows, Field().Range(1, kMaxGridCells).Doc("spread: buckets down"));
     v("id_offset", id_offset,
       Field().Doc("added to every feature id written (OpenVINS reserves ids up to 4 x num_aruco "
                   "for ArUco tags)"));

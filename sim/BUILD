@@ -19,6 +19,7 @@ cc_library(
         "//imu:imu",
         "//render:image_renderer",
         "//trajectory",
+        "//trajectory:time",
         "//world",
         "@nlohmann_json//:json",
     ],
@@ -78,6 +79,7 @@ cc_library(
         "//camera:camera_model",
         "//imu:imu",
         "//trajectory:lie",
+        "//trajectory:time",
         "@absl",
         "@nlohmann_json//:json",
     ],
@@ -127,6 +129,7 @@ cc_library(
         "//features:feature_map",
         "//features:feature_map_generator",
         "//rig:camera_rig",
+        ":run_budget",
         ":scene",
         ":start_rule",
         "//noise:seed_set",
@@ -136,6 +139,17 @@ cc_library(
         "@absl",
         "@eigen",
         "@nlohmann_json//:json",
+    ],
+)
+
+cc_library(
+    name = "run_budget",
+    srcs = ["run_budget.cc"],
+    hdrs = ["run_budget.h"],
+    deps = [
+        ":scene",
+        "//trajectory:time",
+        "@absl",
     ],
 )
 
@@ -150,6 +164,8 @@ cc_library(
         ":scene",
         ":simulator",
         "//base:status",
+        ":run_budget",
+        "//base:echo",
         "@absl",
         "@nlohmann_json//:json",
     ],

@@ -5,6 +5,7 @@
 #include "nlohmann/json.hpp"
 #include "noise/random_stream.h"
 #include "plugins/params.h"
+#include "trajectory/time.h"
 
 namespace visim {
 
@@ -24,7 +25,7 @@ struct PerturbationParams {
   template <typename V>
   void Fields(V& v) {
     v("enabled", enabled, Field().Doc("write a perturbed calibration next to the true one"));
-    v("time_offset_s", time_offset_s, Field().NonNegative());
+    v("time_offset_s", time_offset_s, Field().NonNegative().Max(kMaxSeconds));
     v("focal_center_px", focal_center_px, Field().NonNegative());
     v("distortion", distortion, Field().NonNegative());
     v("extrinsic_rotation_rad", extrinsic_rotation_rad, Field().NonNegative());

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "base/echo.h"
 #include "base/status_macros.h"
 #include "base/stopwatch.h"
 #include "io/atomic_file.h"
@@ -20,15 +21,17 @@ using Clock = StopwatchClock;
 absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& options) {
   const auto run_start = Clock::now();
   const double run_start_cpu_s = ProcessCpuSeconds();
-  VISIM_ASSIGN_OR_RETURN(std::unique_ptr<Simulator> sim,
-                         Simulator::Create(scene, SimulatorOptions{options.camera_lookahead}));
+  VISIM_ASSIGN_OR_RETURN(
+      std::unique_ptr<Simulator> sim,
+      Simulator::Create(scene, SimulatorOptions{options.camera_lookahead, options.budget}));
 
   // Outputs are built and opened only when there is somewhere to write.
   std::optional<StagedDirectory> out;
   std::vector<std::unique_ptr<OutputSink>> sinks;
   CpuWall output;
   if (!options.out_dir.empty()) {
-    VISIM_ASSIGN_OR_RETURN(StagedDirectory staged, StagedDirectory::Create(options.out_dir));
+    VISIM_ASSIGN_OR_RETURN(StagedDirectory staged,
+                           StagedDirectory::Create(options.out_dir, options.overwrite));
     out.emplace(std::move(staged));
     OutputContext context = sim->output_context();
     context.dir = out->path();
@@ -46,6 +49,9 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
   Simulator::Event event;
   int64_t events = 0;
   while (sim->Next(&event)) {
+    if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed)) {
+      return absl::CancelledError("interrupted; the partial output was removed");
+    }
     if (event.imu != nullptr) {
       for (auto& sink : sinks) sink->OnImu(*event.imu);
       if ((++events & 0xfff) == 0) {
@@ -62,6 +68,14 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
   VISIM_RETURN_IF_ERROR(sim->status());
   const CpuWall loop = loop_clock.Elapsed();
 
+  if (sim->Empty()) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("scene \"", EchoValue(scene.name),
+                     "\": nothing was simulated (0 IMU samples, 0 camera "
+                     "frames between ",
+                     NanosToSeconds(sim->start_time()), " s and ", NanosToSeconds(sim->end_time()),
+                     " s); no output written"));
+  }
   RunSummary summary;
   summary.json = sim->Summary();
   summary.warnings = sim->Warnings();
@@ -84,11 +98,11 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
   times["total_cpu"] = ProcessCpuSeconds() - run_start_cpu_s;
 
   const nlohmann::json& counts = summary.json["counts"];
-  summary.one_line =
-      absl::StrCat("scene \"", scene.name, "\": ", counts.value("imu_samples", int64_t{0}),
-                   " IMU samples, ", counts.value("camera_frames", int64_t{0}), " camera frames, ",
-                   counts.value("observations", int64_t{0}), " observations in ",
-                   times["total"].get<double>(), " s");
+  summary.one_line = absl::StrCat("scene \"", EchoValue(scene.name),
+                                  "\": ", counts.value("imu_samples", int64_t{0}), " IMU samples, ",
+                                  counts.value("camera_frames", int64_t{0}), " camera frames, ",
+                                  counts.value("observations", int64_t{0}), " observations in ",
+                                  times["total"].get<double>(), " s");
   if (out.has_value()) {
     VISIM_RETURN_IF_ERROR(WriteFileAtomically(out->path() + "/resolved_config.json",
                                               WriteParams(scene).dump(2) + "\n"));

@@ -1,11 +1,13 @@
 #ifndef VISIM_SIM_RUN_H_
 #define VISIM_SIM_RUN_H_
 
+#include <atomic>
 #include <string>
 #include <vector>
 
 #include "absl/status/statusor.h"
 #include "nlohmann/json.hpp"
+#include "sim/run_budget.h"
 #include "sim/scene.h"
 
 namespace visim {
@@ -14,6 +16,11 @@ struct RunOptions {
   std::string out_dir;           // replaced as a whole on success; empty writes nothing
   bool progress = false;         // progress bar on stderr when it is a terminal
   bool camera_lookahead = true;  // SimulatorOptions::camera_lookahead
+  RunBudget budget;              // SimulatorOptions::budget
+  bool overwrite = false;        // replace out_dir even if it is not an earlier visim output
+  // When set (by a signal handler), the run stops at the next measurement with Cancelled and
+  // its staging folder is removed; nothing is swapped in.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct RunSummary {

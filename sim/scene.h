@@ -16,6 +16,7 @@
 #include "sim/dynamics_guard.h"
 #include "sim/output_sink.h"
 #include "sim/perturbation.h"
+#include "trajectory/time.h"
 #include "trajectory/trajectory.h"
 #include "world/world.h"
 
@@ -48,7 +49,10 @@ struct SceneParams {
     v("imu", imu, Field().Doc("the IMU; absent: no IMU"));
     v("cameras", cameras, Field().Doc("the camera rig; absent: no cameras, no map"));
     v("camera_rate_hz", camera_rate_hz,
-      Field().Positive().Doc("frame rate of cameras that do not set their own"));
+      Field()
+          .Positive()
+          .Max(kMaxCameraRateHz)
+          .Doc("frame rate of cameras that do not set their own"));
     v("feature_map", feature_map,
       Field().Doc("map generator (default random_rays); only built with cameras"));
     v("world", world,
@@ -61,9 +65,12 @@ struct SceneParams {
       Field().NonNegative().Doc("start once the path has moved this far (OpenVINS "
                                 "sim_distance_threshold); 0 starts at once"));
     v("start_rule_step_s", start_rule_step_s,
-      Field().Positive().Doc("step of the start rule; default the first camera's period, or 0.1"));
+      Field()
+          .Positive()
+          .Max(kMaxSeconds)
+          .Doc("step of the start rule; default the first camera's period, or 0.1"));
     v("duration_s", duration_s,
-      Field().Positive().Doc("simulate at most this long after the start"));
+      Field().Positive().Max(kMaxSeconds).Doc("simulate at most this long after the start"));
     v("perturbation", perturbation);
     v("dynamics", dynamics,
       Field().Doc("limits the simulated motion is checked against, and what to do over them"));

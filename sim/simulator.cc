@@ -51,10 +51,12 @@ absl::Status Simulator::Build() {
                          FindStartTime(*trajectory_, scene_.start_distance_m, start_step));
   end_time_ = range.end;
   if (scene_.duration_s.has_value()) {
-    end_time_ = std::min(end_time_, start_time_ + SecondsToNanos(*scene_.duration_s));
+    end_time_ = std::min(end_time_, AddSaturating(start_time_, SecondsToNanos(*scene_.duration_s)));
   }
   context_.trajectory = trajectory_.get();
   context_.simulated = {start_time_, end_time_};
+  VISIM_RETURN_IF_ERROR(
+      CheckRunBudget(EstimateRun(scene_, start_time_, end_time_), options_.budget));
   const Stopwatch guard_clock;
   VISIM_ASSIGN_OR_RETURN(
       DynamicsGuard guard,
@@ -128,6 +130,7 @@ absl::Status Simulator::BuildCameras() {
   }
   next_frame_.assign(rig_->num_cameras(), 1);  // OpenVINS's first frame is one period in
   cameras_done_.assign(rig_->num_cameras(), false);
+  observations_per_camera_.assign(rig_->num_cameras(), 0);
   if (options_.camera_lookahead) {
     // The stamps EmitFrame() will ask for, in its order.
     for (int cam = 0; cam < rig_->num_cameras(); ++cam) {
@@ -202,6 +205,7 @@ bool Simulator::EmitFrame(int cam, Event* event) {
   event->frame = &frame_;
   ++frame_count_;
   observation_count_ += static_cast<int64_t>(observations_.size());
+  observations_per_camera_[cam] += static_cast<int64_t>(observations_.size());
   if (static_cast<int>(observations_.size()) < scene_.cameras->num_pts) ++frames_below_num_pts_;
   return true;
 }
@@ -357,6 +361,18 @@ std::vector<std::string> Simulator::Warnings() const {
   for (const std::string& w : dynamics_->warnings()) warnings.push_back("trajectory: " + w);
   if (imu_ != nullptr) {
     for (std::string& w : SaturationWarnings(imu_->Report())) warnings.push_back(std::move(w));
+  }
+  if (end_time_ <= start_time_) {
+    warnings.push_back(absl::StrCat("the simulated span is ",
+                                    NanosToSeconds(std::max<TimeNs>(0, end_time_ - start_time_)),
+                                    " s (the trajectory ends at the start time)"));
+  }
+  if (imu_ != nullptr && imu_count_ == 0) warnings.push_back("the IMU produced 0 samples");
+  for (size_t cam = 0; cam < observations_per_camera_.size(); ++cam) {
+    if (observations_per_camera_[cam] == 0) {
+      warnings.push_back(absl::StrCat("camera ", rig_->camera(static_cast<int>(cam)).name(),
+                                      " made 0 observations over the whole run"));
+    }
   }
   return warnings;
 }

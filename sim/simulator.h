@@ -30,6 +30,7 @@
 #include "sim/camera_frame.h"
 #include "sim/dynamics_guard.h"
 #include "sim/output_sink.h"
+#include "sim/run_budget.h"
 #include "sim/scene.h"
 #include "trajectory/sample_clock.h"
 #include "trajectory/trajectory.h"
@@ -52,6 +53,8 @@ struct SimulatorOptions {
   // (CameraRig::StartLookahead). Outputs are identical either way; turn it off when other work
   // already uses every core (Monte Carlo runs in parallel do).
   bool camera_lookahead = true;
+  // Limits of the run's estimated output and memory, checked before anything big is built.
+  RunBudget budget;
 };
 
 class Simulator {
@@ -95,8 +98,11 @@ class Simulator {
   // time per stage so far.
   nlohmann::json Summary() const;
   // One line each: what the trajectory construction noticed, each dynamics limit exceeded, and
-  // (once samples exist) noise processes that clipped more than 1 % of them.
+  // (once samples exist) noise processes that clipped more than 1 % of them; a camera that saw
+  // nothing, an IMU without samples, a zero-length span.
   std::vector<std::string> Warnings() const;
+  // True when the run produced no measurement at all (no IMU sample and no camera frame).
+  bool Empty() const { return imu_count_ == 0 && frame_count_ == 0; }
 
  private:
   Simulator(const SceneParams& scene, const SimulatorOptions& options);
@@ -142,6 +148,7 @@ class Simulator {
   int64_t frame_count_ = 0;
   int64_t observation_count_ = 0;
   int64_t frames_below_num_pts_ = 0;
+  std::vector<int64_t> observations_per_camera_;
 
   // World and images: built only when the scene has them.
   std::unique_ptr<World> world_;

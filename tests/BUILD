@@ -137,6 +137,18 @@ visim_cc_test(
 )
 
 visim_cc_test(
+    name = "e2e_limits_test",
+    size = "medium",
+    tier = "e2e",
+    srcs = ["e2e_limits_test.cc"],
+    data = E2E_SCENE_DATA + [
+        "//tools:allan",
+        "//tools:simulate",
+    ],
+    deps = E2E_DEPS,
+)
+
+visim_cc_test(
     name = "e2e_event_stream_test",
     tier = "e2e",
     srcs = ["e2e_event_stream_test.cc"],

@@ -26,6 +26,7 @@ namespace visim::e2e {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::visim::testing::Listing;
 using ::visim::testing::MakeTempDir;
 using ::visim::testing::ReadTextFile;
@@ -152,6 +153,66 @@ TEST_F(BadInputTest, OutputThatIsARegularFileIsNotReplaced) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("not a folder"));
   EXPECT_EQ(ReadTextFile(dir_ + "/a_file"), "not a folder");
+  ExpectEarlierOutputIntact();
+}
+
+TEST_F(BadInputTest, FolderThatIsNotAVisimOutputIsNotReplaced) {
+  // `--out=$HOME/data` deleted that folder and put the run there.
+  const std::string data = dir_ + "/data";
+  std::filesystem::create_directories(data + "/raw");
+  WriteTextFile(data + "/notes.txt", "precious");
+  listing_.insert("data");
+  const ToolResult r = Simulate(dir_ + "/good.json", data);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(data + ": exists and is not a visim output (no summary.json; "
+                                         "it holds 2 entries, e.g. notes.txt, raw)"));
+  EXPECT_THAT(r.output, HasSubstr("--overwrite"));
+  EXPECT_EQ(ReadTextFile(data + "/notes.txt"), "precious");
+  ExpectEarlierOutputIntact();
+  // An earlier output (this fixture's out_) and an empty folder are replaced without asking;
+  // --overwrite replaces the data folder.
+  std::filesystem::create_directory(dir_ + "/empty");
+  listing_.insert("empty");
+  EXPECT_EQ(Simulate(dir_ + "/good.json", dir_ + "/empty").exit_code, 0);
+  const ToolResult forced = RunTool(std::string(kSimulate) + " --config=" + dir_ +
+                                    "/good.json --out=" + data + " --overwrite");
+  EXPECT_EQ(forced.exit_code, 0) << forced.output;
+  EXPECT_FALSE(std::filesystem::exists(data + "/notes.txt"));
+  EXPECT_TRUE(std::filesystem::exists(data + "/summary.json"));
+}
+
+TEST_F(BadInputTest, SignalsRemoveTheStagingFolder) {
+  // SIGINT, SIGTERM and SIGHUP left OUT.partial-PID behind (hundreds of MB each).
+  WriteTextFile(dir_ + "/long.json",
+                R"({"trajectory": {"type": "circle", "duration_s": 10000}, "start_distance_m": 0,
+                    "imu": {"rate_hz": 1000}})");
+  listing_.insert("long.json");
+  for (const char* signal_name : {"INT", "TERM", "HUP"}) {
+    // The tool runs in the background; the signal goes once its staging folder exists.
+    const ToolResult r =
+        RunTool(std::string(kSimulate) + " --config=" + dir_ + "/long.json --out=" + out_ +
+                " & pid=$!; for i in $(seq 600); do ls -d " + out_ +
+                ".partial-* >/dev/null 2>&1 && break; sleep 0.05; done; kill -" + signal_name +
+                " $pid; wait $pid; echo exit=$?");
+    EXPECT_THAT(r.output, HasSubstr("exit=")) << signal_name;
+    EXPECT_THAT(r.output, Not(HasSubstr("exit=0"))) << signal_name << r.output;
+    ExpectEarlierOutputIntact();
+  }
+}
+
+TEST_F(BadInputTest, StaleStagingFoldersOfDeadProcessesAreSwept) {
+  // A SIGKILLed run cannot clean up; the next run into the same --out does. PID 2^22 + 1 is
+  // above Linux's largest PID, so no process has it; the test's own PID is alive and kept.
+  const std::string dead = out_ + ".partial-4194305";
+  const std::string alive = out_ + ".partial-" + std::to_string(getpid());
+  std::filesystem::create_directories(dead + "/mav0");
+  std::filesystem::create_directories(alive);
+  WriteTextFile(dead + "/mav0/data.csv", "half written");
+  const ToolResult r = Simulate(dir_ + "/good.json", out_);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dead));
+  EXPECT_TRUE(std::filesystem::exists(alive));
+  std::filesystem::remove_all(alive);
   ExpectEarlierOutputIntact();
 }
 

@@ -49,6 +49,8 @@ ABSL_FLAG(double, gyro_random_walk, 1.9393e-5, "gyro bias random walk [rad/s^2/s
 ABSL_FLAG(double, accel_noise_density, 2.0e-3, "accel white noise [m/s^2/sqrt(Hz)]");
 ABSL_FLAG(double, accel_random_walk, 3.0e-3, "accel bias random walk [m/s^3/sqrt(Hz)]");
 ABSL_FLAG(uint64_t, seed, 0, "measurement seed of the simulated IMU (stream \"imu0\")");
+ABSL_FLAG(double, max_memory_gb, 4.0,
+          "refuse a simulation whose samples would take more memory than this [GB]");
 ABSL_FLAG(int, points_per_decade, 10, "cluster times per decade");
 ABSL_FLAG(std::string, out_csv, "allan.csv", "Allan deviation curves (fits go to *_fit.csv)");
 ABSL_FLAG(std::string, plot, "allan.png", "log-log plot; empty for none");
@@ -133,8 +135,18 @@ absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_
   VISIM_ASSIGN_OR_RETURN(
       auto imu,
       visim::Imu::Create(params, visim::RandomStream(absl::GetFlag(FLAGS_seed), "imu0"), 0));
-  const int64_t n = static_cast<int64_t>(std::floor(duration_s * params.rate_hz));
-  if (n < 10) return absl::InvalidArgumentError("--duration_s gives fewer than 10 samples");
+  const double samples = std::floor(duration_s * params.rate_hz);
+  if (samples < 10) return absl::InvalidArgumentError("--duration_s gives fewer than 10 samples");
+  // Six channels of doubles are held at once (the deviation is computed over the whole record).
+  const double memory_bytes = samples * 6 * sizeof(double);
+  const double max_memory_bytes = absl::GetFlag(FLAGS_max_memory_gb) * 1e9;
+  if (memory_bytes > max_memory_bytes) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "--rate_hz x --duration_s is %.4g samples, about %.3g GB in memory, over the limit of "
+        "%.3g GB: shorten --duration_s, lower --rate_hz, or raise --max_memory_gb",
+        samples, memory_bytes / 1e9, max_memory_bytes / 1e9));
+  }
+  const int64_t n = static_cast<int64_t>(samples);
   visim::ImuStaticTrajectory still({0, imu->SampleTime(n - 1)});
   Signal s;
   s.dt = imu->dt();

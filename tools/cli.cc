@@ -1,7 +1,9 @@
 #include "tools/cli.h"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -51,7 +53,30 @@ std::string CheckFlagArgument(const std::string& arg) {
   return "";
 }
 
+std::atomic<bool> interrupted{false};
+volatile std::sig_atomic_t caught_signal = 0;
+
+void OnInterrupt(int signal_number) {
+  caught_signal = signal_number;
+  interrupted.store(true);
+}
+
 }  // namespace
+
+const std::atomic<bool>* InstallInterruptFlag() {
+  struct sigaction action {};
+  action.sa_handler = OnInterrupt;
+  sigemptyset(&action.sa_mask);
+  for (int signal_number : {SIGINT, SIGTERM, SIGHUP}) sigaction(signal_number, &action, nullptr);
+  return &interrupted;
+}
+
+void ReraiseCaughtSignal() {
+  const int signal_number = caught_signal;
+  if (signal_number == 0) return;
+  std::signal(signal_number, SIG_DFL);
+  std::raise(signal_number);
+}
 
 bool ParseFlags(int argc, char** argv, const char* usage, std::vector<std::string>* positional) {
   absl::SetProgramUsageMessage(usage);

@@ -4,6 +4,7 @@
 // Shared command-line plumbing of the visim tools: strict flag parsing with the documented exit
 // codes, and paths relative to where the user ran `bazel run`.
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,14 @@ absl::StatusOr<std::string> FindRunfile(const char* argv0, const std::string& wo
 // The exit code for a failed status: kExitBadInput for problems in what the user gave
 // (InvalidArgument, NotFound, OutOfRange, FailedPrecondition), else kExitRuntimeFailure.
 int ExitCodeFor(const absl::Status& status);
+
+// Catches SIGINT, SIGTERM and SIGHUP: the returned flag turns true instead of the process dying
+// at once, so a run can stop and remove its staging folder (RunOptions::cancel).
+const std::atomic<bool>* InstallInterruptFlag();
+
+// After a run stopped for a caught signal: dies of that signal, so the caller (a shell, Slurm)
+// sees the usual status. Returns if no signal was caught.
+void ReraiseCaughtSignal();
 
 // Prints "tool: message" to stderr and returns ExitCodeFor(status).
 int Fail(const char* tool, const absl::Status& status);

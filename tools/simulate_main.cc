@@ -22,6 +22,12 @@ ABSL_FLAG(bool, print_config, false,
           "print the resolved scene config (defaults filled in) and exit");
 ABSL_FLAG(std::vector<std::string>, plugin, {}, "shared libraries of extra plugins to load first");
 ABSL_FLAG(int64_t, seed, -1, "if >= 0, overrides the scene's measurement seed");
+ABSL_FLAG(double, max_output_gb, visim::RunBudget().max_output_bytes / 1e9,
+          "refuse a run whose estimated output exceeds this many GB");
+ABSL_FLAG(double, max_memory_gb, visim::RunBudget().max_memory_bytes / 1e9,
+          "refuse a run whose estimated memory for per-frame buffers exceeds this many GB");
+ABSL_FLAG(bool, overwrite, false,
+          "replace --out even if it is a non-empty folder that is not an earlier visim output");
 ABSL_FLAG(bool, camera_lookahead, true,
           "compute the cameras' frame visibility on a second thread (outputs are identical)");
 
@@ -80,7 +86,12 @@ int main(int argc, char** argv) {
   options.out_dir = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_out));
   options.progress = true;
   options.camera_lookahead = absl::GetFlag(FLAGS_camera_lookahead);
+  options.overwrite = absl::GetFlag(FLAGS_overwrite);
+  options.cancel = visim::cli::InstallInterruptFlag();
+  options.budget.max_output_bytes = absl::GetFlag(FLAGS_max_output_gb) * 1e9;
+  options.budget.max_memory_bytes = absl::GetFlag(FLAGS_max_memory_gb) * 1e9;
   auto summary = visim::RunScene(*scene, options);
+  visim::cli::ReraiseCaughtSignal();  // the staging folder is gone by now
   if (!summary.ok()) return visim::cli::Fail(kTool, summary.status());
   for (const std::string& warning : summary->warnings) {
     std::fprintf(stderr, "%s: warning: %s\n", kTool, warning.c_str());

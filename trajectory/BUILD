@@ -53,6 +53,8 @@ cc_library(
     hdrs = ["pose_file.h"],
     deps = [
         ":decimal_time",
+        "//base:echo",
+        "//base:input_file",
         ":time",
         "@absl",
         "@eigen",

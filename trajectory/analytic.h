@@ -30,8 +30,9 @@ struct CircleParams {
 
   template <typename V>
   void Fields(V& v) {
-    v("start_time_s", start_time_s, Field().Doc("time of the first valid pose [s]"));
-    v("duration_s", duration_s, Field().Positive());
+    v("start_time_s", start_time_s,
+      Field().Range(-kMaxSeconds, kMaxSeconds).Doc("time of the first valid pose [s]"));
+    v("duration_s", duration_s, Field().Positive().Max(kMaxSeconds));
     v("center", center, Field().Doc("circle center in G [m]"));
     v("radius_m", radius_m, Field().Positive());
     v("period_s", period_s, Field().Positive().Doc("time for one loop [s]"));
@@ -74,8 +75,8 @@ struct LissajousParams {
 
   template <typename V>
   void Fields(V& v) {
-    v("start_time_s", start_time_s);
-    v("duration_s", duration_s, Field().Positive());
+    v("start_time_s", start_time_s, Field().Range(-kMaxSeconds, kMaxSeconds));
+    v("duration_s", duration_s, Field().Positive().Max(kMaxSeconds));
     v("center", center, Field().Doc("center of the curve in G [m]"));
     v("amplitude_m", amplitude_m, Field().NonNegative());
     v("period_s", period_s, Field().Positive());
@@ -109,8 +110,8 @@ struct StaticParams {
 
   template <typename V>
   void Fields(V& v) {
-    v("start_time_s", start_time_s);
-    v("duration_s", duration_s, Field().Positive());
+    v("start_time_s", start_time_s, Field().Range(-kMaxSeconds, kMaxSeconds));
+    v("duration_s", duration_s, Field().Positive().Max(kMaxSeconds));
     v("position", position, Field().Doc("p_GI [m]"));
     v("orientation_xyzw", orientation_xyzw, Field().Doc("Hamilton quaternion of R_GI, x y z w"));
   }

@@ -6,10 +6,13 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
+#include "base/echo.h"
+#include "base/input_file.h"
 #include "trajectory/decimal_time.h"
 
 namespace visim {
@@ -27,10 +30,12 @@ using LineParser = std::function<absl::Status(absl::string_view line, RawPose* p
 
 absl::Status ParseFiniteDouble(absl::string_view token, absl::string_view what, double* out) {
   if (!absl::SimpleAtod(token, out)) {
-    return absl::InvalidArgumentError(absl::StrCat(what, " \"", token, "\" is not a number"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(what, " \"", EchoValue(token), "\" is not a number"));
   }
   if (!std::isfinite(*out)) {
-    return absl::InvalidArgumentError(absl::StrCat("non-finite value ", token, " for ", what));
+    return absl::InvalidArgumentError(
+        absl::StrCat("non-finite value ", EchoValue(token), " for ", what));
   }
   return absl::OkStatus();
 }
@@ -42,13 +47,26 @@ absl::Status CheckTimeToken(absl::string_view token, std::optional<TimeNs> parse
   }
   double value;
   if (absl::SimpleAtod(token, &value) && !std::isfinite(value)) {
-    return absl::InvalidArgumentError(absl::StrCat("non-finite value ", token, " for the time"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("non-finite value ", EchoValue(token), " for the time"));
   }
-  return absl::InvalidArgumentError(
-      absl::StrCat("time \"", token, "\" is not a number of the expected form or out of range"));
+  return absl::InvalidArgumentError(absl::StrCat(
+      "time \"", EchoValue(token), "\" is not a number of the expected form or out of range"));
 }
 
 const char* const kPositionNames[3] = {"x", "y", "z"};
+
+// An integer of 16 or more digits is a nanosecond stamp (1.4e18 for 2014), not seconds: as
+// seconds it would be over 300 million years.
+bool LooksLikeNanoseconds(absl::string_view token) {
+  if (token.size() < 16) return false;
+  for (char c : token) {
+    if (c < '0' || c > '9') return false;
+  }
+  return true;
+}
+
+constexpr absl::string_view kUtf8ByteOrderMark = "\xEF\xBB\xBF";
 
 absl::Status ParseTumLine(absl::string_view line, RawPose* pose) {
   std::vector<absl::string_view> fields =
@@ -56,6 +74,12 @@ absl::Status ParseTumLine(absl::string_view line, RawPose* pose) {
   if (fields.size() < 8) {
     return absl::InvalidArgumentError(absl::StrCat(
         "expected at least 8 space-separated values (t x y z qx qy qz qw), got ", fields.size()));
+  }
+  if (LooksLikeNanoseconds(fields[0])) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "time \"", EchoValue(fields[0]),
+        "\" looks like nanoseconds (TUM files hold seconds): use format euroc for a file of "
+        "nanosecond stamps, or write the times in seconds"));
   }
   if (auto s = CheckTimeToken(fields[0], ParseDecimalSecondsToNanos(fields[0]), &pose->t);
       !s.ok()) {
@@ -106,6 +130,7 @@ absl::StatusOr<std::vector<StampedPose>> ReadPoses(const std::string& path,
   PoseFileNotes local_notes;
   if (notes == nullptr) notes = &local_notes;
   *notes = PoseFileNotes();
+  if (const absl::Status readable = CheckInputFile(path); !readable.ok()) return readable;
   std::ifstream file(path);
   if (!file) return absl::NotFoundError(absl::StrCat(path, ": cannot open pose file"));
   std::vector<StampedPose> poses;
@@ -114,7 +139,10 @@ absl::StatusOr<std::vector<StampedPose>> ReadPoses(const std::string& path,
   int previous_line = 0;
   while (std::getline(file, line)) {
     ++line_number;
-    const absl::string_view content = absl::StripAsciiWhitespace(line);
+    absl::string_view content = line;
+    // Editors on Windows start UTF-8 files with a byte order mark; it is not part of the data.
+    if (line_number == 1) absl::ConsumePrefix(&content, kUtf8ByteOrderMark);
+    content = absl::StripAsciiWhitespace(content);
     if (content.empty() || content[0] == '#') continue;
     const auto error = [&](absl::string_view message) {
       return absl::InvalidArgumentError(absl::StrCat(path, ":", line_number, ": ", message));

@@ -12,8 +12,21 @@ using TimeNs = int64_t;
 
 inline constexpr TimeNs kNanosPerSecond = 1000000000;
 
+// Largest magnitude of a time or duration in seconds that a user may give (about 146 years):
+// half of what int64 nanoseconds hold, so a start time plus a duration cannot wrap around. Time
+// fields of params bound themselves with it: Field().Range(-kMaxSeconds, kMaxSeconds).
+inline constexpr double kMaxSeconds = 4.6e9;
+
+// a + b, clamped to the int64 range instead of wrapping (a stamp from a file plus a duration).
+inline TimeNs AddSaturating(TimeNs a, TimeNs b) {
+  TimeNs sum = 0;
+  if (!__builtin_add_overflow(a, b, &sum)) return sum;
+  return b > 0 ? INT64_MAX : INT64_MIN;
+}
+
 inline constexpr double NanosToSeconds(TimeNs t) { return static_cast<double>(t) * 1e-9; }
-// Nearest whole nanosecond.
+// Nearest whole nanosecond; |seconds| must be within the int64 range (callers bound user input
+// with kMaxSeconds).
 inline TimeNs SecondsToNanos(double seconds) {
   return static_cast<TimeNs>(std::llround(seconds * 1e9));
 }

@@ -78,6 +78,33 @@ TEST(ReportTest, ErrorSeriesWithoutCovarianceLeavesTheSigmaColumnsEmpty) {
   EXPECT_NE(rows[1][5], "");
 }
 
+TEST(ReportTest, RpeLengthWithoutSegmentsIsNullInSummaryJson) {
+  // A 1 km segment does not fit in the 50-pose helix: no segments, so no error values (they
+  // were written as zeros, indistinguishable from a perfect estimate).
+  testing::Gaussian noise(5);
+  EvalTrajectory gt, est;
+  gt.poses = testing::MakeHelix(50, 100'000'000);
+  est.poses = gt.poses;
+  for (StampedPose& p : est.poses) p.p_GI += 0.01 * noise.Next3();
+  EvaluationOptions options;
+  options.rpe_lengths_m = {1.0, 1000.0};
+  const std::vector<RunEvaluation> runs = {*EvaluateRun(gt, est, options)};
+  ASSERT_EQ(runs[0].rpe[1].segments, 0);
+  const MonteCarloResult mc = AggregateRuns(runs, 0.95);
+  const nlohmann::json json = SummaryJson({"a.txt"}, runs, mc, options);
+  const nlohmann::json& missing = json["runs"][0]["rpe"][1];
+  EXPECT_EQ(missing["segments"], 0);
+  for (const char* key :
+       {"position_mean_m", "position_rmse_m", "orientation_mean_deg", "orientation_rmse_deg"}) {
+    EXPECT_TRUE(missing[key].is_null()) << key << ": " << missing[key];
+  }
+  EXPECT_TRUE(json["aggregate"]["rpe"][1]["position_rmse_m"].is_null());
+  EXPECT_TRUE(json["aggregate"]["rpe"][1]["orientation_rmse_deg"].is_null());
+  // The length that has segments keeps its numbers.
+  EXPECT_GT(json["runs"][0]["rpe"][0]["position_rmse_m"].get<double>(), 0.0);
+  EXPECT_EQ(json["aggregate"]["rpe"][0]["position_rmse_m"]["count"], 1);
+}
+
 TEST(ReportTest, SummaryJsonAndRunsCsvCarryTheRunValues) {
   const std::vector<RunEvaluation> runs = {MakeRun(true), MakeRun(false)};
   const std::vector<std::string> names = {"a.txt", "b,c.txt"};

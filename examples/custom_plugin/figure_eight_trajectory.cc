@@ -26,7 +26,7 @@ struct FigureEightParams {
     v("period_s", period_s, visim::Field().Positive());
     v("height_m", height_m);
     v("yaw_rate_rad_s", yaw_rate_rad_s);
-    v("duration_s", duration_s, visim::Field().Positive());
+    v("duration_s", duration_s, visim::Field().Positive().Max(visim::kMaxSeconds));
   }
 };
 

@@ -152,3 +152,49 @@ TEST(PoseFileTest, MissingFileIsNotFound) {
 
 }  // namespace
 }  // namespace visim
+
+namespace visim {
+namespace {
+
+TEST(PoseFileHardeningTest, ByteOrderMarkIsAccepted) {
+  const std::string path = WriteFile("bom.txt",
+                                     "\xEF\xBB\xBF"
+                                     "0.0 0 0 0 0 0 0 1\n0.1 1 0 0 0 0 0 1\n");
+  auto poses = ReadTumPoseFile(path);
+  ASSERT_TRUE(poses.ok()) << poses.status();
+  EXPECT_EQ(poses->size(), 2u);
+  const std::string csv =
+      WriteFile("bom.csv",
+                "\xEF\xBB\xBF"
+                "#timestamp,x,y,z,qw,qx,qy,qz\n0,0,0,0,1,0,0,0\n5,0,0,0,1,0,0,0\n");
+  EXPECT_TRUE(ReadEurocPoseFile(csv).ok());
+}
+
+TEST(PoseFileHardeningTest, NanosecondStampsInATumFileAreNamed) {
+  const std::string path = WriteFile("ns.txt", "1403636579763555584 0 0 0 0 0 0 1\n");
+  auto poses = ReadTumPoseFile(path);
+  ASSERT_FALSE(poses.ok());
+  EXPECT_THAT(poses.status().message(),
+              HasSubstr("ns.txt:1: time \"1403636579763555584\" looks like "
+                        "nanoseconds"));
+  EXPECT_THAT(poses.status().message(), HasSubstr("use format euroc"));
+}
+
+TEST(PoseFileHardeningTest, DirectoryIsNamedAsSuch) {
+  auto poses = ReadTumPoseFile(::testing::TempDir());
+  ASSERT_FALSE(poses.ok());
+  EXPECT_EQ(poses.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(poses.status().message(), HasSubstr("is a directory"));
+}
+
+TEST(PoseFileHardeningTest, LongTokensAreCut) {
+  const std::string path =
+      WriteFile("long.txt", "0.0 " + std::string(100000, 'x') + " 0 0 0 0 0 1\n");
+  auto poses = ReadTumPoseFile(path);
+  ASSERT_FALSE(poses.ok());
+  EXPECT_LT(poses.status().message().size(), 300u);
+  EXPECT_THAT(poses.status().message(), HasSubstr("(100000 bytes)"));
+}
+
+}  // namespace
+}  // namespace visim

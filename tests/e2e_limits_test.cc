@@ -1,0 +1,152 @@
+// Hostile scenes and flags: each was a crash, an allocation that exhausted memory, or a silent
+// wrong result (a wrapped int64 end time gave an empty dataset with exit 0). Each must now be
+// exit 2 with a message naming the problem, before anything large is allocated.
+
+#include <filesystem>
+#include <string>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
+#include "tests/tool_runner.h"
+
+namespace visim::e2e {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+using ::visim::testing::MakeTempDir;
+using ::visim::testing::RunTool;
+using ::visim::testing::ToolResult;
+using ::visim::testing::WriteTextFile;
+
+std::string TrajectoryFile() {
+  return std::filesystem::absolute("trajectory/testdata/tum_corridor1_t0ns_qnorm.txt").string();
+}
+
+class LimitsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = MakeTempDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+  }
+  // Runs `simulate` on the scene text with extra flags.
+  ToolResult Simulate(const std::string& scene, const std::string& flags = "") {
+    WriteTextFile(dir_ + "/scene.json", scene);
+    return RunTool("tools/simulate --config=" + dir_ + "/scene.json --out=" + dir_ + "/out " +
+                   flags);
+  }
+  // A bspline_se3 scene over the test trajectory with `rest` added to the top-level object.
+  static std::string Scene(const std::string& rest) {
+    return R"({"trajectory": {"type": "bspline_se3", "file": ")" + TrajectoryFile() + "\"}, " +
+           rest + "}";
+  }
+  std::string dir_;
+};
+
+TEST_F(LimitsTest, DeeplyNestedJsonIsAnErrorNotACrash) {
+  const ToolResult r = Simulate("{\"name\": " + std::string(30000, '[') + std::string(30000, ']') +
+                                ", \"trajectory\": {}}");
+  EXPECT_EQ(r.exit_code, 2) << r.output.substr(0, 2000);
+  EXPECT_THAT(r.output, HasSubstr("scene.json:1:"));
+  EXPECT_THAT(r.output, HasSubstr("nested deeper than 256"));
+}
+
+TEST_F(LimitsTest, NumberBeyondDoubleRangeIsAnErrorNotAnAbort) {
+  const ToolResult r = Simulate(Scene("\"imu\": {},\n\"camera_rate_hz\": 1e999"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("scene.json:2:19: number 1e999 is beyond the range"));
+}
+
+TEST_F(LimitsTest, DuplicateKeyIsAnError) {
+  const ToolResult r = Simulate(Scene("\"imu\": {\"rate_hz\": 200},\n\"imu\": {}"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("scene.json:2:1: duplicate key \"imu\" (first at "));
+  EXPECT_THAT(r.output, HasSubstr("scene.json:1:"));
+}
+
+TEST_F(LimitsTest, ConfigThatIsAFolderSaysSo) {
+  const ToolResult r = RunTool("tools/simulate --config=" + dir_ + " --out=" + dir_ + "/out");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("is a directory"));
+}
+
+TEST_F(LimitsTest, SizesHaveUpperBounds) {
+  const ToolResult r = Simulate(Scene(
+      R"("imu": {"rate_hz": 1e9}, "camera_rate_hz": 1e9,
+         "cameras": {"grid_cols": 100000, "grid_rows": 100000, "num_pts": 1e9},
+         "feature_map": {"type": "random_rays", "num_pts": 1e9})"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  for (const char* path :
+       {"imu.rate_hz: 1e+09", "camera_rate_hz: 1e+09", "cameras.grid_cols: 100000",
+        "cameras.grid_rows: 100000", "cameras.num_pts: 1e+09", "feature_map.num_pts: 1e+09"}) {
+    EXPECT_THAT(r.output, HasSubstr(std::string(path) + " is out of range")) << path << "\n"
+                                                                             << r.output;
+  }
+}
+
+TEST_F(LimitsTest, DurationThatWouldOverflowNanosecondsIsRefused) {
+  // 9.3e9 s is beyond int64 nanoseconds: the end time wrapped negative and the run wrote an
+  // empty dataset with exit 0.
+  const ToolResult r = Simulate(Scene(R"("imu": {}, "duration_s": 9.3e9)"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("duration_s: 9.3e+09 is out of range"));
+  // Just inside the bound, the run is the whole (short) trajectory, not an empty one.
+  const ToolResult ok = Simulate(Scene(R"("imu": {}, "duration_s": 4.5e9, "outputs": [])"));
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_THAT(ok.output, Not(HasSubstr(" 0 IMU samples")));
+}
+
+TEST_F(LimitsTest, RunTooLargeForTheBudgetIsRefusedWithTheEstimate) {
+  const std::string scene =
+      R"({"trajectory": {"type": "circle", "duration_s": 1e6}, "start_distance_m": 0,
+          "imu": {"rate_hz": 1000}, "outputs": []})";
+  const ToolResult r = Simulate(scene);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("the run would write about 400 GB (1000000000 IMU samples"));
+  EXPECT_THAT(r.output, HasSubstr("--max_output_gb"));
+  // The flag raises the limit: a short scene passes a small limit, and fails a tiny one.
+  const std::string small =
+      R"({"trajectory": {"type": "circle", "duration_s": 2}, "start_distance_m": 0,
+          "imu": {"rate_hz": 1000}, "outputs": []})";
+  EXPECT_EQ(Simulate(small, "--max_output_gb=0.001").exit_code, 0);
+  const ToolResult tiny = Simulate(small, "--max_output_gb=0.0001");
+  EXPECT_EQ(tiny.exit_code, 2) << tiny.output;
+  EXPECT_THAT(tiny.output, HasSubstr("0.0008 GB (2000 IMU samples"));
+}
+
+TEST_F(LimitsTest, RunThatProducesNothingUsefulWarns) {
+  // A camera looking straight down at a map built for another camera far away sees nothing; an
+  // exit 0 without a word hid that.
+  const std::string points = dir_ + "/points.csv";
+  WriteTextFile(points, "1000 1000 1000 0\n1000 1001 1000 1\n");
+  const ToolResult r = Simulate(Scene(
+      R"("imu": {}, "duration_s": 2, "cameras": {}, "outputs": [],
+         "feature_map": {"type": "from_file", "path": ")" +
+      points + "\"}"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("simulate: warning: camera cam0 made 0 observations"));
+  const nlohmann::json summary =
+      nlohmann::json::parse(::visim::testing::ReadTextFile(dir_ + "/out/summary.json"));
+  ASSERT_EQ(summary["warnings"].size(), 1u) << summary.dump(2);
+  EXPECT_THAT(summary["warnings"][0].get<std::string>(), HasSubstr("cam0 made 0 observations"));
+}
+
+TEST_F(LimitsTest, RunThatSimulatesNothingIsAnError) {
+  const ToolResult r = Simulate(Scene(R"("outputs": [])"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("nothing was simulated (0 IMU samples, 0 camera frames"));
+}
+
+TEST_F(LimitsTest, AllanSampleCountIsBounded) {
+  const ToolResult r = RunTool(
+      "tools/allan --rate_hz=1e5 --duration_s=1e6 --plot= --out_csv=" + dir_ + "/allan.csv");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("1e+11 samples, about 4.8e+03 GB in memory"));
+  const ToolResult rate =
+      RunTool("tools/allan --rate_hz=1e9 --duration_s=10 --plot= --out_csv=" + dir_ + "/allan.csv");
+  EXPECT_EQ(rate.exit_code, 2) << rate.output;
+  EXPECT_THAT(rate.output, HasSubstr("rate_hz: 1e+09 is out of range"));
+}
+
+}  // namespace
+}  // namespace visim::e2e

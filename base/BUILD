@@ -2,6 +2,16 @@
 load("//tools:testing.bzl", "visim_cc_test")
 package(default_visibility = ["//visibility:public"])
 
+# Sources the fuzz targets compile with clang (//tests:fuzz_smoke_test).
+exports_files([
+    "echo.cc",
+    "echo.h",
+    "input_file.cc",
+    "input_file.h",
+    "json_file.cc",
+    "json_file.h",
+])
+
 cc_library(
     name = "status",
     hdrs = ["status_macros.h"],

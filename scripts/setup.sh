@@ -7,7 +7,7 @@ PACKAGES=(
   bazel-bootstrap bazel-rules-java
   g++ libeigen3-dev libabsl-dev nlohmann-json3-dev libopencv-dev
   libgtest-dev libgmock-dev libbenchmark-dev libembree-dev libtinyobjloader-dev
-  python3 python3-matplotlib clang-format
+  python3 python3-matplotlib clang-format clang-14 libfuzzer-14-dev
   slurmd slurmctld slurm-client munge
   # ROS 1 bag output (the "rosbag" sink; visim builds without them, leaving that sink out)
   libroscpp-core-dev libsensor-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libstd-msgs-dev

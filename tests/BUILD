@@ -219,3 +219,25 @@ visim_cc_test(
     tier = "e2e",
     deps = E2E_DEPS + ["@opencv"],
 )
+
+# libFuzzer targets built with clang outside Bazel's gcc toolchain, run for 20 s each over the
+# seed corpus (tests/fuzz/README.md). Part of `bazel test //...`; tag "fuzz" selects it alone.
+sh_test(
+    name = "fuzz_smoke_test",
+    timeout = "long",
+    srcs = ["fuzz/run_fuzzers.sh"],
+    data = glob(["fuzz/**"]) + [
+        "//base:echo.cc",
+        "//base:echo.h",
+        "//base:input_file.cc",
+        "//base:input_file.h",
+        "//base:json_file.cc",
+        "//base:json_file.h",
+        "//trajectory:decimal_time.cc",
+        "//trajectory:decimal_time.h",
+        "//trajectory:pose_file.cc",
+        "//trajectory:pose_file.h",
+        "//trajectory:time.h",
+    ],
+    tags = ["fuzz"],
+)

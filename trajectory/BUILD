@@ -2,7 +2,15 @@
 load("//tools:benchmark.bzl", "visim_benchmark")
 load("//tools:testing.bzl", "visim_cc_test")
 
-exports_files(["testdata/tum_corridor1_t0ns_qnorm.txt"])
+exports_files([
+    "testdata/tum_corridor1_t0ns_qnorm.txt",
+    # Sources the fuzz targets compile with clang (//tests:fuzz_smoke_test).
+    "decimal_time.cc",
+    "decimal_time.h",
+    "pose_file.cc",
+    "pose_file.h",
+    "time.h",
+])
 
 package(default_visibility = ["//visibility:public"])
 

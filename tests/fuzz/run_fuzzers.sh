@@ -6,7 +6,12 @@
 # As a test: //tests:fuzz_smoke_test. Longer local runs: bash tests/fuzz/run_fuzzers.sh 600
 set -euo pipefail
 seconds="${1:-20}"
-root="$(cd "$(dirname "$0")/../.." && pwd)"
+# The sources: the Bazel runfiles tree under `bazel test`, else the checkout this script is in.
+if [ -n "${TEST_SRCDIR:-}" ]; then
+  root="$TEST_SRCDIR/visim"
+else
+  root="$(cd "$(dirname "$0")/../.." && pwd)"
+fi
 work="${TEST_TMPDIR:-$(mktemp -d)}/fuzz"
 mkdir -p "$work"
 cxx="$(command -v clang++-14 || command -v clang++)"

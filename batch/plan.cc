@@ -96,11 +96,15 @@ absl::StatusOr<BatchPlan> MakePlan(const nlohmann::json& scene, const std::strin
     PlannedBatch batch;
     batch.name = std::move(name);
     batch.dir = std::move(dir);
-    batch.scene = ResolveRelativeFiles(patched, base_dir);
     batch.runs = runs;
     const std::string where =
         batch.name.empty() ? source : absl::StrCat(source, " with sweep setting ", batch.name);
-    absl::StatusOr<SceneParams> read = ReadScene(SceneJsonForRun(batch.scene, 0), where, "");
+    // Each run reads the batch's scene as its resolved config (input paths absolute), so where
+    // the runs execute does not matter.
+    absl::StatusOr<nlohmann::json> resolved = ResolveSceneInputs(patched, where, base_dir);
+    batch.scene = resolved.ok() ? *resolved : patched;
+    absl::StatusOr<SceneParams> read =
+        resolved.ok() ? ReadScene(SceneJsonForRun(batch.scene, 0), where, "") : resolved.status();
     if (!read.ok()) errors.push_back(std::string(read.status().message()));
     plan.batches.push_back(std::move(batch));
   };

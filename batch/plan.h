@@ -39,7 +39,7 @@ struct BatchPlan {
 };
 
 // Builds the plan of `runs` runs of `scene` (one batch), or of every sweep setting applied to it
-// (one batch each). Relative files in the scene are resolved against `base_dir`. Each batch's
+// (one batch each). The scene is stored resolved (ResolveSceneInputs: relative input paths against `base_dir`). Each batch's
 // scene is read once here so that every config error is reported before anything runs.
 absl::StatusOr<BatchPlan> MakePlan(const nlohmann::json& scene, const std::string& source,
                                    const std::string& base_dir,

@@ -26,7 +26,9 @@ struct MapFromFileParams {
   double cell_size = FeatureMap::kDefaultCellSize;
   template <typename V>
   void Fields(V& v) {
-    v("path", path, Field().Required().Doc("point file: x y z [id] per line"));
+    v("path", path,
+      Field().Required().InputPath().Doc(
+          "point file: x y z [id] per line (relative: to the scene file's folder)"));
     v("cell_size", cell_size, Field().Positive().Doc("spatial index cell edge [m]"));
   }
 };

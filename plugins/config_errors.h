@@ -2,6 +2,7 @@
 #define VISIM_PLUGINS_CONFIG_ERRORS_H_
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -24,8 +25,15 @@ class ConfigErrors {
   // (usually the file name).
   absl::Status ToStatus(absl::string_view context) const;
 
+  // The folder that relative input paths (fields declared Field().InputPath()) are read against
+  // while this config is read; empty keeps them as given. It travels with the errors because
+  // every reader of a config, each field and each nested plugin, is handed this one object.
+  void set_input_folder(std::string folder) { input_folder_ = std::move(folder); }
+  const std::string& input_folder() const { return input_folder_; }
+
  private:
   std::vector<std::string> entries_;
+  std::string input_folder_;
 };
 
 // `JoinPath("cameras[1]", "model")` is "cameras[1].model"; an empty parent gives the key alone.

@@ -1,11 +1,20 @@
 #include "plugins/params.h"
 
+#include <filesystem>
+
 namespace visim {
 namespace {
 
 std::string FormatNumber(double v) { return absl::StrCat(v); }
 
 }  // namespace
+
+std::string ResolveInputPath(const std::string& path, const std::string& folder) {
+  if (path.empty() || folder.empty() || path[0] == '/') return path;
+  return std::filesystem::absolute(std::filesystem::path(folder) / path)
+      .lexically_normal()
+      .string();
+}
 
 void CheckNumberBounds(double value, const Field& field, const std::string& path,
                        ConfigErrors* errors) {

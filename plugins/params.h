@@ -54,6 +54,8 @@ struct Field {
   std::optional<size_t> min_size;
   std::optional<size_t> max_size;
   std::vector<std::string> one_of;
+  // A file the plugin reads (not one it writes): see ResolveInputPath.
+  bool input_path = false;
   std::string doc;
 
   Field& Required() {
@@ -101,6 +103,13 @@ struct Field {
     one_of = std::move(names);
     return *this;
   }
+  // Declares a string field as an input file, so every plugin's input paths follow one rule
+  // (ResolveInputPath) and the resolved config names them so that a rerun from anywhere finds
+  // them. Output names are plain strings and stay as given.
+  Field& InputPath() {
+    input_path = true;
+    return *this;
+  }
   Field& Doc(std::string text) {
     doc = std::move(text);
     return *this;
@@ -113,6 +122,10 @@ void CheckNumberBounds(double value, const Field& field, const std::string& path
 // Checks a container size against the field's size bounds.
 void CheckSizeBounds(size_t size, const Field& field, const std::string& path,
                      ConfigErrors* errors);
+// An input path as the resolved config holds it: a relative `path` is taken relative to
+// `folder` (the folder of the scene file) and made absolute and normal; an absolute path, an
+// empty one, or any path when `folder` is empty stays as given.
+std::string ResolveInputPath(const std::string& path, const std::string& folder);
 // A short name of a JSON value's type for messages ("string", "array", ...).
 std::string JsonTypeName(const nlohmann::json& value);
 
@@ -293,6 +306,7 @@ struct ParamCodec<std::string> {
       return;
     }
     std::string v = j.get<std::string>();
+    if (field.input_path) v = ResolveInputPath(v, errors->input_folder());
     if (!field.one_of.empty() &&
         std::find(field.one_of.begin(), field.one_of.end(), v) == field.one_of.end()) {
       errors->Add(path,

@@ -1,13 +1,8 @@
 #include "sim/scene.h"
 
+#include "base/status_macros.h"
+
 namespace visim {
-namespace {
-
-bool IsFileKey(const std::string& key) {
-  return key == "file" || (key.size() > 5 && key.compare(key.size() - 5, 5, "_file") == 0);
-}
-
-}  // namespace
 
 nlohmann::json SceneParams::DefaultOutputs(bool with_images) {
   nlohmann::json outputs = nlohmann::json::array(
@@ -28,29 +23,9 @@ void SceneParams::Validate(const std::string& path, ConfigErrors* errors) const 
   }
 }
 
-nlohmann::json ResolveRelativeFiles(const nlohmann::json& scene, const std::string& base_dir) {
-  if (base_dir.empty()) return scene;
-  if (scene.is_array()) {
-    nlohmann::json out = nlohmann::json::array();
-    for (const auto& e : scene) out.push_back(ResolveRelativeFiles(e, base_dir));
-    return out;
-  }
-  if (!scene.is_object()) return scene;
-  nlohmann::json out = nlohmann::json::object();
-  for (auto it = scene.begin(); it != scene.end(); ++it) {
-    if (IsFileKey(it.key()) && it->is_string()) {
-      const std::string value = it->get<std::string>();
-      out[it.key()] = (value.empty() || value[0] == '/') ? value : base_dir + "/" + value;
-    } else {
-      out[it.key()] = ResolveRelativeFiles(*it, base_dir);
-    }
-  }
-  return out;
-}
-
 absl::StatusOr<SceneParams> ReadScene(const nlohmann::json& scene, const std::string& source,
                                       const std::string& base_dir) {
-  nlohmann::json resolved = ResolveRelativeFiles(scene, base_dir);
+  nlohmann::json resolved = scene;
   // Filled in here rather than as a struct default so the resolved config shows every output's
   // own defaults, and `"outputs": []` still means none.
   if (resolved.is_object() && !resolved.contains("outputs")) {
@@ -59,7 +34,19 @@ absl::StatusOr<SceneParams> ReadScene(const nlohmann::json& scene, const std::st
   if (resolved.is_object() && resolved.contains("cameras") && !resolved.contains("feature_map")) {
     resolved["feature_map"] = {{"type", "random_rays"}};
   }
-  return ReadParams<SceneParams>(resolved, "", source);
+  SceneParams params;
+  ConfigErrors errors;
+  errors.set_input_folder(base_dir);
+  ReadParamsInto(resolved, "", &params, &errors);
+  if (!errors.empty()) return errors.ToStatus(source);
+  return params;
+}
+
+absl::StatusOr<nlohmann::json> ResolveSceneInputs(const nlohmann::json& scene,
+                                                  const std::string& source,
+                                                  const std::string& base_dir) {
+  VISIM_ASSIGN_OR_RETURN(const SceneParams params, ReadScene(scene, source, base_dir));
+  return WriteParams(params);
 }
 
 }  // namespace visim

@@ -84,13 +84,18 @@ struct SceneParams {
 };
 
 // Reads a scene, reporting every problem at once (InvalidArgument naming `source` and the JSON
-// paths). Relative file names inside it are resolved against `base_dir` first.
+// paths). Every input path a plugin declares (Field().InputPath()) that is relative is taken
+// relative to `base_dir`, the folder of the scene file, and held as an absolute path, so the
+// resolved config (WriteParams) reruns from any folder; empty `base_dir` keeps paths as given.
+// Output names are not paths of this kind and stay as given.
 absl::StatusOr<SceneParams> ReadScene(const nlohmann::json& scene, const std::string& source,
                                       const std::string& base_dir);
 
-// Turns a relative file entry (`"file": "x.txt"`, `"points_file": ...`) of every object into
-// `base_dir/x.txt`, so a scene means the same from whatever folder a tool runs.
-nlohmann::json ResolveRelativeFiles(const nlohmann::json& scene, const std::string& base_dir);
+// The scene as its resolved config: ReadScene, then every field written back (defaults filled
+// in, input paths absolute).
+absl::StatusOr<nlohmann::json> ResolveSceneInputs(const nlohmann::json& scene,
+                                                  const std::string& source,
+                                                  const std::string& base_dir);
 
 }  // namespace visim
 

@@ -136,6 +136,16 @@ visim_cc_test(
     deps = E2E_DEPS,
 )
 
+# resolved_config.json reruns every example scene to the same folder from another working folder.
+visim_cc_test(
+    name = "e2e_rerun_test",
+    size = "large",
+    tier = "e2e",
+    srcs = ["e2e_rerun_test.cc"],
+    data = E2E_SCENE_DATA + ["//tools:simulate"],
+    deps = E2E_DEPS,
+)
+
 visim_cc_test(
     name = "e2e_limits_test",
     size = "medium",

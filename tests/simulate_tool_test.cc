@@ -17,7 +17,7 @@ constexpr char kFigureEightLibrary[] = "examples/custom_plugin/figure_eight_plug
 
 TEST(SimulateToolTest, GoodConfigExitsZeroAndWritesOutputs) {
   const std::string dir = MakeTempDir("good");
-  WriteTextFile(dir + "/scene.json", R"({"trajectory": {"type": "figure_eight"}})");
+  WriteTextFile(dir + "/scene.json", R"({"trajectory": {"type": "figure_eight"}, "imu": {}})");
   const ToolResult r = RunTool(std::string(kFigureEightSimulate) + " --config=" + dir +
                                "/scene.json --out=" + dir + "/out");
   EXPECT_EQ(r.exit_code, 0) << r.output;
@@ -80,7 +80,7 @@ TEST(SimulateToolTest, ListPluginsShowsCategoriesNamesAndDefaults) {
 
 TEST(SimulateToolTest, PrintConfigShowsResolvedDefaults) {
   const std::string dir = MakeTempDir("print");
-  WriteTextFile(dir + "/scene.json", R"({"trajectory": {"type": "figure_eight"}})");
+  WriteTextFile(dir + "/scene.json", R"({"trajectory": {"type": "figure_eight"}, "imu": {}})");
   const ToolResult r = RunTool(std::string(kFigureEightSimulate) +
                                " --print_config --config=" + dir + "/scene.json");
   EXPECT_EQ(r.exit_code, 0) << r.output;
@@ -90,7 +90,7 @@ TEST(SimulateToolTest, PrintConfigShowsResolvedDefaults) {
 
 TEST(SimulateToolTest, CustomPluginLoadsFromSharedLibrary) {
   const std::string dir = MakeTempDir("shared");
-  WriteTextFile(dir + "/scene.json", R"({"trajectory": {"type": "figure_eight"}})");
+  WriteTextFile(dir + "/scene.json", R"({"trajectory": {"type": "figure_eight"}, "imu": {}})");
   // The default binary does not know the plugin...
   EXPECT_EQ(RunTool(std::string(kSimulate) + " --config=" + dir + "/scene.json").exit_code, 2);
   // ...until its shared object is loaded.

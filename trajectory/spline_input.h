@@ -37,7 +37,8 @@ struct SplineInputParams {
 
   template <typename V>
   void Fields(V& v) {
-    v("file", file, Field().Required().Doc("pose file (relative paths resolved by the caller)"));
+    v("file", file,
+      Field().Required().InputPath().Doc("pose file (relative: to the scene file's folder)"));
     v("format", format,
       Field().OneOf({"tum", "euroc"}).Doc("tum: t x y z qx qy qz qw; euroc: CSV"));
     v("knot_spacing_s", knot_spacing_s,

@@ -26,7 +26,9 @@ struct ObjWorldParams {
   double scale = 1.0;
   template <typename V>
   void Fields(V& v) {
-    v("file", file, Field().Required().Doc("the .obj file (its .mtl and images beside it)"));
+    v("file", file,
+      Field().Required().InputPath().Doc(
+          "the .obj file, its .mtl and images beside it (relative: to the scene file's folder)"));
     v("T_GM", T_GM, Field().Doc("pose of the mesh frame M in G, 4x4 rows"));
     v("scale", scale, Field().Positive().Doc("mesh units to metres, applied before T_GM"));
   }

@@ -250,6 +250,18 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
   return result;
 }
 
+nlohmann::json TimingsOnly(const nlohmann::json& batch_summary) {
+  nlohmann::json per_run = nlohmann::json::array();
+  for (const auto& run : batch_summary["per_run"]) {
+    per_run.push_back({{"run_index", run["run_index"]},
+                       {"dir", run["dir"]},
+                       {"time_s", run.value("time_s", nlohmann::json::object())}});
+  }
+  return {{"batch", batch_summary["batch"]},
+          {"per_run", std::move(per_run)},
+          {"aggregates", {{"time_s", batch_summary["aggregates"]["time_s"]}}}};
+}
+
 nlohmann::json BatchSummaryJson(const PlannedBatch& batch,
                                 const std::vector<nlohmann::json>& run_summaries) {
   nlohmann::json per_run = nlohmann::json::array();
@@ -300,6 +312,11 @@ absl::Status MergeSummaries(const BatchPlan& plan, const std::string& out_root) 
     }
     if (!missing.empty()) continue;
     nlohmann::json summary = BatchSummaryJson(batch, runs);
+    // Times differ from run to run (and between a resumed and a clean batch): they go to their
+    // own file, so batch_summary.json is reproducible byte for byte like every other output.
+    VISIM_RETURN_IF_ERROR(
+        WriteFileAtomically(dir + "/batch_timing.json", TimingsOnly(summary).dump(2) + "\n"));
+    summary = WithoutTimings(summary);
     VISIM_RETURN_IF_ERROR(WriteFileAtomically(dir + "/batch_summary.json", summary.dump(2) + "\n"));
     batch_summaries.push_back(std::move(summary));
   }

@@ -6,7 +6,9 @@
 // Layout of an output root `DIR`:
 //   DIR/batch_plan.json                  the plan (scenes, run counts)
 //   DIR/<batch>/run_0007/                run 7's dataset folder, with its summary.json
-//   DIR/<batch>/batch_summary.json       per run: seeds, counts, timings; aggregates
+//   DIR/<batch>/batch_summary.json       per run: seeds, counts; aggregates (no times: it is
+//                                        byte-identical for a resumed and a clean batch)
+//   DIR/<batch>/batch_timing.json        per run and aggregated: the stage times
 //   DIR/sweep_summary.json               with a sweep: the batches and their aggregates
 // Without a sweep <batch> is DIR itself.
 //
@@ -50,17 +52,21 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
                                           const ExecuteOptions& options);
 
 // Reads the summary.json (and timing.json, the stage times) of every run of every batch and writes
-// each batch_summary.json (and sweep_summary.json for a sweep). FailedPrecondition listing the
-// missing runs if any is not complete. The result depends only on the run folders, so a local batch
-// and a Slurm batch with the same plan give the same files (wall-clock timings aside).
+// each batch_summary.json, its batch_timing.json (and sweep_summary.json for a sweep).
+// FailedPrecondition listing the missing runs if any is not complete. The result depends only on
+// the run folders, so a local batch and a Slurm batch with the same plan give the same files
+// (wall-clock timings aside).
 absl::Status MergeSummaries(const BatchPlan& plan, const std::string& out_root);
 
 // The batch summary of one batch from its run summaries (exposed for tests).
 nlohmann::json BatchSummaryJson(const PlannedBatch& batch,
                                 const std::vector<nlohmann::json>& run_summaries);
 
+// The times of a batch summary (as BatchSummaryJson gives it): per run and aggregated.
+nlohmann::json TimingsOnly(const nlohmann::json& batch_summary);
+
 // `json` without any "time_s" member at any depth: what stays identical between two runs of the
-// same scene (for comparisons; the files themselves keep their timings).
+// same scene (what the summary files hold; the times go to timing files).
 nlohmann::json WithoutTimings(const nlohmann::json& json);
 
 }  // namespace visim::batch

@@ -109,6 +109,12 @@ TEST(MonteCarloTest, BatchSummaryListsEveryRunWithSeedsAndAggregates) {
   EXPECT_EQ((*summary)["runs"].get<int64_t>(), 3);
   EXPECT_EQ((*summary)["scene"].get<std::string>(), "mc_test");
   ASSERT_EQ((*summary)["per_run"].size(), 3u);
+  // The times are in batch_timing.json, so that batch_summary.json is reproducible.
+  auto timings = ReadJsonFile(out + "/batch_timing.json");
+  ASSERT_TRUE(timings.ok()) << timings.status();
+  EXPECT_EQ(WithoutTimings(*summary), *summary);
+  ASSERT_EQ((*timings)["per_run"].size(), 3u);
+  EXPECT_TRUE((*timings)["aggregates"]["time_s"].contains("total"));
   for (int64_t k = 0; k < 3; ++k) {
     const nlohmann::json& run = (*summary)["per_run"][k];
     EXPECT_EQ(run["run_index"].get<int64_t>(), k);
@@ -117,15 +123,15 @@ TEST(MonteCarloTest, BatchSummaryListsEveryRunWithSeedsAndAggregates) {
     // Whatever the run reported (read back from its own summary) is carried over unchanged.
     auto own = ReadJsonFile(out + "/" + RunFolderName(k, 3) + "/summary.json");
     ASSERT_TRUE(own.ok());
-    for (const char* key : {"counts", "time_s", "built"}) {
+    for (const char* key : {"counts", "built"}) {
       if (own->contains(key)) {
         EXPECT_EQ(run[key], (*own)[key]) << key;
       }
     }
     auto timing = ReadJsonFile(out + "/" + RunFolderName(k, 3) + "/timing.json");
-    if (timing.ok()) {
-      EXPECT_EQ(run["time_s"], *timing);
-    }
+    ASSERT_TRUE(timing.ok()) << timing.status();
+    EXPECT_EQ((*timings)["per_run"][k]["dir"].get<std::string>(), RunFolderName(k, 3));
+    EXPECT_EQ((*timings)["per_run"][k]["time_s"], *timing);
   }
 }
 

@@ -1,7 +1,7 @@
 // A one-node Slurm cluster on localhost (munged, slurmctld, slurmd started by hand as root, with
 // all their files in a fresh temporary folder and free ports), a Monte Carlo batch run through
 // it as a job array, and the same batch run locally: the two output folders must be identical
-// byte for byte (the wall-clock "time_s" members of the summaries aside). The daemons are stopped
+// byte for byte (the wall-clock timing files aside). The daemons are stopped
 // by PID when the test ends, whether it passed or not.
 //
 // Needs root and the Debian packages munge, slurmctld, slurmd and slurm-client (scripts/setup.sh);

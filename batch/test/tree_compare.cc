@@ -67,11 +67,8 @@ std::vector<std::string> CompareTrees(const std::string& a, const std::string& b
     if (!fb.count(f)) continue;
     std::string ca = ReadFileOrDie(a + "/" + f), cb = ReadFileOrDie(b + "/" + f);
     const std::string name = fs::path(f).filename().string();
-    if (name == "summary.json" || name == "batch_summary.json" || name == "sweep_summary.json") {
-      ca = WithoutTimings(nlohmann::json::parse(ca)).dump(2);
-      cb = WithoutTimings(nlohmann::json::parse(cb)).dump(2);
-    }
-    if (name == "timing.json") continue;  // wall-clock stage times only
+    // Wall-clock stage times only; every other file, summaries included, byte for byte.
+    if (name == "timing.json" || name == "batch_timing.json") continue;
     if (ca != cb) diffs.push_back("differs: " + f);
   }
   return diffs;

@@ -7,9 +7,8 @@
 namespace visim::batch::testing {
 
 // Differences between two folder trees: files present in one only, and files whose bytes differ.
-// Files named summary.json or batch_summary.json are compared without their "time_s" members
-// (wall-clock timings, the only content that legitimately differs between two runs), and a run's
-// timing.json (its stage times) only has to exist in both. Top-level
+// Every file is compared byte for byte, summaries included, except the wall-clock stage times
+// (a run's timing.json, a batch's batch_timing.json), which only have to exist in both. Top-level
 // entries named in `ignore` are skipped. Empty means identical.
 std::vector<std::string> CompareTrees(const std::string& a, const std::string& b,
                                       const std::vector<std::string>& ignore = {});

@@ -8,11 +8,19 @@ filegroup(
     srcs = glob(["testdata/**"]),
 )
 
+# Sources the fuzz target compiles with clang (//tests:fuzz_smoke_test).
+exports_files([
+    "openvins_config.cc",
+    "openvins_config.h",
+])
+
 cc_library(
     name = "openvins_config",
     srcs = ["openvins_config.cc"],
     hdrs = ["openvins_config.h"],
     deps = [
+        "//base:echo",
+        "//base:input_file",
         "@absl",
         "@eigen",
         "@opencv",
@@ -43,6 +51,7 @@ visim_cc_test(
         ":openvins_scene",
         "//base:json_file",
         "//sim:all_builtin_plugins",
+        "@absl",
         "//sim:scene",
         "@gtest//:gtest_main",
     ],

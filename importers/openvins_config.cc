@@ -1,9 +1,16 @@
 #include "importers/openvins_config.h"
 
+#include <cctype>
 #include <filesystem>
-#include <fstream>
+#include <map>
+#include <vector>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/string_view.h"
+#include "base/echo.h"
+#include "base/input_file.h"
 #include "opencv2/core.hpp"
 
 namespace visim {
@@ -24,18 +31,82 @@ std::string ScalarText(const cv::FileNode& value) {
   return s;
 }
 
+#define VISIM_YAML_TRY(expr)        \
+  do {                              \
+    const absl::Status s_ = (expr); \
+    if (!s_.ok()) return s_;        \
+  } while (false)
+
+// The line's key when it is a block mapping entry ("  cam0:", "key: value"), with its
+// indentation; false for comments, sequence items, blank and other lines.
+bool MappingKey(absl::string_view line, size_t* indent, std::string* key) {
+  size_t i = 0;
+  while (i < line.size() && line[i] == ' ') ++i;
+  size_t end = i;
+  while (end < line.size() &&
+         (std::isalnum(static_cast<unsigned char>(line[end])) || line[end] == '_')) {
+    ++end;
+  }
+  if (end == i || end >= line.size() || line[end] != ':') return false;
+  if (end + 1 < line.size() && line[end + 1] != ' ' && line[end + 1] != '\t') return false;
+  *indent = i;
+  *key = std::string(line.substr(i, end - i));
+  return true;
+}
+
+// OpenCV's FileStorage keeps the last of two equal keys in one mapping (a second `cam0:` block
+// silently replaces the first); a config with one is refused, naming both lines.
+absl::Status CheckDuplicateKeys(const std::string& path, absl::string_view text) {
+  struct Level {
+    size_t indent;
+    std::map<std::string, int> lines;  // key -> line where it was first given
+  };
+  std::vector<Level> levels;
+  int line_number = 0;
+  for (absl::string_view line : absl::StrSplit(text, '\n')) {
+    ++line_number;
+    size_t first = 0;
+    while (first < line.size() && line[first] == ' ') ++first;
+    if (first < line.size() && line[first] == '-') {
+      // A sequence item starts new mappings below it.
+      while (!levels.empty() && levels.back().indent > first) levels.pop_back();
+      continue;
+    }
+    size_t indent = 0;
+    std::string key;
+    if (!MappingKey(line, &indent, &key)) continue;
+    while (!levels.empty() && levels.back().indent > indent) levels.pop_back();
+    if (levels.empty() || levels.back().indent < indent) levels.push_back({indent, {}});
+    const auto [it, inserted] = levels.back().lines.emplace(key, line_number);
+    if (!inserted) {
+      return absl::InvalidArgumentError(absl::StrCat(path, ":", line_number, ": ", EchoValue(key),
+                                                     " is given twice (first at line ", it->second,
+                                                     ")"));
+    }
+  }
+  return absl::OkStatus();
+}
+
 // One YAML file open through OpenCV's FileStorage, with errors that name the file and key.
 class YamlFile {
  public:
   static absl::StatusOr<YamlFile> Open(const std::string& path) {
-    if (!std::ifstream(path).good()) {
-      return absl::NotFoundError(absl::StrCat(path, ": cannot open file"));
+    absl::StatusOr<std::string> text = ReadWholeFile(path);
+    if (!text.ok()) return text.status();
+    if (text->find_first_not_of(" \t\r\n") == std::string::npos) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ": the file is empty (expected an OpenVINS or Kalibr YAML file)"));
     }
+    VISIM_YAML_TRY(CheckDuplicateKeys(path, *text));
+    // OpenCV wants a "%YAML:1.0" first line, which OpenVINS's own files have and Kalibr's do
+    // not; OpenVINS reads both, so a file without it is read as if it had it.
+    if (!absl::StartsWith(*text, "%YAML")) *text = "%YAML:1.0\n" + *text;
     YamlFile file(path);
     try {
-      file.storage_.open(path, cv::FileStorage::READ);
+      file.storage_.open(*text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
     } catch (const cv::Exception& e) {
-      return absl::InvalidArgumentError(absl::StrCat(path, ": not a readable YAML file: ", e.msg));
+      return absl::InvalidArgumentError(absl::StrCat(path, ": not a readable YAML file (",
+                                                     EchoValue(e.err, kMaxEchoedMessage), ")"));
     }
     if (!file.storage_.isOpened()) {
       return absl::InvalidArgumentError(absl::StrCat(path, ": not a readable YAML file"));
@@ -122,12 +193,6 @@ class YamlFile {
   std::string path_;
   cv::FileStorage storage_;
 };
-
-#define VISIM_YAML_TRY(expr)        \
-  do {                              \
-    const absl::Status s_ = (expr); \
-    if (!s_.ok()) return s_;        \
-  } while (false)
 
 absl::Status ReadImuChain(const std::string& path, OpenVinsImu* imu) {
   auto file = YamlFile::Open(path);
@@ -245,8 +310,9 @@ absl::StatusOr<OpenVinsConfig> ReadOpenVinsConfig(const std::string& estimator_c
         estimator_config_path, ": relative_config_imu and relative_config_imucam are required"));
   }
   const std::string dir = std::filesystem::path(estimator_config_path).parent_path().string();
+  // Relative names are beside the estimator config; an absolute one is taken as it is.
   const auto beside = [&dir](const std::string& name) {
-    return dir.empty() ? name : dir + "/" + name;
+    return (std::filesystem::path(dir) / name).string();
   };
   VISIM_YAML_TRY(ReadImuChain(beside(imu_file), &config.imu));
   VISIM_YAML_TRY(ReadCameraChain(beside(imucam_file), config.max_cameras, &config.cameras));

@@ -1,9 +1,16 @@
 // Importing OpenVINS configs: the rpng_sim config gives the same scene as the hand-written one in
-// configs/, the other real configs import into valid scenes, and bad files give clear errors.
+// configs/, the other real configs import into valid scenes, and bad files give clear errors
+// naming the file (empty files, duplicate blocks); Kalibr files without "%YAML:1.0" are read.
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
 
+#include "absl/strings/str_cat.h"
 #include "base/json_file.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -15,6 +22,7 @@ namespace visim {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 constexpr char kTrajectory[] = "trajectory/testdata/tum_corridor1_t0ns_qnorm.txt";
 
@@ -136,6 +144,92 @@ TEST_F(BadConfigTest, TooFewCamerasForMaxCameras) {
   auto config = ReadOpenVinsConfig(dir_ + "/estimator_config.yaml");
   ASSERT_FALSE(config.ok());
   EXPECT_THAT(config.status().message(), HasSubstr("no cam4"));
+}
+
+// A copy of the EuRoC config set in a fresh folder, with `edit` applied to the files' texts
+// (file name -> new text), so each case below changes one thing.
+std::string EurocCopy(const std::string& name, const std::map<std::string, std::string>& edit) {
+  const std::string dir = std::string(std::getenv("TEST_TMPDIR")) + "/" + name;
+  std::filesystem::create_directories(dir);
+  for (const char* file :
+       {"estimator_config.yaml", "kalibr_imu_chain.yaml", "kalibr_imucam_chain.yaml"}) {
+    std::ifstream in(std::string("importers/testdata/euroc_mav/") + file);
+    std::stringstream text;
+    text << in.rdbuf();
+    auto it = edit.find(file);
+    std::ofstream(dir + "/" + file) << (it == edit.end() ? text.str() : it->second);
+  }
+  return dir;
+}
+
+std::string Text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Kalibr writes its YAML without OpenCV's "%YAML:1.0" line; OpenVINS reads such files, and so
+// does the importer (it was a raw OpenCV parse error).
+TEST(OpenVinsImportTest, KalibrYamlWithoutDirectiveIsRead) {
+  std::string chain = Text("importers/testdata/euroc_mav/kalibr_imucam_chain.yaml");
+  ASSERT_EQ(chain.rfind("%YAML:1.0\n", 0), 0u);
+  chain.erase(0, chain.find('\n') + 1);
+  const std::string dir = EurocCopy("no_directive", {{"kalibr_imucam_chain.yaml", chain}});
+  auto config = ReadOpenVinsConfig(dir + "/estimator_config.yaml");
+  ASSERT_TRUE(config.ok()) << config.status();
+  auto original = ReadOpenVinsConfig("importers/testdata/euroc_mav/estimator_config.yaml");
+  ASSERT_TRUE(original.ok()) << original.status();
+  ASSERT_EQ(config->cameras.size(), original->cameras.size());
+  EXPECT_EQ(config->cameras[0].intrinsics, original->cameras[0].intrinsics);
+  EXPECT_EQ(config->cameras[0].T_imu_cam, original->cameras[0].T_imu_cam);
+}
+
+// An empty file was an OpenCV assertion in the message.
+TEST(OpenVinsImportTest, EmptyFileIsAVisimError) {
+  const std::string dir = EurocCopy("empty", {{"kalibr_imu_chain.yaml", ""}});
+  auto config = ReadOpenVinsConfig(dir + "/estimator_config.yaml");
+  ASSERT_FALSE(config.ok());
+  EXPECT_EQ(config.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(config.status().message()),
+              HasSubstr(dir + "/kalibr_imu_chain.yaml: the file is empty"));
+  EXPECT_THAT(std::string(config.status().message()), Not(HasSubstr("OpenCV")));
+}
+
+// An absolute relative_config_imucam was appended to the config's folder.
+TEST(OpenVinsImportTest, AbsoluteChainPathIsTakenAsItIs) {
+  const std::string chains = EurocCopy("chains", {});
+  std::string estimator = Text("importers/testdata/euroc_mav/estimator_config.yaml");
+  const std::string key = "relative_config_imucam: \"kalibr_imucam_chain.yaml\"";
+  const size_t at = estimator.find(key);
+  ASSERT_NE(at, std::string::npos);
+  estimator.replace(at, key.size(),
+                    "relative_config_imucam: \"" + chains + "/kalibr_imucam_chain.yaml\"");
+  const std::string dir = EurocCopy("absolute", {{"estimator_config.yaml", estimator},
+                                                 {"kalibr_imucam_chain.yaml", "not: used"}});
+  auto config = ReadOpenVinsConfig(dir + "/estimator_config.yaml");
+  ASSERT_TRUE(config.ok()) << config.status();
+  EXPECT_EQ(config->cameras.size(), 2u);  // EuRoC's max_cameras, from the chain in `chains`
+}
+
+// OpenCV keeps the last of two cam0: blocks; the importer refuses them, naming both lines.
+TEST(OpenVinsImportTest, DuplicateCameraBlockNamesBothLines) {
+  std::string chain = Text("importers/testdata/euroc_mav/kalibr_imucam_chain.yaml");
+  const size_t cam0 = chain.find("\ncam0:");
+  ASSERT_NE(cam0, std::string::npos);
+  const int first_line =
+      1 + static_cast<int>(std::count(chain.begin(), chain.begin() + cam0 + 1, '\n'));
+  const std::string block = chain.substr(cam0 + 1);
+  if (chain.back() != '\n') chain += '\n';
+  const int lines = static_cast<int>(std::count(chain.begin(), chain.end(), '\n'));
+  chain += block;
+  const int second_line = lines + 1;
+  const std::string dir = EurocCopy("duplicate", {{"kalibr_imucam_chain.yaml", chain}});
+  auto config = ReadOpenVinsConfig(dir + "/estimator_config.yaml");
+  ASSERT_FALSE(config.ok());
+  EXPECT_THAT(std::string(config.status().message()),
+              HasSubstr(absl::StrCat(dir, "/kalibr_imucam_chain.yaml:", second_line,
+                                     ": cam0 is given twice (first at line ", first_line, ")")));
 }
 
 }  // namespace

@@ -243,6 +243,8 @@ sh_test(
         "//base:input_file.h",
         "//base:json_file.cc",
         "//base:json_file.h",
+        "//importers:openvins_config.cc",
+        "//importers:openvins_config.h",
         "//trajectory:decimal_time.cc",
         "//trajectory:decimal_time.h",
         "//trajectory:pose_file.cc",

@@ -19,7 +19,7 @@ abseil=$(ls /usr/lib/x86_64-linux-gnu/libabsl_*.so | sed 's|.*/lib\(absl_[^.]*\)
 flags=(-std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
        -I"$root" -I/usr/include/eigen3)
 
-build() {  # name, sources...
+build() {  # name, sources and libraries...
   local name="$1"
   shift
   "$cxx" "${flags[@]}" "$@" -o "$work/$name" -Wl,--as-needed $abseil
@@ -28,6 +28,9 @@ build json_fuzzer "$root/tests/fuzz/json_fuzzer.cc" "$root/base/json_file.cc" \
   "$root/base/echo.cc" "$root/base/input_file.cc"
 build pose_file_fuzzer "$root/tests/fuzz/pose_file_fuzzer.cc" "$root/trajectory/pose_file.cc" \
   "$root/trajectory/decimal_time.cc" "$root/base/echo.cc" "$root/base/input_file.cc"
+build openvins_config_fuzzer "$root/tests/fuzz/openvins_config_fuzzer.cc" \
+  "$root/importers/openvins_config.cc" "$root/base/echo.cc" "$root/base/input_file.cc" \
+  -I/usr/include/opencv4 -lopencv_core
 
 run() {  # name, corpus folders...
   local name="$1"
@@ -40,4 +43,5 @@ run() {  # name, corpus folders...
 }
 run json_fuzzer "$root/tests/fuzz/corpus/json"
 run pose_file_fuzzer "$root/tests/fuzz/corpus/tum" "$root/tests/fuzz/corpus/euroc"
+run openvins_config_fuzzer "$root/tests/fuzz/corpus/openvins"
 echo "fuzzers passed ($seconds s each)"

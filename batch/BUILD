@@ -31,21 +31,15 @@ cc_library(
 )
 
 cc_library(
-    name = "progress",
-    srcs = ["progress.cc"],
-    hdrs = ["progress.h"],
-)
-
-cc_library(
     name = "monte_carlo",
     srcs = ["monte_carlo.cc"],
     hdrs = ["monte_carlo.h"],
     deps = [
         ":plan",
-        ":progress",
         "//base:json_file",
         "//base:status",
         "//io:atomic_file",
+        "//io:progress",
         "//sim:run",
         "//sim:scene",
         "@absl",
@@ -178,6 +172,7 @@ cc_library(
         ":truth_error",
         "//base:status",
         "//io:atomic_file",
+        "//io:progress",
         "//sim:run",
         "//sim:scene",
         "//trajectory",
@@ -196,6 +191,7 @@ cc_library(
         ":fidelity_report",
         "//base:status",
         "//io:atomic_file",
+        "//io:progress",
         "@absl",
     ],
 )

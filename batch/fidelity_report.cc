@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <optional>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
@@ -532,6 +533,12 @@ absl::StatusOr<std::vector<ReportRow>> RunReport(const ReportOptions& options) {
   if (options.sweep.empty()) return absl::InvalidArgumentError("the report needs a sweep");
   VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(options.out_dir));
   std::vector<ReportRow> rows(options.sweep.size());
+  std::optional<ProgressReporter> own_progress;
+  ProgressReporter* progress = options.progress_reporter;
+  if (progress == nullptr) {
+    progress = &own_progress.emplace("report", static_cast<double>(options.sweep.size()),
+                                     "settings", options.progress);
+  }
   // Every setting is read before any runs, so config mistakes are all listed up front; they
   // fail their rows without costing run time.
   for (size_t i = 0; i < options.sweep.size(); ++i) {
@@ -544,6 +551,7 @@ absl::StatusOr<std::vector<ReportRow>> RunReport(const ReportOptions& options) {
       rows[i].failed = true;
       rows[i].message = std::string(scene.status().message());
       std::fprintf(stderr, "report: %s\n", rows[i].message.c_str());
+      progress->Advance();
     }
   }
   for (size_t i = 0; i < options.sweep.size(); ++i) {
@@ -559,7 +567,9 @@ absl::StatusOr<std::vector<ReportRow>> RunReport(const ReportOptions& options) {
       row.message = std::string(measured.message());
       std::fprintf(stderr, "report: setting %s failed: %s\n", setting.c_str(), row.message.c_str());
     }
+    progress->Advance();
   }
+  own_progress.reset();  // ends the bar's line before the report's own messages
   std::vector<TimeSpread> time;
   std::vector<double> error;
   std::vector<size_t> ranked;

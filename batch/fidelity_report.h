@@ -47,6 +47,7 @@
 #include "batch/spline_dynamics.h"
 #include "batch/sweep.h"
 #include "batch/truth_error.h"
+#include "io/progress.h"
 #include "io/subprocess.h"
 #include "nlohmann/json.hpp"
 #include "trajectory/trajectory.h"
@@ -86,6 +87,10 @@ struct ReportOptions {
   std::string plot_script;     // plot_report.py; empty: no plots
   // Interpreters tried in order for the plots.
   std::vector<std::string> python = DefaultPlottingPythons();
+  // Settings done, on stderr: RunReport reports to `progress_reporter` when one is given (the
+  // reference suite counts all its cases' settings together; not owned), else to its own.
+  ProgressOptions progress;
+  ProgressReporter* progress_reporter = nullptr;
 };
 
 struct DeadReckoningSummary {

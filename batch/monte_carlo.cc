@@ -14,8 +14,8 @@
 #include "absl/strings/str_join.h"
 #include "base/json_file.h"
 #include "base/status_macros.h"
-#include "batch/progress.h"
 #include "io/atomic_file.h"
+#include "io/progress.h"
 #include "sim/run.h"
 #include "sim/scene.h"
 
@@ -197,8 +197,9 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
     }
   }
 
-  ProgressBar progress("monte_carlo", end - options.first_item, options.progress);
-  for (int64_t i = 0; i < result.skipped; ++i) progress.Advance(/*skipped=*/true);
+  ProgressReporter progress("monte_carlo", static_cast<double>(end - options.first_item), "runs",
+                            options.progress);
+  progress.Skip(static_cast<double>(result.skipped));
 
   std::atomic<size_t> next{0};
   std::atomic<bool> failed{false};
@@ -221,7 +222,6 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
       } else {
         RunOptions run_options;
         run_options.out_dir = t.dir;
-        run_options.progress = false;
         // Parallel runs already use the cores; a lone run may use the second one.
         run_options.camera_lookahead = threads == 1;
         status = RunScene(*scene, run_options).status();

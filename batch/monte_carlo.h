@@ -22,15 +22,16 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "batch/plan.h"
+#include "io/progress.h"
 #include "nlohmann/json.hpp"
 
 namespace visim::batch {
 
 struct ExecuteOptions {
-  int jobs = 1;            // threads running runs concurrently
-  bool progress = false;   // progress bar on stderr (only drawn on a terminal)
-  int64_t first_item = 0;  // work items [first_item, end_item) of the plan
-  int64_t end_item = -1;   // -1: to the end
+  int jobs = 1;              // threads running runs concurrently
+  ProgressOptions progress;  // runs done, on stderr (io/progress.h); none by default
+  int64_t first_item = 0;    // work items [first_item, end_item) of the plan
+  int64_t end_item = -1;     // -1: to the end
 };
 
 struct ExecuteResult {

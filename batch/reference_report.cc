@@ -99,10 +99,18 @@ absl::StatusOr<std::vector<ReferenceCaseResult>> RunReferenceReport(
       "user + sys, median of ",
       std::max(1, options.report.repeat), " repeats. Each case's folder holds its plots.\n\n");
   std::string csv;
-  for (const ReferenceCase& reference : cases) {
+  // One count over every case's settings; a case that fails before its runs still moves it on.
+  const double settings_per_case = static_cast<double>(options.report.sweep.size());
+  ProgressReporter progress("report", settings_per_case * static_cast<double>(cases.size()),
+                            "settings", options.report.progress);
+  ReferenceReportOptions per_case = options;
+  per_case.report.progress_reporter = &progress;
+  for (size_t k = 0; k < cases.size(); ++k) {
+    const ReferenceCase& reference = cases[k];
     std::fprintf(stderr, "report: reference case %s\n", reference.name.c_str());
     ReferenceCaseResult result{reference.name, reference.description, "", {}};
-    absl::StatusOr<std::vector<ReportRow>> rows = RunCase(options, reference);
+    absl::StatusOr<std::vector<ReportRow>> rows = RunCase(per_case, reference);
+    progress.Set(settings_per_case * static_cast<double>(k + 1));
     absl::StrAppend(&md, "## ", reference.name, ": ", reference.description, "\n\n");
     if (!rows.ok()) {
       result.message = std::string(rows.status().message());

@@ -1,5 +1,7 @@
 # Files and processes: atomic file writes, the buffered text writer of the output sinks, the
-# progress bar, and running a subprocess. Depends only on base/.
+# progress reporter of the long-running tools, and running a subprocess. Depends only on base/.
+load("//tools:testing.bzl", "visim_cc_test")
+
 package(default_visibility = ["//visibility:public"])
 
 cc_library(
@@ -20,9 +22,10 @@ cc_library(
 )
 
 cc_library(
-    name = "progress_bar",
-    srcs = ["progress_bar.cc"],
-    hdrs = ["progress_bar.h"],
+    name = "progress",
+    srcs = ["progress.cc"],
+    hdrs = ["progress.h"],
+    deps = ["@absl"],
 )
 
 cc_library(
@@ -30,4 +33,13 @@ cc_library(
     srcs = ["subprocess.cc"],
     hdrs = ["subprocess.h"],
     deps = ["@absl"],
+)
+
+visim_cc_test(
+    name = "progress_test",
+    srcs = ["test/progress_test.cc"],
+    deps = [
+        ":progress",
+        "@gtest//:gtest_main",
+    ],
 )

@@ -146,7 +146,7 @@ cc_library(
     deps = [
         "//base:stopwatch",
         "//io:atomic_file",
-        "//io:progress_bar",
+        "//io:progress",
         ":scene",
         ":simulator",
         "//base:status",

@@ -7,7 +7,7 @@
 #include "base/status_macros.h"
 #include "base/stopwatch.h"
 #include "io/atomic_file.h"
-#include "io/progress_bar.h"
+#include "io/progress.h"
 #include "sim/simulator.h"
 
 namespace visim {
@@ -40,8 +40,9 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
     }
   }
 
-  ProgressBar progress(absl::StrCat("visim ", scene.name), options.progress);
-  const double span = static_cast<double>(std::max<TimeNs>(1, sim->end_time() - sim->start_time()));
+  const TimeNs span = std::max<TimeNs>(1, sim->end_time() - sim->start_time());
+  ProgressReporter progress(absl::StrCat("visim ", scene.name), NanosToSeconds(span), "sim s",
+                            options.progress);
   const Stopwatch loop_clock;
   Simulator::Event event;
   int64_t events = 0;
@@ -49,7 +50,7 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
     if (event.imu != nullptr) {
       for (auto& sink : sinks) sink->OnImu(*event.imu);
       if ((++events & 0xfff) == 0) {
-        progress.Update(static_cast<double>(event.imu->t - sim->start_time()) / span);
+        progress.Set(NanosToSeconds(event.imu->t - sim->start_time()));
       }
     } else {
       for (auto& sink : sinks) sink->OnFrame(*event.frame);
@@ -58,6 +59,7 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
       }
     }
   }
+  if (sim->status().ok()) progress.Set(NanosToSeconds(span));
   progress.Finish();
   VISIM_RETURN_IF_ERROR(sim->status());
   const CpuWall loop = loop_clock.Elapsed();

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "io/progress.h"
 #include "nlohmann/json.hpp"
 #include "sim/scene.h"
 
@@ -12,7 +13,7 @@ namespace visim {
 
 struct RunOptions {
   std::string out_dir;           // replaced as a whole on success; empty writes nothing
-  bool progress = false;         // progress bar on stderr when it is a terminal
+  ProgressOptions progress;      // simulated time done, on stderr (io/progress.h); none by default
   bool camera_lookahead = true;  // SimulatorOptions::camera_lookahead
 };
 

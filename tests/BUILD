@@ -199,6 +199,22 @@ visim_cc_test(
     ],
 )
 
+# --progress of the long-running tools, as a log sees it.
+visim_cc_test(
+    name = "progress_tool_test",
+    tier = "e2e",
+    srcs = ["progress_tool_test.cc"],
+    data = [
+        "//tools:allan",
+        "//tools:monte_carlo",
+        "//tools:simulate",
+    ],
+    deps = [
+        ":tool_runner",
+        "@gtest//:gtest_main",
+    ],
+)
+
 # Rendered images through the engine (world, renderer, euroc_images sink, stream).
 visim_cc_test(
     name = "e2e_render_test",

@@ -45,13 +45,20 @@ TEST(ReportToolTest, AllSettingsOkExits0) {
                 R"([{"name": "se3", "patch": {"trajectory": {"knot_spacing_s": 0.1}}}])");
   const ToolResult result = RunTool(
       "tools/report --suite=reference --cases=handheld_walk --duration_s=3 --repeat=1 "
-      "--noplots --sweep=" +
+      "--noplots --progress=lines --progress_interval_s=0 --sweep=" +
       dir + "/sweep.json --out=" + dir + "/rep");
   EXPECT_EQ(result.exit_code, 0) << result.output;
+  // Progress in a log: a line per setting and a closing one.
+  EXPECT_THAT(result.output, HasSubstr("report: 100% (1/1 settings)"));
+  EXPECT_THAT(result.output, HasSubstr("report: done, 1/1 settings in "));
   EXPECT_THAT(ReadTextFile(dir + "/rep/report.csv"), HasSubstr("handheld_walk,se3,ok,"));
 }
 
 TEST(ReportToolTest, BadUsageExits2) {
+  const ToolResult progress =
+      RunTool("tools/report --suite=reference --progress=fancy --out=" + MakeTempDir("rep_p"));
+  EXPECT_EQ(progress.exit_code, 2) << progress.output;
+  EXPECT_THAT(progress.output, HasSubstr("--progress=fancy: expected auto, bar, lines or none"));
   EXPECT_EQ(RunTool("tools/report --suite=moon --out=/tmp/x").exit_code, 2);
   EXPECT_EQ(RunTool("tools/report --out=/tmp/x").exit_code, 2);  // no --config / --sweep
   const ToolResult unknown =

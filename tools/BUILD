@@ -19,6 +19,18 @@ cc_library(
     ],
 )
 
+# --progress and --progress_interval_s of the long-running tools.
+cc_library(
+    name = "progress_flags",
+    srcs = ["progress_flags.cc"],
+    hdrs = ["progress_flags.h"],
+    deps = [
+        "//base:status",
+        "//io:progress",
+        "@absl",
+    ],
+)
+
 # ---- simulate ----
 
 # main() of every simulator binary; plugins are added by visim_simulator().
@@ -27,6 +39,7 @@ cc_library(
     srcs = ["simulate_main.cc"],
     deps = [
         ":cli",
+        ":progress_flags",
         "//base:json_file",
         "//plugins:registry",
         "//sim:default_scene",
@@ -67,6 +80,7 @@ cc_binary(
     data = ["plot_errors.py"],
     deps = [
         ":cli",
+        ":progress_flags",
         "//eval:evaluation",
         "//eval:monte_carlo_stats",
         "//eval:evaluation_report",
@@ -89,6 +103,7 @@ cc_library(
     srcs = ["monte_carlo_main.cc"],
     deps = [
         ":cli",
+        ":progress_flags",
         "//batch:monte_carlo",
         "//batch:plan",
         "//batch:slurm",
@@ -128,6 +143,7 @@ cc_binary(
     linkopts = ["-rdynamic"],
     deps = [
         ":cli",
+        ":progress_flags",
         "//base:json_file",
         "//batch:fidelity_report",
         "//batch:reference_report",
@@ -149,6 +165,7 @@ cc_binary(
     data = ["allan_plot.py"],
     deps = [
         ":cli",
+        ":progress_flags",
         "//noise:all_imu_noise",
         "//noise:allan",
         "//noise:random_stream",
@@ -160,6 +177,7 @@ cc_binary(
         "//imu:imu_static_trajectory",
         "//sim/outputs:sensor_yaml",
         "@absl",
+        "//io:progress",
         "//io:subprocess",
     ],
 )

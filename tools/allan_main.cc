@@ -30,12 +30,14 @@
 #include "imu/imu.h"
 #include "imu/imu_csv.h"
 #include "imu/imu_static_trajectory.h"
+#include "io/progress.h"
 #include "io/subprocess.h"
 #include "noise/allan.h"
 #include "noise/random_stream.h"
 #include "plugins/params.h"
 #include "sim/outputs/sensor_yaml.h"
 #include "tools/cli.h"
+#include "tools/progress_flags.h"
 
 ABSL_FLAG(std::string, input_csv, "",
           "IMU log in the EuRoC imu0/data.csv layout; if empty, a static IMU is simulated");
@@ -129,7 +131,8 @@ absl::StatusOr<visim::ImuParams> SimulationParams() {
   return visim::ReadParams<visim::ImuParams>(visim::WriteParams(params), "", "flags");
 }
 
-absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_s) {
+absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_s,
+                                const visim::ProgressOptions& progress_options) {
   VISIM_ASSIGN_OR_RETURN(
       auto imu,
       visim::Imu::Create(params, visim::RandomStream(absl::GetFlag(FLAGS_seed), "imu0"), 0));
@@ -140,6 +143,8 @@ absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_
   s.dt = imu->dt();
   s.channels.assign(6, std::vector<double>(n));
   std::vector<visim::ImuSample> batch(4096);
+  visim::ProgressReporter progress("allan: simulating", static_cast<double>(n), "samples",
+                                   progress_options);
   int64_t done = 0;
   while (done < n) {
     const size_t want = static_cast<size_t>(std::min<int64_t>(batch.size(), n - done));
@@ -153,7 +158,9 @@ absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_
       }
     }
     done += static_cast<int64_t>(want);
+    progress.Set(static_cast<double>(done));
   }
+  progress.Finish();
   s.source = absl::StrCat("simulated static IMU, ", params.rate_hz, " Hz, ", duration_s, " s (", n,
                           " samples), seed ", absl::GetFlag(FLAGS_seed));
   const nlohmann::json json = visim::WriteParams(params);
@@ -207,6 +214,8 @@ int Run(int argc, char** argv) {
     return visim::cli::Fail(kTool,
                             absl::InvalidArgumentError("--points_per_decade must be in [1, 100]"));
   }
+  const auto progress_options = visim::cli::ProgressOptionsFromFlags();
+  if (!progress_options.ok()) return visim::cli::Fail(kTool, progress_options.status());
   absl::StatusOr<Signal> signal;
   if (!absl::GetFlag(FLAGS_input_csv).empty()) {
     signal = FromCsv(visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_input_csv)));
@@ -218,7 +227,7 @@ int Run(int argc, char** argv) {
     }
     auto params = SimulationParams();
     if (!params.ok()) return visim::cli::Fail(kTool, params.status());
-    signal = Simulate(*params, duration);
+    signal = Simulate(*params, duration, *progress_options);
   }
   if (!signal.ok()) return visim::cli::Fail(kTool, signal.status());
 
@@ -226,9 +235,13 @@ int Run(int argc, char** argv) {
   const std::vector<int64_t> sizes = visim::LogSpacedClusterSizes(n, per_decade);
   std::vector<std::vector<visim::AllanPoint>> curves(6);
   std::vector<visim::AllanNoiseFit> fits(6);
-  for (int c = 0; c < 6; ++c) {
-    curves[c] = visim::OverlappingAllanDeviation(signal->channels[c], signal->dt, sizes);
-    fits[c] = visim::FitAllanNoise(curves[c]);
+  {
+    visim::ProgressReporter progress("allan: deviation", 6, "channels", *progress_options);
+    for (int c = 0; c < 6; ++c) {
+      curves[c] = visim::OverlappingAllanDeviation(signal->channels[c], signal->dt, sizes);
+      fits[c] = visim::FitAllanNoise(curves[c]);
+      progress.Advance();
+    }
   }
 
   std::printf("Allan deviation of %s\n\n", signal->source.c_str());

@@ -21,6 +21,7 @@
 #include "io/atomic_file.h"
 #include "sim/default_scene.h"
 #include "tools/cli.h"
+#include "tools/progress_flags.h"
 
 ABSL_FLAG(std::string, config, "", "scene JSON file; empty runs the embedded default scene");
 ABSL_FLAG(int64_t, runs, 10, "runs per batch; run k uses seeds.run_index = k");
@@ -77,7 +78,7 @@ std::string SelfPath() {
   return std::string(buffer, n);
 }
 
-int Worker(const std::string& out_root) {
+int Worker(const std::string& out_root, const visim::ProgressOptions& progress) {
   const std::string plan_path = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_plan));
   auto plan = visim::batch::ReadPlan(plan_path);
   if (!plan.ok()) return visim::cli::Fail(kTool, plan.status());
@@ -92,6 +93,7 @@ int Worker(const std::string& out_root) {
   options.jobs = std::max(1, absl::GetFlag(FLAGS_jobs));
   options.first_item = std::min(task * per_task, plan->TotalRuns());
   options.end_item = std::min((task + 1) * per_task, plan->TotalRuns());
+  options.progress = progress;
   auto result = visim::batch::ExecuteRuns(*plan, out_root, options);
   if (!result.ok()) return visim::cli::Fail(kTool, result.status());
   std::fprintf(stderr, "%s: task %lld: %lld run(s) done, %lld already complete\n", kTool,
@@ -155,8 +157,10 @@ int main(int argc, char** argv) {
     return visim::cli::kExitBadInput;
   }
   const std::string out_root = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_out));
+  const auto progress = visim::cli::ProgressOptionsFromFlags();
+  if (!progress.ok()) return visim::cli::Fail(kTool, progress.status());
 
-  if (!absl::GetFlag(FLAGS_plan).empty()) return Worker(out_root);
+  if (!absl::GetFlag(FLAGS_plan).empty()) return Worker(out_root, *progress);
   if (absl::GetFlag(FLAGS_merge_only)) {
     auto plan = visim::batch::ReadPlan(out_root + "/batch_plan.json");
     if (!plan.ok()) return visim::cli::Fail(kTool, plan.status());
@@ -185,7 +189,7 @@ int main(int argc, char** argv) {
   visim::batch::ExecuteOptions options;
   const int jobs = absl::GetFlag(FLAGS_jobs);
   options.jobs = jobs > 0 ? jobs : std::max(1u, std::thread::hardware_concurrency());
-  options.progress = true;
+  options.progress = *progress;
   auto result = visim::batch::ExecuteRuns(*plan, out_root, options);
   if (!result.ok()) return visim::cli::Fail(kTool, result.status());
   if (result->skipped > 0 || result->cleaned_leftovers > 0) {

@@ -19,6 +19,7 @@
 #include "batch/reference_report.h"
 #include "batch/sweep.h"
 #include "tools/cli.h"
+#include "tools/progress_flags.h"
 
 ABSL_FLAG(std::string, config, "", "scene JSON file (required without --suite)");
 ABSL_FLAG(std::string, suite, "",
@@ -127,6 +128,9 @@ int main(int argc, char** argv) {
   options.rank_by = *rank_by;
   options.pareto_time_tolerance = absl::GetFlag(FLAGS_pareto_time_tolerance);
   options.write_datasets = absl::GetFlag(FLAGS_datasets);
+  auto progress = visim::cli::ProgressOptionsFromFlags();
+  if (!progress.ok()) return visim::cli::Fail(kTool, progress.status());
+  options.progress = *progress;
   if (absl::GetFlag(FLAGS_plots)) {
     absl::StatusOr<std::string> script = visim::cli::FindRunfile(argv[0], "tools/plot_report.py");
     options.plot_script = !absl::GetFlag(FLAGS_plot_script).empty()

@@ -13,6 +13,7 @@
 #include "sim/run.h"
 #include "sim/scene.h"
 #include "tools/cli.h"
+#include "tools/progress_flags.h"
 
 ABSL_FLAG(std::string, config, "", "scene JSON file; empty runs the embedded default scene");
 ABSL_FLAG(std::string, out, "visim_out",
@@ -78,7 +79,9 @@ int main(int argc, char** argv) {
 
   visim::RunOptions options;
   options.out_dir = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_out));
-  options.progress = true;
+  auto progress = visim::cli::ProgressOptionsFromFlags();
+  if (!progress.ok()) return visim::cli::Fail(kTool, progress.status());
+  options.progress = *progress;
   options.camera_lookahead = absl::GetFlag(FLAGS_camera_lookahead);
   auto summary = visim::RunScene(*scene, options);
   if (!summary.ok()) return visim::cli::Fail(kTool, summary.status());

@@ -1,7 +1,8 @@
 // The `allan` command line on a simulated static IMU: it recovers the configured white-noise
 // densities, writes its CSV files (with the configured values) and the plot, labels B as
-// derived, and rejects bad input with exit code 2.
+// derived and prints the configured B beside it, and rejects bad input with exit code 2.
 
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -36,23 +37,59 @@ TEST(AllanToolTest, RecoversWhiteNoiseAndWritesCsvAndPlot) {
     const double white = std::stod(line.substr(comma + 1));
     const double expected = name.rfind("gyro", 0) == 0 ? 1e-3 : 2e-2;
     EXPECT_NEAR(white, expected, 0.03 * expected) << name;
-    // The configured values ride along (columns 6 and 7): N as given, K the flag default.
+    // The configured values ride along (columns 6 to 8): N as given, K the flag default, and no
+    // bias instability (0: the noise chain has no Gauss-Markov bias).
     std::vector<std::string> fields;
     std::stringstream row(line);
     for (std::string f; std::getline(row, f, ',');) fields.push_back(f);
-    ASSERT_EQ(fields.size(), 7u) << line;
+    ASSERT_EQ(fields.size(), 8u) << line;
     EXPECT_EQ(std::stod(fields[5]), expected) << name;
     EXPECT_EQ(std::stod(fields[6]), name.rfind("gyro", 0) == 0 ? 1.9393e-5 : 3.0e-3) << name;
+    EXPECT_EQ(std::stod(fields[7]), 0.0) << name;
     ++channels;
   }
   EXPECT_EQ(channels, 6);
   // B is labelled as derived from the curve, not as a modelled bias instability.
   EXPECT_THAT(r.output, ::testing::HasSubstr("B derived"));
   EXPECT_THAT(r.output, ::testing::HasSubstr("N configured"));
+  // Next to the derived B, the configured one: none for this IMU.
+  EXPECT_THAT(r.output, ::testing::HasSubstr("B configured"));
+  EXPECT_THAT(r.output, ::testing::ContainsRegex("gyro_x( +[^ ]+){5} +none "));
   EXPECT_GT(std::filesystem::file_size(dir + "/allan.csv"), 1000u);
   ASSERT_TRUE(std::filesystem::exists(dir + "/allan.png")) << r.output;
   EXPECT_EQ(ReadTextFile(dir + "/allan.png").substr(1, 3), "PNG");
   EXPECT_GT(std::filesystem::file_size(dir + "/allan.png"), 10000u);
+}
+
+TEST(AllanToolTest, PrintsTheConfiguredBiasInstabilityOfAGaussMarkovBias) {
+  const std::string dir = MakeTempDir("allan_gm");
+  // Gyro: white noise plus a Gauss-Markov bias given as a datasheet value (deg/h); accel: white
+  // noise plus one given as sigma.
+  WriteTextFile(dir + "/imu.json", R"({
+    "rate_hz": 100,
+    "gyro_noise": [{"type": "white", "noise_density": 1e-3},
+                   {"type": "gauss_markov", "bias_instability_deg_per_h": 36, "tau": 50}],
+    "accel_noise": [{"type": "white", "noise_density": 1e-2},
+                    {"type": "gauss_markov", "sigma": 2e-3, "tau": 50}]
+  })");
+  const ToolResult r =
+      RunTool(std::string(kAllan) + " --imu_config=" + dir +
+              "/imu.json --duration_s=200 --plot= --out_csv=" + dir + "/allan.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::istringstream fits(ReadTextFile(dir + "/allan_fit.csv"));
+  std::string line;
+  std::getline(fits, line);
+  EXPECT_EQ(line.substr(line.rfind(',') + 1), "configured_bias_instability");
+  int channels = 0;
+  while (std::getline(fits, line)) {
+    const double configured = std::stod(line.substr(line.rfind(',') + 1));
+    // 36 deg/h = 1e-2 deg/s = 1.745e-4 rad/s.
+    const double expected = line.rfind("gyro", 0) == 0 ? 36.0 / 3600.0 * M_PI / 180.0 : 2e-3;
+    EXPECT_NEAR(configured, expected, 1e-12 * expected) << line;
+    ++channels;
+  }
+  EXPECT_EQ(channels, 6);
+  EXPECT_THAT(r.output, ::testing::ContainsRegex("accel_x( +[^ ]+){5} +0.002 "));
 }
 
 TEST(AllanToolTest, BadInputExitsTwo) {

@@ -7,8 +7,8 @@
 //
 // Writes allan.csv (tau and the Allan deviation of the six channels), allan_fit.csv (the fitted
 // white-noise density N at tau = 1 s, random walk K at tau = 3 s and the bias instability B
-// derived from the flat minimum of each channel, plus the configured N and K of a simulated IMU)
-// and allan.png.
+// derived from the flat minimum of each channel, plus the configured N, K and B of a simulated
+// IMU, B being the sigma of its Gauss-Markov bias, 0 for none) and allan.png.
 
 #include <unistd.h>
 
@@ -34,6 +34,7 @@
 #include "io/subprocess.h"
 #include "noise/allan.h"
 #include "noise/random_stream.h"
+#include "noise/units.h"
 #include "plugins/params.h"
 #include "sim/outputs/sensor_yaml.h"
 #include "tools/cli.h"
@@ -79,7 +80,23 @@ struct Signal {
   bool configured_known = false;
   double configured_white[6] = {};
   double configured_walk[6] = {};
+  double configured_bias_instability[6] = {};  // 0: the chain has no bias-instability process
 };
+
+// The bias instability an IMU noise chain was configured with: the steady-state sigma of its
+// Gauss-Markov biases (root sum of squares if several); 0 when it has none.
+double ConfiguredBiasInstability(const nlohmann::json& chain) {
+  double variance = 0.0;
+  for (const nlohmann::json& process : chain) {
+    if (process.value("type", std::string()) != "gauss_markov") continue;
+    const auto datasheet = process.find("bias_instability_deg_per_h");
+    const double sigma = datasheet != process.end() && datasheet->is_number()
+                             ? datasheet->get<double>() * visim::kDegPerHourToRadPerSecond
+                             : process.value("sigma", 0.0);
+    variance += sigma * sigma;
+  }
+  return std::sqrt(variance);
+}
 
 absl::StatusOr<Signal> FromCsv(const std::string& path) {
   VISIM_ASSIGN_OR_RETURN(visim::ImuLog log, visim::ReadEurocImuCsv(path));
@@ -170,6 +187,8 @@ absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_
   for (int c = 0; c < 6; ++c) {
     s.configured_white[c] = chains[c / 3]["noise_density"].get<double>();
     s.configured_walk[c] = chains[c / 3]["random_walk"].get<double>();
+    s.configured_bias_instability[c] =
+        ConfiguredBiasInstability(json[c < 3 ? "gyro_noise" : "accel_noise"]);
   }
   return s;
 }
@@ -255,22 +274,31 @@ int Run(int argc, char** argv) {
   }
   // N and K are fitted to the curve's -1/2 and +1/2 slopes; B is only derived from its flattest
   // point, so it reads as a bias instability only for an IMU that has one.
-  std::printf("\n%-8s %14s %14s %14s %14s %16s %12s\n", "channel", "N (tau=1s)", "N configured",
-              "K (tau=3s)", "K configured", "B derived", "tau_B [s]");
-  std::printf("%-8s %14s %14s %14s %14s %16s\n", "", "[u/sqrt(Hz)]", "", "[u/s/sqrt(Hz)]", "",
-              "(flat min) [u]");
+  std::printf("\n%-8s %14s %14s %14s %14s %16s %14s %12s\n", "channel", "N (tau=1s)",
+              "N configured", "K (tau=3s)", "K configured", "B derived", "B configured",
+              "tau_B [s]");
+  std::printf("%-8s %14s %14s %14s %14s %16s %14s\n", "", "[u/sqrt(Hz)]", "", "[u/s/sqrt(Hz)]", "",
+              "(flat min) [u]", "[u]");
   const auto configured = [&](const double* values, int c) {
     return signal->configured_known ? absl::StrFormat("%.6g", values[c]) : std::string("-");
   };
+  const auto configured_b = [&](int c) {
+    if (!signal->configured_known) return std::string("-");
+    const double b = signal->configured_bias_instability[c];
+    return b > 0.0 ? absl::StrFormat("%.6g", b) : std::string("none");
+  };
   for (int c = 0; c < 6; ++c) {
-    std::printf("%-8s %14.6g %14s %14.6g %14s %16.6g %12.5g\n", kChannels[c], fits[c].white_density,
-                configured(signal->configured_white, c).c_str(), fits[c].random_walk,
-                configured(signal->configured_walk, c).c_str(), fits[c].bias_instability,
-                fits[c].bias_instability_tau);
+    std::printf("%-8s %14.6g %14s %14.6g %14s %16.6g %14s %12.5g\n", kChannels[c],
+                fits[c].white_density, configured(signal->configured_white, c).c_str(),
+                fits[c].random_walk, configured(signal->configured_walk, c).c_str(),
+                fits[c].bias_instability, configured_b(c).c_str(), fits[c].bias_instability_tau);
   }
   std::printf(
-      "B derived: the flat minimum of the curve / 0.664, not a modelled bias instability unless\n"
-      "the IMU's noise chain has one; \"-\": not known for a log.\n");
+      "B derived: the flat minimum of the curve / 0.664, derived from the curve, not a modelled\n"
+      "bias instability: it is only noise floor when B configured is \"none\" (the noise chain "
+      "has\n"
+      "no gauss_markov bias; B configured is its steady-state sigma). \"-\": not known for a "
+      "log.\n");
   std::printf("(u = rad/s for gyro, m/s^2 for accel)\n");
 
   const std::string curve_csv = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_out_csv));
@@ -287,15 +315,16 @@ int Run(int argc, char** argv) {
     }
     std::ofstream fit(fit_csv);
     fit << "channel,white_density,random_walk,bias_instability,bias_instability_tau_s,"
-           "configured_white_density,configured_random_walk\n";
+           "configured_white_density,configured_random_walk,configured_bias_instability\n";
+    const auto cell = [&](const double* values, int c) {
+      return signal->configured_known ? absl::StrFormat("%.17g", values[c]) : std::string();
+    };
     for (int c = 0; c < 6; ++c) {
-      fit << absl::StrFormat(
-          "%s,%.17g,%.17g,%.17g,%.17g,%s,%s\n", kChannels[c], fits[c].white_density,
-          fits[c].random_walk, fits[c].bias_instability, fits[c].bias_instability_tau,
-          signal->configured_known ? absl::StrFormat("%.17g", signal->configured_white[c])
-                                   : std::string(),
-          signal->configured_known ? absl::StrFormat("%.17g", signal->configured_walk[c])
-                                   : std::string());
+      fit << absl::StrFormat("%s,%.17g,%.17g,%.17g,%.17g,%s,%s,%s\n", kChannels[c],
+                             fits[c].white_density, fits[c].random_walk, fits[c].bias_instability,
+                             fits[c].bias_instability_tau, cell(signal->configured_white, c),
+                             cell(signal->configured_walk, c),
+                             cell(signal->configured_bias_instability, c));
     }
     if (!out || !fit) {
       return visim::cli::Fail(kTool, absl::PermissionDeniedError("cannot write " + curve_csv));

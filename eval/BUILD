@@ -14,6 +14,12 @@ cc_library(
 )
 
 cc_library(
+    name = "statistics",
+    srcs = ["statistics.cc"],
+    hdrs = ["statistics.h"],
+)
+
+cc_library(
     name = "trajectory_io",
     srcs = ["trajectory_io.cc"],
     hdrs = ["trajectory_io.h"],
@@ -54,6 +60,7 @@ cc_library(
     hdrs = ["metrics.h"],
     deps = [
         ":chi_square",
+        ":statistics",
         "//base:status",
         "//trajectory:pose_file",
         "@absl",
@@ -83,6 +90,7 @@ cc_library(
     deps = [
         ":chi_square",
         ":evaluation",
+        ":statistics",
         "//base:status",
         "@absl",
     ],
@@ -120,6 +128,15 @@ visim_cc_test(
     srcs = ["test/chi_square_test.cc"],
     deps = [
         ":chi_square",
+        "@gtest//:gtest_main",
+    ],
+)
+
+visim_cc_test(
+    name = "statistics_test",
+    srcs = ["test/statistics_test.cc"],
+    deps = [
+        ":statistics",
         "@gtest//:gtest_main",
     ],
 )

@@ -1,5 +1,7 @@
 #include "eval/evaluation.h"
 
+#include <optional>
+
 #include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
 #include "eval/association.h"
@@ -11,6 +13,18 @@ std::vector<TimeNs> Stamps(const std::vector<StampedPose>& poses) {
   std::vector<TimeNs> stamps(poses.size());
   for (size_t i = 0; i < poses.size(); ++i) stamps[i] = poses[i].t;
   return stamps;
+}
+
+absl::StatusOr<SimilarityTransform> Align(const MatchedTrajectories& matched,
+                                          AlignmentMethod method) {
+  std::vector<Eigen::Vector3d> est_positions, gt_positions;
+  est_positions.reserve(matched.est.size());
+  gt_positions.reserve(matched.gt.size());
+  for (size_t i = 0; i < matched.est.size(); ++i) {
+    est_positions.push_back(matched.est[i].p_GI);
+    gt_positions.push_back(matched.gt[i].p_GI);
+  }
+  return AlignPositions(est_positions, gt_positions, method);
 }
 
 }  // namespace
@@ -53,22 +67,40 @@ absl::StatusOr<RunEvaluation> EvaluateRun(const EvalTrajectory& ground_truth,
     }
   }
 
-  std::vector<Eigen::Vector3d> est_positions, gt_positions;
-  est_positions.reserve(pairs.size());
-  gt_positions.reserve(pairs.size());
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    est_positions.push_back(matched.est[i].p_GI);
-    gt_positions.push_back(matched.gt[i].p_GI);
+  VISIM_ASSIGN_OR_RETURN(run.alignment, Align(matched, options.alignment));
+  // The NEES alignment starts from the unaligned estimate; kept only when it differs.
+  std::optional<MatchedTrajectories> for_nees;
+  if (matched.has_covariance() && options.nees_alignment != options.alignment) {
+    for_nees = matched;
   }
-  VISIM_ASSIGN_OR_RETURN(run.alignment,
-                         AlignPositions(est_positions, gt_positions, options.alignment));
   ApplyAlignment(run.alignment, &matched);
 
   run.series = ComputeErrorSeries(matched);
   run.ate = ComputeAte(run.series);
   run.rpe = ComputeRpe(matched, options.rpe_lengths_m, options.rpe_tolerance_m);
   run.has_nees = matched.has_covariance();
-  if (run.has_nees) run.nees = ComputeNees(run.series, options.confidence);
+  if (!run.has_nees) return run;
+  run.nees_alignment = run.alignment;
+  run.nees_series = run.series;
+  if (for_nees.has_value()) {
+    auto transform = Align(*for_nees, options.nees_alignment);
+    if (!transform.ok()) {
+      return absl::Status(transform.status().code(),
+                          absl::StrCat("for the NEES: ", transform.status().message()));
+    }
+    run.nees_alignment = *transform;
+    ApplyAlignment(run.nees_alignment, &*for_nees);
+    run.nees_series = ComputeErrorSeries(*for_nees);
+    for (size_t i = 0; i < run.series.size(); ++i) {
+      ErrorSample& sample = run.series[i];
+      const ErrorSample& consistency = run.nees_series[i];
+      sample.position_sigma = consistency.position_sigma;
+      sample.orientation_sigma = consistency.orientation_sigma;
+      sample.nees_position = consistency.nees_position;
+      sample.nees_orientation = consistency.nees_orientation;
+    }
+  }
+  run.nees = ComputeNees(run.series, options.confidence);
   return run;
 }
 

@@ -15,7 +15,15 @@
 namespace visim::eval {
 
 struct EvaluationOptions {
+  // Alignment of the estimate before ATE and RPE (and the per-time errors).
   AlignmentMethod alignment = AlignmentMethod::kSE3;
+  // Alignment before the NEES. A VIO observes roll and pitch against gravity, so its covariance
+  // holds them tight; a 6-DoF alignment fitted to noisy positions tilts the estimate by more than
+  // that and inflates the orientation NEES of a consistent filter (3.6-16.6 against 2.1-2.6 in a
+  // tum_corridor study). Position+yaw only moves what a VIO cannot observe. Rotating the
+  // covariances with the alignment would not help: a NEES is unchanged when error and
+  // covariance turn together; it is the tilt the alignment adds to the error that inflates it.
+  AlignmentMethod nees_alignment = AlignmentMethod::kPositionYaw;
   // Association window (eval/association.h); 20 ms as in ov_eval and the TUM tools.
   TimeNs max_time_difference = 20 * 1000 * 1000;
   // RPE segment lengths and end-point tolerance; ov_eval's defaults.
@@ -30,7 +38,13 @@ struct RunEvaluation {
   size_t ground_truth_poses = 0;
   SimilarityTransform alignment;  // estimate frame -> ground-truth frame
   MatchedTrajectories matched;    // associated pairs, estimate aligned into the ground-truth frame
+  // Errors after `alignment`; with covariances, the sigma and NEES fields are those after
+  // `nees_alignment` (the same transform when the options ask for the same method).
   std::vector<ErrorSample> series;
+  // With covariances: the transform of the NEES alignment and the whole series after it (errors
+  // too, so the errors can be shown against their sigma bounds); empty without covariances.
+  SimilarityTransform nees_alignment;
+  std::vector<ErrorSample> nees_series;
   AteResult ate;
   std::vector<RpeResult> rpe;
   bool has_nees = false;

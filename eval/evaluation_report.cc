@@ -36,22 +36,46 @@ nlohmann::json JsonNumber(double v) {
 }
 
 nlohmann::json SummaryToJson(const Summary& s) {
-  return {{"count", s.count},
-          {"mean", JsonNumber(s.mean)},
-          {"median", JsonNumber(s.median)},
-          {"min", JsonNumber(s.min)},
+  return {{"count", s.count},           {"rmse", JsonNumber(s.rmse)},
+          {"mean", JsonNumber(s.mean)}, {"median", JsonNumber(s.median)},
+          {"std", JsonNumber(s.std)},   {"min", JsonNumber(s.min)},
           {"max", JsonNumber(s.max)}};
 }
 
+// The statistics runs.csv gives beside each RMSE column, as column-name suffixes.
+constexpr const char* kStatisticColumns[] = {"mean", "median", "std", "max"};
+
+void AppendStatistics(const Summary& s, bool known, std::string* row) {
+  for (double v : {s.mean, s.median, s.std, s.max}) {
+    absl::StrAppend(row, ",", known ? Number(v) : "");
+  }
+}
+
+void AppendStatisticNames(const std::string& column, std::vector<std::string>* header) {
+  for (const char* statistic : kStatisticColumns) {
+    header->push_back(absl::StrCat(column, "_", statistic));
+  }
+}
+
+// What the NEES bounds of one run mean, for summary.json and the table.
+constexpr char kIndependenceNote[] =
+    "the chi-square bounds of a time-averaged NEES assume independent samples; consecutive "
+    "filter errors are correlated, so these bounds are too narrow and are not a consistency "
+    "test. The test is across Monte Carlo runs at each stamp (give several --est): ANEES(t) of N "
+    "runs has chi2(3N)/N bounds whatever the correlation in time.";
+
 }  // namespace
 
-absl::Status WriteErrorSeriesCsv(const std::string& path, absl::Span<const ErrorSample> series) {
+absl::Status WriteErrorSeriesCsv(const std::string& path, const RunEvaluation& run) {
+  const std::vector<ErrorSample>& series = run.series;
   std::string text =
       "t,t_rel,pos_err_x,pos_err_y,pos_err_z,pos_err,ori_err_x,ori_err_y,ori_err_z,ori_err,"
       "pos_sigma_x,pos_sigma_y,pos_sigma_z,ori_sigma_x,ori_sigma_y,ori_sigma_z,nees_pos,"
-      "nees_ori\n";
+      "nees_ori,gt_x,gt_y,gt_z,est_x,est_y,est_z,nees_pos_err_x,nees_pos_err_y,nees_pos_err_z,"
+      "nees_ori_err_x,nees_ori_err_y,nees_ori_err_z\n";
   const TimeNs t0 = series.empty() ? 0 : series.front().t;
-  for (const ErrorSample& s : series) {
+  for (size_t i = 0; i < series.size(); ++i) {
+    const ErrorSample& s = series[i];
     const Eigen::Vector3d ori = s.orientation_error * kRadToDeg;
     const Eigen::Vector3d ori_sigma = s.orientation_sigma * kRadToDeg;
     absl::StrAppend(&text, FormatDecimalSeconds(s.t), ",", FormatDecimalSeconds(s.t - t0));
@@ -61,7 +85,19 @@ absl::Status WriteErrorSeriesCsv(const std::string& path, absl::Span<const Error
     absl::StrAppend(&text, ",", Number(ori.norm()));
     for (int k = 0; k < 3; ++k) absl::StrAppend(&text, ",", Number(s.position_sigma(k)));
     for (int k = 0; k < 3; ++k) absl::StrAppend(&text, ",", Number(ori_sigma(k)));
-    absl::StrAppend(&text, ",", Number(s.nees_position), ",", Number(s.nees_orientation), "\n");
+    absl::StrAppend(&text, ",", Number(s.nees_position), ",", Number(s.nees_orientation));
+    for (const StampedPose* pose : {&run.matched.gt[i], &run.matched.est[i]}) {
+      for (int k = 0; k < 3; ++k) absl::StrAppend(&text, ",", Number(pose->p_GI(k)));
+    }
+    const bool consistency = !run.nees_series.empty();
+    const Eigen::Vector3d nees_pos =
+        consistency ? run.nees_series[i].position_error : Eigen::Vector3d::Constant(std::nan(""));
+    const Eigen::Vector3d nees_ori =
+        consistency ? Eigen::Vector3d(run.nees_series[i].orientation_error * kRadToDeg)
+                    : Eigen::Vector3d::Constant(std::nan(""));
+    for (int k = 0; k < 3; ++k) absl::StrAppend(&text, ",", Number(nees_pos(k)));
+    for (int k = 0; k < 3; ++k) absl::StrAppend(&text, ",", Number(nees_ori(k)));
+    absl::StrAppend(&text, "\n");
   }
   return WriteText(path, text);
 }
@@ -91,6 +127,15 @@ absl::Status WriteRunsCsv(const std::string& path, absl::Span<const std::string>
   }
   header.push_back("nees_pos");
   header.push_back("nees_ori");
+  AppendStatisticNames("ate_pos_m", &header);
+  AppendStatisticNames("ate_ori_deg", &header);
+  if (!runs.empty()) {
+    for (const RpeResult& rpe : runs.front().rpe) {
+      const std::string length = absl::StrFormat("%g", rpe.length_m);
+      AppendStatisticNames(absl::StrCat("rpe_pos_m_", length), &header);
+      AppendStatisticNames(absl::StrCat("rpe_ori_deg_", length), &header);
+    }
+  }
   std::string text = absl::StrCat(absl::StrJoin(header, ","), "\n");
   for (size_t r = 0; r < runs.size(); ++r) {
     const RunEvaluation& run = runs[r];
@@ -110,7 +155,14 @@ absl::Status WriteRunsCsv(const std::string& path, absl::Span<const std::string>
                       any ? Number(rpe.orientation_rmse_deg) : "");
     }
     absl::StrAppend(&text, ",", run.has_nees ? Number(run.nees.mean_position) : "", ",",
-                    run.has_nees ? Number(run.nees.mean_orientation) : "", "\n");
+                    run.has_nees ? Number(run.nees.mean_orientation) : "");
+    AppendStatistics(run.ate.position_m, true, &text);
+    AppendStatistics(run.ate.orientation_deg, true, &text);
+    for (const RpeResult& rpe : run.rpe) {
+      AppendStatistics(rpe.position_m, rpe.segments > 0, &text);
+      AppendStatistics(rpe.orientation_deg, rpe.segments > 0, &text);
+    }
+    absl::StrAppend(&text, "\n");
   }
   return WriteText(path, text);
 }
@@ -120,6 +172,7 @@ nlohmann::json SummaryJson(absl::Span<const std::string> names,
                            const EvaluationOptions& options) {
   nlohmann::json json;
   json["options"] = {{"alignment", AlignmentMethodName(options.alignment)},
+                     {"nees_alignment", AlignmentMethodName(options.nees_alignment)},
                      {"max_time_difference_s", NanosToSeconds(options.max_time_difference)},
                      {"rpe_lengths_m", options.rpe_lengths_m},
                      {"rpe_tolerance_m", options.rpe_tolerance_m},
@@ -137,7 +190,9 @@ nlohmann::json SummaryJson(absl::Span<const std::string> names,
                       {"t", {run.alignment.t.x(), run.alignment.t.y(), run.alignment.t.z()}},
                       {"scale", run.alignment.s}};
     j["ate"] = {{"position_rmse_m", run.ate.position_rmse_m},
-                {"orientation_rmse_deg", run.ate.orientation_rmse_deg}};
+                {"orientation_rmse_deg", run.ate.orientation_rmse_deg},
+                {"position_m", SummaryToJson(run.ate.position_m)},
+                {"orientation_deg", SummaryToJson(run.ate.orientation_deg)}};
     nlohmann::json rpe = nlohmann::json::array();
     for (const RpeResult& r_ : run.rpe) {
       rpe.push_back({{"length_m", r_.length_m},
@@ -146,13 +201,24 @@ nlohmann::json SummaryJson(absl::Span<const std::string> names,
                      {"position_rmse_m", r_.position_rmse_m},
                      {"orientation_mean_deg", r_.orientation_mean_deg},
                      {"orientation_rmse_deg", r_.orientation_rmse_deg}});
+      rpe.back()["position_m"] = SummaryToJson(r_.position_m);
+      rpe.back()["orientation_deg"] = SummaryToJson(r_.orientation_deg);
     }
     j["rpe"] = rpe;
     if (run.has_nees) {
+      const Eigen::Quaterniond q_nees(run.nees_alignment.R);
+      const Eigen::Vector3d& t_nees = run.nees_alignment.t;
       j["nees"] = {{"samples", run.nees.samples},
+                   {"alignment", AlignmentMethodName(options.nees_alignment)},
+                   {"alignment_transform",
+                    {{"q_xyzw", {q_nees.x(), q_nees.y(), q_nees.z(), q_nees.w()}},
+                     {"t", {t_nees.x(), t_nees.y(), t_nees.z()}},
+                     {"scale", run.nees_alignment.s}}},
                    {"mean_position", run.nees.mean_position},
                    {"mean_orientation", run.nees.mean_orientation},
-                   {"bounds", {run.nees.bounds.lower, run.nees.bounds.upper}}};
+                   {"bounds", {run.nees.bounds.lower, run.nees.bounds.upper}},
+                   {"bounds_assume_independent_samples", true},
+                   {"note", kIndependenceNote}};
     } else {
       j["nees"] = nullptr;
     }
@@ -174,12 +240,16 @@ nlohmann::json SummaryJson(absl::Span<const std::string> names,
   if (aggregate.has_nees) {
     const AneesSeries& a = aggregate.anees;
     agg["anees"] = {{"stamps", a.t.size()},
+                    {"consistency_test",
+                     "per stamp: ANEES(t) over the runs within per_time_bounds (chi2(3N)/N); "
+                     "about `confidence` of the stamps inside for a consistent estimator"},
                     {"per_time_bounds", {a.per_time_bounds.lower, a.per_time_bounds.upper}},
                     {"position_inside_fraction", a.position_inside_fraction},
                     {"orientation_inside_fraction", a.orientation_inside_fraction},
                     {"mean_position", a.mean_position},
                     {"mean_orientation", a.mean_orientation},
-                    {"mean_bounds", {a.mean_bounds.lower, a.mean_bounds.upper}}};
+                    {"mean_bounds", {a.mean_bounds.lower, a.mean_bounds.upper}},
+                    {"mean_bounds_assume_independent_samples", true}};
   } else {
     agg["anees"] = nullptr;
   }
@@ -222,9 +292,11 @@ std::string FormatTable(absl::Span<const std::string> names, absl::Span<const Ru
   }
   if (runs.size() == 1 && runs.front().has_nees) {
     const NeesBounds& b = runs.front().nees.bounds;
-    absl::StrAppend(&out, absl::StrFormat("NEES bounds of the time average (independent samples):"
-                                          " [%.3f, %.3f], dimension 3\n",
-                                          b.lower, b.upper));
+    absl::StrAppend(&out,
+                    absl::StrFormat("NEES bounds of the time average if the samples were "
+                                    "independent: [%.3f, %.3f], dimension 3.\n",
+                                    b.lower, b.upper),
+                    "Note: ", kIndependenceNote, "\n");
   }
   if (runs.size() > 1) {
     absl::StrAppend(
@@ -245,13 +317,17 @@ std::string FormatTable(absl::Span<const std::string> names, absl::Span<const Ru
     if (aggregate.has_nees) {
       const AneesSeries& a = aggregate.anees;
       absl::StrAppend(
-          &out, absl::StrFormat("  ANEES over %d stamps: pos %.3f ori %.3f (bounds of the mean "
-                                "[%.3f, %.3f]); per stamp within [%.3f, %.3f]: pos %.1f%% ori "
-                                "%.1f%%\n",
-                                a.t.size(), a.mean_position, a.mean_orientation,
-                                a.mean_bounds.lower, a.mean_bounds.upper, a.per_time_bounds.lower,
-                                a.per_time_bounds.upper, 100.0 * a.position_inside_fraction,
-                                100.0 * a.orientation_inside_fraction));
+          &out,
+          absl::StrFormat("  consistency test, across the %d runs at each of %d stamps: ANEES(t) "
+                          "within [%.3f, %.3f] at pos %.1f%% ori %.1f%% of the stamps (about "
+                          "%.0f%% if consistent)\n",
+                          runs.size(), a.t.size(), a.per_time_bounds.lower, a.per_time_bounds.upper,
+                          100.0 * a.position_inside_fraction, 100.0 * a.orientation_inside_fraction,
+                          100.0 * a.confidence),
+          absl::StrFormat("  ANEES time mean: pos %.3f ori %.3f (bounds [%.3f, %.3f] if all "
+                          "samples were independent, which filter errors are not)\n",
+                          a.mean_position, a.mean_orientation, a.mean_bounds.lower,
+                          a.mean_bounds.upper));
     }
   }
   return out;

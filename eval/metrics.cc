@@ -60,16 +60,17 @@ std::vector<ErrorSample> ComputeErrorSeries(const MatchedTrajectories& matched) 
 AteResult ComputeAte(absl::Span<const ErrorSample> series) {
   AteResult ate;
   ate.samples = series.size();
-  if (series.empty()) return ate;
-  double sum_position = 0.0;
-  double sum_orientation = 0.0;
+  std::vector<double> position, orientation;
+  position.reserve(series.size());
+  orientation.reserve(series.size());
   for (const ErrorSample& sample : series) {
-    sum_position += sample.position_error.squaredNorm();
-    sum_orientation += sample.orientation_error.squaredNorm();
+    position.push_back(sample.position_error.norm());
+    orientation.push_back(sample.orientation_error.norm() * kRadToDeg);
   }
-  const double n = static_cast<double>(series.size());
-  ate.position_rmse_m = std::sqrt(sum_position / n);
-  ate.orientation_rmse_deg = std::sqrt(sum_orientation / n) * kRadToDeg;
+  ate.position_m = Summarize(std::move(position));
+  ate.orientation_deg = Summarize(std::move(orientation));
+  ate.position_rmse_m = ate.position_m.rmse;
+  ate.orientation_rmse_deg = ate.orientation_deg.rmse;
   return ate;
 }
 
@@ -86,7 +87,7 @@ std::vector<RpeResult> ComputeRpe(const MatchedTrajectories& matched,
   for (const double length : lengths_m) {
     RpeResult result;
     result.length_m = length;
-    double sum_p = 0.0, sum_p2 = 0.0, sum_o = 0.0, sum_o2 = 0.0;
+    std::vector<double> positions, orientations;
     // The travelled distance is non-decreasing, so the closest end for start i is next to the
     // first j with travelled[j] >= target, and that j never decreases with i.
     size_t j = 0;
@@ -116,21 +117,16 @@ std::vector<RpeResult> ComputeRpe(const MatchedTrajectories& matched,
       const Eigen::Vector3d p_rel_est = e0.q_GI.conjugate() * (e1.p_GI - e0.p_GI);
       const Eigen::Quaterniond q_error = q_rel_gt.conjugate() * q_rel_est;
       const Eigen::Vector3d p_error = q_rel_gt.conjugate() * (p_rel_est - p_rel_gt);
-      const double position = p_error.norm();
-      const double orientation = Angle(q_error) * kRadToDeg;
-      ++result.segments;
-      sum_p += position;
-      sum_p2 += position * position;
-      sum_o += orientation;
-      sum_o2 += orientation * orientation;
+      positions.push_back(p_error.norm());
+      orientations.push_back(Angle(q_error) * kRadToDeg);
     }
-    if (result.segments > 0) {
-      const double count = static_cast<double>(result.segments);
-      result.position_mean_m = sum_p / count;
-      result.position_rmse_m = std::sqrt(sum_p2 / count);
-      result.orientation_mean_deg = sum_o / count;
-      result.orientation_rmse_deg = std::sqrt(sum_o2 / count);
-    }
+    result.segments = positions.size();
+    result.position_m = Summarize(std::move(positions));
+    result.orientation_deg = Summarize(std::move(orientations));
+    result.position_mean_m = result.position_m.mean;
+    result.position_rmse_m = result.position_m.rmse;
+    result.orientation_mean_deg = result.orientation_deg.mean;
+    result.orientation_rmse_deg = result.orientation_deg.rmse;
     results.push_back(result);
   }
   return results;

@@ -12,6 +12,7 @@
 #include "Eigen/Geometry"
 #include "absl/types/span.h"
 #include "eval/chi_square.h"
+#include "eval/statistics.h"
 #include "trajectory/pose_file.h"
 
 namespace visim::eval {
@@ -46,11 +47,14 @@ Eigen::Vector3d QuaternionLog(const Eigen::Quaterniond& q);
 std::vector<ErrorSample> ComputeErrorSeries(const MatchedTrajectories& matched);
 
 // Absolute trajectory error: RMSE of |position error| [m] and of the orientation error angle
-// [deg] over all samples.
+// [deg] over all samples, and the other statistics of the same two lists (evo's APE with
+// `-r trans_part` and `-r angle_deg`).
 struct AteResult {
   size_t samples = 0;
-  double position_rmse_m = 0.0;
-  double orientation_rmse_deg = 0.0;
+  double position_rmse_m = 0.0;       // position_m.rmse
+  double orientation_rmse_deg = 0.0;  // orientation_deg.rmse
+  Summary position_m;
+  Summary orientation_deg;
 };
 AteResult ComputeAte(absl::Span<const ErrorSample> series);
 
@@ -64,10 +68,12 @@ AteResult ComputeAte(absl::Span<const ErrorSample> series);
 struct RpeResult {
   double length_m = 0.0;
   size_t segments = 0;
-  double position_mean_m = 0.0;
-  double position_rmse_m = 0.0;
-  double orientation_mean_deg = 0.0;
-  double orientation_rmse_deg = 0.0;
+  double position_mean_m = 0.0;       // position_m.mean
+  double position_rmse_m = 0.0;       // position_m.rmse
+  double orientation_mean_deg = 0.0;  // orientation_deg.mean
+  double orientation_rmse_deg = 0.0;  // orientation_deg.rmse
+  Summary position_m;                 // over the segments
+  Summary orientation_deg;
 };
 std::vector<RpeResult> ComputeRpe(const MatchedTrajectories& matched,
                                   absl::Span<const double> lengths_m, double tolerance_m);

@@ -7,21 +7,6 @@
 
 namespace visim::eval {
 
-Summary Summarize(std::vector<double> values) {
-  Summary summary;
-  summary.count = values.size();
-  if (values.empty()) return summary;
-  std::sort(values.begin(), values.end());
-  double sum = 0.0;
-  for (double v : values) sum += v;
-  summary.mean = sum / static_cast<double>(values.size());
-  const size_t mid = values.size() / 2;
-  summary.median = values.size() % 2 == 1 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
-  summary.min = values.front();
-  summary.max = values.back();
-  return summary;
-}
-
 MonteCarloResult AggregateRuns(absl::Span<const RunEvaluation> runs, double confidence) {
   VISIM_CHECK(!runs.empty()) << "no runs to aggregate";
   MonteCarloResult result;
@@ -77,6 +62,7 @@ MonteCarloResult AggregateRuns(absl::Span<const RunEvaluation> runs, double conf
   if (anees.t.empty()) return result;
   result.has_nees = true;
   anees.per_time_bounds = AverageNeesBounds(3, n, confidence);
+  anees.confidence = confidence;
   size_t position_inside = 0, orientation_inside = 0;
   for (size_t i = 0; i < anees.t.size(); ++i) {
     position_inside += anees.per_time_bounds.Contains(anees.position[i]) ? 1 : 0;

@@ -9,19 +9,10 @@
 #include "absl/types/span.h"
 #include "eval/chi_square.h"
 #include "eval/evaluation.h"
+#include "eval/statistics.h"
 #include "trajectory/time.h"
 
 namespace visim::eval {
-
-struct Summary {
-  size_t count = 0;
-  double mean = 0.0;
-  double median = 0.0;  // mean of the two middle values for an even count
-  double min = 0.0;
-  double max = 0.0;
-};
-// All zero for no values.
-Summary Summarize(std::vector<double> values);
 
 struct MonteCarloRpe {
   double length_m = 0.0;
@@ -37,6 +28,7 @@ struct AneesSeries {
   std::vector<double> position;
   std::vector<double> orientation;
   NeesBounds per_time_bounds;
+  double confidence = 0.0;  // the probability per_time_bounds hold
   // Share of the stamps whose ANEES is within per_time_bounds (about `confidence` when consistent).
   double position_inside_fraction = 0.0;
   double orientation_inside_fraction = 0.0;

@@ -28,8 +28,10 @@
 #include "eval/monte_carlo_stats.h"
 #include "eval/trajectory_io.h"
 #include "io/atomic_file.h"
+#include "io/progress.h"
 #include "io/subprocess.h"
 #include "tools/cli.h"
+#include "tools/progress_flags.h"
 
 ABSL_FLAG(std::string, gt, "", "ground-truth trajectory file (required)");
 ABSL_FLAG(std::string, est, "",
@@ -43,6 +45,9 @@ ABSL_FLAG(std::string, gt_format, "auto", "format of the --gt file (same choices
 ABSL_FLAG(std::string, align, "se3",
           "alignment of each estimate to the ground truth: se3, posyaw (4-DoF, for VIO), sim3, "
           "none");
+ABSL_FLAG(std::string, nees_align, "posyaw",
+          "alignment before the NEES: posyaw (default; a VIO observes roll and pitch, which a "
+          "6-DoF alignment would tilt), se3, sim3, none");
 ABSL_FLAG(double, max_dt, 0.02,
           "association window [s]: an estimate stamp takes the nearest ground-truth stamp within "
           "this distance");
@@ -68,7 +73,8 @@ constexpr char kTool[] = "evaluate";
 constexpr char kUsage[] =
     "Evaluates estimated trajectories against ground truth.\n"
     "  bazel run //tools:evaluate -- --gt=FILE --est=FILE [--est=FILE ...]\n"
-    "      --align=se3|posyaw|sim3|none --out=DIR [--format=auto|tum|euroc|ov_path|ov_state]\n"
+    "      --align=se3|posyaw|sim3|none [--nees_align=posyaw] --out=DIR\n"
+    "      [--format=auto|tum|euroc|ov_path|ov_state]\n"
     "Writes DIR/summary.json, DIR/runs.csv, DIR/errors_<k>.csv, DIR/anees.csv (with\n"
     "covariances) and DIR/errors.png. Exit codes: 0 ok, 2 bad usage or input, 1 runtime failure.";
 
@@ -143,6 +149,7 @@ struct Invocation {
   eval::EvaluationOptions options;
   eval::TrajectoryFormat est_format = eval::TrajectoryFormat::kAuto;
   eval::TrajectoryFormat gt_format = eval::TrajectoryFormat::kAuto;
+  visim::ProgressOptions progress;
 };
 
 // The flags beyond the positional ones; InvalidArgument with the message for the user.
@@ -161,6 +168,9 @@ absl::StatusOr<Invocation> ReadInvocation(std::vector<std::string> est_paths,
   in.std_paths = std::move(std_paths);
   eval::EvaluationOptions& options = in.options;
   VISIM_ASSIGN_OR_RETURN(options.alignment, eval::ParseAlignmentMethod(absl::GetFlag(FLAGS_align)));
+  VISIM_ASSIGN_OR_RETURN(options.nees_alignment,
+                         eval::ParseAlignmentMethod(absl::GetFlag(FLAGS_nees_align)));
+  VISIM_ASSIGN_OR_RETURN(in.progress, visim::cli::ProgressOptionsFromFlags());
   const double max_dt = absl::GetFlag(FLAGS_max_dt);
   if (!(max_dt >= 0.0) || max_dt > 1e3) {
     return absl::InvalidArgumentError("--max_dt must be in [0, 1000] s");
@@ -184,6 +194,8 @@ absl::StatusOr<Invocation> ReadInvocation(std::vector<std::string> est_paths,
 absl::StatusOr<std::vector<eval::RunEvaluation>> EvaluateEstimates(
     const Invocation& in, const eval::EvalTrajectory& ground_truth) {
   std::vector<eval::RunEvaluation> runs;
+  visim::ProgressReporter progress("evaluate", static_cast<double>(in.est_paths.size()),
+                                   "estimates", in.progress);
   for (size_t k = 0; k < in.est_paths.size(); ++k) {
     const std::string std_path =
         in.std_paths.empty() ? "" : visim::cli::ResolveUserPath(in.std_paths[k]);
@@ -196,6 +208,7 @@ absl::StatusOr<std::vector<eval::RunEvaluation>> EvaluateEstimates(
                           absl::StrCat(in.est_paths[k], ": ", run.status().message()));
     }
     runs.push_back(std::move(*run));
+    progress.Advance();
   }
   return runs;
 }
@@ -208,7 +221,7 @@ absl::Status WriteResults(const std::string& out, const Invocation& in,
   VISIM_RETURN_IF_ERROR(MakeDirectories(out));
   for (size_t k = 0; k < runs.size(); ++k) {
     series_files->push_back(absl::StrCat(out, "/errors_", k, ".csv"));
-    VISIM_RETURN_IF_ERROR(eval::WriteErrorSeriesCsv(series_files->back(), runs[k].series));
+    VISIM_RETURN_IF_ERROR(eval::WriteErrorSeriesCsv(series_files->back(), runs[k]));
   }
   VISIM_RETURN_IF_ERROR(eval::WriteRunsCsv(absl::StrCat(out, "/runs.csv"), in.est_paths, runs));
   if (aggregate.has_nees) {
@@ -221,6 +234,7 @@ absl::Status WriteResults(const std::string& out, const Invocation& in,
 
 // errors.png from the written series, through the matplotlib script next to the binary.
 absl::Status Plot(const char* argv0, const std::string& out, bool has_nees,
+                  const eval::EvaluationOptions& options,
                   const std::vector<std::string>& series_files) {
   const std::string requested = absl::GetFlag(FLAGS_python);
   VISIM_ASSIGN_OR_RETURN(
@@ -229,7 +243,11 @@ absl::Status Plot(const char* argv0, const std::string& out, bool has_nees,
                                                   : std::vector<std::string>{requested}));
   VISIM_ASSIGN_OR_RETURN(std::string script,
                          visim::cli::FindRunfile(argv0, "tools/plot_errors.py"));
-  std::vector<std::string> command = {python, script, "--out", absl::StrCat(out, "/errors.png")};
+  std::vector<std::string> command = {
+      python,         script,
+      "--out",        absl::StrCat(out, "/errors.png"),
+      "--align",      eval::AlignmentMethodName(options.alignment),
+      "--nees_align", eval::AlignmentMethodName(options.nees_alignment)};
   if (has_nees) {
     command.push_back("--anees");
     command.push_back(absl::StrCat(out, "/anees.csv"));
@@ -277,11 +295,18 @@ int Run(int argc, char** argv) {
   if (absl::Status s = WriteResults(out, *in, *runs, aggregate, &series_files); !s.ok()) {
     return runtime_failure(s);
   }
-  std::printf("alignment %s, %zu ground-truth poses\n",
-              eval::AlignmentMethodName(in->options.alignment), ground_truth->poses.size());
+  std::printf("alignment %s (ATE, RPE)", eval::AlignmentMethodName(in->options.alignment));
+  if (aggregate.has_nees || (!runs->empty() && runs->front().has_nees)) {
+    std::printf(
+        "; NEES after %s alignment (--nees_align; position covariances turn with it, "
+        "orientation covariances are body-frame and unchanged)",
+        eval::AlignmentMethodName(in->options.nees_alignment));
+  }
+  std::printf(", %zu ground-truth poses\n", ground_truth->poses.size());
   std::printf("%s", eval::FormatTable(in->est_paths, *runs, aggregate).c_str());
   if (absl::GetFlag(FLAGS_plot)) {
-    if (absl::Status s = Plot(argv[0], out, aggregate.has_nees, series_files); !s.ok()) {
+    if (absl::Status s = Plot(argv[0], out, aggregate.has_nees, in->options, series_files);
+        !s.ok()) {
       return runtime_failure(s);
     }
   }

@@ -49,11 +49,11 @@ class EvaluateToolTest : public ::testing::Test {
     ASSERT_NE(runfiles_, nullptr) << error;
     tool_ = runfiles_->Rlocation("visim/tools/evaluate");
 
-    // Ground truth at 20 Hz; three runs with consistent covariances, in a frame rotated and
-    // shifted from the ground truth's.
+    // Ground truth at 20 Hz; three runs with consistent covariances, in a frame turned about
+    // gravity and shifted from the ground truth's (as a VIO's is).
     const std::vector<StampedPose> gt = testing::MakeHelix(400, 50'000'000);
     testing::WriteTumFile(TempPath("gt.txt"), gt);
-    const Eigen::Matrix3d R = testing::RotationFromVector(Eigen::Vector3d(0.1, -0.2, 0.9));
+    const Eigen::Matrix3d R = testing::RotationFromVector(Eigen::Vector3d(0.0, 0.0, 0.9));
     for (int r = 0; r < 3; ++r) {
       testing::Gaussian noise(40 + r);
       EvalTrajectory est;
@@ -116,6 +116,10 @@ TEST_F(EvaluateToolTest, EvaluatesSeveralRunsAndPlots) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("ATE pos"));
   EXPECT_THAT(r.out, HasSubstr("over 3 runs"));
+  // The output says which alignment the NEES used and which NEES test is the consistency test.
+  EXPECT_THAT(r.out, HasSubstr("alignment se3 (ATE, RPE); NEES after posyaw alignment"));
+  EXPECT_THAT(r.out, HasSubstr("consistency test, across the 3 runs at each of 400 stamps"));
+  EXPECT_THAT(r.out, HasSubstr("which filter errors are not"));
 
   // The summary holds what the library computes from the same files.
   const nlohmann::json summary = nlohmann::json::parse(ReadAll(out + "/summary.json"));
@@ -139,6 +143,23 @@ TEST_F(EvaluateToolTest, EvaluatesSeveralRunsAndPlots) {
   const std::string png = ReadAll(out + "/errors.png");
   ASSERT_GT(png.size(), 10000u);
   EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  // The top-down view's positions and the errors after the NEES alignment are in the series.
+  const std::string series = ReadAll(out + "/errors_0.csv");
+  EXPECT_THAT(series.substr(0, series.find('\n')),
+              HasSubstr(",gt_x,gt_y,gt_z,est_x,est_y,est_z,nees_pos_err_x,"));
+}
+
+TEST_F(EvaluateToolTest, OneRunStatesWhatItsNeesBoundsAssume) {
+  const std::string out = TempPath("out_one");
+  const Result r = Run({"--gt=" + TempPath("gt.txt"), "--est=" + TempPath("est_0.txt"),
+                        "--nees_align=se3", "--noplot", "--out=" + out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("NEES after se3 alignment"));
+  EXPECT_THAT(r.out, HasSubstr("if the samples were independent"));
+  EXPECT_THAT(r.out, HasSubstr("consecutive filter errors are correlated"));
+  const nlohmann::json summary = nlohmann::json::parse(ReadAll(out + "/summary.json"));
+  EXPECT_EQ(summary["options"]["nees_alignment"], "se3");
+  EXPECT_EQ(summary["runs"][0]["nees"]["alignment"], "se3");
 }
 
 TEST_F(EvaluateToolTest, PlotCanBeSkipped) {
@@ -164,6 +185,8 @@ TEST_F(EvaluateToolTest, BadUsageExitsWithTwo) {
       {{gt, out}, "--est is required"},
       {{gt, est}, "--out is required"},
       {{gt, est, out, "--align=se2"}, "unknown alignment 'se2'"},
+      {{gt, est, out, "--nees_align=yaw"}, "unknown alignment 'yaw'"},
+      {{gt, est, out, "--progress=fancy"}, "--progress=fancy: expected auto, bar, lines or none"},
       {{gt, est, out, "--format=kitti"}, "unknown trajectory format"},
       {{gt, est, out, "--rpe_lengths=2,-1"}, "not a positive length"},
       {{gt, est, out, "--no_such_flag=1"}, "unknown flag --no_such_flag"},

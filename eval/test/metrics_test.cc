@@ -23,9 +23,11 @@ EvalTrajectory FromPoses(std::vector<StampedPose> poses) {
   return trajectory;
 }
 
+// `method` for ATE, RPE and NEES alike.
 EvaluationOptions Options(AlignmentMethod method) {
   EvaluationOptions options;
   options.alignment = method;
+  options.nees_alignment = method;
   options.max_time_difference = 0;
   return options;
 }
@@ -295,6 +297,100 @@ TEST(NeesTest, InconsistentEstimatesFallOutsideTheBounds) {
     EXPECT_FALSE(run->nees.bounds.Contains(run->nees.mean_orientation)) << scale;
     EXPECT_NEAR(run->nees.mean_position, 3.0 / scale, 0.15 * 3.0 / scale) << scale;
   }
+}
+
+// A VIO-like estimate: level orientations (yaw only), roll and pitch known to 0.3 mrad, yaw to
+// 0.2 rad, and a height that drifts by 1 cm per metre of x (positions reported to 10 cm). The
+// errors are drawn from the reported covariances except for that drift, which a 6-DoF
+// alignment removes by tilting the estimate by 10 mrad -- 30 times the roll/pitch sigma.
+struct VioLike {
+  std::vector<StampedPose> gt;
+  EvalTrajectory est;
+};
+VioLike MakeVioLikeEstimate() {
+  VioLike out;
+  out.gt = MakeHelix(2000, kDt);
+  for (StampedPose& pose : out.gt) {
+    const Eigen::Vector3d forward = pose.q_GI * Eigen::Vector3d::UnitX();
+    pose.q_GI = Eigen::AngleAxisd(std::atan2(forward.y(), forward.x()), Eigen::Vector3d::UnitZ());
+  }
+  double mean_x = 0.0;
+  for (const StampedPose& pose : out.gt) mean_x += pose.p_GI.x() / out.gt.size();
+  Gaussian noise(31);
+  const Eigen::Matrix3d P_o = Eigen::Vector3d(9e-8, 9e-8, 0.04).asDiagonal();
+  const Eigen::Matrix3d P_p = 0.01 * Eigen::Matrix3d::Identity();
+  for (const StampedPose& truth : out.gt) {
+    StampedPose pose = truth;
+    pose.p_GI += Eigen::Vector3d(0.0, 0.0, 0.01 * (truth.p_GI.x() - mean_x));
+    pose.q_GI = truth.q_GI * Eigen::Quaterniond(
+                                 RotationFromVector(-(P_o.llt().matrixL() * noise.Next3()).eval()));
+    out.est.poses.push_back(pose);
+    out.est.cov_position.push_back(P_p);
+    out.est.cov_orientation.push_back(P_o);
+  }
+  return out;
+}
+
+TEST(NeesTest, DefaultNeesAlignmentKeepsTheRollAndPitchOfAVioEstimate) {
+  const VioLike vio = MakeVioLikeEstimate();
+  EvaluationOptions options;  // ATE after se3, NEES after posyaw: the defaults
+  options.max_time_difference = 0;
+  ASSERT_EQ(options.alignment, AlignmentMethod::kSE3);
+  ASSERT_EQ(options.nees_alignment, AlignmentMethod::kPositionYaw);
+  const auto run = EvaluateRun(FromPoses(vio.gt), vio.est, options);
+  ASSERT_TRUE(run.ok()) << run.status();
+  // The NEES alignment turns about z only; the ATE alignment tilts by about 10 mrad.
+  EXPECT_NEAR(run->nees_alignment.R(2, 2), 1.0, 1e-15);
+  EXPECT_NEAR(std::acos(run->alignment.R(2, 2)), 0.01, 0.002);
+  // Roll and pitch untouched: the orientation NEES is what the filter's errors give, about 3.
+  EXPECT_NEAR(run->nees.mean_orientation, 3.0, 0.25);
+  // The se3 alignment was still used for the ATE: it removes most of the drift (a shear, which a
+  // rotation cannot remove entirely), posyaw none of it.
+  options.alignment = AlignmentMethod::kPositionYaw;
+  const auto posyaw = EvaluateRun(FromPoses(vio.gt), vio.est, options);
+  ASSERT_TRUE(posyaw.ok()) << posyaw.status();
+  EXPECT_LT(run->ate.position_rmse_m, 0.3 * posyaw->ate.position_rmse_m);
+  EXPECT_EQ(posyaw->nees.mean_orientation, run->nees.mean_orientation);
+
+  // Asked for the 6-DoF alignment before the NEES, the tilt lands in roll and pitch.
+  options.alignment = AlignmentMethod::kSE3;
+  options.nees_alignment = AlignmentMethod::kSE3;
+  const auto se3 = EvaluateRun(FromPoses(vio.gt), vio.est, options);
+  ASSERT_TRUE(se3.ok()) << se3.status();
+  EXPECT_GT(se3->nees.mean_orientation, 100.0);
+}
+
+TEST(AteTest, PerRunStatisticsAreThoseOfTheErrorNorms) {
+  const std::vector<StampedPose> gt = MakeHelix(101, kDt);
+  std::vector<StampedPose> est = gt;
+  std::vector<double> norms, angles_deg;
+  for (size_t i = 0; i < est.size(); ++i) {
+    const double e = 0.001 * (i % 7);
+    const double a = 0.0001 * (i % 5);
+    est[i].p_GI += e * Eigen::Vector3d(0.0, 0.6, 0.8);
+    est[i].q_GI = est[i].q_GI * Eigen::Quaterniond(Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()));
+    norms.push_back(e);
+    angles_deg.push_back(a * kRadToDeg);
+  }
+  const auto run = EvaluateRun(FromPoses(gt), FromPoses(est), Options(AlignmentMethod::kNone));
+  ASSERT_TRUE(run.ok()) << run.status();
+  // 101 samples of (i mod 7) mm, i = 0..100: 15 each of 0..2 mm and 14 each of 3..6 mm, so the
+  // median (the 51st) is 3 mm. Positions of ~5 m carry ~1e-15 m of rounding into each error.
+  double mean = 0.0;
+  for (double v : norms) mean += v / norms.size();
+  double var = 0.0;
+  for (double v : norms) var += (v - mean) * (v - mean) / norms.size();
+  const Summary& p = run->ate.position_m;
+  EXPECT_EQ(p.count, 101u);
+  EXPECT_NEAR(p.mean, mean, 1e-13);
+  EXPECT_NEAR(p.std, std::sqrt(var), 1e-13);  // population std, as numpy and evo
+  EXPECT_NEAR(p.median, 0.003, 1e-13);
+  EXPECT_NEAR(p.max, 0.006, 1e-13);
+  EXPECT_NEAR(p.min, 0.0, 1e-13);
+  EXPECT_EQ(p.rmse, run->ate.position_rmse_m);
+  EXPECT_NEAR(run->ate.orientation_deg.max, 0.0004 * kRadToDeg, 1e-13);
+  EXPECT_NEAR(run->ate.orientation_deg.median, 0.0002 * kRadToDeg, 1e-13);
+  EXPECT_EQ(run->ate.orientation_deg.rmse, run->ate.orientation_rmse_deg);
 }
 
 TEST(EvaluateRunTest, TooFewAssociatedStampsIsAnError) {

@@ -15,19 +15,6 @@ using testing::RotationFromVector;
 
 constexpr TimeNs kDt = 50'000'000;
 
-TEST(SummarizeTest, MeanMedianMinMax) {
-  const Summary odd = Summarize({5.0, 1.0, 3.0});
-  EXPECT_EQ(odd.count, 3u);
-  EXPECT_DOUBLE_EQ(odd.mean, 3.0);
-  EXPECT_DOUBLE_EQ(odd.median, 3.0);
-  EXPECT_DOUBLE_EQ(odd.min, 1.0);
-  EXPECT_DOUBLE_EQ(odd.max, 5.0);
-  const Summary even = Summarize({4.0, 1.0, 10.0, 2.0});
-  EXPECT_DOUBLE_EQ(even.median, 3.0);
-  EXPECT_DOUBLE_EQ(even.mean, 4.25);
-  EXPECT_EQ(Summarize({}).count, 0u);
-}
-
 // Run r: the ground truth with errors from N(0, P) (P random per pose), reporting scale * P.
 EvalTrajectory NoisyRun(const std::vector<StampedPose>& gt, double scale, uint64_t seed) {
   Gaussian noise(seed);
@@ -52,6 +39,7 @@ std::vector<RunEvaluation> EvaluateRuns(const std::vector<StampedPose>& gt, int 
   truth.poses = gt;
   EvaluationOptions options;
   options.alignment = AlignmentMethod::kNone;
+  options.nees_alignment = AlignmentMethod::kNone;
   options.rpe_lengths_m = {2.0, 1000.0};
   std::vector<RunEvaluation> out;
   for (int r = 0; r < runs; ++r) {
@@ -139,6 +127,7 @@ TEST(MonteCarloTest, NoAneesWhenARunHasNoCovariance) {
   plain.poses = gt;
   EvaluationOptions options;
   options.alignment = AlignmentMethod::kNone;
+  options.nees_alignment = AlignmentMethod::kNone;
   options.rpe_lengths_m = {2.0, 1000.0};
   runs.push_back(*EvaluateRun(truth, plain, options));
   EXPECT_FALSE(AggregateRuns(runs, 0.95).has_nees);

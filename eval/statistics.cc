@@ -1,0 +1,33 @@
+#include "eval/statistics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace visim::eval {
+
+Summary Summarize(std::vector<double> values) {
+  Summary summary;
+  summary.count = values.size();
+  if (values.empty()) return summary;
+  const double n = static_cast<double>(values.size());
+  double sum = 0.0, sum_squares = 0.0;
+  for (double v : values) {
+    sum += v;
+    sum_squares += v * v;
+  }
+  summary.mean = sum / n;
+  summary.rmse = std::sqrt(sum_squares / n);
+  // Two passes: the deviations from the mean, not sum_squares - n mean^2, which cancels to
+  // noise when the spread is small against the mean.
+  double sum_deviations = 0.0;
+  for (double v : values) sum_deviations += (v - summary.mean) * (v - summary.mean);
+  summary.std = std::sqrt(sum_deviations / n);
+  std::sort(values.begin(), values.end());
+  const size_t mid = values.size() / 2;
+  summary.median = values.size() % 2 == 1 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
+  summary.min = values.front();
+  summary.max = values.back();
+  return summary;
+}
+
+}  // namespace visim::eval

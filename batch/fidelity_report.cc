@@ -550,7 +550,7 @@ absl::StatusOr<std::vector<ReportRow>> RunReport(const ReportOptions& options) {
     if (!scene.ok()) {
       rows[i].failed = true;
       rows[i].message = std::string(scene.status().message());
-      std::fprintf(stderr, "report: %s\n", rows[i].message.c_str());
+      progress->Note(absl::StrCat("report: ", rows[i].message));
       progress->Advance();
     }
   }
@@ -565,7 +565,7 @@ absl::StatusOr<std::vector<ReportRow>> RunReport(const ReportOptions& options) {
       row.setting = setting;
       row.failed = true;
       row.message = std::string(measured.message());
-      std::fprintf(stderr, "report: setting %s failed: %s\n", setting.c_str(), row.message.c_str());
+      progress->Note(absl::StrCat("report: setting ", setting, " failed: ", row.message));
     }
     progress->Advance();
   }

@@ -107,15 +107,14 @@ absl::StatusOr<std::vector<ReferenceCaseResult>> RunReferenceReport(
   per_case.report.progress_reporter = &progress;
   for (size_t k = 0; k < cases.size(); ++k) {
     const ReferenceCase& reference = cases[k];
-    std::fprintf(stderr, "report: reference case %s\n", reference.name.c_str());
+    progress.Note(absl::StrCat("report: reference case ", reference.name));
     ReferenceCaseResult result{reference.name, reference.description, "", {}};
     absl::StatusOr<std::vector<ReportRow>> rows = RunCase(per_case, reference);
     progress.Set(settings_per_case * static_cast<double>(k + 1));
     absl::StrAppend(&md, "## ", reference.name, ": ", reference.description, "\n\n");
     if (!rows.ok()) {
       result.message = std::string(rows.status().message());
-      std::fprintf(stderr, "report: case %s failed: %s\n", reference.name.c_str(),
-                   result.message.c_str());
+      progress.Note(absl::StrCat("report: case ", reference.name, " failed: ", result.message));
       absl::StrAppend(&md, "FAILED: ", result.message, "\n\n");
     } else {
       result.rows = *std::move(rows);

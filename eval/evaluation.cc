@@ -58,6 +58,10 @@ absl::StatusOr<RunEvaluation> EvaluateRun(const EvalTrajectory& ground_truth,
   MatchedTrajectories& matched = run.matched;
   matched.gt.reserve(pairs.size());
   matched.est.reserve(pairs.size());
+  if (estimate.has_covariance()) {
+    matched.cov_orientation.reserve(pairs.size());
+    matched.cov_position.reserve(pairs.size());
+  }
   for (const StampPair& pair : pairs) {
     matched.gt.push_back(ground_truth.poses[pair.gt_index]);
     matched.est.push_back(estimate.poses[pair.est_index]);

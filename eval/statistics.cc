@@ -22,11 +22,14 @@ Summary Summarize(std::vector<double> values) {
   double sum_deviations = 0.0;
   for (double v : values) sum_deviations += (v - summary.mean) * (v - summary.mean);
   summary.std = std::sqrt(sum_deviations / n);
-  std::sort(values.begin(), values.end());
-  const size_t mid = values.size() / 2;
-  summary.median = values.size() % 2 == 1 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
-  summary.min = values.front();
-  summary.max = values.back();
+  const auto [min, max] = std::minmax_element(values.begin(), values.end());
+  summary.min = *min;
+  summary.max = *max;
+  // The median by selection, not a full sort: O(n) where a run has 1e5 errors per list.
+  const auto mid = values.begin() + values.size() / 2;
+  std::nth_element(values.begin(), mid, values.end());
+  summary.median =
+      values.size() % 2 == 1 ? *mid : 0.5 * (*std::max_element(values.begin(), mid) + *mid);
   return summary;
 }
 

@@ -121,6 +121,16 @@ void ProgressReporter::Finish() {
   output_.write(line + "\n");
 }
 
+void ProgressReporter::Note(const std::string& line) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (mode_ != ProgressMode::kBar || finished_) {
+    output_.write(line + "\n");
+    return;
+  }
+  output_.write("\r\033[K" + line + "\n");
+  ReportLocked(/*force=*/true);
+}
+
 std::string ProgressReporter::StatusLocked(double elapsed_s) const {
   const double fraction = total_ > 0.0 ? std::clamp(done_ / total_, 0.0, 1.0) : 1.0;
   std::string text =

@@ -67,6 +67,10 @@ class ProgressReporter {
   void Set(double done);
   // Ends the bar's line, or prints the closing line in kLines mode. Later calls do nothing.
   void Finish();
+  // Prints `line` (and a newline) on the same output without breaking a bar: in kBar mode the
+  // bar is cleared, the line printed and the bar drawn again below it. In every other mode,
+  // kNone too, the line is printed as it is.
+  void Note(const std::string& line);
 
   // kBar, kLines or kNone: kAuto resolved.
   ProgressMode mode() const { return mode_; }

@@ -1,5 +1,6 @@
-// Speed of one evaluation (association, SE(3) alignment, error series with NEES, ATE, RPE over
-// six lengths) and of reading an OpenVINS path file with covariances.
+// Speed of one evaluation (association, SE(3) alignment for ATE and RPE, the position+yaw
+// alignment and second error series of the NEES, ATE and RPE statistics over six lengths) and of
+// reading an OpenVINS path file with covariances.
 
 #include <cstdlib>
 #include <string>
@@ -26,7 +27,7 @@ void BM_EvaluateRun(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   EvalTrajectory gt, est;
   MakeInputs(n, &gt, &est);
-  EvaluationOptions options;  // se3, ov_eval's six RPE lengths
+  EvaluationOptions options;  // se3, NEES after posyaw, six RPE lengths
   options.rpe_lengths_m = {1.0, 2.0, 4.0, 8.0, 16.0, 32.0};
   for (auto _ : state) {
     auto run = EvaluateRun(gt, est, options);

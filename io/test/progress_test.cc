@@ -140,6 +140,23 @@ TEST(ProgressReporterTest, BarRedrawsInPlaceAtMostEveryTenthOfASecond) {
   EXPECT_EQ(fake.writes.back(), "\n");
 }
 
+TEST(ProgressReporterTest, NotesGoAboveTheBarAndAsPlainLinesElsewhere) {
+  FakeOutput fake;
+  {
+    ProgressReporter bar("report", 2, "settings", Options(ProgressMode::kBar), fake.Make(true));
+    bar.Note("report: reference case fast_spin");
+  }
+  ASSERT_EQ(fake.writes.size(), 5u);
+  EXPECT_EQ(fake.writes[1], "\r\033[Kreport: reference case fast_spin\n");  // bar cleared first
+  EXPECT_EQ(fake.writes[2].substr(0, 8), "\rreport ");                      // and drawn again
+  fake.writes.clear();
+  for (ProgressMode mode : {ProgressMode::kLines, ProgressMode::kNone}) {
+    ProgressReporter plain("report", 2, "settings", Options(mode), fake.Make(false));
+    plain.Note("report: setting x failed");
+  }
+  EXPECT_THAT(fake.writes, ElementsAre("report: setting x failed\n", "report: setting x failed\n"));
+}
+
 TEST(ProgressReporterTest, NoneIsSilent) {
   FakeOutput fake;
   {

@@ -1,7 +1,5 @@
 #include "eval/evaluation.h"
 
-#include <optional>
-
 #include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
 #include "eval/association.h"
@@ -13,6 +11,30 @@ std::vector<TimeNs> Stamps(const std::vector<StampedPose>& poses) {
   std::vector<TimeNs> stamps(poses.size());
   for (size_t i = 0; i < poses.size(); ++i) stamps[i] = poses[i].t;
   return stamps;
+}
+
+StampedPose AlignedPose(const SimilarityTransform& transform, const Eigen::Quaterniond& q,
+                        StampedPose pose) {
+  pose.p_GI = transform * pose.p_GI;
+  pose.q_GI = (q * pose.q_GI).normalized();
+  return pose;
+}
+
+Eigen::Matrix3d AlignedCovariance(const SimilarityTransform& transform, const Eigen::Matrix3d& P) {
+  return transform.s * transform.s * transform.R * P * transform.R.transpose();
+}
+
+// The series `matched` would give after `transform`, without aligning a copy of it.
+std::vector<ErrorSample> AlignedErrorSeries(const MatchedTrajectories& matched,
+                                            const SimilarityTransform& transform) {
+  const Eigen::Quaterniond q(transform.R);
+  std::vector<ErrorSample> series(matched.est.size());
+  for (size_t i = 0; i < series.size(); ++i) {
+    const Eigen::Matrix3d cov_position = AlignedCovariance(transform, matched.cov_position[i]);
+    series[i] = ComputeErrorSample(matched.gt[i], AlignedPose(transform, q, matched.est[i]),
+                                   &cov_position, &matched.cov_orientation[i]);
+  }
+  return series;
 }
 
 absl::StatusOr<SimilarityTransform> Align(const MatchedTrajectories& matched,
@@ -31,14 +53,8 @@ absl::StatusOr<SimilarityTransform> Align(const MatchedTrajectories& matched,
 
 void ApplyAlignment(const SimilarityTransform& transform, MatchedTrajectories* matched) {
   const Eigen::Quaterniond q(transform.R);
-  for (StampedPose& pose : matched->est) {
-    pose.p_GI = transform * pose.p_GI;
-    pose.q_GI = (q * pose.q_GI).normalized();
-  }
-  const double s2 = transform.s * transform.s;
-  for (Eigen::Matrix3d& P : matched->cov_position) {
-    P = s2 * transform.R * P * transform.R.transpose();
-  }
+  for (StampedPose& pose : matched->est) pose = AlignedPose(transform, q, pose);
+  for (Eigen::Matrix3d& P : matched->cov_position) P = AlignedCovariance(transform, P);
 }
 
 absl::StatusOr<RunEvaluation> EvaluateRun(const EvalTrajectory& ground_truth,
@@ -72,37 +88,41 @@ absl::StatusOr<RunEvaluation> EvaluateRun(const EvalTrajectory& ground_truth,
   }
 
   VISIM_ASSIGN_OR_RETURN(run.alignment, Align(matched, options.alignment));
-  // The NEES alignment starts from the unaligned estimate; kept only when it differs.
-  std::optional<MatchedTrajectories> for_nees;
-  if (matched.has_covariance() && options.nees_alignment != options.alignment) {
-    for_nees = matched;
-  }
-  ApplyAlignment(run.alignment, &matched);
-
-  run.series = ComputeErrorSeries(matched);
-  run.ate = ComputeAte(run.series);
-  run.rpe = ComputeRpe(matched, options.rpe_lengths_m, options.rpe_tolerance_m);
   run.has_nees = matched.has_covariance();
-  if (!run.has_nees) return run;
-  run.nees_alignment = run.alignment;
-  run.nees_series = run.series;
-  if (for_nees.has_value()) {
-    auto transform = Align(*for_nees, options.nees_alignment);
+  // The NEES alignment, when it differs, from the estimate before the ATE alignment.
+  const bool own_nees_alignment = run.has_nees && options.nees_alignment != options.alignment;
+  if (own_nees_alignment) {
+    auto transform = Align(matched, options.nees_alignment);
     if (!transform.ok()) {
       return absl::Status(transform.status().code(),
                           absl::StrCat("for the NEES: ", transform.status().message()));
     }
     run.nees_alignment = *transform;
-    ApplyAlignment(run.nees_alignment, &*for_nees);
-    run.nees_series = ComputeErrorSeries(*for_nees);
+    run.nees_series = AlignedErrorSeries(matched, run.nees_alignment);
+  }
+  ApplyAlignment(run.alignment, &matched);
+
+  if (own_nees_alignment) {
+    // The errors after the ATE alignment, with the sigmas and NEES of the NEES alignment.
+    run.series.resize(matched.est.size());
     for (size_t i = 0; i < run.series.size(); ++i) {
       ErrorSample& sample = run.series[i];
       const ErrorSample& consistency = run.nees_series[i];
+      sample = ComputeErrorSample(matched.gt[i], matched.est[i], nullptr, nullptr);
       sample.position_sigma = consistency.position_sigma;
       sample.orientation_sigma = consistency.orientation_sigma;
       sample.nees_position = consistency.nees_position;
       sample.nees_orientation = consistency.nees_orientation;
     }
+  } else {
+    run.series = ComputeErrorSeries(matched);
+  }
+  run.ate = ComputeAte(run.series);
+  run.rpe = ComputeRpe(matched, options.rpe_lengths_m, options.rpe_tolerance_m);
+  if (!run.has_nees) return run;
+  if (!own_nees_alignment) {
+    run.nees_alignment = run.alignment;
+    run.nees_series = run.series;
   }
   run.nees = ComputeNees(run.series, options.confidence);
   return run;

@@ -28,6 +28,25 @@ Eigen::Vector3d QuaternionLog(const Eigen::Quaterniond& q) {
   return (2.0 * std::atan2(sin_half, w) / sin_half) * v;
 }
 
+ErrorSample ComputeErrorSample(const StampedPose& gt, const StampedPose& est,
+                               const Eigen::Matrix3d* cov_position,
+                               const Eigen::Matrix3d* cov_orientation) {
+  ErrorSample sample;
+  sample.t = gt.t;
+  sample.position_error = gt.p_GI - est.p_GI;
+  sample.orientation_error = QuaternionLog(est.q_GI.conjugate() * gt.q_GI);
+  if (cov_position == nullptr || cov_orientation == nullptr) return sample;
+  const Eigen::Matrix3d& P_p = *cov_position;
+  const Eigen::Matrix3d& P_o = *cov_orientation;
+  sample.position_sigma = P_p.diagonal().cwiseSqrt();
+  sample.orientation_sigma = P_o.diagonal().cwiseSqrt();
+  // LDLT solves stay accurate for the badly conditioned covariances filters produce.
+  sample.nees_position = sample.position_error.dot(P_p.ldlt().solve(sample.position_error));
+  sample.nees_orientation =
+      sample.orientation_error.dot(P_o.ldlt().solve(sample.orientation_error));
+  return sample;
+}
+
 std::vector<ErrorSample> ComputeErrorSeries(const MatchedTrajectories& matched) {
   VISIM_CHECK(matched.gt.size() == matched.est.size()) << "unmatched trajectories";
   const bool with_covariance = matched.has_covariance();
@@ -38,21 +57,9 @@ std::vector<ErrorSample> ComputeErrorSeries(const MatchedTrajectories& matched) 
   }
   std::vector<ErrorSample> series(matched.gt.size());
   for (size_t i = 0; i < series.size(); ++i) {
-    const StampedPose& gt = matched.gt[i];
-    const StampedPose& est = matched.est[i];
-    ErrorSample& sample = series[i];
-    sample.t = gt.t;
-    sample.position_error = gt.p_GI - est.p_GI;
-    sample.orientation_error = QuaternionLog(est.q_GI.conjugate() * gt.q_GI);
-    if (!with_covariance) continue;
-    const Eigen::Matrix3d& P_p = matched.cov_position[i];
-    const Eigen::Matrix3d& P_o = matched.cov_orientation[i];
-    sample.position_sigma = P_p.diagonal().cwiseSqrt();
-    sample.orientation_sigma = P_o.diagonal().cwiseSqrt();
-    // LDLT solves stay accurate for the badly conditioned covariances filters produce.
-    sample.nees_position = sample.position_error.dot(P_p.ldlt().solve(sample.position_error));
-    sample.nees_orientation =
-        sample.orientation_error.dot(P_o.ldlt().solve(sample.orientation_error));
+    series[i] = ComputeErrorSample(matched.gt[i], matched.est[i],
+                                   with_covariance ? &matched.cov_position[i] : nullptr,
+                                   with_covariance ? &matched.cov_orientation[i] : nullptr);
   }
   return series;
 }

@@ -43,7 +43,13 @@ struct ErrorSample {
 // Rotation vector of a unit quaternion, angle in [0, pi]; exact near 0 (atan2, no acos).
 Eigen::Vector3d QuaternionLog(const Eigen::Quaterniond& q);
 
-// One ErrorSample per matched pose. NEES = e^T P^-1 e with e and P as above, 3 dof each.
+// The error of one pose; with covariances (both non-null) also the sigmas and the NEES
+// e^T P^-1 e, 3 dof each.
+ErrorSample ComputeErrorSample(const StampedPose& gt, const StampedPose& est,
+                               const Eigen::Matrix3d* cov_position,
+                               const Eigen::Matrix3d* cov_orientation);
+
+// One ErrorSample per matched pose.
 std::vector<ErrorSample> ComputeErrorSeries(const MatchedTrajectories& matched);
 
 // Absolute trajectory error: RMSE of |position error| [m] and of the orientation error angle

@@ -294,11 +294,12 @@ int Run(int argc, char** argv) {
                 fits[c].bias_instability, configured_b(c).c_str(), fits[c].bias_instability_tau);
   }
   std::printf(
-      "B derived: the flat minimum of the curve / 0.664, derived from the curve, not a modelled\n"
-      "bias instability: it is only noise floor when B configured is \"none\" (the noise chain "
-      "has\n"
-      "no gauss_markov bias; B configured is its steady-state sigma). \"-\": not known for a "
-      "log.\n");
+      "B derived: the flat minimum of the curve / 0.664 (read as flicker noise). With B "
+      "configured\n"
+      "\"none\" it only marks where white noise meets the random walk, not a bias instability.\n"
+      "B configured: the steady-state sigma of the noise chain's gauss_markov bias, which the\n"
+      "minimum matches only roughly (a Gauss-Markov bias gives a bump, not a floor).\n"
+      "\"-\": not known for a log.\n");
   std::printf("(u = rad/s for gyro, m/s^2 for accel)\n");
 
   const std::string curve_csv = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_out_csv));

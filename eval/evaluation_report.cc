@@ -42,6 +42,13 @@ nlohmann::json SummaryToJson(const Summary& s) {
           {"max", JsonNumber(s.max)}};
 }
 
+nlohmann::json TransformToJson(const SimilarityTransform& transform) {
+  const Eigen::Quaterniond q(transform.R);
+  return {{"q_xyzw", {q.x(), q.y(), q.z(), q.w()}},
+          {"t", {transform.t.x(), transform.t.y(), transform.t.z()}},
+          {"scale", transform.s}};
+}
+
 // The statistics runs.csv gives beside each RMSE column, as column-name suffixes.
 constexpr const char* kStatisticColumns[] = {"mean", "median", "std", "max"};
 
@@ -185,10 +192,7 @@ nlohmann::json SummaryJson(absl::Span<const std::string> names,
     j["poses"] = run.estimate_poses;
     j["ground_truth_poses"] = run.ground_truth_poses;
     j["matched"] = run.matched.gt.size();
-    const Eigen::Quaterniond q(run.alignment.R);
-    j["alignment"] = {{"q_xyzw", {q.x(), q.y(), q.z(), q.w()}},
-                      {"t", {run.alignment.t.x(), run.alignment.t.y(), run.alignment.t.z()}},
-                      {"scale", run.alignment.s}};
+    j["alignment"] = TransformToJson(run.alignment);
     j["ate"] = {{"position_rmse_m", run.ate.position_rmse_m},
                 {"orientation_rmse_deg", run.ate.orientation_rmse_deg},
                 {"position_m", SummaryToJson(run.ate.position_m)},
@@ -201,19 +205,17 @@ nlohmann::json SummaryJson(absl::Span<const std::string> names,
                      {"position_rmse_m", r_.position_rmse_m},
                      {"orientation_mean_deg", r_.orientation_mean_deg},
                      {"orientation_rmse_deg", r_.orientation_rmse_deg}});
-      rpe.back()["position_m"] = SummaryToJson(r_.position_m);
-      rpe.back()["orientation_deg"] = SummaryToJson(r_.orientation_deg);
+      // No segment of this length: no statistics rather than zeros.
+      const bool any = r_.segments > 0;
+      rpe.back()["position_m"] = any ? SummaryToJson(r_.position_m) : nlohmann::json(nullptr);
+      rpe.back()["orientation_deg"] =
+          any ? SummaryToJson(r_.orientation_deg) : nlohmann::json(nullptr);
     }
     j["rpe"] = rpe;
     if (run.has_nees) {
-      const Eigen::Quaterniond q_nees(run.nees_alignment.R);
-      const Eigen::Vector3d& t_nees = run.nees_alignment.t;
       j["nees"] = {{"samples", run.nees.samples},
                    {"alignment", AlignmentMethodName(options.nees_alignment)},
-                   {"alignment_transform",
-                    {{"q_xyzw", {q_nees.x(), q_nees.y(), q_nees.z(), q_nees.w()}},
-                     {"t", {t_nees.x(), t_nees.y(), t_nees.z()}},
-                     {"scale", run.nees_alignment.s}}},
+                   {"alignment_transform", TransformToJson(run.nees_alignment)},
                    {"mean_position", run.nees.mean_position},
                    {"mean_orientation", run.nees.mean_orientation},
                    {"bounds", {run.nees.bounds.lower, run.nees.bounds.upper}},

@@ -31,8 +31,8 @@ TEST(ProgressToolTest, SimulatePrintsLinesWithPercentRateAndTimeLeft) {
 
 TEST(ProgressToolTest, NoneAndShortAutoJobsAreSilent) {
   const std::string dir = MakeTempDir("progress_quiet");
-  for (const std::string& flags : {" --progress=none --progress_interval_s=0", ""}) {
-    const ToolResult r = RunTool("tools/simulate --out=" + dir + "/out" + flags);
+  for (const char* flags : {" --progress=none --progress_interval_s=0", ""}) {
+    const ToolResult r = RunTool("tools/simulate --out=" + dir + "/out" + std::string(flags));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_THAT(r.output, Not(HasSubstr("visim default:"))) << flags;
     EXPECT_THAT(r.output, Not(HasSubstr("\r"))) << flags;

@@ -156,6 +156,18 @@ TEST(ReportTest, SummaryJsonAndRunsCsvCarryTheRunValues) {
   EXPECT_NE(table.find("over 2 runs"), std::string::npos) << table;
 }
 
+TEST(ReportTest, ALengthWithoutSegmentsHasNoStatistics) {
+  EvalTrajectory gt;
+  gt.poses = testing::MakeHelix(50, 100'000'000);
+  EvaluationOptions options;
+  options.rpe_lengths_m = {1.0, 1e6};  // the second is longer than the path
+  const std::vector<RunEvaluation> runs = {*EvaluateRun(gt, gt, options)};
+  const nlohmann::json json = SummaryJson({"a.txt"}, runs, AggregateRuns(runs, 0.95), options);
+  EXPECT_TRUE(json["runs"][0]["rpe"][0]["position_m"].is_object());
+  EXPECT_TRUE(json["runs"][0]["rpe"][1]["position_m"].is_null());
+  EXPECT_TRUE(json["runs"][0]["rpe"][1]["orientation_deg"].is_null());
+}
+
 TEST(ReportTest, FormatDecimalSecondsIsExact) {
   EXPECT_EQ(FormatDecimalSeconds(1403636579763555584), "1403636579.763555584");
   EXPECT_EQ(FormatDecimalSeconds(0), "0.000000000");

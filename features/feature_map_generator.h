@@ -6,6 +6,7 @@
 // the lens interface (camera/camera_model.h), so features/ stays below the rig.
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "Eigen/Core"
@@ -23,6 +24,9 @@ struct MapGenerationCamera {
   const CameraModel* camera = nullptr;
   Eigen::Matrix3d R_IC = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p_IC = Eigen::Vector3d::Zero();
+  // The farthest depth Z at which the scene observes points through this camera; infinite when
+  // unknown (a generator then cannot leave out anything the simulated span might see).
+  double observed_max_depth = std::numeric_limits<double>::infinity();
 };
 
 struct MapGenerationContext {
@@ -30,6 +34,9 @@ struct MapGenerationContext {
   std::vector<MapGenerationCamera> cameras;
   uint64_t seed = 0;             // generators draw from RandomStream(seed, "<their name>")
   const World* world = nullptr;  // the scene's textured world, when it has one
+  // The span the cameras will observe (trajectory time). A generator may leave out what no camera
+  // sees from it; an empty range (end < begin, the default) means the whole trajectory.
+  TimeRange simulated{0, -1};
 };
 
 class FeatureMapGenerator {

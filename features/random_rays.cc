@@ -1,5 +1,9 @@
 #include "features/random_rays.h"
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
 #include "features/visibility.h"
@@ -28,6 +32,49 @@ absl::StatusOr<std::unique_ptr<RandomRaysGenerator>> RandomRaysGenerator::Create
   return std::unique_ptr<RandomRaysGenerator>(new RandomRaysGenerator(params));
 }
 
+namespace {
+
+// Decides where one camera's stepping may stop once it is past the simulated span. A point drawn
+// at a step lies within the generator's reach (VisibilityQuery::MaxRange at its max_depth) of the
+// camera there, and the scene observes only points within the observer's reach (MaxRange at the
+// camera's observed_max_depth); so a step farther than the sum of the two (plus twice the largest
+// move between two steps) from every camera position of the span cannot add a point the span
+// sees.
+// Stepping stops at the first such step: what the trajectory draws after it (a later loop back
+// into the span's area) is left out, as the random stream is sequential and would need every step
+// in between.
+class SpanReach {
+ public:
+  SpanReach(const TimeRange& simulated, TimeNs step, double range)
+      : simulated_(simulated), step_(step), range_(range) {}
+
+  // Feeds the camera position of each step, in order; false once stepping can stop.
+  bool Continue(TimeNs t, const Eigen::Vector3d& p_GC) {
+    if (simulated_.end < simulated_.begin || !std::isfinite(range_)) return true;
+    // The steps bracketing the span are samples of it too (the span's own ends lie between them).
+    if (t + step_ > simulated_.begin && t - step_ < simulated_.end) {
+      if (!samples_.empty()) max_move_ = std::max(max_move_, (p_GC - samples_.back()).norm());
+      samples_.push_back(p_GC);
+      return true;
+    }
+    if (t <= simulated_.begin) return true;
+    const double reach = range_ + 2.0 * max_move_;
+    for (const Eigen::Vector3d& p : samples_) {
+      if ((p - p_GC).squaredNorm() <= reach * reach) return true;
+    }
+    return false;
+  }
+
+ private:
+  TimeRange simulated_;
+  TimeNs step_;
+  double range_;
+  std::vector<Eigen::Vector3d> samples_;
+  double max_move_ = 0.0;
+};
+
+}  // namespace
+
 absl::StatusOr<FeatureMap> RandomRaysGenerator::Generate(
     const MapGenerationContext& context) const {
   VISIM_CHECK(context.trajectory != nullptr);
@@ -41,6 +88,11 @@ absl::StatusOr<FeatureMap> RandomRaysGenerator::Generate(
     const MapGenerationCamera& cam = context.cameras[c];
     VISIM_CHECK(cam.camera != nullptr);
     VisibilityQuery query(cam.camera, VisibilityLimits{0.1, params_.max_depth});
+    // MaxRange scales with the depth limit.
+    const double observed_range = query.MaxRange() * (cam.observed_max_depth / params_.max_depth);
+    const TimeRange whole{0, -1};
+    SpanReach span(params_.extent == "simulated" ? context.simulated : whole, step,
+                   query.MaxRange() + observed_range);
     const double width = cam.camera->width(), height = cam.camera->height();
     Kinematics k;
     // Knot-like integer stepping: t_k = begin + k * step, never an accumulated sum.
@@ -49,6 +101,7 @@ absl::StatusOr<FeatureMap> RandomRaysGenerator::Generate(
       if (t > range.end || !context.trajectory->Evaluate(t, Derivatives::kPose, &k)) break;
       const Eigen::Matrix3d R_GC = k.R_GI * cam.R_IC;
       const Eigen::Vector3d p_GC = k.p_GI + k.R_GI * cam.p_IC;
+      if (!span.Continue(t, p_GC)) break;
       const int visible =
           static_cast<int>(query.CountVisibleUpTo(map, R_GC, p_GC, params_.num_pts));
       for (int added = 0; added < params_.num_pts - visible; ++added) {

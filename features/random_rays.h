@@ -13,6 +13,15 @@
 // ("feature_map/random_rays"), and a pixel whose ray is more than ~84 degrees off axis (Z < 0.1
 // of the unit bearing, only possible with a very wide fisheye) is redrawn, since a point at Z = 5
 // on it would lie tens of metres to the side.
+//
+// `extent`: OpenVINS steps the whole trajectory file, whatever span the scene simulates, so a
+// short run sees what the full run sees at the same times, including points drawn where the path
+// comes back later. "simulated" stops stepping at the first step past the simulated span from
+// which no point could be seen from the span (see SpanReach in the .cc): the map is then the
+// whole-trajectory map's first points, exactly, and its cost is the span's share; a span the
+// path revisits later lacks the points of those later visits (the stream is sequential, so they
+// cannot be drawn without every step in between), and with several cameras only the first
+// camera's points are a prefix (the cameras draw in turn from one stream).
 
 #include <memory>
 #include <string>
@@ -30,6 +39,7 @@ struct RandomRaysParams {
   double max_depth = 7.0;
   double step_s = 0.25;
   double cell_size = FeatureMap::kDefaultCellSize;
+  std::string extent = "trajectory";
 
   template <typename V>
   void Fields(V& v) {
@@ -39,6 +49,11 @@ struct RandomRaysParams {
       Field().Positive().Doc("farthest new point and visibility limit [m]"));
     v("step_s", step_s, Field().Positive().Doc("trajectory step between checks [s]"));
     v("cell_size", cell_size, Field().Positive().Doc("spatial index cell edge [m]"));
+    v("extent", extent,
+      Field()
+          .OneOf({"trajectory", "simulated"})
+          .Doc("step the whole trajectory (OpenVINS), or stop once past what the simulated span "
+               "can see"));
   }
   void Validate(const std::string& path, ConfigErrors* errors) const;
 };

@@ -35,6 +35,13 @@ VisibilityQuery::VisibilityQuery(const CameraModel* camera, VisibilityLimits lim
   ComputeFieldOfViewBounds();
 }
 
+double VisibilityQuery::MaxRange() const {
+  if (!bounded_) return std::numeric_limits<double>::infinity();
+  const double sx = std::max(std::abs(x_min_), std::abs(x_max_));
+  const double sy = std::max(std::abs(y_min_), std::abs(y_max_));
+  return limits_.max_depth * std::sqrt(1.0 + sx * sx + sy * sy);
+}
+
 void VisibilityQuery::ComputeFieldOfViewBounds() {
   // Bearings that can be visible, found two ways so neither misses a part of the field of view:
   // unprojected pixels of a dense grid over the image (the image border is where the extremes

@@ -66,6 +66,9 @@ class VisibilityQuery {
   const CameraModel& camera() const { return *camera_; }
   // False for lenses too wide for the pyramid (see above).
   bool bounded() const { return bounded_; }
+  // The farthest a visible point can be from the camera centre: max_depth along the pyramid's
+  // widest corner ray. Infinite for an unbounded lens.
+  double MaxRange() const;
   // The work of the last query (a count stops early, so it may have done less than Find()):
   // points that passed the float pass and were tested exactly (depth, projection),
   size_t last_candidates() const { return num_candidates_; }

@@ -104,7 +104,8 @@ absl::StatusOr<std::unique_ptr<CameraRig>> CameraRig::Create(const CameraRigPara
 std::vector<MapGenerationCamera> CameraRig::MapCameras() const {
   std::vector<MapGenerationCamera> out;
   for (const CameraState& s : cameras_) {
-    out.push_back(MapGenerationCamera{&s.camera->model(), s.camera->R_IC(), s.camera->p_IC()});
+    out.push_back(MapGenerationCamera{&s.camera->model(), s.camera->R_IC(), s.camera->p_IC(),
+                                      params_.max_depth});
   }
   return out;
 }

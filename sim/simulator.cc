@@ -1,6 +1,7 @@
 #include "sim/simulator.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <limits>
 
 #include "absl/strings/str_cat.h"
@@ -117,6 +118,13 @@ absl::Status Simulator::BuildCameras() {
   map_context.cameras = rig_->MapCameras();
   map_context.seed = scene_.seeds.Seed(SeedKind::kStateInit);
   map_context.world = world_.get();
+  // The cameras observe the frames stamped in [start, end] on the IMU clock, shifted by their
+  // time offsets; a generator may leave out what that span cannot see.
+  TimeNs max_offset = 0;
+  for (int cam = 0; cam < rig_->num_cameras(); ++cam) {
+    max_offset = std::max(max_offset, std::abs(rig_->camera(cam).time_offset_ns()));
+  }
+  map_context.simulated = {start_time_ - max_offset, end_time_ + max_offset};
   VISIM_ASSIGN_OR_RETURN(FeatureMap map, generator->Generate(map_context));
   map_ = std::make_unique<FeatureMap>(std::move(map));
   time_map_ = map_clock.Elapsed();

@@ -1,6 +1,8 @@
 #include "features/random_rays.h"
 
+#include <cmath>
 #include <memory>
+#include <vector>
 
 #include "features/feature_map_generator.h"
 #include "features/test/test_scene.h"
@@ -93,6 +95,64 @@ TEST(RandomRays, SameSeedSameMapOtherSeedOtherMap) {
   ASSERT_EQ(a->size(), b->size());
   for (size_t i = 0; i < a->size(); ++i) ASSERT_EQ(a->position(i), b->position(i));
   EXPECT_NE(a->position(0), c->position(0));
+}
+
+// Drives straight along x at 1.5 m/s for 200 s (300 m), facing along its path, with a small
+// height and yaw wobble: a path that never comes back, so a span's map is all the span sees.
+class StraightTestTrajectory : public Trajectory {
+ public:
+  TimeRange valid_range() const override { return {0, 200000000000}; }
+  bool Evaluate(TimeNs t_ns, Derivatives order, Kinematics* out) const override {
+    VISIM_CHECK(order == Derivatives::kPose);
+    if (!valid_range().Contains(t_ns)) return false;
+    const double t = NanosToSeconds(t_ns);
+    out->p_GI = Eigen::Vector3d(1.5 * t, 0.5 * std::sin(0.3 * t), 1.0 + 0.2 * std::sin(0.7 * t));
+    out->R_GI =
+        Eigen::AngleAxisd(0.3 * std::sin(0.2 * t), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    return true;
+  }
+};
+
+// A map generated for a simulated span is the full map's first points (same ids, same positions:
+// the stream is drawn in the same order and stepping only stops early), costs about the span's
+// share of the steps, and every pose of the span sees exactly what it sees in the full map.
+TEST(RandomRays, SpanMapIsThePrefixOfTheFullMapThatTheSpanSees) {
+  StraightTestTrajectory trajectory;
+  testing::TestPinhole lens;
+  MapGenerationContext context{
+      &trajectory, {{&lens, ForwardCameraRotation(), Eigen::Vector3d(0.1, 0, 0), 7.0}}, 3};
+  auto full = MakeGenerator({{"type", "random_rays"}})->Generate(context);
+  auto generator = MakeGenerator({{"type", "random_rays"}, {"extent", "simulated"}});
+  context.simulated = {30000000000, 50000000000};  // 10 % of the path, not at its start
+  auto span = generator->Generate(context);
+  ASSERT_TRUE(full.ok() && span.ok());
+  ASSERT_GT(span->size(), 250u);
+  // The span ends at 75 m; the steps past it that may still add points it sees reach about
+  // 2 x 9.9 m further (pinhole corner rays at 7 m depth), so about 38 % of the steps run.
+  EXPECT_LT(span->size(), full->size() * 2 / 5) << full->size();
+  for (size_t i = 0; i < span->size(); ++i) {
+    ASSERT_EQ(span->id(i), full->id(i));
+    ASSERT_EQ(span->position(i), full->position(i)) << "point " << i;
+  }
+  VisibilityQuery in_span(&lens, VisibilityLimits{0.1, 7.0});
+  VisibilityQuery in_full(&lens, VisibilityLimits{0.1, 7.0});
+  int poses = 0;
+  for (TimeNs t = context.simulated.begin; t <= context.simulated.end; t += 10000000, ++poses) {
+    Kinematics k;
+    ASSERT_TRUE(trajectory.Evaluate(t, Derivatives::kPose, &k));
+    const Eigen::Matrix3d R_GC = k.R_GI * ForwardCameraRotation();
+    const Eigen::Vector3d p_GC = k.p_GI + k.R_GI * Eigen::Vector3d(0.1, 0, 0);
+    const auto a = in_span.Find(*span, R_GC, p_GC);
+    std::vector<VisiblePoint> b(in_full.Find(*full, R_GC, p_GC).begin(),
+                                in_full.Find(*full, R_GC, p_GC).end());
+    ASSERT_GE(a.size(), 250u) << "t = " << t;
+    ASSERT_EQ(a.size(), b.size()) << "t = " << t;
+    for (size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(span->id(a[i].index), full->id(b[i].index)) << "t = " << t;
+      ASSERT_EQ(a[i].uv, b[i].uv) << "t = " << t;
+    }
+  }
+  EXPECT_EQ(poses, 2001);
 }
 
 TEST(RandomRays, RejectsInvertedDepthRange) {

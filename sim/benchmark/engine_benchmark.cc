@@ -25,14 +25,16 @@ namespace {
 std::string g_udel_file;
 double g_duration_s = 0.0;
 
-// `outputs` replaces the scene's outputs unless null.
+// `outputs` replaces the scene's outputs unless null; `patch` is merged in last (RFC 7386).
 SceneParams LoadScene(const std::string& config, const std::string& trajectory_file,
-                      const nlohmann::json& outputs = nullptr) {
+                      const nlohmann::json& outputs = nullptr,
+                      const nlohmann::json& patch = nlohmann::json::object()) {
   auto json = ReadJsonFile(config);
   if (!json.ok()) std::abort();
   if (!trajectory_file.empty()) (*json)["trajectory"]["file"] = trajectory_file;
   if (!outputs.is_null()) (*json)["outputs"] = outputs;
   if (g_duration_s > 0) (*json)["duration_s"] = g_duration_s;
+  json->merge_patch(patch);
   auto scene = ReadScene(*json, config, "configs");
   if (!scene.ok()) {
     std::fprintf(stderr, "%s\n", std::string(scene.status().message()).c_str());
@@ -107,6 +109,23 @@ void BM_UdelNeighborhoodMono_NoWrite(benchmark::State& state) {
   }
   RunOnce(state, LoadScene("configs/tum_corridor_mono.json", g_udel_file), false);
 }
+// The first tenth of udel_neighborhood (101.7 s of 1017 s), the map stepped over the whole file
+// (extent "trajectory", OpenVINS's way) or only as far as the simulated span sees ("simulated").
+void UdelTenth(benchmark::State& state, const char* extent) {
+  if (g_udel_file.empty()) {
+    state.SkipWithError("no --udel_file given");
+    return;
+  }
+  const nlohmann::json patch = {{"duration_s", g_duration_s > 0 ? g_duration_s : 101.7},
+                                {"feature_map", {{"extent", extent}}}};
+  RunOnce(state, LoadScene("configs/tum_corridor_mono.json", g_udel_file, nullptr, patch), false);
+}
+void BM_UdelNeighborhoodMono_Tenth_WholeMap_NoWrite(benchmark::State& state) {
+  UdelTenth(state, "trajectory");
+}
+void BM_UdelNeighborhoodMono_Tenth_SpanMap_NoWrite(benchmark::State& state) {
+  UdelTenth(state, "simulated");
+}
 
 BENCHMARK(BM_TumCorridorMono_NoWrite)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TumCorridorMono_WriteEuroc)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -121,6 +140,12 @@ BENCHMARK(BM_TumCorridorImages_WriteEuroc)
 BENCHMARK(BM_TumCorridorStereo_NoWrite)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ImuOnly_NoWrite)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_UdelNeighborhoodMono_NoWrite)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_UdelNeighborhoodMono_Tenth_WholeMap_NoWrite)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_UdelNeighborhoodMono_Tenth_SpanMap_NoWrite)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace visim

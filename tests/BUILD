@@ -137,6 +137,14 @@ visim_cc_test(
 )
 
 visim_cc_test(
+    name = "e2e_groundtruth_rate_test",
+    tier = "e2e",
+    srcs = ["e2e_groundtruth_rate_test.cc"],
+    data = E2E_SCENE_DATA,
+    deps = E2E_DEPS,
+)
+
+visim_cc_test(
     name = "e2e_span_map_test",
     tier = "e2e",
     srcs = ["e2e_span_map_test.cc"],

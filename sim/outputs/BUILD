@@ -21,10 +21,21 @@ cc_library(
     ],
 )
 
+# The ground-truth rate option shared by the writers that log the truth at IMU samples.
+cc_library(
+    name = "groundtruth_rate",
+    hdrs = ["groundtruth_rate.h"],
+    deps = [
+        "//trajectory:sample_clock",
+        "//trajectory:time",
+    ],
+)
+
 cc_library(
     name = "euroc_output",
     srcs = ["euroc_output.cc"],
     deps = [
+        ":groundtruth_rate",
         ":sensor_yaml",
         "//features:feature_map",
         "//rig:camera_rig",
@@ -83,6 +94,7 @@ cc_library(
     srcs = ["rosbag_output.cc"],
     deps = [
         ":bag_writer",
+        ":groundtruth_rate",
         ":sensor_yaml",
         "//plugins:registry",
         "//base:status",

@@ -2,6 +2,7 @@
 //   mav0/imu0/data.csv                       #timestamp [ns], w_RS_S_{x,y,z}, a_RS_S_{x,y,z}
 //   mav0/imu0/sensor.yaml
 //   mav0/state_groundtruth_estimate0/data.csv  p, q (w x y z), v, b_w, b_a at every IMU sample
+//                                            (or at groundtruth_rate_hz, groundtruth_rate.h)
 //   mav0/cam<i>/data.csv                     every frame: #timestamp [ns],filename (EuRoC's
 //                                            frame list; filename is <stamp>.png, present
 //                                            under data/ only when images are rendered)
@@ -24,6 +25,7 @@
 #include "rig/camera_rig.h"
 #include "sim/camera_frame.h"
 #include "sim/output_sink.h"
+#include "sim/outputs/groundtruth_rate.h"
 #include "sim/outputs/sensor_yaml.h"
 
 namespace visim {
@@ -35,6 +37,7 @@ struct EurocParams {
   bool features = true;
   bool map = true;
   bool frames = true;
+  double groundtruth_rate_hz = 0.0;
   template <typename V>
   void Fields(V& v) {
     v("imu", imu, Field().Doc("write mav0/imu0"));
@@ -43,6 +46,9 @@ struct EurocParams {
     v("map", map, Field().Doc("write mav0/pointcloud0/data.csv"));
     v("frames", frames,
       Field().Doc("write mav0/cam<i>/data.csv, every frame stamp (also frames with nothing seen)"));
+    v("groundtruth_rate_hz", groundtruth_rate_hz,
+      Field().Min(0).Doc("ground-truth rows per second, at IMU samples (e.g. EuRoC's 200); 0: "
+                         "every IMU sample"));
   }
 };
 
@@ -52,7 +58,8 @@ class EurocOutput : public OutputSink {
   static absl::StatusOr<std::unique_ptr<EurocOutput>> Create(const Params& params) {
     return std::make_unique<EurocOutput>(params);
   }
-  explicit EurocOutput(const Params& params) : params_(params) {}
+  explicit EurocOutput(const Params& params)
+      : params_(params), groundtruth_rate_(params.groundtruth_rate_hz) {}
 
   absl::Status Open(const OutputContext& context) override {
     context_ = context;
@@ -94,7 +101,7 @@ class EurocOutput : public OutputSink {
       imu_.EndLine();
       ++imu_rows_;
     }
-    if (groundtruth_.is_open()) {
+    if (groundtruth_.is_open() && groundtruth_rate_.Take(s.t)) {
       Kinematics k;
       context_.trajectory->Evaluate(s.t, Derivatives::kVelocity, &k);
       Eigen::Quaterniond q(k.R_GI);
@@ -150,6 +157,7 @@ class EurocOutput : public OutputSink {
   OutputContext context_;
   TextWriter imu_;
   TextWriter groundtruth_;
+  GroundTruthRate groundtruth_rate_;
   std::vector<std::unique_ptr<TextWriter>> features_;
   std::vector<std::unique_ptr<TextWriter>> frames_;
   int64_t imu_rows_ = 0, groundtruth_rows_ = 0, feature_rows_ = 0, map_rows_ = 0, frame_rows_ = 0;

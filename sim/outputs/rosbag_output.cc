@@ -4,8 +4,9 @@
 // configurable; an empty name leaves it out; "{i}" is the camera index):
 //
 //   /imu0                  sensor_msgs/Imu         every IMU sample; covariances from the noise
-//   /groundtruth/pose      geometry_msgs/PoseStamped   T_GI at every IMU sample
-//   /groundtruth/odometry  nav_msgs/Odometry       T_GI plus velocity (in the IMU frame)
+//   /groundtruth/pose      geometry_msgs/PoseStamped   T_GI at every IMU sample (or at
+//                                                      groundtruth_rate_hz, groundtruth_rate.h)
+//   /groundtruth/odometry  nav_msgs/Odometry       T_GI plus velocity (in the IMU frame), likewise
 //   /cam{i}/features       sensor_msgs/PointCloud  every frame's observations (layout below)
 //   /cam{i}/camera_info    sensor_msgs/CameraInfo  every frame, for lenses ROS can describe
 //   /cam{i}/image_raw      sensor_msgs/Image       every rendered frame (mono8 / mono16)
@@ -60,6 +61,7 @@
 #include "sim/camera_frame.h"
 #include "sim/output_sink.h"
 #include "sim/outputs/bag_writer.h"
+#include "sim/outputs/groundtruth_rate.h"
 #include "sim/outputs/sensor_yaml.h"
 
 namespace visim {
@@ -74,6 +76,7 @@ struct RosbagParams {
   std::string imu_topic = "/imu0";
   std::string pose_topic = "/groundtruth/pose";
   std::string odometry_topic = "/groundtruth/odometry";
+  double groundtruth_rate_hz = 0.0;
   std::string features_topic = "/cam{i}/features";
   std::string camera_info_topic = "/cam{i}/camera_info";
   std::string image_topic = "/cam{i}/image_raw";
@@ -92,6 +95,8 @@ struct RosbagParams {
     v("pose_topic", pose_topic, Field().Doc("ground truth geometry_msgs/PoseStamped; \"\": none"));
     v("odometry_topic", odometry_topic,
       Field().Doc("ground truth nav_msgs/Odometry (with velocity); \"\": none"));
+    v("groundtruth_rate_hz", groundtruth_rate_hz,
+      Field().Min(0).Doc("ground-truth messages per second, at IMU samples; 0: every IMU sample"));
     v("features_topic", features_topic,
       Field().Doc("per camera ({i}) sensor_msgs/PointCloud of the observations; \"\": none"));
     v("camera_info_topic", camera_info_topic,
@@ -206,7 +211,8 @@ class RosbagOutput : public OutputSink {
       : params_(params),
         imu_topic_{params.imu_topic},
         pose_topic_{params.pose_topic},
-        odometry_topic_{params.odometry_topic} {}
+        odometry_topic_{params.odometry_topic},
+        groundtruth_rate_(params.groundtruth_rate_hz) {}
 
   absl::Status Open(const OutputContext& context) override;
   void OnImu(const ImuSample& sample) override;
@@ -251,6 +257,7 @@ class RosbagOutput : public OutputSink {
   nav_msgs::Odometry odometry_msg_;
   std::vector<CameraTopics> cameras_;
   Topic imu_topic_, pose_topic_, odometry_topic_;
+  GroundTruthRate groundtruth_rate_;
   int64_t first_ns_ = -1, last_ns_ = -1;
 };
 
@@ -348,6 +355,7 @@ void RosbagOutput::OnImu(const ImuSample& s) {
     Write(&imu_topic_, s.t, stamp, imu_msg_);
   }
   if (params_.pose_topic.empty() && params_.odometry_topic.empty()) return;
+  if (!groundtruth_rate_.Take(s.t)) return;
   Kinematics k;
   context_.trajectory->Evaluate(s.t, Derivatives::kVelocity, &k);
   Eigen::Quaterniond q(k.R_GI);

@@ -66,6 +66,12 @@ new_local_repository(
 )
 
 new_local_repository(
+    name = "zlib",
+    build_file = "//third_party:zlib.BUILD",
+    path = "/usr",
+)
+
+new_local_repository(
     name = "tinyobjloader",
     build_file = "//third_party:tinyobjloader.BUILD",
     path = "/usr",

@@ -18,7 +18,10 @@ cc_library(
     name = "text_writer",
     srcs = ["text_writer.cc"],
     hdrs = ["text_writer.h"],
-    deps = ["@absl"],
+    deps = [
+        "@absl",
+        "@zlib",
+    ],
 )
 
 cc_library(
@@ -41,5 +44,15 @@ visim_cc_test(
     deps = [
         ":progress",
         "@gtest//:gtest_main",
+    ],
+)
+
+visim_cc_test(
+    name = "text_writer_test",
+    srcs = ["test/text_writer_test.cc"],
+    deps = [
+        ":text_writer",
+        "@gtest//:gtest_main",
+        "@zlib",
     ],
 )

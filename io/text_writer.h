@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,17 +20,26 @@ namespace visim {
 void AppendDouble(std::string* out, double value);
 void AppendInt(std::string* out, int64_t value);
 
+// How a TextWriter stores its text: as is, or as one gzip member (RFC 1952, zlib's deflate at
+// `level` 1-9; no name or time in the header, so equal text gives equal bytes), which gzip,
+// pandas.read_csv and numpy.loadtxt open directly.
+struct TextCompression {
+  bool gzip = false;
+  int level = 1;
+};
+
 // A buffered text file for the output sinks: append, then Close(). Numbers are formatted
 // straight into the buffer (formatting is the dominant output cost, so no std::string or stream
 // in between). Errors are sticky and reported by Close(), so a hot loop need not check every line.
 class TextWriter {
  public:
-  TextWriter() = default;
+  TextWriter();
   ~TextWriter();
   TextWriter(const TextWriter&) = delete;
   TextWriter& operator=(const TextWriter&) = delete;
 
-  absl::Status Open(const std::string& path);
+  // Creates `path` (the caller names it, e.g. with ".gz" when compressing).
+  absl::Status Open(const std::string& path, TextCompression compression = {});
   bool is_open() const { return file_ != nullptr; }
 
   void Append(absl::string_view text) {
@@ -69,7 +79,13 @@ class TextWriter {
   }
   void Flush();
   void WriteThrough(absl::string_view text);
+  // Writes `size` bytes of text to the file, through the compressor when there is one.
+  void Emit(const char* data, size_t size);
+  void WriteRaw(const char* data, size_t size);
+  void SetWriteError(const char* what);
 
+  struct Deflater;  // zlib's stream, only with gzip
+  std::unique_ptr<Deflater> deflater_;
   std::FILE* file_ = nullptr;
   std::string path_;
   std::vector<char> buffer_;

@@ -14,6 +14,8 @@ PACKAGES=(
   libroslz4-dev libbz2-dev python3-rosbag python3-numpy python3-opencv
   # Readers somebody else wrote, for the format tests (PyYAML and OpenCV FileStorage)
   python3-yaml
+  # gzip-compressed CSV outputs, and the readers that prove them (pandas, numpy)
+  zlib1g-dev python3-pandas
 )
 
 if [ "$(id -u)" -eq 0 ]; then

@@ -145,6 +145,14 @@ visim_cc_test(
 )
 
 visim_cc_test(
+    name = "e2e_gzip_csv_test",
+    tier = "e2e",
+    srcs = ["e2e_gzip_csv_test.cc"],
+    data = E2E_SCENE_DATA + ["check_gzip_csv.py"],
+    deps = E2E_DEPS,
+)
+
+visim_cc_test(
     name = "e2e_span_map_test",
     tier = "e2e",
     srcs = ["e2e_span_map_test.cc"],

@@ -10,6 +10,7 @@
 //                                            v_true; the 3D point is the id's pointcloud0 row
 //   mav0/cam<i>/sensor.yaml
 //   mav0/pointcloud0/data.csv                the feature map: id, x, y, z
+// With "compression": "gzip" every .csv above is <name>.csv.gz instead (same text, gzipped).
 
 #include <charconv>
 #include <memory>
@@ -38,6 +39,8 @@ struct EurocParams {
   bool map = true;
   bool frames = true;
   double groundtruth_rate_hz = 0.0;
+  std::string compression = "none";
+  int compression_level = 1;
   template <typename V>
   void Fields(V& v) {
     v("imu", imu, Field().Doc("write mav0/imu0"));
@@ -49,6 +52,13 @@ struct EurocParams {
     v("groundtruth_rate_hz", groundtruth_rate_hz,
       Field().Min(0).Doc("ground-truth rows per second, at IMU samples (e.g. EuRoC's 200); 0: "
                          "every IMU sample"));
+    v("compression", compression,
+      Field()
+          .OneOf({"none", "gzip"})
+          .Doc(
+              "gzip: every CSV file is written as <name>.csv.gz (pandas and numpy read it as is)"));
+    v("compression_level", compression_level,
+      Field().Range(1, 9).Doc("gzip level: 1 fastest, 9 smallest"));
   }
 };
 
@@ -66,7 +76,7 @@ class EurocOutput : public OutputSink {
     const std::string mav0 = context.dir + "/mav0";
     if (context.imu != nullptr && params_.imu) {
       VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(mav0 + "/imu0"));
-      VISIM_RETURN_IF_ERROR(imu_.Open(mav0 + "/imu0/data.csv"));
+      VISIM_RETURN_IF_ERROR(OpenCsv(mav0 + "/imu0/data.csv", &imu_));
       imu_.Append(
           "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
           "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]");
@@ -76,7 +86,7 @@ class EurocOutput : public OutputSink {
     }
     if (context.imu != nullptr && params_.groundtruth) {
       VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(mav0 + "/state_groundtruth_estimate0"));
-      VISIM_RETURN_IF_ERROR(groundtruth_.Open(mav0 + "/state_groundtruth_estimate0/data.csv"));
+      VISIM_RETURN_IF_ERROR(OpenCsv(mav0 + "/state_groundtruth_estimate0/data.csv", &groundtruth_));
       groundtruth_.Append(
           "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],"
           "q_RS_z [],v_RS_R_x [m s^-1],v_RS_R_y [m s^-1],v_RS_R_z [m s^-1],"
@@ -149,6 +159,13 @@ class EurocOutput : public OutputSink {
   }
 
  private:
+  // Opens the CSV file `path`, as `path`.gz with compression.
+  absl::Status OpenCsv(const std::string& path, TextWriter* writer) const {
+    if (params_.compression == "gzip") {
+      return writer->Open(path + ".gz", TextCompression{true, params_.compression_level});
+    }
+    return writer->Open(path);
+  }
   absl::Status OpenCameras(const std::string& mav0);
   void WriteFrame(const CameraFrame& frame);
   absl::Status CloseCameras();
@@ -174,14 +191,14 @@ absl::Status EurocOutput::OpenCameras(const std::string& mav0) {
     VISIM_RETURN_IF_ERROR(WriteFileAtomically(dir + "/sensor.yaml", sensor_yaml));
     auto writer = std::make_unique<TextWriter>();
     if (params_.features) {
-      VISIM_RETURN_IF_ERROR(writer->Open(dir + "/features.csv"));
+      VISIM_RETURN_IF_ERROR(OpenCsv(dir + "/features.csv", writer.get()));
       writer->Append("#timestamp [ns],feature_id,u [px],v [px],u_true [px],v_true [px]");
       writer->EndLine();
     }
     features_.push_back(std::move(writer));
     auto frame_list = std::make_unique<TextWriter>();
     if (params_.frames) {
-      VISIM_RETURN_IF_ERROR(frame_list->Open(dir + "/data.csv"));
+      VISIM_RETURN_IF_ERROR(OpenCsv(dir + "/data.csv", frame_list.get()));
       frame_list->Append("#timestamp [ns],filename");
       frame_list->EndLine();
     }
@@ -190,7 +207,7 @@ absl::Status EurocOutput::OpenCameras(const std::string& mav0) {
   if (params_.map && context_.map != nullptr) {
     VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(mav0 + "/pointcloud0"));
     TextWriter map;
-    VISIM_RETURN_IF_ERROR(map.Open(mav0 + "/pointcloud0/data.csv"));
+    VISIM_RETURN_IF_ERROR(OpenCsv(mav0 + "/pointcloud0/data.csv", &map));
     map.Append("#id,p_x [m],p_y [m],p_z [m]");
     map.EndLine();
     // The ids the cameras report for the points (use_stereo: equal; else camera 0's).

@@ -1,0 +1,116 @@
+// TextWriter: the text it is given, byte for byte, plain or as a gzip file that zlib's own reader
+// (gzread, which checks the CRC and length trailer) inflates back to the same bytes; equal text
+// gives equal compressed bytes; a bad level and an unwritable path are errors.
+
+#include "io/text_writer.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "gtest/gtest.h"
+#include "zlib.h"
+
+namespace visim {
+namespace {
+
+std::string TempPath(const std::string& name) {
+  return std::string(std::getenv("TEST_TMPDIR")) + "/" + name;
+}
+
+std::string ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+std::string Gunzip(const std::string& path) {
+  gzFile file = gzopen(path.c_str(), "rb");
+  EXPECT_NE(file, nullptr);
+  if (file == nullptr) return "";
+  std::string text;
+  char buffer[1 << 16];
+  int n;
+  while ((n = gzread(file, buffer, sizeof(buffer))) > 0) text.append(buffer, n);
+  EXPECT_EQ(n, 0) << "gzread failed (bad CRC or length?)";
+  EXPECT_EQ(gzclose(file), Z_OK);
+  return text;
+}
+
+// About 2 MB of CSV, so the text crosses buffer flushes (1 MB), plus a line longer than the buffer
+// (written through).
+std::string WriteCsv(TextWriter* out) {
+  std::string expected = "#t,x,y\n";
+  out->Append("#t,x,y");
+  out->EndLine();
+  for (int64_t i = 0; i < 60000; ++i) {
+    const double x = 0.1 * static_cast<double>(i), y = 1.0 / (1.0 + static_cast<double>(i));
+    out->AppendInt(i * 2500000);
+    out->Comma();
+    out->AppendDouble(x);
+    out->Comma();
+    out->AppendDouble(y);
+    out->EndLine();
+    expected += std::to_string(i * 2500000);
+    AppendDouble(&(expected += ','), x);
+    AppendDouble(&(expected += ','), y);
+    expected += '\n';
+  }
+  const std::string long_line(5 << 18, 'z');
+  out->Append(long_line);
+  out->EndLine();
+  return expected + long_line + '\n';
+}
+
+TEST(TextWriter, PlainFileHoldsTheText) {
+  TextWriter out;
+  ASSERT_TRUE(out.Open(TempPath("plain.csv")).ok());
+  const std::string expected = WriteCsv(&out);
+  ASSERT_TRUE(out.Close().ok());
+  EXPECT_TRUE(ReadBytes(TempPath("plain.csv")) == expected);
+}
+
+TEST(TextWriter, GzipFileInflatesToTheSameTextAndIsReproducible) {
+  for (int level : {1, 6, 9}) {
+    SCOPED_TRACE(level);
+    std::string bytes[2];
+    for (int run = 0; run < 2; ++run) {
+      const std::string path = TempPath("gz" + std::to_string(run) + ".csv.gz");
+      TextWriter out;
+      ASSERT_TRUE(out.Open(path, TextCompression{true, level}).ok());
+      const std::string expected = WriteCsv(&out);
+      ASSERT_TRUE(out.Close().ok());
+      bytes[run] = ReadBytes(path);
+      ASSERT_GE(bytes[run].size(), 18u);
+      EXPECT_EQ(static_cast<unsigned char>(bytes[run][0]), 0x1f);  // gzip magic
+      EXPECT_EQ(static_cast<unsigned char>(bytes[run][1]), 0x8b);
+      EXPECT_LT(bytes[run].size(), expected.size() / 3);
+      EXPECT_TRUE(Gunzip(path) == expected);
+    }
+    EXPECT_TRUE(bytes[0] == bytes[1]) << "the same text gave other compressed bytes";
+  }
+}
+
+TEST(TextWriter, EmptyGzipFileIsAValidEmptyStream) {
+  TextWriter out;
+  ASSERT_TRUE(out.Open(TempPath("empty.csv.gz"), TextCompression{true, 1}).ok());
+  ASSERT_TRUE(out.Close().ok());
+  EXPECT_EQ(Gunzip(TempPath("empty.csv.gz")), "");
+}
+
+TEST(TextWriter, BadLevelAndUnwritablePathAreErrors) {
+  TextWriter out;
+  const absl::Status level = out.Open(TempPath("x.csv.gz"), TextCompression{true, 0});
+  EXPECT_EQ(level.code(), absl::StatusCode::kInvalidArgument) << level;
+  EXPECT_NE(level.message().find("x.csv.gz"), std::string::npos) << level;
+  TextWriter other;
+  const absl::Status path = other.Open(TempPath("no/such/folder/x.csv.gz"), TextCompression{true});
+  EXPECT_FALSE(path.ok());
+  EXPECT_NE(path.message().find("no/such/folder"), std::string::npos) << path;
+}
+
+}  // namespace
+}  // namespace visim

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cstring>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "zlib.h"
@@ -54,7 +55,10 @@ absl::Status TextWriter::Open(const std::string& path, TextCompression compressi
     return absl::FailedPreconditionError(
         absl::StrCat(path, ": cannot create: ", std::strerror(errno)));
   }
-  buffer_.resize(kFlushBytes + 64 * 1024);
+  if (capacity_ == 0) {
+    capacity_ = kFlushBytes + 64 * 1024;
+    buffer_.reset(new char[capacity_]);
+  }
   used_ = 0;
   return absl::OkStatus();
 }
@@ -88,7 +92,7 @@ void TextWriter::Emit(const char* data, size_t size) {
 }
 
 void TextWriter::Flush() {
-  Emit(buffer_.data(), used_);
+  Emit(buffer_.get(), used_);
   used_ = 0;
 }
 

@@ -7,7 +7,6 @@
 #include <cstring>
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
@@ -43,20 +42,18 @@ class TextWriter {
   bool is_open() const { return file_ != nullptr; }
 
   void Append(absl::string_view text) {
-    if (used_ + text.size() > buffer_.size()) Flush();
-    if (text.size() > buffer_.size()) return WriteThrough(text);
-    std::memcpy(buffer_.data() + used_, text.data(), text.size());
+    if (used_ + text.size() > capacity_) Flush();
+    if (text.size() > capacity_) return WriteThrough(text);
+    std::memcpy(buffer_.get() + used_, text.data(), text.size());
     used_ += text.size();
   }
   void AppendDouble(double v) {
     Reserve(kMaxNumberChars);
-    used_ = std::to_chars(buffer_.data() + used_, buffer_.data() + buffer_.size(), v).ptr -
-            buffer_.data();
+    used_ = std::to_chars(buffer_.get() + used_, buffer_.get() + capacity_, v).ptr - buffer_.get();
   }
   void AppendInt(int64_t v) {
     Reserve(kMaxNumberChars);
-    used_ = std::to_chars(buffer_.data() + used_, buffer_.data() + buffer_.size(), v).ptr -
-            buffer_.data();
+    used_ = std::to_chars(buffer_.get() + used_, buffer_.get() + capacity_, v).ptr - buffer_.get();
   }
   void Comma() { Char(','); }
   void Char(char c) {
@@ -75,7 +72,7 @@ class TextWriter {
   static constexpr size_t kFlushBytes = 1 << 20;
   static constexpr size_t kMaxNumberChars = 32;  // the longest double or int64 to_chars writes
   void Reserve(size_t n) {
-    if (used_ + n > buffer_.size()) Flush();
+    if (used_ + n > capacity_) Flush();
   }
   void Flush();
   void WriteThrough(absl::string_view text);
@@ -88,7 +85,9 @@ class TextWriter {
   std::unique_ptr<Deflater> deflater_;
   std::FILE* file_ = nullptr;
   std::string path_;
-  std::vector<char> buffer_;
+  // Not zero-filled: only the first used_ bytes are ever read.
+  std::unique_ptr<char[]> buffer_;
+  size_t capacity_ = 0;
   size_t used_ = 0;
   absl::Status status_;
 };

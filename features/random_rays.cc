@@ -39,10 +39,9 @@ namespace {
 // camera there, and the scene observes only points within the observer's reach (MaxRange at the
 // camera's observed_max_depth); so a step farther than the sum of the two (plus twice the largest
 // move between two steps) from every camera position of the span cannot add a point the span
-// sees.
-// Stepping stops at the first such step: what the trajectory draws after it (a later loop back
-// into the span's area) is left out, as the random stream is sequential and would need every step
-// in between.
+// sees. Stepping stops at the first such step: what the trajectory draws after it (a later loop
+// back into the span's area) is left out, as the random stream is sequential and would need every
+// step in between.
 class SpanReach {
  public:
   SpanReach(const TimeRange& simulated, TimeNs step, double range)

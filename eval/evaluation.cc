@@ -13,18 +13,48 @@ std::vector<TimeNs> Stamps(const std::vector<StampedPose>& poses) {
   return stamps;
 }
 
+StampedPose AlignedPose(const SimilarityTransform& transform, const Eigen::Quaterniond& q,
+                        StampedPose pose) {
+  pose.p_GI = transform * pose.p_GI;
+  pose.q_GI = (q * pose.q_GI).normalized();
+  return pose;
+}
+
+Eigen::Matrix3d AlignedCovariance(const SimilarityTransform& transform, const Eigen::Matrix3d& P) {
+  return transform.s * transform.s * transform.R * P * transform.R.transpose();
+}
+
+// The series `matched` would give after `transform`, without aligning a copy of it.
+std::vector<ErrorSample> AlignedErrorSeries(const MatchedTrajectories& matched,
+                                            const SimilarityTransform& transform) {
+  const Eigen::Quaterniond q(transform.R);
+  std::vector<ErrorSample> series(matched.est.size());
+  for (size_t i = 0; i < series.size(); ++i) {
+    const Eigen::Matrix3d cov_position = AlignedCovariance(transform, matched.cov_position[i]);
+    series[i] = ComputeErrorSample(matched.gt[i], AlignedPose(transform, q, matched.est[i]),
+                                   &cov_position, &matched.cov_orientation[i]);
+  }
+  return series;
+}
+
+absl::StatusOr<SimilarityTransform> Align(const MatchedTrajectories& matched,
+                                          AlignmentMethod method) {
+  std::vector<Eigen::Vector3d> est_positions, gt_positions;
+  est_positions.reserve(matched.est.size());
+  gt_positions.reserve(matched.gt.size());
+  for (size_t i = 0; i < matched.est.size(); ++i) {
+    est_positions.push_back(matched.est[i].p_GI);
+    gt_positions.push_back(matched.gt[i].p_GI);
+  }
+  return AlignPositions(est_positions, gt_positions, method);
+}
+
 }  // namespace
 
 void ApplyAlignment(const SimilarityTransform& transform, MatchedTrajectories* matched) {
   const Eigen::Quaterniond q(transform.R);
-  for (StampedPose& pose : matched->est) {
-    pose.p_GI = transform * pose.p_GI;
-    pose.q_GI = (q * pose.q_GI).normalized();
-  }
-  const double s2 = transform.s * transform.s;
-  for (Eigen::Matrix3d& P : matched->cov_position) {
-    P = s2 * transform.R * P * transform.R.transpose();
-  }
+  for (StampedPose& pose : matched->est) pose = AlignedPose(transform, q, pose);
+  for (Eigen::Matrix3d& P : matched->cov_position) P = AlignedCovariance(transform, P);
 }
 
 absl::StatusOr<RunEvaluation> EvaluateRun(const EvalTrajectory& ground_truth,
@@ -44,6 +74,10 @@ absl::StatusOr<RunEvaluation> EvaluateRun(const EvalTrajectory& ground_truth,
   MatchedTrajectories& matched = run.matched;
   matched.gt.reserve(pairs.size());
   matched.est.reserve(pairs.size());
+  if (estimate.has_covariance()) {
+    matched.cov_orientation.reserve(pairs.size());
+    matched.cov_position.reserve(pairs.size());
+  }
   for (const StampPair& pair : pairs) {
     matched.gt.push_back(ground_truth.poses[pair.gt_index]);
     matched.est.push_back(estimate.poses[pair.est_index]);
@@ -53,22 +87,44 @@ absl::StatusOr<RunEvaluation> EvaluateRun(const EvalTrajectory& ground_truth,
     }
   }
 
-  std::vector<Eigen::Vector3d> est_positions, gt_positions;
-  est_positions.reserve(pairs.size());
-  gt_positions.reserve(pairs.size());
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    est_positions.push_back(matched.est[i].p_GI);
-    gt_positions.push_back(matched.gt[i].p_GI);
+  VISIM_ASSIGN_OR_RETURN(run.alignment, Align(matched, options.alignment));
+  run.has_nees = matched.has_covariance();
+  // The NEES alignment, when it differs, from the estimate before the ATE alignment.
+  const bool own_nees_alignment = run.has_nees && options.nees_alignment != options.alignment;
+  if (own_nees_alignment) {
+    auto transform = Align(matched, options.nees_alignment);
+    if (!transform.ok()) {
+      return absl::Status(transform.status().code(),
+                          absl::StrCat("for the NEES: ", transform.status().message()));
+    }
+    run.nees_alignment = *transform;
+    run.nees_series = AlignedErrorSeries(matched, run.nees_alignment);
   }
-  VISIM_ASSIGN_OR_RETURN(run.alignment,
-                         AlignPositions(est_positions, gt_positions, options.alignment));
   ApplyAlignment(run.alignment, &matched);
 
-  run.series = ComputeErrorSeries(matched);
+  if (own_nees_alignment) {
+    // The errors after the ATE alignment, with the sigmas and NEES of the NEES alignment.
+    run.series.resize(matched.est.size());
+    for (size_t i = 0; i < run.series.size(); ++i) {
+      ErrorSample& sample = run.series[i];
+      const ErrorSample& consistency = run.nees_series[i];
+      sample = ComputeErrorSample(matched.gt[i], matched.est[i], nullptr, nullptr);
+      sample.position_sigma = consistency.position_sigma;
+      sample.orientation_sigma = consistency.orientation_sigma;
+      sample.nees_position = consistency.nees_position;
+      sample.nees_orientation = consistency.nees_orientation;
+    }
+  } else {
+    run.series = ComputeErrorSeries(matched);
+  }
   run.ate = ComputeAte(run.series);
   run.rpe = ComputeRpe(matched, options.rpe_lengths_m, options.rpe_tolerance_m);
-  run.has_nees = matched.has_covariance();
-  if (run.has_nees) run.nees = ComputeNees(run.series, options.confidence);
+  if (!run.has_nees) return run;
+  if (!own_nees_alignment) {
+    run.nees_alignment = run.alignment;
+    run.nees_series = run.series;
+  }
+  run.nees = ComputeNees(run.series, options.confidence);
   return run;
 }
 

@@ -28,6 +28,25 @@ Eigen::Vector3d QuaternionLog(const Eigen::Quaterniond& q) {
   return (2.0 * std::atan2(sin_half, w) / sin_half) * v;
 }
 
+ErrorSample ComputeErrorSample(const StampedPose& gt, const StampedPose& est,
+                               const Eigen::Matrix3d* cov_position,
+                               const Eigen::Matrix3d* cov_orientation) {
+  ErrorSample sample;
+  sample.t = gt.t;
+  sample.position_error = gt.p_GI - est.p_GI;
+  sample.orientation_error = QuaternionLog(est.q_GI.conjugate() * gt.q_GI);
+  if (cov_position == nullptr || cov_orientation == nullptr) return sample;
+  const Eigen::Matrix3d& P_p = *cov_position;
+  const Eigen::Matrix3d& P_o = *cov_orientation;
+  sample.position_sigma = P_p.diagonal().cwiseSqrt();
+  sample.orientation_sigma = P_o.diagonal().cwiseSqrt();
+  // LDLT solves stay accurate for the badly conditioned covariances filters produce.
+  sample.nees_position = sample.position_error.dot(P_p.ldlt().solve(sample.position_error));
+  sample.nees_orientation =
+      sample.orientation_error.dot(P_o.ldlt().solve(sample.orientation_error));
+  return sample;
+}
+
 std::vector<ErrorSample> ComputeErrorSeries(const MatchedTrajectories& matched) {
   VISIM_CHECK(matched.gt.size() == matched.est.size()) << "unmatched trajectories";
   const bool with_covariance = matched.has_covariance();
@@ -38,21 +57,9 @@ std::vector<ErrorSample> ComputeErrorSeries(const MatchedTrajectories& matched) 
   }
   std::vector<ErrorSample> series(matched.gt.size());
   for (size_t i = 0; i < series.size(); ++i) {
-    const StampedPose& gt = matched.gt[i];
-    const StampedPose& est = matched.est[i];
-    ErrorSample& sample = series[i];
-    sample.t = gt.t;
-    sample.position_error = gt.p_GI - est.p_GI;
-    sample.orientation_error = QuaternionLog(est.q_GI.conjugate() * gt.q_GI);
-    if (!with_covariance) continue;
-    const Eigen::Matrix3d& P_p = matched.cov_position[i];
-    const Eigen::Matrix3d& P_o = matched.cov_orientation[i];
-    sample.position_sigma = P_p.diagonal().cwiseSqrt();
-    sample.orientation_sigma = P_o.diagonal().cwiseSqrt();
-    // LDLT solves stay accurate for the badly conditioned covariances filters produce.
-    sample.nees_position = sample.position_error.dot(P_p.ldlt().solve(sample.position_error));
-    sample.nees_orientation =
-        sample.orientation_error.dot(P_o.ldlt().solve(sample.orientation_error));
+    series[i] = ComputeErrorSample(matched.gt[i], matched.est[i],
+                                   with_covariance ? &matched.cov_position[i] : nullptr,
+                                   with_covariance ? &matched.cov_orientation[i] : nullptr);
   }
   return series;
 }
@@ -60,16 +67,17 @@ std::vector<ErrorSample> ComputeErrorSeries(const MatchedTrajectories& matched) 
 AteResult ComputeAte(absl::Span<const ErrorSample> series) {
   AteResult ate;
   ate.samples = series.size();
-  if (series.empty()) return ate;
-  double sum_position = 0.0;
-  double sum_orientation = 0.0;
+  std::vector<double> position, orientation;
+  position.reserve(series.size());
+  orientation.reserve(series.size());
   for (const ErrorSample& sample : series) {
-    sum_position += sample.position_error.squaredNorm();
-    sum_orientation += sample.orientation_error.squaredNorm();
+    position.push_back(sample.position_error.norm());
+    orientation.push_back(sample.orientation_error.norm() * kRadToDeg);
   }
-  const double n = static_cast<double>(series.size());
-  ate.position_rmse_m = std::sqrt(sum_position / n);
-  ate.orientation_rmse_deg = std::sqrt(sum_orientation / n) * kRadToDeg;
+  ate.position_m = Summarize(std::move(position));
+  ate.orientation_deg = Summarize(std::move(orientation));
+  ate.position_rmse_m = ate.position_m.rmse;
+  ate.orientation_rmse_deg = ate.orientation_deg.rmse;
   return ate;
 }
 
@@ -86,7 +94,7 @@ std::vector<RpeResult> ComputeRpe(const MatchedTrajectories& matched,
   for (const double length : lengths_m) {
     RpeResult result;
     result.length_m = length;
-    double sum_p = 0.0, sum_p2 = 0.0, sum_o = 0.0, sum_o2 = 0.0;
+    std::vector<double> positions, orientations;
     // The travelled distance is non-decreasing, so the closest end for start i is next to the
     // first j with travelled[j] >= target, and that j never decreases with i.
     size_t j = 0;
@@ -116,21 +124,16 @@ std::vector<RpeResult> ComputeRpe(const MatchedTrajectories& matched,
       const Eigen::Vector3d p_rel_est = e0.q_GI.conjugate() * (e1.p_GI - e0.p_GI);
       const Eigen::Quaterniond q_error = q_rel_gt.conjugate() * q_rel_est;
       const Eigen::Vector3d p_error = q_rel_gt.conjugate() * (p_rel_est - p_rel_gt);
-      const double position = p_error.norm();
-      const double orientation = Angle(q_error) * kRadToDeg;
-      ++result.segments;
-      sum_p += position;
-      sum_p2 += position * position;
-      sum_o += orientation;
-      sum_o2 += orientation * orientation;
+      positions.push_back(p_error.norm());
+      orientations.push_back(Angle(q_error) * kRadToDeg);
     }
-    if (result.segments > 0) {
-      const double count = static_cast<double>(result.segments);
-      result.position_mean_m = sum_p / count;
-      result.position_rmse_m = std::sqrt(sum_p2 / count);
-      result.orientation_mean_deg = sum_o / count;
-      result.orientation_rmse_deg = std::sqrt(sum_o2 / count);
-    }
+    result.segments = positions.size();
+    result.position_m = Summarize(std::move(positions));
+    result.orientation_deg = Summarize(std::move(orientations));
+    result.position_mean_m = result.position_m.mean;
+    result.position_rmse_m = result.position_m.rmse;
+    result.orientation_mean_deg = result.orientation_deg.mean;
+    result.orientation_rmse_deg = result.orientation_deg.rmse;
     results.push_back(result);
   }
   return results;

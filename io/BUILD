@@ -1,5 +1,7 @@
 # Files and processes: atomic file writes, the buffered text writer of the output sinks, the
-# progress bar, and running a subprocess. Depends only on base/.
+# progress reporter of the long-running tools, and running a subprocess. Depends only on base/.
+load("//tools:testing.bzl", "visim_cc_test")
+
 package(default_visibility = ["//visibility:public"])
 
 cc_library(
@@ -17,13 +19,17 @@ cc_library(
     name = "text_writer",
     srcs = ["text_writer.cc"],
     hdrs = ["text_writer.h"],
-    deps = ["@absl"],
+    deps = [
+        "@absl",
+        "@zlib",
+    ],
 )
 
 cc_library(
-    name = "progress_bar",
-    srcs = ["progress_bar.cc"],
-    hdrs = ["progress_bar.h"],
+    name = "progress",
+    srcs = ["progress.cc"],
+    hdrs = ["progress.h"],
+    deps = ["@absl"],
 )
 
 cc_library(
@@ -31,4 +37,23 @@ cc_library(
     srcs = ["subprocess.cc"],
     hdrs = ["subprocess.h"],
     deps = ["@absl"],
+)
+
+visim_cc_test(
+    name = "progress_test",
+    srcs = ["test/progress_test.cc"],
+    deps = [
+        ":progress",
+        "@gtest//:gtest_main",
+    ],
+)
+
+visim_cc_test(
+    name = "text_writer_test",
+    srcs = ["test/text_writer_test.cc"],
+    deps = [
+        ":text_writer",
+        "@gtest//:gtest_main",
+        "@zlib",
+    ],
 )

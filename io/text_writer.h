@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <string>
-#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
@@ -19,34 +19,41 @@ namespace visim {
 void AppendDouble(std::string* out, double value);
 void AppendInt(std::string* out, int64_t value);
 
+// How a TextWriter stores its text: as is, or as one gzip member (RFC 1952, zlib's deflate at
+// `level` 1-9; no name or time in the header, so equal text gives equal bytes), which gzip,
+// pandas.read_csv and numpy.loadtxt open directly.
+struct TextCompression {
+  bool gzip = false;
+  int level = 1;
+};
+
 // A buffered text file for the output sinks: append, then Close(). Numbers are formatted
 // straight into the buffer (formatting is the dominant output cost, so no std::string or stream
 // in between). Errors are sticky and reported by Close(), so a hot loop need not check every line.
 class TextWriter {
  public:
-  TextWriter() = default;
+  TextWriter();
   ~TextWriter();
   TextWriter(const TextWriter&) = delete;
   TextWriter& operator=(const TextWriter&) = delete;
 
-  absl::Status Open(const std::string& path);
+  // Creates `path` (the caller names it, e.g. with ".gz" when compressing).
+  absl::Status Open(const std::string& path, TextCompression compression = {});
   bool is_open() const { return file_ != nullptr; }
 
   void Append(absl::string_view text) {
-    if (used_ + text.size() > buffer_.size()) Flush();
-    if (text.size() > buffer_.size()) return WriteThrough(text);
-    std::memcpy(buffer_.data() + used_, text.data(), text.size());
+    if (used_ + text.size() > capacity_) Flush();
+    if (text.size() > capacity_) return WriteThrough(text);
+    std::memcpy(buffer_.get() + used_, text.data(), text.size());
     used_ += text.size();
   }
   void AppendDouble(double v) {
     Reserve(kMaxNumberChars);
-    used_ = std::to_chars(buffer_.data() + used_, buffer_.data() + buffer_.size(), v).ptr -
-            buffer_.data();
+    used_ = std::to_chars(buffer_.get() + used_, buffer_.get() + capacity_, v).ptr - buffer_.get();
   }
   void AppendInt(int64_t v) {
     Reserve(kMaxNumberChars);
-    used_ = std::to_chars(buffer_.data() + used_, buffer_.data() + buffer_.size(), v).ptr -
-            buffer_.data();
+    used_ = std::to_chars(buffer_.get() + used_, buffer_.get() + capacity_, v).ptr - buffer_.get();
   }
   void Comma() { Char(','); }
   void Char(char c) {
@@ -65,14 +72,22 @@ class TextWriter {
   static constexpr size_t kFlushBytes = 1 << 20;
   static constexpr size_t kMaxNumberChars = 32;  // the longest double or int64 to_chars writes
   void Reserve(size_t n) {
-    if (used_ + n > buffer_.size()) Flush();
+    if (used_ + n > capacity_) Flush();
   }
   void Flush();
   void WriteThrough(absl::string_view text);
+  // Writes `size` bytes of text to the file, through the compressor when there is one.
+  void Emit(const char* data, size_t size);
+  void WriteRaw(const char* data, size_t size);
+  void SetWriteError(const char* what);
 
+  struct Deflater;  // zlib's stream, only with gzip
+  std::unique_ptr<Deflater> deflater_;
   std::FILE* file_ = nullptr;
   std::string path_;
-  std::vector<char> buffer_;
+  // Not zero-filled: only the first used_ bytes are ever read.
+  std::unique_ptr<char[]> buffer_;
+  size_t capacity_ = 0;
   size_t used_ = 0;
   absl::Status status_;
 };

@@ -159,6 +159,30 @@ visim_cc_test(
 )
 
 visim_cc_test(
+    name = "e2e_groundtruth_rate_test",
+    tier = "e2e",
+    srcs = ["e2e_groundtruth_rate_test.cc"],
+    data = E2E_SCENE_DATA,
+    deps = E2E_DEPS,
+)
+
+visim_cc_test(
+    name = "e2e_gzip_csv_test",
+    tier = "e2e",
+    srcs = ["e2e_gzip_csv_test.cc"],
+    data = E2E_SCENE_DATA + ["check_gzip_csv.py"],
+    deps = E2E_DEPS,
+)
+
+visim_cc_test(
+    name = "e2e_span_map_test",
+    tier = "e2e",
+    srcs = ["e2e_span_map_test.cc"],
+    data = E2E_SCENE_DATA,
+    deps = E2E_DEPS,
+)
+
+visim_cc_test(
     name = "e2e_event_stream_test",
     tier = "e2e",
     srcs = ["e2e_event_stream_test.cc"],
@@ -215,6 +239,22 @@ visim_cc_test(
     tier = "e2e",
     srcs = ["allan_tool_test.cc"],
     data = ["//tools:allan"],
+    deps = [
+        ":tool_runner",
+        "@gtest//:gtest_main",
+    ],
+)
+
+# --progress of the long-running tools, as a log sees it.
+visim_cc_test(
+    name = "progress_tool_test",
+    tier = "e2e",
+    srcs = ["progress_tool_test.cc"],
+    data = [
+        "//tools:allan",
+        "//tools:monte_carlo",
+        "//tools:simulate",
+    ],
     deps = [
         ":tool_runner",
         "@gtest//:gtest_main",

@@ -19,6 +19,18 @@ cc_library(
     ],
 )
 
+# --progress and --progress_interval_s of the long-running tools.
+cc_library(
+    name = "progress_flags",
+    srcs = ["progress_flags.cc"],
+    hdrs = ["progress_flags.h"],
+    deps = [
+        "//base:status",
+        "//io:progress",
+        "@absl",
+    ],
+)
+
 # ---- simulate ----
 
 # main() of every simulator binary; plugins are added by visim_simulator().
@@ -27,6 +39,7 @@ cc_library(
     srcs = ["simulate_main.cc"],
     deps = [
         ":cli",
+        ":progress_flags",
         "//base:json_file",
         "//plugins:registry",
         "//sim:default_scene",
@@ -67,12 +80,14 @@ cc_binary(
     data = ["plot_errors.py"],
     deps = [
         ":cli",
+        ":progress_flags",
         "//eval:evaluation",
         "//eval:monte_carlo_stats",
         "//eval:evaluation_report",
         "//eval:trajectory_io",
         "//base:status",
         "//io:atomic_file",
+        "//io:progress",
         "//io:subprocess",
         "@absl",
     ],
@@ -89,6 +104,7 @@ cc_library(
     srcs = ["monte_carlo_main.cc"],
     deps = [
         ":cli",
+        ":progress_flags",
         "//batch:monte_carlo",
         "//batch:plan",
         "//batch:slurm",
@@ -128,6 +144,7 @@ cc_binary(
     linkopts = ["-rdynamic"],
     deps = [
         ":cli",
+        ":progress_flags",
         "//base:json_file",
         "//batch:fidelity_report",
         "//batch:reference_report",
@@ -149,9 +166,11 @@ cc_binary(
     data = ["allan_plot.py"],
     deps = [
         ":cli",
+        ":progress_flags",
         "//noise:all_imu_noise",
         "//noise:allan",
         "//noise:random_stream",
+        "//noise:units",
         "//plugins:config",
         "//base:json_file",
         "//base:status",
@@ -160,6 +179,7 @@ cc_binary(
         "//imu:imu_static_trajectory",
         "//sim/outputs:sensor_yaml",
         "@absl",
+        "//io:progress",
         "//io:subprocess",
     ],
 )

@@ -7,8 +7,8 @@
 //
 // Writes allan.csv (tau and the Allan deviation of the six channels), allan_fit.csv (the fitted
 // white-noise density N at tau = 1 s, random walk K at tau = 3 s and the bias instability B
-// derived from the flat minimum of each channel, plus the configured N and K of a simulated IMU)
-// and allan.png.
+// derived from the flat minimum of each channel, plus the configured N, K and B of a simulated
+// IMU, B being the sigma of its Gauss-Markov bias, 0 for none) and allan.png.
 
 #include <unistd.h>
 
@@ -30,12 +30,15 @@
 #include "imu/imu.h"
 #include "imu/imu_csv.h"
 #include "imu/imu_static_trajectory.h"
+#include "io/progress.h"
 #include "io/subprocess.h"
 #include "noise/allan.h"
 #include "noise/random_stream.h"
+#include "noise/units.h"
 #include "plugins/params.h"
 #include "sim/outputs/sensor_yaml.h"
 #include "tools/cli.h"
+#include "tools/progress_flags.h"
 
 ABSL_FLAG(std::string, input_csv, "",
           "IMU log in the EuRoC imu0/data.csv layout; if empty, a static IMU is simulated");
@@ -79,7 +82,23 @@ struct Signal {
   bool configured_known = false;
   double configured_white[6] = {};
   double configured_walk[6] = {};
+  double configured_bias_instability[6] = {};  // 0: the chain has no bias-instability process
 };
+
+// The bias instability an IMU noise chain was configured with: the steady-state sigma of its
+// Gauss-Markov biases (root sum of squares if several); 0 when it has none.
+double ConfiguredBiasInstability(const nlohmann::json& chain) {
+  double variance = 0.0;
+  for (const nlohmann::json& process : chain) {
+    if (process.value("type", std::string()) != "gauss_markov") continue;
+    const auto datasheet = process.find("bias_instability_deg_per_h");
+    const double sigma = datasheet != process.end() && datasheet->is_number()
+                             ? datasheet->get<double>() * visim::kDegPerHourToRadPerSecond
+                             : process.value("sigma", 0.0);
+    variance += sigma * sigma;
+  }
+  return std::sqrt(variance);
+}
 
 absl::StatusOr<Signal> FromCsv(const std::string& path) {
   VISIM_ASSIGN_OR_RETURN(visim::ImuLog log, visim::ReadEurocImuCsv(path));
@@ -131,7 +150,8 @@ absl::StatusOr<visim::ImuParams> SimulationParams() {
   return visim::ReadParams<visim::ImuParams>(visim::WriteParams(params), "", "flags");
 }
 
-absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_s) {
+absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_s,
+                                const visim::ProgressOptions& progress_options) {
   VISIM_ASSIGN_OR_RETURN(
       auto imu,
       visim::Imu::Create(params, visim::RandomStream(absl::GetFlag(FLAGS_seed), "imu0"), 0));
@@ -152,6 +172,8 @@ absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_
   s.dt = imu->dt();
   s.channels.assign(6, std::vector<double>(n));
   std::vector<visim::ImuSample> batch(4096);
+  visim::ProgressReporter progress("allan: simulating", static_cast<double>(n), "samples",
+                                   progress_options);
   int64_t done = 0;
   while (done < n) {
     const size_t want = static_cast<size_t>(std::min<int64_t>(batch.size(), n - done));
@@ -165,7 +187,9 @@ absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_
       }
     }
     done += static_cast<int64_t>(want);
+    progress.Set(static_cast<double>(done));
   }
+  progress.Finish();
   s.source = absl::StrCat("simulated static IMU, ", params.rate_hz, " Hz, ", duration_s, " s (", n,
                           " samples), seed ", absl::GetFlag(FLAGS_seed));
   const nlohmann::json json = visim::WriteParams(params);
@@ -175,6 +199,8 @@ absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_
   for (int c = 0; c < 6; ++c) {
     s.configured_white[c] = chains[c / 3]["noise_density"].get<double>();
     s.configured_walk[c] = chains[c / 3]["random_walk"].get<double>();
+    s.configured_bias_instability[c] =
+        ConfiguredBiasInstability(json[c < 3 ? "gyro_noise" : "accel_noise"]);
   }
   return s;
 }
@@ -219,6 +245,8 @@ int Run(int argc, char** argv) {
     return visim::cli::Fail(kTool,
                             absl::InvalidArgumentError("--points_per_decade must be in [1, 100]"));
   }
+  const auto progress_options = visim::cli::ProgressOptionsFromFlags();
+  if (!progress_options.ok()) return visim::cli::Fail(kTool, progress_options.status());
   absl::StatusOr<Signal> signal;
   if (!absl::GetFlag(FLAGS_input_csv).empty()) {
     signal = FromCsv(visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_input_csv)));
@@ -230,7 +258,7 @@ int Run(int argc, char** argv) {
     }
     auto params = SimulationParams();
     if (!params.ok()) return visim::cli::Fail(kTool, params.status());
-    signal = Simulate(*params, duration);
+    signal = Simulate(*params, duration, *progress_options);
   }
   if (!signal.ok()) return visim::cli::Fail(kTool, signal.status());
 
@@ -238,9 +266,13 @@ int Run(int argc, char** argv) {
   const std::vector<int64_t> sizes = visim::LogSpacedClusterSizes(n, per_decade);
   std::vector<std::vector<visim::AllanPoint>> curves(6);
   std::vector<visim::AllanNoiseFit> fits(6);
-  for (int c = 0; c < 6; ++c) {
-    curves[c] = visim::OverlappingAllanDeviation(signal->channels[c], signal->dt, sizes);
-    fits[c] = visim::FitAllanNoise(curves[c]);
+  {
+    visim::ProgressReporter progress("allan: deviation", 6, "channels", *progress_options);
+    for (int c = 0; c < 6; ++c) {
+      curves[c] = visim::OverlappingAllanDeviation(signal->channels[c], signal->dt, sizes);
+      fits[c] = visim::FitAllanNoise(curves[c]);
+      progress.Advance();
+    }
   }
 
   std::printf("Allan deviation of %s\n\n", signal->source.c_str());
@@ -254,22 +286,32 @@ int Run(int argc, char** argv) {
   }
   // N and K are fitted to the curve's -1/2 and +1/2 slopes; B is only derived from its flattest
   // point, so it reads as a bias instability only for an IMU that has one.
-  std::printf("\n%-8s %14s %14s %14s %14s %16s %12s\n", "channel", "N (tau=1s)", "N configured",
-              "K (tau=3s)", "K configured", "B derived", "tau_B [s]");
-  std::printf("%-8s %14s %14s %14s %14s %16s\n", "", "[u/sqrt(Hz)]", "", "[u/s/sqrt(Hz)]", "",
-              "(flat min) [u]");
+  std::printf("\n%-8s %14s %14s %14s %14s %16s %14s %12s\n", "channel", "N (tau=1s)",
+              "N configured", "K (tau=3s)", "K configured", "B derived", "B configured",
+              "tau_B [s]");
+  std::printf("%-8s %14s %14s %14s %14s %16s %14s\n", "", "[u/sqrt(Hz)]", "", "[u/s/sqrt(Hz)]", "",
+              "(flat min) [u]", "[u]");
   const auto configured = [&](const double* values, int c) {
     return signal->configured_known ? absl::StrFormat("%.6g", values[c]) : std::string("-");
   };
+  const auto configured_b = [&](int c) {
+    if (!signal->configured_known) return std::string("-");
+    const double b = signal->configured_bias_instability[c];
+    return b > 0.0 ? absl::StrFormat("%.6g", b) : std::string("none");
+  };
   for (int c = 0; c < 6; ++c) {
-    std::printf("%-8s %14.6g %14s %14.6g %14s %16.6g %12.5g\n", kChannels[c], fits[c].white_density,
-                configured(signal->configured_white, c).c_str(), fits[c].random_walk,
-                configured(signal->configured_walk, c).c_str(), fits[c].bias_instability,
-                fits[c].bias_instability_tau);
+    std::printf("%-8s %14.6g %14s %14.6g %14s %16.6g %14s %12.5g\n", kChannels[c],
+                fits[c].white_density, configured(signal->configured_white, c).c_str(),
+                fits[c].random_walk, configured(signal->configured_walk, c).c_str(),
+                fits[c].bias_instability, configured_b(c).c_str(), fits[c].bias_instability_tau);
   }
   std::printf(
-      "B derived: the flat minimum of the curve / 0.664, not a modelled bias instability unless\n"
-      "the IMU's noise chain has one; \"-\": not known for a log.\n");
+      "B derived: the flat minimum of the curve / 0.664 (read as flicker noise). With B "
+      "configured\n"
+      "\"none\" it only marks where white noise meets the random walk, not a bias instability.\n"
+      "B configured: the steady-state sigma of the noise chain's gauss_markov bias, which the\n"
+      "minimum matches only roughly (a Gauss-Markov bias gives a bump, not a floor).\n"
+      "\"-\": not known for a log.\n");
   std::printf("(u = rad/s for gyro, m/s^2 for accel)\n");
 
   const std::string curve_csv = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_out_csv));
@@ -286,15 +328,16 @@ int Run(int argc, char** argv) {
     }
     std::ofstream fit(fit_csv);
     fit << "channel,white_density,random_walk,bias_instability,bias_instability_tau_s,"
-           "configured_white_density,configured_random_walk\n";
+           "configured_white_density,configured_random_walk,configured_bias_instability\n";
+    const auto cell = [&](const double* values, int c) {
+      return signal->configured_known ? absl::StrFormat("%.17g", values[c]) : std::string();
+    };
     for (int c = 0; c < 6; ++c) {
-      fit << absl::StrFormat(
-          "%s,%.17g,%.17g,%.17g,%.17g,%s,%s\n", kChannels[c], fits[c].white_density,
-          fits[c].random_walk, fits[c].bias_instability, fits[c].bias_instability_tau,
-          signal->configured_known ? absl::StrFormat("%.17g", signal->configured_white[c])
-                                   : std::string(),
-          signal->configured_known ? absl::StrFormat("%.17g", signal->configured_walk[c])
-                                   : std::string());
+      fit << absl::StrFormat("%s,%.17g,%.17g,%.17g,%.17g,%s,%s,%s\n", kChannels[c],
+                             fits[c].white_density, fits[c].random_walk, fits[c].bias_instability,
+                             fits[c].bias_instability_tau, cell(signal->configured_white, c),
+                             cell(signal->configured_walk, c),
+                             cell(signal->configured_bias_instability, c));
     }
     if (!out || !fit) {
       return visim::cli::Fail(kTool, absl::PermissionDeniedError("cannot write " + curve_csv));

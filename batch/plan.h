@@ -39,8 +39,9 @@ struct BatchPlan {
 };
 
 // Builds the plan of `runs` runs of `scene` (one batch), or of every sweep setting applied to it
-// (one batch each). The scene is stored resolved (ResolveSceneInputs: relative input paths against `base_dir`). Each batch's
-// scene is read once here so that every config error is reported before anything runs.
+// (one batch each). The scene is stored resolved (ResolveSceneInputs: relative input paths against
+// `base_dir`). Each batch's scene is read once here so that every config error is reported before
+// anything runs.
 absl::StatusOr<BatchPlan> MakePlan(const nlohmann::json& scene, const std::string& source,
                                    const std::string& base_dir,
                                    const std::vector<SweepSetting>* sweep, int64_t runs);

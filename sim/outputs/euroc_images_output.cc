@@ -74,15 +74,18 @@ class EurocImagesOutput : public OutputSink {
     }
     if (!folder_error_.ok()) return;
     Job job;
-    job.path = absl::StrCat(dir_, "/cam", image.camera_id, "/data/", image.t_cam, ".png");
     std::unique_lock<std::mutex> lock(mutex_);
     room_.wait(lock, [this] { return static_cast<int>(queue_.size()) < params_.in_flight; });
-    // Reuse a written frame's buffer when one is free: no allocation per frame in steady state.
+    // Reuse a written frame's buffers (image, depth, flow) when one is free: no allocation per
+    // frame in steady state.
     if (!free_.empty()) {
-      job.image = std::move(free_.back());
+      job = std::move(free_.back());
       free_.pop_back();
     }
     lock.unlock();
+    job.path = absl::StrCat(dir_, "/cam", image.camera_id, "/data/", image.t_cam, ".png");
+    job.depth_path.clear();
+    job.flow_path.clear();
     const int type = image.bits == 16 ? CV_16UC1 : CV_8UC1;
     cv::Mat(image.height, image.width, type, const_cast<void*>(image.pixels), image.stride_bytes)
         .copyTo(job.image);
@@ -178,7 +181,7 @@ class EurocImagesOutput : public OutputSink {
       std::lock_guard<std::mutex> lock(mutex_);
       if (!failed.empty() && write_error_.empty())
         write_error_ = absl::StrCat("cannot write ", failed);
-      free_.push_back(std::move(job.image));
+      free_.push_back(std::move(job));
       room_.notify_one();
     }
   }
@@ -202,7 +205,7 @@ class EurocImagesOutput : public OutputSink {
   std::mutex mutex_;
   std::condition_variable ready_, room_;
   std::deque<Job> queue_;
-  std::vector<cv::Mat> free_;
+  std::vector<Job> free_;  // written jobs whose buffers can be reused
   std::string write_error_;
   bool stop_ = false;
 };

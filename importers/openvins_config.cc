@@ -31,6 +31,12 @@ std::string ScalarText(const cv::FileNode& value) {
   return s;
 }
 
+// node[key], or an empty node when `node` is not a mapping: OpenCV's operator[] throws (asserts)
+// on a scalar or a sequence, and a malformed file can put either where a mapping belongs.
+cv::FileNode Child(const cv::FileNode& node, const std::string& key) {
+  return node.isMap() ? node[key] : cv::FileNode();
+}
+
 #define VISIM_YAML_TRY(expr)        \
   do {                              \
     const absl::Status s_ = (expr); \
@@ -54,19 +60,40 @@ bool MappingKey(absl::string_view line, size_t* indent, std::string* key) {
   return true;
 }
 
-// OpenCV's FileStorage keeps the last of two equal keys in one mapping (a second `cam0:` block
-// silently replaces the first); a config with one is refused, naming both lines.
-absl::Status CheckDuplicateKeys(const std::string& path, absl::string_view text) {
+// Two checks of the block layout, made before OpenCV's FileStorage sees the text:
+// - OpenCV keeps the last of two equal keys in one mapping (a second `cam0:` block silently
+//   replaces the first); a config with one is refused, naming both lines.
+// - A line indented less than the document's first line is invalid YAML (the root node cannot
+//   end and another begin), and OpenCV 4.6's parser loops forever on some such files (an
+//   indented list followed by `key:` and a list at the left margin): refused, naming both lines.
+absl::Status CheckBlockLayout(const std::string& path, absl::string_view text) {
   struct Level {
     size_t indent;
     std::map<std::string, int> lines;  // key -> line where it was first given
   };
   std::vector<Level> levels;
   int line_number = 0;
+  size_t root_indent = 0;
+  int root_line = 0;  // the document's first content line; 0 before it
   for (absl::string_view line : absl::StrSplit(text, '\n')) {
     ++line_number;
     size_t first = 0;
     while (first < line.size() && line[first] == ' ') ++first;
+    const bool content = first < line.size() && line[first] != '#' && line[first] != '\r' &&
+                         line[first] != '\t' && !absl::StartsWith(line, "%");
+    if (absl::StartsWith(line, "---")) {  // a new document
+      root_line = 0;
+      levels.clear();
+      continue;
+    }
+    if (content && root_line == 0) {
+      root_indent = first;
+      root_line = line_number;
+    } else if (content && first < root_indent) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ":", line_number, ": indented less than the document's first line (",
+                       root_line, "); this is not valid YAML"));
+    }
     if (first < line.size() && line[first] == '-') {
       // A sequence item starts new mappings below it.
       while (!levels.empty() && levels.back().indent > first) levels.pop_back();
@@ -97,7 +124,7 @@ class YamlFile {
       return absl::InvalidArgumentError(
           absl::StrCat(path, ": the file is empty (expected an OpenVINS or Kalibr YAML file)"));
     }
-    VISIM_YAML_TRY(CheckDuplicateKeys(path, *text));
+    VISIM_YAML_TRY(CheckBlockLayout(path, *text));
     // OpenCV wants a "%YAML:1.0" first line, which OpenVINS's own files have and Kalibr's do
     // not; OpenVINS reads both, so a file without it is read as if it had it.
     if (!absl::StartsWith(*text, "%YAML")) *text = "%YAML:1.0\n" + *text;
@@ -121,7 +148,7 @@ class YamlFile {
   template <typename T>
   absl::Status Optional(const cv::FileNode& node, const std::string& key, const std::string& where,
                         T* out) const {
-    const cv::FileNode value = node[key];
+    const cv::FileNode value = Child(node, key);
     if (value.empty() || value.isNone()) return absl::OkStatus();
     if constexpr (std::is_same_v<T, std::string>) {
       if (!value.isString()) return Bad(where, key, "a string");
@@ -146,7 +173,7 @@ class YamlFile {
   // A numeric sequence of exactly `n` values (n = 0: any length).
   absl::Status Numbers(const cv::FileNode& node, const std::string& key, const std::string& where,
                        size_t n, bool required, std::vector<double>* out) const {
-    const cv::FileNode value = node[key];
+    const cv::FileNode value = Child(node, key);
     if (value.empty() || value.isNone()) {
       if (required)
         return absl::InvalidArgumentError(absl::StrCat(path_, ": ", where, key, " is missing"));
@@ -168,7 +195,7 @@ class YamlFile {
   template <int R, int C>
   absl::Status Matrix(const cv::FileNode& node, const std::string& key, const std::string& where,
                       Eigen::Matrix<double, R, C>* out) const {
-    const cv::FileNode value = node[key];
+    const cv::FileNode value = Child(node, key);
     if (value.empty() || value.isNone()) return absl::OkStatus();
     if (!value.isSeq() || value.size() != R) return Bad(where, key, absl::StrCat(R, " rows"));
     for (int r = 0; r < R; ++r) {
@@ -197,8 +224,11 @@ class YamlFile {
 absl::Status ReadImuChain(const std::string& path, OpenVinsImu* imu) {
   auto file = YamlFile::Open(path);
   if (!file.ok()) return file.status();
-  const cv::FileNode node = file->Root()["imu0"];
+  const cv::FileNode node = Child(file->Root(), "imu0");
   if (node.empty()) return absl::InvalidArgumentError(absl::StrCat(path, ": no imu0 entry"));
+  if (!node.isMap()) {
+    return absl::InvalidArgumentError(absl::StrCat(path, ": imu0: expected a mapping of keys"));
+  }
   const std::string where = "imu0.";
   VISIM_YAML_TRY(
       file->Optional(node, "gyroscope_noise_density", where, &imu->gyroscope_noise_density));
@@ -227,10 +257,14 @@ absl::Status ReadCameraChain(const std::string& path, int max_cameras,
   for (int i = 0; i < max_cameras; ++i) {
     OpenVinsCamera cam;
     cam.name = absl::StrCat("cam", i);
-    const cv::FileNode node = file->Root()[cam.name];
+    const cv::FileNode node = Child(file->Root(), cam.name);
     if (node.empty()) {
       return absl::InvalidArgumentError(
           absl::StrCat(path, ": max_cameras is ", max_cameras, " but there is no ", cam.name));
+    }
+    if (!node.isMap()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ": ", cam.name, ": expected a mapping of keys"));
     }
     const std::string where = cam.name + ".";
     VISIM_YAML_TRY(file->Optional(node, "distortion_model", where, &cam.distortion_model));
@@ -242,8 +276,8 @@ absl::Status ReadCameraChain(const std::string& path, int max_cameras,
     cam.width = static_cast<int>(values[0]);
     cam.height = static_cast<int>(values[1]);
     // Kalibr writes T_cam_imu; OpenVINS's own files use T_imu_cam. One of them is required.
-    const bool has_imu_cam = !node["T_imu_cam"].empty();
-    const bool has_cam_imu = !node["T_cam_imu"].empty();
+    const bool has_imu_cam = !Child(node, "T_imu_cam").empty();
+    const bool has_cam_imu = !Child(node, "T_cam_imu").empty();
     if (has_imu_cam == has_cam_imu) {
       return absl::InvalidArgumentError(
           absl::StrCat(path, ": ", where,
@@ -271,9 +305,7 @@ absl::Status ReadCameraChain(const std::string& path, int max_cameras,
   return absl::OkStatus();
 }
 
-}  // namespace
-
-absl::StatusOr<OpenVinsConfig> ReadOpenVinsConfig(const std::string& estimator_config_path) {
+absl::StatusOr<OpenVinsConfig> ReadConfigFiles(const std::string& estimator_config_path) {
   auto file = YamlFile::Open(estimator_config_path);
   if (!file.ok()) return file.status();
   OpenVinsConfig config;
@@ -317,6 +349,20 @@ absl::StatusOr<OpenVinsConfig> ReadOpenVinsConfig(const std::string& estimator_c
   VISIM_YAML_TRY(ReadImuChain(beside(imu_file), &config.imu));
   VISIM_YAML_TRY(ReadCameraChain(beside(imucam_file), config.max_cameras, &config.cameras));
   return config;
+}
+
+}  // namespace
+
+absl::StatusOr<OpenVinsConfig> ReadOpenVinsConfig(const std::string& estimator_config_path) {
+  // Every lookup above checks the node's kind first; this is the net for an OpenCV assertion
+  // that a malformed file still reaches, so that it becomes an error instead of an abort.
+  try {
+    return ReadConfigFiles(estimator_config_path);
+  } catch (const cv::Exception& e) {
+    return absl::InvalidArgumentError(absl::StrCat(estimator_config_path,
+                                                   " (or a chain file it names): not readable (",
+                                                   EchoValue(e.err, kMaxEchoedMessage), ")"));
+  }
 }
 
 }  // namespace visim

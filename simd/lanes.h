@@ -40,17 +40,27 @@ constexpr int LaneCount() {
 // compiled for the baseline, and 32-byte vectors would cross that call in memory).
 #define VISIM_LANES_INLINE __attribute__((always_inline)) inline
 
+// Picks lanes of a and b (index i < n from a, n + i from b): gcc's __builtin_shuffle takes a
+// mask vector, clang's __builtin_shufflevector constant indices; both give the same lanes.
+#if defined(__clang__)
+#define VISIM_SHUFFLE2(a, b, i, j) __builtin_shufflevector(a, b, i, j)
+#define VISIM_SHUFFLE4(a, b, i, j, k, l) __builtin_shufflevector(a, b, i, j, k, l)
+#else
+#define VISIM_SHUFFLE2(a, b, i, j) __builtin_shuffle(a, b, LaneMask{i, j})
+#define VISIM_SHUFFLE4(a, b, i, j, k, l) __builtin_shuffle(a, b, LaneMask4{i, j, k, l})
+#endif
+
 // Stores lanes a and b interleaved, a[0] b[0] a[1] b[1] ..., to out (e.g. u and v lanes as
 // consecutive pixels): two shuffles and whole-register stores instead of one store per lane.
 VISIM_LANES_INLINE void StoreInterleaved(const Lanes& a, const Lanes& b, double* out) {
-  const Lanes lo = __builtin_shuffle(a, b, LaneMask{0, 2});
-  const Lanes hi = __builtin_shuffle(a, b, LaneMask{1, 3});
+  const Lanes lo = VISIM_SHUFFLE2(a, b, 0, 2);
+  const Lanes hi = VISIM_SHUFFLE2(a, b, 1, 3);
   __builtin_memcpy(out, &lo, sizeof(lo));
   __builtin_memcpy(out + 2, &hi, sizeof(hi));
 }
 VISIM_LANES_INLINE void StoreInterleaved(const Lanes4& a, const Lanes4& b, double* out) {
-  const Lanes4 lo = __builtin_shuffle(a, b, LaneMask4{0, 4, 1, 5});
-  const Lanes4 hi = __builtin_shuffle(a, b, LaneMask4{2, 6, 3, 7});
+  const Lanes4 lo = VISIM_SHUFFLE4(a, b, 0, 4, 1, 5);
+  const Lanes4 hi = VISIM_SHUFFLE4(a, b, 2, 6, 3, 7);
   __builtin_memcpy(out, &lo, sizeof(lo));
   __builtin_memcpy(out + 4, &hi, sizeof(hi));
 }

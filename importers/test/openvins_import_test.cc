@@ -233,4 +233,41 @@ TEST(OpenVinsImportTest, DuplicateCameraBlockNamesBothLines) {
 }
 
 }  // namespace
+
+// A scalar or a list where a block of keys belongs (found by the fuzz target) was an uncaught
+// OpenCV assertion in FileNode::operator[]: an abort.
+TEST(OpenVinsImportTest, ScalarOrListWhereAMappingBelongsIsAnError) {
+  const struct {
+    const char* file;
+    const char* text;
+    const char* message;
+  } cases[] = {
+      {"kalibr_imu_chain.yaml", "imu0: 3\n", "kalibr_imu_chain.yaml: imu0: expected a mapping"},
+      {"kalibr_imu_chain.yaml", "imu0: [1, 2]\n", "imu0: expected a mapping"},
+      {"kalibr_imucam_chain.yaml", "cam0: \"x\"\ncam1: 1\n", "cam0: expected a mapping"},
+      {"kalibr_imucam_chain.yaml", "- 1\n- 2\n", "there is no cam0"},
+      {"estimator_config.yaml", "- 1\n", "relative_config_imu and relative_config_imucam"},
+  };
+  int i = 0;
+  for (const auto& c : cases) {
+    const std::string dir = EurocCopy(absl::StrCat("not_a_mapping_", i++), {{c.file, c.text}});
+    auto config = ReadOpenVinsConfig(dir + "/estimator_config.yaml");
+    ASSERT_FALSE(config.ok()) << c.text;
+    EXPECT_EQ(config.status().code(), absl::StatusCode::kInvalidArgument) << c.text;
+    EXPECT_THAT(std::string(config.status().message()), HasSubstr(c.message)) << c.text;
+  }
+}
+
+// OpenCV 4.6's FileStorage never returns on an indented list followed by a key and a list at the
+// left margin (found by the fuzz target); such a file is not valid YAML and is refused first.
+TEST(OpenVinsImportTest, LineIndentedLessThanTheFirstIsRefusedBeforeOpenCvSeesIt) {
+  const std::string dir =
+      EurocCopy("indent", {{"kalibr_imucam_chain.yaml", "%YAML:1.0\n  - 1\nTa:\n  - 1\n"}});
+  auto config = ReadOpenVinsConfig(dir + "/estimator_config.yaml");
+  ASSERT_FALSE(config.ok());
+  EXPECT_THAT(std::string(config.status().message()),
+              HasSubstr("kalibr_imucam_chain.yaml:3: indented less than the document's first "
+                        "line (2)"));
+}
+
 }  // namespace visim

@@ -55,11 +55,15 @@ size_t ScanPortable(const CellScanFrustum& f, const float* x, const float* y, co
   return n;
 }
 
-// Lanes of a comparison result, one bit each.
+// Lanes of a comparison result, one bit each. By reference: ScanLanes is a template without a
+// target attribute, and clang refuses to pass a 32-byte vector by value from it (the AVX calling
+// convention differs); inlined, the reference costs nothing.
 #if defined(__x86_64__) || defined(__i386__)
-inline unsigned LaneBits(Floats4 mask) { return _mm_movemask_ps(reinterpret_cast<__m128>(mask)); }
-__attribute__((target("avx2"))) inline unsigned LaneBits(Floats8 mask) {
-  return _mm256_movemask_ps(reinterpret_cast<__m256>(mask));
+inline unsigned LaneBits(const Floats4& mask) {
+  return _mm_movemask_ps(reinterpret_cast<const __m128&>(mask));
+}
+__attribute__((target("avx2"))) inline unsigned LaneBits(const Floats8& mask) {
+  return _mm256_movemask_ps(reinterpret_cast<const __m256&>(mask));
 }
 #endif
 
@@ -98,7 +102,8 @@ __attribute__((always_inline)) inline size_t ScanLanes(const CellScanFrustum& f,
     std::memcpy(&lz, z + i, sizeof(Floats));
     decltype(lx < lx) in;
     Inside<kPyramid>(f, lx, ly, lz, &in);
-    const unsigned bits = LaneBits(reinterpret_cast<Floats>(in));
+    const Floats in_floats = reinterpret_cast<Floats>(in);
+    const unsigned bits = LaneBits(in_floats);
     for (unsigned quad = 0; quad < kWidth / 4; ++quad) {
       const unsigned mask = (bits >> (4 * quad)) & 15u;
       Indices4 lanes;

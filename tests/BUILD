@@ -1,6 +1,7 @@
 # Tests that cross libraries: tools end to end, golden comparisons, numerical stability and the
 # plugin conformance suites.
 load("@rosbag//:defs.bzl", "HAVE_ROSBAG")
+load("//tests:fuzz/cc_sources.bzl", "cc_sources")
 load("//tools:testing.bzl", "visim_cc_test")
 
 cc_library(
@@ -147,6 +148,15 @@ visim_cc_test(
 )
 
 visim_cc_test(
+    name = "e2e_large_coordinates_test",
+    size = "medium",
+    tier = "e2e",
+    srcs = ["e2e_large_coordinates_test.cc"],
+    data = E2E_SCENE_DATA,
+    deps = E2E_DEPS,
+)
+
+visim_cc_test(
     name = "e2e_limits_test",
     size = "medium",
     tier = "e2e",
@@ -270,26 +280,33 @@ visim_cc_test(
     deps = E2E_DEPS + ["@opencv"],
 )
 
-# libFuzzer targets built with clang outside Bazel's gcc toolchain, run for 20 s each over the
+# libFuzzer targets built with clang outside Bazel's gcc toolchain, run with a fixed seed over the
 # seed corpus (tests/fuzz/README.md). Part of `bazel test //...`; tag "fuzz" selects it alone.
+# What each target compiles comes from the BUILD files (tests/fuzz/cc_sources.bzl).
+[cc_sources(
+    name = name + "_sources",
+    deps = deps,
+) for name, deps in [
+    ("json_fuzzer", ["//base:json_file"]),
+    ("pose_file_fuzzer", ["//trajectory:pose_file"]),
+    ("openvins_config_fuzzer", ["//importers:openvins_config"]),
+    ("scene_fuzzer", [
+        "//base:json_file",
+        "//sim:scene",
+        "//sim:all_builtin_plugins",
+    ]),
+]]
+
 sh_test(
     name = "fuzz_smoke_test",
-    timeout = "long",
+    # Compiling the scene reader and every plugin with clang and the sanitizers takes minutes.
+    timeout = "eternal",
     srcs = ["fuzz/run_fuzzers.sh"],
     data = glob(["fuzz/**"]) + [
-        "//base:echo.cc",
-        "//base:echo.h",
-        "//base:input_file.cc",
-        "//base:input_file.h",
-        "//base:json_file.cc",
-        "//base:json_file.h",
-        "//importers:openvins_config.cc",
-        "//importers:openvins_config.h",
-        "//trajectory:decimal_time.cc",
-        "//trajectory:decimal_time.h",
-        "//trajectory:pose_file.cc",
-        "//trajectory:pose_file.h",
-        "//trajectory:time.h",
+        ":json_fuzzer_sources",
+        ":openvins_config_fuzzer_sources",
+        ":pose_file_fuzzer_sources",
+        ":scene_fuzzer_sources",
     ],
     tags = ["fuzz"],
 )

@@ -276,6 +276,7 @@ visim_cc_test(
         ":bspline_se3",
         ":feasibility",
         ":pose_file",
+        "//plugins:registry",
         "@gtest//:gtest_main",
     ],
 )

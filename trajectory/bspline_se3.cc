@@ -12,6 +12,21 @@
 
 namespace visim {
 
+namespace {
+
+// A cubic spline of m control points is valid from knot 2 to knot m - 2, over m - 4 knot
+// spacings, so one of positive length needs 5. The OpenVINS construction leaves the last pose
+// out of its pose table and samples control points only at knots before the table's last pose:
+// n poses give at most n - 1 control points (n - 2 at an exact pose spacing), so fewer than 6
+// poses can never do. One reason for both messages.
+constexpr int kMinControlPoints = 5;
+constexpr size_t kMinPoses = kMinControlPoints + 1;
+constexpr char kMinPosesReason[] =
+    "a cubic spline of positive length needs 5 control points, and OpenVINS's construction "
+    "samples them only before the second-to-last pose";
+
+}  // namespace
+
 // Declared as a friend in the header; defined in bspline_se3_fit.cc.
 absl::Status FitSplineLeastSquares(const SplineFitOptions& options, BsplineSe3Trajectory* spline);
 
@@ -19,7 +34,7 @@ absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> BsplineSe3Trajectory::Crea
     const Params& params) {
   SplineBuildNotes file_notes;
   VISIM_ASSIGN_OR_RETURN(std::vector<StampedPose> poses,
-                         ReadSplineInput(params.input, 4, &file_notes));
+                         ReadSplineInput(params.input, kMinPoses, kMinPosesReason, &file_notes));
   SplineFitOptions options;
   static_cast<SplineSourceOptions&>(options) = params.input.SourceOptions();
   options.fit = params.fit == "least_squares" ? SplineFit::kLeastSquares : SplineFit::kInterpolate;
@@ -57,14 +72,14 @@ absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> BsplineSe3Trajectory::From
         options.source.empty() ? "" : options.source + ": ", coarse_s, knots.spacing_s()));
     control = SampleControlPoints(table, knots, PoseInterpolation::kSE3, false);
   }
-  if (control.size() < 4) {
+  if (control.size() < static_cast<size_t>(kMinControlPoints)) {
     return AtSource(
         options.source,
         absl::InvalidArgumentError(absl::StrFormat(
             "too few poses for a cubic spline: %d poses over %.6f s give %d control points at a "
-            "spacing of %.6f s; 4 are needed",
+            "spacing of %.6f s; %s (give more poses or a smaller knot_spacing_s)",
             poses.size(), NanosToSeconds(poses.back().t - poses.front().t), control.size(),
-            knots.spacing_s())));
+            knots.spacing_s(), kMinPosesReason)));
   }
   VISIM_RETURN_IF_ERROR(CheckControlRotationSteps(control, knots, options.max_rotation_step_rad,
                                                   options.source, poses));

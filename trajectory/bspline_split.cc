@@ -125,9 +125,11 @@ class SplitSpline final : public BsplineSplitTrajectory {
 absl::StatusOr<std::unique_ptr<BsplineSplitTrajectory>> BsplineSplitTrajectory::Create(
     const Params& params) {
   SplineBuildNotes file_notes;
-  VISIM_ASSIGN_OR_RETURN(
-      std::vector<StampedPose> poses,
-      ReadSplineInput(params.input, static_cast<size_t>(params.order), &file_notes));
+  VISIM_ASSIGN_OR_RETURN(std::vector<StampedPose> poses,
+                         ReadSplineInput(params.input, static_cast<size_t>(params.order),
+                                         absl::StrCat("an order-", params.order,
+                                                      " spline needs as many control points"),
+                                         &file_notes));
   VISIM_ASSIGN_OR_RETURN(auto spline,
                          FromPoses(std::move(poses), params.order, params.input.SourceOptions()));
   spline->notes_.MergeFileNotes(file_notes);
@@ -151,7 +153,8 @@ absl::StatusOr<std::unique_ptr<BsplineSplitTrajectory>> BsplineSplitTrajectory::
     return AtSource(options.source,
                     absl::InvalidArgumentError(absl::StrFormat(
                         "too few poses for an order-%d spline: %d poses over %.6f s give %d "
-                        "control points at a spacing of %.6f s; %d are needed",
+                        "control points at a spacing of %.6f s; %d are needed (give more poses "
+                        "or a smaller knot_spacing_s)",
                         order, poses.size(), NanosToSeconds(poses.back().t - poses.front().t),
                         control.size(), knots.spacing_s(), order)));
   }

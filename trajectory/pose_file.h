@@ -22,6 +22,8 @@ struct StampedPose {
 // How strictly a pose file is read.
 struct PoseFileOptions {
   size_t min_poses = 2;
+  // Why min_poses are needed, for the message (e.g. what the caller builds from them); optional.
+  std::string min_poses_reason;
   // A quaternion whose norm is off unit by more than this is an error naming its line. Defects
   // up to kSilentQuaternionNormError are rounding and are normalised silently; larger ones (up
   // to the tolerance) are normalised too, and the reader reports the worst.

@@ -73,10 +73,11 @@ nlohmann::json SplineBuildNotes::ToJson() const {
 }
 
 absl::StatusOr<std::vector<StampedPose>> ReadSplineInput(const SplineInputParams& params,
-                                                         size_t min_poses,
+                                                         size_t min_poses, const std::string& why,
                                                          SplineBuildNotes* notes) {
   PoseFileOptions options;
   options.min_poses = min_poses;
+  options.min_poses_reason = why;
   options.quaternion_norm_tolerance = params.quaternion_norm_tolerance;
   notes->source = params.file;
   notes->knot_choice = params.knot_spacing_s;

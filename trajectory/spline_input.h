@@ -73,11 +73,13 @@ struct SplineBuildNotes {
   nlohmann::json ToJson() const;
 };
 
-// Reads params.file with its format and tolerance, at least `min_poses` poses, and checks the
+// Reads params.file with its format and tolerance, at least `min_poses` poses (`why`: the reason,
+// for the message), and checks the
 // `notes` receives the source, the quaternion note and its warning. (The rotation steps are
 // checked by the spline constructions, so that poses from memory get the same check.)
 absl::StatusOr<std::vector<StampedPose>> ReadSplineInput(const SplineInputParams& params,
-                                                         size_t min_poses, SplineBuildNotes* notes);
+                                                         size_t min_poses, const std::string& why,
+                                                         SplineBuildNotes* notes);
 
 // The first steps every spline construction from poses shares: the rotation-step check of the
 // poses, the knots of options.knot_spacing_s (a default spacing times `default_multiple`), and

@@ -4,10 +4,12 @@
 #include "trajectory/bspline_se3.h"
 
 #include <cmath>
+#include <fstream>
 #include <random>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "plugins/registry.h"
 #include "trajectory/feasibility.h"
 #include "trajectory/pose_file.h"
 #include "trajectory/test/spline_test_util.h"
@@ -263,11 +265,43 @@ TEST(BsplineSe3Test, RotationStepAboveTheBoundBetweenControlPointsIsRejected) {
 }
 
 TEST(BsplineSe3Test, TooFewPosesIsAnError) {
-  std::vector<StampedPose> poses(4);
-  for (int i = 0; i < 4; ++i) poses[i].t = i * 50000000LL;
+  std::vector<StampedPose> poses(5);
+  for (int i = 0; i < 5; ++i) poses[i].t = i * 50000000LL;
   auto spline = BsplineSe3Trajectory::FromPoses(poses);
   ASSERT_FALSE(spline.ok());
-  EXPECT_THAT(std::string(spline.status().message()), HasSubstr("too few poses"));
+  EXPECT_THAT(std::string(spline.status().message()),
+              HasSubstr("too few poses for a cubic spline: 5 poses over 0.200000 s give 3 control "
+                        "points"));
+  EXPECT_THAT(std::string(spline.status().message()), HasSubstr("needs 5 control points"));
+}
+
+// Every pose count too small for a spline of positive length gives the same reason, whether the
+// file reader or the spline construction refuses it (1-3 poses used to say 4 are needed, 4 poses
+// then asked for 4 control points, and 5 or 6 gave a spline of 0 s and an empty run).
+TEST(BsplineSe3Test, TooFewPosesAllGiveTheSameReason) {
+  const std::string reason =
+      "a cubic spline of positive length needs 5 control points, and OpenVINS's construction "
+      "samples them only before the second-to-last pose";
+  for (int n = 1; n <= 7; ++n) {
+    const std::string path = ::testing::TempDir() + "/poses_" + std::to_string(n) + ".txt";
+    {
+      std::ofstream file(path);
+      for (int i = 0; i < n; ++i) file << 0.05 * i << " " << 0.1 * i << " 0 0 0 0 0 1\n";
+    }
+    auto spline = Registry<Trajectory>::Get().Create({{"type", "bspline_se3"}, {"file", path}});
+    if (n == 7) {  // 5 control points at the exact 0.05 s spacing
+      ASSERT_TRUE(spline.ok()) << spline.status();
+      const TimeRange range = (*spline)->valid_range();
+      EXPECT_EQ(range.end - range.begin, 50000000);
+      continue;
+    }
+    ASSERT_FALSE(spline.ok()) << n;
+    const std::string message(spline.status().message());
+    EXPECT_THAT(message, HasSubstr(reason)) << n;
+    // Below 6 the reader refuses the file; 6 poses at an exact spacing give 4 control points.
+    EXPECT_THAT(message, HasSubstr(n < 6 ? "need at least 6" : "6 poses over 0.250000 s give 4"))
+        << n;
+  }
 }
 
 TEST(BsplineSe3Test, EvaluationOutsideTheRangeIsAnError) {

@@ -72,6 +72,18 @@ new_local_repository(
 )
 
 new_local_repository(
+    name = "libpng",
+    build_file = "//third_party:libpng.BUILD",
+    path = "/usr",
+)
+
+new_local_repository(
+    name = "libjpeg",
+    build_file = "//third_party:libjpeg.BUILD",
+    path = "/usr",
+)
+
+new_local_repository(
     name = "tinyobjloader",
     build_file = "//third_party:tinyobjloader.BUILD",
     path = "/usr",

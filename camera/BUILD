@@ -85,6 +85,6 @@ visim_cc_test(
         "//plugins:registry",
         "@eigen",
         "@gtest//:gtest_main",
-        "@opencv",
+        "@opencv//:calib3d",
     ],
 )

@@ -23,7 +23,7 @@ cc_library(
         "//base:input_file",
         "@absl",
         "@eigen",
-        "@opencv",
+        "@opencv//:core",
     ],
 )
 

@@ -57,3 +57,59 @@ visim_cc_test(
         "@zlib",
     ],
 )
+
+cc_library(
+    name = "gray_image",
+    hdrs = ["gray_image.h"],
+)
+
+# PNG encoding (8/16-bit grey and RGB) and decoding to grey, with libpng.
+cc_library(
+    name = "png_file",
+    srcs = ["png_file.cc"],
+    hdrs = ["png_file.h"],
+    deps = [
+        ":gray_image",
+        "@absl",
+        "@libpng",
+        "@zlib",
+    ],
+)
+
+# JPEG decoding to grey, with libjpeg(-turbo).
+cc_library(
+    name = "jpeg_file",
+    srcs = ["jpeg_file.cc"],
+    hdrs = ["jpeg_file.h"],
+    deps = [
+        ":gray_image",
+        "@absl",
+        "@libjpeg",
+    ],
+)
+
+# A texture image file, PNG or JPEG, as grey.
+cc_library(
+    name = "texture_image_file",
+    srcs = ["texture_image_file.cc"],
+    hdrs = ["texture_image_file.h"],
+    deps = [
+        ":gray_image",
+        ":jpeg_file",
+        ":png_file",
+        "@absl",
+    ],
+)
+
+# Checked against OpenCV's imread / imdecode (a decoder and encoder nobody here wrote).
+visim_cc_test(
+    name = "image_file_test",
+    srcs = ["test/image_file_test.cc"],
+    deps = [
+        ":jpeg_file",
+        ":png_file",
+        ":texture_image_file",
+        "@gtest//:gtest_main",
+        "@opencv//:imgcodecs",
+    ],
+)

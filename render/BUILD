@@ -96,7 +96,7 @@ visim_cc_test(
         "//camera:all_camera_models",
         "//world:box_worlds",
         "@gtest//:gtest_main",
-        "@opencv",
+        "@opencv//:imgproc",
     ],
 )
 
@@ -111,7 +111,6 @@ visim_cc_test(
         "//camera:all_camera_models",
         "//world:box_worlds",
         "@gtest//:gtest_main",
-        "@opencv",
         "@opencv//:video",
     ],
 )

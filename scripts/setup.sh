@@ -16,6 +16,8 @@ PACKAGES=(
   python3-yaml
   # gzip-compressed CSV outputs, and the readers that prove them (pandas, numpy)
   zlib1g-dev python3-pandas
+  # PNG frames written and PNG/JPEG textures read by visim itself (io/png_file, io/jpeg_file)
+  libpng-dev libjpeg62-turbo-dev
 )
 
 if [ "$(id -u)" -eq 0 ]; then

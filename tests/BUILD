@@ -79,7 +79,7 @@ visim_cc_test(
     tier = "e2e",
     srcs = ["e2e_outputs_test.cc"],
     data = E2E_SCENE_DATA,
-    deps = E2E_DEPS + ["@opencv"],
+    deps = E2E_DEPS + ["@opencv//:core"],
 )
 
 # Calibration files read by PyYAML, OpenCV and the Kalibr/OpenVINS/EuRoC format checks; the
@@ -205,7 +205,7 @@ visim_cc_test(
         "//rig:camera_rig",
         "//sim:camera_frame",
         "//sim:output_sink",
-        "@opencv",
+        "@opencv//:imgcodecs",
     ],
 ) for _ in ([1] if HAVE_ROSBAG else [])]
 
@@ -267,7 +267,7 @@ visim_cc_test(
     srcs = ["e2e_render_test.cc"],
     data = E2E_SCENE_DATA,
     tier = "e2e",
-    deps = E2E_DEPS + ["@opencv"],
+    deps = E2E_DEPS + ["@opencv//:imgcodecs"],
 )
 
 # libFuzzer targets built with clang outside Bazel's gcc toolchain, run for 20 s each over the

@@ -231,6 +231,68 @@ TEST(E2eRender, StreamHandsOutEachRenderedFrame) {
   EXPECT_GE(frames, 9);
 }
 
+// Every PNG the euroc_images sink writes (8- and 16-bit frames, depth, flow) decodes, through
+// OpenCV's imread, to exactly the pixels the in-process stream hands out for the same frame.
+TEST(E2eRender, PngsDecodeToTheStreamedPixels) {
+  for (int bits : {8, 16}) {
+    SCOPED_TRACE(testing::Message() << bits << "-bit frames");
+    auto scene = ExampleScene(
+        "tum_corridor_images",
+        {{"duration_s", 0.5},
+         {"world", {{"texture", {{"texels_per_m", 40}}}}},
+         {"render", {{"depth", true}, {"flow", true}, {"effects", {{"bits", bits}}}}}});
+    ASSERT_TRUE(scene.ok()) << scene.status().message();
+    const std::string dir = TempDir(absl::StrCat("render_pixels_", bits));
+    ASSERT_TRUE(RunInto(*scene, dir).ok());
+    auto sim = Simulator::Create(*scene);
+    ASSERT_TRUE(sim.ok()) << sim.status().message();
+    Simulator::Event event;
+    int frames = 0;
+    while ((*sim)->Next(&event)) {
+      if (event.image == nullptr) continue;
+      const CameraImage& image = *event.image;
+      const std::string name = absl::StrCat("/", image.t_cam, ".png");
+      const std::string cam = absl::StrCat(dir, "/mav0/cam", image.camera_id);
+      const cv::Mat png = cv::imread(cam + "/data" + name, cv::IMREAD_UNCHANGED);
+      const cv::Mat streamed(image.height, image.width, bits == 16 ? CV_16UC1 : CV_8UC1,
+                             const_cast<void*>(image.pixels), image.stride_bytes);
+      ASSERT_EQ(png.type(), streamed.type()) << name;
+      ASSERT_EQ(png.size(), streamed.size()) << name;
+      EXPECT_EQ(cv::norm(png, streamed, cv::NORM_INF), 0.0) << name;
+
+      // Depth in rounded millimetres (0: none or beyond 16 bits); KITTI flow as B, G, R =
+      // valid, v * 64 + 2^15, u * 64 + 2^15, rounded and clamped to 16 bits.
+      ASSERT_NE(image.depth_m, nullptr);
+      ASSERT_NE(image.flow_px, nullptr);
+      const cv::Mat depth = cv::imread(cam + "/depth" + name, cv::IMREAD_UNCHANGED);
+      const cv::Mat flow = cv::imread(cam + "/flow" + name, cv::IMREAD_UNCHANGED);
+      ASSERT_EQ(depth.type(), CV_16UC1);
+      ASSERT_EQ(flow.type(), CV_16UC3);
+      auto sixteen = [](double x) {
+        return static_cast<int>(std::clamp(std::round(x), 0.0, 65535.0));
+      };
+      int64_t depth_mismatches = 0, flow_mismatches = 0;
+      for (int r = 0; r < image.height; ++r) {
+        for (int c = 0; c < image.width; ++c) {
+          const size_t i = static_cast<size_t>(r) * image.width + c;
+          const double mm = std::round(image.depth_m[i] * 1000.0);
+          depth_mismatches += depth.at<uint16_t>(r, c) != (mm > 0 && mm <= 65535 ? mm : 0);
+          const float u = image.flow_px[2 * i], v = image.flow_px[2 * i + 1];
+          const bool valid = std::isfinite(u) && std::isfinite(v);
+          const cv::Vec3w expected =
+              valid ? cv::Vec3w(1, sixteen(v * 64.0 + 32768.0), sixteen(u * 64.0 + 32768.0))
+                    : cv::Vec3w(0, 0, 0);
+          flow_mismatches += flow.at<cv::Vec3w>(r, c) != expected;
+        }
+      }
+      EXPECT_EQ(depth_mismatches, 0) << name;
+      EXPECT_EQ(flow_mismatches, 0) << name;
+      ++frames;
+    }
+    EXPECT_GE(frames, 4);
+  }
+}
+
 TEST(E2eRender, RenderWithoutWorldIsAConfigError) {
   auto scene = ExampleScene("tum_corridor_images", {{"world", nullptr}, {"feature_map", nullptr}});
   ASSERT_FALSE(scene.ok());

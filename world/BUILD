@@ -50,8 +50,8 @@ cc_library(
         ":world",
         "//plugins:registry",
         "@absl",
+        "//io:texture_image_file",
         "@eigen",
-        "@opencv",
         "@tinyobjloader",
     ],
 )
@@ -67,7 +67,7 @@ cc_library(
         "//plugins:registry",
         "//base:status",
         "@absl",
-        "@opencv",
+        "@opencv//:imgproc",
     ],
 )
 
@@ -92,6 +92,6 @@ visim_cc_test(
         "//features:feature_map_generator",
         "//plugins:registry",
         "@gtest//:gtest_main",
-        "@opencv",
+        "@opencv//:imgcodecs",
     ],
 )

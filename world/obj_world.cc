@@ -1,7 +1,8 @@
 // "obj_mesh": a triangle mesh from a Wavefront OBJ file (tinyobjloader) with its MTL materials.
-// Each material becomes one surface; its `map_Kd` image (read by OpenCV, converted to grey) is
-// the texture, repeated outside [0, 1]; a material without one gets a 1 x 1 texture of its Kd
-// grey. Faces without texture coordinates sample the texture's centre. Polygons are triangulated.
+// Each material becomes one surface; its `map_Kd` image (PNG or JPEG, converted to grey as
+// OpenCV's imread did: io/texture_image_file.h) is the texture, repeated outside [0, 1]; a
+// material without one gets a 1 x 1 texture of its Kd grey. Faces without texture coordinates
+// sample the texture's centre. Polygons are triangulated.
 
 #include <filesystem>
 #include <map>
@@ -12,7 +13,7 @@
 
 #include "Eigen/Geometry"
 #include "absl/strings/str_cat.h"
-#include "opencv2/imgcodecs.hpp"
+#include "io/texture_image_file.h"
 #include "plugins/registry.h"
 #include "tiny_obj_loader.h"
 #include "world/world.h"
@@ -71,13 +72,13 @@ class ObjWorld : public World {
         continue;
       }
       const std::string image_file = config.mtl_search_path + "/" + mat.diffuse_texname;
-      cv::Mat image = cv::imread(image_file, cv::IMREAD_GRAYSCALE);
-      if (image.empty()) {
-        return absl::InvalidArgumentError(absl::StrCat(p.file, ": material \"", mat.name,
-                                                       "\": cannot read texture ", image_file));
+      absl::StatusOr<GrayImage> image = ReadTextureImageAsGray(image_file);
+      if (!image.ok()) {
+        return absl::InvalidArgumentError(
+            absl::StrCat(p.file, ": material \"", mat.name, "\": ", image.status().message()));
       }
-      std::vector<uint8_t> pixels(image.begin<uint8_t>(), image.end<uint8_t>());
-      textures_.emplace_back(image.cols, image.rows, std::move(pixels), Texture::Wrap::kRepeat);
+      textures_.emplace_back(image->width, image->height, std::move(image->pixels),
+                             Texture::Wrap::kRepeat);
     }
     const int untextured = static_cast<int>(textures_.size());
     textures_.emplace_back(1, 1, std::vector<uint8_t>{128}, Texture::Wrap::kRepeat);

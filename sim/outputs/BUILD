@@ -135,8 +135,8 @@ cc_library(
         "//plugins:registry",
         "//base:status",
         "//io:atomic_file",
+        "//io:png_file",
         "//sim:output_sink",
-        "@opencv",
     ],
     alwayslink = 1,
 )

@@ -1,7 +1,8 @@
 // "euroc_images": the rendered images of an EuRoC/ASL folder, mav0/cam<i>/data/<t_cam ns>.png
 // (the file names the euroc sink's mav0/cam<i>/data.csv lists), 8- or 16-bit grey PNGs written
-// by OpenCV's imwrite. Images stream to disk: a writer thread encodes them while the engine
-// renders the next ones, with at most `in_flight` frames queued (memory stays bounded).
+// with libpng (io/png_file: the bytes OpenCV's imwrite wrote). Images stream to disk: a writer
+// thread encodes them while the engine renders the next ones, with at most `in_flight` frames
+// queued (memory stays bounded).
 //
 // When the renderer gives ground-truth geometry (render.depth / render.flow), it goes beside:
 //   mav0/cam<i>/depth/<t_cam ns>.png  16-bit grey, z depth in millimetres (TUM RGB-D's layout
@@ -13,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <condition_variable>
+#include <cstring>
 #include <deque>
 #include <map>
 #include <memory>
@@ -24,7 +26,7 @@
 #include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
 #include "io/atomic_file.h"
-#include "opencv2/imgcodecs.hpp"
+#include "io/png_file.h"
 #include "plugins/registry.h"
 #include "sim/output_sink.h"
 
@@ -37,7 +39,7 @@ struct EurocImagesParams {
   template <typename V>
   void Fields(V& v) {
     v("png_compression", png_compression,
-      Field().Range(0, 9).Doc("OpenCV IMWRITE_PNG_COMPRESSION (0 none .. 9 smallest, slowest)"));
+      Field().Range(0, 9).Doc("zlib level of the PNGs (0 none .. 9 smallest, slowest)"));
     v("in_flight", in_flight, Field().Range(1, 64).Doc("most frames queued for writing"));
   }
 };
@@ -86,17 +88,15 @@ class EurocImagesOutput : public OutputSink {
     job.path = absl::StrCat(dir_, "/cam", image.camera_id, "/data/", image.t_cam, ".png");
     job.depth_path.clear();
     job.flow_path.clear();
-    const int type = image.bits == 16 ? CV_16UC1 : CV_8UC1;
-    cv::Mat(image.height, image.width, type, const_cast<void*>(image.pixels), image.stride_bytes)
-        .copyTo(job.image);
+    CopyImage(image, &job);
     if (image.depth_m != nullptr) {
       job.depth_path = absl::StrCat(dir_, "/cam", image.camera_id, "/depth/", image.t_cam, ".png");
-      EncodeDepth(image, &job.depth);
+      EncodeDepth(image, &job);
       ++depth_images_;
     }
     if (image.flow_px != nullptr) {
       job.flow_path = absl::StrCat(dir_, "/cam", image.camera_id, "/flow/", image.t_cam, ".png");
-      EncodeFlow(image, &job.flow);
+      EncodeFlow(image, &job);
       ++flow_images_;
     }
     lock.lock();
@@ -108,7 +108,7 @@ class EurocImagesOutput : public OutputSink {
   absl::Status Close(nlohmann::json* summary) override {
     StopWriter();
     VISIM_RETURN_IF_ERROR(folder_error_);
-    if (!write_error_.empty()) return absl::InternalError(write_error_);
+    VISIM_RETURN_IF_ERROR(write_error_);
     nlohmann::json& me = (*summary)["euroc_images"];
     int64_t total = 0;
     for (const auto& [cam, count] : images_per_camera_) {
@@ -122,19 +122,31 @@ class EurocImagesOutput : public OutputSink {
   }
 
  private:
+  // One frame's files: the pixels (tightly packed rows) and where they go.
   struct Job {
     std::string path;
-    cv::Mat image;
+    PngPixels image;
+    std::vector<uint8_t> image_pixels;
     std::string depth_path, flow_path;  // empty: none
-    cv::Mat depth, flow;
+    std::vector<uint16_t> depth, flow;  // grey; R, G, B
   };
 
+  static void CopyImage(const CameraImage& image, Job* job) {
+    const size_t row_bytes = static_cast<size_t>(image.width) * (image.bits == 16 ? 2 : 1);
+    job->image_pixels.resize(row_bytes * image.height);
+    for (int r = 0; r < image.height; ++r) {
+      std::memcpy(job->image_pixels.data() + r * row_bytes,
+                  static_cast<const uint8_t*>(image.pixels) + r * image.stride_bytes, row_bytes);
+    }
+    job->image = PngPixels{image.width, image.height, 1, image.bits, job->image_pixels.data()};
+  }
+
   // Millimetres, rounded; 0 where there is no depth or it does not fit 16 bits.
-  static void EncodeDepth(const CameraImage& image, cv::Mat* out) {
-    out->create(image.height, image.width, CV_16UC1);
+  static void EncodeDepth(const CameraImage& image, Job* job) {
+    job->depth.resize(static_cast<size_t>(image.width) * image.height);
     for (int r = 0; r < image.height; ++r) {
       const float* z = image.depth_m + static_cast<size_t>(r) * image.width;
-      uint16_t* row = out->ptr<uint16_t>(r);
+      uint16_t* row = job->depth.data() + static_cast<size_t>(r) * image.width;
       for (int c = 0; c < image.width; ++c) {
         const double mm = std::round(static_cast<double>(z[c]) * 1000.0);
         row[c] = mm > 0.0 && mm <= 65535.0 ? static_cast<uint16_t>(mm) : 0;
@@ -142,25 +154,27 @@ class EurocImagesOutput : public OutputSink {
     }
   }
 
-  // KITTI's flow PNG; OpenCV stores channels as B, G, R, so the Mat holds (valid, v, u).
-  static void EncodeFlow(const CameraImage& image, cv::Mat* out) {
-    out->create(image.height, image.width, CV_16UC3);
+  // KITTI's flow PNG: R, G, B = u, v, valid.
+  static void EncodeFlow(const CameraImage& image, Job* job) {
+    job->flow.resize(3 * static_cast<size_t>(image.width) * image.height);
     auto encode = [](float f) {
       return static_cast<uint16_t>(std::clamp(std::round(f * 64.0 + 32768.0), 0.0, 65535.0));
     };
     for (int r = 0; r < image.height; ++r) {
       const float* f = image.flow_px + 2 * static_cast<size_t>(r) * image.width;
-      cv::Vec3w* row = out->ptr<cv::Vec3w>(r);
+      uint16_t* row = job->flow.data() + 3 * static_cast<size_t>(r) * image.width;
       for (int c = 0; c < image.width; ++c) {
         const float u = f[2 * c], v = f[2 * c + 1];
         const bool valid = std::isfinite(u) && std::isfinite(v);
-        row[c] = valid ? cv::Vec3w(1, encode(v), encode(u)) : cv::Vec3w(0, 0, 0);
+        row[3 * c] = valid ? encode(u) : 0;
+        row[3 * c + 1] = valid ? encode(v) : 0;
+        row[3 * c + 2] = valid ? 1 : 0;
       }
     }
   }
 
   void WriteLoop() {
-    const std::vector<int> options = {cv::IMWRITE_PNG_COMPRESSION, params_.png_compression};
+    std::string png;  // encoded bytes, reused frame after frame
     while (true) {
       Job job;
       {
@@ -170,17 +184,18 @@ class EurocImagesOutput : public OutputSink {
         job = std::move(queue_.front());
         queue_.pop_front();
       }
-      std::string failed;
-      if (!cv::imwrite(job.path, job.image, options)) failed = job.path;
-      if (!job.depth_path.empty() && !cv::imwrite(job.depth_path, job.depth, options)) {
-        failed = job.depth_path;
+      const int level = params_.png_compression;
+      absl::Status written = WritePngFile(job.path, job.image, level, &png);
+      if (written.ok() && !job.depth_path.empty()) {
+        const PngPixels depth{job.image.width, job.image.height, 1, 16, job.depth.data()};
+        written = WritePngFile(job.depth_path, depth, level, &png);
       }
-      if (!job.flow_path.empty() && !cv::imwrite(job.flow_path, job.flow, options)) {
-        failed = job.flow_path;
+      if (written.ok() && !job.flow_path.empty()) {
+        const PngPixels flow{job.image.width, job.image.height, 3, 16, job.flow.data()};
+        written = WritePngFile(job.flow_path, flow, level, &png);
       }
       std::lock_guard<std::mutex> lock(mutex_);
-      if (!failed.empty() && write_error_.empty())
-        write_error_ = absl::StrCat("cannot write ", failed);
+      if (!written.ok() && write_error_.ok()) write_error_ = written;
       free_.push_back(std::move(job));
       room_.notify_one();
     }
@@ -205,8 +220,8 @@ class EurocImagesOutput : public OutputSink {
   std::mutex mutex_;
   std::condition_variable ready_, room_;
   std::deque<Job> queue_;
-  std::vector<Job> free_;  // written jobs whose buffers can be reused
-  std::string write_error_;
+  std::vector<Job> free_;     // written jobs whose buffers can be reused
+  absl::Status write_error_;  // the first file that could not be written
   bool stop_ = false;
 };
 
@@ -214,4 +229,4 @@ class EurocImagesOutput : public OutputSink {
 }  // namespace visim
 
 VISIM_REGISTER_PLUGIN(visim::OutputSink, visim::EurocImagesOutput, "euroc_images",
-                      "rendered images as EuRoC mav0/cam<i>/data/<stamp>.png (OpenCV imwrite)");
+                      "rendered images as EuRoC mav0/cam<i>/data/<stamp>.png (libpng)");

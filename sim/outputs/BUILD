@@ -141,6 +141,24 @@ cc_library(
     alwayslink = 1,
 )
 
+# PNG encoding of a rendered frame: io/png_file against OpenCV's imencode.
+visim_benchmark(
+    name = "png_benchmark",
+    testonly = 1,
+    srcs = ["benchmark/png_benchmark.cc"],
+    deps = [
+        "//base:status",
+        "//camera:all_camera_models",
+        "//io:png_file",
+        "//plugins:registry",
+        "//render:embree_renderer",
+        "//render:render_test_util",
+        "//world:box_worlds",
+        "//world",
+        "@opencv//:imgcodecs",
+    ],
+)
+
 cc_library(
     name = "all_outputs",
     deps = [

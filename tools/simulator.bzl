@@ -16,6 +16,12 @@ def visim_simulator(name, plugins, **kwargs):
         name = name,
         deps = ["//tools:simulate_main"] + plugins,
         # Exported symbols let --plugin=lib.so libraries register into this binary's registries.
-        linkopts = ["-rdynamic"],
+        # --as-needed (before the libraries' -l flags, which follow a binary's own linkopts):
+        # record only the shared libraries the binary calls, so the loader does not open the
+        # Abseil libraries nothing here uses (Bazel's toolchain links with --no-as-needed).
+        linkopts = [
+            "-rdynamic",
+            "-Wl,--as-needed",
+        ],
         **kwargs
     )

@@ -31,4 +31,25 @@ double Stopwatch::CpuNow() const {
 
 CpuWall Stopwatch::Elapsed() const { return {CpuNow() - cpu_start_, SecondsSince(wall_start_)}; }
 
+void IntervalTimer::Start() {
+  sampling_ = intervals_ % sample_every_ == 0;
+  if (sampling_) cpu_start_ = ThreadCpuSeconds();
+  wall_start_ = StopwatchClock::now();
+}
+
+void IntervalTimer::Stop() {
+  const double wall_s = SecondsSince(wall_start_);
+  wall_s_ += wall_s;
+  if (sampling_) {
+    sampled_cpu_s_ += ThreadCpuSeconds() - cpu_start_;
+    sampled_wall_s_ += wall_s;
+  }
+  ++intervals_;
+}
+
+CpuWall IntervalTimer::Total() const {
+  const double cpu_per_wall = sampled_wall_s_ > 0.0 ? sampled_cpu_s_ / sampled_wall_s_ : 0.0;
+  return {wall_s_ * cpu_per_wall, wall_s_};
+}
+
 }  // namespace visim

@@ -5,6 +5,7 @@
 // depends on: outputs must not change with the machine's speed).
 
 #include <chrono>
+#include <cstdint>
 
 namespace visim {
 
@@ -44,6 +45,30 @@ class Stopwatch {
   Cpu cpu_;
   double cpu_start_;
   StopwatchClock::time_point wall_start_;
+};
+
+// The total wall and CPU time of many short intervals of one thread (a camera frame, an IMU
+// chunk). The wall clock is cheap (vDSO, ~0.1 us) and read for every interval; the thread CPU
+// clock is a system call (~4.5 us in this project's VMs, a third of a camera frame's work), so it
+// is read only for every `sample_every`-th interval, and the CPU total is the sampled intervals'
+// CPU per wall second times the total wall time: exact in sum when the intervals are alike, and
+// never more than one CPU clock read per `sample_every` intervals.
+class IntervalTimer {
+ public:
+  explicit IntervalTimer(int sample_every = 16) : sample_every_(sample_every) {}
+  void Start();
+  void Stop();  // after Start, on the same thread
+  CpuWall Total() const;
+  int64_t intervals() const { return intervals_; }
+
+ private:
+  int sample_every_;
+  int64_t intervals_ = 0;
+  bool sampling_ = false;
+  StopwatchClock::time_point wall_start_;
+  double cpu_start_ = 0.0;
+  double wall_s_ = 0.0;
+  double sampled_wall_s_ = 0.0, sampled_cpu_s_ = 0.0;
 };
 
 }  // namespace visim

@@ -179,10 +179,10 @@ bool Simulator::EmitFrame(int cam, Event* event) {
   const TimeNs t_imu = NextFrameTime(cam);
   ++next_frame_[cam];
   const TimeNs t_cam = t_imu - rig_->camera(cam).time_offset_ns();
-  const Stopwatch camera_clock;
+  camera_timer_.Start();
   const bool ok =
       t_imu <= end_time_ && rig_->Observe(cam, t_cam, *trajectory_, *map_, &observations_);
-  time_cameras_ += camera_clock.Elapsed();
+  camera_timer_.Stop();
   if (!ok) {
     cameras_done_[cam] = true;
     return false;
@@ -219,9 +219,9 @@ bool Simulator::EmitFrame(int cam, Event* event) {
 }
 
 bool Simulator::RefillImu() {
-  const Stopwatch imu_clock;
+  imu_timer_.Start();
   auto n = imu_->Generate(*trajectory_, absl::MakeSpan(imu_buffer_));
-  time_imu_ += imu_clock.Elapsed();
+  imu_timer_.Stop();
   if (!n.ok()) {
     status_ = n.status();
     imu_done_ = true;
@@ -339,15 +339,16 @@ nlohmann::json Simulator::Summary() const {
                            {"frames_below_num_pts", frames_below_num_pts_},
                            {"map_points", map_ != nullptr ? map_->size() : 0},
                            {"images", image_count_}};
-  // Wall seconds per stage, and "<stage>_cpu" the CPU seconds of the thread that ran it; the
+  // Wall seconds per stage, and "<stage>_cpu" the CPU seconds of the thread that ran it (for imu
+  // and cameras estimated from every 16th chunk or frame: base/stopwatch.h IntervalTimer); the
   // camera lookahead's workers (queries and waiting) as "lookahead_cpu".
   nlohmann::json times = nlohmann::json::object();
-  const std::pair<const char*, const CpuWall*> stages[] = {
-      {"trajectory", &time_trajectory_}, {"imu", &time_imu_},     {"map", &time_map_},
-      {"cameras", &time_cameras_},       {"world", &time_world_}, {"render", &time_render_}};
+  const std::pair<const char*, CpuWall> stages[] = {
+      {"trajectory", time_trajectory_},   {"imu", imu_timer_.Total()}, {"map", time_map_},
+      {"cameras", camera_timer_.Total()}, {"world", time_world_},      {"render", time_render_}};
   for (const auto& [stage, t] : stages) {
-    times[stage] = t->wall_s;
-    times[absl::StrCat(stage, "_cpu")] = t->cpu_s;
+    times[stage] = t.wall_s;
+    times[absl::StrCat(stage, "_cpu")] = t.cpu_s;
   }
   times["lookahead_cpu"] = rig_ != nullptr ? rig_->LookaheadCpuSeconds() : 0.0;
   nlohmann::json out = {{"scene", scene_.name}, {"built", built},          {"counts", counts},

@@ -158,8 +158,10 @@ class Simulator {
   int64_t image_count_ = 0;
 
   // Wall and CPU time per stage [s]; CPU of the engine's thread (the lookahead workers' CPU is
-  // reported on its own).
-  CpuWall time_trajectory_, time_imu_, time_map_, time_cameras_, time_world_, time_render_;
+  // reported on its own). The per-frame and per-chunk stages sample the CPU clock (a system
+  // call that would otherwise cost a tenth of a feature-only run).
+  CpuWall time_trajectory_, time_map_, time_world_, time_render_;
+  IntervalTimer camera_timer_, imu_timer_;
 };
 
 }  // namespace visim

@@ -51,5 +51,33 @@ TEST(Stopwatch, CpuWallAdds) {
   EXPECT_EQ(sum.wall_s, 2.25);
 }
 
+// Busy intervals count their CPU, sleeping ones do not; the total is within the sampling error
+// of the exact sum, and only one interval in `sample_every` reads the CPU clock.
+TEST(IntervalTimer, SampledCpuTracksTheExactSum) {
+  IntervalTimer busy(4);
+  double exact_cpu_s = 0.0;
+  for (int i = 0; i < 40; ++i) {
+    const Stopwatch exact;
+    busy.Start();
+    EXPECT_GT(Spin(0.002), 0.0);
+    busy.Stop();
+    exact_cpu_s += exact.Elapsed().cpu_s;
+  }
+  EXPECT_EQ(busy.intervals(), 40);
+  const CpuWall total = busy.Total();
+  EXPECT_GE(total.wall_s, 40 * 0.002);
+  EXPECT_NEAR(total.cpu_s, exact_cpu_s, 0.25 * exact_cpu_s);
+
+  IntervalTimer idle(4);
+  for (int i = 0; i < 8; ++i) {
+    idle.Start();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    idle.Stop();
+  }
+  EXPECT_GE(idle.Total().wall_s, 8 * 0.005);
+  EXPECT_LT(idle.Total().cpu_s, 0.01);
+  EXPECT_EQ(IntervalTimer().Total().cpu_s, 0.0);  // nothing timed
+}
+
 }  // namespace
 }  // namespace visim

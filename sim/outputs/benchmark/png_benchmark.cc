@@ -3,8 +3,8 @@
 // uses, against OpenCV's imencode, which it used before, at the same zlib levels. Both produce
 // the same bytes (io/test/image_file_test.cc), so the figures compare the two call paths.
 //
-//   bazel run //sim/outputs:png_benchmark -- --benchmark_repetitions=5 \
-//       --benchmark_report_aggregates_only=true
+//   bazel run //sim/outputs:png_benchmark -- --benchmark_repetitions=5
+//       --benchmark_report_aggregates_only=true   (one command line)
 
 #include <string>
 #include <vector>

@@ -1,5 +1,6 @@
 # Files and processes: atomic file writes, the buffered text writer of the output sinks, the
 # progress reporter of the long-running tools, and running a subprocess. Depends only on base/.
+load("//tools:benchmark.bzl", "visim_benchmark")
 load("//tools:testing.bzl", "visim_cc_test")
 
 package(default_visibility = ["//visibility:public"])
@@ -20,9 +21,28 @@ cc_library(
     srcs = ["text_writer.cc"],
     hdrs = ["text_writer.h"],
     deps = [
+        ":shortest_double",
         "@absl",
         "@zlib",
     ],
+)
+
+# The 126-bit powers of ten of the shortest-double formatter, computed with Python's exact
+# integers at build time (the script also proves the formatter's log formulas exact).
+genrule(
+    name = "shortest_double_pow10",
+    srcs = ["shortest_double_table.py"],
+    outs = ["shortest_double_pow10.h"],
+    cmd = "python3 $(location shortest_double_table.py) > $@",
+)
+
+cc_library(
+    name = "shortest_double",
+    srcs = [
+        "shortest_double.cc",
+        ":shortest_double_pow10",
+    ],
+    hdrs = ["shortest_double.h"],
 )
 
 cc_library(
@@ -56,4 +76,40 @@ visim_cc_test(
         "@gtest//:gtest_main",
         "@zlib",
     ],
+)
+
+cc_library(
+    name = "to_chars_reference",
+    testonly = 1,
+    srcs = ["test/to_chars_reference.cc"],
+    hdrs = ["test/to_chars_reference.h"],
+    deps = [
+        ":shortest_double",
+        "@absl",
+    ],
+)
+
+visim_cc_test(
+    name = "shortest_double_test",
+    srcs = ["test/shortest_double_test.cc"],
+    deps = [
+        ":shortest_double",
+        ":to_chars_reference",
+        "@gtest//:gtest_main",
+    ],
+)
+
+# 1e9 random bit patterns against std::to_chars: minutes, so only when asked for by name.
+visim_cc_test(
+    name = "shortest_double_sweep_test",
+    size = "enormous",
+    srcs = ["test/shortest_double_sweep.cc"],
+    tags = ["manual"],
+    deps = [":to_chars_reference"],
+)
+
+visim_benchmark(
+    name = "shortest_double_benchmark",
+    srcs = ["benchmark/shortest_double_benchmark.cc"],
+    deps = [":shortest_double"],
 )

@@ -11,9 +11,8 @@
 namespace visim {
 
 void AppendDouble(std::string* out, double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  out->append(buffer, result.ptr);
+  char buffer[kShortestDoubleScratchChars];
+  out->append(buffer, WriteShortestDouble(value, buffer));
 }
 
 void AppendInt(std::string* out, int64_t value) {

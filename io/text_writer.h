@@ -10,12 +10,13 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
+#include "io/shortest_double.h"
 
 namespace visim {
 
-// Appends the shortest decimal text that parses back to exactly `value` (std::to_chars), e.g.
-// 0.1 -> "0.1", 1e-300 -> "1e-300". Formatting is the dominant output cost, so no streams or
-// printf here.
+// Appends the shortest decimal text that parses back to exactly `value`, the same characters as
+// std::to_chars (WriteShortestDouble), e.g. 0.1 -> "0.1", 1e-300 -> "1e-300". Formatting is the
+// dominant output cost, so no streams or printf here.
 void AppendDouble(std::string* out, double value);
 void AppendInt(std::string* out, int64_t value);
 
@@ -48,11 +49,11 @@ class TextWriter {
     used_ += text.size();
   }
   void AppendDouble(double v) {
-    Reserve(kMaxNumberChars);
-    used_ = std::to_chars(buffer_.get() + used_, buffer_.get() + capacity_, v).ptr - buffer_.get();
+    Reserve(kShortestDoubleScratchChars);
+    used_ = WriteShortestDouble(v, buffer_.get() + used_) - buffer_.get();
   }
   void AppendInt(int64_t v) {
-    Reserve(kMaxNumberChars);
+    Reserve(kMaxIntChars);
     used_ = std::to_chars(buffer_.get() + used_, buffer_.get() + capacity_, v).ptr - buffer_.get();
   }
   void Comma() { Char(','); }
@@ -70,7 +71,7 @@ class TextWriter {
 
  private:
   static constexpr size_t kFlushBytes = 1 << 20;
-  static constexpr size_t kMaxNumberChars = 32;  // the longest double or int64 to_chars writes
+  static constexpr size_t kMaxIntChars = 20;  // "-9223372036854775808"
   void Reserve(size_t n) {
     if (used_ + n > capacity_) Flush();
   }

@@ -4,6 +4,7 @@
 
 #include "io/text_writer.h"
 
+#include <charconv>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -40,6 +41,13 @@ std::string Gunzip(const std::string& path) {
   return text;
 }
 
+// The text libstdc++'s std::to_chars gives `value`: what the writer's numbers must read, so the
+// expected text does not come from the writer's own formatter.
+std::string ToChars(double value) {
+  char buffer[64];
+  return std::string(buffer, std::to_chars(buffer, buffer + sizeof(buffer), value).ptr);
+}
+
 // About 2 MB of CSV, so the text crosses buffer flushes (1 MB), plus a line longer than the buffer
 // (written through).
 std::string WriteCsv(TextWriter* out) {
@@ -55,8 +63,7 @@ std::string WriteCsv(TextWriter* out) {
     out->AppendDouble(y);
     out->EndLine();
     expected += std::to_string(i * 2500000);
-    AppendDouble(&(expected += ','), x);
-    AppendDouble(&(expected += ','), y);
+    expected += ',' + ToChars(x) + ',' + ToChars(y);
     expected += '\n';
   }
   const std::string long_line(5 << 18, 'z');

@@ -1,0 +1,86 @@
+// Nanoseconds per double of WriteShortestDouble against libstdc++'s std::to_chars (the text the
+// output sinks used to be written with, and still must match byte for byte), on the kinds of
+// values the sinks write:
+//   Measurement  |x| log-uniform in 1e-6..1e4, either sign (IMU, poses, velocities, biases)
+//   Pixel        u, v in [0, 752) (features.csv)
+//   Stamp        epoch seconds like 1403636579.763555527 (TUM ground truth)
+//   Bits         random 64-bit patterns (any double: subnormals, huge exponents)
+// The `ns_per_double` counter is CPU time per value.
+//
+//   bazel run //io:shortest_double_benchmark -- --benchmark_repetitions=5
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "benchmark/benchmark.h"
+#include "io/shortest_double.h"
+
+namespace visim {
+namespace {
+
+enum Kind { kMeasurement, kPixel, kStamp, kBits };
+
+std::vector<double> Values(Kind kind) {
+  std::mt19937_64 rng(kind + 1);
+  std::uniform_real_distribution<double> log10_magnitude(-6.0, 4.0), pixel(0.0, 752.0),
+      stamp(1403636579.0, 1403636579.0 + 1e4);
+  std::vector<double> values(4096);
+  for (double& v : values) {
+    switch (kind) {
+      case kMeasurement:
+        v = std::pow(10.0, log10_magnitude(rng)) * ((rng() & 1) ? 1.0 : -1.0);
+        break;
+      case kPixel:
+        v = pixel(rng);
+        break;
+      case kStamp:
+        v = stamp(rng);
+        break;
+      case kBits: {
+        const uint64_t bits = rng();
+        std::memcpy(&v, &bits, sizeof(v));
+        break;
+      }
+    }
+  }
+  return values;
+}
+
+struct StdToChars {
+  static char* Write(double v, char* out) {
+    return std::to_chars(out, out + kShortestDoubleScratchChars, v).ptr;
+  }
+};
+struct Shortest {
+  static char* Write(double v, char* out) { return WriteShortestDouble(v, out); }
+};
+
+template <typename Formatter>
+void BM_Format(benchmark::State& state) {
+  const std::vector<double> values = Values(static_cast<Kind>(state.range(0)));
+  char buffer[kShortestDoubleScratchChars];
+  int64_t chars = 0;
+  for (auto _ : state) {
+    for (double v : values) {
+      char* end = Formatter::Write(v, buffer);
+      benchmark::DoNotOptimize(end);
+      chars += end - buffer;
+    }
+    benchmark::ClobberMemory();
+  }
+  const double doubles = static_cast<double>(state.iterations()) * values.size();
+  state.counters["ns_per_double"] =
+      benchmark::Counter(doubles * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["chars_per_double"] = static_cast<double>(chars) / doubles;
+}
+
+#define VISIM_FORMAT_KINDS ArgName("kind")->DenseRange(kMeasurement, kBits)
+BENCHMARK_TEMPLATE(BM_Format, StdToChars)->VISIM_FORMAT_KINDS;
+BENCHMARK_TEMPLATE(BM_Format, Shortest)->VISIM_FORMAT_KINDS;
+
+}  // namespace
+}  // namespace visim

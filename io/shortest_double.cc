@@ -1,0 +1,246 @@
+#include "io/shortest_double.h"
+
+#include <charconv>
+#include <cstdint>
+#include <cstring>
+
+#include "io/shortest_double_pow10.h"
+
+// The digit words below are built for a little-endian store (first digit at the lowest address).
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "shortest_double assumes little-endian");
+
+namespace visim {
+namespace {
+
+using shortest_double_internal::kMinExponent;
+using shortest_double_internal::kPow10;
+using uint128 = unsigned __int128;
+
+constexpr uint64_t kHiddenBit = uint64_t{1} << 52;
+constexpr int kExponentBias = 1075;                    // value = c * 2^(biased exponent - 1075)
+constexpr int kMinBinaryExponent = 1 - kExponentBias;  // of the subnormals and the first binade
+
+constexpr uint64_t kPowersOfTen[18] = {1,
+                                       10,
+                                       100,
+                                       1000,
+                                       10000,
+                                       100000,
+                                       1000000,
+                                       10000000,
+                                       100000000,
+                                       1000000000,
+                                       10000000000,
+                                       100000000000,
+                                       1000000000000,
+                                       10000000000000,
+                                       100000000000000,
+                                       1000000000000000,
+                                       10000000000000000,
+                                       100000000000000000};
+
+// floor(log10(2^q)), floor(log10(3/4 * 2^q)) and floor(log2(10^e)) as one multiply and shift;
+// shortest_double_table.py proves them exact over every exponent a double has.
+int FloorLog10Pow2(int q) { return static_cast<int>((int64_t{q} * 661971961083) >> 41); }
+int FloorLog10ThreeQuartersPow2(int q) {
+  return static_cast<int>((int64_t{q} * 661971961083 - 274743187321) >> 41);
+}
+int FloorLog2Pow10(int e) { return static_cast<int>((int64_t{e} * 913124641741) >> 38); }
+
+// g * cp / 2^127 rounded to odd: the integer part, with its lowest bit set when a fraction was
+// dropped, so comparisons against multiples of 4 tell "exactly on a boundary" from "just past it".
+// The bits of g * cp below 2^64 are left out on purpose: g over-estimates the power of ten by less
+// than 1, so they hold only that error (less than cp < 2^59), and a value that is exact (a tie
+// between two candidates) must come out exact.
+uint64_t RoundToOdd(const uint64_t g[2], uint64_t cp) {
+  const uint128 low = static_cast<uint128>(g[1]) * cp;
+  const uint128 middle = static_cast<uint128>(g[0]) * cp + (low >> 64);  // floor(g cp / 2^64)
+  const uint64_t integer = static_cast<uint64_t>(middle >> 63);
+  const bool fraction = (static_cast<uint64_t>(middle) << 1) != 0;
+  return integer | static_cast<uint64_t>(fraction);
+}
+
+// digits * 10^exponent.
+struct Decimal {
+  uint64_t digits;
+  int exponent;
+};
+
+// The shortest decimal in the rounding interval of c * 2^q (c > 0), the nearest of them when
+// several are, ties to an even last digit. The interval holds its ends when c is even (round half
+// to even reads them back as c). Scaled by 10^-k, the interval is between 1 and 10 units wide, so
+// it holds at most one multiple of 10 (the shorter candidate) and at least one of s, s + 1 around
+// the value.
+Decimal ShortestDecimal(uint64_t c, int q) {
+  const uint64_t open = c & 1;
+  // The value and its interval's ends in quarter units of 2^q.
+  const uint64_t cb = c << 2;
+  const uint64_t cbr = cb + 2;
+  uint64_t cbl;
+  int k;
+  if (c != kHiddenBit || q == kMinBinaryExponent) {
+    cbl = cb - 2;
+    k = FloorLog10Pow2(q);
+  } else {
+    // At the bottom of a binade the lower neighbour is half as far away as the upper one.
+    cbl = cb - 1;
+    k = FloorLog10ThreeQuartersPow2(q);
+  }
+  const int h = q + FloorLog2Pow10(-k) + 2;
+  const uint64_t* g = kPow10[-k - kMinExponent];
+  const uint64_t vb = RoundToOdd(g, cb << h);
+  const uint64_t vbl = RoundToOdd(g, cbl << h);
+  const uint64_t vbr = RoundToOdd(g, cbr << h);
+  const uint64_t s = vb >> 2;
+  // A multiple of 10 in the interval has one digit fewer than anything else in it. (Below 10, a
+  // multiple of 10 would have as many digits as s, so the nearest one wins instead.)
+  if (s >= 10) {
+    const uint64_t sp10 = s / 10 * 10;
+    const uint64_t tp10 = sp10 + 10;
+    const bool sp10_in = vbl + open <= sp10 << 2;
+    const bool tp10_in = (tp10 << 2) + open <= vbr;
+    if (sp10_in != tp10_in) return {sp10_in ? sp10 : tp10, k};
+  }
+  const uint64_t t = s + 1;
+  const bool s_in = vbl + open <= s << 2;
+  const bool t_in = (t << 2) + open <= vbr;
+  if (s_in != t_in) return {s_in ? s : t, k};
+  // Both are in: the nearer, s on a tie when it is even.
+  const int64_t above_middle = static_cast<int64_t>(vb - ((s + t) << 1));
+  return {above_middle < 0 || (above_middle == 0 && (s & 1) == 0) ? s : t, k};
+}
+
+int DecimalLength(uint64_t x) {                                // x >= 1
+  const int guess = ((64 - __builtin_clzll(x)) * 1233) >> 12;  // 1233 / 4096 ~ log10(2)
+  return guess + (x >= kPowersOfTen[guess] ? 1 : 0);
+}
+
+// The 8 decimal digits of x < 10^8 as byte values 0-9, the first digit in the lowest byte: split
+// into 4-digit halves in 32-bit lanes, then 2-digit quarters in 16-bit lanes, then digits in bytes,
+// each step one multiply by a reciprocal that is exact over the lane's range.
+uint64_t EightDigits(uint32_t x) {
+  const uint64_t halves = (x / 10000) | (static_cast<uint64_t>(x % 10000) << 32);
+  const uint64_t hundreds = ((halves * 10486) >> 20) & 0x0000007F0000007F;  // lane / 100
+  const uint64_t quarters = hundreds | ((halves - hundreds * 100) << 16);
+  const uint64_t tens = ((quarters * 103) >> 10) & 0x000F000F000F000F;  // lane / 10
+  return tens | ((quarters - tens * 10) << 8);
+}
+
+constexpr uint64_t kAsciiZeros = 0x3030303030303030;
+
+void StoreDigits(uint64_t digits, char* out) {
+  const uint64_t text = digits + kAsciiZeros;
+  std::memcpy(out, &text, 8);
+}
+
+char* WriteExponent(int e, char* out) {
+  *out++ = 'e';
+  *out++ = e < 0 ? '-' : '+';
+  if (e < 0) e = -e;
+  if (e >= 100) {
+    *out++ = static_cast<char>('0' + e / 100);
+    e %= 100;
+  }
+  out[0] = static_cast<char>('0' + e / 10);
+  out[1] = static_cast<char>('0' + e % 10);
+  return out + 2;
+}
+
+// An integer value in [2^53, 10^22), exactly: past 2^53 the shortest digits padded with zeros
+// are not the value, and libstdc++ prints the value (2^70 as 1180591620717411303424).
+char* WriteExactInteger(uint128 value, char* out) {
+  if ((value >> 64) == 0) return std::to_chars(out, out + 20, static_cast<uint64_t>(value)).ptr;
+  const uint64_t low = static_cast<uint64_t>(value % kPowersOfTen[16]);
+  out = std::to_chars(out, out + 20, static_cast<uint64_t>(value / kPowersOfTen[16])).ptr;
+  StoreDigits(EightDigits(static_cast<uint32_t>(low / kPowersOfTen[8])), out);
+  StoreDigits(EightDigits(static_cast<uint32_t>(low % kPowersOfTen[8])), out + 8);
+  return out + 16;
+}
+
+// Lays out digits * 10^exponent (digits < 10^17) as std::to_chars does; c * 2^q is the value.
+char* WriteDecimal(Decimal decimal, uint64_t c, int q, char* out) {
+  // Pad to exactly 17 digits: one leading digit, then two words of 8 whose trailing zero bytes
+  // count the trailing zero digits.
+  const int length = DecimalLength(decimal.digits);
+  const uint64_t padded = decimal.digits * kPowersOfTen[17 - length];
+  const int e = decimal.exponent + length - 1;  // of the leading digit
+  const uint64_t lead = padded / kPowersOfTen[16];
+  const uint64_t rest = padded - lead * kPowersOfTen[16];
+  const uint64_t upper = EightDigits(static_cast<uint32_t>(rest / kPowersOfTen[8]));
+  const uint64_t lower = EightDigits(static_cast<uint32_t>(rest % kPowersOfTen[8]));
+  const int trailing_zeros = lower != 0   ? __builtin_clzll(lower) / 8
+                             : upper != 0 ? 8 + __builtin_clzll(upper) / 8
+                                          : 16;
+  const int n = 17 - trailing_zeros;  // significant digits
+  const char lead_char = static_cast<char>('0' + lead);
+
+  // Fixed unless scientific is strictly shorter (the standard's tie rule).
+  const int scientific_length = n + (n > 1 ? 1 : 0) + (e <= -100 || e >= 100 ? 5 : 4);
+  const int fixed_length = e < 0 ? n + 1 - e : e < n - 1 ? n + 1 : e + 1;
+  if (fixed_length > scientific_length) {
+    out[0] = lead_char;
+    if (n == 1) return WriteExponent(e, out + 1);
+    out[1] = '.';
+    StoreDigits(upper, out + 2);
+    StoreDigits(lower, out + 10);
+    return WriteExponent(e, out + n + 1);
+  }
+  if (e < 0) {  // "0.", -e - 1 zeros (at most 4), the digits
+    StoreDigits(0, out);
+    out[1] = '.';
+    char* digits = out + 1 - e;
+    digits[0] = lead_char;
+    StoreDigits(upper, digits + 1);
+    StoreDigits(lower, digits + 9);
+    return digits + n;
+  }
+  if (e >= n - 1) {  // an integer; below 2^53 the zero-padded digits are exact
+    if (q > 0) return WriteExactInteger(static_cast<uint128>(c) << q, out);
+    out[0] = lead_char;
+    StoreDigits(upper, out + 1);
+    StoreDigits(lower, out + 9);
+    return out + e + 1;
+  }
+  // The point after e + 1 digits: write all 17, then move the fraction (at most 16) up by one.
+  out[0] = lead_char;
+  StoreDigits(upper, out + 1);
+  StoreDigits(lower, out + 9);
+  char fraction[16];
+  std::memcpy(fraction, out + e + 1, 16);
+  std::memcpy(out + e + 2, fraction, 16);
+  out[e + 1] = '.';
+  return out + n + 1;
+}
+
+}  // namespace
+
+char* WriteShortestDouble(double value, char* out) {
+  uint64_t bits;
+  std::memcpy(&bits, &value, sizeof(bits));
+  if (bits >> 63) *out++ = '-';
+  const int biased_exponent = static_cast<int>((bits >> 52) & 0x7FF);
+  const uint64_t fraction = bits & (kHiddenBit - 1);
+  if (biased_exponent == 0x7FF) {
+    std::memcpy(out, fraction == 0 ? "inf" : "nan", 3);
+    return out + 3;
+  }
+  if (biased_exponent == 0) {
+    if (fraction == 0) {
+      *out = '0';
+      return out + 1;
+    }
+    return WriteDecimal(ShortestDecimal(fraction, kMinBinaryExponent), fraction, kMinBinaryExponent,
+                        out);
+  }
+  const uint64_t c = kHiddenBit | fraction;
+  const int q = biased_exponent - kExponentBias;
+  // An integer below 2^53 is its own shortest form: the spacing there is at most 1, so any decimal
+  // with fewer digits is at least 1 away, past the half-spacing.
+  if (q < 0 && q > -53) {
+    const uint64_t integer = c >> -q;
+    if (integer << -q == c) return WriteDecimal({integer, 0}, c, q, out);
+  }
+  return WriteDecimal(ShortestDecimal(c, q), c, q, out);
+}
+
+}  // namespace visim

@@ -1,0 +1,27 @@
+#ifndef VISIM_IO_SHORTEST_DOUBLE_H_
+#define VISIM_IO_SHORTEST_DOUBLE_H_
+
+namespace visim {
+
+// The longest text WriteShortestDouble writes: "-2.2250738585072014e-308".
+inline constexpr int kShortestDoubleMaxChars = 24;
+// The bytes at `out` WriteShortestDouble may overwrite: it stores whole 8- and 16-byte words,
+// some past the end of the text it returns.
+inline constexpr int kShortestDoubleScratchChars = 40;
+
+// Writes the shortest decimal text that reads back as exactly `value`, character for character
+// what libstdc++'s std::to_chars(first, last, value) writes (the overload without a format):
+// the fewest significant digits that round-trip, the one nearest the value when several do
+// (ties to even), and fixed notation unless scientific is strictly shorter ("0.001", "1e-04",
+// "12345", "1e+05", "1.2e+300"). Fixed integers above 2^53 are printed exactly, as libstdc++
+// does ("123456789012345683968"), and the specials are "inf", "-inf", "nan", "-nan", "-0".
+// `out` must have kShortestDoubleScratchChars writable bytes; returns the end of the text.
+//
+// Schubfach (R. Giulietti, "The Schubfach way to render doubles", 2020): one 126-bit scaled
+// power of ten and three 64x128-bit products find the digits, with no loop over digits and no
+// big-number fallback; about 3x faster than libstdc++'s Ryu path (docs/PERFORMANCE.md).
+char* WriteShortestDouble(double value, char* out);
+
+}  // namespace visim
+
+#endif  // VISIM_IO_SHORTEST_DOUBLE_H_

@@ -1,0 +1,222 @@
+// WriteShortestDouble writes exactly what libstdc++'s std::to_chars(first, last, double) writes,
+// compared byte for byte on: the specials and extremes, every power of 2 and of 10 and both their
+// neighbours, subnormals (the smallest 300 000, the largest, random ones), the integers 0..1e6,
+// around 2^53 and up to 1e22 (where fixed notation prints the exact value), random decimals of
+// every length 1..17 at every decimal exponent (which exercises the choice between fixed and
+// scientific at each (length, exponent)), random bit patterns, and random values of the kinds the
+// simulator writes (|x| in 1e-6..1e4, epoch stamps). The long sweep is shortest_double_sweep_test.
+
+#include "io/shortest_double.h"
+
+#include <cfloat>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "gtest/gtest.h"
+#include "io/test/to_chars_reference.h"
+
+namespace visim {
+namespace {
+
+double FromBits(uint64_t bits) {
+  double value;
+  std::memcpy(&value, &bits, sizeof(value));
+  return value;
+}
+
+// Checks every value `next` yields (it returns false when done), and both signs of each; reports
+// the first few mismatches and how many there were.
+void ExpectSameAsToChars(const std::function<bool(double*)>& next) {
+  int64_t checked = 0, mismatches = 0;
+  double value;
+  while (next(&value)) {
+    for (double v : {value, -value}) {
+      ++checked;
+      const std::string mismatch = MismatchWithToChars(v);
+      if (!mismatch.empty() && ++mismatches <= 10) ADD_FAILURE() << mismatch;
+    }
+  }
+  EXPECT_EQ(mismatches, 0) << "of " << checked << " values";
+  EXPECT_GT(checked, 0);
+}
+
+void ExpectSameAsToChars(const std::vector<double>& values) {
+  size_t i = 0;
+  ExpectSameAsToChars([&](double* v) {
+    if (i == values.size()) return false;
+    *v = values[i++];
+    return true;
+  });
+}
+
+TEST(ShortestDouble, SpecialsAndExtremes) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ExpectSameAsToChars({0.0,
+                       inf,
+                       nan,
+                       std::numeric_limits<double>::signaling_NaN(),
+                       FromBits(0x7FF0000000000001),
+                       FromBits(0x7FFFFFFFFFFFFFFF),
+                       DBL_MAX,
+                       DBL_MIN,
+                       DBL_TRUE_MIN,
+                       std::nextafter(DBL_MIN, 0.0),
+                       DBL_EPSILON,
+                       1.0,
+                       0.1,
+                       0.3,
+                       2.0 / 3.0,
+                       M_PI,
+                       1e22,
+                       1e23,
+                       5e-324,
+                       1e-323,
+                       123456789012345680000.0});
+  // The texts themselves, for the record of what libstdc++ 12 prints.
+  char buffer[kShortestDoubleScratchChars];
+  auto text = [&](double v) { return std::string(buffer, WriteShortestDouble(v, buffer)); };
+  EXPECT_EQ(text(-0.0), "-0");
+  EXPECT_EQ(text(-nan), "-nan");
+  EXPECT_EQ(text(-inf), "-inf");
+  EXPECT_EQ(text(1e-4), "1e-04");
+  EXPECT_EQ(text(1.2e-4), "0.00012");
+  EXPECT_EQ(text(1e4), "10000");
+  EXPECT_EQ(text(1e5), "1e+05");
+  EXPECT_EQ(text(1e22), "1e+22");
+  EXPECT_EQ(text(std::ldexp(1.0, 70)), "1180591620717411303424");
+  EXPECT_EQ(text(-DBL_MIN), "-2.2250738585072014e-308");
+  EXPECT_EQ(text(1403636579.763555527), "1403636579.7635555");
+}
+
+TEST(ShortestDouble, PowersOfTwoAndTenAndTheirNeighbours) {
+  std::vector<double> values;
+  auto add_with_neighbours = [&](double v) {
+    values.push_back(v);
+    values.push_back(std::nextafter(v, 0.0));
+    values.push_back(std::nextafter(v, DBL_MAX));
+  };
+  for (int e = -1074; e <= 1023; ++e) add_with_neighbours(std::ldexp(1.0, e));
+  for (int e = -323; e <= 308; ++e) {
+    char text[16];
+    std::snprintf(text, sizeof(text), "1e%d", e);
+    add_with_neighbours(std::strtod(text, nullptr));
+  }
+  ExpectSameAsToChars(values);
+}
+
+TEST(ShortestDouble, Subnormals) {
+  uint64_t bits = 0;
+  ExpectSameAsToChars([&](double* v) {  // the smallest 300 000
+    *v = FromBits(++bits);
+    return bits <= 300000;
+  });
+  bits = uint64_t{1} << 52;
+  ExpectSameAsToChars([&](double* v) {  // the largest hundred thousand
+    *v = FromBits(--bits);
+    return bits + 100000 >= uint64_t{1} << 52;
+  });
+  std::mt19937_64 rng(18);
+  int n = 0;
+  ExpectSameAsToChars([&](double* v) {
+    *v = FromBits(rng() & ((uint64_t{1} << 52) - 1));
+    return ++n <= 200000;
+  });
+}
+
+TEST(ShortestDouble, Integers) {
+  int64_t i = -1;
+  ExpectSameAsToChars([&](double* v) {
+    *v = static_cast<double>(++i);
+    return i <= 1000000;
+  });
+  const double two53 = std::ldexp(1.0, 53);
+  i = -100001;
+  ExpectSameAsToChars([&](double* v) {  // 2^53 +- 100000: exact below, every other above
+    *v = two53 + static_cast<double>(++i);
+    return i <= 100000;
+  });
+  // Random integers in [2^53, 1e22), where a fixed text is the exact value, not padded digits.
+  std::mt19937_64 rng(53);
+  std::uniform_real_distribution<double> log10_value(std::log10(two53), 22.0);
+  int n = 0;
+  ExpectSameAsToChars([&](double* v) {
+    *v = std::floor(std::pow(10.0, log10_value(rng)));
+    return ++n <= 200000;
+  });
+  // Integers whose shortest digits are few but whose value past 2^53 is not those digits padded.
+  n = 0;
+  ExpectSameAsToChars([&](double* v) {
+    *v = std::ldexp(static_cast<double>(rng() >> (64 - 53)), 1 + n % 21);
+    return ++n <= 200000;
+  });
+}
+
+// For every length 1..17 and every decimal exponent, random decimals with exactly that many
+// significant digits, read with std::strtod: the shortest text of the double has that length (or
+// less), so every (length, exponent) pair of the fixed-or-scientific choice is met.
+TEST(ShortestDouble, EveryDigitCountAtEveryExponent) {
+  std::mt19937_64 rng(17);
+  std::uniform_int_distribution<int> digit(0, 9), nonzero(1, 9);
+  std::vector<double> values;
+  for (int length = 1; length <= 17; ++length) {
+    for (int exponent = -324; exponent <= 308; ++exponent) {
+      for (int sample = 0; sample < 8; ++sample) {
+        std::string text(1, static_cast<char>('0' + nonzero(rng)));
+        if (length > 1) {
+          text += '.';
+          for (int d = 2; d < length; ++d) text += static_cast<char>('0' + digit(rng));
+          text += static_cast<char>('0' + nonzero(rng));
+        }
+        text += "e" + std::to_string(exponent);
+        values.push_back(std::strtod(text.c_str(), nullptr));
+      }
+    }
+  }
+  ExpectSameAsToChars(values);
+}
+
+TEST(ShortestDouble, RandomBitPatterns) {
+  std::mt19937_64 rng(20261215);
+  int n = 0;
+  ExpectSameAsToChars([&](double* v) {
+    *v = FromBits(rng());
+    return ++n <= 2000000;
+  });
+}
+
+// What the output sinks write: measurements, poses, pixels and biases with |x| in 1e-6..1e4
+// (log-uniform), and epoch stamps in seconds like 1403636579.763555527.
+TEST(ShortestDouble, SimulatorValues) {
+  std::mt19937_64 rng(400);
+  std::uniform_real_distribution<double> log10_magnitude(-6.0, 4.0);
+  int n = 0;
+  ExpectSameAsToChars([&](double* v) {
+    *v = std::pow(10.0, log10_magnitude(rng));
+    return ++n <= 1000000;
+  });
+  std::uniform_real_distribution<double> stamp(1403636579.0, 1403636579.0 + 1e5);
+  n = 0;
+  ExpectSameAsToChars([&](double* v) {
+    *v = stamp(rng);
+    return ++n <= 300000;
+  });
+  // Stamps on a 400 Hz grid in ns, as the sinks' seconds columns hold them.
+  int64_t ns = 1403636579763555527;
+  n = 0;
+  ExpectSameAsToChars([&](double* v) {
+    ns += 2500000;
+    *v = static_cast<double>(ns) * 1e-9;
+    return ++n <= 100000;
+  });
+}
+
+}  // namespace
+}  // namespace visim

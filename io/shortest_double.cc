@@ -92,22 +92,24 @@ Decimal ShortestDecimal(uint64_t c, int q) {
   const uint64_t vbl = RoundToOdd(g, cbl << h);
   const uint64_t vbr = RoundToOdd(g, cbr << h);
   const uint64_t s = vb >> 2;
-  // A multiple of 10 in the interval has one digit fewer than anything else in it. (Below 10, a
-  // multiple of 10 would have as many digits as s, so the nearest one wins instead.)
-  if (s >= 10) {
-    const uint64_t sp10 = s / 10 * 10;
-    const uint64_t tp10 = sp10 + 10;
-    const bool sp10_in = vbl + open <= sp10 << 2;
-    const bool tp10_in = (tp10 << 2) + open <= vbr;
-    if (sp10_in != tp10_in) return {sp10_in ? sp10 : tp10, k};
-  }
+  // Which candidate wins is as good as random, so it is chosen with bit arithmetic, not branches
+  // (a compiler turns && and ?: into jumps that mispredict half the time).
+  // Of s and t = s + 1 around the value: the one in the interval, or the nearer when both are
+  // (s on a tie when it is even).
   const uint64_t t = s + 1;
-  const bool s_in = vbl + open <= s << 2;
-  const bool t_in = (t << 2) + open <= vbr;
-  if (s_in != t_in) return {s_in ? s : t, k};
-  // Both are in: the nearer, s on a tie when it is even.
+  const uint64_t s_in = vbl + open <= s << 2;
+  const uint64_t t_in = (t << 2) + open <= vbr;
   const int64_t above_middle = static_cast<int64_t>(vb - ((s + t) << 1));
-  return {above_middle < 0 || (above_middle == 0 && (s & 1) == 0) ? s : t, k};
+  const uint64_t t_nearer = (above_middle > 0) | ((above_middle == 0) & s);
+  const uint64_t nearest = s + ((s_in ^ 1) | (t_in & t_nearer));
+  // But a multiple of 10 in the interval (at most one fits) has a digit fewer than anything else
+  // there. (Below 10 it would have as many digits as s, and the nearest wins instead.)
+  const uint64_t sp10 = s / 10 * 10;
+  const uint64_t sp10_in = vbl + open <= sp10 << 2;
+  const uint64_t tp10_in = ((sp10 + 10) << 2) + open <= vbr;
+  const uint64_t shorter = (sp10_in ^ tp10_in) & (s >= 10);
+  const uint64_t shorter_value = sp10 + 10 * tp10_in;
+  return {nearest ^ ((nearest ^ shorter_value) & (0 - shorter)), k};
 }
 
 int DecimalLength(uint64_t x) {                                // x >= 1
@@ -118,7 +120,7 @@ int DecimalLength(uint64_t x) {                                // x >= 1
 // The 8 decimal digits of x < 10^8 as byte values 0-9, the first digit in the lowest byte: split
 // into 4-digit halves in 32-bit lanes, then 2-digit quarters in 16-bit lanes, then digits in bytes,
 // each step one multiply by a reciprocal that is exact over the lane's range.
-uint64_t EightDigits(uint32_t x) {
+inline __attribute__((always_inline)) uint64_t EightDigits(uint32_t x) {
   const uint64_t halves = (x / 10000) | (static_cast<uint64_t>(x % 10000) << 32);
   const uint64_t hundreds = ((halves * 10486) >> 20) & 0x0000007F0000007F;  // lane / 100
   const uint64_t quarters = hundreds | ((halves - hundreds * 100) << 16);
@@ -128,7 +130,7 @@ uint64_t EightDigits(uint32_t x) {
 
 constexpr uint64_t kAsciiZeros = 0x3030303030303030;
 
-void StoreDigits(uint64_t digits, char* out) {
+inline __attribute__((always_inline)) void StoreDigits(uint64_t digits, char* out) {
   const uint64_t text = digits + kAsciiZeros;
   std::memcpy(out, &text, 8);
 }
@@ -160,14 +162,24 @@ char* WriteExactInteger(uint128 value, char* out) {
 // Lays out digits * 10^exponent (digits < 10^17) as std::to_chars does; c * 2^q is the value.
 char* WriteDecimal(Decimal decimal, uint64_t c, int q, char* out) {
   // Pad to exactly 17 digits: one leading digit, then two words of 8 whose trailing zero bytes
-  // count the trailing zero digits.
-  const int length = DecimalLength(decimal.digits);
-  const uint64_t padded = decimal.digits * kPowersOfTen[17 - length];
+  // count the trailing zero digits. Schubfach's digits have 16 or 17 (a select, as either is
+  // common); only subnormals and small integers need the general count.
+  int length;
+  uint64_t padded;
+  if (decimal.digits >= kPowersOfTen[15]) {
+    const bool sixteen = decimal.digits < kPowersOfTen[16];
+    length = 17 - sixteen;
+    padded = sixteen ? decimal.digits * 10 : decimal.digits;
+  } else {
+    length = DecimalLength(decimal.digits);
+    padded = decimal.digits * kPowersOfTen[17 - length];
+  }
   const int e = decimal.exponent + length - 1;  // of the leading digit
-  const uint64_t lead = padded / kPowersOfTen[16];
-  const uint64_t rest = padded - lead * kPowersOfTen[16];
-  const uint64_t upper = EightDigits(static_cast<uint32_t>(rest / kPowersOfTen[8]));
-  const uint64_t lower = EightDigits(static_cast<uint32_t>(rest % kPowersOfTen[8]));
+  // Split as 9 + 8 digits first, then 1 + 8, so both words' conversions start early.
+  const uint64_t high9 = padded / kPowersOfTen[8];
+  const uint64_t lower = EightDigits(static_cast<uint32_t>(padded - high9 * kPowersOfTen[8]));
+  const uint32_t lead = static_cast<uint32_t>(high9) / 100000000;
+  const uint64_t upper = EightDigits(static_cast<uint32_t>(high9) - lead * 100000000);
   const int trailing_zeros = lower != 0   ? __builtin_clzll(lower) / 8
                              : upper != 0 ? 8 + __builtin_clzll(upper) / 8
                                           : 16;
@@ -201,13 +213,14 @@ char* WriteDecimal(Decimal decimal, uint64_t c, int q, char* out) {
     StoreDigits(lower, out + 9);
     return out + e + 1;
   }
-  // The point after e + 1 digits: write all 17, then move the fraction (at most 16) up by one.
+  // The point after e + 1 digits: write all 17, then the fraction (at most 16) again one byte
+  // further on, shifted out of the same register (a reload of the stored bytes would stall on
+  // store forwarding).
   out[0] = lead_char;
-  StoreDigits(upper, out + 1);
-  StoreDigits(lower, out + 9);
-  char fraction[16];
-  std::memcpy(fraction, out + e + 1, 16);
-  std::memcpy(out + e + 2, fraction, 16);
+  const uint128 text = (static_cast<uint128>(lower + kAsciiZeros) << 64) | (upper + kAsciiZeros);
+  const uint128 fraction = text >> (8 * e);
+  std::memcpy(out + 1, &text, 16);
+  std::memcpy(out + e + 2, &fraction, 16);
   out[e + 1] = '.';
   return out + n + 1;
 }
@@ -217,30 +230,30 @@ char* WriteDecimal(Decimal decimal, uint64_t c, int q, char* out) {
 char* WriteShortestDouble(double value, char* out) {
   uint64_t bits;
   std::memcpy(&bits, &value, sizeof(bits));
-  if (bits >> 63) *out++ = '-';
+  *out = '-';  // kept only for a negative value; a branch here would mispredict on mixed signs
+  out += bits >> 63;
   const int biased_exponent = static_cast<int>((bits >> 52) & 0x7FF);
   const uint64_t fraction = bits & (kHiddenBit - 1);
   if (biased_exponent == 0x7FF) {
     std::memcpy(out, fraction == 0 ? "inf" : "nan", 3);
     return out + 3;
   }
-  if (biased_exponent == 0) {
-    if (fraction == 0) {
-      *out = '0';
-      return out + 1;
-    }
-    return WriteDecimal(ShortestDecimal(fraction, kMinBinaryExponent), fraction, kMinBinaryExponent,
-                        out);
+  if (biased_exponent == 0 && fraction == 0) {
+    *out = '0';
+    return out + 1;
   }
-  const uint64_t c = kHiddenBit | fraction;
-  const int q = biased_exponent - kExponentBias;
-  // An integer below 2^53 is its own shortest form: the spacing there is at most 1, so any decimal
-  // with fewer digits is at least 1 away, past the half-spacing.
-  if (q < 0 && q > -53) {
-    const uint64_t integer = c >> -q;
-    if (integer << -q == c) return WriteDecimal({integer, 0}, c, q, out);
+  // value = c * 2^q; subnormals share the first binade's exponent.
+  const uint64_t c = biased_exponent == 0 ? fraction : kHiddenBit | fraction;
+  const int q = biased_exponent == 0 ? kMinBinaryExponent : biased_exponent - kExponentBias;
+  // An integer below 2^53 is its own shortest form: the spacing there is at most 1/2, so any
+  // decimal with fewer digits is at least 1 away, past the half-spacing.
+  Decimal decimal;
+  if (q < 0 && q > -53 && (c << (64 + q)) == 0) {
+    decimal = {c >> -q, 0};
+  } else {
+    decimal = ShortestDecimal(c, q);
   }
-  return WriteDecimal(ShortestDecimal(c, q), c, q, out);
+  return WriteDecimal(decimal, c, q, out);
 }
 
 }  // namespace visim

@@ -104,6 +104,7 @@ visim_cc_test(
     name = "shortest_double_sweep_test",
     size = "enormous",
     srcs = ["test/shortest_double_sweep.cc"],
+    linkstatic = 1,  # one file, so a copy of the binary runs anywhere
     tags = ["manual"],
     deps = [":to_chars_reference"],
 )

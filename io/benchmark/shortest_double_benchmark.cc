@@ -5,7 +5,7 @@
 //   Pixel        u, v in [0, 752) (features.csv)
 //   Stamp        epoch seconds like 1403636579.763555527 (TUM ground truth)
 //   Bits         random 64-bit patterns (any double: subnormals, huge exponents)
-// The `ns_per_double` counter is CPU time per value.
+// The `per_double` counter is CPU seconds per value (printed as e.g. "25.3n": 25.3 ns).
 //
 //   bazel run //io:shortest_double_benchmark -- --benchmark_repetitions=5
 
@@ -73,8 +73,8 @@ void BM_Format(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
   const double doubles = static_cast<double>(state.iterations()) * values.size();
-  state.counters["ns_per_double"] =
-      benchmark::Counter(doubles * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["per_double"] =
+      benchmark::Counter(doubles, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["chars_per_double"] = static_cast<double>(chars) / doubles;
 }
 

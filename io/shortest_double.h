@@ -19,7 +19,8 @@ inline constexpr int kShortestDoubleScratchChars = 40;
 //
 // Schubfach (R. Giulietti, "The Schubfach way to render doubles", 2020): one 126-bit scaled
 // power of ten and three 64x128-bit products find the digits, with no loop over digits and no
-// big-number fallback; about 3x faster than libstdc++'s Ryu path (docs/PERFORMANCE.md).
+// big-number fallback; 1.2-1.5x the speed of libstdc++'s Ryu-based std::to_chars
+// (docs/performance/formatting.md).
 char* WriteShortestDouble(double value, char* out);
 
 }  // namespace visim

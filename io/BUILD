@@ -1,5 +1,6 @@
-# Files and processes: atomic file writes, the buffered text writer of the output sinks, the
-# progress reporter of the long-running tools, and running a subprocess. Depends only on base/.
+# Files and processes: atomic file writes, the buffered text writer of the output sinks and its
+# shortest round-trip double formatter, the progress reporter of the long-running tools, and
+# running a subprocess. Depends only on base/.
 load("//tools:benchmark.bzl", "visim_benchmark")
 load("//tools:testing.bzl", "visim_cc_test")
 

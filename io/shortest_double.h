@@ -19,7 +19,7 @@ inline constexpr int kShortestDoubleScratchChars = 40;
 //
 // Schubfach (R. Giulietti, "The Schubfach way to render doubles", 2020): one 126-bit scaled
 // power of ten and three 64x128-bit products find the digits, with no loop over digits and no
-// big-number fallback; 1.2-1.5x the speed of libstdc++'s Ryu-based std::to_chars
+// big-number fallback; 1.1-1.5x the speed of libstdc++'s Ryu-based std::to_chars
 // (docs/performance/formatting.md).
 char* WriteShortestDouble(double value, char* out);
 

@@ -13,6 +13,14 @@ namespace visim {
 absl::Status CheckInputFile(const std::string& path) {
   struct stat info;
   if (::stat(path.c_str(), &info) != 0 || ::access(path.c_str(), R_OK) != 0) {
+    // A dangling link (e.g. a Monte Carlo run's link into its batch's shared/ folder) says
+    // where it points, which is the file the user has to bring back.
+    char target[4096];
+    const ssize_t n = ::readlink(path.c_str(), target, sizeof(target) - 1);
+    if (n > 0) {
+      return absl::NotFoundError(absl::StrCat(path, ": cannot open file: it links to ",
+                                              std::string(target, n), ", which is missing"));
+    }
     return absl::NotFoundError(absl::StrCat(path, ": cannot open file"));
   }
   if (S_ISDIR(info.st_mode)) {

@@ -31,11 +31,30 @@ cc_library(
 )
 
 cc_library(
+    name = "shared_truth",
+    srcs = ["shared_truth.cc"],
+    hdrs = ["shared_truth.h"],
+    deps = [
+        ":plan",
+        "//base:input_file",
+        "//base:json_file",
+        "//base:status",
+        "//io:atomic_file",
+        "//sim:run",
+        "//sim:scene",
+        "@absl",
+        "@nlohmann_json//:json",
+        "@zlib",
+    ],
+)
+
+cc_library(
     name = "monte_carlo",
     srcs = ["monte_carlo.cc"],
     hdrs = ["monte_carlo.h"],
     deps = [
         ":plan",
+        ":shared_truth",
         "//base:json_file",
         "//base:status",
         "//io:atomic_file",
@@ -234,6 +253,29 @@ visim_cc_test(
         "//sim:all_builtin_plugins",
         "//sim:run",
         "//sim:scene",
+        "@gtest//:gtest_main",
+    ],
+)
+
+visim_cc_test(
+    name = "shared_truth_test",
+    tier = "e2e",
+    srcs = ["test/shared_truth_test.cc"],
+    deps = [
+        ":monte_carlo",
+        ":plan",
+        ":shared_truth",
+        ":tree_compare",
+        "//base:input_file",
+        "//base:json_file",
+        "//base:status",
+        "//eval:evaluation",
+        "//eval:evaluation_report",
+        "//eval:monte_carlo_stats",
+        "//eval:trajectory_io",
+        "//reader:visim_folder",
+        "//sim:all_builtin_plugins",
+        "@absl",
         "@gtest//:gtest_main",
     ],
 )

@@ -14,6 +14,7 @@
 #include "absl/strings/str_join.h"
 #include "base/json_file.h"
 #include "base/status_macros.h"
+#include "batch/shared_truth.h"
 #include "io/atomic_file.h"
 #include "io/progress.h"
 #include "sim/run.h"
@@ -101,6 +102,11 @@ bool SameBatches(const BatchPlan& a, const BatchPlan& b) {
   return true;
 }
 
+absl::Status PrepareBatchSharedFiles(const BatchPlan& plan, size_t b, const std::string& out_root) {
+  if (plan.layout != RunLayout::kShared) return absl::OkStatus();
+  return EnsureSharedTruth(plan.batches[b].scene, BatchDir(out_root, plan.batches[b]));
+}
+
 }  // namespace
 
 nlohmann::json WithoutTimings(const nlohmann::json& json) {
@@ -132,6 +138,12 @@ absl::Status WritePlan(const BatchPlan& plan, const std::string& out_root) {
           ": holds a batch of a different scene or sweep (see its batch_plan.json); resume only "
           "with the same scene, or choose another --out"));
     }
+    if (existing->layout != plan.layout) {
+      return absl::FailedPreconditionError(
+          absl::StrCat(out_root, ": holds a batch of the ", RunLayoutName(existing->layout),
+                       " layout (see its batch_plan.json); resume it with --layout=",
+                       RunLayoutName(existing->layout), ", or choose another --out"));
+    }
   }
   for (const PlannedBatch& batch : plan.batches) {
     VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(BatchDir(out_root, batch)));
@@ -142,6 +154,13 @@ absl::Status WritePlan(const BatchPlan& plan, const std::string& out_root) {
 absl::StatusOr<BatchPlan> ReadPlan(const std::string& plan_path) {
   VISIM_ASSIGN_OR_RETURN(nlohmann::json json, ReadJsonFile(plan_path));
   return PlanFromJson(json, plan_path);
+}
+
+absl::Status PrepareSharedFiles(const BatchPlan& plan, const std::string& out_root) {
+  for (size_t b = 0; b < plan.batches.size(); ++b) {
+    VISIM_RETURN_IF_ERROR(PrepareBatchSharedFiles(plan, b, out_root));
+  }
+  return absl::OkStatus();
 }
 
 absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::string& out_root,
@@ -178,6 +197,11 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
       }
       ++result.cleaned_leftovers;
     }
+  }
+
+  // The shared files first, before any run links to them.
+  for (const auto& [b, runs] : owned) {
+    VISIM_RETURN_IF_ERROR(PrepareBatchSharedFiles(plan, b, out_root));
   }
 
   struct Todo {
@@ -222,6 +246,13 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
       } else {
         RunOptions run_options;
         run_options.out_dir = t.dir;
+        if (plan.layout == RunLayout::kShared) {
+          SelectOutputs(OutputShare::kPerRun, &*scene);
+          const std::string batch_dir = BatchDir(out_root, batch);
+          run_options.before_commit = [batch_dir](const std::string& staging) {
+            return LinkSharedFiles(batch_dir, staging);
+          };
+        }
         // Parallel runs already use the cores; a lone run may use the second one.
         run_options.camera_lookahead = threads == 1;
         status = RunScene(*scene, run_options).status();
@@ -293,6 +324,8 @@ absl::Status MergeSummaries(const BatchPlan& plan, const std::string& out_root) 
   std::vector<nlohmann::json> batch_summaries;
   for (const PlannedBatch& batch : plan.batches) {
     const std::string dir = BatchDir(out_root, batch);
+    // The runs' links must still lead to the files they were written against.
+    if (plan.layout == RunLayout::kShared) VISIM_RETURN_IF_ERROR(VerifySharedTruth(dir));
     std::vector<nlohmann::json> runs;
     for (int64_t k = 0; k < batch.runs; ++k) {
       const std::string run = RunFolderName(k, batch.runs);

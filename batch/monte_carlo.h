@@ -10,6 +10,9 @@
 //                                        byte-identical for a resumed and a clean batch)
 //   DIR/<batch>/batch_timing.json        per run and aggregated: the stage times
 //   DIR/sweep_summary.json               with a sweep: the batches and their aggregates
+//   DIR/<batch>/shared/                  with the shared layout (plan.layout): the files the
+//                                        seeds do not change, which every run links to
+//                                        (shared_truth.h)
 // Without a sweep <batch> is DIR itself.
 //
 // Each run folder is written by the engine through a staged folder (`run_0007.partial-PID`)
@@ -48,13 +51,19 @@ struct ExecuteResult {
 absl::Status WritePlan(const BatchPlan& plan, const std::string& out_root);
 absl::StatusOr<BatchPlan> ReadPlan(const std::string& plan_path);
 
-// Runs the selected work items, each into its run folder.
+// With the shared layout: writes (or verifies) the shared folder of every batch, so that the runs
+// (Slurm array tasks on other nodes too) only read it. Nothing to do for the full layout.
+absl::Status PrepareSharedFiles(const BatchPlan& plan, const std::string& out_root);
+
+// Runs the selected work items, each into its run folder. With the shared layout the shared
+// folder of every batch concerned is written first (or verified, if it exists).
 absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::string& out_root,
                                           const ExecuteOptions& options);
 
 // Reads the summary.json (and timing.json, the stage times) of every run of every batch and writes
 // each batch_summary.json, its batch_timing.json (and sweep_summary.json for a sweep).
-// FailedPrecondition listing the missing runs if any is not complete. The result depends only on
+// FailedPrecondition listing the missing runs if any is not complete, or naming a shared file
+// that is missing or changed. The result depends only on
 // the run folders, so a local batch and a Slurm batch with the same plan give the same files
 // (wall-clock timings aside).
 absl::Status MergeSummaries(const BatchPlan& plan, const std::string& out_root);

@@ -41,6 +41,17 @@ uint64_t BaseSeed(const nlohmann::json& scene, const char* key) {
 
 }  // namespace
 
+absl::StatusOr<RunLayout> ParseRunLayout(const std::string& name) {
+  if (name == "full") return RunLayout::kFull;
+  if (name == "shared") return RunLayout::kShared;
+  return absl::InvalidArgumentError(
+      absl::StrCat("layout \"", name, "\": expected \"full\" or \"shared\""));
+}
+
+const char* RunLayoutName(RunLayout layout) {
+  return layout == RunLayout::kShared ? "shared" : "full";
+}
+
 int64_t BatchPlan::TotalRuns() const {
   int64_t total = 0;
   for (const PlannedBatch& b : batches) total += b.runs;
@@ -124,9 +135,13 @@ nlohmann::json PlanToJson(const BatchPlan& plan) {
   for (const PlannedBatch& b : plan.batches) {
     batches.push_back({{"name", b.name}, {"dir", b.dir}, {"runs", b.runs}, {"scene", b.scene}});
   }
-  return {{"batches", batches},
-          {"run_seed",
-           "run k uses seeds.run_index = k: seed = base + k * 0x9e3779b97f4a7c15 (mod 2^64)"}};
+  nlohmann::json out = {
+      {"batches", batches},
+      {"run_seed",
+       "run k uses seeds.run_index = k: seed = base + k * 0x9e3779b97f4a7c15 (mod 2^64)"}};
+  // Only the shared layout is named, so a full-layout plan is byte-identical to older ones.
+  if (plan.layout != RunLayout::kFull) out["layout"] = RunLayoutName(plan.layout);
+  return out;
 }
 
 absl::StatusOr<BatchPlan> PlanFromJson(const nlohmann::json& json, const std::string& source) {
@@ -154,6 +169,12 @@ absl::StatusOr<BatchPlan> PlanFromJson(const nlohmann::json& json, const std::st
     plan.batches.push_back(std::move(batch));
   }
   if (plan.batches.empty()) return bad("no batches");
+  if (json.contains("layout")) {
+    if (!json["layout"].is_string()) return bad("\"layout\" must be a string");
+    absl::StatusOr<RunLayout> layout = ParseRunLayout(json["layout"].get<std::string>());
+    if (!layout.ok()) return bad(std::string(layout.status().message()));
+    plan.layout = *layout;
+  }
   return plan;
 }
 

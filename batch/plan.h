@@ -30,8 +30,18 @@ struct PlannedBatch {
   int64_t runs = 0;
 };
 
+// How a batch lays out its run folders (batch/shared_truth.h): every run complete on its own
+// ("full"), or the files the seeds do not change written once into `<batch>/shared/` and linked
+// from every run ("shared").
+enum class RunLayout { kFull, kShared };
+absl::StatusOr<RunLayout> ParseRunLayout(const std::string& name);  // "full" or "shared"
+const char* RunLayoutName(RunLayout layout);
+
 struct BatchPlan {
   std::vector<PlannedBatch> batches;
+  // A plan file without "layout" (written before the shared layout existed) is "full", so such a
+  // batch resumes as it began.
+  RunLayout layout = RunLayout::kFull;
 
   int64_t TotalRuns() const;
   // Item `item` (0 <= item < TotalRuns()) as (batch index, run index).

@@ -23,7 +23,17 @@ struct CsvRow {
 absl::StatusOr<std::vector<CsvRow>> ReadCsv(const std::string& path, size_t columns) {
   std::vector<CsvRow> rows;
   std::ifstream in(path);
-  if (!in) return rows;
+  if (!in) {
+    // A link whose file is gone (a Monte Carlo run's link into its batch's shared/) is an
+    // error, not an absent file.
+    std::error_code ec;
+    if (std::filesystem::is_symlink(path, ec)) {
+      return absl::NotFoundError(absl::StrCat(path, ": cannot open file: it links to ",
+                                              std::filesystem::read_symlink(path, ec).string(),
+                                              ", which is missing"));
+    }
+    return rows;
+  }
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     if (line.empty() || line[0] == '#') continue;
@@ -82,9 +92,25 @@ absl::StatusOr<VisimFolder> ReadVisimFolder(const std::string& dir) {
     out.imu.push_back({r.first, Eigen::Vector3d(r.values[0], r.values[1], r.values[2]),
                        Eigen::Vector3d(r.values[3], r.values[4], r.values[5])});
   }
-  absl::StatusOr<std::vector<CsvRow>> gt =
-      ReadCsv(mav0 + "/state_groundtruth_estimate0/data.csv", 17);
+  // A run of a Monte Carlo batch's shared layout has the pose and velocity in data.csv (11
+  // columns, shared by the batch) and its own biases in biases.csv (batch/shared_truth.h).
+  const std::string gt_dir = mav0 + "/state_groundtruth_estimate0";
+  const bool split = std::filesystem::exists(gt_dir + "/biases.csv");
+  absl::StatusOr<std::vector<CsvRow>> gt = ReadCsv(gt_dir + "/data.csv", split ? 11 : 17);
   if (!gt.ok()) return gt.status();
+  if (split) {
+    absl::StatusOr<std::vector<CsvRow>> biases = ReadCsv(gt_dir + "/biases.csv", 7);
+    if (!biases.ok()) return biases.status();
+    for (size_t i = 0; i < gt->size() || i < biases->size(); ++i) {
+      if (i >= gt->size() || i >= biases->size() || (*gt)[i].first != (*biases)[i].first) {
+        return absl::InvalidArgumentError(
+            absl::StrCat(gt_dir, "/biases.csv: data row ", i + 1,
+                         " does not have the stamp of data.csv's row ", i + 1));
+      }
+      (*gt)[i].values.insert((*gt)[i].values.end(), (*biases)[i].values.begin(),
+                             (*biases)[i].values.end());
+    }
+  }
   for (const CsvRow& r : *gt) {
     const std::vector<double>& v = r.values;
     TrueStateRecord s;

@@ -116,6 +116,7 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
         WriteFileAtomically(out->path() + "/summary.json", deterministic.dump(2) + "\n"));
     VISIM_RETURN_IF_ERROR(
         WriteFileAtomically(out->path() + "/timing.json", summary.json["time_s"].dump(2) + "\n"));
+    if (options.before_commit) VISIM_RETURN_IF_ERROR(options.before_commit(out->path()));
     VISIM_RETURN_IF_ERROR(out->Commit());
   }
   return summary;

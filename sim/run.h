@@ -2,6 +2,7 @@
 #define VISIM_SIM_RUN_H_
 
 #include <atomic>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,10 @@ struct RunOptions {
   // When set (by a signal handler), the run stops at the next measurement with Cancelled and
   // its staging folder is removed; nothing is swapped in.
   const std::atomic<bool>* cancel = nullptr;
+  // Called with the staging folder once every file of the run is in it, before it is swapped
+  // into place; an error fails the run. A Monte Carlo batch links its shared files there
+  // (batch/shared_truth.h), so a run folder appears complete with its links or not at all.
+  std::function<absl::Status(const std::string& staging_dir)> before_commit;
 };
 
 struct RunSummary {

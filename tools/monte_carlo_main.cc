@@ -43,6 +43,10 @@ ABSL_FLAG(bool, slurm_submit, true, "--slurm: submit the script (else only write
 ABSL_FLAG(bool, slurm_wait, true,
           "--slurm: wait for the array (sbatch --wait) and merge; else merge later with "
           "--merge_only");
+ABSL_FLAG(std::string, layout, "",
+          "run folders: shared (what the seeds do not change written once into shared/, every "
+          "run linking to it) or full (every run folder complete on its own); empty: shared for "
+          "a new batch, the batch's own layout when resuming");
 ABSL_FLAG(bool, merge_only, false, "only build the batch summaries of the batch in --out");
 // Worker mode, used by the Slurm array tasks.
 ABSL_FLAG(std::string, plan, "", "worker mode: the batch_plan.json to run a block of");
@@ -53,9 +57,12 @@ namespace {
 constexpr char kTool[] = "monte_carlo";
 constexpr char kUsage[] =
     "monte_carlo --out=DIR [--config=scene.json] [--runs=N] [--jobs=K] [--sweep=sweep.json]\n"
+    "            [--layout=shared|full]\n"
     "            [--slurm [--runs_per_task=R] [--max_parallel_tasks=K] ...] [--merge_only]\n"
     "Runs a scene N times (run k with seeds.run_index = k) into DIR/run_0000 ..., and writes\n"
-    "DIR/batch_summary.json. Running it again resumes: complete runs are kept.\n"
+    "DIR/batch_summary.json. Running it again resumes: complete runs are kept. With the shared\n"
+    "layout (the default) what the seeds do not change is written once into DIR/shared/ and every\n"
+    "run folder links to it.\n"
     "Exit codes: 0 ok, 2 bad usage / config / input, 1 runtime failure.";
 
 absl::StatusOr<nlohmann::json> LoadSceneJson(std::string* source, std::string* base_dir) {
@@ -76,6 +83,21 @@ std::string SelfPath() {
   const ssize_t n = readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
   if (n <= 0) return "";
   return std::string(buffer, n);
+}
+
+// --layout, or when it is empty the layout of the batch being resumed (shared for a new one).
+absl::StatusOr<visim::batch::RunLayout> ChooseLayout(const std::string& out_root) {
+  const std::string flag = absl::GetFlag(FLAGS_layout);
+  if (!flag.empty()) {
+    auto layout = visim::batch::ParseRunLayout(flag);
+    if (!layout.ok())
+      return absl::InvalidArgumentError(absl::StrCat("--", layout.status().message()));
+    return layout;
+  }
+  const std::string plan_path = out_root + "/batch_plan.json";
+  if (access(plan_path.c_str(), F_OK) != 0) return visim::batch::RunLayout::kShared;
+  VISIM_ASSIGN_OR_RETURN(const visim::batch::BatchPlan existing, visim::batch::ReadPlan(plan_path));
+  return existing.layout;
 }
 
 int Worker(const std::string& out_root, const visim::ProgressOptions& progress) {
@@ -181,7 +203,12 @@ int main(int argc, char** argv) {
   auto plan = visim::batch::MakePlan(*scene, source, base_dir, has_sweep ? &sweep : nullptr,
                                      absl::GetFlag(FLAGS_runs));
   if (!plan.ok()) return visim::cli::Fail(kTool, plan.status());
-  const absl::Status written = visim::batch::WritePlan(*plan, out_root);
+  auto layout = ChooseLayout(out_root);
+  if (!layout.ok()) return visim::cli::Fail(kTool, layout.status());
+  plan->layout = *layout;
+  absl::Status written = visim::batch::WritePlan(*plan, out_root);
+  // Written here, before any run or array task starts, so that the runs only read it.
+  if (written.ok()) written = visim::batch::PrepareSharedFiles(*plan, out_root);
   if (!written.ok()) return visim::cli::Fail(kTool, written);
 
   if (absl::GetFlag(FLAGS_slurm)) return RunOnSlurm(*plan, out_root);

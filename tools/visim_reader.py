@@ -62,6 +62,8 @@ class Run:
 def _csv(path, columns):
     """Stamps (exact int64) and the other columns of a visim CSV with a '#' header."""
     if not os.path.exists(path):
+        if os.path.islink(path):  # a run's link into its batch's shared/ whose file is gone
+            raise FileNotFoundError(f"{path}: links to {os.readlink(path)}, which is missing")
         return np.zeros(0, dtype=np.int64), np.zeros((0, columns - 1))
     stamps = np.loadtxt(path, delimiter=",", comments="#", usecols=0, dtype=np.int64, ndmin=1)
     if columns == 1:
@@ -73,7 +75,17 @@ def _csv(path, columns):
 def load(folder):
     mav0 = os.path.join(folder, "mav0")
     imu_t, imu = _csv(os.path.join(mav0, "imu0", "data.csv"), 7)
-    gt_t, gt = _csv(os.path.join(mav0, "state_groundtruth_estimate0", "data.csv"), 17)
+    gt_dir = os.path.join(mav0, "state_groundtruth_estimate0")
+    if os.path.exists(os.path.join(gt_dir, "biases.csv")):
+        # A Monte Carlo run of the shared layout: pose and velocity in data.csv (shared by the
+        # batch), this run's biases in biases.csv, row for row.
+        gt_t, pose_velocity = _csv(os.path.join(gt_dir, "data.csv"), 11)
+        bias_t, biases = _csv(os.path.join(gt_dir, "biases.csv"), 7)
+        if not np.array_equal(gt_t, bias_t):
+            raise ValueError(f"{gt_dir}: biases.csv does not have the stamps of data.csv")
+        gt = np.hstack([pose_velocity, biases])
+    else:
+        gt_t, gt = _csv(os.path.join(gt_dir, "data.csv"), 17)
     frames = {}
     cam = 0
     while os.path.isdir(os.path.join(mav0, f"cam{cam}")):

@@ -3,6 +3,11 @@
 //   mav0/imu0/sensor.yaml
 //   mav0/state_groundtruth_estimate0/data.csv  p, q (w x y z), v, b_w, b_a at every IMU sample
 //                                            (or at groundtruth_rate_hz, groundtruth_rate.h)
+//                                            With "groundtruth_columns": "pose_velocity" only
+//                                            p, q, v (the first 11 columns); with "biases" the
+//                                            file is biases.csv: stamp, b_w, b_a. A Monte Carlo
+//                                            batch shares the first and keeps the second per run
+//                                            (batch/shared_truth.h).
 //   mav0/cam<i>/data.csv                     every frame: #timestamp [ns],filename (EuRoC's
 //                                            frame list; filename is <stamp>.png, present
 //                                            under data/ only when images are rendered)
@@ -39,6 +44,7 @@ struct EurocParams {
   bool map = true;
   bool frames = true;
   double groundtruth_rate_hz = 0.0;
+  std::string groundtruth_columns = "all";
   std::string compression = "none";
   int compression_level = 1;
   template <typename V>
@@ -52,6 +58,11 @@ struct EurocParams {
     v("groundtruth_rate_hz", groundtruth_rate_hz,
       Field().Min(0).Doc("ground-truth rows per second, at IMU samples (e.g. EuRoC's 200); 0: "
                          "every IMU sample"));
+    v("groundtruth_columns", groundtruth_columns,
+      Field()
+          .OneOf({"all", "pose_velocity", "biases"})
+          .Doc("all: EuRoC's 17 columns; pose_velocity: the first 11 (what the seeds do not "
+               "change); biases: stamp and the 6 bias columns, as biases.csv"));
     v("compression", compression,
       Field()
           .OneOf({"none", "gzip"})
@@ -86,13 +97,25 @@ class EurocOutput : public OutputSink {
     }
     if (context.imu != nullptr && params_.groundtruth) {
       VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(mav0 + "/state_groundtruth_estimate0"));
-      VISIM_RETURN_IF_ERROR(OpenCsv(mav0 + "/state_groundtruth_estimate0/data.csv", &groundtruth_));
-      groundtruth_.Append(
-          "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],"
-          "q_RS_z [],v_RS_R_x [m s^-1],v_RS_R_y [m s^-1],v_RS_R_z [m s^-1],"
-          "b_w_RS_S_x [rad s^-1],b_w_RS_S_y [rad s^-1],b_w_RS_S_z [rad s^-1],"
-          "b_a_RS_S_x [m s^-2],b_a_RS_S_y [m s^-2],b_a_RS_S_z [m s^-2]");
+      const bool biases_only = params_.groundtruth_columns == "biases";
+      VISIM_RETURN_IF_ERROR(OpenCsv(absl::StrCat(mav0, "/state_groundtruth_estimate0/",
+                                                 biases_only ? "biases.csv" : "data.csv"),
+                                    &groundtruth_));
+      groundtruth_.Append("#timestamp [ns]");
+      if (!biases_only) {
+        groundtruth_.Append(
+            ",p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],"
+            "q_RS_z [],v_RS_R_x [m s^-1],v_RS_R_y [m s^-1],v_RS_R_z [m s^-1]");
+      }
+      if (params_.groundtruth_columns != "pose_velocity") {
+        groundtruth_.Append(
+            ",b_w_RS_S_x [rad s^-1],b_w_RS_S_y [rad s^-1],b_w_RS_S_z [rad s^-1],"
+            "b_a_RS_S_x [m s^-2],b_a_RS_S_y [m s^-2],b_a_RS_S_z [m s^-2]");
+      }
       groundtruth_.EndLine();
+      // Columns [first, end) of the 16 values after the stamp.
+      groundtruth_first_ = biases_only ? 10 : 0;
+      groundtruth_end_ = params_.groundtruth_columns == "pose_velocity" ? 10 : 16;
     }
     return OpenCameras(mav0);
   }
@@ -113,7 +136,8 @@ class EurocOutput : public OutputSink {
     }
     if (groundtruth_.is_open() && groundtruth_rate_.Take(s.t)) {
       Kinematics k;
-      context_.trajectory->Evaluate(s.t, Derivatives::kVelocity, &k);
+      // The biases alone need no trajectory (and are what a Monte Carlo run writes per run).
+      if (groundtruth_first_ < 10) context_.trajectory->Evaluate(s.t, Derivatives::kVelocity, &k);
       Eigen::Quaterniond q(k.R_GI);
       q.normalize();
       if (q.w() < 0) q.coeffs() = -q.coeffs();  // one sign, so files diff cleanly
@@ -134,9 +158,9 @@ class EurocOutput : public OutputSink {
                                  s.bias_accel.x(),
                                  s.bias_accel.y(),
                                  s.bias_accel.z()};
-      for (double v : values) {
+      for (int i = groundtruth_first_; i < groundtruth_end_; ++i) {
         groundtruth_.Comma();
-        groundtruth_.AppendDouble(v);
+        groundtruth_.AppendDouble(values[i]);
       }
       groundtruth_.EndLine();
       ++groundtruth_rows_;
@@ -175,6 +199,7 @@ class EurocOutput : public OutputSink {
   TextWriter imu_;
   TextWriter groundtruth_;
   GroundTruthRate groundtruth_rate_;
+  int groundtruth_first_ = 0, groundtruth_end_ = 16;
   std::vector<std::unique_ptr<TextWriter>> features_;
   std::vector<std::unique_ptr<TextWriter>> frames_;
   int64_t imu_rows_ = 0, groundtruth_rows_ = 0, feature_rows_ = 0, map_rows_ = 0, frame_rows_ = 0;

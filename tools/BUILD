@@ -113,6 +113,7 @@ cc_library(
         "//base:status",
         "//io:atomic_file",
         "//sim:default_scene",
+        "//sim:scene",
         "@absl",
     ],
 )

@@ -20,6 +20,7 @@
 #include "batch/sweep.h"
 #include "io/atomic_file.h"
 #include "sim/default_scene.h"
+#include "sim/scene.h"
 #include "tools/cli.h"
 #include "tools/progress_flags.h"
 
@@ -47,6 +48,9 @@ ABSL_FLAG(std::string, layout, "",
           "run folders: shared (what the seeds do not change written once into shared/, every "
           "run linking to it) or full (every run folder complete on its own); empty: shared for "
           "a new batch, the batch's own layout when resuming");
+ABSL_FLAG(std::string, csv_compression, "",
+          "none or gzip: the \"compression\" of every euroc output of the scene (its CSV files "
+          "as <name>.csv.gz); empty: as the scene says");
 ABSL_FLAG(bool, merge_only, false, "only build the batch summaries of the batch in --out");
 // Worker mode, used by the Slurm array tasks.
 ABSL_FLAG(std::string, plan, "", "worker mode: the batch_plan.json to run a block of");
@@ -57,7 +61,7 @@ namespace {
 constexpr char kTool[] = "monte_carlo";
 constexpr char kUsage[] =
     "monte_carlo --out=DIR [--config=scene.json] [--runs=N] [--jobs=K] [--sweep=sweep.json]\n"
-    "            [--layout=shared|full]\n"
+    "            [--layout=shared|full] [--csv_compression=none|gzip]\n"
     "            [--slurm [--runs_per_task=R] [--max_parallel_tasks=K] ...] [--merge_only]\n"
     "Runs a scene N times (run k with seeds.run_index = k) into DIR/run_0000 ..., and writes\n"
     "DIR/batch_summary.json. Running it again resumes: complete runs are kept. With the shared\n"
@@ -83,6 +87,26 @@ std::string SelfPath() {
   const ssize_t n = readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
   if (n <= 0) return "";
   return std::string(buffer, n);
+}
+
+// --csv_compression applied to the scene (whose default outputs are listed when it has none),
+// before the plan is made, so the plan records what the runs write.
+absl::Status ApplyCsvCompression(nlohmann::json* scene) {
+  const std::string compression = absl::GetFlag(FLAGS_csv_compression);
+  if (compression.empty()) return absl::OkStatus();
+  if (compression != "none" && compression != "gzip") {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--csv_compression=", compression, ": expected none or gzip"));
+  }
+  if (!scene->contains("outputs")) {
+    (*scene)["outputs"] = visim::SceneParams::DefaultOutputs(scene->contains("render"));
+  }
+  for (nlohmann::json& output : (*scene)["outputs"]) {
+    if (output.is_object() && output.value("type", std::string()) == "euroc") {
+      output["compression"] = compression;
+    }
+  }
+  return absl::OkStatus();
 }
 
 // --layout, or when it is empty the layout of the batch being resumed (shared for a new one).
@@ -192,6 +216,8 @@ int main(int argc, char** argv) {
   std::string source, base_dir;
   auto scene = LoadSceneJson(&source, &base_dir);
   if (!scene.ok()) return visim::cli::Fail(kTool, scene.status());
+  const absl::Status compressed = ApplyCsvCompression(&*scene);
+  if (!compressed.ok()) return visim::cli::Fail(kTool, compressed);
   std::vector<visim::batch::SweepSetting> sweep;
   const bool has_sweep = !absl::GetFlag(FLAGS_sweep).empty();
   if (has_sweep) {

@@ -1,5 +1,6 @@
 // Killing a monte_carlo batch (SIGKILL, no chance to clean up) and running it again finishes
-// with the same run folders and summary as a batch that was never interrupted.
+// with the same run folders and summary as a batch that was never interrupted, in either run
+// layout (the shared one also links every run into shared/).
 
 #include <signal.h>
 #include <spawn.h>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "batch/test/tree_compare.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -41,22 +43,30 @@ int Wait(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-TEST(MonteCarloKillTest, AKilledBatchResumesToTheSameResult) {
-  const std::string work = std::string(std::getenv("TEST_TMPDIR")) + "/kill";
+class MonteCarloKillTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MonteCarloKillTest, AKilledBatchResumesToTheSameResult) {
+  const std::string layout = GetParam();
+  const std::string work = std::string(std::getenv("TEST_TMPDIR")) + "/kill_" + layout;
   fs::remove_all(work);
   fs::create_directories(work);
-  // An IMU-only scene: each run writes a small EuRoC folder.
+  // Each run writes a small EuRoC folder.
   WriteFileOrDie(work + "/scene.json", R"({
     "name": "kill_test",
     "trajectory": {"type": "lissajous", "duration_s": 6},
     "imu": {"rate_hz": 400},
+    "cameras": {"cameras": [{}]},
     "seeds": {"measurements": 11}
   })");
   const std::string tool =
       absl::StrCat(std::getenv("TEST_SRCDIR"), "/visim/batch/monte_carlo_for_tests");
   auto args = [&](const std::string& out) {
-    return std::vector<std::string>{tool, "--config=" + work + "/scene.json", "--runs=24",
-                                    "--jobs=2", "--out=" + out};
+    return std::vector<std::string>{tool,
+                                    "--config=" + work + "/scene.json",
+                                    "--runs=24",
+                                    "--jobs=2",
+                                    "--layout=" + layout,
+                                    "--out=" + out};
   };
 
   ASSERT_EQ(Wait(Start(args(work + "/reference"))), 0);
@@ -76,11 +86,20 @@ TEST(MonteCarloKillTest, AKilledBatchResumesToTheSameResult) {
 
   ASSERT_EQ(Wait(Start(args(work + "/killed"))), 0);
   EXPECT_THAT(CompareTrees(work + "/reference", work + "/killed"), ::testing::IsEmpty());
+  if (layout == "shared") {
+    for (int k : {0, 23}) {
+      const std::string link =
+          absl::StrFormat("%s/killed/run_%04d/mav0/state_groundtruth_estimate0/data.csv", work, k);
+      EXPECT_TRUE(fs::is_symlink(link)) << link;
+    }
+  }
   for (const auto& entry : fs::directory_iterator(work + "/killed")) {
     EXPECT_EQ(entry.path().filename().string().find(".partial-"), std::string::npos)
         << "leftover " << entry.path();
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Layouts, MonteCarloKillTest, ::testing::Values("full", "shared"));
 
 }  // namespace
 }  // namespace visim::batch

@@ -261,6 +261,7 @@ visim_cc_test(
     name = "shared_truth_test",
     tier = "e2e",
     srcs = ["test/shared_truth_test.cc"],
+    data = ["//tools:visim_reader.py"],
     deps = [
         ":monte_carlo",
         ":plan",

@@ -120,6 +120,9 @@ def main(argv):
         "time_ordered": bool(all(a <= b for a, b in zip(times, times[1:]))),
         "initial_t_ns": initial[0] if initial else None,
         "first_imu_t_ns": int(run.imu_t_ns[0]) if len(run.imu_t_ns) else None,
+        # Shape and exact sum of the ground-truth values: two layouts of one run compare equal.
+        "groundtruth_shape": list(run.groundtruth.shape),
+        "groundtruth_sum": float(np.sum(run.groundtruth)),
     }))
 
 

@@ -216,6 +216,27 @@ TEST_F(SharedLayoutTest, VisimsReaderReadsBothLayoutsAlike) {
   }
 }
 
+// What the reference reader for clients (tools/visim_reader.py, numpy) prints for a folder.
+std::string PythonReaderOutput(const std::string& run_dir) {
+  const std::string script =
+      absl::StrCat(std::getenv("TEST_SRCDIR"), "/visim/tools/visim_reader.py");
+  std::string output;
+  // Debian's python3 has numpy and PyYAML (python3-numpy, python3-yaml).
+  FILE* pipe = popen(absl::StrCat("/usr/bin/python3 ", script, " ", run_dir, " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return "";
+  char buffer[4096];
+  for (size_t n; (n = fread(buffer, 1, sizeof(buffer), pipe)) > 0;) output.append(buffer, n);
+  EXPECT_EQ(pclose(pipe), 0) << output;
+  return output;
+}
+
+TEST_F(SharedLayoutTest, ThePythonReaderReadsBothLayoutsAlike) {
+  const std::string name = RunFolderName(2, kRuns);
+  const std::string full = PythonReaderOutput(Full(name));
+  EXPECT_THAT(full, HasSubstr(", 16], \"groundtruth_sum\""));
+  EXPECT_EQ(PythonReaderOutput(Shared(name)), full);
+}
+
 // `evaluate`'s numbers (its summary.json) for an estimate against a run's EuRoC ground truth.
 std::string EvaluateAgainst(const std::string& run_dir, const std::string& estimate_path) {
   const std::string gt_path = run_dir + "/mav0/state_groundtruth_estimate0/data.csv";

@@ -40,7 +40,8 @@ std::set<std::string> Files(const std::string& root, const std::vector<std::stri
   std::set<std::string> out;
   for (auto it = fs::recursive_directory_iterator(root); it != fs::recursive_directory_iterator();
        ++it) {
-    const std::string rel = fs::relative(it->path(), root).string();
+    // Lexically: fs::relative resolves links, which would name a linked file by its target.
+    const std::string rel = it->path().lexically_relative(root).string();
     const std::string top = rel.substr(0, rel.find('/'));
     if (std::find(ignore.begin(), ignore.end(), top) != ignore.end()) {
       if (it->is_directory()) it.disable_recursion_pending();
@@ -70,6 +71,11 @@ std::vector<std::string> CompareTrees(const std::string& a, const std::string& b
     // Wall-clock stage times only; every other file, summaries included, byte for byte.
     if (name == "timing.json" || name == "batch_timing.json") continue;
     if (ca != cb) diffs.push_back("differs: " + f);
+    // A link (the shared run layout) must be the same link in both.
+    const bool la = fs::is_symlink(a + "/" + f), lb = fs::is_symlink(b + "/" + f);
+    if (la != lb || (la && fs::read_symlink(a + "/" + f) != fs::read_symlink(b + "/" + f))) {
+      diffs.push_back("differs as a link: " + f);
+    }
   }
   return diffs;
 }

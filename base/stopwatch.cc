@@ -31,17 +31,25 @@ double Stopwatch::CpuNow() const {
 
 CpuWall Stopwatch::Elapsed() const { return {CpuNow() - cpu_start_, SecondsSince(wall_start_)}; }
 
+double WallSeconds() {
+  return std::chrono::duration<double>(StopwatchClock::now().time_since_epoch()).count();
+}
+
 void IntervalTimer::Start() {
   sampling_ = intervals_ % sample_every_ == 0;
-  if (sampling_) cpu_start_ = ThreadCpuSeconds();
-  wall_start_ = StopwatchClock::now();
+  if (sampling_) {
+    cpu_start_ = cpu_();
+    ++cpu_clock_reads_;
+  }
+  wall_start_ = wall_();
 }
 
 void IntervalTimer::Stop() {
-  const double wall_s = SecondsSince(wall_start_);
+  const double wall_s = wall_() - wall_start_;
   wall_s_ += wall_s;
   if (sampling_) {
-    sampled_cpu_s_ += ThreadCpuSeconds() - cpu_start_;
+    sampled_cpu_s_ += cpu_() - cpu_start_;
+    ++cpu_clock_reads_;
     sampled_wall_s_ += wall_s;
   }
   ++intervals_;

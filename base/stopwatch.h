@@ -20,6 +20,8 @@ inline double SecondsSince(StopwatchClock::time_point start) {
 // calling thread alone.
 double ProcessCpuSeconds();
 double ThreadCpuSeconds();
+// The steady clock in seconds (from an arbitrary origin).
+double WallSeconds();
 
 struct CpuWall {
   double cpu_s = 0.0;
@@ -55,18 +57,24 @@ class Stopwatch {
 // never more than one CPU clock read per `sample_every` intervals.
 class IntervalTimer {
  public:
-  explicit IntervalTimer(int sample_every = 16) : sample_every_(sample_every) {}
+  // Seconds on some clock; the default clocks are WallSeconds and ThreadCpuSeconds (a test gives
+  // its own, so that the arithmetic is checked without depending on the machine's load).
+  using Clock = double (*)();
+  explicit IntervalTimer(int sample_every = 16, Clock wall = WallSeconds,
+                         Clock cpu = ThreadCpuSeconds)
+      : sample_every_(sample_every), wall_(wall), cpu_(cpu) {}
   void Start();
   void Stop();  // after Start, on the same thread
   CpuWall Total() const;
   int64_t intervals() const { return intervals_; }
+  int64_t cpu_clock_reads() const { return cpu_clock_reads_; }
 
  private:
   int sample_every_;
-  int64_t intervals_ = 0;
+  Clock wall_, cpu_;
+  int64_t intervals_ = 0, cpu_clock_reads_ = 0;
   bool sampling_ = false;
-  StopwatchClock::time_point wall_start_;
-  double cpu_start_ = 0.0;
+  double wall_start_ = 0.0, cpu_start_ = 0.0;
   double wall_s_ = 0.0;
   double sampled_wall_s_ = 0.0, sampled_cpu_s_ = 0.0;
 };

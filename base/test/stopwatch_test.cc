@@ -51,23 +51,35 @@ TEST(Stopwatch, CpuWallAdds) {
   EXPECT_EQ(sum.wall_s, 2.25);
 }
 
-// Busy intervals count their CPU, sleeping ones do not; the total is within the sampling error
-// of the exact sum, and only one interval in `sample_every` reads the CPU clock.
-TEST(IntervalTimer, SampledCpuTracksTheExactSum) {
-  IntervalTimer busy(4);
-  double exact_cpu_s = 0.0;
-  for (int i = 0; i < 40; ++i) {
-    const Stopwatch exact;
-    busy.Start();
-    EXPECT_GT(Spin(0.002), 0.0);
-    busy.Stop();
-    exact_cpu_s += exact.Elapsed().cpu_s;
-  }
-  EXPECT_EQ(busy.intervals(), 40);
-  const CpuWall total = busy.Total();
-  EXPECT_GE(total.wall_s, 40 * 0.002);
-  EXPECT_NEAR(total.cpu_s, exact_cpu_s, 0.25 * exact_cpu_s);
+// Clocks a test advances by hand: the timer's arithmetic, checked without depending on how busy
+// the machine is (a check against the real clocks' exact sum failed under load, where preemption
+// makes the CPU per wall second differ from one interval to the next).
+double fake_wall_s = 0.0, fake_cpu_s = 0.0;
+double FakeWall() { return fake_wall_s; }
+double FakeCpu() { return fake_cpu_s; }
 
+// Only every `sample_every`-th interval reads the CPU clock (twice); the total is the sampled CPU
+// per wall second times all the wall time.
+TEST(IntervalTimer, SamplesEveryNthIntervalAndScalesByWallTime) {
+  fake_wall_s = 100.0;
+  fake_cpu_s = 50.0;
+  IntervalTimer timer(4, FakeWall, FakeCpu);
+  for (int i = 0; i < 10; ++i) {
+    timer.Start();
+    fake_wall_s += 0.010;                    // every interval takes 10 ms of wall time ...
+    fake_cpu_s += i % 4 == 0 ? 0.006 : 0.5;  // ... and the unsampled ones' CPU is never read
+    timer.Stop();
+  }
+  EXPECT_EQ(timer.intervals(), 10);
+  EXPECT_EQ(timer.cpu_clock_reads(), 6);  // intervals 0, 4 and 8, two reads each
+  const CpuWall total = timer.Total();
+  EXPECT_NEAR(total.wall_s, 0.100, 1e-12);
+  EXPECT_NEAR(total.cpu_s, 0.100 * (3 * 0.006) / (3 * 0.010), 1e-12);  // 0.6 CPU per wall second
+  EXPECT_EQ(IntervalTimer(4, FakeWall, FakeCpu).Total().cpu_s, 0.0);   // nothing timed
+}
+
+// With the real clocks: sleeping intervals use (almost) no CPU, whatever the load.
+TEST(IntervalTimer, SleepingIntervalsCountWallTimeButNoCpu) {
   IntervalTimer idle(4);
   for (int i = 0; i < 8; ++i) {
     idle.Start();
@@ -75,8 +87,7 @@ TEST(IntervalTimer, SampledCpuTracksTheExactSum) {
     idle.Stop();
   }
   EXPECT_GE(idle.Total().wall_s, 8 * 0.005);
-  EXPECT_LT(idle.Total().cpu_s, 0.01);
-  EXPECT_EQ(IntervalTimer().Total().cpu_s, 0.0);  // nothing timed
+  EXPECT_LT(idle.Total().cpu_s, idle.Total().wall_s);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "importers/openvins_config.h"
 
 #include <cctype>
+#include <exception>
 #include <filesystem>
 #include <map>
 #include <vector>
@@ -134,6 +135,11 @@ class YamlFile {
     } catch (const cv::Exception& e) {
       return absl::InvalidArgumentError(absl::StrCat(path, ": not a readable YAML file (",
                                                      EchoValue(e.err, kMaxEchoedMessage), ")"));
+    } catch (const std::exception& e) {
+      // OpenCV 4.6's parser also lets library exceptions out on some malformed files (a
+      // std::length_error from a string of negative length, found by the fuzz target).
+      return absl::InvalidArgumentError(absl::StrCat(path, ": not a readable YAML file (",
+                                                     EchoValue(e.what(), kMaxEchoedMessage), ")"));
     }
     if (!file.storage_.isOpened()) {
       return absl::InvalidArgumentError(absl::StrCat(path, ": not a readable YAML file"));
@@ -354,14 +360,19 @@ absl::StatusOr<OpenVinsConfig> ReadConfigFiles(const std::string& estimator_conf
 }  // namespace
 
 absl::StatusOr<OpenVinsConfig> ReadOpenVinsConfig(const std::string& estimator_config_path) {
-  // Every lookup above checks the node's kind first; this is the net for an OpenCV assertion
-  // that a malformed file still reaches, so that it becomes an error instead of an abort.
+  // Every lookup above checks the node's kind first; this is the net for an OpenCV assertion or
+  // library exception that a malformed file still reaches, so that it becomes an error instead
+  // of an abort.
   try {
     return ReadConfigFiles(estimator_config_path);
   } catch (const cv::Exception& e) {
     return absl::InvalidArgumentError(absl::StrCat(estimator_config_path,
                                                    " (or a chain file it names): not readable (",
                                                    EchoValue(e.err, kMaxEchoedMessage), ")"));
+  } catch (const std::exception& e) {
+    return absl::InvalidArgumentError(absl::StrCat(estimator_config_path,
+                                                   " (or a chain file it names): not readable (",
+                                                   EchoValue(e.what(), kMaxEchoedMessage), ")"));
   }
 }
 

@@ -270,4 +270,15 @@ TEST(OpenVinsImportTest, LineIndentedLessThanTheFirstIsRefusedBeforeOpenCvSeesIt
                         "line (2)"));
 }
 
-}  // namespace visim
+// OpenCV 4.6's parser throws std::length_error (not a cv::Exception) on this file (found by the
+// fuzz target); it was an uncaught exception: an abort.
+TEST(OpenVinsImportTest, LibraryExceptionInTheParserIsAnError) {
+  const std::string dir = EurocCopy("length_error", {{"estimator_config.yaml", " k:)\n :"}});
+  auto config = ReadOpenVinsConfig(dir + "/estimator_config.yaml");
+  ASSERT_FALSE(config.ok());
+  EXPECT_EQ(config.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(config.status().message()),
+              HasSubstr("estimator_config.yaml: not a readable YAML file"));
+}
+
+}  // namespace

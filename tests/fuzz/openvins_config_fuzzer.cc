@@ -12,9 +12,10 @@
 #include <string>
 
 #include "importers/openvins_config.h"
+#include "tests/fuzz/temp_name.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const std::string dir = "/tmp/visim_openvins_fuzz_" + std::to_string(getpid());
+  static const std::string dir = FixedLengthTempName("visim_openvins_fuzz_");
   std::filesystem::create_directories(dir);
   const std::string text(reinterpret_cast<const char*>(data), size);
   const char* names[] = {"estimator_config.yaml", "kalibr_imu_chain.yaml",

@@ -8,10 +8,11 @@
 #include <cstdio>
 #include <string>
 
+#include "tests/fuzz/temp_name.h"
 #include "trajectory/pose_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const std::string path = "/tmp/visim_pose_fuzz_" + std::to_string(getpid()) + ".txt";
+  static const std::string path = FixedLengthTempName("visim_pose_fuzz_") + ".txt";
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (f == nullptr) return 0;
   std::fwrite(data, 1, size, f);

@@ -3,8 +3,8 @@
 # toolchain is gcc, which has no libFuzzer) straight from the sources, and runs each over its seed
 # corpus in tests/fuzz/corpus/. Any crash, sanitizer report or hang fails.
 #   run_fuzzers.sh            the test (//tests:fuzz_smoke_test): a fixed seed and a fixed number of
-#                             inputs per target, so every run tries the same inputs and a pass or a
-#                             failure repeats (a time limit would make it depend on the machine's load)
+#                             inputs per target, so the work done does not depend on the machine's
+#                             load (a time limit did); the corpus holds every input that found a bug
 #   run_fuzzers.sh SECONDS    exploration: a fresh random seed, SECONDS per target; add what it finds
 #                             to the corpus (tests/fuzz/README.md)
 set -euo pipefail

@@ -3,8 +3,8 @@
 
 // A per-process name below /tmp whose length never changes (the process id zero-padded to
 // pid_max's 7 digits). The readers put the path into their messages, and libFuzzer's coverage
-// counts loop iterations, so a path whose length varied from run to run (with the process id,
-// or the sandbox folder) made a fixed-seed run explore different inputs on different machines.
+// counts loop iterations, so a path whose length varied with the process id steered a fixed-seed
+// run towards different inputs from run to run.
 
 #include <unistd.h>
 

@@ -6,6 +6,7 @@
 #include <map>
 #include <vector>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
@@ -82,7 +83,10 @@ absl::Status CheckBlockLayout(const std::string& path, absl::string_view text) {
     while (first < line.size() && line[first] == ' ') ++first;
     const bool content = first < line.size() && line[first] != '#' && line[first] != '\r' &&
                          line[first] != '\t' && !absl::StartsWith(line, "%");
-    if (absl::StartsWith(line, "---")) {  // a new document
+    // A new document: "---" alone or before a space (a line "----x" is content, and OpenCV's
+    // parser loops on some files with one after an indented list).
+    const absl::string_view trimmed = absl::StripTrailingAsciiWhitespace(line);
+    if (trimmed == "---" || absl::StartsWith(line, "--- ")) {
       root_line = 0;
       levels.clear();
       continue;

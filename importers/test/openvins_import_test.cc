@@ -268,6 +268,13 @@ TEST(OpenVinsImportTest, LineIndentedLessThanTheFirstIsRefusedBeforeOpenCvSeesIt
   EXPECT_THAT(std::string(config.status().message()),
               HasSubstr("kalibr_imucam_chain.yaml:3: indented less than the document's first "
                         "line (2)"));
+  // The same after a line that starts like a document marker but is not one.
+  const std::string dir2 = EurocCopy(
+      "indent_marker", {{"kalibr_imucam_chain.yaml", "%YAML:1.0\n    - [ 0.0 ]\n----Y%M\n"}});
+  auto config2 = ReadOpenVinsConfig(dir2 + "/estimator_config.yaml");
+  ASSERT_FALSE(config2.ok());
+  EXPECT_THAT(std::string(config2.status().message()),
+              HasSubstr("kalibr_imucam_chain.yaml:3: indented less than"));
 }
 
 // OpenCV 4.6's parser throws std::length_error (not a cv::Exception) on this file (found by the
@@ -281,4 +288,4 @@ TEST(OpenVinsImportTest, LibraryExceptionInTheParserIsAnError) {
               HasSubstr("estimator_config.yaml: not a readable YAML file"));
 }
 
-}  // namespace
+}  // namespace visim

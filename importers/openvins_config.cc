@@ -33,6 +33,12 @@ std::string ScalarText(const cv::FileNode& value) {
   return s;
 }
 
+// An exception's message for an error, bounded: OpenCV's own without its file/line preamble.
+std::string ExceptionText(const std::exception& e) {
+  const auto* cv_error = dynamic_cast<const cv::Exception*>(&e);
+  return EchoValue(cv_error != nullptr ? cv_error->err : std::string(e.what()), kMaxEchoedMessage);
+}
+
 // node[key], or an empty node when `node` is not a mapping: OpenCV's operator[] throws (asserts)
 // on a scalar or a sequence, and a malformed file can put either where a mapping belongs.
 cv::FileNode Child(const cv::FileNode& node, const std::string& key) {
@@ -136,14 +142,11 @@ class YamlFile {
     YamlFile file(path);
     try {
       file.storage_.open(*text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
-    } catch (const cv::Exception& e) {
-      return absl::InvalidArgumentError(absl::StrCat(path, ": not a readable YAML file (",
-                                                     EchoValue(e.err, kMaxEchoedMessage), ")"));
     } catch (const std::exception& e) {
-      // OpenCV 4.6's parser also lets library exceptions out on some malformed files (a
-      // std::length_error from a string of negative length, found by the fuzz target).
-      return absl::InvalidArgumentError(absl::StrCat(path, ": not a readable YAML file (",
-                                                     EchoValue(e.what(), kMaxEchoedMessage), ")"));
+      // Besides its own cv::Exception, OpenCV 4.6's parser lets library exceptions out on some
+      // malformed files (a std::length_error, found by the fuzz target).
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ": not a readable YAML file (", ExceptionText(e), ")"));
     }
     if (!file.storage_.isOpened()) {
       return absl::InvalidArgumentError(absl::StrCat(path, ": not a readable YAML file"));
@@ -369,14 +372,10 @@ absl::StatusOr<OpenVinsConfig> ReadOpenVinsConfig(const std::string& estimator_c
   // of an abort.
   try {
     return ReadConfigFiles(estimator_config_path);
-  } catch (const cv::Exception& e) {
-    return absl::InvalidArgumentError(absl::StrCat(estimator_config_path,
-                                                   " (or a chain file it names): not readable (",
-                                                   EchoValue(e.err, kMaxEchoedMessage), ")"));
   } catch (const std::exception& e) {
     return absl::InvalidArgumentError(absl::StrCat(estimator_config_path,
                                                    " (or a chain file it names): not readable (",
-                                                   EchoValue(e.what(), kMaxEchoedMessage), ")"));
+                                                   ExceptionText(e), ")"));
   }
 }
 

@@ -65,6 +65,9 @@ VISIM_LANES_INLINE void StoreInterleaved(const Lanes4& a, const Lanes4& b, doubl
   __builtin_memcpy(out + 4, &hi, sizeof(hi));
 }
 
+#undef VISIM_SHUFFLE2
+#undef VISIM_SHUFFLE4
+
 }  // namespace simd
 }  // namespace visim
 

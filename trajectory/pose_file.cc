@@ -179,10 +179,10 @@ absl::StatusOr<std::vector<StampedPose>> ReadPoses(const std::string& path,
   }
   if (file.bad()) return absl::DataLossError(absl::StrCat(path, ": read error"));
   if (poses.size() < options.min_poses) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(path, ":", line_number, ": only ", poses.size(), " poses, need at least ",
-                     options.min_poses, options.min_poses_reason.empty() ? "" : " (",
-                     options.min_poses_reason, options.min_poses_reason.empty() ? "" : ")"));
+    return absl::InvalidArgumentError(absl::StrCat(
+        path, ":", line_number, ": only ", poses.size(), " poses, need at least ",
+        options.min_poses,
+        options.min_poses_reason.empty() ? "" : " (" + options.min_poses_reason + ")"));
   }
   return poses;
 }

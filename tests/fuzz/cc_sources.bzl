@@ -45,11 +45,9 @@ _cc_sources_aspect = aspect(
 def _cc_sources_impl(ctx):
     infos = [d[CcSourcesInfo] for d in ctx.attr.deps]
     lines = []
-    for kind in ["srcs", "copts", "defines", "includes", "linkopts"]:
-        values = depset(transitive = [getattr(i, kind) for i in infos]).to_list()
-        tag = {"srcs": "src", "copts": "copt", "defines": "define", "includes": "include"}.get(kind, "linkopt")
-        for v in values:
-            lines.append("%s %s" % (tag, v.short_path if kind == "srcs" else v))
+    for field, tag in [("srcs", "src"), ("copts", "copt"), ("defines", "define"), ("includes", "include"), ("linkopts", "linkopt")]:
+        for v in depset(transitive = [getattr(i, field) for i in infos]).to_list():
+            lines.append("%s %s" % (tag, v.short_path if field == "srcs" else v))
     out = ctx.actions.declare_file(ctx.label.name + ".txt")
     ctx.actions.write(out, "\n".join(lines) + "\n")
     files = depset([out], transitive = [i.srcs for i in infos] + [i.hdrs for i in infos])

@@ -32,9 +32,14 @@ class CameraRays {
   float pixel_angle(int c, int r) const {
     return pixel_angle_[static_cast<size_t>(r) * width_ + c];
   }
+  // Row r's pixel angles, indexed by column.
+  const float* pixel_angle_row(int r) const {
+    return &pixel_angle_[static_cast<size_t>(r) * width_];
+  }
   // Squared distance of pixel (c, r) from the image centre over that of a corner (for
   // vignetting), in [0, 1].
   float radius2(int c, int r) const { return radius2_[static_cast<size_t>(r) * width_ + c]; }
+  const float* radius2_row(int r) const { return &radius2_[static_cast<size_t>(r) * width_]; }
 
  private:
   int width_, height_, n_;

@@ -4,8 +4,11 @@
 // camera; they are cast 16 at a time (rtcIntersect16) along a row. A hit samples its surface's
 // texture trilinearly at the mip level of the ray's footprint (the pixel's angle times the hit
 // distance, over the cosine's square root: between the isotropic and the anisotropic extremes,
-// divided by the supersampling). Rows run on a fixed set of threads (render/row_workers.h); a
-// row's pixels depend on nothing but the row, so images are byte-identical for any thread count.
+// divided by the supersampling). With AVX2, a packet's hits on one surface are shaded eight at a
+// time (gathers from per-triangle tables, Texture::SampleAvx2) with the scalar code's operations
+// in the scalar code's order, so images have the same bits either way. Rows run on a fixed set of
+// threads (render/row_workers.h); a row's pixels depend on nothing but the row, so images are
+// byte-identical for any thread count.
 //
 // With `depth` or `flow`, one more ray per pixel centre at the row's stamp pose gives the
 // ground-truth geometry (image_renderer.h); the flow's visibility test in the next frame is an
@@ -30,6 +33,11 @@
 #include "render/embree_scene.h"
 #include "render/image_renderer.h"
 #include "render/row_workers.h"
+#include "simd/isa.h"
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 
 namespace visim {
 namespace {
@@ -108,6 +116,129 @@ int FillPacket(const CameraRays& rays, int r, int k0, const Pose& pose, RTCRayHi
   return count;
 }
 
+// What shading reads of one surface's triangles, one array per field for the lanes' gathers.
+struct ShadingTable {
+  std::vector<float> s0, t0, s1, t1, s2, t2;  // texture coordinates of the three corners
+  std::vector<float> nx, ny, nz;              // unit normal
+  std::vector<float> texels_per_metre;
+  bool lanes = false;  // the surface's texture has lane sampling
+};
+
+// The inputs of one ray's shading, and its texture coordinates and mip level (ShadeScalar and
+// ShadeLanesAvx2 compute the same bits).
+struct ShadeInputs {
+  float u, v, s0, t0, s1, t1, s2, t2, nx, ny, nz, dx, dy, dz, range, pixel_angle, tpm;
+};
+
+inline void ShadeScalar(const ShadeInputs& in, float supersampling, float* s, float* t,
+                        float* lod) {
+  *s = (1.0f - in.u - in.v) * in.s0 + in.u * in.s1 + in.v * in.s2;
+  *t = (1.0f - in.u - in.v) * in.t0 + in.u * in.t1 + in.v * in.t2;
+  const float cosine = std::abs(in.nx * in.dx + in.ny * in.dy + in.nz * in.dz);
+  const float footprint_m =
+      in.range * in.pixel_angle / (supersampling * std::sqrt(std::max(cosine, 1e-3f)));
+  const float texels = footprint_m * in.tpm;
+  *lod = texels > 1.0f ? MipLevelOf(texels) : 0.0f;
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+// ShadeScalar for lanes [8 * half, 8 * half + 8) of a packet whose `lane_mask` lanes hit the
+// surface of `table` (at least one of these eight); `pixel_index` is each lane's pixel in the
+// row. Other lanes get lod 0 and some s, t.
+__attribute__((target("avx2"))) void ShadeLanesAvx2(const RTCRayHit16& packet, int half,
+                                                    unsigned lane_mask, const ShadingTable& table,
+                                                    const float* pixel_angle,
+                                                    const int* pixel_index, float supersampling,
+                                                    float* s_out, float* t_out, float* lod_out) {
+  const int o = 8 * half;
+  const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+  const __m256i active = _mm256_cmpeq_epi32(
+      _mm256_and_si256(_mm256_set1_epi32(static_cast<int>((lane_mask >> o) & 0xffu)), bit), bit);
+  // Inactive lanes read triangle 0.
+  const __m256 on = _mm256_castsi256_ps(active);
+  const __m256i prim = _mm256_and_si256(
+      _mm256_loadu_si256(reinterpret_cast<const __m256i*>(packet.hit.primID + o)), active);
+  const __m256 u = _mm256_and_ps(_mm256_loadu_ps(packet.hit.u + o), on);
+  const __m256 v = _mm256_and_ps(_mm256_loadu_ps(packet.hit.v + o), on);
+  const __m256 w = _mm256_sub_ps(_mm256_sub_ps(_mm256_set1_ps(1.0f), u), v);
+  // Neighbouring rays mostly hit one triangle: then one broadcast per field instead of a gather.
+  const unsigned lanes8 = (lane_mask >> o) & 0xffu;
+  const uint32_t first_prim = packet.hit.primID[o + __builtin_ctz(lanes8)];
+  const unsigned same = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(
+      _mm256_cmpeq_epi32(prim, _mm256_set1_epi32(static_cast<int>(first_prim))))));
+  const bool one_triangle = (same | ~lanes8 | 0xffffff00u) == 0xffffffffu;
+#define VISIM_GATHER(field)                               \
+  (one_triangle ? _mm256_set1_ps(table.field[first_prim]) \
+                : _mm256_i32gather_ps(table.field.data(), prim, 4))
+#define VISIM_INTERPOLATE(a0, a1, a2)                                                        \
+  _mm256_add_ps(                                                                             \
+      _mm256_add_ps(_mm256_mul_ps(w, VISIM_GATHER(a0)), _mm256_mul_ps(u, VISIM_GATHER(a1))), \
+      _mm256_mul_ps(v, VISIM_GATHER(a2)))
+  _mm256_storeu_ps(s_out, VISIM_INTERPOLATE(s0, s1, s2));
+  _mm256_storeu_ps(t_out, VISIM_INTERPOLATE(t0, t1, t2));
+  const __m256 dot = _mm256_add_ps(
+      _mm256_add_ps(_mm256_mul_ps(VISIM_GATHER(nx), _mm256_loadu_ps(packet.ray.dir_x + o)),
+                    _mm256_mul_ps(VISIM_GATHER(ny), _mm256_loadu_ps(packet.ray.dir_y + o))),
+      _mm256_mul_ps(VISIM_GATHER(nz), _mm256_loadu_ps(packet.ray.dir_z + o)));
+  const __m256 cosine = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), dot);
+  const __m256 angle = _mm256_i32gather_ps(
+      pixel_angle, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(pixel_index + o)), 4);
+  const __m256 footprint_m =
+      _mm256_div_ps(_mm256_mul_ps(_mm256_and_ps(_mm256_loadu_ps(packet.ray.tfar + o), on), angle),
+                    _mm256_mul_ps(_mm256_set1_ps(supersampling),
+                                  _mm256_sqrt_ps(_mm256_max_ps(cosine, _mm256_set1_ps(1e-3f)))));
+  const __m256 texels = _mm256_mul_ps(footprint_m, VISIM_GATHER(texels_per_metre));
+  // MipLevelOf, lane by lane.
+  const __m256i bits = _mm256_castps_si256(texels);
+  const __m256 exponent =
+      _mm256_cvtepi32_ps(_mm256_sub_epi32(_mm256_srli_epi32(bits, 23), _mm256_set1_epi32(127)));
+  const __m256 m = _mm256_sub_ps(
+      _mm256_castsi256_ps(_mm256_or_si256(_mm256_and_si256(bits, _mm256_set1_epi32(0x007fffff)),
+                                          _mm256_set1_epi32(0x3f800000))),
+      _mm256_set1_ps(1.0f));
+  const __m256 level = _mm256_add_ps(
+      exponent, _mm256_mul_ps(m, _mm256_sub_ps(_mm256_set1_ps(1.3465f),
+                                               _mm256_mul_ps(_mm256_set1_ps(0.3465f), m))));
+  const __m256 above_one = _mm256_cmp_ps(texels, _mm256_set1_ps(1.0f), _CMP_GT_OQ);
+  _mm256_storeu_ps(lod_out, _mm256_and_ps(level, _mm256_and_ps(above_one, on)));
+#undef VISIM_INTERPOLATE
+#undef VISIM_GATHER
+}
+#endif
+
+#if defined(__x86_64__) || defined(__i386__)
+// ApplySensor's noiseless, linear-response case (gamma 1) for columns [0, w - w % 4): the same
+// double operations in the same order, four pixels at a time. Returns the columns done.
+__attribute__((target("avx2"))) int QuantiseLinearAvx2(const float* linear, const float* radius2,
+                                                       int w, double vignetting, double gain,
+                                                       double full_well, double max_value, int bits,
+                                                       uint8_t* row) {
+  const __m256d one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
+  const __m256d vig = _mm256_set1_pd(vignetting), g = _mm256_set1_pd(gain);
+  const __m256d well = _mm256_set1_pd(full_well), top = _mm256_set1_pd(max_value);
+  const __m256d half = _mm256_set1_pd(0.5);
+  alignas(16) int32_t q[4];
+  int c = 0;
+  for (; c + 4 <= w; c += 4) {
+    const __m256d l = _mm256_cvtps_pd(_mm_loadu_ps(linear + c));
+    const __m256d r2 = _mm256_cvtps_pd(_mm_loadu_ps(radius2 + c));
+    const __m256d e = _mm256_mul_pd(
+        _mm256_mul_pd(_mm256_mul_pd(l, _mm256_sub_pd(one, _mm256_mul_pd(vig, r2))), g), well);
+    const __m256d value = _mm256_min_pd(_mm256_max_pd(_mm256_div_pd(e, well), zero), one);
+    const __m256d rounded = _mm256_round_pd(_mm256_add_pd(_mm256_mul_pd(value, top), half),
+                                            _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+    _mm_store_si128(reinterpret_cast<__m128i*>(q), _mm256_cvttpd_epi32(rounded));
+    if (bits == 16) {
+      uint16_t* row16 = reinterpret_cast<uint16_t*>(row);
+      for (int i = 0; i < 4; ++i) row16[c + i] = static_cast<uint16_t>(q[i]);
+    } else {
+      for (int i = 0; i < 4; ++i) row[c + i] = static_cast<uint8_t>(q[i]);
+    }
+  }
+  return c;
+}
+#endif
+
 class EmbreeRenderer : public ImageRenderer {
  public:
   using Params = EmbreeRendererParams;
@@ -130,6 +261,8 @@ class EmbreeRenderer : public ImageRenderer {
       }
     }
     VISIM_ASSIGN_OR_RETURN(scene_, EmbreeScene::Create(*setup.world, params_.threads));
+    BuildShadingTables();
+    lanes_ = simd::ActiveIsa() >= simd::Isa::kAvx2;
     cameras_.clear();
     for (const RenderCamera& c : setup.cameras) {
       CameraState state;
@@ -246,43 +379,108 @@ class EmbreeRenderer : public ImageRenderer {
 
   explicit EmbreeRenderer(const Params& params) : params_(params) {}
 
+  void BuildShadingTables() {
+    const World& world = *setup_.world;
+    tables_.assign(world.surfaces().size(), ShadingTable());
+    for (size_t g = 0; g < world.surfaces().size(); ++g) {
+      const Surface& surface = world.surfaces()[g];
+      ShadingTable& table = tables_[g];
+      for (size_t prim = 0; prim < surface.triangles.size(); ++prim) {
+        const auto& st = surface.st[prim];
+        table.s0.push_back(st[0].x());
+        table.t0.push_back(st[0].y());
+        table.s1.push_back(st[1].x());
+        table.t1.push_back(st[1].y());
+        table.s2.push_back(st[2].x());
+        table.t2.push_back(st[2].y());
+        const Eigen::Vector3f& normal = scene_->normal(g, prim);
+        table.nx.push_back(normal.x());
+        table.ny.push_back(normal.y());
+        table.nz.push_back(normal.z());
+        table.texels_per_metre.push_back(world.TexelsPerMetre(g, prim));
+      }
+      table.lanes = world.textures()[surface.texture].HasLaneSampling();
+    }
+  }
+
   // Adds the radiance of every sample of row `r`, seen from `pose`, to accum[pixel].
   void RenderRow(const CameraRays& rays, int r, const Pose& pose, float* accum) const {
     const World& world = *setup_.world;
-    const int spp = rays.samples_per_pixel(), n = params_.supersampling;
+    const int spp = rays.samples_per_pixel();
+    const float supersampling = static_cast<float>(params_.supersampling);
     const int samples = rays.samples_per_row();
     const float background = static_cast<float>(params_.background);
+    const float* pixel_angle = rays.pixel_angle_row(r);
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     alignas(64) RTCRayHit16 packet;
     alignas(64) int valid[kPacket];
+    alignas(32) int pixel_index[kPacket];
+    alignas(32) float lane_s[kPacket], lane_t[kPacket], lane_lod[kPacket], lane_value[kPacket];
     for (int k0 = 0; k0 < samples; k0 += kPacket) {
       const int count = FillPacket(rays, r, k0, pose, &packet, valid);
       rtcIntersect16(valid, scene_->scene(), &context, &packet);
+      // The lanes that hit the packet's first hit surface are shaded together, where they can.
+      unsigned lane_mask = 0;
+      unsigned geom = RTC_INVALID_GEOMETRY_ID;
       for (int i = 0; i < count; ++i) {
-        const int pixel = (k0 + i) / spp;
+        pixel_index[i] = (k0 + i) / spp;
+        if (valid[i] == 0 || packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
+        if (geom == RTC_INVALID_GEOMETRY_ID) geom = packet.hit.geomID[i];
+        if (packet.hit.geomID[i] == geom) lane_mask |= 1u << i;
+      }
+      for (int i = count; i < kPacket; ++i) pixel_index[i] = 0;
+#if defined(__x86_64__) || defined(__i386__)
+      if (lanes_ && lane_mask != 0 && tables_[geom].lanes) {
+        const Texture& texture = world.textures()[world.surfaces()[geom].texture];
+        for (int half = 0; half < 2; ++half) {
+          if (((lane_mask >> (8 * half)) & 0xffu) == 0) continue;
+          ShadeLanesAvx2(packet, half, lane_mask, tables_[geom], pixel_angle, pixel_index,
+                         supersampling, lane_s + 8 * half, lane_t + 8 * half, lane_lod + 8 * half);
+          texture.SampleAvx2(lane_s + 8 * half, lane_t + 8 * half, lane_lod + 8 * half,
+                             lane_value + 8 * half);
+        }
+      } else {
+        lane_mask = 0;
+      }
+#else
+      lane_mask = 0;
+#endif
+      for (int i = 0; i < count; ++i) {
+        const int pixel = pixel_index[i];
         if (valid[i] == 0) continue;  // no ray: black
-        const unsigned geom = packet.hit.geomID[i];
-        if (geom == RTC_INVALID_GEOMETRY_ID) {
+        if (lane_mask & (1u << i)) {
+          accum[pixel] += lane_value[i];
+          continue;
+        }
+        const unsigned g = packet.hit.geomID[i];
+        if (g == RTC_INVALID_GEOMETRY_ID) {
           accum[pixel] += background;
           continue;
         }
         const unsigned prim = packet.hit.primID[i];
-        const Surface& surface = world.surfaces()[geom];
-        const float u = packet.hit.u[i], v = packet.hit.v[i];
-        const auto& st = surface.st[prim];
-        const float s = (1.0f - u - v) * st[0].x() + u * st[1].x() + v * st[2].x();
-        const float t = (1.0f - u - v) * st[0].y() + u * st[1].y() + v * st[2].y();
-        const Eigen::Vector3f& normal = scene_->normal(geom, prim);
-        const float cosine =
-            std::abs(normal.x() * packet.ray.dir_x[i] + normal.y() * packet.ray.dir_y[i] +
-                     normal.z() * packet.ray.dir_z[i]);
-        const float footprint_m = packet.ray.tfar[i] * rays.pixel_angle(pixel, r) /
-                                  (static_cast<float>(n) * std::sqrt(std::max(cosine, 1e-3f)));
-        const float texels = footprint_m * world.TexelsPerMetre(geom, prim);
-        const float lod = texels > 1.0f ? MipLevelOf(texels) : 0.0f;
-        accum[pixel] += world.textures()[surface.texture].Sample(s, t, lod);
+        const ShadingTable& table = tables_[g];
+        const ShadeInputs in = {packet.hit.u[i],
+                                packet.hit.v[i],
+                                table.s0[prim],
+                                table.t0[prim],
+                                table.s1[prim],
+                                table.t1[prim],
+                                table.s2[prim],
+                                table.t2[prim],
+                                table.nx[prim],
+                                table.ny[prim],
+                                table.nz[prim],
+                                packet.ray.dir_x[i],
+                                packet.ray.dir_y[i],
+                                packet.ray.dir_z[i],
+                                packet.ray.tfar[i],
+                                pixel_angle[pixel],
+                                table.texels_per_metre[prim]};
+        float s, t, lod;
+        ShadeScalar(in, supersampling, &s, &t, &lod);
+        accum[pixel] += world.textures()[world.surfaces()[g].texture].Sample(s, t, lod);
       }
     }
   }
@@ -363,7 +561,14 @@ class EmbreeRenderer : public ImageRenderer {
     if (fx.has_noise()) noise.emplace(noise_key, absl::StrCat("row", r));
     uint8_t* row8 = out->pixels.data() + out->stride_bytes() * r;
     uint16_t* row16 = reinterpret_cast<uint16_t*>(row8);
-    for (int c = 0; c < w; ++c) {
+    int c = 0;
+#if defined(__x86_64__) || defined(__i386__)
+    if (lanes_ && !noise.has_value() && fx.gamma == 1.0) {
+      c = QuantiseLinearAvx2(linear, rays.radius2_row(r), w, fx.vignetting, fx.gain, full_well,
+                             max_value, fx.bits, row8);
+    }
+#endif
+    for (; c < w; ++c) {
       double e = linear[c] * (1.0 - fx.vignetting * rays.radius2(c, r)) * fx.gain * full_well;
       if (noise.has_value()) {
         if (fx.shot_noise) e += std::sqrt(std::max(e, 0.0)) * noise->Normal();
@@ -388,6 +593,8 @@ class EmbreeRenderer : public ImageRenderer {
   std::vector<Pose> poses_;
   std::vector<Pose> stamp_poses_, next_poses_;  // per pose row: the geometry's poses
   std::vector<std::vector<float>> scratch_;
+  std::vector<ShadingTable> tables_;  // per surface
+  bool lanes_ = false;                // shade with AVX2
 };
 
 }  // namespace

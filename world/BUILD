@@ -91,6 +91,7 @@ visim_cc_test(
         ":world",
         "//features:feature_map_generator",
         "//plugins:registry",
+        "//simd:isa",
         "@gtest//:gtest_main",
         "@opencv//:imgcodecs",
     ],

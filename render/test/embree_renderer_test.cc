@@ -1,9 +1,11 @@
 // The renderer against OpenCV and against its own definitions: a textured plane matches
 // warpPerspective under the true homography; motion blur is the mean of its sub-frames; a
 // rolling shutter leans a vertical edge by the predicted amount; images are byte-identical for
-// 1 and 2 threads and from run to run; a fisheye lens beyond 180 degrees renders.
+// 1 and 2 threads, from run to run and with every instruction set; a fisheye lens beyond 180
+// degrees renders.
 
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -12,6 +14,7 @@
 #include "opencv2/imgproc.hpp"
 #include "plugins/registry.h"
 #include "render/test/render_test_util.h"
+#include "simd/isa.h"
 
 namespace visim {
 namespace testing {
@@ -293,6 +296,65 @@ TEST(EmbreeRenderer, ByteIdenticalForAnyThreadCountAndRun) {
     ++total;
   }
   EXPECT_EQ(lit, total);
+}
+
+// The 800-triangle corridor through EuRoC's radtan lens, without effects (the lanes' sensor
+// pass) or with `effects`, 8 or 16 bit: the linear radiance and the pixels.
+std::pair<std::vector<float>, std::vector<uint8_t>> RenderCorridor(const std::string& effects,
+                                                                   int supersampling) {
+  auto world = Registry<World>::Get().Create(
+      nlohmann::json{{"type", "corridor"}, {"segment_m", 1.0}, {"seed", 4}});
+  EXPECT_TRUE(world.ok()) << world.status().message();
+  LinearTrajectory trajectory(LookAlongX(), Eigen::Vector3d(-49.0, 0.2, 1.5),
+                              Eigen::Vector3d(0.5, 0.1, 0));
+  auto lens = MakeLens(R"({"type": "pinhole_radtan", "width": 752, "height": 480,
+      "fx": 458.654, "fy": 457.296, "cx": 367.215, "cy": 248.375,
+      "distortion": [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]})");
+  auto renderer = MakeRenderer(absl::StrCat(R"({"threads": 2, "supersampling": )", supersampling,
+                                            R"(, "effects": )", effects, "}"),
+                               **world, trajectory, *lens, 3);
+  RenderedImage image;
+  std::vector<float> linear;
+  std::vector<uint8_t> pixels;
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_TRUE(renderer->Render(0, 100000000LL + k * 400000000LL, &image));
+    linear.insert(linear.end(), image.linear.begin(), image.linear.end());
+    pixels.insert(pixels.end(), image.pixels.begin(), image.pixels.end());
+  }
+  return {linear, pixels};
+}
+
+// The AVX2 shading (eight hits of a packet at a time) and sensor pass give the portable code's
+// bits: the same pixels and the same linear radiance, with and without effects, 8 and 16 bit.
+TEST(EmbreeRenderer, ByteIdenticalWithEveryInstructionSet) {
+  const std::vector<simd::Isa> isas = simd::AvailableIsas();
+  ASSERT_GE(isas.size(), 2u);
+  ASSERT_EQ(isas.back(), simd::Isa::kAvx2) << "this machine class has AVX2";
+  for (const char* effects :
+       {"{}", R"({"bits": 16, "vignetting": 0.4, "gain": 1.3})",
+        R"({"shot_noise": true, "gamma": 2.2, "exposure_s": 0.004, "subframes": 2})"}) {
+    for (int supersampling : {1, 2}) {
+      SCOPED_TRACE(absl::StrCat(effects, " supersampling ", supersampling));
+      std::pair<std::vector<float>, std::vector<uint8_t>> reference;
+      {
+        simd::ScopedIsaCap portable(simd::Isa::kPortable);
+        reference = RenderCorridor(effects, supersampling);
+      }
+      ASSERT_FALSE(reference.first.empty());
+      // Not blank: the texture shows.
+      EXPECT_GT(*std::max_element(reference.second.begin(), reference.second.end()), 100);
+      for (simd::Isa isa : isas) {
+        simd::ScopedIsaCap cap(isa);
+        const auto image = RenderCorridor(effects, supersampling);
+        ASSERT_EQ(image.first.size(), reference.first.size());
+        EXPECT_EQ(std::memcmp(image.first.data(), reference.first.data(),
+                              image.first.size() * sizeof(float)),
+                  0)
+            << "isa " << static_cast<int>(isa);
+        EXPECT_TRUE(image.second == reference.second) << "isa " << static_cast<int>(isa);
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -5,7 +5,9 @@
 #include "world/world.h"
 
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,7 @@
 #include "opencv2/imgcodecs.hpp"
 #include "opencv2/imgproc.hpp"
 #include "plugins/registry.h"
+#include "simd/isa.h"
 #include "world/procedural_texture.h"
 #include "world/texture.h"
 
@@ -47,6 +50,43 @@ TEST(Texture, MipPyramidAndSampling) {
   EXPECT_FLOAT_EQ(r.SampleLevel(0, 1.0f + 2.5f / 8, 1.5f / 4),
                   t.SampleLevel(0, 2.5f / 8, 1.5f / 4));
   EXPECT_FLOAT_EQ(t.SampleLevel(0, 1.5f, 0.5f / 4), texels[7] / 255.0f);
+}
+
+// The renderer's eight-lane sampler gives Sample()'s bits: in the texture, past its edges
+// (clamped), at every level, at integer lods (blend 0), at and beyond the last level, and below 0.
+TEST(Texture, LaneSamplingGivesTheScalarBits) {
+  ASSERT_TRUE(simd::IsaAvailable(simd::Isa::kAvx2)) << "this machine class has AVX2";
+  std::mt19937 rng(5);
+  std::vector<uint8_t> texels(37 * 1030);
+  for (uint8_t& v : texels) v = static_cast<uint8_t>(rng());
+  const Texture t(37, 1030, texels, Texture::Wrap::kClamp);
+  ASSERT_TRUE(t.HasLaneSampling());
+  ASSERT_EQ(t.num_levels(), 11);  // 1030 rows halve ten times
+  EXPECT_FALSE(Texture(37, 1030, texels, Texture::Wrap::kRepeat).HasLaneSampling());
+  std::uniform_real_distribution<float> coordinate(-0.2f, 1.2f), level(-1.0f, 12.0f);
+  int compared = 0;
+  for (int round = 0; round < 4000; ++round) {
+    float s[8], u[8], lod[8], lanes[8];
+    for (int i = 0; i < 8; ++i) {
+      s[i] = coordinate(rng);
+      u[i] = coordinate(rng);
+      lod[i] = level(rng);
+    }
+    // Every few rounds: the exact edges of the three cases.
+    if (round % 4 == 0) {
+      const float edges[8] = {0.0f, -0.0f, 1.0f, 3.0f, 10.0f, 11.0f, 1e-30f, 9.999999f};
+      std::memcpy(lod, edges, sizeof(lod));
+    }
+    t.SampleAvx2(s, u, lod, lanes);
+    for (int i = 0; i < 8; ++i) {
+      const float scalar = t.Sample(s[i], u[i], lod[i]);
+      ASSERT_EQ(std::memcmp(&scalar, &lanes[i], sizeof(float)), 0)
+          << "s " << s[i] << " t " << u[i] << " lod " << lod[i] << ": " << scalar << " vs "
+          << lanes[i];
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 32000);
 }
 
 TEST(ProceduralTexture, SeededDeterministicWithCornersAtEveryScale) {

@@ -42,6 +42,16 @@ cc_library(
 )
 
 cc_library(
+    name = "rectangle_caster",
+    srcs = ["rectangle_caster.cc"],
+    hdrs = ["rectangle_caster.h"],
+    deps = [
+        "//world",
+        "@eigen",
+    ],
+)
+
+cc_library(
     name = "embree_scene",
     srcs = ["embree_scene.cc"],
     hdrs = ["embree_scene.h"],
@@ -62,6 +72,7 @@ cc_library(
         ":camera_rays",
         ":embree_scene",
         ":image_renderer",
+        ":rectangle_caster",
         ":row_workers",
         "//noise:random_stream",
         "//simd:isa",

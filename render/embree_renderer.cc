@@ -32,6 +32,7 @@
 #include "render/camera_rays.h"
 #include "render/embree_scene.h"
 #include "render/image_renderer.h"
+#include "render/rectangle_caster.h"
 #include "render/row_workers.h"
 #include "simd/isa.h"
 
@@ -49,6 +50,7 @@ struct EmbreeRendererParams {
   double background = 0.0;
   bool depth = false;
   bool flow = false;
+  std::string intersection = "auto";
   CameraEffectsParams effects;
   template <typename V>
   void Fields(V& v) {
@@ -59,6 +61,11 @@ struct EmbreeRendererParams {
     v("depth", depth, Field().Doc("also the z depth [m] of each pixel centre's surface point"));
     v("flow", flow,
       Field().Doc("also the optical flow [px] of each pixel centre to the camera's next frame"));
+    v("intersection", intersection,
+      Field()
+          .OneOf({"auto", "embree"})
+          .Doc("auto: worlds of at most 16 rectangles (the built-in boxes) are intersected "
+               "analytically, others with Embree; embree: always Embree"));
     v("effects", effects);
   }
 };
@@ -124,6 +131,40 @@ struct ShadingTable {
   bool lanes = false;  // the surface's texture has lane sampling
 };
 
+// The mip level of a hit at `range` [m] through a pixel of `pixel_angle` [rad], `cosine` off
+// the surface normal, on a texture of `tpm` texels per metre (LodAvx2: the same bits).
+inline float LodScalar(float range, float pixel_angle, float cosine, float tpm,
+                       float supersampling) {
+  const float footprint_m =
+      range * pixel_angle / (supersampling * std::sqrt(std::max(cosine, 1e-3f)));
+  const float texels = footprint_m * tpm;
+  return texels > 1.0f ? MipLevelOf(texels) : 0.0f;
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+__attribute__((target("avx2"))) inline __m256 LodAvx2(__m256 range, __m256 pixel_angle,
+                                                      __m256 cosine, __m256 tpm,
+                                                      float supersampling) {
+  const __m256 footprint_m =
+      _mm256_div_ps(_mm256_mul_ps(range, pixel_angle),
+                    _mm256_mul_ps(_mm256_set1_ps(supersampling),
+                                  _mm256_sqrt_ps(_mm256_max_ps(cosine, _mm256_set1_ps(1e-3f)))));
+  const __m256 texels = _mm256_mul_ps(footprint_m, tpm);
+  // MipLevelOf, lane by lane.
+  const __m256i bits = _mm256_castps_si256(texels);
+  const __m256 exponent =
+      _mm256_cvtepi32_ps(_mm256_sub_epi32(_mm256_srli_epi32(bits, 23), _mm256_set1_epi32(127)));
+  const __m256 m = _mm256_sub_ps(
+      _mm256_castsi256_ps(_mm256_or_si256(_mm256_and_si256(bits, _mm256_set1_epi32(0x007fffff)),
+                                          _mm256_set1_epi32(0x3f800000))),
+      _mm256_set1_ps(1.0f));
+  const __m256 level = _mm256_add_ps(
+      exponent, _mm256_mul_ps(m, _mm256_sub_ps(_mm256_set1_ps(1.3465f),
+                                               _mm256_mul_ps(_mm256_set1_ps(0.3465f), m))));
+  return _mm256_and_ps(level, _mm256_cmp_ps(texels, _mm256_set1_ps(1.0f), _CMP_GT_OQ));
+}
+#endif
+
 // The inputs of one ray's shading, and its texture coordinates and mip level (ShadeScalar and
 // ShadeLanesAvx2 compute the same bits).
 struct ShadeInputs {
@@ -135,10 +176,7 @@ inline void ShadeScalar(const ShadeInputs& in, float supersampling, float* s, fl
   *s = (1.0f - in.u - in.v) * in.s0 + in.u * in.s1 + in.v * in.s2;
   *t = (1.0f - in.u - in.v) * in.t0 + in.u * in.t1 + in.v * in.t2;
   const float cosine = std::abs(in.nx * in.dx + in.ny * in.dy + in.nz * in.dz);
-  const float footprint_m =
-      in.range * in.pixel_angle / (supersampling * std::sqrt(std::max(cosine, 1e-3f)));
-  const float texels = footprint_m * in.tpm;
-  *lod = texels > 1.0f ? MipLevelOf(texels) : 0.0f;
+  *lod = LodScalar(in.range, in.pixel_angle, cosine, in.tpm, supersampling);
 }
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -183,26 +221,29 @@ __attribute__((target("avx2"))) void ShadeLanesAvx2(const RTCRayHit16& packet, i
   const __m256 cosine = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), dot);
   const __m256 angle = _mm256_i32gather_ps(
       pixel_angle, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(pixel_index + o)), 4);
-  const __m256 footprint_m =
-      _mm256_div_ps(_mm256_mul_ps(_mm256_and_ps(_mm256_loadu_ps(packet.ray.tfar + o), on), angle),
-                    _mm256_mul_ps(_mm256_set1_ps(supersampling),
-                                  _mm256_sqrt_ps(_mm256_max_ps(cosine, _mm256_set1_ps(1e-3f)))));
-  const __m256 texels = _mm256_mul_ps(footprint_m, VISIM_GATHER(texels_per_metre));
-  // MipLevelOf, lane by lane.
-  const __m256i bits = _mm256_castps_si256(texels);
-  const __m256 exponent =
-      _mm256_cvtepi32_ps(_mm256_sub_epi32(_mm256_srli_epi32(bits, 23), _mm256_set1_epi32(127)));
-  const __m256 m = _mm256_sub_ps(
-      _mm256_castsi256_ps(_mm256_or_si256(_mm256_and_si256(bits, _mm256_set1_epi32(0x007fffff)),
-                                          _mm256_set1_epi32(0x3f800000))),
-      _mm256_set1_ps(1.0f));
-  const __m256 level = _mm256_add_ps(
-      exponent, _mm256_mul_ps(m, _mm256_sub_ps(_mm256_set1_ps(1.3465f),
-                                               _mm256_mul_ps(_mm256_set1_ps(0.3465f), m))));
-  const __m256 above_one = _mm256_cmp_ps(texels, _mm256_set1_ps(1.0f), _CMP_GT_OQ);
-  _mm256_storeu_ps(lod_out, _mm256_and_ps(level, _mm256_and_ps(above_one, on)));
+  const __m256 range = _mm256_and_ps(_mm256_loadu_ps(packet.ray.tfar + o), on);
+  const __m256 lod = LodAvx2(range, angle, cosine, VISIM_GATHER(texels_per_metre), supersampling);
+  _mm256_storeu_ps(lod_out, _mm256_and_ps(lod, on));
 #undef VISIM_INTERPOLATE
 #undef VISIM_GATHER
+}
+#endif
+
+#if defined(__x86_64__) || defined(__i386__)
+// LodScalar for lanes [o, o + 8) of rectangle hits (0 where nothing is hit).
+__attribute__((target("avx2"))) void ShadeRectangleLanesAvx2(
+    const RectangleHits& hits, int o, const float* pixel_angle, const int* pixel_index,
+    float supersampling, const float* surface_texels_per_metre, float* lod_out) {
+  const __m256i surface = _mm256_load_si256(reinterpret_cast<const __m256i*>(hits.surface + o));
+  const __m256i hit = _mm256_cmpgt_epi32(surface, _mm256_set1_epi32(-1));
+  const __m256 tpm =
+      _mm256_i32gather_ps(surface_texels_per_metre, _mm256_and_si256(surface, hit), 4);
+  const __m256 angle = _mm256_i32gather_ps(
+      pixel_angle, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(pixel_index + o)), 4);
+  const __m256 on = _mm256_castsi256_ps(hit);
+  const __m256 lod = LodAvx2(_mm256_and_ps(_mm256_load_ps(hits.range + o), on), angle,
+                             _mm256_load_ps(hits.cosine + o), tpm, supersampling);
+  _mm256_storeu_ps(lod_out, _mm256_and_ps(lod, on));
 }
 #endif
 
@@ -263,6 +304,7 @@ class EmbreeRenderer : public ImageRenderer {
     VISIM_ASSIGN_OR_RETURN(scene_, EmbreeScene::Create(*setup.world, params_.threads));
     BuildShadingTables();
     lanes_ = simd::ActiveIsa() >= simd::Isa::kAvx2;
+    caster_ = params_.intersection == "auto" ? RectangleCaster::ForWorld(*setup.world) : nullptr;
     cameras_.clear();
     for (const RenderCamera& c : setup.cameras) {
       CameraState state;
@@ -401,10 +443,19 @@ class EmbreeRenderer : public ImageRenderer {
       }
       table.lanes = world.textures()[surface.texture].HasLaneSampling();
     }
+    surface_texels_per_metre_.clear();
+    for (size_t g = 0; g < world.surfaces().size(); ++g) {
+      surface_texels_per_metre_.push_back(
+          world.surfaces()[g].triangles.empty() ? 0.0f : world.TexelsPerMetre(g, 0));
+    }
   }
 
   // Adds the radiance of every sample of row `r`, seen from `pose`, to accum[pixel].
   void RenderRow(const CameraRays& rays, int r, const Pose& pose, float* accum) const {
+    if (caster_ != nullptr) {
+      RenderRowOfRectangles(rays, r, pose, accum);
+      return;
+    }
     const World& world = *setup_.world;
     const int spp = rays.samples_per_pixel();
     const float supersampling = static_cast<float>(params_.supersampling);
@@ -481,6 +532,69 @@ class EmbreeRenderer : public ImageRenderer {
         float s, t, lod;
         ShadeScalar(in, supersampling, &s, &t, &lod);
         accum[pixel] += world.textures()[world.surfaces()[g].texture].Sample(s, t, lod);
+      }
+    }
+  }
+
+  // RenderRow for a world of rectangles: the analytic caster instead of Embree.
+  void RenderRowOfRectangles(const CameraRays& rays, int r, const Pose& pose, float* accum) const {
+    const World& world = *setup_.world;
+    const int spp = rays.samples_per_pixel();
+    const float supersampling = static_cast<float>(params_.supersampling);
+    const int samples = rays.samples_per_row();
+    const float background = static_cast<float>(params_.background);
+    const float* pixel_angle = rays.pixel_angle_row(r);
+    const float origin[3] = {pose.p_GC.x(), pose.p_GC.y(), pose.p_GC.z()};
+    alignas(64) RTCRayHit16 packet;
+    alignas(64) int valid[kPacket];
+    alignas(32) int pixel_index[kPacket];
+    alignas(32) float lane_lod[kPacket], lane_value[kPacket], sampled[8];
+    RectangleHits hits;
+    for (int k0 = 0; k0 < samples; k0 += kPacket) {
+      const int count = FillPacket(rays, r, k0, pose, &packet, valid);
+      for (int i = 0; i < kPacket; ++i) pixel_index[i] = i < count ? (k0 + i) / spp : 0;
+      caster_->Cast(origin, packet.ray.dir_x, packet.ray.dir_y, packet.ray.dir_z, valid, lanes_,
+                    &hits);
+#if defined(__x86_64__) || defined(__i386__)
+      if (lanes_) {
+        for (int o = 0; o < kPacket; o += 8) {
+          ShadeRectangleLanesAvx2(hits, o, pixel_angle, pixel_index, supersampling,
+                                  surface_texels_per_metre_.data(), lane_lod + o);
+          // One texture per pass over the eight lanes: usually one or two passes.
+          unsigned todo = 0;
+          for (int i = 0; i < 8; ++i) todo |= (hits.surface[o + i] >= 0 ? 1u : 0u) << i;
+          while (todo != 0) {
+            const int g = hits.surface[o + __builtin_ctz(todo)];
+            const Texture& texture = world.textures()[world.surfaces()[g].texture];
+            if (texture.HasLaneSampling()) {
+              texture.SampleAvx2(hits.s + o, hits.t + o, lane_lod + o, sampled);
+            }
+            for (int i = 0; i < 8; ++i) {
+              if (!(todo & (1u << i)) || hits.surface[o + i] != g) continue;
+              lane_value[o + i] =
+                  texture.HasLaneSampling()
+                      ? sampled[i]
+                      : texture.Sample(hits.s[o + i], hits.t[o + i], lane_lod[o + i]);
+              todo &= ~(1u << i);
+            }
+          }
+        }
+      }
+#endif
+      for (int i = 0; i < count; ++i) {
+        if (valid[i] == 0) continue;  // no ray: black
+        const int g = hits.surface[i];
+        if (g < 0) {
+          accum[pixel_index[i]] += background;
+          continue;
+        }
+        if (!lanes_) {
+          const float lod = LodScalar(hits.range[i], pixel_angle[pixel_index[i]], hits.cosine[i],
+                                      surface_texels_per_metre_[g], supersampling);
+          lane_value[i] =
+              world.textures()[world.surfaces()[g].texture].Sample(hits.s[i], hits.t[i], lod);
+        }
+        accum[pixel_index[i]] += lane_value[i];
       }
     }
   }
@@ -593,8 +707,10 @@ class EmbreeRenderer : public ImageRenderer {
   std::vector<Pose> poses_;
   std::vector<Pose> stamp_poses_, next_poses_;  // per pose row: the geometry's poses
   std::vector<std::vector<float>> scratch_;
-  std::vector<ShadingTable> tables_;  // per surface
-  bool lanes_ = false;                // shade with AVX2
+  std::vector<ShadingTable> tables_;         // per surface
+  bool lanes_ = false;                       // shade with AVX2
+  std::unique_ptr<RectangleCaster> caster_;  // the world's rectangles; null: Embree
+  std::vector<float> surface_texels_per_metre_;
 };
 
 }  // namespace

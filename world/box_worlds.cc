@@ -123,6 +123,7 @@ class BoxWorld : public World {
       s.st.push_back({c[0], c[2], c[3]});
     }
     s.texture = static_cast<int>(textures_.size()) - 1;
+    s.rectangle = Rectangle{corner, u, v};
     surfaces_.push_back(std::move(s));
   }
 };

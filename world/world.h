@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,11 @@
 
 namespace visim {
 
+// A planar rectangle corner + a u + b v, (a, b) in [0, 1]^2.
+struct Rectangle {
+  Eigen::Vector3f corner, u, v;  // in G [m]; u and v orthogonal
+};
+
 // One textured triangle mesh.
 struct Surface {
   std::string name;
@@ -26,6 +32,9 @@ struct Surface {
   std::vector<std::array<uint32_t, 3>> triangles;  // vertex indices, any winding
   std::vector<std::array<Eigen::Vector2f, 3>> st;  // texture coordinates of each corner
   int texture = 0;                                 // index into World::textures()
+  // Set where the triangles tile exactly this rectangle with texture coordinates (s, t) = (a, b)
+  // and one texel density: a renderer may then intersect it analytically.
+  std::optional<Rectangle> rectangle;
 };
 
 class World {

@@ -110,9 +110,11 @@ void BM_Render(benchmark::State& state) {
   const Setup& s = TheSetup();
   const World& world = *s.world[state.range(0)];
   const int supersampling = static_cast<int>(state.range(1));
-  auto renderer =
-      testing::MakeRenderer(absl::StrCat(R"({"threads": 1, "supersampling": )", supersampling, "}"),
-                            world, *s.trajectory, *s.lens);
+  const bool embree = state.range(2) != 0;
+  auto renderer = testing::MakeRenderer(
+      absl::StrCat(R"({"threads": 1, "supersampling": )", supersampling, R"(, "intersection": ")",
+                   embree ? "embree" : "auto", R"("})"),
+      world, *s.trajectory, *s.lens);
   RenderedImage image;
   TimeNs t = 0;
   for (auto _ : state) {
@@ -127,7 +129,16 @@ void BM_Render(benchmark::State& state) {
 }
 
 BENCHMARK(BM_BareIntersect16)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Render)->Args({0, 1})->Args({1, 1})->Args({1, 2})->Unit(benchmark::kMillisecond);
+// Arguments: world (0: 8 triangles, 1: 800), supersampling, intersection (0: auto, which casts
+// the box's rectangles analytically; 1: Embree, as for a mesh).
+BENCHMARK(BM_Render)
+    ->Args({0, 1, 0})
+    ->Args({1, 1, 0})
+    ->Args({1, 2, 0})
+    ->Args({0, 1, 1})
+    ->Args({1, 1, 1})
+    ->Args({1, 2, 1})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace visim

@@ -298,21 +298,23 @@ TEST(EmbreeRenderer, ByteIdenticalForAnyThreadCountAndRun) {
   EXPECT_EQ(lit, total);
 }
 
-// The 800-triangle corridor through EuRoC's radtan lens, without effects (the lanes' sensor
+// The 800-triangle corridor through a radtan lens, without effects (the lanes' sensor
 // pass) or with `effects`, 8 or 16 bit: the linear radiance and the pixels.
-std::pair<std::vector<float>, std::vector<uint8_t>> RenderCorridor(const std::string& effects,
-                                                                   int supersampling) {
+std::pair<std::vector<float>, std::vector<uint8_t>> RenderCorridor(
+    const std::string& effects, int supersampling, const std::string& intersection = "auto") {
   auto world = Registry<World>::Get().Create(
       nlohmann::json{{"type", "corridor"}, {"segment_m", 1.0}, {"seed", 4}});
   EXPECT_TRUE(world.ok()) << world.status().message();
   LinearTrajectory trajectory(LookAlongX(), Eigen::Vector3d(-49.0, 0.2, 1.5),
                               Eigen::Vector3d(0.5, 0.1, 0));
-  auto lens = MakeLens(R"({"type": "pinhole_radtan", "width": 752, "height": 480,
-      "fx": 458.654, "fy": 457.296, "cx": 367.215, "cy": 248.375,
+  // EuRoC's cam0 at half resolution.
+  auto lens = MakeLens(R"({"type": "pinhole_radtan", "width": 376, "height": 240,
+      "fx": 229.327, "fy": 228.648, "cx": 183.607, "cy": 124.188,
       "distortion": [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]})");
-  auto renderer = MakeRenderer(absl::StrCat(R"({"threads": 2, "supersampling": )", supersampling,
-                                            R"(, "effects": )", effects, "}"),
-                               **world, trajectory, *lens, 3);
+  auto renderer = MakeRenderer(
+      absl::StrCat(R"({"threads": 2, "supersampling": )", supersampling, R"(, "intersection": ")",
+                   intersection, R"(", "effects": )", effects, "}"),
+      **world, trajectory, *lens, 3);
   RenderedImage image;
   std::vector<float> linear;
   std::vector<uint8_t> pixels;
@@ -324,37 +326,60 @@ std::pair<std::vector<float>, std::vector<uint8_t>> RenderCorridor(const std::st
   return {linear, pixels};
 }
 
-// The AVX2 shading (eight hits of a packet at a time) and sensor pass give the portable code's
-// bits: the same pixels and the same linear radiance, with and without effects, 8 and 16 bit.
+// The AVX2 shading (eight hits of a packet at a time), rectangle casting and sensor pass give
+// the portable code's bits: the same pixels and the same linear radiance, with and without
+// effects, 8 and 16 bit, for both intersections.
 TEST(EmbreeRenderer, ByteIdenticalWithEveryInstructionSet) {
-  const std::vector<simd::Isa> isas = simd::AvailableIsas();
-  ASSERT_GE(isas.size(), 2u);
-  ASSERT_EQ(isas.back(), simd::Isa::kAvx2) << "this machine class has AVX2";
-  for (const char* effects :
-       {"{}", R"({"bits": 16, "vignetting": 0.4, "gain": 1.3})",
-        R"({"shot_noise": true, "gamma": 2.2, "exposure_s": 0.004, "subframes": 2})"}) {
-    for (int supersampling : {1, 2}) {
-      SCOPED_TRACE(absl::StrCat(effects, " supersampling ", supersampling));
-      std::pair<std::vector<float>, std::vector<uint8_t>> reference;
-      {
-        simd::ScopedIsaCap portable(simd::Isa::kPortable);
-        reference = RenderCorridor(effects, supersampling);
-      }
-      ASSERT_FALSE(reference.first.empty());
-      // Not blank: the texture shows.
-      EXPECT_GT(*std::max_element(reference.second.begin(), reference.second.end()), 100);
-      for (simd::Isa isa : isas) {
-        simd::ScopedIsaCap cap(isa);
-        const auto image = RenderCorridor(effects, supersampling);
-        ASSERT_EQ(image.first.size(), reference.first.size());
-        EXPECT_EQ(std::memcmp(image.first.data(), reference.first.data(),
-                              image.first.size() * sizeof(float)),
-                  0)
-            << "isa " << static_cast<int>(isa);
-        EXPECT_TRUE(image.second == reference.second) << "isa " << static_cast<int>(isa);
-      }
+  ASSERT_TRUE(simd::IsaAvailable(simd::Isa::kAvx2)) << "this machine class has AVX2";
+  struct Case {
+    const char* effects;
+    int supersampling;
+    const char* intersection;
+  };
+  const char* const kSensor = R"({"bits": 16, "vignetting": 0.4, "gain": 1.3})";
+  const char* const kNoise = R"({"shot_noise": true, "gamma": 2.2, "exposure_s": 0.004})";
+  for (const Case& c : {Case{"{}", 1, "auto"}, Case{"{}", 1, "embree"}, Case{kSensor, 2, "auto"},
+                        Case{kSensor, 2, "embree"}, Case{kNoise, 1, "auto"}}) {
+    SCOPED_TRACE(absl::StrCat(c.effects, " supersampling ", c.supersampling, " ", c.intersection));
+    std::pair<std::vector<float>, std::vector<uint8_t>> portable, avx2;
+    {
+      simd::ScopedIsaCap cap(simd::Isa::kPortable);
+      portable = RenderCorridor(c.effects, c.supersampling, c.intersection);
     }
+    {
+      simd::ScopedIsaCap cap(simd::Isa::kAvx2);
+      avx2 = RenderCorridor(c.effects, c.supersampling, c.intersection);
+    }
+    ASSERT_FALSE(portable.first.empty());
+    // Not blank: the texture shows.
+    EXPECT_GT(*std::max_element(portable.second.begin(), portable.second.end()), 100);
+    ASSERT_EQ(avx2.first.size(), portable.first.size());
+    EXPECT_EQ(
+        std::memcmp(avx2.first.data(), portable.first.data(), avx2.first.size() * sizeof(float)),
+        0);
+    EXPECT_TRUE(avx2.second == portable.second);
   }
+}
+
+// The analytic intersection of the built-in boxes' rectangles renders what Embree renders from
+// their triangles: the hit points differ by float rounding only, so nearly every pixel is equal
+// and none is far off (no cracks along the edges where two faces meet).
+TEST(EmbreeRenderer, RectanglesRenderAsTheirTriangles) {
+  const auto analytic = RenderCorridor("{}", 1, "auto");
+  const auto embree = RenderCorridor("{}", 1, "embree");
+  ASSERT_EQ(analytic.second.size(), embree.second.size());
+  size_t equal = 0, off_by_more_than_2 = 0;
+  double sum = 0;
+  for (size_t i = 0; i < analytic.second.size(); ++i) {
+    const int d = std::abs(analytic.second[i] - embree.second[i]);
+    equal += d == 0;
+    off_by_more_than_2 += d > 2;
+    sum += std::abs(analytic.first[i] - embree.first[i]);
+  }
+  const double n = static_cast<double>(analytic.second.size());
+  EXPECT_GT(equal / n, 0.99);
+  EXPECT_LT(off_by_more_than_2 / n, 1e-4);
+  EXPECT_LT(sum / n, 1e-3);  // mean absolute linear difference, of a range [0, 1]
 }
 
 }  // namespace

@@ -42,6 +42,15 @@ cc_library(
 )
 
 cc_library(
+    name = "line_of_sight",
+    hdrs = ["line_of_sight.h"],
+    deps = [
+        "@absl",
+        "@eigen",
+    ],
+)
+
+cc_library(
     name = "visibility",
     srcs = ["visibility.cc"],
     hdrs = ["visibility.h"],
@@ -50,6 +59,7 @@ cc_library(
         "//geometry:sphere_directions",
         ":cell_scan",
         ":feature_map",
+        ":line_of_sight",
         "//camera:camera_model",
         "//geometry:camera_from_world",
         "//base:status",

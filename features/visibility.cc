@@ -195,7 +195,19 @@ absl::Span<const VisiblePoint> VisibilityQuery::Find(const FeatureMap& map,
                                                      const Eigen::Matrix3d& R_GC,
                                                      const Eigen::Vector3d& p_GC) {
   Run(map, R_GC, p_GC, std::numeric_limits<size_t>::max());
+  if (limits_.line_of_sight != nullptr) RemoveHidden(map, p_GC);
   return absl::MakeConstSpan(visible_.data(), num_visible_);
+}
+
+void VisibilityQuery::RemoveHidden(const FeatureMap& map, const Eigen::Vector3d& p_GC) {
+  sight_points_.resize(num_visible_);
+  for (size_t i = 0; i < num_visible_; ++i) sight_points_[i] = map.position(visible_[i].index);
+  limits_.line_of_sight->Test(p_GC, sight_points_, &sight_clear_);
+  size_t kept = 0;
+  for (size_t i = 0; i < num_visible_; ++i) {
+    if (sight_clear_[i] != 0) visible_[kept++] = visible_[i];
+  }
+  num_visible_ = kept;
 }
 
 size_t VisibilityQuery::CountVisibleUpTo(const FeatureMap& map, const Eigen::Matrix3d& R_GC,

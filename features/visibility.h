@@ -28,6 +28,7 @@
 #include "absl/types/span.h"
 #include "camera/camera_model.h"
 #include "features/feature_map.h"
+#include "features/line_of_sight.h"
 #include "geometry/camera_from_world.h"
 
 namespace visim {
@@ -35,6 +36,9 @@ namespace visim {
 struct VisibilityLimits {
   double min_depth = 0.1;  // [m], Z in the camera frame
   double max_depth = 7.0;  // [m]
+  // Where set, Find() also drops points it cannot see past the world's surfaces (not owned).
+  // CountVisibleUpTo() ignores it: map generators count before there is a world to hide in.
+  const LineOfSight* line_of_sight = nullptr;
 };
 
 struct VisiblePoint {
@@ -63,6 +67,9 @@ class VisibilityQuery {
                                            const Eigen::Vector3d& p_GC) const;
 
   const VisibilityLimits& limits() const { return limits_; }
+  void set_line_of_sight(const LineOfSight* line_of_sight) {
+    limits_.line_of_sight = line_of_sight;
+  }
   const CameraModel& camera() const { return *camera_; }
   // False for lenses too wide for the pyramid (see above).
   bool bounded() const { return bounded_; }
@@ -88,6 +95,8 @@ class VisibilityQuery {
   // Tests candidates [begin, end) exactly (depth and projection) and appends the visible ones to
   // visible_.
   void ProjectCandidates(size_t begin, size_t end);
+  // Drops the points of visible_ hidden behind the world's surfaces, keeping the order.
+  void RemoveHidden(const FeatureMap& map, const Eigen::Vector3d& p_GC);
 
   const CameraModel* camera_;
   VisibilityLimits limits_;
@@ -113,6 +122,9 @@ class VisibilityQuery {
   std::vector<uint8_t> candidate_valid_;
   std::vector<VisiblePoint> visible_;  // capacity buffer: the result is its first num_visible_
   size_t num_visible_ = 0;
+  // RemoveHidden's scratch: the visible points' positions and whether each is in sight.
+  std::vector<Eigen::Vector3d> sight_points_;
+  std::vector<uint8_t> sight_clear_;
 };
 
 }  // namespace visim

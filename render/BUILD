@@ -10,6 +10,7 @@ cc_library(
     hdrs = ["image_renderer.h"],
     deps = [
         "//camera:camera_model",
+        "//features:line_of_sight",
         "//trajectory",
         "//world",
         "@absl",
@@ -56,6 +57,7 @@ cc_library(
     srcs = ["embree_scene.cc"],
     hdrs = ["embree_scene.h"],
     deps = [
+        "//features:line_of_sight",
         "//world",
         "@absl",
         "@eigen",

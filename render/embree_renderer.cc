@@ -71,9 +71,6 @@ struct EmbreeRendererParams {
 };
 
 constexpr int kPacket = 16;
-// The flow's occlusion ray ends this fraction of the distance short of the surface point (float
-// hit points sit within about 1e-6 of it relative to the distance).
-constexpr float kOcclusionMargin = 1e-4f;
 constexpr int kRowBlock = 4;
 
 // log2(x) for x >= 1 to about 0.01 (a mip level needs no more): the float's exponent plus a
@@ -330,6 +327,8 @@ class EmbreeRenderer : public ImageRenderer {
   }
 
   bool Renders(int cam) const override { return cameras_[cam].renders; }
+
+  const LineOfSight* line_of_sight() const override { return scene_.get(); }
 
   bool Render(int cam, TimeNs t_imu, RenderedImage* out) override {
     CameraState& state = cameras_[cam];
@@ -646,7 +645,7 @@ class EmbreeRenderer : public ImageRenderer {
         occlusion.dir_y[i] = to_point.y() / distance;
         occlusion.dir_z[i] = to_point.z() / distance;
         occlusion.tnear[i] = 0.0f;
-        occlusion.tfar[i] = distance * (1.0f - kOcclusionMargin);
+        occlusion.tfar[i] = distance * (1.0f - EmbreeScene::kOcclusionMargin);
         occlusion.time[i] = 0.0f;
         occlusion.mask[i] = 0xffffffffu;
         occlusion.id[i] = 0;

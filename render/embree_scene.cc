@@ -1,5 +1,6 @@
 #include "render/embree_scene.h"
 
+#include <algorithm>
 #include <string>
 
 #include "Eigen/Geometry"
@@ -48,6 +49,47 @@ absl::StatusOr<std::unique_ptr<EmbreeScene>> EmbreeScene::Create(const World& wo
     return absl::InternalError("Embree failed to build the world's scene");
   }
   return out;
+}
+
+void EmbreeScene::Test(const Eigen::Vector3d& from, absl::Span<const Eigen::Vector3d> points,
+                       std::vector<uint8_t>* clear) const {
+  clear->assign(points.size(), 0);
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  alignas(64) RTCRay16 rays;
+  alignas(64) int valid[16];
+  const Eigen::Vector3f origin = from.cast<float>();
+  for (size_t begin = 0; begin < points.size(); begin += 16) {
+    const size_t count = std::min<size_t>(16, points.size() - begin);
+    for (size_t i = 0; i < 16; ++i) {
+      valid[i] = 0;
+      if (i >= count) continue;
+      const Eigen::Vector3f to = (points[begin + i] - from).cast<float>();
+      const float distance = to.norm();
+      if (!(distance > 0.0f)) {
+        (*clear)[begin + i] = 1;  // at the camera centre: nothing in between
+        continue;
+      }
+      valid[i] = -1;
+      rays.org_x[i] = origin.x();
+      rays.org_y[i] = origin.y();
+      rays.org_z[i] = origin.z();
+      rays.dir_x[i] = to.x() / distance;
+      rays.dir_y[i] = to.y() / distance;
+      rays.dir_z[i] = to.z() / distance;
+      rays.tnear[i] = 0.0f;
+      rays.tfar[i] = distance * (1.0f - kOcclusionMargin);
+      rays.time[i] = 0.0f;
+      rays.mask[i] = 0xffffffffu;
+      rays.id[i] = 0;
+      rays.flags[i] = 0;
+    }
+    rtcOccluded16(valid, scene_, &context, &rays);
+    // rtcOccluded16 sets tfar to -inf where the ray hits something.
+    for (size_t i = 0; i < count; ++i) {
+      if (valid[i] != 0) (*clear)[begin + i] = rays.tfar[i] >= 0.0f ? 1 : 0;
+    }
+  }
 }
 
 }  // namespace visim

@@ -12,6 +12,7 @@
 #include "Eigen/Core"
 #include "absl/status/status.h"
 #include "camera/camera_model.h"
+#include "features/line_of_sight.h"
 #include "trajectory/time.h"
 #include "trajectory/trajectory.h"
 #include "world/world.h"
@@ -77,6 +78,9 @@ class ImageRenderer {
   // `t_imu`. False when a pose it needs lies outside the trajectory. Frames of one camera must
   // come in time order (the image-noise stream follows it). Not thread-safe: one caller.
   virtual bool Render(int cam, TimeNs t_imu, RenderedImage* out) = 0;
+  // The occlusion test of the prepared world for the cameras' observations (so that the sparse
+  // features are those the images show), or null; valid while the renderer lives.
+  virtual const LineOfSight* line_of_sight() const { return nullptr; }
 };
 
 }  // namespace visim

@@ -122,6 +122,13 @@ std::vector<TimeNs> CameraRig::FrameStamps(int cam, TimeNs imu_begin, TimeNs imu
   return stamps;
 }
 
+void CameraRig::SetLineOfSight(const LineOfSight* line_of_sight) {
+  for (CameraState& state : cameras_) {
+    VISIM_CHECK(state.lookahead == nullptr) << "SetLineOfSight after StartLookahead";
+    state.query->set_line_of_sight(line_of_sight);
+  }
+}
+
 void CameraRig::StartLookahead(int cam, std::vector<TimeNs> stamps, const Trajectory& trajectory,
                                const FeatureMap& map) {
   StopLookahead(cam);  // one at a time per camera

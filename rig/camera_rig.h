@@ -175,6 +175,11 @@ class CameraRig {
   bool Observe(int cam, TimeNs t_cam, const Trajectory& trajectory, const FeatureMap& map,
                std::vector<CameraObservation>* out);
 
+  // From now on, points hidden from a camera behind the world's surfaces are not observed
+  // (null: no occlusion, the default). Call before StartLookahead; `line_of_sight` must outlive
+  // the rig.
+  void SetLineOfSight(const LineOfSight* line_of_sight);
+
   // Computes the visibility of camera `cam`'s frames stamped `stamps` (camera clock, in the order
   // Observe() will be called for them) on a second thread, ahead of those calls
   // (frame_lookahead.h). Observe() of these frames with this trajectory and map then only selects

@@ -86,7 +86,12 @@ absl::Status Simulator::Build() {
   }
   if (scene_.cameras.has_value()) {
     VISIM_RETURN_IF_ERROR(BuildCameras());
-    if (scene_.render.has_value()) VISIM_RETURN_IF_ERROR(BuildRenderer());
+    if (scene_.render.has_value()) {
+      VISIM_RETURN_IF_ERROR(BuildRenderer());
+      // The features are then those the images show: none hidden behind a surface.
+      rig_->SetLineOfSight(renderer_->line_of_sight());
+    }
+    StartCameraLookahead();
     nlohmann::json cameras = nlohmann::json::array();
     for (int cam = 0; cam < rig_->num_cameras(); ++cam) {
       nlohmann::json camera = WriteParams(scene_.cameras->cameras[cam]);
@@ -139,18 +144,20 @@ absl::Status Simulator::BuildCameras() {
   next_frame_.assign(rig_->num_cameras(), 1);  // OpenVINS's first frame is one period in
   cameras_done_.assign(rig_->num_cameras(), false);
   observations_per_camera_.assign(rig_->num_cameras(), 0);
-  if (options_.camera_lookahead) {
-    // The stamps EmitFrame() will ask for, in its order.
-    for (int cam = 0; cam < rig_->num_cameras(); ++cam) {
-      std::vector<TimeNs> stamps;
-      for (int64_t k = next_frame_[cam]; frame_clocks_[cam].At(k) <= end_time_; ++k) {
-        stamps.push_back(frame_clocks_[cam].At(k) - rig_->camera(cam).time_offset_ns());
-      }
-      rig_->StartLookahead(cam, std::move(stamps), *trajectory_, *map_);
-    }
-  }
   observations_.reserve(static_cast<size_t>(params.num_pts));
   return absl::OkStatus();
+}
+
+void Simulator::StartCameraLookahead() {
+  if (!options_.camera_lookahead) return;
+  // The stamps EmitFrame() will ask for, in its order.
+  for (int cam = 0; cam < rig_->num_cameras(); ++cam) {
+    std::vector<TimeNs> stamps;
+    for (int64_t k = next_frame_[cam]; frame_clocks_[cam].At(k) <= end_time_; ++k) {
+      stamps.push_back(frame_clocks_[cam].At(k) - rig_->camera(cam).time_offset_ns());
+    }
+    rig_->StartLookahead(cam, std::move(stamps), *trajectory_, *map_);
+  }
 }
 
 absl::Status Simulator::BuildRenderer() {

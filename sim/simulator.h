@@ -109,6 +109,8 @@ class Simulator {
   absl::Status Build();
   bool RefillImu();
   absl::Status BuildCameras();
+  // The cameras' visibility on second threads (options_.camera_lookahead), once the rig is final.
+  void StartCameraLookahead();
   absl::Status BuildRenderer();
   // IMU-clock time of camera `cam`'s next frame (INT64_MAX when it has none left).
   TimeNs NextFrameTime(int cam) const;

@@ -277,7 +277,10 @@ visim_cc_test(
     srcs = ["e2e_render_test.cc"],
     data = E2E_SCENE_DATA,
     tier = "e2e",
-    deps = E2E_DEPS + ["@opencv//:imgcodecs"],
+    deps = E2E_DEPS + [
+        "@opencv//:imgcodecs",
+        "@opencv//:imgproc",
+    ],
 )
 
 # libFuzzer targets built with clang outside Bazel's gcc toolchain, run with a fixed seed over the

@@ -1,7 +1,8 @@
 // Rendered images end to end: the example image scenes run through the engine write one PNG per
 // listed frame (read back by OpenCV's imread), byte-identical for 1 and 2 render threads and run
 // to run; the in-process stream hands out the same frames' images; the from_world map lies on
-// the world's surfaces; a render block without a world is a config error.
+// the world's surfaces; points hidden behind a mesh's surfaces are not observed (the features are
+// those the images show); a render block without a world is a config error.
 
 #include <algorithm>
 #include <cmath>
@@ -16,6 +17,7 @@
 #include "absl/strings/str_cat.h"
 #include "gtest/gtest.h"
 #include "opencv2/imgcodecs.hpp"
+#include "opencv2/imgproc.hpp"
 #include "sim/simulator.h"
 #include "tests/e2e_util.h"
 
@@ -37,6 +39,121 @@ nlohmann::json ShortPatch(int threads) {
   return {{"duration_s", 3.0},
           {"world", {{"texture", {{"texels_per_m", 40}}}}},
           {"render", {{"threads", threads}}}};
+}
+
+// A textured back wall at y = 6 and an untextured panel at y = `panel_y` spanning x in [-1, 2],
+// z in [0, 3], as an OBJ file (the panel carries no corners, so no map points).
+std::string WriteWallAndPanel(const std::string& dir, double panel_y) {
+  std::filesystem::create_directories(dir);
+  cv::Mat texture(500, 1200, CV_8UC1, cv::Scalar(128));
+  cv::RNG rng(7);
+  for (int i = 0; i < 400; ++i) {
+    const cv::Point corner(rng.uniform(0, 1200), rng.uniform(0, 500));
+    cv::rectangle(texture, corner, corner + cv::Point(rng.uniform(8, 40), rng.uniform(8, 40)),
+                  cv::Scalar(rng.uniform(0, 255)), cv::FILLED);
+  }
+  cv::imwrite(dir + "/wall.png", texture);
+  std::ofstream(dir + "/scene.mtl") << "newmtl wall\nKd 1 1 1\nmap_Kd wall.png\n"
+                                    << "newmtl panel\nKd 0.3 0.3 0.3\n";
+  std::ofstream obj(dir + "/scene.obj");
+  obj << "mtllib scene.mtl\n"
+      << "v -6 6 -1\nv 6 6 -1\nv 6 6 4\nv -6 6 4\n"
+      << "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+      << "usemtl wall\nf 1/1 2/2 3/3 4/4\n"
+      << "v -1 " << panel_y << " 0\nv 2 " << panel_y << " 0\nv 2 " << panel_y << " 3\nv -1 "
+      << panel_y << " 3\n"
+      << "usemtl panel\nf 5 6 7 8\n";
+  return dir + "/scene.obj";
+}
+
+struct SightRun {
+  int observations = 0;
+  int behind_panel = 0;     // observations whose line of sight crosses the panel at y = 3
+  int depth_disagrees = 0;  // observations whose rendered depth is not the point's depth
+};
+
+// 2 s on a circle of radius 0.5 m around (0, 0, 1.5), the camera looking along the heading
+// (+y at the start, towards the wall), rendering depth.
+SightRun RunWallAndPanel(double panel_y, bool lookahead) {
+  const std::string dir = TempDir(absl::StrCat("sight_", panel_y, "_", lookahead));
+  const nlohmann::json json = {
+      {"trajectory",
+       {{"type", "circle"}, {"radius_m", 0.5}, {"period_s", 40.0}, {"duration_s", 2.0}}},
+      {"imu", {{"rate_hz", 200}}},
+      {"cameras",
+       {{"cameras",
+         {{{"model",
+            {{"type", "pinhole"},
+             {"width", 640},
+             {"height", 480},
+             {"fx", 320},
+             {"fy", 320},
+             {"cx", 319.5},
+             {"cy", 239.5}}},
+           {"T_IC", {{0, 0, 1, 0}, {-1, 0, 0, 0}, {0, -1, 0, 0}, {0, 0, 0, 1}}},
+           {"pixel_noise_sigma", 0.0}}}},
+        {"num_pts", 400},
+        {"max_depth", 10.0}}},
+      {"camera_rate_hz", 10},
+      {"start_distance_m", 0.0},
+      {"world", {{"type", "obj_mesh"}, {"file", WriteWallAndPanel(dir, panel_y)}}},
+      {"feature_map", {{"type", "from_world"}}},
+      {"render", {{"type", "embree"}, {"depth", true}}},
+      {"outputs", nlohmann::json::array()}};
+  auto scene = ReadScene(json, "sight test", "");
+  EXPECT_TRUE(scene.ok()) << scene.status().message();
+  SimulatorOptions options;
+  options.camera_lookahead = lookahead;
+  auto sim = Simulator::Create(*scene, options);
+  EXPECT_TRUE(sim.ok()) << sim.status().message();
+  SightRun run;
+  Simulator::Event event;
+  while ((*sim)->Next(&event)) {
+    if (event.frame == nullptr) continue;
+    EXPECT_NE(event.image, nullptr);
+    const double angle = 2 * M_PI * 1e-9 * static_cast<double>(event.frame->t_imu) / 40.0;
+    const Eigen::Vector3d centre(0.5 * std::cos(angle), 0.5 * std::sin(angle), 1.5);
+    const Eigen::Vector3d forward(-std::sin(angle), std::cos(angle), 0.0);
+    for (const CameraObservation& o : *event.frame->observations) {
+      ++run.observations;
+      // Where the line of sight crosses y = 3, if it does before the point.
+      const Eigen::Vector3d to = o.p_G - centre;
+      const double f = (3.0 - centre.y()) / to.y();
+      const Eigen::Vector3d cross = centre + f * to;
+      if (f > 0 && f < 1 && cross.x() > -1 && cross.x() < 2 && cross.z() > 0 && cross.z() < 3) {
+        ++run.behind_panel;
+      }
+      const int c = static_cast<int>(std::lround(o.uv_true.x()));
+      const int r = static_cast<int>(std::lround(o.uv_true.y()));
+      const double depth = to.dot(forward);
+      const double rendered = event.image->depth_m[static_cast<size_t>(r) * 640 + c];
+      if (std::abs(rendered - depth) > 0.01 * depth) ++run.depth_disagrees;
+    }
+  }
+  EXPECT_TRUE((*sim)->status().ok()) << (*sim)->status().message();
+  return run;
+}
+
+TEST(E2eRender, PointsHiddenBehindTheWorldAreNotObserved) {
+  // The panel behind the camera: the wall's points in the panel's place are observed.
+  const SightRun open = RunWallAndPanel(-3.0, true);
+  EXPECT_GT(open.observations, 1000);
+  EXPECT_GT(open.behind_panel, 100);
+  // Every observation has the depth the image shows at its pixel, but for a few at an edge (the
+  // wall's, the panel's) that round to the neighbouring pixel.
+  EXPECT_LE(open.depth_disagrees, open.observations / 200);
+  std::printf("panel out of view: %d observations, %d behind the panel's place, %d off depth\n",
+              open.observations, open.behind_panel, open.depth_disagrees);
+  // The panel in front of the wall: none of them, with and without the camera lookahead.
+  for (bool lookahead : {true, false}) {
+    SCOPED_TRACE(lookahead ? "lookahead" : "no lookahead");
+    const SightRun hidden = RunWallAndPanel(3.0, lookahead);
+    EXPECT_GT(hidden.observations, 500);
+    EXPECT_EQ(hidden.behind_panel, 0);
+    EXPECT_LE(hidden.depth_disagrees, hidden.observations / 200);
+    std::printf("panel in view: %d observations, %d behind the panel, %d off depth\n",
+                hidden.observations, hidden.behind_panel, hidden.depth_disagrees);
+  }
 }
 
 TEST(E2eRender, OnePngPerListedFrameReadableByOpenCv) {

@@ -66,9 +66,10 @@ void BM_Format(benchmark::State& state) {
   int64_t chars = 0;
   for (auto _ : state) {
     for (double v : values) {
-      char* end = Formatter::Write(v, buffer);
-      benchmark::DoNotOptimize(end);
-      chars += end - buffer;
+      chars += Formatter::Write(v, buffer) - buffer;
+      // Not DoNotOptimize(end): gcc's code for its "+m,r" operand with -fsanitize=address left
+      // garbage in the pointer. The count depends on every write, and the buffer escapes here.
+      benchmark::DoNotOptimize(buffer);
     }
     benchmark::ClobberMemory();
   }

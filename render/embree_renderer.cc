@@ -6,7 +6,9 @@
 // distance, over the cosine's square root: between the isotropic and the anisotropic extremes,
 // divided by the supersampling). With AVX2, a packet's hits on one surface are shaded eight at a
 // time (gathers from per-triangle tables, Texture::SampleAvx2) with the scalar code's operations
-// in the scalar code's order, so images have the same bits either way. Rows run on a fixed set of
+// in the scalar code's order, so images have the same bits either way. A world of at most 16
+// rectangles (the built-in boxes) is intersected analytically instead of by Embree
+// (render/rectangle_caster.h), unless `intersection` is "embree". Rows run on a fixed set of
 // threads (render/row_workers.h); a row's pixels depend on nothing but the row, so images are
 // byte-identical for any thread count.
 //
@@ -125,7 +127,6 @@ struct ShadingTable {
   std::vector<float> s0, t0, s1, t1, s2, t2;  // texture coordinates of the three corners
   std::vector<float> nx, ny, nz;              // unit normal
   std::vector<float> texels_per_metre;
-  bool lanes = false;  // the surface's texture has lane sampling
 };
 
 // The mip level of a hit at `range` [m] through a pixel of `pixel_angle` [rad], `cosine` off
@@ -228,7 +229,7 @@ __attribute__((target("avx2"))) void ShadeLanesAvx2(const RTCRayHit16& packet, i
 
 #if defined(__x86_64__) || defined(__i386__)
 // LodScalar for lanes [o, o + 8) of rectangle hits (0 where nothing is hit).
-__attribute__((target("avx2"))) void ShadeRectangleLanesAvx2(
+__attribute__((target("avx2"))) void RectangleLodLanesAvx2(
     const RectangleHits& hits, int o, const float* pixel_angle, const int* pixel_index,
     float supersampling, const float* surface_texels_per_metre, float* lod_out) {
   const __m256i surface = _mm256_load_si256(reinterpret_cast<const __m256i*>(hits.surface + o));
@@ -440,7 +441,6 @@ class EmbreeRenderer : public ImageRenderer {
         table.nz.push_back(normal.z());
         table.texels_per_metre.push_back(world.TexelsPerMetre(g, prim));
       }
-      table.lanes = world.textures()[surface.texture].HasLaneSampling();
     }
     surface_texels_per_metre_.clear();
     for (size_t g = 0; g < world.surfaces().size(); ++g) {
@@ -482,14 +482,15 @@ class EmbreeRenderer : public ImageRenderer {
       }
       for (int i = count; i < kPacket; ++i) pixel_index[i] = 0;
 #if defined(__x86_64__) || defined(__i386__)
-      if (lanes_ && lane_mask != 0 && tables_[geom].lanes) {
-        const Texture& texture = world.textures()[world.surfaces()[geom].texture];
+      const Texture* texture =
+          lane_mask != 0 ? &world.textures()[world.surfaces()[geom].texture] : nullptr;
+      if (lanes_ && texture != nullptr && texture->HasLaneSampling()) {
         for (int half = 0; half < 2; ++half) {
           if (((lane_mask >> (8 * half)) & 0xffu) == 0) continue;
           ShadeLanesAvx2(packet, half, lane_mask, tables_[geom], pixel_angle, pixel_index,
                          supersampling, lane_s + 8 * half, lane_t + 8 * half, lane_lod + 8 * half);
-          texture.SampleAvx2(lane_s + 8 * half, lane_t + 8 * half, lane_lod + 8 * half,
-                             lane_value + 8 * half);
+          texture->SampleAvx2(lane_s + 8 * half, lane_t + 8 * half, lane_lod + 8 * half,
+                              lane_value + 8 * half);
         }
       } else {
         lane_mask = 0;
@@ -557,8 +558,8 @@ class EmbreeRenderer : public ImageRenderer {
 #if defined(__x86_64__) || defined(__i386__)
       if (lanes_) {
         for (int o = 0; o < kPacket; o += 8) {
-          ShadeRectangleLanesAvx2(hits, o, pixel_angle, pixel_index, supersampling,
-                                  surface_texels_per_metre_.data(), lane_lod + o);
+          RectangleLodLanesAvx2(hits, o, pixel_angle, pixel_index, supersampling,
+                                surface_texels_per_metre_.data(), lane_lod + o);
           // One texture per pass over the eight lanes: usually one or two passes.
           unsigned todo = 0;
           for (int i = 0; i < 8; ++i) todo |= (hits.surface[o + i] >= 0 ? 1u : 0u) << i;

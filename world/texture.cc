@@ -47,23 +47,21 @@ Texture::Texture(int width, int height, std::vector<uint8_t> pixels, Wrap wrap) 
   for (Level& level : levels_) {
     level.tiles_x = (level.width + 7) / 8;
     const size_t tiles_y = (level.height + 7) / 8;
+    level.offset = total;
     total += static_cast<size_t>(level.tiles_x) * tiles_y * 64;
   }
   lane_sampling_ =
       wrap_ == Wrap::kClamp && levels_.size() <= kLaneLevels &&
       total + kGatherPadding <= static_cast<size_t>(std::numeric_limits<int32_t>::max());
   texels_.assign(total + kGatherPadding, 0);
-  size_t offset = 0;
   for (size_t k = 0; k < levels_.size(); ++k) {
-    Level& level = levels_[k];
-    level.offset = offset;
-    uint8_t* tiled = texels_.data() + offset;
+    const Level& level = levels_[k];
+    uint8_t* tiled = texels_.data() + level.offset;
     for (int y = 0; y < level.height; ++y) {
       for (int x = 0; x < level.width; ++x) {
         tiled[Index(level, x, y)] = images[k][static_cast<size_t>(y) * level.width + x];
       }
     }
-    offset += static_cast<size_t>(level.tiles_x) * ((level.height + 7) / 8) * 64;
     if (lane_sampling_) {
       lane_levels_.width[k] = level.width;
       lane_levels_.height[k] = level.height;

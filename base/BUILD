@@ -55,6 +55,21 @@ visim_cc_test(
     ],
 )
 
+# Append-only storage in fixed chunks: grows without copying or moving its elements.
+cc_library(
+    name = "chunked_array",
+    hdrs = ["chunked_array.h"],
+)
+
+visim_cc_test(
+    name = "chunked_array_test",
+    srcs = ["test/chunked_array_test.cc"],
+    deps = [
+        ":chunked_array",
+        "@gtest//:gtest_main",
+    ],
+)
+
 cc_library(
     name = "stopwatch",
     srcs = ["stopwatch.cc"],

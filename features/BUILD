@@ -25,6 +25,7 @@ cc_library(
     hdrs = ["feature_map.h"],
     deps = [
         ":cell_scan",
+        "//base:chunked_array",
         "//base:status",
         "@absl",
         "@eigen",

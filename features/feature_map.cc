@@ -27,6 +27,7 @@ FeatureMap& FeatureMap::operator=(FeatureMap&& other) noexcept {
   inv_cell_size_ = other.inv_cell_size_;
   stamp_ = other.stamp_;
   positions_ = std::move(other.positions_);
+  ids_are_indices_ = other.ids_are_indices_;
   ids_ = std::move(other.ids_);
   ids_ascending_ = other.ids_ascending_;
   max_id_ = other.max_id_;
@@ -39,6 +40,7 @@ FeatureMap& FeatureMap::operator=(FeatureMap&& other) noexcept {
 
 void FeatureMap::Clear() {
   positions_.clear();
+  ids_are_indices_ = true;
   ids_.clear();
   ids_ascending_ = true;
   max_id_ = 0;
@@ -75,28 +77,31 @@ absl::Status FeatureMap::Add(uint64_t id, const Eigen::Vector3d& p_G) {
     return absl::ResourceExhaustedError("feature map is full (2^32 - 1 points)");
   }
   const uint32_t index = static_cast<uint32_t>(positions_.size());
-  if (ids_ascending_ && !ids_.empty() && id <= ids_.back()) {
+  if (ids_ascending_ && index > 0 && id <= this->id(index - 1)) {
     // The first id out of order: from now on ids are looked up in a hash map.
     if (IndexOf(id) >= 0) {
       return absl::AlreadyExistsError(absl::StrCat("map point id ", id, " is used twice"));
     }
-    index_of_id_.reserve(ids_.size() + 1);
-    for (uint32_t i = 0; i < ids_.size(); ++i) index_of_id_.emplace(ids_[i], i);
+    index_of_id_.reserve(index + 1);
+    for (uint32_t i = 0; i < index; ++i) index_of_id_.emplace(this->id(i), i);
     ids_ascending_ = false;
   }
   if (!ids_ascending_ && !index_of_id_.emplace(id, index).second) {
     return absl::AlreadyExistsError(absl::StrCat("map point id ", id, " is used twice"));
   }
+  if (ids_are_indices_ && id != index) {
+    for (uint32_t i = 0; i < index; ++i) ids_.push_back(i);
+    ids_are_indices_ = false;
+  }
   ++stamp_.version;
   positions_.push_back(p_G);
-  ids_.push_back(id);
+  if (!ids_are_indices_) ids_.push_back(id);
   max_id_ = std::max(max_id_, id);
   const Eigen::Vector3i cell = CellOf(p_G);
   auto [it, inserted] = cell_of_key_.emplace(Key(cell), static_cast<uint32_t>(cells_.size()));
   if (inserted) cells_.push_back(Cell{cell, {}, {}});
   Cell& c = cells_[it->second];
   c.points.push_back(index);
-  c.positions.push_back(p_G);
   const size_t n = c.points.size();
   if (c.local_x.size() < n) {
     for (std::vector<float>* axis : {&c.local_x, &c.local_y, &c.local_z}) {
@@ -112,8 +117,17 @@ absl::Status FeatureMap::Add(uint64_t id, const Eigen::Vector3d& p_G) {
 
 int64_t FeatureMap::IndexOf(uint64_t id) const {
   if (ids_ascending_) {
-    const auto it = std::lower_bound(ids_.begin(), ids_.end(), id);
-    return it != ids_.end() && *it == id ? it - ids_.begin() : -1;
+    // Binary search for the first index whose id is >= `id`.
+    size_t lo = 0, hi = size();
+    while (lo < hi) {
+      const size_t mid = lo + (hi - lo) / 2;
+      if (this->id(mid) < id) {
+        lo = mid + 1;
+      } else {
+        hi = mid;
+      }
+    }
+    return lo < size() && this->id(lo) == id ? static_cast<int64_t>(lo) : -1;
   }
   auto it = index_of_id_.find(id);
   return it == index_of_id_.end() ? -1 : static_cast<int64_t>(it->second);

@@ -12,6 +12,7 @@
 #include "Eigen/Core"
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/status.h"
+#include "base/chunked_array.h"
 
 namespace visim {
 
@@ -35,9 +36,10 @@ class FeatureMap {
 
   size_t size() const { return positions_.size(); }
   bool empty() const { return positions_.empty(); }
-  // By dense index 0..size()-1 (insertion order).
+  // By dense index 0..size()-1 (insertion order). A position's address is stable: the map never
+  // moves a point it holds.
   const Eigen::Vector3d& position(size_t index) const { return positions_[index]; }
-  uint64_t id(size_t index) const { return ids_[index]; }
+  uint64_t id(size_t index) const { return ids_are_indices_ ? index : ids_[index]; }
   // Index of `id`, or -1.
   int64_t IndexOf(uint64_t id) const;
   // The largest id, or 0 for an empty map (ids made unique per camera offset by max_id() + 1).
@@ -62,12 +64,11 @@ class FeatureMap {
   Eigen::Vector3d CellCenter(const Eigen::Vector3i& cell) const {
     return (cell.cast<double>() + Eigen::Vector3d::Constant(0.5)) * cell_size_;
   }
-  // A non-empty grid cell. Its points' positions are stored again inside the cell, contiguously,
-  // so a query streams through memory instead of gathering from the whole map.
+  // A non-empty grid cell. A query streams through the single-precision local coordinates; only
+  // the few points they let through are looked up in the map (by index) for the exact test.
   struct Cell {
     Eigen::Vector3i cell;
-    std::vector<uint32_t> points;            // indices into the map
-    std::vector<Eigen::Vector3d> positions;  // positions[i] == position(points[i])
+    std::vector<uint32_t> points;  // indices into the map, in the order they were added
     // positions[i] - CellCenter(cell) in single precision, one array per axis, padded with NaN to
     // a multiple of kCellScanLanes: the input of a query's conservative first pass (cell_scan.h).
     std::vector<float> local_x, local_y, local_z;
@@ -97,11 +98,16 @@ class FeatureMap {
   double cell_size_;
   double inv_cell_size_;
   Stamp stamp_;
-  std::vector<Eigen::Vector3d> positions_;
-  std::vector<uint64_t> ids_;
-  // While every id has been larger than the one before (as generators number them), ids_ is
-  // sorted: a duplicate is impossible and IndexOf() is a binary search, so no hash map is kept.
-  // The first id out of order builds index_of_id_, used from then on.
+  // Chunked, not vectors: a map of a long drive holds millions of points, added one at a time; a
+  // vector would copy them at every doubling and keep up to twice their size.
+  ChunkedArray<Eigen::Vector3d> positions_;
+  // While every id equals its index (generators number their points 0, 1, 2, ...) no id is
+  // stored: id(i) is i. The first other id fills ids_ with the indices so far.
+  bool ids_are_indices_ = true;
+  ChunkedArray<uint64_t> ids_;
+  // While every id has been larger than the one before, the ids are sorted: a duplicate is
+  // impossible and IndexOf() is a binary search, so no hash map is kept. The first id out of
+  // order builds index_of_id_, used from then on.
   bool ids_ascending_ = true;
   uint64_t max_id_ = 0;
   absl::flat_hash_map<uint64_t, uint32_t> index_of_id_;

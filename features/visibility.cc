@@ -242,13 +242,13 @@ void VisibilityQuery::Run(const FeatureMap& map, const Eigen::Matrix3d& R_GC,
     uint32_t* hits = scan_hits_.data();
     const size_t num_hits = ScanCell(frustum, cell.local_x.data(), cell.local_y.data(),
                                      cell.local_z.data(), count, hits);
-    const Eigen::Vector3d* positions = cell.positions.data();
     const uint32_t* points = cell.points.data();
     const Eigen::Vector3d** out_p = candidate_p_G_.data() + n;
     uint32_t* out_i = candidate_index_.data() + n;
     for (size_t h = 0; h < num_hits; ++h) {
-      out_p[h] = positions + hits[h];
-      out_i[h] = points[hits[h]];
+      const uint32_t index = points[hits[h]];
+      out_p[h] = &map.position(index);
+      out_i[h] = index;
     }
     n += num_hits;
     // Pass 2, exact: the depth test and the projection, fused in the lens's kernel, a chunk at a

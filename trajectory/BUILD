@@ -1,4 +1,5 @@
 # Time, Lie groups, pose files and trajectory models.
+load("//noise:build_defs.bzl", "DETERMINISTIC_COPTS")
 load("//tools:benchmark.bzl", "visim_benchmark")
 load("//tools:testing.bzl", "visim_cc_test")
 
@@ -223,9 +224,16 @@ cc_library(
         "bspline_se3.cc",
         "bspline_se3_fit.cc",
     ],
-    hdrs = ["bspline_se3.h"],
+    hdrs = [
+        "bspline_se3.h",
+        "bspline_se3_kernel.h",
+    ],
     alwayslink = 1,
+    # -Wno-psabi: see bspline_se3_kernel.h (no 32-byte vector crosses a real call).
+    copts = DETERMINISTIC_COPTS + ["-Wno-psabi"],
     deps = [
+        "//simd:isa",
+        "//simd:lanes",
         ":control_points",
         ":fit_residual",
         ":lie",
@@ -261,6 +269,18 @@ visim_cc_test(
     deps = [
         ":bspline_se3",
         ":test_csv",
+        "@gtest//:gtest_main",
+    ],
+)
+
+visim_cc_test(
+    name = "bspline_se3_kernel_test",
+    srcs = ["test/bspline_se3_kernel_test.cc"],
+    copts = DETERMINISTIC_COPTS,
+    deps = [
+        ":bspline_se3",
+        ":lie",
+        "//simd:isa",
         "@gtest//:gtest_main",
     ],
 )

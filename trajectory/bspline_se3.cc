@@ -8,6 +8,8 @@
 #include "absl/strings/str_format.h"
 #include "base/status_macros.h"
 #include "plugins/registry.h"
+#include "simd/isa.h"
+#include "simd/lanes.h"
 #include "trajectory/control_points.h"
 
 namespace visim {
@@ -125,49 +127,8 @@ void BsplineSe3Trajectory::Precompute() {
   inv_dt_s_ = 1.0 / knots_.spacing_s();
 }
 
-SE3d BsplineSe3Trajectory::ScaledExp(const Increment& inc, double beta) const {
-  // exp(beta [w; v]) with R = I + s1 W + s2 W^2 and p = beta v + s2 (w x v) + s3 w x (w x v),
-  // s1 = beta sin(phi)/phi, s2 = beta^2 (1 - cos phi)/phi^2, s3 = beta^3 (phi - sin phi)/phi^3.
-  const double phi = beta * inc.theta;
-  double sin_over, one_minus_cos_over, t_minus_sin_over;
-  if (phi < 1e-4) {
-    const double p2 = phi * phi;
-    sin_over = 1.0 - p2 / 6.0 * (1.0 - p2 / 20.0);
-    one_minus_cos_over = 0.5 - p2 / 24.0 * (1.0 - p2 / 30.0);
-    t_minus_sin_over = 1.0 / 6.0 - p2 / 120.0 + p2 * p2 / 5040.0;
-  } else {
-    const double s = std::sin(phi), c = std::cos(phi);
-    const double p2 = phi * phi;
-    sin_over = s / phi;
-    // 1 - cos without cancellation on both sides of pi/2.
-    one_minus_cos_over = (c > 0.0 ? s * s / (1.0 + c) : 1.0 - c) / p2;
-    t_minus_sin_over = phi < 0.05
-                           ? 1.0 / 6.0 - p2 / 120.0 + p2 * p2 / 5040.0 - p2 * p2 * p2 / 362880.0
-                           : (phi - s) / (p2 * phi);
-  }
-  const double s1 = beta * sin_over;
-  const double s2 = beta * beta * one_minus_cos_over;
-  const double s3 = beta * beta * beta * t_minus_sin_over;
-  const Eigen::Vector3d& w = inc.w;
-  // W^2 = w w^T - |w|^2 I.
-  const double theta2 = inc.theta * inc.theta;
-  SE3d out;
-  out.R(0, 0) = 1.0 + s2 * (w.x() * w.x() - theta2);
-  out.R(1, 1) = 1.0 + s2 * (w.y() * w.y() - theta2);
-  out.R(2, 2) = 1.0 + s2 * (w.z() * w.z() - theta2);
-  const double xy = s2 * w.x() * w.y(), xz = s2 * w.x() * w.z(), yz = s2 * w.y() * w.z();
-  out.R(0, 1) = xy - s1 * w.z();
-  out.R(1, 0) = xy + s1 * w.z();
-  out.R(0, 2) = xz + s1 * w.y();
-  out.R(2, 0) = xz - s1 * w.y();
-  out.R(1, 2) = yz - s1 * w.x();
-  out.R(2, 1) = yz + s1 * w.x();
-  out.p = beta * inc.v + s2 * inc.w_x_v + s3 * inc.w_x_w_x_v;
-  return out;
-}
-
-bool BsplineSe3Trajectory::EvaluateAt(TimeNs t, double fraction_ns, Derivatives order,
-                                      Kinematics* out) const {
+bool BsplineSe3Trajectory::Segment(TimeNs t, double fraction_ns,
+                                   spline_kernel::SegmentRef* ref) const {
   int64_t i;
   double u;
   knots_.Locate(t, fraction_ns, 0, &i, &u);
@@ -179,78 +140,50 @@ bool BsplineSe3Trajectory::EvaluateAt(TimeNs t, double fraction_ns, Derivatives 
     i = last_segment;  // exactly at the last knot: the end of the last segment
     u = 1.0;
   }
-  const double u2 = u * u, u3 = u2 * u;
-  constexpr double kSixth = 1.0 / 6.0;
-  const double b0 = kSixth * (5.0 + 3.0 * u - 3.0 * u2 + u3);
-  const double b1 = kSixth * (1.0 + 3.0 * u + 3.0 * u2 - 2.0 * u3);
-  const double b2 = kSixth * u3;
-  const Increment& inc0 = increments_[i];
-  const Increment& inc1 = increments_[i + 1];
-  const Increment& inc2 = increments_[i + 2];
-  const SE3d A0 = ScaledExp(inc0, b0);
-  const SE3d A1 = ScaledExp(inc1, b1);
-  const SE3d A2 = ScaledExp(inc2, b2);
-  const SE3d T = control_[i - 1] * A0 * A1 * A2;
-  out->R_GI = T.R;
-  out->p_GI = T.p;
-  if (order == Derivatives::kPose) return true;
-
-  // Body twist xi = T^-1 dT/dt = [w_I; R^T v_G], accumulated one factor at a time:
-  // xi_j = Ad(A_j^-1) xi_{j-1} + b_j' W_j.
-  const double d0 = kSixth * inv_dt_s_ * (3.0 - 6.0 * u + 3.0 * u2);
-  const double d1 = kSixth * inv_dt_s_ * (3.0 + 6.0 * u - 6.0 * u2);
-  const double d2 = kSixth * inv_dt_s_ * (3.0 * u2);
-  const auto apply_inverse_rotation_part = [](const SE3d& A, const Eigen::Vector3d& w,
-                                              const Eigen::Vector3d& v, Eigen::Vector3d* w_out,
-                                              Eigen::Vector3d* v_out) {
-    // Ad(A^-1) [w; v] = [R^T w; R^T (v - p x w)]
-    *w_out = A.R.transpose() * w;
-    *v_out = A.R.transpose() * (v - A.p.cross(w));
-  };
-  Eigen::Vector3d w = d0 * inc0.w, v = d0 * inc0.v;
-  Eigen::Vector3d w1, v1, w2, v2;
-  apply_inverse_rotation_part(A1, w, v, &w1, &v1);
-  w1 += d1 * inc1.w;
-  v1 += d1 * inc1.v;
-  apply_inverse_rotation_part(A2, w1, v1, &w2, &v2);
-  w2 += d2 * inc2.w;
-  v2 += d2 * inc2.v;
-  out->w_I = w2;
-  out->v_G = T.R * v2;
-  if (order == Derivatives::kVelocity) return true;
-
-  // d/dt xi_j = Ad(A_j^-1) d/dt xi_{j-1} + b_j'' W_j + [xi_j, b_j' W_j].
-  const double inv_dt2 = inv_dt_s_ * inv_dt_s_;
-  const double dd0 = kSixth * inv_dt2 * (-6.0 + 6.0 * u);
-  const double dd1 = kSixth * inv_dt2 * (6.0 - 12.0 * u);
-  const double dd2 = kSixth * inv_dt2 * (6.0 * u);
-  const auto bracket_add = [](const Eigen::Vector3d& xw, const Eigen::Vector3d& xv, double d,
-                              const Increment& inc, Eigen::Vector3d* aw, Eigen::Vector3d* av) {
-    // [xi, d W] = [xw x (d w); xw x (d v) + xv x (d w)]
-    *aw += d * xw.cross(inc.w);
-    *av += d * (xw.cross(inc.v) + xv.cross(inc.w));
-  };
-  Eigen::Vector3d aw = dd0 * inc0.w, av = dd0 * inc0.v;
-  Eigen::Vector3d aw1, av1, aw2, av2;
-  apply_inverse_rotation_part(A1, aw, av, &aw1, &av1);
-  aw1 += dd1 * inc1.w;
-  av1 += dd1 * inc1.v;
-  bracket_add(w1, v1, d1, inc1, &aw1, &av1);
-  apply_inverse_rotation_part(A2, aw1, av1, &aw2, &av2);
-  aw2 += dd2 * inc2.w;
-  av2 += dd2 * inc2.v;
-  bracket_add(w2, v2, d2, inc2, &aw2, &av2);
-  out->alpha_I = aw2;
-  // p' = R nu, so p'' = R (w x nu + nu').
-  out->a_G = T.R * (w2.cross(v2) + av2);
+  *ref = {&control_[i - 1], &increments_[i], u};
   return true;
 }
 
+bool BsplineSe3Trajectory::EvaluateAt(TimeNs t, double fraction_ns, Derivatives order,
+                                      Kinematics* out) const {
+  spline_kernel::SegmentRef ref;
+  if (!Segment(t, fraction_ns, &ref)) return false;
+  spline_kernel::EvaluateSegments<double>(&ref, inv_dt_s_, order, &out);
+  return true;
+}
+
+namespace {
+
+constexpr int kAvx2Lanes = simd::LaneCount<simd::Lanes4>();
+
+// Four samples at once (simd/isa.h): the same bits as four EvaluateSegments<double> calls.
+__attribute__((target("avx2"))) void EvaluateSegmentsAvx2(const spline_kernel::SegmentRef* refs,
+                                                          double inv_dt, Derivatives order,
+                                                          Kinematics* const* out) {
+  spline_kernel::EvaluateSegments<simd::Lanes4>(refs, inv_dt, order, out);
+}
+
+}  // namespace
+
 bool BsplineSe3Trajectory::EvaluateSorted(absl::Span<const TimeNs> times, Derivatives order,
                                           Kinematics* out) const {
-  // The segment lookup is O(1) and the logs are precomputed, so a sorted run needs no state; this
-  // just avoids one virtual call per element.
-  for (size_t k = 0; k < times.size(); ++k) {
+  // The segment lookup is O(1) and the logs are precomputed, so a sorted run needs no state.
+  size_t k = 0;
+  if (simd::ActiveIsa() >= simd::Isa::kAvx2) {
+    spline_kernel::SegmentRef refs[kAvx2Lanes];
+    Kinematics* outs[kAvx2Lanes];
+    for (; k + kAvx2Lanes <= times.size(); k += kAvx2Lanes) {
+      bool all_valid = true;
+      for (int l = 0; l < kAvx2Lanes; ++l) {
+        all_valid = all_valid && Segment(times[k + l], 0.0, &refs[l]);
+        outs[l] = &out[k + l];
+      }
+      // A block with a time outside the range goes one by one below, to stop where it fails.
+      if (!all_valid) break;
+      EvaluateSegmentsAvx2(refs, inv_dt_s_, order, outs);
+    }
+  }
+  for (; k < times.size(); ++k) {
     if (!EvaluateAt(times[k], 0.0, order, &out[k])) return false;
   }
   return true;

@@ -17,6 +17,7 @@
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "plugins/params.h"
+#include "trajectory/bspline_se3_kernel.h"
 #include "trajectory/control_points.h"
 #include "trajectory/fit_residual.h"
 #include "trajectory/lie.h"
@@ -114,17 +115,12 @@ class BsplineSe3Trajectory : public Trajectory {
   const std::optional<SplineFitReport>& fit_report() const { return fit_report_; }
 
  private:
-  // The log of T_{j-1}^-1 T_j and the parts of its exp that do not depend on the scale.
-  struct Increment {
-    Eigen::Vector3d w, v;   // twist
-    Eigen::Vector3d w_x_v;  // w x v
-    Eigen::Vector3d w_x_w_x_v;
-    double theta = 0.0;  // |w|
-  };
+  using Increment = spline_kernel::Increment;
 
   BsplineSe3Trajectory() = default;
   void Precompute();
-  SE3d ScaledExp(const Increment& inc, double beta) const;
+  // The segment of knot time t + fraction_ns; false outside the valid range.
+  bool Segment(TimeNs t, double fraction_ns, spline_kernel::SegmentRef* ref) const;
 
   UniformKnots knots_;
   std::vector<SE3d> control_;

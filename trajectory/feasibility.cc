@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -69,38 +70,64 @@ FeasibilityReport AnalyzeFeasibility(const Trajectory& trajectory,
   DynamicsPeak& angular_acceleration = report.peaks[3];
   DynamicsPeak& jerk = report.peaks[4];
 
-  // Kinematics on a regular grid (plus the end point).
+  // Kinematics on a regular grid (plus the end point), evaluated a block of times at a time
+  // (EvaluateSorted: the spline's batched kernel).
   const TimeNs step = std::max<TimeNs>(1, options.sample_step_ns);
-  Kinematics k, previous;
+  constexpr size_t kBlock = 256;
+  std::vector<TimeNs> times;
+  std::vector<Kinematics> block(kBlock);
+  times.reserve(kBlock);
+  Kinematics previous;
   TimeNs previous_t = range.begin;
   bool have_previous = false;
-  for (TimeNs t = range.begin;; t = std::min(t + step, range.end)) {
-    if (!trajectory.Evaluate(t, Derivatives::kAcceleration, &k)) {
-      report.errors.push_back(
-          absl::StrFormat("evaluation failed at t = %d ns inside the range", t));
-      break;
+  bool done = false;
+  for (TimeNs next = range.begin; !done;) {
+    times.clear();
+    while (times.size() < kBlock && !done) {
+      times.push_back(next);
+      done = next == range.end;
+      next = std::min(next + step, range.end);
     }
-    if (!(k.R_GI.allFinite() && k.p_GI.allFinite() && k.w_I.allFinite() && k.v_G.allFinite() &&
-          k.alpha_I.allFinite() && k.a_G.allFinite())) {
-      report.errors.push_back(
-          absl::StrFormat("non-finite kinematics at t = %.9f s", NanosToSeconds(t)));
-      break;
-    }
-    ++report.samples;
-    Observe(k.v_G.norm(), t, &speed);
-    Observe(k.w_I.norm(), t, &rate);
-    Observe(k.a_G.norm(), t, &acceleration);
-    Observe(k.alpha_I.norm(), t, &angular_acceleration);
-    if (have_previous) {
-      report.path_length_m += (k.p_GI - previous.p_GI).norm();
-      if (t > previous_t) {
-        Observe((k.a_G - previous.a_G).norm() / NanosToSeconds(t - previous_t), t, &jerk);
+    size_t valid = times.size();
+    if (!trajectory.EvaluateSorted(times, Derivatives::kAcceleration, block.data())) {
+      // Find the first time that fails, one at a time.
+      for (valid = 0; valid < times.size(); ++valid) {
+        if (!trajectory.Evaluate(times[valid], Derivatives::kAcceleration, &block[valid])) break;
       }
     }
-    previous = k;
-    previous_t = t;
-    have_previous = true;
-    if (t == range.end) break;
+    bool stop = false;
+    for (size_t b = 0; b < times.size(); ++b) {
+      const TimeNs t = times[b];
+      const Kinematics& k = block[b];
+      if (b == valid) {
+        report.errors.push_back(
+            absl::StrFormat("evaluation failed at t = %d ns inside the range", t));
+        stop = true;
+        break;
+      }
+      if (!(k.R_GI.allFinite() && k.p_GI.allFinite() && k.w_I.allFinite() && k.v_G.allFinite() &&
+            k.alpha_I.allFinite() && k.a_G.allFinite())) {
+        report.errors.push_back(
+            absl::StrFormat("non-finite kinematics at t = %.9f s", NanosToSeconds(t)));
+        stop = true;
+        break;
+      }
+      ++report.samples;
+      Observe(k.v_G.norm(), t, &speed);
+      Observe(k.w_I.norm(), t, &rate);
+      Observe(k.a_G.norm(), t, &acceleration);
+      Observe(k.alpha_I.norm(), t, &angular_acceleration);
+      if (have_previous) {
+        report.path_length_m += (k.p_GI - previous.p_GI).norm();
+        if (t > previous_t) {
+          Observe((k.a_G - previous.a_G).norm() / NanosToSeconds(t - previous_t), t, &jerk);
+        }
+      }
+      previous = k;
+      previous_t = t;
+      have_previous = true;
+    }
+    if (stop) break;
   }
   report.max_speed_m_s = speed.peak;
   report.max_angular_rate_rad_s = rate.peak;

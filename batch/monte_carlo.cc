@@ -255,6 +255,7 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
         }
         // Parallel runs already use the cores; a lone run may use the second one.
         run_options.camera_lookahead = threads == 1;
+        run_options.output_thread = threads == 1;
         status = RunScene(*scene, run_options).status();
       }
       if (!status.ok()) {

@@ -75,6 +75,7 @@ cc_library(
     hdrs = ["feature_map_generator.h"],
     deps = [
         ":feature_map",
+        ":visibility",
         "//camera:camera_model",
         "//trajectory",
         "@absl",

@@ -13,6 +13,7 @@
 #include "absl/status/statusor.h"
 #include "camera/camera_model.h"
 #include "features/feature_map.h"
+#include "features/visibility.h"
 #include "trajectory/trajectory.h"
 
 namespace visim {
@@ -27,6 +28,9 @@ struct MapGenerationCamera {
   // The farthest depth Z at which the scene observes points through this camera; infinite when
   // unknown (a generator then cannot leave out anything the simulated span might see).
   double observed_max_depth = std::numeric_limits<double>::infinity();
+  // Where set, a query of this camera whose field-of-view bounds a generator's own query may copy
+  // instead of sampling the lens again (VisibilityQuery's copying constructor).
+  const VisibilityQuery* field_of_view = nullptr;
 };
 
 struct MapGenerationContext {

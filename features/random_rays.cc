@@ -86,7 +86,11 @@ absl::StatusOr<FeatureMap> RandomRaysGenerator::Generate(
   for (size_t c = 0; c < context.cameras.size(); ++c) {
     const MapGenerationCamera& cam = context.cameras[c];
     VISIM_CHECK(cam.camera != nullptr);
-    VisibilityQuery query(cam.camera, VisibilityLimits{0.1, params_.max_depth});
+    VISIM_CHECK(cam.field_of_view == nullptr || &cam.field_of_view->camera() == cam.camera);
+    const VisibilityLimits limits{0.1, params_.max_depth};
+    VisibilityQuery query = cam.field_of_view != nullptr
+                                ? VisibilityQuery(*cam.field_of_view, limits)
+                                : VisibilityQuery(cam.camera, limits);
     // MaxRange scales with the depth limit.
     const double observed_range = query.MaxRange() * (cam.observed_max_depth / params_.max_depth);
     const TimeRange whole{0, -1};

@@ -35,6 +35,19 @@ VisibilityQuery::VisibilityQuery(const CameraModel* camera, VisibilityLimits lim
   ComputeFieldOfViewBounds();
 }
 
+VisibilityQuery::VisibilityQuery(const VisibilityQuery& like, VisibilityLimits limits)
+    : camera_(like.camera_),
+      limits_(limits),
+      bounded_(like.bounded_),
+      x_min_(like.x_min_),
+      x_max_(like.x_max_),
+      y_min_(like.y_min_),
+      y_max_(like.y_max_) {
+  VISIM_CHECK(limits.min_depth > 0.0 && limits.max_depth >= limits.min_depth)
+      << "depth limits [" << limits.min_depth << ", " << limits.max_depth << "]";
+  for (int i = 0; i < 4; ++i) side_normals_[i] = like.side_normals_[i];
+}
+
 double VisibilityQuery::MaxRange() const {
   if (!bounded_) return std::numeric_limits<double>::infinity();
   const double sx = std::max(std::abs(x_min_), std::abs(x_max_));
@@ -197,6 +210,16 @@ absl::Span<const VisiblePoint> VisibilityQuery::Find(const FeatureMap& map,
   Run(map, R_GC, p_GC, std::numeric_limits<size_t>::max());
   if (limits_.line_of_sight != nullptr) RemoveHidden(map, p_GC);
   return absl::MakeConstSpan(visible_.data(), num_visible_);
+}
+
+void VisibilityQuery::FindInto(const FeatureMap& map, const Eigen::Matrix3d& R_GC,
+                               const Eigen::Vector3d& p_GC, std::vector<VisiblePoint>* out) {
+  // visible_'s size is a capacity (ProjectCandidates grows it, never shrinks it): take out's
+  // memory as that buffer, then hand it back holding just the result.
+  visible_.swap(*out);
+  Find(map, R_GC, p_GC);
+  visible_.swap(*out);
+  out->resize(num_visible_);
 }
 
 void VisibilityQuery::RemoveHidden(const FeatureMap& map, const Eigen::Vector3d& p_GC) {

@@ -50,12 +50,22 @@ class VisibilityQuery {
  public:
   // `camera` must outlive the query.
   VisibilityQuery(const CameraModel* camera, VisibilityLimits limits);
+  // A query of `like`'s camera with `limits`: its field-of-view bounds copied (they depend on the
+  // lens alone and take a few milliseconds to sample), its buffers its own. Another thread may use
+  // the new query while `like` is used.
+  VisibilityQuery(const VisibilityQuery& like, VisibilityLimits limits);
 
   // Every point of `map` visible from the camera pose (R_GC, p_GC), in a deterministic order
   // (cells in grid order, points in insertion order within a cell). The span is valid until the
   // next call; buffers are reused, so steady-state queries do not allocate.
   absl::Span<const VisiblePoint> Find(const FeatureMap& map, const Eigen::Matrix3d& R_GC,
                                       const Eigen::Vector3d& p_GC);
+
+  // Find() with the result in *out (exactly the visible points): the query builds it in out's
+  // memory and keeps out's old buffer for the next query, so nothing is copied. For a result
+  // handed to another thread.
+  void FindInto(const FeatureMap& map, const Eigen::Matrix3d& R_GC, const Eigen::Vector3d& p_GC,
+                std::vector<VisiblePoint>* out);
 
   // min(number of points Find() would return, enough), stopping the search as soon as it has seen
   // `enough` (what a map generator asks: are there at least this many?).

@@ -175,6 +175,9 @@ absl::StatusOr<size_t> Imu::Generate(const Trajectory& trajectory, absl::Span<Im
       const Kinematics& kin = kinematics_[i];
       ImuSample& s = out[written + i];
       s.t = times_[i];
+      s.R_GI = kin.R_GI;
+      s.p_GI = kin.p_GI;
+      s.v_G = kin.v_G;
       s.w_true = kin.w_I;
       s.f_true = kin.R_GI.transpose() * (kin.a_G + gravity);
       if (identity_intrinsics_) {

@@ -93,6 +93,11 @@ struct ImuSample {
   Eigen::Vector3d f_true = Eigen::Vector3d::Zero();      // true f_I = R_GI^T (a_G + g) [m/s^2]
   Eigen::Vector3d bias_gyro = Eigen::Vector3d::Zero();   // true gyro bias in this sample
   Eigen::Vector3d bias_accel = Eigen::Vector3d::Zero();  // true accel bias in this sample
+  // The true pose and velocity at t, from the kinematics the measurements came from: what a
+  // ground-truth output writes, without evaluating the trajectory a second time.
+  Eigen::Matrix3d R_GI = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_GI = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_G = Eigen::Vector3d::Zero();
 };
 
 class Imu {

@@ -105,7 +105,7 @@ std::vector<MapGenerationCamera> CameraRig::MapCameras() const {
   std::vector<MapGenerationCamera> out;
   for (const CameraState& s : cameras_) {
     out.push_back(MapGenerationCamera{&s.camera->model(), s.camera->R_IC(), s.camera->p_IC(),
-                                      params_.max_depth});
+                                      params_.max_depth, s.query.get()});
   }
   return out;
 }
@@ -134,8 +134,8 @@ void CameraRig::StartLookahead(int cam, std::vector<TimeNs> stamps, const Trajec
   StopLookahead(cam);  // one at a time per camera
   CameraState& state = cameras_[cam];
   state.lookahead = std::make_unique<FrameLookahead>(
-      &state.camera->model(), state.camera->R_IC(), state.camera->p_IC(), state.query->limits(),
-      state.camera->time_offset_ns(), std::move(stamps), &trajectory, &map);
+      *state.query, state.camera->R_IC(), state.camera->p_IC(), state.camera->time_offset_ns(),
+      std::move(stamps), &trajectory, &map);
 }
 
 void CameraRig::StopLookahead(int cam) {
@@ -157,7 +157,7 @@ bool CameraRig::Observe(int cam, TimeNs t_cam, const Trajectory& trajectory, con
                         std::vector<CameraObservation>* out) {
   FrameLookahead* lookahead = cameras_[cam].lookahead.get();
   if (lookahead != nullptr && lookahead->trajectory() == &trajectory && lookahead->map() == &map) {
-    if (const FrameLookahead::Frame* frame = lookahead->Take(t_cam)) {
+    if (const FrameLookahead::Frame* frame = lookahead->Take(t_cam, cameras_[cam].query.get())) {
       const bool has_pose = frame->has_pose;
       if (has_pose) {
         Report(cam, t_cam, frame->visible, map, out);

@@ -11,7 +11,8 @@
 namespace visim {
 namespace {
 
-// The caller waits only for a frame in progress, microseconds away: it yields until done().
+// The caller waits only for a frame the worker is computing, microseconds away: it yields until
+// done().
 template <typename Done>
 void YieldUntil(const Done& done) {
   while (!done()) std::this_thread::yield();
@@ -22,19 +23,18 @@ constexpr int kSpinsBeforeSleep = 16;
 
 }  // namespace
 
-FrameLookahead::FrameLookahead(const CameraModel* camera, const Eigen::Matrix3d& R_IC,
-                               const Eigen::Vector3d& p_IC, VisibilityLimits limits,
-                               TimeNs time_offset_ns, std::vector<TimeNs> stamps,
-                               const Trajectory* trajectory, const FeatureMap* map)
-    : camera_(camera),
+FrameLookahead::FrameLookahead(const VisibilityQuery& like, const Eigen::Matrix3d& R_IC,
+                               const Eigen::Vector3d& p_IC, TimeNs time_offset_ns,
+                               std::vector<TimeNs> stamps, const Trajectory* trajectory,
+                               const FeatureMap* map)
+    : query_(like, like.limits()),
       R_IC_(R_IC),
       p_IC_(p_IC),
-      limits_(limits),
       time_offset_ns_(time_offset_ns),
       stamps_(std::move(stamps)),
       trajectory_(trajectory),
       map_(map) {
-  VISIM_CHECK(camera != nullptr && trajectory != nullptr && map != nullptr);
+  VISIM_CHECK(trajectory != nullptr && map != nullptr);
   worker_ = std::thread([this] {
     Work();
     worker_cpu_at_finish_s_.store(ThreadCpuSeconds(), std::memory_order_relaxed);
@@ -62,36 +62,52 @@ FrameLookahead::~FrameLookahead() {
   worker_.join();
 }
 
-void FrameLookahead::Work() {
-  // The worker's own query: its buffers and its cached cells are its own.
-  VisibilityQuery query(camera_, limits_);
-  for (size_t k = 0; k < stamps_.size(); ++k) {
-    WaitForFreeSlot(k);
-    if (stop_.load(std::memory_order_relaxed)) return;
-    Frame& frame = slots_[k % kSlots];
-    frame.t_cam = stamps_[k];
-    Kinematics pose;
-    frame.has_pose = trajectory_->Evaluate(stamps_[k] + time_offset_ns_, Derivatives::kPose, &pose);
-    frame.visible.clear();
-    if (frame.has_pose) {
-      const absl::Span<const VisiblePoint> visible =
-          query.Find(*map_, pose.R_GI * R_IC_, pose.p_GI + pose.R_GI * p_IC_);
-      frame.visible.assign(visible.begin(), visible.end());
-    }
-    produced_.store(k + 1, std::memory_order_release);
+void FrameLookahead::Compute(size_t k, VisibilityQuery* query, Frame* frame) const {
+  frame->t_cam = stamps_[k];
+  Kinematics pose;
+  frame->has_pose = trajectory_->Evaluate(stamps_[k] + time_offset_ns_, Derivatives::kPose, &pose);
+  frame->visible.clear();
+  if (frame->has_pose) {
+    query->FindInto(*map_, pose.R_GI * R_IC_, pose.p_GI + pose.R_GI * p_IC_, &frame->visible);
   }
 }
 
-const FrameLookahead::Frame* FrameLookahead::Take(TimeNs t_cam) {
+void FrameLookahead::Work() {
+  for (;;) {
+    size_t k = claimed_.load(std::memory_order_acquire);
+    if (k >= stamps_.size()) return;
+    WaitForFreeSlot(k);
+    if (stop_.load(std::memory_order_relaxed)) return;
+    // The caller may have taken frame k meanwhile (it computes what the worker has not begun).
+    if (!claimed_.compare_exchange_strong(k, k + 1, std::memory_order_acq_rel)) continue;
+    Compute(k, &query_, &slots_[k % kSlots]);
+    ready_[k % kSlots].store(k + 1, std::memory_order_release);
+  }
+}
+
+void FrameLookahead::AwaitOrClaim(size_t k, bool compute, VisibilityQuery* helper) {
+  std::atomic<size_t>& ready = ready_[k % kSlots];
+  if (ready.load(std::memory_order_acquire) == k + 1) return;
+  // Every frame before k is consumed, so claimed_ >= k: equal means the worker has not started k.
+  size_t unclaimed = k;
+  if (claimed_.compare_exchange_strong(unclaimed, k + 1, std::memory_order_acq_rel)) {
+    if (compute) Compute(k, helper, &slots_[k % kSlots]);
+    return;
+  }
+  YieldUntil([&] { return ready.load(std::memory_order_acquire) == k + 1; });
+}
+
+const FrameLookahead::Frame* FrameLookahead::Take(TimeNs t_cam, VisibilityQuery* helper) {
   VISIM_CHECK(!holding_) << "FrameLookahead::Take() twice without Release()";
+  VISIM_CHECK(helper != nullptr);
   while (next_ < stamps_.size() && stamps_[next_] < t_cam) {
-    // A frame the caller skipped: wait until it is ready, then give its slot back.
-    YieldUntil([&] { return produced_.load(std::memory_order_acquire) > next_; });
+    // A frame the caller skipped: claimed or finished, then its slot goes back.
+    AwaitOrClaim(next_, /*compute=*/false, helper);
     ++next_;
     FreeSlot();
   }
   if (next_ >= stamps_.size() || stamps_[next_] != t_cam) return nullptr;
-  YieldUntil([&] { return produced_.load(std::memory_order_acquire) > next_; });
+  AwaitOrClaim(next_, /*compute=*/true, helper);
   holding_ = true;
   return &slots_[next_ % kSlots];
 }

@@ -10,9 +10,12 @@
 // instead of their sum. The results are the same points in the same order as an inline query
 // gives, so outputs do not change.
 //
-// One producer (the worker), one consumer (the caller), a ring of kSlots frames: the worker runs
-// at most kSlots frames ahead. The caller, waiting for a frame, yields; the worker, on a full
-// ring, yields a little and then sleeps until the caller frees a slot (frame_lookahead.cc).
+// A ring of kSlots frames, consumed by the caller in order: the worker runs at most kSlots frames
+// ahead. Each frame is claimed by one of the two threads (an atomic counter): a frame the worker
+// has not started when the caller needs it, the caller computes itself with its own query rather
+// than wait (when the two parts take about as long, neither thread then idles on the other); a
+// frame the worker is computing, the caller yields for. The worker, on a full ring, yields a
+// little and then sleeps until the caller frees half of it (frame_lookahead.cc).
 
 #include <time.h>
 
@@ -41,19 +44,22 @@ class FrameLookahead {
   };
 
   // Starts the worker on the frames stamped `stamps` (camera clock, increasing), each observed at
-  // IMU time stamp + time_offset_ns with the camera at (R_IC, p_IC) on the IMU. The camera,
+  // IMU time stamp + time_offset_ns with the camera at (R_IC, p_IC) on the IMU, through a query
+  // like `like` (its camera and limits; the caller may go on using `like`). The camera,
   // trajectory and map must outlive this object and stay unchanged.
-  FrameLookahead(const CameraModel* camera, const Eigen::Matrix3d& R_IC,
-                 const Eigen::Vector3d& p_IC, VisibilityLimits limits, TimeNs time_offset_ns,
-                 std::vector<TimeNs> stamps, const Trajectory* trajectory, const FeatureMap* map);
+  FrameLookahead(const VisibilityQuery& like, const Eigen::Matrix3d& R_IC,
+                 const Eigen::Vector3d& p_IC, TimeNs time_offset_ns, std::vector<TimeNs> stamps,
+                 const Trajectory* trajectory, const FeatureMap* map);
   // Stops the worker and waits for it.
   ~FrameLookahead();
   FrameLookahead(const FrameLookahead&) = delete;
   FrameLookahead& operator=(const FrameLookahead&) = delete;
 
-  // The frame stamped t_cam, waiting for the worker if needed, or null when t_cam is not among
-  // the frames still ahead. Frames before t_cam are dropped. Valid until Release().
-  const Frame* Take(TimeNs t_cam);
+  // The frame stamped t_cam, or null when t_cam is not among the frames still ahead. Frames
+  // before t_cam are dropped. A frame the worker has not started is computed here with `helper`,
+  // the caller's own query of this camera (same limits); one in progress is waited for. Valid
+  // until Release().
+  const Frame* Take(TimeNs t_cam, VisibilityQuery* helper);
   // Done with the frame Take() returned: its slot goes back to the worker.
   void Release();
 
@@ -66,6 +72,11 @@ class FrameLookahead {
  private:
   static constexpr size_t kSlots = 32;
   void Work();
+  // Frame k's pose and visible points, with `query`, into `frame`.
+  void Compute(size_t k, VisibilityQuery* query, Frame* frame) const;
+  // Caller: makes frame k (= next_) ready in its slot: the worker's result, or computed here with
+  // `helper` if the worker has not claimed it (`compute` false: a skipped frame, claimed only).
+  void AwaitOrClaim(size_t k, bool compute, VisibilityQuery* helper);
   // Worker: returns once frame k has a free slot (or on stop); on a full ring it sleeps until
   // half of it is free.
   void WaitForFreeSlot(size_t k);
@@ -73,19 +84,21 @@ class FrameLookahead {
   void FreeSlot();
   void WakeWorker();
 
-  const CameraModel* camera_;
+  // The worker's own query: its buffers and its cached cells are its own.
+  VisibilityQuery query_;
   Eigen::Matrix3d R_IC_;
   Eigen::Vector3d p_IC_;
-  VisibilityLimits limits_;
   TimeNs time_offset_ns_;
   std::vector<TimeNs> stamps_;
   const Trajectory* trajectory_;
   const FeatureMap* map_;
 
   Frame slots_[kSlots];
-  // Frames [consumed_, produced_) are ready in slots_[k % kSlots]. Each side writes only its own
-  // counter (release) and reads the other's (acquire).
-  std::atomic<size_t> produced_{0};
+  // Frames [0, claimed_) have been taken by one of the threads; the worker's frame k is ready in
+  // slots_[k % kSlots] once ready_[k % kSlots] holds k + 1 (release; the caller acquires). Frames
+  // [0, consumed_) the caller is done with, so their slots may be written again.
+  std::atomic<size_t> claimed_{0};
+  std::atomic<size_t> ready_[kSlots] = {};
   std::atomic<size_t> consumed_{0};
   std::atomic<bool> stop_{false};
   std::atomic<bool> worker_sleeping_{false};

@@ -153,11 +153,36 @@ cc_library(
     ],
 )
 
+# Output sinks on a thread of their own, fed copies of the events in order (same files).
+cc_library(
+    name = "sink_thread",
+    srcs = ["sink_thread.cc"],
+    hdrs = ["sink_thread.h"],
+    linkopts = ["-pthread"],
+    deps = [
+        ":camera_frame",
+        ":output_sink",
+        "//base:stopwatch",
+        "//imu",
+        "//rig:camera_rig",
+    ],
+)
+
+visim_cc_test(
+    name = "sink_thread_test",
+    srcs = ["test/sink_thread_test.cc"],
+    deps = [
+        ":sink_thread",
+        "@gtest//:gtest_main",
+    ],
+)
+
 cc_library(
     name = "run",
     srcs = ["run.cc"],
     hdrs = ["run.h"],
     deps = [
+        ":sink_thread",
         "//base:stopwatch",
         "//io:atomic_file",
         "//io:progress",

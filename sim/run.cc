@@ -1,6 +1,7 @@
 #include "sim/run.h"
 
 #include <chrono>
+#include <optional>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -10,6 +11,7 @@
 #include "io/atomic_file.h"
 #include "io/progress.h"
 #include "sim/simulator.h"
+#include "sim/sink_thread.h"
 
 namespace visim {
 namespace {
@@ -43,6 +45,26 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
     }
   }
 
+  // Declared after the sinks, so it is gone (its worker joined) before they are.
+  std::optional<SinkThread> sink_thread;
+  if (options.output_thread && !sinks.empty()) {
+    std::vector<OutputSink*> raw;
+    for (auto& sink : sinks) raw.push_back(sink.get());
+    sink_thread.emplace(std::move(raw));
+  }
+  const auto on_imu = [&](const ImuSample& s) {
+    if (sink_thread.has_value()) return sink_thread->OnImu(s);
+    for (auto& sink : sinks) sink->OnImu(s);
+  };
+  const auto on_frame = [&](const CameraFrame& f) {
+    if (sink_thread.has_value()) return sink_thread->OnFrame(f);
+    for (auto& sink : sinks) sink->OnFrame(f);
+  };
+  const auto on_image = [&](const CameraImage& i) {
+    if (sink_thread.has_value()) return sink_thread->OnImage(i);
+    for (auto& sink : sinks) sink->OnImage(i);
+  };
+
   const TimeNs span = std::max<TimeNs>(1, sim->end_time() - sim->start_time());
   ProgressReporter progress(absl::StrCat("visim ", scene.name), NanosToSeconds(span), "sim s",
                             options.progress);
@@ -54,15 +76,13 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
       return absl::CancelledError("interrupted; the partial output was removed");
     }
     if (event.imu != nullptr) {
-      for (auto& sink : sinks) sink->OnImu(*event.imu);
+      on_imu(*event.imu);
       if ((++events & 0xfff) == 0) {
         progress.Set(NanosToSeconds(event.imu->t - sim->start_time()));
       }
     } else {
-      for (auto& sink : sinks) sink->OnFrame(*event.frame);
-      if (event.image != nullptr) {
-        for (auto& sink : sinks) sink->OnImage(*event.image);
-      }
+      on_frame(*event.frame);
+      if (event.image != nullptr) on_image(*event.image);
     }
   }
   if (sim->status().ok()) progress.Set(NanosToSeconds(span));
@@ -82,6 +102,11 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
   summary.json = sim->Summary();
   summary.warnings = sim->Warnings();
   const Stopwatch close_clock;
+  double output_thread_cpu_s = 0.0;
+  if (sink_thread.has_value()) {
+    sink_thread->Finish();
+    output_thread_cpu_s = sink_thread->worker_cpu_s();
+  }
   for (auto& sink : sinks) VISIM_RETURN_IF_ERROR(sink->Close(&summary.json["outputs"]));
   output = close_clock.Elapsed();
   nlohmann::json& times = summary.json["time_s"];
@@ -95,7 +120,11 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
     return sum;
   };
   times["output"] = output.wall_s + std::max(0.0, loop.wall_s - stage_sum(""));
-  times["output_cpu"] = output.cpu_s + std::max(0.0, loop.cpu_s - stage_sum("_cpu"));
+  // With the output thread, the loop's residual is the copying of events for it; its own CPU
+  // (the formatting and writing) is added.
+  times["output_cpu"] =
+      output.cpu_s + std::max(0.0, loop.cpu_s - stage_sum("_cpu")) + output_thread_cpu_s;
+  if (sink_thread.has_value()) times["output_thread_cpu"] = output_thread_cpu_s;
   times["total"] = SecondsSince(run_start);
   times["total_cpu"] = ProcessCpuSeconds() - run_start_cpu_s;
 

@@ -18,8 +18,10 @@ struct RunOptions {
   std::string out_dir;           // replaced as a whole on success; empty writes nothing
   ProgressOptions progress;      // simulated time done, on stderr (io/progress.h); none by default
   bool camera_lookahead = true;  // SimulatorOptions::camera_lookahead
-  RunBudget budget;              // SimulatorOptions::budget
-  bool overwrite = false;        // replace out_dir even if it is not an earlier visim output
+  // The output sinks on a thread of their own (sim/sink_thread.h; the files are identical).
+  bool output_thread = true;
+  RunBudget budget;        // SimulatorOptions::budget
+  bool overwrite = false;  // replace out_dir even if it is not an earlier visim output
   // When set (by a signal handler), the run stops at the next measurement with Cancelled and
   // its staging folder is removed; nothing is swapped in.
   const std::atomic<bool>* cancel = nullptr;

@@ -186,3 +186,8 @@ cc_binary(
 )
 
 # ---- end allan ----
+
+# Compiled into every visim_cc_test (tools/testing.bzl): ThreadSanitizer's suppressions for the
+# uninstrumented libraries Embree, TBB and GDAL. (A source, not a library: the runtime's own weak
+# definition would win over one in a shared library, so it must be in the executable.)
+exports_files(["tsan_suppressions.cc"])

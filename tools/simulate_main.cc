@@ -31,13 +31,15 @@ ABSL_FLAG(bool, overwrite, false,
           "replace --out even if it is a non-empty folder that is not an earlier visim output");
 ABSL_FLAG(bool, camera_lookahead, true,
           "compute the cameras' frame visibility on a second thread (outputs are identical)");
+ABSL_FLAG(bool, output_thread, true,
+          "format and write the outputs on a thread of their own (the files are identical)");
 
 namespace {
 
 constexpr char kTool[] = "simulate";
 constexpr char kUsage[] =
     "simulate [--config=scene.json] [--out=DIR] [--list_plugins] [--print_config] "
-    "[--plugin=lib.so,...] [--seed=N] [--camera_lookahead=false]\n"
+    "[--plugin=lib.so,...] [--seed=N] [--camera_lookahead=false] [--output_thread=false]\n"
     "Exit codes: 0 ok, 2 bad usage / config / input, 1 runtime failure.";
 
 absl::StatusOr<visim::SceneParams> LoadScene(std::string* source) {
@@ -89,6 +91,7 @@ int main(int argc, char** argv) {
   if (!progress.ok()) return visim::cli::Fail(kTool, progress.status());
   options.progress = *progress;
   options.camera_lookahead = absl::GetFlag(FLAGS_camera_lookahead);
+  options.output_thread = absl::GetFlag(FLAGS_output_thread);
   options.overwrite = absl::GetFlag(FLAGS_overwrite);
   options.cancel = visim::cli::InstallInterruptFlag();
   options.budget.max_output_bytes = absl::GetFlag(FLAGS_max_output_gb) * 1e9;

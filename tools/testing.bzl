@@ -20,12 +20,14 @@ TIERS = {
     "slurm": "medium",
 }
 
-def visim_cc_test(name, tier = "unit", size = None, tags = [], **kwargs):
+def visim_cc_test(name, tier = "unit", size = None, tags = [], srcs = [], **kwargs):
     if tier not in TIERS:
         fail("tier must be one of %s, not %s" % (sorted(TIERS.keys()), tier))
     native.cc_test(
         name = name,
         size = size if size else TIERS[tier],
         tags = tags + ([] if tier == "unit" else [tier]),
+        # ThreadSanitizer's suppressions for uninstrumented libraries (unused in other builds).
+        srcs = srcs + ["//tools:tsan_suppressions.cc"],
         **kwargs
     )

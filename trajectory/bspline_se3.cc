@@ -85,8 +85,7 @@ absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> BsplineSe3Trajectory::From
   }
   VISIM_RETURN_IF_ERROR(CheckControlRotationSteps(control, knots, options.max_rotation_step_rad,
                                                   options.source, poses));
-  VISIM_ASSIGN_OR_RETURN(
-      auto spline, FromControlPoints(knots, std::move(control), options.max_rotation_step_rad));
+  std::unique_ptr<BsplineSe3Trajectory> spline = Build(knots, std::move(control));
   spline->notes_ = std::move(notes);
   spline->source_poses_ = std::move(poses);
   if (options.fit == SplineFit::kLeastSquares) {
@@ -103,9 +102,14 @@ absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> BsplineSe3Trajectory::From
   }
   VISIM_RETURN_IF_ERROR(
       CheckControlRotationSteps(control_points, knots, max_rotation_step_rad, "", {}));
+  return Build(knots, std::move(control_points));
+}
+
+std::unique_ptr<BsplineSe3Trajectory> BsplineSe3Trajectory::Build(const UniformKnots& knots,
+                                                                  std::vector<SE3d> control) {
   std::unique_ptr<BsplineSe3Trajectory> spline(new BsplineSe3Trajectory());
   spline->knots_ = knots;
-  spline->control_ = std::move(control_points);
+  spline->control_ = std::move(control);
   spline->Precompute();
   return spline;
 }

@@ -118,6 +118,9 @@ class BsplineSe3Trajectory : public Trajectory {
   using Increment = spline_kernel::Increment;
 
   BsplineSe3Trajectory() = default;
+  // From control points that passed CheckControlRotationSteps and number at least 4.
+  static std::unique_ptr<BsplineSe3Trajectory> Build(const UniformKnots& knots,
+                                                     std::vector<SE3d> control);
   void Precompute();
   // The segment of knot time t + fraction_ns; false outside the valid range.
   bool Segment(TimeNs t, double fraction_ns, spline_kernel::SegmentRef* ref) const;

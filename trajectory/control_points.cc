@@ -166,6 +166,9 @@ std::vector<SE3d> SampleControlPoints(absl::Span<const StampedPose> poses,
                                       bool include_last_pose) {
   std::vector<SE3d> control;
   if (poses.empty()) return control;
+  // One control point per knot from the first pose to the last (the count, give or take two).
+  const double span_knots = NanosToSeconds(poses.back().t - poses.front().t) / knots.spacing_s();
+  if (span_knots >= 0.0 && span_knots < 1e9) control.reserve(static_cast<size_t>(span_knots) + 3);
   size_t a = 0;  // index of the bracketing pose before (or at) the knot
   for (int64_t k = 0;; ++k) {
     // Advance to the last pose at or before the knot.

@@ -143,11 +143,15 @@ FeasibilityReport AnalyzeFeasibility(const Trajectory& trajectory,
                  RotationAngleBetween(control[j - 1].q_GI.toRotationMatrix(),
                                       control[j].q_GI.toRotationMatrix()));
   }
-  // The same check the spline constructions run, for models that do not run it themselves.
-  const absl::Status steps =
-      CheckPoseRotationSteps(control, options.max_control_point_rotation_rad, "");
-  if (!steps.ok()) {
-    report.errors.push_back(absl::StrCat("control points: ", steps.message()));
+  // The same check the spline constructions run, for models that do not run it themselves. It
+  // compares the same angles as the loop above with ">", so it can only fail if their maximum is
+  // over the bound (and then it names the first step over it).
+  if (report.max_control_point_rotation_rad > options.max_control_point_rotation_rad) {
+    const absl::Status steps =
+        CheckPoseRotationSteps(control, options.max_control_point_rotation_rad, "");
+    if (!steps.ok()) {
+      report.errors.push_back(absl::StrCat("control points: ", steps.message()));
+    }
   }
 
   for (const DynamicsPeak& p : report.peaks) {

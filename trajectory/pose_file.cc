@@ -1,9 +1,11 @@
 #include "trajectory/pose_file.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
-#include <functional>
+#include <system_error>
 
+#include "absl/container/inlined_vector.h"
 #include "absl/status/status.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
@@ -26,7 +28,10 @@ struct RawPose {
 };
 
 // Parses one non-comment line into `pose`, or returns the problem (without file and line).
-using LineParser = std::function<absl::Status(absl::string_view line, RawPose* pose)>;
+using LineParser = absl::Status (*)(absl::string_view line, RawPose* pose);
+
+// The fields of one line: a pose line has 8, so they live on the stack (no allocation per line).
+using LineFields = absl::InlinedVector<absl::string_view, 12>;
 
 absl::Status ParseFiniteDouble(absl::string_view token, absl::string_view what, double* out) {
   if (!absl::SimpleAtod(token, out)) {
@@ -69,8 +74,7 @@ bool LooksLikeNanoseconds(absl::string_view token) {
 constexpr absl::string_view kUtf8ByteOrderMark = "\xEF\xBB\xBF";
 
 absl::Status ParseTumLine(absl::string_view line, RawPose* pose) {
-  std::vector<absl::string_view> fields =
-      absl::StrSplit(line, absl::ByAnyChar(" \t"), absl::SkipEmpty());
+  const LineFields fields = absl::StrSplit(line, absl::ByAnyChar(" \t"), absl::SkipEmpty());
   if (fields.size() < 8) {
     return absl::InvalidArgumentError(absl::StrCat(
         "expected at least 8 space-separated values (t x y z qx qy qz qw), got ", fields.size()));
@@ -97,7 +101,7 @@ absl::Status ParseTumLine(absl::string_view line, RawPose* pose) {
 }
 
 absl::Status ParseEurocLine(absl::string_view line, RawPose* pose) {
-  std::vector<absl::string_view> fields = absl::StrSplit(line, ',');
+  LineFields fields = absl::StrSplit(line, ',');
   if (fields.size() < 8) {
     return absl::InvalidArgumentError(absl::StrCat(
         "expected at least 8 comma-separated values (timestamp, p_x, p_y, p_z, q_w, q_x, q_y, "
@@ -134,6 +138,12 @@ absl::StatusOr<std::vector<StampedPose>> ReadPoses(const std::string& path,
   std::ifstream file(path);
   if (!file) return absl::NotFoundError(absl::StrCat(path, ": cannot open pose file"));
   std::vector<StampedPose> poses;
+  // A pose line holds at least 8 numbers and 8 separators, so the file's size bounds the count:
+  // one allocation (the pages beyond what the poses fill are never touched) instead of a copy at
+  // every doubling.
+  std::error_code size_error;
+  const uintmax_t size = std::filesystem::file_size(path, size_error);
+  if (!size_error) poses.reserve(static_cast<size_t>(size / 16 + 1));
   std::string line;
   int line_number = 0;
   int previous_line = 0;

@@ -135,23 +135,22 @@ class EurocOutput : public OutputSink {
       ++imu_rows_;
     }
     if (groundtruth_.is_open() && groundtruth_rate_.Take(s.t)) {
-      Kinematics k;
-      // The biases alone need no trajectory (and are what a Monte Carlo run writes per run).
-      if (groundtruth_first_ < 10) context_.trajectory->Evaluate(s.t, Derivatives::kVelocity, &k);
-      Eigen::Quaterniond q(k.R_GI);
+      // The pose and velocity columns come with the sample (the biases alone are what a Monte
+      // Carlo run writes per run, with the shared layout).
+      Eigen::Quaterniond q(s.R_GI);
       q.normalize();
       if (q.w() < 0) q.coeffs() = -q.coeffs();  // one sign, so files diff cleanly
       groundtruth_.AppendInt(s.t);
-      const double values[16] = {k.p_GI.x(),
-                                 k.p_GI.y(),
-                                 k.p_GI.z(),
+      const double values[16] = {s.p_GI.x(),
+                                 s.p_GI.y(),
+                                 s.p_GI.z(),
                                  q.w(),
                                  q.x(),
                                  q.y(),
                                  q.z(),
-                                 k.v_G.x(),
-                                 k.v_G.y(),
-                                 k.v_G.z(),
+                                 s.v_G.x(),
+                                 s.v_G.y(),
+                                 s.v_G.z(),
                                  s.bias_gyro.x(),
                                  s.bias_gyro.y(),
                                  s.bias_gyro.z(),

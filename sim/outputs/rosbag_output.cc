@@ -356,15 +356,13 @@ void RosbagOutput::OnImu(const ImuSample& s) {
   }
   if (params_.pose_topic.empty() && params_.odometry_topic.empty()) return;
   if (!groundtruth_rate_.Take(s.t)) return;
-  Kinematics k;
-  context_.trajectory->Evaluate(s.t, Derivatives::kVelocity, &k);
-  Eigen::Quaterniond q(k.R_GI);
+  Eigen::Quaterniond q(s.R_GI);
   q.normalize();
   if (q.w() < 0) q.coeffs() = -q.coeffs();  // the EuRoC folder's sign
   geometry_msgs::Pose pose;
-  pose.position.x = k.p_GI.x();
-  pose.position.y = k.p_GI.y();
-  pose.position.z = k.p_GI.z();
+  pose.position.x = s.p_GI.x();
+  pose.position.y = s.p_GI.y();
+  pose.position.z = s.p_GI.z();
   pose.orientation.x = q.x();
   pose.orientation.y = q.y();
   pose.orientation.z = q.z();
@@ -380,13 +378,13 @@ void RosbagOutput::OnImu(const ImuSample& s) {
     ++odometry_msg_.header.seq;
     odometry_msg_.pose.pose = pose;
     // ROS puts the twist in the child frame (the IMU): v_I = R_GI^T v_G.
-    const Eigen::Vector3d v_I = k.R_GI.transpose() * k.v_G;
+    const Eigen::Vector3d v_I = s.R_GI.transpose() * s.v_G;
     odometry_msg_.twist.twist.linear.x = v_I.x();
     odometry_msg_.twist.twist.linear.y = v_I.y();
     odometry_msg_.twist.twist.linear.z = v_I.z();
-    odometry_msg_.twist.twist.angular.x = k.w_I.x();
-    odometry_msg_.twist.twist.angular.y = k.w_I.y();
-    odometry_msg_.twist.twist.angular.z = k.w_I.z();
+    odometry_msg_.twist.twist.angular.x = s.w_true.x();
+    odometry_msg_.twist.twist.angular.y = s.w_true.y();
+    odometry_msg_.twist.twist.angular.z = s.w_true.z();
     Write(&odometry_topic_, s.t, stamp, odometry_msg_);
   }
 }

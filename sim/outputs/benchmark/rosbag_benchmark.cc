@@ -63,6 +63,13 @@ void BM_RosbagStreamMemory(benchmark::State& state) {
     ImuSample s;
     for (int64_t i = 0; i < samples; ++i) {
       s.t = 1000000000 + i * 2500000;  // 400 Hz, integer ns
+      // The truth comes with the sample, as the IMU stream writes it.
+      Kinematics truth;
+      (*trajectory)->Evaluate(s.t, Derivatives::kVelocity, &truth);
+      s.R_GI = truth.R_GI;
+      s.p_GI = truth.p_GI;
+      s.v_G = truth.v_G;
+      s.w_true = truth.w_I;
       s.wm = Eigen::Vector3d(std::sin(i * 1e-3), std::cos(i * 1e-3), 0.1);
       s.am = Eigen::Vector3d(0.2, std::sin(i * 2e-3), 9.81);
       (*sink)->OnImu(s);

@@ -1,0 +1,162 @@
+#include "sim/sink_thread.h"
+
+#include <cstring>
+#include <utility>
+
+#include "base/stopwatch.h"
+
+namespace visim {
+namespace {
+
+// A batch goes to the worker at this many events (about 5 ms of a 400 Hz IMU and 10 Hz camera
+// run's formatting), or sooner with frames or images, whose copies are larger.
+constexpr size_t kEventsPerBatch = 2048;
+constexpr size_t kFramesPerBatch = 16;
+constexpr size_t kImagesPerBatch = 2;
+
+}  // namespace
+
+void SinkThread::Batch::Clear() {
+  kinds.clear();
+  imu.clear();
+  frames.clear();
+  images.clear();
+  // observations, pixels, depth and flow keep their vectors (and capacity) for the next use.
+}
+
+bool SinkThread::Batch::Full() const {
+  return kinds.size() >= kEventsPerBatch || frames.size() >= kFramesPerBatch ||
+         images.size() >= kImagesPerBatch;
+}
+
+SinkThread::SinkThread(std::vector<OutputSink*> sinks)
+    : sinks_(std::move(sinks)), current_(std::make_unique<Batch>()) {
+  worker_ = std::thread([this] {
+    Work();
+    worker_cpu_s_ = ThreadCpuSeconds();  // read by Finish() after join
+  });
+}
+
+SinkThread::~SinkThread() { Finish(); }
+
+void SinkThread::OnImu(const ImuSample& sample) {
+  current_->kinds.push_back(Batch::Kind::kImu);
+  current_->imu.push_back(sample);
+  if (current_->Full()) Flush();
+}
+
+void SinkThread::OnFrame(const CameraFrame& frame) {
+  Batch& b = *current_;
+  b.kinds.push_back(Batch::Kind::kFrame);
+  b.frames.push_back({frame.camera_id, frame.t_cam, frame.t_imu});
+  if (b.observations.size() < b.frames.size()) b.observations.emplace_back();
+  std::vector<CameraObservation>& copy = b.observations[b.frames.size() - 1];
+  if (frame.observations != nullptr) {
+    copy.assign(frame.observations->begin(), frame.observations->end());
+  } else {
+    copy.clear();
+  }
+  if (b.Full()) Flush();
+}
+
+void SinkThread::OnImage(const CameraImage& image) {
+  Batch& b = *current_;
+  b.kinds.push_back(Batch::Kind::kImage);
+  b.images.push_back(image);
+  const size_t n = b.images.size();
+  if (b.pixels.size() < n) b.pixels.emplace_back();
+  if (b.depth.size() < n) b.depth.emplace_back();
+  if (b.flow.size() < n) b.flow.emplace_back();
+  // Rows packed one after the other: the copy's stride is the row's bytes.
+  const size_t row_bytes = static_cast<size_t>(image.width) * (image.bits == 16 ? 2 : 1);
+  std::vector<uint8_t>& pixels = b.pixels[n - 1];
+  pixels.resize(row_bytes * static_cast<size_t>(image.height));
+  for (int r = 0; r < image.height; ++r) {
+    std::memcpy(pixels.data() + r * row_bytes,
+                static_cast<const uint8_t*>(image.pixels) + r * image.stride_bytes, row_bytes);
+  }
+  const size_t count = static_cast<size_t>(image.width) * static_cast<size_t>(image.height);
+  const auto copy_floats = [](const float* from, size_t size, std::vector<float>* to) {
+    if (from == nullptr) return;
+    to->assign(from, from + size);
+  };
+  copy_floats(image.depth_m, count, &b.depth[n - 1]);
+  copy_floats(image.flow_px, 2 * count, &b.flow[n - 1]);
+  CameraImage& copy = b.images.back();
+  copy.pixels = pixels.data();
+  copy.stride_bytes = row_bytes;
+  copy.depth_m = image.depth_m != nullptr ? b.depth[n - 1].data() : nullptr;
+  copy.flow_px = image.flow_px != nullptr ? b.flow[n - 1].data() : nullptr;
+  if (b.Full()) Flush();
+}
+
+void SinkThread::Flush() {
+  if (current_->kinds.empty()) return;
+  std::unique_lock<std::mutex> lock(mutex_);
+  queue_changed_.wait(lock, [&] { return queue_.size() < kQueuedBatches; });
+  queue_.push_back(std::move(current_));
+  if (!spare_.empty()) {
+    current_ = std::move(spare_.back());
+    spare_.pop_back();
+  }
+  lock.unlock();
+  queue_changed_.notify_all();
+  if (current_ == nullptr) current_ = std::make_unique<Batch>();
+}
+
+void SinkThread::Work() {
+  for (;;) {
+    std::unique_ptr<Batch> batch;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      queue_changed_.wait(lock, [&] { return !queue_.empty() || done_; });
+      if (queue_.empty()) return;  // done_ and drained
+      batch = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    queue_changed_.notify_all();  // a waiting caller may queue again
+    Replay(*batch);
+    batch->Clear();
+    std::lock_guard<std::mutex> lock(mutex_);
+    spare_.push_back(std::move(batch));
+  }
+}
+
+void SinkThread::Replay(const Batch& batch) {
+  size_t imu = 0, frame = 0, image = 0;
+  for (const Batch::Kind kind : batch.kinds) {
+    switch (kind) {
+      case Batch::Kind::kImu: {
+        const ImuSample& s = batch.imu[imu++];
+        for (OutputSink* sink : sinks_) sink->OnImu(s);
+        break;
+      }
+      case Batch::Kind::kFrame: {
+        const Batch::Frame& f = batch.frames[frame];
+        const CameraFrame event{f.camera_id, f.t_cam, f.t_imu, &batch.observations[frame]};
+        ++frame;
+        for (OutputSink* sink : sinks_) sink->OnFrame(event);
+        break;
+      }
+      case Batch::Kind::kImage: {
+        const CameraImage& i = batch.images[image++];
+        for (OutputSink* sink : sinks_) sink->OnImage(i);
+        break;
+      }
+    }
+  }
+}
+
+void SinkThread::Finish() {
+  if (finished_) return;
+  finished_ = true;
+  Flush();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    done_ = true;
+  }
+  queue_changed_.notify_all();
+  worker_.join();
+}
+
+}  // namespace visim

@@ -1,0 +1,141 @@
+// The output thread hands the sinks the same calls, in the same order and with the same data, as
+// calling them directly; the caller may reuse its buffers as soon as a call returns.
+
+#include "sim/sink_thread.h"
+
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "gtest/gtest.h"
+
+namespace visim {
+namespace {
+
+// Writes every call it sees as one line of text, data included.
+class RecordingSink : public OutputSink {
+ public:
+  absl::Status Open(const OutputContext&) override { return absl::OkStatus(); }
+  void OnImu(const ImuSample& s) override {
+    lines.push_back(absl::StrCat("imu ", s.t, " ", s.wm.x(), " ", s.am.z(), " ", s.p_GI.y()));
+  }
+  void OnFrame(const CameraFrame& f) override {
+    std::string line = absl::StrCat("frame ", f.camera_id, " ", f.t_cam, " ", f.t_imu);
+    for (const CameraObservation& o : *f.observations) {
+      absl::StrAppend(&line, " ", o.feature_id, ":", o.uv_noisy.x());
+    }
+    lines.push_back(line);
+  }
+  void OnImage(const CameraImage& image) override {
+    std::string line = absl::StrCat("image ", image.camera_id, " ", image.t_cam, " ", image.width,
+                                    "x", image.height, " ", image.bits);
+    const size_t row_bytes = static_cast<size_t>(image.width) * (image.bits == 16 ? 2 : 1);
+    for (int r = 0; r < image.height; ++r) {
+      const auto* row = static_cast<const uint8_t*>(image.pixels) + r * image.stride_bytes;
+      for (size_t c = 0; c < row_bytes; ++c) absl::StrAppend(&line, " ", row[c]);
+    }
+    const int n = image.width * image.height;
+    if (image.depth_m != nullptr) {
+      for (int i = 0; i < n; ++i) absl::StrAppend(&line, " d", image.depth_m[i]);
+    }
+    if (image.flow_px != nullptr) {
+      for (int i = 0; i < 2 * n; ++i) absl::StrAppend(&line, " f", image.flow_px[i]);
+    }
+    lines.push_back(line);
+  }
+  absl::Status Close(nlohmann::json*) override { return absl::OkStatus(); }
+
+  std::vector<std::string> lines;
+};
+
+// A run's events, delivered through `deliver` with the caller's buffers overwritten right after
+// each call (as the engine reuses them).
+template <typename Deliver>
+void Drive(Deliver& deliver) {
+  ImuSample s;
+  std::vector<CameraObservation> observations;
+  std::vector<uint8_t> pixels;  // 3 x 2 image, 8 bit, rows 5 bytes apart
+  std::vector<float> depth, flow;
+  for (int k = 0; k < 20000; ++k) {
+    s.t = 1000 + 2500 * k;
+    s.wm.x() = 0.001 * k;
+    s.am.z() = 9.81 + k;
+    s.p_GI.y() = -0.5 * k;
+    deliver.OnImu(s);
+    s = ImuSample();  // the caller's buffer, reused
+    if (k % 40 == 0) {
+      observations.assign(k % 7, CameraObservation());
+      for (size_t i = 0; i < observations.size(); ++i) {
+        observations[i].feature_id = k + i;
+        observations[i].uv_noisy.x() = 0.25 * i;
+      }
+      const CameraFrame frame{k % 3, 10 * k, 10 * k + 1, &observations};
+      deliver.OnFrame(frame);
+      observations.assign(3, CameraObservation());  // reused
+      if (k % 80 == 0) {
+        pixels.assign(5 * 2, 0);
+        for (int i = 0; i < 10; ++i) pixels[i] = static_cast<uint8_t>(k + i);
+        depth.assign(6, 1.5f + k);
+        flow.assign(12, -0.5f * k);
+        CameraImage image;
+        image.camera_id = frame.camera_id;
+        image.t_cam = frame.t_cam;
+        image.width = 3;
+        image.height = 2;
+        image.pixels = pixels.data();
+        image.stride_bytes = 5;
+        image.depth_m = k % 160 == 0 ? depth.data() : nullptr;
+        image.flow_px = flow.data();
+        deliver.OnImage(image);
+        pixels.assign(10, 255);  // reused
+        depth.assign(6, 0.0f);
+        flow.assign(12, 0.0f);
+      }
+    }
+  }
+}
+
+struct Direct {
+  std::vector<OutputSink*> sinks;
+  void OnImu(const ImuSample& s) {
+    for (OutputSink* sink : sinks) sink->OnImu(s);
+  }
+  void OnFrame(const CameraFrame& f) {
+    for (OutputSink* sink : sinks) sink->OnFrame(f);
+  }
+  void OnImage(const CameraImage& i) {
+    for (OutputSink* sink : sinks) sink->OnImage(i);
+  }
+};
+
+TEST(SinkThread, SinksSeeTheSameCallsAsDirectly) {
+  RecordingSink direct_a, direct_b, threaded_a, threaded_b;
+  Direct direct{{&direct_a, &direct_b}};
+  Drive(direct);
+  {
+    SinkThread thread({&threaded_a, &threaded_b});
+    Drive(thread);
+    thread.Finish();
+    EXPECT_GE(thread.worker_cpu_s(), 0.0);
+  }
+  ASSERT_EQ(direct_a.lines.size(), 20000u + 500u + 250u);
+  EXPECT_EQ(threaded_a.lines, direct_a.lines);
+  EXPECT_EQ(threaded_b.lines, direct_b.lines);
+}
+
+TEST(SinkThread, FinishesOnDestructionAndWithNoEvents) {
+  RecordingSink sink;
+  { SinkThread thread({&sink}); }
+  EXPECT_TRUE(sink.lines.empty());
+  {
+    SinkThread thread({&sink});
+    ImuSample s;
+    s.t = 7;
+    thread.OnImu(s);
+  }  // not finished explicitly: the destructor delivers the rest
+  ASSERT_EQ(sink.lines.size(), 1u);
+  EXPECT_EQ(sink.lines[0].rfind("imu 7 ", 0), 0u);
+}
+
+}  // namespace
+}  // namespace visim

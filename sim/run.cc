@@ -121,9 +121,11 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
   };
   times["output"] = output.wall_s + std::max(0.0, loop.wall_s - stage_sum(""));
   // With the output thread, the loop's residual is the copying of events for it; its own CPU
-  // (the formatting and writing) is added.
+  // (the formatting and writing) is added. The residual is not clamped on its own: the stages'
+  // CPU is sampled (IntervalTimer) and may exceed the loop's by a little, and the stages plus
+  // output must not add up to more than the process used.
   times["output_cpu"] =
-      output.cpu_s + std::max(0.0, loop.cpu_s - stage_sum("_cpu")) + output_thread_cpu_s;
+      std::max(0.0, output.cpu_s + loop.cpu_s - stage_sum("_cpu") + output_thread_cpu_s);
   if (sink_thread.has_value()) times["output_thread_cpu"] = output_thread_cpu_s;
   times["total"] = SecondsSince(run_start);
   times["total_cpu"] = ProcessCpuSeconds() - run_start_cpu_s;

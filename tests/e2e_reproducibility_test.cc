@@ -1,6 +1,6 @@
 // Reproducibility of whole output folders:
 // - the same scene and seeds give byte-identical folders (every file but timing.json), with or
-//   without the camera lookahead thread;
+//   without the camera lookahead thread and the output thread;
 // - another measurement seed changes the noise (imu0 readings, the biases in the ground truth,
 //   the noisy pixels) and nothing else: poses, velocities, the map, the true pixels, the
 //   selection of observed points and the calibration stay byte for byte;
@@ -26,12 +26,13 @@ constexpr char kImu[] = "mav0/imu0/data.csv";
 constexpr char kGroundTruth[] = "mav0/state_groundtruth_estimate0/data.csv";
 
 std::map<std::string, std::string> RunFolder(const std::string& name, const nlohmann::json& patch,
-                                             bool camera_lookahead = true) {
+                                             bool camera_lookahead = true,
+                                             bool output_thread = true) {
   absl::StatusOr<SceneParams> scene = ExampleScene("tum_corridor_stereo", patch);
   EXPECT_TRUE(scene.ok()) << scene.status();
   if (!scene.ok()) return {};
   const std::string dir = MakeTempDir(name) + "/out";
-  absl::StatusOr<RunSummary> run = RunInto(*scene, dir, camera_lookahead);
+  absl::StatusOr<RunSummary> run = RunInto(*scene, dir, camera_lookahead, output_thread);
   EXPECT_TRUE(run.ok()) << run.status();
   std::map<std::string, std::string> files = ReadFolder(dir);
   EXPECT_EQ(files.erase("timing.json"), 1u);
@@ -73,6 +74,20 @@ TEST(ReproducibilityTest, CameraLookaheadChangesNothing) {
   for (const auto& [path, bytes] : a) {
     ASSERT_TRUE(b.count(path)) << path;
     EXPECT_TRUE(bytes == b.at(path)) << path << " differs with the camera lookahead";
+  }
+}
+
+// Formatting and writing the outputs on a thread of their own changes no byte either.
+TEST(ReproducibilityTest, OutputThreadChangesNothing) {
+  const auto a = RunFolder("output_thread_off", Patch(0, 0), /*camera_lookahead=*/true,
+                           /*output_thread=*/false);
+  const auto b = RunFolder("output_thread_on", Patch(0, 0), /*camera_lookahead=*/true,
+                           /*output_thread=*/true);
+  ASSERT_GE(a.size(), 10u);
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [path, bytes] : a) {
+    ASSERT_TRUE(b.count(path)) << path;
+    EXPECT_TRUE(bytes == b.at(path)) << path << " differs with the output thread";
   }
 }
 

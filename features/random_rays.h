@@ -38,8 +38,8 @@ namespace visim {
 inline constexpr double kMaxNewPointsPerStep = 1e5;
 
 // Largest map the generator builds, and what a point costs (position 24 bytes, its cell's index
-// and local coordinates 16, the cells' spare capacity): a
-// runaway scene stops with a message instead of exhausting memory.
+// and local coordinates 16, the cells' spare capacity): a runaway scene stops with a message
+// instead of exhausting memory.
 inline constexpr size_t kMaxMapPoints = 50'000'000;
 inline constexpr double kBytesPerMapPoint = 48.0;
 

@@ -25,26 +25,29 @@ const std::vector<Eigen::Vector3d>& LensSamplingDirections() {
 // count stops soon after it has seen enough.
 constexpr size_t kProjectionChunk = 64;
 
+// `limits`, once checked (both constructors take them).
+VisibilityLimits Checked(VisibilityLimits limits) {
+  VISIM_CHECK(limits.min_depth > 0.0 && limits.max_depth >= limits.min_depth)
+      << "depth limits [" << limits.min_depth << ", " << limits.max_depth << "]";
+  return limits;
+}
+
 }  // namespace
 
 VisibilityQuery::VisibilityQuery(const CameraModel* camera, VisibilityLimits limits)
-    : camera_(camera), limits_(limits) {
+    : camera_(camera), limits_(Checked(limits)) {
   VISIM_CHECK(camera != nullptr);
-  VISIM_CHECK(limits.min_depth > 0.0 && limits.max_depth >= limits.min_depth)
-      << "depth limits [" << limits.min_depth << ", " << limits.max_depth << "]";
   ComputeFieldOfViewBounds();
 }
 
 VisibilityQuery::VisibilityQuery(const VisibilityQuery& like, VisibilityLimits limits)
     : camera_(like.camera_),
-      limits_(limits),
+      limits_(Checked(limits)),
       bounded_(like.bounded_),
       x_min_(like.x_min_),
       x_max_(like.x_max_),
       y_min_(like.y_min_),
       y_max_(like.y_max_) {
-  VISIM_CHECK(limits.min_depth > 0.0 && limits.max_depth >= limits.min_depth)
-      << "depth limits [" << limits.min_depth << ", " << limits.max_depth << "]";
   for (int i = 0; i < 4; ++i) side_normals_[i] = like.side_normals_[i];
 }
 

@@ -48,7 +48,7 @@ void SinkThread::OnImu(const ImuSample& sample) {
 void SinkThread::OnFrame(const CameraFrame& frame) {
   Batch& b = *current_;
   b.kinds.push_back(Batch::Kind::kFrame);
-  b.frames.push_back({frame.camera_id, frame.t_cam, frame.t_imu});
+  b.frames.push_back(frame);
   if (b.observations.size() < b.frames.size()) b.observations.emplace_back();
   std::vector<CameraObservation>& copy = b.observations[b.frames.size() - 1];
   if (frame.observations != nullptr) {
@@ -132,8 +132,8 @@ void SinkThread::Replay(const Batch& batch) {
         break;
       }
       case Batch::Kind::kFrame: {
-        const Batch::Frame& f = batch.frames[frame];
-        const CameraFrame event{f.camera_id, f.t_cam, f.t_imu, &batch.observations[frame]};
+        CameraFrame event = batch.frames[frame];
+        event.observations = &batch.observations[frame];
         ++frame;
         for (OutputSink* sink : sinks_) sink->OnFrame(event);
         break;

@@ -51,12 +51,10 @@ class SinkThread {
     enum class Kind : uint8_t { kImu, kFrame, kImage };
     std::vector<Kind> kinds;
     std::vector<ImuSample> imu;
-    struct Frame {
-      int camera_id;
-      TimeNs t_cam, t_imu;
-    };
-    std::vector<Frame> frames;
-    // One vector per frame, reused batch after batch (a CameraFrame points at a vector).
+    // Each frame's observations pointer is set to its copy in `observations` when replayed (a
+    // pointer taken earlier would move as that list grows).
+    std::vector<CameraFrame> frames;
+    // One vector per frame, reused batch after batch.
     std::vector<std::vector<CameraObservation>> observations;
     // Images with their pixels (and depth and flow) copied: rows packed, stride = row bytes.
     std::vector<CameraImage> images;

@@ -58,15 +58,6 @@ struct Mat3 {
   T m[3][3];
 };
 
-template <typename T>
-constexpr int LaneCountOf() {
-  if constexpr (std::is_same_v<T, double>) {
-    return 1;
-  } else {
-    return simd::LaneCount<T>();
-  }
-}
-
 // One field of every lane's sample: get(ref) for each of the lanes.
 template <typename T, typename Get>
 VISIM_LANES_INLINE T Gather(const SegmentRef* refs, Get get) {
@@ -74,7 +65,7 @@ VISIM_LANES_INLINE T Gather(const SegmentRef* refs, Get get) {
     return get(refs[0]);
   } else {
     T out;
-    for (int l = 0; l < LaneCountOf<T>(); ++l) out[l] = get(refs[l]);
+    for (int l = 0; l < simd::LaneCount<T>(); ++l) out[l] = get(refs[l]);
     return out;
   }
 }
@@ -182,7 +173,7 @@ VISIM_LANES_INLINE void ScaleFunctions(const T& phi, T* sin_over, T* one_minus_c
     // Every lane takes both branches (the closed form's divisions by a zero phi give values the
     // selection drops); sin and cos are libm's, one lane at a time, as for a double.
     T s, c;
-    for (int l = 0; l < LaneCountOf<T>(); ++l) {
+    for (int l = 0; l < simd::LaneCount<T>(); ++l) {
       s[l] = std::sin(phi[l]);
       c[l] = std::cos(phi[l]);
     }
@@ -201,11 +192,13 @@ struct IncrementLanes {
   T theta;
 };
 
-// The three doubles at field(ref) of every lane's sample.
+// The three doubles at field(ref) of every lane's sample. Each lane's pointer is taken once:
+// calling field() once per axis instead measured 40 % slower for the whole batched kernel
+// (trajectory benchmark, sorted batch 99 -> 136 ns).
 template <typename T, typename Field>
 VISIM_LANES_INLINE Vec3<T> GatherVec(const SegmentRef* refs, Field field) {
-  const double* p[LaneCountOf<T>()];
-  for (int l = 0; l < LaneCountOf<T>(); ++l) p[l] = field(refs[l]);
+  const double* p[simd::LaneCount<T>()];
+  for (int l = 0; l < simd::LaneCount<T>(); ++l) p[l] = field(refs[l]);
   const auto axis = [&](int a) VISIM_LANES_LAMBDA {
     return Gather<T>(refs, [&](const SegmentRef& r) VISIM_LANES_LAMBDA { return p[&r - refs][a]; });
   };
@@ -302,12 +295,12 @@ VISIM_LANES_INLINE void ApplyInverseAdjoint(const Pose<T>& A, const Vec3<T>& w, 
   *v_out = MulTransposed(A.R, v - Cross(A.p, w));
 }
 
-// The kinematics of LaneCountOf<T>() samples, refs[l] for lane l, to out[l]; inv_dt is 1 / the
+// The kinematics of simd::LaneCount<T>() samples, refs[l] for lane l, to out[l]; inv_dt is 1 / the
 // knot spacing in seconds.
 template <typename T>
 VISIM_LANES_INLINE void EvaluateSegments(const SegmentRef* refs, double inv_dt, Derivatives order,
                                          Kinematics* const* out) {
-  constexpr int kLanes = LaneCountOf<T>();
+  constexpr int kLanes = simd::LaneCount<T>();
   const T u = Gather<T>(refs, [](const SegmentRef& r) VISIM_LANES_LAMBDA { return r.u; });
   const T u2 = u * u, u3 = u2 * u;
   constexpr double kSixth = 1.0 / 6.0;

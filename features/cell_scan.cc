@@ -43,12 +43,13 @@ __attribute__((always_inline)) inline void Inside(const CellScanFrustum& f, cons
 }
 
 template <bool kPyramid>
-size_t ScanPortable(const CellScanFrustum& f, const float* x, const float* y, const float* z,
+size_t ScanPortable(const CellScanFrustum& f, const int16_t* x, const int16_t* y, const int16_t* z,
                     size_t count, uint32_t* hits) {
   size_t n = 0;
   for (size_t i = 0; i < count; ++i) {
     bool in;
-    Inside<kPyramid>(f, x[i], y[i], z[i], &in);
+    Inside<kPyramid>(f, static_cast<float>(x[i]), static_cast<float>(y[i]),
+                     static_cast<float>(z[i]), &in);
     hits[n] = static_cast<uint32_t>(i);
     n += in;
   }
@@ -85,25 +86,44 @@ constexpr QuadCompaction MakeQuadCompaction() {
 constexpr QuadCompaction kQuadCompaction = MakeQuadCompaction();
 typedef uint32_t Indices4 __attribute__((vector_size(16)));
 
+// N quantised offsets as floats (exact: they are 16-bit integers). Written with intrinsics: the
+// generic vector conversion compiles to two 4-lane halves and an insert. By pointer, as LaneBits
+// takes its vector by reference.
+#if defined(__x86_64__) || defined(__i386__)
+inline void LoadOffsets(const int16_t* q, Floats4* out) {
+  const __m128i s = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(q));
+  const __m128i wide = _mm_srai_epi32(_mm_unpacklo_epi16(s, s), 16);  // sign-extended
+  const __m128 f = _mm_cvtepi32_ps(wide);
+  std::memcpy(out, &f, sizeof(f));
+}
+__attribute__((target("avx2"))) inline void LoadOffsets(const int16_t* q, Floats8* out) {
+  const __m256 f = _mm256_cvtepi32_ps(
+      _mm256_cvtepi16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(q))));
+  std::memcpy(out, &f, sizeof(f));
+}
+#endif
+
 // N points at a time over the padded arrays. About half the points pass, at random, so the
 // compaction is table-driven rather than a branch per lane: a whole quad of indices is stored and
 // the count advances by the quad's passing lanes (`hits` has room for the padded count).
 template <bool kPyramid, typename Floats>
-__attribute__((always_inline)) inline size_t ScanLanes(const CellScanFrustum& f, const float* x,
-                                                       const float* y, const float* z, size_t count,
-                                                       uint32_t* hits) {
+__attribute__((always_inline)) inline size_t ScanLanes(const CellScanFrustum& f, const int16_t* x,
+                                                       const int16_t* y, const int16_t* z,
+                                                       size_t count, uint32_t* hits) {
   constexpr size_t kWidth = sizeof(Floats) / sizeof(float);
   static_assert(kCellScanLanes % kWidth == 0 && kWidth % 4 == 0, "whole quads, whole groups");
   size_t n = 0;
   for (size_t i = 0; i < count; i += kWidth) {
     Floats lx, ly, lz;
-    std::memcpy(&lx, x + i, sizeof(Floats));
-    std::memcpy(&ly, y + i, sizeof(Floats));
-    std::memcpy(&lz, z + i, sizeof(Floats));
+    LoadOffsets(x + i, &lx);
+    LoadOffsets(y + i, &ly);
+    LoadOffsets(z + i, &lz);
     decltype(lx < lx) in;
     Inside<kPyramid>(f, lx, ly, lz, &in);
     const Floats in_floats = reinterpret_cast<Floats>(in);
-    const unsigned bits = LaneBits(in_floats);
+    // The lanes past `count` are tested too, and dropped here.
+    const unsigned lanes_left = static_cast<unsigned>(std::min<size_t>(count - i, kWidth));
+    const unsigned bits = LaneBits(in_floats) & ((1u << lanes_left) - 1u);
     for (unsigned quad = 0; quad < kWidth / 4; ++quad) {
       const unsigned mask = (bits >> (4 * quad)) & 15u;
       Indices4 lanes;
@@ -118,13 +138,13 @@ __attribute__((always_inline)) inline size_t ScanLanes(const CellScanFrustum& f,
 
 #if defined(__x86_64__) || defined(__i386__)
 template <bool kPyramid>
-size_t ScanSse2(const CellScanFrustum& f, const float* x, const float* y, const float* z,
+size_t ScanSse2(const CellScanFrustum& f, const int16_t* x, const int16_t* y, const int16_t* z,
                 size_t count, uint32_t* hits) {
   return ScanLanes<kPyramid, Floats4>(f, x, y, z, count, hits);
 }
 template <bool kPyramid>
-__attribute__((target("avx2"))) size_t ScanAvx2(const CellScanFrustum& f, const float* x,
-                                                const float* y, const float* z, size_t count,
+__attribute__((target("avx2"))) size_t ScanAvx2(const CellScanFrustum& f, const int16_t* x,
+                                                const int16_t* y, const int16_t* z, size_t count,
                                                 uint32_t* hits) {
   return ScanLanes<kPyramid, Floats8>(f, x, y, z, count, hits);
 }
@@ -136,8 +156,10 @@ CellScanFrustum CellScanFrustumFor(const Eigen::Matrix3d& R_CG, double cell_size
                                    double max_depth, bool pyramid, double x_lo, double x_hi,
                                    double y_lo, double y_hi) {
   CellScanFrustum f;
+  // The quantisation step folded into the rotation: a point's offsets enter as whole steps.
+  const double step = cell_size * kCellLocalStepFraction;
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) f.r[3 * i + j] = static_cast<float>(R_CG(i, j));
+    for (int j = 0; j < 3; ++j) f.r[3 * i + j] = static_cast<float>(R_CG(i, j) * step);
     f.o[i] = 0.0f;
   }
   f.pyramid = pyramid;
@@ -156,7 +178,11 @@ CellScanFrustum CellScanFrustumFor(const Eigen::Matrix3d& R_CG, double cell_size
 
 void SetCell(const Eigen::Vector3d& centre_C, CellScanFrustum* f) {
   for (int i = 0; i < 3; ++i) f->o[i] = static_cast<float>(centre_C(i));
-  const double e = kRelativeMargin * (centre_C.cwiseAbs().maxCoeff() + 2.0 * f->cell_size);
+  // Rounding, plus the quantisation: an offset is at most half a step off per axis, so the point
+  // at most sqrt(3) / 2 steps, and so is each of its camera-frame coordinates (R_CG is a rotation).
+  const double quantisation = 0.5 * std::sqrt(3.0) * f->cell_size * kCellLocalStepFraction;
+  const double e =
+      kRelativeMargin * (centre_C.cwiseAbs().maxCoeff() + 2.0 * f->cell_size) + quantisation;
   f->z_lo = static_cast<float>(f->min_depth - e);
   f->z_hi = static_cast<float>(f->max_depth + e);
   f->pyramid_margin = f->pyramid ? static_cast<float>(e * (1.0 + f->max_slope)) : 0.0f;
@@ -164,8 +190,8 @@ void SetCell(const Eigen::Vector3d& centre_C, CellScanFrustum* f) {
 
 namespace {
 
-size_t Dispatch(simd::Isa isa, const CellScanFrustum& f, const float* x, const float* y,
-                const float* z, size_t count, uint32_t* hits) {
+size_t Dispatch(simd::Isa isa, const CellScanFrustum& f, const int16_t* x, const int16_t* y,
+                const int16_t* z, size_t count, uint32_t* hits) {
   switch (isa) {
 #if defined(__x86_64__) || defined(__i386__)
     case simd::Isa::kAvx2:
@@ -183,13 +209,13 @@ size_t Dispatch(simd::Isa isa, const CellScanFrustum& f, const float* x, const f
 
 }  // namespace
 
-size_t ScanCellWith(simd::Isa isa, const CellScanFrustum& f, const float* x, const float* y,
-                    const float* z, size_t count, uint32_t* hits) {
+size_t ScanCellWith(simd::Isa isa, const CellScanFrustum& f, const int16_t* x, const int16_t* y,
+                    const int16_t* z, size_t count, uint32_t* hits) {
   VISIM_CHECK(simd::IsaAvailable(isa)) << "cell scan instruction set not available here";
   return Dispatch(isa, f, x, y, z, count, hits);
 }
 
-size_t ScanCell(const CellScanFrustum& f, const float* x, const float* y, const float* z,
+size_t ScanCell(const CellScanFrustum& f, const int16_t* x, const int16_t* y, const int16_t* z,
                 size_t count, uint32_t* hits) {
   return Dispatch(simd::ActiveIsa(), f, x, y, z, count, hits);
 }

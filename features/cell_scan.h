@@ -4,13 +4,15 @@
 // The first, cheap pass of a visibility query over one grid cell: a conservative single-precision
 // test of the cell's points against the frustum, eight or four points at a time.
 //
-// A cell keeps its points' offsets from the cell centre as floats, one array per axis (12 bytes a
-// point, and an offset is at most a cell across, so float keeps it to ~1e-7 m). The test
-// transforms them into the camera frame in float and checks the depth slab and the field-of-view
-// pyramid, each widened by a margin far larger than the float rounding. So a point that passes
-// the exact double-precision test always passes this one; the exact test, run only on the few
-// that pass here, then decides. Results never depend on float rounding.
+// A cell keeps its points' offsets from the cell centre quantised to 16-bit integers, one array
+// per axis (6 bytes a point; a step of 1/65000 of the cell size, so at most 0.8e-5 cell sizes
+// off). The test transforms them into the camera frame in float (the step folded into the
+// rotation) and checks the depth slab and the field-of-view pyramid, each widened by a margin
+// larger than the quantisation and the float rounding together. So a point that passes the exact
+// double-precision test always passes this one; the exact test, run only on the few that pass
+// here, then decides. Results never depend on the quantisation or on float rounding.
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -19,12 +21,20 @@
 
 namespace visim {
 
-// A cell's float arrays are padded with NaN to a multiple of this many points, the widest lane
-// group (NaN fails every comparison, so padding never passes).
+// The scan reads whole groups of this many points, the widest lane group: a cell's arrays hold a
+// multiple of it (what lies beyond `count` is read, never reported).
 constexpr size_t kCellScanLanes = 8;
 
+// A point's offset from its cell centre, per axis, is stored as round(offset / step), with step
+// this fraction of the cell size: offsets reach half a cell (and a rounding beyond, from the cell
+// lookup), which stays inside +-32767 steps with room to spare.
+constexpr double kCellLocalStepFraction = 1.0 / 65000.0;
+inline int16_t QuantizeCellLocal(double offset, double inv_step) {
+  return static_cast<int16_t>(std::lround(offset * inv_step));
+}
+
 struct CellScanFrustum {
-  float r[9];  // R_CG, row major
+  float r[9];  // R_CG times the quantisation step, row major
   float o[3];  // the cell centre in the camera frame: R_CG (centre_G - p_GC)
   // Accept z in [z_lo, z_hi], and, when `pyramid`, x - x_hi z <= margin, x_lo z - x <= margin,
   // y - y_hi z <= margin and y_lo z - y <= margin.
@@ -47,16 +57,16 @@ CellScanFrustum CellScanFrustumFor(const Eigen::Matrix3d& R_CG, double cell_size
 void SetCell(const Eigen::Vector3d& centre_C, CellScanFrustum* f);
 
 // Writes the index (< count) of every point that passes, in increasing order, to `hits`, and
-// returns how many did. x, y, z hold `count` points padded to a multiple of kCellScanLanes, and
-// `hits` has room for that padded count. Uses simd::ActiveIsa(): 8 points at a time with AVX2,
-// 4 with SSE2, else one at a time; every implementation makes the same decisions, and none uses
-// fused multiply-adds (which would round differently).
-size_t ScanCell(const CellScanFrustum& f, const float* x, const float* y, const float* z,
+// returns how many did. x, y, z hold the quantised offsets of `count` points, readable up to a
+// multiple of kCellScanLanes, and `hits` has room for that padded count. Uses simd::ActiveIsa(): 8
+// points at a time with AVX2, 4 with SSE2, else one at a time; every implementation makes the same
+// decisions, and none uses fused multiply-adds (which would round differently).
+size_t ScanCell(const CellScanFrustum& f, const int16_t* x, const int16_t* y, const int16_t* z,
                 size_t count, uint32_t* hits);
 
 // ScanCell with a given implementation, which must be available (for tests and benchmarks).
-size_t ScanCellWith(simd::Isa isa, const CellScanFrustum& f, const float* x, const float* y,
-                    const float* z, size_t count, uint32_t* hits);
+size_t ScanCellWith(simd::Isa isa, const CellScanFrustum& f, const int16_t* x, const int16_t* y,
+                    const int16_t* z, size_t count, uint32_t* hits);
 
 }  // namespace visim
 

@@ -10,8 +10,14 @@
 
 namespace visim {
 
+static_assert(FeatureMap::CellBlock::kCapacity % kCellScanLanes == 0,
+              "the cell scan reads whole lane groups of a block");
+
 FeatureMap::FeatureMap(double cell_size)
-    : cell_size_(cell_size), inv_cell_size_(1.0 / cell_size), stamp_(NewStamp()) {
+    : cell_size_(cell_size),
+      inv_cell_size_(1.0 / cell_size),
+      stamp_(NewStamp()),
+      inv_local_step_(1.0 / (cell_size * kCellLocalStepFraction)) {
   VISIM_CHECK(cell_size > 0.0 && std::isfinite(cell_size)) << "cell size " << cell_size;
 }
 
@@ -34,6 +40,8 @@ FeatureMap& FeatureMap::operator=(FeatureMap&& other) noexcept {
   index_of_id_ = std::move(other.index_of_id_);
   cell_of_key_ = std::move(other.cell_of_key_);
   cells_ = std::move(other.cells_);
+  blocks_ = std::move(other.blocks_);
+  inv_local_step_ = other.inv_local_step_;
   other.Clear();
   return *this;
 }
@@ -47,6 +55,7 @@ void FeatureMap::Clear() {
   index_of_id_.clear();
   cell_of_key_.clear();
   cells_.clear();
+  blocks_.clear();
   stamp_ = NewStamp();
 }
 
@@ -99,19 +108,21 @@ absl::Status FeatureMap::Add(uint64_t id, const Eigen::Vector3d& p_G) {
   max_id_ = std::max(max_id_, id);
   const Eigen::Vector3i cell = CellOf(p_G);
   auto [it, inserted] = cell_of_key_.emplace(Key(cell), static_cast<uint32_t>(cells_.size()));
-  if (inserted) cells_.push_back(Cell{cell, {}, {}});
+  if (inserted) cells_.push_back(Cell{cell, 0, 0, {}});
   Cell& c = cells_[it->second];
-  c.points.push_back(index);
-  const size_t n = c.points.size();
-  if (c.local_x.size() < n) {
-    for (std::vector<float>* axis : {&c.local_x, &c.local_y, &c.local_z}) {
-      axis->resize(n + kCellScanLanes - 1, std::numeric_limits<float>::quiet_NaN());
-    }
+  if (c.blocks.empty() || blocks_[c.last_block].size == CellBlock::kCapacity) {
+    c.last_block = static_cast<uint32_t>(blocks_.size());
+    blocks_.push_back(CellBlock{});
+    c.blocks.push_back(&blocks_[c.last_block]);
   }
+  CellBlock& b = blocks_[c.last_block];
   const Eigen::Vector3d local = p_G - CellCenter(cell);
-  c.local_x[n - 1] = static_cast<float>(local.x());
-  c.local_y[n - 1] = static_cast<float>(local.y());
-  c.local_z[n - 1] = static_cast<float>(local.z());
+  b.index[b.size] = index;
+  for (int axis = 0; axis < 3; ++axis) {
+    b.local[axis][b.size] = QuantizeCellLocal(local(axis), inv_local_step_);
+  }
+  ++b.size;
+  ++c.size;
   return absl::OkStatus();
 }
 
@@ -131,6 +142,15 @@ int64_t FeatureMap::IndexOf(uint64_t id) const {
   }
   auto it = index_of_id_.find(id);
   return it == index_of_id_.end() ? -1 : static_cast<int64_t>(it->second);
+}
+
+std::vector<uint32_t> FeatureMap::PointsInCell(const Eigen::Vector3i& cell) const {
+  std::vector<uint32_t> indices;
+  if (const Cell* c = FindCell(cell); c != nullptr) {
+    for (const CellBlock* b : c->blocks)
+      indices.insert(indices.end(), b->index, b->index + b->size);
+  }
+  return indices;
 }
 
 const FeatureMap::Cell* FeatureMap::FindCell(const Eigen::Vector3i& cell) const {

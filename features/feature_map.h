@@ -64,22 +64,29 @@ class FeatureMap {
   Eigen::Vector3d CellCenter(const Eigen::Vector3i& cell) const {
     return (cell.cast<double>() + Eigen::Vector3d::Constant(0.5)) * cell_size_;
   }
-  // A non-empty grid cell. A query streams through the single-precision local coordinates; only
-  // the few points they let through are looked up in the map (by index) for the exact test.
+  // Up to kCapacity points of one cell, in the order they were added: the input of a query's
+  // conservative first pass (cell_scan.h), which streams through the quantised offsets; only the
+  // few points they let through are looked up in the map (by index) for the exact test. 10 bytes
+  // a point, in blocks of a shared pool instead of a growing array per cell: a cell wastes at
+  // most one block's unused part, and the map never copies a cell's points to grow it.
+  struct CellBlock {
+    static constexpr size_t kCapacity = 32;  // a multiple of kCellScanLanes
+    uint32_t size = 0;
+    uint32_t index[kCapacity] = {};  // map indices
+    // (position - CellCenter) / step, rounded (QuantizeCellLocal), one array per axis.
+    int16_t local[3][kCapacity] = {};
+  };
+  // A non-empty grid cell: its blocks, in the order they were filled (a block never moves).
   struct Cell {
     Eigen::Vector3i cell;
-    std::vector<uint32_t> points;  // indices into the map, in the order they were added
-    // positions[i] - CellCenter(cell) in single precision, one array per axis, padded with NaN to
-    // a multiple of kCellScanLanes: the input of a query's conservative first pass (cell_scan.h).
-    std::vector<float> local_x, local_y, local_z;
+    uint32_t size = 0;        // points
+    uint32_t last_block = 0;  // the block being filled, in the map's pool
+    std::vector<const CellBlock*> blocks;
   };
   // The cell, or null if it holds no point; valid until the next Add().
   const Cell* FindCell(const Eigen::Vector3i& cell) const;
-  // Indices of the points in `cell` (null if none); valid until the next Add().
-  const std::vector<uint32_t>* PointsInCell(const Eigen::Vector3i& cell) const {
-    const Cell* c = FindCell(cell);
-    return c == nullptr ? nullptr : &c->points;
-  }
+  // Indices of the points in `cell`, in the order they were added (empty if none).
+  std::vector<uint32_t> PointsInCell(const Eigen::Vector3i& cell) const;
 
   // Visits every non-empty cell: visit(const Cell&).
   template <typename Visitor>
@@ -113,6 +120,8 @@ class FeatureMap {
   absl::flat_hash_map<uint64_t, uint32_t> index_of_id_;
   absl::flat_hash_map<int64_t, uint32_t> cell_of_key_;  // key -> index into cells_
   std::vector<Cell> cells_;
+  ChunkedArray<CellBlock, 8> blocks_;
+  double inv_local_step_;  // 1 / (cell_size_ * kCellLocalStepFraction)
 };
 
 }  // namespace visim

@@ -37,11 +37,11 @@ namespace visim {
 // Bound of num_pts: far beyond what a frame uses, low enough that a typo is an error.
 inline constexpr double kMaxNewPointsPerStep = 1e5;
 
-// Largest map the generator builds, and what a point costs (position 24 bytes, its cell's index
-// and local coordinates 16, the cells' spare capacity): a runaway scene stops with a message
-// instead of exhausting memory.
+// Largest map the generator builds, and what a point costs (position 24 bytes, its index and
+// quantised offsets in its cell's block 10, the blocks' unused part): a runaway scene stops with
+// a message instead of exhausting memory.
 inline constexpr size_t kMaxMapPoints = 50'000'000;
-inline constexpr double kBytesPerMapPoint = 48.0;
+inline constexpr double kBytesPerMapPoint = 36.0;
 
 struct RandomRaysParams {
   int num_pts = 250;

@@ -254,29 +254,30 @@ void VisibilityQuery::Run(const FeatureMap& map, const Eigen::Matrix3d& R_GC,
   CellScanFrustum frustum = CellScanFrustumFor(R_CG, map.cell_size(), near, far, bounded_, x_min_,
                                                x_max_, y_min_, y_max_);
   VisitCells(map, R_CG, p_GC, [&](const FeatureMap::Cell& cell) {
-    const size_t count = cell.points.size();
-    last_scanned_ += count;
-    if (scan_hits_.size() < count + kCellScanLanes) scan_hits_.resize(count + kCellScanLanes);
-    if (candidate_p_G_.size() < n + count) {
-      // Grown, never shrunk or cleared: resizing per query would value-initialise every element.
-      const size_t grown = std::max(2 * candidate_p_G_.size(), n + count);
-      candidate_p_G_.resize(grown);
-      candidate_index_.resize(grown);
-    }
+    last_scanned_ += cell.size;
     // Pass 1, float and conservative: which points may be inside (cell_scan.h).
     SetCell(R_CG * (map.CellCenter(cell.cell) - p_GC), &frustum);
-    uint32_t* hits = scan_hits_.data();
-    const size_t num_hits = ScanCell(frustum, cell.local_x.data(), cell.local_y.data(),
-                                     cell.local_z.data(), count, hits);
-    const uint32_t* points = cell.points.data();
-    const Eigen::Vector3d** out_p = candidate_p_G_.data() + n;
-    uint32_t* out_i = candidate_index_.data() + n;
-    for (size_t h = 0; h < num_hits; ++h) {
-      const uint32_t index = points[hits[h]];
-      out_p[h] = &map.position(index);
-      out_i[h] = index;
+    uint32_t* hits = scan_hits_;
+    for (const FeatureMap::CellBlock* block_in_pool : cell.blocks) {
+      const FeatureMap::CellBlock& block = *block_in_pool;
+      if (candidate_p_G_.size() < n + block.size) {
+        // Room for the block's hits at most. Grown, never shrunk or cleared: resizing per query
+        // would value-initialise every element.
+        const size_t grown = std::max(2 * candidate_p_G_.size(), n + block.size);
+        candidate_p_G_.resize(grown);
+        candidate_index_.resize(grown);
+      }
+      const size_t num_hits =
+          ScanCell(frustum, block.local[0], block.local[1], block.local[2], block.size, hits);
+      const Eigen::Vector3d** out_p = candidate_p_G_.data() + n;
+      uint32_t* out_i = candidate_index_.data() + n;
+      for (size_t h = 0; h < num_hits; ++h) {
+        const uint32_t index = block.index[hits[h]];
+        out_p[h] = &map.position(index);
+        out_i[h] = index;
+      }
+      n += num_hits;
     }
-    n += num_hits;
     // Pass 2, exact: the depth test and the projection, fused in the lens's kernel, a chunk at a
     // time: in long flat loops (cells hold few points each), and so that a count can stop soon
     // after it has seen `enough`.

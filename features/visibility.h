@@ -123,8 +123,9 @@ class VisibilityQuery {
 
   size_t last_scanned_ = 0;
   size_t num_candidates_ = 0;
-  std::vector<uint32_t> scan_hits_;  // indices within a cell passing the float pass
-  CameraFromWorld to_camera_;        // of the current query
+  uint32_t
+      scan_hits_[FeatureMap::CellBlock::kCapacity];  // offsets in a block passing the float pass
+  CameraFromWorld to_camera_;                        // of the current query
   // The points passing the float pass: where their position is stored (in a cell), map index.
   std::vector<const Eigen::Vector3d*> candidate_p_G_;
   std::vector<uint32_t> candidate_index_;

@@ -191,7 +191,8 @@ void CameraRig::Report(int cam, TimeNs t_cam, absl::Span<const VisiblePoint> vis
                        const FeatureMap& map, std::vector<CameraObservation>* out) {
   CameraState& state = cameras_[cam];
   const RigCamera& c = *state.camera;
-  if (state.last_observed.size() < map.size()) state.last_observed.resize(map.size(), 0);
+  const size_t words = (map.size() + 63) / 64;
+  if (state.observed_last_frame.size() < words) state.observed_last_frame.resize(words, 0);
   state.last_visible = visible.size();
 
   Select(state, visible, map, &chosen_);
@@ -203,6 +204,12 @@ void CameraRig::Report(int cam, TimeNs t_cam, absl::Span<const VisiblePoint> vis
   if (!params_.use_stereo) id_offset += static_cast<uint64_t>(cam) * (map.max_id() + 1);
   const size_t num_chosen = chosen_.size();
   out->resize(num_chosen);
+  // This frame's observations replace the last frame's as "tracked" for the next.
+  uint64_t* observed = state.observed_last_frame.data();
+  for (const uint32_t index : state.observed_last_frame_indices) {
+    observed[index >> 6] &= ~(uint64_t{1} << (index & 63));
+  }
+  state.observed_last_frame_indices.resize(num_chosen);
   const double sigma = c.pixel_noise_sigma();
   // Two draws per observation, u then v, always (even for sigma 0): the stream's position
   // depends only on the number of observations. They are drawn a block at a time with Normals(),
@@ -223,10 +230,10 @@ void CameraRig::Report(int cam, TimeNs t_cam, absl::Span<const VisiblePoint> vis
       const double nv = noise[2 * (j - begin) + 1];
       o.uv_noisy = v.uv + sigma * Eigen::Vector2d(nu, nv);
       o.p_G = map.position(v.index);
-      state.last_observed[v.index] = state.frame_index + 1;
+      observed[v.index >> 6] |= uint64_t{1} << (v.index & 63);
+      state.observed_last_frame_indices[j] = v.index;
     }
   }
-  ++state.frame_index;
 }
 
 void CameraRig::Select(CameraState& state, absl::Span<const VisiblePoint> visible,
@@ -269,11 +276,9 @@ void CameraRig::SelectSpread(CameraState& state, absl::Span<const VisiblePoint> 
   const double sx = cols / static_cast<double>(state.camera->model().width());
   const double sy = rows / static_cast<double>(state.camera->model().height());
   // The loops below read and write through raw pointers held in locals: through the vectors,
-  // every store into a counter could alias the vectors' own pointers and the frame index, and
-  // the compiler would reload them for every point.
-  const uint32_t* last_observed = state.last_observed.data();
-  const uint32_t tracked_mark = state.frame_index;  // last_observed == frame_index: seen last frame
-  const bool any_tracked = state.frame_index > 0;
+  // every store into a counter could alias the vectors' own pointers, and the compiler would
+  // reload them for every point.
+  const uint64_t* observed_last_frame = state.observed_last_frame.data();
   state.slot_start.assign(slots + 1, 0);
   state.slot.resize(n);
   state.order.resize(n);
@@ -284,7 +289,7 @@ void CameraRig::SelectSpread(CameraState& state, absl::Span<const VisiblePoint> 
     // Visible pixels lie in [0, width] x [0, height]; the far edges belong to the last bucket.
     const int bx = std::min(cols - 1, std::max(0, static_cast<int>(v.uv.x() * sx)));
     const int by = std::min(rows - 1, std::max(0, static_cast<int>(v.uv.y() * sy)));
-    const bool tracked = any_tracked & (last_observed[v.index] == tracked_mark);
+    const bool tracked = (observed_last_frame[v.index >> 6] >> (v.index & 63)) & 1;
     slot[i] = 2 * (by * cols + bx) + (tracked ? 0 : 1);
     ++start[slot[i] + 1];  // counts first; the prefix sum below turns them into positions
   }

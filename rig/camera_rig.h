@@ -203,9 +203,11 @@ class CameraRig {
     std::unique_ptr<RigCamera> camera;
     std::unique_ptr<VisibilityQuery> query;
     RandomStream noise;
-    // Per map point: 1 + the index of the last frame in which this camera observed it.
-    std::vector<uint32_t> last_observed;
-    uint32_t frame_index = 0;
+    // The map points this camera observed in its last frame: one bit per map point (a map of
+    // millions of points costs an eighth of a byte each, not a frame number's four bytes), and
+    // their indices, to clear those bits at the next frame.
+    std::vector<uint64_t> observed_last_frame;
+    std::vector<uint32_t> observed_last_frame_indices;
     size_t last_visible = 0;
     // Selection scratch, reused: the visible points sorted by slot (the lowest-id rule sorts by
     // id), each point's slot, the first position of each slot in `order`, the next free position

@@ -36,8 +36,11 @@ TEST(CellScan, SimdEqualsPortableAndNeverRejectsAVisiblePoint) {
                                    random.Uniform(-2, 10));
     const size_t count = 1 + static_cast<size_t>(random.Uniform(0, 60));
     const size_t padded = (count + kCellScanLanes - 1) / kCellScanLanes * kCellScanLanes;
-    std::vector<float> x(padded, NAN), y(padded, NAN), z(padded, NAN);
+    // What lies past `count` is read and must never be reported: fill it with points at the
+    // centre, which pass whenever the centre is in view.
+    std::vector<int16_t> x(padded, 0), y(padded, 0), z(padded, 0);
     std::vector<Eigen::Vector3d> local(count);
+    const double inv_step = 1.0 / (cell_size * kCellLocalStepFraction);
     for (size_t i = 0; i < count; ++i) {
       local[i] = Eigen::Vector3d(random.Uniform(-0.5, 0.5), random.Uniform(-0.5, 0.5),
                                  random.Uniform(-0.5, 0.5)) *
@@ -59,11 +62,13 @@ TEST(CellScan, SimdEqualsPortableAndNeverRejectsAVisiblePoint) {
             p.y() = y_lo * p.z();
             break;
         }
-        local[i] = R_CG.transpose() * (p - centre_C);
+        const Eigen::Vector3d on_face = R_CG.transpose() * (p - centre_C);
+        // Only where the face crosses the cell: a cell holds offsets up to half its size.
+        if (on_face.cwiseAbs().maxCoeff() <= 0.5 * cell_size) local[i] = on_face;
       }
-      x[i] = static_cast<float>(local[i].x());
-      y[i] = static_cast<float>(local[i].y());
-      z[i] = static_cast<float>(local[i].z());
+      x[i] = QuantizeCellLocal(local[i].x(), inv_step);
+      y[i] = QuantizeCellLocal(local[i].y(), inv_step);
+      z[i] = QuantizeCellLocal(local[i].z(), inv_step);
     }
     CellScanFrustum f =
         CellScanFrustumFor(R_CG, cell_size, near, far, /*pyramid=*/true, x_lo, x_hi, y_lo, y_hi);
@@ -96,22 +101,26 @@ TEST(CellScan, SimdEqualsPortableAndNeverRejectsAVisiblePoint) {
     }
   }
   EXPECT_GT(exact_total, 3000u);
-  // Conservative, yet a filter: away from the faces, the margins let through hardly any point
-  // the rule rejects.
+  // Conservative, yet a filter: away from the faces, the margins (rounding and quantisation) let
+  // through hardly any point the rule rejects.
   EXPECT_LE(hits_total, exact_total + exact_total / 1000);
 }
 
 // Without the pyramid (a lens too wide for one), only the depth slab is tested.
 TEST(CellScan, SlabOnly) {
-  CellScanFrustum f = CellScanFrustumFor(Eigen::Matrix3d::Identity(), 1.0, 0.5, 2.0,
+  CellScanFrustum f = CellScanFrustumFor(Eigen::Matrix3d::Identity(), 1.0, 0.55, 2.0,
                                          /*pyramid=*/false, 0, 0, 0, 0);
   SetCell(Eigen::Vector3d(0, 0, 1), &f);
-  // z = 1 + local z: 0.6 in, 0.4 out, 2.0 in, far off to the side but in depth: in.
-  std::vector<float> x = {0, 0, 0, 100, NAN}, y = {0, 0, 0, -100, NAN},
-                     z = {-0.4f, -0.6f, 1, 0.4f, NAN};
-  x.resize(kCellScanLanes, NAN);
-  y.resize(kCellScanLanes, NAN);
-  z.resize(kCellScanLanes, NAN);
+  // z = 1 + local z: 0.6 in, 0.5 out, 1.5 in, off to the side (no pyramid) but in depth: in. The
+  // lanes past the 4 points hold a point in view that must not be reported.
+  const double inv_step = 1.0 / kCellLocalStepFraction;
+  std::vector<int16_t> x(kCellScanLanes, 0), y(kCellScanLanes, 0), z(kCellScanLanes, 0);
+  const double offsets[4][3] = {{0, 0, -0.4}, {0, 0, -0.5}, {0, 0, 0.5}, {0.5, -0.5, 0.4}};
+  for (int i = 0; i < 4; ++i) {
+    x[i] = QuantizeCellLocal(offsets[i][0], inv_step);
+    y[i] = QuantizeCellLocal(offsets[i][1], inv_step);
+    z[i] = QuantizeCellLocal(offsets[i][2], inv_step);
+  }
   for (const simd::Isa isa : simd::AvailableIsas()) {
     std::vector<uint32_t> hits(kCellScanLanes);
     hits.resize(ScanCellWith(isa, f, x.data(), y.data(), z.data(), 4, hits.data()));

@@ -28,10 +28,9 @@ TEST(FeatureMap, StoresPointsWithIdsAndFindsThemByCell) {
   EXPECT_EQ(map.id(2), 9u);
   EXPECT_EQ(map.num_cells(), 2u);
   EXPECT_EQ(map.CellOf(Eigen::Vector3d(-0.5, 2.5, 0.1)), Eigen::Vector3i(-1, 2, 0));
-  const std::vector<uint32_t>* cell = map.PointsInCell(Eigen::Vector3i(0, 0, 0));
-  ASSERT_NE(cell, nullptr);
-  EXPECT_EQ(*cell, (std::vector<uint32_t>{0, 2}));
-  EXPECT_EQ(map.PointsInCell(Eigen::Vector3i(5, 5, 5)), nullptr);
+  EXPECT_EQ(map.PointsInCell(Eigen::Vector3i(0, 0, 0)), (std::vector<uint32_t>{0, 2}));
+  EXPECT_TRUE(map.PointsInCell(Eigen::Vector3i(5, 5, 5)).empty());
+  EXPECT_EQ(map.FindCell(Eigen::Vector3i(5, 5, 5)), nullptr);
 }
 
 TEST(FeatureMap, RejectsDuplicateIdsAndNonFinitePoints) {
@@ -122,6 +121,47 @@ void ExpectIndexedQueryEqualsBruteForce(bool expect_bounded) {
     }
     EXPECT_GT(total, 120u * 50u);  // the scene is not trivially empty
   }
+}
+
+// A cell's points live in blocks of 32: a cell filled past a block, then again after 70000
+// points elsewhere, keeps every point, in order, and a query sees them all exactly as the
+// brute-force scan does.
+TEST(FeatureMap, CellsSpanBlocks) {
+  FeatureMap map(2.0);
+  RandomStream random(3, "blocks");
+  const auto in_cell = [&](double x0) {
+    return Eigen::Vector3d(x0 + random.Uniform(0.01, 1.99), random.Uniform(0.01, 1.99),
+                           random.Uniform(0.01, 1.99));
+  };
+  std::vector<uint32_t> expected;
+  uint64_t id = 0;
+  for (int i = 0; i < 40; ++i, ++id) {
+    ASSERT_TRUE(map.Add(id, in_cell(0.0)).ok());
+    expected.push_back(static_cast<uint32_t>(id));
+  }
+  for (int i = 0; i < 70000; ++i, ++id) ASSERT_TRUE(map.Add(id, in_cell(2.0)).ok());
+  for (int i = 0; i < 3; ++i, ++id) {
+    ASSERT_TRUE(map.Add(id, in_cell(0.0)).ok());
+    expected.push_back(static_cast<uint32_t>(id));
+  }
+  EXPECT_EQ(map.PointsInCell(Eigen::Vector3i(0, 0, 0)), expected);
+  const FeatureMap::Cell* cell = map.FindCell(Eigen::Vector3i(0, 0, 0));
+  ASSERT_NE(cell, nullptr);
+  EXPECT_EQ(cell->size, 43u);
+  EXPECT_EQ(cell->blocks.size(), 2u);  // 32, then 11
+  EXPECT_EQ(map.PointsInCell(Eigen::Vector3i(1, 0, 0)).size(), 70000u);
+
+  testing::TestPinhole camera;
+  VisibilityQuery query(&camera, VisibilityLimits{0.1, 7.0});
+  // From beside the cells, looking along +x across both.
+  const Eigen::Matrix3d R_GC =
+      (Eigen::Matrix3d() << 0, 0, 1, -1, 0, 0, 0, -1, 0).finished();  // camera z along world x
+  const Eigen::Vector3d p_GC(-1.5, 1.0, 1.0);
+  const auto found = SortedPixels(query.Find(map, R_GC, p_GC));
+  EXPECT_EQ(found, SortedPixels(query.FindBruteForce(map, R_GC, p_GC)));
+  size_t from_first_cell = 0;
+  for (const auto& [index, u, v] : found) from_first_cell += index < 40 || index >= 70040;
+  EXPECT_GT(from_first_cell, 20u);
 }
 
 TEST(VisibilityQuery, PinholeMatchesBruteForce) {

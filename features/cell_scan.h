@@ -12,7 +12,6 @@
 // double-precision test always passes this one; the exact test, run only on the few that pass
 // here, then decides. Results never depend on the quantisation or on float rounding.
 
-#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -29,8 +28,11 @@ constexpr size_t kCellScanLanes = 8;
 // this fraction of the cell size: offsets reach half a cell (and a rounding beyond, from the cell
 // lookup), which stays inside +-32767 steps with room to spare.
 constexpr double kCellLocalStepFraction = 1.0 / 65000.0;
+// Rounded half away from zero by hand: std::lround is a library call, and Add() is the map
+// generators' hot path.
 inline int16_t QuantizeCellLocal(double offset, double inv_step) {
-  return static_cast<int16_t>(std::lround(offset * inv_step));
+  const double steps = offset * inv_step;
+  return static_cast<int16_t>(static_cast<int>(steps + (steps >= 0.0 ? 0.5 : -0.5)));
 }
 
 struct CellScanFrustum {

@@ -29,6 +29,7 @@ cc_library(
     ],
     deps = [
         ":config",
+        ":plugin_library",
         "//base:status",
         "@absl",
         "@nlohmann_json//:json",

@@ -4,6 +4,8 @@
 #include <map>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "plugins/plugin_library.h"
 
 namespace visim {
 namespace {
@@ -15,7 +17,49 @@ std::map<std::string, CategoryInfo>& Categories() {
   return *categories;
 }
 
+struct OnDemandLibrary {
+  std::string name;
+  std::function<absl::StatusOr<std::string>()> locate;
+  bool tried = false;
+};
+
+std::vector<OnDemandLibrary>& OnDemandLibraries() {
+  static auto* libraries = new std::vector<OnDemandLibrary>();
+  return *libraries;
+}
+
+std::vector<std::string>& OnDemandErrors() {
+  static auto* errors = new std::vector<std::string>();
+  return *errors;
+}
+
 }  // namespace
+
+void AddOnDemandPluginLibrary(std::string name,
+                              std::function<absl::StatusOr<std::string>()> locate) {
+  OnDemandLibraries().push_back(OnDemandLibrary{std::move(name), std::move(locate)});
+}
+
+bool LoadOnDemandPluginLibraries() {
+  bool loaded = false;
+  // By index: a library's static initialisers may add another on-demand library.
+  for (size_t i = 0; i < OnDemandLibraries().size(); ++i) {
+    if (OnDemandLibraries()[i].tried) continue;
+    OnDemandLibraries()[i].tried = true;
+    const std::string name = OnDemandLibraries()[i].name;
+    absl::StatusOr<std::string> path = OnDemandLibraries()[i].locate();
+    absl::Status status = path.ok() ? LoadPluginLibrary(*path) : path.status();
+    if (status.ok()) {
+      loaded = true;
+    } else {
+      OnDemandErrors().push_back(
+          absl::StrCat("plugin library ", name, " did not load: ", status.message()));
+    }
+  }
+  return loaded;
+}
+
+std::string OnDemandPluginLibraryErrors() { return absl::StrJoin(OnDemandErrors(), "; "); }
 
 void AnnounceCategory(CategoryInfo info) {
   std::string name = info.name;
@@ -23,6 +67,7 @@ void AnnounceCategory(CategoryInfo info) {
 }
 
 std::vector<CategoryInfo> AllCategories() {
+  LoadOnDemandPluginLibraries();  // a listing shows every plugin the binary can use
   std::vector<CategoryInfo> out;
   for (const auto& [name, info] : Categories()) out.push_back(info);
   return out;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/status/statusor.h"
 #include "nlohmann/json.hpp"
 
 namespace visim {
@@ -32,6 +33,21 @@ void AnnounceCategory(CategoryInfo info);
 
 // Human-readable listing of every category and plugin with its default config.
 std::string DescribeAllPlugins();
+
+// On-demand plugin libraries: plugins a binary keeps in a shared library that it loads only when
+// a config names a plugin the binary does not have, or when every plugin is listed.
+// //tools:simulate keeps the renderer, the worlds and the image and ROS bag outputs there, so a
+// scene without them never loads Embree, OpenCV or the ROS libraries (start-up and memory).
+// `locate` finds the library's path when it is first needed. A binary must not link a plugin
+// that such a library also holds: loading it would register the plugin twice.
+void AddOnDemandPluginLibrary(std::string name,
+                              std::function<absl::StatusOr<std::string>()> locate);
+// Loads every on-demand library not tried yet (registries call this before they report an
+// unknown plugin): true if one was loaded now, so a second lookup may succeed. Not thread-safe,
+// as config resolution is not: call it from one thread.
+bool LoadOnDemandPluginLibraries();
+// Why an on-demand library failed to load (empty if none did), for the unknown-plugin message.
+std::string OnDemandPluginLibraryErrors();
 
 }  // namespace visim
 

@@ -143,16 +143,22 @@ class Registry {
     }
     auto type = config.find("type");
     if (type == config.end() || !type->is_string()) {
+      LoadOnDemandPluginLibraries();  // so that the list is complete
       errors->Add(JoinPath(path, "type"),
                   absl::StrCat("a string naming the ", Interface::kCategory,
                                " is required (one of: ", absl::StrJoin(Names(), ", "), ")"));
       return nullptr;
     }
-    const Entry* entry = Find(type->get<std::string>());
+    const std::string name = type->get<std::string>();
+    const Entry* entry = Find(name);
+    // Not linked in: it may be in a plugin library loaded on demand (catalog.h).
+    if (entry == nullptr && LoadOnDemandPluginLibraries()) entry = Find(name);
     if (entry == nullptr) {
+      const std::string load_errors = OnDemandPluginLibraryErrors();
       errors->Add(JoinPath(path, "type"),
-                  absl::StrCat("unknown ", Interface::kCategory, " \"", type->get<std::string>(),
-                               "\" (registered: ", absl::StrJoin(Names(), ", "), ")"));
+                  absl::StrCat("unknown ", Interface::kCategory, " \"", name,
+                               "\" (registered: ", absl::StrJoin(Names(), ", "), ")",
+                               load_errors.empty() ? "" : "; " + load_errors));
     }
     return entry;
   }

@@ -196,16 +196,35 @@ cc_library(
     ],
 )
 
-# Every built-in plugin: what //tools:simulate links.
+# Every built-in plugin, linked in (the tests and tools other than simulate link this).
 cc_library(
     name = "all_builtin_plugins",
     deps = [
+        ":core_builtin_plugins",
+        ":optional_builtin_plugins",
+    ],
+)
+
+# The plugins that need nothing beyond the core's libraries: what //tools:simulate links.
+cc_library(
+    name = "core_builtin_plugins",
+    deps = [
+        "//camera:all_camera_models",
         "//features:all_feature_maps",
         "//noise:all_imu_noise",
-        "//render:embree_renderer",
-        "//sim/outputs:all_outputs",
-        "//camera:all_camera_models",
+        "//sim/outputs:core_outputs",
         "//trajectory:all_trajectories",
+    ],
+)
+
+# The plugins that bring large libraries: the renderer (Embree, TBB), the worlds (tinyobjloader,
+# image files, OpenCV for from_world's corners), the image and ROS bag outputs. //tools:simulate
+# loads them from a shared library only when a scene names one (plugins/catalog.h, on demand).
+cc_library(
+    name = "optional_builtin_plugins",
+    deps = [
+        "//render:embree_renderer",
+        "//sim/outputs:optional_outputs",
         "//world:all_worlds",
     ],
 )

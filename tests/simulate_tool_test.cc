@@ -10,6 +10,7 @@ namespace visim::testing {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 constexpr char kSimulate[] = "tools/simulate";
 constexpr char kFigureEightSimulate[] = "examples/custom_plugin/simulate_with_figure_eight";
@@ -104,6 +105,51 @@ TEST(SimulateToolTest, MissingPluginLibraryExitsTwo) {
   const ToolResult r = RunTool(std::string(kSimulate) + " --plugin=/nonexistent/lib.so");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("cannot load plugin library"));
+}
+
+// The default binary keeps the plugins that bring large libraries in optional_plugins.so and
+// loads it only when a config names one of them, or to list every plugin. The dynamic loader's
+// own log (LD_DEBUG=files) shows which libraries a run opened.
+TEST(SimulateToolTest, LargeLibrariesLoadOnlyWhenASceneNamesTheirPlugins) {
+  const ToolResult plain = RunTool("LD_DEBUG=files " + std::string(kSimulate) + " --print_config");
+  EXPECT_EQ(plain.exit_code, 0) << plain.output;
+  EXPECT_THAT(plain.output, HasSubstr("file=libstdc++"));  // the log is there
+  EXPECT_THAT(plain.output, Not(HasSubstr("optional_plugins.so")));
+  EXPECT_THAT(plain.output, Not(HasSubstr("libembree3")));
+  EXPECT_THAT(plain.output, Not(HasSubstr("libopencv")));
+
+  const ToolResult listed = RunTool("LD_DEBUG=files " + std::string(kSimulate) + " --list_plugins");
+  EXPECT_EQ(listed.exit_code, 0) << listed.output;
+  EXPECT_THAT(listed.output, HasSubstr("file=libembree3"));
+  EXPECT_THAT(listed.output, HasSubstr("embree: ray casting"));
+  EXPECT_THAT(listed.output, HasSubstr("euroc_images: "));
+  EXPECT_THAT(listed.output, HasSubstr("from_world: "));
+
+  // A name the binary lacks loads the library before the error lists what there is.
+  const std::string dir = MakeTempDir("on_demand");
+  WriteTextFile(dir + "/scene.json",
+                R"({"trajectory": {"type": "circle"}, "imu": {}, "outputs": ["eurocc"]})");
+  const ToolResult typo =
+      RunTool(std::string(kSimulate) + " --print_config --config=" + dir + "/scene.json");
+  EXPECT_EQ(typo.exit_code, 2) << typo.output;
+  EXPECT_THAT(typo.output, HasSubstr("unknown output \"eurocc\" (registered: calibration, euroc, "
+                                     "euroc_images"));
+}
+
+// Without the library beside it (a copy of the binary alone), a scene that needs it fails with a
+// message that names the library and says what to do.
+TEST(SimulateToolTest, MissingOptionalPluginsLibraryIsNamed) {
+  const std::string dir = MakeTempDir("alone");
+  std::filesystem::copy_file(kSimulate, dir + "/simulate");
+  std::filesystem::permissions(dir + "/simulate", std::filesystem::perms::owner_all);
+  WriteTextFile(dir + "/scene.json",
+                R"({"trajectory": {"type": "circle"}, "imu": {}, "outputs": ["euroc_images"]})");
+  const ToolResult r =
+      RunTool("env -u RUNFILES_DIR -u RUNFILES_MANIFEST_FILE -u TEST_SRCDIR " + dir +
+              "/simulate --config=" + dir + "/scene.json --out=" + dir + "/out");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("unknown output \"euroc_images\""));
+  EXPECT_THAT(r.output, HasSubstr("optional_plugins.so is neither beside"));
 }
 
 }  // namespace

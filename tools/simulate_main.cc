@@ -1,5 +1,6 @@
 // `simulate`: runs one scene end to end. Linked with a chosen set of plugins by the
-// visim_simulator() macro (tools/simulator.bzl); //tools:simulate links every built-in one.
+// visim_simulator() macro (tools/simulator.bzl); //tools:simulate links the built-in ones that
+// need no large library and loads the others on demand (tools/optional_plugins_on_demand.cc).
 
 #include <cstdio>
 #include <string>

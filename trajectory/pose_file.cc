@@ -73,8 +73,24 @@ bool LooksLikeNanoseconds(absl::string_view token) {
 
 constexpr absl::string_view kUtf8ByteOrderMark = "\xEF\xBB\xBF";
 
+// The fields of a line between runs of spaces and tabs: absl::StrSplit with ByAnyChar and
+// SkipEmpty, by hand (ByAnyChar searches with find_first_of, which builds a character table for
+// every field: a tenth of a long file's reading).
+void SplitOnBlanks(absl::string_view line, LineFields* fields) {
+  const auto blank = [](char c) { return c == ' ' || c == '\t'; };
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && blank(line[i])) ++i;
+    if (i == line.size()) break;
+    const size_t start = i;
+    while (i < line.size() && !blank(line[i])) ++i;
+    fields->push_back(line.substr(start, i - start));
+  }
+}
+
 absl::Status ParseTumLine(absl::string_view line, RawPose* pose) {
-  const LineFields fields = absl::StrSplit(line, absl::ByAnyChar(" \t"), absl::SkipEmpty());
+  LineFields fields;
+  SplitOnBlanks(line, &fields);
   if (fields.size() < 8) {
     return absl::InvalidArgumentError(absl::StrCat(
         "expected at least 8 space-separated values (t x y z qx qy qz qw), got ", fields.size()));

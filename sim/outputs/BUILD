@@ -162,9 +162,23 @@ visim_benchmark(
 cc_library(
     name = "all_outputs",
     deps = [
+        ":core_outputs",
+        ":optional_outputs",
+    ],
+)
+
+# The outputs that need no library beyond the core's.
+cc_library(
+    name = "core_outputs",
+    deps = [
         ":calibration_output",
-        ":euroc_images_output",
         ":euroc_output",
         ":tum_groundtruth_output",
-    ] + ([":rosbag_output"] if HAVE_ROSBAG else []),
+    ],
+)
+
+# The outputs of rendered images (libpng) and ROS bags (the ROS serialisation libraries).
+cc_library(
+    name = "optional_outputs",
+    deps = [":euroc_images_output"] + ([":rosbag_output"] if HAVE_ROSBAG else []),
 )

@@ -100,6 +100,7 @@ cc_library(
     srcs = ["dataset_csv.cc"],
     hdrs = ["dataset_csv.h"],
     deps = [
+        "//io:text_lines",
         "//trajectory:time",
         "@absl",
         "@eigen",
@@ -137,6 +138,7 @@ cc_library(
     srcs = ["truth_error.cc"],
     hdrs = ["truth_error.h"],
     deps = [
+        "//io:text_lines",
         ":dataset_csv",
         ":error_stats",
         ":number_format",

@@ -1,12 +1,10 @@
 #include "batch/dataset_csv.h"
 
-#include <fstream>
-#include <sstream>
-
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "io/text_lines.h"
 
 namespace visim::batch {
 namespace {
@@ -15,33 +13,35 @@ namespace {
 // ('#' lines are the header) of a CSV with at least `columns` columns.
 template <typename RowFn>
 absl::Status ForEachRow(const std::string& path, size_t columns, RowFn row) {
-  std::ifstream in(path);
-  if (!in) return absl::NotFoundError(absl::StrCat(path, ": cannot open"));
+  // path, or path.gz for a run written with "compression": "gzip".
+  absl::StatusOr<std::unique_ptr<TextLineReader>> in = TextLineReader::Open(path);
+  if (!in.ok()) return absl::NotFoundError(absl::StrCat(path, ": cannot open"));
   std::string line;
   std::vector<double> values;
-  for (size_t number = 1; std::getline(in, line); ++number) {
+  for (size_t number = 1; (*in)->Next(&line); ++number) {
     const absl::string_view text = absl::StripAsciiWhitespace(line);
     if (text.empty() || text[0] == '#') continue;
     const std::vector<absl::string_view> cells = absl::StrSplit(text, ',');
     if (cells.size() < columns) {
-      return absl::InvalidArgumentError(absl::StrCat(path, ":", number, ": expected ", columns,
-                                                     " columns, found ", cells.size()));
+      return absl::InvalidArgumentError(absl::StrCat((*in)->path(), ":", number, ": expected ",
+                                                     columns, " columns, found ", cells.size()));
     }
     int64_t first = 0;
     if (!absl::SimpleAtoi(absl::StripAsciiWhitespace(cells[0]), &first)) {
       return absl::InvalidArgumentError(
-          absl::StrCat(path, ":", number, ": not an integer: \"", cells[0], "\""));
+          absl::StrCat((*in)->path(), ":", number, ": not an integer: \"", cells[0], "\""));
     }
     values.resize(columns - 1);
     for (size_t c = 1; c < columns; ++c) {
       if (!absl::SimpleAtod(absl::StripAsciiWhitespace(cells[c]), &values[c - 1])) {
-        return absl::InvalidArgumentError(absl::StrCat(path, ":", number, ": column ", c + 1,
-                                                       " is not a number: \"", cells[c], "\""));
+        return absl::InvalidArgumentError(absl::StrCat((*in)->path(), ":", number, ": column ",
+                                                       c + 1, " is not a number: \"", cells[c],
+                                                       "\""));
       }
     }
     row(first, values);
   }
-  return absl::OkStatus();
+  return (*in)->status();
 }
 
 Eigen::Vector3d Vec3(const std::vector<double>& v, size_t at) {

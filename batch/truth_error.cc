@@ -1,12 +1,12 @@
 #include "batch/truth_error.h"
 
 #include <cmath>
-#include <filesystem>
 
 #include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
 #include "batch/dataset_csv.h"
 #include "batch/number_format.h"
+#include "io/text_lines.h"
 #include "noise/units.h"
 #include "plugins/params.h"
 #include "trajectory/lie.h"
@@ -21,13 +21,13 @@ absl::Status PixelErrors(const std::string& run_dir, const SceneParams& scene,
                          const Trajectory& truth, std::vector<double>* errors) {
   if (!scene.cameras.has_value()) return absl::OkStatus();
   const std::string cloud = run_dir + "/mav0/pointcloud0/data.csv";
-  if (!std::filesystem::exists(cloud)) return absl::OkStatus();
+  if (!PlainOrGzipExists(cloud)) return absl::OkStatus();
   VISIM_ASSIGN_OR_RETURN(auto map, ReadPointCloudCsv(cloud));
   const int64_t max_id = map.empty() ? 0 : map.rbegin()->first;
   const std::vector<CameraParams>& cameras = scene.cameras->cameras;
   for (size_t c = 0; c < cameras.size(); ++c) {
     const std::string path = absl::StrCat(run_dir, "/mav0/cam", c, "/features.csv");
-    if (!std::filesystem::exists(path)) continue;
+    if (!PlainOrGzipExists(path)) continue;
     VISIM_ASSIGN_OR_RETURN(std::vector<FeatureRecord> features, ReadFeaturesCsv(path));
     VISIM_ASSIGN_OR_RETURN(std::unique_ptr<CameraModel> model,
                            cameras[c].model.Create(absl::StrCat("cameras[", c, "].model")));

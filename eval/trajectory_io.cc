@@ -1,7 +1,6 @@
 #include "eval/trajectory_io.h"
 
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <string>
 #include <vector>
@@ -13,6 +12,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
 #include "base/status_macros.h"
+#include "io/text_lines.h"
 #include "trajectory/decimal_time.h"
 
 namespace visim::eval {
@@ -30,12 +30,13 @@ std::string Where(const std::string& path, int line) { return absl::StrCat(path,
 
 // Reads the data lines of a whitespace-separated text file, skipping blank and `#` lines.
 absl::StatusOr<std::vector<DataLine>> ReadDataLines(const std::string& path) {
-  std::ifstream file(path);
-  if (!file.is_open()) return absl::NotFoundError(absl::StrCat("cannot open ", path));
+  // path, or path.gz (a visim folder written with "compression": "gzip"), plain or gzipped.
+  absl::StatusOr<std::unique_ptr<TextLineReader>> file = TextLineReader::Open(path);
+  if (!file.ok()) return absl::NotFoundError(absl::StrCat("cannot open ", path));
   std::vector<DataLine> lines;
   std::string text;
   int number = 0;
-  while (std::getline(file, text)) {
+  while ((*file)->Next(&text)) {
     ++number;
     absl::string_view view = absl::StripAsciiWhitespace(text);
     if (view.empty() || view[0] == '#') continue;
@@ -44,7 +45,7 @@ absl::StatusOr<std::vector<DataLine>> ReadDataLines(const std::string& path) {
     line.fields = absl::StrSplit(view, absl::ByAnyChar(" \t"), absl::SkipEmpty());
     lines.push_back(std::move(line));
   }
-  if (file.bad()) return absl::DataLossError(absl::StrCat("error reading ", path));
+  if (!(*file)->status().ok()) return (*file)->status();
   return lines;
 }
 
@@ -153,11 +154,11 @@ const char* TrajectoryFormatName(TrajectoryFormat format) {
 }
 
 absl::StatusOr<TrajectoryFormat> DetectTrajectoryFormat(const std::string& path) {
-  std::ifstream file(path);
-  if (!file.is_open()) return absl::NotFoundError(absl::StrCat("cannot open ", path));
+  absl::StatusOr<std::unique_ptr<TextLineReader>> file = TextLineReader::Open(path);
+  if (!file.ok()) return absl::NotFoundError(absl::StrCat("cannot open ", path));
   std::string text;
   int number = 0;
-  while (std::getline(file, text)) {
+  while ((*file)->Next(&text)) {
     ++number;
     absl::string_view view = absl::StripAsciiWhitespace(text);
     if (view.empty() || view[0] == '#') continue;

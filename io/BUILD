@@ -171,3 +171,24 @@ visim_benchmark(
     srcs = ["benchmark/shortest_double_benchmark.cc"],
     deps = [":shortest_double"],
 )
+
+# Line-by-line reading of a plain or gzip-compressed text file (zlib), for visim's readers.
+cc_library(
+    name = "text_lines",
+    srcs = ["text_lines.cc"],
+    hdrs = ["text_lines.h"],
+    deps = [
+        "@absl",
+        "@zlib",
+    ],
+)
+
+visim_cc_test(
+    name = "text_lines_test",
+    srcs = ["test/text_lines_test.cc"],
+    deps = [
+        ":text_lines",
+        "@gtest//:gtest_main",
+        "@zlib",
+    ],
+)

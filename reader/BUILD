@@ -6,6 +6,8 @@ cc_library(
     srcs = ["visim_folder.cc"],
     hdrs = ["visim_folder.h"],
     deps = [
+        "//base:status",
+        "//io:text_lines",
         "@absl",
         "@eigen",
     ],

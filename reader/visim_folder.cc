@@ -9,6 +9,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "base/status_macros.h"
+#include "io/text_lines.h"
 
 namespace visim {
 namespace {
@@ -22,20 +24,23 @@ struct CsvRow {
 
 absl::StatusOr<std::vector<CsvRow>> ReadCsv(const std::string& path, size_t columns) {
   std::vector<CsvRow> rows;
-  std::ifstream in(path);
-  if (!in) {
+  if (!PlainOrGzipExists(path)) {
     // A link whose file is gone (a Monte Carlo run's link into its batch's shared/) is an
     // error, not an absent file.
     std::error_code ec;
-    if (std::filesystem::is_symlink(path, ec)) {
-      return absl::NotFoundError(absl::StrCat(path, ": cannot open file: it links to ",
-                                              std::filesystem::read_symlink(path, ec).string(),
-                                              ", which is missing"));
+    for (const std::string& link : {path, path + ".gz"}) {
+      if (std::filesystem::is_symlink(link, ec)) {
+        return absl::NotFoundError(absl::StrCat(link, ": cannot open file: it links to ",
+                                                std::filesystem::read_symlink(link, ec).string(),
+                                                ", which is missing"));
+      }
     }
     return rows;
   }
+  // path, or path.gz for a folder written with "compression": "gzip".
+  VISIM_ASSIGN_OR_RETURN(std::unique_ptr<TextLineReader> in, TextLineReader::Open(path));
   std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
+  for (int number = 1; in->Next(&line); ++number) {
     if (line.empty() || line[0] == '#') continue;
     const std::vector<absl::string_view> fields = absl::StrSplit(line, ',');
     CsvRow row;
@@ -47,10 +52,11 @@ absl::StatusOr<std::vector<CsvRow>> ReadCsv(const std::string& path, size_t colu
     }
     if (!ok) {
       return absl::InvalidArgumentError(
-          absl::StrCat(path, ":", number, ": expected ", columns, " numeric fields"));
+          absl::StrCat(in->path(), ":", number, ": expected ", columns, " numeric fields"));
     }
     rows.push_back(std::move(row));
   }
+  if (!in->status().ok()) return in->status();
   return rows;
 }
 
@@ -95,7 +101,7 @@ absl::StatusOr<VisimFolder> ReadVisimFolder(const std::string& dir) {
   // A run of a Monte Carlo batch's shared layout has the pose and velocity in data.csv (11
   // columns, shared by the batch) and its own biases in biases.csv (batch/shared_truth.h).
   const std::string gt_dir = mav0 + "/state_groundtruth_estimate0";
-  const bool split = std::filesystem::exists(gt_dir + "/biases.csv");
+  const bool split = PlainOrGzipExists(gt_dir + "/biases.csv");
   absl::StatusOr<std::vector<CsvRow>> gt = ReadCsv(gt_dir + "/data.csv", split ? 11 : 17);
   if (!gt.ok()) return gt.status();
   if (split) {

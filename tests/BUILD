@@ -180,8 +180,14 @@ visim_cc_test(
     name = "e2e_gzip_csv_test",
     tier = "e2e",
     srcs = ["e2e_gzip_csv_test.cc"],
-    data = E2E_SCENE_DATA + ["check_gzip_csv.py"],
-    deps = E2E_DEPS,
+    data = E2E_SCENE_DATA + [
+        "check_gzip_csv.py",
+        "//tools:visim_reader.py",
+    ],
+    deps = E2E_DEPS + [
+        "//eval:trajectory_io",
+        "//reader:visim_folder",
+    ],
 )
 
 visim_cc_test(

@@ -3,10 +3,13 @@
 // python3-numpy) open directly with the plain file's values (tests/check_gzip_csv.py), and which
 // is the same bytes from run to run.
 
+#include <filesystem>
 #include <map>
 #include <string>
 
+#include "eval/trajectory_io.h"
 #include "gtest/gtest.h"
+#include "reader/visim_folder.h"
 #include "tests/e2e_util.h"
 #include "tests/tool_runner.h"
 
@@ -54,6 +57,61 @@ TEST(GzipCsvTest, PandasAndNumpyReadTheSameValues) {
     }
   }
   EXPECT_GE(csv, 6);  // imu0, ground truth, map, two cameras' features and frame lists
+}
+
+// visim's own readers open the gzipped folder as the plain one: the C++ reference reader
+// (reader/visim_folder.h) and the Python one (tools/visim_reader.py) find the same records, and
+// the trajectory reader of `evaluate` reads the gzipped ground truth.
+TEST(GzipCsvTest, VisimsReadersReadTheGzippedFolderAsThePlainOne) {
+  const std::string plain = RunWith("plain_read", "none");
+  const std::string packed = RunWith("gzip_read", "gzip");
+  ASSERT_FALSE(std::filesystem::exists(packed + "/mav0/imu0/data.csv"));
+  absl::StatusOr<VisimFolder> a = ReadVisimFolder(plain), b = ReadVisimFolder(packed);
+  ASSERT_TRUE(a.ok()) << a.status();
+  ASSERT_TRUE(b.ok()) << b.status();
+  ASSERT_EQ(a->imu.size(), b->imu.size());
+  ASSERT_GT(a->imu.size(), 3000u);
+  ASSERT_EQ(a->groundtruth.size(), b->groundtruth.size());
+  ASSERT_EQ(a->frame_events.size(), b->frame_events.size());
+  for (size_t i = 0; i < a->imu.size(); ++i) {
+    ASSERT_EQ(a->imu[i].t_ns, b->imu[i].t_ns);
+    ASSERT_EQ(a->imu[i].w, b->imu[i].w);
+    ASSERT_EQ(a->imu[i].a, b->imu[i].a);
+    ASSERT_EQ(a->groundtruth[i].p_GI, b->groundtruth[i].p_GI);
+  }
+  size_t features = 0;
+  for (size_t e = 0; e < a->frame_events.size(); ++e) {
+    ASSERT_EQ(a->frame_events[e].frames.size(), b->frame_events[e].frames.size());
+    for (size_t f = 0; f < a->frame_events[e].frames.size(); ++f) {
+      const FrameRecord &fa = a->frame_events[e].frames[f], &fb = b->frame_events[e].frames[f];
+      ASSERT_EQ(fa.features.size(), fb.features.size());
+      for (size_t k = 0; k < fa.features.size(); ++k) {
+        ASSERT_EQ(fa.features[k].id, fb.features[k].id);
+        ASSERT_EQ(fa.features[k].uv, fb.features[k].uv);
+      }
+      features += fa.features.size();
+    }
+  }
+  EXPECT_GT(features, 10000u);
+
+  const auto python = [](const std::string& dir) {
+    return RunTool("cd tools && /usr/bin/python3 visim_reader.py " + dir + " 2>&1");
+  };
+  const auto read_plain = python(plain), read_packed = python(packed);
+  ASSERT_EQ(read_plain.exit_code, 0) << read_plain.output;
+  EXPECT_EQ(read_packed.exit_code, 0) << read_packed.output;
+  EXPECT_EQ(read_plain.output, read_packed.output);
+
+  const std::string gt = "/mav0/state_groundtruth_estimate0/data.csv";
+  using eval::TrajectoryFormat;
+  absl::StatusOr<eval::EvalTrajectory> truth_plain =
+      eval::ReadTrajectory(plain + gt, TrajectoryFormat::kAuto);
+  absl::StatusOr<eval::EvalTrajectory> truth_packed =
+      eval::ReadTrajectory(packed + gt + ".gz", TrajectoryFormat::kAuto);
+  ASSERT_TRUE(truth_plain.ok()) << truth_plain.status();
+  ASSERT_TRUE(truth_packed.ok()) << truth_packed.status();
+  ASSERT_EQ(truth_plain->poses.size(), truth_packed->poses.size());
+  EXPECT_EQ(truth_plain->poses.back().p_GI, truth_packed->poses.back().p_GI);
 }
 
 }  // namespace

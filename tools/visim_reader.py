@@ -59,12 +59,24 @@ class Run:
                 j += 1
 
 
+def _plain_or_gzip(path):
+    """path, or path + ".gz" for a folder written with "compression": "gzip" (None if neither)."""
+    for candidate in (path, path + ".gz"):
+        if os.path.exists(candidate):
+            return candidate
+    return None
+
+
 def _csv(path, columns):
-    """Stamps (exact int64) and the other columns of a visim CSV with a '#' header."""
-    if not os.path.exists(path):
-        if os.path.islink(path):  # a run's link into its batch's shared/ whose file is gone
-            raise FileNotFoundError(f"{path}: links to {os.readlink(path)}, which is missing")
+    """Stamps (exact int64) and the other columns of a visim CSV with a '#' header, plain or
+    gzipped (numpy.loadtxt opens a .gz file itself)."""
+    found = _plain_or_gzip(path)
+    if found is None:
+        for link in (path, path + ".gz"):
+            if os.path.islink(link):  # a run's link into its batch's shared/ whose file is gone
+                raise FileNotFoundError(f"{link}: links to {os.readlink(link)}, which is missing")
         return np.zeros(0, dtype=np.int64), np.zeros((0, columns - 1))
+    path = found
     stamps = np.loadtxt(path, delimiter=",", comments="#", usecols=0, dtype=np.int64, ndmin=1)
     if columns == 1:
         return stamps, np.zeros((len(stamps), 0))
@@ -76,7 +88,7 @@ def load(folder):
     mav0 = os.path.join(folder, "mav0")
     imu_t, imu = _csv(os.path.join(mav0, "imu0", "data.csv"), 7)
     gt_dir = os.path.join(mav0, "state_groundtruth_estimate0")
-    if os.path.exists(os.path.join(gt_dir, "biases.csv")):
+    if _plain_or_gzip(os.path.join(gt_dir, "biases.csv")):
         # A Monte Carlo run of the shared layout: pose and velocity in data.csv (shared by the
         # batch), this run's biases in biases.csv, row for row.
         gt_t, pose_velocity = _csv(os.path.join(gt_dir, "data.csv"), 11)

@@ -64,6 +64,7 @@ cc_library(
         ":decimal_time",
         "//base:echo",
         "//base:input_file",
+        "//io:text_lines",
         ":time",
         "@absl",
         "@eigen",

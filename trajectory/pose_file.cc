@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <system_error>
 
 #include "absl/container/inlined_vector.h"
@@ -15,6 +14,7 @@
 #include "absl/strings/string_view.h"
 #include "base/echo.h"
 #include "base/input_file.h"
+#include "io/text_lines.h"
 #include "trajectory/decimal_time.h"
 
 namespace visim {
@@ -150,20 +150,23 @@ absl::StatusOr<std::vector<StampedPose>> ReadPoses(const std::string& path,
   PoseFileNotes local_notes;
   if (notes == nullptr) notes = &local_notes;
   *notes = PoseFileNotes();
-  if (const absl::Status readable = CheckInputFile(path); !readable.ok()) return readable;
-  std::ifstream file(path);
-  if (!file) return absl::NotFoundError(absl::StrCat(path, ": cannot open pose file"));
+  // The file, or path.gz in its place (a ground truth written with "compression": "gzip").
+  const std::string found = PlainOrGzipPath(path);
+  const std::string& file_path = found.empty() ? path : found;
+  if (const absl::Status readable = CheckInputFile(file_path); !readable.ok()) return readable;
+  absl::StatusOr<std::unique_ptr<TextLineReader>> file = TextLineReader::Open(file_path);
+  if (!file.ok()) return absl::NotFoundError(absl::StrCat(file_path, ": cannot open pose file"));
   std::vector<StampedPose> poses;
   // A pose line holds at least 8 numbers and 8 separators, so the file's size bounds the count:
   // one allocation (the pages beyond what the poses fill are never touched) instead of a copy at
   // every doubling.
   std::error_code size_error;
-  const uintmax_t size = std::filesystem::file_size(path, size_error);
+  const uintmax_t size = std::filesystem::file_size(file_path, size_error);
   if (!size_error) poses.reserve(static_cast<size_t>(size / 16 + 1));
   std::string line;
   int line_number = 0;
   int previous_line = 0;
-  while (std::getline(file, line)) {
+  while ((*file)->Next(&line)) {
     ++line_number;
     absl::string_view content = line;
     // Editors on Windows start UTF-8 files with a byte order mark; it is not part of the data.
@@ -171,7 +174,7 @@ absl::StatusOr<std::vector<StampedPose>> ReadPoses(const std::string& path,
     content = absl::StripAsciiWhitespace(content);
     if (content.empty() || content[0] == '#') continue;
     const auto error = [&](absl::string_view message) {
-      return absl::InvalidArgumentError(absl::StrCat(path, ":", line_number, ": ", message));
+      return absl::InvalidArgumentError(absl::StrCat(file_path, ":", line_number, ": ", message));
     };
     RawPose raw;
     if (absl::Status s = parse_line(content, &raw); !s.ok()) return error(s.message());
@@ -203,10 +206,10 @@ absl::StatusOr<std::vector<StampedPose>> ReadPoses(const std::string& path,
     poses.push_back(pose);
     previous_line = line_number;
   }
-  if (file.bad()) return absl::DataLossError(absl::StrCat(path, ": read error"));
+  if (!(*file)->status().ok()) return (*file)->status();
   if (poses.size() < options.min_poses) {
     return absl::InvalidArgumentError(absl::StrCat(
-        path, ":", line_number, ": only ", poses.size(), " poses, need at least ",
+        file_path, ":", line_number, ": only ", poses.size(), " poses, need at least ",
         options.min_poses,
         options.min_poses_reason.empty() ? "" : " (" + options.min_poses_reason + ")"));
   }

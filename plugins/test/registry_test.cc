@@ -175,5 +175,26 @@ TEST(RegistryTest, CatalogListsCategoryWithDefaults) {
   EXPECT_THAT(DescribeAllPlugins(), HasSubstr("a circle with radius"));
 }
 
+// An on-demand library is located and tried once, at the first miss (not at start-up, not for a
+// known name), and why it failed to load is part of every unknown-plugin message after.
+TEST(RegistryTest, OnDemandLibraryIsTriedOnceAtTheFirstMissAndItsFailureReported) {
+  static int located = 0;  // static: the library list outlives the test
+  AddOnDemandPluginLibrary("shapes_extra.so", []() -> absl::StatusOr<std::string> {
+    ++located;
+    return absl::NotFoundError("shapes_extra.so is nowhere");
+  });
+  EXPECT_TRUE(Registry<Shape>::Get().Create(nlohmann::json{{"type", "square"}}).ok());
+  EXPECT_EQ(located, 0);
+  for (int i = 0; i < 2; ++i) {
+    auto missing = Registry<Shape>::Get().Create(nlohmann::json{{"type", "hexagon"}});
+    EXPECT_EQ(missing.status().code(), absl::StatusCode::kNotFound);
+    EXPECT_THAT(
+        missing.status().message(),
+        HasSubstr("plugin library shapes_extra.so did not load: shapes_extra.so is nowhere"));
+  }
+  EXPECT_EQ(located, 1);
+  EXPECT_FALSE(LoadOnDemandPluginLibraries());  // nothing left to try
+}
+
 }  // namespace
 }  // namespace visim

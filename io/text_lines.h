@@ -1,0 +1,47 @@
+#ifndef VISIM_IO_TEXT_LINES_H_
+#define VISIM_IO_TEXT_LINES_H_
+
+// Reading a text file line by line whether it is plain or gzip-compressed, so that visim's
+// readers open the CSV files of an output written with "compression": "gzip" as they open plain
+// ones. zlib reads a file that is not gzip through as it is, so one path serves both.
+
+#include <memory>
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+
+namespace visim {
+
+// `path` if it exists, else `path + ".gz"` if that exists (a CSV written compressed), else "".
+std::string PlainOrGzipPath(const std::string& path);
+
+// Whether PlainOrGzipPath(path) finds a file.
+bool PlainOrGzipExists(const std::string& path);
+
+class TextLineReader {
+ public:
+  // Opens PlainOrGzipPath(path); NotFound names `path` when neither file exists.
+  static absl::StatusOr<std::unique_ptr<TextLineReader>> Open(const std::string& path);
+  ~TextLineReader();
+  TextLineReader(const TextLineReader&) = delete;
+  TextLineReader& operator=(const TextLineReader&) = delete;
+
+  // The next line, without its "\n" or "\r\n"; false at the end of the file or on an error, which
+  // status() then reports (a truncated or corrupt gzip file is DataLoss naming the file).
+  bool Next(std::string* line);
+  const absl::Status& status() const { return status_; }
+  // The file being read (`path` or `path.gz`).
+  const std::string& path() const { return path_; }
+
+ private:
+  TextLineReader(std::string path, void* file) : path_(std::move(path)), file_(file) {}
+
+  std::string path_;
+  void* file_;  // gzFile, kept opaque so that users need not include zlib.h
+  absl::Status status_;
+};
+
+}  // namespace visim
+
+#endif  // VISIM_IO_TEXT_LINES_H_

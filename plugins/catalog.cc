@@ -75,11 +75,18 @@ std::vector<CategoryInfo> AllCategories() {
 
 std::string DescribeAllPlugins() {
   std::string out;
+  AllCategories();  // loads the on-demand libraries, so that a failure is reported first
+  if (const std::string errors = OnDemandPluginLibraryErrors(); !errors.empty()) {
+    absl::StrAppend(&out, "(not listed: ", errors, ")\n");
+  }
   for (const CategoryInfo& category : AllCategories()) {
     absl::StrAppend(&out, category.name, " -- ", category.description, "\n");
     for (const PluginInfo& plugin : category.list()) {
-      absl::StrAppend(&out, "  ", plugin.name, ": ", plugin.description, "\n",
-                      "    default: ", plugin.default_config.dump(), "\n");
+      absl::StrAppend(&out, "  ", plugin.name, ": ", plugin.description, "\n");
+      for (const auto& [key, doc] : plugin.field_docs) {
+        absl::StrAppend(&out, "    ", key, ": ", doc, "\n");
+      }
+      absl::StrAppend(&out, "    default: ", plugin.default_config.dump(), "\n");
     }
   }
   return out;

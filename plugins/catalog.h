@@ -3,6 +3,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -15,6 +16,8 @@ struct PluginInfo {
   std::string name;
   std::string description;
   nlohmann::json default_config;  // includes "type"
+  // (key, text) of each documented parameter, in declaration order.
+  std::vector<std::pair<std::string, std::string>> field_docs;
 };
 
 // A plugin category as seen by tools: its name and a way to list its plugins.

@@ -202,6 +202,31 @@ class ParamWriter {
   nlohmann::json* object_;
 };
 
+// Walks a params struct's fields, collecting the key and text of each documented one.
+class FieldDocCollector {
+ public:
+  explicit FieldDocCollector(std::vector<std::pair<std::string, std::string>>* docs)
+      : docs_(docs) {}
+  template <typename T>
+  void operator()(const char* key, T&, const Field& field = Field()) {
+    if (!field.doc.empty()) docs_->emplace_back(key, field.doc);
+  }
+
+ private:
+  std::vector<std::pair<std::string, std::string>>* docs_;
+};
+
+// (key, documentation) of every field of `P` that has a Doc(), in declaration order: what
+// `--list_plugins` shows under a plugin.
+template <typename P>
+std::vector<std::pair<std::string, std::string>> FieldDocs() {
+  std::vector<std::pair<std::string, std::string>> docs;
+  FieldDocCollector collector(&docs);
+  P params;
+  params.Fields(collector);
+  return docs;
+}
+
 // Reads `object` into `params` (which holds the defaults), adding every problem to `errors`.
 // Keys in `ignored_keys` (e.g. "type") are allowed and skipped.
 template <typename P>

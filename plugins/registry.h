@@ -56,6 +56,8 @@ class Registry {
     Resolver resolve;
     Factory create;
     nlohmann::json default_config;  // includes "type"
+    std::vector<std::pair<std::string, std::string>>
+        field_docs;  // (key, text) per documented field
   };
 
   // The category's registry: a function-local static that is never destroyed.
@@ -166,7 +168,7 @@ class Registry {
   std::vector<PluginInfo> Describe() const {
     std::vector<PluginInfo> out;
     for (const auto& [name, entry] : entries_) {
-      out.push_back(PluginInfo{name, entry.description, entry.default_config});
+      out.push_back(PluginInfo{name, entry.description, entry.default_config, entry.field_docs});
     }
     return out;
   }
@@ -227,6 +229,7 @@ bool RegisterPlugin(const char* name, const char* description) {
   };
   entry.default_config = WriteParams(Params());
   entry.default_config["type"] = name;
+  entry.field_docs = FieldDocs<Params>();
   const absl::Status status = Registry<Interface>::Get().Register(std::move(entry));
   // A duplicate name is a build mistake (two plugins linked under one name): stop at start-up.
   VISIM_CHECK(status.ok()) << status.message();

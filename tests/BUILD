@@ -277,6 +277,17 @@ visim_cc_test(
     ],
 )
 
+visim_cc_test(
+    name = "monte_carlo_tool_test",
+    tier = "e2e",
+    srcs = ["monte_carlo_tool_test.cc"],
+    data = ["//tools:monte_carlo"],
+    deps = [
+        ":tool_runner",
+        "@gtest//:gtest_main",
+    ],
+)
+
 # Rendered images through the engine (world, renderer, euroc_images sink, stream).
 visim_cc_test(
     name = "e2e_render_test",

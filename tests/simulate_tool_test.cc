@@ -124,6 +124,10 @@ TEST(SimulateToolTest, LargeLibrariesLoadOnlyWhenASceneNamesTheirPlugins) {
   EXPECT_THAT(listed.output, HasSubstr("embree: ray casting"));
   EXPECT_THAT(listed.output, HasSubstr("euroc_images: "));
   EXPECT_THAT(listed.output, HasSubstr("from_world: "));
+  // Each plugin's documented parameters, e.g. the pose file of the spline.
+  EXPECT_THAT(listed.output,
+              HasSubstr("    file: pose file (relative: to the scene file's folder)"));
+  EXPECT_THAT(listed.output, Not(HasSubstr("not listed")));
 
   // A name the binary lacks loads the library before the error lists what there is.
   const std::string dir = MakeTempDir("on_demand");
@@ -150,6 +154,13 @@ TEST(SimulateToolTest, MissingOptionalPluginsLibraryIsNamed) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("unknown output \"euroc_images\""));
   EXPECT_THAT(r.output, HasSubstr("optional_plugins.so is neither beside"));
+  // A listing says what it leaves out.
+  const ToolResult listed =
+      RunTool("env -u RUNFILES_DIR -u RUNFILES_MANIFEST_FILE -u TEST_SRCDIR " + dir +
+              "/simulate --list_plugins");
+  EXPECT_EQ(listed.exit_code, 0) << listed.output;
+  EXPECT_THAT(listed.output,
+              HasSubstr("(not listed: plugin library optional_plugins.so did not load"));
 }
 
 }  // namespace

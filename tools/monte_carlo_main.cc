@@ -102,6 +102,10 @@ absl::Status ApplyCsvCompression(nlohmann::json* scene) {
     (*scene)["outputs"] = visim::SceneParams::DefaultOutputs(scene->contains("render"));
   }
   for (nlohmann::json& output : (*scene)["outputs"]) {
+    // A bare "euroc" is that output with its defaults: give it the compression too.
+    if (output.is_string() && output.get<std::string>() == "euroc") {
+      output = nlohmann::json{{"type", "euroc"}};
+    }
     if (output.is_object() && output.value("type", std::string()) == "euroc") {
       output["compression"] = compression;
     }

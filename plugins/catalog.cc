@@ -75,7 +75,7 @@ std::vector<CategoryInfo> AllCategories() {
 
 std::string DescribeAllPlugins() {
   std::string out;
-  AllCategories();  // loads the on-demand libraries, so that a failure is reported first
+  LoadOnDemandPluginLibraries();  // so that a failure is reported first
   if (const std::string errors = OnDemandPluginLibraryErrors(); !errors.empty()) {
     absl::StrAppend(&out, "(not listed: ", errors, ")\n");
   }

@@ -71,9 +71,9 @@ cc_library(
     srcs = ["optional_plugins_on_demand.cc"],
     data = [":optional_plugins.so"],
     deps = [
+        ":cli",
         "//plugins:registry",
         "@absl",
-        "@bazel_tools//tools/cpp/runfiles",
     ],
     alwayslink = 1,
 )

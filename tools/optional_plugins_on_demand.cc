@@ -9,7 +9,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "plugins/catalog.h"
-#include "tools/cpp/runfiles/runfiles.h"
+#include "tools/cli.h"
 
 namespace visim {
 namespace {
@@ -26,13 +26,9 @@ absl::StatusOr<std::string> LocateOptionalPlugins() {
   exe.resize(static_cast<size_t>(n));
   const std::string beside = absl::StrCat(exe.substr(0, exe.find_last_of('/') + 1), kLibrary);
   if (Readable(beside)) return beside;
-  std::string error;
-  std::unique_ptr<bazel::tools::cpp::runfiles::Runfiles> runfiles(
-      bazel::tools::cpp::runfiles::Runfiles::Create(exe, &error));
-  if (runfiles != nullptr) {
-    const std::string in_runfiles = runfiles->Rlocation(absl::StrCat("visim/tools/", kLibrary));
-    if (!in_runfiles.empty() && Readable(in_runfiles)) return in_runfiles;
-  }
+  absl::StatusOr<std::string> in_runfiles =
+      cli::FindRunfile(exe.c_str(), absl::StrCat("tools/", kLibrary));
+  if (in_runfiles.ok()) return in_runfiles;
   return absl::NotFoundError(absl::StrCat(
       kLibrary, " is neither beside ", exe,
       " nor in its runfiles (it holds the renderer, the worlds and the image and ROS bag "

@@ -55,6 +55,23 @@ visim_cc_test(
     ],
 )
 
+# The main heap's first megabytes on transparent huge pages (fewer, cheaper page faults).
+cc_library(
+    name = "huge_page_heap",
+    srcs = ["huge_page_heap.cc"],
+    hdrs = ["huge_page_heap.h"],
+)
+
+visim_cc_test(
+    name = "huge_page_heap_test",
+    srcs = ["test/huge_page_heap_test.cc"],
+    deps = [
+        ":huge_page_heap",
+        "@absl",
+        "@gtest//:gtest_main",
+    ],
+)
+
 # Append-only storage in fixed chunks: grows without copying or moving its elements.
 cc_library(
     name = "chunked_array",

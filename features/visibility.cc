@@ -62,15 +62,31 @@ void VisibilityQuery::ComputeFieldOfViewBounds() {
   // Bearings that can be visible, found two ways so neither misses a part of the field of view:
   // unprojected pixels of a dense grid over the image (the image border is where the extremes
   // usually are), and directions over the sphere whose projection is valid and in the image
-  // (this catches a lens whose valid region ends inside the image, e.g. a radtan fold).
-  std::vector<Eigen::Vector3d> bearings;
+  // (this catches a lens whose valid region ends inside the image, e.g. a radtan fold). The
+  // extents are folded in as the bearings come, with no list of them: a fisheye's sphere
+  // samples are nearly all valid, and collecting 40000 of them cost more than the rest.
+  x_min_ = y_min_ = std::numeric_limits<double>::infinity();
+  x_max_ = y_max_ = -std::numeric_limits<double>::infinity();
+  bool any = false, beyond_bound = false;
+  auto include = [&](const Eigen::Vector3d& b) {
+    any = true;
+    if (b.z() < kMinBoundedCosine) {
+      beyond_bound = true;
+      return;
+    }
+    const double x = b.x() / b.z(), y = b.y() / b.z();
+    x_min_ = std::min(x_min_, x);
+    x_max_ = std::max(x_max_, x);
+    y_min_ = std::min(y_min_, y);
+    y_max_ = std::max(y_max_, y);
+  };
   const double w = camera_->width(), h = camera_->height();
   auto add_pixel = [&](double u, double v) {
     Eigen::Vector3d b;
-    if (camera_->Unproject(Eigen::Vector2d(u, v), &b)) bearings.push_back(b.normalized());
+    if (camera_->Unproject(Eigen::Vector2d(u, v), &b)) include(b.normalized());
   };
   const int border = 256;  // samples per image edge, where the extremes of x/z and y/z usually are
-  for (int i = 0; i <= border; ++i) {
+  for (int i = 0; i <= border && !beyond_bound; ++i) {
     const double s = static_cast<double>(i) / border;
     add_pixel(s * w, 0.0);
     add_pixel(s * w, h);
@@ -78,31 +94,22 @@ void VisibilityQuery::ComputeFieldOfViewBounds() {
     add_pixel(w, s * h);
   }
   const int n = 17;  // and a coarse interior grid, for lenses whose extremes lie inside
-  for (int i = 1; i < n - 1; ++i) {
+  for (int i = 1; i < n - 1 && !beyond_bound; ++i) {
     for (int j = 1; j < n - 1; ++j) add_pixel(w * i / (n - 1.0), h * j / (n - 1.0));
   }
-  const std::vector<Eigen::Vector3d>& directions = LensSamplingDirections();
-  const int m = static_cast<int>(directions.size());
-  std::vector<Eigen::Vector2d> uv(m);
-  std::vector<uint8_t> valid(m);
-  camera_->ProjectBatch(directions, uv.data(), valid.data());
-  for (int i = 0; i < m; ++i) {
-    if (valid[i]) bearings.push_back(directions[i]);
+  const absl::Span<const Eigen::Vector3d> directions = LensSamplingDirections();
+  constexpr size_t kChunk = 512;  // on the stack: no 0.7 MB of pixels to fault in per camera
+  Eigen::Vector2d uv[kChunk];
+  uint8_t valid[kChunk];
+  for (size_t begin = 0; begin < directions.size() && !beyond_bound; begin += kChunk) {
+    const absl::Span<const Eigen::Vector3d> chunk = directions.subspan(begin, kChunk);
+    camera_->ProjectBatch(chunk, uv, valid);
+    for (size_t i = 0; i < chunk.size(); ++i) {
+      if (valid[i]) include(chunk[i]);
+    }
   }
 
-  bounded_ = !bearings.empty();
-  x_min_ = y_min_ = std::numeric_limits<double>::infinity();
-  x_max_ = y_max_ = -std::numeric_limits<double>::infinity();
-  for (const Eigen::Vector3d& b : bearings) {
-    if (b.z() < kMinBoundedCosine) {
-      bounded_ = false;
-      return;
-    }
-    x_min_ = std::min(x_min_, b.x() / b.z());
-    x_max_ = std::max(x_max_, b.x() / b.z());
-    y_min_ = std::min(y_min_, b.y() / b.z());
-    y_max_ = std::max(y_max_, b.y() / b.z());
-  }
+  bounded_ = any && !beyond_bound;
   if (!bounded_) return;
   // The border samples are 1/256 of an edge and the direction samples ~1 degree apart; a 3%
   // margin plus 0.01 covers what lies between them many times over.

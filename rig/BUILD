@@ -72,6 +72,7 @@ visim_benchmark(
         "//features:all_feature_maps",
         "//features:feature_map",
         "//features:feature_map_generator",
+        "//features:visibility",
         "//noise:random_stream",
         "//plugins:registry",
         "//simd:isa",

@@ -40,6 +40,7 @@ cc_library(
     deps = [
         ":cli",
         ":progress_flags",
+        "//base:huge_page_heap",
         "//base:json_file",
         "//plugins:registry",
         "//sim:default_scene",

@@ -16,6 +16,7 @@
 #include "camera/camera_model.h"
 #include "features/feature_map.h"
 #include "features/feature_map_generator.h"
+#include "features/visibility.h"
 #include "noise/random_stream.h"
 #include "plugins/registry.h"
 #include "rig/camera_rig.h"
@@ -87,6 +88,23 @@ BENCHMARK_CAPTURE(BM_ProjectBatch, pinhole_radtan, "pinhole_radtan")->ComputeSta
 BENCHMARK_CAPTURE(BM_ProjectBatch, equidistant, "equidistant")->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_ProjectBatch, double_sphere, "double_sphere")->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_ProjectBatch, eucm, "eucm")->ComputeStatistics("min", Min);
+
+// A camera's visibility query is set up once per camera and run: the field-of-view bounds it
+// finds from the lens (a fixed cost of every run, per camera).
+void BM_VisibilityQuerySetup(benchmark::State& state, const char* type) {
+  const auto model = MakeModel(type);
+  for (auto _ : state) {
+    VisibilityQuery query(model.get(), VisibilityLimits{0.1, 40.0});
+    benchmark::DoNotOptimize(&query);
+  }
+}
+
+BENCHMARK_CAPTURE(BM_VisibilityQuerySetup, pinhole_radtan, "pinhole_radtan")
+    ->Unit(benchmark::kMicrosecond)
+    ->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_VisibilityQuerySetup, equidistant, "equidistant")
+    ->Unit(benchmark::kMicrosecond)
+    ->ComputeStatistics("min", Min);
 
 std::unique_ptr<CameraRig> DefaultMonoRig() {
   auto params = ReadParams<CameraRigParams>(nlohmann::json::object(), "", "rig");

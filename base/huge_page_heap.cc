@@ -1,0 +1,51 @@
+#include "base/huge_page_heap.h"
+
+#include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <climits>
+#include <cstdint>
+#include <cstdlib>
+
+namespace visim {
+namespace {
+
+constexpr uintptr_t kHugePageBytes = uintptr_t{2} << 20;
+// glibc's ceiling for M_MMAP_THRESHOLD on 64-bit (HEAP_MAX_SIZE / 2).
+constexpr size_t kMaxMmapThreshold = size_t{32} << 20;
+
+int ClampToInt(size_t bytes) { return static_cast<int>(std::min<size_t>(bytes, INT_MAX)); }
+
+}  // namespace
+
+bool BackHeapWithHugePages(const HugePageHeapOptions& options) {
+  const size_t region = std::min(options.region_bytes, kMaxMmapThreshold - kHugePageBytes);
+  if (region < 2 * kHugePageBytes) return false;
+  // The region must not be trimmed back to the kernel when the block below is freed, or the next
+  // growth of the heap would be a new mapping without the huge-page mark.
+  mallopt(M_TRIM_THRESHOLD, ClampToInt(region + kHugePageBytes));
+  // A block this large would be mapped on its own at the default threshold: raise it so that the
+  // block grows the heap itself.
+  mallopt(M_MMAP_THRESHOLD, ClampToInt(kMaxMmapThreshold));
+  const uintptr_t break_before = reinterpret_cast<uintptr_t>(sbrk(0));
+  void* block = std::malloc(region);
+  const uintptr_t break_after = reinterpret_cast<uintptr_t>(sbrk(0));
+  const uintptr_t block_begin = reinterpret_cast<uintptr_t>(block);
+  bool marked = false;
+  // Only a block that grew the heap and lies at its top is marked: an allocator that does not
+  // use the program break (a sanitizer's, say) leaves the break alone and is not touched.
+  if (block != nullptr && break_after > break_before && block_begin < break_after &&
+      break_after - block_begin >= region) {
+    const uintptr_t begin = (block_begin + kHugePageBytes - 1) & ~(kHugePageBytes - 1);
+    const uintptr_t end = break_after & ~(kHugePageBytes - 1);
+    marked =
+        end > begin && madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE) == 0;
+  }
+  std::free(block);  // back into the heap's top, untouched: nothing is resident yet
+  mallopt(M_MMAP_THRESHOLD, ClampToInt(std::min(options.mmap_threshold_bytes, kMaxMmapThreshold)));
+  return marked;
+}
+
+}  // namespace visim

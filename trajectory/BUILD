@@ -26,6 +26,15 @@ cc_library(
     deps = [":time"],
 )
 
+visim_cc_test(
+    name = "sample_clock_test",
+    srcs = ["test/sample_clock_test.cc"],
+    deps = [
+        ":sample_clock",
+        "@gtest//:gtest_main",
+    ],
+)
+
 cc_library(
     name = "trajectory",
     srcs = ["trajectory.cc"],

@@ -13,6 +13,7 @@ cc_library(
     srcs = ["cli.cc"],
     hdrs = ["cli.h"],
     deps = [
+        "//base:huge_page_heap",
         "//plugins:plugin_library",
         "@absl",
         "@bazel_tools//tools/cpp/runfiles",
@@ -40,7 +41,6 @@ cc_library(
     deps = [
         ":cli",
         ":progress_flags",
-        "//base:huge_page_heap",
         "//base:json_file",
         "//plugins:registry",
         "//sim:default_scene",

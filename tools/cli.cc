@@ -8,13 +8,20 @@
 #include <cstdlib>
 #include <memory>
 
+#include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/reflection.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "base/huge_page_heap.h"
 #include "plugins/plugin_library.h"
 #include "tools/cpp/runfiles/runfiles.h"
+
+// Every tool's: a run on a virtual machine spends a tenth of its CPU on page faults without it.
+ABSL_FLAG(bool, huge_page_heap, true,
+          "back the start of the heap with transparent huge pages: far fewer page faults, which "
+          "cost microseconds each on a virtual machine (base/huge_page_heap.h)");
 
 namespace visim::cli {
 namespace {
@@ -91,6 +98,8 @@ bool ParseFlags(int argc, char** argv, const char* usage, std::vector<std::strin
     }
   }
   std::vector<char*> rest = absl::ParseCommandLine(argc, argv);
+  // Before the tool's large allocations: see base/huge_page_heap.h.
+  if (absl::GetFlag(FLAGS_huge_page_heap)) BackHeapWithHugePages();
   positional->clear();
   for (size_t i = 1; i < rest.size(); ++i) positional->push_back(rest[i]);
   return true;

@@ -8,7 +8,6 @@
 
 #include "absl/flags/flag.h"
 #include "absl/strings/str_cat.h"
-#include "base/huge_page_heap.h"
 #include "base/json_file.h"
 #include "plugins/catalog.h"
 #include "sim/default_scene.h"
@@ -33,9 +32,6 @@ ABSL_FLAG(bool, overwrite, false,
           "replace --out even if it is a non-empty folder that is not an earlier visim output");
 ABSL_FLAG(bool, camera_lookahead, true,
           "compute the cameras' frame visibility on a second thread (outputs are identical)");
-ABSL_FLAG(bool, huge_page_heap, true,
-          "back the start of the heap with transparent huge pages: far fewer page faults, which "
-          "cost microseconds each on a virtual machine (base/huge_page_heap.h)");
 ABSL_FLAG(bool, output_thread, true,
           "format and write the outputs on a thread of their own (the files are identical)");
 
@@ -75,7 +71,6 @@ int main(int argc, char** argv) {
   std::vector<std::string> positional;
   if (!visim::cli::ParseFlags(argc, argv, kUsage, &positional)) return visim::cli::kExitBadInput;
   if (!visim::cli::CheckNoPositional(kTool, positional, kUsage)) return visim::cli::kExitBadInput;
-  if (absl::GetFlag(FLAGS_huge_page_heap)) visim::BackHeapWithHugePages();
   const absl::Status loaded = visim::cli::LoadPlugins(absl::GetFlag(FLAGS_plugin));
   if (!loaded.ok()) return visim::cli::Fail(kTool, loaded);
   if (absl::GetFlag(FLAGS_list_plugins)) {

@@ -72,6 +72,24 @@ visim_cc_test(
     ],
 )
 
+# Decimal tokens to doubles: absl::SimpleAtod's answer, faster.
+cc_library(
+    name = "parse_double",
+    srcs = ["parse_double.cc"],
+    hdrs = ["parse_double.h"],
+    deps = ["@absl"],
+)
+
+visim_cc_test(
+    name = "parse_double_test",
+    srcs = ["test/parse_double_test.cc"],
+    deps = [
+        ":parse_double",
+        "@absl",
+        "@gtest//:gtest_main",
+    ],
+)
+
 # Append-only storage in fixed chunks: grows without copying or moving its elements.
 cc_library(
     name = "chunked_array",

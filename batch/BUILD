@@ -100,6 +100,7 @@ cc_library(
     srcs = ["dataset_csv.cc"],
     hdrs = ["dataset_csv.h"],
     deps = [
+        "//base:parse_double",
         "//io:text_lines",
         "//trajectory:time",
         "@absl",

@@ -4,6 +4,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "base/parse_double.h"
 #include "io/text_lines.h"
 
 namespace visim::batch {
@@ -33,7 +34,7 @@ absl::Status ForEachRow(const std::string& path, size_t columns, RowFn row) {
     }
     values.resize(columns - 1);
     for (size_t c = 1; c < columns; ++c) {
-      if (!absl::SimpleAtod(absl::StripAsciiWhitespace(cells[c]), &values[c - 1])) {
+      if (!ParseDouble(absl::StripAsciiWhitespace(cells[c]), &values[c - 1])) {
         return absl::InvalidArgumentError(absl::StrCat((*in)->path(), ":", number, ": column ",
                                                        c + 1, " is not a number: \"", cells[c],
                                                        "\""));

@@ -24,6 +24,7 @@ cc_library(
     srcs = ["trajectory_io.cc"],
     hdrs = ["trajectory_io.h"],
     deps = [
+        "//base:parse_double",
         "//io:text_lines",
         "//trajectory:decimal_time",
         "//base:status",

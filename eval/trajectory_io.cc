@@ -7,10 +7,10 @@
 
 #include "Eigen/Cholesky"
 #include "absl/strings/ascii.h"
-#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
+#include "base/parse_double.h"
 #include "base/status_macros.h"
 #include "io/text_lines.h"
 #include "trajectory/decimal_time.h"
@@ -51,7 +51,7 @@ absl::StatusOr<std::vector<DataLine>> ReadDataLines(const std::string& path) {
 
 absl::Status ParseFinite(const std::string& text, const std::string& where, const char* what,
                          double* out) {
-  if (!absl::SimpleAtod(text, out)) {
+  if (!ParseDouble(text, out)) {
     return absl::InvalidArgumentError(
         absl::StrCat(where, ": ", what, " '", text, "' is not a number"));
   }

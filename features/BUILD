@@ -106,6 +106,7 @@ cc_library(
     hdrs = ["map_file.h"],
     alwayslink = 1,
     deps = [
+        "//base:parse_double",
         ":feature_map",
         ":feature_map_generator",
         "//plugins:config",

@@ -11,6 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "base/parse_double.h"
 #include "plugins/registry.h"
 
 namespace visim {
@@ -52,7 +53,7 @@ absl::StatusOr<FeatureMap> ReadMapFile(const std::string& path, double cell_size
     }
     Eigen::Vector3d p;
     for (int i = 0; i < 3; ++i) {
-      if (!absl::SimpleAtod(fields[i], &p[i]) || !std::isfinite(p[i])) {
+      if (!ParseDouble(fields[i], &p[i]) || !std::isfinite(p[i])) {
         return LineError(path, line, absl::StrCat("\"", fields[i], "\" is not a finite number"));
       }
     }

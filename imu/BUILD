@@ -30,6 +30,7 @@ cc_library(
     srcs = ["imu_csv.cc"],
     hdrs = ["imu_csv.h"],
     deps = [
+        "//base:parse_double",
         "//trajectory:time",
         "@absl",
         "@eigen",

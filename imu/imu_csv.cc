@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "base/parse_double.h"
 
 namespace visim {
 
@@ -34,8 +35,7 @@ absl::StatusOr<ImuLog> ReadEurocImuCsv(const std::string& path) {
     }
     double v[6];
     for (int i = 0; i < 6; ++i) {
-      if (!absl::SimpleAtod(absl::StripAsciiWhitespace(cells[i + 1]), &v[i]) ||
-          !std::isfinite(v[i])) {
+      if (!ParseDouble(absl::StripAsciiWhitespace(cells[i + 1]), &v[i]) || !std::isfinite(v[i])) {
         return absl::InvalidArgumentError(absl::StrCat(where(), "value ", i + 2, " \"",
                                                        cells[i + 1], "\" is not a finite number"));
       }

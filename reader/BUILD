@@ -6,6 +6,7 @@ cc_library(
     srcs = ["visim_folder.cc"],
     hdrs = ["visim_folder.h"],
     deps = [
+        "//base:parse_double",
         "//base:status",
         "//io:text_lines",
         "@absl",

@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "base/parse_double.h"
 #include "base/status_macros.h"
 #include "io/text_lines.h"
 
@@ -47,7 +48,7 @@ absl::StatusOr<std::vector<CsvRow>> ReadCsv(const std::string& path, size_t colu
     bool ok = fields.size() >= columns && absl::SimpleAtoi(fields[0], &row.first);
     for (size_t k = 1; ok && k < columns; ++k) {
       double v = 0.0;
-      ok = absl::SimpleAtod(fields[k], &v);
+      ok = ParseDouble(fields[k], &v);
       row.values.push_back(v);
     }
     if (!ok) {
@@ -68,7 +69,7 @@ absl::StatusOr<int64_t> TimeOffsetNs(const std::string& path) {
     absl::string_view rest = line;
     if (!absl::ConsumePrefix(&rest, "time_offset_s:")) continue;
     double seconds = 0.0;
-    if (!absl::SimpleAtod(absl::StripAsciiWhitespace(rest), &seconds)) {
+    if (!ParseDouble(absl::StripAsciiWhitespace(rest), &seconds)) {
       return absl::InvalidArgumentError(absl::StrCat(path, ":", number, ": bad time_offset_s"));
     }
     return static_cast<int64_t>(std::llround(seconds * 1e9));

@@ -73,6 +73,7 @@ cc_library(
         ":decimal_time",
         "//base:echo",
         "//base:input_file",
+        "//base:parse_double",
         "//io:text_lines",
         ":time",
         "@absl",

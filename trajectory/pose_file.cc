@@ -8,12 +8,12 @@
 #include "absl/status/status.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
-#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
 #include "base/echo.h"
 #include "base/input_file.h"
+#include "base/parse_double.h"
 #include "io/text_lines.h"
 #include "trajectory/decimal_time.h"
 
@@ -34,7 +34,7 @@ using LineParser = absl::Status (*)(absl::string_view line, RawPose* pose);
 using LineFields = absl::InlinedVector<absl::string_view, 12>;
 
 absl::Status ParseFiniteDouble(absl::string_view token, absl::string_view what, double* out) {
-  if (!absl::SimpleAtod(token, out)) {
+  if (!ParseDouble(token, out)) {
     return absl::InvalidArgumentError(
         absl::StrCat(what, " \"", EchoValue(token), "\" is not a number"));
   }
@@ -51,7 +51,7 @@ absl::Status CheckTimeToken(absl::string_view token, std::optional<TimeNs> parse
     return absl::OkStatus();
   }
   double value;
-  if (absl::SimpleAtod(token, &value) && !std::isfinite(value)) {
+  if (ParseDouble(token, &value) && !std::isfinite(value)) {
     return absl::InvalidArgumentError(
         absl::StrCat("non-finite value ", EchoValue(token), " for the time"));
   }

@@ -1,6 +1,7 @@
 #ifndef VISIM_PLUGINS_CONFIG_ERRORS_H_
 #define VISIM_PLUGINS_CONFIG_ERRORS_H_
 
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,6 +19,10 @@ class ConfigErrors {
 
   bool empty() const { return entries_.empty(); }
   size_t size() const { return entries_.size(); }
+  // True the first time `note` is passed for this config: a long explanation shared by several
+  // entries (why a plugin library did not load) is then given in full once.
+  bool FirstMention(const std::string& note) { return mentioned_.insert(note).second; }
+
   // "path: message", one per entry, in the order found.
   const std::vector<std::string>& entries() const { return entries_; }
 
@@ -33,6 +38,7 @@ class ConfigErrors {
 
  private:
   std::vector<std::string> entries_;
+  std::set<std::string> mentioned_;
   std::string input_folder_;
 };
 

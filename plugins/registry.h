@@ -157,10 +157,16 @@ class Registry {
     if (entry == nullptr && LoadOnDemandPluginLibraries()) entry = Find(name);
     if (entry == nullptr) {
       const std::string load_errors = OnDemandPluginLibraryErrors();
-      errors->Add(JoinPath(path, "type"),
-                  absl::StrCat("unknown ", Interface::kCategory, " \"", name,
-                               "\" (registered: ", absl::StrJoin(Names(), ", "), ")",
-                               load_errors.empty() ? "" : "; " + load_errors));
+      std::string why_missing;
+      if (!load_errors.empty()) {
+        why_missing = errors->FirstMention(load_errors)
+                          ? "; " + load_errors
+                          : std::string("; the plugin library did not load (why: above)");
+      }
+      errors->Add(
+          JoinPath(path, "type"),
+          absl::StrCat("unknown ", Interface::kCategory, " \"", name, "\" (registered: ",
+                       Names().empty() ? "none" : absl::StrJoin(Names(), ", "), ")", why_missing));
     }
     return entry;
   }

@@ -140,20 +140,31 @@ TEST(SimulateToolTest, LargeLibrariesLoadOnlyWhenASceneNamesTheirPlugins) {
                                      "euroc_images"));
 }
 
+int CountOf(const std::string& text, const std::string& part) {
+  int n = 0;
+  for (size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + 1)) ++n;
+  return n;
+}
+
 // Without the library beside it (a copy of the binary alone), a scene that needs it fails with a
 // message that names the library and says what to do.
 TEST(SimulateToolTest, MissingOptionalPluginsLibraryIsNamed) {
   const std::string dir = MakeTempDir("alone");
   std::filesystem::copy_file(kSimulate, dir + "/simulate");
   std::filesystem::permissions(dir + "/simulate", std::filesystem::perms::owner_all);
-  WriteTextFile(dir + "/scene.json",
-                R"({"trajectory": {"type": "circle"}, "imu": {}, "outputs": ["euroc_images"]})");
+  WriteTextFile(
+      dir + "/scene.json",
+      R"({"trajectory": {"type": "circle"}, "imu": {}, "outputs": ["euroc_images", "rosbag"]})");
   const ToolResult r =
       RunTool("env -u RUNFILES_DIR -u RUNFILES_MANIFEST_FILE -u TEST_SRCDIR " + dir +
               "/simulate --config=" + dir + "/scene.json --out=" + dir + "/out");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("unknown output \"euroc_images\""));
   EXPECT_THAT(r.output, HasSubstr("optional_plugins.so is neither beside"));
+  // The reason is given once; the second unknown plugin refers to it.
+  EXPECT_THAT(r.output, HasSubstr("unknown output \"rosbag\""));
+  EXPECT_EQ(CountOf(r.output, "is neither beside"), 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("the plugin library did not load (why: above)"));
   // A listing says what it leaves out.
   const ToolResult listed =
       RunTool("env -u RUNFILES_DIR -u RUNFILES_MANIFEST_FILE -u TEST_SRCDIR " + dir +

@@ -63,7 +63,9 @@ TEST(SampleClock, FirstAfterIsTheFirstSampleLater) {
   for (TimeNs t = 0; t < 400000000; t += 1234567) {
     const int64_t k = clock.FirstAfter(t);
     EXPECT_GT(clock.At(k), t);
-    if (k > 0) EXPECT_LE(clock.At(k - 1), t);
+    if (k > 0) {
+      EXPECT_LE(clock.At(k - 1), t);
+    }
   }
 }
 

@@ -139,11 +139,11 @@ cc_library(
     srcs = ["truth_error.cc"],
     hdrs = ["truth_error.h"],
     deps = [
+        "//noise:chain_densities",
         "//io:text_lines",
         ":dataset_csv",
         ":error_stats",
         ":number_format",
-        "//noise:units",
         "//plugins:config",
         "//base:status",
         "//sim:scene",

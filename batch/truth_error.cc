@@ -7,7 +7,7 @@
 #include "batch/dataset_csv.h"
 #include "batch/number_format.h"
 #include "io/text_lines.h"
-#include "noise/units.h"
+#include "noise/chain_densities.h"
 #include "plugins/params.h"
 #include "trajectory/lie.h"
 
@@ -72,18 +72,9 @@ nlohmann::json NoiseFreeScene(const nlohmann::json& scene) {
 }
 
 double WhiteNoisePerSample(const std::vector<PluginSpec<NoiseProcess>>& chain, double rate_hz) {
-  double density2 = 0.0;
-  for (const PluginSpec<NoiseProcess>& process : chain) {
-    if (process.type() != "openvins" && process.type() != "white") continue;
-    // The density may be given under any of its keys (noise/units.h). The process's other keys
-    // are unknown to WhiteDensityKeys; the registry has checked them already.
-    WhiteDensityKeys keys;
-    ConfigErrors ignored;
-    ReadParamsInto(process.config, "", &keys, &ignored);
-    const double density = keys.Si("", nullptr);
-    density2 += density * density;
-  }
-  return std::sqrt(density2 * rate_hz);
+  nlohmann::json configs = nlohmann::json::array();
+  for (const PluginSpec<NoiseProcess>& process : chain) configs.push_back(process.config);
+  return ChainDensities(configs).noise_density * std::sqrt(rate_hz);
 }
 
 absl::StatusOr<TruthErrors> CompareRunWithTruth(const std::string& run_dir,

@@ -63,6 +63,28 @@ cc_library(
     ],
 )
 
+# A noise chain's white and random-walk densities, as calibration files state them.
+cc_library(
+    name = "chain_densities",
+    srcs = ["chain_densities.cc"],
+    hdrs = ["chain_densities.h"],
+    deps = [
+        ":units",
+        "//plugins:config",
+        "@nlohmann_json//:json",
+    ],
+)
+
+visim_cc_test(
+    name = "chain_densities_test",
+    srcs = ["test/chain_densities_test.cc"],
+    deps = [
+        ":chain_densities",
+        ":units",
+        "@gtest//:gtest_main",
+    ],
+)
+
 cc_library(
     name = "noise_process",
     srcs = ["noise_process.cc"],

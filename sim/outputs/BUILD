@@ -9,7 +9,7 @@ cc_library(
     srcs = ["sensor_yaml.cc"],
     hdrs = ["sensor_yaml.h"],
     deps = [
-        "//noise:units",
+        "//noise:chain_densities",
         "//base:status",
         "//camera:camera_model",
         "//imu:imu",
@@ -93,6 +93,7 @@ cc_library(
     name = "rosbag_output",
     srcs = ["rosbag_output.cc"],
     deps = [
+        "//noise:chain_densities",
         ":bag_writer",
         ":groundtruth_rate",
         ":sensor_yaml",

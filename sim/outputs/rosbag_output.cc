@@ -52,6 +52,7 @@
 #include "geometry_msgs/PoseStamped.h"
 #include "imu/imu.h"
 #include "nav_msgs/Odometry.h"
+#include "noise/chain_densities.h"
 #include "plugins/registry.h"
 #include "rig/camera_rig.h"
 #include "sensor_msgs/CameraInfo.h"
@@ -272,8 +273,8 @@ absl::Status RosbagOutput::Open(const OutputContext& context) {
                                  static_cast<size_t>(params_.chunk_kib) * 1024));
   if (context.imu != nullptr) {
     const nlohmann::json imu = WriteParams(*context.imu);
-    const double gyro = ChainDensities(imu["gyro_noise"])["noise_density"].get<double>();
-    const double accel = ChainDensities(imu["accel_noise"])["noise_density"].get<double>();
+    const double gyro = ChainDensities(imu["gyro_noise"]).noise_density;
+    const double accel = ChainDensities(imu["accel_noise"]).noise_density;
     imu_msg_.header.frame_id = params_.imu_frame;
     imu_msg_.orientation.x = imu_msg_.orientation.y = imu_msg_.orientation.z = 0.0;
     imu_msg_.orientation.w = 0.0;

@@ -8,7 +8,7 @@
 #include "base/status_macros.h"
 #include "camera/camera_model.h"
 #include "io/text_writer.h"
-#include "noise/units.h"
+#include "noise/chain_densities.h"
 #include "plugins/registry.h"
 
 namespace visim {
@@ -56,17 +56,6 @@ Eigen::Matrix4d Inverse(const Eigen::Matrix4d& T) {
   inv.topLeftCorner<3, 3>() = T.topLeftCorner<3, 3>().transpose();
   inv.topRightCorner<3, 1>() = -T.topLeftCorner<3, 3>().transpose() * T.topRightCorner<3, 1>();
   return inv;
-}
-
-// Reads the density keys of one noise process config with the noise library's own key rules
-// (other keys of the process are simply not looked at).
-template <typename Keys>
-double DensityOf(const nlohmann::json& process) {
-  Keys keys;
-  ConfigErrors errors;
-  ParamReader reader(process, "", &errors);
-  keys.Fields(reader);
-  return keys.Si("", nullptr);
 }
 
 // One camera of a calibration: its lens, built through the registry from the calibration's own
@@ -173,28 +162,18 @@ double TimeOffset(const CalibratedCamera& camera) {
 
 }  // namespace
 
-nlohmann::json ChainDensities(const nlohmann::json& chain) {
-  double white = 0.0, walk = 0.0;
-  for (const auto& process : chain) {
-    const std::string type = process.value("type", std::string());
-    if (type == "openvins" || type == "white") white += DensityOf<WhiteDensityKeys>(process);
-    if (type == "openvins" || type == "random_walk") walk += DensityOf<RandomWalkKeys>(process);
-  }
-  return {{"noise_density", white}, {"random_walk", walk}};
-}
-
 std::string ImuSensorYaml(const ImuParams& imu) {
   const nlohmann::json params = WriteParams(imu);
-  const nlohmann::json gyro = ChainDensities(params["gyro_noise"]);
-  const nlohmann::json accel = ChainDensities(params["accel_noise"]);
-  return absl::StrCat(
-      kYamlHeader, "# Written by visim. Noise densities in continuous-time units.\n",
-      "sensor_type: imu\ncomment: visim simulated IMU\nT_BS:\n",
-      EurocMatrix(Eigen::Matrix4d::Identity()), "rate_hz: ", Number(imu.rate_hz), "\n",
-      "gyroscope_noise_density: ", Number(gyro["noise_density"].get<double>()), "\n",
-      "gyroscope_random_walk: ", Number(gyro["random_walk"].get<double>()), "\n",
-      "accelerometer_noise_density: ", Number(accel["noise_density"].get<double>()), "\n",
-      "accelerometer_random_walk: ", Number(accel["random_walk"].get<double>()), "\n");
+  const NoiseDensities gyro = ChainDensities(params["gyro_noise"]);
+  const NoiseDensities accel = ChainDensities(params["accel_noise"]);
+  return absl::StrCat(kYamlHeader,
+                      "# Written by visim. Noise densities in continuous-time units.\n",
+                      "sensor_type: imu\ncomment: visim simulated IMU\nT_BS:\n",
+                      EurocMatrix(Eigen::Matrix4d::Identity()), "rate_hz: ", Number(imu.rate_hz),
+                      "\n", "gyroscope_noise_density: ", Number(gyro.noise_density), "\n",
+                      "gyroscope_random_walk: ", Number(gyro.random_walk), "\n",
+                      "accelerometer_noise_density: ", Number(accel.noise_density), "\n",
+                      "accelerometer_random_walk: ", Number(accel.random_walk), "\n");
 }
 
 absl::StatusOr<std::string> CameraSensorYaml(const nlohmann::json& camera) {
@@ -217,28 +196,28 @@ absl::StatusOr<std::string> CameraSensorYaml(const nlohmann::json& camera) {
 }
 
 std::string KalibrImuYaml(const nlohmann::json& imu) {
-  const nlohmann::json gyro = ChainDensities(imu["gyro_noise"]);
-  const nlohmann::json accel = ChainDensities(imu["accel_noise"]);
+  const NoiseDensities gyro = ChainDensities(imu["gyro_noise"]);
+  const NoiseDensities accel = ChainDensities(imu["accel_noise"]);
   return absl::StrCat(
       kYamlHeader, "# Written by visim (Kalibr imu.yaml). Noise densities in continuous time.\n",
-      "accelerometer_noise_density: ", Number(accel["noise_density"].get<double>()), "\n",
-      "accelerometer_random_walk: ", Number(accel["random_walk"].get<double>()), "\n",
-      "gyroscope_noise_density: ", Number(gyro["noise_density"].get<double>()), "\n",
-      "gyroscope_random_walk: ", Number(gyro["random_walk"].get<double>()), "\n",
-      "rostopic: /imu0\n", "update_rate: ", Number(imu["rate_hz"].get<double>()), "\n");
+      "accelerometer_noise_density: ", Number(accel.noise_density), "\n",
+      "accelerometer_random_walk: ", Number(accel.random_walk), "\n",
+      "gyroscope_noise_density: ", Number(gyro.noise_density), "\n",
+      "gyroscope_random_walk: ", Number(gyro.random_walk), "\n", "rostopic: /imu0\n",
+      "update_rate: ", Number(imu["rate_hz"].get<double>()), "\n");
 }
 
 std::string OpenVinsImuChainYaml(const nlohmann::json& imu) {
-  const nlohmann::json gyro = ChainDensities(imu["gyro_noise"]);
-  const nlohmann::json accel = ChainDensities(imu["accel_noise"]);
+  const NoiseDensities gyro = ChainDensities(imu["gyro_noise"]);
+  const NoiseDensities accel = ChainDensities(imu["accel_noise"]);
   const nlohmann::json& intr = imu["intrinsics"];
   return absl::StrCat(
       kYamlHeader, "# Written by visim (OpenVINS kalibr_imu_chain.yaml).\nimu0:\n  T_i_b:\n",
       MatrixRows(Eigen::Matrix4d::Identity(), "    "),
-      "  accelerometer_noise_density: ", Number(accel["noise_density"].get<double>()), "\n",
-      "  accelerometer_random_walk: ", Number(accel["random_walk"].get<double>()), "\n",
-      "  gyroscope_noise_density: ", Number(gyro["noise_density"].get<double>()), "\n",
-      "  gyroscope_random_walk: ", Number(gyro["random_walk"].get<double>()), "\n",
+      "  accelerometer_noise_density: ", Number(accel.noise_density), "\n",
+      "  accelerometer_random_walk: ", Number(accel.random_walk), "\n",
+      "  gyroscope_noise_density: ", Number(gyro.noise_density), "\n",
+      "  gyroscope_random_walk: ", Number(gyro.random_walk), "\n",
       "  rostopic: /imu0\n  time_offset: 0.0\n",
       "  update_rate: ", Number(imu["rate_hz"].get<double>()), "\n", "  model: \"",
       intr["model"].get<std::string>(), "\"\n", "  Tw:\n", MatrixRows(FromRows(intr["Tw"]), "    "),

@@ -40,10 +40,6 @@ std::string OpenVinsImuChainYaml(const nlohmann::json& imu);
 // coefficients). FailedPrecondition when a lens has no OpenVINS model.
 absl::StatusOr<std::string> OpenVinsImucamChainYaml(const nlohmann::json& cameras);
 
-// The noise densities of a chain as Kalibr names them ({"noise_density": x, "random_walk": y});
-// 0 where the chain has no such process.
-nlohmann::json ChainDensities(const nlohmann::json& chain);
-
 }  // namespace visim
 
 #endif  // VISIM_SIM_OUTPUTS_SENSOR_YAML_H_

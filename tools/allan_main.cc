@@ -33,10 +33,10 @@
 #include "io/progress.h"
 #include "io/subprocess.h"
 #include "noise/allan.h"
+#include "noise/chain_densities.h"
 #include "noise/random_stream.h"
 #include "noise/units.h"
 #include "plugins/params.h"
-#include "sim/outputs/sensor_yaml.h"
 #include "tools/cli.h"
 #include "tools/progress_flags.h"
 
@@ -193,12 +193,12 @@ absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_
   s.source = absl::StrCat("simulated static IMU, ", params.rate_hz, " Hz, ", duration_s, " s (", n,
                           " samples), seed ", absl::GetFlag(FLAGS_seed));
   const nlohmann::json json = visim::WriteParams(params);
-  const nlohmann::json chains[2] = {visim::ChainDensities(json["gyro_noise"]),
-                                    visim::ChainDensities(json["accel_noise"])};
+  const visim::NoiseDensities chains[2] = {visim::ChainDensities(json["gyro_noise"]),
+                                           visim::ChainDensities(json["accel_noise"])};
   s.configured_known = true;
   for (int c = 0; c < 6; ++c) {
-    s.configured_white[c] = chains[c / 3]["noise_density"].get<double>();
-    s.configured_walk[c] = chains[c / 3]["random_walk"].get<double>();
+    s.configured_white[c] = chains[c / 3].noise_density;
+    s.configured_walk[c] = chains[c / 3].random_walk;
     s.configured_bias_instability[c] =
         ConfiguredBiasInstability(json[c < 3 ? "gyro_noise" : "accel_noise"]);
   }

@@ -233,10 +233,11 @@ absl::Status LinkSharedFiles(const std::string& batch_dir, const std::string& ru
   const std::string shared = absl::StrCat(batch_dir, "/", kSharedDirName);
   VISIM_ASSIGN_OR_RETURN(const nlohmann::json manifest,
                          ReadJsonFile(absl::StrCat(shared, "/", kSharedManifestName)));
+  std::vector<std::string> linked;
+  std::error_code ec;
   for (const nlohmann::json& file : manifest["files"]) {
     const std::string relative = file.value("path", std::string());
     const std::string link = absl::StrCat(run_dir, "/", relative);
-    std::error_code ec;
     const fs::file_status status = fs::symlink_status(link, ec);
     if (fs::exists(status)) {
       // The run wrote this file too (a camera's sensor.yaml): link it only if it is the same.
@@ -258,6 +259,16 @@ absl::Status LinkSharedFiles(const std::string& batch_dir, const std::string& ru
       return absl::FailedPreconditionError(
           absl::StrCat(link, ": cannot link to ", target, ": ", ec.message()));
     }
+    linked.push_back(relative);
+  }
+  // The run's summary.json lists the outputs the run wrote; it also names the files it links to,
+  // so that a run folder read on its own says where the rest of its data is.
+  const std::string summary_path = absl::StrCat(run_dir, "/summary.json");
+  if (!linked.empty() && fs::is_regular_file(summary_path, ec)) {
+    VISIM_ASSIGN_OR_RETURN(nlohmann::json summary, ReadJsonFile(summary_path));
+    summary["shared_files"] = {{"folder", absl::StrCat("../", kSharedDirName)},
+                               {"paths", std::move(linked)}};
+    VISIM_RETURN_IF_ERROR(WriteFileAtomically(summary_path, summary.dump(2) + "\n"));
   }
   return absl::OkStatus();
 }

@@ -141,6 +141,12 @@ TEST_F(SharedLayoutTest, TheSeedIndependentFilesAreSharedAndTheRestIsPerRun) {
       expected_links.erase(record);
     }
     EXPECT_EQ(links, expected_links) << run;
+    // The run's summary.json names what it links to.
+    const nlohmann::json summary = nlohmann::json::parse(ReadFileOrDie(run + "/summary.json"));
+    ASSERT_TRUE(summary.contains("shared_files")) << run;
+    EXPECT_EQ(summary["shared_files"]["folder"], "../shared");
+    const std::vector<std::string> listed = summary["shared_files"]["paths"];
+    EXPECT_EQ(std::set<std::string>(listed.begin(), listed.end()), links) << run;
     for (const std::string& link : links) {
       // Relative, so the batch folder can be moved or copied (cp -a, rsync -l) as a whole.
       const std::string target = fs::read_symlink(run + "/" + link).string();

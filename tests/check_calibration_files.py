@@ -51,9 +51,18 @@ class Checker:
 
 
 def load_both(path, check):
-    """The file through PyYAML, after checking that OpenCV reads the same top-level keys."""
+    """The file through PyYAML, after checking that OpenCV reads the same top-level keys and
+    that PyYAML's libyaml loader (CSafeLoader, which rejects a `%YAML 1.0` directive) reads what
+    its pure-Python loader does."""
     with open(path) as f:
-        data = yaml.safe_load(f)
+        text = f.read()
+    data = yaml.safe_load(text)
+    if hasattr(yaml, "CSafeLoader"):
+        try:
+            fast = yaml.load(text, Loader=yaml.CSafeLoader)
+            check.expect(fast == data, f"{path}: PyYAML's CSafeLoader reads other values")
+        except yaml.YAMLError as error:
+            check.expect(False, f"{path}: PyYAML's CSafeLoader cannot read it: {error}")
     storage = cv2.FileStorage(path, cv2.FILE_STORAGE_READ)
     check.expect(storage.isOpened(), f"{path}: cv2.FileStorage cannot open it")
     opencv_keys = set(storage.root().keys())

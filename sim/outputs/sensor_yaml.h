@@ -3,8 +3,9 @@
 
 // YAML text of the calibration files visim writes, each in the layout of the tool that reads it:
 // EuRoC `sensor.yaml`, Kalibr's `imu.yaml` and `camchain-imucam.yaml`, and OpenVINS's
-// `kalibr_imu_chain.yaml` and `kalibr_imucam_chain.yaml`. Every file starts with `%YAML 1.0`
-// and `---`, the one header both PyYAML and OpenCV's FileStorage read. Numbers are written
+// `kalibr_imu_chain.yaml` and `kalibr_imucam_chain.yaml`. Every file starts with `%YAML 1.1`
+// and `---`, a header that PyYAML (both its Python and its libyaml loader, which rejects 1.0) and
+// OpenCV's FileStorage (any `%YAML 1.x`) read. Numbers are written
 // shortest-round-trip. A camera's lens names itself (CameraModel::names()); a lens without the
 // name a format needs is an error, never written as another model.
 
@@ -17,7 +18,7 @@
 namespace visim {
 
 // The first lines of every YAML file visim writes.
-inline constexpr char kYamlHeader[] = "%YAML 1.0\n---\n";
+inline constexpr char kYamlHeader[] = "%YAML 1.1\n---\n";
 
 // EuRoC mav0/imu0/sensor.yaml: noise densities from the IMU's noise chains.
 std::string ImuSensorYaml(const ImuParams& imu);

@@ -85,7 +85,11 @@ def _csv(path, columns):
 
 
 def load(folder):
+    if not os.path.isdir(folder):
+        raise FileNotFoundError(f"{folder}: no such folder")
     mav0 = os.path.join(folder, "mav0")
+    if not os.path.isdir(mav0):
+        raise FileNotFoundError(f"{folder}: no mav0 folder (not the output of visim's euroc sink)")
     imu_t, imu = _csv(os.path.join(mav0, "imu0", "data.csv"), 7)
     gt_dir = os.path.join(mav0, "state_groundtruth_estimate0")
     if _plain_or_gzip(os.path.join(gt_dir, "biases.csv")):
@@ -118,8 +122,18 @@ def load(folder):
 
 def main(argv):
     """Prints what the reader found in a folder as JSON (used by the tests)."""
+    import argparse
     import json
-    run = load(argv[1])
+    parser = argparse.ArgumentParser(
+        prog="visim_reader.py",
+        description="Reads a visim output folder (EuRoC layout, plain or gzipped CSV, either "
+        "Monte Carlo layout) and prints what it found as JSON.")
+    parser.add_argument("folder", help="the run's output folder (the one holding mav0/)")
+    args = parser.parse_args(argv[1:])
+    try:
+        run = load(args.folder)
+    except (OSError, ValueError) as error:
+        parser.exit(2, f"visim_reader.py: {error}\n")
     times = [t for _, t, _ in run.events()]
     frames = [f for fs in run.frames.values() for f in fs.values()]
     initial = run.initial_state

@@ -45,7 +45,10 @@ absl::Status ParseFiniteDouble(absl::string_view token, absl::string_view what, 
   return absl::OkStatus();
 }
 
-absl::Status CheckTimeToken(absl::string_view token, std::optional<TimeNs> parsed, TimeNs* out) {
+// `form` says what the format's times are ("seconds with a decimal point" and the like), for the
+// message when a token is not one.
+absl::Status CheckTimeToken(absl::string_view token, std::optional<TimeNs> parsed,
+                            absl::string_view form, TimeNs* out) {
   if (parsed.has_value()) {
     *out = *parsed;
     return absl::OkStatus();
@@ -55,8 +58,8 @@ absl::Status CheckTimeToken(absl::string_view token, std::optional<TimeNs> parse
     return absl::InvalidArgumentError(
         absl::StrCat("non-finite value ", EchoValue(token), " for the time"));
   }
-  return absl::InvalidArgumentError(absl::StrCat(
-      "time \"", EchoValue(token), "\" is not a number of the expected form or out of range"));
+  return absl::InvalidArgumentError(
+      absl::StrCat("time \"", EchoValue(token), "\" is not ", form, ", or is out of range"));
 }
 
 const char* const kPositionNames[3] = {"x", "y", "z"};
@@ -101,7 +104,8 @@ absl::Status ParseTumLine(absl::string_view line, RawPose* pose) {
         "\" looks like nanoseconds (TUM files hold seconds): use format euroc for a file of "
         "nanosecond stamps, or write the times in seconds"));
   }
-  if (auto s = CheckTimeToken(fields[0], ParseDecimalSecondsToNanos(fields[0]), &pose->t);
+  if (auto s = CheckTimeToken(fields[0], ParseDecimalSecondsToNanos(fields[0]),
+                              "a decimal number of seconds (TUM)", &pose->t);
       !s.ok()) {
     return s;
   }
@@ -125,7 +129,9 @@ absl::Status ParseEurocLine(absl::string_view line, RawPose* pose) {
         fields.size()));
   }
   for (auto& f : fields) f = absl::StripAsciiWhitespace(f);
-  if (auto s = CheckTimeToken(fields[0], ParseIntegerNanos(fields[0]), &pose->t); !s.ok()) {
+  if (auto s = CheckTimeToken(fields[0], ParseIntegerNanos(fields[0]),
+                              "a whole number of nanoseconds (EuRoC)", &pose->t);
+      !s.ok()) {
     return s;
   }
   for (int k = 0; k < 3; ++k) {

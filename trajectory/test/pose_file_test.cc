@@ -120,6 +120,12 @@ INSTANTIATE_TEST_SUITE_P(
                     ":1: non-finite value inf for qw"},
         BadFileCase{"nan_time", false, "nan 0 0 0 0 0 0 1\n",
                     ":1: non-finite value nan for the time"},
+        // The message says what the format's times are.
+        BadFileCase{"euroc_time_in_scientific", true,
+                    "1403715273262142976,0,0,0,1,0,0,0\n1.4037152733e18,0,0,0,1,0,0,0\n",
+                    ":2: time \"1.4037152733e18\" is not a whole number of nanoseconds (EuRoC)"},
+        BadFileCase{"tum_time_malformed", false, "0.0 0 0 0 0 0 0 1\n0.1.2 0 0 0 0 0 0 1\n",
+                    ":2: time \"0.1.2\" is not a decimal number of seconds (TUM)"},
         BadFileCase{"duplicate_time", false,
                     "0.0 0 0 0 0 0 0 1\n0.1 0 0 0 0 0 0 1\n0.100000000 0 0 0 0 0 0 1\n",
                     ":3: duplicate timestamp 100000000 ns"},

@@ -42,7 +42,6 @@ class SampleClock {
   double rate_hz() const { return rate_hz_; }
 
  private:
-  static constexpr int64_t kNanosPerSecond = 1000000000;
   // The largest k with k * 1e9 < 2^63.
   static constexpr int64_t kMaxWholeRateSample = INT64_MAX / kNanosPerSecond;
 

@@ -73,6 +73,14 @@ class CameraModel {
   // of its valid region, or when an iterative inverse does not converge.
   virtual bool Unproject(const Eigen::Vector2d& uv, Eigen::Vector3d* bearing) const = 0;
 
+  // Unproject() of each uv[i] with one virtual call: valid[i] is its result and bearing[i] its
+  // bearing, bit for bit; bearing[i] is meaningless where valid[i] is 0. A lens with an iterative
+  // inverse runs it on lanes of pixels here (radtan does); the default loops.
+  virtual void UnprojectBatch(absl::Span<const Eigen::Vector2d> uv, Eigen::Vector3d* bearing,
+                              uint8_t* valid) const {
+    for (size_t i = 0; i < uv.size(); ++i) valid[i] = Unproject(uv[i], &bearing[i]);
+  }
+
   // Hot path: projects every point with one virtual call. `valid[i]` is Project()'s validity
   // AND InImage(); `uv[i]` is Project()'s pixel (bit for bit) wherever the model validity holds,
   // and may be overwritten with a meaningless value elsewhere.

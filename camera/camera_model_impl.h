@@ -78,6 +78,19 @@ class CameraModelImpl : public CameraModel {
     return derived().UnprojectImpl(uv, bearing);
   }
 
+  // A lens that sets this has UnprojectLanes<L>(uv, bearing, valid) for LaneCount<L>() pixels
+  // from uv[0], with the bits of UnprojectImpl on each.
+  static constexpr bool kHasUnprojectLanes = false;
+
+  void UnprojectBatch(absl::Span<const Eigen::Vector2d> uv, Eigen::Vector3d* bearing,
+                      uint8_t* valid) const final {
+    if constexpr (Derived::kHasUnprojectLanes) {
+      if (simd::ActiveIsa() >= simd::Isa::kAvx2) return UnprojectAvx2(uv, bearing, valid);
+      return UnprojectLoop<simd::Lanes>(uv, bearing, valid);
+    }
+    for (size_t i = 0; i < uv.size(); ++i) valid[i] = derived().UnprojectImpl(uv[i], &bearing[i]);
+  }
+
   void ProjectBatch(absl::Span<const Eigen::Vector3d> p_C, Eigen::Vector2d* uv,
                     uint8_t* valid) const final {
     const PointsInCamera points{p_C.data()};
@@ -221,6 +234,24 @@ class CameraModelImpl : public CameraModel {
     }
     for (; i + kWidth <= n; i += kWidth) ProjectGroup<L>(points, i, uv, valid);
     for (; i < n; ++i) ProjectGroup<double>(points, i, uv, valid);
+  }
+
+  // Whole groups of lanes of pixels, then the rest one at a time.
+  template <typename L>
+  VISIM_LANES_INLINE void UnprojectLoop(absl::Span<const Eigen::Vector2d> uv,
+                                        Eigen::Vector3d* __restrict bearing,
+                                        uint8_t* __restrict valid) const {
+    constexpr size_t kWidth = simd::LaneCount<L>();
+    size_t i = 0;
+    for (; i + kWidth <= uv.size(); i += kWidth) {
+      derived().template UnprojectLanes<L>(&uv[i], &bearing[i], &valid[i]);
+    }
+    for (; i < uv.size(); ++i) valid[i] = derived().UnprojectImpl(uv[i], &bearing[i]);
+  }
+  __attribute__((target("avx2"))) void UnprojectAvx2(absl::Span<const Eigen::Vector2d> uv,
+                                                     Eigen::Vector3d* bearing,
+                                                     uint8_t* valid) const {
+    UnprojectLoop<simd::Lanes4>(uv, bearing, valid);
   }
 
   // The loop compiled for AVX2, four points at a time (chosen at run time, simd/isa.h).

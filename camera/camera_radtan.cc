@@ -9,7 +9,6 @@
 namespace visim {
 namespace {
 
-constexpr int kMaxNewtonIterations = 50;
 // Fold search range: r up to 1e3 (89.94 degrees off axis) covers every real lens.
 constexpr double kMaxSearchedR2 = 1e6;
 
@@ -35,36 +34,36 @@ bool RadtanCamera::UnprojectImpl(const Eigen::Vector2d& uv, Eigen::Vector3d* bea
   // Newton on the 2D distortion map, from the distorted point itself. Converged when the
   // residual reaches a few ulps of the target; the root must also lie in the monotonic region
   // (a root past the fold is the wrong branch). Pixels outside the image of the valid region
-  // have no root: Newton then stalls and the iteration cap reports failure.
+  // have no root: Newton then stalls and the iteration cap reports failure. UnprojectLanes takes
+  // the same steps.
   const Eigen::Vector2d target = ToNormalized(uv);
-  const double tolerance = 1e-14 * (1.0 + target.norm());
-  Eigen::Vector2d m = target;
+  const double tolerance = NewtonTolerance(target);
+  double x = target.x(), y = target.y();
   for (int iteration = 0; iteration < kMaxNewtonIterations; ++iteration) {
-    const double x = m.x(), y = m.y();
-    const double r2 = x * x + y * y;
-    const double radial = 1.0 + r2 * (k1_ + r2 * (k2_ + r2 * k3_));
-    const double d_radial = k1_ + r2 * (2.0 * k2_ + 3.0 * r2 * k3_);  // d radial / d r2
-    const Eigen::Vector2d distorted(x * radial + 2.0 * p1_ * x * y + p2_ * (r2 + 2.0 * x * x),
-                                    y * radial + p1_ * (r2 + 2.0 * y * y) + 2.0 * p2_ * x * y);
-    const Eigen::Vector2d residual = distorted - target;
-    Eigen::Matrix2d J;
-    J(0, 0) = radial + 2.0 * x * x * d_radial + 2.0 * p1_ * y + 6.0 * p2_ * x;
-    J(0, 1) = 2.0 * x * y * d_radial + 2.0 * p1_ * x + 2.0 * p2_ * y;
-    J(1, 0) = J(0, 1);
-    J(1, 1) = radial + 2.0 * y * y * d_radial + 6.0 * p1_ * y + 2.0 * p2_ * x;
-    if (residual.lpNorm<Eigen::Infinity>() <= tolerance) {
+    double rx, ry, j00, j01, j11;
+    NewtonTerms(x, y, target.x(), target.y(), &rx, &ry, &j00, &j01, &j11);
+    const double det = j00 * j11 - j01 * j01;
+    const bool good_det = std::abs(det) > 1e-12;  // false at (or numerically at) the fold
+    if (std::abs(rx) <= tolerance && std::abs(ry) <= tolerance) {
       // One more Newton step takes the root from "within tolerance" to rounding level.
-      if (std::abs(J.determinant()) > 1e-12) m -= J.inverse() * residual;
-      if (!(m.squaredNorm() < max_r2_)) return false;
-      *bearing = Eigen::Vector3d(m.x(), m.y(), 1.0).normalized();
-      return true;
+      if (good_det) NewtonUpdate(rx, ry, j00, j01, j11, det, &x, &y);
+      return FinishUnproject(x, y, bearing);
     }
-    const double det = J.determinant();
-    if (!(std::abs(det) > 1e-12)) return false;  // at (or numerically at) the fold
-    m -= J.inverse() * residual;
-    if (!m.allFinite()) return false;
+    if (!good_det) return false;
+    NewtonUpdate(rx, ry, j00, j01, j11, det, &x, &y);
+    if (!(x - x == 0.0 && y - y == 0.0)) return false;  // not finite
   }
   return false;
+}
+
+double RadtanCamera::NewtonTolerance(const Eigen::Vector2d& target) {
+  return 1e-14 * (1.0 + target.norm());
+}
+
+bool RadtanCamera::FinishUnproject(double x, double y, Eigen::Vector3d* bearing) const {
+  if (!(Eigen::Vector2d(x, y).squaredNorm() < max_r2_)) return false;
+  *bearing = Eigen::Vector3d(x, y, 1.0).normalized();
+  return true;
 }
 
 LensNames RadtanCamera::names() const {

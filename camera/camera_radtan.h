@@ -54,6 +54,12 @@ class RadtanCamera : public CameraModelImpl<RadtanCamera> {
     *valid = (Z > 0.0) & (r2 < max_r2_);
   }
   bool UnprojectImpl(const Eigen::Vector2d& uv, Eigen::Vector3d* bearing) const;
+  // UnprojectImpl on lanes of pixels: the same Newton steps lane by lane (a lane that has
+  // converged or failed keeps its value while the others go on), so the same bits.
+  static constexpr bool kHasUnprojectLanes = true;
+  template <typename L>
+  VISIM_LANES_INLINE void UnprojectLanes(const Eigen::Vector2d* uv, Eigen::Vector3d* bearing,
+                                         uint8_t* valid) const;
 
  private:
   explicit RadtanCamera(const Params& p);
@@ -77,9 +83,81 @@ class RadtanCamera : public CameraModelImpl<RadtanCamera> {
     *v = fy_ * yd + cy_;
   }
 
+  static constexpr int kMaxNewtonIterations = 50;
+  // Converged when both residuals are within a few ulps of the target's size.
+  static double NewtonTolerance(const Eigen::Vector2d& target);
+  // Newton on the distortion map, one step's terms: the residual (x_d, y_d) - target and the
+  // symmetric Jacobian [j00 j01; j01 j11] at (x, y). One sequence of operations for a pixel and
+  // for lanes of pixels.
+  template <typename T>
+  VISIM_LANES_INLINE void NewtonTerms(const T& x, const T& y, const T& target_x, const T& target_y,
+                                      T* rx, T* ry, T* j00, T* j01, T* j11) const {
+    const T r2 = x * x + y * y;
+    const T radial = 1.0 + r2 * (k1_ + r2 * (k2_ + r2 * k3_));
+    const T d_radial = k1_ + r2 * (2.0 * k2_ + 3.0 * r2 * k3_);  // d radial / d r2
+    *rx = (x * radial + 2.0 * p1_ * x * y + p2_ * (r2 + 2.0 * x * x)) - target_x;
+    *ry = (y * radial + p1_ * (r2 + 2.0 * y * y) + 2.0 * p2_ * x * y) - target_y;
+    *j00 = radial + 2.0 * x * x * d_radial + 2.0 * p1_ * y + 6.0 * p2_ * x;
+    *j01 = 2.0 * x * y * d_radial + 2.0 * p1_ * x + 2.0 * p2_ * y;
+    *j11 = radial + 2.0 * y * y * d_radial + 6.0 * p1_ * y + 2.0 * p2_ * x;
+  }
+  // The Newton update (x, y) -= J^-1 r, with J^-1 by cofactors over the determinant `det`, as
+  // Eigen's 2x2 inverse forms it.
+  template <typename T>
+  VISIM_LANES_INLINE static void NewtonUpdate(const T& rx, const T& ry, const T& j00, const T& j01,
+                                              const T& j11, const T& det, T* x, T* y) {
+    const T inv_det = 1.0 / det;
+    const T i00 = j11 * inv_det, i01 = -j01 * inv_det, i10 = -j01 * inv_det, i11 = j00 * inv_det;
+    *x = *x - (i00 * rx + i01 * ry);
+    *y = *y - (i10 * rx + i11 * ry);
+  }
+  // The converged (x, y): in the monotonic region, and then its unit bearing.
+  bool FinishUnproject(double x, double y, Eigen::Vector3d* bearing) const;
+
   double k1_, k2_, p1_, p2_, k3_;
   double max_r2_;
 };
+
+template <typename L>
+void RadtanCamera::UnprojectLanes(const Eigen::Vector2d* uv, Eigen::Vector3d* bearing,
+                                  uint8_t* valid) const {
+  constexpr int kWidth = simd::LaneCount<L>();
+  L target_x, target_y, tolerance;
+  for (int l = 0; l < kWidth; ++l) {
+    const Eigen::Vector2d target = ToNormalized(uv[l]);
+    target_x[l] = target.x();
+    target_y[l] = target.y();
+    tolerance[l] = NewtonTolerance(target);
+  }
+  using Mask = simd::MaskOf<L>;
+  const L zero = L() + 0.0;
+  L x = target_x, y = target_y;
+  Mask active = zero == zero, converged = zero != zero;
+  for (int iteration = 0; iteration < kMaxNewtonIterations; ++iteration) {
+    L rx, ry, j00, j01, j11;
+    NewtonTerms(x, y, target_x, target_y, &rx, &ry, &j00, &j01, &j11);
+    const L det = j00 * j11 - j01 * j01;
+    // |a| <= b as (a <= b) & (-a <= b): no vector-returning helper, and false for NaN alike.
+    const Mask now_converged =
+        active & (rx <= tolerance) & (-rx <= tolerance) & (ry <= tolerance) & (-ry <= tolerance);
+    const Mask good_det = (det > 1e-12) | (-det > 1e-12);
+    // A converged lane takes one more step if it can; an iterating one must.
+    const Mask step = active & good_det;
+    L next_x = x, next_y = y;
+    NewtonUpdate(rx, ry, j00, j01, j11, det, &next_x, &next_y);
+    x = step ? next_x : x;
+    y = step ? next_y : y;
+    const Mask finite = (x - x == 0.0) & (y - y == 0.0);
+    converged |= now_converged;
+    active &= ~now_converged & good_det & finite;
+    bool any = false;
+    for (int l = 0; l < kWidth; ++l) any |= active[l] != 0;
+    if (!any) break;
+  }
+  for (int l = 0; l < kWidth; ++l) {
+    valid[l] = converged[l] != 0 && FinishUnproject(x[l], y[l], &bearing[l]);
+  }
+}
 
 }  // namespace visim
 

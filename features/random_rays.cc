@@ -72,6 +72,55 @@ class SpanReach {
   double max_move_ = 0.0;
 };
 
+// A usable ray: the lens unprojects the pixel, and the bearing is within about 84 degrees of
+// the optical axis.
+bool UsableRay(bool unprojected, const Eigen::Vector3d& bearing) {
+  return unprojected && bearing.z() >= kMinBearingZ * bearing.norm();
+}
+
+// One step's new points drawn at once. The per-point order of the stream is u, v (again while
+// the ray is unusable), depth; Draw assumes no redraw, which holds for nearly every pixel of a
+// lens's own image.
+struct RayBatch {
+  std::vector<Eigen::Vector2d> pixels;
+  std::vector<double> depths;
+  std::vector<Eigen::Vector3d> bearings;
+  std::vector<uint8_t> valid;
+  // Steps drawn as a batch, and steps whose batch had an unusable ray (then drawn point by
+  // point). Where fallbacks are common (a wide fisheye's image has many unusable pixels), the
+  // batch is given up: it would be drawn twice for nothing.
+  int batched = 0;
+  int fallbacks = 0;
+
+  // True with bearings[0..n) and depths[0..n) when all n rays are usable; else `random` is as
+  // it was on entry.
+  bool Draw(int n, double width, double height, const RandomRaysParams& params,
+            const CameraModel& camera, RandomStream* random) {
+    if (fallbacks >= 8 && fallbacks * 4 > batched) return false;
+    const RandomStream start = *random;
+    pixels.resize(n);
+    depths.resize(n);
+    bearings.resize(n);
+    valid.resize(n);
+    for (int j = 0; j < n; ++j) {
+      const double u = random->Uniform(0.0, width);
+      const double v = random->Uniform(0.0, height);
+      pixels[j] = Eigen::Vector2d(u, v);
+      depths[j] = random->Uniform(params.min_depth, params.max_depth);
+    }
+    camera.UnprojectBatch(pixels, bearings.data(), valid.data());
+    for (int j = 0; j < n; ++j) {
+      if (!UsableRay(valid[j], bearings[j])) {
+        *random = start;
+        ++fallbacks;
+        return false;
+      }
+    }
+    ++batched;
+    return true;
+  }
+};
+
 }  // namespace
 
 absl::StatusOr<FeatureMap> RandomRaysGenerator::Generate(
@@ -97,6 +146,7 @@ absl::StatusOr<FeatureMap> RandomRaysGenerator::Generate(
     SpanReach span(params_.extent == "simulated" ? context.simulated : whole, step,
                    query.MaxRange() + observed_range);
     const double width = cam.camera->width(), height = cam.camera->height();
+    RayBatch batch;
     Kinematics k;
     // Knot-like integer stepping: t_k = begin + k * step, never an accumulated sum.
     for (int64_t i = 0;; ++i) {
@@ -107,7 +157,19 @@ absl::StatusOr<FeatureMap> RandomRaysGenerator::Generate(
       if (!span.Continue(t, p_GC)) break;
       const int visible =
           static_cast<int>(query.CountVisibleUpTo(map, R_GC, p_GC, params_.num_pts));
-      for (int added = 0; added < params_.num_pts - visible; ++added) {
+      const int needed = params_.num_pts - visible;
+      if (needed <= 0) continue;
+      // Fast path: draw every new point's u, v and depth as if no pixel were redrawn, and
+      // unproject them as one batch (the lens's lanes). If any pixel would have been redrawn, the
+      // stream goes back and the step is drawn one point at a time, so the map is the same.
+      if (batch.Draw(needed, width, height, params_, *cam.camera, &random)) {
+        for (int j = 0; j < needed; ++j) {
+          const Eigen::Vector3d p_C = batch.bearings[j] * (batch.depths[j] / batch.bearings[j].z());
+          VISIM_RETURN_IF_ERROR(map.Add(next_id++, R_GC * p_C + p_GC));
+        }
+        continue;
+      }
+      for (int added = 0; added < needed; ++added) {
         Eigen::Vector3d bearing;
         for (int draws = 0;; ++draws) {
           if (draws == kMaxDrawsPerPoint) {
@@ -117,10 +179,7 @@ absl::StatusOr<FeatureMap> RandomRaysGenerator::Generate(
           }
           const double u = random.Uniform(0.0, width);
           const double v = random.Uniform(0.0, height);
-          if (cam.camera->Unproject(Eigen::Vector2d(u, v), &bearing) &&
-              bearing.z() >= kMinBearingZ * bearing.norm()) {
-            break;
-          }
+          if (UsableRay(cam.camera->Unproject(Eigen::Vector2d(u, v), &bearing), bearing)) break;
         }
         const double depth = random.Uniform(params_.min_depth, params_.max_depth);
         const Eigen::Vector3d p_C = bearing * (depth / bearing.z());

@@ -1,5 +1,6 @@
 # Portable fixed-width SIMD values (GCC/Clang vector extension) and the run-time choice of
 # instruction set, shared by the hot loops.
+load("//noise:build_defs.bzl", "DETERMINISTIC_COPTS")
 load("//tools:testing.bzl", "visim_cc_test")
 package(default_visibility = ["//visibility:public"])
 
@@ -19,6 +20,24 @@ visim_cc_test(
     srcs = ["test/isa_test.cc"],
     deps = [
         ":isa",
+        "@gtest//:gtest_main",
+    ],
+)
+
+cc_library(
+    name = "sin_cos",
+    hdrs = ["sin_cos.h"],
+    deps = [":lanes"],
+)
+
+visim_cc_test(
+    name = "sin_cos_test",
+    srcs = ["test/sin_cos_test.cc"],
+    copts = DETERMINISTIC_COPTS,
+    deps = [
+        ":isa",
+        ":lanes",
+        ":sin_cos",
         "@gtest//:gtest_main",
     ],
 )

@@ -245,6 +245,7 @@ cc_library(
     deps = [
         "//simd:isa",
         "//simd:lanes",
+        "//simd:sin_cos",
         ":control_points",
         ":fit_residual",
         ":lie",

@@ -18,6 +18,7 @@
 
 #include "Eigen/Core"
 #include "simd/lanes.h"
+#include "simd/sin_cos.h"
 #include "trajectory/lie.h"
 #include "trajectory/trajectory.h"
 
@@ -167,16 +168,15 @@ VISIM_LANES_INLINE void ScaleFunctions(const T& phi, T* sin_over, T* one_minus_c
       *one_minus_cos_over = series_cos();
       *t_minus_sin_over = series_t_minus_sin();
     } else {
-      closed(std::sin(phi), std::cos(phi));
+      double s, c;
+      simd::SinCos(phi, &s, &c);
+      closed(s, c);
     }
   } else {
     // Every lane takes both branches (the closed form's divisions by a zero phi give values the
-    // selection drops); sin and cos are libm's, one lane at a time, as for a double.
+    // selection drops); sin and cos are simd/sin_cos.h's on lanes, the bits of a double's.
     T s, c;
-    for (int l = 0; l < simd::LaneCount<T>(); ++l) {
-      s[l] = std::sin(phi[l]);
-      c[l] = std::cos(phi[l]);
-    }
+    simd::SinCos(phi, &s, &c);
     closed(s, c);
     const auto small = phi < 1e-4;
     *sin_over = Select(small, series_sin(), *sin_over);

@@ -158,6 +158,38 @@ TEST_P(CameraModelConformance, BatchMatchesSingleProjection) {
   }
 }
 
+// The batch unprojection is exactly Unproject(), bit for bit, with every instruction set, on
+// pixels from three image sizes around the image (where iterative inverses fail, and lanes of
+// one group end differently) and on the image itself; 4001 pixels, so groups and a remainder.
+TEST_P(CameraModelConformance, BatchUnprojectMatchesSingleUnproject) {
+  const double w = camera_->width(), h = camera_->height();
+  std::vector<Eigen::Vector2d> pixels;
+  for (int i = 0; i < 4001; ++i) {
+    const double a = (i * 0.6180339887498949) - std::floor(i * 0.6180339887498949);
+    const double b = (i * 0.7548776662466927) - std::floor(i * 0.7548776662466927);
+    const double spread = i % 2 == 0 ? 1.0 : 5.0;  // on the image, or far around it
+    pixels.emplace_back(w * (0.5 + spread * (a - 0.5)), h * (0.5 + spread * (b - 0.5)));
+  }
+  for (const simd::Isa isa : simd::AvailableIsas()) {
+    simd::ScopedIsaCap cap(isa);
+    std::vector<Eigen::Vector3d> bearing(pixels.size());
+    std::vector<uint8_t> valid(pixels.size());
+    camera_->UnprojectBatch(pixels, bearing.data(), valid.data());
+    int unprojected = 0;
+    for (size_t i = 0; i < pixels.size(); ++i) {
+      Eigen::Vector3d single;
+      const bool ok = camera_->Unproject(pixels[i], &single);
+      ASSERT_EQ(static_cast<bool>(valid[i]), ok)
+          << pixels[i].transpose() << " isa " << static_cast<int>(isa);
+      if (ok) {
+        ASSERT_EQ(bearing[i], single) << pixels[i].transpose() << " isa " << static_cast<int>(isa);
+        ++unprojected;
+      }
+    }
+    EXPECT_GT(unprojected, 2000);
+  }
+}
+
 // The fused world-frame projection is exactly CameraFromWorld, the depth limits and Project()
 // plus the image bounds, bit for bit, with every instruction set: for points around a rotated,
 // offset camera, and for points right at and one ulp beyond both depth limits (through the

@@ -10,7 +10,9 @@
 #include <vector>
 
 #include "Eigen/Core"
+#include "Eigen/LU"
 #include "camera/camera_model.h"
+#include "camera/camera_radtan.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "opencv2/calib3d.hpp"
@@ -247,6 +249,68 @@ TEST(RadtanCamera, UnprojectionThatCannotConvergeReportsFailure) {
   EXPECT_FALSE(camera->Unproject(Eigen::Vector2d(367.215 + 458.654 * 0.6, 248.375), &b));
   EXPECT_FALSE(
       camera->Unproject(Eigen::Vector2d(367.215 + 458.654 * 0.45, 248.375 + 457.296 * 0.45), &b));
+}
+
+// The radtan inverse as it was written on Eigen types (before its steps became templates shared
+// with the lane version), kept to prove that the rewrite changed no bit of any map.
+bool EigenRadtanUnproject(const std::vector<double>& in, double max_r2, const Eigen::Vector2d& uv,
+                          Eigen::Vector3d* bearing) {
+  const double fx = in[0], fy = in[1], cx = in[2], cy = in[3], k1 = in[4], k2 = in[5], p1 = in[6],
+               p2 = in[7], k3 = in.size() > 8 ? in[8] : 0.0;
+  const Eigen::Vector2d target((uv.x() - cx) / fx, (uv.y() - cy) / fy);
+  const double tolerance = 1e-14 * (1.0 + target.norm());
+  Eigen::Vector2d m = target;
+  for (int iteration = 0; iteration < 50; ++iteration) {
+    const double x = m.x(), y = m.y();
+    const double r2 = x * x + y * y;
+    const double radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
+    const double d_radial = k1 + r2 * (2.0 * k2 + 3.0 * r2 * k3);
+    const Eigen::Vector2d distorted(x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x),
+                                    y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y);
+    const Eigen::Vector2d residual = distorted - target;
+    Eigen::Matrix2d J;
+    J(0, 0) = radial + 2.0 * x * x * d_radial + 2.0 * p1 * y + 6.0 * p2 * x;
+    J(0, 1) = 2.0 * x * y * d_radial + 2.0 * p1 * x + 2.0 * p2 * y;
+    J(1, 0) = J(0, 1);
+    J(1, 1) = radial + 2.0 * y * y * d_radial + 6.0 * p1 * y + 2.0 * p2 * x;
+    if (residual.lpNorm<Eigen::Infinity>() <= tolerance) {
+      if (std::abs(J.determinant()) > 1e-12) m -= J.inverse() * residual;
+      if (!(m.squaredNorm() < max_r2)) return false;
+      *bearing = Eigen::Vector3d(m.x(), m.y(), 1.0).normalized();
+      return true;
+    }
+    if (!(std::abs(J.determinant()) > 1e-12)) return false;
+    m -= J.inverse() * residual;
+    if (!m.allFinite()) return false;
+  }
+  return false;
+}
+
+// The same result and bits as the Eigen formulation, for three lenses (the default, a k3 lens and
+// a strong barrel that folds), on 40000 pixels from three image sizes around the image.
+TEST(RadtanCamera, UnprojectionKeepsTheBitsOfTheEigenFormulation) {
+  for (const nlohmann::json& config :
+       {nlohmann::json{{"type", "pinhole_radtan"}}, kRadtanK3,
+        nlohmann::json{{"type", "pinhole_radtan"}, {"distortion", {-0.6, 0.0, 0.0, 0.0}}}}) {
+    auto camera = MakeCamera(config);
+    const auto* radtan = dynamic_cast<const RadtanCamera*>(camera.get());
+    ASSERT_NE(radtan, nullptr);
+    const std::vector<double> intrinsics = camera->intrinsics();
+    int agreed_valid = 0;
+    for (int i = 0; i < 40000; ++i) {
+      const double a = i * 0.6180339887498949 - std::floor(i * 0.6180339887498949);
+      const double b = i * 0.7548776662466927 - std::floor(i * 0.7548776662466927);
+      const Eigen::Vector2d uv(camera->width() * (3.0 * a - 1.0),
+                               camera->height() * (3.0 * b - 1.0));
+      Eigen::Vector3d expected, got;
+      const bool expected_ok = EigenRadtanUnproject(intrinsics, radtan->max_r2(), uv, &expected);
+      ASSERT_EQ(camera->Unproject(uv, &got), expected_ok) << config << " at " << uv.transpose();
+      if (!expected_ok) continue;
+      ASSERT_EQ(got, expected) << config << " at " << uv.transpose();
+      ++agreed_valid;
+    }
+    EXPECT_GT(agreed_valid, 1000) << config;  // the folding lens unprojects about 2000
+  }
 }
 
 TEST(EquidistantCamera, UnprojectionThatCannotConvergeReportsFailure) {

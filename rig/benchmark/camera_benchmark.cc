@@ -89,6 +89,49 @@ BENCHMARK_CAPTURE(BM_ProjectBatch, equidistant, "equidistant")->ComputeStatistic
 BENCHMARK_CAPTURE(BM_ProjectBatch, double_sphere, "double_sphere")->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_ProjectBatch, eucm, "eucm")->ComputeStatistics("min", Min);
 
+// 4096 pixels spread over the image (a low-discrepancy sequence), as the random-rays map draws
+// them.
+std::vector<Eigen::Vector2d> ImagePixels(const CameraModel& model) {
+  std::vector<Eigen::Vector2d> pixels;
+  for (int i = 0; i < 4096; ++i) {
+    const double a = i * 0.6180339887498949 - std::floor(i * 0.6180339887498949);
+    const double b = i * 0.7548776662466927 - std::floor(i * 0.7548776662466927);
+    pixels.emplace_back(a * model.width(), b * model.height());
+  }
+  return pixels;
+}
+
+// Unprojection, per pixel: one virtual Unproject() call each, or one UnprojectBatch() call for
+// all (radtan runs its Newton iteration on lanes of pixels there).
+template <bool kBatch>
+void Unproject(benchmark::State& state, const char* type) {
+  const auto model = MakeModel(type);
+  const std::vector<Eigen::Vector2d> pixels = ImagePixels(*model);
+  std::vector<Eigen::Vector3d> bearings(pixels.size());
+  std::vector<uint8_t> valid(pixels.size());
+  for (auto _ : state) {
+    if (kBatch) {
+      model->UnprojectBatch(pixels, bearings.data(), valid.data());
+    } else {
+      for (size_t i = 0; i < pixels.size(); ++i)
+        valid[i] = model->Unproject(pixels[i], &bearings[i]);
+    }
+    benchmark::DoNotOptimize(bearings.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["per_pixel"] = benchmark::Counter(
+      static_cast<double>(pixels.size()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+void BM_UnprojectSingle(benchmark::State& state, const char* type) {
+  Unproject<false>(state, type);
+}
+void BM_UnprojectBatch(benchmark::State& state, const char* type) { Unproject<true>(state, type); }
+BENCHMARK_CAPTURE(BM_UnprojectSingle, pinhole_radtan, "pinhole_radtan")
+    ->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_UnprojectBatch, pinhole_radtan, "pinhole_radtan")
+    ->ComputeStatistics("min", Min);
+
 // A camera's visibility query is set up once per camera and run: the field-of-view bounds it
 // finds from the lens (a fixed cost of every run, per camera).
 void BM_VisibilityQuerySetup(benchmark::State& state, const char* type) {

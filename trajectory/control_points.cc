@@ -121,13 +121,14 @@ std::string InputSpacing::Warning(const std::string& source) const {
 }
 
 absl::Status CheckPoseRotationSteps(absl::Span<const StampedPose> poses, double max_step_rad,
-                                    const std::string& source) {
+                                    const std::string& source, size_t first_number) {
   for (size_t i = 1; i < poses.size(); ++i) {
     const double angle = RotationAngleBetween(poses[i - 1].q_GI.toRotationMatrix(),
                                               poses[i].q_GI.toRotationMatrix());
     if (angle > max_step_rad) {
-      const std::string previous = poses[i - 1].line > 0 ? absl::StrCat("line ", poses[i - 1].line)
-                                                         : absl::StrCat("pose ", i - 1);
+      const std::string previous = poses[i - 1].line > 0
+                                       ? absl::StrCat("line ", poses[i - 1].line)
+                                       : absl::StrCat("pose ", first_number + i - 1);
       return absl::InvalidArgumentError(absl::StrFormat(
           "%sthe rotation from the previous pose (%s, %.6f s earlier) is %s; record or resample "
           "the poses at a finer rate (or raise max_rotation_step_deg if the motion really is "

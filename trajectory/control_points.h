@@ -78,8 +78,9 @@ struct SplineSourceOptions {
 // The one check of rotation steps that every spline type runs. `source` names the pose file (may
 // be empty) and `poses` the input, for file:line in the message (may be empty).
 // InvalidArgument naming the first step above `max_step_rad`, its size, and what to do.
+// A pose without a file line is named by its index plus `first_number` (for part of a list).
 absl::Status CheckPoseRotationSteps(absl::Span<const StampedPose> poses, double max_step_rad,
-                                    const std::string& source);
+                                    const std::string& source, size_t first_number = 0);
 absl::Status CheckControlRotationSteps(absl::Span<const SE3d> control, const UniformKnots& knots,
                                        double max_step_rad, const std::string& source,
                                        absl::Span<const StampedPose> poses);

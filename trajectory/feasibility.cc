@@ -49,6 +49,25 @@ bool FeasibilityReport::over_limits() const {
                      [](const DynamicsPeak& p) { return p.samples_over > 0; });
 }
 
+namespace {
+
+// Of time-sorted poses: those with range.begin <= t <= range.end, widened by `before` and
+// `after` poses on either side (clamped to the ends).
+absl::Span<const StampedPose> PosesAround(absl::Span<const StampedPose> poses,
+                                          const TimeRange& range, size_t before, size_t after) {
+  const size_t first = std::lower_bound(poses.begin(), poses.end(), range.begin,
+                                        [](const StampedPose& p, TimeNs t) { return p.t < t; }) -
+                       poses.begin();
+  const size_t last = std::upper_bound(poses.begin(), poses.end(), range.end,
+                                       [](TimeNs t, const StampedPose& p) { return t < p.t; }) -
+                      poses.begin();
+  const size_t from = first > before ? first - before : 0;
+  const size_t to = std::min(poses.size(), last + after);
+  return poses.subspan(from, to > from ? to - from : 0);
+}
+
+}  // namespace
+
 FeasibilityReport AnalyzeFeasibility(const Trajectory& trajectory,
                                      const FeasibilityOptions& options) {
   FeasibilityReport report;
@@ -137,21 +156,22 @@ FeasibilityReport AnalyzeFeasibility(const Trajectory& trajectory,
 
   const std::vector<StampedPose> control = trajectory.ControlPoses();
   report.control_point_count = control.size();
-  for (size_t j = 1; j < control.size(); ++j) {
+  // A time in the segment from knot i blends the control points i - 1 to i + 2 (stamped at their
+  // knots): two before the first one in the span and two after the last cover them, plus one.
+  const absl::Span<const StampedPose> shaping = PosesAround(control, range, 3, 2);
+  for (size_t j = 1; j < shaping.size(); ++j) {
     report.max_control_point_rotation_rad =
         std::max(report.max_control_point_rotation_rad,
-                 RotationAngleBetween(control[j - 1].q_GI.toRotationMatrix(),
-                                      control[j].q_GI.toRotationMatrix()));
+                 RotationAngleBetween(shaping[j - 1].q_GI.toRotationMatrix(),
+                                      shaping[j].q_GI.toRotationMatrix()));
   }
   // The same check the spline constructions run, for models that do not run it themselves. It
   // compares the same angles as the loop above with ">", so it can only fail if their maximum is
   // over the bound (and then it names the first step over it).
   if (report.max_control_point_rotation_rad > options.max_control_point_rotation_rad) {
-    const absl::Status steps =
-        CheckPoseRotationSteps(control, options.max_control_point_rotation_rad, "");
-    if (!steps.ok()) {
-      report.errors.push_back(absl::StrCat("control points: ", steps.message()));
-    }
+    const absl::Status steps = CheckPoseRotationSteps(
+        shaping, options.max_control_point_rotation_rad, "", shaping.data() - control.data());
+    if (!steps.ok()) report.errors.push_back(absl::StrCat("control points: ", steps.message()));
   }
 
   for (const DynamicsPeak& p : report.peaks) {
@@ -164,7 +184,9 @@ FeasibilityReport AnalyzeFeasibility(const Trajectory& trajectory,
   }
 
   const absl::Span<const StampedPose> source = trajectory.SourcePoses();
-  if (!source.empty()) report.fit = ComputeFitResidual(trajectory, source);
+  if (!source.empty()) {
+    report.fit = ComputeFitResidual(trajectory, PosesAround(source, range, 0, 0));
+  }
   return report;
 }
 

@@ -32,6 +32,8 @@ struct DynamicsLimits {
 struct FeasibilityOptions {
   TimeNs sample_step_ns = 5000000;  // 5 ms sampling of the kinematics
   // The span to check (e.g. what a simulation actually runs); default the whole valid range.
+  // Everything the report says is about this span, so checking a tenth of a file costs about a
+  // tenth (the kinematics, the control points' rotation steps and the fit to the poses alike).
   std::optional<TimeRange> range;
   double max_control_point_rotation_rad = kMaxRotationStepRad;  // above: error
   DynamicsLimits limits;                                        // above: warning
@@ -61,9 +63,11 @@ struct FeasibilityReport {
   int64_t samples = 0;
   TimeNs begin = 0, end = 0;        // the span checked
   std::vector<DynamicsPeak> peaks;  // one per quantity, in the order above
-  size_t control_point_count = 0;   // 0 for analytic models
+  size_t control_point_count = 0;   // all of them; 0 for analytic models
+  // Over the control points that shape the span (two beyond it on each side).
   double max_control_point_rotation_rad = 0.0;
-  std::optional<SplineFitReport> fit;  // against the source poses, if any
+  // Against the source poses within the span, if any.
+  std::optional<SplineFitReport> fit;
   std::vector<std::string> errors;
   std::vector<std::string> warnings;  // one per quantity over its limit
 

@@ -77,5 +77,68 @@ TEST(FeasibilityTest, LargeControlPointRotationIsAnErrorAndHighAccelerationAWarn
   EXPECT_FALSE(report.ToJson()["ok"].get<bool>());
 }
 
+// Control points one second apart, a turn of 0.95 pi between those at 8 and 9 s, and source poses
+// every 0.5 s: the report's checks and fit see only what shapes the span it is given.
+class TurnLateTrajectory : public Trajectory {
+ public:
+  TurnLateTrajectory() {
+    for (int i = 0; i <= 10; ++i) {
+      StampedPose c;
+      c.t = i * kSecond;
+      if (i >= 9)
+        c.q_GI = Eigen::Quaterniond(Eigen::AngleAxisd(0.95 * M_PI, Eigen::Vector3d::UnitZ()));
+      control_.push_back(c);
+    }
+    for (int i = 0; i <= 20; ++i) {
+      StampedPose p;
+      p.t = i * kSecond / 2;
+      p.p_GI = Eigen::Vector3d(0.5 * i, 0, 0);
+      source_.push_back(p);
+    }
+  }
+  TimeRange valid_range() const override { return {0, 10 * kSecond}; }
+  bool Evaluate(TimeNs t, Derivatives, Kinematics* k) const override {
+    if (!valid_range().Contains(t)) return false;
+    k->p_GI = Eigen::Vector3d(t * 1e-9, 0, 0);  // 1 m/s along x, the source poses' path
+    k->v_G = Eigen::Vector3d(1.0, 0, 0);
+    k->a_G.setZero();
+    return true;
+  }
+  std::vector<StampedPose> ControlPoses() const override { return control_; }
+  absl::Span<const StampedPose> SourcePoses() const override { return source_; }
+
+ private:
+  static constexpr TimeNs kSecond = 1000000000;
+  std::vector<StampedPose> control_, source_;
+};
+
+TEST(FeasibilityTest, ReportsOnlyTheSpanItIsGiven) {
+  const TurnLateTrajectory trajectory;
+  FeasibilityOptions early;
+  early.range = TimeRange{0, 4000000000};
+  const FeasibilityReport first = AnalyzeFeasibility(trajectory, early);
+  EXPECT_TRUE(first.ok()) << first.errors[0];
+  EXPECT_EQ(first.control_point_count, 11u);
+  EXPECT_EQ(first.max_control_point_rotation_rad, 0.0);
+  ASSERT_TRUE(first.fit.has_value());
+  EXPECT_EQ(first.fit->residual_count, 9u);  // the poses at 0, 0.5, ..., 4 s
+  EXPECT_NEAR(first.fit->max_position_m, 0.0, 1e-12);
+
+  // The control points of the last segments turn: an error naming them by their whole-list index.
+  FeasibilityOptions late;
+  late.range = TimeRange{7000000000, 10000000000};
+  const FeasibilityReport last = AnalyzeFeasibility(trajectory, late);
+  ASSERT_EQ(last.errors.size(), 1u);
+  EXPECT_THAT(last.errors[0], HasSubstr("control points: "));
+  EXPECT_THAT(last.errors[0], HasSubstr("(pose 8, 1.000000 s earlier) is 171.0 deg"));
+  EXPECT_NEAR(last.max_control_point_rotation_rad, 0.95 * M_PI, 1e-12);
+  EXPECT_EQ(last.fit->residual_count, 7u);  // 7, 7.5, ..., 10 s
+
+  // The whole range sees the turn too, and every pose.
+  const FeasibilityReport whole = AnalyzeFeasibility(trajectory);
+  EXPECT_FALSE(whole.ok());
+  EXPECT_EQ(whole.fit->residual_count, 21u);
+}
+
 }  // namespace
 }  // namespace visim

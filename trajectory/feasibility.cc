@@ -51,19 +51,30 @@ bool FeasibilityReport::over_limits() const {
 
 namespace {
 
-// Of time-sorted poses: those with range.begin <= t <= range.end, widened by `before` and
-// `after` poses on either side (clamped to the ends).
-absl::Span<const StampedPose> PosesAround(absl::Span<const StampedPose> poses,
-                                          const TimeRange& range, size_t before, size_t after) {
-  const size_t first = std::lower_bound(poses.begin(), poses.end(), range.begin,
-                                        [](const StampedPose& p, TimeNs t) { return p.t < t; }) -
-                       poses.begin();
-  const size_t last = std::upper_bound(poses.begin(), poses.end(), range.end,
-                                       [](TimeNs t, const StampedPose& p) { return t < p.t; }) -
-                      poses.begin();
-  const size_t from = first > before ? first - before : 0;
-  const size_t to = std::min(poses.size(), last + after);
-  return poses.subspan(from, to > from ? to - from : 0);
+// The time-sorted poses with range.begin <= t <= range.end.
+absl::Span<const StampedPose> PosesWithin(absl::Span<const StampedPose> poses,
+                                          const TimeRange& range) {
+  const auto first = std::lower_bound(poses.begin(), poses.end(), range.begin,
+                                      [](const StampedPose& p, TimeNs t) { return p.t < t; });
+  const auto last = std::upper_bound(first, poses.end(), range.end,
+                                     [](TimeNs t, const StampedPose& p) { return t < p.t; });
+  return poses.subspan(first - poses.begin(), last - first);
+}
+
+// The control points (stamped at their knots) that shape the range: a time in the segment from
+// knot i to i + 1 blends the control points i - 1 to i + 2. With u(t) the index of the first
+// knot after t, that segment's i is u(t) - 1, so the range needs u(begin) - 2 to u(end) + 1.
+absl::Span<const StampedPose> ControlPointsShaping(absl::Span<const StampedPose> control,
+                                                   const TimeRange& range) {
+  const auto after = [&](TimeNs t) -> size_t {
+    return std::upper_bound(control.begin(), control.end(), t,
+                            [](TimeNs time, const StampedPose& p) { return time < p.t; }) -
+           control.begin();
+  };
+  const size_t begin_after = after(range.begin);
+  const size_t from = begin_after > 2 ? begin_after - 2 : 0;
+  const size_t to = std::min(control.size(), after(range.end) + 2);
+  return control.subspan(from, to > from ? to - from : 0);
 }
 
 }  // namespace
@@ -156,9 +167,7 @@ FeasibilityReport AnalyzeFeasibility(const Trajectory& trajectory,
 
   const std::vector<StampedPose> control = trajectory.ControlPoses();
   report.control_point_count = control.size();
-  // A time in the segment from knot i blends the control points i - 1 to i + 2 (stamped at their
-  // knots): two before the first one in the span and two after the last cover them, plus one.
-  const absl::Span<const StampedPose> shaping = PosesAround(control, range, 3, 2);
+  const absl::Span<const StampedPose> shaping = ControlPointsShaping(control, range);
   for (size_t j = 1; j < shaping.size(); ++j) {
     report.max_control_point_rotation_rad =
         std::max(report.max_control_point_rotation_rad,
@@ -185,7 +194,7 @@ FeasibilityReport AnalyzeFeasibility(const Trajectory& trajectory,
 
   const absl::Span<const StampedPose> source = trajectory.SourcePoses();
   if (!source.empty()) {
-    report.fit = ComputeFitResidual(trajectory, PosesAround(source, range, 0, 0));
+    report.fit = ComputeFitResidual(trajectory, PosesWithin(source, range));
   }
   return report;
 }
@@ -211,7 +220,10 @@ nlohmann::json FeasibilityReport::ToJson() const {
       {"warnings", warnings},
       {"ok", ok()},
   };
-  if (fit.has_value()) j["fit"] = fit->ToJson();
+  if (fit.has_value()) {
+    j["fit"] = fit->ToJson();
+    j["fit"].erase("iterations");  // a residual, not a fit: trajectory_build reports those
+  }
   return j;
 }
 

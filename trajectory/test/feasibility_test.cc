@@ -77,7 +77,8 @@ TEST(FeasibilityTest, LargeControlPointRotationIsAnErrorAndHighAccelerationAWarn
   EXPECT_FALSE(report.ToJson()["ok"].get<bool>());
 }
 
-// Control points one second apart, a turn of 0.95 pi between those at 8 and 9 s, and source poses
+// Control points one second apart, a turn of 0.95 pi between those at 8 and 9 s (by default), and
+// source poses
 // every 0.5 s: the report's checks and fit see only what shapes the span it is given.
 class TurnLateTrajectory : public Trajectory {
  public:
@@ -85,10 +86,9 @@ class TurnLateTrajectory : public Trajectory {
     for (int i = 0; i <= 10; ++i) {
       StampedPose c;
       c.t = i * kSecond;
-      if (i >= 9)
-        c.q_GI = Eigen::Quaterniond(Eigen::AngleAxisd(0.95 * M_PI, Eigen::Vector3d::UnitZ()));
       control_.push_back(c);
     }
+    TurnFrom(9);
     for (int i = 0; i <= 20; ++i) {
       StampedPose p;
       p.t = i * kSecond / 2;
@@ -103,6 +103,14 @@ class TurnLateTrajectory : public Trajectory {
     k->v_G = Eigen::Vector3d(1.0, 0, 0);
     k->a_G.setZero();
     return true;
+  }
+  // Control points `first` on are turned by 0.95 pi; the others are not.
+  void TurnFrom(int first) {
+    for (int i = 0; i <= 10; ++i) {
+      control_[i].q_GI =
+          i >= first ? Eigen::Quaterniond(Eigen::AngleAxisd(0.95 * M_PI, Eigen::Vector3d::UnitZ()))
+                     : Eigen::Quaterniond::Identity();
+    }
   }
   std::vector<StampedPose> ControlPoses() const override { return control_; }
   absl::Span<const StampedPose> SourcePoses() const override { return source_; }
@@ -133,6 +141,18 @@ TEST(FeasibilityTest, ReportsOnlyTheSpanItIsGiven) {
   EXPECT_THAT(last.errors[0], HasSubstr("(pose 8, 1.000000 s earlier) is 171.0 deg"));
   EXPECT_NEAR(last.max_control_point_rotation_rad, 0.95 * M_PI, 1e-12);
   EXPECT_EQ(last.fit->residual_count, 7u);  // 7, 7.5, ..., 10 s
+
+  // Exactly the control points that shape the span: a turn at the first step (between control
+  // points 0 and 1) is outside a span that starts in the segment from knot 2, whose first control
+  // point is 1; one more step in is inside it.
+  for (const int turned : {1, 2}) {
+    TurnLateTrajectory early_turn;
+    early_turn.TurnFrom(turned);
+    FeasibilityOptions from_knot_2;
+    from_knot_2.range = TimeRange{2000000000, 5000000000};
+    const FeasibilityReport r = AnalyzeFeasibility(early_turn, from_knot_2);
+    EXPECT_EQ(r.ok(), turned == 1) << turned;
+  }
 
   // The whole range sees the turn too, and every pose.
   const FeasibilityReport whole = AnalyzeFeasibility(trajectory);

@@ -158,32 +158,31 @@ absl::StatusOr<FeatureMap> RandomRaysGenerator::Generate(
       const int visible =
           static_cast<int>(query.CountVisibleUpTo(map, R_GC, p_GC, params_.num_pts));
       const int needed = params_.num_pts - visible;
-      if (needed <= 0) continue;
       // Fast path: draw every new point's u, v and depth as if no pixel were redrawn, and
       // unproject them as one batch (the lens's lanes). If any pixel would have been redrawn, the
       // stream goes back and the step is drawn one point at a time, so the map is the same.
-      if (batch.Draw(needed, width, height, params_, *cam.camera, &random)) {
+      if (needed > 0 && batch.Draw(needed, width, height, params_, *cam.camera, &random)) {
         for (int j = 0; j < needed; ++j) {
           const Eigen::Vector3d p_C = batch.bearings[j] * (batch.depths[j] / batch.bearings[j].z());
           VISIM_RETURN_IF_ERROR(map.Add(next_id++, R_GC * p_C + p_GC));
         }
-        continue;
-      }
-      for (int added = 0; added < needed; ++added) {
-        Eigen::Vector3d bearing;
-        for (int draws = 0;; ++draws) {
-          if (draws == kMaxDrawsPerPoint) {
-            return absl::FailedPreconditionError(absl::StrCat(
-                "random_rays: camera ", c, " gave no usable ray in ", kMaxDrawsPerPoint,
-                " random pixels (its lens cannot unproject its own image?)"));
+      } else {
+        for (int added = 0; added < needed; ++added) {
+          Eigen::Vector3d bearing;
+          for (int draws = 0;; ++draws) {
+            if (draws == kMaxDrawsPerPoint) {
+              return absl::FailedPreconditionError(absl::StrCat(
+                  "random_rays: camera ", c, " gave no usable ray in ", kMaxDrawsPerPoint,
+                  " random pixels (its lens cannot unproject its own image?)"));
+            }
+            const double u = random.Uniform(0.0, width);
+            const double v = random.Uniform(0.0, height);
+            if (UsableRay(cam.camera->Unproject(Eigen::Vector2d(u, v), &bearing), bearing)) break;
           }
-          const double u = random.Uniform(0.0, width);
-          const double v = random.Uniform(0.0, height);
-          if (UsableRay(cam.camera->Unproject(Eigen::Vector2d(u, v), &bearing), bearing)) break;
+          const double depth = random.Uniform(params_.min_depth, params_.max_depth);
+          const Eigen::Vector3d p_C = bearing * (depth / bearing.z());
+          VISIM_RETURN_IF_ERROR(map.Add(next_id++, R_GC * p_C + p_GC));
         }
-        const double depth = random.Uniform(params_.min_depth, params_.max_depth);
-        const Eigen::Vector3d p_C = bearing * (depth / bearing.z());
-        VISIM_RETURN_IF_ERROR(map.Add(next_id++, R_GC * p_C + p_GC));
       }
       if (map.size() > kMaxMapPoints) {
         return absl::InvalidArgumentError(absl::StrCat(

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "features/feature_map_generator.h"
@@ -153,6 +154,70 @@ TEST(RandomRays, SpanMapIsThePrefixOfTheFullMapThatTheSpanSees) {
     }
   }
   EXPECT_EQ(poses, 2001);
+}
+
+// A lens whose batch unprojection reports failure on some calls (every call, or every third)
+// while its single unprojection is the wrapped lens's: the generator must fall back to drawing
+// those steps one point at a time and give the same map.
+class BatchFailsSometimes : public CameraModel {
+ public:
+  BatchFailsSometimes(const CameraModel& lens, int fail_every)
+      : CameraModel(lens.width(), lens.height()), lens_(lens), fail_every_(fail_every) {}
+  bool Project(const Eigen::Vector3d& p, Eigen::Vector2d* uv,
+               Eigen::Matrix<double, 2, 3>* J_p) const override {
+    return lens_.Project(p, uv, J_p);
+  }
+  void ProjectBatch(absl::Span<const Eigen::Vector3d> p, Eigen::Vector2d* uv,
+                    uint8_t* valid) const override {
+    lens_.ProjectBatch(p, uv, valid);
+  }
+  bool Unproject(const Eigen::Vector2d& uv, Eigen::Vector3d* b) const override {
+    return lens_.Unproject(uv, b);
+  }
+  void UnprojectBatch(absl::Span<const Eigen::Vector2d> uv, Eigen::Vector3d* b,
+                      uint8_t* valid) const override {
+    lens_.UnprojectBatch(uv, b, valid);
+    if (++calls_ % fail_every_ == 0 && !uv.empty()) valid[uv.size() / 2] = 0;
+  }
+  std::vector<double> intrinsics() const override { return lens_.intrinsics(); }
+  const char* type() const override { return "batch_fails_sometimes"; }
+
+ private:
+  const CameraModel& lens_;
+  int fail_every_;
+  mutable int calls_ = 0;  // single-threaded test
+};
+
+// The batched draws give the map of one draw at a time: for a pinhole (every batch usable), a
+// fisheye whose corners beyond 84 degrees are unusable (batches fall back on their own, and give
+// up batching where fallbacks are common), and both with batches that fail every call or every
+// third.
+TEST(RandomRays, BatchedDrawsGiveTheMapOfDrawsOneAtATime) {
+  CircleTestTrajectory trajectory(20.0);
+  testing::TestPinhole pinhole;
+  testing::TestFisheye fisheye;
+  for (const CameraModel* lens : std::vector<const CameraModel*>{&pinhole, &fisheye}) {
+    SCOPED_TRACE(lens->type() + std::string(" lens"));
+    const auto generate = [&](const CameraModel& camera) {
+      MapGenerationContext context{
+          &trajectory, {{&camera, ForwardCameraRotation(), Eigen::Vector3d(0.1, 0, 0)}}, 11};
+      auto map = MakeGenerator({{"type", "random_rays"}})->Generate(context);
+      VISIM_CHECK(map.ok()) << map.status().message();
+      return std::move(map).value();
+    };
+    const FeatureMap reference = generate(*lens);
+    ASSERT_GT(reference.size(), 1000u);
+    for (const int fail_every : {1, 3}) {
+      SCOPED_TRACE(fail_every);
+      const BatchFailsSometimes failing(*lens, fail_every);
+      const FeatureMap map = generate(failing);
+      ASSERT_EQ(map.size(), reference.size());
+      for (size_t i = 0; i < map.size(); ++i) {
+        ASSERT_EQ(map.id(i), reference.id(i));
+        ASSERT_EQ(map.position(i), reference.position(i)) << "point " << i;
+      }
+    }
+  }
 }
 
 TEST(RandomRays, RejectsInvertedDepthRange) {

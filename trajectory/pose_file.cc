@@ -1,5 +1,6 @@
 #include "trajectory/pose_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <system_error>
@@ -164,11 +165,16 @@ absl::StatusOr<std::vector<StampedPose>> ReadPoses(const std::string& path,
   if (!file.ok()) return absl::NotFoundError(absl::StrCat(file_path, ": cannot open pose file"));
   std::vector<StampedPose> poses;
   // A pose line holds at least 8 numbers and 8 separators, so the file's size bounds the count:
-  // one allocation (the pages beyond what the poses fill are never touched) instead of a copy at
-  // every doubling.
+  // one allocation instead of a copy at every doubling. But at most kMaxReservedPoses (2.4 MB):
+  // a larger block is a separate mapping of 4 KiB pages, each page a fault when first filled
+  // (the bound is 4-8 times the real count), while a smaller one comes from the heap's huge
+  // pages (base/huge_page_heap.h). Longer files grow from there.
+  constexpr size_t kMaxReservedPoses = 32768;
   std::error_code size_error;
   const uintmax_t size = std::filesystem::file_size(file_path, size_error);
-  if (!size_error) poses.reserve(static_cast<size_t>(size / 16 + 1));
+  if (!size_error) {
+    poses.reserve(std::min<size_t>(static_cast<size_t>(size / 16 + 1), kMaxReservedPoses));
+  }
   std::string line;
   int line_number = 0;
   int previous_line = 0;

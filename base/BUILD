@@ -94,6 +94,14 @@ visim_cc_test(
 cc_library(
     name = "chunked_array",
     hdrs = ["chunked_array.h"],
+    deps = [":huge_page_slab"],
+)
+
+# Whole transparent huge pages for the storage of large arrays.
+cc_library(
+    name = "huge_page_slab",
+    srcs = ["huge_page_slab.cc"],
+    hdrs = ["huge_page_slab.h"],
 )
 
 visim_cc_test(
@@ -101,6 +109,7 @@ visim_cc_test(
     srcs = ["test/chunked_array_test.cc"],
     deps = [
         ":chunked_array",
+        ":huge_page_slab",
         "@gtest//:gtest_main",
     ],
 )

@@ -120,7 +120,11 @@ class FeatureMap {
   absl::flat_hash_map<uint64_t, uint32_t> index_of_id_;
   absl::flat_hash_map<int64_t, uint32_t> cell_of_key_;  // key -> index into cells_
   std::vector<Cell> cells_;
-  ChunkedArray<CellBlock, 8> blocks_;
+  // In the heap, not in huge-page slabs like positions_: each array in slabs costs up to a huge
+  // page of resident memory beyond its end, and the largest maps (num_pts 1000 on a long drive)
+  // have no room for a second one under their memory bar; positions_, the larger array, saves
+  // the most page faults.
+  ChunkedArray<CellBlock, 8, /*kUseSlabs=*/false> blocks_;
   double inv_local_step_;  // 1 / (cell_size_ * kCellLocalStepFraction)
 };
 

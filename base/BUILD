@@ -60,6 +60,7 @@ cc_library(
     name = "huge_page_heap",
     srcs = ["huge_page_heap.cc"],
     hdrs = ["huge_page_heap.h"],
+    deps = [":huge_page_slab"],
 )
 
 visim_cc_test(

@@ -9,10 +9,11 @@
 #include <cstdint>
 #include <cstdlib>
 
+#include "base/huge_page_slab.h"
+
 namespace visim {
 namespace {
 
-constexpr uintptr_t kHugePageBytes = uintptr_t{2} << 20;
 // glibc's ceiling for M_MMAP_THRESHOLD on 64-bit (HEAP_MAX_SIZE / 2).
 constexpr size_t kMaxMmapThreshold = size_t{32} << 20;
 

@@ -17,7 +17,8 @@ namespace visim {
 // from it; one it does not hold is mapped on its own (and returned on free) when it is at least
 // `mmap_threshold_bytes`. Pages are still faulted in only when touched, so the resident size grows
 // by the rounding to 2 MiB and by what freed blocks inside the region keep (at most the region).
-// Only the main thread's heap is affected: other threads allocate from their own arenas.
+// Only the main thread's heap is affected: other threads allocate from their own arenas. Large
+// arrays that outgrow the region take their storage from huge-page slabs (huge_page_slab.h).
 //
 // Call it early in main(), before large allocations (cli::ParseFlags does, for every tool).
 // Returns false, having changed nothing that matters, when the heap cannot grow from the program

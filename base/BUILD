@@ -115,6 +115,13 @@ visim_cc_test(
     ],
 )
 
+# Cache hints for buffers handed between threads.
+cc_library(
+    name = "prefetch",
+    srcs = ["prefetch.cc"],
+    hdrs = ["prefetch.h"],
+)
+
 cc_library(
     name = "stopwatch",
     srcs = ["stopwatch.cc"],

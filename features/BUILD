@@ -63,6 +63,7 @@ cc_library(
         ":line_of_sight",
         "//camera:camera_model",
         "//geometry:camera_from_world",
+        "//base:prefetch",
         "//base:status",
         "@absl",
         "@eigen",

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "base/prefetch.h"
 #include "base/status_macros.h"
 #include "features/cell_scan.h"
 #include "geometry/sphere_directions.h"
@@ -49,6 +50,19 @@ VisibilityQuery::VisibilityQuery(const VisibilityQuery& like, VisibilityLimits l
       y_min_(like.y_min_),
       y_max_(like.y_max_) {
   for (int i = 0; i < 4; ++i) side_normals_[i] = like.side_normals_[i];
+}
+
+void VisibilityQuery::ReserveBuffers(size_t points) {
+  // Their sizes are capacities (see Run and ProjectCandidates): grown, never shrunk.
+  if (candidate_p_G_.size() < points) {
+    candidate_p_G_.resize(points);
+    candidate_index_.resize(points);
+  }
+  if (candidate_uv_.size() < points) {
+    candidate_uv_.resize(points);
+    candidate_valid_.resize(points);
+  }
+  if (visible_.size() < points) visible_.resize(points);
 }
 
 double VisibilityQuery::MaxRange() const {
@@ -304,6 +318,10 @@ void VisibilityQuery::ProjectCandidates(size_t begin, size_t end) {
     candidate_valid_.resize(end);
   }
   if (visible_.size() < num_visible_ + (end - begin)) visible_.resize(num_visible_ + end - begin);
+  // The results go to visible_ after the projection: its lines, last read by the thread that
+  // consumed an earlier frame from this buffer (FrameLookahead), are asked for now, to arrive
+  // while the lens kernel runs (stores meeting them one by one cost the worker ~15 % of a run).
+  PrefetchForWriting(visible_.data() + num_visible_, (end - begin) * sizeof(VisiblePoint));
   camera_->ProjectFromWorld(to_camera_, candidate_p_G_.data() + begin, end - begin,
                             limits_.min_depth, limits_.max_depth, candidate_uv_.data() + begin,
                             candidate_valid_.data() + begin);

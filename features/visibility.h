@@ -42,9 +42,12 @@ struct VisibilityLimits {
 };
 
 struct VisiblePoint {
-  uint32_t index;      // into the FeatureMap
-  Eigen::Vector2d uv;  // its true pixel
+  uint32_t index;  // into the FeatureMap
+  // Its true pixel. Not 16-byte aligned, so a point is 24 bytes, not 32: a query's results are
+  // written by one core and read by another (FrameLookahead), and every line is a transfer.
+  Eigen::Matrix<double, 2, 1, Eigen::DontAlign> uv;
 };
+static_assert(sizeof(VisiblePoint) == 24, "VisiblePoint is meant to pack into 24 bytes");
 
 class VisibilityQuery {
  public:
@@ -77,6 +80,12 @@ class VisibilityQuery {
                                            const Eigen::Vector3d& p_GC) const;
 
   const VisibilityLimits& limits() const { return limits_; }
+
+  // Sizes the query's buffers for `points` candidates and visible points now, on the calling
+  // thread, instead of as queries need them: memory comes from the malloc arena of the thread that
+  // allocates it, so a query that will run on another thread is given its memory by its creator
+  // (FrameLookahead). Larger queries still grow the buffers.
+  void ReserveBuffers(size_t points);
   void set_line_of_sight(const LineOfSight* line_of_sight) {
     limits_.line_of_sight = line_of_sight;
   }

@@ -12,6 +12,7 @@ cc_library(
     hdrs = ["frame_lookahead.h"],
     linkopts = ["-pthread"],
     deps = [
+        "//base:prefetch",
         "//base:status",
         "//base:stopwatch",
         "//camera:camera_model",

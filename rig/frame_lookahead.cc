@@ -5,6 +5,7 @@
 
 #include <utility>
 
+#include "base/prefetch.h"
 #include "base/status_macros.h"
 #include "base/stopwatch.h"
 
@@ -26,7 +27,7 @@ constexpr int kSpinsBeforeSleep = 16;
 FrameLookahead::FrameLookahead(const VisibilityQuery& like, const Eigen::Matrix3d& R_IC,
                                const Eigen::Vector3d& p_IC, TimeNs time_offset_ns,
                                std::vector<TimeNs> stamps, const Trajectory* trajectory,
-                               const FeatureMap* map)
+                               const FeatureMap* map, size_t expected_visible)
     : query_(like, like.limits()),
       R_IC_(R_IC),
       p_IC_(p_IC),
@@ -35,6 +36,11 @@ FrameLookahead::FrameLookahead(const VisibilityQuery& like, const Eigen::Matrix3
       trajectory_(trajectory),
       map_(map) {
   VISIM_CHECK(trajectory != nullptr && map != nullptr);
+  // The worker's buffers are allocated here, on the caller's thread, whose heap is backed by huge
+  // pages (base/huge_page_heap.h): grown by the worker, they came from its own malloc arena, a
+  // 4 KiB page fault at a time (about 300 on tum_corridor, ~8 us each on a virtual machine).
+  query_.ReserveBuffers(expected_visible);
+  for (Frame& frame : slots_) frame.visible.reserve(expected_visible);
   worker_ = std::thread([this] {
     Work();
     worker_cpu_at_finish_s_.store(ThreadCpuSeconds(), std::memory_order_relaxed);
@@ -109,6 +115,14 @@ const FrameLookahead::Frame* FrameLookahead::Take(TimeNs t_cam, VisibilityQuery*
   if (next_ >= stamps_.size() || stamps_[next_] != t_cam) return nullptr;
   AwaitOrClaim(next_, /*compute=*/true, helper);
   holding_ = true;
+  // The worker wrote the frames it computed in its own core's cache: the one after this, when
+  // ready, is asked for now, so that it arrives while the caller works on this one.
+  const size_t after = next_ + 1;
+  if (after < stamps_.size() &&
+      ready_[after % kSlots].load(std::memory_order_acquire) == after + 1) {
+    const std::vector<VisiblePoint>& visible = slots_[after % kSlots].visible;
+    PrefetchForReading(visible.data(), visible.size() * sizeof(VisiblePoint));
+  }
   return &slots_[next_ % kSlots];
 }
 

@@ -46,10 +46,11 @@ class FrameLookahead {
   // Starts the worker on the frames stamped `stamps` (camera clock, increasing), each observed at
   // IMU time stamp + time_offset_ns with the camera at (R_IC, p_IC) on the IMU, through a query
   // like `like` (its camera and limits; the caller may go on using `like`). The camera,
-  // trajectory and map must outlive this object and stay unchanged.
+  // trajectory and map must outlive this object and stay unchanged. The buffers are allocated
+  // here for `expected_visible` points a frame (frames with more grow them).
   FrameLookahead(const VisibilityQuery& like, const Eigen::Matrix3d& R_IC,
                  const Eigen::Vector3d& p_IC, TimeNs time_offset_ns, std::vector<TimeNs> stamps,
-                 const Trajectory* trajectory, const FeatureMap* map);
+                 const Trajectory* trajectory, const FeatureMap* map, size_t expected_visible);
   // Stops the worker and waits for it.
   ~FrameLookahead();
   FrameLookahead(const FrameLookahead&) = delete;

@@ -133,11 +133,12 @@ void CameraRig::StartLookahead(int cam, std::vector<TimeNs> stamps, const Trajec
                                const FeatureMap& map) {
   StopLookahead(cam);  // one at a time per camera
   CameraState& state = cameras_[cam];
-  // A frame sees about 1.5-2 times the points it reports, at most about 3 times (tum_corridor and
-  // udel_neighborhood at 250 and 1000 points a frame); capped, as num_pts may be "all of them".
+  // A frame sees about 1.5-2 times the points it reports, at most about 3.2 times (tum_corridor
+  // and udel_neighborhood at 250 and 1000 points a frame), and a query's buffers hold a chunk of
+  // candidates beyond its result; capped, as num_pts may be "all of them".
   constexpr size_t kMaxExpectedVisible = 8192;
   const size_t expected_visible =
-      std::min(kMaxExpectedVisible, 3 * static_cast<size_t>(std::max(0, params_.num_pts)));
+      std::min(kMaxExpectedVisible, 4 * static_cast<size_t>(std::max(0, params_.num_pts)) + 128);
   state.lookahead = std::make_unique<FrameLookahead>(
       *state.query, state.camera->R_IC(), state.camera->p_IC(), state.camera->time_offset_ns(),
       std::move(stamps), &trajectory, &map, expected_visible);

@@ -17,6 +17,10 @@ namespace {
 // glibc's ceiling for M_MMAP_THRESHOLD on 64-bit (HEAP_MAX_SIZE / 2).
 constexpr size_t kMaxMmapThreshold = size_t{32} << 20;
 
+// glibc's bytes per chunk beyond the request (its size field), and its smallest chunk.
+constexpr size_t kChunkOverheadBytes = 8;
+constexpr size_t kMinChunkBytes = 32;
+
 int ClampToInt(size_t bytes) { return static_cast<int>(std::min<size_t>(bytes, INT_MAX)); }
 
 }  // namespace
@@ -30,7 +34,23 @@ bool BackHeapWithHugePages(const HugePageHeapOptions& options) {
   // A block this large would be mapped on its own at the default threshold: raise it so that the
   // block grows the heap itself.
   mallopt(M_MMAP_THRESHOLD, ClampToInt(kMaxMmapThreshold));
+  // The heap's next allocations come from the region's start, so a start inside a 2 MiB page
+  // leaves up to 2 MiB of 4 KiB pages in front of the huge ones, and they are used first (the
+  // pose table, the first buffers). A block that fills the gap to the next boundary stays
+  // allocated; it is never touched beyond its header, so it costs address space, not memory.
   const uintptr_t break_before = reinterpret_cast<uintptr_t>(sbrk(0));
+  void* probe = std::malloc(region);
+  const uintptr_t start = reinterpret_cast<uintptr_t>(probe);
+  const uintptr_t break_after_probe = reinterpret_cast<uintptr_t>(sbrk(0));
+  std::free(probe);
+  if (probe != nullptr && break_after_probe > break_before && start < break_after_probe) {
+    size_t gap = ((start + kHugePageBytes - 1) & ~(kHugePageBytes - 1)) - start;
+    if (gap != 0 && gap < kMinChunkBytes) gap += kHugePageBytes;
+    // glibc's chunk for a request of n bytes spans n + 8 rounded up to 16, so this one ends at
+    // the boundary (were it not to, the region would just start where it does).
+    static void* gap_block = nullptr;  // held for the process's life
+    if (gap != 0 && gap_block == nullptr) gap_block = std::malloc(gap - kChunkOverheadBytes);
+  }
   void* block = std::malloc(region);
   const uintptr_t break_after = reinterpret_cast<uintptr_t>(sbrk(0));
   const uintptr_t block_begin = reinterpret_cast<uintptr_t>(block);

@@ -65,6 +65,10 @@ TEST(HugePageHeap, MarksTheHeapWhereMidSizedAllocationsLand) {
   std::memset(block, 1, bytes);
   EXPECT_TRUE(absl::StrContains(VmFlagsOf(block + bytes - 1), " hg"))
       << VmFlagsOf(block + bytes - 1);
+  // The region starts on a 2 MiB boundary, so the heap's next allocations, from its start, are
+  // in huge pages from their first byte (not in 4 KiB pages before the first boundary).
+  EXPECT_TRUE(absl::StrContains(VmFlagsOf(block), " hg")) << VmFlagsOf(block);
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(block) % (size_t{2} << 20), 0u);
   std::free(block);
   // One larger than the region's free space, and above the threshold, is mapped on its own.
   const size_t large = size_t{24} << 20;

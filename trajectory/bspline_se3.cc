@@ -83,9 +83,13 @@ absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> BsplineSe3Trajectory::From
             poses.size(), NanosToSeconds(poses.back().t - poses.front().t), control.size(),
             knots.spacing_s(), kMinPosesReason)));
   }
-  VISIM_RETURN_IF_ERROR(CheckControlRotationSteps(control, knots, options.max_rotation_step_rad,
-                                                  options.source, poses));
   std::unique_ptr<BsplineSe3Trajectory> spline = Build(knots, std::move(control));
+  // Each increment's rotation angle is ControlRotationStep between its control points, to the
+  // bit: the steps are checked from there instead of taking every log twice.
+  const std::vector<Increment>& increments = spline->increments_;
+  VISIM_RETURN_IF_ERROR(
+      CheckControlRotationSteps([&](size_t j) { return increments[j].theta; }, increments.size(),
+                                knots, options.max_rotation_step_rad, options.source, poses));
   spline->notes_ = std::move(notes);
   spline->source_poses_ = std::move(poses);
   if (options.fit == SplineFit::kLeastSquares) {

@@ -143,8 +143,24 @@ absl::Status CheckPoseRotationSteps(absl::Span<const StampedPose> poses, double 
 absl::Status CheckControlRotationSteps(absl::Span<const SE3d> control, const UniformKnots& knots,
                                        double max_step_rad, const std::string& source,
                                        absl::Span<const StampedPose> poses) {
-  for (size_t j = 1; j < control.size(); ++j) {
-    const double angle = RotationAngleBetween(control[j - 1].R, control[j].R);
+  return CheckControlRotationSteps(
+      [&](size_t j) { return ControlRotationStep(control[j - 1], control[j]); }, control.size(),
+      knots, max_step_rad, source, poses);
+}
+
+double ControlRotationStep(const SE3d& a, const SE3d& b) {
+  // BsplineSe3Trajectory::Precompute's increment: LogSE3(a.inverse() * b), whose rotation part is
+  // this log (RotationAngleBetween's product a.R^T b.R is evaluated differently, and can differ
+  // in the last bit).
+  return LogSO3((a.inverse() * b).R).norm();
+}
+
+absl::Status CheckControlRotationSteps(absl::FunctionRef<double(size_t)> step_angle_rad,
+                                       size_t num_control, const UniformKnots& knots,
+                                       double max_step_rad, const std::string& source,
+                                       absl::Span<const StampedPose> poses) {
+  for (size_t j = 1; j < num_control; ++j) {
+    const double angle = step_angle_rad(j);
     if (!(angle <= max_step_rad)) {
       // The first input pose at or after the later control point's knot, for file:line.
       const TimeNs knot = knots.KnotCeil(static_cast<int64_t>(j));

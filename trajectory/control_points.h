@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/functional/function_ref.h"
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
@@ -82,6 +83,17 @@ struct SplineSourceOptions {
 absl::Status CheckPoseRotationSteps(absl::Span<const StampedPose> poses, double max_step_rad,
                                     const std::string& source, size_t first_number = 0);
 absl::Status CheckControlRotationSteps(absl::Span<const SE3d> control, const UniformKnots& knots,
+                                       double max_step_rad, const std::string& source,
+                                       absl::Span<const StampedPose> poses);
+// The rotation angle from control point a to b as the check measures it: |log(a^-1 b)|'s
+// rotation part, computed exactly as a spline's increment between them is (so a spline may check
+// its steps from its increments and reach the same verdict to the last bit).
+double ControlRotationStep(const SE3d& a, const SE3d& b);
+// The same check on steps already measured: step_angle_rad(j) is ControlRotationStep between
+// control points j - 1 and j, for j in [1, num_control) (a spline's increments hold them, so
+// the check need not take every log again).
+absl::Status CheckControlRotationSteps(absl::FunctionRef<double(size_t)> step_angle_rad,
+                                       size_t num_control, const UniformKnots& knots,
                                        double max_step_rad, const std::string& source,
                                        absl::Span<const StampedPose> poses);
 

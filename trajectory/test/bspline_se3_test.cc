@@ -3,6 +3,7 @@
 
 #include "trajectory/bspline_se3.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -262,6 +263,48 @@ TEST(BsplineSe3Test, RotationStepAboveTheBoundBetweenControlPointsIsRejected) {
   EXPECT_THAT(std::string(from_poses.status().message()),
               HasSubstr("the rotation from the previous pose (pose 3, 0.050000 s earlier) is "
                         "171.0 deg, above the 120 deg bound"));
+}
+
+// FromPoses checks the control points' rotation steps from its increments' angles, not with
+// ControlRotationStep again: both must give the same bits, so that a bound exactly at the
+// largest step passes and one a hair below it fails, as for FromControlPoints.
+TEST(BsplineSe3Test, ControlStepBoundIsDecidedAtTheLargestStepExactly) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> turn(0.0, 0.35);
+  std::vector<StampedPose> poses(400);
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  for (size_t i = 0; i < poses.size(); ++i) {
+    poses[i].t = static_cast<TimeNs>(i) * 10000000;  // 100 Hz
+    poses[i].p_GI = Eigen::Vector3d(0.01 * i, std::sin(0.05 * i), 0.0);
+    q = q * ExpQuaternion(Eigen::Vector3d(turn(rng), turn(rng), turn(rng)) * 0.1);
+    poses[i].q_GI = q;
+  }
+  SplineFitOptions options;
+  options.knot_spacing_s = 0.05;  // five poses a knot: control steps well above pose steps
+  auto spline = BsplineSe3Trajectory::FromPoses(poses, options);
+  ASSERT_TRUE(spline.ok()) << spline.status();
+  const std::vector<SE3d>& control = (*spline)->control_points();
+  double largest = 0.0, largest_pose_step = 0.0;
+  for (size_t j = 1; j < control.size(); ++j) {
+    largest = std::max(largest, ControlRotationStep(control[j - 1], control[j]));
+  }
+  for (size_t i = 1; i < poses.size(); ++i) {
+    largest_pose_step =
+        std::max(largest_pose_step, RotationAngleBetween(poses[i - 1].q_GI.toRotationMatrix(),
+                                                         poses[i].q_GI.toRotationMatrix()));
+  }
+  ASSERT_LT(largest_pose_step, 0.5 * largest);  // the control check decides, not the pose check
+  options.max_rotation_step_rad = largest;
+  auto at = BsplineSe3Trajectory::FromPoses(poses, options);
+  EXPECT_TRUE(at.ok()) << at.status();
+  EXPECT_TRUE(BsplineSe3Trajectory::FromControlPoints((*spline)->knots(), control, largest).ok());
+  options.max_rotation_step_rad = std::nextafter(largest, 0.0);
+  auto below = BsplineSe3Trajectory::FromPoses(poses, options);
+  ASSERT_FALSE(below.ok());
+  EXPECT_THAT(std::string(below.status().message()), HasSubstr("control points"));
+  EXPECT_FALSE(BsplineSe3Trajectory::FromControlPoints((*spline)->knots(), control,
+                                                       options.max_rotation_step_rad)
+                   .ok());
 }
 
 TEST(BsplineSe3Test, TooFewPosesIsAnError) {

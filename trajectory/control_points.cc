@@ -122,9 +122,23 @@ std::string InputSpacing::Warning(const std::string& source) const {
 
 absl::Status CheckPoseRotationSteps(absl::Span<const StampedPose> poses, double max_step_rad,
                                     const std::string& source, size_t first_number) {
+  // A screen before the exact measure (two rotation matrices and a log, for every pair of a whole
+  // file): between unit quaternions the rotation angle is 2 acos |q_a . q_b|, so a dot product
+  // above cos((bound - margin) / 2) proves the step below the bound, whatever the last bits of
+  // either measure. The margin dwarfs their difference (1e-15 here; acos near 1, 1e-8), and
+  // steps near or over the bound, and quaternions not of unit length, take the exact measure.
+  constexpr double kScreenMarginRad = 1e-6;
+  constexpr double kUnitTolerance = 1e-12;
+  const bool screen = max_step_rad > kScreenMarginRad;
+  const double screen_dot = screen ? std::cos(0.5 * (max_step_rad - kScreenMarginRad)) : 2.0;
+  const auto unit = [](const Eigen::Quaterniond& q) {
+    return std::abs(q.squaredNorm() - 1.0) < kUnitTolerance;
+  };
   for (size_t i = 1; i < poses.size(); ++i) {
-    const double angle = RotationAngleBetween(poses[i - 1].q_GI.toRotationMatrix(),
-                                              poses[i].q_GI.toRotationMatrix());
+    const Eigen::Quaterniond& qa = poses[i - 1].q_GI;
+    const Eigen::Quaterniond& qb = poses[i].q_GI;
+    if (std::abs(qa.dot(qb)) > screen_dot && unit(qa) && unit(qb)) continue;
+    const double angle = RotationAngleBetween(qa.toRotationMatrix(), qb.toRotationMatrix());
     if (angle > max_step_rad) {
       const std::string previous = poses[i - 1].line > 0
                                        ? absl::StrCat("line ", poses[i - 1].line)

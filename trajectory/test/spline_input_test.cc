@@ -101,6 +101,32 @@ TEST(SplineInputTest, BoundEdgeAndOverride) {
   EXPECT_THAT(std::string(at_pi.status().message()), HasSubstr("179.9 deg"));
 }
 
+// CheckPoseRotationSteps screens steps with a quaternion dot product before the exact measure:
+// the verdict at the bound must still be the exact one, and quaternions that are not of unit
+// length (poses from memory) must not slip through the screen.
+TEST(SplineInputTest, PoseStepScreenKeepsTheExactVerdict) {
+  const double bound = 0.7;
+  const auto pair = [](double angle, double scale) {
+    std::vector<StampedPose> poses(2);
+    poses[1].t = 50000000;
+    poses[1].q_GI = ExpQuaternion(Eigen::Vector3d(0.3, -0.2, 0.9).normalized() * angle);
+    poses[1].q_GI.coeffs() *= scale;
+    return poses;
+  };
+  const double exact_bound = RotationAngleBetween(pair(bound, 1.0)[0].q_GI.toRotationMatrix(),
+                                                  pair(bound, 1.0)[1].q_GI.toRotationMatrix());
+  for (const double angle : {bound - 1e-3, bound - 2e-6, bound - 1e-9}) {
+    EXPECT_TRUE(CheckPoseRotationSteps(pair(angle, 1.0), exact_bound, "").ok()) << angle;
+  }
+  EXPECT_TRUE(CheckPoseRotationSteps(pair(bound, 1.0), exact_bound, "").ok());
+  EXPECT_FALSE(CheckPoseRotationSteps(pair(bound, 1.0), std::nextafter(exact_bound, 0.0), "").ok());
+  for (const double angle : {bound + 1e-9, bound + 1e-3, 3.0}) {
+    EXPECT_FALSE(CheckPoseRotationSteps(pair(angle, 1.0), exact_bound, "").ok()) << angle;
+  }
+  // Twice unit length: the dot product is four times the cosine, far above any screen.
+  EXPECT_FALSE(CheckPoseRotationSteps(pair(bound + 0.2, 2.0), exact_bound, "").ok());
+}
+
 // Poses with steps of 80 degrees are fine, but knots at three times their spacing put 240
 // degrees between control points: refused as a control-point step, naming the line near it and
 // suggesting a smaller knot spacing.

@@ -1,8 +1,10 @@
 #include "trajectory/pose_file.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <system_error>
 
 #include "absl/container/inlined_vector.h"
@@ -92,7 +94,40 @@ void SplitOnBlanks(absl::string_view line, LineFields* fields) {
   }
 }
 
+// The common TUM line in one pass, without splitting it first: blank-separated fields, each of
+// the seven numbers one that std::from_chars reads whole and finite (what ParseDouble would take
+// from its token), the time plain decimal seconds. Any other line returns false, and the general
+// parser reads it, with its messages; for a line read here it gives the same values.
+bool ParseTumLineFast(absl::string_view line, RawPose* pose) {
+  const char* p = line.data();
+  const char* const end = p + line.size();
+  const auto blank = [](char c) { return c == ' ' || c == '\t'; };
+  while (p < end && blank(*p)) ++p;
+  const char* time_end = p;
+  while (time_end < end && !blank(*time_end)) ++time_end;
+  const absl::string_view time(p, static_cast<size_t>(time_end - p));
+  if (LooksLikeNanoseconds(time)) return false;
+  const std::optional<TimeNs> t = ParseDecimalSecondsToNanos(time);
+  if (!t.has_value()) return false;
+  double values[7];
+  p = time_end;
+  for (double& value : values) {
+    if (p == end || !blank(*p)) return false;
+    while (p < end && blank(*p)) ++p;
+    if (p == end || !((*p >= '0' && *p <= '9') || *p == '-' || *p == '.')) return false;
+    const std::from_chars_result result = std::from_chars(p, end, value);
+    if (result.ec != std::errc() || !std::isfinite(value)) return false;
+    p = result.ptr;
+    if (p != end && !blank(*p)) return false;  // the field goes on: not a number read whole
+  }
+  pose->t = *t;
+  for (int k = 0; k < 3; ++k) pose->p[k] = values[k];
+  for (int k = 0; k < 4; ++k) pose->q_xyzw[k] = values[3 + k];
+  return true;
+}
+
 absl::Status ParseTumLine(absl::string_view line, RawPose* pose) {
+  if (ParseTumLineFast(line, pose)) return absl::OkStatus();
   LineFields fields;
   SplitOnBlanks(line, &fields);
   if (fields.size() < 8) {

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <string>
 
+#include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "trajectory/decimal_time.h"
@@ -64,6 +65,46 @@ TEST(PoseFileTest, ReadsTumWithCommentsExtraColumnsAndSignFlips) {
   // Small norm defects are normalised.
   EXPECT_NEAR((*poses)[2].q_GI.norm(), 1.0, 1e-15);
   EXPECT_NEAR((*poses)[1].q_GI.z(), -std::sqrt(0.5), 1e-15);
+}
+
+// Lines the one-pass reader takes and lines it leaves to the general parser (a '+' sign, a
+// field that is not a number read whole, leading blanks and tabs, a carriage return, extra
+// columns) give the same numbers as the text says: positions are compared with strtod's.
+TEST(PoseFileTest, EveryNumberFormReadsAsStrtodReadsIt) {
+  const std::vector<std::string> positions = {
+      "1.5e3", "+2.25", ".5", "-.5", "1.", "-0", "123456789.123456789", "4e-320", "0.1"};
+  std::string contents;
+  for (size_t i = 0; i < positions.size(); ++i) {
+    const std::string& x = positions[i];
+    const std::string& y = positions[(i + 1) % positions.size()];
+    const std::string t = absl::StrCat(i, ".5");
+    switch (i % 4) {
+      case 0:
+        contents += absl::StrCat(t, " ", x, " ", y, " 3 0 0 0 1\n");
+        break;
+      case 1:
+        contents += absl::StrCat("  \t", t, "\t", x, "  ", y, " 3 0 0 0 1 extra 7\n");
+        break;
+      case 2:
+        contents += absl::StrCat(t, " ", x, " ", y, " 3 0 0 0 1\r\n");
+        break;
+      default:
+        contents += absl::StrCat(t, " ", x, " ", y, " 3 0 0 0 1.0 \n");
+        break;
+    }
+  }
+  auto poses = ReadTumPoseFile(WriteFile("forms.txt", contents));
+  ASSERT_TRUE(poses.ok()) << poses.status();
+  ASSERT_EQ(poses->size(), positions.size());
+  for (size_t i = 0; i < positions.size(); ++i) {
+    const StampedPose& pose = (*poses)[i];
+    EXPECT_EQ(pose.t, static_cast<TimeNs>(i) * 1000000000 + 500000000) << i;
+    EXPECT_EQ(pose.p_GI.x(), std::strtod(positions[i].c_str(), nullptr)) << positions[i];
+    EXPECT_EQ(pose.p_GI.y(), std::strtod(positions[(i + 1) % positions.size()].c_str(), nullptr))
+        << i;
+    EXPECT_EQ(pose.p_GI.z(), 3.0);
+    EXPECT_EQ(pose.q_GI.w(), 1.0);
+  }
 }
 
 TEST(PoseFileTest, ReadsTheCorridorReferenceFile) {

@@ -6,7 +6,48 @@
 
 namespace visim {
 
+namespace {
+
+// The common form: an optional sign, at most 10 digits, optionally a point and more digits; in
+// integers, with the same rounding as the general parser below (which keeps every digit in a
+// string: an allocation for every long stamp). False for any other text, which the general
+// parser then reads.
+bool ParsePlainDecimalSeconds(absl::string_view text, TimeNs* out) {
+  constexpr int64_t kMaxSeconds = 9223372035;  // with any fraction, still below INT64_MAX ns
+  const size_t n = text.size();
+  size_t i = 0;
+  const bool negative = i < n && text[i] == '-';
+  if (i < n && (text[i] == '+' || text[i] == '-')) ++i;
+  const auto digit = [&](size_t k) { return text[k] >= '0' && text[k] <= '9'; };
+  int64_t seconds = 0;
+  int integer_digits = 0;
+  for (; i < n && digit(i); ++i) {
+    if (++integer_digits > 10) return false;
+    seconds = seconds * 10 + (text[i] - '0');
+  }
+  int64_t nanos = 0;
+  int fraction_digits = 0;
+  bool round_up = false;  // the first dropped digit, the tenth after the point, is 5 or more
+  if (i < n && text[i] == '.') {
+    for (++i; i < n && digit(i); ++i, ++fraction_digits) {
+      if (fraction_digits < 9) {
+        nanos = nanos * 10 + (text[i] - '0');
+      } else if (fraction_digits == 9) {
+        round_up = text[i] >= '5';
+      }
+    }
+  }
+  if (i != n || integer_digits + fraction_digits == 0 || seconds > kMaxSeconds) return false;
+  for (int k = fraction_digits; k < 9; ++k) nanos *= 10;
+  const TimeNs value = seconds * 1000000000 + nanos + (round_up ? 1 : 0);
+  *out = negative ? -value : value;
+  return true;
+}
+
+}  // namespace
+
 std::optional<TimeNs> ParseDecimalSecondsToNanos(absl::string_view text) {
+  if (TimeNs plain; ParsePlainDecimalSeconds(text, &plain)) return plain;
   size_t i = 0;
   bool negative = false;
   if (i < text.size() && (text[i] == '+' || text[i] == '-')) {

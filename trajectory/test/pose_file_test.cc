@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include "absl/strings/str_cat.h"
@@ -34,6 +35,24 @@ TEST(DecimalTimeTest, ParsesDecimalSecondsExactly) {
   EXPECT_EQ(ParseDecimalSecondsToNanos("15e-10"), 2);  // 1.5 ns rounds away from zero
   EXPECT_EQ(ParseDecimalSecondsToNanos("0.050001859664916992"), 50001860);
   EXPECT_EQ(ParseDecimalSecondsToNanos("0.0000000004"), 0);
+  // Plain stamps are read in integers, others (exponents, 11 or more integer digits) by the
+  // general parser: the same rounding on the tenth fraction digit and the same limits.
+  EXPECT_EQ(ParseDecimalSecondsToNanos("1562774231.216000080108643"), 1562774231216000080);
+  EXPECT_EQ(ParseDecimalSecondsToNanos("0.0000000005"), 1);
+  EXPECT_EQ(ParseDecimalSecondsToNanos("0.00000000049999"), 0);
+  EXPECT_EQ(ParseDecimalSecondsToNanos("1.9999999995"), 2000000000);
+  EXPECT_EQ(ParseDecimalSecondsToNanos("-1.9999999995"), -2000000000);
+  EXPECT_EQ(ParseDecimalSecondsToNanos("7."), 7000000000);
+  EXPECT_EQ(ParseDecimalSecondsToNanos("0000000000012.5"), 12500000000);
+  EXPECT_EQ(ParseDecimalSecondsToNanos("9223372035.999999999"), 9223372035999999999);
+  EXPECT_EQ(ParseDecimalSecondsToNanos("9223372036.854775807"), std::numeric_limits<TimeNs>::max());
+  EXPECT_EQ(ParseDecimalSecondsToNanos("-9223372036.854775807"),
+            -std::numeric_limits<TimeNs>::max());
+  EXPECT_FALSE(ParseDecimalSecondsToNanos("9223372036.854775808").has_value());
+  EXPECT_FALSE(ParseDecimalSecondsToNanos("12345678901.5").has_value());
+  for (const char* bad : {".", "-", "+", "-.", "1..5", "1.5.", "1.5 ", " 1.5", "1,5", "0x10"}) {
+    EXPECT_FALSE(ParseDecimalSecondsToNanos(bad).has_value()) << bad;
+  }
 }
 
 TEST(DecimalTimeTest, RejectsMalformedAndOverflow) {

@@ -49,7 +49,15 @@ bool BackHeapWithHugePages(const HugePageHeapOptions& options) {
     // glibc's chunk for a request of n bytes spans n + 8 rounded up to 16, so this one ends at
     // the boundary (were it not to, the region would just start where it does).
     static void* gap_block = nullptr;  // held for the process's life
-    if (gap != 0 && gap_block == nullptr) gap_block = std::malloc(gap - kChunkOverheadBytes);
+    if (gap != 0 && gap_block == nullptr) {
+      gap_block = std::malloc(gap - kChunkOverheadBytes);
+      // Only a block cut from the heap's top, where the probe began, fills the gap: one that
+      // came from the allocator's free lists would hold memory for nothing.
+      if (reinterpret_cast<uintptr_t>(gap_block) != start) {
+        std::free(gap_block);
+        gap_block = nullptr;
+      }
+    }
   }
   void* block = std::malloc(region);
   const uintptr_t break_after = reinterpret_cast<uintptr_t>(sbrk(0));

@@ -62,7 +62,6 @@ void VisibilityQuery::ReserveBuffers(size_t points) {
     candidate_uv_.resize(points);
     candidate_valid_.resize(points);
   }
-  if (visible_.size() < points) visible_.resize(points);
 }
 
 double VisibilityQuery::MaxRange() const {

@@ -81,10 +81,10 @@ class VisibilityQuery {
 
   const VisibilityLimits& limits() const { return limits_; }
 
-  // Sizes the query's buffers for `points` candidates and visible points now, on the calling
-  // thread, instead of as queries need them: memory comes from the malloc arena of the thread that
-  // allocates it, so a query that will run on another thread is given its memory by its creator
-  // (FrameLookahead). Larger queries still grow the buffers.
+  // Sizes the query's candidate buffers for `points` now, on the calling thread, instead of as
+  // queries need them: memory comes from the malloc arena of the thread that allocates it, so a
+  // query that will run on another thread is given its memory by its creator (FrameLookahead,
+  // which also reserves the result buffers it hands to FindInto). Larger queries still grow them.
   void ReserveBuffers(size_t points);
   void set_line_of_sight(const LineOfSight* line_of_sight) {
     limits_.line_of_sight = line_of_sight;

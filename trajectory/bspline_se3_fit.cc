@@ -17,6 +17,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "trajectory/bspline_se3.h"
+#include "trajectory/control_points.h"
 #include "trajectory/se3_segment_jacobian.h"
 
 namespace visim {
@@ -159,9 +160,11 @@ class LeastSquaresProblem {
   std::vector<PoseResidualBlock> blocks_;
 };
 
+// Measured as CheckControlRotationSteps measures them (ControlRotationStep), so that a candidate
+// accepted here is never refused by that check for a last-bit difference.
 bool RotationStepsWithin(const std::vector<SE3d>& control, double bound) {
   for (size_t j = 1; j < control.size(); ++j) {
-    if (!(RotationAngleBetween(control[j - 1].R, control[j].R) <= bound)) return false;
+    if (!(ControlRotationStep(control[j - 1], control[j]) <= bound)) return false;
   }
   return true;
 }

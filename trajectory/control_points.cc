@@ -127,8 +127,11 @@ absl::Status CheckPoseRotationSteps(absl::Span<const StampedPose> poses, double 
   // above cos((bound - margin) / 2) proves the step below the bound, whatever the last bits of
   // either measure. The margin dwarfs their difference (1e-15 here; acos near 1, 1e-8), and
   // steps near or over the bound, and quaternions not of unit length, take the exact measure.
+  // "Unit" is |q|^2 within 1e-14 of 1: a norm off by d inflates the dot product by up to d and
+  // lets angles up to sqrt((bound - margin)^2 + 8 d) through, which stays below the bound for
+  // every bound above the margin only while 8 d < margin^2 (pose files normalise to 1e-16).
   constexpr double kScreenMarginRad = 1e-6;
-  constexpr double kUnitTolerance = 1e-12;
+  constexpr double kUnitTolerance = 1e-14;
   const bool screen = max_step_rad > kScreenMarginRad;
   const double screen_dot = screen ? std::cos(0.5 * (max_step_rad - kScreenMarginRad)) : 2.0;
   const auto unit = [](const Eigen::Quaterniond& q) {

@@ -125,6 +125,13 @@ TEST(SplineInputTest, PoseStepScreenKeepsTheExactVerdict) {
   }
   // Twice unit length: the dot product is four times the cosine, far above any screen.
   EXPECT_FALSE(CheckPoseRotationSteps(pair(bound + 0.2, 2.0), exact_bound, "").ok());
+  // A bound just above the margin and norms off by 1e-12 (a review's case): the inflated dot
+  // product passes the screen's threshold, so such quaternions must not count as unit.
+  std::vector<StampedPose> near_unit(2);
+  const double scale = std::sqrt(1.0 + 9.99e-13);
+  near_unit[0].q_GI.coeffs() << 0.0, 0.0, 0.0, scale;  // x, y, z, w
+  near_unit[1].q_GI.coeffs() << std::sin(1.4e-6) * scale, 0.0, 0.0, std::cos(1.4e-6) * scale;
+  EXPECT_FALSE(CheckPoseRotationSteps(near_unit, 1.5e-6, "").ok());
 }
 
 // Poses with steps of 80 degrees are fine, but knots at three times their spacing put 240

@@ -11,6 +11,13 @@ namespace visim {
 // out-of-range token) goes to SimpleAtod itself.
 bool ParseDouble(absl::string_view token, double* out);
 
+// ParseDouble's fast path at the start of [p, end): the number std::from_chars reads there when p
+// begins with a digit, '-' or '.', and the end of its text; null otherwise (nothing readable, out
+// of range, or another form, which only ParseDouble's fallback would take). ParseDouble(token)
+// gives this number when the returned end is the token's end. For parsers that walk a line
+// without splitting it into tokens first.
+const char* ParseLeadingDouble(const char* p, const char* end, double* out);
+
 }  // namespace visim
 
 #endif  // VISIM_BASE_PARSE_DOUBLE_H_

@@ -1,7 +1,6 @@
 #include "trajectory/pose_file.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -79,32 +78,34 @@ bool LooksLikeNanoseconds(absl::string_view token) {
 
 constexpr absl::string_view kUtf8ByteOrderMark = "\xEF\xBB\xBF";
 
+// What separates a TUM line's fields.
+bool IsBlank(char c) { return c == ' ' || c == '\t'; }
+
 // The fields of a line between runs of spaces and tabs: absl::StrSplit with ByAnyChar and
 // SkipEmpty, by hand (ByAnyChar searches with find_first_of, which builds a character table for
 // every field: a tenth of a long file's reading).
 void SplitOnBlanks(absl::string_view line, LineFields* fields) {
-  const auto blank = [](char c) { return c == ' ' || c == '\t'; };
   size_t i = 0;
   while (i < line.size()) {
-    while (i < line.size() && blank(line[i])) ++i;
+    while (i < line.size() && IsBlank(line[i])) ++i;
     if (i == line.size()) break;
     const size_t start = i;
-    while (i < line.size() && !blank(line[i])) ++i;
+    while (i < line.size() && !IsBlank(line[i])) ++i;
     fields->push_back(line.substr(start, i - start));
   }
 }
 
 // The common TUM line in one pass, without splitting it first: blank-separated fields, each of
-// the seven numbers one that std::from_chars reads whole and finite (what ParseDouble would take
-// from its token), the time plain decimal seconds. Any other line returns false, and the general
-// parser reads it, with its messages; for a line read here it gives the same values.
+// the seven numbers one that ParseLeadingDouble reads whole and finite (what ParseDouble takes
+// from its token without its fallback), the time plain decimal seconds. Any other line returns
+// false, and the general parser reads it, with its messages; for a line read here it gives the same
+// values.
 bool ParseTumLineFast(absl::string_view line, RawPose* pose) {
   const char* p = line.data();
   const char* const end = p + line.size();
-  const auto blank = [](char c) { return c == ' ' || c == '\t'; };
-  while (p < end && blank(*p)) ++p;
+  while (p < end && IsBlank(*p)) ++p;
   const char* time_end = p;
-  while (time_end < end && !blank(*time_end)) ++time_end;
+  while (time_end < end && !IsBlank(*time_end)) ++time_end;
   const absl::string_view time(p, static_cast<size_t>(time_end - p));
   if (LooksLikeNanoseconds(time)) return false;
   const std::optional<TimeNs> t = ParseDecimalSecondsToNanos(time);
@@ -112,13 +113,11 @@ bool ParseTumLineFast(absl::string_view line, RawPose* pose) {
   double values[7];
   p = time_end;
   for (double& value : values) {
-    if (p == end || !blank(*p)) return false;
-    while (p < end && blank(*p)) ++p;
-    if (p == end || !((*p >= '0' && *p <= '9') || *p == '-' || *p == '.')) return false;
-    const std::from_chars_result result = std::from_chars(p, end, value);
-    if (result.ec != std::errc() || !std::isfinite(value)) return false;
-    p = result.ptr;
-    if (p != end && !blank(*p)) return false;  // the field goes on: not a number read whole
+    if (p == end || !IsBlank(*p)) return false;
+    while (p < end && IsBlank(*p)) ++p;
+    p = ParseLeadingDouble(p, end, &value);
+    if (p == nullptr || !std::isfinite(value)) return false;
+    if (p != end && !IsBlank(*p)) return false;  // the field goes on: not a number read whole
   }
   pose->t = *t;
   for (int k = 0; k < 3; ++k) pose->p[k] = values[k];

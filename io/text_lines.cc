@@ -2,11 +2,17 @@
 
 #include <zlib.h>
 
+#include <cstring>
 #include <filesystem>
 
 #include "absl/strings/str_cat.h"
 
 namespace visim {
+namespace {
+
+constexpr unsigned kZlibBufferBytes = 1 << 16;
+
+}  // namespace
 
 std::string PlainOrGzipPath(const std::string& path) {
   std::error_code error;
@@ -24,33 +30,60 @@ absl::StatusOr<std::unique_ptr<TextLineReader>> TextLineReader::Open(const std::
   gzFile file = gzopen(found.c_str(), "rb");
   if (file == nullptr) return absl::NotFoundError(absl::StrCat(found, ": cannot open file"));
   // A larger buffer than zlib's 8 KiB: fewer reads of the file for the same decompression.
-  gzbuffer(file, 1 << 17);
+  gzbuffer(file, kZlibBufferBytes);
   return std::unique_ptr<TextLineReader>(new TextLineReader(found, file));
 }
 
 TextLineReader::~TextLineReader() { gzclose(static_cast<gzFile>(file_)); }
 
 bool TextLineReader::Next(std::string* line) {
+  absl::string_view view;
+  if (!Next(&view)) return false;
+  line->assign(view.data(), view.size());
+  return true;
+}
+
+bool TextLineReader::Next(absl::string_view* line) {
   if (!status_.ok()) return false;
-  gzFile file = static_cast<gzFile>(file_);
-  line->clear();
-  char buffer[4096];
-  bool read_any = false;
-  // gzgets stops after a '\n' or when the buffer is full: a long line takes several calls.
-  while (gzgets(file, buffer, sizeof(buffer)) != nullptr) {
-    read_any = true;
-    line->append(buffer);
-    if (!line->empty() && line->back() == '\n') break;
+  for (;;) {
+    const char* start = buffer_.data() + begin_;
+    const size_t unread = end_ - begin_;
+    const char* newline = static_cast<const char*>(std::memchr(start, '\n', unread));
+    if (newline != nullptr || (at_end_ && unread > 0)) {
+      const size_t length = newline != nullptr ? static_cast<size_t>(newline - start) : unread;
+      begin_ += newline != nullptr ? length + 1 : length;
+      *line = absl::string_view(start, length);
+      if (!line->empty() && line->back() == '\r') line->remove_suffix(1);
+      return true;
+    }
+    if (at_end_ || !Refill()) return false;
   }
+}
+
+bool TextLineReader::Refill() {
+  // zlib reads a plain file straight into the caller's block when the block is at least twice
+  // its own buffer; the 4 KiB beyond that leave room for the part of a line kept from the last
+  // block.
+  constexpr size_t kBlockBytes = 2 * kZlibBufferBytes + 4096;
+  // Keep the unread part (a line cut by the block's end) and read after it; a line longer than
+  // the buffer doubles it.
+  const size_t unread = end_ - begin_;
+  if (begin_ > 0) std::memmove(buffer_.data(), buffer_.data() + begin_, unread);
+  begin_ = 0;
+  end_ = unread;
+  if (buffer_.size() < kBlockBytes) buffer_.resize(kBlockBytes);
+  if (end_ == buffer_.size()) buffer_.resize(2 * buffer_.size());
+  gzFile file = static_cast<gzFile>(file_);
+  const int read =
+      gzread(file, buffer_.data() + end_, static_cast<unsigned>(buffer_.size() - end_));
   int code = Z_OK;
   const char* message = gzerror(file, &code);
-  if (code != Z_OK && code != Z_STREAM_END) {
+  if (read < 0 || (code != Z_OK && code != Z_STREAM_END)) {
     status_ = absl::DataLossError(absl::StrCat(path_, ": cannot read: ", message));
     return false;
   }
-  if (!read_any) return false;
-  if (!line->empty() && line->back() == '\n') line->pop_back();
-  if (!line->empty() && line->back() == '\r') line->pop_back();
+  end_ += static_cast<size_t>(read);
+  if (read == 0) at_end_ = true;
   return true;
 }
 

@@ -10,6 +10,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 
 namespace visim {
 
@@ -30,6 +31,8 @@ class TextLineReader {
   // The next line, without its "\n" or "\r\n"; false at the end of the file or on an error, which
   // status() then reports (a truncated or corrupt gzip file is DataLoss naming the file).
   bool Next(std::string* line);
+  // The same as a view into the reader's buffer, valid until the next call: no copy per line.
+  bool Next(absl::string_view* line);
   const absl::Status& status() const { return status_; }
   // The file being read (`path` or `path.gz`).
   const std::string& path() const { return path_; }
@@ -37,9 +40,17 @@ class TextLineReader {
  private:
   TextLineReader(std::string path, void* file) : path_(std::move(path)), file_(file) {}
 
+  // Reads more of the file into buffer_ after its unread part; false on an error.
+  bool Refill();
+
   std::string path_;
   void* file_;  // gzFile, kept opaque so that users need not include zlib.h
   absl::Status status_;
+  // Lines are cut from blocks read whole (zlib copies a plain file straight into the block).
+  std::string buffer_;
+  size_t begin_ = 0;  // the unread part is [begin_, end_)
+  size_t end_ = 0;
+  bool at_end_ = false;  // the file has no more to read
 };
 
 }  // namespace visim

@@ -298,6 +298,17 @@ visim_cc_test(
 )
 
 visim_cc_test(
+    name = "bspline_se3_on_demand_test",
+    srcs = ["test/bspline_se3_on_demand_test.cc"],
+    deps = [
+        ":bspline_se3",
+        ":control_points",
+        ":lie",
+        "@gtest//:gtest_main",
+    ],
+)
+
+visim_cc_test(
     name = "bspline_se3_test",
     srcs = [
         "test/bspline_se3_test.cc",

@@ -1,6 +1,8 @@
 #include "trajectory/bspline_se3.h"
 
+#include <algorithm>
 #include <cmath>
+#include <new>
 #include <utility>
 
 #include "absl/status/status.h"
@@ -51,6 +53,17 @@ absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> BsplineSe3Trajectory::Crea
 
 absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> BsplineSe3Trajectory::FromPoses(
     std::vector<StampedPose> poses, const SplineFitOptions& options) {
+  // Pose files are checked as they are read; poses from memory here, since a control point is
+  // found by bisection between them.
+  for (size_t i = 1; i < poses.size(); ++i) {
+    if (!(poses[i].t > poses[i - 1].t)) {
+      return AtSource(options.source,
+                      absl::InvalidArgumentError(absl::StrFormat(
+                          "pose %d (t = %d ns) is not after pose %d (t = %d ns): times must "
+                          "increase",
+                          i, poses[i].t, i - 1, poses[i - 1].t)));
+    }
+  }
   SplineBuildNotes notes;
   const bool coarser_default = options.fit == SplineFit::kLeastSquares &&
                                options.knot_spacing_s.rule == KnotSpacingChoice::Rule::kMeanFloored;
@@ -60,38 +73,52 @@ absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> BsplineSe3Trajectory::From
                     coarser_default ? SplineFitOptions::kLeastSquaresKnotMultiple : 1, &notes));
   // OpenVINS builds its pose table without the last input row; keep that for compatibility.
   const absl::Span<const StampedPose> table(poses.data(), poses.size() - 1);
-  std::vector<SE3d> control = SampleControlPoints(table, knots, PoseInterpolation::kSE3, false);
-  if (coarser_default &&
-      !CheckControlRotationSteps(control, knots, options.max_rotation_step_rad, "", {}).ok()) {
-    // The coarser default knots would alias a fast turn that the poses themselves resolve (they
-    // passed the step check): fall back to the pose spacing rather than refuse a good file.
-    const double coarse_s = knots.spacing_s();
-    notes = SplineBuildNotes();
-    VISIM_ASSIGN_OR_RETURN(knots, KnotsForPoses(poses, options, 1, &notes));
-    notes.warnings.push_back(absl::StrFormat(
-        "%sleast squares: knots at %.6f s would put more than the rotation bound between control "
-        "points; using the pose spacing %.6f s instead (set knot_spacing_s to choose)",
-        options.source.empty() ? "" : options.source + ": ", coarse_s, knots.spacing_s()));
+  std::vector<SE3d> control;  // the least-squares fit starts from all of them
+  if (coarser_default) {
     control = SampleControlPoints(table, knots, PoseInterpolation::kSE3, false);
+    if (!CheckControlRotationSteps(control, knots, options.max_rotation_step_rad, "", {}).ok()) {
+      // The coarser default knots would alias a fast turn that the poses themselves resolve
+      // (they passed the step check): fall back to the pose spacing rather than refuse a good
+      // file.
+      const double coarse_s = knots.spacing_s();
+      notes = SplineBuildNotes();
+      VISIM_ASSIGN_OR_RETURN(knots, KnotsForPoses(poses, options, 1, &notes));
+      notes.warnings.push_back(absl::StrFormat(
+          "%sleast squares: knots at %.6f s would put more than the rotation bound between "
+          "control points; using the pose spacing %.6f s instead (set knot_spacing_s to choose)",
+          options.source.empty() ? "" : options.source + ": ", coarse_s, knots.spacing_s()));
+      control = SampleControlPoints(table, knots, PoseInterpolation::kSE3, false);
+    }
   }
-  if (control.size() < static_cast<size_t>(kMinControlPoints)) {
+  const int64_t num_control = coarser_default ? static_cast<int64_t>(control.size())
+                                              : SampledControlPointCount(table, knots);
+  if (num_control < kMinControlPoints) {
     return AtSource(
         options.source,
         absl::InvalidArgumentError(absl::StrFormat(
             "too few poses for a cubic spline: %d poses over %.6f s give %d control points at a "
             "spacing of %.6f s; %s (give more poses or a smaller knot_spacing_s)",
-            poses.size(), NanosToSeconds(poses.back().t - poses.front().t), control.size(),
+            poses.size(), NanosToSeconds(poses.back().t - poses.front().t), num_control,
             knots.spacing_s(), kMinPosesReason)));
   }
-  std::unique_ptr<BsplineSe3Trajectory> spline = Build(knots, std::move(control));
-  // Each increment's rotation angle is ControlRotationStep between its control points, to the
-  // bit: the steps are checked from there instead of taking every log twice.
-  const std::vector<Increment>& increments = spline->increments_;
-  VISIM_RETURN_IF_ERROR(
-      CheckControlRotationSteps([&](size_t j) { return increments[j].theta; }, increments.size(),
-                                knots, options.max_rotation_step_rad, options.source, poses));
-  spline->notes_ = std::move(notes);
+  std::unique_ptr<BsplineSe3Trajectory> spline(new BsplineSe3Trajectory());
   spline->source_poses_ = std::move(poses);
+  spline->Allocate(knots, num_control);
+  if (coarser_default) spline->SetControl(control);
+  // Steps the poses prove small are not built for the check; the others are measured on the
+  // increments themselves (ControlRotationStep's arithmetic), so the verdict is the whole
+  // construction's to the bit.
+  const std::vector<StampedPose>& input = spline->source_poses_;
+  ControlStepScreen screen(absl::MakeConstSpan(input.data(), input.size() - 1), knots,
+                           options.max_rotation_step_rad);
+  VISIM_RETURN_IF_ERROR(CheckControlRotationSteps(
+      [&](size_t j) {
+        const int64_t step = static_cast<int64_t>(j);
+        return screen.ProvenWithin(step) ? 0.0 : spline->ControlStep(step);
+      },
+      static_cast<size_t>(num_control), knots, options.max_rotation_step_rad, options.source,
+      input));
+  spline->notes_ = std::move(notes);
   if (options.fit == SplineFit::kLeastSquares) {
     VISIM_RETURN_IF_ERROR(AtSource(options.source, FitSplineLeastSquares(options, spline.get())));
   }
@@ -112,27 +139,90 @@ absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> BsplineSe3Trajectory::From
 std::unique_ptr<BsplineSe3Trajectory> BsplineSe3Trajectory::Build(const UniformKnots& knots,
                                                                   std::vector<SE3d> control) {
   std::unique_ptr<BsplineSe3Trajectory> spline(new BsplineSe3Trajectory());
-  spline->knots_ = knots;
-  spline->control_ = std::move(control);
-  spline->Precompute();
+  spline->Allocate(knots, static_cast<int64_t>(control.size()));
+  spline->SetControl(control);
   return spline;
 }
 
-void BsplineSe3Trajectory::Precompute() {
-  const int64_t m = static_cast<int64_t>(control_.size());
-  increments_.assign(control_.size(), Increment());
-  for (int64_t j = 1; j < m; ++j) {
-    const Vector6d xi = LogSE3(control_[j - 1].inverse() * control_[j]);
-    Increment& inc = increments_[j];
-    inc.w = xi.head<3>();
-    inc.v = xi.tail<3>();
-    inc.w_x_v = inc.w.cross(inc.v);
-    inc.w_x_w_x_v = inc.w.cross(inc.w_x_v);
-    inc.theta = inc.w.norm();
-  }
+namespace {
+
+// The increment between neighbouring control points a and b, for every way of building them.
+spline_kernel::Increment IncrementBetween(const SE3d& a, const SE3d& b) {
+  const Vector6d xi = LogSE3(a.inverse() * b);
+  spline_kernel::Increment inc;
+  inc.w = xi.head<3>();
+  inc.v = xi.tail<3>();
+  inc.w_x_v = inc.w.cross(inc.v);
+  inc.w_x_w_x_v = inc.w.cross(inc.w_x_v);
+  inc.theta = inc.w.norm();
+  return inc;
+}
+
+}  // namespace
+
+BsplineSe3Trajectory::~BsplineSe3Trajectory() {
+  const int64_t num_chunks = (num_control_ + kChunkSize - 1) >> kChunkBits;
+  for (int64_t c = 0; c < num_chunks; ++c) delete chunks_[c].load(std::memory_order_relaxed);
+}
+
+void BsplineSe3Trajectory::Allocate(const UniformKnots& knots, int64_t num_control) {
+  knots_ = knots;
+  num_control_ = num_control;
+  const int64_t num_chunks = (num_control + kChunkSize - 1) >> kChunkBits;
+  chunks_.reset(new std::atomic<Chunk*>[static_cast<size_t>(num_chunks)]());
   range_.begin = knots_.KnotCeil(2);
-  range_.end = knots_.KnotFloor(m - 2);
+  range_.end = knots_.KnotFloor(num_control - 2);
   inv_dt_s_ = 1.0 / knots_.spacing_s();
+}
+
+void BsplineSe3Trajectory::SetControl(absl::Span<const SE3d> control) {
+  const int64_t num_chunks = (num_control_ + kChunkSize - 1) >> kChunkBits;
+  for (int64_t c = 0; c < num_chunks; ++c) {
+    auto chunk = std::make_unique<Chunk>();
+    FillChunk(
+        c, [&](int64_t j) { return control[j]; }, chunk.get());
+    delete chunks_[c].exchange(chunk.release(), std::memory_order_acq_rel);
+  }
+}
+
+void BsplineSe3Trajectory::FillChunk(int64_t c, absl::FunctionRef<SE3d(int64_t)> control_at,
+                                     Chunk* chunk) const {
+  const int64_t base = (c << kChunkBits) - 1;  // the j of entry 0
+  const int64_t end = std::min(num_control_, base + Chunk::kEntries);
+  // Entry 0's increment (from control point base - 1) is never read: no segment of the chunk
+  // starts there, and ControlStep(base) reads the chunk before.
+  SE3d previous;
+  for (int64_t j = std::max<int64_t>(0, base); j < end; ++j) {
+    const SE3d current = control_at(j);
+    if (j > base && j > 0) chunk->increments[j - base] = IncrementBetween(previous, current);
+    chunk->control[j - base] = current;
+    previous = current;
+  }
+}
+
+const BsplineSe3Trajectory::Chunk& BsplineSe3Trajectory::BuildChunk(int64_t c) const {
+  std::lock_guard<std::mutex> lock(build_mutex_);
+  if (const Chunk* built = chunks_[c].load(std::memory_order_relaxed)) return *built;
+  // SampleControlPoints' walk, started at the chunk: the same brackets, so the same bits.
+  const absl::Span<const StampedPose> table(source_poses_.data(), source_poses_.size() - 1);
+  size_t a = LastPoseAtOrBefore(table, knots_, std::max<int64_t>(0, (c << kChunkBits) - 1));
+  auto chunk = std::make_unique<Chunk>();
+  FillChunk(
+      c,
+      [&](int64_t k) {
+        while (a + 1 < table.size() && knots_.CompareKnot(k, table[a + 1].t) >= 0) ++a;
+        return InterpolateControlPoint(knots_, k, table[a], table[a + 1], PoseInterpolation::kSE3);
+      },
+      chunk.get());
+  Chunk* const built = chunk.release();
+  chunks_[c].store(built, std::memory_order_release);
+  return *built;
+}
+
+std::vector<SE3d> BsplineSe3Trajectory::control_points() const {
+  std::vector<SE3d> control(static_cast<size_t>(num_control_));
+  for (int64_t j = 0; j < num_control_; ++j) control[j] = Control(j);
+  return control;
 }
 
 bool BsplineSe3Trajectory::Segment(TimeNs t, double fraction_ns,
@@ -141,14 +231,16 @@ bool BsplineSe3Trajectory::Segment(TimeNs t, double fraction_ns,
   double u;
   knots_.Locate(t, fraction_ns, 0, &i, &u);
   // Valid from knot 2 (as OpenVINS) to knot M-2 inclusive, decided exactly on the knot index.
-  const int64_t last_segment = static_cast<int64_t>(control_.size()) - 3;
+  const int64_t last_segment = num_control_ - 3;
   if (i < 2 || i > last_segment + 1) return false;
   if (i > last_segment) {
     if (u > 0.0) return false;
     i = last_segment;  // exactly at the last knot: the end of the last segment
     u = 1.0;
   }
-  *ref = {&control_[i - 1], &increments_[i], u};
+  const Chunk& chunk = ChunkFor(i);
+  const int64_t entry = EntryIndex(i);
+  *ref = {&chunk.control[entry - 1], &chunk.increments[entry], u};
   return true;
 }
 
@@ -198,7 +290,23 @@ bool BsplineSe3Trajectory::EvaluateSorted(absl::Span<const TimeNs> times, Deriva
 }
 
 std::vector<StampedPose> BsplineSe3Trajectory::ControlPoses() const {
-  return StampedControlPoses(knots_, control_);
+  return StampedControlPoses(knots_, control_points());
+}
+
+Trajectory::ControlPoseWindow BsplineSe3Trajectory::ControlPosesShaping(
+    const TimeRange& range) const {
+  const auto [first, last] = ControlPosesShapingWindow(
+      static_cast<size_t>(num_control_),
+      [&](size_t j) { return knots_.KnotFloor(static_cast<int64_t>(j)); }, range);
+  ControlPoseWindow window;
+  window.first = first;
+  window.total = static_cast<size_t>(num_control_);
+  window.poses.reserve(last - first);
+  for (size_t j = first; j < last; ++j) {
+    const int64_t k = static_cast<int64_t>(j);
+    window.poses.push_back(StampedControlPose(knots_, k, Control(k)));
+  }
+  return window;
 }
 
 nlohmann::json BsplineSe3Trajectory::BuildReport() const {

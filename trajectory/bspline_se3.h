@@ -9,11 +9,14 @@
 // by integer arithmetic in O(1), and the derivatives come from the O(k) body-twist recursion
 // (Sommer et al. 2020), so no log is taken at evaluation time.
 
+#include <atomic>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "absl/functional/function_ref.h"
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "plugins/params.h"
@@ -82,6 +85,7 @@ struct BsplineSe3Params {
 class BsplineSe3Trajectory : public Trajectory {
  public:
   using Params = BsplineSe3Params;
+  ~BsplineSe3Trajectory() override;
 
   // Reads the pose file and builds the spline.
   static absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> Create(const Params& params);
@@ -106,30 +110,70 @@ class BsplineSe3Trajectory : public Trajectory {
   bool EvaluateAt(TimeNs t, double fraction_ns, Derivatives order, Kinematics* out) const;
 
   std::vector<StampedPose> ControlPoses() const override;
+  ControlPoseWindow ControlPosesShaping(const TimeRange& range) const override;
   absl::Span<const StampedPose> SourcePoses() const override { return source_poses_; }
   nlohmann::json BuildReport() const override;
 
   const UniformKnots& knots() const { return knots_; }
-  const std::vector<SE3d>& control_points() const { return control_; }
+  int64_t num_control_points() const { return num_control_; }
+  // All control points, copied (a spline from poses builds the ones not yet evaluated).
+  std::vector<SE3d> control_points() const;
   // Residual against the source poses (least-squares fits only; see feasibility.h otherwise).
   const std::optional<SplineFitReport>& fit_report() const { return fit_report_; }
 
  private:
   using Increment = spline_kernel::Increment;
 
+  // A spline from poses builds its control points and their increments chunk by chunk, the first
+  // time an evaluation (or a check) needs one, and allocates only the chunks it builds: a run over
+  // 10 % of a long file builds and holds about 10 % of them. Chunks are built under a mutex and
+  // published with a release store, so concurrent readers (Trajectory's thread-safety contract)
+  // see a chunk whole or build it themselves. Every chunk holds the same bits as the whole
+  // construction (SampleControlPoints, then the increments).
+  static constexpr int kChunkBits = 8;
+  static constexpr int64_t kChunkSize = int64_t{1} << kChunkBits;  // about 0.1 ms to build
+  // Chunk c serves the segments i in [c C, c C + C) (C = kChunkSize), which blend control point
+  // i - 1 and increments i to i + 2, and control points and increments j in the same range:
+  // it holds both for j in [c C - 1, c C + C + 2), entry j at j - c C + 1, so that no segment
+  // reads across two chunks. Entries outside [0, num_control) are left unset, and so is entry
+  // 0's increment, which nothing reads.
+  struct Chunk {
+    static constexpr int64_t kEntries = kChunkSize + 3;
+    SE3d control[kEntries];
+    Increment increments[kEntries];  // increments[k] between control entries k - 1 and k
+  };
+
   BsplineSe3Trajectory() = default;
-  // From control points that passed CheckControlRotationSteps and number at least 4.
+  // From control points that passed CheckControlRotationSteps and number at least 4: built now.
   static std::unique_ptr<BsplineSe3Trajectory> Build(const UniformKnots& knots,
                                                      std::vector<SE3d> control);
-  void Precompute();
+  // Sets the knots, the count and the valid range; no chunk is built.
+  void Allocate(const UniformKnots& knots, int64_t num_control);
+  // Builds every chunk from `control` (all num_control_ of them), replacing any built before.
+  void SetControl(absl::Span<const SE3d> control);
+  // The chunk holding entry j (and segment j), built if it was not.
+  const Chunk& ChunkFor(int64_t j) const {
+    const int64_t c = j >> kChunkBits;
+    const Chunk* chunk = chunks_[c].load(std::memory_order_acquire);
+    return chunk != nullptr ? *chunk : BuildChunk(c);
+  }
+  static int64_t EntryIndex(int64_t j) { return (j & (kChunkSize - 1)) + 1; }
+  const Chunk& BuildChunk(int64_t c) const;
+  // Fills `chunk` c from control points given in increasing j by `control_at`.
+  void FillChunk(int64_t c, absl::FunctionRef<SE3d(int64_t)> control_at, Chunk* chunk) const;
+  const SE3d& Control(int64_t j) const { return ChunkFor(j).control[EntryIndex(j)]; }
+  // The rotation step from control point j - 1 to j, as the increments hold it.
+  double ControlStep(int64_t j) const { return ChunkFor(j).increments[EntryIndex(j)].theta; }
   // The segment of knot time t + fraction_ns; false outside the valid range.
   bool Segment(TimeNs t, double fraction_ns, spline_kernel::SegmentRef* ref) const;
 
   UniformKnots knots_;
-  std::vector<SE3d> control_;
-  std::vector<Increment> increments_;  // increments_[j] between control j-1 and j (j >= 1)
+  int64_t num_control_ = 0;
+  std::unique_ptr<std::atomic<Chunk*>[]> chunks_;  // null until built; owned
+  mutable std::mutex build_mutex_;
   TimeRange range_;
   double inv_dt_s_ = 0.0;
+  // The input; control points are interpolated from all but the last pose (as OpenVINS).
   std::vector<StampedPose> source_poses_;
   std::optional<SplineFitReport> fit_report_;
   SplineBuildNotes notes_;

@@ -172,7 +172,7 @@ bool RotationStepsWithin(const std::vector<SE3d>& control, double bound) {
 }  // namespace
 
 absl::Status FitSplineLeastSquares(const SplineFitOptions& options, BsplineSe3Trajectory* spline) {
-  std::vector<SE3d> control = spline->control_;
+  std::vector<SE3d> control = spline->control_points();
   const int64_t m = static_cast<int64_t>(control.size());
   const int n = static_cast<int>(6 * m);
 
@@ -241,8 +241,7 @@ absl::Status FitSplineLeastSquares(const SplineFitOptions& options, BsplineSe3Tr
     return absl::Status(refit.status().code(),
                         absl::StrCat("least-squares fit: ", refit.status().message()));
   }
-  spline->control_ = (*refit)->control_;
-  spline->Precompute();
+  spline->SetControl((*refit)->control_points());
   SplineFitReport report = ComputeFitResidual(*spline, spline->source_poses_);
   report.iterations = iterations;
   spline->fit_report_ = report;

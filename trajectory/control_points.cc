@@ -84,17 +84,21 @@ InputSpacing MeasureInputSpacing(absl::Span<const StampedPose> poses) {
   InputSpacing s;
   if (poses.size() < 2) return s;
   const std::vector<TimeNs> d = Intervals(poses);
-  std::vector<TimeNs> sorted = d;
-  std::sort(sorted.begin(), sorted.end());
-  const size_t n = sorted.size();
+  // The median by selection, not a sort: a whole file's intervals are read once per run.
+  std::vector<TimeNs> order = d;
+  const size_t n = order.size();
+  std::nth_element(order.begin(), order.begin() + n / 2, order.end());
+  const TimeNs upper = order[n / 2];
   const double median_ns =
       n % 2 == 1
-          ? static_cast<double>(sorted[n / 2])
-          : 0.5 * (static_cast<double>(sorted[n / 2 - 1]) + static_cast<double>(sorted[n / 2]));
+          ? static_cast<double>(upper)
+          : 0.5 * (static_cast<double>(*std::max_element(order.begin(), order.begin() + n / 2)) +
+                   static_cast<double>(upper));
+  const auto [shortest, longest] = std::minmax_element(d.begin(), d.end());
   s.intervals = static_cast<int64_t>(n);
   s.median_s = median_ns * 1e-9;
-  s.min_s = NanosToSeconds(sorted.front());
-  s.max_s = NanosToSeconds(sorted.back());
+  s.min_s = NanosToSeconds(*shortest);
+  s.max_s = NanosToSeconds(*longest);
   double worst_ratio = 1.0;
   for (size_t i = 0; i < d.size(); ++i) {
     const double value = static_cast<double>(d[i]);
@@ -166,7 +170,7 @@ absl::Status CheckControlRotationSteps(absl::Span<const SE3d> control, const Uni
 }
 
 double ControlRotationStep(const SE3d& a, const SE3d& b) {
-  // BsplineSe3Trajectory::Precompute's increment: LogSE3(a.inverse() * b), whose rotation part is
+  // BsplineSe3Trajectory's increment: LogSE3(a.inverse() * b), whose rotation part is
   // this log (RotationAngleBetween's product a.R^T b.R is evaluated differently, and can differ
   // in the last bit).
   return LogSO3((a.inverse() * b).R).norm();
@@ -214,28 +218,107 @@ std::vector<SE3d> SampleControlPoints(absl::Span<const StampedPose> poses,
       }
       break;
     }
-    const double lambda = knots.FractionBetween(k, poses[a].t, poses[a + 1].t);
-    const SE3d T_a = ToSE3(poses[a]);
-    const SE3d T_b = ToSE3(poses[a + 1]);
-    if (interpolation == PoseInterpolation::kSE3) {
-      control.push_back(ExpSE3(lambda * LogSE3(T_b * T_a.inverse())) * T_a);
-    } else {
-      const Eigen::Matrix3d R = T_a.R * ExpSO3(lambda * LogSO3(T_a.R.transpose() * T_b.R));
-      control.push_back(SE3d(R, (1.0 - lambda) * T_a.p + lambda * T_b.p));
-    }
+    control.push_back(InterpolateControlPoint(knots, k, poses[a], poses[a + 1], interpolation));
   }
   return control;
 }
 
+int64_t SampledControlPointCount(absl::Span<const StampedPose> poses, const UniformKnots& knots) {
+  // SampleControlPoints stops at the first knot before the first pose or at (or after) the last.
+  if (poses.size() < 2 || knots.CompareKnot(0, poses.front().t) < 0) return 0;
+  // The first knot at or after the last pose: ceil((t_last - origin) den / num).
+  const __int128 offset =
+      static_cast<__int128>(poses.back().t - knots.origin()) * knots.denominator();
+  __int128 k = offset / knots.numerator();
+  if (offset % knots.numerator() != 0 && offset > 0) ++k;
+  return static_cast<int64_t>(std::max<__int128>(k, 0));
+}
+
+size_t LastPoseAtOrBefore(absl::Span<const StampedPose> poses, const UniformKnots& knots,
+                          int64_t k) {
+  const auto after = std::partition_point(poses.begin(), poses.end(), [&](const StampedPose& p) {
+    return knots.CompareKnot(k, p.t) >= 0;
+  });
+  return after == poses.begin() ? 0 : static_cast<size_t>(after - poses.begin()) - 1;
+}
+
+SE3d InterpolateControlPoint(const UniformKnots& knots, int64_t k, const StampedPose& a,
+                             const StampedPose& b, PoseInterpolation interpolation) {
+  const double lambda = knots.FractionBetween(k, a.t, b.t);
+  const SE3d T_a = ToSE3(a);
+  const SE3d T_b = ToSE3(b);
+  if (interpolation == PoseInterpolation::kSE3) {
+    return ExpSE3(lambda * LogSE3(T_b * T_a.inverse())) * T_a;
+  }
+  const Eigen::Matrix3d R = T_a.R * ExpSO3(lambda * LogSO3(T_a.R.transpose() * T_b.R));
+  return SE3d(R, (1.0 - lambda) * T_a.p + lambda * T_b.p);
+}
+
+ControlStepScreen::ControlStepScreen(absl::Span<const StampedPose> poses, const UniformKnots& knots,
+                                     double max_step_rad)
+    : poses_(poses), knots_(knots) {
+  constexpr double kMarginRad = 1e-6;
+  constexpr double kLargestScreenedRad = 2.5;
+  const double threshold = max_step_rad - kMarginRad;
+  threshold_rad_ = threshold > 0.0 && threshold <= kLargestScreenedRad ? threshold : -1.0;
+}
+
+double ControlStepScreen::PoseStepBound(size_t k) {
+  if (k == cached_k_) return cached_bound_;
+  // As in CheckPoseRotationSteps: a quaternion is unit when |q|^2 is within 1e-14 of 1, which
+  // moves the rotation matrices it gives, and so the angles, by about 1e-14.
+  constexpr double kUnitTolerance = 1e-14;
+  const Eigen::Quaterniond& qa = poses_[k].q_GI;
+  const Eigen::Quaterniond& qb = poses_[k + 1].q_GI;
+  double bound = INFINITY;
+  if (std::abs(qa.squaredNorm() - 1.0) < kUnitTolerance &&
+      std::abs(qb.squaredNorm() - 1.0) < kUnitTolerance) {
+    // The angle theta of q_a^-1 q_b has tan(theta / 2) = |vector part| / |scalar|, and
+    // tan(x) >= x: 2 |v| / |w| bounds it from above, within 0.3 % up to 10 deg, without an atan
+    // (and without acos of the scalar, which loses half the digits near zero). Near 180 deg the
+    // bound grows without limit and the exact measure decides.
+    const Eigen::Quaterniond relative = qa.conjugate() * qb;
+    const double w = std::abs(relative.w());
+    if (w > 0.0) bound = 2.0 * relative.vec().norm() / w;
+  }
+  cached_k_ = k;
+  cached_bound_ = bound;
+  return bound;
+}
+
+bool ControlStepScreen::ProvenWithin(int64_t j) {
+  if (threshold_rad_ < 0.0 || poses_.size() < 2) return false;
+  size_t previous = bracket_;
+  if (bracket_knot_ != j - 1) previous = LastPoseAtOrBefore(poses_, knots_, j - 1);
+  size_t current = previous;
+  while (current + 1 < poses_.size() && knots_.CompareKnot(j, poses_[current + 1].t) >= 0) {
+    ++current;
+  }
+  bracket_ = current;
+  bracket_knot_ = j;
+  // Control point j - 1 lies between poses `previous` and previous + 1, control point j between
+  // `current` and current + 1: the pose steps from the one to the other bound the step.
+  if (current + 1 >= poses_.size()) return false;  // no bracket: not a control point
+  double sum = 0.0;
+  for (size_t k = previous; k <= current && sum <= threshold_rad_; ++k) sum += PoseStepBound(k);
+  return sum <= threshold_rad_;
+}
+
 std::vector<StampedPose> StampedControlPoses(const UniformKnots& knots,
-                                             const std::vector<SE3d>& control) {
+                                             absl::Span<const SE3d> control) {
   std::vector<StampedPose> poses(control.size());
   for (size_t j = 0; j < control.size(); ++j) {
-    poses[j].t = knots.KnotFloor(static_cast<int64_t>(j));
-    poses[j].q_GI = Eigen::Quaterniond(control[j].R).normalized();
-    poses[j].p_GI = control[j].p;
+    poses[j] = StampedControlPose(knots, static_cast<int64_t>(j), control[j]);
   }
   return poses;
+}
+
+StampedPose StampedControlPose(const UniformKnots& knots, int64_t j, const SE3d& control) {
+  StampedPose pose;
+  pose.t = knots.KnotFloor(j);
+  pose.q_GI = Eigen::Quaterniond(control.R).normalized();
+  pose.p_GI = control.p;
+  return pose;
 }
 
 }  // namespace visim

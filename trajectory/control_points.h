@@ -1,6 +1,7 @@
 #ifndef VISIM_TRAJECTORY_CONTROL_POINTS_H_
 #define VISIM_TRAJECTORY_CONTROL_POINTS_H_
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -91,7 +92,8 @@ absl::Status CheckControlRotationSteps(absl::Span<const SE3d> control, const Uni
 double ControlRotationStep(const SE3d& a, const SE3d& b);
 // The same check on steps already measured: step_angle_rad(j) is ControlRotationStep between
 // control points j - 1 and j, for j in [1, num_control) (a spline's increments hold them, so
-// the check need not take every log again).
+// the check need not take every log again), or any angle within the bound for a step proven
+// within it otherwise (ControlStepScreen). Called in increasing j.
 absl::Status CheckControlRotationSteps(absl::FunctionRef<double(size_t)> step_angle_rad,
                                        size_t num_control, const UniformKnots& knots,
                                        double max_step_rad, const std::string& source,
@@ -114,10 +116,52 @@ std::vector<SE3d> SampleControlPoints(absl::Span<const StampedPose> poses,
                                       const UniformKnots& knots, PoseInterpolation interpolation,
                                       bool include_last_pose);
 
+// The pieces of SampleControlPoints, for a spline that builds its control points only where it is
+// evaluated (time-sorted poses; each gives the same bits as the whole construction):
+//   - how many control points it gives without the last pose's knot (include_last_pose false);
+//   - the index of the last pose at or before knot k (knot k at or after the first pose);
+//   - control point k from its bracketing poses a (before or at the knot) and b (after it).
+int64_t SampledControlPointCount(absl::Span<const StampedPose> poses, const UniformKnots& knots);
+size_t LastPoseAtOrBefore(absl::Span<const StampedPose> poses, const UniformKnots& knots,
+                          int64_t k);
+SE3d InterpolateControlPoint(const UniformKnots& knots, int64_t k, const StampedPose& a,
+                             const StampedPose& b, PoseInterpolation interpolation);
+
+// Proves rotation steps between the control points SampleControlPoints(poses, knots, kSE3, false)
+// gives within a bound without computing them, from the poses alone: control point k lies on the
+// rotation geodesic between its bracketing poses, so the step from control point j - 1 to j is
+// at most the sum of the pose steps from the bracket of j - 1 to the bracket of j (triangle
+// inequality). A sum below (bound - 1e-6 rad) proves the step within the bound whatever the last
+// bits of the exact measure (they differ from the exact angle by about 1e-14 away from pi); other
+// steps, steps next to quaternions not of unit length, and bounds above 2.5 rad (where the logs
+// near pi lose digits) are left to the exact measure, ControlRotationStep.
+class ControlStepScreen {
+ public:
+  ControlStepScreen(absl::Span<const StampedPose> poses, const UniformKnots& knots,
+                    double max_step_rad);
+  // Whether step j (control points j - 1 and j, j >= 1) is proven within the bound. j must
+  // increase from one call to the next.
+  bool ProvenWithin(int64_t j);
+
+ private:
+  // An upper bound of the rotation angle from pose k to k + 1 (+inf for a non-unit quaternion).
+  double PoseStepBound(size_t k);
+
+  absl::Span<const StampedPose> poses_;
+  UniformKnots knots_;
+  double threshold_rad_;       // proven when the sum is at most this; negative: never
+  size_t bracket_ = 0;         // LastPoseAtOrBefore of the knot of the previous call
+  int64_t bracket_knot_ = -2;  // the knot bracket_ belongs to (none yet)
+  size_t cached_k_ = SIZE_MAX;
+  double cached_bound_ = 0.0;
+};
+
 // The control points as poses stamped with their knot times (control point j at knot j), for
 // reports such as the feasibility check.
 std::vector<StampedPose> StampedControlPoses(const UniformKnots& knots,
-                                             const std::vector<SE3d>& control);
+                                             absl::Span<const SE3d> control);
+// Control point j as StampedControlPoses stamps it.
+StampedPose StampedControlPose(const UniformKnots& knots, int64_t j, const SE3d& control);
 
 }  // namespace visim
 

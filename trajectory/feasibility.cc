@@ -61,22 +61,6 @@ absl::Span<const StampedPose> PosesWithin(absl::Span<const StampedPose> poses,
   return poses.subspan(first - poses.begin(), last - first);
 }
 
-// The control points (stamped at their knots) that shape the range: a time in the segment from
-// knot i to i + 1 blends the control points i - 1 to i + 2. With u(t) the index of the first
-// knot after t, that segment's i is u(t) - 1, so the range needs u(begin) - 2 to u(end) + 1.
-absl::Span<const StampedPose> ControlPointsShaping(absl::Span<const StampedPose> control,
-                                                   const TimeRange& range) {
-  const auto after = [&](TimeNs t) -> size_t {
-    return std::upper_bound(control.begin(), control.end(), t,
-                            [](TimeNs time, const StampedPose& p) { return time < p.t; }) -
-           control.begin();
-  };
-  const size_t begin_after = after(range.begin);
-  const size_t from = begin_after > 2 ? begin_after - 2 : 0;
-  const size_t to = std::min(control.size(), after(range.end) + 2);
-  return control.subspan(from, to > from ? to - from : 0);
-}
-
 }  // namespace
 
 FeasibilityReport AnalyzeFeasibility(const Trajectory& trajectory,
@@ -165,9 +149,9 @@ FeasibilityReport AnalyzeFeasibility(const Trajectory& trajectory,
   report.max_angular_acceleration_rad_s2 = angular_acceleration.peak;
   report.max_jerk_m_s3 = jerk.peak;
 
-  const std::vector<StampedPose> control = trajectory.ControlPoses();
-  report.control_point_count = control.size();
-  const absl::Span<const StampedPose> shaping = ControlPointsShaping(control, range);
+  const Trajectory::ControlPoseWindow window = trajectory.ControlPosesShaping(range);
+  report.control_point_count = window.total;
+  const absl::Span<const StampedPose> shaping = window.poses;
   for (size_t j = 1; j < shaping.size(); ++j) {
     report.max_control_point_rotation_rad =
         std::max(report.max_control_point_rotation_rad,
@@ -178,8 +162,8 @@ FeasibilityReport AnalyzeFeasibility(const Trajectory& trajectory,
   // compares the same angles as the loop above with ">", so it can only fail if their maximum is
   // over the bound (and then it names the first step over it).
   if (report.max_control_point_rotation_rad > options.max_control_point_rotation_rad) {
-    const absl::Status steps = CheckPoseRotationSteps(
-        shaping, options.max_control_point_rotation_rad, "", shaping.data() - control.data());
+    const absl::Status steps =
+        CheckPoseRotationSteps(shaping, options.max_control_point_rotation_rad, "", window.first);
     if (!steps.ok()) report.errors.push_back(absl::StrCat("control points: ", steps.message()));
   }
 

@@ -209,7 +209,7 @@ absl::StatusOr<std::vector<StampedPose>> ReadPoses(const std::string& path,
   if (!size_error) {
     poses.reserve(std::min<size_t>(static_cast<size_t>(size / 16 + 1), kMaxReservedPoses));
   }
-  std::string line;
+  absl::string_view line;
   int line_number = 0;
   int previous_line = 0;
   while ((*file)->Next(&line)) {

@@ -2,9 +2,11 @@
 #define VISIM_TRAJECTORY_TRAJECTORY_H_
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "Eigen/Core"
+#include "absl/functional/function_ref.h"
 #include "absl/status/statusor.h"
 #include "absl/types/span.h"
 #include "nlohmann/json.hpp"
@@ -65,6 +67,15 @@ class Trajectory {
   // none).
   virtual std::vector<StampedPose> ControlPoses() const { return {}; }
   virtual absl::Span<const StampedPose> SourcePoses() const { return {}; }
+  // The control poses that shape `range` (ControlPosesShapingWindow below), for a report on a
+  // span without the whole file's: a spline that builds its control points where it is evaluated
+  // builds only these. The default takes them from ControlPoses().
+  struct ControlPoseWindow {
+    std::vector<StampedPose> poses;
+    size_t first = 0;  // the index of poses[0] among all control poses
+    size_t total = 0;  // the number of all control poses
+  };
+  virtual ControlPoseWindow ControlPosesShaping(const TimeRange& range) const;
   // What a construction from data chose and noticed, for summary.json: e.g. the knot spacing and
   // {"warnings": [...]}, one line each. Empty for models with nothing to say.
   virtual nlohmann::json BuildReport() const { return nlohmann::json::object(); }
@@ -73,6 +84,14 @@ class Trajectory {
   absl::StatusOr<Kinematics> KinematicsAt(TimeNs t,
                                           Derivatives order = Derivatives::kAcceleration) const;
 };
+
+// The control points that shape `range`, as indices [first, last) among `count` control points
+// stamped `stamp(j)` (non-decreasing): a time in the segment from knot i to i + 1 blends the
+// control points i - 1 to i + 2. With u(t) the index of the first stamp after t, that segment's i
+// is u(t) - 1, so the range needs u(begin) - 2 to u(end) + 1.
+std::pair<size_t, size_t> ControlPosesShapingWindow(size_t count,
+                                                    absl::FunctionRef<TimeNs(size_t)> stamp,
+                                                    const TimeRange& range);
 
 }  // namespace visim
 

@@ -66,7 +66,7 @@ TEST_F(GoldenTest, KnotSpacingIsTheExactMeanSpacing) {
   EXPECT_EQ(static_cast<__int128>(spline_->knots().numerator()) * 5985,
             static_cast<__int128>(299259253502) * spline_->knots().denominator());
   EXPECT_NEAR(spline_->knots().spacing_s(), 0.050001546115622388, 1e-18);
-  EXPECT_EQ(spline_->control_points().size(), 5985u);
+  EXPECT_EQ(spline_->num_control_points(), 5985);
   // Valid from 2 dt = 0.10000309223124478 s to knot M-2 (first failing golden sample 299.16 s).
   EXPECT_EQ(trajectory_->valid_range().begin, 100003093);
   EXPECT_EQ(trajectory_->valid_range().end, 299159250409);  // floor(5983 dt)
@@ -76,11 +76,12 @@ TEST_F(GoldenTest, ControlPointsMatchOpenVins) {
   const testing::NumericCsv golden = testing::ReadNumericCsv(kControl);
   ASSERT_EQ(golden.rows.size(), 1497u);
   const int r00 = golden.Column("R00"), px = golden.Column("px");
+  const std::vector<SE3d> control = spline_->control_points();
   double max_dt = 0, max_dp = 0, max_dr = 0;
   for (size_t row = 0; row < golden.rows.size(); ++row) {
     const size_t j = 4 * row;
     const std::vector<double>& g = golden.rows[row];
-    const SE3d& c = spline_->control_points()[j];
+    const SE3d& c = control[j];
     max_dt = std::max(max_dt, std::abs(spline_->knots().KnotOffsetSeconds(j) - g[0]));
     max_dp = std::max(max_dp, (c.p - Vec(g, px)).cwiseAbs().maxCoeff());
     const Eigen::Matrix3d R_GI_golden = RowMajor(g, r00).transpose();

@@ -62,7 +62,7 @@ void ExpectDerivativesMatchFiniteDifferences(const BsplineSe3Trajectory& spline,
   }
   // Right at knots (not whole ns: the knot's fraction is passed exactly).
   const UniformKnots& knots = spline.knots();
-  for (int64_t k = 3; k + 3 < static_cast<int64_t>(spline.control_points().size()); k += 7) {
+  for (int64_t k = 3; k + 3 < spline.num_control_points(); k += 7) {
     const __int128 n = static_cast<__int128>(k) * knots.numerator();
     const double fraction =
         static_cast<double>(n % knots.denominator()) / static_cast<double>(knots.denominator());
@@ -181,7 +181,7 @@ TEST(BsplineSe3Test, C2ContinuousAcrossEveryKnot) {
   auto spline = Corridor();
   const UniformKnots& knots = spline->knots();
   testing::KnotJumps jumps;
-  const int64_t m = static_cast<int64_t>(spline->control_points().size());
+  const int64_t m = spline->num_control_points();
   for (int64_t k = 3; k < m - 2; ++k) {
     const __int128 n = static_cast<__int128>(k) * knots.numerator();
     const double fraction =
@@ -283,7 +283,7 @@ TEST(BsplineSe3Test, ControlStepBoundIsDecidedAtTheLargestStepExactly) {
   options.knot_spacing_s = 0.05;  // five poses a knot: control steps well above pose steps
   auto spline = BsplineSe3Trajectory::FromPoses(poses, options);
   ASSERT_TRUE(spline.ok()) << spline.status();
-  const std::vector<SE3d>& control = (*spline)->control_points();
+  const std::vector<SE3d> control = (*spline)->control_points();
   double largest = 0.0, largest_pose_step = 0.0;
   for (size_t j = 1; j < control.size(); ++j) {
     largest = std::max(largest, ControlRotationStep(control[j - 1], control[j]));
@@ -456,7 +456,7 @@ TEST(BsplineSe3Test, LeastSquaresSurvivesFastTurnsThePosesResolve) {
   const nlohmann::json report = (*fitted)->BuildReport();
   ASSERT_EQ(report["warnings"].size(), 1u) << report.dump(2);
   EXPECT_THAT(report["warnings"][0].get<std::string>(), HasSubstr("using the pose spacing"));
-  const std::vector<SE3d>& control = (*fitted)->control_points();
+  const std::vector<SE3d> control = (*fitted)->control_points();
   for (size_t j = 1; j < control.size(); ++j) {
     EXPECT_LE(RotationAngleBetween(control[j - 1].R, control[j].R), kMaxRotationStepRad);
   }
@@ -509,10 +509,11 @@ TEST(BsplineSe3Test, LeastSquaresIgnoresQuaternionSigns) {
   auto a = BsplineSe3Trajectory::FromPoses(head, options);
   auto b = BsplineSe3Trajectory::FromPoses(flipped, options);
   ASSERT_TRUE(a.ok() && b.ok());
-  ASSERT_EQ((*a)->control_points().size(), (*b)->control_points().size());
-  for (size_t j = 0; j < (*a)->control_points().size(); ++j) {
-    EXPECT_LT(((*a)->control_points()[j].matrix() - (*b)->control_points()[j].matrix()).norm(),
-              1e-12);
+  const std::vector<SE3d> control_a = (*a)->control_points();
+  const std::vector<SE3d> control_b = (*b)->control_points();
+  ASSERT_EQ(control_a.size(), control_b.size());
+  for (size_t j = 0; j < control_a.size(); ++j) {
+    EXPECT_LT((control_a[j].matrix() - control_b[j].matrix()).norm(), 1e-12);
   }
 }
 

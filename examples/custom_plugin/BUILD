@@ -31,6 +31,8 @@ cc_binary(
     name = "figure_eight_plugin.so",
     srcs = ["figure_eight_trajectory.cc"],
     linkshared = 1,
+    # Only the shared libraries it calls (Abseil's few resolve to the host's copy at load time).
+    linkopts = ["-Wl,--as-needed"],
     deps = [
         "//plugins:registry",
         "//trajectory",

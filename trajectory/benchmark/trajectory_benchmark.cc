@@ -155,11 +155,21 @@ void BM_BsplineSe3_LoadAndBuild(benchmark::State& state) {
     benchmark::DoNotOptimize(spline);
   }
 }
+// What a run pays before its first evaluation: the checks (the control points are built where
+// the run evaluates).
 void BM_BsplineSe3_BuildFromPoses(benchmark::State& state) {
   const std::vector<StampedPose>& poses = CorridorPoses();
   for (auto _ : state) {
     auto spline = BsplineSe3Trajectory::FromPoses(poses);
     benchmark::DoNotOptimize(spline);
+  }
+}
+// The same with every control point and increment built, as a run over the whole file pays.
+void BM_BsplineSe3_BuildFromPosesWhole(benchmark::State& state) {
+  const std::vector<StampedPose>& poses = CorridorPoses();
+  for (auto _ : state) {
+    auto spline = BsplineSe3Trajectory::FromPoses(poses);
+    benchmark::DoNotOptimize((*spline)->control_points());
   }
 }
 void BM_BsplineSplit4_BuildFromPoses(benchmark::State& state) {
@@ -196,6 +206,7 @@ void BM_ReadTumPoseFile(benchmark::State& state) {
 }
 BENCHMARK(BM_BsplineSe3_LoadAndBuild)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BsplineSe3_BuildFromPoses)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BsplineSe3_BuildFromPosesWhole)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BsplineSplit4_BuildFromPoses)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BsplineSe3_LeastSquaresBuildFromPoses)
     ->Arg(0)

@@ -140,7 +140,7 @@ TEST(BsplineSe3OnDemandTest, ControlPointCountIsTheWalks) {
     std::vector<StampedPose> poses =
         RandomPoses(count, 10.0 + static_cast<double>(rng() % 90), 0.1, rng);
     if (trial % 4 == 0) {  // exact pose spacing: knots fall on poses, the last one too
-      for (int i = 0; i < count; ++i) poses[i].t = poses[0].t + i * 50000000;
+      for (int i = 0; i < count; ++i) poses[i].t = poses[0].t + static_cast<TimeNs>(i) * 50000000;
     }
     const UniformKnots knots =
         trial % 3 == 0

@@ -38,7 +38,10 @@ TextLineReader::~TextLineReader() { gzclose(static_cast<gzFile>(file_)); }
 
 bool TextLineReader::Next(std::string* line) {
   absl::string_view view;
-  if (!Next(&view)) return false;
+  if (!Next(&view)) {
+    line->clear();
+    return false;
+  }
   line->assign(view.data(), view.size());
   return true;
 }

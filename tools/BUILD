@@ -64,9 +64,9 @@ visim_simulator(
 cc_binary(
     name = "optional_plugins.so",
     linkshared = 1,
-    # Record only the shared libraries it calls: of Abseil's, the few whose calls bind to the
-    # simulate binary's own copy at load time (tools/simulator.bzl), not flags libraries whose
-    # initialisers would register their flags a second time.
+    # Record only the shared libraries it calls: of Abseil's, the few it calls (whose symbols bind
+    # to the simulate binary's own copy at load time, tools/simulator.bzl), not all 59: the others
+    # would bind there too, but loading them costs start-up.
     linkopts = ["-Wl,--as-needed"],
     deps = ["//sim:optional_builtin_plugins"],
 )

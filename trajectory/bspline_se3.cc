@@ -267,7 +267,7 @@ __attribute__((target("avx2"))) void EvaluateSegmentsAvx2(const spline_kernel::S
 
 bool BsplineSe3Trajectory::EvaluateSorted(absl::Span<const TimeNs> times, Derivatives order,
                                           Kinematics* out) const {
-  // The segment lookup is O(1) and the logs are precomputed, so a sorted run needs no state.
+  // The segment lookup is O(1) and the logs are computed per knot, so a sorted run needs no state.
   size_t k = 0;
   if (simd::ActiveIsa() >= simd::Isa::kAvx2) {
     spline_kernel::SegmentRef refs[kAvx2Lanes];

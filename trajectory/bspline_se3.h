@@ -5,9 +5,10 @@
 //   T_GI(u) = T_{i-1} exp(b0(u) W_i) exp(b1(u) W_{i+1}) exp(b2(u) W_{i+2}),
 //   W_j = log(T_{j-1}^-1 T_j),  u = (t - t_i) / dt in [0, 1),
 // with b0 = (5 + 3u - 3u^2 + u^3) / 6, b1 = (1 + 3u + 3u^2 - 2u^3) / 6, b2 = u^3 / 6.
-// Control point j sits at knot t_0 + j dt. The logs are precomputed per knot, the segment is found
-// by integer arithmetic in O(1), and the derivatives come from the O(k) body-twist recursion
-// (Sommer et al. 2020), so no log is taken at evaluation time.
+// Control point j sits at knot t_0 + j dt. The logs are computed once per knot (for a spline from
+// poses, a chunk of 256 knots at a time, the first time an evaluation reaches it), the segment is
+// found by integer arithmetic in O(1), and the derivatives come from the O(k) body-twist recursion
+// (Sommer et al. 2020), so an evaluation takes no log of its own.
 
 #include <atomic>
 #include <memory>
@@ -126,10 +127,10 @@ class BsplineSe3Trajectory : public Trajectory {
 
   // A spline from poses builds its control points and their increments chunk by chunk, the first
   // time an evaluation (or a check) needs one, and allocates only the chunks it builds: a run over
-  // 10 % of a long file builds and holds about 10 % of them. Chunks are built under a mutex and
+  // 10 % of a long file builds and holds about 10 % of them. Chunks are built under one mutex and
   // published with a release store, so concurrent readers (Trajectory's thread-safety contract)
-  // see a chunk whole or build it themselves. Every chunk holds the same bits as the whole
-  // construction (SampleControlPoints, then the increments).
+  // see a chunk whole or wait while it is built (readers of built chunks never wait). Every chunk
+  // holds the same bits as the whole construction (SampleControlPoints, then the increments).
   static constexpr int kChunkBits = 8;
   static constexpr int64_t kChunkSize = int64_t{1} << kChunkBits;  // about 0.1 ms to build
   // Chunk c serves the segments i in [c C, c C + C) (C = kChunkSize), which blend control point

@@ -94,5 +94,42 @@ TEST(TextLines, ATruncatedGzipFileIsDataLossNamingTheFile) {
       << (*reader)->status();
 }
 
+// Lines cut from the reader's blocks: one longer than two blocks (the buffer doubles), lines that
+// straddle a block's end, a NUL byte kept inside its line, and the view and string forms giving
+// the same lines, plain and compressed.
+TEST(TextLines, ViewsCutFromBlocksGiveEveryLineWhole) {
+  std::string text;
+  std::vector<std::string> expected;
+  for (int i = 0; i < 30000; ++i) {
+    expected.push_back(std::to_string(i) + "," + std::to_string(i * 1.5));
+  }
+  expected.push_back(std::string(300000, 'x'));
+  expected.push_back(std::string("a\0b", 3));
+  expected.push_back("last, no newline");
+  for (size_t i = 0; i < expected.size(); ++i) {
+    text += expected[i] + (i + 1 < expected.size() ? (i % 3 == 0 ? "\r\n" : "\n") : "");
+  }
+  WritePlain(TempPath("blocks.csv"), text);
+  WriteGzip(TempPath("blocks_gz.csv.gz"), text);
+  for (const std::string path : {TempPath("blocks.csv"), TempPath("blocks_gz.csv.gz")}) {
+    EXPECT_EQ(AllLines(path), expected) << path;
+    absl::StatusOr<std::unique_ptr<TextLineReader>> reader = TextLineReader::Open(path);
+    ASSERT_TRUE(reader.ok()) << reader.status();
+    absl::string_view view;
+    size_t n = 0;
+    while ((*reader)->Next(&view)) {
+      ASSERT_LT(n, expected.size());
+      ASSERT_EQ(view, expected[n]) << path << " line " << n;
+      ++n;
+    }
+    EXPECT_EQ(n, expected.size());
+    EXPECT_TRUE((*reader)->status().ok()) << (*reader)->status();
+    // At the end the string form leaves no stale line behind.
+    std::string line = "stale";
+    EXPECT_FALSE((*reader)->Next(&line));
+    EXPECT_TRUE(line.empty());
+  }
+}
+
 }  // namespace
 }  // namespace visim

@@ -89,6 +89,25 @@ TEST(BsplineSe3OnDemandTest, EvaluationsInAnyOrderGiveTheWholeConstructionsBits)
     ASSERT_TRUE(reference->Evaluate(t, Derivatives::kAcceleration, &b)) << t;
     ASSERT_TRUE(SameBits(a, b)) << "t = " << t;
   }
+  // Off the ns grid: exactly at every knot near a chunk boundary (its fraction of a ns) and at
+  // the last knot, on a fresh spline.
+  auto at_knots = BsplineSe3Trajectory::FromPoses(poses);
+  ASSERT_TRUE(at_knots.ok());
+  const UniformKnots& knots = reference->knots();
+  const int64_t m = reference->num_control_points();
+  for (int64_t k = m - 2; k >= 2; --k) {
+    if (k % 256 > 3 && k % 256 < 253 && k != m - 2) continue;
+    const __int128 n = static_cast<__int128>(k) * knots.numerator();
+    const double fraction =
+        static_cast<double>(n % knots.denominator()) / static_cast<double>(knots.denominator());
+    Kinematics a, b;
+    const bool inside =
+        reference->EvaluateAt(knots.KnotFloor(k), fraction, Derivatives::kAcceleration, &b);
+    ASSERT_EQ((*at_knots)->EvaluateAt(knots.KnotFloor(k), fraction, Derivatives::kAcceleration, &a),
+              inside)
+        << k;
+    if (inside) ASSERT_TRUE(SameBits(a, b)) << "knot " << k;
+  }
   // A sorted batch across every chunk (the four-lane kernel's path), on a fresh spline.
   auto fresh = BsplineSe3Trajectory::FromPoses(poses);
   ASSERT_TRUE(fresh.ok());
@@ -234,6 +253,29 @@ TEST(BsplineSe3OnDemandTest, ShapingWindowIsTheDefaultsFromAllControlPoses) {
       EXPECT_EQ(built.poses[j].q_GI.coeffs(), all.poses[j].q_GI.coeffs());
       EXPECT_EQ(built.poses[j].p_GI, all.poses[j].p_GI);
     }
+  }
+}
+
+// A least-squares fit at a chosen spacing starts from control points built on demand and replaces
+// them all: the fitted spline evaluates as one built whole from its control points.
+TEST(BsplineSe3OnDemandTest, LeastSquaresFitReplacesTheChunksBuiltOnDemand) {
+  std::mt19937_64 rng(17);
+  const std::vector<StampedPose> poses = RandomPoses(700, 50.0, 0.05, rng);
+  SplineFitOptions options;
+  options.fit = SplineFit::kLeastSquares;
+  options.knot_spacing_s = 0.06;
+  options.max_iterations = 2;
+  auto fitted = BsplineSe3Trajectory::FromPoses(poses, options);
+  ASSERT_TRUE(fitted.ok()) << fitted.status();
+  ASSERT_TRUE((*fitted)->fit_report().has_value());
+  auto whole = BsplineSe3Trajectory::FromControlPoints((*fitted)->knots(),
+                                                       (*fitted)->control_points(), 10.0);
+  ASSERT_TRUE(whole.ok()) << whole.status();
+  for (TimeNs t : ProbeTimes(**fitted, rng)) {
+    Kinematics a, b;
+    ASSERT_TRUE((*fitted)->Evaluate(t, Derivatives::kAcceleration, &a));
+    ASSERT_TRUE((*whole)->Evaluate(t, Derivatives::kAcceleration, &b));
+    ASSERT_TRUE(SameBits(a, b)) << t;
   }
 }
 

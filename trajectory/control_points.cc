@@ -96,9 +96,9 @@ InputSpacing MeasureInputSpacing(absl::Span<const StampedPose> poses) {
                    static_cast<double>(upper));
   const auto [shortest, longest] = std::minmax_element(d.begin(), d.end());
   s.intervals = static_cast<int64_t>(n);
-  s.median_s = median_ns * 1e-9;
-  s.min_s = NanosToSeconds(*shortest);
-  s.max_s = NanosToSeconds(*longest);
+  s.median_s = median_ns / 1e9;
+  s.min_s = NanosToReportSeconds(*shortest);
+  s.max_s = NanosToReportSeconds(*longest);
   double worst_ratio = 1.0;
   for (size_t i = 0; i < d.size(); ++i) {
     const double value = static_cast<double>(d[i]);
@@ -106,7 +106,7 @@ InputSpacing MeasureInputSpacing(absl::Span<const StampedPose> poses) {
     if (ratio > InputSpacing::kIrregularRatio) ++s.irregular_intervals;
     if (ratio > worst_ratio) {
       worst_ratio = ratio;
-      s.worst_interval_s = value * 1e-9;
+      s.worst_interval_s = value / 1e9;
       s.worst_line = poses[i + 1].line;
     }
   }

@@ -69,7 +69,7 @@ FeasibilityReport AnalyzeFeasibility(const Trajectory& trajectory,
   const TimeRange range = options.range.value_or(trajectory.valid_range());
   report.begin = range.begin;
   report.end = range.end;
-  report.duration_s = NanosToSeconds(range.duration());
+  report.duration_s = NanosToReportSeconds(range.duration());
   const DynamicsLimits& limits = options.limits;
   report.peaks = {
       {"speed", "m/s", 0.0, range.begin, limits.max_speed_m_s},

@@ -25,6 +25,11 @@ inline TimeNs AddSaturating(TimeNs a, TimeNs b) {
 }
 
 inline constexpr double NanosToSeconds(TimeNs t) { return static_cast<double>(t) * 1e-9; }
+// The double nearest to t ns in seconds, for reports: a division, so a whole-ns duration prints
+// as its decimal (43067217 ns as 0.043067217, where NanosToSeconds' product with the inexact 1e-9
+// gives 0.043067217000000005). Exact up to the final rounding for |t| below 2^53 ns (104 days).
+// The simulation keeps NanosToSeconds, whose bits its outputs are compared with.
+inline constexpr double NanosToReportSeconds(TimeNs t) { return static_cast<double>(t) / 1e9; }
 // Nearest whole nanosecond; |seconds| must be within the int64 range (callers bound user input
 // with kMaxSeconds).
 inline TimeNs SecondsToNanos(double seconds) {

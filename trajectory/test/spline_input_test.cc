@@ -179,6 +179,22 @@ TEST(SplineInputTest, IrregularSpacingIsWarned) {
   EXPECT_NEAR(quiet["knot_spacing_s"].get<double>(), 0.05, 1e-12);
 }
 
+// Whole-ns spacings are reported as their decimals, not as the product with an inexact 1e-9
+// (0.043067217 s, not 0.043067217000000005), whatever the file's times.
+TEST(SplineInputTest, SpacingsAreReportedAsTheirDecimals) {
+  std::vector<StampedPose> poses(5);
+  const TimeNs steps[] = {43067217, 50000000, 50000000, 2696000000};
+  for (size_t i = 1; i < poses.size(); ++i) poses[i].t = poses[i - 1].t + steps[i - 1];
+  const InputSpacing spacing = MeasureInputSpacing(poses);
+  EXPECT_EQ(spacing.min_s, 0.043067217);
+  EXPECT_EQ(spacing.max_s, 2.696);
+  EXPECT_EQ(spacing.median_s, 0.05);
+  EXPECT_EQ(spacing.worst_interval_s, 2.696);
+  EXPECT_EQ(nlohmann::json(spacing.min_s).dump(), "0.043067217");
+  EXPECT_EQ(NanosToReportSeconds(37300000000), 37.3);
+  EXPECT_NE(NanosToSeconds(37300000000), 37.3);  // the product the simulation keeps
+}
+
 // "auto" is the median interval: exact, also for an even count (the mean of the middle two).
 TEST(SplineInputTest, AutoKnotSpacingIsTheMedian) {
   std::vector<StampedPose> poses(5);

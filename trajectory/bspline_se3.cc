@@ -160,23 +160,20 @@ spline_kernel::Increment IncrementBetween(const SE3d& a, const SE3d& b) {
 }  // namespace
 
 BsplineSe3Trajectory::~BsplineSe3Trajectory() {
-  const int64_t num_chunks = (num_control_ + kChunkSize - 1) >> kChunkBits;
-  for (int64_t c = 0; c < num_chunks; ++c) delete chunks_[c].load(std::memory_order_relaxed);
+  for (int64_t c = 0; c < NumChunks(); ++c) delete chunks_[c].load(std::memory_order_relaxed);
 }
 
 void BsplineSe3Trajectory::Allocate(const UniformKnots& knots, int64_t num_control) {
   knots_ = knots;
   num_control_ = num_control;
-  const int64_t num_chunks = (num_control + kChunkSize - 1) >> kChunkBits;
-  chunks_.reset(new std::atomic<Chunk*>[static_cast<size_t>(num_chunks)]());
+  chunks_.reset(new std::atomic<Chunk*>[static_cast<size_t>(NumChunks())]());
   range_.begin = knots_.KnotCeil(2);
   range_.end = knots_.KnotFloor(num_control - 2);
   inv_dt_s_ = 1.0 / knots_.spacing_s();
 }
 
 void BsplineSe3Trajectory::SetControl(absl::Span<const SE3d> control) {
-  const int64_t num_chunks = (num_control_ + kChunkSize - 1) >> kChunkBits;
-  for (int64_t c = 0; c < num_chunks; ++c) {
+  for (int64_t c = 0; c < NumChunks(); ++c) {
     auto chunk = std::make_unique<Chunk>();
     FillChunk(
         c, [&](int64_t j) { return control[j]; }, chunk.get());
@@ -190,10 +187,11 @@ void BsplineSe3Trajectory::FillChunk(int64_t c, absl::FunctionRef<SE3d(int64_t)>
   const int64_t end = std::min(num_control_, base + Chunk::kEntries);
   // Entry 0's increment (from control point base - 1) is never read: no segment of the chunk
   // starts there, and ControlStep(base) reads the chunk before.
+  const int64_t first = std::max<int64_t>(0, base);
   SE3d previous;
-  for (int64_t j = std::max<int64_t>(0, base); j < end; ++j) {
+  for (int64_t j = first; j < end; ++j) {
     const SE3d current = control_at(j);
-    if (j > base && j > 0) chunk->increments[j - base] = IncrementBetween(previous, current);
+    if (j > first) chunk->increments[j - base] = IncrementBetween(previous, current);
     chunk->control[j - base] = current;
     previous = current;
   }
@@ -209,7 +207,7 @@ const BsplineSe3Trajectory::Chunk& BsplineSe3Trajectory::BuildChunk(int64_t c) c
   FillChunk(
       c,
       [&](int64_t k) {
-        while (a + 1 < table.size() && knots_.CompareKnot(k, table[a + 1].t) >= 0) ++a;
+        AdvanceToLastPoseAtOrBefore(table, knots_, k, &a);
         return InterpolateControlPoint(knots_, k, table[a], table[a + 1], PoseInterpolation::kSE3);
       },
       chunk.get());

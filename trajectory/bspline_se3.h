@@ -148,6 +148,7 @@ class BsplineSe3Trajectory : public Trajectory {
   // From control points that passed CheckControlRotationSteps and number at least 4: built now.
   static std::unique_ptr<BsplineSe3Trajectory> Build(const UniformKnots& knots,
                                                      std::vector<SE3d> control);
+  int64_t NumChunks() const { return (num_control_ + kChunkSize - 1) >> kChunkBits; }
   // Sets the knots, the count and the valid range; no chunk is built.
   void Allocate(const UniformKnots& knots, int64_t num_control);
   // Builds every chunk from `control` (all num_control_ of them), replacing any built before.

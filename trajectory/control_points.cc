@@ -210,7 +210,7 @@ std::vector<SE3d> SampleControlPoints(absl::Span<const StampedPose> poses,
   size_t a = 0;  // index of the bracketing pose before (or at) the knot
   for (int64_t k = 0;; ++k) {
     // Advance to the last pose at or before the knot.
-    while (a + 1 < poses.size() && knots.CompareKnot(k, poses[a + 1].t) >= 0) ++a;
+    AdvanceToLastPoseAtOrBefore(poses, knots, k, &a);
     if (knots.CompareKnot(k, poses[a].t) < 0) break;  // knot before the first pose
     if (a + 1 == poses.size()) {
       if (include_last_pose && knots.CompareKnot(k, poses[a].t) == 0) {
@@ -291,9 +291,7 @@ bool ControlStepScreen::ProvenWithin(int64_t j) {
   size_t previous = bracket_;
   if (bracket_knot_ != j - 1) previous = LastPoseAtOrBefore(poses_, knots_, j - 1);
   size_t current = previous;
-  while (current + 1 < poses_.size() && knots_.CompareKnot(j, poses_[current + 1].t) >= 0) {
-    ++current;
-  }
+  AdvanceToLastPoseAtOrBefore(poses_, knots_, j, &current);
   bracket_ = current;
   bracket_knot_ = j;
   // Control point j - 1 lies between poses `previous` and previous + 1, control point j between

@@ -124,6 +124,12 @@ std::vector<SE3d> SampleControlPoints(absl::Span<const StampedPose> poses,
 int64_t SampledControlPointCount(absl::Span<const StampedPose> poses, const UniformKnots& knots);
 size_t LastPoseAtOrBefore(absl::Span<const StampedPose> poses, const UniformKnots& knots,
                           int64_t k);
+// Moves *a, the last pose at or before an earlier knot, forward to the last pose at or before
+// knot k: SampleControlPoints' walk, which every builder of its control points shares.
+inline void AdvanceToLastPoseAtOrBefore(absl::Span<const StampedPose> poses,
+                                        const UniformKnots& knots, int64_t k, size_t* a) {
+  while (*a + 1 < poses.size() && knots.CompareKnot(k, poses[*a + 1].t) >= 0) ++*a;
+}
 SE3d InterpolateControlPoint(const UniformKnots& knots, int64_t k, const StampedPose& a,
                              const StampedPose& b, PoseInterpolation interpolation);
 

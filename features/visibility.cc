@@ -14,13 +14,9 @@ namespace {
 
 // Beyond this angle off axis a pyramid bound is useless (its far face grows without limit).
 const double kMinBoundedCosine = std::cos(85.0 * M_PI / 180.0);
-// 40000 directions spread evenly over the unit sphere (about one degree apart), computed once per
-// process: every query's construction samples its lens along them.
-const std::vector<Eigen::Vector3d>& LensSamplingDirections() {
-  static const std::vector<Eigen::Vector3d>* const directions =
-      new std::vector<Eigen::Vector3d>(SphereDirections(40000));
-  return *directions;
-}
+// Each query's construction samples its lens along this many directions spread evenly over the
+// unit sphere (about one degree apart).
+constexpr int kLensSamplingDirections = 40000;
 
 // Candidates projected per batch: large enough to amortise the virtual call, small enough that a
 // count stops soon after it has seen enough.
@@ -110,14 +106,20 @@ void VisibilityQuery::ComputeFieldOfViewBounds() {
   for (int i = 1; i < n - 1 && !beyond_bound; ++i) {
     for (int j = 1; j < n - 1; ++j) add_pixel(w * i / (n - 1.0), h * j / (n - 1.0));
   }
-  const absl::Span<const Eigen::Vector3d> directions = LensSamplingDirections();
-  constexpr size_t kChunk = 512;  // on the stack: no 0.7 MB of pixels to fault in per camera
+  // The directions a chunk at a time, on the stack: neither they (0.9 MB) nor their pixels are
+  // kept, as memory first touched costs a page fault and the kernel's zeroing.
+  constexpr int kChunk = 512;
+  Eigen::Vector3d directions[kChunk];
   Eigen::Vector2d uv[kChunk];
   uint8_t valid[kChunk];
-  for (size_t begin = 0; begin < directions.size() && !beyond_bound; begin += kChunk) {
-    const absl::Span<const Eigen::Vector3d> chunk = directions.subspan(begin, kChunk);
+  for (int begin = 0; begin < kLensSamplingDirections && !beyond_bound; begin += kChunk) {
+    const int count = std::min(kChunk, kLensSamplingDirections - begin);
+    for (int i = 0; i < count; ++i) {
+      directions[i] = SphereDirection(begin + i, kLensSamplingDirections);
+    }
+    const absl::Span<const Eigen::Vector3d> chunk(directions, count);
     camera_->ProjectBatch(chunk, uv, valid);
-    for (size_t i = 0; i < chunk.size(); ++i) {
+    for (int i = 0; i < count; ++i) {
       if (valid[i]) include(chunk[i]);
     }
   }
@@ -235,14 +237,15 @@ absl::Span<const VisiblePoint> VisibilityQuery::Find(const FeatureMap& map,
   return absl::MakeConstSpan(visible_.data(), num_visible_);
 }
 
-void VisibilityQuery::FindInto(const FeatureMap& map, const Eigen::Matrix3d& R_GC,
-                               const Eigen::Vector3d& p_GC, std::vector<VisiblePoint>* out) {
-  // visible_'s size is a capacity (ProjectCandidates grows it, never shrinks it): take out's
-  // memory as that buffer, then hand it back holding just the result.
-  visible_.swap(*out);
+size_t VisibilityQuery::FindInto(const FeatureMap& map, const Eigen::Matrix3d& R_GC,
+                                 const Eigen::Vector3d& p_GC, std::vector<VisiblePoint>* buffer) {
+  // visible_'s size is a capacity as well (ProjectCandidates grows it): take buffer's memory as
+  // visible_, then hand it back with the result in front. Shrinking it to the result would make
+  // the next query in this buffer value-initialise it again as it grows.
+  visible_.swap(*buffer);
   Find(map, R_GC, p_GC);
-  visible_.swap(*out);
-  out->resize(num_visible_);
+  visible_.swap(*buffer);
+  return num_visible_;
 }
 
 void VisibilityQuery::RemoveHidden(const FeatureMap& map, const Eigen::Vector3d& p_GC) {

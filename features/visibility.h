@@ -64,11 +64,12 @@ class VisibilityQuery {
   absl::Span<const VisiblePoint> Find(const FeatureMap& map, const Eigen::Matrix3d& R_GC,
                                       const Eigen::Vector3d& p_GC);
 
-  // Find() with the result in *out (exactly the visible points): the query builds it in out's
-  // memory and keeps out's old buffer for the next query, so nothing is copied. For a result
-  // handed to another thread.
-  void FindInto(const FeatureMap& map, const Eigen::Matrix3d& R_GC, const Eigen::Vector3d& p_GC,
-                std::vector<VisiblePoint>* out);
+  // Find() with the result in the first N elements of *buffer, N returned: the query builds it
+  // in buffer's memory and keeps buffer's old memory for the next query, so nothing is copied.
+  // buffer's size is a capacity, grown and never shrunk, so that a buffer used again is neither
+  // reallocated nor value-initialised. For a result handed to another thread.
+  size_t FindInto(const FeatureMap& map, const Eigen::Matrix3d& R_GC, const Eigen::Vector3d& p_GC,
+                  std::vector<VisiblePoint>* buffer);
 
   // min(number of points Find() would return, enough), stopping the search as soon as it has seen
   // `enough` (what a map generator asks: are there at least this many?).

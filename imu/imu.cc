@@ -171,6 +171,8 @@ absl::StatusOr<size_t> Imu::Generate(const Trajectory& trajectory, absl::Span<Im
                        ", ", range.end, "] ns (EvaluateSorted returned false for ", times_[0], "..",
                        times_[n - 1], " ns)"));
     }
+    if (observer_ != nullptr)
+      observer_->Observe(absl::MakeConstSpan(times_.data(), n), kinematics_.data());
     for (size_t i = 0; i < n; ++i) {
       const Kinematics& kin = kinematics_[i];
       ImuSample& s = out[written + i];

@@ -112,6 +112,9 @@ class Imu {
   // (fewer than out.size() only at the end); OutOfRange if the next sample lies before the
   // trajectory's start. Allocates nothing.
   absl::StatusOr<size_t> Generate(const Trajectory& trajectory, absl::Span<ImuSample> out);
+  // Hands the kinematics Generate() evaluates to `observer` as well (null: to nobody), so that
+  // another user of the same times does not evaluate them again. It must outlive its use.
+  void set_kinematics_observer(KinematicsObserver* observer) { observer_ = observer; }
 
   // Time of sample k (k = 0 is the first sample).
   TimeNs SampleTime(int64_t k) const;
@@ -132,6 +135,7 @@ class Imu {
       NoiseChain accel);
 
   ImuParams params_;
+  KinematicsObserver* observer_ = nullptr;
   RandomStream stream_;
   SampleClock clock_;  // from the first sample
   double dt_;

@@ -20,6 +20,7 @@ cc_library(
         "//features:visibility",
         "//trajectory",
         "//trajectory:time",
+        "@absl",
         "@eigen",
     ],
 )

@@ -166,7 +166,7 @@ bool CameraRig::Observe(int cam, TimeNs t_cam, const Trajectory& trajectory, con
     if (const FrameLookahead::Frame* frame = lookahead->Take(t_cam, cameras_[cam].query.get())) {
       const bool has_pose = frame->has_pose;
       if (has_pose) {
-        Report(cam, t_cam, frame->visible, map, out);
+        Report(cam, t_cam, frame->visible(), map, out);
       } else {
         out->clear();
       }

@@ -10,37 +10,24 @@
 #include "base/stopwatch.h"
 
 namespace visim {
-namespace {
-
-// The caller waits only for a frame the worker is computing, microseconds away: it yields until
-// done().
-template <typename Done>
-void YieldUntil(const Done& done) {
-  while (!done()) std::this_thread::yield();
-}
-
-// Yields the worker tries before it sleeps on a full ring.
-constexpr int kSpinsBeforeSleep = 16;
-
-}  // namespace
 
 FrameLookahead::FrameLookahead(const VisibilityQuery& like, const Eigen::Matrix3d& R_IC,
                                const Eigen::Vector3d& p_IC, TimeNs time_offset_ns,
                                std::vector<TimeNs> stamps, const Trajectory* trajectory,
                                const FeatureMap* map, size_t expected_visible)
-    : query_(like, like.limits()),
-      R_IC_(R_IC),
+    : R_IC_(R_IC),
       p_IC_(p_IC),
       time_offset_ns_(time_offset_ns),
       stamps_(std::move(stamps)),
       trajectory_(trajectory),
-      map_(map) {
+      map_(map),
+      query_(like, like.limits()) {
   VISIM_CHECK(trajectory != nullptr && map != nullptr);
   // The worker's buffers are allocated here, on the caller's thread, whose heap is backed by huge
   // pages (base/huge_page_heap.h): grown by the worker, they came from its own malloc arena, a
   // 4 KiB page fault at a time (about 300 on tum_corridor, ~8 us each on a virtual machine).
   query_.ReserveBuffers(expected_visible);
-  for (Frame& frame : slots_) frame.visible.reserve(expected_visible);
+  for (Slot& slot : slots_) slot.frame.buffer.reserve(expected_visible);
   worker_ = std::thread([this] {
     Work();
     worker_cpu_at_finish_s_.store(ThreadCpuSeconds(), std::memory_order_relaxed);
@@ -72,10 +59,10 @@ void FrameLookahead::Compute(size_t k, VisibilityQuery* query, Frame* frame) con
   frame->t_cam = stamps_[k];
   Kinematics pose;
   frame->has_pose = trajectory_->Evaluate(stamps_[k] + time_offset_ns_, Derivatives::kPose, &pose);
-  frame->visible.clear();
-  if (frame->has_pose) {
-    query->FindInto(*map_, pose.R_GI * R_IC_, pose.p_GI + pose.R_GI * p_IC_, &frame->visible);
-  }
+  frame->num_visible =
+      frame->has_pose
+          ? query->FindInto(*map_, pose.R_GI * R_IC_, pose.p_GI + pose.R_GI * p_IC_, &frame->buffer)
+          : 0;
 }
 
 void FrameLookahead::Work() {
@@ -86,21 +73,38 @@ void FrameLookahead::Work() {
     if (stop_.load(std::memory_order_relaxed)) return;
     // The caller may have taken frame k meanwhile (it computes what the worker has not begun).
     if (!claimed_.compare_exchange_strong(k, k + 1, std::memory_order_acq_rel)) continue;
-    Compute(k, &query_, &slots_[k % kSlots]);
-    ready_[k % kSlots].store(k + 1, std::memory_order_release);
+    Slot& slot = slots_[k % kSlots];
+    Compute(k, &query_, &slot.frame);
+    slot.ready.store(k + 1, std::memory_order_release);
   }
 }
 
 void FrameLookahead::AwaitOrClaim(size_t k, bool compute, VisibilityQuery* helper) {
-  std::atomic<size_t>& ready = ready_[k % kSlots];
+  Slot& slot = slots_[k % kSlots];
+  std::atomic<size_t>& ready = slot.ready;
   if (ready.load(std::memory_order_acquire) == k + 1) return;
   // Every frame before k is consumed, so claimed_ >= k: equal means the worker has not started k.
   size_t unclaimed = k;
   if (claimed_.compare_exchange_strong(unclaimed, k + 1, std::memory_order_acq_rel)) {
-    if (compute) Compute(k, helper, &slots_[k % kSlots]);
+    if (compute) Compute(k, helper, &slot.frame);
     return;
   }
-  YieldUntil([&] { return ready.load(std::memory_order_acquire) == k + 1; });
+  // The worker is computing frame k. Waiting for it by yielding spent the caller's CPU on
+  // nothing; a frame after k that neither thread has begun is work the worker would do anyway.
+  while (ready.load(std::memory_order_acquire) != k + 1) {
+    if (!ComputeUnclaimedAfter(k, helper)) std::this_thread::yield();
+  }
+}
+
+bool FrameLookahead::ComputeUnclaimedAfter(size_t k, VisibilityQuery* helper) {
+  size_t c = claimed_.load(std::memory_order_acquire);
+  // consumed_ is k here, so frame c's slot is free while c < k + kSlots.
+  if (c >= stamps_.size() || c >= k + kSlots) return false;
+  if (!claimed_.compare_exchange_strong(c, c + 1, std::memory_order_acq_rel)) return false;
+  Slot& slot = slots_[c % kSlots];
+  Compute(c, helper, &slot.frame);
+  slot.ready.store(c + 1, std::memory_order_release);
+  return true;
 }
 
 const FrameLookahead::Frame* FrameLookahead::Take(TimeNs t_cam, VisibilityQuery* helper) {
@@ -119,11 +123,11 @@ const FrameLookahead::Frame* FrameLookahead::Take(TimeNs t_cam, VisibilityQuery*
   // ready, is asked for now, so that it arrives while the caller works on this one.
   const size_t after = next_ + 1;
   if (after < stamps_.size() &&
-      ready_[after % kSlots].load(std::memory_order_acquire) == after + 1) {
-    const std::vector<VisiblePoint>& visible = slots_[after % kSlots].visible;
+      slots_[after % kSlots].ready.load(std::memory_order_acquire) == after + 1) {
+    const absl::Span<const VisiblePoint> visible = slots_[after % kSlots].frame.visible();
     PrefetchForReading(visible.data(), visible.size() * sizeof(VisiblePoint));
   }
-  return &slots_[next_ % kSlots];
+  return &slots_[next_ % kSlots].frame;
 }
 
 void FrameLookahead::Release() {
@@ -141,11 +145,14 @@ void FrameLookahead::Release() {
 // its sleep, then tests the ring (inside wait); the caller frees a slot, then tests for a
 // sleeper. Both are sequentially consistent, so one of them sees the other.
 void FrameLookahead::WaitForFreeSlot(size_t k) {
-  auto free = [&] { return stop_.load() || k - consumed_.load() < kSlots; };
-  for (int spins = 0; spins < kSpinsBeforeSleep; ++spins) {
-    if (free()) return;
-    std::this_thread::yield();
-  }
+  // The caller moves consumed_ at every frame; reading it at every frame too would carry its
+  // cache line between the cores twice a frame. The worker's last reading is enough while it
+  // shows a free slot (consumed_ only grows).
+  if (k - consumed_seen_ < kSlots) return;
+  consumed_seen_ = consumed_.load();
+  if (stop_.load() || k - consumed_seen_ < kSlots) return;
+  // The ring is full. A slot frees only when the caller finishes a frame, a hundred microseconds
+  // or more away, so yielding a few times first hardly ever found one (it was ~1 % of a run's CPU).
   const size_t wake_at = k + 1 - kSlots / 2;
   auto half_free = [&] { return stop_.load() || consumed_.load() >= wake_at; };
   std::unique_lock<std::mutex> lock(sleep_mutex_);

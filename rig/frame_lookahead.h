@@ -13,9 +13,10 @@
 // A ring of kSlots frames, consumed by the caller in order: the worker runs at most kSlots frames
 // ahead. Each frame is claimed by one of the two threads (an atomic counter): a frame the worker
 // has not started when the caller needs it, the caller computes itself with its own query rather
-// than wait (when the two parts take about as long, neither thread then idles on the other); a
-// frame the worker is computing, the caller yields for. The worker, on a full ring, yields a
-// little and then sleeps until the caller frees half of it (frame_lookahead.cc).
+// than wait (when the two parts take about as long, neither thread then idles on the other);
+// while the worker computes the frame the caller needs, the caller computes the next frame
+// neither has begun. The worker, on a full ring, sleeps until the caller frees half of it
+// (frame_lookahead.cc).
 
 #include <time.h>
 
@@ -27,6 +28,7 @@
 #include <vector>
 
 #include "Eigen/Core"
+#include "absl/types/span.h"
 #include "camera/camera_model.h"
 #include "features/feature_map.h"
 #include "features/visibility.h"
@@ -40,7 +42,11 @@ class FrameLookahead {
   struct Frame {
     TimeNs t_cam = 0;
     bool has_pose = false;  // false when the trajectory has no pose at the frame's time
-    std::vector<VisiblePoint> visible;
+    // The visible points are the first num_visible of buffer, whose size is a capacity (see
+    // VisibilityQuery::FindInto).
+    std::vector<VisiblePoint> buffer;
+    size_t num_visible = 0;
+    absl::Span<const VisiblePoint> visible() const { return {buffer.data(), num_visible}; }
   };
 
   // Starts the worker on the frames stamped `stamps` (camera clock, increasing), each observed at
@@ -78,6 +84,9 @@ class FrameLookahead {
   // Caller: makes frame k (= next_) ready in its slot: the worker's result, or computed here with
   // `helper` if the worker has not claimed it (`compute` false: a skipped frame, claimed only).
   void AwaitOrClaim(size_t k, bool compute, VisibilityQuery* helper);
+  // Caller, while the worker computes frame k: claims and computes the first frame after k
+  // neither thread has begun, if its slot is free. False when there is none.
+  bool ComputeUnclaimedAfter(size_t k, VisibilityQuery* helper);
   // Worker: returns once frame k has a free slot (or on stop); on a full ring it sleeps until
   // half of it is free.
   void WaitForFreeSlot(size_t k);
@@ -85,8 +94,12 @@ class FrameLookahead {
   void FreeSlot();
   void WakeWorker();
 
-  // The worker's own query: its buffers and its cached cells are its own.
-  VisibilityQuery query_;
+  // Each group below that one thread writes while the other reads starts a cache line of its
+  // own: a line holding fields of both threads' hot paths travels between the cores at every
+  // write (the lookahead's handoffs cost several percent of a run that way).
+  static constexpr size_t kCacheLine = 64;
+
+  // Read by both threads, written only by the constructor.
   Eigen::Matrix3d R_IC_;
   Eigen::Vector3d p_IC_;
   TimeNs time_offset_ns_;
@@ -94,14 +107,23 @@ class FrameLookahead {
   const Trajectory* trajectory_;
   const FeatureMap* map_;
 
-  Frame slots_[kSlots];
-  // Frames [0, claimed_) have been taken by one of the threads; the worker's frame k is ready in
-  // slots_[k % kSlots] once ready_[k % kSlots] holds k + 1 (release; the caller acquires). Frames
-  // [0, consumed_) the caller is done with, so their slots may be written again.
-  std::atomic<size_t> claimed_{0};
-  std::atomic<size_t> ready_[kSlots] = {};
-  std::atomic<size_t> consumed_{0};
-  std::atomic<bool> stop_{false};
+  // The worker's own: its query (its buffers and its cached cells) and its last reading of
+  // consumed_.
+  alignas(kCacheLine) VisibilityQuery query_;
+  size_t consumed_seen_ = 0;
+
+  // Frame k lives in slots_[k % kSlots], ready once its `ready` holds k + 1 (release; the reader
+  // acquires).
+  struct alignas(kCacheLine) Slot {
+    Frame frame;
+    std::atomic<size_t> ready{0};
+  };
+  Slot slots_[kSlots];
+  // Frames [0, claimed_) have been taken by one of the threads. Frames [0, consumed_) the caller
+  // is done with, so their slots may be written again.
+  alignas(kCacheLine) std::atomic<size_t> claimed_{0};
+  alignas(kCacheLine) std::atomic<size_t> consumed_{0};
+  alignas(kCacheLine) std::atomic<bool> stop_{false};
   std::atomic<bool> worker_sleeping_{false};
   std::atomic<size_t> wake_at_consumed_{0};  // a sleeping worker wants consumed_ >= this
   std::mutex sleep_mutex_;
@@ -111,7 +133,8 @@ class FrameLookahead {
   std::atomic<double> worker_cpu_at_finish_s_{0.0};
   clockid_t worker_clock_{};  // the running worker's CPU clock
   bool worker_clock_valid_ = false;
-  size_t next_ = 0;  // consumer: index of the next frame not yet taken or dropped
+  // The caller's own.
+  alignas(kCacheLine) size_t next_ = 0;  // index of the next frame not yet taken or dropped
   bool holding_ = false;
   std::thread worker_;
 };

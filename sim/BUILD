@@ -31,6 +31,7 @@ cc_library(
     srcs = ["dynamics_guard.cc"],
     hdrs = ["dynamics_guard.h"],
     deps = [
+        "//base:status",
         "//plugins:config",
         "//plugins:registry",
         "//imu:imu",

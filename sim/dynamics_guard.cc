@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "base/status_macros.h"
 
 namespace visim {
 namespace {
@@ -71,24 +73,26 @@ DynamicsLimits DynamicsGuardParams::Limits() const {
   return l;
 }
 
+bool ImuSamplesEveryCheckTime(const ImuSampling& imu, TimeNs span_begin, TimeNs check_step) {
+  // The IMU's sample k is at first + round(k 1e9 / rate); with a whole number P of nanoseconds a
+  // period it is first + k P exactly, so it hits every multiple of P after span_begin once first
+  // does, and every check time if P divides the step.
+  const double period = 1e9 / imu.rate_hz;
+  if (!(period >= 1.0) || period != std::floor(period) || period > 1e12) return false;
+  const TimeNs p = static_cast<TimeNs>(period);
+  const TimeNs lead = imu.first_sample_time - span_begin;
+  return check_step % p == 0 && lead > 0 && lead <= check_step && lead % p == 0;
+}
+
 absl::StatusOr<DynamicsGuard> DynamicsGuard::Create(const DynamicsGuardParams& params,
                                                     const std::optional<ImuParams>& imu,
-                                                    const Trajectory& trajectory, TimeRange span) {
+                                                    const Trajectory& trajectory, TimeRange span,
+                                                    std::optional<ImuSampling> imu_sampling) {
   DynamicsGuard guard;
   guard.params_ = params;
   FeasibilityOptions options;
   options.range = span;
   options.limits = params.Limits();
-  guard.report_ = AnalyzeFeasibility(trajectory, options);
-  if (!guard.report_.ok()) {
-    return absl::FailedPreconditionError(absl::StrCat("the trajectory fails the dynamics check: ",
-                                                      absl::StrJoin(guard.report_.errors, "; ")));
-  }
-  if (params.on_violation == "error" && guard.report_.over_limits()) {
-    return absl::FailedPreconditionError(absl::StrCat(
-        "the trajectory exceeds the limits of platform \"", params.platform,
-        "\" (dynamics.on_violation = \"error\"): ", absl::StrJoin(guard.report_.warnings, "; ")));
-  }
   guard.clip_ = params.on_violation == "clip" && imu.has_value();
   if (imu.has_value()) {
     guard.gyro_range_ = params.gyro_range_rad_s.value_or(
@@ -96,7 +100,35 @@ absl::StatusOr<DynamicsGuard> DynamicsGuard::Create(const DynamicsGuardParams& p
     guard.accel_range_ = params.accel_range_m_s2.value_or(
         SaturationRange(imu->accel_noise).value_or(kDefaultAccelRange));
   }
+  // "error" refuses the run before it starts, so it needs the whole report now.
+  if (params.on_violation != "error" && imu_sampling.has_value() &&
+      ImuSamplesEveryCheckTime(*imu_sampling, span.begin, options.sample_step_ns)) {
+    guard.sampler_ = std::make_unique<FeasibilitySampler>(trajectory, options);
+    return guard;
+  }
+  guard.report_ = AnalyzeFeasibility(trajectory, options);
+  VISIM_RETURN_IF_ERROR(guard.CheckReport());
   return guard;
+}
+
+absl::Status DynamicsGuard::FinishSampling() {
+  if (sampler_ == nullptr) return absl::OkStatus();
+  report_ = std::move(*sampler_).Finish();
+  sampler_.reset();
+  return CheckReport();
+}
+
+absl::Status DynamicsGuard::CheckReport() const {
+  if (!report_.ok()) {
+    return absl::FailedPreconditionError(absl::StrCat("the trajectory fails the dynamics check: ",
+                                                      absl::StrJoin(report_.errors, "; ")));
+  }
+  if (params_.on_violation == "error" && report_.over_limits()) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "the trajectory exceeds the limits of platform \"", params_.platform,
+        "\" (dynamics.on_violation = \"error\"): ", absl::StrJoin(report_.warnings, "; ")));
+  }
+  return absl::OkStatus();
 }
 
 void DynamicsGuard::Clip(ImuSample* sample) {

@@ -7,6 +7,7 @@
 //
 //   "dynamics": {"platform": "mav", "on_violation": "warn", "max_acceleration_m_s2": 40}
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -60,14 +61,37 @@ struct DynamicsGuardParams {
   DynamicsLimits Limits() const;
 };
 
+// When an IMU stream samples the trajectory: its rate and its first sample.
+struct ImuSampling {
+  double rate_hz = 0.0;
+  TimeNs first_sample_time = 0;
+};
+
+// Whether that stream's samples include every time the check samples after span_begin (every
+// check_step): true at 200 Hz and its whole multiples with a first sample on the grid.
+bool ImuSamplesEveryCheckTime(const ImuSampling& imu, TimeNs span_begin, TimeNs check_step);
+
 class DynamicsGuard {
  public:
   // Checks `trajectory` over `span`. FailedPrecondition when on_violation is "error" and a limit
   // is exceeded, or when the feasibility check finds an error (naming every one).
+  //
+  // With `imu_sampling` whose samples include the check's times (and on_violation not "error"),
+  // the check is left to the run instead: the IMU hands its kinematics to sampler(), and
+  // FinishSampling() completes the report (the same report, without evaluating the trajectory
+  // a second time at those times) and returns these errors.
   static absl::StatusOr<DynamicsGuard> Create(const DynamicsGuardParams& params,
                                               const std::optional<ImuParams>& imu,
-                                              const Trajectory& trajectory, TimeRange span);
+                                              const Trajectory& trajectory, TimeRange span,
+                                              std::optional<ImuSampling> imu_sampling = {});
 
+  // The check's sampler while the run feeds it, else null.
+  KinematicsObserver* sampler() { return sampler_.get(); }
+  // Completes a check left to the run (a no-op otherwise): evaluates what the run did not offer
+  // and returns the errors Create() would have.
+  absl::Status FinishSampling();
+
+  // Complete once Create() or FinishSampling() has returned.
   const FeasibilityReport& report() const { return report_; }
   bool clips() const { return clip_; }
   // Clips one sample's measurements to the IMU range (on_violation = "clip"), counting it.
@@ -78,8 +102,11 @@ class DynamicsGuard {
   nlohmann::json ToJson() const;
 
  private:
+  absl::Status CheckReport() const;
+
   DynamicsGuardParams params_;
   FeasibilityReport report_;
+  std::unique_ptr<FeasibilitySampler> sampler_;
   bool clip_ = false;
   double gyro_range_ = 0.0, accel_range_ = 0.0;
   int64_t clipped_samples_ = 0;

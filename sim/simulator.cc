@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <limits>
+#include <optional>
 
 #include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
@@ -59,20 +60,25 @@ absl::Status Simulator::Build() {
   VISIM_RETURN_IF_ERROR(
       CheckRunBudget(EstimateRun(scene_, start_time_, end_time_), options_.budget));
   const Stopwatch guard_clock;
-  VISIM_ASSIGN_OR_RETURN(
-      DynamicsGuard guard,
-      DynamicsGuard::Create(scene_.dynamics, scene_.imu, *trajectory_, {start_time_, end_time_}));
+  // OpenVINS's first sample is one IMU period after the start.
+  std::optional<ImuSampling> imu_sampling;
+  if (scene_.imu.has_value()) {
+    imu_sampling =
+        ImuSampling{scene_.imu->rate_hz, start_time_ + SecondsToNanos(1.0 / scene_.imu->rate_hz)};
+  }
+  VISIM_ASSIGN_OR_RETURN(DynamicsGuard guard,
+                         DynamicsGuard::Create(scene_.dynamics, scene_.imu, *trajectory_,
+                                               {start_time_, end_time_}, imu_sampling));
   dynamics_.emplace(std::move(guard));
   time_trajectory_ += guard_clock.Elapsed();
 
   nlohmann::json calibration = nlohmann::json::object();
   if (scene_.imu.has_value()) {
     const ImuParams& params = *scene_.imu;
-    // OpenVINS's first sample is one IMU period after the start.
-    const TimeNs first = start_time_ + SecondsToNanos(1.0 / params.rate_hz);
     VISIM_ASSIGN_OR_RETURN(
-        imu_,
-        Imu::Create(params, MakeStream(scene_.seeds, SeedKind::kMeasurements, "imu0"), first));
+        imu_, Imu::Create(params, MakeStream(scene_.seeds, SeedKind::kMeasurements, "imu0"),
+                          imu_sampling->first_sample_time));
+    imu_->set_kinematics_observer(dynamics_->sampler());
     imu_buffer_.resize(kImuChunk);
     bias_history_.resize(kBiasHistory);
     imu_done_ = false;
@@ -272,7 +278,11 @@ bool Simulator::Next(Event* event) {
         camera = static_cast<int>(cam);
       }
     }
-    if (imu_done_ && camera < 0) return false;
+    if (imu_done_ && camera < 0) {
+      // The end of the run: the dynamics check the IMU stream fed, if any, is completed.
+      status_ = dynamics_->FinishSampling();
+      return false;
+    }
     // At equal times the IMU sample goes first (OpenVINS's rule).
     if (!imu_done_ && imu_time <= camera_time) {
       event->imu = &imu_buffer_[imu_next_++];

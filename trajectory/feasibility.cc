@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -14,7 +16,7 @@ namespace visim {
 namespace {
 
 // Tracks one quantity's peak and its samples over the limit.
-void Observe(double value, TimeNs t, DynamicsPeak* peak) {
+void ObservePeak(double value, TimeNs t, DynamicsPeak* peak) {
   if (value > peak->peak) {
     peak->peak = value;
     peak->peak_t = t;
@@ -63,92 +65,115 @@ absl::Span<const StampedPose> PosesWithin(absl::Span<const StampedPose> poses,
 
 }  // namespace
 
-FeasibilityReport AnalyzeFeasibility(const Trajectory& trajectory,
-                                     const FeasibilityOptions& options) {
-  FeasibilityReport report;
-  const TimeRange range = options.range.value_or(trajectory.valid_range());
-  report.begin = range.begin;
-  report.end = range.end;
-  report.duration_s = NanosToReportSeconds(range.duration());
+FeasibilitySampler::FeasibilitySampler(const Trajectory& trajectory,
+                                       const FeasibilityOptions& options)
+    : trajectory_(trajectory),
+      options_(options),
+      range_(options.range.value_or(trajectory.valid_range())),
+      step_(std::max<TimeNs>(1, options.sample_step_ns)),
+      next_(range_.begin) {
+  report_.begin = range_.begin;
+  report_.end = range_.end;
+  report_.duration_s = NanosToReportSeconds(range_.duration());
   const DynamicsLimits& limits = options.limits;
-  report.peaks = {
-      {"speed", "m/s", 0.0, range.begin, limits.max_speed_m_s},
-      {"angular_rate", "rad/s", 0.0, range.begin, limits.max_angular_rate_rad_s},
-      {"acceleration", "m/s^2", 0.0, range.begin, limits.max_acceleration_m_s2},
-      {"angular_acceleration", "rad/s^2", 0.0, range.begin, limits.max_angular_acceleration_rad_s2},
-      {"jerk", "m/s^3", 0.0, range.begin, limits.max_jerk_m_s3},
+  report_.peaks = {
+      {"speed", "m/s", 0.0, range_.begin, limits.max_speed_m_s},
+      {"angular_rate", "rad/s", 0.0, range_.begin, limits.max_angular_rate_rad_s},
+      {"acceleration", "m/s^2", 0.0, range_.begin, limits.max_acceleration_m_s2},
+      {"angular_acceleration", "rad/s^2", 0.0, range_.begin,
+       limits.max_angular_acceleration_rad_s2},
+      {"jerk", "m/s^3", 0.0, range_.begin, limits.max_jerk_m_s3},
   };
-  DynamicsPeak& speed = report.peaks[0];
-  DynamicsPeak& rate = report.peaks[1];
-  DynamicsPeak& acceleration = report.peaks[2];
-  DynamicsPeak& angular_acceleration = report.peaks[3];
-  DynamicsPeak& jerk = report.peaks[4];
+}
 
-  // Kinematics on a regular grid (plus the end point), evaluated a block of times at a time
-  // (EvaluateSorted: the spline's batched kernel).
-  const TimeNs step = std::max<TimeNs>(1, options.sample_step_ns);
+void FeasibilitySampler::Observe(absl::Span<const TimeNs> times, const Kinematics* kinematics) {
+  for (size_t i = 0; i < times.size() && !finished_sampling_; ++i) {
+    if (times[i] < next_) continue;
+    if (times[i] > next_) EvaluateGridBefore(times[i]);
+    if (!finished_sampling_ && times[i] == next_) Sample(kinematics[i]);
+  }
+}
+
+void FeasibilitySampler::Advance() {
+  if (next_ == range_.end) {
+    finished_sampling_ = true;
+  } else {
+    next_ = std::min(next_ + step_, range_.end);
+  }
+}
+
+void FeasibilitySampler::EvaluateGridBefore(TimeNs limit) {
+  // A block of grid times at a time (EvaluateSorted: the spline's batched kernel).
   constexpr size_t kBlock = 256;
   std::vector<TimeNs> times;
   std::vector<Kinematics> block(kBlock);
   times.reserve(kBlock);
-  Kinematics previous;
-  TimeNs previous_t = range.begin;
-  bool have_previous = false;
-  bool done = false;
-  for (TimeNs next = range.begin; !done;) {
+  while (!finished_sampling_ && next_ < limit) {
     times.clear();
-    while (times.size() < kBlock && !done) {
-      times.push_back(next);
-      done = next == range.end;
-      next = std::min(next + step, range.end);
+    TimeNs t = next_;
+    for (bool last = false; times.size() < kBlock && t < limit && !last;) {
+      times.push_back(t);
+      last = t == range_.end;
+      t = std::min(t + step_, range_.end);
     }
     size_t valid = times.size();
-    if (!trajectory.EvaluateSorted(times, Derivatives::kAcceleration, block.data())) {
+    if (!trajectory_.EvaluateSorted(times, Derivatives::kAcceleration, block.data())) {
       // Find the first time that fails, one at a time.
       for (valid = 0; valid < times.size(); ++valid) {
-        if (!trajectory.Evaluate(times[valid], Derivatives::kAcceleration, &block[valid])) break;
+        if (!trajectory_.Evaluate(times[valid], Derivatives::kAcceleration, &block[valid])) break;
       }
     }
-    bool stop = false;
-    for (size_t b = 0; b < times.size(); ++b) {
-      const TimeNs t = times[b];
-      const Kinematics& k = block[b];
+    for (size_t b = 0; b < times.size() && !finished_sampling_; ++b) {
       if (b == valid) {
-        report.errors.push_back(
-            absl::StrFormat("evaluation failed at t = %d ns inside the range", t));
-        stop = true;
+        report_.errors.push_back(
+            absl::StrFormat("evaluation failed at t = %d ns inside the range", times[b]));
+        finished_sampling_ = true;
         break;
       }
-      if (!(k.R_GI.allFinite() && k.p_GI.allFinite() && k.w_I.allFinite() && k.v_G.allFinite() &&
-            k.alpha_I.allFinite() && k.a_G.allFinite())) {
-        report.errors.push_back(
-            absl::StrFormat("non-finite kinematics at t = %.9f s", NanosToSeconds(t)));
-        stop = true;
-        break;
-      }
-      ++report.samples;
-      Observe(k.v_G.norm(), t, &speed);
-      Observe(k.w_I.norm(), t, &rate);
-      Observe(k.a_G.norm(), t, &acceleration);
-      Observe(k.alpha_I.norm(), t, &angular_acceleration);
-      if (have_previous) {
-        report.path_length_m += (k.p_GI - previous.p_GI).norm();
-        if (t > previous_t) {
-          Observe((k.a_G - previous.a_G).norm() / NanosToSeconds(t - previous_t), t, &jerk);
-        }
-      }
-      previous = k;
-      previous_t = t;
-      have_previous = true;
+      Sample(block[b]);
     }
-    if (stop) break;
   }
-  report.max_speed_m_s = speed.peak;
-  report.max_angular_rate_rad_s = rate.peak;
-  report.max_acceleration_m_s2 = acceleration.peak;
-  report.max_angular_acceleration_rad_s2 = angular_acceleration.peak;
-  report.max_jerk_m_s3 = jerk.peak;
+}
 
+void FeasibilitySampler::Sample(const Kinematics& k) {
+  const TimeNs t = next_;
+  if (!(k.R_GI.allFinite() && k.p_GI.allFinite() && k.w_I.allFinite() && k.v_G.allFinite() &&
+        k.alpha_I.allFinite() && k.a_G.allFinite())) {
+    report_.errors.push_back(
+        absl::StrFormat("non-finite kinematics at t = %.9f s", NanosToSeconds(t)));
+    finished_sampling_ = true;
+    return;
+  }
+  ++report_.samples;
+  ObservePeak(k.v_G.norm(), t, &report_.peaks[0]);
+  ObservePeak(k.w_I.norm(), t, &report_.peaks[1]);
+  ObservePeak(k.a_G.norm(), t, &report_.peaks[2]);
+  ObservePeak(k.alpha_I.norm(), t, &report_.peaks[3]);
+  if (have_previous_) {
+    report_.path_length_m += (k.p_GI - previous_p_GI_).norm();
+    if (t > previous_t_) {
+      ObservePeak((k.a_G - previous_a_G_).norm() / NanosToSeconds(t - previous_t_), t,
+                  &report_.peaks[4]);
+    }
+  }
+  previous_p_GI_ = k.p_GI;
+  previous_a_G_ = k.a_G;
+  previous_t_ = t;
+  have_previous_ = true;
+  Advance();
+}
+
+FeasibilityReport FeasibilitySampler::Finish() && {
+  EvaluateGridBefore(std::numeric_limits<TimeNs>::max());
+  FeasibilityReport report = std::move(report_);
+  report.max_speed_m_s = report.peaks[0].peak;
+  report.max_angular_rate_rad_s = report.peaks[1].peak;
+  report.max_acceleration_m_s2 = report.peaks[2].peak;
+  report.max_angular_acceleration_rad_s2 = report.peaks[3].peak;
+  report.max_jerk_m_s3 = report.peaks[4].peak;
+  const Trajectory& trajectory = trajectory_;
+  const TimeRange range = range_;
+  const FeasibilityOptions& options = options_;
   const Trajectory::ControlPoseWindow window = trajectory.ControlPosesShaping(range);
   report.control_point_count = window.total;
   const absl::Span<const StampedPose> shaping = window.poses;
@@ -181,6 +206,11 @@ FeasibilityReport AnalyzeFeasibility(const Trajectory& trajectory,
     report.fit = ComputeFitResidual(trajectory, PosesWithin(source, range));
   }
   return report;
+}
+
+FeasibilityReport AnalyzeFeasibility(const Trajectory& trajectory,
+                                     const FeasibilityOptions& options) {
+  return FeasibilitySampler(trajectory, options).Finish();
 }
 
 nlohmann::json FeasibilityReport::ToJson() const {

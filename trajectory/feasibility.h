@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "Eigen/Core"
+#include "absl/types/span.h"
 #include "nlohmann/json.hpp"
 #include "trajectory/control_points.h"
 #include "trajectory/fit_residual.h"
@@ -79,6 +81,44 @@ struct FeasibilityReport {
 
 FeasibilityReport AnalyzeFeasibility(const Trajectory& trajectory,
                                      const FeasibilityOptions& options = {});
+
+// The same report, with the kinematics at its sampling times taken from a caller that evaluates
+// the trajectory at those times anyway: a simulation's IMU stream (at 200 Hz and its multiples
+// every 5 ms sample is an IMU sample) passes its kinematics to Observe() as it goes, so the check
+// costs no evaluations of its own but the grid times no IMU sample hit (the span's start and
+// end). Kinematics at the same time are the same bits however they were batched, so the report
+// is AnalyzeFeasibility's.
+class FeasibilitySampler : public KinematicsObserver {
+ public:
+  // `trajectory` must outlive the sampler.
+  FeasibilitySampler(const Trajectory& trajectory, const FeasibilityOptions& options);
+
+  // Kinematics at increasing `times`, each call after the previous one's: those at sampling
+  // times are taken; sampling times before times[i] that no call offered are evaluated here.
+  void Observe(absl::Span<const TimeNs> times, const Kinematics* kinematics) override;
+
+  // Evaluates the sampling times still to come, then runs the checks that need no sampling.
+  FeasibilityReport Finish() &&;
+
+ private:
+  // Evaluates and samples the sampling times before `limit`, a block of them at a time.
+  void EvaluateGridBefore(TimeNs limit);
+  // Takes `k` as the kinematics at the next sampling time next_, and moves on.
+  void Sample(const Kinematics& k);
+  void Advance();
+
+  const Trajectory& trajectory_;
+  FeasibilityOptions options_;
+  TimeRange range_;
+  TimeNs step_;
+  TimeNs next_;  // the next sampling time: range_.begin, every step_ after it, then range_.end
+  bool finished_sampling_ = false;  // range_.end sampled, or an error stopped the sampling
+  FeasibilityReport report_;
+  bool have_previous_ = false;
+  TimeNs previous_t_ = 0;
+  Eigen::Vector3d previous_p_GI_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d previous_a_G_ = Eigen::Vector3d::Zero();
+};
 
 }  // namespace visim
 

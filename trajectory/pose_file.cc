@@ -259,6 +259,11 @@ absl::StatusOr<std::vector<StampedPose>> ReadPoses(const std::string& path,
         options.min_poses,
         options.min_poses_reason.empty() ? "" : " (" + options.min_poses_reason + ")"));
   }
+  // The reservation above is 4-8 times what a file holds. The spline keeps these poses for the
+  // whole run, and a block mostly unused in the heap's huge pages pushes everything allocated
+  // after it into further 2 MiB pages, each zeroed by the kernel when first touched (~1 ms on the
+  // virtual machines measured): one copy of the poses into a block of their size frees it.
+  poses.shrink_to_fit();
   return poses;
 }
 

@@ -29,6 +29,15 @@ struct Kinematics {
   Eigen::Vector3d a_G = Eigen::Vector3d::Zero();       // acceleration, in G, no gravity [m/s^2]
 };
 
+// Receives kinematics a caller has evaluated anyway, so that another user of the same times need
+// not evaluate them again (the dynamics check takes the IMU stream's, trajectory/feasibility.h).
+class KinematicsObserver {
+ public:
+  virtual ~KinematicsObserver() = default;
+  // kinematics[i] is the trajectory's at times[i] (increasing), up to Derivatives::kAcceleration.
+  virtual void Observe(absl::Span<const TimeNs> times, const Kinematics* kinematics) = 0;
+};
+
 // A continuous-time trajectory of the IMU frame: the ground truth of a simulation.
 //
 // Thread safety: once built, a trajectory is read concurrently. The engine calls its const

@@ -175,5 +175,38 @@ TEST(DynamicsGuardTest, RecordedHandheldTrajectoryRunsWithoutWarnings) {
   EXPECT_EQ(run->json["feasibility"]["end_ns"], run->json["end_ns"]);
 }
 
+// The check takes the IMU stream's kinematics when the stream samples every time the check does
+// (5 ms apart from the span's start), and its report is then the one it computes on its own.
+TEST(DynamicsGuardTest, TheImuStreamFeedsTheCheckWhenItSamplesEveryCheckTime) {
+  constexpr TimeNs kStep = 5000000;
+  EXPECT_TRUE(ImuSamplesEveryCheckTime({200.0, 7 + kStep}, 7, kStep));
+  EXPECT_TRUE(ImuSamplesEveryCheckTime({400.0, 2500000}, 0, kStep));
+  EXPECT_TRUE(ImuSamplesEveryCheckTime({1000.0, 1000000}, 0, kStep));
+  EXPECT_FALSE(ImuSamplesEveryCheckTime({300.0, 3333333}, 0, kStep));   // 1/300 s: not whole ns
+  EXPECT_FALSE(ImuSamplesEveryCheckTime({250.0, 4000000}, 0, kStep));   // 4 ms does not divide 5
+  EXPECT_FALSE(ImuSamplesEveryCheckTime({100.0, 10000000}, 0, kStep));  // every other check time
+  EXPECT_FALSE(ImuSamplesEveryCheckTime({400.0, 2500001}, 0, kStep));   // off the grid
+  EXPECT_FALSE(ImuSamplesEveryCheckTime({400.0, 0}, 0, kStep));         // not after the start
+
+  // A teleport and a yaw, so that peaks, counts and the first times over a limit are compared.
+  const std::string poses = WritePoses("teleport_stream.txt", 20.0, 0.3, 1000.0);
+  for (const double rate : {200.0, 400.0, 300.0}) {
+    auto sim = Simulator::Create(Scene(poses, nullptr, {{"rate_hz", rate}}));
+    ASSERT_TRUE(sim.ok()) << sim.status();
+    Simulator::Event e;
+    while ((*sim)->Next(&e)) {
+    }
+    ASSERT_TRUE((*sim)->status().ok()) << (*sim)->status();
+    FeasibilityOptions options;
+    options.range = TimeRange{(*sim)->start_time(), (*sim)->end_time()};
+    options.limits = DynamicsGuardParams().Limits();
+    const nlohmann::json expected = AnalyzeFeasibility((*sim)->trajectory(), options).ToJson();
+    const nlohmann::json got = (*sim)->Summary()["feasibility"];
+    ASSERT_GT(expected["peaks"]["acceleration"]["samples_over"].get<int64_t>(), 0);
+    for (const auto& [key, value] : expected.items())
+      EXPECT_EQ(got[key], value) << rate << " " << key;
+  }
+}
+
 }  // namespace
 }  // namespace visim

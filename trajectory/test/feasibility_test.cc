@@ -1,5 +1,9 @@
 #include "trajectory/feasibility.h"
 
+#include <cmath>
+#include <string>
+#include <vector>
+
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "plugins/registry.h"
@@ -158,6 +162,102 @@ TEST(FeasibilityTest, ReportsOnlyTheSpanItIsGiven) {
   const FeasibilityReport whole = AnalyzeFeasibility(trajectory);
   EXPECT_FALSE(whole.ok());
   EXPECT_EQ(whole.fit->residual_count, 21u);
+}
+
+// Kinematics the way a simulation's IMU stream offers them: at first + k * period up to the span's
+// end, in batches of `batch` (with a last, shorter one).
+void OfferImuStream(const Trajectory& trajectory, TimeNs first, TimeNs period, TimeNs end,
+                    size_t batch, FeasibilitySampler* sampler) {
+  std::vector<TimeNs> times;
+  for (TimeNs t = first; t <= end; t += period) times.push_back(t);
+  std::vector<Kinematics> kinematics(times.size());
+  for (size_t begin = 0; begin < times.size(); begin += batch) {
+    const size_t n = std::min(batch, times.size() - begin);
+    const absl::Span<const TimeNs> block(times.data() + begin, n);
+    ASSERT_TRUE(trajectory.EvaluateSorted(block, Derivatives::kAcceleration, &kinematics[begin]));
+    sampler->Observe(block, &kinematics[begin]);
+  }
+}
+
+// The report from kinematics a stream offers is AnalyzeFeasibility's, to the bit, however the
+// stream's times meet the sampling grid: 400 and 1000 Hz hit every sampling time, 300 Hz and a
+// stream starting off the grid hit few or none (those are evaluated by the sampler), and the
+// stream's batches cut the grid's blocks anywhere.
+TEST(FeasibilityTest, SamplerFedByAStreamReportsWhatAnalyzeFeasibilityDoes) {
+  auto traj = Registry<Trajectory>::Get().Create({{"type", "bspline_se3"}, {"file", kCorridor}});
+  ASSERT_TRUE(traj.ok()) << traj.status();
+  const TimeRange valid = (*traj)->valid_range();
+  FeasibilityOptions options;
+  // A span starting off the knots and the 5 ms grid, and a limit the corridor exceeds, so that
+  // samples_over and first_over_t are compared too.
+  options.range = TimeRange{valid.begin + 1234567, valid.begin + 40 * 1000000000LL + 891};
+  options.limits.max_angular_rate_rad_s = 1.0;
+  const std::string expected = AnalyzeFeasibility(**traj, options).ToJson().dump();
+  ASSERT_THAT(expected, HasSubstr("\"samples_over\""));
+  struct Stream {
+    TimeNs lead, period;
+    size_t batch;
+  };
+  for (const Stream& s : {Stream{2500000, 2500000, 64}, Stream{1000000, 1000000, 7},
+                          Stream{3333333, 3333333, 64}, Stream{1250000, 2500000, 64},
+                          Stream{5000000, 5000000, 1}, Stream{2500000, 2500000, 1000000}}) {
+    FeasibilitySampler sampler(**traj, options);
+    OfferImuStream(**traj, options.range->begin + s.lead, s.period, options.range->end, s.batch,
+                   &sampler);
+    EXPECT_EQ(std::move(sampler).Finish().ToJson().dump(), expected)
+        << "lead " << s.lead << " period " << s.period << " batch " << s.batch;
+  }
+  // Offered nothing, it evaluates everything itself.
+  EXPECT_EQ(FeasibilitySampler(**traj, options).Finish().ToJson().dump(), expected);
+}
+
+// A trajectory that fails to evaluate at one time inside its range, and gives NaN at another.
+class HoleTrajectory : public Trajectory {
+ public:
+  static constexpr TimeNs kFails = 300000000, kNan = 600000000;
+  explicit HoleTrajectory(TimeNs hole) : hole_(hole) {}
+  TimeRange valid_range() const override { return {0, 1000000000}; }
+  bool Evaluate(TimeNs t, Derivatives, Kinematics* k) const override {
+    if (!valid_range().Contains(t) || (hole_ == kFails && t == kFails)) return false;
+    *k = Kinematics();
+    k->p_GI = Eigen::Vector3d(t * 1e-9, 0, 0);
+    k->v_G = Eigen::Vector3d(1.0, 0, 0);
+    if (hole_ == kNan && t == kNan) k->a_G.x() = std::nan("");
+    return true;
+  }
+  std::vector<StampedPose> ControlPoses() const override { return {}; }
+
+ private:
+  TimeNs hole_;
+};
+
+// The errors are the same too, and sampling stops at them, whether the bad time was offered or
+// evaluated by the sampler.
+TEST(FeasibilitySampler, StopsAtTheSameErrorAsAnalyzeFeasibility) {
+  for (const TimeNs hole : {HoleTrajectory::kFails, HoleTrajectory::kNan}) {
+    const HoleTrajectory trajectory(hole);
+    const FeasibilityReport expected = AnalyzeFeasibility(trajectory);
+    ASSERT_EQ(expected.errors.size(), 1u);
+    EXPECT_THAT(expected.errors[0], HasSubstr(hole == HoleTrajectory::kFails
+                                                  ? "evaluation failed at t = 300000000 ns"
+                                                  : "non-finite kinematics at t = 0.600000000 s"));
+    for (const TimeNs period : {2500000, 3000000}) {
+      FeasibilitySampler sampler(trajectory, {});
+      std::vector<TimeNs> times;
+      std::vector<Kinematics> kinematics;
+      for (TimeNs t = period; t <= 1000000000; t += period) {
+        Kinematics k;
+        // A stream that cannot evaluate a time does not offer it.
+        if (!trajectory.Evaluate(t, Derivatives::kAcceleration, &k)) continue;
+        times.push_back(t);
+        kinematics.push_back(k);
+      }
+      sampler.Observe(times, kinematics.data());
+      const FeasibilityReport report = std::move(sampler).Finish();
+      EXPECT_EQ(report.ToJson().dump(), expected.ToJson().dump()) << hole << " " << period;
+      EXPECT_EQ(report.samples, expected.samples);
+    }
+  }
 }
 
 }  // namespace

@@ -52,7 +52,7 @@ int FloorLog2Pow10(int e) { return static_cast<int>((int64_t{e} * 913124641741) 
 // The bits of g * cp below 2^64 are left out on purpose: g over-estimates the power of ten by less
 // than 1, so they hold only that error (less than cp < 2^59), and a value that is exact (a tie
 // between two candidates) must come out exact.
-uint64_t RoundToOdd(const uint64_t g[2], uint64_t cp) {
+inline __attribute__((always_inline)) uint64_t RoundToOdd(const uint64_t g[2], uint64_t cp) {
   const uint128 low = static_cast<uint128>(g[1]) * cp;
   const uint128 middle = static_cast<uint128>(g[0]) * cp + (low >> 64);  // floor(g cp / 2^64)
   const uint64_t integer = static_cast<uint64_t>(middle >> 63);
@@ -71,7 +71,7 @@ struct Decimal {
 // to even reads them back as c). Scaled by 10^-k, the interval is between 1 and 10 units wide, so
 // it holds at most one multiple of 10 (the shorter candidate) and at least one of s, s + 1 around
 // the value.
-Decimal ShortestDecimal(uint64_t c, int q) {
+inline __attribute__((always_inline)) Decimal ShortestDecimal(uint64_t c, int q) {
   const uint64_t open = c & 1;
   // The value and its interval's ends in quarter units of 2^q.
   const uint64_t cb = c << 2;
@@ -160,7 +160,8 @@ char* WriteExactInteger(uint128 value, char* out) {
 }
 
 // Lays out digits * 10^exponent (digits < 10^17) as std::to_chars does; c * 2^q is the value.
-char* WriteDecimal(Decimal decimal, uint64_t c, int q, char* out) {
+inline __attribute__((always_inline)) char* WriteDecimal(Decimal decimal, uint64_t c, int q,
+                                                         char* out) {
   // Pad to exactly 17 digits: one leading digit, then two words of 8 whose trailing zero bytes
   // count the trailing zero digits. Schubfach's digits have 16 or 17 (a select, as either is
   // common); only subnormals and small integers need the general count.
@@ -225,6 +226,23 @@ char* WriteDecimal(Decimal decimal, uint64_t c, int q, char* out) {
   return out + n + 1;
 }
 
+// A finite non-zero value's c and q (value = +-c * 2^q; subnormals share the first binade's
+// exponent), and whether it takes the general path: not an integer below 2^53, which is its own
+// shortest form (the spacing there is at most 1/2, so any decimal with fewer digits is at least 1
+// away, past the half-spacing).
+struct Split {
+  uint64_t c;
+  int q;
+  bool general;
+};
+inline __attribute__((always_inline)) Split SplitFinite(int biased_exponent, uint64_t fraction) {
+  Split s;
+  s.c = biased_exponent == 0 ? fraction : kHiddenBit | fraction;
+  s.q = biased_exponent == 0 ? kMinBinaryExponent : biased_exponent - kExponentBias;
+  s.general = !(s.q < 0 && s.q > -53 && (s.c << (64 + s.q)) == 0);
+  return s;
+}
+
 }  // namespace
 
 char* WriteShortestDouble(double value, char* out) {
@@ -242,18 +260,37 @@ char* WriteShortestDouble(double value, char* out) {
     *out = '0';
     return out + 1;
   }
-  // value = c * 2^q; subnormals share the first binade's exponent.
-  const uint64_t c = biased_exponent == 0 ? fraction : kHiddenBit | fraction;
-  const int q = biased_exponent == 0 ? kMinBinaryExponent : biased_exponent - kExponentBias;
-  // An integer below 2^53 is its own shortest form: the spacing there is at most 1/2, so any
-  // decimal with fewer digits is at least 1 away, past the half-spacing.
-  Decimal decimal;
-  if (q < 0 && q > -53 && (c << (64 + q)) == 0) {
-    decimal = {c >> -q, 0};
-  } else {
-    decimal = ShortestDecimal(c, q);
+  const Split s = SplitFinite(biased_exponent, fraction);
+  const Decimal decimal = s.general ? ShortestDecimal(s.c, s.q) : Decimal{s.c >> -s.q, 0};
+  return WriteDecimal(decimal, s.c, s.q, out);
+}
+
+char* WriteShortestDoublePair(double a, double b, char separator, char* out) {
+  uint64_t bits_a, bits_b;
+  std::memcpy(&bits_a, &a, sizeof(bits_a));
+  std::memcpy(&bits_b, &b, sizeof(bits_b));
+  const int exponent_a = static_cast<int>((bits_a >> 52) & 0x7FF);
+  const int exponent_b = static_cast<int>((bits_b >> 52) & 0x7FF);
+  const uint64_t fraction_a = bits_a & (kHiddenBit - 1), fraction_b = bits_b & (kHiddenBit - 1);
+  const Split sa = SplitFinite(exponent_a, fraction_a), sb = SplitFinite(exponent_b, fraction_b);
+  // Both on the general path (finite, non-zero, not small integers): both digit searches first,
+  // as two independent chains of multiplies the processor overlaps; one value after another, each
+  // chain waits on its own results. Anything else goes one by one.
+  if (exponent_a == 0x7FF || exponent_b == 0x7FF || (exponent_a | fraction_a) == 0 ||
+      (exponent_b | fraction_b) == 0 || !sa.general || !sb.general) {
+    out = WriteShortestDouble(a, out);
+    *out++ = separator;
+    return WriteShortestDouble(b, out);
   }
-  return WriteDecimal(decimal, c, q, out);
+  const Decimal da = ShortestDecimal(sa.c, sa.q);
+  const Decimal db = ShortestDecimal(sb.c, sb.q);
+  *out = '-';
+  out += bits_a >> 63;
+  out = WriteDecimal(da, sa.c, sa.q, out);
+  *out++ = separator;
+  *out = '-';
+  out += bits_b >> 63;
+  return WriteDecimal(db, sb.c, sb.q, out);
 }
 
 }  // namespace visim

@@ -52,6 +52,21 @@ class TextWriter {
     Reserve(kShortestDoubleScratchChars);
     used_ = WriteShortestDouble(v, buffer_.get() + used_) - buffer_.get();
   }
+  // values[0..n) with `separator` between them, formatted two at a time
+  // (WriteShortestDoublePair).
+  void AppendDoubles(const double* values, size_t n, char separator = ',') {
+    size_t i = 0;
+    for (; i + 1 < n; i += 2) {
+      if (i > 0) Char(separator);
+      Reserve(kShortestDoublePairScratchChars);
+      used_ = WriteShortestDoublePair(values[i], values[i + 1], separator, buffer_.get() + used_) -
+              buffer_.get();
+    }
+    if (i < n) {
+      if (i > 0) Char(separator);
+      AppendDouble(values[i]);
+    }
+  }
   void AppendInt(int64_t v) {
     Reserve(kMaxIntChars);
     used_ = std::to_chars(buffer_.get() + used_, buffer_.get() + capacity_, v).ptr - buffer_.get();

@@ -36,7 +36,10 @@ cc_library(
 visim_cc_test(
     name = "random_stream_test",
     size = "medium",
-    srcs = ["test/random_stream_test.cc"],
+    srcs = [
+        "test/random_stream_test.cc",
+        "ziggurat_tables.inc",
+    ],
     deps = [
         ":random_stream",
         "@gtest//:gtest_main",

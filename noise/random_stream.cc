@@ -1,5 +1,6 @@
 #include "noise/random_stream.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -213,6 +214,44 @@ inline double UniformOpenAtZero(RandomStream& stream) {
   return (static_cast<double>(stream.NextU64() >> 11) + 1.0) * 0x1.0p-53;
 }
 
+}  // namespace
+
+namespace ziggurat_internal {
+
+int WedgeVerdict(int layer, double x, double y) {
+  // On [a, b] = [X[layer + 1], X[layer]] the density f(x) = exp(-x^2 / 2) is convex where x >= 1
+  // and concave where x <= 1, so the chord through the layer's corners and the tangents at them
+  // bound it: from above and below where convex, the other way round where concave. A point clear
+  // of both bounds by kMargin is decided without the exponential. kMargin dwarfs every rounding
+  // involved (the tables' ~1e-16, DeterministicExp's ulp, the bounds' own few ulps; f <= 1), so
+  // a decided point gets DeterministicExp's verdict; only points within ~1e-12 of the density,
+  // or in the one layer around the inflection, are left to it.
+  constexpr double kMargin = 1e-12;
+  const double a = kZigguratX[layer + 1], b = kZigguratX[layer];
+  const double fa = kZigguratF[layer + 1], fb = kZigguratF[layer];
+  const double chord = fb + (fa - fb) * ((b - x) / (b - a));
+  // f'(p) = -p f(p).
+  const double tangent_a = fa * (1.0 - a * (x - a));
+  const double tangent_b = fb * (1.0 + b * (b - x));
+  double lower, upper;
+  if (a >= 1.0) {
+    lower = std::max(tangent_a, tangent_b);
+    upper = chord;
+  } else if (b <= 1.0) {
+    lower = chord;
+    upper = std::min(tangent_a, tangent_b);
+  } else {
+    return 0;
+  }
+  if (y < lower - kMargin) return 1;
+  if (y >= upper + kMargin) return -1;
+  return 0;
+}
+
+}  // namespace ziggurat_internal
+
+namespace {
+
 // The rare paths (about 1.5 % of the first draws): the wedge of a layer (x beyond the next
 // layer's width: accept with probability (f(x) - F[i]) / (F[i+1] - F[i]) using one more
 // uniform), and the tail beyond r (Marsaglia 1964: x = -ln(U1) / r, y = -ln(U2), accept if
@@ -230,7 +269,10 @@ inline double UniformOpenAtZero(RandomStream& stream) {
       }
     }
     const double y = kZigguratF[i] + stream.Uniform() * (kZigguratF[i + 1] - kZigguratF[i]);
-    if (y < DeterministicExp(-0.5 * d.x * d.x)) return WithSign(d.x, d.bits);
+    const int verdict = ziggurat_internal::WedgeVerdict(i, d.x, y);
+    if (verdict > 0 || (verdict == 0 && y < DeterministicExp(-0.5 * d.x * d.x))) {
+      return WithSign(d.x, d.bits);
+    }
     d = ZigguratDraw(stream.NextU64());
     if (d.x < kZigguratX[d.layer + 1]) return WithSign(d.x, d.bits);
   }

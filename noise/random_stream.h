@@ -51,6 +51,13 @@ double DeterministicLog(double x);
 // above ~709.78, 0 below ~-745.2, NaN for NaN.
 double DeterministicExp(double x);
 
+namespace ziggurat_internal {
+// The ziggurat's wedge test for layer `layer` (1..255), x in [X[layer + 1], X[layer]) and y in
+// [F[layer], F[layer + 1]): 1 when y < exp(-x^2 / 2) for certain, -1 when not, 0 when only
+// DeterministicExp can tell (exposed for its test).
+int WedgeVerdict(int layer, double x, double y);
+}  // namespace ziggurat_internal
+
 // Inverse of the standard normal CDF (AS241 PPND16, relative accuracy ~1e-16) for p in (0, 1);
 // +-inf at p = 1 / 0 and NaN outside [0, 1].
 double NormalQuantile(double p);

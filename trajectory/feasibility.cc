@@ -84,6 +84,27 @@ FeasibilitySampler::FeasibilitySampler(const Trajectory& trajectory,
        limits.max_angular_acceleration_rad_s2},
       {"jerk", "m/s^3", 0.0, range_.begin, limits.max_jerk_m_s3},
   };
+  CheckControlPoints();
+}
+
+void FeasibilitySampler::CheckControlPoints() {
+  const Trajectory::ControlPoseWindow window = trajectory_.ControlPosesShaping(range_);
+  report_.control_point_count = window.total;
+  const absl::Span<const StampedPose> shaping = window.poses;
+  for (size_t j = 1; j < shaping.size(); ++j) {
+    report_.max_control_point_rotation_rad =
+        std::max(report_.max_control_point_rotation_rad,
+                 RotationAngleBetween(shaping[j - 1].q_GI.toRotationMatrix(),
+                                      shaping[j].q_GI.toRotationMatrix()));
+  }
+  // The same check the spline constructions run, for models that do not run it themselves. It
+  // compares the same angles as the loop above with ">", so it can only fail if their maximum is
+  // over the bound (and then it names the first step over it).
+  if (report_.max_control_point_rotation_rad > options_.max_control_point_rotation_rad) {
+    const absl::Status steps =
+        CheckPoseRotationSteps(shaping, options_.max_control_point_rotation_rad, "", window.first);
+    if (!steps.ok()) control_point_error_ = absl::StrCat("control points: ", steps.message());
+  }
 }
 
 void FeasibilitySampler::Observe(absl::Span<const TimeNs> times, const Kinematics* kinematics) {
@@ -171,26 +192,7 @@ FeasibilityReport FeasibilitySampler::Finish() && {
   report.max_acceleration_m_s2 = report.peaks[2].peak;
   report.max_angular_acceleration_rad_s2 = report.peaks[3].peak;
   report.max_jerk_m_s3 = report.peaks[4].peak;
-  const Trajectory& trajectory = trajectory_;
-  const TimeRange range = range_;
-  const FeasibilityOptions& options = options_;
-  const Trajectory::ControlPoseWindow window = trajectory.ControlPosesShaping(range);
-  report.control_point_count = window.total;
-  const absl::Span<const StampedPose> shaping = window.poses;
-  for (size_t j = 1; j < shaping.size(); ++j) {
-    report.max_control_point_rotation_rad =
-        std::max(report.max_control_point_rotation_rad,
-                 RotationAngleBetween(shaping[j - 1].q_GI.toRotationMatrix(),
-                                      shaping[j].q_GI.toRotationMatrix()));
-  }
-  // The same check the spline constructions run, for models that do not run it themselves. It
-  // compares the same angles as the loop above with ">", so it can only fail if their maximum is
-  // over the bound (and then it names the first step over it).
-  if (report.max_control_point_rotation_rad > options.max_control_point_rotation_rad) {
-    const absl::Status steps =
-        CheckPoseRotationSteps(shaping, options.max_control_point_rotation_rad, "", window.first);
-    if (!steps.ok()) report.errors.push_back(absl::StrCat("control points: ", steps.message()));
-  }
+  if (!control_point_error_.empty()) report.errors.push_back(control_point_error_);
 
   for (const DynamicsPeak& p : report.peaks) {
     if (p.samples_over == 0) continue;
@@ -201,9 +203,9 @@ FeasibilityReport FeasibilitySampler::Finish() && {
         p.limit, p.samples_over, report.samples, NanosToSeconds(p.first_over_t), Advice(p.name)));
   }
 
-  const absl::Span<const StampedPose> source = trajectory.SourcePoses();
+  const absl::Span<const StampedPose> source = trajectory_.SourcePoses();
   if (!source.empty()) {
-    report.fit = ComputeFitResidual(trajectory, PosesWithin(source, range));
+    report.fit = ComputeFitResidual(trajectory_, PosesWithin(source, range_));
   }
   return report;
 }

@@ -101,6 +101,9 @@ class FeasibilitySampler : public KinematicsObserver {
   FeasibilityReport Finish() &&;
 
  private:
+  // The control points' rotation steps, at construction: they need no sampling, and their
+  // copy of the control poses is freed before a run's larger allocations (the map).
+  void CheckControlPoints();
   // Evaluates and samples the sampling times before `limit`, a block of them at a time.
   void EvaluateGridBefore(TimeNs limit);
   // Takes `k` as the kinematics at the next sampling time next_, and moves on.
@@ -114,6 +117,7 @@ class FeasibilitySampler : public KinematicsObserver {
   TimeNs next_;  // the next sampling time: range_.begin, every step_ after it, then range_.end
   bool finished_sampling_ = false;  // range_.end sampled, or an error stopped the sampling
   FeasibilityReport report_;
+  std::string control_point_error_;  // reported after the sampling's errors, as before
   bool have_previous_ = false;
   TimeNs previous_t_ = 0;
   Eigen::Vector3d previous_p_GI_ = Eigen::Vector3d::Zero();

@@ -79,9 +79,28 @@ void BM_Format(benchmark::State& state) {
   state.counters["chars_per_double"] = static_cast<double>(chars) / doubles;
 }
 
+// Values two at a time with WriteShortestDoublePair ("a,b"), the time again per value.
+void BM_FormatPairs(benchmark::State& state) {
+  const std::vector<double> values = Values(static_cast<Kind>(state.range(0)));
+  char buffer[kShortestDoublePairScratchChars];
+  int64_t chars = 0;
+  for (auto _ : state) {
+    for (size_t i = 0; i + 1 < values.size(); i += 2) {
+      chars += WriteShortestDoublePair(values[i], values[i + 1], ',', buffer) - buffer;
+      benchmark::DoNotOptimize(buffer);
+    }
+    benchmark::ClobberMemory();
+  }
+  const double doubles = static_cast<double>(state.iterations()) * values.size();
+  state.counters["per_double"] =
+      benchmark::Counter(doubles, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["chars_per_double"] = static_cast<double>(chars) / doubles;
+}
+
 #define VISIM_FORMAT_KINDS ArgName("kind")->DenseRange(kMeasurement, kBits)
 BENCHMARK_TEMPLATE(BM_Format, StdToChars)->VISIM_FORMAT_KINDS;
 BENCHMARK_TEMPLATE(BM_Format, Shortest)->VISIM_FORMAT_KINDS;
+BENCHMARK(BM_FormatPairs)->VISIM_FORMAT_KINDS;
 
 }  // namespace
 }  // namespace visim

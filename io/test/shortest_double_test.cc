@@ -218,5 +218,51 @@ TEST(ShortestDouble, SimulatorValues) {
   });
 }
 
+// The pair writer writes the two singles' texts with the separator between them, for every mix
+// of the paths (general values, small integers, zeros, subnormals, infinities, NaNs, both signs),
+// and touches no byte beyond its scratch bytes.
+TEST(ShortestDouble, PairIsTheTwoSinglesWithTheSeparator) {
+  std::mt19937_64 rng(1224);
+  std::uniform_real_distribution<double> log10_magnitude(-6.0, 4.0), pixel(0.0, 752.0);
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<double> odd = {0.0,    -0.0,     1.0,  -3.0,
+                                   1e22,   inf,      -inf, std::numeric_limits<double>::quiet_NaN(),
+                                   5e-324, -DBL_MIN, 0.1,  123456789012345680000.0};
+  auto draw = [&](int kind) {
+    switch (kind) {
+      case 0:
+        return FromBits(rng());
+      case 1:
+        return std::pow(10.0, log10_magnitude(rng)) * ((rng() & 1) ? 1.0 : -1.0);
+      case 2:
+        return pixel(rng);
+      default:
+        return odd[rng() % odd.size()];
+    }
+  };
+  constexpr char kUntouched = 0x55;
+  char pair[kShortestDoublePairScratchChars + 8];
+  char single[kShortestDoubleScratchChars];
+  int64_t mismatches = 0;
+  for (int n = 0; n < 2000000; ++n) {
+    const double a = draw(n % 4), b = draw((n / 4) % 4);
+    const char separator = (n & 1) ? ',' : ' ';
+    std::string expected(single, WriteShortestDouble(a, single));
+    expected += separator;
+    expected.append(single, WriteShortestDouble(b, single));
+    std::memset(pair, kUntouched, sizeof(pair));
+    const char* const begin = pair;
+    const char* end = WriteShortestDoublePair(a, b, separator, pair);
+    if (std::string(begin, end) != expected && ++mismatches <= 10) {
+      ADD_FAILURE() << "pair of " << a << " and " << b << ": " << std::string(begin, end)
+                    << " instead of " << expected;
+    }
+    for (size_t i = kShortestDoublePairScratchChars; i < sizeof(pair); ++i) {
+      ASSERT_EQ(pair[i], kUntouched) << "wrote past the scratch bytes for " << a << ", " << b;
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+}
+
 }  // namespace
 }  // namespace visim

@@ -5,6 +5,7 @@
 #include "io/text_writer.h"
 
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -65,6 +66,23 @@ std::string WriteCsv(TextWriter* out) {
     expected += std::to_string(i * 2500000);
     expected += ',' + ToChars(x) + ',' + ToChars(y);
     expected += '\n';
+  }
+  // Rows of 0..7 values written by AppendDoubles (two at a time, the odd one alone), with commas
+  // and with spaces between them.
+  for (int64_t i = 0; i < 20000; ++i) {
+    const size_t n = static_cast<size_t>(i % 8);
+    const char separator = (i / 8) % 2 == 0 ? ',' : ' ';
+    double values[7];
+    std::string row;
+    for (size_t k = 0; k < n; ++k) {
+      values[k] = (k == 3 ? -1.0 : 1.0) *
+                  std::ldexp(1.0 + 0.37 * static_cast<double>(i + k), static_cast<int>(k) * 9 - 30);
+      if (k > 0) row += separator;
+      row += ToChars(values[k]);
+    }
+    out->AppendDoubles(values, n, separator);
+    out->EndLine();
+    expected += row + '\n';
   }
   const std::string long_line(5 << 18, 'z');
   out->Append(long_line);

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include "gtest/gtest.h"
@@ -53,6 +54,41 @@ TEST(RandomStreamTest, SeedingAndNormalAreFrozen) {
   EXPECT_EQ(hash, 0x18488fc99b65edbfULL);
   EXPECT_EQ(sum, 0x1.fd3ded8554572p+2);
   EXPECT_EQ(stream.NextU64(), 0x5fac04be9a69df06ULL);
+}
+
+namespace wedge_test {
+#include "noise/ziggurat_tables.inc"
+}  // namespace wedge_test
+
+// The wedge's squeeze decides only what the exponential would: over every layer, random points
+// and points within a few ulps of the density (where it must leave the verdict to
+// DeterministicExp), and it decides nearly all random points, or it would save nothing.
+TEST(RandomStreamTest, WedgeSqueezeAgreesWithTheExponential) {
+  using wedge_test::kZigguratF;
+  using wedge_test::kZigguratX;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int64_t decided = 0, points = 0;
+  for (int layer = 1; layer <= 255; ++layer) {
+    const double a = kZigguratX[layer + 1], b = kZigguratX[layer];
+    const double fa = kZigguratF[layer + 1], fb = kZigguratF[layer];
+    for (int k = 0; k < 4000; ++k) {
+      const double x = a + unit(rng) * (b - a);
+      const double density = DeterministicExp(-0.5 * x * x);
+      const double y = fb + unit(rng) * (fa - fb);
+      const int verdict = ziggurat_internal::WedgeVerdict(layer, x, y);
+      ++points;
+      decided += verdict != 0;
+      if (verdict != 0) ASSERT_EQ(verdict > 0, y < density) << layer << " " << x << " " << y;
+      for (const int ulps : {-1000, -2, -1, 0, 1, 2, 1000}) {
+        double near = density;
+        for (int u = 0; u < std::abs(ulps); ++u) near = std::nextafter(near, ulps < 0 ? 0.0 : 2.0);
+        const int v = ziggurat_internal::WedgeVerdict(layer, x, near);
+        ASSERT_EQ(v, 0) << layer << " " << x << " " << ulps;
+      }
+    }
+  }
+  EXPECT_GT(decided, points * 95 / 100) << decided << " of " << points;
 }
 
 TEST(RandomStreamTest, BatchNormalsEqualSingleNormals) {

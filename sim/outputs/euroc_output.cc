@@ -123,14 +123,9 @@ class EurocOutput : public OutputSink {
   void OnImu(const ImuSample& s) override {
     if (imu_.is_open()) {
       imu_.AppendInt(s.t);
-      for (int i = 0; i < 3; ++i) {
-        imu_.Comma();
-        imu_.AppendDouble(s.wm[i]);
-      }
-      for (int i = 0; i < 3; ++i) {
-        imu_.Comma();
-        imu_.AppendDouble(s.am[i]);
-      }
+      const double values[6] = {s.wm.x(), s.wm.y(), s.wm.z(), s.am.x(), s.am.y(), s.am.z()};
+      imu_.Comma();
+      imu_.AppendDoubles(values, 6);
       imu_.EndLine();
       ++imu_rows_;
     }
@@ -157,10 +152,9 @@ class EurocOutput : public OutputSink {
                                  s.bias_accel.x(),
                                  s.bias_accel.y(),
                                  s.bias_accel.z()};
-      for (int i = groundtruth_first_; i < groundtruth_end_; ++i) {
-        groundtruth_.Comma();
-        groundtruth_.AppendDouble(values[i]);
-      }
+      groundtruth_.Comma();
+      groundtruth_.AppendDoubles(values + groundtruth_first_,
+                                 groundtruth_end_ - groundtruth_first_);
       groundtruth_.EndLine();
       ++groundtruth_rows_;
     }
@@ -239,10 +233,8 @@ absl::Status EurocOutput::OpenCameras(const std::string& mav0) {
     for (size_t i = 0; i < context_.map->size(); ++i) {
       map.AppendInt(static_cast<int64_t>(context_.map->id(i) + id_offset));
       const Eigen::Vector3d& p = context_.map->position(i);
-      for (int k = 0; k < 3; ++k) {
-        map.Comma();
-        map.AppendDouble(p[k]);
-      }
+      map.Comma();
+      map.AppendDoubles(p.data(), 3);
       map.EndLine();
       ++map_rows_;
     }
@@ -272,10 +264,8 @@ void EurocOutput::WriteFrame(const CameraFrame& frame) {
     out.Comma();
     out.AppendInt(static_cast<int64_t>(o.feature_id));
     const double values[4] = {o.uv_noisy.x(), o.uv_noisy.y(), o.uv_true.x(), o.uv_true.y()};
-    for (double v : values) {
-      out.Comma();
-      out.AppendDouble(v);
-    }
+    out.Comma();
+    out.AppendDoubles(values, 4);
     out.EndLine();
   }
   feature_rows_ += static_cast<int64_t>(frame.observations->size());

@@ -60,10 +60,9 @@ class TumGroundTruthOutput : public OutputSink {
       if (q.w() < 0) q.coeffs() = -q.coeffs();
       char stamp[kMaxDecimalSecondsChars];
       out.Append(absl::string_view(stamp, FormatDecimalSeconds(t, stamp)));
-      for (double v : {k.p_GI.x(), k.p_GI.y(), k.p_GI.z(), q.x(), q.y(), q.z(), q.w()}) {
-        out.Char(' ');
-        out.AppendDouble(v);
-      }
+      const double values[7] = {k.p_GI.x(), k.p_GI.y(), k.p_GI.z(), q.x(), q.y(), q.z(), q.w()};
+      out.Char(' ');
+      out.AppendDoubles(values, 7, ' ');
       out.EndLine();
       ++rows;
     }

@@ -112,11 +112,10 @@ void VisibilityQuery::ComputeFieldOfViewBounds() {
   Eigen::Vector3d directions[kChunk];
   Eigen::Vector2d uv[kChunk];
   uint8_t valid[kChunk];
+  SphereSpiral spiral(kLensSamplingDirections);
   for (int begin = 0; begin < kLensSamplingDirections && !beyond_bound; begin += kChunk) {
     const int count = std::min(kChunk, kLensSamplingDirections - begin);
-    for (int i = 0; i < count; ++i) {
-      directions[i] = SphereDirection(begin + i, kLensSamplingDirections);
-    }
+    for (int i = 0; i < count; ++i) directions[i] = spiral.Next();
     const absl::Span<const Eigen::Vector3d> chunk(directions, count);
     camera_->ProjectBatch(chunk, uv, valid);
     for (int i = 0; i < count; ++i) {

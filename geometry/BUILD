@@ -1,4 +1,6 @@
 # Small geometric definitions shared by the map layer and the sensor layer.
+load("//tools:testing.bzl", "visim_cc_test")
+
 package(default_visibility = ["//visibility:public"])
 
 cc_library(
@@ -15,4 +17,13 @@ cc_library(
     name = "sphere_directions",
     hdrs = ["sphere_directions.h"],
     deps = ["@eigen"],
+)
+
+visim_cc_test(
+    name = "sphere_directions_test",
+    srcs = ["test/sphere_directions_test.cc"],
+    deps = [
+        ":sphere_directions",
+        "@gtest//:gtest_main",
+    ],
 )

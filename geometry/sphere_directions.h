@@ -12,9 +12,9 @@ namespace visim {
 // lattice), one at a time: from +z through the equator to -z, each with the same share of the
 // sphere's area. Direction i is at azimuth i g (g the golden angle), whose cosine and sine come
 // from rotating the previous ones by g (four multiplies) instead of a sincos each: 40000 sincos
-// were about 1 ms of every run's start-up (VisibilityQuery samples its lens along them). The
-// rotation's rounding drifts by about 1e-12 over 40000 steps, nothing next to the lattice's
-// spacing.
+// were about 1.5 ms of every run's start-up (VisibilityQuery samples its lens along them). The
+// rotation's rounding drifts by about 2e-11 over 40000 steps, nothing next to the lattice's
+// spacing of about 1e-2.
 class SphereSpiral {
  public:
   explicit SphereSpiral(int n)

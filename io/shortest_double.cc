@@ -243,6 +243,14 @@ inline __attribute__((always_inline)) Split SplitFinite(int biased_exponent, uin
   return s;
 }
 
+// The sign (without a branch, as below) and the decimal of a value on the general path.
+inline __attribute__((always_inline)) char* WriteSignedDecimal(uint64_t bits, Decimal decimal,
+                                                               Split split, char* out) {
+  *out = '-';
+  out += bits >> 63;
+  return WriteDecimal(decimal, split.c, split.q, out);
+}
+
 }  // namespace
 
 char* WriteShortestDouble(double value, char* out) {
@@ -284,13 +292,9 @@ char* WriteShortestDoublePair(double a, double b, char separator, char* out) {
   }
   const Decimal da = ShortestDecimal(sa.c, sa.q);
   const Decimal db = ShortestDecimal(sb.c, sb.q);
-  *out = '-';
-  out += bits_a >> 63;
-  out = WriteDecimal(da, sa.c, sa.q, out);
+  out = WriteSignedDecimal(bits_a, da, sa, out);
   *out++ = separator;
-  *out = '-';
-  out += bits_b >> 63;
-  return WriteDecimal(db, sb.c, sb.q, out);
+  return WriteSignedDecimal(bits_b, db, sb, out);
 }
 
 }  // namespace visim

@@ -28,10 +28,10 @@ inline constexpr int kShortestDoublePairScratchChars =
     kShortestDoubleMaxChars + 1 + kShortestDoubleScratchChars;
 
 // Writes "a,b" (`separator` between them): exactly WriteShortestDouble(a), the separator and
-// WriteShortestDouble(b), in about 15 %
-// less time a value, since both values' digits are found before either is laid out (the two
-// chains of dependent multiplies overlap). `out` must have kShortestDoublePairScratchChars
-// writable bytes; returns the end of the text.
+// WriteShortestDouble(b), in 5-15 % less time a value (docs/performance/formatting.md): both
+// values' digits are found before either is laid out, so their chains of dependent multiplies
+// overlap. `out` must have kShortestDoublePairScratchChars writable bytes; returns the end of the
+// text.
 char* WriteShortestDoublePair(double a, double b, char separator, char* out);
 
 }  // namespace visim

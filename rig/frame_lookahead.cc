@@ -73,9 +73,7 @@ void FrameLookahead::Work() {
     if (stop_.load(std::memory_order_relaxed)) return;
     // The caller may have taken frame k meanwhile (it computes what the worker has not begun).
     if (!claimed_.compare_exchange_strong(k, k + 1, std::memory_order_acq_rel)) continue;
-    Slot& slot = slots_[k % kSlots];
-    Compute(k, &query_, &slot.frame);
-    slot.ready.store(k + 1, std::memory_order_release);
+    ComputeReady(k, &query_);
   }
 }
 
@@ -101,10 +99,14 @@ bool FrameLookahead::ComputeUnclaimedAfter(size_t k, VisibilityQuery* helper) {
   // consumed_ is k here, so frame c's slot is free while c < k + kSlots.
   if (c >= stamps_.size() || c >= k + kSlots) return false;
   if (!claimed_.compare_exchange_strong(c, c + 1, std::memory_order_acq_rel)) return false;
-  Slot& slot = slots_[c % kSlots];
-  Compute(c, helper, &slot.frame);
-  slot.ready.store(c + 1, std::memory_order_release);
+  ComputeReady(c, helper);
   return true;
+}
+
+void FrameLookahead::ComputeReady(size_t k, VisibilityQuery* query) {
+  Slot& slot = slots_[k % kSlots];
+  Compute(k, query, &slot.frame);
+  slot.ready.store(k + 1, std::memory_order_release);
 }
 
 const FrameLookahead::Frame* FrameLookahead::Take(TimeNs t_cam, VisibilityQuery* helper) {

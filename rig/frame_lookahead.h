@@ -81,6 +81,9 @@ class FrameLookahead {
   void Work();
   // Frame k's pose and visible points, with `query`, into `frame`.
   void Compute(size_t k, VisibilityQuery* query, Frame* frame) const;
+  // Frame k (claimed by the calling thread) computed into its slot and marked ready for the
+  // caller; the worker's frames and those the caller computes ahead of its own.
+  void ComputeReady(size_t k, VisibilityQuery* query);
   // Caller: makes frame k (= next_) ready in its slot: the worker's result, or computed here with
   // `helper` if the worker has not claimed it (`compute` false: a skipped frame, claimed only).
   void AwaitOrClaim(size_t k, bool compute, VisibilityQuery* helper);

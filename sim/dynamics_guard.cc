@@ -104,7 +104,9 @@ absl::StatusOr<DynamicsGuard> DynamicsGuard::Create(const DynamicsGuardParams& p
   if (params.on_violation != "error" && imu_sampling.has_value() &&
       ImuSamplesEveryCheckTime(*imu_sampling, span.begin, options.sample_step_ns)) {
     guard.sampler_ = std::make_unique<FeasibilitySampler>(trajectory, options);
-    return guard;
+    // An error known now still refuses the run before it starts.
+    if (!guard.sampler_->control_points_failed()) return guard;
+    guard.sampler_.reset();
   }
   guard.report_ = AnalyzeFeasibility(trajectory, options);
   VISIM_RETURN_IF_ERROR(guard.CheckReport());
@@ -139,6 +141,8 @@ void DynamicsGuard::Clip(ImuSample* sample) {
 
 nlohmann::json DynamicsGuard::ToJson() const {
   nlohmann::json j = report_.ToJson();
+  // Asked for before the run has finished the check it feeds (Simulator::Summary() mid-run).
+  if (sampler_ != nullptr) j["pending"] = true;
   j["platform"] = params_.platform;
   j["on_violation"] = params_.on_violation;
   j["over_limits"] = report_.over_limits();

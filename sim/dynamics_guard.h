@@ -68,7 +68,8 @@ struct ImuSampling {
 };
 
 // Whether that stream's samples include every time the check samples after span_begin (every
-// check_step): true at 200 Hz and its whole multiples with a first sample on the grid.
+// check_step): true when the IMU's period is a whole number of ns dividing the step (200, 400,
+// 800, 1000 Hz... for 5 ms; not 300 or 600 Hz) and its first sample is on the grid.
 bool ImuSamplesEveryCheckTime(const ImuSampling& imu, TimeNs span_begin, TimeNs check_step);
 
 class DynamicsGuard {
@@ -76,10 +77,11 @@ class DynamicsGuard {
   // Checks `trajectory` over `span`. FailedPrecondition when on_violation is "error" and a limit
   // is exceeded, or when the feasibility check finds an error (naming every one).
   //
-  // With `imu_sampling` whose samples include the check's times (and on_violation not "error"),
-  // the check is left to the run instead: the IMU hands its kinematics to sampler(), and
-  // FinishSampling() completes the report (the same report, without evaluating the trajectory
-  // a second time at those times) and returns these errors.
+  // With `imu_sampling` whose samples include the check's times (and on_violation not "error",
+  // which must refuse the run before it starts), the sampling is left to the run instead: the
+  // IMU hands its kinematics to sampler(), and FinishSampling() completes the report (the same
+  // report, without evaluating the trajectory a second time at those times) and returns these
+  // errors. The control points' check still fails here.
   static absl::StatusOr<DynamicsGuard> Create(const DynamicsGuardParams& params,
                                               const std::optional<ImuParams>& imu,
                                               const Trajectory& trajectory, TimeRange span,
@@ -87,11 +89,14 @@ class DynamicsGuard {
 
   // The check's sampler while the run feeds it, else null.
   KinematicsObserver* sampler() { return sampler_.get(); }
+  // The sampling left to the run has stopped at an error; FinishSampling() returns it.
+  bool sampling_failed() const { return sampler_ != nullptr && sampler_->sampling_failed(); }
   // Completes a check left to the run (a no-op otherwise): evaluates what the run did not offer
   // and returns the errors Create() would have.
   absl::Status FinishSampling();
 
-  // Complete once Create() or FinishSampling() has returned.
+  // Complete once Create() (or, with the sampling left to the run, FinishSampling()) has
+  // returned; until then ToJson() marks it "pending".
   const FeasibilityReport& report() const { return report_; }
   bool clips() const { return clip_; }
   // Clips one sample's measurements to the IMU range (on_violation = "clip"), counting it.

@@ -236,7 +236,16 @@ bool Simulator::RefillImu() {
   auto n = imu_->Generate(*trajectory_, absl::MakeSpan(imu_buffer_));
   imu_timer_.Stop();
   if (!n.ok()) {
-    status_ = n.status();
+    // A time the trajectory cannot evaluate: the dynamics check, finished here, names it as the
+    // up-front check did, if one of its own times is among them.
+    const absl::Status check = FinishDynamics();
+    status_ = check.ok() ? n.status() : check;
+    imu_done_ = true;
+    return false;
+  }
+  if (dynamics_->sampling_failed()) {
+    // Before any of these samples is handed out.
+    status_ = FinishDynamics();
     imu_done_ = true;
     return false;
   }
@@ -280,7 +289,7 @@ bool Simulator::Next(Event* event) {
     }
     if (imu_done_ && camera < 0) {
       // The end of the run: the dynamics check the IMU stream fed, if any, is completed.
-      status_ = dynamics_->FinishSampling();
+      status_ = FinishDynamics();
       return false;
     }
     // At equal times the IMU sample goes first (OpenVINS's rule).
@@ -292,6 +301,14 @@ bool Simulator::Next(Event* event) {
     if (EmitFrame(camera, event)) return true;
     // That camera has run out; look again.
   }
+}
+
+absl::Status Simulator::FinishDynamics() {
+  const Stopwatch clock;
+  const absl::Status status = dynamics_->FinishSampling();
+  if (imu_ != nullptr) imu_->set_kinematics_observer(nullptr);  // the sampler is gone
+  time_trajectory_ += clock.Elapsed();
+  return status;
 }
 
 absl::StatusOr<TrueState> Simulator::TrueStateAt(TimeNs t) const {

@@ -95,7 +95,9 @@ class Simulator {
   // The scene's world, or null without one.
   const World* world() const { return world_.get(); }
   // Counts, built components, the trajectory's build report, the dynamics check, the warnings and
-  // time per stage so far.
+  // time per stage so far. With an IMU whose samples include the dynamics check's times, the
+  // check is fed by the IMU stream and complete once Next() has returned false (before, its
+  // block says "pending" and holds no samples yet).
   nlohmann::json Summary() const;
   // One line each: what the trajectory construction noticed, each dynamics limit exceeded, and
   // (once samples exist) noise processes that clipped more than 1 % of them; a camera that saw
@@ -108,6 +110,8 @@ class Simulator {
   Simulator(const SceneParams& scene, const SimulatorOptions& options);
   absl::Status Build();
   bool RefillImu();
+  // Completes the dynamics check the IMU stream fed (a no-op otherwise): its errors.
+  absl::Status FinishDynamics();
   absl::Status BuildCameras();
   // The cameras' visibility on second threads (options_.camera_lookahead), once the rig is final.
   void StartCameraLookahead();

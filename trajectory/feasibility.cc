@@ -15,6 +15,8 @@
 namespace visim {
 namespace {
 
+constexpr size_t kSamplingBlock = 256;  // times per EvaluateSorted call
+
 // Tracks one quantity's peak and its samples over the limit.
 void ObservePeak(double value, TimeNs t, DynamicsPeak* peak) {
   if (value > peak->peak) {
@@ -71,7 +73,9 @@ FeasibilitySampler::FeasibilitySampler(const Trajectory& trajectory,
       options_(options),
       range_(options.range.value_or(trajectory.valid_range())),
       step_(std::max<TimeNs>(1, options.sample_step_ns)),
-      next_(range_.begin) {
+      next_(range_.begin),
+      block_(kSamplingBlock) {
+  block_times_.reserve(kSamplingBlock);
   report_.begin = range_.begin;
   report_.end = range_.end;
   report_.duration_s = NanosToReportSeconds(range_.duration());
@@ -125,14 +129,12 @@ void FeasibilitySampler::Advance() {
 
 void FeasibilitySampler::EvaluateGridBefore(TimeNs limit) {
   // A block of grid times at a time (EvaluateSorted: the spline's batched kernel).
-  constexpr size_t kBlock = 256;
-  std::vector<TimeNs> times;
-  std::vector<Kinematics> block(kBlock);
-  times.reserve(kBlock);
+  std::vector<TimeNs>& times = block_times_;
+  std::vector<Kinematics>& block = block_;
   while (!finished_sampling_ && next_ < limit) {
     times.clear();
     TimeNs t = next_;
-    for (bool last = false; times.size() < kBlock && t < limit && !last;) {
+    for (bool last = false; times.size() < kSamplingBlock && t < limit && !last;) {
       times.push_back(t);
       last = t == range_.end;
       t = std::min(t + step_, range_.end);

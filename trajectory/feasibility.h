@@ -83,11 +83,12 @@ FeasibilityReport AnalyzeFeasibility(const Trajectory& trajectory,
                                      const FeasibilityOptions& options = {});
 
 // The same report, with the kinematics at its sampling times taken from a caller that evaluates
-// the trajectory at those times anyway: a simulation's IMU stream (at 200 Hz and its multiples
-// every 5 ms sample is an IMU sample) passes its kinematics to Observe() as it goes, so the check
-// costs no evaluations of its own but the grid times no IMU sample hit (the span's start and
-// end). Kinematics at the same time are the same bits however they were batched, so the report
-// is AnalyzeFeasibility's.
+// the trajectory at those times anyway: a simulation's IMU stream (at 200, 400, 800, 1000 Hz...,
+// every 5 ms time is an IMU sample time) passes its kinematics to Observe() as it goes, so the
+// check evaluates only the times no IMU sample hit (the span's start and end). For a trajectory
+// whose EvaluateSorted gives Evaluate's bits however the times are batched (every built-in one;
+// the spline's four-lane kernel is bit-identical to its scalar path), the report is
+// AnalyzeFeasibility's to the bit.
 class FeasibilitySampler : public KinematicsObserver {
  public:
   // `trajectory` must outlive the sampler.
@@ -99,6 +100,13 @@ class FeasibilitySampler : public KinematicsObserver {
 
   // Evaluates the sampling times still to come, then runs the checks that need no sampling.
   FeasibilityReport Finish() &&;
+
+  // The control points' rotation check (run at construction) failed: the report will be an
+  // error whatever the sampling finds.
+  bool control_points_failed() const { return !control_point_error_.empty(); }
+  // The sampling stopped at an error (a time the trajectory cannot evaluate inside its range, or
+  // kinematics that are not finite): Finish() would report it now.
+  bool sampling_failed() const { return !report_.errors.empty(); }
 
  private:
   // The control points' rotation steps, at construction: they need no sampling, and their
@@ -118,6 +126,10 @@ class FeasibilitySampler : public KinematicsObserver {
   bool finished_sampling_ = false;  // range_.end sampled, or an error stopped the sampling
   FeasibilityReport report_;
   std::string control_point_error_;  // reported after the sampling's errors, as before
+  // EvaluateGridBefore's block of times and kinematics, allocated once (a caller such as the
+  // IMU stream allocates nothing while it runs).
+  std::vector<TimeNs> block_times_;
+  std::vector<Kinematics> block_;
   bool have_previous_ = false;
   TimeNs previous_t_ = 0;
   Eigen::Vector3d previous_p_GI_ = Eigen::Vector3d::Zero();

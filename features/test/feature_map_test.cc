@@ -267,6 +267,31 @@ TEST(VisibilityQuery, ResultsObeyTheVisibilityRule) {
   }
 }
 
+// FindInto gives Find's points in the front of a buffer that keeps its size as a capacity: a
+// query with fewer points into a buffer that held more returns its own count, not the buffer's.
+TEST(VisibilityQuery, FindIntoReturnsFindsPointsInFrontOfAReusedBuffer) {
+  testing::TestPinhole camera;
+  const FeatureMap map = ScatteredMap(20000, 2.0, 5);
+  VisibilityQuery query(&camera, VisibilityLimits{0.1, 7.0});
+  VisibilityQuery reference(&camera, VisibilityLimits{0.1, 7.0});
+  const Eigen::Matrix3d R_GC = ForwardCameraRotation();
+  std::vector<VisiblePoint> buffer;
+  size_t largest = 0;
+  for (const double x : {10.0, 1000.0, 10.0, 30.0}) {  // many points, none, many, some
+    const Eigen::Vector3d p_GC(x, 0, 1);
+    const size_t n = query.FindInto(map, R_GC, p_GC, &buffer);
+    const auto expected = reference.Find(map, R_GC, p_GC);
+    ASSERT_EQ(n, expected.size()) << x;
+    ASSERT_GE(buffer.size(), std::max(n, largest)) << x;  // never shrunk
+    largest = std::max(largest, buffer.size());
+    for (size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(buffer[i].index, expected[i].index) << x << " " << i;
+      ASSERT_EQ(buffer[i].uv, expected[i].uv) << x << " " << i;
+    }
+  }
+  EXPECT_GT(largest, 0u);
+}
+
 // The point of the index: on a long map, a query looks at the points near the camera only.
 TEST(VisibilityQuery, TouchesOnlyPointsNearTheFrustum) {
   testing::TestPinhole camera;

@@ -189,13 +189,20 @@ TEST(DynamicsGuardTest, TheImuStreamFeedsTheCheckWhenItSamplesEveryCheckTime) {
   EXPECT_FALSE(ImuSamplesEveryCheckTime({400.0, 0}, 0, kStep));         // not after the start
 
   // A teleport and a yaw, so that peaks, counts and the first times over a limit are compared.
+  // A span ending off the IMU's grid too (duration_s), so that the check's end time is one the
+  // sampler evaluates itself.
   const std::string poses = WritePoses("teleport_stream.txt", 20.0, 0.3, 1000.0);
-  for (const double rate : {200.0, 400.0, 300.0}) {
-    auto sim = Simulator::Create(Scene(poses, nullptr, {{"rate_hz", rate}}));
+  for (const double rate : {200.0, 400.0, 300.0, -400.0}) {
+    SceneParams scene = Scene(poses, nullptr, {{"rate_hz", std::abs(rate)}});
+    if (rate < 0) scene.duration_s = 13.0001237;
+    auto sim = Simulator::Create(scene);
     ASSERT_TRUE(sim.ok()) << sim.status();
+    // Fed by the stream (not at 300 Hz), the check is pending until the run ends.
+    EXPECT_EQ((*sim)->Summary()["feasibility"].contains("pending"), rate != 300.0) << rate;
     Simulator::Event e;
     while ((*sim)->Next(&e)) {
     }
+    EXPECT_FALSE((*sim)->Summary()["feasibility"].contains("pending"));
     ASSERT_TRUE((*sim)->status().ok()) << (*sim)->status();
     FeasibilityOptions options;
     options.range = TimeRange{(*sim)->start_time(), (*sim)->end_time()};

@@ -59,6 +59,14 @@ struct Shortest {
   static char* Write(double v, char* out) { return WriteShortestDouble(v, out); }
 };
 
+// CPU time per value, and characters per value, over the iterations of `values_per_iteration`.
+void SetCounters(size_t values_per_iteration, int64_t chars, benchmark::State* state) {
+  const double doubles = static_cast<double>(state->iterations()) * values_per_iteration;
+  state->counters["per_double"] =
+      benchmark::Counter(doubles, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state->counters["chars_per_double"] = static_cast<double>(chars) / doubles;
+}
+
 template <typename Formatter>
 void BM_Format(benchmark::State& state) {
   const std::vector<double> values = Values(static_cast<Kind>(state.range(0)));
@@ -73,10 +81,7 @@ void BM_Format(benchmark::State& state) {
     }
     benchmark::ClobberMemory();
   }
-  const double doubles = static_cast<double>(state.iterations()) * values.size();
-  state.counters["per_double"] =
-      benchmark::Counter(doubles, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["chars_per_double"] = static_cast<double>(chars) / doubles;
+  SetCounters(values.size(), chars, &state);
 }
 
 // Values two at a time with WriteShortestDoublePair ("a,b"), the time again per value.
@@ -91,10 +96,7 @@ void BM_FormatPairs(benchmark::State& state) {
     }
     benchmark::ClobberMemory();
   }
-  const double doubles = static_cast<double>(state.iterations()) * values.size();
-  state.counters["per_double"] =
-      benchmark::Counter(doubles, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["chars_per_double"] = static_cast<double>(chars) / doubles;
+  SetCounters(values.size(), chars, &state);
 }
 
 #define VISIM_FORMAT_KINDS ArgName("kind")->DenseRange(kMeasurement, kBits)

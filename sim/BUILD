@@ -292,6 +292,8 @@ visim_cc_test(
         ":run",
         ":scene",
         ":simulator",
+        "//plugins:registry",
+        "//trajectory",
         "@absl",
         "@gtest//:gtest_main",
     ],

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <string>
 
 #include "absl/strings/str_format.h"
@@ -15,7 +16,9 @@
 #include "gtest/gtest.h"
 #include "sim/run.h"
 #include "sim/scene.h"
+#include "plugins/registry.h"
 #include "sim/simulator.h"
+#include "trajectory/trajectory.h"
 
 namespace visim {
 namespace {
@@ -212,6 +215,72 @@ TEST(DynamicsGuardTest, TheImuStreamFeedsTheCheckWhenItSamplesEveryCheckTime) {
     ASSERT_GT(expected["peaks"]["acceleration"]["samples_over"].get<int64_t>(), 0);
     for (const auto& [key, value] : expected.items())
       EXPECT_EQ(got[key], value) << rate << " " << key;
+  }
+}
+
+// A plugin's bug the check catches: a 10 s walk whose acceleration is NaN at 6 s.
+struct NanAtSixSecondsParams {
+  template <typename V>
+  void Fields(V&) {}
+};
+
+class NanAtSixSecondsTrajectory : public Trajectory {
+ public:
+  using Params = NanAtSixSecondsParams;
+  static constexpr TimeNs kNanAt = 6 * kNanosPerSecond;
+  static absl::StatusOr<std::unique_ptr<NanAtSixSecondsTrajectory>> Create(const Params&) {
+    return std::make_unique<NanAtSixSecondsTrajectory>();
+  }
+  TimeRange valid_range() const override { return {0, 10 * kNanosPerSecond}; }
+  bool Evaluate(TimeNs t, Derivatives, Kinematics* out) const override {
+    if (t < 0 || t > 10 * kNanosPerSecond) return false;
+    *out = Kinematics();
+    out->p_GI.x() = 0.5 * NanosToSeconds(t);
+    out->v_G.x() = 0.5;
+    if (t == kNanAt) out->a_G.x() = std::nan("");
+    return true;
+  }
+};
+
+}  // namespace
+}  // namespace visim
+
+VISIM_REGISTER_PLUGIN(visim::Trajectory, visim::NanAtSixSecondsTrajectory, "test_nan_at_6s",
+                      "test only: NaN acceleration at 6 s");
+
+namespace visim {
+namespace {
+
+// Fed by the IMU stream, the check still refuses such a trajectory with the message the up-front
+// check gave (on_violation "error" checks up front, so both paths are compared), and the stream
+// stops before handing out the samples of the chunk that holds the NaN.
+TEST(DynamicsGuardTest, NonFiniteKinematicsFailTheRunWithTheCheckMessageEitherWay) {
+  for (const char* on_violation : {"warn", "error"}) {
+    const nlohmann::json json = {{"trajectory", {{"type", "test_nan_at_6s"}}},
+                                 {"imu", {{"rate_hz", 400}}},
+                                 {"dynamics", {{"on_violation", on_violation}}},
+                                 {"start_distance_m", 0.0},
+                                 {"outputs", nlohmann::json::array()}};
+    absl::StatusOr<SceneParams> scene = ReadScene(json, "nan scene", "");
+    ASSERT_TRUE(scene.ok()) << scene.status();
+    absl::StatusOr<std::unique_ptr<Simulator>> sim = Simulator::Create(*scene);
+    absl::Status status = sim.ok() ? absl::OkStatus() : sim.status();
+    TimeNs last_sample = 0;
+    if (sim.ok()) {
+      EXPECT_STREQ(on_violation, "warn");  // "error" is refused up front
+      Simulator::Event e;
+      while ((*sim)->Next(&e)) {
+        if (e.imu != nullptr) last_sample = e.imu->t;
+      }
+      status = (*sim)->status();
+      EXPECT_LT(last_sample, NanAtSixSecondsTrajectory::kNanAt);
+      EXPECT_GT(last_sample, NanAtSixSecondsTrajectory::kNanAt - kNanosPerSecond);
+    }
+    EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition) << on_violation;
+    EXPECT_THAT(std::string(status.message()),
+                HasSubstr("the trajectory fails the dynamics check: non-finite kinematics at t = "
+                          "6.000000000 s"))
+        << on_violation;
   }
 }
 

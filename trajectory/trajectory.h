@@ -62,7 +62,10 @@ class Trajectory {
   virtual bool Evaluate(TimeNs t, Derivatives order, Kinematics* out) const = 0;
 
   // The same for a non-decreasing run of times (an IMU stream); implementations reuse segment
-  // work between neighbouring times. Returns false if any time is outside the valid range.
+  // work between neighbouring times. Returns false if any time is outside the valid range. Each
+  // time should get exactly Evaluate()'s bits, however the times are batched: the dynamics
+  // check takes the IMU stream's kinematics for its own times (trajectory/feasibility.h), and its
+  // report then equals the check run on its own only if they agree.
   virtual bool EvaluateSorted(absl::Span<const TimeNs> times, Derivatives order,
                               Kinematics* out) const {
     for (size_t i = 0; i < times.size(); ++i) {

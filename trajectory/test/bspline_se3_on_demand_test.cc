@@ -106,7 +106,9 @@ TEST(BsplineSe3OnDemandTest, EvaluationsInAnyOrderGiveTheWholeConstructionsBits)
     ASSERT_EQ((*at_knots)->EvaluateAt(knots.KnotFloor(k), fraction, Derivatives::kAcceleration, &a),
               inside)
         << k;
-    if (inside) ASSERT_TRUE(SameBits(a, b)) << "knot " << k;
+    if (inside) {
+      ASSERT_TRUE(SameBits(a, b)) << "knot " << k;
+    }
   }
   // A sorted batch across every chunk (the four-lane kernel's path), on a fresh spline.
   auto fresh = BsplineSe3Trajectory::FromPoses(poses);
@@ -214,7 +216,9 @@ TEST(BsplineSe3OnDemandTest, RotationStepVerdictIsTheWholeConstructions) {
           CheckControlRotationSteps(control, (*loose)->knots(), bound, "", poses);
       auto spline = BsplineSe3Trajectory::FromPoses(poses, checked);
       ASSERT_EQ(spline.ok(), whole.ok()) << "bound " << bound;
-      if (!whole.ok()) EXPECT_EQ(spline.status().message(), whole.message());
+      if (!whole.ok()) {
+        EXPECT_EQ(spline.status().message(), whole.message());
+      }
     }
     const absl::Span<const StampedPose> table(poses.data(), poses.size() - 1);
     ControlStepScreen at_largest(table, (*loose)->knots(), largest);

@@ -14,9 +14,9 @@
 #include "absl/strings/str_format.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "plugins/registry.h"
 #include "sim/run.h"
 #include "sim/scene.h"
-#include "plugins/registry.h"
 #include "sim/simulator.h"
 #include "trajectory/trajectory.h"
 

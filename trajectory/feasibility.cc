@@ -70,7 +70,6 @@ absl::Span<const StampedPose> PosesWithin(absl::Span<const StampedPose> poses,
 FeasibilitySampler::FeasibilitySampler(const Trajectory& trajectory,
                                        const FeasibilityOptions& options)
     : trajectory_(trajectory),
-      options_(options),
       range_(options.range.value_or(trajectory.valid_range())),
       step_(std::max<TimeNs>(1, options.sample_step_ns)),
       next_(range_.begin),
@@ -88,10 +87,10 @@ FeasibilitySampler::FeasibilitySampler(const Trajectory& trajectory,
        limits.max_angular_acceleration_rad_s2},
       {"jerk", "m/s^3", 0.0, range_.begin, limits.max_jerk_m_s3},
   };
-  CheckControlPoints();
+  CheckControlPoints(options.max_control_point_rotation_rad);
 }
 
-void FeasibilitySampler::CheckControlPoints() {
+void FeasibilitySampler::CheckControlPoints(double max_step_rad) {
   const Trajectory::ControlPoseWindow window = trajectory_.ControlPosesShaping(range_);
   report_.control_point_count = window.total;
   const absl::Span<const StampedPose> shaping = window.poses;
@@ -104,9 +103,8 @@ void FeasibilitySampler::CheckControlPoints() {
   // The same check the spline constructions run, for models that do not run it themselves. It
   // compares the same angles as the loop above with ">", so it can only fail if their maximum is
   // over the bound (and then it names the first step over it).
-  if (report_.max_control_point_rotation_rad > options_.max_control_point_rotation_rad) {
-    const absl::Status steps =
-        CheckPoseRotationSteps(shaping, options_.max_control_point_rotation_rad, "", window.first);
+  if (report_.max_control_point_rotation_rad > max_step_rad) {
+    const absl::Status steps = CheckPoseRotationSteps(shaping, max_step_rad, "", window.first);
     if (!steps.ok()) control_point_error_ = absl::StrCat("control points: ", steps.message());
   }
 }

@@ -111,7 +111,7 @@ class FeasibilitySampler : public KinematicsObserver {
  private:
   // The control points' rotation steps, at construction: they need no sampling, and their
   // copy of the control poses is freed before a run's larger allocations (the map).
-  void CheckControlPoints();
+  void CheckControlPoints(double max_step_rad);
   // Evaluates and samples the sampling times before `limit`, a block of them at a time.
   void EvaluateGridBefore(TimeNs limit);
   // Takes `k` as the kinematics at the next sampling time next_, and moves on.
@@ -119,7 +119,6 @@ class FeasibilitySampler : public KinematicsObserver {
   void Advance();
 
   const Trajectory& trajectory_;
-  FeasibilityOptions options_;
   TimeRange range_;
   TimeNs step_;
   TimeNs next_;  // the next sampling time: range_.begin, every step_ after it, then range_.end

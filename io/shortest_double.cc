@@ -71,7 +71,7 @@ struct Decimal {
 // to even reads them back as c). Scaled by 10^-k, the interval is between 1 and 10 units wide, so
 // it holds at most one multiple of 10 (the shorter candidate) and at least one of s, s + 1 around
 // the value.
-inline __attribute__((always_inline)) Decimal ShortestDecimal(uint64_t c, int q) {
+__attribute__((noinline)) Decimal ExactShortestDecimal(uint64_t c, int q) {
   const uint64_t open = c & 1;
   // The value and its interval's ends in quarter units of 2^q.
   const uint64_t cb = c << 2;
@@ -110,6 +110,55 @@ inline __attribute__((always_inline)) Decimal ShortestDecimal(uint64_t c, int q)
   const uint64_t shorter = (sp10_in ^ tp10_in) & (s >= 10);
   const uint64_t shorter_value = sp10 + 10 * tp10_in;
   return {nearest ^ ((nearest ^ shorter_value) & (0 - shorter)), k};
+}
+
+// The same decimal, found with one product instead of three for a normal value that is not at the
+// bottom of its binade (c > 2^52), after Xiang JunBo's observation (also used by V. Zverovich's
+// Zmij): scaled by 10^-(k+1) instead of 10^-k (k = floor(log10(2^q))), the interval is less than
+// one unit wide. So the integer below or above the scaled value is the shorter candidate when it
+// lies inside, and otherwise the answer is the scaled value to one more digit, rounded to nearest;
+// the interval's half-width is the same power of ten, shifted. The product's error is below two
+// units of 2^-64, so a decision within kMargin of its boundary (an exact tie, a value exactly on an
+// interval end, a short exact decimal such as 1.25) is left to ExactShortestDecimal: false then.
+inline __attribute__((always_inline)) bool FastShortestDecimal(uint64_t c, int q, Decimal* out) {
+  constexpr uint64_t kMargin = 8;  // in units of 2^-64 of the scaled value
+  const int k = FloorLog10Pow2(q);
+  const int e = -(k + 1);
+  // t = q + floor(log2(10^e)) lies in [-4, -1] (shortest_double_table.py checks it), so the
+  // shifted significand keeps below 2^56 and w is the scaled value in units of 2^-65.
+  const int t = q + FloorLog2Pow10(e);
+  const uint64_t* g = kPow10[e - kMinExponent];
+  const uint64_t cs = c << (t + 4);
+  const uint128 w = static_cast<uint128>(g[0]) * cs + ((static_cast<uint128>(g[1]) * cs) >> 64);
+  const uint64_t integral = static_cast<uint64_t>(w >> 65);
+  const uint64_t fraction = static_cast<uint64_t>(w >> 1);
+  const uint64_t to_next = 0 - fraction;  // 2^64 - fraction: up to the next integer
+  // Half the spacing, 2^(q-1) * 10^e in the same units: g / 2^(62 - t), g < 2^126.
+  const uint64_t half_ulp = ((g[0] << 2) | (g[1] >> 62)) >> -t;
+  // The digit after the integer part, to nearest (10 * fraction in 64.64 fixed point).
+  const uint128 tenfold = static_cast<uint128>(fraction) * 10;
+  const uint64_t digit_floor = static_cast<uint64_t>(tenfold >> 64);
+  const uint64_t digit_rest = static_cast<uint64_t>(tenfold);
+  // |a - b| <= m as one unsigned comparison.
+  const auto near = [](uint64_t a, uint64_t b, uint64_t m) { return a - b + m <= 2 * m; };
+  if (near(fraction, 0, kMargin) | near(fraction, half_ulp, kMargin) |
+      near(to_next, half_ulp, kMargin) | near(digit_rest, uint64_t{1} << 63, 10 * kMargin)) {
+    return false;
+  }
+  const uint64_t down = fraction < half_ulp;
+  const uint64_t up = to_next < half_ulp;
+  const uint64_t longer = integral * 10 + digit_floor + (digit_rest >> 63);
+  const uint64_t shorter = integral + up;
+  const uint64_t use_shorter = down | up;
+  out->digits = longer ^ ((longer ^ shorter) & (0 - use_shorter));
+  out->exponent = k + static_cast<int>(use_shorter);
+  return true;
+}
+
+inline __attribute__((always_inline)) Decimal ShortestDecimal(uint64_t c, int q) {
+  Decimal decimal;
+  if (c > kHiddenBit && FastShortestDecimal(c, q, &decimal)) return decimal;
+  return ExactShortestDecimal(c, q);
 }
 
 int DecimalLength(uint64_t x) {                                // x >= 1
@@ -163,14 +212,17 @@ char* WriteExactInteger(uint128 value, char* out) {
 inline __attribute__((always_inline)) char* WriteDecimal(Decimal decimal, uint64_t c, int q,
                                                          char* out) {
   // Pad to exactly 17 digits: one leading digit, then two words of 8 whose trailing zero bytes
-  // count the trailing zero digits. Schubfach's digits have 16 or 17 (a select, as either is
+  // count the trailing zero digits. A normal value's digits number 15 to 17 (selects, as each is
   // common); only subnormals and small integers need the general count.
   int length;
   uint64_t padded;
-  if (decimal.digits >= kPowersOfTen[15]) {
-    const bool sixteen = decimal.digits < kPowersOfTen[16];
-    length = 17 - sixteen;
-    padded = sixteen ? decimal.digits * 10 : decimal.digits;
+  if (decimal.digits >= kPowersOfTen[14]) {
+    const bool below16 = decimal.digits < kPowersOfTen[16];
+    const bool below15 = decimal.digits < kPowersOfTen[15];
+    length = 17 - below16 - below15;
+    uint64_t scale = below16 ? 10 : 1;
+    scale = below15 ? 100 : scale;
+    padded = decimal.digits * scale;
   } else {
     length = DecimalLength(decimal.digits);
     padded = decimal.digits * kPowersOfTen[17 - length];

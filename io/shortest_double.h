@@ -17,9 +17,10 @@ inline constexpr int kShortestDoubleScratchChars = 40;
 // does ("123456789012345683968"), and the specials are "inf", "-inf", "nan", "-nan", "-0".
 // `out` must have kShortestDoubleScratchChars writable bytes; returns the end of the text.
 //
-// Schubfach (R. Giulietti, "The Schubfach way to render doubles", 2020): one 126-bit scaled
-// power of ten and three 64x128-bit products find the digits, with no loop over digits and no
-// big-number fallback; 1.1-1.5x the speed of libstdc++'s Ryu-based std::to_chars
+// Schubfach (R. Giulietti, "The Schubfach way to render doubles", 2020) with Xiang JunBo's
+// scaling: one 126-bit scaled power of ten and one 64x128-bit product find the digits of nearly
+// every value, three products those within a few units of a tie or an interval end; no loop over
+// digits and no big-number fallback. 1.3-1.7x the speed of libstdc++'s Ryu-based std::to_chars
 // (docs/performance/formatting.md).
 char* WriteShortestDouble(double value, char* out);
 

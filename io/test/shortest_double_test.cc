@@ -183,6 +183,48 @@ TEST(ShortestDouble, EveryDigitCountAtEveryExponent) {
   ExpectSameAsToChars(values);
 }
 
+// Values exactly on a decision's boundary, built with integer arithmetic: the end of the rounding
+// interval on an integer of the 10^-(k+1) scale (whether it belongs to the interval depends on the
+// significand's parity), and the value scaled by 10^-k exactly halfway between two integers (a tie
+// for the last digit). The formatter's one-product path cannot tell these from their neighbours
+// and must leave them to the exact search; random values almost never land on them.
+TEST(ShortestDouble, ExactIntervalEndsAndTies) {
+  std::vector<double> values;
+  // c * 2^q with 10^k <= 2^q < 10^(k+1): its interval ends are (2c +- 1) * 2^(q-1), integers of
+  // the 10^-(k+1) scale when 2^(k+1) divides 2^(q-1) and 5^(k+1) divides 2c +- 1.
+  for (int q = 1; q <= 80; ++q) {
+    const int j = static_cast<int>(std::floor(q * std::log10(2.0))) + 1;
+    if (q - 1 < j) continue;
+    uint64_t five_j = 1;
+    bool fits = true;
+    for (int i = 0; i < j && fits; ++i) {
+      fits = five_j < (uint64_t{1} << 53) / 5;
+      five_j *= 5;
+    }
+    if (!fits) break;
+    for (const uint64_t residue : {(five_j - 1) / 2, (five_j + 1) / 2}) {  // 2c + 1, 2c - 1
+      uint64_t c = residue + ((uint64_t{1} << 52) - residue + five_j) / five_j * five_j;
+      for (int m = 0; m < 6 && c < (uint64_t{1} << 53); ++m, c += five_j) {
+        values.push_back(std::ldexp(static_cast<double>(c), q));
+      }
+    }
+  }
+  // c * 2^q with q < 0 scaled by 10^-k (k = floor(log10(2^q)) < 0) is c * 5^-k * 2^(q-k), half an
+  // odd integer when c is an odd multiple of 2^(k - q - 1).
+  std::mt19937_64 rng(5);
+  for (int q = -1; q >= -80; --q) {
+    const int k = static_cast<int>(std::floor(q * std::log10(2.0)));
+    const int z = k - q - 1;
+    if (z < 0 || z > 51) continue;
+    for (int sample = 0; sample < 6; ++sample) {
+      const uint64_t odd = ((uint64_t{1} << (52 - z)) | (rng() >> (12 + z))) | 1;
+      values.push_back(std::ldexp(static_cast<double>(odd << z), q));
+    }
+  }
+  EXPECT_GT(values.size(), 400u);
+  ExpectSameAsToChars(values);
+}
+
 TEST(ShortestDouble, RandomBitPatterns) {
   std::mt19937_64 rng(20261215);
   int n = 0;

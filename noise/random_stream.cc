@@ -308,7 +308,21 @@ double RandomStream::Uniform(double lo, double hi) { return lo + (hi - lo) * Uni
 double RandomStream::Normal() { return ZigguratNormal(*this); }
 
 void RandomStream::Normals(double* out, int n) {
-  for (int i = 0; i < n; ++i) out[i] = ZigguratNormal(*this);
+  // ZigguratNormal's fast path on a copy of the state in locals: through s_, every draw stored
+  // the state and the next one loaded it back, a store-to-load forwarding delay on the chain of
+  // every value. The slow path works on s_, so the copy goes back for it.
+  uint64_t s0 = s_[0], s1 = s_[1], s2 = s_[2], s3 = s_[3];
+  for (int i = 0; i < n; ++i) {
+    const ZigguratDraw d(Step(s0, s1, s2, s3));
+    if (d.x < kZigguratX[d.layer + 1]) {
+      out[i] = WithSign(d.x, d.bits);
+      continue;
+    }
+    s_[0] = s0, s_[1] = s1, s_[2] = s2, s_[3] = s3;
+    out[i] = ZigguratSlowPath(*this, d);
+    s0 = s_[0], s1 = s_[1], s2 = s_[2], s3 = s_[3];
+  }
+  s_[0] = s0, s_[1] = s1, s_[2] = s2, s_[3] = s3;
 }
 
 uint64_t RandomStream::UniformInt(uint64_t n) {

@@ -68,17 +68,7 @@ class RandomStream {
   RandomStream(uint64_t seed, absl::string_view stream_name);
 
   // 64 uniformly distributed bits (xoshiro256**, Blackman & Vigna 2018).
-  uint64_t NextU64() {
-    const uint64_t result = Rotl(s_[1] * 5, 7) * 9;
-    const uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = Rotl(s_[3], 45);
-    return result;
-  }
+  uint64_t NextU64() { return Step(s_[0], s_[1], s_[2], s_[3]); }
 
   // Uniform in [0, 1), a multiple of 2^-53.
   double Uniform() { return static_cast<double>(NextU64() >> 11) * 0x1.0p-53; }
@@ -106,6 +96,18 @@ class RandomStream {
  private:
   RandomStream() = default;
   static constexpr uint64_t Rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  // One xoshiro256** step of the state s0..s3; returns its output.
+  static uint64_t Step(uint64_t& s0, uint64_t& s1, uint64_t& s2, uint64_t& s3) {
+    const uint64_t result = Rotl(s1 * 5, 7) * 9;
+    const uint64_t t = s1 << 17;
+    s2 ^= s0;
+    s3 ^= s1;
+    s1 ^= s2;
+    s0 ^= s3;
+    s2 ^= t;
+    s3 = Rotl(s3, 45);
+    return result;
+  }
   uint64_t s_[4];
 };
 

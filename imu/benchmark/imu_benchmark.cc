@@ -138,17 +138,20 @@ void BM_RandomStreamNextU64(benchmark::State& state) {
   RandomStream stream(1, "bench");
   for (auto _ : state) benchmark::DoNotOptimize(stream.NextU64());
 }
-void BM_RandomStreamNormals3(benchmark::State& state) {
+// Blocks of 3 (a noise process's axes) and of 256 (the rig's pixel noise).
+void BM_RandomStreamNormals(benchmark::State& state) {
   RandomStream stream(1, "bench");
-  double n[3];
+  const int n = static_cast<int>(state.range(0));
+  std::vector<double> values(n);
   for (auto _ : state) {
-    stream.Normals(n, 3);
-    benchmark::DoNotOptimize(n);
+    stream.Normals(values.data(), n);
+    benchmark::DoNotOptimize(values.data());
+    benchmark::ClobberMemory();
   }
-  state.SetItemsProcessed(3 * state.iterations());
+  state.SetItemsProcessed(n * state.iterations());
 }
 BENCHMARK(BM_RandomStreamNormal);
-BENCHMARK(BM_RandomStreamNormals3);
+BENCHMARK(BM_RandomStreamNormals)->Arg(3)->Arg(256);
 BENCHMARK(BM_RandomStreamNextU64);
 
 }  // namespace

@@ -66,6 +66,14 @@ struct Decimal {
   int exponent;
 };
 
+// Significant digits as they are laid out: the 16 digits of `block` (10^15 <= block < 10^16),
+// then a 17th digit `extra` (1-9, or 0 for none); the first digit is worth 10^e.
+struct Digits {
+  uint64_t block;
+  uint64_t extra;
+  int e;
+};
+
 // The shortest decimal in the rounding interval of c * 2^q (c > 0), the nearest of them when
 // several are, ties to an even last digit. The interval holds its ends when c is even (round half
 // to even reads them back as c). Scaled by 10^-k, the interval is between 1 and 10 units wide, so
@@ -120,7 +128,7 @@ __attribute__((noinline)) Decimal ExactShortestDecimal(uint64_t c, int q) {
 // the interval's half-width is the same power of ten, shifted. The product's error is below two
 // units of 2^-64, so a decision within kMargin of its boundary (an exact tie, a value exactly on an
 // interval end, a short exact decimal such as 1.25) is left to ExactShortestDecimal: false then.
-inline __attribute__((always_inline)) bool FastShortestDecimal(uint64_t c, int q, Decimal* out) {
+inline __attribute__((always_inline)) bool FastShortestDigits(uint64_t c, int q, Digits* out) {
   constexpr uint64_t kMargin = 8;  // in units of 2^-64 of the scaled value
   const int k = FloorLog10Pow2(q);
   const int e = -(k + 1);
@@ -147,23 +155,35 @@ inline __attribute__((always_inline)) bool FastShortestDecimal(uint64_t c, int q
   }
   const uint64_t down = fraction < half_ulp;
   const uint64_t up = to_next < half_ulp;
-  const uint64_t longer = integral * 10 + digit_floor + (digit_rest >> 63);
-  const uint64_t shorter = integral + up;
-  const uint64_t use_shorter = down | up;
-  out->digits = longer ^ ((longer ^ shorter) & (0 - use_shorter));
-  out->exponent = k + static_cast<int>(use_shorter);
+  // The shorter candidate, or the integer part with the digit after it (never 0: a multiple of
+  // 10 nearest to the tenfold value would put an integer in the interval). Either has 15 or 16
+  // digits before that digit, as the scaled value is in [2^52 / 10, 2^53).
+  const uint64_t longer = (down | up) ^ 1;
+  const uint64_t head = integral + up;
+  const uint64_t digit = (digit_floor + (digit_rest >> 63)) & (0 - longer);
+  const uint64_t below15 = head < kPowersOfTen[15];
+  out->block = below15 ? head * 10 + digit : head;
+  out->extra = below15 ? 0 : digit;
+  out->e = k + 16 - static_cast<int>(below15);
   return true;
-}
-
-inline __attribute__((always_inline)) Decimal ShortestDecimal(uint64_t c, int q) {
-  Decimal decimal;
-  if (c > kHiddenBit && FastShortestDecimal(c, q, &decimal)) return decimal;
-  return ExactShortestDecimal(c, q);
 }
 
 int DecimalLength(uint64_t x) {                                // x >= 1
   const int guess = ((64 - __builtin_clzll(x)) * 1233) >> 12;  // 1233 / 4096 ~ log10(2)
   return guess + (x >= kPowersOfTen[guess] ? 1 : 0);
+}
+
+// The digits of digits * 10^exponent (0 < digits < 10^17), padded to 17.
+__attribute__((noinline)) Digits ToDigits(Decimal decimal) {
+  const int length = DecimalLength(decimal.digits);
+  const uint64_t padded = decimal.digits * kPowersOfTen[17 - length];
+  return {padded / 10, padded % 10, decimal.exponent + length - 1};
+}
+
+inline __attribute__((always_inline)) Digits ShortestDigits(uint64_t c, int q) {
+  Digits digits;
+  if (c > kHiddenBit && FastShortestDigits(c, q, &digits)) return digits;
+  return ToDigits(ExactShortestDecimal(c, q));
 }
 
 // The 8 decimal digits of x < 10^8 as byte values 0-9, the first digit in the lowest byte: split
@@ -208,31 +228,19 @@ char* WriteExactInteger(uint128 value, char* out) {
   return out + 16;
 }
 
-// Lays out digits * 10^exponent (digits < 10^17) as std::to_chars does; c * 2^q is the value.
-inline __attribute__((always_inline)) char* WriteDecimal(Decimal decimal, uint64_t c, int q,
-                                                         char* out) {
-  // Pad to exactly 17 digits: one leading digit, then two words of 8 whose trailing zero bytes
-  // count the trailing zero digits. A normal value's digits number 15 to 17 (selects, as each is
-  // common); only subnormals and small integers need the general count.
-  int length;
-  uint64_t padded;
-  if (decimal.digits >= kPowersOfTen[14]) {
-    const bool below16 = decimal.digits < kPowersOfTen[16];
-    const bool below15 = decimal.digits < kPowersOfTen[15];
-    length = 17 - below16 - below15;
-    uint64_t scale = below16 ? 10 : 1;
-    scale = below15 ? 100 : scale;
-    padded = decimal.digits * scale;
-  } else {
-    length = DecimalLength(decimal.digits);
-    padded = decimal.digits * kPowersOfTen[17 - length];
-  }
-  const int e = decimal.exponent + length - 1;  // of the leading digit
-  // Split as 9 + 8 digits first, then 1 + 8, so both words' conversions start early.
-  const uint64_t high9 = padded / kPowersOfTen[8];
-  const uint64_t lower = EightDigits(static_cast<uint32_t>(padded - high9 * kPowersOfTen[8]));
-  const uint32_t lead = static_cast<uint32_t>(high9) / 100000000;
-  const uint64_t upper = EightDigits(static_cast<uint32_t>(high9) - lead * 100000000);
+// Lays out the digits as std::to_chars does; c * 2^q is the value.
+inline __attribute__((always_inline)) char* WriteDigits(Digits digits, uint64_t c, int q,
+                                                        char* out) {
+  // The leading digit, then two words of 8 (the 17th digit last) whose trailing zero bytes count
+  // the trailing zero digits.
+  const uint64_t high8 = digits.block / kPowersOfTen[8];
+  const uint64_t first = EightDigits(static_cast<uint32_t>(high8));
+  const uint64_t second =
+      EightDigits(static_cast<uint32_t>(digits.block - high8 * kPowersOfTen[8]));
+  const uint64_t lead = first & 0xFF;
+  const uint64_t upper = (first >> 8) | (second << 56);
+  const uint64_t lower = (second >> 8) | (digits.extra << 56);
+  const int e = digits.e;  // of the leading digit
   const int trailing_zeros = lower != 0   ? __builtin_clzll(lower) / 8
                              : upper != 0 ? 8 + __builtin_clzll(upper) / 8
                                           : 16;
@@ -253,11 +261,11 @@ inline __attribute__((always_inline)) char* WriteDecimal(Decimal decimal, uint64
   if (e < 0) {  // "0.", -e - 1 zeros (at most 4), the digits
     StoreDigits(0, out);
     out[1] = '.';
-    char* digits = out + 1 - e;
-    digits[0] = lead_char;
-    StoreDigits(upper, digits + 1);
-    StoreDigits(lower, digits + 9);
-    return digits + n;
+    char* first_digit = out + 1 - e;
+    first_digit[0] = lead_char;
+    StoreDigits(upper, first_digit + 1);
+    StoreDigits(lower, first_digit + 9);
+    return first_digit + n;
   }
   if (e >= n - 1) {  // an integer; below 2^53 the zero-padded digits are exact
     if (q > 0) return WriteExactInteger(static_cast<uint128>(c) << q, out);
@@ -295,12 +303,12 @@ inline __attribute__((always_inline)) Split SplitFinite(int biased_exponent, uin
   return s;
 }
 
-// The sign (without a branch, as below) and the decimal of a value on the general path.
-inline __attribute__((always_inline)) char* WriteSignedDecimal(uint64_t bits, Decimal decimal,
-                                                               Split split, char* out) {
+// The sign (without a branch, as below) and the digits of a value on the general path.
+inline __attribute__((always_inline)) char* WriteSignedDigits(uint64_t bits, Digits digits,
+                                                              Split split, char* out) {
   *out = '-';
   out += bits >> 63;
-  return WriteDecimal(decimal, split.c, split.q, out);
+  return WriteDigits(digits, split.c, split.q, out);
 }
 
 }  // namespace
@@ -321,8 +329,8 @@ char* WriteShortestDouble(double value, char* out) {
     return out + 1;
   }
   const Split s = SplitFinite(biased_exponent, fraction);
-  const Decimal decimal = s.general ? ShortestDecimal(s.c, s.q) : Decimal{s.c >> -s.q, 0};
-  return WriteDecimal(decimal, s.c, s.q, out);
+  const Digits digits = s.general ? ShortestDigits(s.c, s.q) : ToDigits(Decimal{s.c >> -s.q, 0});
+  return WriteDigits(digits, s.c, s.q, out);
 }
 
 char* WriteShortestDoublePair(double a, double b, char separator, char* out) {
@@ -342,11 +350,11 @@ char* WriteShortestDoublePair(double a, double b, char separator, char* out) {
     *out++ = separator;
     return WriteShortestDouble(b, out);
   }
-  const Decimal da = ShortestDecimal(sa.c, sa.q);
-  const Decimal db = ShortestDecimal(sb.c, sb.q);
-  out = WriteSignedDecimal(bits_a, da, sa, out);
+  const Digits da = ShortestDigits(sa.c, sa.q);
+  const Digits db = ShortestDigits(sb.c, sb.q);
+  out = WriteSignedDigits(bits_a, da, sa, out);
   *out++ = separator;
-  return WriteSignedDecimal(bits_b, db, sb, out);
+  return WriteSignedDigits(bits_b, db, sb, out);
 }
 
 }  // namespace visim

@@ -124,10 +124,13 @@ __attribute__((noinline)) Decimal ExactShortestDecimal(uint64_t c, int q) {
 // bottom of its binade (c > 2^52), after Xiang JunBo's observation (also used by V. Zverovich's
 // Zmij): scaled by 10^-(k+1) instead of 10^-k (k = floor(log10(2^q))), the interval is less than
 // one unit wide. So the integer below or above the scaled value is the shorter candidate when it
-// lies inside, and otherwise the answer is the scaled value to one more digit, rounded to nearest;
-// the interval's half-width is the same power of ten, shifted. The product's error is below two
-// units of 2^-64, so a decision within kMargin of its boundary (an exact tie, a value exactly on an
-// interval end, a short exact decimal such as 1.25) is left to ExactShortestDecimal: false then.
+// lies inside, and otherwise the answer is the scaled value to one more digit, rounded to nearest
+// (inside too: the half-width is at least 0.05); the half-width is the same power of ten, shifted.
+// `fraction` and `half_ulp` each fall short of their true values by less than one unit of 2^-64
+// (`fraction` may exceed it by 2^-9), so a comparison of the two is off by less than two units and
+// the tenfold fraction's by less than ten: a decision within kMargin (10 kMargin) of its boundary
+// (an exact tie, a value exactly on an interval end, a short exact decimal such as 1.25) is left to
+// ExactShortestDecimal, and this returns false.
 inline __attribute__((always_inline)) bool FastShortestDigits(uint64_t c, int q, Digits* out) {
   constexpr uint64_t kMargin = 8;  // in units of 2^-64 of the scaled value
   const int k = FloorLog10Pow2(q);
@@ -141,7 +144,7 @@ inline __attribute__((always_inline)) bool FastShortestDigits(uint64_t c, int q,
   const uint64_t integral = static_cast<uint64_t>(w >> 65);
   const uint64_t fraction = static_cast<uint64_t>(w >> 1);
   const uint64_t to_next = 0 - fraction;  // 2^64 - fraction: up to the next integer
-  // Half the spacing, 2^(q-1) * 10^e in the same units: g / 2^(62 - t), g < 2^126.
+  // Half the spacing, 2^(q-1) * 10^e, in units of 2^-64 like `fraction`: g / 2^(62 - t), g < 2^126.
   const uint64_t half_ulp = ((g[0] << 2) | (g[1] >> 62)) >> -t;
   // The digit after the integer part, to nearest (10 * fraction in 64.64 fixed point).
   const uint128 tenfold = static_cast<uint128>(fraction) * 10;
@@ -155,9 +158,10 @@ inline __attribute__((always_inline)) bool FastShortestDigits(uint64_t c, int q,
   }
   const uint64_t down = fraction < half_ulp;
   const uint64_t up = to_next < half_ulp;
-  // The shorter candidate, or the integer part with the digit after it (never 0: a multiple of
-  // 10 nearest to the tenfold value would put an integer in the interval). Either has 15 or 16
-  // digits before that digit, as the scaled value is in [2^52 / 10, 2^53).
+  // The shorter candidate, or the integer part with the digit after it. That digit is never 0 or
+  // 10: a fraction within 0.05 of an integer is within the half-width of it, so `down` or `up`
+  // holds (and a 10 would be written as ':'). Either has 15 or 16 digits before that digit, as
+  // the scaled value is in [2^52 / 10, 2^53).
   const uint64_t longer = (down | up) ^ 1;
   const uint64_t head = integral + up;
   const uint64_t digit = (digit_floor + (digit_rest >> 63)) & (0 - longer);

@@ -52,11 +52,14 @@ def check_formulas():
     for e in range(-400, 400):
         assert (e * 913124641741) >> 38 == floor_log2(Fraction(10)**e), e
     # The one-product path scales by 10^-(k+1), k = floor(log10(2^q)), and shifts the
-    # significand by t + 4 with t = q + floor(log2(10^-(k+1))); it relies on t in [-4, -1].
+    # significand by t + 4 with t = q + floor(log2(10^-(k+1))); it relies on t in [-4, -1], and on
+    # the spacing 2^q * 10^-(k+1) lying in [0.1, 1) (the interval narrower than one unit, the
+    # half-width at least 0.05, the scaled value in [2^52 / 10, 2^53)).
     for q in range(MIN_Q, MAX_Q + 1):
         e = -(((q * 661971961083) >> 41) + 1)
         t = q + ((e * 913124641741) >> 38)
         assert -4 <= t <= -1, (q, t)
+        assert Fraction(1, 10) <= Fraction(2)**q * Fraction(10)**e < 1, q
 
 
 def g(e):

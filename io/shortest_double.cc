@@ -67,11 +67,11 @@ struct Decimal {
 };
 
 // Significant digits as they are laid out: the 16 digits of `block` (10^15 <= block < 10^16),
-// then a 17th digit `extra` (1-9, or 0 for none); the first digit is worth 10^e.
+// then a 17th digit `extra` (1-9, or 0 for none); the first digit is worth 10^lead_exponent.
 struct Digits {
   uint64_t block;
   uint64_t extra;
-  int e;
+  int lead_exponent;
 };
 
 // The shortest decimal in the rounding interval of c * 2^q (c > 0), the nearest of them when
@@ -120,32 +120,34 @@ __attribute__((noinline)) Decimal ExactShortestDecimal(uint64_t c, int q) {
   return {nearest ^ ((nearest ^ shorter_value) & (0 - shorter)), k};
 }
 
-// The same decimal, found with one product instead of three for a normal value that is not at the
-// bottom of its binade (c > 2^52), after Xiang JunBo's observation (also used by V. Zverovich's
-// Zmij): scaled by 10^-(k+1) instead of 10^-k (k = floor(log10(2^q))), the interval is less than
-// one unit wide. So the integer below or above the scaled value is the shorter candidate when it
-// lies inside, and otherwise the answer is the scaled value to one more digit, rounded to nearest
-// (inside too: the half-width is at least 0.05); the half-width is the same power of ten, shifted.
-// `fraction` and `half_ulp` each fall short of their true values by less than one unit of 2^-64
-// (`fraction` may exceed it by 2^-9), so a comparison of the two is off by less than two units and
-// the tenfold fraction's by less than ten: a decision within kMargin (10 kMargin) of its boundary
-// (an exact tie, a value exactly on an interval end, a short exact decimal such as 1.25) is left to
-// ExactShortestDecimal, and this returns false.
+// The digits of ExactShortestDecimal's decimal, found with one product instead of three for a
+// normal value that is not at the bottom of its binade (c > 2^52), after Xiang JunBo's observation
+// (also used by V. Zverovich's Zmij): scaled by 10^-(k+1) instead of 10^-k (k = floor(log10(2^q))),
+// the interval is less than one unit wide. So the integer below or above the scaled value is the
+// shorter candidate when it lies inside, and otherwise the answer is the scaled value to one more
+// digit, rounded to nearest (inside too: the half-width is at least 0.05); the half-width is the
+// same power of ten, shifted. `fraction` and `half_ulp` each fall short of their true values by
+// less than one unit of 2^-64
+// (`fraction` may also exceed its true value by up to 2^-9 units), so a comparison of the two is
+// off by less than two units and the tenfold fraction's by less than ten: a decision within kMargin
+// (10 kMargin) of its boundary (an exact tie, a value exactly on an interval end, a short exact
+// decimal such as 1.25) is left to ExactShortestDecimal, and this returns false.
 inline __attribute__((always_inline)) bool FastShortestDigits(uint64_t c, int q, Digits* out) {
   constexpr uint64_t kMargin = 8;  // in units of 2^-64 of the scaled value
   const int k = FloorLog10Pow2(q);
-  const int e = -(k + 1);
-  // t = q + floor(log2(10^e)) lies in [-4, -1] (shortest_double_table.py checks it), so the
-  // shifted significand keeps below 2^56 and w is the scaled value in units of 2^-65.
-  const int t = q + FloorLog2Pow10(e);
-  const uint64_t* g = kPow10[e - kMinExponent];
-  const uint64_t cs = c << (t + 4);
+  const int scale_exponent = -(k + 1);  // the value is scaled by 10^scale_exponent
+  // shift = q + floor(log2(10^scale_exponent)) lies in [-4, -1] (shortest_double_table.py checks
+  // it), so the shifted significand keeps below 2^56 and w is the scaled value in units of 2^-65.
+  const int shift = q + FloorLog2Pow10(scale_exponent);
+  const uint64_t* g = kPow10[scale_exponent - kMinExponent];
+  const uint64_t cs = c << (shift + 4);
   const uint128 w = static_cast<uint128>(g[0]) * cs + ((static_cast<uint128>(g[1]) * cs) >> 64);
   const uint64_t integral = static_cast<uint64_t>(w >> 65);
   const uint64_t fraction = static_cast<uint64_t>(w >> 1);
   const uint64_t to_next = 0 - fraction;  // 2^64 - fraction: up to the next integer
-  // Half the spacing, 2^(q-1) * 10^e, in units of 2^-64 like `fraction`: g / 2^(62 - t), g < 2^126.
-  const uint64_t half_ulp = ((g[0] << 2) | (g[1] >> 62)) >> -t;
+  // Half the spacing, 2^(q-1) * 10^scale_exponent, in units of 2^-64 like `fraction`:
+  // g / 2^(62 - shift), g < 2^126.
+  const uint64_t half_ulp = ((g[0] << 2) | (g[1] >> 62)) >> -shift;
   // The digit after the integer part, to nearest (10 * fraction in 64.64 fixed point).
   const uint128 tenfold = static_cast<uint128>(fraction) * 10;
   const uint64_t digit_floor = static_cast<uint64_t>(tenfold >> 64);
@@ -168,7 +170,7 @@ inline __attribute__((always_inline)) bool FastShortestDigits(uint64_t c, int q,
   const uint64_t below15 = head < kPowersOfTen[15];
   out->block = below15 ? head * 10 + digit : head;
   out->extra = below15 ? 0 : digit;
-  out->e = k + 16 - static_cast<int>(below15);
+  out->lead_exponent = k + 16 - static_cast<int>(below15);
   return true;
 }
 
@@ -177,13 +179,16 @@ int DecimalLength(uint64_t x) {                                // x >= 1
   return guess + (x >= kPowersOfTen[guess] ? 1 : 0);
 }
 
-// The digits of digits * 10^exponent (0 < digits < 10^17), padded to 17.
+// The digits of digits * 10^exponent (0 < digits < 10^17), padded to 17: for the exact search's
+// results and for small integers, out of line because neither is common in the outputs.
 __attribute__((noinline)) Digits ToDigits(Decimal decimal) {
   const int length = DecimalLength(decimal.digits);
   const uint64_t padded = decimal.digits * kPowersOfTen[17 - length];
   return {padded / 10, padded % 10, decimal.exponent + length - 1};
 }
 
+// The shortest digits of c * 2^q on the general path: the one-product search, or the exact one for
+// the bottoms of binades, subnormals and values too near a decision's boundary.
 inline __attribute__((always_inline)) Digits ShortestDigits(uint64_t c, int q) {
   Digits digits;
   if (c > kHiddenBit && FastShortestDigits(c, q, &digits)) return digits;
@@ -244,7 +249,7 @@ inline __attribute__((always_inline)) char* WriteDigits(Digits digits, uint64_t 
   const uint64_t lead = first & 0xFF;
   const uint64_t upper = (first >> 8) | (second << 56);
   const uint64_t lower = (second >> 8) | (digits.extra << 56);
-  const int e = digits.e;  // of the leading digit
+  const int e = digits.lead_exponent;
   const int trailing_zeros = lower != 0   ? __builtin_clzll(lower) / 8
                              : upper != 0 ? 8 + __builtin_clzll(upper) / 8
                                           : 16;

@@ -194,6 +194,9 @@ struct ZigguratDraw {
       : bits(b),
         layer(static_cast<int>(b & 0xff)),
         x(static_cast<double>(b >> 11) * 0x1.0p-53 * kZigguratX[b & 0xff]) {}
+  // x below the next layer's width: the point lies under the density everywhere in this layer's
+  // rectangle, so it is accepted at once (the fast path).
+  bool SurelyUnderTheDensity() const { return x < kZigguratX[layer + 1]; }
   uint64_t bits;
   int layer;
   double x;  // in [0, X[layer])
@@ -274,7 +277,7 @@ namespace {
       return WithSign(d.x, d.bits);
     }
     d = ZigguratDraw(stream.NextU64());
-    if (d.x < kZigguratX[d.layer + 1]) return WithSign(d.x, d.bits);
+    if (d.SurelyUnderTheDensity()) return WithSign(d.x, d.bits);
   }
 }
 
@@ -283,7 +286,7 @@ namespace {
 // under the density everywhere in this layer's rectangle.
 inline double ZigguratNormal(RandomStream& stream) {
   const ZigguratDraw d(stream.NextU64());
-  if (d.x < kZigguratX[d.layer + 1]) return WithSign(d.x, d.bits);
+  if (d.SurelyUnderTheDensity()) return WithSign(d.x, d.bits);
   return ZigguratSlowPath(stream, d);
 }
 
@@ -308,13 +311,15 @@ double RandomStream::Uniform(double lo, double hi) { return lo + (hi - lo) * Uni
 double RandomStream::Normal() { return ZigguratNormal(*this); }
 
 void RandomStream::Normals(double* out, int n) {
-  // ZigguratNormal's fast path on a copy of the state in locals: through s_, every draw stored
-  // the state and the next one loaded it back, a store-to-load forwarding delay on the chain of
-  // every value. The slow path works on s_, so the copy goes back for it.
+  // ZigguratNormal's fast path on a copy of the state in locals. On s_ itself the compiler keeps
+  // the state in memory, because the out-of-line slow path takes the stream by reference: every
+  // draw would store the four words and the next load them back, a store-to-load forwarding
+  // delay on the chain of every value. The copy is stored to s_ before the slow path and
+  // reloaded after it.
   uint64_t s0 = s_[0], s1 = s_[1], s2 = s_[2], s3 = s_[3];
   for (int i = 0; i < n; ++i) {
     const ZigguratDraw d(Step(s0, s1, s2, s3));
-    if (d.x < kZigguratX[d.layer + 1]) {
+    if (d.SurelyUnderTheDensity()) {
       out[i] = WithSign(d.x, d.bits);
       continue;
     }

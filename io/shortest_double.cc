@@ -127,11 +127,11 @@ __attribute__((noinline)) Decimal ExactShortestDecimal(uint64_t c, int q) {
 // shorter candidate when it lies inside, and otherwise the answer is the scaled value to one more
 // digit, rounded to nearest (inside too: the half-width is at least 0.05); the half-width is the
 // same power of ten, shifted. `fraction` and `half_ulp` each fall short of their true values by
-// less than one unit of 2^-64
-// (`fraction` may also exceed its true value by up to 2^-9 units), so a comparison of the two is
-// off by less than two units and the tenfold fraction's by less than ten: a decision within kMargin
-// (10 kMargin) of its boundary (an exact tie, a value exactly on an interval end, a short exact
-// decimal such as 1.25) is left to ExactShortestDecimal, and this returns false.
+// less than one unit of 2^-64 (`fraction` may also exceed its true value by up to 2^-9 units), so a
+// comparison of the two is off by less than two units and the tenfold fraction's by less than ten:
+// a decision within kMargin (10 kMargin) of its boundary (an exact tie, a value exactly on an
+// interval end, a short exact decimal such as 1.25) is left to ExactShortestDecimal, and this
+// returns false.
 inline __attribute__((always_inline)) bool FastShortestDigits(uint64_t c, int q, Digits* out) {
   constexpr uint64_t kMargin = 8;  // in units of 2^-64 of the scaled value
   const int k = FloorLog10Pow2(q);

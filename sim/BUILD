@@ -294,6 +294,7 @@ visim_cc_test(
         ":simulator",
         "//plugins:registry",
         "//trajectory",
+        "//trajectory:test_walk_trajectory",
         "@absl",
         "@gtest//:gtest_main",
     ],

@@ -203,7 +203,7 @@ visim_cc_test(
     tier = "e2e",
     srcs = ["e2e_event_stream_test.cc"],
     data = E2E_SCENE_DATA,
-    deps = E2E_DEPS,
+    deps = E2E_DEPS + ["//trajectory:test_walk_trajectory"],
 )
 
 # The ROS bag output read back by Debian's python3-rosbag; only where the bag libraries are

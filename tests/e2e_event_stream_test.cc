@@ -19,6 +19,7 @@
 #include "sim/simulator.h"
 #include "tests/e2e_util.h"
 #include "tests/tool_runner.h"
+#include "trajectory/test/walk_trajectory.h"
 #include "trajectory/trajectory.h"
 
 namespace visim::e2e {
@@ -27,24 +28,11 @@ namespace {
 using ::visim::testing::MakeTempDir;
 
 // A buggy user plugin: valid for 10 s, but its batch evaluation refuses every time after 2 s.
-struct RejectingTrajectoryParams {
-  template <typename V>
-  void Fields(V&) {}
-};
-
-class RejectingTrajectory : public Trajectory {
+class RejectingTrajectory : public ::visim::testing::WalkTrajectory {
  public:
-  using Params = RejectingTrajectoryParams;
+  using Params = ::visim::testing::NoTrajectoryParams;
   static absl::StatusOr<std::unique_ptr<RejectingTrajectory>> Create(const Params&) {
     return std::make_unique<RejectingTrajectory>();
-  }
-  TimeRange valid_range() const override { return {0, 10 * kNanosPerSecond}; }
-  bool Evaluate(TimeNs t, Derivatives, Kinematics* out) const override {
-    if (t < 0 || t > 10 * kNanosPerSecond) return false;
-    *out = Kinematics();
-    out->p_GI.x() = 0.5 * NanosToSeconds(t);
-    out->v_G.x() = 0.5;
-    return true;
   }
   bool EvaluateSorted(absl::Span<const TimeNs> times, Derivatives order,
                       Kinematics* out) const override {

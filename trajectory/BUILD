@@ -262,6 +262,17 @@ cc_library(
     ],
 )
 
+# Test helper: a 10 s walk to build deliberately broken trajectory plugins on.
+cc_library(
+    name = "test_walk_trajectory",
+    testonly = 1,
+    hdrs = ["test/walk_trajectory.h"],
+    deps = [
+        ":time",
+        ":trajectory",
+    ],
+)
+
 cc_library(
     name = "test_csv",
     testonly = 1,

@@ -18,6 +18,7 @@
 #include "sim/run.h"
 #include "sim/scene.h"
 #include "sim/simulator.h"
+#include "trajectory/test/walk_trajectory.h"
 #include "trajectory/trajectory.h"
 
 namespace visim {
@@ -219,24 +220,15 @@ TEST(DynamicsGuardTest, TheImuStreamFeedsTheCheckWhenItSamplesEveryCheckTime) {
 }
 
 // A plugin's bug the check catches: a 10 s walk whose acceleration is NaN at 6 s.
-struct NanAtSixSecondsParams {
-  template <typename V>
-  void Fields(V&) {}
-};
-
-class NanAtSixSecondsTrajectory : public Trajectory {
+class NanAtSixSecondsTrajectory : public testing::WalkTrajectory {
  public:
-  using Params = NanAtSixSecondsParams;
+  using Params = testing::NoTrajectoryParams;
   static constexpr TimeNs kNanAt = 6 * kNanosPerSecond;
   static absl::StatusOr<std::unique_ptr<NanAtSixSecondsTrajectory>> Create(const Params&) {
     return std::make_unique<NanAtSixSecondsTrajectory>();
   }
-  TimeRange valid_range() const override { return {0, 10 * kNanosPerSecond}; }
-  bool Evaluate(TimeNs t, Derivatives, Kinematics* out) const override {
-    if (t < 0 || t > 10 * kNanosPerSecond) return false;
-    *out = Kinematics();
-    out->p_GI.x() = 0.5 * NanosToSeconds(t);
-    out->v_G.x() = 0.5;
+  bool Evaluate(TimeNs t, Derivatives order, Kinematics* out) const override {
+    if (!WalkTrajectory::Evaluate(t, order, out)) return false;
     if (t == kNanAt) out->a_G.x() = std::nan("");
     return true;
   }

@@ -198,9 +198,11 @@ void BM_BsplineSe3_LeastSquaresBuildFromPoses(benchmark::State& state) {
     state.counters["rmse_mm"] = 1e3 * (*spline)->fit_report()->rmse_position_m;
   }
 }
+// Arg 0: the corridor's file (17-20 digit quaternions); 1: a udel file (6 decimals).
 void BM_ReadTumPoseFile(benchmark::State& state) {
+  const char* const path = state.range(0) == 0 ? kCorridor : kUdelArl;
   for (auto _ : state) {
-    auto poses = ReadTumPoseFile(kCorridor);
+    auto poses = ReadTumPoseFile(path);
     benchmark::DoNotOptimize(poses);
   }
 }
@@ -214,7 +216,7 @@ BENCHMARK(BM_BsplineSe3_LeastSquaresBuildFromPoses)
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
-BENCHMARK(BM_ReadTumPoseFile)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReadTumPoseFile)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace visim

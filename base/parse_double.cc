@@ -7,14 +7,6 @@
 
 namespace visim {
 
-const char* ParseLeadingDouble(const char* p, const char* end, double* out) {
-  if (p == end) return nullptr;
-  const char c = *p;
-  if (!((c >= '0' && c <= '9') || c == '-' || c == '.')) return nullptr;
-  const std::from_chars_result result = std::from_chars(p, end, *out);
-  return result.ec == std::errc() ? result.ptr : nullptr;
-}
-
 bool ParseDouble(absl::string_view token, double* out) {
   const char* end = token.data() + token.size();
   double value;

@@ -1,6 +1,9 @@
 #ifndef VISIM_BASE_PARSE_DOUBLE_H_
 #define VISIM_BASE_PARSE_DOUBLE_H_
 
+#include <charconv>
+#include <system_error>
+
 #include "absl/strings/string_view.h"
 
 namespace visim {
@@ -16,7 +19,15 @@ bool ParseDouble(absl::string_view token, double* out);
 // of range, or another form, which only ParseDouble's fallback would take). ParseDouble(token)
 // gives this number when the returned end is the token's end. For parsers that walk a line
 // without splitting it into tokens first.
-const char* ParseLeadingDouble(const char* p, const char* end, double* out);
+// Inline: the pose readers call it for every number of a line, and the call cost a tenth of
+// reading a pose file.
+inline const char* ParseLeadingDouble(const char* p, const char* end, double* out) {
+  if (p == end) return nullptr;
+  const char c = *p;
+  if (!((c >= '0' && c <= '9') || c == '-' || c == '.')) return nullptr;
+  const std::from_chars_result result = std::from_chars(p, end, *out);
+  return result.ec == std::errc() ? result.ptr : nullptr;
+}
 
 }  // namespace visim
 

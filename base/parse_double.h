@@ -19,8 +19,8 @@ bool ParseDouble(absl::string_view token, double* out);
 // of range, or another form, which only ParseDouble's fallback would take). ParseDouble(token)
 // gives this number when the returned end is the token's end. For parsers that walk a line
 // without splitting it into tokens first.
-// Inline: the pose readers call it for every number of a line, and the call cost a tenth of
-// reading a pose file.
+// Inline: the pose readers call it for every number of a line; out of line, the call was 7 % of
+// reading a udel pose file (BM_ReadTumPoseFile).
 inline const char* ParseLeadingDouble(const char* p, const char* end, double* out) {
   if (p == end) return nullptr;
   const char c = *p;

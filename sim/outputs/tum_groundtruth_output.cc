@@ -2,6 +2,7 @@
 // a chosen rate over the simulated span, written with round-trip-exact numbers.
 
 #include <memory>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
@@ -48,23 +49,32 @@ class TumGroundTruthOutput : public OutputSink {
     out.Append("# t x y z qx qy qz qw  (visim ground truth, pose of the IMU in G)");
     out.EndLine();
     const SampleClock clock(context_.simulated.begin, params_.rate_hz);
+    // The poses a block of times at a time: the trajectory's sorted evaluation shares the segment
+    // work between neighbouring times (and gives each time Evaluate()'s bits).
+    constexpr int64_t kBlock = 256;
+    std::vector<TimeNs> times;
+    std::vector<Kinematics> poses(kBlock);
     int64_t rows = 0;
-    Kinematics k;
-    for (int64_t i = 0;; ++i) {
-      const TimeNs t = clock.At(i);
-      if (t > context_.simulated.end || !context_.trajectory->Evaluate(t, Derivatives::kPose, &k)) {
-        break;
+    for (bool more = true; more;) {
+      times.clear();
+      for (int64_t i = rows; i < rows + kBlock; ++i) {
+        const TimeNs t = clock.At(i);
+        if (t > context_.simulated.end) break;
+        times.push_back(t);
       }
-      Eigen::Quaterniond q(k.R_GI);
-      q.normalize();
-      if (q.w() < 0) q.coeffs() = -q.coeffs();
-      char stamp[kMaxDecimalSecondsChars];
-      out.Append(absl::string_view(stamp, FormatDecimalSeconds(t, stamp)));
-      const double values[7] = {k.p_GI.x(), k.p_GI.y(), k.p_GI.z(), q.x(), q.y(), q.z(), q.w()};
-      out.Char(' ');
-      out.AppendDoubles(values, 7, ' ');
-      out.EndLine();
-      ++rows;
+      more = static_cast<int64_t>(times.size()) == kBlock;
+      size_t valid = times.size();
+      if (!context_.trajectory->EvaluateSorted(times, Derivatives::kPose, poses.data())) {
+        // A time past the trajectory's valid range ends the file there, as one at a time.
+        valid = 0;
+        while (valid < times.size() &&
+               context_.trajectory->Evaluate(times[valid], Derivatives::kPose, &poses[valid])) {
+          ++valid;
+        }
+        more = false;
+      }
+      for (size_t j = 0; j < valid; ++j) WriteRow(times[j], poses[j], &out);
+      rows += static_cast<int64_t>(valid);
     }
     VISIM_RETURN_IF_ERROR(out.Close());
     (*summary)["tum_groundtruth"] = {{"file", params_.file}, {"rows", rows}};
@@ -72,6 +82,18 @@ class TumGroundTruthOutput : public OutputSink {
   }
 
  private:
+  static void WriteRow(TimeNs t, const Kinematics& k, TextWriter* out) {
+    Eigen::Quaterniond q(k.R_GI);
+    q.normalize();
+    if (q.w() < 0) q.coeffs() = -q.coeffs();
+    char stamp[kMaxDecimalSecondsChars];
+    out->Append(absl::string_view(stamp, FormatDecimalSeconds(t, stamp)));
+    const double values[7] = {k.p_GI.x(), k.p_GI.y(), k.p_GI.z(), q.x(), q.y(), q.z(), q.w()};
+    out->Char(' ');
+    out->AppendDoubles(values, 7, ' ');
+    out->EndLine();
+  }
+
   Params params_;
   OutputContext context_;
 };

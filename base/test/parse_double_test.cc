@@ -118,5 +118,87 @@ TEST(ParseDouble, RandomValuesInEveryNotationAsSimpleAtod) {
   }
 }
 
+// ParseLeadingDouble against what it promises: the gate on the first character, then exactly
+// std::from_chars's end and bits, whichever path read the number.
+void ExpectLeadingAsFromChars(const char* p, const char* end) {
+  double ours = -123.0, reference = -123.0;
+  const char* const our_end = ParseLeadingDouble(p, end, &ours);
+  const char* reference_end = nullptr;
+  if (p != end && ((*p >= '0' && *p <= '9') || *p == '-' || *p == '.')) {
+    const std::from_chars_result result = std::from_chars(p, end, reference);
+    if (result.ec == std::errc()) reference_end = result.ptr;
+  }
+  const std::string text(p, end);
+  ASSERT_EQ(our_end, reference_end) << '"' << text << '"';
+  if (reference_end != nullptr) ASSERT_EQ(Bits(ours), Bits(reference)) << '"' << text << '"';
+}
+
+// Plain decimals of every shape around the vector path's limits (1-16 digits before the point,
+// 0-16 after, leading zeros, all zeros, all nines, either sign), each followed by every kind of
+// character that ends or continues a number, with the text ending there or 24 bytes later.
+TEST(ParseLeadingDouble, PlainDecimalsOfEveryShapeAsFromChars) {
+  std::mt19937_64 rng(2024);
+  const std::string followers[] = {" ", ",", "\t", "\n", "e5", "E-3", ".5", "x", "5", "+", ""};
+  for (int integer_digits = 0; integer_digits <= 16; ++integer_digits) {
+    for (int fraction_digits = 0; fraction_digits <= 16; ++fraction_digits) {
+      for (int draw = 0; draw < 60; ++draw) {
+        std::string token = (draw % 3 == 0) ? "-" : "";
+        for (int k = 0; k < integer_digits + fraction_digits; ++k) {
+          if (k == integer_digits) token += '.';
+          const int style = draw % 5;
+          token += style == 0 ? '0' : style == 1 ? '9' : static_cast<char>('0' + rng() % 10);
+        }
+        if (fraction_digits == 0 && draw % 2 == 0) token += '.';
+        for (const std::string& follower : followers) {
+          const std::string line = token + follower + std::string(24, ' ');
+          ExpectLeadingAsFromChars(line.data(), line.data() + token.size() + follower.size());
+          ExpectLeadingAsFromChars(line.data(), line.data() + line.size());
+        }
+      }
+    }
+  }
+}
+
+// Random text over the characters of numbers and separators, at every length up to 20.
+TEST(ParseLeadingDouble, RandomTextAsFromChars) {
+  std::mt19937_64 rng(17);
+  const char alphabet[] = "0123456789.-eE+ x,";
+  for (int n = 0; n < 3000000; ++n) {
+    char buffer[48];
+    std::memset(buffer, ' ', sizeof buffer);
+    const int length = 1 + static_cast<int>(rng() % 20);
+    const bool digits_only = n % 4 != 0;
+    for (int k = 0; k < length; ++k) {
+      buffer[k] = digits_only ? static_cast<char>('0' + rng() % 10)
+                              : alphabet[rng() % (sizeof alphabet - 1)];
+    }
+    if (digits_only) {
+      const int point = static_cast<int>(rng() % (length + 1));
+      if (point < length) buffer[point] = '.';
+      if (n % 3 == 0) buffer[0] = '-';
+    }
+    ExpectLeadingAsFromChars(buffer, buffer + sizeof buffer);
+  }
+}
+
+// The vector path is really taken for the numbers of a udel pose file, and declines the rest.
+TEST(ParseLeadingDouble, PoseFileNumbersTakeTheVectorPath) {
+  if (!parse_double_internal::HasAvx2()) GTEST_SKIP() << "no AVX2";
+  const char* const taken[] = {"-82.9376452730 13.7", "0.8475251289 ", "-0.0000000000,",
+                               "1234567890123.4 "};
+  for (const char* text : taken) {
+    double value;
+    EXPECT_NE(parse_double_internal::PlainDecimalAvx2(text, &value), nullptr) << text;
+  }
+  const char* const declined[] = {
+      "12345678901234.5 ", "0.99894087079384375 ", "5 ", "5. ", "1.5e3 ", ".5 "};
+  for (const char* text : declined) {
+    char padded[40] = {};
+    std::strncpy(padded, text, sizeof padded - 1);
+    double value;
+    EXPECT_EQ(parse_double_internal::PlainDecimalAvx2(padded, &value), nullptr) << text;
+  }
+}
+
 }  // namespace
 }  // namespace visim

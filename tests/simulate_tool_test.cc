@@ -113,7 +113,7 @@ TEST(SimulateToolTest, MissingPluginLibraryExitsTwo) {
 TEST(SimulateToolTest, LargeLibrariesLoadOnlyWhenASceneNamesTheirPlugins) {
   const ToolResult plain = RunTool("LD_DEBUG=files " + std::string(kSimulate) + " --print_config");
   EXPECT_EQ(plain.exit_code, 0) << plain.output;
-  EXPECT_THAT(plain.output, HasSubstr("file=libc.so"));  // the log is there
+  EXPECT_THAT(plain.output, HasSubstr("file=libstdc++"));  // the log is there
   EXPECT_THAT(plain.output, Not(HasSubstr("optional_plugins.so")));
   EXPECT_THAT(plain.output, Not(HasSubstr("libembree3")));
   EXPECT_THAT(plain.output, Not(HasSubstr("libopencv")));

@@ -8,13 +8,6 @@ exports_files([
     "simulator.bzl",
 ])
 
-# --define=visim_libstdcxx=shared: simulator binaries load the shared libstdc++ instead of linking
-# the parts they call (tools/simulator.bzl); the sanitizer configurations set it.
-config_setting(
-    name = "shared_libstdcxx",
-    define_values = {"visim_libstdcxx": "shared"},
-)
-
 cc_library(
     name = "cli",
     srcs = ["cli.cc"],

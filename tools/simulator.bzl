@@ -27,15 +27,6 @@ def visim_simulator(name, plugins, **kwargs):
         # most of a run's start-up (the loader and the kernel's mappings, about 5 ms of 8). Whole,
         # and exported with the rest (-rdynamic), so that a plugin library's Abseil calls bind to
         # this one copy, as its visim calls do, whichever Abseil function it calls.
-        #
-        # libstdc++ comes from its static archive too, but only the parts the binary calls, and
-        # hidden (--exclude-libs): the loader's work on the shared library (its relocations, the
-        # symbol lookups, about 40 page faults) was about 1 ms of every run. Hidden, because a
-        # plugin library that needs libstdc++ (OpenCV's, say) loads the shared one, and every
-        # reference of that library and its users must bind to it whole, not partly to this
-        # binary's copy. Objects may still pass between the two: both allocate with malloc, and
-        # both throw through the one unwinder (libgcc_s stays shared). The sanitizer builds keep
-        # the shared library (.bazelrc): their allocators must see every operator new.
         linkopts = [
             "-rdynamic",
             "-Wl,--as-needed",
@@ -43,13 +34,6 @@ def visim_simulator(name, plugins, **kwargs):
             "-Wl,--whole-archive",
         ] + ["-labsl_" + library for library in ABSL_LIBRARIES] + [
             "-Wl,--no-whole-archive",
-        ] + select({
-            "//tools:shared_libstdcxx": [],
-            "//conditions:default": [
-                "-lstdc++",
-                "-Wl,--exclude-libs,libstdc++.a",
-            ],
-        }) + [
             "-Wl,-Bdynamic",
         ],
         **kwargs

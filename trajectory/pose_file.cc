@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <system_error>
@@ -184,6 +185,34 @@ absl::Status ParseEurocLine(absl::string_view line, RawPose* pose) {
   return absl::OkStatus();
 }
 
+// How many poses to reserve for the file at `path`: its size over the mean length of the lines
+// in its first 16 KiB (a pose file's lines are alike), with 1/32 spare, so that the poses are
+// read into one block of about their size, neither copied at every doubling nor copied once more
+// out of a block several times too large. A compressed file's size says little: there a line is
+// bounded by its 8 numbers and 8 separators. At most kMaxReservedPoses (2.6 MB): a larger block
+// is a separate mapping of 4 KiB pages, each a fault when first filled, while a smaller one
+// comes from the heap's huge pages (base/huge_page_heap.h). Longer files grow from there.
+constexpr size_t kMaxReservedPoses = 32768;
+size_t ReservedPoseCount(const std::string& path) {
+  std::error_code size_error;
+  const uintmax_t size = std::filesystem::file_size(path, size_error);
+  if (size_error) return 0;
+  const auto bounded = [](uintmax_t count) {
+    return static_cast<size_t>(std::min<uintmax_t>(count, kMaxReservedPoses));
+  };
+  if (absl::EndsWith(path, ".gz")) return bounded(size / 16 + 1);
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (file == nullptr) return 0;
+  char head[1 << 14];
+  const size_t read = std::fread(head, 1, sizeof head, file);
+  std::fclose(file);
+  const size_t lines = static_cast<size_t>(std::count(head, head + read, '\n'));
+  if (read == size) return bounded(lines + 1);  // the whole file
+  if (lines == 0) return bounded(size / 16 + 1);
+  const uintmax_t estimate = size * lines / read + 1;
+  return bounded(estimate + estimate / 32 + 16);
+}
+
 absl::StatusOr<std::vector<StampedPose>> ReadPoses(const std::string& path,
                                                    const PoseFileOptions& options,
                                                    const LineParser& parse_line,
@@ -198,17 +227,7 @@ absl::StatusOr<std::vector<StampedPose>> ReadPoses(const std::string& path,
   absl::StatusOr<std::unique_ptr<TextLineReader>> file = TextLineReader::Open(file_path);
   if (!file.ok()) return absl::NotFoundError(absl::StrCat(file_path, ": cannot open pose file"));
   std::vector<StampedPose> poses;
-  // A pose line holds at least 8 numbers and 8 separators, so the file's size bounds the count:
-  // one allocation instead of a copy at every doubling. But at most kMaxReservedPoses (2.4 MB):
-  // a larger block is a separate mapping of 4 KiB pages, each page a fault when first filled
-  // (the bound is 4-8 times the real count), while a smaller one comes from the heap's huge
-  // pages (base/huge_page_heap.h). Longer files grow from there.
-  constexpr size_t kMaxReservedPoses = 32768;
-  std::error_code size_error;
-  const uintmax_t size = std::filesystem::file_size(file_path, size_error);
-  if (!size_error) {
-    poses.reserve(std::min<size_t>(static_cast<size_t>(size / 16 + 1), kMaxReservedPoses));
-  }
+  poses.reserve(ReservedPoseCount(file_path));
   absl::string_view line;
   int line_number = 0;
   int previous_line = 0;
@@ -259,11 +278,12 @@ absl::StatusOr<std::vector<StampedPose>> ReadPoses(const std::string& path,
         options.min_poses,
         options.min_poses_reason.empty() ? "" : " (" + options.min_poses_reason + ")"));
   }
-  // The reservation above is 4-8 times what a file holds. The spline keeps these poses for the
-  // whole run, and a block mostly unused in the heap's huge pages pushes everything allocated
-  // after it into further 2 MiB pages, each zeroed by the kernel when first touched (~1 ms on the
-  // virtual machines measured): one copy of the poses into a block of their size frees it.
-  poses.shrink_to_fit();
+  // The spline keeps these poses for the whole run, and a block mostly unused in the heap's huge
+  // pages pushes everything allocated after it into further 2 MiB pages, each zeroed by the
+  // kernel when first touched (~1 ms on the virtual machines measured): a reservation far above
+  // the count (a compressed file's bound, lines longer than the first block's) is given back by
+  // one copy of the poses into a block of their size. The estimate's 1/32 spare is kept.
+  if (poses.capacity() > poses.size() + poses.size() / 16 + 64) poses.shrink_to_fit();
   return poses;
 }
 

@@ -100,8 +100,10 @@ void SplitOnBlanks(absl::string_view line, LineFields* fields) {
 // the seven numbers one that ParseLeadingDouble reads whole and finite (what ParseDouble takes
 // from its token without its fallback), the time plain decimal seconds. Any other line returns
 // false, and the general parser reads it, with its messages; for a line read here it gives the same
-// values.
-bool ParseTumLineFast(absl::string_view line, RawPose* pose) {
+// values. `read_number` is ParseLeadingDouble or its AVX2 twin, inlined into the copy for each.
+template <const char* (*read_number)(const char*, const char*, double*)>
+inline __attribute__((always_inline)) bool ParseTumLineFastWith(absl::string_view line,
+                                                                RawPose* pose) {
   const char* p = line.data();
   const char* const end = p + line.size();
   while (p < end && IsBlank(*p)) ++p;
@@ -116,7 +118,7 @@ bool ParseTumLineFast(absl::string_view line, RawPose* pose) {
   for (double& value : values) {
     if (p == end || !IsBlank(*p)) return false;
     while (p < end && IsBlank(*p)) ++p;
-    p = ParseLeadingDouble(p, end, &value);
+    p = read_number(p, end, &value);
     if (p == nullptr || !std::isfinite(value)) return false;
     if (p != end && !IsBlank(*p)) return false;  // the field goes on: not a number read whole
   }
@@ -126,8 +128,27 @@ bool ParseTumLineFast(absl::string_view line, RawPose* pose) {
   return true;
 }
 
+bool ParseTumLineFast(absl::string_view line, RawPose* pose) {
+  return ParseTumLineFastWith<ParseLeadingDouble>(line, pose);
+}
+
+#if defined(__x86_64__)
+// The same compiled for AVX2, so that ParseLeadingDoubleAvx2 inlines: a call for each number cost
+// more than the vector instructions saved.
+__attribute__((target("avx2"))) bool ParseTumLineFastAvx2(absl::string_view line, RawPose* pose) {
+  return ParseTumLineFastWith<ParseLeadingDoubleAvx2>(line, pose);
+}
+#endif
+
+bool ParseTumLineFastBest(absl::string_view line, RawPose* pose) {
+#if defined(__x86_64__)
+  if (HasAvx2()) return ParseTumLineFastAvx2(line, pose);
+#endif
+  return ParseTumLineFast(line, pose);
+}
+
 absl::Status ParseTumLine(absl::string_view line, RawPose* pose) {
-  if (ParseTumLineFast(line, pose)) return absl::OkStatus();
+  if (ParseTumLineFastBest(line, pose)) return absl::OkStatus();
   LineFields fields;
   SplitOnBlanks(line, &fields);
   if (fields.size() < 8) {

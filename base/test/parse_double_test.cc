@@ -118,19 +118,27 @@ TEST(ParseDouble, RandomValuesInEveryNotationAsSimpleAtod) {
   }
 }
 
-// ParseLeadingDouble against what it promises: the gate on the first character, then exactly
-// std::from_chars's end and bits, whichever path read the number.
+// ParseLeadingDouble and its AVX2 twin against what they promise: the gate on the first
+// character, then exactly std::from_chars's end and bits, whichever path read the number.
 void ExpectLeadingAsFromChars(const char* p, const char* end) {
-  double ours = -123.0, reference = -123.0;
-  const char* const our_end = ParseLeadingDouble(p, end, &ours);
+  double reference = -123.0;
   const char* reference_end = nullptr;
   if (p != end && ((*p >= '0' && *p <= '9') || *p == '-' || *p == '.')) {
     const std::from_chars_result result = std::from_chars(p, end, reference);
     if (result.ec == std::errc()) reference_end = result.ptr;
   }
   const std::string text(p, end);
-  ASSERT_EQ(our_end, reference_end) << '"' << text << '"';
+  double ours = -123.0;
+  ASSERT_EQ(ParseLeadingDouble(p, end, &ours), reference_end) << '"' << text << '"';
   if (reference_end != nullptr) ASSERT_EQ(Bits(ours), Bits(reference)) << '"' << text << '"';
+#if defined(__x86_64__)
+  if (!HasAvx2()) return;
+  double vector_ours = -123.0;
+  ASSERT_EQ(ParseLeadingDoubleAvx2(p, end, &vector_ours), reference_end) << '"' << text << '"';
+  if (reference_end != nullptr) {
+    ASSERT_EQ(Bits(vector_ours), Bits(reference)) << '"' << text << '"';
+  }
+#endif
 }
 
 // Plain decimals of every shape around the vector path's limits (1-16 digits before the point,
@@ -183,12 +191,17 @@ TEST(ParseLeadingDouble, RandomTextAsFromChars) {
 
 // The vector path is really taken for the numbers of a udel pose file, and declines the rest.
 TEST(ParseLeadingDouble, PoseFileNumbersTakeTheVectorPath) {
-  if (!parse_double_internal::HasAvx2()) GTEST_SKIP() << "no AVX2";
+#if !defined(__x86_64__)
+  GTEST_SKIP() << "x86-64 only";
+#else
+  if (!HasAvx2()) GTEST_SKIP() << "no AVX2";
   const char* const taken[] = {"-82.9376452730 13.7", "0.8475251289 ", "-0.0000000000,",
                                "1234567890123.4 "};
   for (const char* text : taken) {
+    char padded[40] = {};  // the 17 bytes it may read
+    std::strncpy(padded, text, sizeof padded - 1);
     double value;
-    EXPECT_NE(parse_double_internal::PlainDecimalAvx2(text, &value), nullptr) << text;
+    EXPECT_NE(parse_double_internal::PlainDecimalAvx2(padded, &value), nullptr) << text;
   }
   const char* const declined[] = {
       "12345678901234.5 ", "0.99894087079384375 ", "5 ", "5. ", "1.5e3 ", ".5 "};
@@ -198,6 +211,7 @@ TEST(ParseLeadingDouble, PoseFileNumbersTakeTheVectorPath) {
     double value;
     EXPECT_EQ(parse_double_internal::PlainDecimalAvx2(padded, &value), nullptr) << text;
   }
+#endif
 }
 
 }  // namespace

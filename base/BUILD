@@ -86,6 +86,7 @@ visim_cc_test(
     srcs = ["test/parse_double_test.cc"],
     deps = [
         ":parse_double",
+        "//simd:isa",
         "@absl",
         "@gtest//:gtest_main",
     ],

@@ -34,15 +34,6 @@ inline const char* ParseLeadingDouble(const char* p, const char* end, double* ou
   return result.ec == std::errc() ? result.ptr : nullptr;
 }
 
-// Whether the processor runs ParseLeadingDoubleAvx2 (x86-64 with AVX2).
-inline bool HasAvx2() {
-#if defined(__x86_64__)
-  return __builtin_cpu_supports("avx2");
-#else
-  return false;
-#endif
-}
-
 #if defined(__x86_64__)
 namespace parse_double_internal {
 
@@ -102,9 +93,10 @@ __attribute__((target("avx2"))) inline const char* PlainDecimalAvx2(const char* 
 }  // namespace parse_double_internal
 
 // ParseLeadingDouble for line parsers compiled for AVX2 (functions with
-// __attribute__((target("avx2"))), called when HasAvx2()): the same end and the same double, a
-// plain decimal read by PlainDecimalAvx2 when at least kPlainDecimalBytes of the line are left
-// (a udel pose file's numbers in 40 % less time).
+// __attribute__((target("avx2"))), called only where simd::ActiveIsa() allows, see simd/isa.h):
+// the same end and the same double, a plain decimal read by PlainDecimalAvx2 when at least
+// kPlainDecimalBytes of the line are left (reading a udel pose file takes a tenth less time,
+// BM_ReadTumPoseFile).
 __attribute__((target("avx2"))) inline const char* ParseLeadingDoubleAvx2(const char* p,
                                                                           const char* end,
                                                                           double* out) {

@@ -75,6 +75,7 @@ cc_library(
         "//base:input_file",
         "//base:parse_double",
         "//io:text_lines",
+        "//simd:isa",
         ":time",
         "@absl",
         "@eigen",
@@ -196,6 +197,7 @@ visim_cc_test(
     deps = [
         ":decimal_time",
         ":pose_file",
+        "//simd:isa",
         "@gtest//:gtest_main",
     ],
 )

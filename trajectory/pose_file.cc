@@ -18,6 +18,7 @@
 #include "base/input_file.h"
 #include "base/parse_double.h"
 #include "io/text_lines.h"
+#include "simd/isa.h"
 #include "trajectory/decimal_time.h"
 
 namespace visim {
@@ -140,15 +141,26 @@ __attribute__((target("avx2"))) bool ParseTumLineFastAvx2(absl::string_view line
 }
 #endif
 
-bool ParseTumLineFastBest(absl::string_view line, RawPose* pose) {
-#if defined(__x86_64__)
-  if (HasAvx2()) return ParseTumLineFastAvx2(line, pose);
-#endif
-  return ParseTumLineFast(line, pose);
+// Any TUM line the fast parser does not take, with the messages for the malformed ones.
+absl::Status ParseTumLineInFields(absl::string_view line, RawPose* pose);
+
+// A TUM line: `fast`'s one pass, or field by field.
+template <bool (*fast)(absl::string_view, RawPose*)>
+absl::Status ParseTumLineWith(absl::string_view line, RawPose* pose) {
+  if (fast(line, pose)) return absl::OkStatus();
+  return ParseTumLineInFields(line, pose);
 }
 
-absl::Status ParseTumLine(absl::string_view line, RawPose* pose) {
-  if (ParseTumLineFastBest(line, pose)) return absl::OkStatus();
+// The TUM line parser for the processor, chosen once per file (simd::ActiveIsa(), so that tests
+// can compare the two).
+LineParser TumLineParser() {
+#if defined(__x86_64__)
+  if (simd::ActiveIsa() == simd::Isa::kAvx2) return ParseTumLineWith<ParseTumLineFastAvx2>;
+#endif
+  return ParseTumLineWith<ParseTumLineFast>;
+}
+
+absl::Status ParseTumLineInFields(absl::string_view line, RawPose* pose) {
   LineFields fields;
   SplitOnBlanks(line, &fields);
   if (fields.size() < 8) {
@@ -314,7 +326,7 @@ absl::StatusOr<std::vector<StampedPose>> ReadTumPoseFile(const std::string& path
                                                          size_t min_poses) {
   PoseFileOptions options;
   options.min_poses = min_poses;
-  return ReadPoses(path, options, ParseTumLine, nullptr);
+  return ReadPoses(path, options, TumLineParser(), nullptr);
 }
 
 absl::StatusOr<std::vector<StampedPose>> ReadEurocPoseFile(const std::string& path,
@@ -332,7 +344,7 @@ absl::StatusOr<std::vector<StampedPose>> ReadPoseFile(const std::string& path,
     return absl::InvalidArgumentError(
         absl::StrCat("pose file format must be \"tum\" or \"euroc\", got \"", format, "\""));
   }
-  return ReadPoses(path, options, format == "euroc" ? ParseEurocLine : ParseTumLine, notes);
+  return ReadPoses(path, options, format == "euroc" ? ParseEurocLine : TumLineParser(), notes);
 }
 
 }  // namespace visim

@@ -10,6 +10,7 @@
 
 #include "absl/strings/numbers.h"
 #include "gtest/gtest.h"
+#include "simd/isa.h"
 
 namespace visim {
 namespace {
@@ -132,7 +133,7 @@ void ExpectLeadingAsFromChars(const char* p, const char* end) {
   ASSERT_EQ(ParseLeadingDouble(p, end, &ours), reference_end) << '"' << text << '"';
   if (reference_end != nullptr) ASSERT_EQ(Bits(ours), Bits(reference)) << '"' << text << '"';
 #if defined(__x86_64__)
-  if (!HasAvx2()) return;
+  if (!simd::IsaAvailable(simd::Isa::kAvx2)) return;
   double vector_ours = -123.0;
   ASSERT_EQ(ParseLeadingDoubleAvx2(p, end, &vector_ours), reference_end) << '"' << text << '"';
   if (reference_end != nullptr) {
@@ -194,7 +195,7 @@ TEST(ParseLeadingDouble, PoseFileNumbersTakeTheVectorPath) {
 #if !defined(__x86_64__)
   GTEST_SKIP() << "x86-64 only";
 #else
-  if (!HasAvx2()) GTEST_SKIP() << "no AVX2";
+  if (!simd::IsaAvailable(simd::Isa::kAvx2)) GTEST_SKIP() << "no AVX2";
   const char* const taken[] = {"-82.9376452730 13.7", "0.8475251289 ", "-0.0000000000,",
                                "1234567890123.4 "};
   for (const char* text : taken) {

@@ -1,6 +1,7 @@
 #include "trajectory/pose_file.h"
 
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <string>
@@ -8,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "simd/isa.h"
 #include "trajectory/decimal_time.h"
 
 namespace visim {
@@ -133,6 +135,52 @@ TEST(PoseFileTest, ReadsTheCorridorReferenceFile) {
   EXPECT_EQ(poses->front().t, 0);
   EXPECT_EQ((*poses)[1].t, 50001860);
   EXPECT_EQ(poses->back().t, 299259253502);
+}
+
+// The AVX2 line parser (picked when the processor has it) and the portable one read the same
+// poses, bit for bit, from the corridor's file (17-20 digit quaternions), a udel file (6
+// decimals) and a file of every shape the vector path takes or declines; and give the same
+// message for a malformed line.
+TEST(PoseFileTest, VectorAndPortableParsersAgree) {
+  if (!simd::IsaAvailable(simd::Isa::kAvx2)) GTEST_SKIP() << "no AVX2";
+  std::string shapes = kTumHeader;
+  const std::vector<std::string> numbers = {
+      "-82.9376452730", "0.5", "1234567890123.4",     "-0.0",  "12345678901234.5",
+      "1e-3",           "7",   "0.99894087079384375", "-3.25", "5."};
+  for (size_t i = 0; i < 200; ++i) {
+    shapes += absl::StrCat(i, ".25");
+    for (int k = 0; k < 3; ++k) shapes += " " + numbers[(i * 3 + k) % numbers.size()];
+    shapes += (i % 2 == 0) ? " 0 0 0 1\n" : " 0 0 0 1 0.0000000000 0.0000000000\n";
+  }
+  const std::string bad =
+      WriteFile("bad_number.txt", absl::StrCat(kTumHeader, "0.5 1.25 2.5 3.75 0 0 0 1 9.0 9.0\n",
+                                               "1.5 1.25 2.5x 3.75 0 0 0 1 9.0 9.0\n"));
+  for (const std::string& path : {std::string("trajectory/testdata/tum_corridor1_t0ns_qnorm.txt"),
+                                  std::string("trajectory/testdata/udel_arl_short_3400.txt"),
+                                  WriteFile("shapes.txt", shapes), bad}) {
+    const absl::StatusOr<std::vector<StampedPose>> vector = ReadTumPoseFile(path);
+    absl::StatusOr<std::vector<StampedPose>> portable;
+    {
+      const simd::ScopedIsaCap cap(simd::Isa::kSse2);
+      portable = ReadTumPoseFile(path);
+    }
+    ASSERT_EQ(vector.ok(), portable.ok()) << path;
+    if (!vector.ok()) {
+      EXPECT_EQ(vector.status(), portable.status());
+      EXPECT_THAT(std::string(vector.status().message()), HasSubstr(":3: y \"2.5x\""));
+      continue;
+    }
+    ASSERT_EQ(vector->size(), portable->size()) << path;
+    for (size_t i = 0; i < vector->size(); ++i) {
+      const StampedPose& a = (*vector)[i];
+      const StampedPose& b = (*portable)[i];
+      ASSERT_EQ(a.t, b.t) << path << " pose " << i;
+      ASSERT_EQ(std::memcmp(a.p_GI.data(), b.p_GI.data(), 3 * sizeof(double)), 0)
+          << path << " pose " << i;
+      ASSERT_EQ(std::memcmp(a.q_GI.coeffs().data(), b.q_GI.coeffs().data(), 4 * sizeof(double)), 0)
+          << path << " pose " << i;
+    }
+  }
 }
 
 TEST(PoseFileTest, ReadsEuroc) {

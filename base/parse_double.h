@@ -43,9 +43,11 @@ inline constexpr int kPlainDecimalBytes = 17;
 // The common token of pose and CSV files, "[-]D.D" with 14 digits or fewer in all
 // ("-82.9376452730", "0.5"), read with vector instructions: its digits in one 64-bit integer m,
 // then m / 10^f, which is exact in both operands, so the one IEEE division rounds correctly, to
-// std::from_chars's double. Returns the end of the token, or null for any other text (more
-// digits, no point, no digit on either side of it, an exponent, a second point right after),
-// which std::from_chars then reads. Needs kPlainDecimalBytes readable bytes at p.
+// std::from_chars's double (a tie cannot occur: m / 10^f is a binary fraction only when it has
+// fewer than 53 bits; -ffast-math's reciprocal multiply would not round so). Returns the end of
+// the token, or null for any other text (more digits, no point, no digit on either side of it, an
+// exponent, a second point right after), which std::from_chars then reads. Needs
+// kPlainDecimalBytes readable bytes at p.
 __attribute__((target("avx2"))) inline const char* PlainDecimalAvx2(const char* p, double* out) {
   // Powers of ten up to 10^13, each exactly a double.
   static constexpr double kExactPowersOfTen[14] = {1e0, 1e1, 1e2, 1e3,  1e4,  1e5,  1e6,

@@ -142,7 +142,7 @@ void ExpectLeadingAsFromChars(const char* p, const char* end) {
 #endif
 }
 
-// Plain decimals of every shape around the vector path's limits (1-16 digits before the point,
+// Plain decimals of every shape around the vector path's limits (0-16 digits before the point,
 // 0-16 after, leading zeros, all zeros, all nines, either sign), each followed by every kind of
 // character that ends or continues a number, with the text ending there or 24 bytes later.
 TEST(ParseLeadingDouble, PlainDecimalsOfEveryShapeAsFromChars) {

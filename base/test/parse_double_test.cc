@@ -131,7 +131,9 @@ void ExpectLeadingAsFromChars(const char* p, const char* end) {
   const std::string text(p, end);
   double ours = -123.0;
   ASSERT_EQ(ParseLeadingDouble(p, end, &ours), reference_end) << '"' << text << '"';
-  if (reference_end != nullptr) ASSERT_EQ(Bits(ours), Bits(reference)) << '"' << text << '"';
+  if (reference_end != nullptr) {
+    ASSERT_EQ(Bits(ours), Bits(reference)) << '"' << text << '"';
+  }
 #if defined(__x86_64__)
   if (!simd::IsaAvailable(simd::Isa::kAvx2)) return;
   double vector_ours = -123.0;

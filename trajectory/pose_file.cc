@@ -142,24 +142,6 @@ __attribute__((target("avx2"))) bool ParseTumLineFastAvx2(absl::string_view line
 #endif
 
 // Any TUM line the fast parser does not take, with the messages for the malformed ones.
-absl::Status ParseTumLineInFields(absl::string_view line, RawPose* pose);
-
-// A TUM line: `fast`'s one pass, or field by field.
-template <bool (*fast)(absl::string_view, RawPose*)>
-absl::Status ParseTumLineWith(absl::string_view line, RawPose* pose) {
-  if (fast(line, pose)) return absl::OkStatus();
-  return ParseTumLineInFields(line, pose);
-}
-
-// The TUM line parser for the processor, chosen once per file (simd::ActiveIsa(), so that tests
-// can compare the two).
-LineParser TumLineParser() {
-#if defined(__x86_64__)
-  if (simd::ActiveIsa() == simd::Isa::kAvx2) return ParseTumLineWith<ParseTumLineFastAvx2>;
-#endif
-  return ParseTumLineWith<ParseTumLineFast>;
-}
-
 absl::Status ParseTumLineInFields(absl::string_view line, RawPose* pose) {
   LineFields fields;
   SplitOnBlanks(line, &fields);
@@ -187,6 +169,22 @@ absl::Status ParseTumLineInFields(absl::string_view line, RawPose* pose) {
     if (auto s = ParseFiniteDouble(fields[4 + k], q_names[k], &pose->q_xyzw[k]); !s.ok()) return s;
   }
   return absl::OkStatus();
+}
+
+// A TUM line: `fast`'s one pass, or field by field.
+template <bool (*fast)(absl::string_view, RawPose*)>
+absl::Status ParseTumLineWith(absl::string_view line, RawPose* pose) {
+  if (fast(line, pose)) return absl::OkStatus();
+  return ParseTumLineInFields(line, pose);
+}
+
+// The TUM line parser for the processor, chosen once per file (simd::ActiveIsa(), so that tests
+// can compare the two).
+LineParser TumLineParser() {
+#if defined(__x86_64__)
+  if (simd::ActiveIsa() == simd::Isa::kAvx2) return ParseTumLineWith<ParseTumLineFastAvx2>;
+#endif
+  return ParseTumLineWith<ParseTumLineFast>;
 }
 
 absl::Status ParseEurocLine(absl::string_view line, RawPose* pose) {

@@ -156,6 +156,25 @@ visim_cc_test(
     ],
 )
 
+# The same checks on the formatter's portable digit split (the one non-x86 builds use): the
+# sources compiled again with VISIM_SHORTEST_DOUBLE_PORTABLE, in one binary of their own.
+visim_cc_test(
+    name = "shortest_double_portable_test",
+    srcs = [
+        "shortest_double.cc",
+        "shortest_double.h",
+        "test/shortest_double_test.cc",
+        "test/to_chars_reference.cc",
+        "test/to_chars_reference.h",
+        ":shortest_double_pow10",
+    ],
+    copts = ["-DVISIM_SHORTEST_DOUBLE_PORTABLE"],
+    deps = [
+        "@absl",
+        "@gtest//:gtest_main",
+    ],
+)
+
 # 1e9 random bit patterns against std::to_chars: minutes, so only when asked for by name.
 visim_cc_test(
     name = "shortest_double_sweep_test",

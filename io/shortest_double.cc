@@ -6,6 +6,16 @@
 
 #include "io/shortest_double_pow10.h"
 
+// The layout's digit split runs on SSE2 lanes, which every x86-64 processor has (no run-time
+// choice needed); elsewhere, or with VISIM_SHORTEST_DOUBLE_PORTABLE (a test builds that copy too),
+// on 64-bit words. Both give the same bytes.
+#if defined(__SSE2__) && !defined(VISIM_SHORTEST_DOUBLE_PORTABLE)
+#define VISIM_SHORTEST_DOUBLE_SSE2 1
+#include <emmintrin.h>
+#else
+#define VISIM_SHORTEST_DOUBLE_SSE2 0
+#endif
+
 // The digit words below are built for a little-endian store (first digit at the lowest address).
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "shortest_double assumes little-endian");
 
@@ -237,62 +247,139 @@ char* WriteExactInteger(uint128 value, char* out) {
   return out + 16;
 }
 
-// Lays out the digits as std::to_chars does; c * 2^q is the value.
-inline __attribute__((always_inline)) char* WriteDigits(Digits digits, uint64_t c, int q,
-                                                        char* out) {
+// The digits of Digits as text: the leading one, and the next 16 (the 17th digit last, '0' bytes
+// past the last significant digit) for one unaligned 16-byte store.
+struct DigitText {
+  char lead;
+  int significant;  // digits up to the last non-zero one, the leading digit included: 1-17
+#if VISIM_SHORTEST_DOUBLE_SSE2
+  __m128i rest;
+  void StoreRest(char* out) const { _mm_storeu_si128(reinterpret_cast<__m128i*>(out), rest); }
+  uint128 RestBits() const {
+    const uint64_t low = static_cast<uint64_t>(_mm_cvtsi128_si64(rest));
+    const uint64_t high = static_cast<uint64_t>(_mm_cvtsi128_si64(_mm_unpackhi_epi64(rest, rest)));
+    return (static_cast<uint128>(high) << 64) | low;
+  }
+#else
+  uint64_t rest_low, rest_high;  // the first 8 of the 16, the last 8
+  void StoreRest(char* out) const {
+    std::memcpy(out, &rest_low, 8);
+    std::memcpy(out + 8, &rest_high, 8);
+  }
+  uint128 RestBits() const { return (static_cast<uint128>(rest_high) << 64) | rest_low; }
+#endif
+};
+
+#if VISIM_SHORTEST_DOUBLE_SSE2
+// EightDigits on both 8-digit halves of block (< 10^16) at once: the halves in 64-bit lanes, then
+// 4-digit halves in 32-bit lanes, 2-digit quarters in 16-bit lanes and digits in bytes, each step
+// one multiply by a reciprocal that shortest_double_table.py proves exact over the lane's range.
+// Returns the 16 digits as byte values 0-9, the first digit in the lowest byte. It takes about
+// half the instructions of two scalar EightDigits, and that is what counts: the formatter is
+// bound by how many instructions a value takes (over 4 a cycle), not by their latency.
+inline __attribute__((always_inline)) __m128i SixteenDigitBytes(uint64_t block) {
+  using shortest_double_internal::kDiv10000Mul;
+  using shortest_double_internal::kDiv10000Shift;
+  using shortest_double_internal::kDiv100Mul;
+  using shortest_double_internal::kDiv100Shift;
+  using shortest_double_internal::kDiv10Mul;
+  using shortest_double_internal::kDiv10Shift;
+  // The 16-bit steps take the high half of each product, a shift of 16.
+  static_assert(kDiv100Shift >= 16 && kDiv10Shift == 16, "16-bit lane reciprocals");
+  const uint64_t high8 = block / kPowersOfTen[8];
+  const __m128i eights = _mm_set_epi64x(static_cast<int64_t>(block - high8 * kPowersOfTen[8]),
+                                        static_cast<int64_t>(high8));
+  const __m128i fours_high = _mm_srli_epi64(
+      _mm_mul_epu32(eights, _mm_set1_epi32(static_cast<int>(kDiv10000Mul))), kDiv10000Shift);
+  const __m128i fours_low = _mm_sub_epi32(eights, _mm_mul_epu32(fours_high, _mm_set1_epi32(10000)));
+  const __m128i fours = _mm_or_si128(fours_high, _mm_slli_epi64(fours_low, 32));
+  const __m128i twos_high = _mm_srli_epi16(
+      _mm_mulhi_epu16(fours, _mm_set1_epi32(static_cast<int>(kDiv100Mul))), kDiv100Shift - 16);
+  const __m128i twos_low = _mm_sub_epi16(fours, _mm_mullo_epi16(twos_high, _mm_set1_epi32(100)));
+  const __m128i twos = _mm_or_si128(twos_high, _mm_slli_epi32(twos_low, 16));
+  const __m128i ones_high = _mm_mulhi_epu16(twos, _mm_set1_epi16(static_cast<int16_t>(kDiv10Mul)));
+  const __m128i ones_low = _mm_sub_epi16(twos, _mm_mullo_epi16(ones_high, _mm_set1_epi16(10)));
+  return _mm_or_si128(ones_high, _mm_slli_epi16(ones_low, 8));
+}
+
+inline __attribute__((always_inline)) DigitText ToText(const Digits& digits) {
+  const __m128i block = SixteenDigitBytes(digits.block);
+  // Drop the leading digit, and put the 17th in the last byte.
+  const __m128i rest =
+      _mm_or_si128(_mm_srli_si128(block, 1),
+                   _mm_slli_si128(_mm_cvtsi32_si128(static_cast<int>(digits.extra)), 15));
+  const unsigned zero_bytes =
+      static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(rest, _mm_setzero_si128())));
+  const unsigned nonzero = ~zero_bytes & 0xFFFF;  // bit i: the (i + 2)-th digit is not 0
+  DigitText text;
+  text.lead = static_cast<char>('0' + (_mm_cvtsi128_si32(block) & 0xFF));
+  text.significant = nonzero != 0 ? 33 - __builtin_clz(nonzero) : 1;
+  text.rest = _mm_add_epi8(rest, _mm_set1_epi8('0'));
+  return text;
+}
+#else
+inline __attribute__((always_inline)) DigitText ToText(const Digits& digits) {
   // The leading digit, then two words of 8 (the 17th digit last) whose trailing zero bytes count
   // the trailing zero digits.
   const uint64_t high8 = digits.block / kPowersOfTen[8];
   const uint64_t first = EightDigits(static_cast<uint32_t>(high8));
   const uint64_t second =
       EightDigits(static_cast<uint32_t>(digits.block - high8 * kPowersOfTen[8]));
-  const uint64_t lead = first & 0xFF;
   const uint64_t upper = (first >> 8) | (second << 56);
   const uint64_t lower = (second >> 8) | (digits.extra << 56);
-  const int e = digits.lead_exponent;
-  const int trailing_zeros = lower != 0   ? __builtin_clzll(lower) / 8
+  const int trailing_zeros = lower != 0 ? __builtin_clzll(lower) / 8
                              : upper != 0 ? 8 + __builtin_clzll(upper) / 8
                                           : 16;
-  const int n = 17 - trailing_zeros;  // significant digits
-  const char lead_char = static_cast<char>('0' + lead);
+  DigitText text;
+  text.lead = static_cast<char>('0' + (first & 0xFF));
+  text.significant = 17 - trailing_zeros;
+  text.rest_low = upper + kAsciiZeros;
+  text.rest_high = lower + kAsciiZeros;
+  return text;
+}
+#endif
 
+// Lays out the digits as std::to_chars does; c * 2^q is the value.
+inline __attribute__((always_inline)) char* WriteDigits(Digits digits, uint64_t c, int q,
+                                                        char* out) {
+  const DigitText text = ToText(digits);
+  const int e = digits.lead_exponent;
+  const int n = text.significant;
+  if (static_cast<unsigned>(e) < static_cast<unsigned>(n - 1)) {
+    // The point after e + 1 digits (fixed is always the shorter form here, and this is the
+    // common case, so it is tested first): write all 17, then the fraction (at most 16) again
+    // one byte further on, shifted out of the same register (a reload of the stored bytes would
+    // stall on store forwarding).
+    out[0] = text.lead;
+    const uint128 fraction = text.RestBits() >> (8 * e);
+    text.StoreRest(out + 1);
+    std::memcpy(out + e + 2, &fraction, 16);
+    out[e + 1] = '.';
+    return out + n + 1;
+  }
   // Fixed unless scientific is strictly shorter (the standard's tie rule).
   const int scientific_length = n + (n > 1 ? 1 : 0) + (e <= -100 || e >= 100 ? 5 : 4);
-  const int fixed_length = e < 0 ? n + 1 - e : e < n - 1 ? n + 1 : e + 1;
+  const int fixed_length = e < 0 ? n + 1 - e : e + 1;
   if (fixed_length > scientific_length) {
-    out[0] = lead_char;
+    out[0] = text.lead;
     if (n == 1) return WriteExponent(e, out + 1);
     out[1] = '.';
-    StoreDigits(upper, out + 2);
-    StoreDigits(lower, out + 10);
+    text.StoreRest(out + 2);
     return WriteExponent(e, out + n + 1);
   }
   if (e < 0) {  // "0.", -e - 1 zeros (at most 4), the digits
     StoreDigits(0, out);
     out[1] = '.';
     char* first_digit = out + 1 - e;
-    first_digit[0] = lead_char;
-    StoreDigits(upper, first_digit + 1);
-    StoreDigits(lower, first_digit + 9);
+    first_digit[0] = text.lead;
+    text.StoreRest(first_digit + 1);
     return first_digit + n;
   }
-  if (e >= n - 1) {  // an integer; below 2^53 the zero-padded digits are exact
-    if (q > 0) return WriteExactInteger(static_cast<uint128>(c) << q, out);
-    out[0] = lead_char;
-    StoreDigits(upper, out + 1);
-    StoreDigits(lower, out + 9);
-    return out + e + 1;
-  }
-  // The point after e + 1 digits: write all 17, then the fraction (at most 16) again one byte
-  // further on, shifted out of the same register (a reload of the stored bytes would stall on
-  // store forwarding).
-  out[0] = lead_char;
-  const uint128 text = (static_cast<uint128>(lower + kAsciiZeros) << 64) | (upper + kAsciiZeros);
-  const uint128 fraction = text >> (8 * e);
-  std::memcpy(out + 1, &text, 16);
-  std::memcpy(out + e + 2, &fraction, 16);
-  out[e + 1] = '.';
-  return out + n + 1;
+  // An integer (e >= n - 1); below 2^53 the zero-padded digits are exact.
+  if (q > 0) return WriteExactInteger(static_cast<uint128>(c) << q, out);
+  out[0] = text.lead;
+  text.StoreRest(out + 1);
+  return out + e + 1;
 }
 
 // A finite non-zero value's c and q (value = +-c * 2^q; subnormals share the first binade's

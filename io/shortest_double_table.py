@@ -12,7 +12,9 @@ so 2^125 < g(e) < 2^126 and (g - 1) * 2^(r - 125) <= 10^e < g * 2^(r - 125): an 
 10^e by less than one unit in its 126th bit, the scale factor of Schubfach (R. Giulietti, "The
 Schubfach way to render doubles", 2020). The script also proves, over every binary exponent of a
 double, that the integer formulas shortest_double.cc uses for floor(log10(2^q)),
-floor(log10(3/4 * 2^q)) and floor(log2(10^e)) are exact; the build fails if one is not.
+floor(log10(3/4 * 2^q)) and floor(log2(10^e)) are exact, and that the multiply-and-shift
+reciprocals it writes for the digit split (x / d = x * m >> s over a lane's range) are exact; the
+build fails if one is not.
 """
 
 import math
@@ -62,6 +64,23 @@ def check_formulas():
         assert Fraction(1, 10) <= Fraction(2)**q * Fraction(10)**e < 1, q
 
 
+# The layout's digit split: x / d computed as x * m >> s for 0 <= x < limit, in lanes of `bits`.
+RECIPROCALS = [
+    # name, d, m, s, limit, bits of the lane the product is formed in
+    ("kDiv10000", 10000, 109951163, 40, 10**8, 64),  # 8-digit halves, 32 x 32 -> 64-bit products
+    ("kDiv100", 100, 5243, 19, 10**4, 32),  # 4-digit halves, the high half of 16 x 16 -> 32
+    ("kDiv10", 10, 6554, 16, 100, 32),  # 2-digit quarters, the same
+]
+
+
+def check_reciprocal(d, m, s, limit, bits):
+    # x * m / 2^s = x / d + x * err / (d * 2^s) with err = m * d - 2^s >= 0; the fraction of x / d
+    # is at most (d - 1) / d, so the floor is x / d's whenever x * err < 2^s, for every x < limit.
+    err = m * d - 2**s
+    assert err >= 0 and (limit - 1) * err < 2**s, (d, m, s)
+    assert (limit - 1) * m < 2**bits and m < 2**(bits // 2), (d, m, s)
+
+
 def g(e):
     r = floor_log2(Fraction(10)**e)
     value = math.floor(Fraction(10)**e * Fraction(2)**(125 - r)) + 1
@@ -84,6 +103,12 @@ def main():
     out.write("namespace visim {\nnamespace shortest_double_internal {\n\n")
     out.write("constexpr int kMinExponent = %d;\n" % min_e)
     out.write("constexpr int kMaxExponent = %d;\n\n" % max_e)
+    out.write("// x / d == x * kDiv<d>Mul >> kDiv<d>Shift below each limit (the script proves it).\n")
+    for name, d, m, s, limit, bits in RECIPROCALS:
+        check_reciprocal(d, m, s, limit, bits)
+        out.write("constexpr uint32_t %sMul = %d;  // for x < %d\n" % (name, m, limit))
+        out.write("constexpr int %sShift = %d;\n" % (name, s))
+    out.write("\n")
     out.write("// {high 64 bits, low 64 bits} of floor(10^e * 2^(125 - floor(log2(10^e)))) + 1,\n")
     out.write("// for e = kMinExponent + index.\n")
     out.write("constexpr uint64_t kPow10[%d][2] = {\n" % (max_e - min_e + 1))

@@ -151,9 +151,15 @@ inline __attribute__((always_inline)) bool FastShortestDigits(uint64_t c, int q,
   const int shift = q + FloorLog2Pow10(scale_exponent);
   const uint64_t* g = kPow10[scale_exponent - kMinExponent];
   const uint64_t cs = c << (shift + 4);
-  const uint128 w = static_cast<uint128>(g[0]) * cs + ((static_cast<uint128>(g[1]) * cs) >> 64);
-  const uint64_t integral = static_cast<uint64_t>(w >> 65);
-  const uint64_t fraction = static_cast<uint64_t>(w >> 1);
+  // w = g * cs / 2^64 (below 2^119), as two 64-bit halves: written as one 128-bit sum, g++ kept
+  // it on the stack, and the stores and reloads sat on the value's critical path.
+  const uint128 high = static_cast<uint128>(g[0]) * cs;
+  const uint64_t low_high = static_cast<uint64_t>((static_cast<uint128>(g[1]) * cs) >> 64);
+  uint64_t w_low;
+  const uint64_t carry = __builtin_add_overflow(static_cast<uint64_t>(high), low_high, &w_low);
+  const uint64_t w_high = static_cast<uint64_t>(high >> 64) + carry;
+  const uint64_t integral = w_high >> 1;
+  const uint64_t fraction = (w_low >> 1) | (w_high << 63);
   const uint64_t to_next = 0 - fraction;  // 2^64 - fraction: up to the next integer
   // Half the spacing, 2^(q-1) * 10^scale_exponent, in units of 2^-64 like `fraction`:
   // g / 2^(62 - shift), g < 2^126.
@@ -178,8 +184,11 @@ inline __attribute__((always_inline)) bool FastShortestDigits(uint64_t c, int q,
   const uint64_t head = integral + up;
   const uint64_t digit = (digit_floor + (digit_rest >> 63)) & (0 - longer);
   const uint64_t below15 = head < kPowersOfTen[15];
-  out->block = below15 ? head * 10 + digit : head;
-  out->extra = below15 ? 0 : digit;
+  // Selected with masks: whether the head has 15 digits is as good as random (a branch on it
+  // mispredicts).
+  const uint64_t mask15 = 0 - below15;
+  out->block = head + ((head * 9 + digit) & mask15);
+  out->extra = digit & ~mask15;
   out->lead_exponent = k + 16 - static_cast<int>(below15);
   return true;
 }

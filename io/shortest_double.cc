@@ -206,12 +206,22 @@ __attribute__((noinline)) Digits ToDigits(Decimal decimal) {
   return {padded / 10, padded % 10, decimal.exponent + length - 1};
 }
 
-// The shortest digits of c * 2^q on the general path: the one-product search, or the exact one for
-// the bottoms of binades, subnormals and values too near a decision's boundary.
+// What the one-product search leaves: an integer below 2^53 is its own shortest form (the spacing
+// there is at most 1/2, so any decimal with fewer digits is at least 1 away, past the
+// half-spacing), and anything else takes the exact search (the bottoms of binades, subnormals and
+// values too near a decision's boundary).
+__attribute__((noinline)) Digits LeftoverShortestDigits(uint64_t c, int q) {
+  if (q < 0 && q > -53 && (c << (64 + q)) == 0) return ToDigits(Decimal{c >> -q, 0});
+  return ToDigits(ExactShortestDecimal(c, q));
+}
+
+// The shortest digits of c * 2^q (c > 0). The one-product search never accepts an integer below
+// 2^53: its scaled value is an integer too, and a fraction that near 0 is inside the search's
+// margin; so those are told apart only off the common path.
 inline __attribute__((always_inline)) Digits ShortestDigits(uint64_t c, int q) {
   Digits digits;
   if (c > kHiddenBit && FastShortestDigits(c, q, &digits)) return digits;
-  return ToDigits(ExactShortestDecimal(c, q));
+  return LeftoverShortestDigits(c, q);
 }
 
 // The 8 decimal digits of x < 10^8 as byte values 0-9, the first digit in the lowest byte: split
@@ -392,23 +402,19 @@ inline __attribute__((always_inline)) char* WriteDigits(Digits digits, uint64_t 
 }
 
 // A finite non-zero value's c and q (value = +-c * 2^q; subnormals share the first binade's
-// exponent), and whether it takes the general path: not an integer below 2^53, which is its own
-// shortest form (the spacing there is at most 1/2, so any decimal with fewer digits is at least 1
-// away, past the half-spacing).
+// exponent).
 struct Split {
   uint64_t c;
   int q;
-  bool general;
 };
 inline __attribute__((always_inline)) Split SplitFinite(int biased_exponent, uint64_t fraction) {
   Split s;
   s.c = biased_exponent == 0 ? fraction : kHiddenBit | fraction;
   s.q = biased_exponent == 0 ? kMinBinaryExponent : biased_exponent - kExponentBias;
-  s.general = !(s.q < 0 && s.q > -53 && (s.c << (64 + s.q)) == 0);
   return s;
 }
 
-// The sign (without a branch, as below) and the digits of a value on the general path.
+// The sign (without a branch, as below) and the digits of a finite non-zero value.
 inline __attribute__((always_inline)) char* WriteSignedDigits(uint64_t bits, Digits digits,
                                                               Split split, char* out) {
   *out = '-';
@@ -434,7 +440,7 @@ char* WriteShortestDouble(double value, char* out) {
     return out + 1;
   }
   const Split s = SplitFinite(biased_exponent, fraction);
-  const Digits digits = s.general ? ShortestDigits(s.c, s.q) : ToDigits(Decimal{s.c >> -s.q, 0});
+  const Digits digits = ShortestDigits(s.c, s.q);
   return WriteDigits(digits, s.c, s.q, out);
 }
 
@@ -446,11 +452,11 @@ char* WriteShortestDoublePair(double a, double b, char separator, char* out) {
   const int exponent_b = static_cast<int>((bits_b >> 52) & 0x7FF);
   const uint64_t fraction_a = bits_a & (kHiddenBit - 1), fraction_b = bits_b & (kHiddenBit - 1);
   const Split sa = SplitFinite(exponent_a, fraction_a), sb = SplitFinite(exponent_b, fraction_b);
-  // Both on the general path (finite, non-zero, not small integers): both digit searches first,
-  // as two independent chains of multiplies the processor overlaps; one value after another, each
-  // chain waits on its own results. Anything else goes one by one.
+  // Both finite and non-zero: both digit searches first, as two independent chains of multiplies
+  // the processor overlaps; one value after another, each chain waits on its own results.
+  // Anything else goes one by one.
   if (exponent_a == 0x7FF || exponent_b == 0x7FF || (exponent_a | fraction_a) == 0 ||
-      (exponent_b | fraction_b) == 0 || !sa.general || !sb.general) {
+      (exponent_b | fraction_b) == 0) {
     out = WriteShortestDouble(a, out);
     *out++ = separator;
     return WriteShortestDouble(b, out);

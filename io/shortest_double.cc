@@ -274,18 +274,38 @@ struct DigitText {
 #if VISIM_SHORTEST_DOUBLE_SSE2
   __m128i rest;
   void StoreRest(char* out) const { _mm_storeu_si128(reinterpret_cast<__m128i*>(out), rest); }
-  uint128 RestBits() const {
-    const uint64_t low = static_cast<uint64_t>(_mm_cvtsi128_si64(rest));
-    const uint64_t high = static_cast<uint64_t>(_mm_cvtsi128_si64(_mm_unpackhi_epi64(rest, rest)));
-    return (static_cast<uint128>(high) << 64) | low;
+  // Writes the 16 digits with a point after the first e of them (0 <= e < 16) to out[0..16]: the
+  // digits one byte further on first (out[1..16], for the last one), then in one store the first
+  // e, the point and the others one byte on, merged with masks read from kPointMasks at an offset
+  // (no variable shift of a 128-bit value, no reload of stored bytes).
+  void StoreRestWithPointAfter(int e, char* out) const {
+    const __m128i shifted = _mm_slli_si128(rest, 1);
+    const __m128i before = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kPointMasks + 16 - e));
+    const __m128i through = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kPointMasks + 15 - e));
+    const __m128i point = _mm_and_si128(_mm_andnot_si128(before, through), _mm_set1_epi8('.'));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 1), rest);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out),
+                     _mm_or_si128(_mm_or_si128(_mm_and_si128(rest, before), point),
+                                  _mm_andnot_si128(through, shifted)));
   }
+  // 16 bytes 0xFF, then 16 bytes 0: at 16 - e, a mask of the first e bytes.
+  static constexpr unsigned char kPointMasks[32] = {0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF,
+                                                    0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF};
 #else
   uint64_t rest_low, rest_high;  // the first 8 of the 16, the last 8
   void StoreRest(char* out) const {
     std::memcpy(out, &rest_low, 8);
     std::memcpy(out + 8, &rest_high, 8);
   }
-  uint128 RestBits() const { return (static_cast<uint128>(rest_high) << 64) | rest_low; }
+  // As above: the 16 digits at out[0..15], then those after the first e again one byte further
+  // on, shifted out of the same registers (a reload of the stored bytes would stall on store
+  // forwarding), then the point.
+  void StoreRestWithPointAfter(int e, char* out) const {
+    const uint128 fraction = ((static_cast<uint128>(rest_high) << 64) | rest_low) >> (8 * e);
+    StoreRest(out);
+    std::memcpy(out + e + 1, &fraction, 16);
+    out[e] = '.';
+  }
 #endif
 };
 
@@ -366,14 +386,9 @@ inline __attribute__((always_inline)) char* WriteDigits(Digits digits, uint64_t 
   const int n = text.significant;
   if (static_cast<unsigned>(e) < static_cast<unsigned>(n - 1)) {
     // The point after e + 1 digits (fixed is always the shorter form here, and this is the
-    // common case, so it is tested first): write all 17, then the fraction (at most 16) again
-    // one byte further on, shifted out of the same register (a reload of the stored bytes would
-    // stall on store forwarding).
+    // common case, so it is tested first).
     out[0] = text.lead;
-    const uint128 fraction = text.RestBits() >> (8 * e);
-    text.StoreRest(out + 1);
-    std::memcpy(out + e + 2, &fraction, 16);
-    out[e + 1] = '.';
+    text.StoreRestWithPointAfter(e, out + 1);
     return out + n + 1;
   }
   // Fixed unless scientific is strictly shorter (the standard's tie rule).

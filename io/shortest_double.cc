@@ -170,8 +170,11 @@ inline __attribute__((always_inline)) bool FastShortestDigits(uint64_t c, int q,
   const uint64_t digit_rest = static_cast<uint64_t>(tenfold);
   // |a - b| <= m as one unsigned comparison.
   const auto near = [](uint64_t a, uint64_t b, uint64_t m) { return a - b + m <= 2 * m; };
-  if (near(fraction, 0, kMargin) | near(fraction, half_ulp, kMargin) |
-      near(to_next, half_ulp, kMargin) | near(digit_rest, uint64_t{1} << 63, 10 * kMargin)) {
+  // Near 0 or the half-width from either integer: the fraction or 2^64 minus it, whichever is
+  // smaller, near 0 or near half_ulp (< 2^63, so the larger one is never the nearer to it).
+  const uint64_t to_integer = fraction < to_next ? fraction : to_next;
+  if ((to_integer <= kMargin) | near(to_integer, half_ulp, kMargin) |
+      near(digit_rest, uint64_t{1} << 63, 10 * kMargin)) {
     return false;
   }
   const uint64_t down = fraction < half_ulp;
@@ -459,7 +462,12 @@ char* WriteShortestDouble(double value, char* out) {
   return WriteDigits(digits, s.c, s.q, out);
 }
 
-char* WriteShortestDoublePair(double a, double b, char separator, char* out) {
+namespace {
+
+// "a,b" (`separator` between them), as WriteShortestDouble(a), the separator and
+// WriteShortestDouble(b) write it.
+inline __attribute__((always_inline)) char* WriteShortestDoublePair(double a, double b,
+                                                                    char separator, char* out) {
   uint64_t bits_a, bits_b;
   std::memcpy(&bits_a, &a, sizeof(bits_a));
   std::memcpy(&bits_b, &b, sizeof(bits_b));
@@ -481,6 +489,21 @@ char* WriteShortestDoublePair(double a, double b, char separator, char* out) {
   out = WriteSignedDigits(bits_a, da, sa, out);
   *out++ = separator;
   return WriteSignedDigits(bits_b, db, sb, out);
+}
+
+}  // namespace
+
+char* WriteShortestDoubles(const double* values, size_t n, char separator, char* out) {
+  size_t i = 0;
+  for (; i + 1 < n; i += 2) {
+    if (i > 0) *out++ = separator;
+    out = WriteShortestDoublePair(values[i], values[i + 1], separator, out);
+  }
+  if (i < n) {
+    if (i > 0) *out++ = separator;
+    out = WriteShortestDouble(values[i], out);
+  }
+  return out;
 }
 
 }  // namespace visim

@@ -1,6 +1,8 @@
 #ifndef VISIM_IO_SHORTEST_DOUBLE_H_
 #define VISIM_IO_SHORTEST_DOUBLE_H_
 
+#include <cstddef>
+
 namespace visim {
 
 // The longest text WriteShortestDouble writes: "-2.2250738585072014e-308".
@@ -20,20 +22,21 @@ inline constexpr int kShortestDoubleScratchChars = 40;
 // Schubfach (R. Giulietti, "The Schubfach way to render doubles", 2020) with Xiang JunBo's
 // scaling: one 126-bit scaled power of ten and one 64x128-bit product find the digits of nearly
 // every value, three products those within a few units of a tie or an interval end; no loop over
-// digits and no big-number fallback. 1.4-1.8x the speed of libstdc++'s Ryu-based std::to_chars
+// digits and no big-number fallback. 1.7-2.6x the speed of libstdc++'s Ryu-based std::to_chars
 // (docs/performance/formatting.md).
 char* WriteShortestDouble(double value, char* out);
 
-// The bytes at `out` WriteShortestDoublePair may overwrite.
-inline constexpr int kShortestDoublePairScratchChars =
-    kShortestDoubleMaxChars + 1 + kShortestDoubleScratchChars;
+// The bytes at `out` WriteShortestDoubles may overwrite for n values.
+constexpr size_t ShortestDoublesScratchChars(size_t n) {
+  return n * (kShortestDoubleMaxChars + 1) + kShortestDoubleScratchChars;
+}
 
-// Writes "a,b" (`separator` between them): exactly WriteShortestDouble(a), the separator and
-// WriteShortestDouble(b), in 5-15 % less time a value (docs/performance/formatting.md): both
-// values' digits are found before either is laid out, so their chains of dependent multiplies
-// overlap. `out` must have kShortestDoublePairScratchChars writable bytes; returns the end of the
-// text.
-char* WriteShortestDoublePair(double a, double b, char separator, char* out);
+// Writes values[0..n) with `separator` between them: exactly WriteShortestDouble of each, the
+// separator after all but the last. Two values at a time (both values' digits are found before
+// either is laid out, so their chains of multiplies overlap), in one call for the row (no call
+// and register saving per value): docs/performance/formatting.md. `out` must have
+// ShortestDoublesScratchChars(n) writable bytes; returns the end of the text.
+char* WriteShortestDoubles(const double* values, size_t n, char separator, char* out);
 
 }  // namespace visim
 

@@ -52,19 +52,15 @@ class TextWriter {
     Reserve(kShortestDoubleScratchChars);
     used_ = WriteShortestDouble(v, buffer_.get() + used_) - buffer_.get();
   }
-  // values[0..n) with `separator` between them, formatted two at a time
-  // (WriteShortestDoublePair).
+  // values[0..n) with `separator` between them (WriteShortestDoubles), up to kDoublesPerCall
+  // values a call.
   void AppendDoubles(const double* values, size_t n, char separator = ',') {
-    size_t i = 0;
-    for (; i + 1 < n; i += 2) {
+    for (size_t i = 0; i < n; i += kDoublesPerCall) {
+      const size_t count = n - i < kDoublesPerCall ? n - i : kDoublesPerCall;
       if (i > 0) Char(separator);
-      Reserve(kShortestDoublePairScratchChars);
-      used_ = WriteShortestDoublePair(values[i], values[i + 1], separator, buffer_.get() + used_) -
-              buffer_.get();
-    }
-    if (i < n) {
-      if (i > 0) Char(separator);
-      AppendDouble(values[i]);
+      Reserve(ShortestDoublesScratchChars(count));
+      used_ =
+          WriteShortestDoubles(values + i, count, separator, buffer_.get() + used_) - buffer_.get();
     }
   }
   void AppendInt(int64_t v) {
@@ -86,7 +82,8 @@ class TextWriter {
 
  private:
   static constexpr size_t kFlushBytes = 1 << 20;
-  static constexpr size_t kMaxIntChars = 20;  // "-9223372036854775808"
+  static constexpr size_t kMaxIntChars = 20;     // "-9223372036854775808"
+  static constexpr size_t kDoublesPerCall = 64;  // so one call's scratch fits the buffer's slack
   void Reserve(size_t n) {
     if (used_ + n > capacity_) Flush();
   }

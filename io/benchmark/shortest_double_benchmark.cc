@@ -84,14 +84,16 @@ void BM_Format(benchmark::State& state) {
   SetCounters(values.size(), chars, &state);
 }
 
-// Values two at a time with WriteShortestDoublePair ("a,b"), the time again per value.
-void BM_FormatPairs(benchmark::State& state) {
+// Rows of four values with WriteShortestDoubles ("a,b,c,d", as a feature row's pixels), the
+// time again per value.
+void BM_FormatRows(benchmark::State& state) {
   const std::vector<double> values = Values(static_cast<Kind>(state.range(0)));
-  char buffer[kShortestDoublePairScratchChars];
+  constexpr size_t kRow = 4;
+  char buffer[ShortestDoublesScratchChars(kRow)];
   int64_t chars = 0;
   for (auto _ : state) {
-    for (size_t i = 0; i + 1 < values.size(); i += 2) {
-      chars += WriteShortestDoublePair(values[i], values[i + 1], ',', buffer) - buffer;
+    for (size_t i = 0; i + kRow <= values.size(); i += kRow) {
+      chars += WriteShortestDoubles(&values[i], kRow, ',', buffer) - buffer;
       benchmark::DoNotOptimize(buffer);
     }
     benchmark::ClobberMemory();
@@ -102,7 +104,7 @@ void BM_FormatPairs(benchmark::State& state) {
 #define VISIM_FORMAT_KINDS ArgName("kind")->DenseRange(kMeasurement, kBits)
 BENCHMARK_TEMPLATE(BM_Format, StdToChars)->VISIM_FORMAT_KINDS;
 BENCHMARK_TEMPLATE(BM_Format, Shortest)->VISIM_FORMAT_KINDS;
-BENCHMARK(BM_FormatPairs)->VISIM_FORMAT_KINDS;
+BENCHMARK(BM_FormatRows)->VISIM_FORMAT_KINDS;
 
 }  // namespace
 }  // namespace visim

@@ -263,7 +263,7 @@ TEST(ShortestDouble, SimulatorValues) {
 // The pair writer writes the two singles' texts with the separator between them, for every mix
 // of the paths (general values, small integers, zeros, subnormals, infinities, NaNs, both signs),
 // and touches no byte beyond its scratch bytes.
-TEST(ShortestDouble, PairIsTheTwoSinglesWithTheSeparator) {
+TEST(ShortestDouble, RowIsTheSinglesWithSeparators) {
   std::mt19937_64 rng(1224);
   std::uniform_real_distribution<double> log10_magnitude(-6.0, 4.0), pixel(0.0, 752.0);
   const double inf = std::numeric_limits<double>::infinity();
@@ -283,24 +283,30 @@ TEST(ShortestDouble, PairIsTheTwoSinglesWithTheSeparator) {
     }
   };
   constexpr char kUntouched = 0x55;
-  char pair[kShortestDoublePairScratchChars + 8];
+  constexpr size_t kMaxRow = 9;
+  char row[ShortestDoublesScratchChars(kMaxRow) + 8];
   char single[kShortestDoubleScratchChars];
+  double values[kMaxRow];
   int64_t mismatches = 0;
-  for (int n = 0; n < 2000000; ++n) {
-    const double a = draw(n % 4), b = draw((n / 4) % 4);
-    const char separator = (n & 1) ? ',' : ' ';
-    std::string expected(single, WriteShortestDouble(a, single));
-    expected += separator;
-    expected.append(single, WriteShortestDouble(b, single));
-    std::memset(pair, kUntouched, sizeof(pair));
-    const char* const begin = pair;
-    const char* end = WriteShortestDoublePair(a, b, separator, pair);
-    if (std::string(begin, end) != expected && ++mismatches <= 10) {
-      ADD_FAILURE() << "pair of " << a << " and " << b << ": " << std::string(begin, end)
-                    << " instead of " << expected;
+  for (int r = 0; r < 500000; ++r) {
+    const size_t n = r % (kMaxRow + 1);  // 0..9 values: even and odd counts, the empty row
+    // Each row mixes the kinds (values one at a time and two at a time both see every pairing).
+    for (size_t i = 0; i < n; ++i) values[i] = draw((r / (kMaxRow + 1) + i * 3) % 4);
+    const char separator = (r & 1) ? ',' : ' ';
+    std::string expected;
+    for (size_t i = 0; i < n; ++i) {
+      if (i > 0) expected += separator;
+      expected.append(single, WriteShortestDouble(values[i], single));
     }
-    for (size_t i = kShortestDoublePairScratchChars; i < sizeof(pair); ++i) {
-      ASSERT_EQ(pair[i], kUntouched) << "wrote past the scratch bytes for " << a << ", " << b;
+    std::memset(row, kUntouched, sizeof(row));
+    const char* const begin = row;
+    const char* end = WriteShortestDoubles(values, n, separator, row);
+    if (std::string(begin, end) != expected && ++mismatches <= 10) {
+      ADD_FAILURE() << "row of " << n << ": " << std::string(begin, end) << " instead of "
+                    << expected;
+    }
+    for (size_t i = ShortestDoublesScratchChars(n); i < sizeof(row); ++i) {
+      ASSERT_EQ(row[i], kUntouched) << "wrote past the scratch bytes of a row of " << n;
     }
   }
   EXPECT_EQ(mismatches, 0);

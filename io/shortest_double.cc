@@ -162,8 +162,8 @@ inline __attribute__((always_inline)) bool FastShortestDigits(uint64_t c, int q,
   const uint64_t fraction = (w_low >> 1) | (w_high << 63);
   const uint64_t to_next = 0 - fraction;  // 2^64 - fraction: up to the next integer
   // Half the spacing, 2^(q-1) * 10^scale_exponent, in units of 2^-64 like `fraction`:
-  // g / 2^(62 - shift), g < 2^126.
-  const uint64_t half_ulp = ((g[0] << 2) | (g[1] >> 62)) >> -shift;
+  // g / 2^(62 - shift), g < 2^126; the table's third word is g / 2^62.
+  const uint64_t half_ulp = g[2] >> -shift;
   // The digit after the integer part, to nearest (10 * fraction in 64.64 fixed point).
   const uint128 tenfold = static_cast<uint128>(fraction) * 10;
   const uint64_t digit_floor = static_cast<uint64_t>(tenfold >> 64);

@@ -10,7 +10,8 @@ For each decimal exponent e in [kMinExponent, kMaxExponent] the entry is
 
 so 2^125 < g(e) < 2^126 and (g - 1) * 2^(r - 125) <= 10^e < g * 2^(r - 125): an over-estimate of
 10^e by less than one unit in its 126th bit, the scale factor of Schubfach (R. Giulietti, "The
-Schubfach way to render doubles", 2020). The script also proves, over every binary exponent of a
+Schubfach way to render doubles", 2020); each row also holds g >> 62, which the one-product search
+shifts into its half-width. The script also proves, over every binary exponent of a
 double, that the integer formulas shortest_double.cc uses for floor(log10(2^q)),
 floor(log10(3/4 * 2^q)) and floor(log2(10^e)) are exact, and that the multiply-and-shift
 reciprocals it writes for the digit split (x / d = x * m >> s over a lane's range) are exact; the
@@ -109,12 +110,13 @@ def main():
         out.write("constexpr uint32_t %sMul = %d;  // for x < %d\n" % (name, m, limit))
         out.write("constexpr int %sShift = %d;\n" % (name, s))
     out.write("\n")
-    out.write("// {high 64 bits, low 64 bits} of floor(10^e * 2^(125 - floor(log2(10^e)))) + 1,\n")
-    out.write("// for e = kMinExponent + index.\n")
-    out.write("constexpr uint64_t kPow10[%d][2] = {\n" % (max_e - min_e + 1))
+    out.write("// {high 64 bits, low 64 bits, bits 62..125} of g = floor(10^e * 2^(125 - floor(log2(10^e)))) + 1,\n")
+    out.write("// for e = kMinExponent + index (the third word is the one-product search's half-width before\n")
+    out.write("// its shift).\n")
+    out.write("constexpr uint64_t kPow10[%d][3] = {\n" % (max_e - min_e + 1))
     for e in range(min_e, max_e + 1):
         v = g(e)
-        out.write("    {0x%016x, 0x%016x},  // 1e%d\n" % (v >> 64, v & (2**64 - 1), e))
+        out.write("    {0x%016x, 0x%016x, 0x%016x},  // 1e%d\n" % (v >> 64, v & (2**64 - 1), v >> 62, e))
     out.write("};\n\n}  // namespace shortest_double_internal\n}  // namespace visim\n")
 
 

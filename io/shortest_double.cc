@@ -24,6 +24,7 @@ namespace {
 
 using shortest_double_internal::kMinExponent;
 using shortest_double_internal::kPow10;
+using shortest_double_internal::Pow10Row;
 using uint128 = unsigned __int128;
 
 constexpr uint64_t kHiddenBit = uint64_t{1} << 52;
@@ -49,22 +50,22 @@ constexpr uint64_t kPowersOfTen[18] = {1,
                                        10000000000000000,
                                        100000000000000000};
 
-// floor(log10(2^q)), floor(log10(3/4 * 2^q)) and floor(log2(10^e)) as one multiply and shift;
-// shortest_double_table.py proves them exact over every exponent a double has.
+// floor(log10(2^q)) and floor(log10(3/4 * 2^q)) as one multiply and shift;
+// shortest_double_table.py proves them exact over every exponent a double has. (floor(log2(10^e))
+// comes with the power of ten's row.)
 int FloorLog10Pow2(int q) { return static_cast<int>((int64_t{q} * 661971961083) >> 41); }
 int FloorLog10ThreeQuartersPow2(int q) {
   return static_cast<int>((int64_t{q} * 661971961083 - 274743187321) >> 41);
 }
-int FloorLog2Pow10(int e) { return static_cast<int>((int64_t{e} * 913124641741) >> 38); }
 
 // g * cp / 2^127 rounded to odd: the integer part, with its lowest bit set when a fraction was
 // dropped, so comparisons against multiples of 4 tell "exactly on a boundary" from "just past it".
 // The bits of g * cp below 2^64 are left out on purpose: g over-estimates the power of ten by less
 // than 1, so they hold only that error (less than cp < 2^59), and a value that is exact (a tie
 // between two candidates) must come out exact.
-inline __attribute__((always_inline)) uint64_t RoundToOdd(const uint64_t g[2], uint64_t cp) {
-  const uint128 low = static_cast<uint128>(g[1]) * cp;
-  const uint128 middle = static_cast<uint128>(g[0]) * cp + (low >> 64);  // floor(g cp / 2^64)
+inline __attribute__((always_inline)) uint64_t RoundToOdd(const Pow10Row& g, uint64_t cp) {
+  const uint128 low = static_cast<uint128>(g.low) * cp;
+  const uint128 middle = static_cast<uint128>(g.high) * cp + (low >> 64);  // floor(g cp / 2^64)
   const uint64_t integer = static_cast<uint64_t>(middle >> 63);
   const bool fraction = (static_cast<uint64_t>(middle) << 1) != 0;
   return integer | static_cast<uint64_t>(fraction);
@@ -104,8 +105,8 @@ __attribute__((noinline)) Decimal ExactShortestDecimal(uint64_t c, int q) {
     cbl = cb - 1;
     k = FloorLog10ThreeQuartersPow2(q);
   }
-  const int h = q + FloorLog2Pow10(-k) + 2;
-  const uint64_t* g = kPow10[-k - kMinExponent];
+  const Pow10Row& g = kPow10[-k - kMinExponent];
+  const int h = q + static_cast<int>(g.floor_log2) + 2;
   const uint64_t vb = RoundToOdd(g, cb << h);
   const uint64_t vbl = RoundToOdd(g, cbl << h);
   const uint64_t vbr = RoundToOdd(g, cbr << h);
@@ -148,13 +149,13 @@ inline __attribute__((always_inline)) bool FastShortestDigits(uint64_t c, int q,
   const int scale_exponent = -(k + 1);  // the value is scaled by 10^scale_exponent
   // shift = q + floor(log2(10^scale_exponent)) lies in [-4, -1] (shortest_double_table.py checks
   // it), so the shifted significand keeps below 2^56 and w is the scaled value in units of 2^-65.
-  const int shift = q + FloorLog2Pow10(scale_exponent);
-  const uint64_t* g = kPow10[scale_exponent - kMinExponent];
+  const Pow10Row& g = kPow10[scale_exponent - kMinExponent];
+  const int shift = q + static_cast<int>(g.floor_log2);
   const uint64_t cs = c << (shift + 4);
   // w = g * cs / 2^64 (below 2^119), as two 64-bit halves: written as one 128-bit sum, g++ kept
   // it on the stack, and the stores and reloads sat on the value's critical path.
-  const uint128 high = static_cast<uint128>(g[0]) * cs;
-  const uint64_t low_high = static_cast<uint64_t>((static_cast<uint128>(g[1]) * cs) >> 64);
+  const uint128 high = static_cast<uint128>(g.high) * cs;
+  const uint64_t low_high = static_cast<uint64_t>((static_cast<uint128>(g.low) * cs) >> 64);
   uint64_t w_low;
   const uint64_t carry = __builtin_add_overflow(static_cast<uint64_t>(high), low_high, &w_low);
   const uint64_t w_high = static_cast<uint64_t>(high >> 64) + carry;
@@ -162,8 +163,8 @@ inline __attribute__((always_inline)) bool FastShortestDigits(uint64_t c, int q,
   const uint64_t fraction = (w_low >> 1) | (w_high << 63);
   const uint64_t to_next = 0 - fraction;  // 2^64 - fraction: up to the next integer
   // Half the spacing, 2^(q-1) * 10^scale_exponent, in units of 2^-64 like `fraction`:
-  // g / 2^(62 - shift), g < 2^126; the table's third word is g / 2^62.
-  const uint64_t half_ulp = g[2] >> -shift;
+  // g / 2^(62 - shift), g < 2^126.
+  const uint64_t half_ulp = g.from_bit_62 >> -shift;
   // The digit after the integer part, to nearest (10 * fraction in 64.64 fixed point).
   const uint128 tenfold = static_cast<uint128>(fraction) * 10;
   const uint64_t digit_floor = static_cast<uint64_t>(tenfold >> 64);

@@ -11,9 +11,9 @@ For each decimal exponent e in [kMinExponent, kMaxExponent] the entry is
 so 2^125 < g(e) < 2^126 and (g - 1) * 2^(r - 125) <= 10^e < g * 2^(r - 125): an over-estimate of
 10^e by less than one unit in its 126th bit, the scale factor of Schubfach (R. Giulietti, "The
 Schubfach way to render doubles", 2020); each row also holds g >> 62, which the one-product search
-shifts into its half-width. The script also proves, over every binary exponent of a
-double, that the integer formulas shortest_double.cc uses for floor(log10(2^q)),
-floor(log10(3/4 * 2^q)) and floor(log2(10^e)) are exact, and that the multiply-and-shift
+shifts into its half-width, and floor(log2(10^e)). The script also proves, over every binary
+exponent of a double, that the integer formulas shortest_double.cc uses for floor(log10(2^q)) and
+floor(log10(3/4 * 2^q)) are exact, and that the multiply-and-shift
 reciprocals it writes for the digit split (x / d = x * m >> s over a lane's range) are exact; the
 build fails if one is not.
 """
@@ -52,15 +52,13 @@ def check_formulas():
         assert (q * 661971961083) >> 41 == floor_log10(Fraction(2)**q), q
         three_quarters = Fraction(3, 4) * Fraction(2)**q
         assert (q * 661971961083 - 274743187321) >> 41 == floor_log10(three_quarters), q
-    for e in range(-400, 400):
-        assert (e * 913124641741) >> 38 == floor_log2(Fraction(10)**e), e
     # The one-product path scales by 10^-(k+1), k = floor(log10(2^q)), and shifts the
     # significand by t + 4 with t = q + floor(log2(10^-(k+1))); it relies on t in [-4, -1], and on
     # the spacing 2^q * 10^-(k+1) lying in [0.1, 1) (the interval narrower than one unit, the
     # half-width at least 0.05, the scaled value in [2^52 / 10, 2^53)).
     for q in range(MIN_Q, MAX_Q + 1):
         e = -(((q * 661971961083) >> 41) + 1)
-        t = q + ((e * 913124641741) >> 38)
+        t = q + floor_log2(Fraction(10)**e)
         assert -4 <= t <= -1, (q, t)
         assert Fraction(1, 10) <= Fraction(2)**q * Fraction(10)**e < 1, q
 
@@ -110,13 +108,18 @@ def main():
         out.write("constexpr uint32_t %sMul = %d;  // for x < %d\n" % (name, m, limit))
         out.write("constexpr int %sShift = %d;\n" % (name, s))
     out.write("\n")
-    out.write("// {high 64 bits, low 64 bits, bits 62..125} of g = floor(10^e * 2^(125 - floor(log2(10^e)))) + 1,\n")
-    out.write("// for e = kMinExponent + index (the third word is the one-product search's half-width before\n")
-    out.write("// its shift).\n")
-    out.write("constexpr uint64_t kPow10[%d][3] = {\n" % (max_e - min_e + 1))
+    out.write("// The row of e = kMinExponent + index: g = floor(10^e * 2^(125 - r)) + 1, r = floor(log2(10^e)).\n")
+    out.write("struct Pow10Row {\n")
+    out.write("  uint64_t high;         // g's bits 64..125\n")
+    out.write("  uint64_t low;          // g's bits 0..63\n")
+    out.write("  uint64_t from_bit_62;  // g >> 62: the one-product search's half-width before its shift\n")
+    out.write("  int64_t floor_log2;    // r\n")
+    out.write("};\n")
+    out.write("alignas(32) constexpr Pow10Row kPow10[%d] = {\n" % (max_e - min_e + 1))
     for e in range(min_e, max_e + 1):
         v = g(e)
-        out.write("    {0x%016x, 0x%016x, 0x%016x},  // 1e%d\n" % (v >> 64, v & (2**64 - 1), v >> 62, e))
+        r = floor_log2(Fraction(10)**e)
+        out.write("    {0x%016x, 0x%016x, 0x%016x, %d},  // 1e%d\n" % (v >> 64, v & (2**64 - 1), v >> 62, r, e))
     out.write("};\n\n}  // namespace shortest_double_internal\n}  // namespace visim\n")
 
 

@@ -395,29 +395,30 @@ inline __attribute__((always_inline)) char* WriteDigits(Digits digits, uint64_t 
     text.StoreRestWithPointAfter(e, out + 1);
     return out + n + 1;
   }
-  // Fixed unless scientific is strictly shorter (the standard's tie rule).
-  const int scientific_length = n + (n > 1 ? 1 : 0) + (e <= -100 || e >= 100 ? 5 : 4);
-  const int fixed_length = e < 0 ? n + 1 - e : e + 1;
-  if (fixed_length > scientific_length) {
+  // Fixed unless scientific is strictly shorter (the standard's tie rule): scientific takes n
+  // digits, a point when n > 1 and an exponent of 4 characters (5 from e = 100 on, where fixed
+  // is far longer anyway).
+  const int point = n > 1 ? 1 : 0;
+  if (e < 0) {
+    if (-e <= 3 + point) {  // fixed is n + 1 - e long: "0.", -e - 1 zeros (at most 4), the digits
+      std::memcpy(out, "0.000000", 8);
+      char* first_digit = out + 1 - e;
+      first_digit[0] = text.lead;
+      text.StoreRest(first_digit + 1);
+      return first_digit + n;
+    }
+  } else if (e <= n + point + 3) {  // fixed is e + 1 long: an integer (e >= n - 1)
+    // Below 2^53 the zero-padded digits are exact.
+    if (q > 0) return WriteExactInteger(static_cast<uint128>(c) << q, out);
     out[0] = text.lead;
-    if (n == 1) return WriteExponent(e, out + 1);
-    out[1] = '.';
-    text.StoreRest(out + 2);
-    return WriteExponent(e, out + n + 1);
+    text.StoreRest(out + 1);
+    return out + e + 1;
   }
-  if (e < 0) {  // "0.", -e - 1 zeros (at most 4), the digits
-    StoreDigits(0, out);
-    out[1] = '.';
-    char* first_digit = out + 1 - e;
-    first_digit[0] = text.lead;
-    text.StoreRest(first_digit + 1);
-    return first_digit + n;
-  }
-  // An integer (e >= n - 1); below 2^53 the zero-padded digits are exact.
-  if (q > 0) return WriteExactInteger(static_cast<uint128>(c) << q, out);
   out[0] = text.lead;
-  text.StoreRest(out + 1);
-  return out + e + 1;
+  if (n == 1) return WriteExponent(e, out + 1);
+  out[1] = '.';
+  text.StoreRest(out + 2);
+  return WriteExponent(e, out + n + 1);
 }
 
 // A finite non-zero value's c and q (value = +-c * 2^q; subnormals share the first binade's

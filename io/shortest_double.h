@@ -22,7 +22,7 @@ inline constexpr int kShortestDoubleScratchChars = 40;
 // Schubfach (R. Giulietti, "The Schubfach way to render doubles", 2020) with Xiang JunBo's
 // scaling: one 126-bit scaled power of ten and one 64x128-bit product find the digits of nearly
 // every value, three products those within a few units of a tie or an interval end; no loop over
-// digits and no big-number fallback. 1.7-2.6x the speed of libstdc++'s Ryu-based std::to_chars
+// digits and no big-number fallback. 1.7-2.7x the speed of libstdc++'s Ryu-based std::to_chars
 // (docs/performance/formatting.md).
 char* WriteShortestDouble(double value, char* out);
 

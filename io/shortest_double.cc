@@ -7,9 +7,10 @@
 #include "io/shortest_double_pow10.h"
 
 // The layout's digit split runs on SSE2 lanes, which every x86-64 processor has (no run-time
-// choice needed); elsewhere, or with VISIM_SHORTEST_DOUBLE_PORTABLE (a test builds that copy too),
-// on 64-bit words. Both give the same bytes.
-#if defined(__SSE2__) && !defined(VISIM_SHORTEST_DOUBLE_PORTABLE)
+// choice needed; the 64-bit lane moves it uses exist only there); elsewhere, or with
+// VISIM_SHORTEST_DOUBLE_PORTABLE (a test builds that copy too), on 64-bit words. Both give the
+// same bytes.
+#if defined(__x86_64__) && !defined(VISIM_SHORTEST_DOUBLE_PORTABLE)
 #define VISIM_SHORTEST_DOUBLE_SSE2 1
 #include <emmintrin.h>
 #else

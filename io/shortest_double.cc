@@ -211,8 +211,8 @@ __attribute__((noinline)) Digits ToDigits(Decimal decimal) {
   return {padded / 10, padded % 10, decimal.exponent + length - 1};
 }
 
-// What the one-product search leaves: an integer below 2^53 is its own shortest form (the spacing
-// there is at most 1/2, so any decimal with fewer digits is at least 1 away, past the
+// What the one-product search leaves: an integer below 2^52 (q < 0) is its own shortest form (the
+// spacing there is at most 1/2, so any decimal with fewer digits is at least 1 away, past the
 // half-spacing), and anything else takes the exact search (the bottoms of binades, subnormals and
 // values too near a decision's boundary).
 __attribute__((noinline)) Digits LeftoverShortestDigits(uint64_t c, int q) {
@@ -220,9 +220,10 @@ __attribute__((noinline)) Digits LeftoverShortestDigits(uint64_t c, int q) {
   return ToDigits(ExactShortestDecimal(c, q));
 }
 
-// The shortest digits of c * 2^q (c > 0). The one-product search never accepts an integer below
-// 2^53: its scaled value is an integer too, and a fraction that near 0 is inside the search's
-// margin; so those are told apart only off the common path.
+// The shortest digits of c * 2^q (c > 0). The one-product search never accepts an integer with
+// q < 0 (below 2^52): its scaled value is an integer too, and a fraction that near 0 is inside the
+// search's margin; so those are told apart only off the common path. (Integers in [2^52, 2^53),
+// q = 0, take the search like any value and come out as their own digits.)
 inline __attribute__((always_inline)) Digits ShortestDigits(uint64_t c, int q) {
   Digits digits;
   if (c > kHiddenBit && FastShortestDigits(c, q, &digits)) return digits;
@@ -302,9 +303,9 @@ struct DigitText {
     std::memcpy(out, &rest_low, 8);
     std::memcpy(out + 8, &rest_high, 8);
   }
-  // As above: the 16 digits at out[0..15], then those after the first e again one byte further
-  // on, shifted out of the same registers (a reload of the stored bytes would stall on store
-  // forwarding), then the point.
+  // The same text, written differently: the 16 digits at out[0..15], then those after the first e
+  // again one byte further on (out[e + 1..e + 16], within the scratch bytes), shifted out of the
+  // same registers (a reload of the stored bytes would stall on store forwarding), then the point.
   void StoreRestWithPointAfter(int e, char* out) const {
     const uint128 fraction = ((static_cast<uint128>(rest_high) << 64) | rest_low) >> (8 * e);
     StoreRest(out);
@@ -397,11 +398,11 @@ inline __attribute__((always_inline)) char* WriteDigits(Digits digits, uint64_t 
     return out + n + 1;
   }
   // Fixed unless scientific is strictly shorter (the standard's tie rule): scientific takes n
-  // digits, a point when n > 1 and an exponent of 4 characters (5 from e = 100 on, where fixed
+  // digits, a point when n > 1 and an exponent of 4 characters (5 from |e| = 100 on, where fixed
   // is far longer anyway).
   const int point = n > 1 ? 1 : 0;
   if (e < 0) {
-    if (-e <= 3 + point) {  // fixed is n + 1 - e long: "0.", -e - 1 zeros (at most 4), the digits
+    if (-e <= 3 + point) {  // fixed is n + 1 - e long: "0.", -e - 1 zeros (at most 3), the digits
       std::memcpy(out, "0.000000", 8);
       char* first_digit = out + 1 - e;
       first_digit[0] = text.lead;

@@ -61,6 +61,10 @@ def check_formulas():
         t = q + floor_log2(Fraction(10)**e)
         assert -4 <= t <= -1, (q, t)
         assert Fraction(1, 10) <= Fraction(2)**q * Fraction(10)**e < 1, q
+        # The search folds its checks on the fraction and on 2^64 minus it into one on the nearer
+        # of the two, which holds while the half-width (in units of 2^-64) stays below 2^63 by
+        # more than its margin of 8.
+        assert (g(e) >> 62) >> -t < 2**63 - 8, q
 
 
 # The layout's digit split: x / d computed as x * m >> s for 0 <= x < limit, in lanes of `bits`.

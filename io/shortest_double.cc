@@ -320,8 +320,8 @@ struct DigitText {
 // 4-digit halves in 32-bit lanes, 2-digit quarters in 16-bit lanes and digits in bytes, each step
 // one multiply by a reciprocal that shortest_double_table.py proves exact over the lane's range.
 // Returns the 16 digits as byte values 0-9, the first digit in the lowest byte. It takes about
-// half the instructions of two scalar EightDigits, and that is what counts: the formatter is
-// bound by how many instructions a value takes (over 4 a cycle), not by their latency.
+// half the instructions of two scalar EightDigits, and the count matters: the formatter retires
+// over 4 instructions a cycle, so it is bound by their number as much as by their latency.
 inline __attribute__((always_inline)) __m128i SixteenDigitBytes(uint64_t block) {
   using shortest_double_internal::kDiv10000Mul;
   using shortest_double_internal::kDiv10000Shift;

@@ -85,7 +85,10 @@ cc_library(
 cc_library(
     name = "number_format",
     hdrs = ["number_format.h"],
-    deps = ["@absl"],
+    deps = [
+        "//io:text_writer",
+        "@absl",
+    ],
 )
 
 cc_library(
@@ -123,6 +126,7 @@ cc_library(
     srcs = ["reference_suite.cc"],
     hdrs = ["reference_suite.h"],
     deps = [
+        "//io:text_writer",
         ":reference_motion",
         "//noise:random_stream",
         "//plugins:registry",

@@ -74,6 +74,28 @@ absl::Status ReadTrajectoryChecks(const std::string& run_dir, ReportRow* row) {
   return absl::OkStatus();
 }
 
+// The scene the report runs and reads back: `scene` without noise (NoiseFreeScene), and with an
+// `euroc` output that writes the IMU file, the features, the map and the ground truth at every
+// IMU sample with all its columns, whatever the setting's own `euroc` output asks: the truth
+// errors and the dead reckoning pair each IMU sample with its ground-truth row and biases. A
+// scene without a `euroc` output gets one.
+nlohmann::json ScoredScene(const nlohmann::json& scene) {
+  nlohmann::json out = NoiseFreeScene(scene);
+  // Absent, the outputs are the defaults, which include the whole euroc folder; not an array,
+  // ReadScene says so.
+  if (!out.is_object() || !out.contains("outputs") || !out["outputs"].is_array()) return out;
+  bool euroc = false;
+  for (nlohmann::json& output : out["outputs"]) {
+    if (!output.is_object() || output.value("type", "") != "euroc") continue;
+    euroc = true;
+    for (const char* file : {"imu", "groundtruth", "features", "map"}) output[file] = true;
+    output["groundtruth_rate_hz"] = 0;
+    output["groundtruth_columns"] = "all";
+  }
+  if (!euroc) out["outputs"].push_back({{"type", "euroc"}});
+  return out;
+}
+
 // The noise-free run, read back: truth errors and dead reckoning.
 absl::Status ScoreWrittenRun(const ReportOptions& options, const SceneParams& scene,
                              const std::string& run_dir, const std::string& dir, ReportRow* row) {
@@ -174,7 +196,7 @@ absl::Status MeasureSetting(const ReportOptions& options, const SweepSetting& se
 
   // Scored: the same scene without sensor noise, written and read back.
   VISIM_ASSIGN_OR_RETURN(SceneParams noise_free,
-                         ReadScene(NoiseFreeScene(patched), where, options.base_dir));
+                         ReadScene(ScoredScene(patched), where, options.base_dir));
   const std::string run_dir = dir + (options.write_datasets ? "/run" : "/.scored_run");
   RunOptions run_options;
   run_options.out_dir = run_dir;

@@ -1,10 +1,16 @@
 #include "batch/monte_carlo.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -28,6 +34,55 @@ namespace fs = std::filesystem;
 std::string BatchDir(const std::string& out_root, const PlannedBatch& batch) {
   return batch.dir == "." ? out_root : absl::StrCat(out_root, "/", batch.dir);
 }
+
+// "run 3" or "runs 3 to 5".
+std::string RunRange(int64_t first, int64_t last) {
+  return first == last ? absl::StrCat("run ", first) : absl::StrCat("runs ", first, " to ", last);
+}
+
+// Holds an exclusive lock on work items [first, end) of the batch in `out_root`, so that two
+// processes never run the same runs into one folder (each would take the other's staging folders
+// for an interrupted run's and remove them). The lock is an open file description lock on the
+// items' bytes of `out_root`/.monte_carlo.lock, held while the object lives and released by the
+// kernel when the process ends, however it ends. Array tasks own disjoint items and do not
+// contend. A file system without such locks runs unlocked, as before.
+class WorkItemLock {
+ public:
+  static absl::StatusOr<std::unique_ptr<WorkItemLock>> Acquire(const std::string& out_root,
+                                                               int64_t first, int64_t end) {
+    const std::string path = out_root + "/" + kMonteCarloLockFile;
+    const int fd = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) {
+      return absl::FailedPreconditionError(
+          absl::StrCat(path, ": cannot open the batch's lock file: ", std::strerror(errno)));
+    }
+    auto lock = std::unique_ptr<WorkItemLock>(new WorkItemLock(fd));
+    if (end <= first) return lock;
+    struct flock range = {};
+    range.l_type = F_WRLCK;
+    range.l_whence = SEEK_SET;
+    range.l_start = first;
+    range.l_len = end - first;
+    if (fcntl(fd, F_OFD_SETLK, &range) != 0) {
+      if (errno == EAGAIN || errno == EACCES) {
+        return absl::FailedPreconditionError(absl::StrCat(
+            out_root, ": another process is running ", RunRange(first, end - 1),
+            " (or some of them) of this batch into this folder; wait for it to end, or stop it, "
+            "before running them again (",
+            path, " holds its lock)"));
+      }
+      // ENOLCK, EINVAL: no locks on this file system.
+    }
+    return lock;
+  }
+  ~WorkItemLock() { close(fd_); }
+  WorkItemLock(const WorkItemLock&) = delete;
+  WorkItemLock& operator=(const WorkItemLock&) = delete;
+
+ private:
+  explicit WorkItemLock(int fd) : fd_(fd) {}
+  int fd_;
+};
 
 bool RunIsComplete(const std::string& run_dir) {
   std::error_code ec;
@@ -127,9 +182,25 @@ nlohmann::json WithoutTimings(const nlohmann::json& json) {
 }
 
 absl::Status WritePlan(const BatchPlan& plan, const std::string& out_root) {
-  VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(out_root));
   const std::string path = out_root + "/batch_plan.json";
   std::error_code ec;
+  // A folder that is not a batch (a simulate output, a folder of data) is not written into: the
+  // batch's files would mix with what is there.
+  if (fs::is_directory(out_root, ec) && !fs::exists(path, ec) &&
+      fs::directory_iterator(out_root, ec) != fs::directory_iterator()) {
+    std::vector<std::string> names;
+    size_t count = 0;
+    for (const fs::directory_entry& entry : fs::directory_iterator(out_root, ec)) {
+      if (names.size() < 3) names.push_back(entry.path().filename().string());
+      ++count;
+    }
+    std::sort(names.begin(), names.end());
+    return absl::FailedPreconditionError(absl::StrCat(
+        out_root, ": exists and is not a Monte Carlo batch (no batch_plan.json; it holds ", count,
+        count == 1 ? " entry: " : " entries, e.g. ", absl::StrJoin(names, ", "),
+        "); choose another --out, or an empty folder"));
+  }
+  VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(out_root));
   if (fs::exists(path, ec)) {
     absl::StatusOr<BatchPlan> existing = ReadPlan(path);
     if (!existing.ok() || !SameBatches(*existing, plan)) {
@@ -137,6 +208,15 @@ absl::Status WritePlan(const BatchPlan& plan, const std::string& out_root) {
           out_root,
           ": holds a batch of a different scene or sweep (see its batch_plan.json); resume only "
           "with the same scene, or choose another --out"));
+    }
+    for (size_t i = 0; i < plan.batches.size(); ++i) {
+      const int64_t had = existing->batches[i].runs, asked = plan.batches[i].runs;
+      if (asked >= had) continue;  // more runs extend the batch
+      return absl::FailedPreconditionError(
+          absl::StrCat(BatchDir(out_root, plan.batches[i]), ": holds a batch of ", had, " runs; ",
+                       asked, " would leave ", RunRange(asked, had - 1),
+                       " on disk outside its summary: resume with --runs=", had,
+                       " (or more), or choose another --out"));
     }
     if (existing->layout != plan.layout) {
       return absl::FailedPreconditionError(
@@ -172,6 +252,9 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
                                                    ") are not within the plan's ", total));
   }
   ExecuteResult result;
+  VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(out_root));
+  VISIM_ASSIGN_OR_RETURN(const std::unique_ptr<WorkItemLock> lock,
+                         WorkItemLock::Acquire(out_root, options.first_item, end));
 
   // Leftovers of interrupted runs, only of the runs this call owns (another array task may be
   // writing its own runs into the same folder right now).
@@ -231,8 +314,11 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
   absl::Status first_error;
   const int threads = static_cast<int>(
       std::max<size_t>(1, std::min<size_t>(std::max(options.jobs, 1), todo.size())));
+  const auto cancelled = [&options] {
+    return options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed);
+  };
   auto worker = [&] {
-    while (!failed.load()) {
+    while (!failed.load() && !cancelled()) {
       const size_t i = next.fetch_add(1);
       if (i >= todo.size()) return;
       const Todo& t = todo[i];
@@ -255,7 +341,8 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
         }
         // Parallel runs already use the cores; a lone run may use the second one.
         run_options.camera_lookahead = threads == 1;
-        run_options.output_thread = threads == 1;
+        run_options.output_threads = threads == 1 ? RunOptions::kAutoOutputThreads : 0;
+        run_options.cancel = options.cancel;
         status = RunScene(*scene, run_options).status();
       }
       if (!status.ok()) {
@@ -277,6 +364,11 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
     for (std::thread& t : pool) t.join();
   }
   progress.Finish();
+  if (cancelled()) {
+    return absl::CancelledError(
+        "interrupted: the runs in progress were removed and the finished ones kept; the same "
+        "command again resumes the batch");
+  }
   if (!first_error.ok()) return first_error;
   result.ran = static_cast<int64_t>(todo.size());
   return result;

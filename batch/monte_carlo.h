@@ -21,6 +21,7 @@
 // before running it again; results do not depend on the number of threads or on how the items
 // are split between processes (Slurm array tasks), because every run depends only on its scene.
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 
@@ -32,11 +33,18 @@
 
 namespace visim::batch {
 
+// The file in a batch's output folder whose byte ranges lock the work items a process is running
+// (ExecuteRuns); empty, and kept.
+inline constexpr char kMonteCarloLockFile[] = ".monte_carlo.lock";
+
 struct ExecuteOptions {
   int jobs = 1;              // threads running runs concurrently
   ProgressOptions progress;  // runs done, on stderr (io/progress.h); none by default
   int64_t first_item = 0;    // work items [first_item, end_item) of the plan
   int64_t end_item = -1;     // -1: to the end
+  // When set (by a signal handler), the runs in progress stop and remove their staging folders,
+  // no more start, and ExecuteRuns returns Cancelled; the finished runs stay (RunOptions::cancel).
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct ExecuteResult {
@@ -46,8 +54,9 @@ struct ExecuteResult {
 };
 
 // Writes (or checks) DIR/batch_plan.json: an existing plan must hold the same batches (names and
-// scenes); only the run counts may differ, so a batch can be extended. FailedPrecondition if the
-// folder holds a different batch.
+// scenes); only the run counts may grow, so a batch can be extended. FailedPrecondition if the
+// folder holds a different batch, a batch of more runs (fewer would leave runs outside the
+// summary), or anything else but no plan (a folder that is not a batch).
 absl::Status WritePlan(const BatchPlan& plan, const std::string& out_root);
 absl::StatusOr<BatchPlan> ReadPlan(const std::string& plan_path);
 
@@ -56,7 +65,8 @@ absl::StatusOr<BatchPlan> ReadPlan(const std::string& plan_path);
 absl::Status PrepareSharedFiles(const BatchPlan& plan, const std::string& out_root);
 
 // Runs the selected work items, each into its run folder. With the shared layout the shared
-// folder of every batch concerned is written first (or verified, if it exists).
+// folder of every batch concerned is written first (or verified, if it exists). FailedPrecondition
+// if another process is running any of the same items into `out_root` (kMonteCarloLockFile).
 absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::string& out_root,
                                           const ExecuteOptions& options);
 

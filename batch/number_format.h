@@ -6,11 +6,13 @@
 #include <string>
 
 #include "absl/strings/str_format.h"
+#include "io/text_writer.h"
 
 namespace visim::batch {
 
-// Round-trip exact, for the CSV files users (and the tests) recompute from.
-inline std::string ExactNumber(double v) { return absl::StrFormat("%.17g", v); }
+// Round-trip exact and shortest (as every visim output), for the CSV files users (and the tests)
+// recompute from.
+inline std::string ExactNumber(double v) { return DoubleText(v); }
 
 // Three significant digits, for Markdown tables.
 inline std::string ShortNumber(double v) { return absl::StrFormat("%.3g", v); }

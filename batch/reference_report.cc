@@ -1,6 +1,7 @@
 #include "batch/reference_report.h"
 
 #include <cstdio>
+#include <filesystem>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
@@ -22,7 +23,9 @@ absl::StatusOr<std::vector<ReportRow>> RunCase(const ReferenceReportOptions& opt
   VISIM_ASSIGN_OR_RETURN(std::unique_ptr<Trajectory> truth, MakeTruth(reference));
   const std::string dir = absl::StrCat(options.out_dir, "/", reference.name);
   VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(dir + "/input"));
-  const std::string poses_path = dir + "/input/poses.txt";
+  // Absolute, as the scene's other paths are resolved from report.base_dir: a relative --out
+  // would be prefixed twice.
+  const std::string poses_path = std::filesystem::absolute(dir + "/input/poses.txt").string();
   VISIM_RETURN_IF_ERROR(WriteFileAtomically(
       poses_path, TumPoseText(SamplePoses(*truth, options.sampling, reference.name))));
 

@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "io/text_writer.h"
 #include "noise/random_stream.h"
 #include "plugins/registry.h"
 #include "trajectory/lie.h"
@@ -154,9 +155,13 @@ std::string TumPoseText(const std::vector<StampedPose>& poses) {
   std::string text = "# t x y z qx qy qz qw\n";
   for (const StampedPose& p : poses) {
     const TimeNs s = p.t / kNanosPerSecond, ns = p.t % kNanosPerSecond;
-    absl::StrAppendFormat(&text, "%s%d.%09d %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
-                          p.t < 0 ? "-" : "", std::abs(s), std::abs(ns), p.p_GI.x(), p.p_GI.y(),
-                          p.p_GI.z(), p.q_GI.x(), p.q_GI.y(), p.q_GI.z(), p.q_GI.w());
+    absl::StrAppendFormat(&text, "%s%d.%09d", p.t < 0 ? "-" : "", std::abs(s), std::abs(ns));
+    for (const double v :
+         {p.p_GI.x(), p.p_GI.y(), p.p_GI.z(), p.q_GI.x(), p.q_GI.y(), p.q_GI.z(), p.q_GI.w()}) {
+      text += ' ';
+      AppendDouble(&text, v);
+    }
+    text += '\n';
   }
   return text;
 }

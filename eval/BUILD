@@ -103,6 +103,7 @@ cc_library(
     srcs = ["evaluation_report.cc"],
     hdrs = ["evaluation_report.h"],
     deps = [
+        "//io:text_writer",
         "//trajectory:decimal_time",
         ":evaluation",
         ":monte_carlo_stats",

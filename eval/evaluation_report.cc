@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "io/text_writer.h"
 #include "trajectory/decimal_time.h"
 
 namespace visim::eval {
@@ -17,7 +18,7 @@ constexpr double kRadToDeg = 180.0 / M_PI;
 // Shortest text that reads back to the same double; empty for NaN (no value).
 std::string Number(double v) {
   if (std::isnan(v)) return "";
-  return absl::StrFormat("%.17g", v);
+  return DoubleText(v);
 }
 
 absl::Status WriteText(const std::string& path, const std::string& text) {

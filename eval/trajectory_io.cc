@@ -32,7 +32,7 @@ std::string Where(const std::string& path, int line) { return absl::StrCat(path,
 absl::StatusOr<std::vector<DataLine>> ReadDataLines(const std::string& path) {
   // path, or path.gz (a visim folder written with "compression": "gzip"), plain or gzipped.
   absl::StatusOr<std::unique_ptr<TextLineReader>> file = TextLineReader::Open(path);
-  if (!file.ok()) return absl::NotFoundError(absl::StrCat("cannot open ", path));
+  if (!file.ok()) return file.status();
   std::vector<DataLine> lines;
   std::string text;
   int number = 0;
@@ -155,7 +155,7 @@ const char* TrajectoryFormatName(TrajectoryFormat format) {
 
 absl::StatusOr<TrajectoryFormat> DetectTrajectoryFormat(const std::string& path) {
   absl::StatusOr<std::unique_ptr<TextLineReader>> file = TextLineReader::Open(path);
-  if (!file.ok()) return absl::NotFoundError(absl::StrCat("cannot open ", path));
+  if (!file.ok()) return file.status();
   std::string text;
   int number = 0;
   while ((*file)->Next(&text)) {

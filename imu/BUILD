@@ -31,6 +31,7 @@ cc_library(
     hdrs = ["imu_csv.h"],
     deps = [
         "//base:parse_double",
+        "//io:text_lines",
         "//trajectory:time",
         "@absl",
         "@eigen",
@@ -52,6 +53,7 @@ visim_cc_test(
     deps = [
         ":imu_csv",
         "@gtest//:gtest_main",
+        "@zlib",
     ],
 )
 

@@ -1,7 +1,7 @@
 #include "imu/imu_csv.h"
 
 #include <cmath>
-#include <fstream>
+#include <memory>
 #include <vector>
 
 #include "absl/strings/numbers.h"
@@ -9,21 +9,23 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
 #include "base/parse_double.h"
+#include "io/text_lines.h"
 
 namespace visim {
 
 absl::StatusOr<ImuLog> ReadEurocImuCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return absl::NotFoundError(absl::StrCat("cannot open IMU file ", path));
+  // path, or path.gz (a folder written with "compression": "gzip"), plain or gzipped.
+  absl::StatusOr<std::unique_ptr<TextLineReader>> in = TextLineReader::Open(path);
+  if (!in.ok()) return in.status();
   ImuLog log;
-  std::string line;
+  absl::string_view line;
   int line_number = 0;
-  while (std::getline(in, line)) {
+  while ((*in)->Next(&line)) {
     ++line_number;
     absl::string_view text = absl::StripAsciiWhitespace(line);
     if (text.empty() || text[0] == '#') continue;
     const std::vector<absl::string_view> cells = absl::StrSplit(text, ',');
-    auto where = [&] { return absl::StrCat(path, ":", line_number, ": "); };
+    auto where = [&] { return absl::StrCat((*in)->path(), ":", line_number, ": "); };
     if (cells.size() != 7) {
       return absl::InvalidArgumentError(
           absl::StrCat(where(), "expected 7 comma-separated values, got ", cells.size()));
@@ -48,7 +50,10 @@ absl::StatusOr<ImuLog> ReadEurocImuCsv(const std::string& path) {
     log.w.emplace_back(v[0], v[1], v[2]);
     log.a.emplace_back(v[3], v[4], v[5]);
   }
-  if (log.t.empty()) return absl::InvalidArgumentError(absl::StrCat(path, ": no IMU samples"));
+  if (!(*in)->status().ok()) return (*in)->status();
+  if (log.t.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat((*in)->path(), ": no IMU samples"));
+  }
   return log;
 }
 

@@ -3,7 +3,9 @@
 
 // Reading IMU logs in the EuRoC `imu0/data.csv` layout:
 //   #timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y,w_RS_S_z,a_RS_S_x [m s^-2],a_RS_S_y,a_RS_S_z
-// Lines starting with '#' are comments; timestamps are integer nanoseconds and must increase.
+// Lines starting with '#' are comments; timestamps are integer nanoseconds and must increase. The
+// file may be gzip-compressed, and `path` missing with `path`.gz present reads that (a folder
+// written with "compression": "gzip").
 
 #include <string>
 #include <vector>

@@ -83,6 +83,7 @@ void SweepStaleStagingFolders(const std::string& target) {
   std::error_code ec;
   const std::filesystem::path target_path = std::filesystem::absolute(target, ec);
   const std::string base = target_path.filename().string();
+  std::vector<std::filesystem::path> stale_partial, stale_old;
   for (const auto& entry : std::filesystem::directory_iterator(target_path.parent_path(), ec)) {
     const std::string name = entry.path().filename().string();
     for (const std::string suffix : {".partial-", ".old-"}) {
@@ -92,10 +93,48 @@ void SweepStaleStagingFolders(const std::string& target) {
       if (pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
       const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
       if (pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH)) continue;
-      std::error_code ignored;
-      std::filesystem::remove_all(entry.path(), ignored);
+      (suffix == ".old-" ? stale_old : stale_partial).push_back(entry.path());
     }
   }
+  std::error_code ignored;
+  for (const std::filesystem::path& partial : stale_partial) {
+    std::filesystem::remove_all(partial, ignored);
+  }
+  // A process killed between Commit()'s two renames left the previous output aside and nothing
+  // in its place: that output is put back, not removed.
+  for (const std::filesystem::path& old : stale_old) {
+    if (!std::filesystem::exists(target_path, ignored)) {
+      std::filesystem::rename(old, target_path, ignored);
+      if (!ignored) continue;
+    }
+    std::filesystem::remove_all(old, ignored);
+  }
+}
+
+// Where `path` leads when it is a symbolic link (to a folder, or to a name that does not exist
+// yet), followed to the end of a chain of them; else `path`.
+std::string FollowLinks(const std::string& path) {
+  std::error_code ec;
+  std::filesystem::path p = std::filesystem::absolute(path, ec);
+  for (int hops = 0; hops < 40 && std::filesystem::is_symlink(p, ec); ++hops) {
+    const std::filesystem::path to = std::filesystem::read_symlink(p, ec);
+    if (ec) break;
+    p = to.is_absolute() ? to : p.parent_path() / to;
+  }
+  const std::filesystem::path resolved = std::filesystem::weakly_canonical(p, ec);
+  return ec ? path : resolved.string();
+}
+
+// Whether the process's working folder is `dir` or lies inside it.
+bool HoldsWorkingFolder(const std::string& dir) {
+  std::error_code ec;
+  const std::filesystem::path cwd = std::filesystem::current_path(ec);
+  if (ec) return false;
+  const std::filesystem::path target =
+      std::filesystem::weakly_canonical(std::filesystem::absolute(dir, ec), ec);
+  if (ec) return false;
+  const std::filesystem::path relative = cwd.lexically_relative(target);
+  return !relative.empty() && *relative.begin() != "..";
 }
 
 }  // namespace
@@ -105,6 +144,16 @@ absl::StatusOr<StagedDirectory> StagedDirectory::Create(const std::string& targe
   while (clean.size() > 1 && clean.back() == '/') clean.pop_back();
   if (clean.empty()) return absl::InvalidArgumentError("output folder name is empty");
   std::error_code ec;
+  // A link (to an output kept on another disk, say) is written through: the folder it leads to
+  // is replaced, beside itself, and the link stays.
+  if (std::filesystem::is_symlink(clean, ec)) clean = FollowLinks(clean);
+  if (HoldsWorkingFolder(clean)) {
+    return absl::FailedPreconditionError(
+        absl::StrCat(clean,
+                     ": is the folder this tool runs in, or holds it; not replacing it: "
+                     "choose another --out"));
+  }
+  SweepStaleStagingFolders(clean);
   if (std::filesystem::exists(clean, ec) && !std::filesystem::is_directory(clean, ec)) {
     return absl::FailedPreconditionError(
         absl::StrCat(clean, ": exists and is not a folder; not replacing it"));
@@ -112,7 +161,6 @@ absl::StatusOr<StagedDirectory> StagedDirectory::Create(const std::string& targe
   if (!overwrite) VISIM_RETURN_IF_ERROR(CheckReplaceable(clean));
   const std::filesystem::path parent = std::filesystem::absolute(clean, ec).parent_path();
   VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(parent.string()));
-  SweepStaleStagingFolders(clean);
   const std::string staging = absl::StrCat(clean, ".partial-", getpid());
   std::filesystem::remove_all(staging, ec);
   if (!std::filesystem::create_directory(staging, ec)) {

@@ -24,9 +24,23 @@ std::string PlainOrGzipPath(const std::string& path) {
 
 bool PlainOrGzipExists(const std::string& path) { return !PlainOrGzipPath(path).empty(); }
 
+absl::Status FileNotFoundError(const std::string& path) {
+  // A link whose file is gone (a Monte Carlo run's link into its batch's shared/) says where it
+  // leads, so that the missing file can be found.
+  std::error_code error;
+  for (const std::string& link : {path, path + ".gz"}) {
+    if (std::filesystem::is_symlink(link, error)) {
+      return absl::NotFoundError(absl::StrCat(link, ": cannot open file: it links to ",
+                                              std::filesystem::read_symlink(link, error).string(),
+                                              ", which is missing"));
+    }
+  }
+  return absl::NotFoundError(absl::StrCat(path, ": cannot open file"));
+}
+
 absl::StatusOr<std::unique_ptr<TextLineReader>> TextLineReader::Open(const std::string& path) {
   const std::string found = PlainOrGzipPath(path);
-  if (found.empty()) return absl::NotFoundError(absl::StrCat(path, ": cannot open file"));
+  if (found.empty()) return FileNotFoundError(path);
   gzFile file = gzopen(found.c_str(), "rb");
   if (file == nullptr) return absl::NotFoundError(absl::StrCat(found, ": cannot open file"));
   // A larger buffer than zlib's 8 KiB: fewer reads of the file for the same decompression.

@@ -20,6 +20,10 @@ std::string PlainOrGzipPath(const std::string& path);
 // Whether PlainOrGzipPath(path) finds a file.
 bool PlainOrGzipExists(const std::string& path);
 
+// NotFound for a `path` that PlainOrGzipPath does not find: "<path>: cannot open file", or, when
+// `path` or `path.gz` is a dangling link, that it is one and where it leads.
+absl::Status FileNotFoundError(const std::string& path);
+
 class TextLineReader {
  public:
   // Opens PlainOrGzipPath(path); NotFound names `path` when neither file exists.

@@ -15,6 +15,12 @@ void AppendDouble(std::string* out, double value) {
   out->append(buffer, WriteShortestDouble(value, buffer));
 }
 
+std::string DoubleText(double value) {
+  std::string text;
+  AppendDouble(&text, value);
+  return text;
+}
+
 void AppendInt(std::string* out, int64_t value) {
   char buffer[24];
   const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);

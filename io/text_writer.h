@@ -19,6 +19,8 @@ namespace visim {
 // dominant output cost, so no streams or printf here.
 void AppendDouble(std::string* out, double value);
 void AppendInt(std::string* out, int64_t value);
+// The same text as a string.
+std::string DoubleText(double value);
 
 // How a TextWriter stores its text: as is, or as one gzip member (RFC 1952, zlib's deflate at
 // `level` 1-9; no name or time in the header, so equal text gives equal bytes), which gzip,

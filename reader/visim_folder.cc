@@ -30,11 +30,7 @@ absl::StatusOr<std::vector<CsvRow>> ReadCsv(const std::string& path, size_t colu
     // error, not an absent file.
     std::error_code ec;
     for (const std::string& link : {path, path + ".gz"}) {
-      if (std::filesystem::is_symlink(link, ec)) {
-        return absl::NotFoundError(absl::StrCat(link, ": cannot open file: it links to ",
-                                                std::filesystem::read_symlink(link, ec).string(),
-                                                ", which is missing"));
-      }
+      if (std::filesystem::is_symlink(link, ec)) return FileNotFoundError(path);
     }
     return rows;
   }

@@ -21,6 +21,7 @@ cc_library(
         "//trajectory",
         "//trajectory:time",
         "//world",
+        "@absl",
         "@nlohmann_json//:json",
     ],
 )

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "nlohmann/json.hpp"
@@ -47,21 +48,34 @@ struct OutputContext {
   nlohmann::json calibration_perturbed;  // the same layout, perturbed (or equal to the true one)
 };
 
+// What receives a run's events, in time order: an output sink, or one part of a sink that writes
+// its own files (OutputSink::Parts).
+class EventSink {
+ public:
+  virtual ~EventSink() = default;
+
+  virtual void OnImu(const ImuSample& sample) {}
+  virtual void OnFrame(const CameraFrame& frame) {}
+  // Only when the scene renders images: called once per rendered frame, after its OnFrame.
+  virtual void OnImage(const CameraImage& image) {}
+};
+
 // An output format. The engine calls Open once, then OnImu / OnFrame in time order, then Close.
 // Sinks buffer and report write errors from Close, so a hot loop need not check each call.
-class OutputSink {
+class OutputSink : public EventSink {
  public:
   static constexpr char kCategory[] = "output";
   static constexpr char kCategoryDescription[] =
       "dataset writers (EuRoC/ASL folder, TUM ground truth, calibration files)";
 
-  virtual ~OutputSink() = default;
-
   virtual absl::Status Open(const OutputContext& context) = 0;
-  virtual void OnImu(const ImuSample& sample) {}
-  virtual void OnFrame(const CameraFrame& frame) {}
-  // Only when the scene renders images: called once per rendered frame, after its OnFrame.
-  virtual void OnImage(const CameraImage& image) {}
+  // Where the events go: the parts of the sink that write independently of each other (each its
+  // own files, no state in common), so that output threads can feed them at the same time
+  // (sim/sink_thread.h). Each part gets every event, in order, from one thread at a time; the
+  // sink's own OnImu / OnFrame / OnImage are called only if it is one of its parts. Asked once,
+  // after Open; the parts live until Close. The default is the sink itself as its one part; a sink
+  // that does nothing per event may return none.
+  virtual std::vector<EventSink*> Parts() { return {this}; }
   // Finishes the files; adds what it wrote to `summary` (e.g. {"euroc": {"imu_rows": N}}).
   virtual absl::Status Close(nlohmann::json* summary) = 0;
 };

@@ -1,7 +1,9 @@
 #include "sim/run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <optional>
+#include <thread>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -17,6 +19,15 @@ namespace visim {
 namespace {
 
 using Clock = StopwatchClock;
+
+// The output threads to start for RunOptions::output_threads and `parts` parts: no more than the
+// parts (a thread has one part at a time), none without parts.
+int OutputThreads(int requested, size_t parts) {
+  if (requested == RunOptions::kAutoOutputThreads) {
+    requested = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
+  }
+  return static_cast<int>(std::min<size_t>(std::max(0, requested), parts));
+}
 
 }  // namespace
 
@@ -45,24 +56,26 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
     }
   }
 
-  // Declared after the sinks, so it is gone (its worker joined) before they are.
-  std::optional<SinkThread> sink_thread;
-  if (options.output_thread && !sinks.empty()) {
-    std::vector<OutputSink*> raw;
-    for (auto& sink : sinks) raw.push_back(sink.get());
-    sink_thread.emplace(std::move(raw));
+  // The events go to the sinks' parts, which the output threads may feed at the same time.
+  std::vector<EventSink*> parts;
+  for (auto& sink : sinks) {
+    for (EventSink* part : sink->Parts()) parts.push_back(part);
   }
+  // Declared after the sinks, so it is gone (its workers joined) before they are.
+  std::optional<SinkThread> sink_thread;
+  const int output_threads = OutputThreads(options.output_threads, parts.size());
+  if (output_threads > 0) sink_thread.emplace(parts, output_threads);
   const auto on_imu = [&](const ImuSample& s) {
     if (sink_thread.has_value()) return sink_thread->OnImu(s);
-    for (auto& sink : sinks) sink->OnImu(s);
+    for (EventSink* part : parts) part->OnImu(s);
   };
   const auto on_frame = [&](const CameraFrame& f) {
     if (sink_thread.has_value()) return sink_thread->OnFrame(f);
-    for (auto& sink : sinks) sink->OnFrame(f);
+    for (EventSink* part : parts) part->OnFrame(f);
   };
   const auto on_image = [&](const CameraImage& i) {
     if (sink_thread.has_value()) return sink_thread->OnImage(i);
-    for (auto& sink : sinks) sink->OnImage(i);
+    for (EventSink* part : parts) part->OnImage(i);
   };
 
   const TimeNs span = std::max<TimeNs>(1, sim->end_time() - sim->start_time());
@@ -102,10 +115,11 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
   summary.json = sim->Summary();
   summary.warnings = sim->Warnings();
   const Stopwatch close_clock;
-  double output_thread_cpu_s = 0.0;
+  double output_thread_cpu_s = 0.0, busiest_output_thread_cpu_s = 0.0;
   if (sink_thread.has_value()) {
     sink_thread->Finish();
     output_thread_cpu_s = sink_thread->worker_cpu_s();
+    busiest_output_thread_cpu_s = sink_thread->busiest_worker_cpu_s();
   }
   for (auto& sink : sinks) VISIM_RETURN_IF_ERROR(sink->Close(&summary.json["outputs"]));
   output = close_clock.Elapsed();
@@ -126,7 +140,11 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
   // output must not add up to more than the process used.
   times["output_cpu"] =
       std::max(0.0, output.cpu_s + loop.cpu_s - stage_sum("_cpu") + output_thread_cpu_s);
-  if (sink_thread.has_value()) times["output_thread_cpu"] = output_thread_cpu_s;
+  if (sink_thread.has_value()) {
+    times["output_threads"] = output_threads;
+    times["output_thread_cpu"] = output_thread_cpu_s;
+    times["output_thread_cpu_max"] = busiest_output_thread_cpu_s;
+  }
   times["total"] = SecondsSince(run_start);
   times["total_cpu"] = ProcessCpuSeconds() - run_start_cpu_s;
 

@@ -18,8 +18,12 @@ struct RunOptions {
   std::string out_dir;           // replaced as a whole on success; empty writes nothing
   ProgressOptions progress;      // simulated time done, on stderr (io/progress.h); none by default
   bool camera_lookahead = true;  // SimulatorOptions::camera_lookahead
-  // The output sinks on a thread of their own (sim/sink_thread.h; the files are identical).
-  bool output_thread = true;
+  // Threads that format and write the outputs, fed copies of the events (sim/sink_thread.h; the
+  // files are identical either way): 0 writes them on the calling thread; kAutoOutputThreads one
+  // thread a core but the first, at least one and at most one per part of the sinks
+  // (OutputSink::Parts).
+  static constexpr int kAutoOutputThreads = -1;
+  int output_threads = kAutoOutputThreads;
   RunBudget budget;        // SimulatorOptions::budget
   bool overwrite = false;  // replace out_dir even if it is not an earlier visim output
   // When set (by a signal handler), the run stops at the next measurement with Cancelled and

@@ -1,5 +1,6 @@
 #include "sim/scene.h"
 
+#include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
 
 namespace visim {
@@ -20,6 +21,18 @@ void SceneParams::Validate(const std::string& path, ConfigErrors* errors) const 
   }
   if (render.has_value() && !world.has_value()) {
     errors->Add(JoinPath(path, "render"), "rendering images needs a \"world\"");
+  }
+  // Two outputs of one type write the same files over each other (and one summary entry).
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      if (outputs[i].type() != outputs[j].type()) continue;
+      errors->Add(
+          IndexPath(JoinPath(path, "outputs"), i),
+          absl::StrCat("a second \"", outputs[i].type(), "\" output (", IndexPath("outputs", j),
+                       " is one): a scene has one output of each type (two would write "
+                       "over each other's files and summary entry)"));
+      break;
+    }
   }
 }
 

@@ -1,5 +1,6 @@
 #include "sim/sink_thread.h"
 
+#include <algorithm>
 #include <cstring>
 #include <utility>
 
@@ -8,7 +9,7 @@
 namespace visim {
 namespace {
 
-// A batch goes to the worker at this many events (about 5 ms of a 400 Hz IMU and 10 Hz camera
+// A batch goes to the workers at this many events (about 5 ms of a 400 Hz IMU and 10 Hz camera
 // run's formatting), or sooner with frames or images, whose copies are larger.
 constexpr size_t kEventsPerBatch = 2048;
 constexpr size_t kFramesPerBatch = 16;
@@ -29,12 +30,17 @@ bool SinkThread::Batch::Full() const {
          images.size() >= kImagesPerBatch;
 }
 
-SinkThread::SinkThread(std::vector<OutputSink*> sinks)
-    : sinks_(std::move(sinks)), current_(std::make_unique<Batch>()) {
-  worker_ = std::thread([this] {
-    Work();
-    worker_cpu_s_ = ThreadCpuSeconds();  // read by Finish() after join
-  });
+SinkThread::SinkThread(std::vector<EventSink*> parts, int workers)
+    : current_(std::make_unique<Batch>()) {
+  for (EventSink* sink : parts) parts_.push_back(Part{sink});
+  const int count = std::max(1, workers);
+  cpu_s_.assign(count, 0.0);
+  for (int i = 0; i < count; ++i) {
+    workers_.emplace_back([this, i] {
+      Work();
+      cpu_s_[i] = ThreadCpuSeconds();  // read by Finish() after join
+    });
+  }
 }
 
 SinkThread::~SinkThread() { Finish(); }
@@ -92,6 +98,11 @@ void SinkThread::OnImage(const CameraImage& image) {
 
 void SinkThread::Flush() {
   if (current_->kinds.empty()) return;
+  if (parts_.empty()) {  // nobody to replay it to
+    current_->Clear();
+    return;
+  }
+  current_->parts_left = parts_.size();
   std::unique_lock<std::mutex> lock(mutex_);
   queue_changed_.wait(lock, [&] { return queue_.size() < kQueuedBatches; });
   queue_.push_back(std::move(current_));
@@ -104,45 +115,66 @@ void SinkThread::Flush() {
   if (current_ == nullptr) current_ = std::make_unique<Batch>();
 }
 
+SinkThread::Part* SinkThread::NextJob() {
+  const uint64_t end = first_queued_ + queue_.size();
+  Part* job = nullptr;
+  for (Part& part : parts_) {
+    if (!part.busy && part.next < end && (job == nullptr || part.next < job->next)) job = &part;
+  }
+  return job;
+}
+
 void SinkThread::Work() {
+  std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
-    std::unique_ptr<Batch> batch;
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      queue_changed_.wait(lock, [&] { return !queue_.empty() || done_; });
-      if (queue_.empty()) return;  // done_ and drained
-      batch = std::move(queue_.front());
-      queue_.pop_front();
+    Part* job = NextJob();
+    if (job == nullptr) {
+      // Done once no more batches will come and no part has one left (a busy part's next batch
+      // goes to whichever worker is free when it is released).
+      const uint64_t end = first_queued_ + queue_.size();
+      const bool caught_up = std::all_of(parts_.begin(), parts_.end(),
+                                         [end](const Part& part) { return part.next == end; });
+      if (done_ && caught_up) return;
+      queue_changed_.wait(lock);
+      continue;
     }
-    queue_changed_.notify_all();  // a waiting caller may queue again
-    Replay(*batch);
-    batch->Clear();
-    std::lock_guard<std::mutex> lock(mutex_);
-    spare_.push_back(std::move(batch));
+    job->busy = true;
+    Batch* batch = queue_[job->next - first_queued_].get();
+    lock.unlock();
+    Replay(*batch, job->sink);
+    lock.lock();
+    job->busy = false;
+    ++job->next;
+    --batch->parts_left;
+    // Batches are released in order: a later one every part is done with waits for the ones
+    // before it.
+    while (!queue_.empty() && queue_.front()->parts_left == 0) {
+      queue_.front()->Clear();
+      spare_.push_back(std::move(queue_.front()));
+      queue_.pop_front();
+      ++first_queued_;
+    }
+    queue_changed_.notify_all();  // the caller may queue again; another part may be free
   }
 }
 
-void SinkThread::Replay(const Batch& batch) {
+void SinkThread::Replay(const Batch& batch, EventSink* sink) {
   size_t imu = 0, frame = 0, image = 0;
   for (const Batch::Kind kind : batch.kinds) {
     switch (kind) {
-      case Batch::Kind::kImu: {
-        const ImuSample& s = batch.imu[imu++];
-        for (OutputSink* sink : sinks_) sink->OnImu(s);
+      case Batch::Kind::kImu:
+        sink->OnImu(batch.imu[imu++]);
         break;
-      }
       case Batch::Kind::kFrame: {
         CameraFrame event = batch.frames[frame];
         event.observations = &batch.observations[frame];
         ++frame;
-        for (OutputSink* sink : sinks_) sink->OnFrame(event);
+        sink->OnFrame(event);
         break;
       }
-      case Batch::Kind::kImage: {
-        const CameraImage& i = batch.images[image++];
-        for (OutputSink* sink : sinks_) sink->OnImage(i);
+      case Batch::Kind::kImage:
+        sink->OnImage(batch.images[image++]);
         break;
-      }
     }
   }
 }
@@ -156,7 +188,11 @@ void SinkThread::Finish() {
     done_ = true;
   }
   queue_changed_.notify_all();
-  worker_.join();
+  for (std::thread& worker : workers_) worker.join();
+  for (const double cpu_s : cpu_s_) {
+    worker_cpu_s_ += cpu_s;
+    busiest_worker_cpu_s_ = std::max(busiest_worker_cpu_s_, cpu_s);
+  }
 }
 
 }  // namespace visim

@@ -1,15 +1,19 @@
 #ifndef VISIM_SIM_SINK_THREAD_H_
 #define VISIM_SIM_SINK_THREAD_H_
 
-// Output sinks on a thread of their own: formatting and writing the files (most of a run that
-// writes them) then runs on the second core while the simulation goes on.
+// Output sinks on threads of their own: formatting and writing the files (most of a run that
+// writes them) then runs on the other cores while the simulation goes on.
 //
 // The caller's OnImu / OnFrame / OnImage copy each event into a batch; full batches go through a
-// short queue to the worker, which replays them to the sinks. The sinks see exactly the calls, in
-// exactly the order, that they would see on the caller's thread, so the files are byte for byte
-// the same. Memory is bounded: at most kQueuedBatches batches are in flight (the caller waits when
-// the worker is that far behind), and batches are reused, so the steady state allocates nothing.
+// short queue to the workers. The unit of work is one part of a sink (OutputSink::Parts: e.g. the
+// IMU file, the ground truth, one camera's features) replaying one batch. A part replays the
+// batches in order, on one worker at a time, so it sees exactly the calls, in exactly the order,
+// that it would see on the caller's thread, and the files are byte for byte the same whichever
+// worker ran which batch; different parts run on different workers at once. A free worker takes
+// the part furthest behind, so the oldest batch is released first.
 //
+// Memory is bounded: at most kQueuedBatches batches are in flight (the caller waits when the
+// slowest part is that far behind), and batches are reused, so the steady state allocates nothing.
 // The sinks are opened before and closed after (Finish()), on the caller's thread.
 
 #include <condition_variable>
@@ -29,8 +33,8 @@ namespace visim {
 
 class SinkThread {
  public:
-  // `sinks` must be open and outlive this object.
-  explicit SinkThread(std::vector<OutputSink*> sinks);
+  // `parts` must outlive this object; `workers` threads (at least 1) feed them.
+  SinkThread(std::vector<EventSink*> parts, int workers);
   // Finishes (if Finish() was not called).
   ~SinkThread();
   SinkThread(const SinkThread&) = delete;
@@ -40,10 +44,13 @@ class SinkThread {
   void OnFrame(const CameraFrame& frame);
   void OnImage(const CameraImage& image);
 
-  // Returns once every event has reached the sinks and the worker has ended.
+  // Returns once every event has reached the parts and the workers have ended.
   void Finish();
-  // The worker's CPU seconds (its formatting and writing), once Finish() has returned.
+  // The workers' CPU seconds (their formatting and writing), summed and of the busiest one, once
+  // Finish() has returned. The busiest one's is the writing's share of the wall time when each
+  // worker has a core of its own.
   double worker_cpu_s() const { return worker_cpu_s_; }
+  double busiest_worker_cpu_s() const { return busiest_worker_cpu_s_; }
 
  private:
   // Events in call order: kind[i] says which list the i-th comes from.
@@ -60,28 +67,41 @@ class SinkThread {
     std::vector<CameraImage> images;
     std::vector<std::vector<uint8_t>> pixels;
     std::vector<std::vector<float>> depth, flow;
+    size_t parts_left = 0;  // parts that have yet to replay it
 
     void Clear();
     bool Full() const;
   };
+  // A part and how far it got: `next` is the sequence number of the next batch it replays.
+  struct Part {
+    EventSink* sink;
+    uint64_t next = 0;
+    bool busy = false;  // a worker is replaying a batch to it
+  };
   static constexpr size_t kQueuedBatches = 4;
 
   void Work();
-  // Hands the current batch to the worker (waiting while kQueuedBatches are queued).
+  // The part furthest behind that is free and has a batch to replay, or null.
+  Part* NextJob();
+  // Hands the current batch to the workers (waiting while kQueuedBatches are queued).
   void Flush();
-  void Replay(const Batch& batch);
+  static void Replay(const Batch& batch, EventSink* sink);
 
-  std::vector<OutputSink*> sinks_;
+  std::vector<Part> parts_;
   std::unique_ptr<Batch> current_;
 
   std::mutex mutex_;
   std::condition_variable queue_changed_;
-  std::deque<std::unique_ptr<Batch>> queue_;   // to the worker, in order
-  std::vector<std::unique_ptr<Batch>> spare_;  // back from the worker, for reuse
+  // Queued batches in order, from sequence number first_queued_ on, until every part is done.
+  std::deque<std::unique_ptr<Batch>> queue_;
+  uint64_t first_queued_ = 0;
+  std::vector<std::unique_ptr<Batch>> spare_;  // done, for reuse
   bool done_ = false;                          // no more batches will come
-  std::thread worker_;
+  std::vector<std::thread> workers_;
+  std::vector<double> cpu_s_;  // per worker, written by it as it ends
   bool finished_ = false;
   double worker_cpu_s_ = 0.0;
+  double busiest_worker_cpu_s_ = 0.0;
 };
 
 }  // namespace visim

@@ -136,6 +136,25 @@ TEST_F(BadInputTest, OutputFailingAfterTheRunStartedLeavesNothingHalfWritten) {
   ExpectEarlierOutputIntact();
 }
 
+TEST_F(BadInputTest, TwoOutputsOfOneTypeAreRefused) {
+  // They wrote the same files over each other, and one summary entry was lost.
+  const ToolResult r =
+      FailWith(R"({"trajectory": {"type": "bspline_se3", "file": ")" + TrajectoryFile() +
+               R"("}, "imu": {}, "duration_s": 2.0, "outputs": [{"type": "euroc"},
+                  {"type": "tum_groundtruth"}, {"type": "euroc", "compression": "gzip"}]})");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("outputs[2]: a second \"euroc\" output (outputs[0] is one)"));
+  ExpectEarlierOutputIntact();
+}
+
+// An empty --out (an unset variable in a script) ran the scene and wrote nothing.
+TEST_F(BadInputTest, AnEmptyOutputFolderIsRefused) {
+  const ToolResult r = RunTool(std::string(kSimulate) + " --config=" + dir_ + "/good.json --out=");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--out is empty"));
+  ExpectEarlierOutputIntact();
+}
+
 TEST_F(BadInputTest, OutputBelowARegularFileIsUnwritable) {
   WriteTextFile(dir_ + "/a_file", "not a folder");
   listing_.insert("a_file");
@@ -215,6 +234,51 @@ TEST_F(BadInputTest, StaleStagingFoldersOfDeadProcessesAreSwept) {
   std::filesystem::remove_all(alive);
   // The rerun replaced the earlier output (timing.json differs), so only the listing is checked.
   EXPECT_EQ(Listing(dir_), listing_) << "files left beside the output folder";
+}
+
+// A process killed between the commit's two renames left the earlier output aside as
+// OUT.old-PID and no OUT: the next run puts it back before anything else (here a run that then
+// fails, so the earlier output is what stays).
+TEST_F(BadInputTest, AnEarlierOutputLeftAsideByAKilledCommitIsPutBack) {
+  std::filesystem::rename(out_, out_ + ".old-4194305");  // a PID no process has (see above)
+  const ToolResult r =
+      FailWith(R"({"trajectory": {"type": "bspline_se3", "file": ")" + TrajectoryFile() +
+               R"("}, "imu": {}, "duration_s": 2.0, "outputs": [{"type": "euroc"},
+                                   {"type": "tum_groundtruth", "file": "sub/gt.txt"}]})");
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  ExpectEarlierOutputIntact();
+}
+
+// An --out that is a link (an output kept on another disk) is written through the link: the
+// folder it leads to gets the run, and the link stays a link.
+TEST_F(BadInputTest, ALinkedOutputFolderIsWrittenThroughTheLink) {
+  std::filesystem::create_directories(dir_ + "/disk");
+  std::filesystem::create_directory_symlink("disk/out", dir_ + "/linked");
+  listing_.insert("disk");
+  listing_.insert("linked");
+  for (int run = 0; run < 2; ++run) {  // into a folder that does not exist yet, then over it
+    const ToolResult r = Simulate(dir_ + "/good.json", dir_ + "/linked");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(std::filesystem::is_symlink(dir_ + "/linked"));
+    EXPECT_TRUE(std::filesystem::exists(dir_ + "/disk/out/summary.json"));
+    EXPECT_EQ(Listing(dir_ + "/disk"), std::set<std::string>{"out"});
+  }
+  EXPECT_EQ(Listing(dir_), listing_) << "files left beside the output folder";
+}
+
+// --out=. (or a folder holding the working folder) would pull the folder from under the tool
+// after the whole run: it is refused before anything runs.
+TEST_F(BadInputTest, TheWorkingFolderIsNotAnOutput) {
+  const ToolResult r =
+      RunTool("cd " + out_ + " && " + std::filesystem::absolute(kSimulate).string() +
+              " --config=" + dir_ + "/good.json --out=.");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("is the folder this tool runs in, or holds it"));
+  const ToolResult parent =
+      RunTool("cd " + out_ + "/mav0 && " + std::filesystem::absolute(kSimulate).string() +
+              " --config=" + dir_ + "/good.json --out=" + out_);
+  EXPECT_EQ(parent.exit_code, 2) << parent.output;
+  ExpectEarlierOutputIntact();
 }
 
 // Makes `dir` unwritable for this process, also as root: file permissions do not bind root, so

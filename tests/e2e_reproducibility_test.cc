@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "gtest/gtest.h"
 #include "tests/e2e_util.h"
@@ -27,12 +28,12 @@ constexpr char kGroundTruth[] = "mav0/state_groundtruth_estimate0/data.csv";
 
 std::map<std::string, std::string> RunFolder(const std::string& name, const nlohmann::json& patch,
                                              bool camera_lookahead = true,
-                                             bool output_thread = true) {
+                                             int output_threads = RunOptions::kAutoOutputThreads) {
   absl::StatusOr<SceneParams> scene = ExampleScene("tum_corridor_stereo", patch);
   EXPECT_TRUE(scene.ok()) << scene.status();
   if (!scene.ok()) return {};
   const std::string dir = MakeTempDir(name) + "/out";
-  absl::StatusOr<RunSummary> run = RunInto(*scene, dir, camera_lookahead, output_thread);
+  absl::StatusOr<RunSummary> run = RunInto(*scene, dir, camera_lookahead, output_threads);
   EXPECT_TRUE(run.ok()) << run.status();
   std::map<std::string, std::string> files = ReadFolder(dir);
   EXPECT_EQ(files.erase("timing.json"), 1u);
@@ -77,17 +78,21 @@ TEST(ReproducibilityTest, CameraLookaheadChangesNothing) {
   }
 }
 
-// Formatting and writing the outputs on a thread of their own changes no byte either.
-TEST(ReproducibilityTest, OutputThreadChangesNothing) {
-  const auto a = RunFolder("output_thread_off", Patch(0, 0), /*camera_lookahead=*/true,
-                           /*output_thread=*/false);
-  const auto b = RunFolder("output_thread_on", Patch(0, 0), /*camera_lookahead=*/true,
-                           /*output_thread=*/true);
+// Formatting and writing the outputs on threads of their own changes no byte either, however
+// many there are: on the main thread, one thread for every file, or several at once (the scene's
+// four parts: the IMU file, the ground truth and each camera's files).
+TEST(ReproducibilityTest, OutputThreadsChangeNothing) {
+  const auto a = RunFolder("output_threads_0", Patch(0, 0), /*camera_lookahead=*/true,
+                           /*output_threads=*/0);
   ASSERT_GE(a.size(), 10u);
-  ASSERT_EQ(a.size(), b.size());
-  for (const auto& [path, bytes] : a) {
-    ASSERT_TRUE(b.count(path)) << path;
-    EXPECT_TRUE(bytes == b.at(path)) << path << " differs with the output thread";
+  for (const int threads : {1, 2, 4}) {
+    const auto b = RunFolder(absl::StrCat("output_threads_", threads), Patch(0, 0),
+                             /*camera_lookahead=*/true, threads);
+    ASSERT_EQ(a.size(), b.size()) << threads << " output threads";
+    for (const auto& [path, bytes] : a) {
+      ASSERT_TRUE(b.count(path)) << path;
+      EXPECT_TRUE(bytes == b.at(path)) << path << " differs with " << threads << " output threads";
+    }
   }
 }
 

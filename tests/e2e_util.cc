@@ -36,11 +36,11 @@ absl::StatusOr<SceneParams> ExampleScene(const std::string& name, const nlohmann
 }
 
 absl::StatusOr<RunSummary> RunInto(const SceneParams& scene, const std::string& dir,
-                                   bool camera_lookahead, bool output_thread) {
+                                   bool camera_lookahead, int output_threads) {
   RunOptions options;
   options.out_dir = dir;
   options.camera_lookahead = camera_lookahead;
-  options.output_thread = output_thread;
+  options.output_threads = output_threads;
   return RunScene(scene, options);
 }
 

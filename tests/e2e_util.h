@@ -27,7 +27,8 @@ absl::StatusOr<SceneParams> ExampleScene(const std::string& name,
 
 // Runs `scene` into `dir` (replacing it).
 absl::StatusOr<RunSummary> RunInto(const SceneParams& scene, const std::string& dir,
-                                   bool camera_lookahead = true, bool output_thread = true);
+                                   bool camera_lookahead = true,
+                                   int output_threads = RunOptions::kAutoOutputThreads);
 
 // Every regular file below `dir`, by path relative to `dir`, with its bytes.
 std::map<std::string, std::string> ReadFolder(const std::string& dir);

@@ -3,6 +3,7 @@
 // to itself, and that it passes the generic checks of its category. A new category or plugin is
 // covered automatically; a category without checks here fails the test, so none slips through.
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -230,6 +231,11 @@ void CheckOutput(const nlohmann::json& config) {
   context.calibration_true = nlohmann::json::object();
   context.calibration_perturbed = nlohmann::json::object();
   ASSERT_TRUE((*made)->Open(context).ok());
+  // The parts the output threads feed: real and distinct (two threads on one would race).
+  std::vector<EventSink*> parts = (*made)->Parts();
+  for (EventSink* part : parts) EXPECT_NE(part, nullptr);
+  std::sort(parts.begin(), parts.end());
+  EXPECT_EQ(std::adjacent_find(parts.begin(), parts.end()), parts.end());
   nlohmann::json summary;
   const absl::Status closed = (*made)->Close(&summary);
   EXPECT_TRUE(closed.ok()) << closed;

@@ -210,6 +210,7 @@ cc_binary(
         "@absl",
         "//io:progress",
         "//io:subprocess",
+        "//io:text_writer",
     ],
 )
 

@@ -25,6 +25,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "base/json_file.h"
 #include "base/status_macros.h"
 #include "imu/imu.h"
@@ -32,6 +33,7 @@
 #include "imu/imu_static_trajectory.h"
 #include "io/progress.h"
 #include "io/subprocess.h"
+#include "io/text_writer.h"
 #include "noise/allan.h"
 #include "noise/chain_densities.h"
 #include "noise/random_stream.h"
@@ -322,22 +324,25 @@ int Run(int argc, char** argv) {
     for (const char* name : kChannels) out << "," << name;
     out << "\n";
     for (size_t i = 0; i < curves[0].size(); ++i) {
-      out << absl::StrFormat("%.17g,%d", curves[0][i].tau, curves[0][i].m);
-      for (int c = 0; c < 6; ++c) out << absl::StrFormat(",%.17g", curves[c][i].adev);
+      out << visim::DoubleText(curves[0][i].tau) << "," << curves[0][i].m;
+      for (int c = 0; c < 6; ++c) out << "," << visim::DoubleText(curves[c][i].adev);
       out << "\n";
     }
     std::ofstream fit(fit_csv);
     fit << "channel,white_density,random_walk,bias_instability,bias_instability_tau_s,"
            "configured_white_density,configured_random_walk,configured_bias_instability\n";
     const auto cell = [&](const double* values, int c) {
-      return signal->configured_known ? absl::StrFormat("%.17g", values[c]) : std::string();
+      return signal->configured_known ? visim::DoubleText(values[c]) : std::string();
     };
     for (int c = 0; c < 6; ++c) {
-      fit << absl::StrFormat("%s,%.17g,%.17g,%.17g,%.17g,%s,%s,%s\n", kChannels[c],
-                             fits[c].white_density, fits[c].random_walk, fits[c].bias_instability,
-                             fits[c].bias_instability_tau, cell(signal->configured_white, c),
-                             cell(signal->configured_walk, c),
-                             cell(signal->configured_bias_instability, c));
+      fit << absl::StrJoin({std::string(kChannels[c]), visim::DoubleText(fits[c].white_density),
+                            visim::DoubleText(fits[c].random_walk),
+                            visim::DoubleText(fits[c].bias_instability),
+                            visim::DoubleText(fits[c].bias_instability_tau),
+                            cell(signal->configured_white, c), cell(signal->configured_walk, c),
+                            cell(signal->configured_bias_instability, c)},
+                           ",")
+          << "\n";
     }
     if (!out || !fit) {
       return visim::cli::Fail(kTool, absl::PermissionDeniedError("cannot write " + curve_csv));

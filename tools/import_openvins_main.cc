@@ -3,7 +3,10 @@
 //   bazel run //tools:import_openvins -- estimator_config.yaml --trajectory=poses.txt
 //   --out=scene.json
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -46,6 +49,25 @@ int main(int argc, char** argv) {
   auto checked = visim::ReadScene(scene, "imported scene", "");
   if (!checked.ok()) return visim::cli::Fail(kTool, checked.status());
 
+  // Without --trajectory the scene keeps the config's sim_traj_path, which OpenVINS resolves in
+  // its ROS workspace: say so when that file is not where the scene will look for it.
+  if (trajectory.empty()) {
+    const std::string kept = scene["trajectory"].value("file", std::string());
+    // A relative file is read from the scene file's folder (or, printed, from here).
+    const std::string scene_path = visim::cli::ResolveUserPath(
+        absl::GetFlag(FLAGS_out).empty() ? "scene.json" : absl::GetFlag(FLAGS_out));
+    const std::string where =
+        kept.empty() || kept[0] == '/'
+            ? kept
+            : (std::filesystem::path(scene_path).parent_path() / kept).string();
+    if (access(where.c_str(), R_OK) != 0) {
+      std::fprintf(stderr,
+                   "%s: warning: the scene's trajectory.file is the config's sim_traj_path \"%s\", "
+                   "which is not a readable file from here (OpenVINS resolves it in its ROS "
+                   "workspace): pass --trajectory=FILE, or edit the scene\n",
+                   kTool, kept.c_str());
+    }
+  }
   const std::string text = scene.dump(2) + "\n";
   const std::string out = absl::GetFlag(FLAGS_out);
   if (out.empty()) {

@@ -50,7 +50,7 @@ ABSL_FLAG(std::string, layout, "",
           "a new batch, the batch's own layout when resuming");
 ABSL_FLAG(std::string, csv_compression, "",
           "none or gzip: the \"compression\" of every euroc output of the scene (its CSV files "
-          "as <name>.csv.gz); empty: as the scene says");
+          "as <name>.csv.gz); empty: as the batch being resumed has it, else as the scene says");
 ABSL_FLAG(bool, merge_only, false, "only build the batch summaries of the batch in --out");
 // Worker mode, used by the Slurm array tasks.
 ABSL_FLAG(std::string, plan, "", "worker mode: the batch_plan.json to run a block of");
@@ -89,10 +89,27 @@ std::string SelfPath() {
   return std::string(buffer, n);
 }
 
-// --csv_compression applied to the scene (whose default outputs are listed when it has none),
-// before the plan is made, so the plan records what the runs write.
-absl::Status ApplyCsvCompression(nlohmann::json* scene) {
-  const std::string compression = absl::GetFlag(FLAGS_csv_compression);
+// --csv_compression, or when it is empty the compression of the batch being resumed (its euroc
+// output's, as its plan records it), so that a batch resumes as it began without the flag.
+absl::StatusOr<std::string> ChooseCsvCompression(const std::string& out_root) {
+  const std::string flag = absl::GetFlag(FLAGS_csv_compression);
+  const std::string plan_path = out_root + "/batch_plan.json";
+  if (!flag.empty() || access(plan_path.c_str(), F_OK) != 0) return flag;
+  VISIM_ASSIGN_OR_RETURN(const visim::batch::BatchPlan existing, visim::batch::ReadPlan(plan_path));
+  if (existing.batches.empty()) return flag;
+  const nlohmann::json& outputs = existing.batches.front().scene.value("outputs", nlohmann::json());
+  if (!outputs.is_array()) return flag;
+  for (const nlohmann::json& output : outputs) {
+    if (output.is_object() && output.value("type", std::string()) == "euroc") {
+      return output.value("compression", flag);
+    }
+  }
+  return flag;
+}
+
+// `compression` (--csv_compression) applied to the scene (whose default outputs are listed when it
+// has none), before the plan is made, so the plan records what the runs write.
+absl::Status ApplyCsvCompression(const std::string& compression, nlohmann::json* scene) {
   if (compression.empty()) return absl::OkStatus();
   if (compression != "none" && compression != "gzip") {
     return absl::InvalidArgumentError(
@@ -128,6 +145,14 @@ absl::StatusOr<visim::batch::RunLayout> ChooseLayout(const std::string& out_root
   return existing.layout;
 }
 
+// A failed batch's exit: the message, then, if a signal stopped it, death by that signal (so a
+// shell or Slurm sees the usual status).
+int FailOrReraise(const absl::Status& status) {
+  const int code = visim::cli::Fail(kTool, status);
+  visim::cli::ReraiseCaughtSignal();
+  return code;
+}
+
 int Worker(const std::string& out_root, const visim::ProgressOptions& progress) {
   const std::string plan_path = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_plan));
   auto plan = visim::batch::ReadPlan(plan_path);
@@ -144,8 +169,9 @@ int Worker(const std::string& out_root, const visim::ProgressOptions& progress) 
   options.first_item = std::min(task * per_task, plan->TotalRuns());
   options.end_item = std::min((task + 1) * per_task, plan->TotalRuns());
   options.progress = progress;
+  options.cancel = visim::cli::InstallInterruptFlag();
   auto result = visim::batch::ExecuteRuns(*plan, out_root, options);
-  if (!result.ok()) return visim::cli::Fail(kTool, result.status());
+  if (!result.ok()) return FailOrReraise(result.status());
   std::fprintf(stderr, "%s: task %lld: %lld run(s) done, %lld already complete\n", kTool,
                static_cast<long long>(task), static_cast<long long>(result->ran),
                static_cast<long long>(result->skipped));
@@ -220,7 +246,9 @@ int main(int argc, char** argv) {
   std::string source, base_dir;
   auto scene = LoadSceneJson(&source, &base_dir);
   if (!scene.ok()) return visim::cli::Fail(kTool, scene.status());
-  const absl::Status compressed = ApplyCsvCompression(&*scene);
+  auto compression = ChooseCsvCompression(out_root);
+  if (!compression.ok()) return visim::cli::Fail(kTool, compression.status());
+  const absl::Status compressed = ApplyCsvCompression(*compression, &*scene);
   if (!compressed.ok()) return visim::cli::Fail(kTool, compressed);
   std::vector<visim::batch::SweepSetting> sweep;
   const bool has_sweep = !absl::GetFlag(FLAGS_sweep).empty();
@@ -247,8 +275,9 @@ int main(int argc, char** argv) {
   const int jobs = absl::GetFlag(FLAGS_jobs);
   options.jobs = jobs > 0 ? jobs : std::max(1u, std::thread::hardware_concurrency());
   options.progress = *progress;
+  options.cancel = visim::cli::InstallInterruptFlag();
   auto result = visim::batch::ExecuteRuns(*plan, out_root, options);
-  if (!result.ok()) return visim::cli::Fail(kTool, result.status());
+  if (!result.ok()) return FailOrReraise(result.status());
   if (result->skipped > 0 || result->cleaned_leftovers > 0) {
     std::fprintf(stderr, "%s: resumed: %lld run(s) were complete, %lld interrupted run(s) redone\n",
                  kTool, static_cast<long long>(result->skipped),

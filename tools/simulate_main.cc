@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "base/json_file.h"
 #include "plugins/catalog.h"
@@ -33,15 +34,37 @@ ABSL_FLAG(bool, overwrite, false,
 ABSL_FLAG(bool, camera_lookahead, true,
           "compute the cameras' frame visibility on a second thread (outputs are identical)");
 ABSL_FLAG(bool, output_thread, true,
-          "format and write the outputs on a thread of their own (the files are identical)");
+          "false: format and write the outputs on the main thread (as --output_threads=0)");
+ABSL_FLAG(std::string, output_threads, "auto",
+          "threads that format and write the outputs, each taking one file at a time (the files "
+          "are identical): auto (one a core but the first, at least one), or a count; 0 writes "
+          "them on the main thread");
 
 namespace {
 
 constexpr char kTool[] = "simulate";
 constexpr char kUsage[] =
     "simulate [--config=scene.json] [--out=DIR] [--list_plugins] [--print_config] "
-    "[--plugin=lib.so,...] [--seed=N] [--camera_lookahead=false] [--output_thread=false]\n"
+    "[--plugin=lib.so,...] [--seed=N] [--camera_lookahead=false] [--output_threads=N]\n"
     "Exit codes: 0 ok, 2 bad usage / config / input, 1 runtime failure.";
+
+// RunOptions::output_threads from --output_threads and --output_thread.
+absl::StatusOr<int> OutputThreadsFromFlags() {
+  const std::string text = absl::GetFlag(FLAGS_output_threads);
+  int threads = visim::RunOptions::kAutoOutputThreads;
+  if (text != "auto" && (!absl::SimpleAtoi(text, &threads) || threads < 0)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--output_threads=", text, ": expected auto or a count of threads (0 or more)"));
+  }
+  if (!absl::GetFlag(FLAGS_output_thread)) {
+    if (threads > 0) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "--output_thread=false and --output_threads=", text, " contradict each other"));
+    }
+    threads = 0;
+  }
+  return threads;
+}
 
 absl::StatusOr<visim::SceneParams> LoadScene(std::string* source) {
   const std::string config = absl::GetFlag(FLAGS_config);
@@ -87,12 +110,19 @@ int main(int argc, char** argv) {
   }
 
   visim::RunOptions options;
+  if (absl::GetFlag(FLAGS_out).empty()) {
+    return visim::cli::Fail(
+        kTool, absl::InvalidArgumentError("--out is empty: give the output folder (a scene with "
+                                          "\"outputs\": [] writes only its summary files)"));
+  }
   options.out_dir = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_out));
   auto progress = visim::cli::ProgressOptionsFromFlags();
   if (!progress.ok()) return visim::cli::Fail(kTool, progress.status());
   options.progress = *progress;
   options.camera_lookahead = absl::GetFlag(FLAGS_camera_lookahead);
-  options.output_thread = absl::GetFlag(FLAGS_output_thread);
+  auto output_threads = OutputThreadsFromFlags();
+  if (!output_threads.ok()) return visim::cli::Fail(kTool, output_threads.status());
+  options.output_threads = *output_threads;
   options.overwrite = absl::GetFlag(FLAGS_overwrite);
   options.cancel = visim::cli::InstallInterruptFlag();
   options.budget.max_output_bytes = absl::GetFlag(FLAGS_max_output_gb) * 1e9;

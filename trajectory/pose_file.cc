@@ -146,8 +146,13 @@ absl::Status ParseTumLineInFields(absl::string_view line, RawPose* pose) {
   LineFields fields;
   SplitOnBlanks(line, &fields);
   if (fields.size() < 8) {
+    // A comma-separated line is most likely an EuRoC file read as TUM (the default format).
+    const bool commas = std::count(line.begin(), line.end(), ',') >= 7;
     return absl::InvalidArgumentError(absl::StrCat(
-        "expected at least 8 space-separated values (t x y z qx qy qz qw), got ", fields.size()));
+        "expected at least 8 space-separated values (t x y z qx qy qz qw), got ", fields.size(),
+        commas ? "; the line is comma-separated: for an EuRoC file (ns stamps, p, q as w x y z) "
+                 "set the trajectory's \"format\": \"euroc\""
+               : ""));
   }
   if (LooksLikeNanoseconds(fields[0])) {
     return absl::InvalidArgumentError(absl::StrCat(

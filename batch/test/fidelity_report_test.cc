@@ -62,7 +62,10 @@ ReportOptions RecordedOptions(const std::string& dir) {
     {"name": "knots_0.1_imu2000", "patch": {"trajectory": {"knot_spacing_s": 0.1},
                                            "imu": {"rate_hz": 2000}}},
     {"name": "knots_auto_slow_limit", "patch": {"trajectory": {"knot_spacing_s": "auto"},
-                                               "dynamics": {"max_speed_m_s": 0.5}}}
+                                               "dynamics": {"max_speed_m_s": 0.5}}},
+    {"name": "knots_0.1_thin_truth", "patch": {"trajectory": {"knot_spacing_s": 0.1},
+        "outputs": [{"type": "euroc", "groundtruth_rate_hz": 200,
+                     "groundtruth_columns": "pose_velocity"}]}}
   ])"),
                           "sweep");
   EXPECT_TRUE(sweep.ok()) << sweep.status();
@@ -107,7 +110,7 @@ std::vector<ReportRow>* ReportTest::rows_ = nullptr;
 TEST_F(ReportTest, TableNumbersAreRecomputedFromTheWrittenSeries) {
   ASSERT_NE(rows_, nullptr);
   const std::vector<CsvRow> table = ReadCsv(Out() + "/report.csv");
-  ASSERT_EQ(table.size(), 7u);
+  ASSERT_EQ(table.size(), 8u);
   for (const CsvRow& row : table) {
     if (row.at("status") != "ok") continue;
     const std::string dir = Out() + "/" + row.at("setting");
@@ -208,6 +211,20 @@ TEST_F(ReportTest, DeadReckoningOfTheWrittenImuFallsWithTheRateSquared) {
               slow.dead_reckoning[0].position_m.rmse, fast.dead_reckoning[0].position_m.rmse);
 }
 
+// A setting whose own ground truth is thinned or cut to some columns is scored all the same, on
+// the full ground truth of its noise-free run: the same errors as without those options.
+TEST_F(ReportTest, TheSettingsGroundTruthOptionsDoNotChangeWhatIsScored) {
+  const ReportRow& full = Row("knots_0.1");
+  const ReportRow& thin = Row("knots_0.1_thin_truth");
+  ASSERT_FALSE(thin.failed) << thin.message;
+  ASSERT_EQ(thin.dead_reckoning.size(), full.dead_reckoning.size());
+  for (size_t i = 0; i < full.dead_reckoning.size(); ++i) {
+    EXPECT_EQ(thin.dead_reckoning[i].position_m.rmse, full.dead_reckoning[i].position_m.rmse);
+    EXPECT_EQ(thin.dead_reckoning[i].rotation_deg.max, full.dead_reckoning[i].rotation_deg.max);
+  }
+  EXPECT_EQ(thin.error, full.error);
+}
+
 TEST_F(ReportTest, FailingSettingsAreRowsAndTheOthersRun) {
   const ReportRow& missing = Row("no_such_file");
   EXPECT_TRUE(missing.failed);
@@ -217,7 +234,7 @@ TEST_F(ReportTest, FailingSettingsAreRowsAndTheOthersRun) {
   EXPECT_THAT(typo.message, ::testing::HasSubstr("knot_spacing"));
   int ok = 0;
   for (const ReportRow& r : *rows_) ok += r.failed ? 0 : 1;
-  EXPECT_EQ(ok, 5);
+  EXPECT_EQ(ok, 6);
   const std::vector<CsvRow> table = ReadCsv(Out() + "/report.csv");
   EXPECT_EQ(table[3].at("status"), "failed");
   EXPECT_EQ(table[3].at("pareto"), "0");

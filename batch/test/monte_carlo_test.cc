@@ -4,6 +4,10 @@
 
 #include "batch/monte_carlo.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <filesystem>
 
 #include "base/json_file.h"
@@ -197,6 +201,66 @@ TEST(MonteCarloTest, ALeftoverOfAnotherTasksRunIsLeftAlone) {
   EXPECT_TRUE(fs::exists(out + "/run_0003.partial-99"));
 }
 
+// A second process running the same runs into the same folder would remove the first one's
+// staging folders as an interrupted run's: it is refused while the first holds the runs' lock,
+// and runs other than those still go ahead (array tasks own disjoint runs).
+TEST(MonteCarloTest, RunsAnotherProcessIsRunningAreRefused) {
+  const BatchPlan plan = MakeTestPlan(4);
+  const std::string out = TempDir("locked");
+  ASSERT_TRUE(WritePlan(plan, out).ok());
+  // The other process: a lock on runs 1 and 2 through a file description of its own.
+  const int other = open((out + "/" + kMonteCarloLockFile).c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(other, 0);
+  struct flock range = {};
+  range.l_type = F_WRLCK;
+  range.l_whence = SEEK_SET;
+  range.l_start = 1;
+  range.l_len = 2;
+  ASSERT_EQ(fcntl(other, F_OFD_SETLK, &range), 0);
+  fs::create_directories(out + "/run_0001.partial-99");  // its run in progress
+  auto refused = ExecuteRuns(plan, out, ExecuteOptions{});
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(refused.status().message()),
+              HasSubstr("another process is running runs 0 to 3"));
+  EXPECT_TRUE(fs::exists(out + "/run_0001.partial-99"));
+  ExecuteOptions last;
+  last.first_item = 3;
+  auto result = ExecuteRuns(plan, out, last);
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->ran, 1);
+  close(other);  // the other process ends: the runs are free again
+  auto resumed = ExecuteRuns(plan, out, ExecuteOptions{});
+  ASSERT_TRUE(resumed.ok()) << resumed.status();
+  EXPECT_EQ(resumed->cleaned_leftovers, 1);
+  EXPECT_EQ(resumed->ran, 3);
+}
+
+// A caught signal (the cancel flag) stops the batch: no run is left half written, the finished
+// ones stay, and the same batch again resumes to the end.
+TEST(MonteCarloTest, ACancelledBatchKeepsItsFinishedRunsAndResumes) {
+  const BatchPlan plan = MakeTestPlan(3);
+  const std::string out = TempDir("cancelled");
+  ASSERT_TRUE(WritePlan(plan, out).ok());
+  ExecuteOptions first;
+  first.end_item = 1;
+  ASSERT_TRUE(ExecuteRuns(plan, out, first).ok());
+  std::atomic<bool> cancel{true};
+  ExecuteOptions interrupted;
+  interrupted.cancel = &cancel;
+  auto stopped = ExecuteRuns(plan, out, interrupted);
+  ASSERT_FALSE(stopped.ok());
+  EXPECT_EQ(stopped.status().code(), absl::StatusCode::kCancelled);
+  EXPECT_THAT(std::string(stopped.status().message()), HasSubstr("resumes"));
+  EXPECT_TRUE(fs::exists(out + "/run_0000/summary.json"));
+  EXPECT_FALSE(fs::exists(out + "/run_0001"));
+  cancel = false;
+  auto resumed = ExecuteRuns(plan, out, interrupted);
+  ASSERT_TRUE(resumed.ok()) << resumed.status();
+  EXPECT_EQ(resumed->skipped, 1);
+  EXPECT_EQ(resumed->ran, 2);
+}
+
 TEST(MonteCarloTest, MergeNamesTheMissingRuns) {
   const BatchPlan plan = MakeTestPlan(3);
   const std::string out = TempDir("missing");
@@ -218,8 +282,28 @@ TEST(MonteCarloTest, AFolderOfAnotherSceneIsNotResumed) {
   auto plan = MakePlan(other, "other", "", nullptr, 2);
   ASSERT_TRUE(plan.ok());
   EXPECT_EQ(WritePlan(*plan, out).code(), absl::StatusCode::kFailedPrecondition);
-  // More runs of the same scene extend the batch.
+  // More runs of the same scene extend the batch; fewer would leave the others on disk outside
+  // its summary.
   EXPECT_TRUE(WritePlan(MakeTestPlan(4), out).ok());
+  const absl::Status fewer = WritePlan(MakeTestPlan(3), out);
+  EXPECT_EQ(fewer.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(fewer.message()),
+              HasSubstr("holds a batch of 4 runs; 3 would leave run 3 on disk"));
+  EXPECT_TRUE(WritePlan(MakeTestPlan(4), out).ok());
+}
+
+// A folder that is not a batch (a simulate output, a folder of data) is not written into; an
+// empty one is.
+TEST(MonteCarloTest, AFolderThatIsNotABatchIsNotWrittenInto) {
+  const std::string out = TempDir("not_a_batch");
+  WriteFileOrDie(out + "/notes.txt", "precious");
+  const absl::Status refused = WritePlan(MakeTestPlan(2), out);
+  EXPECT_EQ(refused.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(refused.message()),
+              HasSubstr("exists and is not a Monte Carlo batch (no batch_plan.json; it holds 1 "
+                        "entry: notes.txt)"));
+  EXPECT_FALSE(fs::exists(out + "/batch_plan.json"));
+  EXPECT_TRUE(WritePlan(MakeTestPlan(2), TempDir("empty_folder")).ok());
 }
 
 TEST(MonteCarloTest, SweepExpandsIntoOneBatchPerSetting) {

@@ -212,6 +212,27 @@ TEST(ReferenceReportOverfitTest, LeastSquaresOnNoisyMocapFitsBetterButIsWorseInJ
   EXPECT_EQ(testing::ReadFileOrDie(dir + "/lissajous/input/poses.txt"), poses);
 }
 
+// A relative output folder (the tool run from a shell, not through bazel run): the cases' pose
+// files were looked for at the folder's path twice over, and every setting failed.
+TEST(ReferenceReportCasesTest, ARelativeOutputFolderWorks) {
+  const std::string dir = TestDir("reference_relative_out");
+  const std::filesystem::path before = std::filesystem::current_path();
+  std::filesystem::current_path(dir);
+  ReferenceReportOptions options;
+  options.out_dir = "rel/out";
+  options.duration_s = 2.0;
+  options.cases = {"helix"};
+  options.report.repeat = 1;
+  options.report.sweep = Sweep(R"([{"name": "se3", "patch": {}}])");
+  auto results = RunReferenceReport(options);
+  std::filesystem::current_path(before);
+  ASSERT_TRUE(results.ok()) << results.status();
+  ASSERT_EQ(results->size(), 1u);
+  ASSERT_EQ(results->front().rows.size(), 1u);
+  EXPECT_FALSE(results->front().rows[0].failed) << results->front().rows[0].message;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/rel/out/helix/input/poses.txt"));
+}
+
 TEST(ReferenceReportCasesTest, UnknownCaseIsAnError) {
   ReferenceReportOptions options;
   options.out_dir = TestDir("reference_unknown_case");

@@ -337,6 +337,8 @@ TEST(SharedTruthTest, AWholeMissingSharedFolderIsWrittenAgainByteForByte) {
 
 TEST(SharedTruthTest, AStaleStagingFolderOfADeadProcessIsRemoved) {
   const std::string out = TempDir("stale");
+  const BatchPlan plan = MakeTestPlan(RunLayout::kShared);
+  ASSERT_TRUE(WritePlan(plan, out).ok());  // a batch begun, then killed
   char host[256] = {};
   ASSERT_EQ(gethostname(host, sizeof(host) - 1), 0);
   // PIDs above the kernel's pid_max (4194304 at most) belong to no process.
@@ -344,7 +346,7 @@ TEST(SharedTruthTest, AStaleStagingFolderOfADeadProcessIsRemoved) {
   fs::create_directories(stale + "/shared/mav0");
   const std::string other_host = out + "/shared.partial-elsewhere-1";
   fs::create_directories(other_host);
-  ASSERT_TRUE(RunBatch(MakeTestPlan(RunLayout::kShared), out).ok());
+  ASSERT_TRUE(RunBatch(plan, out).ok());
   EXPECT_FALSE(fs::exists(stale));
   EXPECT_TRUE(fs::exists(other_host));  // maybe still being written on that host
 }

@@ -1,6 +1,9 @@
 #include "imu/imu_csv.h"
 
+#include <zlib.h>
+
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -54,6 +57,37 @@ TEST(ImuCsvTest, ErrorsNameFileAndLine) {
     EXPECT_THAT(std::string(log.status().message()), HasSubstr(c.expected)) << c.text;
   }
   EXPECT_EQ(ReadEurocImuCsv("/nonexistent/imu.csv").status().code(), absl::StatusCode::kNotFound);
+}
+
+// A folder written with "compression": "gzip" holds data.csv.gz: given data.csv (missing) or the
+// .gz file itself, the reader reads the text inside, and errors name the .gz file.
+TEST(ImuCsvTest, ReadsGzippedFiles) {
+  const std::string text = "#h\n10,0.5,0,0,0,0,9.81\n20,0.25,0,0,0,0,9.81\nbad\n";
+  const std::string path = std::string(std::getenv("TEST_TMPDIR")) + "/gz/data.csv";
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  gzFile gz = gzopen((path + ".gz").c_str(), "wb");
+  ASSERT_NE(gz, nullptr);
+  ASSERT_EQ(gzwrite(gz, text.data(), static_cast<unsigned>(text.size())),
+            static_cast<int>(text.size()));
+  ASSERT_EQ(gzclose(gz), Z_OK);
+  for (const std::string& given : {path, path + ".gz"}) {
+    auto log = ReadEurocImuCsv(given);
+    ASSERT_FALSE(log.ok()) << given;
+    EXPECT_THAT(std::string(log.status().message()),
+                HasSubstr(path + ".gz:4: expected 7 comma-separated values, got 1"));
+  }
+  const std::string good = std::string(std::getenv("TEST_TMPDIR")) + "/gz/good.csv";
+  gz = gzopen((good + ".gz").c_str(), "wb");
+  ASSERT_NE(gz, nullptr);
+  const std::string rows = text.substr(0, text.size() - 4);
+  ASSERT_EQ(gzwrite(gz, rows.data(), static_cast<unsigned>(rows.size())),
+            static_cast<int>(rows.size()));
+  ASSERT_EQ(gzclose(gz), Z_OK);
+  auto log = ReadEurocImuCsv(good);
+  ASSERT_TRUE(log.ok()) << log.status();
+  ASSERT_EQ(log->t.size(), 2u);
+  EXPECT_EQ(log->t[1], 20);
+  EXPECT_EQ(log->w[1].x(), 0.25);
 }
 
 }  // namespace

@@ -75,6 +75,21 @@ TEST(TextLines, NeitherFileIsNotFound) {
   EXPECT_NE(reader.status().message().find("absent.csv: cannot open file"), std::string::npos);
 }
 
+// A Monte Carlo run's file is a link into its batch's shared folder: with that folder gone, the
+// error says where the link leads, for either name.
+TEST(TextLines, ADanglingLinkSaysWhereItLeads) {
+  for (const std::string suffix : {"", ".gz"}) {
+    const std::string path = TempPath("dangling" + suffix + ".csv");
+    std::filesystem::create_symlink("../shared/gone.csv" + suffix, path + suffix);
+    absl::StatusOr<std::unique_ptr<TextLineReader>> reader = TextLineReader::Open(path);
+    ASSERT_FALSE(reader.ok());
+    EXPECT_EQ(reader.status().code(), absl::StatusCode::kNotFound);
+    EXPECT_EQ(reader.status().message(), path + suffix +
+                                             ": cannot open file: it links to ../shared/gone.csv" +
+                                             suffix + ", which is missing");
+  }
+}
+
 TEST(TextLines, ATruncatedGzipFileIsDataLossNamingTheFile) {
   const std::string whole = TempPath("whole.csv.gz"), cut = TempPath("cut.csv.gz");
   std::string text;

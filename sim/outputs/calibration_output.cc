@@ -47,6 +47,9 @@ class CalibrationOutput : public OutputSink {
     return absl::OkStatus();
   }
 
+  // Nothing per event: the files are known at Open.
+  std::vector<EventSink*> Parts() override { return {}; }
+
   absl::Status Close(nlohmann::json* summary) override {
     VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(dir_));
     for (const auto& [name, text] : files_) {

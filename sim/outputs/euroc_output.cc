@@ -73,6 +73,110 @@ struct EurocParams {
   }
 };
 
+// Each file (or a camera's pair of files) is a part of its own (OutputSink::Parts), so that the
+// output threads can write them at the same time.
+
+// mav0/imu0/data.csv
+class ImuFile : public EventSink {
+ public:
+  void OnImu(const ImuSample& s) override {
+    writer.AppendInt(s.t);
+    const double values[6] = {s.wm.x(), s.wm.y(), s.wm.z(), s.am.x(), s.am.y(), s.am.z()};
+    writer.Comma();
+    writer.AppendDoubles(values, 6);
+    writer.EndLine();
+    ++rows;
+  }
+
+  TextWriter writer;
+  int64_t rows = 0;
+};
+
+// mav0/state_groundtruth_estimate0/data.csv (or biases.csv)
+class GroundTruthFile : public EventSink {
+ public:
+  explicit GroundTruthFile(double rate_hz) : rate_(rate_hz) {}
+
+  void OnImu(const ImuSample& s) override {
+    if (!rate_.Take(s.t)) return;
+    // The pose and velocity columns come with the sample (the biases alone are what a Monte
+    // Carlo run writes per run, with the shared layout).
+    Eigen::Quaterniond q(s.R_GI);
+    q.normalize();
+    if (q.w() < 0) q.coeffs() = -q.coeffs();  // one sign, so files diff cleanly
+    writer.AppendInt(s.t);
+    const double values[16] = {s.p_GI.x(),
+                               s.p_GI.y(),
+                               s.p_GI.z(),
+                               q.w(),
+                               q.x(),
+                               q.y(),
+                               q.z(),
+                               s.v_G.x(),
+                               s.v_G.y(),
+                               s.v_G.z(),
+                               s.bias_gyro.x(),
+                               s.bias_gyro.y(),
+                               s.bias_gyro.z(),
+                               s.bias_accel.x(),
+                               s.bias_accel.y(),
+                               s.bias_accel.z()};
+    writer.Comma();
+    writer.AppendDoubles(values + first_column, end_column - first_column);
+    writer.EndLine();
+    ++rows;
+  }
+
+  TextWriter writer;
+  int first_column = 0, end_column = 16;  // columns [first, end) of the 16 after the stamp
+  int64_t rows = 0;
+
+ private:
+  GroundTruthRate rate_;
+};
+
+// mav0/cam<i>/features.csv and mav0/cam<i>/data.csv, for one camera's frames.
+class CameraFiles : public EventSink {
+ public:
+  explicit CameraFiles(int camera_id) : camera_id_(camera_id) {}
+
+  void OnFrame(const CameraFrame& frame) override;
+
+  TextWriter features;
+  TextWriter frames;
+  int64_t feature_rows = 0, frame_rows = 0;
+
+ private:
+  int camera_id_;
+};
+
+void CameraFiles::OnFrame(const CameraFrame& frame) {
+  if (frame.camera_id != camera_id_) return;
+  // The stamp is the same on every row of the frame: format it once.
+  char stamp[24];
+  const size_t stamp_size = std::to_chars(stamp, stamp + sizeof(stamp), frame.t_cam).ptr - stamp;
+  const absl::string_view stamp_text(stamp, stamp_size);
+  if (frames.is_open()) {
+    frames.Append(stamp_text);
+    frames.Comma();
+    frames.Append(stamp_text);
+    frames.Append(".png");
+    frames.EndLine();
+    ++frame_rows;
+  }
+  if (!features.is_open()) return;
+  for (const CameraObservation& o : *frame.observations) {
+    features.Append(stamp_text);
+    features.Comma();
+    features.AppendInt(static_cast<int64_t>(o.feature_id));
+    const double values[4] = {o.uv_noisy.x(), o.uv_noisy.y(), o.uv_true.x(), o.uv_true.y()};
+    features.Comma();
+    features.AppendDoubles(values, 4);
+    features.EndLine();
+  }
+  feature_rows += static_cast<int64_t>(frame.observations->size());
+}
+
 class EurocOutput : public OutputSink {
  public:
   using Params = EurocParams;
@@ -80,98 +184,73 @@ class EurocOutput : public OutputSink {
     return std::make_unique<EurocOutput>(params);
   }
   explicit EurocOutput(const Params& params)
-      : params_(params), groundtruth_rate_(params.groundtruth_rate_hz) {}
+      : params_(params), groundtruth_(params.groundtruth_rate_hz) {}
 
   absl::Status Open(const OutputContext& context) override {
     context_ = context;
     const std::string mav0 = context.dir + "/mav0";
     if (context.imu != nullptr && params_.imu) {
       VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(mav0 + "/imu0"));
-      VISIM_RETURN_IF_ERROR(OpenCsv(mav0 + "/imu0/data.csv", &imu_));
-      imu_.Append(
+      TextWriter& imu = imu_.writer;
+      VISIM_RETURN_IF_ERROR(OpenCsv(mav0 + "/imu0/data.csv", &imu));
+      imu.Append(
           "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
           "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]");
-      imu_.EndLine();
+      imu.EndLine();
       VISIM_RETURN_IF_ERROR(
           WriteFileAtomically(mav0 + "/imu0/sensor.yaml", ImuSensorYaml(*context.imu)));
     }
     if (context.imu != nullptr && params_.groundtruth) {
       VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(mav0 + "/state_groundtruth_estimate0"));
       const bool biases_only = params_.groundtruth_columns == "biases";
+      TextWriter& groundtruth = groundtruth_.writer;
       VISIM_RETURN_IF_ERROR(OpenCsv(absl::StrCat(mav0, "/state_groundtruth_estimate0/",
                                                  biases_only ? "biases.csv" : "data.csv"),
-                                    &groundtruth_));
-      groundtruth_.Append("#timestamp [ns]");
+                                    &groundtruth));
+      groundtruth.Append("#timestamp [ns]");
       if (!biases_only) {
-        groundtruth_.Append(
+        groundtruth.Append(
             ",p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],"
             "q_RS_z [],v_RS_R_x [m s^-1],v_RS_R_y [m s^-1],v_RS_R_z [m s^-1]");
       }
       if (params_.groundtruth_columns != "pose_velocity") {
-        groundtruth_.Append(
+        groundtruth.Append(
             ",b_w_RS_S_x [rad s^-1],b_w_RS_S_y [rad s^-1],b_w_RS_S_z [rad s^-1],"
             "b_a_RS_S_x [m s^-2],b_a_RS_S_y [m s^-2],b_a_RS_S_z [m s^-2]");
       }
-      groundtruth_.EndLine();
-      // Columns [first, end) of the 16 values after the stamp.
-      groundtruth_first_ = biases_only ? 10 : 0;
-      groundtruth_end_ = params_.groundtruth_columns == "pose_velocity" ? 10 : 16;
+      groundtruth.EndLine();
+      groundtruth_.first_column = biases_only ? 10 : 0;
+      groundtruth_.end_column = params_.groundtruth_columns == "pose_velocity" ? 10 : 16;
     }
     return OpenCameras(mav0);
   }
 
-  void OnImu(const ImuSample& s) override {
-    if (imu_.is_open()) {
-      imu_.AppendInt(s.t);
-      const double values[6] = {s.wm.x(), s.wm.y(), s.wm.z(), s.am.x(), s.am.y(), s.am.z()};
-      imu_.Comma();
-      imu_.AppendDoubles(values, 6);
-      imu_.EndLine();
-      ++imu_rows_;
+  std::vector<EventSink*> Parts() override {
+    std::vector<EventSink*> parts;
+    if (imu_.writer.is_open()) parts.push_back(&imu_);
+    if (groundtruth_.writer.is_open()) parts.push_back(&groundtruth_);
+    for (auto& camera : cameras_) {
+      if (camera->features.is_open() || camera->frames.is_open()) parts.push_back(camera.get());
     }
-    if (groundtruth_.is_open() && groundtruth_rate_.Take(s.t)) {
-      // The pose and velocity columns come with the sample (the biases alone are what a Monte
-      // Carlo run writes per run, with the shared layout).
-      Eigen::Quaterniond q(s.R_GI);
-      q.normalize();
-      if (q.w() < 0) q.coeffs() = -q.coeffs();  // one sign, so files diff cleanly
-      groundtruth_.AppendInt(s.t);
-      const double values[16] = {s.p_GI.x(),
-                                 s.p_GI.y(),
-                                 s.p_GI.z(),
-                                 q.w(),
-                                 q.x(),
-                                 q.y(),
-                                 q.z(),
-                                 s.v_G.x(),
-                                 s.v_G.y(),
-                                 s.v_G.z(),
-                                 s.bias_gyro.x(),
-                                 s.bias_gyro.y(),
-                                 s.bias_gyro.z(),
-                                 s.bias_accel.x(),
-                                 s.bias_accel.y(),
-                                 s.bias_accel.z()};
-      groundtruth_.Comma();
-      groundtruth_.AppendDoubles(values + groundtruth_first_,
-                                 groundtruth_end_ - groundtruth_first_);
-      groundtruth_.EndLine();
-      ++groundtruth_rows_;
-    }
+    return parts;
   }
 
-  void OnFrame(const CameraFrame& frame) override { WriteFrame(frame); }
-
   absl::Status Close(nlohmann::json* summary) override {
-    VISIM_RETURN_IF_ERROR(imu_.Close());
-    VISIM_RETURN_IF_ERROR(groundtruth_.Close());
-    VISIM_RETURN_IF_ERROR(CloseCameras());
+    VISIM_RETURN_IF_ERROR(imu_.writer.Close());
+    VISIM_RETURN_IF_ERROR(groundtruth_.writer.Close());
+    int64_t feature_rows = 0, frame_rows = 0;
+    for (auto& camera : cameras_) {
+      VISIM_RETURN_IF_ERROR(camera->features.Close());
+      VISIM_RETURN_IF_ERROR(camera->frames.Close());
+      feature_rows += camera->feature_rows;
+      frame_rows += camera->frame_rows;
+    }
     nlohmann::json& me = (*summary)["euroc"];
-    me["imu_rows"] = imu_rows_;
-    me["groundtruth_rows"] = groundtruth_rows_;
-    me["feature_rows"] = feature_rows_;
+    me["imu_rows"] = imu_.rows;
+    me["groundtruth_rows"] = groundtruth_.rows;
+    me["feature_rows"] = feature_rows;
     me["map_rows"] = map_rows_;
-    me["frame_rows"] = frame_rows_;
+    me["frame_rows"] = frame_rows;
     return absl::OkStatus();
   }
 
@@ -184,18 +263,13 @@ class EurocOutput : public OutputSink {
     return writer->Open(path);
   }
   absl::Status OpenCameras(const std::string& mav0);
-  void WriteFrame(const CameraFrame& frame);
-  absl::Status CloseCameras();
 
   Params params_;
   OutputContext context_;
-  TextWriter imu_;
-  TextWriter groundtruth_;
-  GroundTruthRate groundtruth_rate_;
-  int groundtruth_first_ = 0, groundtruth_end_ = 16;
-  std::vector<std::unique_ptr<TextWriter>> features_;
-  std::vector<std::unique_ptr<TextWriter>> frames_;
-  int64_t imu_rows_ = 0, groundtruth_rows_ = 0, feature_rows_ = 0, map_rows_ = 0, frame_rows_ = 0;
+  ImuFile imu_;
+  GroundTruthFile groundtruth_;
+  std::vector<std::unique_ptr<CameraFiles>> cameras_;
+  int64_t map_rows_ = 0;
 };
 
 absl::Status EurocOutput::OpenCameras(const std::string& mav0) {
@@ -207,20 +281,18 @@ absl::Status EurocOutput::OpenCameras(const std::string& mav0) {
     VISIM_ASSIGN_OR_RETURN(const std::string sensor_yaml,
                            CameraSensorYaml(context_.calibration_true["cameras"][i]));
     VISIM_RETURN_IF_ERROR(WriteFileAtomically(dir + "/sensor.yaml", sensor_yaml));
-    auto writer = std::make_unique<TextWriter>();
+    auto camera = std::make_unique<CameraFiles>(static_cast<int>(i));
     if (params_.features) {
-      VISIM_RETURN_IF_ERROR(OpenCsv(dir + "/features.csv", writer.get()));
-      writer->Append("#timestamp [ns],feature_id,u [px],v [px],u_true [px],v_true [px]");
-      writer->EndLine();
+      VISIM_RETURN_IF_ERROR(OpenCsv(dir + "/features.csv", &camera->features));
+      camera->features.Append("#timestamp [ns],feature_id,u [px],v [px],u_true [px],v_true [px]");
+      camera->features.EndLine();
     }
-    features_.push_back(std::move(writer));
-    auto frame_list = std::make_unique<TextWriter>();
     if (params_.frames) {
-      VISIM_RETURN_IF_ERROR(OpenCsv(dir + "/data.csv", frame_list.get()));
-      frame_list->Append("#timestamp [ns],filename");
-      frame_list->EndLine();
+      VISIM_RETURN_IF_ERROR(OpenCsv(dir + "/data.csv", &camera->frames));
+      camera->frames.Append("#timestamp [ns],filename");
+      camera->frames.EndLine();
     }
-    frames_.push_back(std::move(frame_list));
+    cameras_.push_back(std::move(camera));
   }
   if (params_.map && context_.map != nullptr) {
     VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(mav0 + "/pointcloud0"));
@@ -240,40 +312,6 @@ absl::Status EurocOutput::OpenCameras(const std::string& mav0) {
     }
     VISIM_RETURN_IF_ERROR(map.Close());
   }
-  return absl::OkStatus();
-}
-
-void EurocOutput::WriteFrame(const CameraFrame& frame) {
-  // The stamp is the same on every row of the frame: format it once.
-  char stamp[24];
-  const size_t stamp_size = std::to_chars(stamp, stamp + sizeof(stamp), frame.t_cam).ptr - stamp;
-  const absl::string_view stamp_text(stamp, stamp_size);
-  TextWriter& frame_list = *frames_[frame.camera_id];
-  if (frame_list.is_open()) {
-    frame_list.Append(stamp_text);
-    frame_list.Comma();
-    frame_list.Append(stamp_text);
-    frame_list.Append(".png");
-    frame_list.EndLine();
-    ++frame_rows_;
-  }
-  TextWriter& out = *features_[frame.camera_id];
-  if (!out.is_open()) return;
-  for (const CameraObservation& o : *frame.observations) {
-    out.Append(stamp_text);
-    out.Comma();
-    out.AppendInt(static_cast<int64_t>(o.feature_id));
-    const double values[4] = {o.uv_noisy.x(), o.uv_noisy.y(), o.uv_true.x(), o.uv_true.y()};
-    out.Comma();
-    out.AppendDoubles(values, 4);
-    out.EndLine();
-  }
-  feature_rows_ += static_cast<int64_t>(frame.observations->size());
-}
-
-absl::Status EurocOutput::CloseCameras() {
-  for (auto& writer : features_) VISIM_RETURN_IF_ERROR(writer->Close());
-  for (auto& writer : frames_) VISIM_RETURN_IF_ERROR(writer->Close());
   return absl::OkStatus();
 }
 

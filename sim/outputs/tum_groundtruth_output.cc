@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
+#include "imu/imu.h"
 #include "io/text_writer.h"
 #include "plugins/registry.h"
 #include "sim/output_sink.h"
@@ -39,49 +40,56 @@ class TumGroundTruthOutput : public OutputSink {
 
   absl::Status Open(const OutputContext& context) override {
     context_ = context;
+    VISIM_RETURN_IF_ERROR(out_.Open(context_.dir + "/" + params_.file));
+    out_.Append("# t x y z qx qy qz qw  (visim ground truth, pose of the IMU in G)");
+    out_.EndLine();
+    clock_ = SampleClock(context_.simulated.begin, params_.rate_hz);
     return absl::OkStatus();
   }
 
-  // Independent of the measurement events: sampled from the trajectory at the end.
+  // The rows do not depend on the events, but a block of them is written once the IMU has passed
+  // its last time: so the file is written on an output thread, alongside the others, instead of
+  // on the main thread after them.
+  void OnImu(const ImuSample& s) override {
+    while (more_ && clock_.At(rows_ + kBlock - 1) <= s.t) WriteBlock();
+  }
+
   absl::Status Close(nlohmann::json* summary) override {
-    TextWriter out;
-    VISIM_RETURN_IF_ERROR(out.Open(context_.dir + "/" + params_.file));
-    out.Append("# t x y z qx qy qz qw  (visim ground truth, pose of the IMU in G)");
-    out.EndLine();
-    const SampleClock clock(context_.simulated.begin, params_.rate_hz);
-    // The poses a block of times at a time: the trajectory's sorted evaluation shares the segment
-    // work between neighbouring times (and gives each time Evaluate()'s bits).
-    constexpr int64_t kBlock = 256;
-    std::vector<TimeNs> times;
-    std::vector<Kinematics> poses(kBlock);
-    int64_t rows = 0;
-    for (bool more = true; more;) {
-      times.clear();
-      for (int64_t i = rows; i < rows + kBlock; ++i) {
-        const TimeNs t = clock.At(i);
-        if (t > context_.simulated.end) break;
-        times.push_back(t);
-      }
-      more = static_cast<int64_t>(times.size()) == kBlock;
-      size_t valid = times.size();
-      if (!context_.trajectory->EvaluateSorted(times, Derivatives::kPose, poses.data())) {
-        // A time past the trajectory's valid range ends the file there, as one at a time.
-        valid = 0;
-        while (valid < times.size() &&
-               context_.trajectory->Evaluate(times[valid], Derivatives::kPose, &poses[valid])) {
-          ++valid;
-        }
-        more = false;
-      }
-      for (size_t j = 0; j < valid; ++j) WriteRow(times[j], poses[j], &out);
-      rows += static_cast<int64_t>(valid);
-    }
-    VISIM_RETURN_IF_ERROR(out.Close());
-    (*summary)["tum_groundtruth"] = {{"file", params_.file}, {"rows", rows}};
+    while (more_) WriteBlock();
+    VISIM_RETURN_IF_ERROR(out_.Close());
+    (*summary)["tum_groundtruth"] = {{"file", params_.file}, {"rows", rows_}};
     return absl::OkStatus();
   }
 
  private:
+  // The poses a block of times at a time: the trajectory's sorted evaluation shares the segment
+  // work between neighbouring times (and gives each time Evaluate()'s bits).
+  static constexpr int64_t kBlock = 256;
+
+  // The next block of rows (fewer at the end of the simulated span, or where the trajectory
+  // ends).
+  void WriteBlock() {
+    times_.clear();
+    for (int64_t i = rows_; i < rows_ + kBlock; ++i) {
+      const TimeNs t = clock_.At(i);
+      if (t > context_.simulated.end) break;
+      times_.push_back(t);
+    }
+    more_ = static_cast<int64_t>(times_.size()) == kBlock;
+    size_t valid = times_.size();
+    if (!context_.trajectory->EvaluateSorted(times_, Derivatives::kPose, poses_.data())) {
+      // A time past the trajectory's valid range ends the file there, as one at a time.
+      valid = 0;
+      while (valid < times_.size() &&
+             context_.trajectory->Evaluate(times_[valid], Derivatives::kPose, &poses_[valid])) {
+        ++valid;
+      }
+      more_ = false;
+    }
+    for (size_t j = 0; j < valid; ++j) WriteRow(times_[j], poses_[j], &out_);
+    rows_ += static_cast<int64_t>(valid);
+  }
+
   static void WriteRow(TimeNs t, const Kinematics& k, TextWriter* out) {
     Eigen::Quaterniond q(k.R_GI);
     q.normalize();
@@ -96,6 +104,12 @@ class TumGroundTruthOutput : public OutputSink {
 
   Params params_;
   OutputContext context_;
+  TextWriter out_;
+  SampleClock clock_{0, 1.0};  // the rows' clock, set by Open
+  std::vector<TimeNs> times_;
+  std::vector<Kinematics> poses_ = std::vector<Kinematics>(kBlock);
+  int64_t rows_ = 0;
+  bool more_ = true;
 };
 
 }  // namespace

@@ -3,7 +3,9 @@
 
 #include "sim/sink_thread.h"
 
+#include <chrono>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -96,45 +98,79 @@ void Drive(Deliver& deliver) {
 }
 
 struct Direct {
-  std::vector<OutputSink*> sinks;
+  std::vector<EventSink*> sinks;
   void OnImu(const ImuSample& s) {
-    for (OutputSink* sink : sinks) sink->OnImu(s);
+    for (EventSink* sink : sinks) sink->OnImu(s);
   }
   void OnFrame(const CameraFrame& f) {
-    for (OutputSink* sink : sinks) sink->OnFrame(f);
+    for (EventSink* sink : sinks) sink->OnFrame(f);
   }
   void OnImage(const CameraImage& i) {
-    for (OutputSink* sink : sinks) sink->OnImage(i);
+    for (EventSink* sink : sinks) sink->OnImage(i);
   }
 };
 
+// With one worker or several (fewer than, as many as and more than the parts), every part sees
+// the calls it would see directly.
 TEST(SinkThread, SinksSeeTheSameCallsAsDirectly) {
-  RecordingSink direct_a, direct_b, threaded_a, threaded_b;
-  Direct direct{{&direct_a, &direct_b}};
-  Drive(direct);
-  {
-    SinkThread thread({&threaded_a, &threaded_b});
-    Drive(thread);
-    thread.Finish();
-    EXPECT_GE(thread.worker_cpu_s(), 0.0);
+  constexpr int kParts = 3;
+  RecordingSink direct[kParts];
+  Direct calls{{&direct[0], &direct[1], &direct[2]}};
+  Drive(calls);
+  ASSERT_EQ(direct[0].lines.size(), 20000u + 500u + 250u);
+  for (const int workers : {1, 2, 3, 5}) {
+    RecordingSink threaded[kParts];
+    {
+      SinkThread thread({&threaded[0], &threaded[1], &threaded[2]}, workers);
+      Drive(thread);
+      thread.Finish();
+      EXPECT_GE(thread.worker_cpu_s(), thread.busiest_worker_cpu_s());
+      EXPECT_GE(thread.busiest_worker_cpu_s(), 0.0);
+    }
+    for (int i = 0; i < kParts; ++i) {
+      EXPECT_EQ(threaded[i].lines, direct[i].lines) << workers << " workers, part " << i;
+    }
   }
-  ASSERT_EQ(direct_a.lines.size(), 20000u + 500u + 250u);
-  EXPECT_EQ(threaded_a.lines, direct_a.lines);
-  EXPECT_EQ(threaded_b.lines, direct_b.lines);
 }
 
-TEST(SinkThread, FinishesOnDestructionAndWithNoEvents) {
+// A slow part holds back the batches it has not replayed; the others run ahead of it only as far
+// as the queue allows, and nothing is lost or reordered.
+TEST(SinkThread, ASlowPartHoldsTheQueueWithoutLosingEvents) {
+  class SlowSink : public RecordingSink {
+   public:
+    void OnImu(const ImuSample& s) override {
+      if (s.t % 64 == 0) std::this_thread::sleep_for(std::chrono::microseconds(50));
+      RecordingSink::OnImu(s);
+    }
+  };
+  RecordingSink direct_fast, threaded_fast;
+  SlowSink direct_slow, threaded_slow;
+  Direct calls{{&direct_fast, &direct_slow}};
+  Drive(calls);
+  {
+    SinkThread thread({&threaded_fast, &threaded_slow}, 2);
+    Drive(thread);
+  }
+  EXPECT_EQ(threaded_fast.lines, direct_fast.lines);
+  EXPECT_EQ(threaded_slow.lines, direct_slow.lines);
+}
+
+TEST(SinkThread, FinishesOnDestructionAndWithNoEventsOrNoParts) {
   RecordingSink sink;
-  { SinkThread thread({&sink}); }
+  { SinkThread thread({&sink}, 1); }
   EXPECT_TRUE(sink.lines.empty());
   {
-    SinkThread thread({&sink});
+    SinkThread thread({&sink}, 2);
     ImuSample s;
     s.t = 7;
     thread.OnImu(s);
   }  // not finished explicitly: the destructor delivers the rest
   ASSERT_EQ(sink.lines.size(), 1u);
   EXPECT_EQ(sink.lines[0].rfind("imu 7 ", 0), 0u);
+  {
+    SinkThread thread({}, 2);
+    Drive(thread);
+  }
 }
 
 }  // namespace

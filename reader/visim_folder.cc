@@ -99,6 +99,15 @@ absl::StatusOr<VisimFolder> ReadVisimFolder(const std::string& dir) {
   // columns, shared by the batch) and its own biases in biases.csv (batch/shared_truth.h).
   const std::string gt_dir = mav0 + "/state_groundtruth_estimate0";
   const bool split = PlainOrGzipExists(gt_dir + "/biases.csv");
+  std::error_code ec;
+  if (split && !PlainOrGzipExists(gt_dir + "/data.csv") &&
+      !std::filesystem::is_symlink(gt_dir + "/data.csv", ec) &&
+      !std::filesystem::is_symlink(gt_dir + "/data.csv.gz", ec)) {
+    return absl::NotFoundError(
+        absl::StrCat(gt_dir,
+                     ": biases.csv without data.csv (the euroc output's groundtruth_columns "
+                     "\"biases\" alone): the ground truth's pose and velocity are missing"));
+  }
   absl::StatusOr<std::vector<CsvRow>> gt = ReadCsv(gt_dir + "/data.csv", split ? 11 : 17);
   if (!gt.ok()) return gt.status();
   if (split) {

@@ -33,9 +33,9 @@ bool SinkThread::Batch::Full() const {
 SinkThread::SinkThread(std::vector<EventSink*> parts, int workers)
     : current_(std::make_unique<Batch>()) {
   for (EventSink* sink : parts) parts_.push_back(Part{sink});
-  const int count = std::max(1, workers);
-  cpu_s_.assign(count, 0.0);
-  for (int i = 0; i < count; ++i) {
+  worker_count_ = static_cast<size_t>(std::max(1, workers));
+  cpu_s_.assign(worker_count_, 0.0);
+  for (size_t i = 0; i < worker_count_; ++i) {
     workers_.emplace_back([this, i] {
       Work();
       cpu_s_[i] = ThreadCpuSeconds();  // read by Finish() after join
@@ -115,20 +115,38 @@ void SinkThread::Flush() {
   if (current_ == nullptr) current_ = std::make_unique<Batch>();
 }
 
-SinkThread::Part* SinkThread::NextJob() {
+bool SinkThread::NextJob(std::vector<Part*>* job) {
+  job->clear();
   const uint64_t end = first_queued_ + queue_.size();
-  Part* job = nullptr;
+  Part* behind = nullptr;
+  size_t free_at_batch = 0;  // free parts at `behind`'s batch
   for (Part& part : parts_) {
-    if (!part.busy && part.next < end && (job == nullptr || part.next < job->next)) job = &part;
+    if (part.busy || part.next >= end) continue;
+    if (behind == nullptr || part.next < behind->next) {
+      behind = &part;
+      free_at_batch = 0;
+    }
+    if (part.next == behind->next) ++free_at_batch;
   }
-  return job;
+  if (behind == nullptr) return false;
+  // This worker's share of them (all for a lone worker), replayed together event by event.
+  const size_t idle = std::max<size_t>(1, worker_count_ - busy_workers_);
+  const size_t share = (free_at_batch + idle - 1) / idle;
+  for (Part& part : parts_) {
+    if (job->size() == share) break;
+    if (!part.busy && part.next == behind->next) {
+      part.busy = true;
+      job->push_back(&part);
+    }
+  }
+  return true;
 }
 
 void SinkThread::Work() {
+  std::vector<Part*> job;
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
-    Part* job = NextJob();
-    if (job == nullptr) {
+    if (!NextJob(&job)) {
       // Done once no more batches will come and no part has one left (a busy part's next batch
       // goes to whichever worker is free when it is released).
       const uint64_t end = first_queued_ + queue_.size();
@@ -138,14 +156,17 @@ void SinkThread::Work() {
       queue_changed_.wait(lock);
       continue;
     }
-    job->busy = true;
-    Batch* batch = queue_[job->next - first_queued_].get();
+    ++busy_workers_;
+    Batch* batch = queue_[job.front()->next - first_queued_].get();
     lock.unlock();
-    Replay(*batch, job->sink);
+    Replay(*batch, job);
     lock.lock();
-    job->busy = false;
-    ++job->next;
-    --batch->parts_left;
+    --busy_workers_;
+    for (Part* part : job) {
+      part->busy = false;
+      ++part->next;
+    }
+    batch->parts_left -= job.size();
     // Batches are released in order: a later one every part is done with waits for the ones
     // before it.
     while (!queue_.empty() && queue_.front()->parts_left == 0) {
@@ -158,23 +179,27 @@ void SinkThread::Work() {
   }
 }
 
-void SinkThread::Replay(const Batch& batch, EventSink* sink) {
+void SinkThread::Replay(const Batch& batch, const std::vector<Part*>& parts) {
   size_t imu = 0, frame = 0, image = 0;
   for (const Batch::Kind kind : batch.kinds) {
     switch (kind) {
-      case Batch::Kind::kImu:
-        sink->OnImu(batch.imu[imu++]);
+      case Batch::Kind::kImu: {
+        const ImuSample& sample = batch.imu[imu++];
+        for (Part* part : parts) part->sink->OnImu(sample);
         break;
+      }
       case Batch::Kind::kFrame: {
         CameraFrame event = batch.frames[frame];
         event.observations = &batch.observations[frame];
         ++frame;
-        sink->OnFrame(event);
+        for (Part* part : parts) part->sink->OnFrame(event);
         break;
       }
-      case Batch::Kind::kImage:
-        sink->OnImage(batch.images[image++]);
+      case Batch::Kind::kImage: {
+        const CameraImage& i = batch.images[image++];
+        for (Part* part : parts) part->sink->OnImage(i);
         break;
+      }
     }
   }
 }

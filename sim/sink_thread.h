@@ -10,7 +10,7 @@
 // batches in order, on one worker at a time, so it sees exactly the calls, in exactly the order,
 // that it would see on the caller's thread, and the files are byte for byte the same whichever
 // worker ran which batch; different parts run on different workers at once. A free worker takes
-// the part furthest behind, so the oldest batch is released first.
+// the parts furthest behind (its share of them), so the oldest batch is released first.
 //
 // Memory is bounded: at most kQueuedBatches batches are in flight (the caller waits when the
 // slowest part is that far behind), and batches are reused, so the steady state allocates nothing.
@@ -81,11 +81,13 @@ class SinkThread {
   static constexpr size_t kQueuedBatches = 4;
 
   void Work();
-  // The part furthest behind that is free and has a batch to replay, or null.
-  Part* NextJob();
+  // Claims work: of the free parts at the oldest batch any free part has yet to replay, this
+  // worker's share (all of them for a lone worker), which it then replays together, event by
+  // event, so that each event is read once while it is in the cache. False if there is none.
+  bool NextJob(std::vector<Part*>* job);
   // Hands the current batch to the workers (waiting while kQueuedBatches are queued).
   void Flush();
-  static void Replay(const Batch& batch, EventSink* sink);
+  static void Replay(const Batch& batch, const std::vector<Part*>& parts);
 
   std::vector<Part> parts_;
   std::unique_ptr<Batch> current_;
@@ -97,7 +99,9 @@ class SinkThread {
   uint64_t first_queued_ = 0;
   std::vector<std::unique_ptr<Batch>> spare_;  // done, for reuse
   bool done_ = false;                          // no more batches will come
+  size_t worker_count_ = 1;
   std::vector<std::thread> workers_;
+  size_t busy_workers_ = 0;    // replaying a batch
   std::vector<double> cpu_s_;  // per worker, written by it as it ends
   bool finished_ = false;
   double worker_cpu_s_ = 0.0;

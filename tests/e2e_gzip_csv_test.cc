@@ -114,5 +114,37 @@ TEST(GzipCsvTest, VisimsReadersReadTheGzippedFolderAsThePlainOne) {
   EXPECT_EQ(truth_plain->poses.back().p_GI, truth_packed->poses.back().p_GI);
 }
 
+// A folder whose ground truth was cut to some columns (groundtruth_columns "biases" or
+// "pose_velocity" alone) is read by neither reader, and both say what is missing instead of
+// failing on a column count.
+TEST(GzipCsvTest, ReadersSayWhatAGroundTruthCutToSomeColumnsLacks) {
+  for (const std::string columns : {"biases", "pose_velocity"}) {
+    const nlohmann::json patch = {
+        {"duration_s", 1.0},
+        {"outputs", {{{"type", "euroc"}, {"groundtruth_columns", columns}}, "calibration"}}};
+    absl::StatusOr<SceneParams> scene = ExampleScene("tum_corridor_stereo", patch);
+    ASSERT_TRUE(scene.ok()) << scene.status();
+    const std::string dir = ::visim::testing::MakeTempDir("cut_" + columns) + "/out";
+    ASSERT_TRUE(RunInto(*scene, dir).ok());
+    const absl::StatusOr<VisimFolder> read = ReadVisimFolder(dir);
+    ASSERT_FALSE(read.ok()) << columns;
+    const auto python = RunTool("cd tools && /usr/bin/python3 visim_reader.py " + dir + " 2>&1");
+    EXPECT_NE(python.exit_code, 0) << python.output;
+    if (columns == "biases") {
+      EXPECT_NE(read.status().message().find("biases.csv without data.csv"), std::string::npos)
+          << read.status();
+      EXPECT_NE(python.output.find("biases.csv without data.csv"), std::string::npos)
+          << python.output;
+    } else {
+      EXPECT_NE(read.status().message().find("data.csv:2: expected 17 numeric fields"),
+                std::string::npos)
+          << read.status();
+      EXPECT_NE(python.output.find("holds the 11 pose and velocity columns only"),
+                std::string::npos)
+          << python.output;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace visim::e2e

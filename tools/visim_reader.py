@@ -12,6 +12,7 @@ joined into one event, the stereo join: a camera's stamp plus its time_offset_s 
 its IMU-clock time.
 """
 
+import gzip
 import os
 from dataclasses import dataclass, field
 
@@ -84,6 +85,13 @@ def _csv(path, columns):
     return stamps, values
 
 
+def _header_columns(path):
+    """The columns of a visim CSV's '#' header line (plain or gzipped)."""
+    opener = gzip.open if path.endswith(".gz") else open
+    with opener(path, "rt") as f:
+        return len(f.readline().split(","))
+
+
 def load(folder):
     if not os.path.isdir(folder):
         raise FileNotFoundError(f"{folder}: no such folder")
@@ -92,6 +100,12 @@ def load(folder):
         raise FileNotFoundError(f"{folder}: no mav0 folder (not the output of visim's euroc sink)")
     imu_t, imu = _csv(os.path.join(mav0, "imu0", "data.csv"), 7)
     gt_dir = os.path.join(mav0, "state_groundtruth_estimate0")
+    data_csv = os.path.join(gt_dir, "data.csv")
+    if _plain_or_gzip(os.path.join(gt_dir, "biases.csv")) and not (
+            _plain_or_gzip(data_csv) or os.path.islink(data_csv) or os.path.islink(data_csv + ".gz")):
+        raise FileNotFoundError(
+            f"{gt_dir}: biases.csv without data.csv (the euroc output's groundtruth_columns "
+            "\"biases\" alone): the ground truth's pose and velocity are missing")
     if _plain_or_gzip(os.path.join(gt_dir, "biases.csv")):
         # A Monte Carlo run of the shared layout: pose and velocity in data.csv (shared by the
         # batch), this run's biases in biases.csv, row for row.
@@ -101,7 +115,13 @@ def load(folder):
             raise ValueError(f"{gt_dir}: biases.csv does not have the stamps of data.csv")
         gt = np.hstack([pose_velocity, biases])
     else:
-        gt_t, gt = _csv(os.path.join(gt_dir, "data.csv"), 17)
+        found = _plain_or_gzip(data_csv)
+        if found is not None and _header_columns(found) == 11:
+            raise ValueError(
+                f"{found}: holds the 11 pose and velocity columns only (the euroc output's "
+                "groundtruth_columns \"pose_velocity\") and no biases.csv is beside it: the "
+                "reader needs the biases too")
+        gt_t, gt = _csv(data_csv, 17)
     frames = {}
     cam = 0
     while os.path.isdir(os.path.join(mav0, f"cam{cam}")):

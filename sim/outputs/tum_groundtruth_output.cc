@@ -44,6 +44,7 @@ class TumGroundTruthOutput : public OutputSink {
     out_.Append("# t x y z qx qy qz qw  (visim ground truth, pose of the IMU in G)");
     out_.EndLine();
     clock_ = SampleClock(context_.simulated.begin, params_.rate_hz);
+    next_block_end_ = clock_.At(kBlock - 1);
     return absl::OkStatus();
   }
 
@@ -51,7 +52,7 @@ class TumGroundTruthOutput : public OutputSink {
   // its last time: so the file is written on an output thread, alongside the others, instead of
   // on the main thread after them.
   void OnImu(const ImuSample& s) override {
-    while (more_ && clock_.At(rows_ + kBlock - 1) <= s.t) WriteBlock();
+    while (more_ && next_block_end_ <= s.t) WriteBlock();
   }
 
   absl::Status Close(nlohmann::json* summary) override {
@@ -88,6 +89,7 @@ class TumGroundTruthOutput : public OutputSink {
     }
     for (size_t j = 0; j < valid; ++j) WriteRow(times_[j], poses_[j], &out_);
     rows_ += static_cast<int64_t>(valid);
+    next_block_end_ = clock_.At(rows_ + kBlock - 1);
   }
 
   static void WriteRow(TimeNs t, const Kinematics& k, TextWriter* out) {
@@ -110,6 +112,7 @@ class TumGroundTruthOutput : public OutputSink {
   std::vector<Kinematics> poses_ = std::vector<Kinematics>(kBlock);
   int64_t rows_ = 0;
   bool more_ = true;
+  TimeNs next_block_end_ = 0;  // the next block's last time (a division to compute: kept)
 };
 
 }  // namespace

@@ -40,50 +40,6 @@ std::string RunRange(int64_t first, int64_t last) {
   return first == last ? absl::StrCat("run ", first) : absl::StrCat("runs ", first, " to ", last);
 }
 
-// Holds an exclusive lock on work items [first, end) of the batch in `out_root`, so that two
-// processes never run the same runs into one folder (each would take the other's staging folders
-// for an interrupted run's and remove them). The lock is an open file description lock on the
-// items' bytes of `out_root`/.monte_carlo.lock, held while the object lives and released by the
-// kernel when the process ends, however it ends. Array tasks own disjoint items and do not
-// contend. A file system without such locks runs unlocked, as before.
-class WorkItemLock {
- public:
-  static absl::StatusOr<std::unique_ptr<WorkItemLock>> Acquire(const std::string& out_root,
-                                                               int64_t first, int64_t end) {
-    const std::string path = out_root + "/" + kMonteCarloLockFile;
-    const int fd = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd < 0) {
-      return absl::FailedPreconditionError(
-          absl::StrCat(path, ": cannot open the batch's lock file: ", std::strerror(errno)));
-    }
-    auto lock = std::unique_ptr<WorkItemLock>(new WorkItemLock(fd));
-    if (end <= first) return lock;
-    struct flock range = {};
-    range.l_type = F_WRLCK;
-    range.l_whence = SEEK_SET;
-    range.l_start = first;
-    range.l_len = end - first;
-    if (fcntl(fd, F_OFD_SETLK, &range) != 0) {
-      if (errno == EAGAIN || errno == EACCES) {
-        return absl::FailedPreconditionError(absl::StrCat(
-            out_root, ": another process is running ", RunRange(first, end - 1),
-            " (or some of them) of this batch into this folder; wait for it to end, or stop it, "
-            "before running them again (",
-            path, " holds its lock)"));
-      }
-      // ENOLCK, EINVAL: no locks on this file system.
-    }
-    return lock;
-  }
-  ~WorkItemLock() { close(fd_); }
-  WorkItemLock(const WorkItemLock&) = delete;
-  WorkItemLock& operator=(const WorkItemLock&) = delete;
-
- private:
-  explicit WorkItemLock(int fd) : fd_(fd) {}
-  int fd_;
-};
-
 bool RunIsComplete(const std::string& run_dir) {
   std::error_code ec;
   return fs::is_regular_file(run_dir + "/summary.json", ec);
@@ -181,25 +137,62 @@ nlohmann::json WithoutTimings(const nlohmann::json& json) {
   return json;
 }
 
+absl::StatusOr<std::unique_ptr<BatchLock>> BatchLock::Acquire(const std::string& out_root,
+                                                              int64_t first, int64_t end) {
+  VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(out_root));
+  const std::string path = out_root + "/" + kMonteCarloLockFile;
+  const int fd = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    return absl::FailedPreconditionError(
+        absl::StrCat(path, ": cannot open the batch's lock file: ", std::strerror(errno)));
+  }
+  auto lock = std::unique_ptr<BatchLock>(new BatchLock(fd));
+  if (end <= first) return lock;
+  struct flock range = {};
+  range.l_type = F_WRLCK;
+  range.l_whence = SEEK_SET;
+  range.l_start = first;
+  range.l_len = end - first;
+  if (fcntl(fd, F_OFD_SETLK, &range) != 0) {
+    if (errno == EAGAIN || errno == EACCES) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          out_root, ": another process is running ", RunRange(first, end - 1),
+          " (or some of them) of this batch into this folder; wait for it to end, or stop it, "
+          "before running them again (",
+          path, " holds its lock)"));
+    }
+    // ENOLCK, EINVAL: no locks on this file system.
+  }
+  return lock;
+}
+
+BatchLock::~BatchLock() { close(fd_); }
+
+absl::Status CheckBatchFolder(const std::string& out_root) {
+  std::error_code ec;
+  if (!fs::is_directory(out_root, ec) || fs::exists(out_root + "/batch_plan.json", ec)) {
+    return absl::OkStatus();
+  }
+  std::vector<std::string> names;
+  size_t count = 0;
+  for (const fs::directory_entry& entry : fs::directory_iterator(out_root, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name == kMonteCarloLockFile) continue;  // a batch's, taken before its plan is written
+    if (names.size() < 3) names.push_back(name);
+    ++count;
+  }
+  if (count == 0) return absl::OkStatus();
+  std::sort(names.begin(), names.end());
+  return absl::FailedPreconditionError(absl::StrCat(
+      out_root, ": exists and is not a Monte Carlo batch (no batch_plan.json; it holds ", count,
+      count == 1 ? " entry: " : " entries, e.g. ", absl::StrJoin(names, ", "),
+      "); choose another --out, or an empty folder"));
+}
+
 absl::Status WritePlan(const BatchPlan& plan, const std::string& out_root) {
   const std::string path = out_root + "/batch_plan.json";
   std::error_code ec;
-  // A folder that is not a batch (a simulate output, a folder of data) is not written into: the
-  // batch's files would mix with what is there.
-  if (fs::is_directory(out_root, ec) && !fs::exists(path, ec) &&
-      fs::directory_iterator(out_root, ec) != fs::directory_iterator()) {
-    std::vector<std::string> names;
-    size_t count = 0;
-    for (const fs::directory_entry& entry : fs::directory_iterator(out_root, ec)) {
-      if (names.size() < 3) names.push_back(entry.path().filename().string());
-      ++count;
-    }
-    std::sort(names.begin(), names.end());
-    return absl::FailedPreconditionError(absl::StrCat(
-        out_root, ": exists and is not a Monte Carlo batch (no batch_plan.json; it holds ", count,
-        count == 1 ? " entry: " : " entries, e.g. ", absl::StrJoin(names, ", "),
-        "); choose another --out, or an empty folder"));
-  }
+  VISIM_RETURN_IF_ERROR(CheckBatchFolder(out_root));
   VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(out_root));
   if (fs::exists(path, ec)) {
     absl::StatusOr<BatchPlan> existing = ReadPlan(path);
@@ -252,9 +245,11 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
                                                    ") are not within the plan's ", total));
   }
   ExecuteResult result;
-  VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(out_root));
-  VISIM_ASSIGN_OR_RETURN(const std::unique_ptr<WorkItemLock> lock,
-                         WorkItemLock::Acquire(out_root, options.first_item, end));
+  std::unique_ptr<BatchLock> lock;
+  if (!options.items_locked) {
+    VISIM_RETURN_IF_ERROR(CheckBatchFolder(out_root));
+    VISIM_ASSIGN_OR_RETURN(lock, BatchLock::Acquire(out_root, options.first_item, end));
+  }
 
   // Leftovers of interrupted runs, only of the runs this call owns (another array task may be
   // writing its own runs into the same folder right now).

@@ -23,6 +23,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "absl/status/status.h"
@@ -34,8 +35,33 @@
 namespace visim::batch {
 
 // The file in a batch's output folder whose byte ranges lock the work items a process is running
-// (ExecuteRuns); empty, and kept.
+// (BatchLock); empty, and kept.
 inline constexpr char kMonteCarloLockFile[] = ".monte_carlo.lock";
+
+// An exclusive lock on work items [first, end) of the batch in `out_root`, so that two processes
+// never run the same runs into one folder (each would take the other's staging folders for an
+// interrupted run's and remove them), nor rewrite the plan of runs another is running. It is an
+// open file description lock on the items' bytes of kMonteCarloLockFile, held while the object
+// lives and released by the kernel when the process ends, however it ends. Array tasks own
+// disjoint items and do not contend. A file system without such locks runs unlocked.
+class BatchLock {
+ public:
+  // Creates `out_root` if missing. FailedPrecondition naming the runs if another process holds
+  // any of them.
+  static absl::StatusOr<std::unique_ptr<BatchLock>> Acquire(const std::string& out_root,
+                                                            int64_t first, int64_t end);
+  ~BatchLock();
+  BatchLock(const BatchLock&) = delete;
+  BatchLock& operator=(const BatchLock&) = delete;
+
+ private:
+  explicit BatchLock(int fd) : fd_(fd) {}
+  int fd_;
+};
+
+// FailedPrecondition if `out_root` exists and holds anything but a batch (no batch_plan.json: a
+// simulate output, a folder of data), whose files a batch would mix with its own.
+absl::Status CheckBatchFolder(const std::string& out_root);
 
 struct ExecuteOptions {
   int jobs = 1;              // threads running runs concurrently
@@ -45,6 +71,9 @@ struct ExecuteOptions {
   // When set (by a signal handler), the runs in progress stop and remove their staging folders,
   // no more start, and ExecuteRuns returns Cancelled; the finished runs stay (RunOptions::cancel).
   const std::atomic<bool>* cancel = nullptr;
+  // The caller holds a BatchLock on the items (taken before it wrote the plan); else
+  // ExecuteRuns takes one.
+  bool items_locked = false;
 };
 
 struct ExecuteResult {

@@ -101,7 +101,13 @@ void SweepStaleStagingFolders(const std::string& target) {
     std::filesystem::remove_all(partial, ignored);
   }
   // A process killed between Commit()'s two renames left the previous output aside and nothing
-  // in its place: that output is put back, not removed.
+  // in its place: that output (the latest, if several were left) is put back, not removed.
+  std::sort(stale_old.begin(), stale_old.end(),
+            [](const std::filesystem::path& a, const std::filesystem::path& b) {
+              std::error_code e;
+              return std::filesystem::last_write_time(a, e) >
+                     std::filesystem::last_write_time(b, e);
+            });
   for (const std::filesystem::path& old : stale_old) {
     if (!std::filesystem::exists(target_path, ignored)) {
       std::filesystem::rename(old, target_path, ignored);

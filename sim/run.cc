@@ -21,7 +21,7 @@ namespace {
 using Clock = StopwatchClock;
 
 // The output threads to start for RunOptions::output_threads and `parts` parts: no more than the
-// parts (a thread has one part at a time), none without parts.
+// parts (a part is fed by one thread at a time), none without parts.
 int OutputThreads(int requested, size_t parts) {
   if (requested == RunOptions::kAutoOutputThreads) {
     requested = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);

@@ -5,12 +5,12 @@
 // writes them) then runs on the other cores while the simulation goes on.
 //
 // The caller's OnImu / OnFrame / OnImage copy each event into a batch; full batches go through a
-// short queue to the workers. The unit of work is one part of a sink (OutputSink::Parts: e.g. the
-// IMU file, the ground truth, one camera's features) replaying one batch. A part replays the
-// batches in order, on one worker at a time, so it sees exactly the calls, in exactly the order,
-// that it would see on the caller's thread, and the files are byte for byte the same whichever
-// worker ran which batch; different parts run on different workers at once. A free worker takes
-// the parts furthest behind (its share of them), so the oldest batch is released first.
+// short queue to the workers. The unit of work is a batch replayed to some of the parts of the
+// sinks (OutputSink::Parts: e.g. the IMU file, the ground truth, one camera's features). A part
+// replays the batches in order, on one worker at a time, so it sees exactly the calls, in exactly
+// the order, that it would see on the caller's thread, and the files are byte for byte the same
+// whichever worker ran which batch; different parts run on different workers at once. A free worker
+// takes the parts furthest behind (its share of them), so the oldest batch is released first.
 //
 // Memory is bounded: at most kQueuedBatches batches are in flight (the caller waits when the
 // slowest part is that far behind), and batches are reused, so the steady state allocates nothing.

@@ -6,6 +6,7 @@
 
 #include <climits>
 #include <cstdio>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -90,21 +91,28 @@ std::string SelfPath() {
 }
 
 // --csv_compression, or when it is empty the compression of the batch being resumed (its euroc
-// output's, as its plan records it), so that a batch resumes as it began without the flag.
+// outputs', as its plan records them) when every batch of it has the same one, so that a batch
+// resumes as it began without the flag. (A sweep whose settings differ in it resumes as the
+// scene and the sweep say.)
 absl::StatusOr<std::string> ChooseCsvCompression(const std::string& out_root) {
   const std::string flag = absl::GetFlag(FLAGS_csv_compression);
   const std::string plan_path = out_root + "/batch_plan.json";
   if (!flag.empty() || access(plan_path.c_str(), F_OK) != 0) return flag;
   VISIM_ASSIGN_OR_RETURN(const visim::batch::BatchPlan existing, visim::batch::ReadPlan(plan_path));
-  if (existing.batches.empty()) return flag;
-  const nlohmann::json& outputs = existing.batches.front().scene.value("outputs", nlohmann::json());
-  if (!outputs.is_array()) return flag;
-  for (const nlohmann::json& output : outputs) {
-    if (output.is_object() && output.value("type", std::string()) == "euroc") {
-      return output.value("compression", flag);
+  std::set<std::string> found;
+  for (const visim::batch::PlannedBatch& batch : existing.batches) {
+    const nlohmann::json outputs = batch.scene.value("outputs", nlohmann::json());
+    if (!outputs.is_array()) continue;
+    for (const nlohmann::json& output : outputs) {
+      if (output.is_object() && output.value("type", std::string()) == "euroc") {
+        found.insert(output.contains("compression") ? output["compression"].dump() : "");
+      }
     }
   }
-  return flag;
+  // One value, set by the flag (or the scene) when the batch began; none set, nothing to keep.
+  if (found.size() != 1 || found.begin()->empty()) return flag;
+  const nlohmann::json value = nlohmann::json::parse(*found.begin(), nullptr, false);
+  return value.is_string() ? value.get<std::string>() : flag;
 }
 
 // `compression` (--csv_compression) applied to the scene (whose default outputs are listed when it
@@ -264,14 +272,25 @@ int main(int argc, char** argv) {
   auto layout = ChooseLayout(out_root);
   if (!layout.ok()) return visim::cli::Fail(kTool, layout.status());
   plan->layout = *layout;
+  // The runs are locked before the plan is written, so that a second batch started on the same
+  // folder is refused before it can change the plan of runs this one is running. A Slurm
+  // submission holds the lock only while it writes the plan: its array tasks lock their own runs.
+  const absl::Status folder = visim::batch::CheckBatchFolder(out_root);
+  if (!folder.ok()) return visim::cli::Fail(kTool, folder);
+  auto lock = visim::batch::BatchLock::Acquire(out_root, 0, plan->TotalRuns());
+  if (!lock.ok()) return visim::cli::Fail(kTool, lock.status());
   absl::Status written = visim::batch::WritePlan(*plan, out_root);
   // Written here, before any run or array task starts, so that the runs only read it.
   if (written.ok()) written = visim::batch::PrepareSharedFiles(*plan, out_root);
   if (!written.ok()) return visim::cli::Fail(kTool, written);
 
-  if (absl::GetFlag(FLAGS_slurm)) return RunOnSlurm(*plan, out_root);
+  if (absl::GetFlag(FLAGS_slurm)) {
+    lock->reset();
+    return RunOnSlurm(*plan, out_root);
+  }
 
   visim::batch::ExecuteOptions options;
+  options.items_locked = true;
   const int jobs = absl::GetFlag(FLAGS_jobs);
   options.jobs = jobs > 0 ? jobs : std::max(1u, std::thread::hardware_concurrency());
   options.progress = *progress;

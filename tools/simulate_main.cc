@@ -36,7 +36,7 @@ ABSL_FLAG(bool, camera_lookahead, true,
 ABSL_FLAG(bool, output_thread, true,
           "false: format and write the outputs on the main thread (as --output_threads=0)");
 ABSL_FLAG(std::string, output_threads, "auto",
-          "threads that format and write the outputs, each taking one file at a time (the files "
+          "threads that format and write the outputs, the files shared out among them (the files "
           "are identical): auto (one a core but the first, at least one), or a count; 0 writes "
           "them on the main thread");
 

@@ -51,8 +51,6 @@ void SplineBuildNotes::MergeFileNotes(const SplineBuildNotes& file) {
 SplineSourceOptions SplineInputParams::SourceOptions() const {
   SplineSourceOptions options;
   options.knot_spacing_s = knot_spacing_s;
-  static_assert(120.0 * M_PI / 180.0 == kMaxRotationStepRad,
-                "the default max_rotation_step_deg is the control points' limit");
   options.max_rotation_step_rad = max_rotation_step_deg * M_PI / 180.0;
   options.source = file;
   return options;

@@ -33,9 +33,7 @@ struct SplineInputParams {
   std::string format = "tum";
   KnotSpacingChoice knot_spacing_s;
   double quaternion_norm_tolerance = PoseFileOptions::kSilentQuaternionNormError;
-  // 120, which is kMaxRotationStepRad to the bit (as written out: the conversion back from
-  // radians gives 119.99999999999999).
-  double max_rotation_step_deg = 120.0;
+  double max_rotation_step_deg = kMaxRotationStepRad * 180.0 / M_PI;
 
   template <typename V>
   void Fields(V& v) {

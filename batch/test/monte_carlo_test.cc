@@ -304,6 +304,16 @@ TEST(MonteCarloTest, AFolderThatIsNotABatchIsNotWrittenInto) {
                         "entry: notes.txt)"));
   EXPECT_FALSE(fs::exists(out + "/batch_plan.json"));
   EXPECT_TRUE(WritePlan(MakeTestPlan(2), TempDir("empty_folder")).ok());
+  // The batch's own lock, taken before its plan is written, is not a foreign entry.
+  const std::string fresh = TempDir("locked_first");
+  auto lock = BatchLock::Acquire(fresh, 0, 2);
+  ASSERT_TRUE(lock.ok()) << lock.status();
+  EXPECT_TRUE(WritePlan(MakeTestPlan(2), fresh).ok());
+  ExecuteOptions locked;
+  locked.items_locked = true;
+  auto result = ExecuteRuns(MakeTestPlan(2), fresh, locked);
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->ran, 2);
 }
 
 TEST(MonteCarloTest, SweepExpandsIntoOneBatchPerSetting) {

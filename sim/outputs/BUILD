@@ -54,7 +54,6 @@ cc_library(
     name = "tum_groundtruth_output",
     srcs = ["tum_groundtruth_output.cc"],
     deps = [
-        "//imu",
         "//plugins:registry",
         "//base:status",
         "//sim:output_sink",

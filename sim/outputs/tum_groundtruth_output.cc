@@ -6,7 +6,6 @@
 
 #include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
-#include "imu/imu.h"
 #include "io/text_writer.h"
 #include "plugins/registry.h"
 #include "sim/output_sink.h"
@@ -40,58 +39,53 @@ class TumGroundTruthOutput : public OutputSink {
 
   absl::Status Open(const OutputContext& context) override {
     context_ = context;
-    VISIM_RETURN_IF_ERROR(out_.Open(context_.dir + "/" + params_.file));
-    out_.Append("# t x y z qx qy qz qw  (visim ground truth, pose of the IMU in G)");
-    out_.EndLine();
-    clock_ = SampleClock(context_.simulated.begin, params_.rate_hz);
-    next_block_end_ = clock_.At(kBlock - 1);
     return absl::OkStatus();
   }
 
-  // The rows do not depend on the events, but a block of them is written once the IMU has passed
-  // its last time: so the file is written on an output thread, alongside the others, instead of
-  // on the main thread after them.
-  void OnImu(const ImuSample& s) override {
-    while (more_ && next_block_end_ <= s.t) WriteBlock();
-  }
+  // Nothing per event (see Close). Written block by block on an output thread as the IMU passed
+  // instead, the file cost 2 % more of a run's CPU, for a few ms of wall time.
+  std::vector<EventSink*> Parts() override { return {}; }
 
+  // Independent of the measurement events: sampled from the trajectory at the end.
   absl::Status Close(nlohmann::json* summary) override {
-    while (more_) WriteBlock();
-    VISIM_RETURN_IF_ERROR(out_.Close());
-    (*summary)["tum_groundtruth"] = {{"file", params_.file}, {"rows", rows_}};
+    TextWriter out;
+    VISIM_RETURN_IF_ERROR(out.Open(context_.dir + "/" + params_.file));
+    out.Append("# t x y z qx qy qz qw  (visim ground truth, pose of the IMU in G)");
+    out.EndLine();
+    const SampleClock clock(context_.simulated.begin, params_.rate_hz);
+    // The poses a block of times at a time: the trajectory's sorted evaluation shares the segment
+    // work between neighbouring times (and gives each time Evaluate()'s bits).
+    constexpr int64_t kBlock = 256;
+    std::vector<TimeNs> times;
+    std::vector<Kinematics> poses(kBlock);
+    int64_t rows = 0;
+    for (bool more = true; more;) {
+      times.clear();
+      for (int64_t i = rows; i < rows + kBlock; ++i) {
+        const TimeNs t = clock.At(i);
+        if (t > context_.simulated.end) break;
+        times.push_back(t);
+      }
+      more = static_cast<int64_t>(times.size()) == kBlock;
+      size_t valid = times.size();
+      if (!context_.trajectory->EvaluateSorted(times, Derivatives::kPose, poses.data())) {
+        // A time past the trajectory's valid range ends the file there, as one at a time.
+        valid = 0;
+        while (valid < times.size() &&
+               context_.trajectory->Evaluate(times[valid], Derivatives::kPose, &poses[valid])) {
+          ++valid;
+        }
+        more = false;
+      }
+      for (size_t j = 0; j < valid; ++j) WriteRow(times[j], poses[j], &out);
+      rows += static_cast<int64_t>(valid);
+    }
+    VISIM_RETURN_IF_ERROR(out.Close());
+    (*summary)["tum_groundtruth"] = {{"file", params_.file}, {"rows", rows}};
     return absl::OkStatus();
   }
 
  private:
-  // The poses a block of times at a time: the trajectory's sorted evaluation shares the segment
-  // work between neighbouring times (and gives each time Evaluate()'s bits).
-  static constexpr int64_t kBlock = 256;
-
-  // The next block of rows (fewer at the end of the simulated span, or where the trajectory
-  // ends).
-  void WriteBlock() {
-    times_.clear();
-    for (int64_t i = rows_; i < rows_ + kBlock; ++i) {
-      const TimeNs t = clock_.At(i);
-      if (t > context_.simulated.end) break;
-      times_.push_back(t);
-    }
-    more_ = static_cast<int64_t>(times_.size()) == kBlock;
-    size_t valid = times_.size();
-    if (!context_.trajectory->EvaluateSorted(times_, Derivatives::kPose, poses_.data())) {
-      // A time past the trajectory's valid range ends the file there, as one at a time.
-      valid = 0;
-      while (valid < times_.size() &&
-             context_.trajectory->Evaluate(times_[valid], Derivatives::kPose, &poses_[valid])) {
-        ++valid;
-      }
-      more_ = false;
-    }
-    for (size_t j = 0; j < valid; ++j) WriteRow(times_[j], poses_[j], &out_);
-    rows_ += static_cast<int64_t>(valid);
-    next_block_end_ = clock_.At(rows_ + kBlock - 1);
-  }
-
   static void WriteRow(TimeNs t, const Kinematics& k, TextWriter* out) {
     Eigen::Quaterniond q(k.R_GI);
     q.normalize();
@@ -106,13 +100,6 @@ class TumGroundTruthOutput : public OutputSink {
 
   Params params_;
   OutputContext context_;
-  TextWriter out_;
-  SampleClock clock_{0, 1.0};  // the rows' clock, set by Open
-  std::vector<TimeNs> times_;
-  std::vector<Kinematics> poses_ = std::vector<Kinematics>(kBlock);
-  int64_t rows_ = 0;
-  bool more_ = true;
-  TimeNs next_block_end_ = 0;  // the next block's last time (a division to compute: kept)
 };
 
 }  // namespace

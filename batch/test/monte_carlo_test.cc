@@ -53,6 +53,16 @@ BatchPlan MakeTestPlan(int64_t runs, const std::vector<SweepSetting>* sweep = nu
   return *plan;
 }
 
+// `plan` begun in a fresh folder `name` with only its first run done (as if it were interrupted).
+std::string BatchWithItsFirstRunDone(const BatchPlan& plan, const std::string& name) {
+  const std::string out = TempDir(name);
+  EXPECT_TRUE(WritePlan(plan, out).ok());
+  ExecuteOptions first;
+  first.end_item = 1;
+  EXPECT_TRUE(ExecuteRuns(plan, out, first).ok());
+  return out;
+}
+
 void RunBatch(const BatchPlan& plan, const std::string& out, int jobs) {
   ASSERT_TRUE(WritePlan(plan, out).ok());
   ExecuteOptions options;
@@ -240,11 +250,7 @@ TEST(MonteCarloTest, RunsAnotherProcessIsRunningAreRefused) {
 // ones stay, and the same batch again resumes to the end.
 TEST(MonteCarloTest, ACancelledBatchKeepsItsFinishedRunsAndResumes) {
   const BatchPlan plan = MakeTestPlan(3);
-  const std::string out = TempDir("cancelled");
-  ASSERT_TRUE(WritePlan(plan, out).ok());
-  ExecuteOptions first;
-  first.end_item = 1;
-  ASSERT_TRUE(ExecuteRuns(plan, out, first).ok());
+  const std::string out = BatchWithItsFirstRunDone(plan, "cancelled");
   std::atomic<bool> cancel{true};
   ExecuteOptions interrupted;
   interrupted.cancel = &cancel;
@@ -263,11 +269,7 @@ TEST(MonteCarloTest, ACancelledBatchKeepsItsFinishedRunsAndResumes) {
 
 TEST(MonteCarloTest, MergeNamesTheMissingRuns) {
   const BatchPlan plan = MakeTestPlan(3);
-  const std::string out = TempDir("missing");
-  ASSERT_TRUE(WritePlan(plan, out).ok());
-  ExecuteOptions first;
-  first.end_item = 1;
-  ASSERT_TRUE(ExecuteRuns(plan, out, first).ok());
+  const std::string out = BatchWithItsFirstRunDone(plan, "missing");
   const absl::Status merged = MergeSummaries(plan, out);
   EXPECT_EQ(merged.code(), absl::StatusCode::kFailedPrecondition);
   EXPECT_THAT(std::string(merged.message()), HasSubstr("run_0001, run_0002"));

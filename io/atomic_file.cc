@@ -56,12 +56,10 @@ absl::Status EnsureWritableDirectory(const std::string& path) {
 namespace {
 
 // OK when `dir` is missing, empty or holds the output marker; else what is there.
-absl::Status CheckReplaceable(const std::string& dir) {
+absl::Status CheckReplaceable(const std::string& dir, const char* marker) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) return absl::OkStatus();
-  if (std::filesystem::exists(std::filesystem::path(dir) / StagedDirectory::kOutputMarker, ec)) {
-    return absl::OkStatus();
-  }
+  if (std::filesystem::exists(std::filesystem::path(dir) / marker, ec)) return absl::OkStatus();
   std::vector<std::string> names;
   size_t count = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
@@ -71,8 +69,10 @@ absl::Status CheckReplaceable(const std::string& dir) {
   if (count == 0) return absl::OkStatus();
   std::sort(names.begin(), names.end());
   return absl::FailedPreconditionError(absl::StrCat(
-      dir, ": exists and is not a visim output (no ", StagedDirectory::kOutputMarker, "; it holds ",
-      count, count == 1 ? " entry: " : " entries, e.g. ", EchoValue(absl::StrJoin(names, ", ")),
+      dir, ": exists and is not ",
+      marker == StagedDirectory::kOutputMarker ? "a visim output" : "an earlier result", " (no ",
+      marker, "; it holds ", count, count == 1 ? " entry: " : " entries, e.g. ",
+      EchoValue(absl::StrJoin(names, ", ")),
       "); not replacing it: choose another --out, or pass --overwrite to replace it"));
 }
 
@@ -145,7 +145,8 @@ bool HoldsWorkingFolder(const std::string& dir) {
 
 }  // namespace
 
-absl::StatusOr<StagedDirectory> StagedDirectory::Create(const std::string& target, bool overwrite) {
+absl::StatusOr<StagedDirectory> StagedDirectory::Create(const std::string& target, bool overwrite,
+                                                        const char* marker) {
   std::string clean = target;
   while (clean.size() > 1 && clean.back() == '/') clean.pop_back();
   if (clean.empty()) return absl::InvalidArgumentError("output folder name is empty");
@@ -164,7 +165,7 @@ absl::StatusOr<StagedDirectory> StagedDirectory::Create(const std::string& targe
     return absl::FailedPreconditionError(
         absl::StrCat(clean, ": exists and is not a folder; not replacing it"));
   }
-  if (!overwrite) VISIM_RETURN_IF_ERROR(CheckReplaceable(clean));
+  if (!overwrite) VISIM_RETURN_IF_ERROR(CheckReplaceable(clean, marker));
   const std::filesystem::path parent = std::filesystem::absolute(clean, ec).parent_path();
   VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(parent.string()));
   const std::string staging = absl::StrCat(clean, ".partial-", getpid());

@@ -22,13 +22,15 @@ absl::Status EnsureWritableDirectory(const std::string& path);
 // is removed and whatever was at the target before is untouched.
 class StagedDirectory {
  public:
-  // Checks that the parent of `target` is writable and creates the staging folder. An existing
-  // target is replaced only if it is empty or an earlier visim output (it holds
-  // kOutputMarker), unless `overwrite`: FailedPrecondition saying what is there otherwise, so
-  // `--out=$HOME/data` cannot wipe a folder of data.
-  static absl::StatusOr<StagedDirectory> Create(const std::string& target, bool overwrite = false);
   // The file every visim output folder holds at its top level.
   static constexpr char kOutputMarker[] = "summary.json";
+  // Checks that the parent of `target` is writable and creates the staging folder. An existing
+  // target is replaced only if it is empty or an earlier output of the same tool (it holds
+  // `marker` at its top level: kOutputMarker for a simulation), unless `overwrite`:
+  // FailedPrecondition saying what is there otherwise, so `--out=$HOME/data` cannot wipe a
+  // folder of data.
+  static absl::StatusOr<StagedDirectory> Create(const std::string& target, bool overwrite = false,
+                                                const char* marker = kOutputMarker);
 
   StagedDirectory(StagedDirectory&& other) noexcept;
   StagedDirectory& operator=(StagedDirectory&&) = delete;

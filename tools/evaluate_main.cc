@@ -5,12 +5,7 @@
 // plots error over time (with 3-sigma bounds when the estimates carry covariances).
 // Exit codes: 0 ok, 2 bad usage or bad input file, 1 runtime failure.
 
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -56,7 +51,11 @@ ABSL_FLAG(std::string, rpe_lengths, "8,16,24,32,40,48",
 ABSL_FLAG(double, rpe_tolerance, 0.5,
           "largest mismatch [m] between a segment's travelled distance and its length");
 ABSL_FLAG(double, confidence, 0.95, "two-sided probability of the NEES chi-square bounds");
-ABSL_FLAG(std::string, out, "", "output folder (created if missing; required)");
+ABSL_FLAG(std::string, out, "",
+          "output folder (required), replaced as a whole when the evaluation succeeds; an existing "
+          "folder only if it is empty or an earlier result (it holds runs.csv)");
+ABSL_FLAG(bool, overwrite, false,
+          "replace --out even if it is a non-empty folder that is not an earlier result");
 ABSL_FLAG(bool, plot, true, "draw errors.png (needs python3 with matplotlib)");
 ABSL_FLAG(std::string, python, "",
           "python interpreter for the plot; default: python3 on PATH if it has matplotlib, else "
@@ -123,23 +122,6 @@ absl::StatusOr<std::vector<double>> ParseLengths(const std::string& text) {
     lengths.push_back(length);
   }
   return lengths;
-}
-
-absl::Status MakeDirectories(const std::string& path) {
-  std::string partial;
-  for (absl::string_view part : absl::StrSplit(path, '/')) {
-    absl::StrAppend(&partial, part, "/");
-    if (part.empty() || part == ".") continue;
-    if (mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST) {
-      return absl::PermissionDeniedError(
-          absl::StrCat("cannot create ", partial, ": ", std::strerror(errno)));
-    }
-  }
-  struct stat info;
-  if (stat(path.c_str(), &info) != 0 || !S_ISDIR(info.st_mode)) {
-    return absl::PermissionDeniedError(absl::StrCat("--out=", path, " is not a folder"));
-  }
-  return absl::OkStatus();
 }
 
 // What one invocation asked for, read and checked from the flags.
@@ -218,7 +200,6 @@ absl::Status WriteResults(const std::string& out, const Invocation& in,
                           const std::vector<eval::RunEvaluation>& runs,
                           const eval::MonteCarloResult& aggregate,
                           std::vector<std::string>* series_files) {
-  VISIM_RETURN_IF_ERROR(MakeDirectories(out));
   for (size_t k = 0; k < runs.size(); ++k) {
     series_files->push_back(absl::StrCat(out, "/errors_", k, ".csv"));
     VISIM_RETURN_IF_ERROR(eval::WriteErrorSeriesCsv(series_files->back(), runs[k]));
@@ -277,6 +258,15 @@ int Run(int argc, char** argv) {
   absl::StatusOr<Invocation> in = ReadInvocation(std::move(est_paths), std::move(std_paths));
   if (!in.ok()) return usage_error(in.status().message());
 
+  // The output folder is written whole or not at all, and a folder of other files is not
+  // replaced (as simulate's --out).
+  // An earlier result holds runs.csv (a simulation's output, holding summary.json too, is not
+  // one).
+  auto staged =
+      visim::StagedDirectory::Create(visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_out)),
+                                     absl::GetFlag(FLAGS_overwrite), "runs.csv");
+  if (!staged.ok()) return visim::cli::Fail(kTool, staged.status());
+
   // Inputs: any problem here is the user's file (exit 2).
   auto ground_truth =
       eval::ReadTrajectory(visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_gt)), in->gt_format);
@@ -290,9 +280,10 @@ int Run(int argc, char** argv) {
     std::fprintf(stderr, "%s: %s\n", kTool, std::string(status.message()).c_str());
     return kExitRuntimeFailure;
   };
-  const std::string out = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_out));
+  const std::string out = staged->target();
   std::vector<std::string> series_files;
-  if (absl::Status s = WriteResults(out, *in, *runs, aggregate, &series_files); !s.ok()) {
+  if (absl::Status s = WriteResults(staged->path(), *in, *runs, aggregate, &series_files);
+      !s.ok()) {
     return runtime_failure(s);
   }
   std::printf("alignment %s (ATE, RPE)", eval::AlignmentMethodName(in->options.alignment));
@@ -305,11 +296,13 @@ int Run(int argc, char** argv) {
   std::printf(", %zu ground-truth poses\n", ground_truth->poses.size());
   std::printf("%s", eval::FormatTable(in->est_paths, *runs, aggregate).c_str());
   if (absl::GetFlag(FLAGS_plot)) {
-    if (absl::Status s = Plot(argv[0], out, aggregate.has_nees, in->options, series_files);
+    if (absl::Status s =
+            Plot(argv[0], staged->path(), aggregate.has_nees, in->options, series_files);
         !s.ok()) {
       return runtime_failure(s);
     }
   }
+  if (absl::Status s = staged->Commit(); !s.ok()) return runtime_failure(s);
   std::printf("results in %s\n", out.c_str());
   return kExitOk;
 }

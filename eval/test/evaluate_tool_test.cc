@@ -223,13 +223,42 @@ TEST_F(EvaluateToolTest, BadInputFilesExitWithTwoNamingTheLine) {
   EXPECT_THAT(r.err, HasSubstr("share a time base"));
 }
 
-TEST_F(EvaluateToolTest, UnwritableOutputIsARuntimeFailure) {
+// As simulate's --out: a file is not replaced, nor a folder of other files (without
+// --overwrite); an earlier result is replaced as a whole, so no file of it is left over.
+TEST_F(EvaluateToolTest, TheOutputFolderIsReplacedWholeAndOnlyIfItIsAnEarlierResult) {
+  const std::string gt = "--gt=" + TempPath("gt.txt");
   const std::string file = TempPath("a_file");
   std::ofstream(file) << "not a folder";
-  const Result r = Run({"--gt=" + TempPath("gt.txt"), "--est=" + TempPath("est_0.txt"), "--noplot",
-                        "--out=" + file});
-  EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_THAT(r.err, HasSubstr("a_file"));
+  Result r = Run({gt, "--est=" + TempPath("est_0.txt"), "--noplot", "--out=" + file});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("a_file: exists and is not a folder"));
+  EXPECT_EQ(ReadAll(file), "not a folder");
+
+  const std::string data = TempPath("data");
+  mkdir(data.c_str(), 0755);
+  std::ofstream(data + "/notes.txt") << "precious";
+  r = Run({gt, "--est=" + TempPath("est_0.txt"), "--noplot", "--out=" + data});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("is not an earlier result (no runs.csv"));
+  EXPECT_EQ(ReadAll(data + "/notes.txt"), "precious");
+  // A simulation's output (it holds summary.json) is not an earlier result either.
+  std::ofstream(data + "/summary.json") << "{}";
+  r = Run({gt, "--est=" + TempPath("est_0.txt"), "--noplot", "--out=" + data});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+
+  const std::string out = TempPath("out_twice");
+  r = Run({gt, "--est=" + TempPath("est_0.txt"), "--est=" + TempPath("est_1.txt"), "--noplot",
+           "--out=" + out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(ReadAll(out + "/errors_1.csv").empty());
+  r = Run({gt, "--est=" + TempPath("est_0.txt"), "--noplot", "--out=" + out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  struct stat info;
+  EXPECT_NE(stat((out + "/errors_1.csv").c_str(), &info), 0) << "a file of the earlier result";
+  EXPECT_FALSE(ReadAll(out + "/errors_0.csv").empty());
+  r = Run({gt, "--est=" + TempPath("est_0.txt"), "--noplot", "--overwrite", "--out=" + data});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(stat((data + "/notes.txt").c_str(), &info), 0);
 }
 
 }  // namespace

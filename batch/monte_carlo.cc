@@ -170,22 +170,12 @@ BatchLock::~BatchLock() { close(fd_); }
 
 absl::Status CheckBatchFolder(const std::string& out_root) {
   std::error_code ec;
-  if (!fs::is_directory(out_root, ec) || fs::exists(out_root + "/batch_plan.json", ec)) {
-    return absl::OkStatus();
-  }
-  std::vector<std::string> names;
-  size_t count = 0;
-  for (const fs::directory_entry& entry : fs::directory_iterator(out_root, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name == kMonteCarloLockFile) continue;  // a batch's, taken before its plan is written
-    if (names.size() < 3) names.push_back(name);
-    ++count;
-  }
-  if (count == 0) return absl::OkStatus();
-  std::sort(names.begin(), names.end());
+  if (fs::exists(out_root + "/batch_plan.json", ec)) return absl::OkStatus();
+  // The lock file is a batch's own, taken before its plan is written.
+  const std::string held = DescribeFolderEntries(out_root, kMonteCarloLockFile);
+  if (held.empty()) return absl::OkStatus();
   return absl::FailedPreconditionError(absl::StrCat(
-      out_root, ": exists and is not a Monte Carlo batch (no batch_plan.json; it holds ", count,
-      count == 1 ? " entry: " : " entries, e.g. ", absl::StrJoin(names, ", "),
+      out_root, ": exists and is not a Monte Carlo batch (no batch_plan.json; it holds ", held,
       "); choose another --out, or an empty folder"));
 }
 

@@ -58,22 +58,14 @@ namespace {
 // OK when `dir` is missing, empty or holds the output marker; else what is there.
 absl::Status CheckReplaceable(const std::string& dir, const char* marker) {
   std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) return absl::OkStatus();
   if (std::filesystem::exists(std::filesystem::path(dir) / marker, ec)) return absl::OkStatus();
-  std::vector<std::string> names;
-  size_t count = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
-    if (names.size() < 3) names.push_back(entry.path().filename().string());
-    ++count;
-  }
-  if (count == 0) return absl::OkStatus();
-  std::sort(names.begin(), names.end());
-  return absl::FailedPreconditionError(absl::StrCat(
-      dir, ": exists and is not ",
-      marker == StagedDirectory::kOutputMarker ? "a visim output" : "an earlier result", " (no ",
-      marker, "; it holds ", count, count == 1 ? " entry: " : " entries, e.g. ",
-      EchoValue(absl::StrJoin(names, ", ")),
-      "); not replacing it: choose another --out, or pass --overwrite to replace it"));
+  const std::string held = DescribeFolderEntries(dir);
+  if (held.empty()) return absl::OkStatus();
+  const bool simulation = std::strcmp(marker, StagedDirectory::kOutputMarker) == 0;
+  return absl::FailedPreconditionError(
+      absl::StrCat(dir, ": exists and is not ", simulation ? "a visim output" : "an earlier result",
+                   " (no ", marker, "; it holds ", held,
+                   "); not replacing it: choose another --out, or pass --overwrite to replace it"));
 }
 
 // Removes `target`.partial-PID (and .old-PID) folders left by processes that no longer exist
@@ -144,6 +136,23 @@ bool HoldsWorkingFolder(const std::string& dir) {
 }
 
 }  // namespace
+
+std::string DescribeFolderEntries(const std::string& dir, absl::string_view skip) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return "";
+  std::vector<std::string> names;
+  size_t count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    std::string name = entry.path().filename().string();
+    if (name == skip) continue;
+    if (names.size() < 3) names.push_back(std::move(name));
+    ++count;
+  }
+  if (count == 0) return "";
+  std::sort(names.begin(), names.end());
+  return absl::StrCat(count, count == 1 ? " entry: " : " entries, e.g. ",
+                      EchoValue(absl::StrJoin(names, ", ")));
+}
 
 absl::StatusOr<StagedDirectory> StagedDirectory::Create(const std::string& target, bool overwrite,
                                                         const char* marker) {

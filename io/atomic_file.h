@@ -17,6 +17,11 @@ absl::Status WriteFileAtomically(const std::string& path, absl::string_view cont
 // cannot be written to.
 absl::Status EnsureWritableDirectory(const std::string& path);
 
+// What a folder holds, for a message that refuses to write into it: "1 entry: a" or "5 entries,
+// e.g. a, b, c" (three of the names, sorted), leaving out an entry named `skip`; empty when the
+// folder is missing or holds nothing else.
+std::string DescribeFolderEntries(const std::string& dir, absl::string_view skip = "");
+
 // An output folder written as a whole: files go into a staging folder beside the target, and
 // Commit() swaps it into place. If the run fails (or Commit is never called) the staging folder
 // is removed and whatever was at the target before is untouched.

@@ -99,20 +99,19 @@ absl::StatusOr<std::string> ChooseCsvCompression(const std::string& out_root) {
   const std::string plan_path = out_root + "/batch_plan.json";
   if (!flag.empty() || access(plan_path.c_str(), F_OK) != 0) return flag;
   VISIM_ASSIGN_OR_RETURN(const visim::batch::BatchPlan existing, visim::batch::ReadPlan(plan_path));
-  std::set<std::string> found;
+  std::set<nlohmann::json> found;  // null where an output sets none
   for (const visim::batch::PlannedBatch& batch : existing.batches) {
     const nlohmann::json outputs = batch.scene.value("outputs", nlohmann::json());
     if (!outputs.is_array()) continue;
     for (const nlohmann::json& output : outputs) {
       if (output.is_object() && output.value("type", std::string()) == "euroc") {
-        found.insert(output.contains("compression") ? output["compression"].dump() : "");
+        found.insert(output.value("compression", nlohmann::json()));
       }
     }
   }
   // One value, set by the flag (or the scene) when the batch began; none set, nothing to keep.
-  if (found.size() != 1 || found.begin()->empty()) return flag;
-  const nlohmann::json value = nlohmann::json::parse(*found.begin(), nullptr, false);
-  return value.is_string() ? value.get<std::string>() : flag;
+  if (found.size() != 1 || !found.begin()->is_string()) return flag;
+  return found.begin()->get<std::string>();
 }
 
 // `compression` (--csv_compression) applied to the scene (whose default outputs are listed when it

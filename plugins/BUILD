@@ -14,6 +14,7 @@ cc_library(
         "params.h",
     ],
     deps = [
+        "//base:input_file",
         "@absl",
         "@eigen",
         "@nlohmann_json//:json",

@@ -38,6 +38,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "base/input_file.h"
 #include "nlohmann/json.hpp"
 #include "plugins/config_errors.h"
 
@@ -244,6 +245,39 @@ void ReadParamsInto(const nlohmann::json& object, const std::string& path, P* pa
     // Cross-field checks only make sense once every field read cleanly.
     if (errors->size() == errors_before) params->Validate(path, errors);
   }
+}
+
+// Checks that every input file a params struct declares (Field().InputPath(), in nested params
+// too) is a readable file, adding CheckInputFile's message at the field's JSON path, so a missing
+// pose file is reported as `trajectory.file` and not by its name alone. The registry runs it when
+// it creates a plugin, not when a config is read: scenes are read and resolved without their
+// files (an import's check, a stored batch's scene).
+class InputFileChecker {
+ public:
+  InputFileChecker(std::string path, ConfigErrors* errors)
+      : path_(std::move(path)), errors_(errors) {}
+
+  template <typename T>
+  void operator()(const char* key, T& value, const Field& field = Field()) {
+    if constexpr (std::is_same_v<T, std::string>) {
+      if (!field.input_path || value.empty()) return;
+      const absl::Status readable = CheckInputFile(value);
+      if (!readable.ok()) errors_->Add(JoinPath(path_, key), readable.message());
+    } else if constexpr (HasFields<T>::value) {
+      InputFileChecker nested(JoinPath(path_, key), errors_);
+      value.Fields(nested);
+    }
+  }
+
+ private:
+  std::string path_;
+  ConfigErrors* errors_;
+};
+
+template <typename P>
+void CheckInputFiles(P* params, const std::string& path, ConfigErrors* errors) {
+  InputFileChecker checker(path, errors);
+  params->Fields(checker);
 }
 
 // Reads a whole params struct; all problems are reported together in one InvalidArgument.

@@ -228,6 +228,7 @@ bool RegisterPlugin(const char* name, const char* description) {
     Params params;
     ConfigErrors errors;
     ReadParamsInto(config, path, &params, &errors, {"type"});
+    if (errors.empty()) CheckInputFiles(&params, path, &errors);
     if (!errors.empty()) return errors.ToStatus(Interface::kCategory);
     auto plugin = Plugin::Create(params);
     if (!plugin.ok()) return plugin.status();

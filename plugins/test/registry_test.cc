@@ -1,6 +1,8 @@
 #include "plugins/registry.h"
 
+#include <cstdio>
 #include <memory>
+#include <string>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -61,8 +63,34 @@ class Circle : public Shape {
   double r_;
 };
 
+// A shape read from a file, its input path in a nested params struct.
+struct OutlineSourceParams {
+  std::string file;
+  template <typename V>
+  void Fields(V& v) {
+    v("file", file, Field().InputPath());
+  }
+};
+struct TracedParams {
+  OutlineSourceParams source;
+  template <typename V>
+  void Fields(V& v) {
+    v("source", source);
+  }
+};
+
+class Traced : public Shape {
+ public:
+  using Params = TracedParams;
+  static absl::StatusOr<std::unique_ptr<Traced>> Create(const Params&) {
+    return std::make_unique<Traced>();
+  }
+  double Area() const override { return 0.5; }
+};
+
 VISIM_REGISTER_PLUGIN(Shape, Square, "square", "a square");
 VISIM_REGISTER_PLUGIN(Shape, Circle, "circle", "a circle with radius");
+VISIM_REGISTER_PLUGIN(Shape, Traced, "traced", "a shape read from a file");
 
 // A container of shapes, to check that nested plugin errors are collected with their paths.
 struct DrawingParams {
@@ -91,7 +119,7 @@ TEST(RegistryTest, UnknownTypeIsNotFoundAndListsEveryName) {
   EXPECT_EQ(shape.status().code(), absl::StatusCode::kNotFound);
   EXPECT_THAT(shape.status().message(), HasSubstr("drawing.shape.type"));
   EXPECT_THAT(shape.status().message(), HasSubstr("hexagon"));
-  EXPECT_THAT(shape.status().message(), HasSubstr("registered: circle, square"));
+  EXPECT_THAT(shape.status().message(), HasSubstr("registered: circle, square, traced"));
 }
 
 TEST(RegistryTest, MissingTypeIsAnError) {
@@ -110,7 +138,7 @@ TEST(RegistryTest, DuplicateNameIsRejected) {
 }
 
 TEST(RegistryTest, NamesAreSorted) {
-  EXPECT_THAT(Registry<Shape>::Get().Names(), ::testing::ElementsAre("circle", "square"));
+  EXPECT_THAT(Registry<Shape>::Get().Names(), ::testing::ElementsAre("circle", "square", "traced"));
 }
 
 TEST(RegistryTest, BadPluginConfigNamesPath) {
@@ -118,6 +146,37 @@ TEST(RegistryTest, BadPluginConfigNamesPath) {
   ASSERT_FALSE(shape.ok());
   EXPECT_EQ(shape.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(shape.status().message(), HasSubstr("c.radius"));
+}
+
+TEST(RegistryTest, AnUnreadableInputFileIsNamedByItsJsonPathWhenThePluginIsCreated) {
+  const nlohmann::json missing = {{"type", "traced"},
+                                  {"source", {{"file", "/nonexistent-visim-dir/outline.txt"}}}};
+  // Reading and resolving a config does not need its files (an import checks what it writes).
+  ConfigErrors read_errors;
+  Registry<Shape>::Get().Resolve(missing, "drawing.shape", &read_errors);
+  EXPECT_TRUE(read_errors.empty());
+
+  auto shape = Registry<Shape>::Get().Create(missing, "drawing.shape");
+  ASSERT_FALSE(shape.ok());
+  EXPECT_EQ(shape.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(shape.status().message(),
+              HasSubstr("drawing.shape.source.file: /nonexistent-visim-dir/outline.txt: "
+                        "cannot open file"));
+
+  const std::string folder = ::testing::TempDir();
+  auto a_folder =
+      Registry<Shape>::Get().Create({{"type", "traced"}, {"source", {{"file", folder}}}}, "s");
+  ASSERT_FALSE(a_folder.ok());
+  EXPECT_THAT(a_folder.status().message(), HasSubstr("s.source.file: "));
+  EXPECT_THAT(a_folder.status().message(), HasSubstr("is a directory"));
+
+  const std::string file = folder + "/outline.txt";
+  std::FILE* f = std::fopen(file.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fclose(f);
+  auto readable =
+      Registry<Shape>::Get().Create({{"type", "traced"}, {"source", {{"file", file}}}}, "s");
+  EXPECT_TRUE(readable.ok()) << readable.status();
 }
 
 TEST(RegistryTest, NestedPluginErrorsAreAllCollectedWithPaths) {
@@ -166,7 +225,7 @@ TEST(RegistryTest, CatalogListsCategoryWithDefaults) {
     if (category.name != "test_shape") continue;
     found = true;
     const auto plugins = category.list();
-    ASSERT_EQ(plugins.size(), 2u);
+    ASSERT_EQ(plugins.size(), 3u);
     EXPECT_EQ(plugins[1].name, "square");
     EXPECT_EQ(plugins[1].default_config["side"], 1.0);
     EXPECT_EQ(plugins[1].default_config["type"], "square");

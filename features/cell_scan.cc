@@ -194,6 +194,7 @@ size_t Dispatch(simd::Isa isa, const CellScanFrustum& f, const int16_t* x, const
                 const int16_t* z, size_t count, uint32_t* hits) {
   switch (isa) {
 #if defined(__x86_64__) || defined(__i386__)
+    case simd::Isa::kAvx512:  // the AVX2 copy: the scan has no AVX-512 one
     case simd::Isa::kAvx2:
       return f.pyramid ? ScanAvx2<true>(f, x, y, z, count, hits)
                        : ScanAvx2<false>(f, x, y, z, count, hits);

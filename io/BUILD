@@ -44,6 +44,10 @@ cc_library(
         ":shortest_double_pow10",
     ],
     hdrs = ["shortest_double.h"],
+    deps = [
+        "//base:status",
+        "//simd:isa",
+    ],
 )
 
 cc_library(
@@ -152,6 +156,7 @@ visim_cc_test(
     deps = [
         ":shortest_double",
         ":to_chars_reference",
+        "//simd:isa",
         "@gtest//:gtest_main",
     ],
 )
@@ -170,6 +175,8 @@ visim_cc_test(
     ],
     copts = ["-DVISIM_SHORTEST_DOUBLE_PORTABLE"],
     deps = [
+        "//base:status",
+        "//simd:isa",
         "@absl",
         "@gtest//:gtest_main",
     ],
@@ -182,13 +189,19 @@ visim_cc_test(
     srcs = ["test/shortest_double_sweep.cc"],
     linkstatic = 1,  # one file, so a copy of the binary runs anywhere
     tags = ["manual"],
-    deps = [":to_chars_reference"],
+    deps = [
+        ":shortest_double",
+        ":to_chars_reference",
+    ],
 )
 
 visim_benchmark(
     name = "shortest_double_benchmark",
     srcs = ["benchmark/shortest_double_benchmark.cc"],
-    deps = [":shortest_double"],
+    deps = [
+        ":shortest_double",
+        "//simd:isa",
+    ],
 )
 
 # Line-by-line reading of a plain or gzip-compressed text file (zlib), for visim's readers.

@@ -4,15 +4,19 @@
 #include <cstdint>
 #include <cstring>
 
+#include "base/status_macros.h"
 #include "io/shortest_double_pow10.h"
+#include "simd/isa.h"
 
 // The layout's digit split runs on SSE2 lanes, which every x86-64 processor has (no run-time
 // choice needed; the 64-bit lane moves it uses exist only there); elsewhere, or with
 // VISIM_SHORTEST_DOUBLE_PORTABLE (a test builds that copy too), on 64-bit words. Both give the
-// same bytes.
+// same bytes. On x86-64 a third copy of the search and the split, compiled for AVX-512 with IFMA,
+// finds eight values' digits at a time where simd::ActiveIsa() allows (rows of six or more,
+// ShortestDoubleTexts); it too gives the same bytes.
 #if defined(__x86_64__) && !defined(VISIM_SHORTEST_DOUBLE_PORTABLE)
 #define VISIM_SHORTEST_DOUBLE_SSE2 1
-#include <emmintrin.h>
+#include <immintrin.h>
 #else
 #define VISIM_SHORTEST_DOUBLE_SSE2 0
 #endif
@@ -54,9 +58,13 @@ constexpr uint64_t kPowersOfTen[18] = {1,
 // floor(log10(2^q)) and floor(log10(3/4 * 2^q)) as one multiply and shift;
 // shortest_double_table.py proves them exact over every exponent a double has. (floor(log2(10^e))
 // comes with the power of ten's row.)
-int FloorLog10Pow2(int q) { return static_cast<int>((int64_t{q} * 661971961083) >> 41); }
+constexpr int64_t kLog10Pow2Mul = 661971961083;
+constexpr int kLog10Pow2Shift = 41;
+int FloorLog10Pow2(int q) {
+  return static_cast<int>((int64_t{q} * kLog10Pow2Mul) >> kLog10Pow2Shift);
+}
 int FloorLog10ThreeQuartersPow2(int q) {
-  return static_cast<int>((int64_t{q} * 661971961083 - 274743187321) >> 41);
+  return static_cast<int>((int64_t{q} * kLog10Pow2Mul - 274743187321) >> kLog10Pow2Shift);
 }
 
 // g * cp / 2^127 rounded to odd: the integer part, with its lowest bit set when a fraction was
@@ -132,6 +140,9 @@ __attribute__((noinline)) Decimal ExactShortestDecimal(uint64_t c, int q) {
   return {nearest ^ ((nearest ^ shorter_value) & (0 - shorter)), k};
 }
 
+// FastShortestDigits' margin, in units of 2^-64 of the scaled value (the lanes use it too).
+constexpr uint64_t kMargin = 8;
+
 // The digits of ExactShortestDecimal's decimal, found with one product instead of three for a
 // normal value that is not at the bottom of its binade (c > 2^52), after Xiang JunBo's observation
 // (also used by V. Zverovich's Zmij): scaled by 10^-(k+1) instead of 10^-k (k = floor(log10(2^q))),
@@ -145,7 +156,6 @@ __attribute__((noinline)) Decimal ExactShortestDecimal(uint64_t c, int q) {
 // interval end, a short exact decimal such as 1.25) is left to ExactShortestDecimal, and this
 // returns false.
 inline __attribute__((always_inline)) bool FastShortestDigits(uint64_t c, int q, Digits* out) {
-  constexpr uint64_t kMargin = 8;  // in units of 2^-64 of the scaled value
   const int k = FloorLog10Pow2(q);
   const int scale_exponent = -(k + 1);  // the value is scaled by 10^scale_exponent
   // shift = q + floor(log2(10^scale_exponent)) lies in [-4, -1] (shortest_double_table.py checks
@@ -384,11 +394,9 @@ inline __attribute__((always_inline)) DigitText ToText(const Digits& digits) {
 }
 #endif
 
-// Lays out the digits as std::to_chars does; c * 2^q is the value.
-inline __attribute__((always_inline)) char* WriteDigits(Digits digits, uint64_t c, int q,
-                                                        char* out) {
-  const DigitText text = ToText(digits);
-  const int e = digits.lead_exponent;
+// Lays out the digits as std::to_chars does; the first is worth 10^e, and c * 2^q is the value.
+inline __attribute__((always_inline)) char* WriteText(const DigitText& text, int e, uint64_t c,
+                                                      int q, char* out) {
   const int n = text.significant;
   if (static_cast<unsigned>(e) < static_cast<unsigned>(n - 1)) {
     // The point after e + 1 digits (fixed is always the shorter form here, and this is the
@@ -421,6 +429,11 @@ inline __attribute__((always_inline)) char* WriteDigits(Digits digits, uint64_t 
   out[1] = '.';
   text.StoreRest(out + 2);
   return WriteExponent(e, out + n + 1);
+}
+
+inline __attribute__((always_inline)) char* WriteDigits(Digits digits, uint64_t c, int q,
+                                                        char* out) {
+  return WriteText(ToText(digits), digits.lead_exponent, c, q, out);
 }
 
 // A finite non-zero value's c and q (value = +-c * 2^q; subnormals share the first binade's
@@ -495,9 +508,302 @@ inline __attribute__((always_inline)) char* WriteShortestDoublePair(double a, do
   return WriteSignedDigits(bits_b, db, sb, out);
 }
 
+#if VISIM_SHORTEST_DOUBLE_SSE2
+// GCC 12's AVX-512 headers give some intrinsics a self-initialised placeholder operand
+// (`__m512i __Y = __Y;`), which -Wmaybe-uninitialized reports in every caller.
+#if !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+#define VISIM_SHORTEST_DOUBLE_AVX512 \
+  __attribute__((target("avx2,avx512f,avx512vl,avx512dq,avx512bw,avx512ifma")))
+
+using shortest_double_internal::LaneText;
+
+// Where the lanes' search leaves each value's text, for WriteLaneTexts: arrays of the values'
+// count rounded up to a multiple of 8 (a step writes all eight lanes), texts 16-byte aligned.
+struct LaneTexts {
+  LaneText* texts;
+  int64_t* lead_exponents;  // the first digit's power of ten
+  uint16_t* zero_rest;      // bit i: the rest's byte i is '0'
+  uint64_t* found;          // bit j of word j / 64: values[j] was found (else WriteShortestDouble)
+};
+
+// Rows `low` and `high` of kPow10 (32 bytes each) in the two halves of a register.
+VISIM_SHORTEST_DOUBLE_AVX512 inline __attribute__((always_inline)) __m512i LoadPow10Rows(
+    int64_t low, int64_t high) {
+  const auto row = [](int64_t index) {  // only the address: no intrinsic, so no target needed
+    return reinterpret_cast<const __m256i*>(kPow10 + index);
+  };
+  return _mm512_inserti64x4(_mm512_castsi256_si512(_mm256_load_si256(row(low))),
+                            _mm256_load_si256(row(high)), 1);
+}
+
+// FastShortestDigits' |a - b| <= m as one unsigned comparison, lane by lane (a lambda calling
+// intrinsics would not inherit the target).
+VISIM_SHORTEST_DOUBLE_AVX512 inline __attribute__((always_inline)) __mmask8 NearLanes(__m512i a,
+                                                                                      __m512i b,
+                                                                                      int64_t m) {
+  return _mm512_cmple_epu64_mask(_mm512_add_epi64(_mm512_sub_epi64(a, b), _mm512_set1_epi64(m)),
+                                 _mm512_set1_epi64(2 * m));
+}
+
+// Stores the value texts of 128-bit lane kLane.
+template <int kLane>
+VISIM_SHORTEST_DOUBLE_AVX512 inline __attribute__((always_inline)) void StoreLaneText(
+    __m512i digit_text, __m512i rest_text, LaneText* text) {
+  _mm_store_si128(reinterpret_cast<__m128i*>(text->digits),
+                  _mm512_extracti32x4_epi32(digit_text, kLane));
+  _mm_store_si128(reinterpret_cast<__m128i*>(text->rest),
+                  _mm512_extracti32x4_epi32(rest_text, kLane));
+}
+
+// Stores a register pair's texts: each 128-bit lane holds a value's, every other value's in one
+// register, so these are texts[0], [2], [4] and [6].
+VISIM_SHORTEST_DOUBLE_AVX512 inline __attribute__((always_inline)) void StoreLaneTexts(
+    __m512i digit_text, __m512i rest_text, uint64_t zero_rest, LaneText* texts,
+    uint16_t* zero_rests) {
+  StoreLaneText<0>(digit_text, rest_text, &texts[0]);
+  StoreLaneText<1>(digit_text, rest_text, &texts[2]);
+  StoreLaneText<2>(digit_text, rest_text, &texts[4]);
+  StoreLaneText<3>(digit_text, rest_text, &texts[6]);
+  for (int lane = 0; lane < 4; ++lane) {
+    zero_rests[2 * lane] = static_cast<uint16_t>(zero_rest >> (16 * lane));
+  }
+}
+
+// FastShortestDigits and SixteenDigitBytes for values[0..count) (count <= 8) on the 64-bit lanes
+// of 512-bit registers, the same integer operations lane by lane, into `out` from `first` (a
+// multiple of 8). The 64 x 128-bit product is formed exactly from 52-bit limbs with IFMA
+// (52 x 52 -> 104-bit products), so the digits are the scalar path's bit for bit. The values the
+// one-product search declines (a zero, a special, a subnormal, the bottom of a binade, a value
+// near a decision's boundary) are left out of `out.found`, for WriteShortestDouble.
+VISIM_SHORTEST_DOUBLE_AVX512 inline __attribute__((always_inline)) void EightShortestDigits(
+    const double* values, int count, size_t first, const LaneTexts& out) {
+  using shortest_double_internal::kDiv10000Mul;
+  using shortest_double_internal::kDiv10000Shift;
+  using shortest_double_internal::kDiv100Mul;
+  using shortest_double_internal::kDiv100Shift;
+  using shortest_double_internal::kDiv10Mul;
+  using shortest_double_internal::kDiv390625Mul;
+  using shortest_double_internal::kDiv390625Shift;
+  static_assert(sizeof(Pow10Row) == 32 && alignof(Pow10Row) <= 32,
+                "a row of kPow10 is one 256-bit load: high, low, from_bit_62, floor_log2");
+  const __m512i zero = _mm512_setzero_si512();
+  const __m512i low52 = _mm512_set1_epi64((int64_t{1} << 52) - 1);
+  const __mmask8 lanes = static_cast<__mmask8>((1u << count) - 1);
+  const __m512i bits = _mm512_maskz_loadu_epi64(lanes, values);
+  const __m512i biased = _mm512_and_si512(_mm512_srli_epi64(bits, 52), _mm512_set1_epi64(0x7FF));
+  const __m512i fraction_bits = _mm512_and_si512(bits, _mm512_set1_epi64(kHiddenBit - 1));
+  // Normal (biased exponent 1..2046) and above the bottom of its binade (c > 2^52).
+  __mmask8 fast = _mm512_mask_cmpneq_epu64_mask(lanes, fraction_bits, zero) &
+                  _mm512_cmpneq_epu64_mask(biased, zero) &
+                  _mm512_cmpneq_epu64_mask(biased, _mm512_set1_epi64(0x7FF));
+  const __m512i c = _mm512_or_si512(fraction_bits, _mm512_set1_epi64(kHiddenBit));
+  const __m512i q = _mm512_sub_epi64(biased, _mm512_set1_epi64(kExponentBias));
+  const __m512i k = _mm512_srai_epi64(_mm512_mullo_epi64(q, _mm512_set1_epi64(kLog10Pow2Mul)),
+                                      kLog10Pow2Shift);  // FloorLog10Pow2
+  // The row of 10^-(k+1); other lanes read row 0 (their results are not used).
+  const __m512i row = _mm512_maskz_sub_epi64(fast, _mm512_set1_epi64(-1 - kMinExponent), k);
+  // The eight lanes' rows (32 bytes each) as eight loads, two to a 512-bit register, and
+  // transposed to a register per word (gathers would cost several times the latency).
+  const __m128i rows01 = _mm512_castsi512_si128(row);
+  const __m128i rows23 = _mm512_extracti64x2_epi64(row, 1);
+  const __m128i rows45 = _mm512_extracti64x2_epi64(row, 2);
+  const __m128i rows67 = _mm512_extracti64x2_epi64(row, 3);
+  const __m512i z0 = LoadPow10Rows(_mm_cvtsi128_si64(rows01), _mm_cvtsi128_si64(rows45));
+  const __m512i z1 = LoadPow10Rows(_mm_extract_epi64(rows01, 1), _mm_extract_epi64(rows45, 1));
+  const __m512i z2 = LoadPow10Rows(_mm_cvtsi128_si64(rows23), _mm_cvtsi128_si64(rows67));
+  const __m512i z3 = LoadPow10Rows(_mm_extract_epi64(rows23, 1), _mm_extract_epi64(rows67, 1));
+  // unpacklo: [h0 h1 | f0 f1 | h4 h5 | f4 f5] and [h2 h3 | f2 f3 | h6 h7 | f6 f7] (h: high,
+  // f: from_bit_62); unpackhi the same of low and floor_log2.
+  const __m512i a_low = _mm512_unpacklo_epi64(z0, z1), b_low = _mm512_unpacklo_epi64(z2, z3);
+  const __m512i a_high = _mm512_unpackhi_epi64(z0, z1), b_high = _mm512_unpackhi_epi64(z2, z3);
+  const __m512i first_words = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+  const __m512i second_words = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+  const __m512i g_high = _mm512_permutex2var_epi64(a_low, first_words, b_low);
+  const __m512i from_bit_62 = _mm512_permutex2var_epi64(a_low, second_words, b_low);
+  const __m512i g_low = _mm512_permutex2var_epi64(a_high, first_words, b_high);
+  const __m512i floor_log2 = _mm512_permutex2var_epi64(a_high, second_words, b_high);
+  const __m512i shift = _mm512_add_epi64(q, floor_log2);  // in [-4, -1] on fast lanes
+  const __m512i cs = _mm512_sllv_epi64(c, _mm512_add_epi64(shift, _mm512_set1_epi64(4)));
+  // g * cs in 52-bit limbs: cs = a0 + a1 2^52 (a1 < 2^4), g = b0 + b1 2^52 + b2 2^104
+  // (b2 < 2^22). Every product on its own (a chain through IFMA's accumulator would add its
+  // latency per product), then each column the low halves of its products and the high halves of
+  // the column before's, and the carries. The lowest column (bits 0..51) is below the 2^64 that w
+  // drops, and carries nothing: its one product's low half is below 2^52.
+  const __m512i a0 = _mm512_and_si512(cs, low52);
+  const __m512i a1 = _mm512_srli_epi64(cs, 52);
+  const __m512i b0 = _mm512_and_si512(g_low, low52);
+  const __m512i b1 = _mm512_and_si512(
+      _mm512_or_si512(_mm512_srli_epi64(g_low, 52), _mm512_slli_epi64(g_high, 12)), low52);
+  const __m512i b2 = _mm512_srli_epi64(g_high, 40);
+  const __m512i col1 = _mm512_add_epi64(
+      _mm512_madd52hi_epu64(zero, a0, b0),
+      _mm512_add_epi64(_mm512_madd52lo_epu64(zero, a0, b1), _mm512_madd52lo_epu64(zero, a1, b0)));
+  const __m512i col2_sum = _mm512_add_epi64(
+      _mm512_add_epi64(_mm512_madd52hi_epu64(zero, a0, b1), _mm512_madd52hi_epu64(zero, a1, b0)),
+      _mm512_add_epi64(_mm512_madd52lo_epu64(zero, a0, b2), _mm512_madd52lo_epu64(zero, a1, b1)));
+  const __m512i col3_sum = _mm512_add_epi64(
+      _mm512_add_epi64(_mm512_madd52hi_epu64(zero, a0, b2), _mm512_madd52hi_epu64(zero, a1, b1)),
+      _mm512_madd52lo_epu64(zero, a1, b2));  // a1 b2 < 2^26: no high half
+  const __m512i col2 = _mm512_add_epi64(col2_sum, _mm512_srli_epi64(col1, 52));
+  const __m512i col3 = _mm512_add_epi64(col3_sum, _mm512_srli_epi64(col2, 52));
+  const __m512i p1 = _mm512_and_si512(col1, low52);
+  const __m512i p2 = _mm512_and_si512(col2, low52);
+  // w = floor(g cs / 2^64): bits 64..127 and 128..181 of the product (below 2^182).
+  const __m512i w_low = _mm512_or_si512(_mm512_srli_epi64(p1, 12), _mm512_slli_epi64(p2, 40));
+  const __m512i w_high = _mm512_or_si512(_mm512_srli_epi64(p2, 24), _mm512_slli_epi64(col3, 28));
+  // From here on FastShortestDigits, lane by lane.
+  const __m512i integral = _mm512_srli_epi64(w_high, 1);
+  const __m512i fraction =
+      _mm512_or_si512(_mm512_srli_epi64(w_low, 1), _mm512_slli_epi64(w_high, 63));
+  const __m512i to_next = _mm512_sub_epi64(zero, fraction);
+  const __m512i half_ulp = _mm512_srlv_epi64(from_bit_62, _mm512_sub_epi64(zero, shift));
+  // 10 * fraction in 64.64 fixed point, from 32-bit halves.
+  const __m512i ten = _mm512_set1_epi64(10);
+  const __m512i low_tenfold = _mm512_mul_epu32(fraction, ten);
+  const __m512i middle = _mm512_add_epi64(_mm512_mul_epu32(_mm512_srli_epi64(fraction, 32), ten),
+                                          _mm512_srli_epi64(low_tenfold, 32));
+  const __m512i digit_floor = _mm512_srli_epi64(middle, 32);
+  const __m512i digit_rest = _mm512_or_si512(
+      _mm512_slli_epi64(middle, 32), _mm512_and_si512(low_tenfold, _mm512_set1_epi64(0xFFFFFFFF)));
+  const __m512i to_integer = _mm512_min_epu64(fraction, to_next);
+  fast &= ~(_mm512_cmple_epu64_mask(to_integer, _mm512_set1_epi64(kMargin)) |
+            NearLanes(to_integer, half_ulp, kMargin) |
+            NearLanes(digit_rest, _mm512_set1_epi64(INT64_MIN), 10 * kMargin));
+  const __mmask8 down = _mm512_cmplt_epu64_mask(fraction, half_ulp);
+  const __mmask8 up = _mm512_cmplt_epu64_mask(to_next, half_ulp);
+  const __m512i head = _mm512_mask_add_epi64(integral, up, integral, _mm512_set1_epi64(1));
+  const __m512i digit = _mm512_maskz_add_epi64(static_cast<__mmask8>(~(down | up)), digit_floor,
+                                               _mm512_srli_epi64(digit_rest, 63));
+  const __mmask8 below15 =
+      _mm512_cmplt_epu64_mask(head, _mm512_set1_epi64(static_cast<int64_t>(kPowersOfTen[15])));
+  // A 15-digit head takes the digit as its 16th (head * 10 + digit), a 16-digit one keeps it as
+  // the 17th.
+  const __m512i block = _mm512_mask_add_epi64(head, below15, _mm512_mullo_epi64(head, ten), digit);
+  const __m512i extra = _mm512_maskz_mov_epi64(static_cast<__mmask8>(~below15), digit);
+  const __m512i exponent = _mm512_add_epi64(k, _mm512_set1_epi64(16));
+  _mm512_storeu_si512(reinterpret_cast<__m512i*>(out.lead_exponents + first),
+                      _mm512_mask_sub_epi64(exponent, below15, exponent, _mm512_set1_epi64(1)));
+  out.found[first / 64] |= static_cast<uint64_t>(fast) << (first % 64);
+  // SixteenDigitBytes for the eight blocks: their 8-digit halves, values 0, 2, 4 and 6 in one
+  // register and the odd ones in the other, one value to each 128-bit lane as the SSE2 split has
+  // it. (The steps are SixteenDigitBytes' on wider registers: a template over both widths would
+  // be compiled without this function's target.)
+  const __m512i high8 = _mm512_srli_epi64(
+      _mm512_madd52hi_epu64(zero, _mm512_srli_epi64(block, 8),
+                            _mm512_set1_epi64(static_cast<int64_t>(kDiv390625Mul))),
+      kDiv390625Shift - 52);
+  const __m512i low8 =
+      _mm512_sub_epi64(block, _mm512_mullo_epi64(high8, _mm512_set1_epi64(100000000)));
+  const __m512i extra_byte = _mm512_slli_epi64(extra, 56);  // the last byte of its lane
+  const __m512i ascii = _mm512_set1_epi8('0');
+  for (int half = 0; half < 2; ++half) {
+    // Values half, half + 2, half + 4, half + 6, one to each 128-bit lane.
+    const __m512i eights =
+        half == 0 ? _mm512_unpacklo_epi64(high8, low8) : _mm512_unpackhi_epi64(high8, low8);
+    const __m512i fours_high = _mm512_srli_epi64(
+        _mm512_mul_epu32(eights, _mm512_set1_epi32(static_cast<int>(kDiv10000Mul))),
+        kDiv10000Shift);
+    const __m512i fours_low =
+        _mm512_sub_epi32(eights, _mm512_mul_epu32(fours_high, _mm512_set1_epi32(10000)));
+    const __m512i fours = _mm512_or_si512(fours_high, _mm512_slli_epi64(fours_low, 32));
+    const __m512i twos_high = _mm512_srli_epi16(
+        _mm512_mulhi_epu16(fours, _mm512_set1_epi32(static_cast<int>(kDiv100Mul))),
+        kDiv100Shift - 16);
+    const __m512i twos_low =
+        _mm512_sub_epi16(fours, _mm512_mullo_epi16(twos_high, _mm512_set1_epi32(100)));
+    const __m512i twos = _mm512_or_si512(twos_high, _mm512_slli_epi32(twos_low, 16));
+    const __m512i ones_high =
+        _mm512_mulhi_epu16(twos, _mm512_set1_epi16(static_cast<int16_t>(kDiv10Mul)));
+    const __m512i ones_low =
+        _mm512_sub_epi16(twos, _mm512_mullo_epi16(ones_high, _mm512_set1_epi16(10)));
+    const __m512i digits = _mm512_or_si512(ones_high, _mm512_slli_epi16(ones_low, 8));
+    const __m512i extras = half == 0 ? _mm512_unpacklo_epi64(zero, extra_byte)
+                                     : _mm512_unpackhi_epi64(zero, extra_byte);
+    const __m512i rest = _mm512_or_si512(_mm512_bsrli_epi128(digits, 1), extras);
+    const uint64_t zero_rest = _mm512_cmpeq_epi8_mask(rest, zero);
+    const __m512i digit_text = _mm512_add_epi8(digits, ascii);
+    const __m512i rest_text = _mm512_add_epi8(rest, ascii);
+    StoreLaneTexts(digit_text, rest_text, zero_rest, &out.texts[first + half],
+                   &out.zero_rest[first + half]);
+  }
+}
+
+// The digits of values[0..n) into `lanes` (room for n rounded up to a multiple of 8), eight values
+// a step: the steps are
+// independent, so the processor overlaps them (one step alone is a chain of about 150 cycles).
+VISIM_SHORTEST_DOUBLE_AVX512 void FindLaneTexts(const double* values, size_t n,
+                                                const LaneTexts& lanes) {
+  for (size_t i = 0; i < n; i += 64) lanes.found[i / 64] = 0;
+  for (size_t i = 0; i < n; i += 8) {
+    EightShortestDigits(values + i, n - i < 8 ? static_cast<int>(n - i) : 8, i, lanes);
+  }
+}
+
+// values[first..first + count) as WriteShortestDoubles writes them, from what FindLaneTexts
+// found: each value laid out by WriteText as the scalar path does, or written by
+// WriteShortestDouble where the search declined it.
+char* WriteLaneTexts(const double* values, size_t first, size_t count, char separator,
+                     const LaneText* texts, const int64_t* lead_exponents,
+                     const uint16_t* zero_rest, const uint64_t* found, char* out) {
+  for (size_t j = first; j < first + count; ++j) {
+    if (j > first) *out++ = separator;
+    if (((found[j / 64] >> (j % 64)) & 1) == 0) {
+      out = WriteShortestDouble(values[j], out);
+      continue;
+    }
+    uint64_t bits;
+    std::memcpy(&bits, values + j, sizeof(bits));
+    *out = '-';
+    out += bits >> 63;
+    const LaneText& lane = texts[j];
+    DigitText text;
+    text.lead = lane.digits[0];
+    const unsigned nonzero = ~static_cast<unsigned>(zero_rest[j]) & 0xFFFF;
+    text.significant = nonzero != 0 ? 33 - __builtin_clz(nonzero) : 1;
+    text.rest = _mm_load_si128(reinterpret_cast<const __m128i*>(lane.rest));
+    const Split split =
+        SplitFinite(static_cast<int>((bits >> 52) & 0x7FF), bits & (kHiddenBit - 1));
+    out = WriteText(text, static_cast<int>(lead_exponents[j]), split.c, split.q, out);
+  }
+  return out;
+}
+
+// WriteShortestDoubles on AVX-512 lanes: the digits of up to 64 values before any is laid out.
+char* WriteShortestDoublesWithLanes(const double* values, size_t n, char separator, char* out) {
+  constexpr size_t kChunk = 64;
+  static_assert(kChunk % 8 == 0, "a step writes eight lanes");
+  alignas(64) LaneText texts[kChunk];
+  alignas(64) int64_t lead_exponents[kChunk];
+  uint16_t zero_rest[kChunk];
+  uint64_t found[kChunk / 64];
+  const LaneTexts lanes{texts, lead_exponents, zero_rest, found};
+  for (size_t begin = 0; begin < n; begin += kChunk) {
+    const size_t count = n - begin < kChunk ? n - begin : kChunk;
+    if (begin > 0) *out++ = separator;
+    FindLaneTexts(values + begin, count, lanes);
+    out = WriteLaneTexts(values + begin, 0, count, separator, texts, lead_exponents, zero_rest,
+                         found, out);
+  }
+  return out;
+}
+#if !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+#endif
+
 }  // namespace
 
 char* WriteShortestDoubles(const double* values, size_t n, char separator, char* out) {
+#if VISIM_SHORTEST_DOUBLE_SSE2
+  // Six or more: a step of the lanes costs what eight values take, and it is slower than the
+  // pairs for four or five (docs/performance/formatting.md).
+  if (n >= 6 && simd::ActiveIsa() >= simd::Isa::kAvx512) {
+    return WriteShortestDoublesWithLanes(values, n, separator, out);
+  }
+#endif
   size_t i = 0;
   for (; i + 1 < n; i += 2) {
     if (i > 0) *out++ = separator;
@@ -508,6 +814,28 @@ char* WriteShortestDoubles(const double* values, size_t n, char separator, char*
     out = WriteShortestDouble(values[i], out);
   }
   return out;
+}
+
+void ShortestDoubleTexts::Find(const double* values, size_t n) {
+  VISIM_CHECK(n <= kCapacity) << "ShortestDoubleTexts::Find of " << n << " values";
+  std::memcpy(values_, values, n * sizeof(double));
+  size_ = n;
+#if VISIM_SHORTEST_DOUBLE_SSE2
+  lanes_ = simd::ActiveIsa() >= simd::Isa::kAvx512;
+  if (lanes_) FindLaneTexts(values_, n, LaneTexts{texts_, lead_exponents_, zero_rest_, found_});
+#endif
+}
+
+char* ShortestDoubleTexts::Write(size_t first, size_t count, char separator, char* out) const {
+  VISIM_CHECK(first + count <= size_) << "ShortestDoubleTexts::Write of values " << first << ".."
+                                      << first + count << " of " << size_;
+#if VISIM_SHORTEST_DOUBLE_SSE2
+  if (lanes_) {
+    return WriteLaneTexts(values_, first, count, separator, texts_, lead_exponents_, zero_rest_,
+                          found_, out);
+  }
+#endif
+  return WriteShortestDoubles(values_ + first, count, separator, out);
 }
 
 }  // namespace visim

@@ -2,6 +2,7 @@
 #define VISIM_IO_SHORTEST_DOUBLE_H_
 
 #include <cstddef>
+#include <cstdint>
 
 namespace visim {
 
@@ -33,10 +34,46 @@ constexpr size_t ShortestDoublesScratchChars(size_t n) {
 
 // Writes values[0..n) with `separator` between them: exactly WriteShortestDouble of each, the
 // separator after all but the last. Two values at a time (both values' digits are found before
-// either is laid out, so their chains of multiplies overlap), in one call for the row (no call
-// and register saving per value): docs/performance/formatting.md. `out` must have
+// either is laid out, so their chains of multiplies overlap), or, for six values or more on a
+// processor with AVX-512 and IFMA, eight at a time on vector lanes; in one call for the row (no
+// call and register saving per value): docs/performance/formatting.md. `out` must have
 // ShortestDoublesScratchChars(n) writable bytes; returns the end of the text.
 char* WriteShortestDoubles(const double* values, size_t n, char separator, char* out);
+
+namespace shortest_double_internal {
+// A value's digits as the AVX-512 search leaves them for the layout.
+struct LaneText {
+  char digits[16];  // the 16-digit block: the leading digit, then 15
+  char rest[16];    // the block's last 15 digits, then the 17th ('0' if none)
+};
+}  // namespace shortest_double_internal
+
+// Many values' shortest texts, found before they are laid out: on a processor with AVX-512 and
+// IFMA the digit search runs eight values a step over all of them, and the steps overlap, so rows
+// of a few values each (a camera frame's feature rows, IMU rows) cost what one long row does;
+// elsewhere Write() is WriteShortestDoubles. The same characters either way.
+class ShortestDoubleTexts {
+ public:
+  static constexpr size_t kCapacity = 512;
+  static_assert(kCapacity % 64 == 0, "the lanes write steps of 8 and found-bits words of 64");
+
+  // Finds the texts of values[0..n), n <= kCapacity (the values are copied).
+  void Find(const double* values, size_t n);
+  size_t size() const { return size_; }
+  // Writes the found values [first, first + count) with `separator` between them, exactly as
+  // WriteShortestDoubles(values + first, count, separator, out). `out` must have
+  // ShortestDoublesScratchChars(count) writable bytes; returns the end of the text.
+  char* Write(size_t first, size_t count, char separator, char* out) const;
+
+ private:
+  alignas(64) shortest_double_internal::LaneText texts_[kCapacity];
+  alignas(64) int64_t lead_exponents_[kCapacity];
+  double values_[kCapacity];
+  uint16_t zero_rest_[kCapacity];
+  uint64_t found_[kCapacity / 64];
+  size_t size_ = 0;
+  bool lanes_ = false;  // found on the lanes (else Write formats values_ itself)
+};
 
 }  // namespace visim
 

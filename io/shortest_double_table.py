@@ -73,6 +73,9 @@ RECIPROCALS = [
     ("kDiv10000", 10000, 109951163, 40, 10**8, 64),  # 8-digit halves, 32 x 32 -> 64-bit products
     ("kDiv100", 100, 5243, 19, 10**4, 32),  # 4-digit halves, the high half of 16 x 16 -> 32
     ("kDiv10", 10, 6554, 16, 100, 32),  # 2-digit quarters, the same
+    # A 16-digit block's first 8 digits on AVX-512 lanes: (block >> 8) / 390625 = block / 10^8,
+    # the high half of a 52 x 52 -> 104-bit IFMA product, shifted by s - 52.
+    ("kDiv390625", 390625, 3022314549036573, 70, 10**16 // 256, 104),
 ]
 
 
@@ -109,7 +112,8 @@ def main():
     out.write("// x / d == x * kDiv<d>Mul >> kDiv<d>Shift below each limit (the script proves it).\n")
     for name, d, m, s, limit, bits in RECIPROCALS:
         check_reciprocal(d, m, s, limit, bits)
-        out.write("constexpr uint32_t %sMul = %d;  // for x < %d\n" % (name, m, limit))
+        out.write("constexpr %s %sMul = %d;  // for x < %d\n"
+                  % ("uint32_t" if m < 2**32 else "uint64_t", name, m, limit))
         out.write("constexpr int %sShift = %d;\n" % (name, s))
     out.write("\n")
     out.write("// The row of e = kMinExponent + index: g = floor(10^e * 2^(125 - r)) + 1, r = floor(log2(10^e)).\n")

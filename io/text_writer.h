@@ -65,6 +65,17 @@ class TextWriter {
           WriteShortestDoubles(values + i, count, separator, buffer_.get() + used_) - buffer_.get();
     }
   }
+  // Values [first, first + count) of `texts` (found together, ShortestDoubleTexts::Find), as
+  // AppendDoubles writes them.
+  void AppendDoubles(const ShortestDoubleTexts& texts, size_t first, size_t count,
+                     char separator = ',') {
+    for (size_t i = 0; i < count; i += kDoublesPerCall) {
+      const size_t n = count - i < kDoublesPerCall ? count - i : kDoublesPerCall;
+      if (i > 0) Char(separator);
+      Reserve(ShortestDoublesScratchChars(n));
+      used_ = texts.Write(first + i, n, separator, buffer_.get() + used_) - buffer_.get();
+    }
+  }
   void AppendInt(int64_t v) {
     Reserve(kMaxIntChars);
     used_ = std::to_chars(buffer_.get() + used_, buffer_.get() + capacity_, v).ptr - buffer_.get();

@@ -8,7 +8,7 @@ namespace simd {
 namespace {
 
 // The cap, as an int (std::atomic of an enum is fine too, but this keeps the loads trivial).
-std::atomic<int> isa_cap{static_cast<int>(Isa::kAvx2)};
+std::atomic<int> isa_cap{static_cast<int>(Isa::kAvx512)};
 
 }  // namespace
 
@@ -26,6 +26,10 @@ bool IsaAvailable(Isa isa) {
       return __builtin_cpu_supports("sse2");
     case Isa::kAvx2:
       return __builtin_cpu_supports("avx2");
+    case Isa::kAvx512:
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx512f") &&
+             __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq") &&
+             __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512ifma");
 #endif
     default:
       return false;
@@ -34,7 +38,8 @@ bool IsaAvailable(Isa isa) {
 
 Isa BestIsa() {
   // Once: the answer cannot change while the process runs.
-  static const Isa best = IsaAvailable(Isa::kAvx2)   ? Isa::kAvx2
+  static const Isa best = IsaAvailable(Isa::kAvx512) ? Isa::kAvx512
+                          : IsaAvailable(Isa::kAvx2) ? Isa::kAvx2
                           : IsaAvailable(Isa::kSse2) ? Isa::kSse2
                                                      : Isa::kPortable;
   return best;
@@ -42,7 +47,7 @@ Isa BestIsa() {
 
 std::vector<Isa> AvailableIsas() {
   std::vector<Isa> out;
-  for (const Isa isa : {Isa::kPortable, Isa::kSse2, Isa::kAvx2}) {
+  for (const Isa isa : {Isa::kPortable, Isa::kSse2, Isa::kAvx2, Isa::kAvx512}) {
     if (IsaAvailable(isa)) out.push_back(isa);
   }
   return out;

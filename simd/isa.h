@@ -12,8 +12,10 @@
 namespace visim {
 namespace simd {
 
-// Ordered by width.
-enum class Isa { kPortable = 0, kSse2 = 1, kAvx2 = 2 };
+// Ordered by width. kAvx512 is AVX2 plus AVX-512 F, VL, DQ, BW and IFMA (52-bit integer
+// multiplies), which the shortest-double formatter's lanes use; the other hot loops take their AVX2
+// copy there.
+enum class Isa { kPortable = 0, kSse2 = 1, kAvx2 = 2, kAvx512 = 3 };
 
 // Whether this processor can run `isa`'s code (kPortable always; the x86 ones only on x86).
 bool IsaAvailable(Isa isa);

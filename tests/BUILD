@@ -107,7 +107,7 @@ visim_cc_test(
     tier = "e2e",
     srcs = ["e2e_reproducibility_test.cc"],
     data = E2E_SCENE_DATA,
-    deps = E2E_DEPS,
+    deps = E2E_DEPS + ["//simd:isa"],
 )
 
 visim_cc_test(

@@ -1,6 +1,6 @@
 // Reproducibility of whole output folders:
 // - the same scene and seeds give byte-identical folders (every file but timing.json), with or
-//   without the camera lookahead thread and the output thread;
+//   without the camera lookahead thread and the output threads, and with every instruction set;
 // - another measurement seed changes the noise (imu0 readings, the biases in the ground truth,
 //   the noisy pixels) and nothing else: poses, velocities, the map, the true pixels, the
 //   selection of observed points and the calibration stay byte for byte;
@@ -15,6 +15,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "gtest/gtest.h"
+#include "simd/isa.h"
 #include "tests/e2e_util.h"
 #include "tests/tool_runner.h"
 
@@ -92,6 +93,32 @@ TEST(ReproducibilityTest, OutputThreadsChangeNothing) {
     for (const auto& [path, bytes] : a) {
       ASSERT_TRUE(b.count(path)) << path;
       EXPECT_TRUE(bytes == b.at(path)) << path << " differs with " << threads << " output threads";
+    }
+  }
+}
+
+// Every instruction set the processor has writes the same bytes (the camera kernels, the spline,
+// the number formatter's AVX-512 lanes and its blocks of rows), for each set of ground-truth
+// columns (their rows are held back in blocks of different sizes).
+TEST(ReproducibilityTest, InstructionSetsChangeNothing) {
+  for (const char* columns : {"all", "pose_velocity", "biases"}) {
+    nlohmann::json patch = Patch(0, 0);
+    patch["outputs"] = {{{"type", "euroc"}, {"groundtruth_columns", columns}}};
+    std::map<std::string, std::string> first;
+    for (const simd::Isa isa : simd::AvailableIsas()) {
+      simd::ScopedIsaCap cap(isa);
+      const auto b = RunFolder(absl::StrCat("isa_", static_cast<int>(isa), "_", columns), patch);
+      if (first.empty()) {
+        first = b;
+        ASSERT_GE(first.size(), 5u) << columns;
+        continue;
+      }
+      ASSERT_EQ(first.size(), b.size()) << columns;
+      for (const auto& [path, bytes] : first) {
+        ASSERT_TRUE(b.count(path)) << path;
+        EXPECT_TRUE(bytes == b.at(path)) << path << " differs with instruction set "
+                                         << static_cast<int>(isa) << ", columns " << columns;
+      }
     }
   }
 }

@@ -187,7 +187,7 @@ absl::Status ParseTumLineWith(absl::string_view line, RawPose* pose) {
 // can compare the two).
 LineParser TumLineParser() {
 #if defined(__x86_64__)
-  if (simd::ActiveIsa() == simd::Isa::kAvx2) return ParseTumLineWith<ParseTumLineFastAvx2>;
+  if (simd::ActiveIsa() >= simd::Isa::kAvx2) return ParseTumLineWith<ParseTumLineFastAvx2>;
 #endif
   return ParseTumLineWith<ParseTumLineFast>;
 }

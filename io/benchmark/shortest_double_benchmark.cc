@@ -13,11 +13,13 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <random>
 #include <vector>
 
 #include "benchmark/benchmark.h"
 #include "io/shortest_double.h"
+#include "simd/isa.h"
 
 namespace visim {
 namespace {
@@ -84,12 +86,25 @@ void BM_Format(benchmark::State& state) {
   SetCounters(values.size(), chars, &state);
 }
 
-// Rows of four values with WriteShortestDoubles ("a,b,c,d", as a feature row's pixels), the
-// time again per value.
+// Rows of `row` values with WriteShortestDoubles ("a,b,c,d", as a feature row's pixels), with
+// the instruction sets up to `isa` (2: AVX2, pairs of values; 3: AVX-512 lanes), the time again
+// per value.
+// The instruction set a row benchmark's argument "isa" asks for, or null (and the benchmark
+// skipped) where this processor lacks it.
+std::unique_ptr<simd::ScopedIsaCap> CapIsa(benchmark::State& state) {
+  const simd::Isa isa = static_cast<simd::Isa>(state.range(2));
+  if (simd::IsaAvailable(isa)) return std::make_unique<simd::ScopedIsaCap>(isa);
+  state.SkipWithError("instruction set not available here");
+  return nullptr;
+}
+
 void BM_FormatRows(benchmark::State& state) {
   const std::vector<double> values = Values(static_cast<Kind>(state.range(0)));
-  constexpr size_t kRow = 4;
-  char buffer[ShortestDoublesScratchChars(kRow)];
+  const size_t kRow = static_cast<size_t>(state.range(1));
+  const auto cap = CapIsa(state);
+  if (cap == nullptr) return;
+  std::vector<char> row_buffer(ShortestDoublesScratchChars(kRow));
+  char* const buffer = row_buffer.data();
   int64_t chars = 0;
   for (auto _ : state) {
     for (size_t i = 0; i + kRow <= values.size(); i += kRow) {
@@ -101,10 +116,44 @@ void BM_FormatRows(benchmark::State& state) {
   SetCounters(values.size(), chars, &state);
 }
 
+// The same rows as the sinks write them: a block of ShortestDoubleTexts::kCapacity values found
+// together, then written `row` at a time.
+void BM_FormatFoundRows(benchmark::State& state) {
+  const std::vector<double> values = Values(static_cast<Kind>(state.range(0)));
+  const size_t kRow = static_cast<size_t>(state.range(1));
+  const auto cap = CapIsa(state);
+  if (cap == nullptr) return;
+  const size_t block = ShortestDoubleTexts::kCapacity / kRow * kRow;
+  auto texts = std::make_unique<ShortestDoubleTexts>();
+  std::vector<char> row_buffer(ShortestDoublesScratchChars(kRow));
+  char* const buffer = row_buffer.data();
+  int64_t chars = 0;
+  for (auto _ : state) {
+    for (size_t begin = 0; begin + block <= values.size(); begin += block) {
+      texts->Find(&values[begin], block);
+      for (size_t i = 0; i < block; i += kRow) {
+        chars += texts->Write(i, kRow, ',', buffer) - buffer;
+        benchmark::DoNotOptimize(buffer);
+      }
+    }
+    benchmark::ClobberMemory();
+  }
+  SetCounters(values.size() / block * block, chars, &state);
+}
+
 #define VISIM_FORMAT_KINDS ArgName("kind")->DenseRange(kMeasurement, kBits)
 BENCHMARK_TEMPLATE(BM_Format, StdToChars)->VISIM_FORMAT_KINDS;
 BENCHMARK_TEMPLATE(BM_Format, Shortest)->VISIM_FORMAT_KINDS;
-BENCHMARK(BM_FormatRows)->VISIM_FORMAT_KINDS;
+BENCHMARK(BM_FormatRows)
+    ->ArgNames({"kind", "row", "isa"})
+    ->ArgsProduct({benchmark::CreateDenseRange(kMeasurement, kBits, 1),
+                   {4, 5, 6, 16, 64},
+                   {static_cast<int>(simd::Isa::kAvx2), static_cast<int>(simd::Isa::kAvx512)}});
+BENCHMARK(BM_FormatFoundRows)
+    ->ArgNames({"kind", "row", "isa"})
+    ->ArgsProduct({benchmark::CreateDenseRange(kMeasurement, kBits, 1),
+                   {4, 6, 16},
+                   {static_cast<int>(simd::Isa::kAvx2), static_cast<int>(simd::Isa::kAvx512)}});
 
 }  // namespace
 }  // namespace visim

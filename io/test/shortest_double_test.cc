@@ -15,12 +15,14 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "gtest/gtest.h"
 #include "io/test/to_chars_reference.h"
+#include "simd/isa.h"
 
 namespace visim {
 namespace {
@@ -31,18 +33,82 @@ double FromBits(uint64_t bits) {
   return value;
 }
 
-// Checks every value `next` yields (it returns false when done), and both signs of each; reports
-// the first few mismatches and how many there were.
+// The instruction sets whose row paths differ: every one this processor has (pairs, or AVX-512
+// lanes); one in the portable copy, which has only its own.
+std::vector<simd::Isa> IsasToTest() {
+#if defined(VISIM_SHORTEST_DOUBLE_PORTABLE)
+  return {simd::BestIsa()};
+#else
+  return simd::AvailableIsas();
+#endif
+}
+
+// The singles' texts with `separator` between them.
+std::string SinglesJoined(const std::vector<double>& values, char separator) {
+  std::string text;
+  char single[kShortestDoubleScratchChars];
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (i > 0) text += separator;
+    text.append(single, WriteShortestDouble(values[i], single));
+  }
+  return text;
+}
+
+// Empty when WriteShortestDoubles, and ShortestDoubleTexts found and written whole and from the
+// second value, write `values` as the singles with commas between them, with every instruction
+// set this processor has (the paths differ: pairs, or AVX-512 lanes).
+std::string RowMismatch(const std::vector<double>& values) {
+  const std::string expected = SinglesJoined(values, ',');
+  const std::string expected_tail = SinglesJoined(
+      std::vector<double>(values.begin() + (values.empty() ? 0 : 1), values.end()), ',');
+  std::vector<char> row(ShortestDoublesScratchChars(values.size()));
+  static auto* const texts = new ShortestDoubleTexts;
+  for (const simd::Isa isa : IsasToTest()) {
+    simd::ScopedIsaCap cap(isa);
+    const std::string name = "instruction set " + std::to_string(static_cast<int>(isa));
+    const std::string text(row.data(),
+                           WriteShortestDoubles(values.data(), values.size(), ',', row.data()));
+    if (text != expected) return "row with " + name + ": " + text + " instead of " + expected;
+    texts->Find(values.data(), values.size());
+    const std::string found(row.data(), texts->Write(0, values.size(), ',', row.data()));
+    if (found != expected) {
+      return "ShortestDoubleTexts with " + name + ": " + found + " instead of " + expected;
+    }
+    if (values.empty()) continue;
+    const std::string tail(row.data(), texts->Write(1, values.size() - 1, ',', row.data()));
+    if (tail != expected_tail) {
+      return "ShortestDoubleTexts from the second value with " + name + ": " + tail +
+             " instead of " + expected_tail;
+    }
+  }
+  return "";
+}
+
+// Checks every value `next` yields (it returns false when done), and both signs of each, one at a
+// time against std::to_chars and in rows of 4 to 17 (the pairs, and one or two steps of the
+// lanes with each value in every lane in turn) against the singles; reports the first few
+// mismatches and how many there were.
 void ExpectSameAsToChars(const std::function<bool(double*)>& next) {
   int64_t checked = 0, mismatches = 0;
+  std::vector<double> row;
+  size_t row_length = 4;
+  const auto check_row = [&] {
+    const std::string mismatch = RowMismatch(row);
+    if (!mismatch.empty() && ++mismatches <= 10) ADD_FAILURE() << mismatch;
+    row.clear();
+    row_length = row_length == 17 ? 4 : row_length + 1;
+  };
   double value;
   while (next(&value)) {
     for (double v : {value, -value}) {
       ++checked;
       const std::string mismatch = MismatchWithToChars(v);
       if (!mismatch.empty() && ++mismatches <= 10) ADD_FAILURE() << mismatch;
+      row.push_back(v);
+      if (row.size() == row_length) check_row();
     }
   }
+  if (!row.empty()) check_row();
   EXPECT_EQ(mismatches, 0) << "of " << checked << " values";
   EXPECT_GT(checked, 0);
 }
@@ -260,7 +326,8 @@ TEST(ShortestDouble, SimulatorValues) {
   });
 }
 
-// The pair writer writes the two singles' texts with the separator between them, for every mix
+// A row is the singles with the separator between them, with each instruction set (pairs, or
+// AVX-512 lanes), for every mix
 // of the paths (general values, small integers, zeros, subnormals, infinities, NaNs, both signs),
 // and touches no byte beyond its scratch bytes.
 TEST(ShortestDouble, RowIsTheSinglesWithSeparators) {
@@ -283,13 +350,15 @@ TEST(ShortestDouble, RowIsTheSinglesWithSeparators) {
     }
   };
   constexpr char kUntouched = 0x55;
-  constexpr size_t kMaxRow = 9;
-  char row[ShortestDoublesScratchChars(kMaxRow) + 8];
+  constexpr size_t kMaxRow = 17;    // a ground-truth row is 16
+  constexpr size_t kLongRow = 136;  // over two of WriteShortestDoubles' chunks of 64 on the lanes
+  char row[ShortestDoublesScratchChars(kLongRow) + 8];
   char single[kShortestDoubleScratchChars];
-  double values[kMaxRow];
+  double values[kLongRow];
   int64_t mismatches = 0;
   for (int r = 0; r < 500000; ++r) {
-    const size_t n = r % (kMaxRow + 1);  // 0..9 values: even and odd counts, the empty row
+    // 0..17 values (even and odd counts, the empty row), and every 100th row 129..136.
+    const size_t n = r % 100 == 99 ? kLongRow - r % 8 : r % (kMaxRow + 1);
     // Each row mixes the kinds (values one at a time and two at a time both see every pairing).
     for (size_t i = 0; i < n; ++i) values[i] = draw((r / (kMaxRow + 1) + i * 3) % 4);
     const char separator = (r & 1) ? ',' : ' ';
@@ -298,15 +367,72 @@ TEST(ShortestDouble, RowIsTheSinglesWithSeparators) {
       if (i > 0) expected += separator;
       expected.append(single, WriteShortestDouble(values[i], single));
     }
-    std::memset(row, kUntouched, sizeof(row));
-    const char* const begin = row;
-    const char* end = WriteShortestDoubles(values, n, separator, row);
-    if (std::string(begin, end) != expected && ++mismatches <= 10) {
-      ADD_FAILURE() << "row of " << n << ": " << std::string(begin, end) << " instead of "
-                    << expected;
+    for (const simd::Isa isa : IsasToTest()) {
+      simd::ScopedIsaCap cap(isa);
+      std::memset(row, kUntouched, sizeof(row));
+      const char* const begin = row;
+      const char* end = WriteShortestDoubles(values, n, separator, row);
+      if (std::string(begin, end) != expected && ++mismatches <= 10) {
+        ADD_FAILURE() << "row of " << n << ", instruction set " << static_cast<int>(isa) << ": "
+                      << std::string(begin, end) << " instead of " << expected;
+      }
+      for (size_t i = ShortestDoublesScratchChars(n); i < sizeof(row); ++i) {
+        ASSERT_EQ(row[i], kUntouched) << "wrote past the scratch bytes of a row of " << n;
+      }
     }
-    for (size_t i = ShortestDoublesScratchChars(n); i < sizeof(row); ++i) {
-      ASSERT_EQ(row[i], kUntouched) << "wrote past the scratch bytes of a row of " << n;
+  }
+  EXPECT_EQ(mismatches, 0);
+}
+
+// ShortestDoubleTexts over its whole capacity (every lane of every step, the found-bit words'
+// boundaries), written in runs of every length at every offset of a stretch of it, against the
+// singles, with each instruction set.
+TEST(ShortestDouble, FoundTextsAreTheSinglesInEveryRun) {
+  std::mt19937_64 rng(2412);
+  std::uniform_real_distribution<double> pixel(0.0, 752.0), log10_magnitude(-6.0, 4.0);
+  std::vector<double> values(ShortestDoubleTexts::kCapacity);
+  for (size_t i = 0; i < values.size(); ++i) {
+    switch (i % 5) {
+      case 0:
+        values[i] = FromBits(rng());
+        break;
+      case 1:
+        values[i] = std::pow(10.0, log10_magnitude(rng)) * ((rng() & 1) ? 1.0 : -1.0);
+        break;
+      case 2:
+        values[i] = i % 7 == 0 ? 0.0 : 1.25;  // values the lanes' search declines
+        break;
+      default:
+        values[i] = pixel(rng);
+    }
+  }
+  std::vector<std::string> singles(values.size());
+  char single[kShortestDoubleScratchChars];
+  for (size_t i = 0; i < values.size(); ++i) {
+    singles[i].assign(single, WriteShortestDouble(values[i], single));
+  }
+  auto texts = std::make_unique<ShortestDoubleTexts>();
+  std::vector<char> out(ShortestDoublesScratchChars(values.size()));
+  int64_t mismatches = 0;
+  for (const simd::Isa isa : IsasToTest()) {
+    simd::ScopedIsaCap cap(isa);
+    texts->Find(values.data(), values.size());
+    ASSERT_EQ(texts->size(), values.size());
+    const auto check = [&](size_t first, size_t count) {
+      std::string expected;
+      for (size_t i = first; i < first + count; ++i) {
+        if (i > first) expected += ' ';
+        expected += singles[i];
+      }
+      const std::string text(out.data(), texts->Write(first, count, ' ', out.data()));
+      if (text != expected && ++mismatches <= 10) {
+        ADD_FAILURE() << "values " << first << ".." << first + count << ", instruction set "
+                      << static_cast<int>(isa) << ": " << text << " instead of " << expected;
+      }
+    };
+    check(0, values.size());
+    for (size_t first = 56; first < 72; ++first) {
+      for (size_t count = 0; count <= 20; ++count) check(first, count);
     }
   }
   EXPECT_EQ(mismatches, 0);

@@ -31,12 +31,24 @@ cc_library(
     ],
 )
 
+# CSV rows of a stamp and doubles, written a block at a time (their digits found together).
+cc_library(
+    name = "stamped_rows",
+    hdrs = ["stamped_rows.h"],
+    deps = [
+        "//base:status",
+        "//io:shortest_double",
+        "//io:text_writer",
+    ],
+)
+
 cc_library(
     name = "euroc_output",
     srcs = ["euroc_output.cc"],
     deps = [
         ":groundtruth_rate",
         ":sensor_yaml",
+        ":stamped_rows",
         "//features:feature_map",
         "//rig:camera_rig",
         "//sim:camera_frame",

@@ -17,6 +17,7 @@
 //   mav0/pointcloud0/data.csv                the feature map: id, x, y, z
 // With "compression": "gzip" every .csv above is <name>.csv.gz instead (same text, gzipped).
 
+#include <algorithm>
 #include <charconv>
 #include <memory>
 #include <string>
@@ -33,6 +34,7 @@
 #include "sim/output_sink.h"
 #include "sim/outputs/groundtruth_rate.h"
 #include "sim/outputs/sensor_yaml.h"
+#include "sim/outputs/stamped_rows.h"
 
 namespace visim {
 namespace {
@@ -80,22 +82,26 @@ struct EurocParams {
 class ImuFile : public EventSink {
  public:
   void OnImu(const ImuSample& s) override {
-    writer.AppendInt(s.t);
     const double values[6] = {s.wm.x(), s.wm.y(), s.wm.z(), s.am.x(), s.am.y(), s.am.z()};
-    writer.Comma();
-    writer.AppendDoubles(values, 6);
-    writer.EndLine();
+    block_.Add(s.t, values, &writer);
     ++rows;
   }
+  // Writes the rows held back; before the writer closes.
+  void WritePending() { block_.Write(&writer); }
 
   TextWriter writer;
   int64_t rows = 0;
+
+ private:
+  StampedRows block_{6};
 };
 
 // mav0/state_groundtruth_estimate0/data.csv (or biases.csv)
 class GroundTruthFile : public EventSink {
  public:
-  explicit GroundTruthFile(double rate_hz) : rate_(rate_hz) {}
+  // Columns [first, end) of the 16 after the stamp.
+  GroundTruthFile(double rate_hz, int first_column, int end_column)
+      : first_column_(first_column), block_(end_column - first_column), rate_(rate_hz) {}
 
   void OnImu(const ImuSample& s) override {
     if (!rate_.Take(s.t)) return;
@@ -104,7 +110,6 @@ class GroundTruthFile : public EventSink {
     Eigen::Quaterniond q(s.R_GI);
     q.normalize();
     if (q.w() < 0) q.coeffs() = -q.coeffs();  // one sign, so files diff cleanly
-    writer.AppendInt(s.t);
     const double values[16] = {s.p_GI.x(),
                                s.p_GI.y(),
                                s.p_GI.z(),
@@ -121,17 +126,18 @@ class GroundTruthFile : public EventSink {
                                s.bias_accel.x(),
                                s.bias_accel.y(),
                                s.bias_accel.z()};
-    writer.Comma();
-    writer.AppendDoubles(values + first_column, end_column - first_column);
-    writer.EndLine();
+    block_.Add(s.t, values + first_column_, &writer);
     ++rows;
   }
+  // Writes the rows held back; before the writer closes.
+  void WritePending() { block_.Write(&writer); }
 
   TextWriter writer;
-  int first_column = 0, end_column = 16;  // columns [first, end) of the 16 after the stamp
   int64_t rows = 0;
 
  private:
+  int first_column_;
+  StampedRows block_;
   GroundTruthRate rate_;
 };
 
@@ -148,6 +154,8 @@ class CameraFiles : public EventSink {
 
  private:
   int camera_id_;
+  double values_[ShortestDoubleTexts::kCapacity];
+  ShortestDoubleTexts texts_;
 };
 
 void CameraFiles::OnFrame(const CameraFrame& frame) {
@@ -165,16 +173,32 @@ void CameraFiles::OnFrame(const CameraFrame& frame) {
     ++frame_rows;
   }
   if (!features.is_open()) return;
-  for (const CameraObservation& o : *frame.observations) {
-    features.Append(stamp_text);
-    features.Comma();
-    features.AppendInt(static_cast<int64_t>(o.feature_id));
-    const double values[4] = {o.uv_noisy.x(), o.uv_noisy.y(), o.uv_true.x(), o.uv_true.y()};
-    features.Comma();
-    features.AppendDoubles(values, 4);
-    features.EndLine();
+  // A block of rows' values at a time, their digits found together (ShortestDoubleTexts: four
+  // values alone would not fill the formatter's lanes).
+  const std::vector<CameraObservation>& observations = *frame.observations;
+  constexpr size_t kColumns = 4;
+  constexpr size_t kBlockRows = ShortestDoubleTexts::kCapacity / kColumns;
+  for (size_t begin = 0; begin < observations.size(); begin += kBlockRows) {
+    const size_t block_rows = std::min(kBlockRows, observations.size() - begin);
+    for (size_t r = 0; r < block_rows; ++r) {
+      const CameraObservation& o = observations[begin + r];
+      double* const values = values_ + kColumns * r;
+      values[0] = o.uv_noisy.x();
+      values[1] = o.uv_noisy.y();
+      values[2] = o.uv_true.x();
+      values[3] = o.uv_true.y();
+    }
+    texts_.Find(values_, kColumns * block_rows);
+    for (size_t r = 0; r < block_rows; ++r) {
+      features.Append(stamp_text);
+      features.Comma();
+      features.AppendInt(static_cast<int64_t>(observations[begin + r].feature_id));
+      features.Comma();
+      features.AppendDoubles(texts_, kColumns * r, kColumns);
+      features.EndLine();
+    }
   }
-  feature_rows += static_cast<int64_t>(frame.observations->size());
+  feature_rows += static_cast<int64_t>(observations.size());
 }
 
 class EurocOutput : public OutputSink {
@@ -184,7 +208,9 @@ class EurocOutput : public OutputSink {
     return std::make_unique<EurocOutput>(params);
   }
   explicit EurocOutput(const Params& params)
-      : params_(params), groundtruth_(params.groundtruth_rate_hz) {}
+      : params_(params),
+        groundtruth_(params.groundtruth_rate_hz, params.groundtruth_columns == "biases" ? 10 : 0,
+                     params.groundtruth_columns == "pose_velocity" ? 10 : 16) {}
 
   absl::Status Open(const OutputContext& context) override {
     context_ = context;
@@ -219,8 +245,6 @@ class EurocOutput : public OutputSink {
             "b_a_RS_S_x [m s^-2],b_a_RS_S_y [m s^-2],b_a_RS_S_z [m s^-2]");
       }
       groundtruth.EndLine();
-      groundtruth_.first_column = biases_only ? 10 : 0;
-      groundtruth_.end_column = params_.groundtruth_columns == "pose_velocity" ? 10 : 16;
     }
     return OpenCameras(mav0);
   }
@@ -236,7 +260,9 @@ class EurocOutput : public OutputSink {
   }
 
   absl::Status Close(nlohmann::json* summary) override {
+    if (imu_.writer.is_open()) imu_.WritePending();
     VISIM_RETURN_IF_ERROR(imu_.writer.Close());
+    if (groundtruth_.writer.is_open()) groundtruth_.WritePending();
     VISIM_RETURN_IF_ERROR(groundtruth_.writer.Close());
     int64_t feature_rows = 0, frame_rows = 0;
     for (auto& camera : cameras_) {

@@ -14,7 +14,7 @@ TEST(Isa, ActiveIsTheBestAvailableUnlessCapped) {
     ScopedIsaCap cap(Isa::kPortable);
     EXPECT_EQ(ActiveIsa(), Isa::kPortable);
     {
-      ScopedIsaCap wider(Isa::kAvx2);  // a cap never widens past what the processor has
+      ScopedIsaCap wider(Isa::kAvx512);  // a cap never widens past what the processor has
       EXPECT_EQ(ActiveIsa(), BestIsa());
     }
     EXPECT_EQ(ActiveIsa(), Isa::kPortable);

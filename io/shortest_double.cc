@@ -819,6 +819,11 @@ char* WriteShortestDoubles(const double* values, size_t n, char separator, char*
 void ShortestDoubleTexts::Find(const double* values, size_t n) {
   VISIM_CHECK(n <= kCapacity) << "ShortestDoubleTexts::Find of " << n << " values";
   std::memcpy(values_, values, n * sizeof(double));
+  Find(n);
+}
+
+void ShortestDoubleTexts::Find(size_t n) {
+  VISIM_CHECK(n <= kCapacity) << "ShortestDoubleTexts::Find of " << n << " values";
   size_ = n;
 #if VISIM_SHORTEST_DOUBLE_SSE2
   lanes_ = simd::ActiveIsa() >= simd::Isa::kAvx512;

@@ -57,7 +57,11 @@ class ShortestDoubleTexts {
   static constexpr size_t kCapacity = 512;
   static_assert(kCapacity % 64 == 0, "the lanes write steps of 8 and found-bits words of 64");
 
-  // Finds the texts of values[0..n), n <= kCapacity (the values are copied).
+  // Where the values to find go, kCapacity of them: a caller that fills them here saves a copy.
+  double* values() { return values_; }
+  // Finds the texts of values()[0..n), n <= kCapacity.
+  void Find(size_t n);
+  // Copies values[0..n) to values() and finds them.
   void Find(const double* values, size_t n);
   size_t size() const { return size_; }
   // Writes the found values [first, first + count) with `separator` between them, exactly as

@@ -57,24 +57,17 @@ class TextWriter {
   // values[0..n) with `separator` between them (WriteShortestDoubles), up to kDoublesPerCall
   // values a call.
   void AppendDoubles(const double* values, size_t n, char separator = ',') {
-    for (size_t i = 0; i < n; i += kDoublesPerCall) {
-      const size_t count = n - i < kDoublesPerCall ? n - i : kDoublesPerCall;
-      if (i > 0) Char(separator);
-      Reserve(ShortestDoublesScratchChars(count));
-      used_ =
-          WriteShortestDoubles(values + i, count, separator, buffer_.get() + used_) - buffer_.get();
-    }
+    AppendInCalls(n, separator, [&](size_t i, size_t count, char* out) {
+      return WriteShortestDoubles(values + i, count, separator, out);
+    });
   }
   // Values [first, first + count) of `texts` (found together, ShortestDoubleTexts::Find), as
   // AppendDoubles writes them.
   void AppendDoubles(const ShortestDoubleTexts& texts, size_t first, size_t count,
                      char separator = ',') {
-    for (size_t i = 0; i < count; i += kDoublesPerCall) {
-      const size_t n = count - i < kDoublesPerCall ? count - i : kDoublesPerCall;
-      if (i > 0) Char(separator);
-      Reserve(ShortestDoublesScratchChars(n));
-      used_ = texts.Write(first + i, n, separator, buffer_.get() + used_) - buffer_.get();
-    }
+    AppendInCalls(count, separator, [&](size_t i, size_t n, char* out) {
+      return texts.Write(first + i, n, separator, out);
+    });
   }
   void AppendInt(int64_t v) {
     Reserve(kMaxIntChars);
@@ -99,6 +92,17 @@ class TextWriter {
   static constexpr size_t kDoublesPerCall = 64;  // so one call's scratch fits the buffer's slack
   void Reserve(size_t n) {
     if (used_ + n > capacity_) Flush();
+  }
+  // n values with `separator` between them, written by write(i, count, out) (values i..i + count,
+  // returning the end of their text) in calls of up to kDoublesPerCall values.
+  template <typename Write>
+  void AppendInCalls(size_t n, char separator, Write&& write) {
+    for (size_t i = 0; i < n; i += kDoublesPerCall) {
+      const size_t count = n - i < kDoublesPerCall ? n - i : kDoublesPerCall;
+      if (i > 0) Char(separator);
+      Reserve(ShortestDoublesScratchChars(count));
+      used_ = write(i, count, buffer_.get() + used_) - buffer_.get();
+    }
   }
   void Flush();
   void WriteThrough(absl::string_view text);

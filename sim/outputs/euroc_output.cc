@@ -154,7 +154,6 @@ class CameraFiles : public EventSink {
 
  private:
   int camera_id_;
-  double values_[ShortestDoubleTexts::kCapacity];
   ShortestDoubleTexts texts_;
 };
 
@@ -182,13 +181,13 @@ void CameraFiles::OnFrame(const CameraFrame& frame) {
     const size_t block_rows = std::min(kBlockRows, observations.size() - begin);
     for (size_t r = 0; r < block_rows; ++r) {
       const CameraObservation& o = observations[begin + r];
-      double* const values = values_ + kColumns * r;
+      double* const values = texts_.values() + kColumns * r;
       values[0] = o.uv_noisy.x();
       values[1] = o.uv_noisy.y();
       values[2] = o.uv_true.x();
       values[3] = o.uv_true.y();
     }
-    texts_.Find(values_, kColumns * block_rows);
+    texts_.Find(kColumns * block_rows);
     for (size_t r = 0; r < block_rows; ++r) {
       features.Append(stamp_text);
       features.Comma();

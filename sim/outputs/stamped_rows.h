@@ -24,20 +24,19 @@ class StampedRows {
       : columns_(CheckedColumns(columns)),
         block_rows_(ShortestDoubleTexts::kCapacity / columns_),
         stamps_(new int64_t[block_rows_]),
-        values_(new double[block_rows_ * columns_]),
         texts_(std::make_unique<ShortestDoubleTexts>()) {}
 
   // Adds the row "stamp,values[0],...,values[columns - 1]"; writes the block to `writer` once it
   // is full.
   void Add(int64_t stamp, const double* values, TextWriter* writer) {
     stamps_[pending_] = stamp;
-    std::memcpy(values_.get() + columns_ * pending_, values, columns_ * sizeof(double));
+    std::memcpy(texts_->values() + columns_ * pending_, values, columns_ * sizeof(double));
     if (++pending_ == block_rows_) Write(writer);
   }
 
   // Writes the rows held back: when the block is full, and before the writer is closed.
   void Write(TextWriter* writer) {
-    texts_->Find(values_.get(), columns_ * pending_);
+    texts_->Find(columns_ * pending_);
     for (size_t r = 0; r < pending_; ++r) {
       writer->AppendInt(stamps_[r]);
       writer->Comma();
@@ -58,7 +57,6 @@ class StampedRows {
   size_t block_rows_;
   size_t pending_ = 0;
   std::unique_ptr<int64_t[]> stamps_;
-  std::unique_ptr<double[]> values_;
   std::unique_ptr<ShortestDoubleTexts> texts_;
 };
 

@@ -72,6 +72,12 @@ new_local_repository(
 )
 
 new_local_repository(
+    name = "libyaml",
+    build_file = "//third_party:libyaml.BUILD",
+    path = "/usr",
+)
+
+new_local_repository(
     name = "libpng",
     build_file = "//third_party:libpng.BUILD",
     path = "/usr",

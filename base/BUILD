@@ -10,6 +10,8 @@ exports_files([
     "input_file.h",
     "json_file.cc",
     "json_file.h",
+    "yaml_file.cc",
+    "yaml_file.h",
 ])
 
 cc_library(
@@ -51,6 +53,27 @@ visim_cc_test(
     srcs = ["test/json_file_test.cc"],
     deps = [
         ":json_file",
+        "@gtest//:gtest_main",
+    ],
+)
+
+# YAML documents (OpenVINS and Kalibr configs) read into a tree whose nodes know their line.
+cc_library(
+    name = "yaml_file",
+    srcs = ["yaml_file.cc"],
+    hdrs = ["yaml_file.h"],
+    deps = [
+        ":echo",
+        "@absl",
+        "@libyaml",
+    ],
+)
+
+visim_cc_test(
+    name = "yaml_file_test",
+    srcs = ["test/yaml_file_test.cc"],
+    deps = [
+        ":yaml_file",
         "@gtest//:gtest_main",
     ],
 )

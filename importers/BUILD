@@ -21,9 +21,9 @@ cc_library(
     deps = [
         "//base:echo",
         "//base:input_file",
+        "//base:yaml_file",
         "@absl",
         "@eigen",
-        "@opencv//:core",
     ],
 )
 

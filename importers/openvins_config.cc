@@ -1,49 +1,18 @@
 #include "importers/openvins_config.h"
 
-#include <cctype>
-#include <exception>
 #include <filesystem>
-#include <map>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
-#include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_split.h"
-#include "absl/strings/string_view.h"
 #include "base/echo.h"
 #include "base/input_file.h"
-#include "opencv2/core.hpp"
+#include "base/yaml_file.h"
 
 namespace visim {
 namespace {
-
-// The text of a string scalar without an inline comment. YAML ends a plain scalar where " #"
-// starts a comment, and OpenVINS's own configs put one after most values
-// ("use_stereo: true # if we have ..."), but OpenCV's FileStorage keeps it in the string.
-std::string ScalarText(const cv::FileNode& value) {
-  std::string s = value;
-  for (size_t i = 1; i < s.size(); ++i) {
-    if (s[i] == '#' && (s[i - 1] == ' ' || s[i - 1] == '\t')) {
-      s.resize(i);
-      break;
-    }
-  }
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.pop_back();
-  return s;
-}
-
-// An exception's message for an error, bounded: OpenCV's own without its file/line preamble.
-std::string ExceptionText(const std::exception& e) {
-  const auto* cv_error = dynamic_cast<const cv::Exception*>(&e);
-  return EchoValue(cv_error != nullptr ? cv_error->err : std::string(e.what()), kMaxEchoedMessage);
-}
-
-// node[key], or an empty node when `node` is not a mapping: OpenCV's operator[] throws (asserts)
-// on a scalar or a sequence, and a malformed file can put either where a mapping belongs.
-cv::FileNode Child(const cv::FileNode& node, const std::string& key) {
-  return node.isMap() ? node[key] : cv::FileNode();
-}
 
 #define VISIM_YAML_TRY(expr)        \
   do {                              \
@@ -51,81 +20,7 @@ cv::FileNode Child(const cv::FileNode& node, const std::string& key) {
     if (!s_.ok()) return s_;        \
   } while (false)
 
-// The line's key when it is a block mapping entry ("  cam0:", "key: value"), with its
-// indentation; false for comments, sequence items, blank and other lines.
-bool MappingKey(absl::string_view line, size_t* indent, std::string* key) {
-  size_t i = 0;
-  while (i < line.size() && line[i] == ' ') ++i;
-  size_t end = i;
-  while (end < line.size() &&
-         (std::isalnum(static_cast<unsigned char>(line[end])) || line[end] == '_')) {
-    ++end;
-  }
-  if (end == i || end >= line.size() || line[end] != ':') return false;
-  if (end + 1 < line.size() && line[end + 1] != ' ' && line[end + 1] != '\t') return false;
-  *indent = i;
-  *key = std::string(line.substr(i, end - i));
-  return true;
-}
-
-// Two checks of the block layout, made before OpenCV's FileStorage sees the text:
-// - OpenCV keeps the last of two equal keys in one mapping (a second `cam0:` block silently
-//   replaces the first); a config with one is refused, naming both lines.
-// - A line indented less than the document's first line is invalid YAML (the root node cannot
-//   end and another begin), and OpenCV 4.6's parser loops forever on some such files (an
-//   indented list followed by `key:` and a list at the left margin): refused, naming both lines.
-absl::Status CheckBlockLayout(const std::string& path, absl::string_view text) {
-  struct Level {
-    size_t indent;
-    std::map<std::string, int> lines;  // key -> line where it was first given
-  };
-  std::vector<Level> levels;
-  int line_number = 0;
-  size_t root_indent = 0;
-  int root_line = 0;  // the document's first content line; 0 before it
-  for (absl::string_view line : absl::StrSplit(text, '\n')) {
-    ++line_number;
-    size_t first = 0;
-    while (first < line.size() && line[first] == ' ') ++first;
-    const bool content = first < line.size() && line[first] != '#' && line[first] != '\r' &&
-                         line[first] != '\t' && !absl::StartsWith(line, "%");
-    // A new document: "---" alone or before a space (a line "----x" is content, and OpenCV's
-    // parser loops on some files with one after an indented list).
-    const absl::string_view trimmed = absl::StripTrailingAsciiWhitespace(line);
-    if (trimmed == "---" || absl::StartsWith(line, "--- ")) {
-      root_line = 0;
-      levels.clear();
-      continue;
-    }
-    if (content && root_line == 0) {
-      root_indent = first;
-      root_line = line_number;
-    } else if (content && first < root_indent) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(path, ":", line_number, ": indented less than the document's first line (",
-                       root_line, "); this is not valid YAML"));
-    }
-    if (first < line.size() && line[first] == '-') {
-      // A sequence item starts new mappings below it.
-      while (!levels.empty() && levels.back().indent > first) levels.pop_back();
-      continue;
-    }
-    size_t indent = 0;
-    std::string key;
-    if (!MappingKey(line, &indent, &key)) continue;
-    while (!levels.empty() && levels.back().indent > indent) levels.pop_back();
-    if (levels.empty() || levels.back().indent < indent) levels.push_back({indent, {}});
-    const auto [it, inserted] = levels.back().lines.emplace(key, line_number);
-    if (!inserted) {
-      return absl::InvalidArgumentError(absl::StrCat(path, ":", line_number, ": ", EchoValue(key),
-                                                     " is given twice (first at line ", it->second,
-                                                     ")"));
-    }
-  }
-  return absl::OkStatus();
-}
-
-// One YAML file open through OpenCV's FileStorage, with errors that name the file and key.
+// One YAML file of an OpenVINS config set, with errors that name the file, the line and the key.
 class YamlFile {
  public:
   static absl::StatusOr<YamlFile> Open(const std::string& path) {
@@ -135,113 +30,112 @@ class YamlFile {
       return absl::InvalidArgumentError(
           absl::StrCat(path, ": the file is empty (expected an OpenVINS or Kalibr YAML file)"));
     }
-    VISIM_YAML_TRY(CheckBlockLayout(path, *text));
-    // OpenCV wants a "%YAML:1.0" first line, which OpenVINS's own files have and Kalibr's do
-    // not; OpenVINS reads both, so a file without it is read as if it had it.
-    if (!absl::StartsWith(*text, "%YAML")) *text = "%YAML:1.0\n" + *text;
-    YamlFile file(path);
-    try {
-      file.storage_.open(*text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
-    } catch (const std::exception& e) {
-      // Besides its own cv::Exception, OpenCV 4.6's parser lets library exceptions out on some
-      // malformed files (a std::length_error, found by the fuzz target).
-      return absl::InvalidArgumentError(
-          absl::StrCat(path, ": not a readable YAML file (", ExceptionText(e), ")"));
-    }
-    if (!file.storage_.isOpened()) {
-      return absl::InvalidArgumentError(absl::StrCat(path, ": not a readable YAML file"));
-    }
-    return file;
+    // OpenVINS's own files begin with OpenCV's "%YAML:1.0" line, which is not a YAML directive
+    // (that is "%YAML 1.1"); Kalibr's have none. The line is blanked, so line numbers stay the
+    // file's.
+    if (absl::StartsWith(*text, "%YAML:")) text->erase(0, text->find('\n'));
+    absl::StatusOr<YamlNode> root = ParseYaml(*text, path);
+    if (!root.ok()) return root.status();
+    return YamlFile(path, *std::move(root));
   }
 
-  cv::FileNode Root() const { return storage_.root(); }
-  const std::string& path() const { return path_; }
+  const YamlNode& Root() const { return root_; }
 
-  // Reads `node[key]` into `out` if present; a value of the wrong kind is an error.
+  // Reads `node[key]` into `out` if it is given (not absent or null); a value of the wrong kind
+  // is an error.
   template <typename T>
-  absl::Status Optional(const cv::FileNode& node, const std::string& key, const std::string& where,
+  absl::Status Optional(const YamlNode& node, const std::string& key, const std::string& where,
                         T* out) const {
-    const cv::FileNode value = Child(node, key);
-    if (value.empty() || value.isNone()) return absl::OkStatus();
+    const YamlNode& value = node[key];
+    if (value.null()) return absl::OkStatus();
     if constexpr (std::is_same_v<T, std::string>) {
-      if (!value.isString()) return Bad(where, key, "a string");
-      *out = ScalarText(value);
+      if (!value.is_scalar()) return Bad(value, where, key, "a string");
+      *out = value.text();
     } else if constexpr (std::is_same_v<T, bool>) {
-      if (value.isString()) {
-        const std::string s = ScalarText(value);
-        if (s != "true" && s != "false") return Bad(where, key, "true or false");
-        *out = s == "true";
-      } else if (value.isInt()) {
-        *out = static_cast<int>(value) != 0;
+      // YAML's words, or a number as OpenCV-era configs write flags (0, 1).
+      int flag = 0;
+      if (value.integer(&flag)) {
+        *out = flag != 0;
+      } else if (const std::string& s = value.text(); s == "true" || s == "True" || s == "TRUE") {
+        *out = true;
+      } else if (s == "false" || s == "False" || s == "FALSE") {
+        *out = false;
       } else {
-        return Bad(where, key, "true or false");
+        return Bad(value, where, key, "true or false");
       }
+    } else if constexpr (std::is_same_v<T, int>) {
+      if (!value.integer(out)) return Bad(value, where, key, "a whole number");
     } else {
-      if (!value.isReal() && !value.isInt()) return Bad(where, key, "a number");
-      *out = static_cast<T>(static_cast<double>(value));
+      if (!value.number(out)) return Bad(value, where, key, "a number");
     }
     return absl::OkStatus();
   }
 
   // A numeric sequence of exactly `n` values (n = 0: any length).
-  absl::Status Numbers(const cv::FileNode& node, const std::string& key, const std::string& where,
+  absl::Status Numbers(const YamlNode& node, const std::string& key, const std::string& where,
                        size_t n, bool required, std::vector<double>* out) const {
-    const cv::FileNode value = Child(node, key);
-    if (value.empty() || value.isNone()) {
-      if (required)
-        return absl::InvalidArgumentError(absl::StrCat(path_, ": ", where, key, " is missing"));
+    const YamlNode& value = node[key];
+    if (value.null()) {
+      if (required) {
+        return absl::InvalidArgumentError(
+            absl::StrCat(path_, ":", node.line(), ": ", where, key, " is missing"));
+      }
       return absl::OkStatus();
     }
-    if (!value.isSeq() || (n != 0 && value.size() != n)) {
-      return Bad(where, key,
-                 n == 0 ? "a list of numbers" : absl::StrCat("a list of ", n, " numbers"));
+    const std::string expected =
+        n == 0 ? "a list of numbers" : absl::StrCat("a list of ", n, " numbers");
+    if (!value.is_sequence() || (n != 0 && value.items().size() != n)) {
+      return Bad(value, where, key, expected);
     }
-    out->clear();
-    for (const cv::FileNode& e : value) {
-      if (!e.isReal() && !e.isInt()) return Bad(where, key, "a list of numbers");
-      out->push_back(static_cast<double>(e));
+    out->assign(value.items().size(), 0.0);
+    for (size_t i = 0; i < value.items().size(); ++i) {
+      if (!value.items()[i].number(&(*out)[i])) return Bad(value.items()[i], where, key, expected);
     }
     return absl::OkStatus();
   }
 
   // A matrix given as a list of rows.
   template <int R, int C>
-  absl::Status Matrix(const cv::FileNode& node, const std::string& key, const std::string& where,
+  absl::Status Matrix(const YamlNode& node, const std::string& key, const std::string& where,
                       Eigen::Matrix<double, R, C>* out) const {
-    const cv::FileNode value = Child(node, key);
-    if (value.empty() || value.isNone()) return absl::OkStatus();
-    if (!value.isSeq() || value.size() != R) return Bad(where, key, absl::StrCat(R, " rows"));
+    const YamlNode& value = node[key];
+    if (value.null()) return absl::OkStatus();
+    const std::string expected = absl::StrCat(R, " rows of ", C, " numbers");
+    if (!value.is_sequence() || value.items().size() != R) return Bad(value, where, key, expected);
     for (int r = 0; r < R; ++r) {
-      const cv::FileNode row = value[r];
-      if (!row.isSeq() || row.size() != C)
-        return Bad(where, key, absl::StrCat(R, " rows of ", C, " numbers"));
+      const YamlNode& row = value.items()[r];
+      if (!row.is_sequence() || row.items().size() != C) return Bad(row, where, key, expected);
       for (int c = 0; c < C; ++c) {
-        if (!row[c].isReal() && !row[c].isInt()) return Bad(where, key, "numbers");
-        (*out)(r, c) = static_cast<double>(row[c]);
+        if (!row.items()[c].number(&(*out)(r, c))) return Bad(row.items()[c], where, key, expected);
       }
     }
     return absl::OkStatus();
   }
 
+  // An error about the file as a whole, or about a node without a line of its own.
+  absl::Status Error(const YamlNode& near, const std::string& what) const {
+    return absl::InvalidArgumentError(near.line() > 0
+                                          ? absl::StrCat(path_, ":", near.line(), ": ", what)
+                                          : absl::StrCat(path_, ": ", what));
+  }
+
  private:
-  explicit YamlFile(std::string path) : path_(std::move(path)) {}
-  absl::Status Bad(const std::string& where, const std::string& key,
+  YamlFile(std::string path, YamlNode root) : path_(std::move(path)), root_(std::move(root)) {}
+  absl::Status Bad(const YamlNode& value, const std::string& where, const std::string& key,
                    const std::string& what) const {
-    return absl::InvalidArgumentError(absl::StrCat(path_, ": ", where, key, ": expected ", what));
+    return Error(value, absl::StrCat(where, key, ": expected ", what));
   }
 
   std::string path_;
-  cv::FileStorage storage_;
+  YamlNode root_;
 };
 
 absl::Status ReadImuChain(const std::string& path, OpenVinsImu* imu) {
   auto file = YamlFile::Open(path);
   if (!file.ok()) return file.status();
-  const cv::FileNode node = Child(file->Root(), "imu0");
-  if (node.empty()) return absl::InvalidArgumentError(absl::StrCat(path, ": no imu0 entry"));
-  if (!node.isMap()) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": imu0: expected a mapping of keys"));
-  }
+  const YamlNode& node = file->Root()["imu0"];
+  if (node.missing()) return absl::InvalidArgumentError(absl::StrCat(path, ": no imu0 entry"));
+  if (!node.is_mapping()) return file->Error(node, "imu0: expected a mapping of keys");
   const std::string where = "imu0.";
   VISIM_YAML_TRY(
       file->Optional(node, "gyroscope_noise_density", where, &imu->gyroscope_noise_density));
@@ -257,8 +151,8 @@ absl::Status ReadImuChain(const std::string& path, OpenVinsImu* imu) {
   VISIM_YAML_TRY(file->Matrix(node, "R_IMUtoACC", where, &imu->R_IMUtoACC));
   VISIM_YAML_TRY(file->Matrix(node, "Tg", where, &imu->Tg));
   if (imu->model != "kalibr" && imu->model != "rpng") {
-    return absl::InvalidArgumentError(
-        absl::StrCat(path, ": imu0.model: \"", imu->model, "\" is not kalibr or rpng"));
+    return file->Error(node["model"], absl::StrCat("imu0.model: \"", EchoValue(imu->model),
+                                                   "\" is not kalibr or rpng"));
   }
   return absl::OkStatus();
 }
@@ -270,15 +164,12 @@ absl::Status ReadCameraChain(const std::string& path, int max_cameras,
   for (int i = 0; i < max_cameras; ++i) {
     OpenVinsCamera cam;
     cam.name = absl::StrCat("cam", i);
-    const cv::FileNode node = Child(file->Root(), cam.name);
-    if (node.empty()) {
+    const YamlNode& node = file->Root()[cam.name];
+    if (node.missing()) {
       return absl::InvalidArgumentError(
           absl::StrCat(path, ": max_cameras is ", max_cameras, " but there is no ", cam.name));
     }
-    if (!node.isMap()) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(path, ": ", cam.name, ": expected a mapping of keys"));
-    }
+    if (!node.is_mapping()) return file->Error(node, cam.name + ": expected a mapping of keys");
     const std::string where = cam.name + ".";
     VISIM_YAML_TRY(file->Optional(node, "distortion_model", where, &cam.distortion_model));
     std::vector<double> values;
@@ -289,13 +180,11 @@ absl::Status ReadCameraChain(const std::string& path, int max_cameras,
     cam.width = static_cast<int>(values[0]);
     cam.height = static_cast<int>(values[1]);
     // Kalibr writes T_cam_imu; OpenVINS's own files use T_imu_cam. One of them is required.
-    const bool has_imu_cam = !Child(node, "T_imu_cam").empty();
-    const bool has_cam_imu = !Child(node, "T_cam_imu").empty();
+    const bool has_imu_cam = !node["T_imu_cam"].null();
+    const bool has_cam_imu = !node["T_cam_imu"].null();
     if (has_imu_cam == has_cam_imu) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(path, ": ", where,
-                       has_imu_cam ? "has both T_imu_cam and T_cam_imu"
-                                   : "needs T_imu_cam (or Kalibr's T_cam_imu)"));
+      return file->Error(node, where + (has_imu_cam ? "has both T_imu_cam and T_cam_imu"
+                                                    : "needs T_imu_cam (or Kalibr's T_cam_imu)"));
     }
     if (has_imu_cam) {
       VISIM_YAML_TRY(file->Matrix(node, "T_imu_cam", where, &cam.T_imu_cam));
@@ -309,21 +198,23 @@ absl::Status ReadCameraChain(const std::string& path, int max_cameras,
     }
     VISIM_YAML_TRY(file->Optional(node, "timeshift_cam_imu", where, &cam.timeshift_cam_imu));
     if (cam.distortion_model != "radtan" && cam.distortion_model != "equidistant") {
-      return absl::InvalidArgumentError(absl::StrCat(path, ": ", where, "distortion_model: \"",
-                                                     cam.distortion_model,
-                                                     "\" is not radtan or equidistant"));
+      return file->Error(node["distortion_model"], absl::StrCat(where, "distortion_model: \"",
+                                                                EchoValue(cam.distortion_model),
+                                                                "\" is not radtan or equidistant"));
     }
     cameras->push_back(std::move(cam));
   }
   return absl::OkStatus();
 }
 
-absl::StatusOr<OpenVinsConfig> ReadConfigFiles(const std::string& estimator_config_path) {
+}  // namespace
+
+absl::StatusOr<OpenVinsConfig> ReadOpenVinsConfig(const std::string& estimator_config_path) {
   auto file = YamlFile::Open(estimator_config_path);
   if (!file.ok()) return file.status();
   OpenVinsConfig config;
   config.source = estimator_config_path;
-  const cv::FileNode root = file->Root();
+  const YamlNode& root = file->Root();
   VISIM_YAML_TRY(file->Optional(root, "gravity_mag", "", &config.gravity_mag));
   VISIM_YAML_TRY(file->Optional(root, "use_stereo", "", &config.use_stereo));
   VISIM_YAML_TRY(file->Optional(root, "max_cameras", "", &config.max_cameras));
@@ -343,8 +234,7 @@ absl::StatusOr<OpenVinsConfig> ReadConfigFiles(const std::string& estimator_conf
   VISIM_YAML_TRY(
       file->Optional(root, "sim_max_feature_gen_dist", "", &config.sim_max_feature_gen_dist));
   if (config.max_cameras < 1) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(estimator_config_path, ": max_cameras must be at least 1"));
+    return file->Error(root["max_cameras"], "max_cameras must be at least 1");
   }
 
   std::string imu_file, imucam_file;
@@ -362,21 +252,6 @@ absl::StatusOr<OpenVinsConfig> ReadConfigFiles(const std::string& estimator_conf
   VISIM_YAML_TRY(ReadImuChain(beside(imu_file), &config.imu));
   VISIM_YAML_TRY(ReadCameraChain(beside(imucam_file), config.max_cameras, &config.cameras));
   return config;
-}
-
-}  // namespace
-
-absl::StatusOr<OpenVinsConfig> ReadOpenVinsConfig(const std::string& estimator_config_path) {
-  // Every lookup above checks the node's kind first; this is the net for an OpenCV assertion or
-  // library exception that a malformed file still reaches, so that it becomes an error instead
-  // of an abort.
-  try {
-    return ReadConfigFiles(estimator_config_path);
-  } catch (const std::exception& e) {
-    return absl::InvalidArgumentError(absl::StrCat(estimator_config_path,
-                                                   " (or a chain file it names): not readable (",
-                                                   ExceptionText(e), ")"));
-  }
 }
 
 }  // namespace visim

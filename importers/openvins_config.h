@@ -1,8 +1,9 @@
 #ifndef VISIM_IMPORTERS_OPENVINS_CONFIG_H_
 #define VISIM_IMPORTERS_OPENVINS_CONFIG_H_
 
-// Reads an OpenVINS estimator config (OpenCV FileStorage YAML) with the two Kalibr chain files it
-// names (`relative_config_imu`, `relative_config_imucam`), keeping what a simulation needs.
+// Reads an OpenVINS estimator config (YAML, with or without OpenCV's "%YAML:1.0" first line) with
+// the two Kalibr chain files it names (`relative_config_imu`, `relative_config_imucam`), keeping
+// what a simulation needs.
 
 #include <string>
 #include <vector>
@@ -58,7 +59,7 @@ struct OpenVinsConfig {
   std::vector<OpenVinsCamera> cameras;  // the first max_cameras of the chain
 };
 
-// Errors name the file and the key. NotFound when a file cannot be opened.
+// Errors name the file, the line and the key. NotFound when a file cannot be opened.
 absl::StatusOr<OpenVinsConfig> ReadOpenVinsConfig(const std::string& estimator_config_path);
 
 }  // namespace visim

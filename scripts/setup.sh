@@ -14,6 +14,8 @@ PACKAGES=(
   libroslz4-dev libbz2-dev python3-rosbag python3-numpy python3-opencv
   # Readers somebody else wrote, for the format tests (PyYAML and OpenCV FileStorage)
   python3-yaml
+  # OpenVINS and Kalibr YAML files read by the importer (base/yaml_file)
+  libyaml-dev
   # gzip-compressed CSV outputs, and the readers that prove them (pandas, numpy)
   zlib1g-dev python3-pandas
   # PNG frames written and PNG/JPEG textures read by visim itself (io/png_file, io/jpeg_file)

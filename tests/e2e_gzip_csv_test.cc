@@ -8,14 +8,18 @@
 #include <string>
 
 #include "eval/trajectory_io.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "plugins/registry.h"
 #include "reader/visim_folder.h"
+#include "sim/output_sink.h"
 #include "tests/e2e_util.h"
 #include "tests/tool_runner.h"
 
 namespace visim::e2e {
 namespace {
 
+using ::testing::HasSubstr;
 using ::visim::testing::RunTool;
 
 std::string RunWith(const std::string& name, const std::string& compression) {
@@ -143,6 +147,20 @@ TEST(GzipCsvTest, ReadersSayWhatAGroundTruthCutToSomeColumnsLacks) {
                 std::string::npos)
           << python.output;
     }
+  }
+}
+
+// A gzip level without gzip was accepted and did nothing.
+TEST(GzipCsvTest, ALevelWithoutGzipIsAnError) {
+  auto sink = Registry<OutputSink>::Get().Create({{"type", "euroc"}, {"compression_level", 6}},
+                                                 "outputs[0]");
+  ASSERT_FALSE(sink.ok());
+  EXPECT_THAT(std::string(sink.status().message()),
+              HasSubstr("outputs[0].compression_level: 6 has no effect with compression \"none\""));
+  for (const nlohmann::json& params :
+       {nlohmann::json{{"type", "euroc"}, {"compression", "gzip"}, {"compression_level", 6}},
+        nlohmann::json{{"type", "euroc"}, {"compression_level", 1}}}) {
+    EXPECT_TRUE(Registry<OutputSink>::Get().Create(params, "outputs[0]").ok()) << params;
   }
 }
 

@@ -132,6 +132,8 @@ absl::Status ApplyCsvCompression(const std::string& compression, nlohmann::json*
     }
     if (output.is_object() && output.value("type", std::string()) == "euroc") {
       output["compression"] = compression;
+      // A gzip level the scene gave means nothing without gzip (and would be refused).
+      if (compression == "none") output.erase("compression_level");
     }
   }
   return absl::OkStatus();

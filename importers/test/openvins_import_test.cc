@@ -242,7 +242,7 @@ TEST(OpenVinsImportTest, ScalarOrListWhereAMappingBelongsIsAnError) {
     const char* text;
     const char* message;
   } cases[] = {
-      {"kalibr_imu_chain.yaml", "imu0: 3\n", "kalibr_imu_chain.yaml: imu0: expected a mapping"},
+      {"kalibr_imu_chain.yaml", "imu0: 3\n", "kalibr_imu_chain.yaml:1: imu0: expected a mapping"},
       {"kalibr_imu_chain.yaml", "imu0: [1, 2]\n", "imu0: expected a mapping"},
       {"kalibr_imucam_chain.yaml", "cam0: \"x\"\ncam1: 1\n", "cam0: expected a mapping"},
       {"kalibr_imucam_chain.yaml", "- 1\n- 2\n", "there is no cam0"},
@@ -258,34 +258,53 @@ TEST(OpenVinsImportTest, ScalarOrListWhereAMappingBelongsIsAnError) {
   }
 }
 
-// OpenCV 4.6's FileStorage never returns on an indented list followed by a key and a list at the
-// left margin (found by the fuzz target); such a file is not valid YAML and is refused first.
-TEST(OpenVinsImportTest, LineIndentedLessThanTheFirstIsRefusedBeforeOpenCvSeesIt) {
-  const std::string dir =
-      EurocCopy("indent", {{"kalibr_imucam_chain.yaml", "%YAML:1.0\n  - 1\nTa:\n  - 1\n"}});
-  auto config = ReadOpenVinsConfig(dir + "/estimator_config.yaml");
-  ASSERT_FALSE(config.ok());
-  EXPECT_THAT(std::string(config.status().message()),
-              HasSubstr("kalibr_imucam_chain.yaml:3: indented less than the document's first "
-                        "line (2)"));
-  // The same after a line that starts like a document marker but is not one.
-  const std::string dir2 = EurocCopy(
-      "indent_marker", {{"kalibr_imucam_chain.yaml", "%YAML:1.0\n    - [ 0.0 ]\n----Y%M\n"}});
-  auto config2 = ReadOpenVinsConfig(dir2 + "/estimator_config.yaml");
-  ASSERT_FALSE(config2.ok());
-  EXPECT_THAT(std::string(config2.status().message()),
-              HasSubstr("kalibr_imucam_chain.yaml:3: indented less than"));
+// Files that OpenCV 4.6's FileStorage never returned on (an indented list followed by a key and a
+// list at the left margin, with or without a line that looks like a document marker) or threw
+// std::length_error on (found by the fuzz target, when the importer used OpenCV) are YAML errors
+// that name the file and the line.
+TEST(OpenVinsImportTest, FilesThatHungOrThrewInOpenCvAreYamlErrors) {
+  const struct {
+    const char* file;
+    const char* text;
+    const char* message;
+  } cases[] = {
+      {"kalibr_imucam_chain.yaml", "%YAML:1.0\n  - 1\nTa:\n  - 1\n",
+       "kalibr_imucam_chain.yaml:3:1: not valid YAML: did not find expected <document start>"},
+      {"kalibr_imucam_chain.yaml", "%YAML:1.0\n    - [ 0.0 ]\n----Y%M\n",
+       "kalibr_imucam_chain.yaml:3:1: not valid YAML"},
+      {"estimator_config.yaml", " k:)\n :", "estimator_config.yaml:2:2: not valid YAML"},
+  };
+  int i = 0;
+  for (const auto& c : cases) {
+    const std::string dir = EurocCopy(absl::StrCat("opencv_hang_", i++), {{c.file, c.text}});
+    auto config = ReadOpenVinsConfig(dir + "/estimator_config.yaml");
+    ASSERT_FALSE(config.ok()) << c.text;
+    EXPECT_EQ(config.status().code(), absl::StatusCode::kInvalidArgument) << c.text;
+    EXPECT_THAT(std::string(config.status().message()), HasSubstr(c.message)) << c.text;
+  }
 }
 
-// OpenCV 4.6's parser throws std::length_error (not a cv::Exception) on this file (found by the
-// fuzz target); it was an uncaught exception: an abort.
-TEST(OpenVinsImportTest, LibraryExceptionInTheParserIsAnError) {
-  const std::string dir = EurocCopy("length_error", {{"estimator_config.yaml", " k:)\n :"}});
+// A value of the wrong kind is named with its line; comments after values are not part of them.
+TEST(OpenVinsImportTest, WrongValuesNameTheirLine) {
+  std::string estimator = Text("importers/testdata/euroc_mav/estimator_config.yaml");
+  const std::string key = "max_cameras: 2";
+  const size_t at = estimator.find(key);
+  ASSERT_NE(at, std::string::npos);
+  const int line =
+      1 + static_cast<int>(std::count(estimator.begin(), estimator.begin() + at, '\n'));
+  estimator.replace(at, key.size(), "max_cameras: 2.5");
+  const std::string dir = EurocCopy("fraction", {{"estimator_config.yaml", estimator}});
   auto config = ReadOpenVinsConfig(dir + "/estimator_config.yaml");
   ASSERT_FALSE(config.ok());
-  EXPECT_EQ(config.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(std::string(config.status().message()),
-              HasSubstr("estimator_config.yaml: not a readable YAML file"));
+              HasSubstr(absl::StrCat("estimator_config.yaml:", line,
+                                     ": max_cameras: expected a whole number")));
+  // The original reads, its inline comments left out of the strings.
+  auto original = ReadOpenVinsConfig("importers/testdata/euroc_mav/estimator_config.yaml");
+  ASSERT_TRUE(original.ok()) << original.status();
+  EXPECT_EQ(original->cameras[0].distortion_model, "radtan");
+  EXPECT_EQ(original->max_cameras, 2);
+  EXPECT_TRUE(original->use_stereo);
 }
 
 }  // namespace visim

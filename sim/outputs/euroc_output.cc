@@ -71,7 +71,17 @@ struct EurocParams {
           .Doc(
               "gzip: every CSV file is written as <name>.csv.gz (pandas and numpy read it as is)"));
     v("compression_level", compression_level,
-      Field().Range(1, 9).Doc("gzip level: 1 fastest, 9 smallest"));
+      Field().Range(1, 9).Doc("gzip level: 1 fastest, 9 smallest; with compression \"gzip\""));
+  }
+  // A level other than the default only matters with gzip; without it, it is almost surely a
+  // forgotten `compression` (the default level cannot be told from one not given, and is fine).
+  void Validate(const std::string& path, ConfigErrors* errors) const {
+    if (compression == "none" && compression_level != EurocParams().compression_level) {
+      errors->Add(JoinPath(path, "compression_level"),
+                  absl::StrCat(compression_level,
+                               " has no effect with compression \"none\"; set compression to "
+                               "\"gzip\" or leave the level out"));
+    }
   }
 };
 

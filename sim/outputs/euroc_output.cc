@@ -106,12 +106,51 @@ class ImuFile : public EventSink {
   StampedRows block_{6};
 };
 
+// The ground truth's 16 columns after the stamp, as EuRoC heads them.
+constexpr const char* kGroundTruthHeads[16] = {"p_RS_R_x [m]",
+                                               "p_RS_R_y [m]",
+                                               "p_RS_R_z [m]",
+                                               "q_RS_w []",
+                                               "q_RS_x []",
+                                               "q_RS_y []",
+                                               "q_RS_z []",
+                                               "v_RS_R_x [m s^-1]",
+                                               "v_RS_R_y [m s^-1]",
+                                               "v_RS_R_z [m s^-1]",
+                                               "b_w_RS_S_x [rad s^-1]",
+                                               "b_w_RS_S_y [rad s^-1]",
+                                               "b_w_RS_S_z [rad s^-1]",
+                                               "b_a_RS_S_x [m s^-2]",
+                                               "b_a_RS_S_y [m s^-2]",
+                                               "b_a_RS_S_z [m s^-2]"};
+
+// What "groundtruth_columns" writes: columns [first, end) of the 16, into `file`.
+struct GroundTruthColumns {
+  int first;
+  int end;
+  const char* file;
+};
+GroundTruthColumns GroundTruthColumnsFor(const std::string& choice) {
+  if (choice == "biases") return {10, 16, "biases.csv"};
+  if (choice == "pose_velocity") return {0, 10, "data.csv"};
+  return {0, 16, "data.csv"};  // "all"
+}
+
 // mav0/state_groundtruth_estimate0/data.csv (or biases.csv)
 class GroundTruthFile : public EventSink {
  public:
-  // Columns [first, end) of the 16 after the stamp.
-  GroundTruthFile(double rate_hz, int first_column, int end_column)
-      : first_column_(first_column), block_(end_column - first_column), rate_(rate_hz) {}
+  GroundTruthFile(double rate_hz, GroundTruthColumns columns)
+      : columns_(columns), block_(columns.end - columns.first), rate_(rate_hz) {}
+
+  const char* file_name() const { return columns_.file; }
+  void WriteHeader() {
+    writer.Append("#timestamp [ns]");
+    for (int c = columns_.first; c < columns_.end; ++c) {
+      writer.Append(",");
+      writer.Append(kGroundTruthHeads[c]);
+    }
+    writer.EndLine();
+  }
 
   void OnImu(const ImuSample& s) override {
     if (!rate_.Take(s.t)) return;
@@ -136,7 +175,7 @@ class GroundTruthFile : public EventSink {
                                s.bias_accel.x(),
                                s.bias_accel.y(),
                                s.bias_accel.z()};
-    block_.Add(s.t, values + first_column_, &writer);
+    block_.Add(s.t, values + columns_.first, &writer);
     ++rows;
   }
   // Writes the rows held back; before the writer closes.
@@ -146,7 +185,7 @@ class GroundTruthFile : public EventSink {
   int64_t rows = 0;
 
  private:
-  int first_column_;
+  GroundTruthColumns columns_;
   StampedRows block_;
   GroundTruthRate rate_;
 };
@@ -218,8 +257,8 @@ class EurocOutput : public OutputSink {
   }
   explicit EurocOutput(const Params& params)
       : params_(params),
-        groundtruth_(params.groundtruth_rate_hz, params.groundtruth_columns == "biases" ? 10 : 0,
-                     params.groundtruth_columns == "pose_velocity" ? 10 : 16) {}
+        groundtruth_(params.groundtruth_rate_hz,
+                     GroundTruthColumnsFor(params.groundtruth_columns)) {}
 
   absl::Status Open(const OutputContext& context) override {
     context_ = context;
@@ -237,23 +276,10 @@ class EurocOutput : public OutputSink {
     }
     if (context.imu != nullptr && params_.groundtruth) {
       VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(mav0 + "/state_groundtruth_estimate0"));
-      const bool biases_only = params_.groundtruth_columns == "biases";
-      TextWriter& groundtruth = groundtruth_.writer;
-      VISIM_RETURN_IF_ERROR(OpenCsv(absl::StrCat(mav0, "/state_groundtruth_estimate0/",
-                                                 biases_only ? "biases.csv" : "data.csv"),
-                                    &groundtruth));
-      groundtruth.Append("#timestamp [ns]");
-      if (!biases_only) {
-        groundtruth.Append(
-            ",p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],"
-            "q_RS_z [],v_RS_R_x [m s^-1],v_RS_R_y [m s^-1],v_RS_R_z [m s^-1]");
-      }
-      if (params_.groundtruth_columns != "pose_velocity") {
-        groundtruth.Append(
-            ",b_w_RS_S_x [rad s^-1],b_w_RS_S_y [rad s^-1],b_w_RS_S_z [rad s^-1],"
-            "b_a_RS_S_x [m s^-2],b_a_RS_S_y [m s^-2],b_a_RS_S_z [m s^-2]");
-      }
-      groundtruth.EndLine();
+      VISIM_RETURN_IF_ERROR(
+          OpenCsv(absl::StrCat(mav0, "/state_groundtruth_estimate0/", groundtruth_.file_name()),
+                  &groundtruth_.writer));
+      groundtruth_.WriteHeader();
     }
     return OpenCameras(mav0);
   }

@@ -16,9 +16,12 @@ namespace visim {
 namespace {
 
 // The text of a plain number without the '+' YAML allows in front, which std::from_chars does
-// not take; false when nothing is left.
+// not take; false when nothing is left or a second sign follows.
 bool UnsignedOrMinus(absl::string_view text, absl::string_view* out) {
-  if (!text.empty() && text[0] == '+') text.remove_prefix(1);
+  if (!text.empty() && text[0] == '+') {
+    text.remove_prefix(1);
+    if (!text.empty() && text[0] == '-') return false;
+  }
   if (text.empty() || text[0] == '+') return false;
   *out = text;
   return true;

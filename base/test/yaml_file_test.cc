@@ -66,7 +66,7 @@ TEST(YamlFileTest, LookupsOnTheWrongKindGiveAMissingNode) {
 TEST(YamlFileTest, NumbersIntegersAndNulls) {
   const YamlNode root = Parse(
       "a: 400\nb: -1.5e-3\nc: +2\nd: .5\ne: \"7\"\nf: 1e400\ng: .inf\nh: nan\ni: 0x10\nj: 1_000\n"
-      "k:\nl: ~\nm: null\nn: \"\"\no: 2.0\np: 3000000000\nq: 1.\n");
+      "k:\nl: ~\nm: null\nn: \"\"\no: 2.0\np: 3000000000\nq: 1.\nr: +-1\ns: ++1\nt: -e\nu: 1-2\n");
   double d = 0;
   int i = 0;
   EXPECT_TRUE(root["a"].number(&d));
@@ -82,8 +82,9 @@ TEST(YamlFileTest, NumbersIntegersAndNulls) {
   EXPECT_TRUE(root["q"].number(&d));
   EXPECT_EQ(d, 1.0);
   // Quoted text is a string; out of range, non-finite, hex and underscores are not numbers.
-  for (const char* key : {"e", "f", "g", "h", "i", "j", "k", "n"}) {
+  for (const char* key : {"e", "f", "g", "h", "i", "j", "k", "n", "r", "s", "t", "u"}) {
     EXPECT_FALSE(root[key].number(&d)) << key;
+    EXPECT_FALSE(root[key].integer(&i)) << key;
   }
   EXPECT_FALSE(root["o"].integer(&i));
   EXPECT_FALSE(root["p"].integer(&i));

@@ -81,11 +81,9 @@ run() {  # name, inputs for the fixed-seed run, corpus folders...
   "$work/$name" "${budget[@]}" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
     -print_final_stats=1 -artifact_prefix="$artifacts/$name-" "$scratch" "$@" 2>&1 | tail -n 15
 }
-# Input counts: about 10-20 s per target on an idle machine. The OpenVINS importer's is smaller:
-# OpenCV 4.6's YAML parser, which it still uses, has infinite loops the importer does not yet
-# screen out (longer runs find them; tests/fuzz/README.md), and this test is to catch visim's bugs.
+# Input counts: about 10-20 s per target on an idle machine.
 run json_fuzzer 150000 "$root/tests/fuzz/corpus/json"
 run pose_file_fuzzer 60000 "$root/tests/fuzz/corpus/tum" "$root/tests/fuzz/corpus/euroc"
-run openvins_config_fuzzer 8000 "$root/tests/fuzz/corpus/openvins"
+run openvins_config_fuzzer 30000 "$root/tests/fuzz/corpus/openvins"
 run scene_fuzzer 30000 "$root/tests/fuzz/corpus/scene"
 echo "fuzzers passed (${seconds:-fixed-seed} run)"

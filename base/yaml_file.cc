@@ -6,6 +6,7 @@
 #include <charconv>
 #include <climits>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <system_error>
 
@@ -31,12 +32,12 @@ bool UnsignedOrMinus(absl::string_view text, absl::string_view* out) {
 
 bool YamlNode::null() const {
   if (missing()) return true;
-  return is_scalar() && !quoted_ && (text_.empty() || text_ == "~" || text_ == "null");
+  return is_scalar() && !string_only_ && (text_.empty() || text_ == "~" || text_ == "null");
 }
 
 bool YamlNode::number(double* value) const {
   absl::string_view text;
-  if (!is_scalar() || quoted_ || !UnsignedOrMinus(text_, &text)) return false;
+  if (!is_scalar() || string_only_ || !UnsignedOrMinus(text_, &text)) return false;
   // Only decimal text: std::from_chars also reads "inf" and "nan", which are not numbers here.
   if (!std::all_of(text.begin(), text.end(), [](char c) {
         return (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.' || c == 'e' || c == 'E';
@@ -54,7 +55,10 @@ bool YamlNode::number(double* value) const {
 
 bool YamlNode::integer(int* value) const {
   absl::string_view text;
-  if (!is_scalar() || quoted_ || !UnsignedOrMinus(text_, &text)) return false;
+  if (!is_scalar() || string_only_ || !UnsignedOrMinus(text_, &text)) return false;
+  // "010" is 8 to YAML 1.1 readers (PyYAML, OpenCV) and 10 to others: neither is assumed.
+  const size_t digits = text[0] == '-' ? 1 : 0;
+  if (text.size() > digits + 1 && text[digits] == '0') return false;
   int parsed = 0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), parsed);
   if (error != std::errc() || end != text.data() + text.size()) return false;
@@ -97,7 +101,12 @@ class YamlTreeBuilder {
           node.line_ = line;
           node.text_.assign(reinterpret_cast<const char*>(event.event.data.scalar.value),
                             event.event.data.scalar.length);
-          node.quoted_ = event.event.data.scalar.style != YAML_PLAIN_SCALAR_STYLE;
+          // A quoted scalar is a string, and so is one tagged as anything but a number
+          // (`!!str 9.81`, OpenCV's `!!opencv-matrix` on a scalar).
+          const char* tag = reinterpret_cast<const char*>(event.event.data.scalar.tag);
+          node.string_only_ = event.event.data.scalar.style != YAML_PLAIN_SCALAR_STYLE ||
+                              (tag != nullptr && std::strcmp(tag, YAML_INT_TAG) != 0 &&
+                               std::strcmp(tag, YAML_FLOAT_TAG) != 0);
           if (absl::Status s = Add(std::move(node)); !s.ok()) return s;
           break;
         }
@@ -200,9 +209,15 @@ class YamlTreeBuilder {
     const std::string problem =
         EchoValue(parser.problem != nullptr ? parser.problem : "unknown error", kMaxEchoedMessage);
     if (parser.error == YAML_READER_ERROR) {
-      // An encoding error gives a byte offset, not a line.
+      // An encoding error gives a byte offset, not a line: count the breaks before it ("\n",
+      // "\r\n" or a lone "\r", as libyaml counts them in ASCII text).
       const size_t offset = std::min(parser.problem_offset, text.size());
-      const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + offset, '\n'));
+      int line = 1;
+      for (size_t i = 0; i < offset; ++i) {
+        if (text[i] == '\n' || (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n'))) {
+          ++line;
+        }
+      }
       return Error(line, absl::StrCat("not valid YAML: ", problem));
     }
     std::string context;

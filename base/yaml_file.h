@@ -33,8 +33,9 @@ class YamlNode {
 
   // A scalar's text, as YAML reads it (an inline comment is not part of it); empty otherwise.
   const std::string& text() const { return text_; }
-  // Whether the scalar was written in quotes (then it is a string, never a number or null).
-  bool quoted() const { return quoted_; }
+  // Whether the scalar is a string whatever its text: written in quotes, or tagged as anything
+  // but a number (`!!str 9.81`). Such a scalar is never a number or null.
+  bool string_only() const { return string_only_; }
   // Missing, or a plain scalar YAML reads as null: empty (`key:`), `~` or `null`.
   bool null() const;
   // A plain scalar that is a finite number (decimal, optional sign, fraction and exponent).
@@ -54,7 +55,7 @@ class YamlNode {
 
   Kind kind_ = Kind::kMissing;
   int line_ = 0;
-  bool quoted_ = false;
+  bool string_only_ = false;
   std::string text_;
   std::vector<std::string> keys_;
   std::vector<YamlNode> items_;

@@ -1,5 +1,6 @@
 #include "importers/openvins_config.h"
 
+#include <cmath>
 #include <filesystem>
 #include <type_traits>
 #include <utility>
@@ -14,6 +15,11 @@
 namespace visim {
 namespace {
 
+// The largest image side a camera chain may give (visim's lenses take any size below it).
+constexpr int kMaxPixels = 1 << 20;
+// The largest YAML file read (real ones are a few kilobytes).
+constexpr size_t kMaxFileBytes = 1 << 20;
+
 #define VISIM_YAML_TRY(expr)        \
   do {                              \
     const absl::Status s_ = (expr); \
@@ -26,16 +32,36 @@ class YamlFile {
   static absl::StatusOr<YamlFile> Open(const std::string& path) {
     absl::StatusOr<std::string> text = ReadWholeFile(path);
     if (!text.ok()) return text.status();
-    if (text->find_first_not_of(" \t\r\n") == std::string::npos) {
+    // Real configs and chains are a few kilobytes; the tree of a huge file would take far more
+    // memory than the file (every value is read, also those the importer ignores).
+    if (text->size() > kMaxFileBytes) {
+      return absl::InvalidArgumentError(absl::StrCat(path, ": ", text->size(),
+                                                     " bytes; an OpenVINS or Kalibr YAML file is "
+                                                     "at most ",
+                                                     kMaxFileBytes));
+    }
+    // OpenVINS's own files begin with OpenCV's "%YAML:1.0" line, which is not a YAML directive
+    // (that is "%YAML 1.1"); Kalibr's have none. The line is blanked (after a byte order mark, if
+    // any), so line numbers stay the file's.
+    const size_t start = absl::StartsWith(*text, "\xEF\xBB\xBF") ? 3 : 0;
+    if (absl::StartsWith(absl::string_view(*text).substr(start), "%YAML:")) {
+      const size_t line_end = text->find_first_of("\r\n", start);
+      text->erase(start, line_end == std::string::npos ? std::string::npos : line_end - start);
+    }
+    if (text->find_first_not_of(" \t\r\n", start) == std::string::npos) {
       return absl::InvalidArgumentError(
           absl::StrCat(path, ": the file is empty (expected an OpenVINS or Kalibr YAML file)"));
     }
-    // OpenVINS's own files begin with OpenCV's "%YAML:1.0" line, which is not a YAML directive
-    // (that is "%YAML 1.1"); Kalibr's have none. The line is blanked, so line numbers stay the
-    // file's.
-    if (absl::StartsWith(*text, "%YAML:")) text->erase(0, text->find('\n'));
     absl::StatusOr<YamlNode> root = ParseYaml(*text, path);
     if (!root.ok()) return root.status();
+    if (!root->is_mapping()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, root->line() > 0 ? absl::StrCat(":", root->line()) : std::string(),
+                       ": expected a mapping of keys at the top (`key: value` lines), found ",
+                       root->missing()     ? "no value"
+                       : root->is_scalar() ? "a single value"
+                                           : "a list"));
+    }
     return YamlFile(path, *std::move(root));
   }
 
@@ -145,6 +171,8 @@ absl::Status ReadImuChain(const std::string& path, OpenVinsImu* imu) {
   VISIM_YAML_TRY(
       file->Optional(node, "accelerometer_random_walk", where, &imu->accelerometer_random_walk));
   VISIM_YAML_TRY(file->Optional(node, "model", where, &imu->model));
+  // OpenVINS takes "calibrated" as another name of "kalibr" (its chain files list the three).
+  if (imu->model == "calibrated") imu->model = "kalibr";
   VISIM_YAML_TRY(file->Matrix(node, "Tw", where, &imu->Tw));
   VISIM_YAML_TRY(file->Matrix(node, "Ta", where, &imu->Ta));
   VISIM_YAML_TRY(file->Matrix(node, "R_IMUtoGYRO", where, &imu->R_IMUtoGYRO));
@@ -177,14 +205,24 @@ absl::Status ReadCameraChain(const std::string& path, int max_cameras,
     cam.intrinsics = Eigen::Vector4d(values[0], values[1], values[2], values[3]);
     VISIM_YAML_TRY(file->Numbers(node, "distortion_coeffs", where, 4, true, &cam.distortion));
     VISIM_YAML_TRY(file->Numbers(node, "resolution", where, 2, true, &values));
+    // Whole pixel counts, checked before the cast (a huge number would not fit an int).
+    const auto pixels = [](double v) { return v >= 1 && v <= kMaxPixels && v == std::floor(v); };
+    if (!pixels(values[0]) || !pixels(values[1])) {
+      return file->Error(node["resolution"],
+                         absl::StrCat(where,
+                                      "resolution: expected a width and a height in whole "
+                                      "pixels, 1 to ",
+                                      kMaxPixels));
+    }
     cam.width = static_cast<int>(values[0]);
     cam.height = static_cast<int>(values[1]);
     // Kalibr writes T_cam_imu; OpenVINS's own files use T_imu_cam. One of them is required.
     const bool has_imu_cam = !node["T_imu_cam"].null();
     const bool has_cam_imu = !node["T_cam_imu"].null();
     if (has_imu_cam == has_cam_imu) {
-      return file->Error(node, where + (has_imu_cam ? "has both T_imu_cam and T_cam_imu"
-                                                    : "needs T_imu_cam (or Kalibr's T_cam_imu)"));
+      return file->Error(node,
+                         cam.name + (has_imu_cam ? ": has both T_imu_cam and T_cam_imu"
+                                                 : ": needs T_imu_cam (or Kalibr's T_cam_imu)"));
     }
     if (has_imu_cam) {
       VISIM_YAML_TRY(file->Matrix(node, "T_imu_cam", where, &cam.T_imu_cam));

@@ -48,9 +48,9 @@ TEST(YamlFileTest, ReadsMappingsSequencesAndScalarsWithTheirLines) {
   EXPECT_EQ(fx, 458.654);
   EXPECT_EQ(cam["T_imu_cam"].items()[1].line(), 6);
   EXPECT_EQ(cam["model"].text(), "radtan");
-  EXPECT_TRUE(cam["model"].quoted());
+  EXPECT_TRUE(cam["model"].string_only());
   EXPECT_EQ(cam["name"].text(), "plain text");
-  EXPECT_FALSE(cam["name"].quoted());
+  EXPECT_FALSE(cam["name"].string_only());
 }
 
 TEST(YamlFileTest, LookupsOnTheWrongKindGiveAMissingNode) {
@@ -66,7 +66,8 @@ TEST(YamlFileTest, LookupsOnTheWrongKindGiveAMissingNode) {
 TEST(YamlFileTest, NumbersIntegersAndNulls) {
   const YamlNode root = Parse(
       "a: 400\nb: -1.5e-3\nc: +2\nd: .5\ne: \"7\"\nf: 1e400\ng: .inf\nh: nan\ni: 0x10\nj: 1_000\n"
-      "k:\nl: ~\nm: null\nn: \"\"\no: 2.0\np: 3000000000\nq: 1.\nr: +-1\ns: ++1\nt: -e\nu: 1-2\n");
+      "k:\nl: ~\nm: null\nn: \"\"\no: 2.0\np: 3000000000\nq: 1.\nr: +-1\ns: ++1\nt: -e\nu: 1-2\n"
+      "v: 010\nw: -07\nx: 0\ny: !!str 9.81\nz: !!float 2.5\naa: !!int 3\nab: !!opencv-matrix 1\n");
   double d = 0;
   int i = 0;
   EXPECT_TRUE(root["a"].number(&d));
@@ -86,6 +87,19 @@ TEST(YamlFileTest, NumbersIntegersAndNulls) {
     EXPECT_FALSE(root[key].number(&d)) << key;
     EXPECT_FALSE(root[key].integer(&i)) << key;
   }
+  // Leading zeros are octal to YAML 1.1 readers and decimal to others: not a whole number here.
+  EXPECT_FALSE(root["v"].integer(&i));
+  EXPECT_FALSE(root["w"].integer(&i));
+  EXPECT_TRUE(root["x"].integer(&i));
+  EXPECT_EQ(i, 0);
+  // A tag other than a number's makes a string.
+  EXPECT_FALSE(root["y"].number(&d));
+  EXPECT_TRUE(root["y"].string_only());
+  EXPECT_FALSE(root["ab"].number(&d));
+  EXPECT_TRUE(root["z"].number(&d));
+  EXPECT_EQ(d, 2.5);
+  EXPECT_TRUE(root["aa"].integer(&i));
+  EXPECT_EQ(i, 3);
   EXPECT_FALSE(root["o"].integer(&i));
   EXPECT_FALSE(root["p"].integer(&i));
   for (const char* key : {"k", "l", "m", "absent"}) EXPECT_TRUE(root[key].null()) << key;
@@ -127,6 +141,9 @@ TEST(YamlFileTest, EmptyOrCommentOnlyTextHasAMissingRoot) {
 
 TEST(YamlFileTest, InvalidUtf8IsAnErrorWithItsLine) {
   EXPECT_THAT(ErrorOf("a: 1\nb: \xff\xfe\n"), HasSubstr("x.yaml:2: not valid YAML"));
+  // Lines end in "\r\n" or a lone "\r" too.
+  EXPECT_THAT(ErrorOf("a: 1\r\nb: 2\r\nc: \xff\n"), HasSubstr("x.yaml:3: not valid YAML"));
+  EXPECT_THAT(ErrorOf("a: 1\rb: 2\rc: \xff\r"), HasSubstr("x.yaml:3: not valid YAML"));
 }
 
 // The inputs that made OpenCV 4.6's FileStorage loop forever (found by the fuzz target) are

@@ -136,7 +136,7 @@ TEST_F(BadConfigTest, MissingExtrinsicsIsAnError) {
   Replace("kalibr_imucam_chain.yaml", "T_imu_cam", "T_other");
   auto config = ReadOpenVinsConfig(dir_ + "/estimator_config.yaml");
   ASSERT_FALSE(config.ok());
-  EXPECT_THAT(config.status().message(), HasSubstr("cam0.needs T_imu_cam"));
+  EXPECT_THAT(config.status().message(), HasSubstr("cam0: needs T_imu_cam"));
 }
 
 TEST_F(BadConfigTest, TooFewCamerasForMaxCameras) {
@@ -245,8 +245,17 @@ TEST(OpenVinsImportTest, ScalarOrListWhereAMappingBelongsIsAnError) {
       {"kalibr_imu_chain.yaml", "imu0: 3\n", "kalibr_imu_chain.yaml:1: imu0: expected a mapping"},
       {"kalibr_imu_chain.yaml", "imu0: [1, 2]\n", "imu0: expected a mapping"},
       {"kalibr_imucam_chain.yaml", "cam0: \"x\"\ncam1: 1\n", "cam0: expected a mapping"},
-      {"kalibr_imucam_chain.yaml", "- 1\n- 2\n", "there is no cam0"},
-      {"estimator_config.yaml", "- 1\n", "relative_config_imu and relative_config_imucam"},
+      {"kalibr_imucam_chain.yaml", "- 1\n- 2\n",
+       "kalibr_imucam_chain.yaml:1: expected a mapping of keys at the top (`key: value` lines), "
+       "found a list"},
+      {"estimator_config.yaml", "- 1\n", "estimator_config.yaml:1: expected a mapping of keys"},
+      {"estimator_config.yaml", "# only a comment\n",
+       "estimator_config.yaml: expected a mapping of keys at the top (`key: value` lines), found "
+       "no value"},
+      {"kalibr_imu_chain.yaml", "just text\n",
+       "kalibr_imu_chain.yaml:1: expected a mapping of "
+       "keys at the top (`key: value` lines), found a "
+       "single value"},
   };
   int i = 0;
   for (const auto& c : cases) {
@@ -282,6 +291,58 @@ TEST(OpenVinsImportTest, FilesThatHungOrThrewInOpenCvAreYamlErrors) {
     EXPECT_EQ(config.status().code(), absl::StatusCode::kInvalidArgument) << c.text;
     EXPECT_THAT(std::string(config.status().message()), HasSubstr(c.message)) << c.text;
   }
+}
+
+// A resolution beyond an int was cast to one (undefined behaviour, found by the fuzz target).
+TEST(OpenVinsImportTest, ResolutionMustBeWholePixels) {
+  const std::string chain = Text("importers/testdata/euroc_mav/kalibr_imucam_chain.yaml");
+  const std::string key = "resolution: [752, 480]";
+  const size_t at = chain.find(key);
+  ASSERT_NE(at, std::string::npos);
+  const int line = 1 + static_cast<int>(std::count(chain.begin(), chain.begin() + at, '\n'));
+  int i = 0;
+  for (const char* bad : {"[7e37, 480]", "[752.5, 480]", "[0, 480]", "[752, -480]"}) {
+    std::string edited = chain;
+    edited.replace(at, key.size(), std::string("resolution: ") + bad);
+    const std::string dir =
+        EurocCopy(absl::StrCat("resolution_", i++), {{"kalibr_imucam_chain.yaml", edited}});
+    auto config = ReadOpenVinsConfig(dir + "/estimator_config.yaml");
+    ASSERT_FALSE(config.ok()) << bad;
+    EXPECT_THAT(std::string(config.status().message()),
+                HasSubstr(absl::StrCat("kalibr_imucam_chain.yaml:", line,
+                                       ": cam0.resolution: expected a width and a height in whole "
+                                       "pixels")))
+        << bad;
+  }
+}
+
+// OpenCV's first line is found after a byte order mark and before a lone "\r"; a file of it alone
+// is empty; OpenVINS's "calibrated" IMU model is its "kalibr".
+TEST(OpenVinsImportTest, DirectiveLineBomCarriageReturnsAndCalibrated) {
+  std::string estimator = Text("importers/testdata/euroc_mav/estimator_config.yaml");
+  std::string cr_only = estimator;
+  std::replace(cr_only.begin(), cr_only.end(), '\n', '\r');
+  std::string imu = Text("importers/testdata/euroc_mav/kalibr_imu_chain.yaml");
+  const std::string model = "model: \"kalibr\"";
+  const size_t at = imu.find(model);
+  ASSERT_NE(at, std::string::npos);
+  imu.replace(at, model.size(), "model: calibrated");
+  const std::string dir = EurocCopy("bom_cr", {{"estimator_config.yaml", "\xEF\xBB\xBF" + cr_only},
+                                               {"kalibr_imu_chain.yaml", imu}});
+  auto config = ReadOpenVinsConfig(dir + "/estimator_config.yaml");
+  ASSERT_TRUE(config.ok()) << config.status();
+  auto original = ReadOpenVinsConfig("importers/testdata/euroc_mav/estimator_config.yaml");
+  ASSERT_TRUE(original.ok()) << original.status();
+  EXPECT_EQ(config->max_cameras, original->max_cameras);
+  EXPECT_EQ(config->num_pts, 200);  // line 81 of the file
+  EXPECT_EQ(config->num_pts, original->num_pts);
+  EXPECT_EQ(config->imu.model, "kalibr");
+
+  const std::string only = EurocCopy("directive_only", {{"kalibr_imu_chain.yaml", "%YAML:1.0"}});
+  auto empty = ReadOpenVinsConfig(only + "/estimator_config.yaml");
+  ASSERT_FALSE(empty.ok());
+  EXPECT_THAT(std::string(empty.status().message()),
+              HasSubstr("kalibr_imu_chain.yaml: the file is empty"));
 }
 
 // A value of the wrong kind is named with its line; comments after values are not part of them.

@@ -67,6 +67,25 @@ TEST(CalibrationReadersTest, EveryYamlLoadsWithPyYamlAndOpenCvAndMatchesTheForma
   }
 }
 
+// Shortest round-trip "1e-04" has no point, which YAML 1.1 needs for a float: PyYAML (and so
+// Kalibr) read such noise densities as text. check_calibration_files.py fails on any number
+// PyYAML reads as text.
+TEST(CalibrationReadersTest, NoiseWithoutADecimalPointLoadsAsNumbers) {
+  nlohmann::json patch = kShortPerturbed;
+  patch["imu"]["gyro_noise"] = {{{"type", "openvins"},
+                                 {"gyroscope_noise_density", 0.0001},
+                                 {"gyroscope_random_walk", 2e-05}}};
+  patch["imu"]["accel_noise"] = {{{"type", "openvins"},
+                                  {"accelerometer_noise_density", 0.001},
+                                  {"accelerometer_random_walk", 3e-07}}};
+  const std::string dir = RunExample("tum_corridor_mono", patch);
+  EXPECT_THAT(ReadTextFile(dir + "/mav0/imu0/sensor.yaml"),
+              HasSubstr("gyroscope_noise_density: 1.0e-04\n"));
+  const testing::ToolResult result = CheckFolder(dir);
+  EXPECT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_THAT(result.output, HasSubstr(" 0 failures"));
+}
+
 // Transposes the 4x4 block of rows that follows `key:` (the first occurrence after `from`).
 void TransposeMatrixAfter(const std::string& path, const std::string& from,
                           const std::string& key) {

@@ -50,6 +50,30 @@ class Checker:
         return self.expect(ok, f"{what}: {a.tolist()} != {b.tolist()}")
 
 
+def leaves(node, where=""):
+    """(path, value) of every scalar below node."""
+    if isinstance(node, dict):
+        for key, value in node.items():
+            yield from leaves(value, f"{where}.{key}" if where else str(key))
+    elif isinstance(node, list):
+        for i, value in enumerate(node):
+            yield from leaves(value, f"{where}[{i}]")
+    else:
+        yield where, node
+
+
+def looks_like_number(value):
+    """A string that Python reads as a number: a number written so that PyYAML's YAML 1.1
+    resolver did not (such as 1e-04, which needs a point to be a YAML 1.1 float)."""
+    if not isinstance(value, str):
+        return False
+    try:
+        float(value)
+        return True
+    except ValueError:
+        return False
+
+
 def load_both(path, check):
     """The file through PyYAML, after checking that OpenCV reads the same top-level keys and
     that PyYAML's libyaml loader (CSafeLoader, which rejects a `%YAML 1.0` directive) reads what
@@ -67,6 +91,9 @@ def load_both(path, check):
     check.expect(storage.isOpened(), f"{path}: cv2.FileStorage cannot open it")
     opencv_keys = set(storage.root().keys())
     check.expect(isinstance(data, dict), f"{path}: PyYAML does not read a mapping")
+    for where, value in leaves(data):
+        check.expect(not looks_like_number(value),
+                     f"{path}: {where}: PyYAML reads the number {value!r} as text")
     check.expect(opencv_keys == set(data), f"{path}: OpenCV reads keys {sorted(opencv_keys)}, "
                  f"PyYAML {sorted(data)}")
     return data, storage

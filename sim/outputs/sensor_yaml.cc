@@ -14,9 +14,15 @@
 namespace visim {
 namespace {
 
+// Shortest round-trip text that YAML 1.1 readers also take as a number: their float needs a
+// point, so PyYAML (which Kalibr reads with) would load "1e-04" as a string; "1.0e-04" is the
+// same double to every reader. (The exponent's sign, which YAML 1.1 also needs, is always
+// written.)
 std::string Number(double v) {
   std::string s;
   AppendDouble(&s, v);
+  const size_t e = s.find('e');
+  if (e != std::string::npos && s.find('.') == std::string::npos) s.insert(e, ".0");
   return s;
 }
 

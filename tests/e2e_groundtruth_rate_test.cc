@@ -1,11 +1,13 @@
 // euroc.groundtruth_rate_hz: the ground truth at a chosen rate is a subset of the IMU stamps, and
 // each of its rows is byte for byte the full-rate file's row at that stamp. At 200 Hz from the
-// 400 Hz IMU (EuRoC's rates) it is every second sample; at 150 Hz (no whole ratio) the first
-// sample at or after each 1/150 s tick. The IMU file itself does not change.
+// 400 Hz IMU (EuRoC's rates) it is every second sample, with a row at each 10 Hz frame; at 150 Hz
+// (no whole ratio) the first sample at or after each 1/150 s tick. The ticks start where the
+// frames start. The IMU file itself does not change.
 
 #include <cmath>
 #include <iterator>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -56,6 +58,11 @@ TEST(GroundTruthRateTest, RowsAreTheFullRateRowsAtASubsetOfTheImuStamps) {
     by_stamp[full_rows[i].first] = full_rows[i].second;
   }
   const int64_t first = full_rows.front().first;
+  // The clock ticks from the simulated span's start, as the frame clock does: a frame is a tick
+  // (the scene's camera has no time offset), and the ticks are counted from it.
+  const auto frames = Rows(full.at("mav0/cam0/data.csv"));
+  ASSERT_GT(frames.size(), 10u);
+  const int64_t origin = frames.front().first;
 
   for (double rate_hz : {200.0, 150.0}) {
     SCOPED_TRACE(rate_hz);
@@ -67,21 +74,32 @@ TEST(GroundTruthRateTest, RowsAreTheFullRateRowsAtASubsetOfTheImuStamps) {
     // One row per tick of the chosen clock over the span the IMU covers.
     const double span_ns = static_cast<double>(full_rows.back().first - first);
     EXPECT_NEAR(static_cast<double>(rows.size()), std::floor(span_ns / period_ns) + 1, 1.0);
-    int64_t tick = 0;
+    // From the first tick at or after the first sample.
+    int64_t tick = static_cast<int64_t>(std::floor((first - origin) / period_ns)) - 1;
+    while (origin + std::llround(static_cast<double>(tick) * period_ns) < first) ++tick;
     for (size_t i = 0; i < rows.size(); ++i) {
       auto it = by_stamp.find(rows[i].first);
       ASSERT_NE(it, by_stamp.end()) << rows[i].first << " is not an IMU stamp";
       ASSERT_EQ(rows[i].second, it->second) << "row " << i;
       // The first IMU stamp at or after tick k = first + round(k / rate).
-      const int64_t due = first + std::llround(static_cast<double>(tick) * period_ns);
+      const int64_t due = origin + std::llround(static_cast<double>(tick) * period_ns);
       ASSERT_GE(rows[i].first, due) << "row " << i;
       if (it != by_stamp.begin()) {
         ASSERT_LT(std::prev(it)->first, due) << "row " << i;
       }
-      while (first + std::llround(static_cast<double>(tick) * period_ns) <= rows[i].first) ++tick;
+      while (origin + std::llround(static_cast<double>(tick) * period_ns) <= rows[i].first) ++tick;
     }
     if (rate_hz == 200.0) {
-      for (size_t i = 0; i < rows.size(); ++i) ASSERT_EQ(rows[i].second, full_rows[2 * i].second);
+      // Every second sample, from the second (the first falls between ticks), and so a row at
+      // every 10 Hz frame after the first sample.
+      for (size_t i = 0; i < rows.size(); ++i) {
+        ASSERT_EQ(rows[i].second, full_rows[2 * i + 1].second);
+      }
+      std::set<int64_t> stamps;
+      for (const auto& row : rows) stamps.insert(row.first);
+      for (const auto& frame : frames) {
+        if (frame.first >= first) EXPECT_EQ(stamps.count(frame.first), 1u) << frame.first;
+      }
     }
   }
 }

@@ -26,6 +26,7 @@ cc_library(
     name = "groundtruth_rate",
     hdrs = ["groundtruth_rate.h"],
     deps = [
+        "//base:status",
         "//trajectory:sample_clock",
         "//trajectory:time",
     ],

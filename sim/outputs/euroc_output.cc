@@ -143,6 +143,7 @@ class GroundTruthFile : public EventSink {
       : columns_(columns), block_(columns.end - columns.first), rate_(rate_hz) {}
 
   const char* file_name() const { return columns_.file; }
+  void Start(TimeNs origin) { rate_.Start(origin); }
   void WriteHeader() {
     writer.Append("#timestamp [ns]");
     for (int c = columns_.first; c < columns_.end; ++c) {
@@ -280,6 +281,7 @@ class EurocOutput : public OutputSink {
           OpenCsv(absl::StrCat(mav0, "/state_groundtruth_estimate0/", groundtruth_.file_name()),
                   &groundtruth_.writer));
       groundtruth_.WriteHeader();
+      groundtruth_.Start(context.simulated.begin);
     }
     return OpenCameras(mav0);
   }

@@ -2,12 +2,15 @@
 #define VISIM_SIM_OUTPUTS_GROUNDTRUTH_RATE_H_
 
 // Which IMU samples a ground-truth writer keeps at a chosen rate: every sample at rate 0, else
-// the first sample at or after each tick of a `rate_hz` clock that starts at the first sample.
+// the first sample at or after each tick of a `rate_hz` clock that ticks from the start of the
+// simulated span, as the camera frames do (from the first tick at or after the first sample).
 // The rows are then a subset of the IMU stamps with the full-rate rows' values; with the IMU rate
-// a whole multiple of the chosen one (400 Hz and EuRoC's 200 Hz) that is every n-th sample.
+// a whole multiple of the chosen one (400 Hz and EuRoC's 200 Hz) that is every n-th sample, and
+// a camera whose rate divides the chosen one (10 Hz into 200 Hz) finds a row at each frame.
 
 #include <optional>
 
+#include "base/status_macros.h"
 #include "trajectory/sample_clock.h"
 #include "trajectory/time.h"
 
@@ -17,15 +20,19 @@ class GroundTruthRate {
  public:
   explicit GroundTruthRate(double rate_hz) : rate_hz_(rate_hz) {}
 
+  // The clock's first tick: the start of the simulated span (OutputContext::simulated), where
+  // the frame clocks start. Before the first Take.
+  void Start(TimeNs origin) {
+    if (rate_hz_ > 0) clock_.emplace(origin, rate_hz_);
+  }
+
   // Whether the sample stamped `t` is written; stamps must increase from call to call.
   bool Take(TimeNs t) {
     if (rate_hz_ <= 0) return true;
-    if (!clock_.has_value()) {
-      clock_.emplace(t, rate_hz_);
-      next_tick_ = clock_->At(1);
-      return true;
-    }
-    if (t < next_tick_) return false;
+    VISIM_CHECK(clock_.has_value()) << "GroundTruthRate::Take before Start";
+    // The first tick at or after the first sample.
+    if (!next_tick_.has_value()) next_tick_ = clock_->At(clock_->FirstAfter(t - 1));
+    if (t < *next_tick_) return false;
     next_tick_ = clock_->At(clock_->FirstAfter(t));
     return true;
   }
@@ -33,7 +40,7 @@ class GroundTruthRate {
  private:
   double rate_hz_;
   std::optional<SampleClock> clock_;
-  TimeNs next_tick_ = 0;
+  std::optional<TimeNs> next_tick_;
 };
 
 }  // namespace visim

@@ -264,6 +264,7 @@ class RosbagOutput : public OutputSink {
 
 absl::Status RosbagOutput::Open(const OutputContext& context) {
   context_ = context;
+  groundtruth_rate_.Start(context.simulated.begin);
   path_ = context.dir + "/" + params_.filename;
   VISIM_ASSIGN_OR_RETURN(
       writer_, BagWriter::Create(path_,

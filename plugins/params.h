@@ -260,7 +260,12 @@ class InputFileChecker {
   template <typename T>
   void operator()(const char* key, T& value, const Field& field = Field()) {
     if constexpr (std::is_same_v<T, std::string>) {
-      if (!field.input_path || value.empty()) return;
+      if (!field.input_path) return;
+      if (value.empty()) {
+        // An optional file may be left out; a required one given as "" names no file.
+        if (field.required) errors_->Add(JoinPath(path_, key), "is empty: name a file");
+        return;
+      }
       const absl::Status readable = CheckInputFile(value);
       if (!readable.ok()) errors_->Add(JoinPath(path_, key), readable.message());
     } else if constexpr (HasFields<T>::value) {

@@ -88,6 +88,7 @@ cc_binary(
     srcs = ["import_openvins_main.cc"],
     deps = [
         ":cli",
+        "//base:input_file",
         "//importers:openvins_config",
         "//importers:openvins_scene",
         "//sim:all_builtin_plugins",

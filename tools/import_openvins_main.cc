@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
+#include "absl/strings/str_cat.h"
+#include "base/input_file.h"
 #include "importers/openvins_config.h"
 #include "importers/openvins_scene.h"
 #include "io/atomic_file.h"
@@ -42,7 +44,16 @@ int main(int argc, char** argv) {
   if (!config.ok()) return visim::cli::Fail(kTool, config.status());
 
   std::string trajectory = absl::GetFlag(FLAGS_trajectory);
-  if (!trajectory.empty()) trajectory = visim::cli::ResolveUserPath(trajectory);
+  if (!trajectory.empty()) {
+    // Absolute: the scene reads a relative file from its own folder, not from here.
+    trajectory = std::filesystem::absolute(visim::cli::ResolveUserPath(trajectory))
+                     .lexically_normal()
+                     .string();
+    if (const absl::Status readable = visim::CheckInputFile(trajectory); !readable.ok()) {
+      return visim::cli::Fail(
+          kTool, absl::Status(readable.code(), absl::StrCat("--trajectory: ", readable.message())));
+    }
+  }
   const nlohmann::json scene =
       visim::SceneFromOpenVins(*config, absl::GetFlag(FLAGS_name), trajectory);
   // Validate what we produce, so an import never writes a scene that simulate would reject.

@@ -11,6 +11,7 @@ namespace visim {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 // A category that exists only in this test.
 class Shape {
@@ -66,9 +67,11 @@ class Circle : public Shape {
 // A shape read from a file, its input path in a nested params struct.
 struct OutlineSourceParams {
   std::string file;
+  std::string texture;  // optional
   template <typename V>
   void Fields(V& v) {
-    v("file", file, Field().InputPath());
+    v("file", file, Field().Required().InputPath());
+    v("texture", texture, Field().InputPath());
   }
 };
 struct TracedParams {
@@ -177,6 +180,14 @@ TEST(RegistryTest, AnUnreadableInputFileIsNamedByItsJsonPathWhenThePluginIsCreat
   auto readable =
       Registry<Shape>::Get().Create({{"type", "traced"}, {"source", {{"file", file}}}}, "s");
   EXPECT_TRUE(readable.ok()) << readable.status();
+
+  // A required file given as "" names none (it was "s.source.file: : cannot open file" from the
+  // plugin); an optional one may be "".
+  auto empty = Registry<Shape>::Get().Create(
+      {{"type", "traced"}, {"source", {{"file", ""}, {"texture", ""}}}}, "s");
+  ASSERT_FALSE(empty.ok());
+  EXPECT_THAT(empty.status().message(), HasSubstr("s.source.file: is empty: name a file"));
+  EXPECT_THAT(empty.status().message(), Not(HasSubstr("texture")));
 }
 
 TEST(RegistryTest, NestedPluginErrorsAreAllCollectedWithPaths) {

@@ -320,8 +320,9 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
         if (plan.layout == RunLayout::kShared) {
           SelectOutputs(OutputShare::kPerRun, &*scene);
           const std::string batch_dir = BatchDir(out_root, batch);
-          run_options.before_commit = [batch_dir](const std::string& staging) {
-            return LinkSharedFiles(batch_dir, staging);
+          run_options.before_commit = [batch_dir](const std::string& staging,
+                                                  nlohmann::json* summary) {
+            return LinkSharedFiles(batch_dir, staging, summary);
           };
         }
         // Parallel runs already use the cores; a lone run may use the second one.

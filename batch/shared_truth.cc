@@ -229,7 +229,8 @@ absl::Status EnsureSharedTruth(const nlohmann::json& batch_scene, const std::str
   return VerifySharedTruth(batch_dir);
 }
 
-absl::Status LinkSharedFiles(const std::string& batch_dir, const std::string& run_dir) {
+absl::Status LinkSharedFiles(const std::string& batch_dir, const std::string& run_dir,
+                             nlohmann::json* summary) {
   const std::string shared = absl::StrCat(batch_dir, "/", kSharedDirName);
   VISIM_ASSIGN_OR_RETURN(const nlohmann::json manifest,
                          ReadJsonFile(absl::StrCat(shared, "/", kSharedManifestName)));
@@ -263,12 +264,9 @@ absl::Status LinkSharedFiles(const std::string& batch_dir, const std::string& ru
   }
   // The run's summary.json lists the outputs the run wrote; it also names the files it links to,
   // so that a run folder read on its own says where the rest of its data is.
-  const std::string summary_path = absl::StrCat(run_dir, "/summary.json");
-  if (!linked.empty() && fs::is_regular_file(summary_path, ec)) {
-    VISIM_ASSIGN_OR_RETURN(nlohmann::json summary, ReadJsonFile(summary_path));
-    summary["shared_files"] = {{"folder", absl::StrCat("../", kSharedDirName)},
-                               {"paths", std::move(linked)}};
-    VISIM_RETURN_IF_ERROR(WriteFileAtomically(summary_path, summary.dump(2) + "\n"));
+  if (!linked.empty()) {
+    (*summary)["shared_files"] = {{"folder", absl::StrCat("../", kSharedDirName)},
+                                  {"paths", std::move(linked)}};
   }
   return absl::OkStatus();
 }

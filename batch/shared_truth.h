@@ -50,8 +50,10 @@ absl::Status VerifySharedTruth(const std::string& batch_dir);
 
 // Links every shared file into `run_dir` (a folder directly inside `batch_dir`, e.g. a run's
 // staging folder) as a relative link `../shared/...`, where the run has no file of that path or
-// one with the same bytes (then the copy is replaced by the link).
-absl::Status LinkSharedFiles(const std::string& batch_dir, const std::string& run_dir);
+// one with the same bytes (then the copy is replaced by the link), and names them in the run's
+// `summary` ("shared_files").
+absl::Status LinkSharedFiles(const std::string& batch_dir, const std::string& run_dir,
+                             nlohmann::json* summary);
 
 }  // namespace visim::batch
 

@@ -123,16 +123,26 @@ std::string FollowLinks(const std::string& path) {
   return ec ? path : resolved.string();
 }
 
-// Whether the process's working folder is `dir` or lies inside it.
+// Whether `folder` is `dir` or lies inside it (both absolute and canonical).
+bool IsInside(const std::filesystem::path& folder, const std::filesystem::path& dir) {
+  const std::filesystem::path relative = folder.lexically_relative(dir);
+  return !relative.empty() && *relative.begin() != "..";
+}
+
+// Whether the process's working folder, or the user's under `bazel run` (which starts the tool
+// in its runfiles and names the user's folder in BUILD_WORKING_DIRECTORY), is `dir` or lies
+// inside it.
 bool HoldsWorkingFolder(const std::string& dir) {
   std::error_code ec;
-  const std::filesystem::path cwd = std::filesystem::current_path(ec);
-  if (ec) return false;
   const std::filesystem::path target =
       std::filesystem::weakly_canonical(std::filesystem::absolute(dir, ec), ec);
   if (ec) return false;
-  const std::filesystem::path relative = cwd.lexically_relative(target);
-  return !relative.empty() && *relative.begin() != "..";
+  const std::filesystem::path cwd = std::filesystem::current_path(ec);
+  if (!ec && IsInside(cwd, target)) return true;
+  const char* user_folder = std::getenv("BUILD_WORKING_DIRECTORY");
+  if (user_folder == nullptr || *user_folder == '\0') return false;
+  const std::filesystem::path user = std::filesystem::weakly_canonical(user_folder, ec);
+  return !ec && IsInside(user, target);
 }
 
 }  // namespace

@@ -193,6 +193,7 @@ cc_library(
         "//base:status",
         ":run_budget",
         "//base:echo",
+        "//base:json_file",
         "@absl",
         "@nlohmann_json//:json",
     ],

@@ -2,12 +2,17 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <optional>
+#include <set>
+#include <string>
 #include <thread>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "base/echo.h"
+#include "base/json_file.h"
 #include "base/status_macros.h"
 #include "base/stopwatch.h"
 #include "io/atomic_file.h"
@@ -29,6 +34,48 @@ int OutputThreads(int requested, size_t parts) {
   return static_cast<int>(std::min<size_t>(std::max(0, requested), parts));
 }
 
+// The names at the top level of `dir`, sorted.
+std::vector<std::string> TopLevelEntries(const std::string& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// An earlier output at `dir` is replaced as a whole, so whatever a user put in it (an
+// estimator's results beside the data) would go with it: without --overwrite it is replaced only
+// when it holds nothing but what its run wrote, which its summary.json lists as "entries". A
+// summary from before that list, or one that cannot be read, leaves the folder to
+// StagedDirectory's own check, as before.
+absl::Status CheckOnlyRunEntries(const std::string& dir) {
+  const std::string marker = dir + "/" + StagedDirectory::kOutputMarker;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(marker, ec)) return absl::OkStatus();
+  absl::StatusOr<nlohmann::json> summary = ReadJsonFile(marker);
+  if (!summary.ok() || !summary->is_object() || !summary->contains("entries") ||
+      !(*summary)["entries"].is_array()) {
+    return absl::OkStatus();
+  }
+  std::set<std::string> written;
+  for (const nlohmann::json& name : (*summary)["entries"]) {
+    if (name.is_string()) written.insert(name.get<std::string>());
+  }
+  std::vector<std::string> added;
+  for (const std::string& name : TopLevelEntries(dir)) {
+    if (written.count(name) == 0) added.push_back(name);
+  }
+  if (added.empty()) return absl::OkStatus();
+  return absl::FailedPreconditionError(absl::StrCat(
+      dir, ": is an earlier visim output, but holds ", added.size(),
+      added.size() == 1 ? " entry" : " entries", " its run did not write (",
+      EchoValue(absl::StrJoin(added, ", ")),
+      "); replacing the folder would delete them: move them out, choose another --out, or pass "
+      "--overwrite"));
+}
+
 }  // namespace
 
 absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& options) {
@@ -43,6 +90,7 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
   std::vector<std::unique_ptr<OutputSink>> sinks;
   CpuWall output;
   if (!options.out_dir.empty()) {
+    if (!options.overwrite) VISIM_RETURN_IF_ERROR(CheckOnlyRunEntries(options.out_dir));
     VISIM_ASSIGN_OR_RETURN(StagedDirectory staged,
                            StagedDirectory::Create(options.out_dir, options.overwrite));
     out.emplace(std::move(staged));
@@ -157,6 +205,16 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
   if (out.has_value()) {
     VISIM_RETURN_IF_ERROR(WriteFileAtomically(out->path() + "/resolved_config.json",
                                               WriteParams(scene).dump(2) + "\n"));
+    if (options.before_commit) {
+      VISIM_RETURN_IF_ERROR(options.before_commit(out->path(), &summary.json));
+    }
+    // What the folder holds at its top level once complete (CheckOnlyRunEntries).
+    std::vector<std::string> entries = TopLevelEntries(out->path());
+    for (const char* name : {StagedDirectory::kOutputMarker, "timing.json"}) {
+      if (std::find(entries.begin(), entries.end(), name) == entries.end()) entries.push_back(name);
+    }
+    std::sort(entries.begin(), entries.end());
+    summary.json["entries"] = entries;
     // Stage times differ from run to run; they go to their own file so that everything else in
     // the folder is byte-identical for the same scene and seeds.
     nlohmann::json deterministic = summary.json;
@@ -165,7 +223,6 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
         WriteFileAtomically(out->path() + "/summary.json", deterministic.dump(2) + "\n"));
     VISIM_RETURN_IF_ERROR(
         WriteFileAtomically(out->path() + "/timing.json", summary.json["time_s"].dump(2) + "\n"));
-    if (options.before_commit) VISIM_RETURN_IF_ERROR(options.before_commit(out->path()));
     VISIM_RETURN_IF_ERROR(out->Commit());
   }
   return summary;

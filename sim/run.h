@@ -29,10 +29,13 @@ struct RunOptions {
   // When set (by a signal handler), the run stops at the next measurement with Cancelled and
   // its staging folder is removed; nothing is swapped in.
   const std::atomic<bool>* cancel = nullptr;
-  // Called with the staging folder once every file of the run is in it, before it is swapped
-  // into place; an error fails the run. A Monte Carlo batch links its shared files there
-  // (batch/shared_truth.h), so a run folder appears complete with its links or not at all.
-  std::function<absl::Status(const std::string& staging_dir)> before_commit;
+  // Called with the staging folder once every output file of the run is in it, and with the
+  // summary that summary.json will hold (written next, with the folder's entries, then
+  // timing.json), before the folder is swapped into place; an error fails the run. A Monte Carlo
+  // batch links its shared files there and names them in the summary (batch/shared_truth.h), so
+  // a run folder appears complete with its links or not at all.
+  std::function<absl::Status(const std::string& staging_dir, nlohmann::json* summary)>
+      before_commit;
 };
 
 struct RunSummary {

@@ -200,6 +200,29 @@ TEST_F(BadInputTest, FolderThatIsNotAVisimOutputIsNotReplaced) {
   EXPECT_TRUE(std::filesystem::exists(data + "/summary.json"));
 }
 
+// A user's files put inside an earlier output (an estimator's results beside the data) went with
+// it when the folder was replaced: summary.json lists what the run wrote, and anything else stops
+// the replacement unless --overwrite.
+TEST_F(BadInputTest, AnEarlierOutputHoldingTheUsersFilesIsNotReplaced) {
+  const nlohmann::json summary = nlohmann::json::parse(ReadTextFile(out_ + "/summary.json"));
+  ASSERT_TRUE(summary.contains("entries"));
+  std::set<std::string> entries(summary["entries"].begin(), summary["entries"].end());
+  EXPECT_EQ(entries, Listing(out_));
+  WriteTextFile(out_ + "/path_est.txt", "0 0 0 0 0 0 0 1\n");
+  std::filesystem::create_directory(out_ + "/ov_results");
+  before_ = ReadFolder(out_);
+  const ToolResult r = Simulate(dir_ + "/good.json", out_);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(out_ + ": is an earlier visim output, but holds 2 entries its "
+                                         "run did not write (ov_results, path_est.txt)"));
+  EXPECT_THAT(r.output, HasSubstr("--overwrite"));
+  ExpectEarlierOutputIntact();
+  const ToolResult forced = RunTool(std::string(kSimulate) + " --config=" + dir_ +
+                                    "/good.json --out=" + out_ + " --overwrite");
+  EXPECT_EQ(forced.exit_code, 0) << forced.output;
+  EXPECT_FALSE(std::filesystem::exists(out_ + "/path_est.txt"));
+}
+
 TEST_F(BadInputTest, SignalsRemoveTheStagingFolder) {
   // SIGINT, SIGTERM and SIGHUP left OUT.partial-PID behind (hundreds of MB each).
   WriteTextFile(dir_ + "/long.json",
@@ -278,6 +301,13 @@ TEST_F(BadInputTest, TheWorkingFolderIsNotAnOutput) {
       RunTool("cd " + out_ + "/mav0 && " + std::filesystem::absolute(kSimulate).string() +
               " --config=" + dir_ + "/good.json --out=" + out_);
   EXPECT_EQ(parent.exit_code, 2) << parent.output;
+  // Under `bazel run` the tool starts in its runfiles; the user's folder is
+  // BUILD_WORKING_DIRECTORY, and --overwrite would have replaced it.
+  const ToolResult bazel_run = RunTool("cd " + dir_ + " && BUILD_WORKING_DIRECTORY=" + out_ + " " +
+                                       std::filesystem::absolute(kSimulate).string() +
+                                       " --config=" + dir_ + "/good.json --out=. --overwrite");
+  EXPECT_EQ(bazel_run.exit_code, 2) << bazel_run.output;
+  EXPECT_THAT(bazel_run.output, HasSubstr("is the folder this tool runs in, or holds it"));
   ExpectEarlierOutputIntact();
 }
 

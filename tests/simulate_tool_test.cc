@@ -68,6 +68,13 @@ TEST(SimulateToolTest, UnknownTypeListsRegisteredNames) {
 TEST(SimulateToolTest, BadUsageExitsTwo) {
   EXPECT_EQ(RunTool(std::string(kSimulate) + " --no_such_flag").exit_code, 2);
   EXPECT_EQ(RunTool(std::string(kSimulate) + " --seed=abc").exit_code, 2);
+  // A negative seed was ignored without a word; so were limits of 0 or less.
+  const ToolResult negative = RunTool(std::string(kSimulate) + " --seed=-3");
+  EXPECT_EQ(negative.exit_code, 2);
+  EXPECT_THAT(negative.output, HasSubstr("--seed=-3: expected a whole number, 0 or more"));
+  const ToolResult limit = RunTool(std::string(kSimulate) + " --max_memory_gb=-1");
+  EXPECT_EQ(limit.exit_code, 2);
+  EXPECT_THAT(limit.output, HasSubstr("--max_memory_gb=-1: must be more than 0"));
   EXPECT_EQ(RunTool(std::string(kSimulate) + " stray_argument").exit_code, 2);
 }
 

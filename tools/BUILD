@@ -41,6 +41,7 @@ cc_library(
     deps = [
         ":cli",
         ":progress_flags",
+        "//base:echo",
         "//base:json_file",
         "//plugins:registry",
         "//sim:default_scene",

@@ -4,11 +4,13 @@
 
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/flags/flag.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "base/echo.h"
 #include "base/json_file.h"
 #include "plugins/catalog.h"
 #include "sim/default_scene.h"
@@ -24,7 +26,8 @@ ABSL_FLAG(bool, list_plugins, false, "print every plugin category, name, descrip
 ABSL_FLAG(bool, print_config, false,
           "print the resolved scene config (defaults filled in) and exit");
 ABSL_FLAG(std::vector<std::string>, plugin, {}, "shared libraries of extra plugins to load first");
-ABSL_FLAG(int64_t, seed, -1, "if >= 0, overrides the scene's measurement seed");
+ABSL_FLAG(std::string, seed, "",
+          "if given (a whole number >= 0), overrides the scene's measurement seed");
 ABSL_FLAG(double, max_output_gb, visim::RunBudget().max_output_bytes / 1e9,
           "refuse a run whose estimated output exceeds this many GB");
 ABSL_FLAG(double, max_memory_gb, visim::RunBudget().max_memory_bytes / 1e9,
@@ -83,8 +86,15 @@ absl::StatusOr<visim::SceneParams> LoadScene(std::string* source) {
     const size_t slash = source->find_last_of('/');
     base_dir = slash == std::string::npos ? "." : source->substr(0, slash);
   }
-  const int64_t seed = absl::GetFlag(FLAGS_seed);
-  if (seed >= 0 && scene.is_object()) scene["seeds"]["measurements"] = seed;
+  const std::string seed_flag = absl::GetFlag(FLAGS_seed);
+  if (!seed_flag.empty()) {
+    int64_t seed = -1;
+    if (!absl::SimpleAtoi(seed_flag, &seed) || seed < 0) {
+      return absl::InvalidArgumentError(absl::StrCat("--seed=", visim::EchoValue(seed_flag),
+                                                     ": expected a whole number, 0 or more"));
+    }
+    if (scene.is_object()) scene["seeds"]["measurements"] = seed;
+  }
   return visim::ReadScene(scene, *source, base_dir);
 }
 
@@ -125,6 +135,13 @@ int main(int argc, char** argv) {
   options.output_threads = *output_threads;
   options.overwrite = absl::GetFlag(FLAGS_overwrite);
   options.cancel = visim::cli::InstallInterruptFlag();
+  for (const auto& [name, gb] : {std::pair{"max_output_gb", absl::GetFlag(FLAGS_max_output_gb)},
+                                 std::pair{"max_memory_gb", absl::GetFlag(FLAGS_max_memory_gb)}}) {
+    if (!(gb > 0)) {
+      return visim::cli::Fail(kTool, absl::InvalidArgumentError(absl::StrCat(
+                                         "--", name, "=", gb, ": must be more than 0")));
+    }
+  }
   options.budget.max_output_bytes = absl::GetFlag(FLAGS_max_output_gb) * 1e9;
   options.budget.max_memory_bytes = absl::GetFlag(FLAGS_max_memory_gb) * 1e9;
   auto summary = visim::RunScene(*scene, options);

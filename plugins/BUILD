@@ -14,6 +14,7 @@ cc_library(
         "params.h",
     ],
     deps = [
+        "//base:echo",
         "//base:input_file",
         "@absl",
         "@eigen",
@@ -31,6 +32,7 @@ cc_library(
     deps = [
         ":config",
         ":plugin_library",
+        "//base:echo",
         "//base:status",
         "@absl",
         "@nlohmann_json//:json",

@@ -38,6 +38,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "base/echo.h"
 #include "base/input_file.h"
 #include "nlohmann/json.hpp"
 #include "plugins/config_errors.h"
@@ -373,8 +374,8 @@ struct ParamCodec<std::string> {
     if (field.input_path) v = ResolveInputPath(v, errors->input_folder());
     if (!field.one_of.empty() &&
         std::find(field.one_of.begin(), field.one_of.end(), v) == field.one_of.end()) {
-      errors->Add(path,
-                  absl::StrCat("\"", v, "\" is not one of: ", absl::StrJoin(field.one_of, ", ")));
+      errors->Add(path, absl::StrCat("\"", EchoValue(v),
+                                     "\" is not one of: ", absl::StrJoin(field.one_of, ", ")));
       return;
     }
     *out = std::move(v);

@@ -31,6 +31,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "base/echo.h"
 #include "base/status_macros.h"
 #include "nlohmann/json.hpp"
 #include "plugins/catalog.h"
@@ -165,7 +166,7 @@ class Registry {
       }
       errors->Add(
           JoinPath(path, "type"),
-          absl::StrCat("unknown ", Interface::kCategory, " \"", name, "\" (registered: ",
+          absl::StrCat("unknown ", Interface::kCategory, " \"", EchoValue(name), "\" (registered: ",
                        Names().empty() ? "none" : absl::StrJoin(Names(), ", "), ")", why_missing));
     }
     return entry;

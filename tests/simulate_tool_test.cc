@@ -63,6 +63,13 @@ TEST(SimulateToolTest, UnknownTypeListsRegisteredNames) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("trajectory.type: unknown trajectory \"warp_drive\""));
   EXPECT_THAT(r.output, HasSubstr("registered: "));
+  // A long name is cut in the message, as every echoed value is (base/echo.h).
+  WriteTextFile(dir + "/long.json",
+                "{\"trajectory\": {\"type\": \"" + std::string(300, 'x') + "\"}}");
+  const ToolResult long_name = RunTool(std::string(kSimulate) + " --config=" + dir + "/long.json");
+  EXPECT_EQ(long_name.exit_code, 2) << long_name.output;
+  EXPECT_THAT(long_name.output, HasSubstr("... (300 bytes)"));
+  EXPECT_EQ(long_name.output.find(std::string(100, 'x')), std::string::npos);
 }
 
 TEST(SimulateToolTest, BadUsageExitsTwo) {

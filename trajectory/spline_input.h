@@ -33,7 +33,9 @@ struct SplineInputParams {
   std::string format = "tum";
   KnotSpacingChoice knot_spacing_s;
   double quaternion_norm_tolerance = PoseFileOptions::kSilentQuaternionNormError;
-  double max_rotation_step_deg = kMaxRotationStepRad * 180.0 / M_PI;
+  // 120 degrees, kMaxRotationStepRad (the conversion back gives the same double), written so
+  // that the resolved config says 120 and not 119.99999999999999.
+  double max_rotation_step_deg = 120.0;
 
   template <typename V>
   void Fields(V& v) {

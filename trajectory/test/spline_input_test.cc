@@ -55,6 +55,13 @@ absl::StatusOr<std::unique_ptr<Trajectory>> Make(const nlohmann::json& config) {
 
 // A 200-degree step between two poses 50 ms apart (line 12 of the file) looks like 160 degrees
 // the other way: every spline type refuses it with file:line and the step size.
+// The default reads 120 in the resolved config and is the spline's own bound, to the bit.
+TEST(SplineInputTest, DefaultRotationBoundIsTheSplinesBound) {
+  const SplineInputParams params;
+  EXPECT_EQ(params.max_rotation_step_deg, 120.0);
+  EXPECT_EQ(params.SourceOptions().max_rotation_step_rad, kMaxRotationStepRad);
+}
+
 TEST(SplineInputTest, TwoHundredDegreeStepIsRefusedByEverySplineType) {
   std::vector<double> yaw(30, 0.0);
   for (int i = 11; i < 30; ++i) yaw[i] = 200.0 * M_PI / 180.0;

@@ -8,12 +8,13 @@
 
 namespace visim {
 
-double ResolveAlternatives(const std::string& path, const char* plain_key, double plain_value,
+double ResolveAlternatives(const std::string& path, const char* plain_key,
+                           const std::optional<double>& plain_value,
                            std::initializer_list<AlternativeUnit> alternatives,
                            ConfigErrors* errors) {
   std::vector<std::string> given;
-  if (plain_value != 0.0) given.push_back(plain_key);
-  double value = plain_value;
+  if (plain_value.value_or(0.0) != 0.0) given.push_back(plain_key);
+  double value = plain_value.value_or(0.0);
   for (const AlternativeUnit& alt : alternatives) {
     if (!alt.value->has_value()) continue;
     given.push_back(alt.key);

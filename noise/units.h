@@ -35,16 +35,19 @@ struct AlternativeUnit {
   double to_si;
 };
 
-// The SI value of a parameter given either as `plain_key` (a plain field whose default 0 means
-// "not given") or as exactly one alternative key. Giving it under two keys is an error at `path`.
-double ResolveAlternatives(const std::string& path, const char* plain_key, double plain_value,
+// The SI value of a parameter given either as `plain_key` (optional, so that the resolved config
+// holds only the key a user gave; a 0 there counts as not given, as the resolved configs of
+// earlier versions wrote it beside the key given) or as exactly one alternative key. Giving it
+// under two keys is an error at `path`.
+double ResolveAlternatives(const std::string& path, const char* plain_key,
+                           const std::optional<double>& plain_value,
                            std::initializer_list<AlternativeUnit> alternatives,
                            ConfigErrors* errors);
 
 // The keys under which a white-noise density may be given (channel-neutral SI key, the Kalibr /
 // OpenVINS keys, and datasheet units). Call `Fields` from a plugin's own Fields.
 struct WhiteDensityKeys {
-  double noise_density = 0.0;                              // [rad/s/sqrt(Hz)] or [m/s^2/sqrt(Hz)]
+  std::optional<double> noise_density;                     // [rad/s/sqrt(Hz)] or [m/s^2/sqrt(Hz)]
   std::optional<double> gyroscope_noise_density;           // Kalibr [rad/s/sqrt(Hz)]
   std::optional<double> accelerometer_noise_density;       // Kalibr [m/s^2/sqrt(Hz)]
   std::optional<double> angle_random_walk_deg_per_sqrt_h;  // datasheet ARW
@@ -76,7 +79,7 @@ struct WhiteDensityKeys {
 
 // The keys under which a bias random-walk (diffusion) density may be given.
 struct RandomWalkKeys {
-  double random_walk = 0.0;                         // [rad/s^2/sqrt(Hz)] or [m/s^3/sqrt(Hz)]
+  std::optional<double> random_walk;                // [rad/s^2/sqrt(Hz)] or [m/s^3/sqrt(Hz)]
   std::optional<double> gyroscope_random_walk;      // Kalibr [rad/s^2/sqrt(Hz)]
   std::optional<double> accelerometer_random_walk;  // Kalibr [m/s^3/sqrt(Hz)]
   std::optional<double> rate_random_walk_deg_per_h_per_sqrt_h;  // datasheet RRW

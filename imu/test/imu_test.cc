@@ -279,7 +279,7 @@ TEST(ImuParamsTest, BadConfigsNameTheirJsonPath) {
       {{{"rate_hz", -1}}, "rate_hz"},
       {{{"gyro_noise", {{{"type", "openvins"}, {"noise_density", -1e-4}}}}},
        "gyro_noise[0].noise_density"},
-      {{{"accel_noise", {{{"type", "white"}}, {{"type", "white"}, {"noise_density", nullptr}}}}},
+      {{{"accel_noise", {{{"type", "white"}}, {{"type", "white"}, {"noise_density", "big"}}}}},
        "accel_noise[1].noise_density"},
       {{{"accel_noise", {{{"type", "white"}, {"gyroscope_noise_density", 1e-4}}}}},
        "accel_noise[0].gyroscope_noise_density"},
@@ -308,6 +308,26 @@ TEST(ImuParamsTest, BadConfigsNameTheirJsonPath) {
   ASSERT_FALSE(inf.ok());
   EXPECT_THAT(std::string(inf.status().message()),
               HasSubstr("gyro_noise[0].noise_density: value must be finite"));
+}
+
+// The resolved config holds only the key a noise density was given under (it also wrote
+// "noise_density": 0 beside it, which read as no noise); the resolved configs written that way
+// still read, the 0 counting as not given.
+TEST(ImuParamsTest, ResolvedNoiseHoldsOnlyTheKeyGiven) {
+  const nlohmann::json config = {{"gyro_noise",
+                                  {{{"type", "openvins"},
+                                    {"gyroscope_noise_density", 1e-4},
+                                    {"gyroscope_random_walk", 2e-5}}}}};
+  auto params = ReadParams<ImuParams>(config);
+  ASSERT_TRUE(params.ok()) << params.status();
+  const nlohmann::json written = WriteParams(*params)["gyro_noise"][0];
+  EXPECT_FALSE(written.contains("noise_density")) << written;
+  EXPECT_FALSE(written.contains("random_walk")) << written;
+  EXPECT_EQ(written["gyroscope_noise_density"], 1e-4);
+  nlohmann::json earlier = config;
+  earlier["gyro_noise"][0]["noise_density"] = 0.0;
+  earlier["gyro_noise"][0]["random_walk"] = 0.0;
+  EXPECT_TRUE(ReadParams<ImuParams>(earlier).ok());
 }
 
 }  // namespace

@@ -18,6 +18,7 @@ struct RunEstimate {
   int64_t imu_samples = 0;
   int64_t camera_frames = 0;         // over all cameras
   int64_t observations_at_most = 0;  // camera_frames x num_pts
+  int64_t rendered_frames = 0;       // images written (frames of the rendered cameras)
   double output_bytes = 0.0;         // upper estimate of the dataset files
   double memory_bytes = 0.0;         // per-frame buffers held for the run (map excluded)
 };

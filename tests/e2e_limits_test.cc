@@ -114,6 +114,17 @@ TEST_F(LimitsTest, RunTooLargeForTheBudgetIsRefusedWithTheEstimate) {
   EXPECT_THAT(tiny.output, HasSubstr("0.0008 GB (2000 IMU samples"));
 }
 
+// The images, depth and flow a render scene writes are part of the estimate (only the CSV
+// rows were: 0.12 GB for a scene that wrote 0.8 GB of PNG frames).
+TEST_F(LimitsTest, RenderedImagesCountInTheEstimate) {
+  const std::string config = std::filesystem::absolute("configs/tum_corridor_images.json").string();
+  const ToolResult r =
+      RunTool("tools/simulate --config=" + config + " --out=" + dir_ + "/out --max_output_gb=0.5");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("rendered images), over the limit of 0.5 GB"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/out"));
+}
+
 TEST_F(LimitsTest, RunThatProducesNothingUsefulWarns) {
   // A camera looking straight down at a map built for another camera far away sees nothing; an
   // exit 0 without a word hid that.

@@ -98,7 +98,9 @@ TEST(GroundTruthRateTest, RowsAreTheFullRateRowsAtASubsetOfTheImuStamps) {
       std::set<int64_t> stamps;
       for (const auto& row : rows) stamps.insert(row.first);
       for (const auto& frame : frames) {
-        if (frame.first >= first) EXPECT_EQ(stamps.count(frame.first), 1u) << frame.first;
+        if (frame.first >= first) {
+          EXPECT_EQ(stamps.count(frame.first), 1u) << frame.first;
+        }
       }
     }
   }

@@ -234,14 +234,30 @@ TEST(OpenVinsImportTest, DuplicateCameraBlockNamesBothLines) {
 
 }  // namespace
 
+// One file of the EuRoC set replaced by `text`, and the message the import must refuse it with.
+struct RefusedCase {
+  const char* file;
+  const char* text;
+  const char* message;
+};
+
+// Each case, in a folder of its own (`name` and its index), is refused with its message.
+template <size_t N>
+void ExpectEachRefused(const std::string& name, const RefusedCase (&cases)[N]) {
+  int i = 0;
+  for (const RefusedCase& c : cases) {
+    const std::string dir = EurocCopy(absl::StrCat(name, i++), {{c.file, c.text}});
+    auto config = ReadOpenVinsConfig(dir + "/estimator_config.yaml");
+    ASSERT_FALSE(config.ok()) << c.text;
+    EXPECT_EQ(config.status().code(), absl::StatusCode::kInvalidArgument) << c.text;
+    EXPECT_THAT(std::string(config.status().message()), HasSubstr(c.message)) << c.text;
+  }
+}
+
 // A scalar or a list where a block of keys belongs (found by the fuzz target) was an uncaught
 // OpenCV assertion in FileNode::operator[]: an abort.
 TEST(OpenVinsImportTest, ScalarOrListWhereAMappingBelongsIsAnError) {
-  const struct {
-    const char* file;
-    const char* text;
-    const char* message;
-  } cases[] = {
+  const RefusedCase cases[] = {
       {"kalibr_imu_chain.yaml", "imu0: 3\n", "kalibr_imu_chain.yaml:1: imu0: expected a mapping"},
       {"kalibr_imu_chain.yaml", "imu0: [1, 2]\n", "imu0: expected a mapping"},
       {"kalibr_imucam_chain.yaml", "cam0: \"x\"\ncam1: 1\n", "cam0: expected a mapping"},
@@ -257,14 +273,7 @@ TEST(OpenVinsImportTest, ScalarOrListWhereAMappingBelongsIsAnError) {
        "keys at the top (`key: value` lines), found a "
        "single value"},
   };
-  int i = 0;
-  for (const auto& c : cases) {
-    const std::string dir = EurocCopy(absl::StrCat("not_a_mapping_", i++), {{c.file, c.text}});
-    auto config = ReadOpenVinsConfig(dir + "/estimator_config.yaml");
-    ASSERT_FALSE(config.ok()) << c.text;
-    EXPECT_EQ(config.status().code(), absl::StatusCode::kInvalidArgument) << c.text;
-    EXPECT_THAT(std::string(config.status().message()), HasSubstr(c.message)) << c.text;
-  }
+  ExpectEachRefused("not_a_mapping_", cases);
 }
 
 // Files that OpenCV 4.6's FileStorage never returned on (an indented list followed by a key and a
@@ -272,25 +281,14 @@ TEST(OpenVinsImportTest, ScalarOrListWhereAMappingBelongsIsAnError) {
 // std::length_error on (found by the fuzz target, when the importer used OpenCV) are YAML errors
 // that name the file and the line.
 TEST(OpenVinsImportTest, FilesThatHungOrThrewInOpenCvAreYamlErrors) {
-  const struct {
-    const char* file;
-    const char* text;
-    const char* message;
-  } cases[] = {
+  const RefusedCase cases[] = {
       {"kalibr_imucam_chain.yaml", "%YAML:1.0\n  - 1\nTa:\n  - 1\n",
        "kalibr_imucam_chain.yaml:3:1: not valid YAML: did not find expected <document start>"},
       {"kalibr_imucam_chain.yaml", "%YAML:1.0\n    - [ 0.0 ]\n----Y%M\n",
        "kalibr_imucam_chain.yaml:3:1: not valid YAML"},
       {"estimator_config.yaml", " k:)\n :", "estimator_config.yaml:2:2: not valid YAML"},
   };
-  int i = 0;
-  for (const auto& c : cases) {
-    const std::string dir = EurocCopy(absl::StrCat("opencv_hang_", i++), {{c.file, c.text}});
-    auto config = ReadOpenVinsConfig(dir + "/estimator_config.yaml");
-    ASSERT_FALSE(config.ok()) << c.text;
-    EXPECT_EQ(config.status().code(), absl::StatusCode::kInvalidArgument) << c.text;
-    EXPECT_THAT(std::string(config.status().message()), HasSubstr(c.message)) << c.text;
-  }
+  ExpectEachRefused("opencv_hang_", cases);
 }
 
 // A resolution beyond an int was cast to one (undefined behaviour, found by the fuzz target).

@@ -126,7 +126,7 @@ TEST(TextLines, ViewsCutFromBlocksGiveEveryLineWhole) {
   }
   WritePlain(TempPath("blocks.csv"), text);
   WriteGzip(TempPath("blocks_gz.csv.gz"), text);
-  for (const std::string path : {TempPath("blocks.csv"), TempPath("blocks_gz.csv.gz")}) {
+  for (const std::string& path : {TempPath("blocks.csv"), TempPath("blocks_gz.csv.gz")}) {
     EXPECT_EQ(AllLines(path), expected) << path;
     absl::StatusOr<std::unique_ptr<TextLineReader>> reader = TextLineReader::Open(path);
     ASSERT_TRUE(reader.ok()) << reader.status();

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <charconv>
-#include <climits>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -169,6 +168,7 @@ class YamlTreeBuilder {
     // A mapping's key waiting for its value, and where each key was first given.
     bool has_key = false;
     std::string key;
+    int key_line = 0;
     std::map<std::string, int> key_lines;
     bool expecting_key() const { return node.is_mapping() && !has_key; }
   };
@@ -188,8 +188,10 @@ class YamlTreeBuilder {
                                               " is given twice (first at line ", it->second, ")"));
       }
       parent.key = std::move(node.text_);
+      parent.key_line = node.line_;
       parent.has_key = true;
     } else {
+      node.key_line_ = parent.key_line;
       parent.node.keys_.push_back(std::move(parent.key));
       parent.node.items_.push_back(std::move(node));
       parent.has_key = false;

@@ -28,8 +28,11 @@ class YamlNode {
   bool is_scalar() const { return kind_ == Kind::kScalar; }
   bool is_sequence() const { return kind_ == Kind::kSequence; }
   bool is_mapping() const { return kind_ == Kind::kMapping; }
-  // 1-based; 0 for a missing node.
+  // 1-based; 0 for a missing node. A block mapping starts at its first key.
   int line() const { return line_; }
+  // The line of the key this node is the value of (`cam0:` for the block below it); 0 for the
+  // root, a sequence's item and a missing node.
+  int key_line() const { return key_line_; }
 
   // A scalar's text, as YAML reads it (an inline comment is not part of it); empty otherwise.
   const std::string& text() const { return text_; }
@@ -55,6 +58,7 @@ class YamlNode {
 
   Kind kind_ = Kind::kMissing;
   int line_ = 0;
+  int key_line_ = 0;
   bool string_only_ = false;
   std::string text_;
   std::vector<std::string> keys_;

@@ -104,7 +104,7 @@ class YamlFile {
     if (value.null()) {
       if (required) {
         return absl::InvalidArgumentError(
-            absl::StrCat(path_, ":", node.line(), ": ", where, key, " is missing"));
+            absl::StrCat(path_, ":", BlockLine(node), ": ", where, key, " is missing"));
       }
       return absl::OkStatus();
     }
@@ -136,6 +136,15 @@ class YamlFile {
       }
     }
     return absl::OkStatus();
+  }
+
+  // Where a block of keys is named: its key's line (`cam0:`), else where it starts.
+  static int BlockLine(const YamlNode& block) {
+    return block.key_line() > 0 ? block.key_line() : block.line();
+  }
+  // An error about a block of keys as a whole, at its key's line.
+  absl::Status BlockError(const YamlNode& block, const std::string& what) const {
+    return absl::InvalidArgumentError(absl::StrCat(path_, ":", BlockLine(block), ": ", what));
   }
 
   // An error about the file as a whole, or about a node without a line of its own.
@@ -220,9 +229,9 @@ absl::Status ReadCameraChain(const std::string& path, int max_cameras,
     const bool has_imu_cam = !node["T_imu_cam"].null();
     const bool has_cam_imu = !node["T_cam_imu"].null();
     if (has_imu_cam == has_cam_imu) {
-      return file->Error(node,
-                         cam.name + (has_imu_cam ? ": has both T_imu_cam and T_cam_imu"
-                                                 : ": needs T_imu_cam (or Kalibr's T_cam_imu)"));
+      return file->BlockError(
+          node, cam.name + (has_imu_cam ? ": has both T_imu_cam and T_cam_imu"
+                                        : ": needs T_imu_cam (or Kalibr's T_cam_imu)"));
     }
     if (has_imu_cam) {
       VISIM_YAML_TRY(file->Matrix(node, "T_imu_cam", where, &cam.T_imu_cam));

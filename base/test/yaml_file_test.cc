@@ -41,6 +41,10 @@ TEST(YamlFileTest, ReadsMappingsSequencesAndScalarsWithTheirLines) {
   const YamlNode& cam = root["cam0"];
   ASSERT_TRUE(cam.is_mapping());
   EXPECT_EQ(cam.line(), 3);
+  EXPECT_EQ(cam.key_line(), 2);
+  EXPECT_EQ(root.key_line(), 0);
+  EXPECT_EQ(cam["T_imu_cam"].key_line(), 4);
+  EXPECT_EQ(cam["T_imu_cam"].items()[0].key_line(), 0);
   EXPECT_THAT(cam.keys(), ElementsAre("intrinsics", "T_imu_cam", "model", "name"));
   ASSERT_EQ(cam["intrinsics"].items().size(), 4u);
   double fx = 0;

@@ -139,6 +139,23 @@ TEST_F(BadConfigTest, MissingExtrinsicsIsAnError) {
   EXPECT_THAT(config.status().message(), HasSubstr("cam0: needs T_imu_cam"));
 }
 
+// A key missing from a block is named at the block's key (`cam0:`), not at its first entry.
+TEST_F(BadConfigTest, MissingKeyIsNamedAtItsBlocksLine) {
+  Replace("kalibr_imucam_chain.yaml", "intrinsics", "intrinsics_not");
+  std::ifstream in(dir_ + "/kalibr_imucam_chain.yaml");
+  int line = 0, cam0_line = 0;
+  for (std::string text; std::getline(in, text) && cam0_line == 0;) {
+    ++line;
+    if (text.rfind("cam0:", 0) == 0) cam0_line = line;
+  }
+  ASSERT_GT(cam0_line, 0);
+  auto config = ReadOpenVinsConfig(dir_ + "/estimator_config.yaml");
+  ASSERT_FALSE(config.ok());
+  EXPECT_THAT(std::string(config.status().message()),
+              HasSubstr(absl::StrCat("kalibr_imucam_chain.yaml:", cam0_line,
+                                     ": cam0.intrinsics is missing")));
+}
+
 TEST_F(BadConfigTest, TooFewCamerasForMaxCameras) {
   Replace("estimator_config.yaml", "max_cameras: 2", "max_cameras: 5");
   auto config = ReadOpenVinsConfig(dir_ + "/estimator_config.yaml");

@@ -196,9 +196,9 @@ absl::Status WritePlan(const BatchPlan& plan, const std::string& out_root) {
       const int64_t had = existing->batches[i].runs, asked = plan.batches[i].runs;
       if (asked >= had) continue;  // more runs extend the batch
       return absl::FailedPreconditionError(
-          absl::StrCat(BatchDir(out_root, plan.batches[i]), ": holds a batch of ", had, " runs; ",
-                       asked, " would leave ", RunRange(asked, had - 1),
-                       " on disk outside its summary: resume with --runs=", had,
+          absl::StrCat(BatchDir(out_root, plan.batches[i]), ": holds a batch planned for ", had,
+                       " runs; --runs=", asked, " cannot shrink it (", RunRange(asked, had - 1),
+                       " would fall outside its summary): resume with --runs=", had,
                        " (or more), or choose another --out"));
     }
     if (existing->layout != plan.layout) {

@@ -290,7 +290,8 @@ TEST(MonteCarloTest, AFolderOfAnotherSceneIsNotResumed) {
   const absl::Status fewer = WritePlan(MakeTestPlan(3), out);
   EXPECT_EQ(fewer.code(), absl::StatusCode::kFailedPrecondition);
   EXPECT_THAT(std::string(fewer.message()),
-              HasSubstr("holds a batch of 4 runs; 3 would leave run 3 on disk"));
+              HasSubstr("holds a batch planned for 4 runs; --runs=3 cannot shrink it (run 3 "
+                        "would fall outside its summary)"));
   EXPECT_TRUE(WritePlan(MakeTestPlan(4), out).ok());
 }
 

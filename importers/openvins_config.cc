@@ -102,11 +102,8 @@ class YamlFile {
                        size_t n, bool required, std::vector<double>* out) const {
     const YamlNode& value = node[key];
     if (value.null()) {
-      if (required) {
-        return absl::InvalidArgumentError(
-            absl::StrCat(path_, ":", BlockLine(node), ": ", where, key, " is missing"));
-      }
-      return absl::OkStatus();
+      return required ? BlockError(node, absl::StrCat(where, key, " is missing"))
+                      : absl::OkStatus();
     }
     const std::string expected =
         n == 0 ? "a list of numbers" : absl::StrCat("a list of ", n, " numbers");

@@ -5,9 +5,10 @@
 // EuRoC `sensor.yaml`, Kalibr's `imu.yaml` and `camchain-imucam.yaml`, and OpenVINS's
 // `kalibr_imu_chain.yaml` and `kalibr_imucam_chain.yaml`. Every file starts with `%YAML 1.1`
 // and `---`, a header that PyYAML (both its Python and its libyaml loader, which rejects 1.0) and
-// OpenCV's FileStorage (any `%YAML 1.x`) read. Numbers are written
-// shortest-round-trip, with a point before any exponent (YAML 1.1's float needs one). A camera's lens names itself (CameraModel::names()); a lens without the
-// name a format needs is an error, never written as another model.
+// OpenCV's FileStorage (any `%YAML 1.x`) read. Numbers are written shortest-round-trip, with a
+// point before any exponent (YAML 1.1's float needs one). A camera's lens names itself
+// (CameraModel::names()); a lens without the name a format needs is an error, never written as
+// another model.
 
 #include <string>
 

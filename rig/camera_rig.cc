@@ -50,7 +50,7 @@ void CameraRigParams::Validate(const std::string& path, ConfigErrors* errors) co
   }
   std::set<std::string> names;
   for (size_t i = 0; i < cameras.size(); ++i) {
-    const std::string name = cameras[i].name.empty() ? absl::StrCat("cam", i) : cameras[i].name;
+    const std::string name = cameras[i].NameAt(i);
     if (!names.insert(name).second) {
       errors->Add(JoinPath(IndexPath(JoinPath(path, "cameras"), i), "name"),
                   absl::StrCat("camera name \"", name, "\" is used twice"));
@@ -75,7 +75,7 @@ absl::StatusOr<std::unique_ptr<CameraRig>> CameraRig::Create(const CameraRigPara
     const CameraParams& p = params.cameras[i];
     const std::string path = IndexPath("cameras", i);
     auto camera = std::unique_ptr<RigCamera>(new RigCamera());
-    camera->name_ = p.name.empty() ? absl::StrCat("cam", i) : p.name;
+    camera->name_ = p.NameAt(i);
     VISIM_ASSIGN_OR_RETURN(camera->model_, p.model.Create(JoinPath(path, "model")));
     // Store an exact rotation: the config's is orthonormal only to its printed digits.
     camera->R_IC_ = Eigen::Quaterniond(Eigen::Matrix3d(p.T_IC.topLeftCorner<3, 3>()))
@@ -90,10 +90,8 @@ absl::StatusOr<std::unique_ptr<CameraRig>> CameraRig::Create(const CameraRigPara
     }
     camera->time_offset_ns_ = SecondsToNanos(p.time_offset_s);
     camera->pixel_noise_sigma_ = p.pixel_noise_sigma;
-    CameraState state{
-        std::move(camera), nullptr,
-        RandomStream(
-            seed, absl::StrCat(p.name.empty() ? absl::StrCat("cam", i) : p.name, "/pixel_noise"))};
+    CameraState state{std::move(camera), nullptr,
+                      RandomStream(seed, absl::StrCat(p.NameAt(i), "/pixel_noise"))};
     state.query = std::make_unique<VisibilityQuery>(
         &state.camera->model(), VisibilityLimits{params.min_depth, params.max_depth});
     rig->cameras_.push_back(std::move(state));

@@ -32,6 +32,7 @@
 
 #include "Eigen/Core"
 #include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
 #include "camera/camera_model.h"
 #include "features/feature_map.h"
 #include "features/feature_map_generator.h"
@@ -74,6 +75,10 @@ struct CameraParams {
     v("pixel_noise_sigma", pixel_noise_sigma, Field().NonNegative().Doc("pixel noise [px]"));
   }
   void Validate(const std::string& path, ConfigErrors* errors) const;
+  // The camera's name: `name`, or "cam<index>" (its index in the rig) when that is empty.
+  std::string NameAt(size_t index) const {
+    return name.empty() ? absl::StrCat("cam", index) : name;
+  }
 
   // pinhole_radtan with its defaults (OpenVINS rpng_sim cam0), when that model is linked.
   static PluginSpec<CameraModel> DefaultModel();

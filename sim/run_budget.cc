@@ -89,7 +89,7 @@ RunEstimate EstimateRun(const SceneParams& scene, TimeNs start, TimeNs end) {
     const int writers = ImageWriters(scene);
     const std::vector<CameraParams>& cameras = scene.cameras->cameras;
     for (size_t i = 0; i < cameras.size(); ++i) {
-      const std::string name = cameras[i].name.empty() ? absl::StrCat("cam", i) : cameras[i].name;
+      const std::string name = cameras[i].NameAt(i);
       if (!named.empty() && named.count(name) == 0) continue;
       const nlohmann::json& lens = cameras[i].model.config;
       const double pixels = lens.value("width", 0.0) * lens.value("height", 0.0);

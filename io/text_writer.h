@@ -83,12 +83,25 @@ class TextWriter {
     if (used_ >= kFlushBytes) Flush();
   }
 
+  // A line written straight into the buffer, for rows of small fixed parts (one room check a row
+  // instead of one a part): write at most `max_chars` characters from the pointer returned, then
+  // EndLineAt(the end of them) adds the newline.
+  char* BeginLine(size_t max_chars) {
+    Reserve(max_chars + 1);
+    return buffer_.get() + used_;
+  }
+  void EndLineAt(char* end) {
+    *end++ = '\n';
+    used_ = end - buffer_.get();
+    if (used_ >= kFlushBytes) Flush();
+  }
+  static constexpr size_t kMaxIntChars = 20;  // "-9223372036854775808"
+
   // Flushes and closes; the first error met while writing, if any.
   absl::Status Close();
 
  private:
   static constexpr size_t kFlushBytes = 1 << 20;
-  static constexpr size_t kMaxIntChars = 20;     // "-9223372036854775808"
   static constexpr size_t kDoublesPerCall = 64;  // so one call's scratch fits the buffer's slack
   void Reserve(size_t n) {
     if (used_ + n > capacity_) Flush();

@@ -226,14 +226,11 @@ void CameraRig::Report(int cam, TimeNs t_cam, absl::Span<const VisiblePoint> vis
     for (size_t j = begin; j < end; ++j) {
       const VisiblePoint& v = visible[chosen_[j]];
       CameraObservation& o = (*out)[j];
-      o.camera_id = cam;
-      o.t = t_cam;
       o.feature_id = map.id(v.index) + id_offset;
       o.uv_true = v.uv;
       const double nu = noise[2 * (j - begin)];
       const double nv = noise[2 * (j - begin) + 1];
       o.uv_noisy = v.uv + sigma * Eigen::Vector2d(nu, nv);
-      o.p_G = map.position(v.index);
       observed[v.index >> 6] |= uint64_t{1} << (v.index & 63);
       state.observed_last_frame_indices[j] = v.index;
     }

@@ -114,10 +114,6 @@ TEST(EventStreamTest, TimeOrderWithImuFirstAtTiesThenCameraOrder) {
       kind = 1 + event.frame->camera_id;
       const int64_t offset = event.frame->camera_id == 0 ? 4000000 : 0;
       ASSERT_EQ(event.frame->t_imu, event.frame->t_cam + offset);
-      for (const CameraObservation& o : *event.frame->observations) {
-        ASSERT_EQ(o.t, event.frame->t_cam);
-        ASSERT_EQ(o.camera_id, event.frame->camera_id);
-      }
       ++frames;
       ++frames_per_camera[event.frame->camera_id];
     }

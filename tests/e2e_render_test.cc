@@ -117,7 +117,8 @@ SightRun RunWallAndPanel(double panel_y, bool lookahead) {
     for (const CameraObservation& o : *event.frame->observations) {
       ++run.observations;
       // Where the line of sight crosses y = 3, if it does before the point.
-      const Eigen::Vector3d to = o.p_G - centre;
+      const FeatureMap& map = *(*sim)->output_context().map;
+      const Eigen::Vector3d to = map.position(map.IndexOf(o.feature_id)) - centre;
       const double f = (3.0 - centre.y()) / to.y();
       const Eigen::Vector3d cross = centre + f * to;
       if (f > 0 && f < 1 && cross.x() > -1 && cross.x() < 2 && cross.z() > 0 && cross.z() < 3) {

@@ -89,7 +89,6 @@ TEST(SpanMapTest, ShortRunObservesWhatTheFullRunObservesAtTheSameTimes) {
       ASSERT_EQ(x.feature_id, y.feature_id) << "frame " << f;
       ASSERT_EQ(x.uv_true, y.uv_true) << "frame " << f;
       ASSERT_EQ(x.uv_noisy, y.uv_noisy) << "frame " << f;
-      ASSERT_EQ(x.p_G, y.p_G) << "frame " << f;
     }
   }
   EXPECT_EQ(clean, short_run.frames.size());

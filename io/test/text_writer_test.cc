@@ -49,7 +49,7 @@ std::string ToChars(double value) {
   return std::string(buffer, std::to_chars(buffer, buffer + sizeof(buffer), value).ptr);
 }
 
-// About 2 MB of CSV, so the text crosses buffer flushes (1 MB), plus a line longer than the buffer
+// About 3 MB of CSV, so the text crosses buffer flushes (1 MB), plus a line longer than the buffer
 // (written through).
 std::string WriteCsv(TextWriter* out) {
   std::string expected = "#t,x,y\n";
@@ -83,6 +83,17 @@ std::string WriteCsv(TextWriter* out) {
     out->AppendDoubles(values, n, separator);
     out->EndLine();
     expected += row + '\n';
+  }
+  // Rows written straight into the buffer (BeginLine / EndLineAt), over 1 MB of them, so that
+  // they too cross flushes.
+  for (int64_t i = 0; i < 40000; ++i) {
+    const int64_t stamp = 1000000000 + 7 * i;
+    const double value = std::ldexp(1.0 + 0.61 * static_cast<double>(i), static_cast<int>(i % 40));
+    char* end = out->BeginLine(TextWriter::kMaxIntChars + 1 + kShortestDoubleScratchChars);
+    end = std::to_chars(end, end + TextWriter::kMaxIntChars, stamp).ptr;
+    *end++ = ';';
+    out->EndLineAt(WriteShortestDouble(value, end));
+    expected += std::to_string(stamp) + ';' + ToChars(value) + '\n';
   }
   const std::string long_line(5 << 18, 'z');
   out->Append(long_line);

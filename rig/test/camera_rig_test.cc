@@ -76,12 +76,19 @@ class CameraRigTest : public ::testing::Test {
       : trajectory_(30.0), rig_(MakeRig(StereoRigConfig())), map_(MakeMap(*rig_, trajectory_)) {}
 
   // Every frame of every camera over the trajectory.
-  std::vector<CameraObservation> AllObservations() {
-    std::vector<CameraObservation> all, frame;
+  // An observation with the frame it belongs to.
+  struct FrameObservation {
+    int camera;
+    TimeNs t_cam;
+    CameraObservation o;
+  };
+  std::vector<FrameObservation> AllObservations() {
+    std::vector<FrameObservation> all;
+    std::vector<CameraObservation> frame;
     for (int c = 0; c < rig_->num_cameras(); ++c) {
       for (TimeNs t : rig_->FrameStamps(c, 0, trajectory_.valid_range().end)) {
         EXPECT_TRUE(rig_->Observe(c, t, trajectory_, map_, &frame));
-        all.insert(all.end(), frame.begin(), frame.end());
+        for (const CameraObservation& o : frame) all.push_back({c, t, o});
       }
     }
     return all;
@@ -95,21 +102,22 @@ class CameraRigTest : public ::testing::Test {
 // Each observation's true pixel is the projection of its 3D point from the true pose at the
 // frame's IMU time, within 1e-9 px, and the point obeys every visibility rule.
 TEST_F(CameraRigTest, ObservationsReprojectAndObeyVisibility) {
-  const std::vector<CameraObservation> all = AllObservations();
+  const std::vector<FrameObservation> all = AllObservations();
   ASSERT_GT(all.size(), 50000u);
-  for (const CameraObservation& o : all) {
-    const RigCamera& cam = rig_->camera(o.camera_id);
+  for (const auto& [camera, t_cam, o] : all) {
+    const RigCamera& cam = rig_->camera(camera);
     Kinematics k;
-    ASSERT_TRUE(trajectory_.Evaluate(rig_->ImuTime(o.camera_id, o.t), Derivatives::kPose, &k));
+    ASSERT_TRUE(trajectory_.Evaluate(rig_->ImuTime(camera, t_cam), Derivatives::kPose, &k));
+    // Stereo ids: the map's own.
+    const Eigen::Vector3d p_G = map_.position(map_.IndexOf(o.feature_id));
     const Eigen::Vector3d p_C =
-        (k.R_GI * cam.R_IC()).transpose() * (o.p_G - (k.p_GI + k.R_GI * cam.p_IC()));
+        (k.R_GI * cam.R_IC()).transpose() * (p_G - (k.p_GI + k.R_GI * cam.p_IC()));
     ASSERT_GE(p_C.z(), 0.1);
     ASSERT_LE(p_C.z(), 7.0);
     Eigen::Vector2d uv;
     ASSERT_TRUE(cam.model().Project(p_C, &uv));
     ASSERT_TRUE(cam.model().InImage(uv));
     ASSERT_LT((uv - o.uv_true).norm(), 1e-9);
-    ASSERT_EQ(o.p_G, map_.position(map_.IndexOf(o.feature_id)));  // stereo ids: the map's
   }
 }
 
@@ -203,7 +211,6 @@ TEST_F(CameraRigTest, TimeOffsetFollowsOpenVinsConvention) {
     ASSERT_EQ(a.size(), b.size());
     ASSERT_FALSE(a.empty());
     for (size_t i = 0; i < a.size(); ++i) {
-      EXPECT_EQ(a[i].t, t_cam);
       EXPECT_EQ(a[i].feature_id, b[i].feature_id);
       EXPECT_EQ(a[i].uv_true, b[i].uv_true);
     }
@@ -228,7 +235,6 @@ TEST_F(CameraRigTest, StereoSwitchControlsIds) {
     ASSERT_EQ(f0.size(), f1.size());
     for (size_t i = 0; i < f0.size(); ++i) {
       EXPECT_EQ(f1[i].feature_id, f0[i].feature_id + (stereo ? 0 : map_.max_id() + 1));
-      EXPECT_EQ(f1[i].p_G, f0[i].p_G);
     }
   }
 }
@@ -373,10 +379,8 @@ TEST_F(CameraRigTest, LookaheadGivesIdenticalObservations) {
       ASSERT_EQ(a.size(), b.size()) << "camera " << c << " frame " << k;
       for (size_t i = 0; i < a.size(); ++i) {
         ASSERT_EQ(a[i].feature_id, b[i].feature_id);
-        ASSERT_EQ(a[i].t, b[i].t);
         ASSERT_EQ(a[i].uv_noisy, b[i].uv_noisy);
         ASSERT_EQ(a[i].uv_true, b[i].uv_true);
-        ASSERT_EQ(a[i].p_G, b[i].p_G);
       }
       compared += a.size();
     }

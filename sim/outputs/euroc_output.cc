@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -238,13 +239,18 @@ void CameraFiles::OnFrame(const CameraFrame& frame) {
       values[3] = o.uv_true.y();
     }
     texts_.Find(kColumns * block_rows);
+    constexpr size_t kMaxRowChars = TextWriter::kMaxIntChars + 1 + TextWriter::kMaxIntChars + 1 +
+                                    ShortestDoublesScratchChars(kColumns);
     for (size_t r = 0; r < block_rows; ++r) {
-      features.Append(stamp_text);
-      features.Comma();
-      features.AppendInt(static_cast<int64_t>(observations[begin + r].feature_id));
-      features.Comma();
-      features.AppendDoubles(texts_, kColumns * r, kColumns);
-      features.EndLine();
+      char* out = features.BeginLine(kMaxRowChars);
+      std::memcpy(out, stamp, stamp_size);
+      out += stamp_size;
+      *out++ = ',';
+      out = std::to_chars(out, out + TextWriter::kMaxIntChars,
+                          static_cast<int64_t>(observations[begin + r].feature_id))
+                .ptr;
+      *out++ = ',';
+      features.EndLineAt(texts_.Write(kColumns * r, kColumns, ',', out));
     }
   }
   feature_rows += static_cast<int64_t>(observations.size());

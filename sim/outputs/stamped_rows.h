@@ -6,6 +6,7 @@
 // values of one row do not fill the formatter's AVX-512 lanes). The text is what writing each
 // row at once gives; only when it reaches the writer differs.
 
+#include <charconv>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -37,11 +38,13 @@ class StampedRows {
   // Writes the rows held back: when the block is full, and before the writer is closed.
   void Write(TextWriter* writer) {
     texts_->Find(columns_ * pending_);
+    const size_t max_row_chars =
+        TextWriter::kMaxIntChars + 1 + ShortestDoublesScratchChars(columns_);
     for (size_t r = 0; r < pending_; ++r) {
-      writer->AppendInt(stamps_[r]);
-      writer->Comma();
-      writer->AppendDoubles(*texts_, columns_ * r, columns_);
-      writer->EndLine();
+      char* out = writer->BeginLine(max_row_chars);
+      out = std::to_chars(out, out + TextWriter::kMaxIntChars, stamps_[r]).ptr;
+      *out++ = ',';
+      writer->EndLineAt(texts_->Write(columns_ * r, columns_, ',', out));
     }
     pending_ = 0;
   }

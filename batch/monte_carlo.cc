@@ -24,7 +24,10 @@
 #include "io/atomic_file.h"
 #include "io/progress.h"
 #include "sim/run.h"
+#include "sim/run_budget.h"
 #include "sim/scene.h"
+#include "sim/simulator.h"
+#include "trajectory/trajectory.h"
 
 namespace visim::batch {
 namespace {
@@ -226,6 +229,28 @@ absl::Status PrepareSharedFiles(const BatchPlan& plan, const std::string& out_ro
   return absl::OkStatus();
 }
 
+absl::StatusOr<double> EstimatePlanOutputBytes(const BatchPlan& plan) {
+  // A sweep's settings mostly share the trajectory: it is built once (the span depends on the
+  // scene's start rule and duration too, so that is found per batch).
+  std::map<std::string, std::unique_ptr<Trajectory>> trajectories;
+  double bytes = 0.0;
+  for (const PlannedBatch& batch : plan.batches) {
+    const std::string where = batch.name.empty() ? "scene" : batch.name;
+    VISIM_ASSIGN_OR_RETURN(const SceneParams scene,
+                           ReadScene(SceneJsonForRun(batch.scene, 0), where, ""));
+    if (batch.runs == 0) continue;
+    std::unique_ptr<Trajectory>& trajectory =
+        trajectories[batch.scene.value("trajectory", nlohmann::json()).dump()];
+    if (trajectory == nullptr) {
+      VISIM_ASSIGN_OR_RETURN(trajectory, scene.trajectory.Create("trajectory"));
+    }
+    VISIM_ASSIGN_OR_RETURN(const TimeRange span, SimulatedSpan(scene, *trajectory));
+    bytes +=
+        EstimateRun(scene, span.begin, span.end).output_bytes * static_cast<double>(batch.runs);
+  }
+  return bytes;
+}
+
 absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::string& out_root,
                                           const ExecuteOptions& options) {
   const int64_t total = plan.TotalRuns();
@@ -317,6 +342,7 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
       } else {
         RunOptions run_options;
         run_options.out_dir = t.dir;
+        run_options.budget = options.run_budget;
         if (plan.layout == RunLayout::kShared) {
           SelectOutputs(OutputShare::kPerRun, &*scene);
           const std::string batch_dir = BatchDir(out_root, batch);

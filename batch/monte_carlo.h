@@ -31,6 +31,7 @@
 #include "batch/plan.h"
 #include "io/progress.h"
 #include "nlohmann/json.hpp"
+#include "sim/run_budget.h"
 
 namespace visim::batch {
 
@@ -74,7 +75,16 @@ struct ExecuteOptions {
   // The caller holds a BatchLock on the items (taken before it wrote the plan); else
   // ExecuteRuns takes one.
   bool items_locked = false;
+  // Each run's limits (RunOptions::budget).
+  RunBudget run_budget;
 };
+
+// An upper estimate of what the plan's runs write: each batch's run estimate (EstimateRun over
+// the span its scene simulates) times its runs, counted as `simulate` counts a run (also for a
+// scene without outputs, whose runs the limit stops from running for hours all the same). It is
+// before the shared layout and compression, which write less. Builds each distinct trajectory
+// once.
+absl::StatusOr<double> EstimatePlanOutputBytes(const BatchPlan& plan);
 
 struct ExecuteResult {
   int64_t ran = 0;

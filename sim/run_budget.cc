@@ -58,9 +58,9 @@ int64_t SamplesIn(double seconds, double rate_hz) {
   return static_cast<int64_t>(std::min(9e18, std::floor(seconds * rate_hz)));
 }
 
-std::string Gigabytes(double bytes) { return absl::StrFormat("%.3g GB", bytes / 1e9); }
-
 }  // namespace
+
+std::string Gigabytes(double bytes) { return absl::StrFormat("%.3g GB", bytes / 1e9); }
 
 RunEstimate EstimateRun(const SceneParams& scene, TimeNs start, TimeNs end) {
   RunEstimate estimate;

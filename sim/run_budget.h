@@ -32,6 +32,9 @@ struct RunBudget {
 // Counts and sizes of simulating `scene` over [start, end].
 RunEstimate EstimateRun(const SceneParams& scene, TimeNs start, TimeNs end);
 
+// "0.12 GB": bytes as the limits' messages give them (three significant digits).
+std::string Gigabytes(double bytes);
+
 // InvalidArgument, with the estimate in the message, when the estimate exceeds a limit.
 absl::Status CheckRunBudget(const RunEstimate& estimate, const RunBudget& budget);
 

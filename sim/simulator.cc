@@ -29,6 +29,23 @@ Simulator::~Simulator() {
   }
 }
 
+absl::StatusOr<TimeRange> SimulatedSpan(const SceneParams& scene, const Trajectory& trajectory) {
+  // OpenVINS steps the start rule at the camera period.
+  TimeNs start_step = kDefaultStartRuleStep;
+  if (scene.cameras.has_value()) {
+    const auto& first = scene.cameras->cameras.front();
+    start_step = SecondsToNanos(1.0 / first.rate_hz.value_or(scene.camera_rate_hz));
+  }
+  if (scene.start_rule_step_s.has_value()) start_step = SecondsToNanos(*scene.start_rule_step_s);
+  TimeRange span;
+  VISIM_ASSIGN_OR_RETURN(span.begin, FindStartTime(trajectory, scene.start_distance_m, start_step));
+  span.end = trajectory.valid_range().end;
+  if (scene.duration_s.has_value()) {
+    span.end = std::min(span.end, AddSaturating(span.begin, SecondsToNanos(*scene.duration_s)));
+  }
+  return span;
+}
+
 absl::StatusOr<std::unique_ptr<Simulator>> Simulator::Create(const SceneParams& scene,
                                                              const SimulatorOptions& options) {
   std::unique_ptr<Simulator> sim(new Simulator(scene, options));
@@ -40,21 +57,9 @@ absl::Status Simulator::Build() {
   Stopwatch build_clock;
   VISIM_ASSIGN_OR_RETURN(trajectory_, scene_.trajectory.Create("trajectory"));
   time_trajectory_ = build_clock.Elapsed();
-  const TimeRange range = trajectory_->valid_range();
-
-  // OpenVINS steps the start rule at the camera period.
-  TimeNs start_step = kDefaultStartRuleStep;
-  if (scene_.cameras.has_value()) {
-    const auto& first = scene_.cameras->cameras.front();
-    start_step = SecondsToNanos(1.0 / first.rate_hz.value_or(scene_.camera_rate_hz));
-  }
-  if (scene_.start_rule_step_s.has_value()) start_step = SecondsToNanos(*scene_.start_rule_step_s);
-  VISIM_ASSIGN_OR_RETURN(start_time_,
-                         FindStartTime(*trajectory_, scene_.start_distance_m, start_step));
-  end_time_ = range.end;
-  if (scene_.duration_s.has_value()) {
-    end_time_ = std::min(end_time_, AddSaturating(start_time_, SecondsToNanos(*scene_.duration_s)));
-  }
+  VISIM_ASSIGN_OR_RETURN(const TimeRange span, SimulatedSpan(scene_, *trajectory_));
+  start_time_ = span.begin;
+  end_time_ = span.end;
   context_.trajectory = trajectory_.get();
   context_.simulated = {start_time_, end_time_};
   VISIM_RETURN_IF_ERROR(

@@ -170,6 +170,11 @@ class Simulator {
   IntervalTimer camera_timer_, imu_timer_;
 };
 
+// The span a run of `scene` simulates on `trajectory` (IMU clock): from the start rule's time
+// (start_distance_m, stepped at the first camera's period or start_rule_step_s) to the
+// trajectory's end, or duration_s after the start.
+absl::StatusOr<TimeRange> SimulatedSpan(const SceneParams& scene, const Trajectory& trajectory);
+
 }  // namespace visim
 
 #endif  // VISIM_SIM_SIMULATOR_H_

@@ -1,9 +1,12 @@
 // The `monte_carlo` command line: --csv_compression reaches every euroc output of the scene,
-// whether the scene names it as an object or as a bare "euroc".
+// whether the scene names it as an object or as a bare "euroc"; --max_output_gb refuses a batch
+// whose estimate is over it before anything is written, and a batch larger than the disk's free
+// space is warned about.
 
 #include <filesystem>
 #include <string>
 
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/tool_runner.h"
 
@@ -35,6 +38,69 @@ TEST(MonteCarloToolTest, CsvCompressionReachesBareAndObjectEurocOutputs) {
     EXPECT_TRUE(std::filesystem::exists(run + "/mav0/imu0/data.csv.gz")) << euroc;
     EXPECT_FALSE(std::filesystem::exists(run + "/mav0/imu0/data.csv")) << euroc;
   }
+}
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+// 2 s of a 1000 Hz IMU: 2000 samples, estimated at 400 bytes each (0.0008 GB a run).
+constexpr char kSmallScene[] =
+    R"({"trajectory": {"type": "circle", "duration_s": 2}, "start_distance_m": 0,
+        "imu": {"rate_hz": 1000}, "outputs": ["euroc"]})";
+
+TEST(MonteCarloToolTest, BatchOverTheOutputLimitIsRefusedBeforeAnythingIsWritten) {
+  const std::string dir = MakeTempDir("mc_limit");
+  WriteTextFile(dir + "/scene.json", kSmallScene);
+  const std::string command = "tools/monte_carlo --config=" + dir +
+                              "/scene.json --runs=10 --jobs=1 --progress=none --out=" + dir + "/mc";
+  const ToolResult over = RunTool(command + " --max_output_gb=0.005");
+  EXPECT_EQ(over.exit_code, 2) << over.output;
+  EXPECT_THAT(over.output, HasSubstr("the batch would write about 0.008 GB (10 runs; an upper "
+                                     "estimate, before the shared layout and compression), over "
+                                     "the limit of 0.005 GB"));
+  EXPECT_THAT(over.output, HasSubstr("(--max_output_gb)"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/mc"));
+  const ToolResult within = RunTool(command + " --max_output_gb=0.01");
+  EXPECT_EQ(within.exit_code, 0) << within.output;
+  EXPECT_THAT(within.output, Not(HasSubstr("warning")));
+  for (const char* limit : {"0", "-1", "nan"}) {
+    const ToolResult bad = RunTool(command + " --max_output_gb=" + limit);
+    EXPECT_EQ(bad.exit_code, 2) << limit << "\n" << bad.output;
+    EXPECT_THAT(bad.output, HasSubstr("expected a number of GB above 0")) << limit;
+  }
+}
+
+TEST(MonteCarloToolTest, OutputLimitCountsEverySweepSetting) {
+  const std::string dir = MakeTempDir("mc_limit_sweep");
+  WriteTextFile(dir + "/scene.json", kSmallScene);
+  // The second setting runs 4 s: its runs are estimated at twice the first's.
+  WriteTextFile(dir + "/sweep.json",
+                R"([{"name": "short", "patch": {}},
+                    {"name": "long", "patch": {"trajectory": {"duration_s": 4}}}])");
+  const ToolResult r =
+      RunTool("tools/monte_carlo --config=" + dir + "/scene.json --sweep=" + dir +
+              "/sweep.json --runs=5 --progress=none --max_output_gb=0.001 --out=" + dir + "/mc");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("about 0.012 GB (10 runs in 2 batches;"));
+}
+
+TEST(MonteCarloToolTest, BatchLargerThanTheFreeDiskSpaceIsWarnedAbout) {
+  const std::string dir = MakeTempDir("mc_disk");
+  // 1e9 s of a 1000 Hz IMU: about 400 TB a run, more than any disk here has free. The Slurm script
+  // is only written (nothing runs), and the full layout has no shared files to write first.
+  WriteTextFile(dir + "/scene.json",
+                R"({"trajectory": {"type": "circle", "duration_s": 1e9}, "start_distance_m": 0,
+                    "imu": {"rate_hz": 1000}, "outputs": ["euroc"]})");
+  const ToolResult r = RunTool("tools/monte_carlo --config=" + dir +
+                               "/scene.json --runs=2 --layout=full --slurm --slurm_submit=false "
+                               "--max_output_gb=1e9 --progress=none --out=" +
+                               dir + "/mc");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output,
+              HasSubstr("monte_carlo: warning: the batch may write up to 8e+05 GB (2 runs;"));
+  EXPECT_THAT(r.output, HasSubstr(dir + "/mc has "));
+  EXPECT_THAT(r.output, HasSubstr(" GB free"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/mc/slurm/job.sbatch"));
 }
 
 }  // namespace

@@ -143,6 +143,7 @@ cc_library(
         "//base:status",
         "//io:atomic_file",
         "//sim:default_scene",
+        "//sim:run_budget",
         "//sim:scene",
         "@absl",
     ],

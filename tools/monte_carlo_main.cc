@@ -2,9 +2,11 @@
 // or as a Slurm job array, each run into its own dataset folder, plus batch summaries.
 // See batch/plan.h for the seeds of run k and batch/monte_carlo.h for the output layout.
 
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <climits>
+#include <cmath>
 #include <cstdio>
 #include <set>
 #include <string>
@@ -21,6 +23,7 @@
 #include "batch/sweep.h"
 #include "io/atomic_file.h"
 #include "sim/default_scene.h"
+#include "sim/run_budget.h"
 #include "sim/scene.h"
 #include "tools/cli.h"
 #include "tools/progress_flags.h"
@@ -28,6 +31,10 @@
 ABSL_FLAG(std::string, config, "", "scene JSON file; empty runs the embedded default scene");
 ABSL_FLAG(int64_t, runs, 10, "runs per batch; run k uses seeds.run_index = k");
 ABSL_FLAG(std::string, out, "", "output folder (required); an existing batch there is resumed");
+ABSL_FLAG(
+    double, max_output_gb, 200,
+    "limit of what the whole batch writes [GB], and of each run: estimated from the rates and "
+    "durations before any run starts, and a batch above it is refused with the estimate");
 ABSL_FLAG(int32_t, jobs, 0, "runs at a time on this machine; 0: one per core");
 ABSL_FLAG(std::string, sweep, "",
           "JSON list of merge patches of the scene; each setting becomes one batch");
@@ -154,6 +161,54 @@ absl::StatusOr<visim::batch::RunLayout> ChooseLayout(const std::string& out_root
   return existing.layout;
 }
 
+// The batch's output limit in bytes (--max_output_gb), or InvalidArgument.
+absl::StatusOr<double> MaxOutputBytes() {
+  const double gb = absl::GetFlag(FLAGS_max_output_gb);
+  if (!(gb > 0) || !std::isfinite(gb)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--max_output_gb=", gb, ": expected a number of GB above 0"));
+  }
+  return gb * 1e9;
+}
+
+// Free bytes on the disk `path` would be on (its nearest existing folder), or -1 if unknown.
+double FreeBytesAt(std::string path) {
+  for (;;) {
+    struct statvfs disk;
+    if (statvfs(path.c_str(), &disk) == 0) {
+      return static_cast<double>(disk.f_bavail) * static_cast<double>(disk.f_frsize);
+    }
+    const size_t slash = path.find_last_of('/');
+    if (slash == std::string::npos || path == "/") return -1;
+    path = slash == 0 ? "/" : path.substr(0, slash);
+  }
+}
+
+// Refuses a batch whose estimated output is over --max_output_gb, before anything is written,
+// and warns when the estimate is more than the disk has free (the estimate is an upper one).
+absl::Status CheckBatchOutput(const visim::batch::BatchPlan& plan, const std::string& out_root,
+                              double max_output_bytes) {
+  VISIM_ASSIGN_OR_RETURN(const double bytes, visim::batch::EstimatePlanOutputBytes(plan));
+  const std::string what = absl::StrCat(
+      plan.TotalRuns(), plan.TotalRuns() == 1 ? " run" : " runs",
+      plan.batches.size() > 1 ? absl::StrCat(" in ", plan.batches.size(), " batches") : "",
+      "; an upper estimate, before the shared layout and compression");
+  if (bytes > max_output_bytes) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("the batch would write about ", visim::Gigabytes(bytes), " (", what,
+                     "), over the limit of ", visim::Gigabytes(max_output_bytes),
+                     ": fewer --runs, a shorter duration_s or lower rates, or raise the limit "
+                     "(--max_output_gb)"));
+  }
+  const double free_bytes = FreeBytesAt(out_root);
+  if (free_bytes >= 0 && bytes > free_bytes) {
+    std::fprintf(stderr, "%s: warning: the batch may write up to %s (%s), and %s has %s free\n",
+                 kTool, visim::Gigabytes(bytes).c_str(), what.c_str(), out_root.c_str(),
+                 visim::Gigabytes(free_bytes).c_str());
+  }
+  return absl::OkStatus();
+}
+
 // A failed batch's exit: the message, then, if a signal stopped it, death by that signal (so a
 // shell or Slurm sees the usual status).
 int FailOrReraise(const absl::Status& status) {
@@ -173,7 +228,10 @@ int Worker(const std::string& out_root, const visim::ProgressOptions& progress) 
                             absl::InvalidArgumentError("worker mode needs --task_index >= 0 and "
                                                        "--runs_per_task >= 1"));
   }
+  const absl::StatusOr<double> max_output_bytes = MaxOutputBytes();
+  if (!max_output_bytes.ok()) return visim::cli::Fail(kTool, max_output_bytes.status());
   visim::batch::ExecuteOptions options;
+  options.run_budget.max_output_bytes = *max_output_bytes;
   options.jobs = std::max(1, absl::GetFlag(FLAGS_jobs));
   options.first_item = std::min(task * per_task, plan->TotalRuns());
   options.end_item = std::min((task + 1) * per_task, plan->TotalRuns());
@@ -201,6 +259,9 @@ int RunOnSlurm(const visim::batch::BatchPlan& plan, const std::string& out_root)
   for (const std::string& library : absl::GetFlag(FLAGS_plugin)) {
     options.worker_args.push_back("--plugin=" + visim::cli::ResolveUserPath(library));
   }
+  // The tasks' runs get the same limit (the batch was checked against it before submitting).
+  options.worker_args.push_back(
+      absl::StrCat("--max_output_gb=", absl::GetFlag(FLAGS_max_output_gb)));
   options.runs_per_task = absl::GetFlag(FLAGS_runs_per_task);
   options.max_parallel_tasks = absl::GetFlag(FLAGS_max_parallel_tasks);
   options.cpus_per_task = absl::GetFlag(FLAGS_slurm_cpus_per_task);
@@ -273,6 +334,10 @@ int main(int argc, char** argv) {
   auto layout = ChooseLayout(out_root);
   if (!layout.ok()) return visim::cli::Fail(kTool, layout.status());
   plan->layout = *layout;
+  const absl::StatusOr<double> max_output_bytes = MaxOutputBytes();
+  if (!max_output_bytes.ok()) return visim::cli::Fail(kTool, max_output_bytes.status());
+  const absl::Status fits = CheckBatchOutput(*plan, out_root, *max_output_bytes);
+  if (!fits.ok()) return visim::cli::Fail(kTool, fits);
   // The runs are locked before the plan is written, so that a second batch started on the same
   // folder is refused before it can change the plan of runs this one is running. A Slurm
   // submission holds the lock only while it writes the plan: its array tasks lock their own runs.
@@ -292,6 +357,7 @@ int main(int argc, char** argv) {
 
   visim::batch::ExecuteOptions options;
   options.items_locked = true;
+  options.run_budget.max_output_bytes = *max_output_bytes;
   const int jobs = absl::GetFlag(FLAGS_jobs);
   options.jobs = jobs > 0 ? jobs : std::max(1u, std::thread::hardware_concurrency());
   options.progress = *progress;

@@ -43,6 +43,13 @@ void CameraParams::Validate(const std::string& path, ConfigErrors* errors) const
   }
 }
 
+int64_t CameraRigParams::PointIndex(const FeatureMap& map, uint64_t feature_id) const {
+  if (feature_id < id_offset) return -1;
+  uint64_t id = feature_id - id_offset;
+  if (!use_stereo) id %= map.max_id() + 1;  // camera i reports map id + i * (max_id + 1)
+  return map.IndexOf(id);
+}
+
 void CameraRigParams::Validate(const std::string& path, ConfigErrors* errors) const {
   if (!(max_depth >= min_depth)) {
     errors->Add(JoinPath(path, "max_depth"),

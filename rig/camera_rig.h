@@ -114,12 +114,15 @@ struct CameraRigParams {
                   "for ArUco tags)"));
   }
   void Validate(const std::string& path, ConfigErrors* errors) const;
+  // The map index of the point an observation's `feature_id` names (the id convention above
+  // undone: id_offset, and without use_stereo the camera's shift), or -1 if the map lacks it.
+  int64_t PointIndex(const FeatureMap& map, uint64_t feature_id) const;
 };
 
-// One point seen in one frame. The frame (CameraFrame: camera, stamps) and the map (the point's
-// position, FeatureMap::IndexOf(feature_id)) are not repeated here: the observations are copied to
-// the output thread and read there, and at 40 bytes instead of 80 a run that writes them costs
-// about 4 % less CPU.
+// One point seen in one frame. What the frame (CameraFrame: camera, stamps) and the map (the
+// point's position, at CameraRigParams::PointIndex(map, feature_id)) hold is not repeated here:
+// the observations are copied to the output thread and read there, and at 40 bytes instead of 80
+// a run that writes them costs about 4 % less CPU.
 struct CameraObservation {
   uint64_t feature_id = 0;   // see the id convention above
   Eigen::Vector2d uv_noisy;  // the measurement

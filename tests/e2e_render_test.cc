@@ -117,8 +117,13 @@ SightRun RunWallAndPanel(double panel_y, bool lookahead) {
     for (const CameraObservation& o : *event.frame->observations) {
       ++run.observations;
       // Where the line of sight crosses y = 3, if it does before the point.
-      const FeatureMap& map = *(*sim)->output_context().map;
-      const Eigen::Vector3d to = map.position(map.IndexOf(o.feature_id)) - centre;
+      const OutputContext& context = (*sim)->output_context();
+      const int64_t point = context.cameras->PointIndex(*context.map, o.feature_id);
+      if (point < 0) {
+        ADD_FAILURE() << "feature id " << o.feature_id << " is not a map point";
+        continue;
+      }
+      const Eigen::Vector3d to = context.map->position(point) - centre;
       const double f = (3.0 - centre.y()) / to.y();
       const Eigen::Vector3d cross = centre + f * to;
       if (f > 0 && f < 1 && cross.x() > -1 && cross.x() < 2 && cross.z() > 0 && cross.z() < 3) {

@@ -108,8 +108,9 @@ TEST_F(CameraRigTest, ObservationsReprojectAndObeyVisibility) {
     const RigCamera& cam = rig_->camera(camera);
     Kinematics k;
     ASSERT_TRUE(trajectory_.Evaluate(rig_->ImuTime(camera, t_cam), Derivatives::kPose, &k));
-    // Stereo ids: the map's own.
-    const Eigen::Vector3d p_G = map_.position(map_.IndexOf(o.feature_id));
+    const int64_t index = rig_->params().PointIndex(map_, o.feature_id);
+    ASSERT_GE(index, 0);
+    const Eigen::Vector3d p_G = map_.position(index);
     const Eigen::Vector3d p_C =
         (k.R_GI * cam.R_IC()).transpose() * (p_G - (k.p_GI + k.R_GI * cam.p_IC()));
     ASSERT_GE(p_C.z(), 0.1);
@@ -220,23 +221,36 @@ TEST_F(CameraRigTest, TimeOffsetFollowsOpenVinsConvention) {
   }
 }
 
-// use_stereo: one id per point in both cameras; without, camera i adds i * (max_id + 1).
+// use_stereo: one id per point in both cameras; without, camera i adds i * (max_id + 1); and
+// id_offset is added to every id. PointIndex undoes both: the same point from either camera.
 TEST_F(CameraRigTest, StereoSwitchControlsIds) {
   nlohmann::json config = StereoRigConfig();
   config["cameras"][1]["T_IC"] = config["cameras"][0]["T_IC"];
   config["cameras"][1]["model"] = config["cameras"][0]["model"];
   for (bool stereo : {true, false}) {
-    config["use_stereo"] = stereo;
-    auto rig = MakeRig(config);
-    std::vector<CameraObservation> f0, f1;
-    rig->Observe(0, 5000000000, trajectory_, map_, &f0);
-    rig->Observe(1, 5000000000, trajectory_, map_, &f1);
-    ASSERT_FALSE(f0.empty());
-    ASSERT_EQ(f0.size(), f1.size());
-    for (size_t i = 0; i < f0.size(); ++i) {
-      EXPECT_EQ(f1[i].feature_id, f0[i].feature_id + (stereo ? 0 : map_.max_id() + 1));
+    for (uint64_t id_offset : {0, 4000}) {
+      config["use_stereo"] = stereo;
+      config["id_offset"] = id_offset;
+      auto rig = MakeRig(config);
+      std::vector<CameraObservation> f0, f1;
+      rig->Observe(0, 5000000000, trajectory_, map_, &f0);
+      rig->Observe(1, 5000000000, trajectory_, map_, &f1);
+      ASSERT_FALSE(f0.empty());
+      ASSERT_EQ(f0.size(), f1.size());
+      for (size_t i = 0; i < f0.size(); ++i) {
+        EXPECT_EQ(f1[i].feature_id, f0[i].feature_id + (stereo ? 0 : map_.max_id() + 1));
+        const int64_t index = rig->params().PointIndex(map_, f0[i].feature_id);
+        ASSERT_GE(index, 0);
+        EXPECT_EQ(map_.id(index) + id_offset, f0[i].feature_id);
+        EXPECT_EQ(rig->params().PointIndex(map_, f1[i].feature_id), index);
+      }
+      EXPECT_EQ(rig->params().PointIndex(map_, map_.max_id() + 1 + id_offset),
+                stereo ? -1 : rig->params().PointIndex(map_, id_offset));
     }
   }
+  CameraRigParams offset;
+  offset.id_offset = 10;
+  EXPECT_EQ(offset.PointIndex(map_, 9), -1);  // below the offset: no point
 }
 
 // id_offset moves every reported id (OpenVINS keeps low ids for ArUco tags); nothing else changes.

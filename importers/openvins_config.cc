@@ -78,13 +78,15 @@ class YamlFile {
       if (!value.is_scalar()) return Bad(value, where, key, "a string");
       *out = value.text();
     } else if constexpr (std::is_same_v<T, bool>) {
-      // YAML's words, or a number as OpenCV-era configs write flags (0, 1).
+      // YAML's words, or a number as OpenCV-era configs write flags (0, 1); quoted or not, as
+      // the words are.
       int flag = 0;
       if (value.integer(&flag)) {
         *out = flag != 0;
-      } else if (const std::string& s = value.text(); s == "true" || s == "True" || s == "TRUE") {
+      } else if (const std::string& s = value.text();
+                 s == "true" || s == "True" || s == "TRUE" || s == "1") {
         *out = true;
-      } else if (s == "false" || s == "False" || s == "FALSE") {
+      } else if (s == "false" || s == "False" || s == "FALSE" || s == "0") {
         *out = false;
       } else {
         return Bad(value, where, key, "true or false");

@@ -132,6 +132,30 @@ TEST_F(BadConfigTest, WrongValueKindNamesKey) {
   EXPECT_THAT(config.status().message(), HasSubstr("sim_freq_imu: expected a number"));
 }
 
+// A flag is YAML's word or OpenCV's 0 / 1, quoted or not; anything else names the key.
+TEST_F(BadConfigTest, FlagsReadAsWordsOrZeroOneQuotedOrNot) {
+  std::string previous = "use_stereo: true";
+  for (const auto& [text, expected] :
+       std::vector<std::pair<std::string, bool>>{{"false", false},
+                                                 {"1", true},
+                                                 {"0", false},
+                                                 {"\"1\"", true},
+                                                 {"'0'", false},
+                                                 {"\"False\"", false},
+                                                 {"TRUE", true}}) {
+    const std::string now = "use_stereo: " + text;
+    Replace("estimator_config.yaml", previous, now);
+    previous = now;
+    auto config = ReadOpenVinsConfig(dir_ + "/estimator_config.yaml");
+    ASSERT_TRUE(config.ok()) << text << ": " << config.status();
+    EXPECT_EQ(config->use_stereo, expected) << text;
+  }
+  Replace("estimator_config.yaml", previous, "use_stereo: yes please");
+  auto refused = ReadOpenVinsConfig(dir_ + "/estimator_config.yaml");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_THAT(refused.status().message(), HasSubstr("use_stereo: expected true or false"));
+}
+
 TEST_F(BadConfigTest, MissingExtrinsicsIsAnError) {
   Replace("kalibr_imucam_chain.yaml", "T_imu_cam", "T_other");
   auto config = ReadOpenVinsConfig(dir_ + "/estimator_config.yaml");

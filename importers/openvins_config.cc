@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -29,7 +30,9 @@ constexpr size_t kMaxFileBytes = 1 << 20;
 // One YAML file of an OpenVINS config set, with errors that name the file, the line and the key.
 class YamlFile {
  public:
-  static absl::StatusOr<YamlFile> Open(const std::string& path) {
+  // `lines` (when not null) gets the line of every key read.
+  static absl::StatusOr<YamlFile> Open(const std::string& path,
+                                       std::map<std::string, std::string>* lines) {
     absl::StatusOr<std::string> text = ReadWholeFile(path);
     if (!text.ok()) return text.status();
     // Real configs and chains are a few kilobytes; the tree of a huge file would take far more
@@ -62,7 +65,7 @@ class YamlFile {
                        : root->is_scalar() ? "a single value"
                                            : "a list"));
     }
-    return YamlFile(path, *std::move(root));
+    return YamlFile(path, *std::move(root), lines);
   }
 
   const YamlNode& Root() const { return root_; }
@@ -74,6 +77,7 @@ class YamlFile {
                         T* out) const {
     const YamlNode& value = node[key];
     if (value.null()) return absl::OkStatus();
+    NoteLine(value, where + key);
     if constexpr (std::is_same_v<T, std::string>) {
       if (!value.is_scalar()) return Bad(value, where, key, "a string");
       *out = value.text();
@@ -107,6 +111,7 @@ class YamlFile {
       return required ? BlockError(node, absl::StrCat(where, key, " is missing"))
                       : absl::OkStatus();
     }
+    NoteLine(value, where + key);
     const std::string expected =
         n == 0 ? "a list of numbers" : absl::StrCat("a list of ", n, " numbers");
     if (!value.is_sequence() || (n != 0 && value.items().size() != n)) {
@@ -125,6 +130,7 @@ class YamlFile {
                       Eigen::Matrix<double, R, C>* out) const {
     const YamlNode& value = node[key];
     if (value.null()) return absl::OkStatus();
+    NoteLine(value, where + key);
     const std::string expected = absl::StrCat(R, " rows of ", C, " numbers");
     if (!value.is_sequence() || value.items().size() != R) return Bad(value, where, key, expected);
     for (int r = 0; r < R; ++r) {
@@ -154,7 +160,13 @@ class YamlFile {
   }
 
  private:
-  YamlFile(std::string path, YamlNode root) : path_(std::move(path)), root_(std::move(root)) {}
+  YamlFile(std::string path, YamlNode root, std::map<std::string, std::string>* lines)
+      : path_(std::move(path)), root_(std::move(root)), lines_(lines) {}
+  // The line of a value (of its key, for a block or list that starts on the next line).
+  void NoteLine(const YamlNode& value, const std::string& key) const {
+    const int line = value.key_line() > 0 ? value.key_line() : value.line();
+    if (lines_ != nullptr && line > 0) (*lines_)[key] = absl::StrCat(path_, ":", line);
+  }
   absl::Status Bad(const YamlNode& value, const std::string& where, const std::string& key,
                    const std::string& what) const {
     return Error(value, absl::StrCat(where, key, ": expected ", what));
@@ -162,10 +174,12 @@ class YamlFile {
 
   std::string path_;
   YamlNode root_;
+  std::map<std::string, std::string>* lines_;
 };
 
-absl::Status ReadImuChain(const std::string& path, OpenVinsImu* imu) {
-  auto file = YamlFile::Open(path);
+absl::Status ReadImuChain(const std::string& path, OpenVinsImu* imu,
+                          std::map<std::string, std::string>* lines) {
+  auto file = YamlFile::Open(path, lines);
   if (!file.ok()) return file.status();
   const YamlNode& node = file->Root()["imu0"];
   if (node.missing()) return absl::InvalidArgumentError(absl::StrCat(path, ": no imu0 entry"));
@@ -194,8 +208,9 @@ absl::Status ReadImuChain(const std::string& path, OpenVinsImu* imu) {
 }
 
 absl::Status ReadCameraChain(const std::string& path, int max_cameras,
-                             std::vector<OpenVinsCamera>* cameras) {
-  auto file = YamlFile::Open(path);
+                             std::vector<OpenVinsCamera>* cameras,
+                             std::map<std::string, std::string>* lines) {
+  auto file = YamlFile::Open(path, lines);
   if (!file.ok()) return file.status();
   for (int i = 0; i < max_cameras; ++i) {
     OpenVinsCamera cam;
@@ -256,9 +271,9 @@ absl::Status ReadCameraChain(const std::string& path, int max_cameras,
 }  // namespace
 
 absl::StatusOr<OpenVinsConfig> ReadOpenVinsConfig(const std::string& estimator_config_path) {
-  auto file = YamlFile::Open(estimator_config_path);
-  if (!file.ok()) return file.status();
   OpenVinsConfig config;
+  auto file = YamlFile::Open(estimator_config_path, &config.lines);
+  if (!file.ok()) return file.status();
   config.source = estimator_config_path;
   const YamlNode& root = file->Root();
   VISIM_YAML_TRY(file->Optional(root, "gravity_mag", "", &config.gravity_mag));
@@ -295,8 +310,9 @@ absl::StatusOr<OpenVinsConfig> ReadOpenVinsConfig(const std::string& estimator_c
   const auto beside = [&dir](const std::string& name) {
     return (std::filesystem::path(dir) / name).string();
   };
-  VISIM_YAML_TRY(ReadImuChain(beside(imu_file), &config.imu));
-  VISIM_YAML_TRY(ReadCameraChain(beside(imucam_file), config.max_cameras, &config.cameras));
+  VISIM_YAML_TRY(ReadImuChain(beside(imu_file), &config.imu, &config.lines));
+  VISIM_YAML_TRY(
+      ReadCameraChain(beside(imucam_file), config.max_cameras, &config.cameras, &config.lines));
   return config;
 }
 

@@ -5,6 +5,7 @@
 // the two Kalibr chain files it names (`relative_config_imu`, `relative_config_imucam`), keeping
 // what a simulation needs.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,10 @@ struct OpenVinsConfig {
   double sim_max_feature_gen_dist = 10.0;
   OpenVinsImu imu;
   std::vector<OpenVinsCamera> cameras;  // the first max_cameras of the chain
+  // Where each key read was given, "file:line" by the key as errors name it ("sim_freq_imu",
+  // "imu0.gyroscope_noise_density", "cam0.intrinsics"), so that a value the scene refuses can be
+  // traced to its line (ImportedFrom in openvins_scene.h).
+  std::map<std::string, std::string> lines;
 };
 
 // Errors name the file, the line and the key. NotFound when a file cannot be opened.

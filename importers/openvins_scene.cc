@@ -1,5 +1,13 @@
 #include "importers/openvins_scene.h"
 
+#include <utility>
+#include <vector>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+
 namespace visim {
 namespace {
 
@@ -77,6 +85,111 @@ nlohmann::json SceneFromOpenVins(const OpenVinsConfig& config, const std::string
   scene["start_distance_m"] = config.sim_distance_threshold;
   scene["perturbation"] = {{"enabled", config.sim_do_perturbation}};
   return scene;
+}
+
+namespace {
+
+// The config key each scene value above comes from (a scene path names the value or a part of
+// it: "cameras.cameras[0].model.distortion[2]" is cam0's distortion_coeffs). Camera paths are
+// below "cameras.cameras[i]." and their keys below "cam<i>.".
+const std::vector<std::pair<const char*, const char*>>& SceneKeys() {
+  static const auto* keys = new std::vector<std::pair<const char*, const char*>>{
+      {"trajectory.file", "sim_traj_path"},
+      {"imu.rate_hz", "sim_freq_imu"},
+      {"imu.gravity", "gravity_mag"},
+      {"imu.intrinsics.model", "imu0.model"},
+      {"imu.intrinsics.Tw", "imu0.Tw"},
+      {"imu.intrinsics.Ta", "imu0.Ta"},
+      {"imu.intrinsics.R_IMUtoGYRO", "imu0.R_IMUtoGYRO"},
+      {"imu.intrinsics.R_IMUtoACC", "imu0.R_IMUtoACC"},
+      {"imu.intrinsics.Tg", "imu0.Tg"},
+      {"imu.gyro_noise[0].gyroscope_noise_density", "imu0.gyroscope_noise_density"},
+      {"imu.gyro_noise[0].gyroscope_random_walk", "imu0.gyroscope_random_walk"},
+      {"imu.accel_noise[0].accelerometer_noise_density", "imu0.accelerometer_noise_density"},
+      {"imu.accel_noise[0].accelerometer_random_walk", "imu0.accelerometer_random_walk"},
+      {"cameras.use_stereo", "use_stereo"},
+      {"cameras.num_pts", "num_pts"},
+      {"cameras.max_depth", "sim_max_feature_gen_dist"},
+      {"camera_rate_hz", "sim_freq_cam"},
+      {"feature_map.num_pts", "num_pts"},
+      {"feature_map.min_depth", "sim_min_feature_gen_dist"},
+      {"feature_map.max_depth", "sim_max_feature_gen_dist"},
+      {"seeds.state_init", "sim_seed_state_init"},
+      {"seeds.perturb", "sim_seed_preturb"},
+      {"seeds.measurements", "sim_seed_measurements"},
+      {"start_distance_m", "sim_distance_threshold"},
+      {"perturbation.enabled", "sim_do_perturbation"},
+  };
+  return *keys;
+}
+const std::vector<std::pair<const char*, const char*>>& CameraKeys() {
+  static const auto* keys = new std::vector<std::pair<const char*, const char*>>{
+      {"model.type", "distortion_model"},
+      {"model.width", "resolution"},
+      {"model.height", "resolution"},
+      {"model.fx", "intrinsics"},
+      {"model.fy", "intrinsics"},
+      {"model.cx", "intrinsics"},
+      {"model.cy", "intrinsics"},
+      {"model.distortion", "distortion_coeffs"},
+      {"T_IC", "T_imu_cam"},
+      {"time_offset_s", "timeshift_cam_imu"},
+  };
+  return *keys;
+}
+
+// `path` is `prefix` or a part of it ("prefix.x", "prefix[3]").
+bool Within(absl::string_view path, absl::string_view prefix) {
+  return absl::StartsWith(path, prefix) &&
+         (path.size() == prefix.size() || path[prefix.size()] == '.' || path[prefix.size()] == '[');
+}
+
+}  // namespace
+
+std::string ImportedKey(const OpenVinsConfig& config, const std::string& scene_path) {
+  std::string key;
+  constexpr absl::string_view kCamera = "cameras.cameras[";
+  if (absl::StartsWith(scene_path, kCamera)) {
+    const size_t close = scene_path.find("].", kCamera.size());
+    if (close == std::string::npos) return "";
+    const std::string index(scene_path.substr(kCamera.size(), close - kCamera.size()));
+    const std::string rest = scene_path.substr(close + 2);
+    const std::string camera = absl::StrCat("cam", index, ".");
+    if (Within(rest, "pixel_noise_sigma")) key = "up_msckf_sigma_px";
+    for (const auto& [path, camera_key] : CameraKeys()) {
+      if (!Within(rest, path)) continue;
+      key = camera + camera_key;
+      // Kalibr's chains give the transform the other way round.
+      if (std::string(camera_key) == "T_imu_cam" && config.lines.count(key) == 0) {
+        key = camera + "T_cam_imu";
+      }
+    }
+  } else {
+    for (const auto& [path, config_key] : SceneKeys()) {
+      if (Within(scene_path, path)) key = config_key;
+    }
+  }
+  return key;
+}
+
+std::string ImportedFrom(const OpenVinsConfig& config, const std::string& scene_path) {
+  const std::string key = ImportedKey(config, scene_path);
+  const auto line = config.lines.find(key);
+  if (key.empty() || line == config.lines.end()) return "";
+  return absl::StrCat(line->second, ": ", key);
+}
+
+absl::Status WithImportedFrom(const OpenVinsConfig& config, const absl::Status& errors) {
+  if (errors.ok()) return errors;
+  std::vector<std::string> lines = absl::StrSplit(errors.message(), '\n');
+  for (std::string& line : lines) {
+    if (!absl::StartsWith(line, "  ")) continue;
+    const size_t colon = line.find(": ");
+    if (colon == std::string::npos) continue;
+    const std::string from = ImportedFrom(config, line.substr(2, colon - 2));
+    if (!from.empty()) absl::StrAppend(&line, " (given at ", from, ")");
+  }
+  return absl::Status(errors.code(), absl::StrJoin(lines, "\n"));
 }
 
 }  // namespace visim

@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "absl/status/status.h"
 #include "importers/openvins_config.h"
 #include "nlohmann/json.hpp"
 
@@ -14,6 +15,21 @@ namespace visim {
 // (OpenVINS's path is relative to a catkin workspace).
 nlohmann::json SceneFromOpenVins(const OpenVinsConfig& config, const std::string& name,
                                  const std::string& trajectory_file);
+
+// The config key that gives the imported value at `scene_path` (as scene errors name it:
+// "imu.rate_hz" -> "sim_freq_imu", "cameras.cameras[0].model.fx" -> "cam0.intrinsics"), or ""
+// for a value no key gives (a name, a plugin type).
+std::string ImportedKey(const OpenVinsConfig& config, const std::string& scene_path);
+
+// Where the imported value at `scene_path` (as scene errors name it: "imu.rate_hz",
+// "cameras.cameras[0].model.fx") was given: "file:line: key" (e.g.
+// "estimator_config.yaml:127: sim_freq_imu"), or "" when no key of the files set it (OpenVINS's
+// default, or a value no key gives).
+std::string ImportedFrom(const OpenVinsConfig& config, const std::string& scene_path);
+
+// `errors` (the imported scene's, one "  path: message" line each, as ConfigErrors lists them)
+// with each line that names an imported value followed by where it was given.
+absl::Status WithImportedFrom(const OpenVinsConfig& config, const absl::Status& errors);
 
 }  // namespace visim
 

@@ -6,10 +6,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <string>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "base/json_file.h"
 #include "gmock/gmock.h"
@@ -405,6 +407,96 @@ TEST(OpenVinsImportTest, WrongValuesNameTheirLine) {
   EXPECT_EQ(original->cameras[0].distortion_model, "radtan");
   EXPECT_EQ(original->max_cameras, 2);
   EXPECT_TRUE(original->use_stereo);
+}
+
+// Every value of the imported scene traces back to the line of the key that gave it, for each
+// real config set; the values no key gives (names, plugin types, sim_* keys a file leaves to
+// OpenVINS's defaults) trace to nothing.
+void CollectLeaves(const nlohmann::json& json, const std::string& path,
+                   std::vector<std::string>* leaves) {
+  if (json.is_object()) {
+    for (const auto& [key, value] : json.items()) {
+      CollectLeaves(value, path.empty() ? key : path + "." + key, leaves);
+    }
+  } else if (json.is_array() && !json.empty() && json[0].is_object()) {
+    for (size_t i = 0; i < json.size(); ++i) {
+      CollectLeaves(json[i], absl::StrCat(path, "[", i, "]"), leaves);
+    }
+  } else {
+    leaves->push_back(path);
+  }
+}
+
+// Line `line` (from 1) of `file`.
+std::string LineOf(const std::string& file, int line) {
+  std::ifstream in(file);
+  std::string text;
+  for (int i = 0; i < line && std::getline(in, text); ++i) {
+  }
+  return text;
+}
+
+TEST(OpenVinsImportTest, EveryImportedValueNamesTheLineThatGaveIt) {
+  for (const char* set : {"rpng_sim", "euroc_mav", "tum_vi"}) {
+    const std::string folder = absl::StrCat("importers/testdata/", set, "/");
+    auto config = ReadOpenVinsConfig(folder + "estimator_config.yaml");
+    ASSERT_TRUE(config.ok()) << set << ": " << config.status();
+    std::vector<std::string> leaves;
+    CollectLeaves(SceneFromOpenVins(*config, "n", ""), "", &leaves);
+    std::string files;  // the set's three files, to tell a key left out from one missed
+    for (const char* file :
+         {"estimator_config.yaml", "kalibr_imu_chain.yaml", "kalibr_imucam_chain.yaml"}) {
+      std::ifstream in(folder + file);
+      files += std::string(std::istreambuf_iterator<char>(in), {});
+    }
+    for (const std::string& leaf : leaves) {
+      const std::string key = ImportedKey(*config, leaf);
+      if (key.empty()) {
+        // Only what no key gives: names and plugin types.
+        const bool no_key =
+            leaf == "name" || absl::EndsWith(leaf, ".type") || absl::EndsWith(leaf, "].name");
+        EXPECT_TRUE(no_key) << set << ": " << leaf << " traces to no key";
+        continue;
+      }
+      const std::string from = ImportedFrom(*config, leaf);
+      if (from.empty()) {
+        // OpenVINS's default: the files do not give the key.
+        EXPECT_THAT(files, Not(HasSubstr(key.substr(key.find('.') + 1) + ":")))
+            << set << ": " << leaf << " -> " << key << " is in the files but was not traced";
+        continue;
+      }
+      // "file:line: key": that line of that file holds the key (its last part, for a block's).
+      const size_t line_at = from.find(':'), key_at = from.find(": ");
+      ASSERT_NE(key_at, std::string::npos) << from;
+      EXPECT_EQ(from.substr(key_at + 2), key);
+      EXPECT_THAT(LineOf(from.substr(0, line_at), std::atoi(from.c_str() + line_at + 1)),
+                  HasSubstr(key.substr(key.find('.') + 1) + ":"))
+          << set << ": " << leaf << " -> " << from;
+    }
+  }
+  // A value from the Kalibr chain names that file and its block's key.
+  auto rpng = ReadOpenVinsConfig("importers/testdata/rpng_sim/estimator_config.yaml");
+  ASSERT_TRUE(rpng.ok());
+  const std::string distortion = ImportedFrom(*rpng, "cameras.cameras[1].model.distortion[2]");
+  EXPECT_THAT(distortion, HasSubstr("kalibr_imucam_chain.yaml:"));
+  EXPECT_THAT(distortion, HasSubstr(": cam1.distortion_coeffs"));
+  EXPECT_EQ(ImportedFrom(*rpng, "cameras.cameras[7].model.fx"), "");  // no such camera
+  EXPECT_EQ(ImportedFrom(*rpng, "imu.rate"), "");                     // not a path of the scene
+}
+
+TEST_F(BadConfigTest, SceneErrorsNameTheLineOfTheKeyThatGaveTheValue) {
+  Replace("estimator_config.yaml", "sim_freq_imu: 400", "sim_freq_imu: -400");
+  auto config = ReadOpenVinsConfig(dir_ + "/estimator_config.yaml");
+  ASSERT_TRUE(config.ok()) << config.status();
+  const absl::Status errors =
+      ReadScene(SceneFromOpenVins(*config, "n", kTrajectory), "imported scene", "").status();
+  ASSERT_FALSE(errors.ok());
+  const absl::Status traced = WithImportedFrom(*config, errors);
+  EXPECT_EQ(traced.code(), errors.code());
+  EXPECT_THAT(std::string(traced.message()),
+              HasSubstr("imu.rate_hz: -400 is out of range: must be > 0 (given at " + dir_ +
+                        "/estimator_config.yaml:"));
+  EXPECT_THAT(std::string(traced.message()), HasSubstr(": sim_freq_imu)"));
 }
 
 }  // namespace visim

@@ -43,11 +43,6 @@ std::string RunRange(int64_t first, int64_t last) {
   return first == last ? absl::StrCat("run ", first) : absl::StrCat("runs ", first, " to ", last);
 }
 
-bool RunIsComplete(const std::string& run_dir) {
-  std::error_code ec;
-  return fs::is_regular_file(run_dir + "/summary.json", ec);
-}
-
 // The run index of a staging leftover of the engine's StagedDirectory ("run_0007.partial-123",
 // "run_0007.old-123") or of an atomic file write, or -1 for any other name.
 int64_t LeftoverRunIndex(const std::string& name) {
@@ -229,26 +224,39 @@ absl::Status PrepareSharedFiles(const BatchPlan& plan, const std::string& out_ro
   return absl::OkStatus();
 }
 
-absl::StatusOr<double> EstimatePlanOutputBytes(const BatchPlan& plan) {
+absl::StatusOr<PlanOutputEstimate> EstimatePlanOutput(const BatchPlan& plan,
+                                                      const std::string& out_root) {
   // A sweep's settings mostly share the trajectory: it is built once (the span depends on the
   // scene's start rule and duration too, so that is found per batch).
   std::map<std::string, std::unique_ptr<Trajectory>> trajectories;
-  double bytes = 0.0;
+  PlanOutputEstimate estimate;
   for (const PlannedBatch& batch : plan.batches) {
+    int64_t to_do = 0;
+    for (int64_t k = 0; k < batch.runs; ++k) {
+      const std::string run_dir =
+          absl::StrCat(BatchDir(out_root, batch), "/", RunFolderName(k, batch.runs));
+      if (out_root.empty() || !CheckRunFolder(run_dir).ok()) ++to_do;
+    }
+    estimate.runs_to_do += to_do;
+    for (const nlohmann::json& output : batch.scene.value("outputs", nlohmann::json::array())) {
+      if (output.is_object() && output.value("compression", std::string()) == "gzip") {
+        estimate.compressed = true;
+      }
+    }
+    if (to_do == 0) continue;
     const std::string where = batch.name.empty() ? "scene" : batch.name;
     VISIM_ASSIGN_OR_RETURN(const SceneParams scene,
                            ReadScene(SceneJsonForRun(batch.scene, 0), where, ""));
-    if (batch.runs == 0) continue;
     std::unique_ptr<Trajectory>& trajectory =
         trajectories[batch.scene.value("trajectory", nlohmann::json()).dump()];
     if (trajectory == nullptr) {
       VISIM_ASSIGN_OR_RETURN(trajectory, scene.trajectory.Create("trajectory"));
     }
     VISIM_ASSIGN_OR_RETURN(const TimeRange span, SimulatedSpan(scene, *trajectory));
-    bytes +=
-        EstimateRun(scene, span.begin, span.end).output_bytes * static_cast<double>(batch.runs);
+    estimate.bytes +=
+        EstimateRun(scene, span.begin, span.end).output_bytes * static_cast<double>(to_do);
   }
-  return bytes;
+  return estimate;
 }
 
 absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::string& out_root,
@@ -307,11 +315,18 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
     const auto [b, k] = plan.Locate(item);
     const std::string run_dir = absl::StrCat(BatchDir(out_root, plan.batches[b]), "/",
                                              RunFolderName(k, plan.batches[b].runs));
-    if (RunIsComplete(run_dir)) {
+    const absl::Status folder = CheckRunFolder(run_dir);
+    if (folder.ok()) {
       ++result.skipped;
-    } else {
-      todo.push_back({b, k, run_dir});
+      continue;
     }
+    // Not there, or no longer what its run wrote (a file deleted or cut short since): the run
+    // is made again, to the same bytes.
+    if (!absl::IsNotFound(folder)) {
+      if (result.damaged == 0) result.first_damage = std::string(folder.message());
+      ++result.damaged;
+    }
+    todo.push_back({b, k, run_dir});
   }
 
   ProgressReporter progress("monte_carlo", static_cast<double>(end - options.first_item), "runs",
@@ -426,6 +441,7 @@ nlohmann::json BatchSummaryJson(const PlannedBatch& batch,
 
 absl::Status MergeSummaries(const BatchPlan& plan, const std::string& out_root) {
   std::vector<std::string> missing;
+  std::string first_damage;
   std::vector<nlohmann::json> batch_summaries;
   for (const PlannedBatch& batch : plan.batches) {
     const std::string dir = BatchDir(out_root, batch);
@@ -435,9 +451,14 @@ absl::Status MergeSummaries(const BatchPlan& plan, const std::string& out_root) 
     for (int64_t k = 0; k < batch.runs; ++k) {
       const std::string run = RunFolderName(k, batch.runs);
       const std::string path = absl::StrCat(dir, "/", run, "/summary.json");
-      absl::StatusOr<nlohmann::json> summary = ReadJsonFile(path);
+      const absl::Status folder = CheckRunFolder(absl::StrCat(dir, "/", run));
+      absl::StatusOr<nlohmann::json> summary =
+          folder.ok() ? ReadJsonFile(path) : absl::StatusOr<nlohmann::json>(folder);
       if (!summary.ok()) {
         missing.push_back(batch.dir == "." ? run : absl::StrCat(batch.dir, "/", run));
+        if (!folder.ok() && !absl::IsNotFound(folder) && first_damage.empty()) {
+          first_damage = std::string(folder.message());
+        }
         continue;
       }
       // Stage times live in timing.json beside the reproducible summary.json.
@@ -460,10 +481,11 @@ absl::Status MergeSummaries(const BatchPlan& plan, const std::string& out_root) 
   }
   if (!missing.empty()) {
     const size_t shown = std::min<size_t>(missing.size(), 10);
-    return absl::FailedPreconditionError(absl::StrCat(
-        out_root, ": ", missing.size(), " run(s) not complete (",
-        absl::StrJoin(missing.begin(), missing.begin() + shown, ", "),
-        missing.size() > shown ? ", ..." : "", "); run the batch again to finish them"));
+    return absl::FailedPreconditionError(
+        absl::StrCat(out_root, ": ", missing.size(), " run(s) not complete (",
+                     absl::StrJoin(missing.begin(), missing.begin() + shown, ", "),
+                     missing.size() > shown ? ", ..." : "", "); run the batch again to finish them",
+                     first_damage.empty() ? "" : absl::StrCat(" (", first_damage, ")")));
   }
   if (plan.batches.size() > 1 || plan.batches[0].dir != ".") {
     nlohmann::json batches = nlohmann::json::array();

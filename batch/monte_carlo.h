@@ -79,17 +79,27 @@ struct ExecuteOptions {
   RunBudget run_budget;
 };
 
-// An upper estimate of what the plan's runs write: each batch's run estimate (EstimateRun over
-// the span its scene simulates) times its runs, counted as `simulate` counts a run (also for a
-// scene without outputs, whose runs the limit stops from running for hours all the same). It is
-// before the shared layout and compression, which write less. Builds each distinct trajectory
-// once.
-absl::StatusOr<double> EstimatePlanOutputBytes(const BatchPlan& plan);
+// An upper estimate of what the plan's runs still to do write: each batch's run estimate
+// (EstimateRun over the span its scene simulates) times its runs not yet complete in `out_root`
+// (CheckRunFolder; all of them for an empty `out_root`), counted as `simulate` counts a run (also
+// for a scene without outputs, whose runs the limit stops from running for hours all the same).
+// It is of plain files in the full layout: the shared layout and gzip write less. Builds each
+// distinct trajectory once.
+struct PlanOutputEstimate {
+  double bytes = 0.0;
+  int64_t runs_to_do = 0;
+  bool compressed = false;  // some output gzips its files
+};
+absl::StatusOr<PlanOutputEstimate> EstimatePlanOutput(const BatchPlan& plan,
+                                                      const std::string& out_root);
 
 struct ExecuteResult {
   int64_t ran = 0;
   int64_t skipped = 0;            // found complete on disk
   int64_t cleaned_leftovers = 0;  // staging folders of interrupted runs removed
+  // Run folders found changed since their run wrote them (CheckRunFolder), and made again.
+  int64_t damaged = 0;
+  std::string first_damage;  // what was wrong with the first of them
 };
 
 // Writes (or checks) DIR/batch_plan.json: an existing plan must hold the same batches (names and

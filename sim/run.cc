@@ -45,6 +45,41 @@ std::vector<std::string> TopLevelEntries(const std::string& dir) {
   return names;
 }
 
+// What an entry of a run folder holds: its regular files and links (a link counted, not
+// followed: the shared layout's links lead outside the folder) and their bytes.
+struct EntryContents {
+  int64_t files = 0;
+  int64_t bytes = 0;
+  std::string broken_link;  // the first link whose file is gone, relative to the folder
+};
+EntryContents ContentsOf(const std::filesystem::path& folder, const std::string& entry) {
+  namespace fs = std::filesystem;
+  EntryContents contents;
+  const auto count = [&](const fs::path& path) {
+    std::error_code ec;
+    const fs::file_status status = fs::symlink_status(path, ec);
+    if (fs::is_symlink(status)) {
+      ++contents.files;
+      if (!fs::exists(path, ec) && contents.broken_link.empty()) {
+        contents.broken_link = fs::relative(path, folder, ec).string();
+      }
+    } else if (fs::is_regular_file(status)) {
+      ++contents.files;
+      contents.bytes += static_cast<int64_t>(fs::file_size(path, ec));
+    }
+  };
+  const fs::path top = folder / entry;
+  std::error_code ec;
+  if (!fs::is_directory(fs::symlink_status(top, ec))) {
+    count(top);
+    return contents;
+  }
+  for (fs::recursive_directory_iterator it(top, ec), end; !ec && it != end; it.increment(ec)) {
+    count(it->path());
+  }
+  return contents;
+}
+
 // An earlier output at `dir` is replaced as a whole, so whatever a user put in it (an
 // estimator's results beside the data) would go with it: without --overwrite it is replaced only
 // when it holds nothing but what its run wrote, which its summary.json lists as "entries". A
@@ -215,6 +250,14 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
     }
     std::sort(entries.begin(), entries.end());
     summary.json["entries"] = entries;
+    // Each entry's files and bytes (but the two files written next), for CheckRunFolder.
+    nlohmann::json& contents = summary.json["contents"];
+    contents = nlohmann::json::object();
+    for (const std::string& entry : entries) {
+      if (entry == StagedDirectory::kOutputMarker || entry == "timing.json") continue;
+      const EntryContents held = ContentsOf(out->path(), entry);
+      contents[entry] = {{"files", held.files}, {"bytes", held.bytes}};
+    }
     // Stage times differ from run to run; they go to their own file so that everything else in
     // the folder is byte-identical for the same scene and seeds.
     nlohmann::json deterministic = summary.json;
@@ -226,6 +269,36 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
     VISIM_RETURN_IF_ERROR(out->Commit());
   }
   return summary;
+}
+
+absl::Status CheckRunFolder(const std::string& dir) {
+  const std::string marker = dir + "/" + StagedDirectory::kOutputMarker;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(marker, ec)) {
+    return absl::NotFoundError(absl::StrCat(dir, ": no ", StagedDirectory::kOutputMarker));
+  }
+  absl::StatusOr<nlohmann::json> summary = ReadJsonFile(marker);
+  if (!summary.ok()) return absl::DataLossError(summary.status().message());
+  if (!summary->is_object() || !summary->contains("contents")) return absl::OkStatus();
+  const nlohmann::json& listed = (*summary)["contents"];
+  if (!listed.is_object()) {
+    return absl::DataLossError(absl::StrCat(marker, ": \"contents\" is not an object"));
+  }
+  for (const auto& [entry, expected] : listed.items()) {
+    const EntryContents held = ContentsOf(dir, entry);
+    const int64_t files = expected.value("files", int64_t{-1});
+    const int64_t bytes = expected.value("bytes", int64_t{-1});
+    if (held.files != files || held.bytes != bytes) {
+      return absl::DataLossError(absl::StrCat(dir, "/", entry, " holds ", held.files,
+                                              " file(s) of ", held.bytes, " bytes; its run wrote ",
+                                              files, " of ", bytes, " (summary.json)"));
+    }
+    if (!held.broken_link.empty()) {
+      return absl::DataLossError(
+          absl::StrCat(dir, "/", held.broken_link, ": a link to a file that is gone"));
+    }
+  }
+  return absl::OkStatus();
 }
 
 }  // namespace visim

@@ -50,6 +50,13 @@ struct RunSummary {
 // Builds the scene's components and runs it, writing the outputs into options.out_dir.
 absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& options);
 
+// Whether the run folder `dir` still holds what its run wrote: summary.json lists each top-level
+// entry with its files and their bytes ("contents"; links are counted, not followed, and must
+// lead to a file). NotFound without a summary.json (no complete run there), DataLoss naming the
+// first entry that differs (a file deleted or cut short since, a link whose file is gone). A
+// summary from before "contents" was written counts as complete.
+absl::Status CheckRunFolder(const std::string& dir);
+
 }  // namespace visim
 
 #endif  // VISIM_SIM_RUN_H_

@@ -56,13 +56,22 @@ TEST(MonteCarloToolTest, BatchOverTheOutputLimitIsRefusedBeforeAnythingIsWritten
   const ToolResult over = RunTool(command + " --max_output_gb=0.005");
   EXPECT_EQ(over.exit_code, 2) << over.output;
   EXPECT_THAT(over.output, HasSubstr("the batch would write about 0.008 GB (10 runs; an upper "
-                                     "estimate, before the shared layout and compression), over "
-                                     "the limit of 0.005 GB"));
+                                     "estimate of plain files, which the shared layout shrinks), "
+                                     "over the limit of 0.005 GB"));
   EXPECT_THAT(over.output, HasSubstr("(--max_output_gb)"));
   EXPECT_FALSE(std::filesystem::exists(dir + "/mc"));
   const ToolResult within = RunTool(command + " --max_output_gb=0.01");
   EXPECT_EQ(within.exit_code, 0) << within.output;
   EXPECT_THAT(within.output, Not(HasSubstr("warning")));
+  // Resumed, only the runs still to do count: none for the complete batch, 5 when it grows to 15.
+  const ToolResult again = RunTool(command + " --max_output_gb=1e-9");
+  EXPECT_EQ(again.exit_code, 0) << again.output;
+  const std::string grown = "tools/monte_carlo --config=" + dir +
+                            "/scene.json --runs=15 --jobs=1 --progress=none --out=" + dir + "/mc";
+  const ToolResult refused = RunTool(grown + " --max_output_gb=0.003");
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_THAT(refused.output, HasSubstr("about 0.004 GB (5 of 15 runs still to do;"));
+  EXPECT_EQ(RunTool(grown + " --max_output_gb=0.005").exit_code, 0);
   for (const char* limit : {"0", "-1", "nan"}) {
     const ToolResult bad = RunTool(command + " --max_output_gb=" + limit);
     EXPECT_EQ(bad.exit_code, 2) << limit << "\n" << bad.output;
@@ -84,6 +93,34 @@ TEST(MonteCarloToolTest, OutputLimitCountsEverySweepSetting) {
   EXPECT_THAT(r.output, HasSubstr("about 0.012 GB (10 runs in 2 batches;"));
 }
 
+// A run folder changed since its run wrote it (a file deleted, a shared link broken: a partial
+// copy, a clean-up gone wrong) is not taken as complete: the merge names it, and a resume makes
+// it again, to the same bytes.
+TEST(MonteCarloToolTest, DamagedRunIsNamedByTheMergeAndMadeAgainOnResume) {
+  const std::string dir = MakeTempDir("mc_damaged");
+  WriteTextFile(dir + "/scene.json", kSmallScene);
+  const std::string batch = dir + "/mc";
+  const std::string command = "tools/monte_carlo --config=" + dir +
+                              "/scene.json --runs=3 --jobs=1 --progress=none --out=" + batch;
+  ASSERT_EQ(RunTool(command).exit_code, 0);
+  const std::string imu = batch + "/run_0001/mav0/imu0/data.csv";
+  const std::string imu_before = ReadTextFile(imu);
+  std::filesystem::remove(imu);
+  std::filesystem::remove(batch + "/run_0002/mav0/state_groundtruth_estimate0/data.csv");  // a link
+  const ToolResult merge = RunTool("tools/monte_carlo --merge_only --out=" + batch);
+  EXPECT_NE(merge.exit_code, 0) << merge.output;
+  EXPECT_THAT(merge.output, HasSubstr("2 run(s) not complete (run_0001, run_0002)"));
+  EXPECT_THAT(merge.output, HasSubstr("run_0001/mav0 holds "));
+  const ToolResult resumed = RunTool(command);
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_THAT(resumed.output, HasSubstr("resumed: 1 run(s) were complete"));
+  EXPECT_THAT(resumed.output, HasSubstr("2 run folder(s) had changed since they were written, and "
+                                        "were made again"));
+  EXPECT_TRUE(ReadTextFile(imu) == imu_before);
+  EXPECT_TRUE(
+      std::filesystem::exists(batch + "/run_0002/mav0/state_groundtruth_estimate0/data.csv"));
+}
+
 TEST(MonteCarloToolTest, BatchLargerThanTheFreeDiskSpaceIsWarnedAbout) {
   const std::string dir = MakeTempDir("mc_disk");
   // 1e9 s of a 1000 Hz IMU: about 400 TB a run, more than any disk here has free. The Slurm script
@@ -96,8 +133,8 @@ TEST(MonteCarloToolTest, BatchLargerThanTheFreeDiskSpaceIsWarnedAbout) {
                                "--max_output_gb=1e9 --progress=none --out=" +
                                dir + "/mc");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_THAT(r.output,
-              HasSubstr("monte_carlo: warning: the batch may write up to 8e+05 GB (2 runs;"));
+  EXPECT_THAT(r.output, HasSubstr("monte_carlo: warning: the batch may write up to 8e+05 GB (2 "
+                                  "runs; an upper estimate), and "));
   EXPECT_THAT(r.output, HasSubstr(dir + "/mc has "));
   EXPECT_THAT(r.output, HasSubstr(" GB free"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/mc/slurm/job.sbatch"));

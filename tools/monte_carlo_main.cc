@@ -186,24 +186,36 @@ double FreeBytesAt(std::string path) {
 
 // Refuses a batch whose estimated output is over --max_output_gb, before anything is written,
 // and warns when the estimate is more than the disk has free (the estimate is an upper one).
+// Runs already complete in `out_root` (a resumed batch) write nothing and are not counted.
 absl::Status CheckBatchOutput(const visim::batch::BatchPlan& plan, const std::string& out_root,
                               double max_output_bytes) {
-  VISIM_ASSIGN_OR_RETURN(const double bytes, visim::batch::EstimatePlanOutputBytes(plan));
-  const std::string what = absl::StrCat(
-      plan.TotalRuns(), plan.TotalRuns() == 1 ? " run" : " runs",
-      plan.batches.size() > 1 ? absl::StrCat(" in ", plan.batches.size(), " batches") : "",
-      "; an upper estimate, before the shared layout and compression");
-  if (bytes > max_output_bytes) {
+  VISIM_ASSIGN_OR_RETURN(const visim::batch::PlanOutputEstimate estimate,
+                         visim::batch::EstimatePlanOutput(plan, out_root));
+  if (estimate.runs_to_do == 0) return absl::OkStatus();
+  const int64_t runs = plan.TotalRuns();
+  std::string what = estimate.runs_to_do == runs
+                         ? absl::StrCat(runs, runs == 1 ? " run" : " runs")
+                         : absl::StrCat(estimate.runs_to_do, " of ", runs, " runs still to do");
+  if (plan.batches.size() > 1) absl::StrAppend(&what, " in ", plan.batches.size(), " batches");
+  absl::StrAppend(&what, "; an upper estimate");
+  if (plan.layout == visim::batch::RunLayout::kShared || estimate.compressed) {
+    absl::StrAppend(&what, " of plain files, which ",
+                    plan.layout == visim::batch::RunLayout::kShared && estimate.compressed
+                        ? "the shared layout and gzip shrink"
+                    : estimate.compressed ? "gzip shrinks"
+                                          : "the shared layout shrinks");
+  }
+  if (estimate.bytes > max_output_bytes) {
     return absl::InvalidArgumentError(
-        absl::StrCat("the batch would write about ", visim::Gigabytes(bytes), " (", what,
+        absl::StrCat("the batch would write about ", visim::Gigabytes(estimate.bytes), " (", what,
                      "), over the limit of ", visim::Gigabytes(max_output_bytes),
                      ": fewer --runs, a shorter duration_s or lower rates, or raise the limit "
                      "(--max_output_gb)"));
   }
   const double free_bytes = FreeBytesAt(out_root);
-  if (free_bytes >= 0 && bytes > free_bytes) {
+  if (free_bytes >= 0 && estimate.bytes > free_bytes) {
     std::fprintf(stderr, "%s: warning: the batch may write up to %s (%s), and %s has %s free\n",
-                 kTool, visim::Gigabytes(bytes).c_str(), what.c_str(), out_root.c_str(),
+                 kTool, visim::Gigabytes(estimate.bytes).c_str(), what.c_str(), out_root.c_str(),
                  visim::Gigabytes(free_bytes).c_str());
   }
   return absl::OkStatus();
@@ -364,10 +376,16 @@ int main(int argc, char** argv) {
   options.cancel = visim::cli::InstallInterruptFlag();
   auto result = visim::batch::ExecuteRuns(*plan, out_root, options);
   if (!result.ok()) return FailOrReraise(result.status());
-  if (result->skipped > 0 || result->cleaned_leftovers > 0) {
+  if (result->skipped > 0 || result->cleaned_leftovers > 0 || result->damaged > 0) {
     std::fprintf(stderr, "%s: resumed: %lld run(s) were complete, %lld interrupted run(s) redone\n",
                  kTool, static_cast<long long>(result->skipped),
                  static_cast<long long>(result->cleaned_leftovers));
+  }
+  if (result->damaged > 0) {
+    std::fprintf(stderr,
+                 "%s: %lld run folder(s) had changed since they were written, and were made "
+                 "again (the first: %s)\n",
+                 kTool, static_cast<long long>(result->damaged), result->first_damage.c_str());
   }
   return Merge(*plan, out_root);
 }

@@ -55,6 +55,7 @@ cc_library(
     deps = [
         ":plan",
         ":shared_truth",
+        "//base:echo",
         "//base:json_file",
         "//base:status",
         "//io:atomic_file",

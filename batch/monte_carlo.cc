@@ -18,6 +18,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "base/echo.h"
 #include "base/json_file.h"
 #include "base/status_macros.h"
 #include "batch/shared_truth.h"
@@ -100,6 +102,29 @@ nlohmann::json Aggregate(const std::vector<nlohmann::json>& runs, const char* ke
   return out;
 }
 
+// The first place where scene `asked` differs from the batch's `had`, as a scene path with both
+// values ("outputs[0].compression: \"none\" there, \"gzip\" here"), or "" when they are equal.
+std::string FirstDifference(const nlohmann::json& had, const nlohmann::json& asked) {
+  const nlohmann::json patch = nlohmann::json::diff(had, asked);
+  if (patch.empty()) return "";
+  const nlohmann::json::json_pointer where(patch[0].value("path", std::string()));
+  // "/outputs/0/compression" -> "outputs[0].compression".
+  std::string path;
+  const std::vector<std::string> parts = absl::StrSplit(where.to_string(), '/', absl::SkipEmpty());
+  for (const std::string& part : parts) {
+    if (!part.empty() && part.find_first_not_of("0123456789") == std::string::npos) {
+      absl::StrAppend(&path, "[", part, "]");
+    } else {
+      absl::StrAppend(&path, path.empty() ? "" : ".", part);
+    }
+  }
+  const auto value = [&where](const nlohmann::json& scene) {
+    return scene.contains(where) ? EchoValue(scene.at(where).dump()) : std::string("absent");
+  };
+  return absl::StrCat(path.empty() ? "the scene" : path, ": ", value(had), " there, ", value(asked),
+                      " here");
+}
+
 bool SameBatches(const BatchPlan& a, const BatchPlan& b) {
   if (a.batches.size() != b.batches.size()) return false;
   for (size_t i = 0; i < a.batches.size(); ++i) {
@@ -111,9 +136,10 @@ bool SameBatches(const BatchPlan& a, const BatchPlan& b) {
   return true;
 }
 
-absl::Status PrepareBatchSharedFiles(const BatchPlan& plan, size_t b, const std::string& out_root) {
+absl::Status PrepareBatchSharedFiles(const BatchPlan& plan, size_t b, const std::string& out_root,
+                                     const std::atomic<bool>* cancel) {
   if (plan.layout != RunLayout::kShared) return absl::OkStatus();
-  return EnsureSharedTruth(plan.batches[b].scene, BatchDir(out_root, plan.batches[b]));
+  return EnsureSharedTruth(plan.batches[b].scene, BatchDir(out_root, plan.batches[b]), cancel);
 }
 
 }  // namespace
@@ -153,10 +179,19 @@ absl::StatusOr<std::unique_ptr<BatchLock>> BatchLock::Acquire(const std::string&
   range.l_len = end - first;
   if (fcntl(fd, F_OFD_SETLK, &range) != 0) {
     if (errno == EAGAIN || errno == EACCES) {
+      // Which of them: the first lock in the way (an open file description's lock has no pid).
+      std::string held = absl::StrCat(RunRange(first, end - 1), " (or some of them)");
+      struct flock holder = range;
+      if (fcntl(fd, F_OFD_GETLK, &holder) == 0 && holder.l_type != F_UNLCK) {
+        const int64_t from = std::max<int64_t>(first, holder.l_start);
+        const int64_t to =
+            holder.l_len == 0 ? end : std::min<int64_t>(end, holder.l_start + holder.l_len);
+        if (to > from) held = RunRange(from, to - 1);
+      }
       return absl::FailedPreconditionError(absl::StrCat(
-          out_root, ": another process is running ", RunRange(first, end - 1),
-          " (or some of them) of this batch into this folder; wait for it to end, or stop it, "
-          "before running them again (",
+          out_root, ": another process is running ", held,
+          " of this batch into this folder; wait for it to end, or stop it, before running them "
+          "again (",
           path, " holds its lock)"));
     }
     // ENOLCK, EINVAL: no locks on this file system.
@@ -185,10 +220,23 @@ absl::Status WritePlan(const BatchPlan& plan, const std::string& out_root) {
   if (fs::exists(path, ec)) {
     absl::StatusOr<BatchPlan> existing = ReadPlan(path);
     if (!existing.ok() || !SameBatches(*existing, plan)) {
+      // Where they differ, when the same batches differ only in their scenes (a flag such as
+      // --csv_compression changes the outputs, a sweep file the patches).
+      std::string differs;
+      if (existing.ok() && existing->batches.size() == plan.batches.size()) {
+        for (size_t i = 0; i < plan.batches.size() && differs.empty(); ++i) {
+          if (existing->batches[i].name != plan.batches[i].name) break;
+          differs = FirstDifference(existing->batches[i].scene, plan.batches[i].scene);
+          if (!differs.empty() && !plan.batches[i].name.empty()) {
+            differs = absl::StrCat(plan.batches[i].name, ": ", differs);
+          }
+        }
+      }
       return absl::FailedPreconditionError(absl::StrCat(
-          out_root,
-          ": holds a batch of a different scene or sweep (see its batch_plan.json); resume only "
-          "with the same scene, or choose another --out"));
+          out_root, ": holds a batch of a different scene or sweep (see its batch_plan.json",
+          differs.empty() ? "" : absl::StrCat("; ", differs),
+          "); resume only with the same scene, sweep and --csv_compression, or choose another "
+          "--out"));
     }
     for (size_t i = 0; i < plan.batches.size(); ++i) {
       const int64_t had = existing->batches[i].runs, asked = plan.batches[i].runs;
@@ -217,9 +265,10 @@ absl::StatusOr<BatchPlan> ReadPlan(const std::string& plan_path) {
   return PlanFromJson(json, plan_path);
 }
 
-absl::Status PrepareSharedFiles(const BatchPlan& plan, const std::string& out_root) {
+absl::Status PrepareSharedFiles(const BatchPlan& plan, const std::string& out_root,
+                                const std::atomic<bool>* cancel) {
   for (size_t b = 0; b < plan.batches.size(); ++b) {
-    VISIM_RETURN_IF_ERROR(PrepareBatchSharedFiles(plan, b, out_root));
+    VISIM_RETURN_IF_ERROR(PrepareBatchSharedFiles(plan, b, out_root, cancel));
   }
   return absl::OkStatus();
 }
@@ -302,7 +351,7 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
 
   // The shared files first, before any run links to them.
   for (const auto& [b, runs] : owned) {
-    VISIM_RETURN_IF_ERROR(PrepareBatchSharedFiles(plan, b, out_root));
+    VISIM_RETURN_IF_ERROR(PrepareBatchSharedFiles(plan, b, out_root, options.cancel));
   }
 
   struct Todo {

@@ -111,7 +111,9 @@ absl::StatusOr<BatchPlan> ReadPlan(const std::string& plan_path);
 
 // With the shared layout: writes (or verifies) the shared folder of every batch, so that the runs
 // (Slurm array tasks on other nodes too) only read it. Nothing to do for the full layout.
-absl::Status PrepareSharedFiles(const BatchPlan& plan, const std::string& out_root);
+// `cancel` as ExecuteOptions::cancel.
+absl::Status PrepareSharedFiles(const BatchPlan& plan, const std::string& out_root,
+                                const std::atomic<bool>* cancel = nullptr);
 
 // Runs the selected work items, each into its run folder. With the shared layout the shared
 // folder of every batch concerned is written first (or verified, if it exists). FailedPrecondition

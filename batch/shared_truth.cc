@@ -117,7 +117,8 @@ void RemoveStaleStaging(const std::string& batch_dir) {
 
 // Writes the shared folder from run 0 of the batch, complete with its manifest, and renames it
 // into place unless another process was first.
-absl::Status WriteSharedTruth(const nlohmann::json& batch_scene, const std::string& batch_dir) {
+absl::Status WriteSharedTruth(const nlohmann::json& batch_scene, const std::string& batch_dir,
+                              const std::atomic<bool>* cancel) {
   const std::string staging =
       absl::StrCat(batch_dir, "/", StagingPrefix(), HostName(), "-", getpid());
   std::error_code ec;
@@ -131,6 +132,7 @@ absl::Status WriteSharedTruth(const nlohmann::json& batch_scene, const std::stri
     RunOptions options;
     options.out_dir = built;
     options.camera_lookahead = false;
+    options.cancel = cancel;
     VISIM_RETURN_IF_ERROR(RunScene(scene, options).status());
     VISIM_ASSIGN_OR_RETURN(const nlohmann::json manifest, MakeManifest(built));
     VISIM_RETURN_IF_ERROR(WriteFileAtomically(absl::StrCat(built, "/", kSharedManifestName),
@@ -220,11 +222,12 @@ absl::Status VerifySharedTruth(const std::string& batch_dir) {
   return absl::OkStatus();
 }
 
-absl::Status EnsureSharedTruth(const nlohmann::json& batch_scene, const std::string& batch_dir) {
+absl::Status EnsureSharedTruth(const nlohmann::json& batch_scene, const std::string& batch_dir,
+                               const std::atomic<bool>* cancel) {
   RemoveStaleStaging(batch_dir);
   std::error_code ec;
   if (!fs::exists(absl::StrCat(batch_dir, "/", kSharedDirName), ec)) {
-    VISIM_RETURN_IF_ERROR(WriteSharedTruth(batch_scene, batch_dir));
+    VISIM_RETURN_IF_ERROR(WriteSharedTruth(batch_scene, batch_dir, cancel));
   }
   return VerifySharedTruth(batch_dir);
 }

@@ -18,6 +18,7 @@
 // shared/manifest.json lists every shared file with its size and CRC-32, so a shared file that
 // went missing or changed is reported by name before a batch resumes or merges.
 
+#include <atomic>
 #include <string>
 
 #include "absl/status/status.h"
@@ -42,7 +43,10 @@ void SelectOutputs(OutputShare share, SceneParams* scene);
 // (`shared.partial-HOST-PID`) that is renamed into place complete with its manifest. Two processes
 // racing here (Slurm array tasks) both write the same bytes; the first rename wins and the other
 // verifies it. Stale staging folders of dead processes on this host are removed.
-absl::Status EnsureSharedTruth(const nlohmann::json& batch_scene, const std::string& batch_dir);
+// `cancel` (when set, by a signal handler) stops the writing with Cancelled, its staging folder
+// removed (RunOptions::cancel).
+absl::Status EnsureSharedTruth(const nlohmann::json& batch_scene, const std::string& batch_dir,
+                               const std::atomic<bool>* cancel = nullptr);
 
 // Checks every file of `batch_dir`/shared/manifest.json: FailedPrecondition naming the first
 // missing or changed one (and what to do about it).

@@ -5,6 +5,7 @@
 #include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -357,10 +358,13 @@ int main(int argc, char** argv) {
   if (!folder.ok()) return visim::cli::Fail(kTool, folder);
   auto lock = visim::batch::BatchLock::Acquire(out_root, 0, plan->TotalRuns());
   if (!lock.ok()) return visim::cli::Fail(kTool, lock.status());
+  // From here on Ctrl-C stops the batch with its staging folders removed (the shared folder's
+  // too), and says so.
+  const std::atomic<bool>* cancel = visim::cli::InstallInterruptFlag();
   absl::Status written = visim::batch::WritePlan(*plan, out_root);
   // Written here, before any run or array task starts, so that the runs only read it.
-  if (written.ok()) written = visim::batch::PrepareSharedFiles(*plan, out_root);
-  if (!written.ok()) return visim::cli::Fail(kTool, written);
+  if (written.ok()) written = visim::batch::PrepareSharedFiles(*plan, out_root, cancel);
+  if (!written.ok()) return FailOrReraise(written);
 
   if (absl::GetFlag(FLAGS_slurm)) {
     lock->reset();
@@ -373,7 +377,7 @@ int main(int argc, char** argv) {
   const int jobs = absl::GetFlag(FLAGS_jobs);
   options.jobs = jobs > 0 ? jobs : std::max(1u, std::thread::hardware_concurrency());
   options.progress = *progress;
-  options.cancel = visim::cli::InstallInterruptFlag();
+  options.cancel = cancel;
   auto result = visim::batch::ExecuteRuns(*plan, out_root, options);
   if (!result.ok()) return FailOrReraise(result.status());
   if (result->skipped > 0 || result->cleaned_leftovers > 0 || result->damaged > 0) {

@@ -232,7 +232,7 @@ TEST(MonteCarloTest, RunsAnotherProcessIsRunningAreRefused) {
   ASSERT_FALSE(refused.ok());
   EXPECT_EQ(refused.status().code(), absl::StatusCode::kFailedPrecondition);
   EXPECT_THAT(std::string(refused.status().message()),
-              HasSubstr("another process is running runs 0 to 3"));
+              HasSubstr("another process is running runs 1 to 2 of this batch"));  // its runs
   EXPECT_TRUE(fs::exists(out + "/run_0001.partial-99"));
   ExecuteOptions last;
   last.first_item = 3;

@@ -8,6 +8,7 @@
 #include <climits>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,17 @@ absl::StatusOr<std::vector<double>> Windows() {
     out.push_back(v);
   }
   return out;
+}
+
+// The bytes of the regular files below `dir`.
+double FolderBytes(const std::string& dir) {
+  double bytes = 0.0;
+  std::error_code ec;
+  for (std::filesystem::recursive_directory_iterator it(dir, ec), end; !ec && it != end;
+       it.increment(ec)) {
+    if (it->is_regular_file(ec)) bytes += static_cast<double>(it->file_size(ec));
+  }
+  return bytes;
 }
 
 }  // namespace
@@ -178,6 +190,13 @@ int main(int argc, char** argv) {
   }
   std::fprintf(stderr, "%s: %zu settings -> %s/report.md\n", kTool, settings,
                options.out_dir.c_str());
+  if (options.write_datasets) {
+    // The datasets are most of the folder, and a sweep's add up to gigabytes: say so.
+    std::fprintf(stderr,
+                 "%s: the folder holds %.3g GB, most of it each setting's dataset (<setting>/run); "
+                 "--nodatasets keeps only the scores\n",
+                 kTool, FolderBytes(options.out_dir) / 1e9);
+  }
   if (!failed.empty()) {
     std::fprintf(stderr, "%s: %zu failed: %s (their rows say why)\n", kTool, failed.size(),
                  absl::StrJoin(failed, ", ").c_str());

@@ -15,6 +15,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
 #include "simd/isa.h"
 #include "tests/e2e_util.h"
 #include "tests/tool_runner.h"
@@ -123,17 +124,32 @@ TEST(ReproducibilityTest, InstructionSetsChangeNothing) {
   }
 }
 
+// Two summary.json texts are the same but for the files and bytes ("contents") of `entry`, which
+// follow the bytes of the files that changed.
+void ExpectSummariesDifferOnlyInContentsOf(const std::string& a, const std::string& b,
+                                           const std::string& entry) {
+  nlohmann::json summary_a = nlohmann::json::parse(a), summary_b = nlohmann::json::parse(b);
+  summary_a["contents"].erase(entry);
+  summary_b["contents"].erase(entry);
+  EXPECT_EQ(summary_a, summary_b);
+}
+
 TEST(ReproducibilityTest, MeasurementSeedChangesOnlyTheNoise) {
   const auto a = RunFolder("seed_0", Patch(0, 0));
   const auto b = RunFolder("seed_1", Patch(1, 0));
   ASSERT_EQ(a.size(), b.size());
-  std::vector<std::string> noisy = {kImu, kGroundTruth, "mav0/cam0/features.csv",
-                                    "mav0/cam1/features.csv", "resolved_config.json"};
+  std::vector<std::string> noisy = {kImu,
+                                    kGroundTruth,
+                                    "mav0/cam0/features.csv",
+                                    "mav0/cam1/features.csv",
+                                    "resolved_config.json",
+                                    "summary.json"};
   for (const auto& [path, bytes] : a) {
     ASSERT_TRUE(b.count(path)) << path;
     if (std::find(noisy.begin(), noisy.end(), path) != noisy.end()) continue;
     EXPECT_TRUE(bytes == b.at(path)) << path << " changed with the measurement seed";
   }
+  ExpectSummariesDifferOnlyInContentsOf(a.at("summary.json"), b.at("summary.json"), "mav0");
 
   // IMU readings: every row has its stamp, every row's readings differ.
   const auto imu_a = Fields(a.at(kImu)), imu_b = Fields(b.at(kImu));
@@ -187,9 +203,10 @@ TEST(ReproducibilityTest, PerturbSeedChangesOnlyThePerturbedCalibration) {
     if (bytes == b.at(path)) continue;
     ++changed;
     const bool perturbed = path.find("perturbed") != std::string::npos;
-    EXPECT_TRUE(perturbed || path == "resolved_config.json")
+    EXPECT_TRUE(perturbed || path == "resolved_config.json" || path == "summary.json")
         << path << " changed with the perturbation seed";
   }
+  ExpectSummariesDifferOnlyInContentsOf(a.at("summary.json"), b.at("summary.json"), "calibration");
   EXPECT_GE(changed, 3);  // perturbed.json, imu_perturbed.yaml, camchain-imucam_perturbed.yaml
   EXPECT_NE(a.at("calibration/perturbed.json"), b.at("calibration/perturbed.json"));
 }

@@ -369,6 +369,8 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
       ++result.skipped;
       continue;
     }
+    // Files of someone's own in it: making the run again would delete them.
+    if (absl::IsFailedPrecondition(folder)) return folder;
     // Not there, or no longer what its run wrote (a file deleted or cut short since): the run
     // is made again, to the same bytes.
     if (!absl::IsNotFound(folder)) {

@@ -289,9 +289,18 @@ absl::Status CheckRunFolder(const std::string& dir) {
     const int64_t files = expected.value("files", int64_t{-1});
     const int64_t bytes = expected.value("bytes", int64_t{-1});
     if (held.files != files || held.bytes != bytes) {
-      return absl::DataLossError(absl::StrCat(dir, "/", entry, " holds ", held.files,
-                                              " file(s) of ", held.bytes, " bytes; its run wrote ",
-                                              files, " of ", bytes, " (summary.json)"));
+      const std::string differs =
+          absl::StrCat(dir, "/", entry, " holds ", held.files, " file(s) of ", held.bytes,
+                       " bytes; its run wrote ", files, " of ", bytes, " (summary.json)");
+      // More files than the run wrote: someone put theirs there, which making the run again
+      // would delete.
+      if (held.files > files) {
+        return absl::FailedPreconditionError(
+            absl::StrCat(differs,
+                         ": files were added there; move yours out, or remove the run "
+                         "folder to have it made again"));
+      }
+      return absl::DataLossError(differs);
     }
     if (!held.broken_link.empty()) {
       return absl::DataLossError(

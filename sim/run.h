@@ -53,8 +53,9 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
 // Whether the run folder `dir` still holds what its run wrote: summary.json lists each top-level
 // entry with its files and their bytes ("contents"; links are counted, not followed, and must
 // lead to a file). NotFound without a summary.json (no complete run there), DataLoss naming the
-// first entry that differs (a file deleted or cut short since, a link whose file is gone). A
-// summary from before "contents" was written counts as complete.
+// first entry that differs (a file deleted or cut short since, a link whose file is gone), or
+// FailedPrecondition when an entry holds more files than the run wrote (someone's own, which
+// making the run again would delete). A summary from before "contents" counts as complete.
 absl::Status CheckRunFolder(const std::string& dir);
 
 }  // namespace visim

@@ -119,6 +119,14 @@ TEST(MonteCarloToolTest, DamagedRunIsNamedByTheMergeAndMadeAgainOnResume) {
   EXPECT_TRUE(ReadTextFile(imu) == imu_before);
   EXPECT_TRUE(
       std::filesystem::exists(batch + "/run_0002/mav0/state_groundtruth_estimate0/data.csv"));
+  // A file of the user's inside a run folder is not deleted to remake the run: the resume stops
+  // and says what to do.
+  WriteTextFile(batch + "/run_0000/mav0/notes.txt", "mine");
+  const ToolResult kept = RunTool(command);
+  EXPECT_EQ(kept.exit_code, 2) << kept.output;
+  EXPECT_THAT(kept.output, HasSubstr("run_0000/mav0 holds "));
+  EXPECT_THAT(kept.output, HasSubstr("files were added there; move yours out"));
+  EXPECT_EQ(ReadTextFile(batch + "/run_0000/mav0/notes.txt"), "mine");
 }
 
 TEST(MonteCarloToolTest, BatchLargerThanTheFreeDiskSpaceIsWarnedAbout) {

@@ -74,10 +74,12 @@ TEST(GroundTruthRateTest, RowsAreTheFullRateRowsAtASubsetOfTheImuStamps) {
     // One row per tick of the chosen clock over the span the IMU covers.
     const double span_ns = static_cast<double>(full_rows.back().first - first);
     EXPECT_NEAR(static_cast<double>(rows.size()), std::floor(span_ns / period_ns) + 1, 1.0);
-    // From the first tick at or after the first sample.
+    // The first sample (the initial state the readers need), then from the first tick after it.
+    ASSERT_FALSE(rows.empty());
+    EXPECT_EQ(rows[0].second, full_rows[0].second);
     int64_t tick = static_cast<int64_t>(std::floor((first - origin) / period_ns)) - 1;
-    while (origin + std::llround(static_cast<double>(tick) * period_ns) < first) ++tick;
-    for (size_t i = 0; i < rows.size(); ++i) {
+    while (origin + std::llround(static_cast<double>(tick) * period_ns) <= first) ++tick;
+    for (size_t i = 1; i < rows.size(); ++i) {
       auto it = by_stamp.find(rows[i].first);
       ASSERT_NE(it, by_stamp.end()) << rows[i].first << " is not an IMU stamp";
       ASSERT_EQ(rows[i].second, it->second) << "row " << i;
@@ -90,10 +92,10 @@ TEST(GroundTruthRateTest, RowsAreTheFullRateRowsAtASubsetOfTheImuStamps) {
       while (origin + std::llround(static_cast<double>(tick) * period_ns) <= rows[i].first) ++tick;
     }
     if (rate_hz == 200.0) {
-      // Every second sample, from the second (the first falls between ticks), and so a row at
-      // every 10 Hz frame after the first sample.
-      for (size_t i = 0; i < rows.size(); ++i) {
-        ASSERT_EQ(rows[i].second, full_rows[2 * i + 1].second);
+      // The first sample (it falls between ticks), then every second one from the second, and so
+      // a row at every 10 Hz frame after the first sample.
+      for (size_t i = 1; i < rows.size(); ++i) {
+        ASSERT_EQ(rows[i].second, full_rows[2 * i - 1].second);
       }
       std::set<int64_t> stamps;
       for (const auto& row : rows) stamps.insert(row.first);

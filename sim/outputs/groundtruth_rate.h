@@ -2,11 +2,12 @@
 #define VISIM_SIM_OUTPUTS_GROUNDTRUTH_RATE_H_
 
 // Which IMU samples a ground-truth writer keeps at a chosen rate: every sample at rate 0, else
-// the first sample at or after each tick of a `rate_hz` clock that ticks from the start of the
-// simulated span, as the camera frames do (from the first tick at or after the first sample).
-// The rows are then a subset of the IMU stamps with the full-rate rows' values; with the IMU rate
-// a whole multiple of the chosen one (400 Hz and EuRoC's 200 Hz) that is every n-th sample, and
-// a camera whose rate divides the chosen one (10 Hz into 200 Hz) finds a row at each frame.
+// the first sample (the initial state an estimator and visim's readers start from) and then the
+// first sample at or after each later tick of a `rate_hz` clock that ticks from the start of the
+// simulated span, as the camera frames do. The rows are then a subset of the IMU stamps with the
+// full-rate rows' values; with the IMU rate a whole multiple of the chosen one (400 Hz and
+// EuRoC's 200 Hz) that is every n-th sample after the first, and a camera whose rate divides the
+// chosen one (10 Hz into 200 Hz) finds a row at each frame.
 
 #include <optional>
 
@@ -30,9 +31,8 @@ class GroundTruthRate {
   bool Take(TimeNs t) {
     if (rate_hz_ <= 0) return true;
     VISIM_CHECK(clock_.has_value()) << "GroundTruthRate::Take before Start";
-    // The first tick at or after the first sample.
-    if (!next_tick_.has_value()) next_tick_ = clock_->At(clock_->FirstAfter(t - 1));
-    if (t < *next_tick_) return false;
+    // The first sample is kept whatever the ticks; then the first at or after each tick.
+    if (next_tick_.has_value() && t < *next_tick_) return false;
     next_tick_ = clock_->At(clock_->FirstAfter(t));
     return true;
   }

@@ -189,6 +189,45 @@ TEST(RosbagTest, ImageOfTheWrongSizeFailsTheClose) {
   EXPECT_THAT(std::string(closed.message()), HasSubstr("100x100"));
 }
 
+// A float32 channel holds ids exactly below 2^24: an id_offset past that is refused when the bag
+// is opened, before the run; an id past it met during the run names what to change, and the bag
+// by its name, not by the staging folder's path.
+TEST(RosbagTest, FeatureIdsPastAFloatChannelAreRefusedWithWhatToChange) {
+  const std::string dir = MakeTempDir(TestName());
+  CameraRigParams rig;
+  OutputContext context;
+  context.dir = dir;
+  context.cameras = &rig;
+  context.calibration_true = {{"cameras", {WriteParams(rig.cameras[0])}}};
+  rig.id_offset = uint64_t{1} << 24;
+  auto early = Registry<OutputSink>::Get().Create({{"type", "rosbag"}}, "outputs[0]");
+  ASSERT_TRUE(early.ok()) << early.status();
+  const absl::Status opened = (*early)->Open(context);
+  EXPECT_EQ(opened.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(opened.message()),
+              HasSubstr("cameras.id_offset: 16777216 leaves no feature id below 2^24"));
+  // Without features in the bag the offset does not matter.
+  auto no_features = Registry<OutputSink>::Get().Create(
+      {{"type", "rosbag"}, {"features_topic", ""}, {"filename", "b.bag"}}, "outputs[0]");
+  ASSERT_TRUE(no_features.ok()) << no_features.status();
+  EXPECT_TRUE((*no_features)->Open(context).ok());
+
+  rig.id_offset = 0;
+  auto late =
+      Registry<OutputSink>::Get().Create({{"type", "rosbag"}, {"filename", "c.bag"}}, "outputs[0]");
+  ASSERT_TRUE(late.ok()) << late.status();
+  ASSERT_TRUE((*late)->Open(context).ok());
+  std::vector<CameraObservation> observations(1);
+  observations[0].feature_id = (uint64_t{1} << 24) + 5;
+  (*late)->OnFrame({0, 1000000000, 1000000000, &observations});
+  nlohmann::json outputs;
+  const absl::Status closed = (*late)->Close(&outputs);
+  EXPECT_FALSE(closed.ok());
+  EXPECT_THAT(std::string(closed.message()),
+              HasSubstr("rosbag output c.bag: feature id 16777221 is not exact in a float32 "
+                        "channel (ids must stay below 2^24 = 16777216): lower cameras.id_offset"));
+}
+
 TEST(RosbagTest, BadTopicsAreAllReportedWithTheirPaths) {
   auto sink = Registry<OutputSink>::Get().Create({{"type", "rosbag"},
                                                   {"imu_topic", "imu0"},

@@ -68,6 +68,9 @@
 namespace visim {
 namespace {
 
+// Feature ids below this are exact in a float32 channel (2^24).
+constexpr uint64_t kMaxExactChannelId = uint64_t{1} << 24;
+
 constexpr char kCameraIndex[] = "{i}";
 
 struct RosbagParams {
@@ -244,8 +247,12 @@ class RosbagOutput : public OutputSink {
     Fail(absl::StrCat("stamp ", t, " ns is outside ros::Time (0 to 2^32 s)"));
     return false;
   }
+  // The file by its name (path_ is in the run's staging folder, which the user never sees).
   void Fail(std::string message) {
-    if (status_.ok()) status_ = absl::InternalError(absl::StrCat(path_, ": ", message));
+    if (status_.ok()) {
+      status_ =
+          absl::InternalError(absl::StrCat("rosbag output ", params_.filename, ": ", message));
+    }
   }
 
   Params params_;
@@ -298,6 +305,15 @@ absl::Status RosbagOutput::Open(const OutputContext& context) {
 
 absl::Status RosbagOutput::OpenCameras() {
   if (context_.cameras == nullptr) return absl::OkStatus();
+  // Checked here, before the run, for the offset alone (the map's ids are known only as it is
+  // built): every id would be past what a float32 channel holds exactly.
+  if (!params_.features_topic.empty() && context_.cameras->id_offset >= kMaxExactChannelId) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("cameras.id_offset: ", context_.cameras->id_offset,
+                     " leaves no feature id below 2^24 = ", kMaxExactChannelId,
+                     ", the largest a rosbag's float32 id channel holds exactly: lower it, "
+                     "or leave the features out of the bag (features_topic: \"\")"));
+  }
   const std::vector<CameraParams>& cameras = context_.cameras->cameras;
   cameras_.resize(cameras.size());
   for (size_t i = 0; i < cameras.size(); ++i) {
@@ -415,8 +431,12 @@ void RosbagOutput::WriteFeatures(const CameraFrame& frame, const ros::Time& stam
   camera->current.clear();
   for (size_t k = 0; k < observations.size(); ++k) {
     const CameraObservation& o = observations[k];
-    if (o.feature_id >= (uint64_t{1} << 24)) {
-      Fail(absl::StrCat("feature id ", o.feature_id, " is not exact in a float32 channel"));
+    if (o.feature_id >= kMaxExactChannelId) {
+      Fail(absl::StrCat(
+          "feature id ", o.feature_id,
+          " is not exact in a float32 channel (ids must stay below 2^24 = ", kMaxExactChannelId,
+          "): lower cameras.id_offset, use fewer map points, or leave the features "
+          "out of the bag (features_topic: \"\")"));
       return;
     }
     Eigen::Vector3d bearing;

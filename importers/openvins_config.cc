@@ -217,11 +217,23 @@ absl::Status ReadCameraChain(const std::string& path, int max_cameras,
     cam.name = absl::StrCat("cam", i);
     const YamlNode& node = file->Root()[cam.name];
     if (node.missing()) {
+      const auto given = lines->find("max_cameras");
       return absl::InvalidArgumentError(
-          absl::StrCat(path, ": max_cameras is ", max_cameras, " but there is no ", cam.name));
+          absl::StrCat(path, ": max_cameras is ", max_cameras,
+                       given == lines->end() ? "" : absl::StrCat(" (", given->second, ")"),
+                       " but there is no ", cam.name));
     }
     if (!node.is_mapping()) return file->Error(node, cam.name + ": expected a mapping of keys");
     const std::string where = cam.name + ".";
+    // Kalibr's other camera models (omni, ds, eucm) are other lenses: refused, not read as pinhole.
+    std::string camera_model = "pinhole";
+    VISIM_YAML_TRY(file->Optional(node, "camera_model", where, &camera_model));
+    if (camera_model != "pinhole") {
+      return file->Error(node["camera_model"],
+                         absl::StrCat(where, "camera_model: \"", EchoValue(camera_model),
+                                      "\" is not pinhole (visim imports Kalibr's pinhole cameras, "
+                                      "with radtan or equidistant distortion)"));
+    }
     VISIM_YAML_TRY(file->Optional(node, "distortion_model", where, &cam.distortion_model));
     std::vector<double> values;
     VISIM_YAML_TRY(file->Numbers(node, "intrinsics", where, 4, true, &values));

@@ -127,6 +127,14 @@ TEST_F(BadConfigTest, UnknownDistortionModelIsRejected) {
   EXPECT_THAT(config.status().message(), HasSubstr("cam0.distortion_model"));
 }
 
+TEST_F(BadConfigTest, OtherKalibrCameraModelsAreRejected) {
+  Replace("kalibr_imucam_chain.yaml", "camera_model: pinhole", "camera_model: omni");
+  auto config = ReadOpenVinsConfig(dir_ + "/estimator_config.yaml");
+  ASSERT_FALSE(config.ok());
+  EXPECT_THAT(config.status().message(), HasSubstr("kalibr_imucam_chain.yaml:"));
+  EXPECT_THAT(config.status().message(), HasSubstr(": cam0.camera_model: \"omni\" is not pinhole"));
+}
+
 TEST_F(BadConfigTest, WrongValueKindNamesKey) {
   Replace("estimator_config.yaml", "sim_freq_imu: 400", "sim_freq_imu: \"fast\"");
   auto config = ReadOpenVinsConfig(dir_ + "/estimator_config.yaml");
@@ -187,6 +195,9 @@ TEST_F(BadConfigTest, TooFewCamerasForMaxCameras) {
   auto config = ReadOpenVinsConfig(dir_ + "/estimator_config.yaml");
   ASSERT_FALSE(config.ok());
   EXPECT_THAT(config.status().message(), HasSubstr("no cam4"));
+  // Where the count was given, as well as the chain that falls short.
+  EXPECT_THAT(config.status().message(),
+              HasSubstr("max_cameras is 5 (" + dir_ + "/estimator_config.yaml:"));
 }
 
 // A copy of the EuRoC config set in a fresh folder, with `edit` applied to the files' texts

@@ -41,6 +41,11 @@ absl::Status FileNotFoundError(const std::string& path) {
 absl::StatusOr<std::unique_ptr<TextLineReader>> TextLineReader::Open(const std::string& path) {
   const std::string found = PlainOrGzipPath(path);
   if (found.empty()) return FileNotFoundError(path);
+  // A folder opens and reads as empty: it would pass for a file without data lines.
+  std::error_code error;
+  if (std::filesystem::is_directory(found, error)) {
+    return absl::InvalidArgumentError(absl::StrCat(found, ": is a folder, not a file"));
+  }
   gzFile file = gzopen(found.c_str(), "rb");
   if (file == nullptr) return absl::NotFoundError(absl::StrCat(found, ": cannot open file"));
   // A larger buffer than zlib's 8 KiB: fewer reads of the file for the same decompression.

@@ -77,6 +77,15 @@ TEST(TextLines, NeitherFileIsNotFound) {
 
 // A Monte Carlo run's file is a link into its batch's shared folder: with that folder gone, the
 // error says where the link leads, for either name.
+TEST(TextLines, AFolderIsRefusedNotReadAsEmpty) {
+  const std::string dir = TempPath("a_folder");
+  std::filesystem::create_directories(dir);
+  auto reader = TextLineReader::Open(dir);
+  ASSERT_FALSE(reader.ok());
+  EXPECT_EQ(reader.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(reader.status().message().find("a_folder: is a folder, not a file"), std::string::npos);
+}
+
 TEST(TextLines, ADanglingLinkSaysWhereItLeads) {
   for (const std::string suffix : {"", ".gz"}) {
     const std::string path = TempPath("dangling" + suffix + ".csv");

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "Eigen/Eigenvalues"
 #include "Eigen/Geometry"
 #include "Eigen/SVD"
 #include "absl/strings/str_cat.h"
@@ -99,6 +100,21 @@ absl::StatusOr<SimilarityTransform> AlignPositions(absl::Span<const Eigen::Vecto
   if (method == AlignmentMethod::kSim3) transform.s = sigma.dot(signs) / spread_est;
   transform.t = mean_gt - transform.s * (transform.R * mean_est);
   return transform;
+}
+
+double AcrossOverAlong(absl::Span<const Eigen::Vector3d> positions) {
+  if (positions.size() < 2) return 1.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : positions) mean += p;
+  mean /= static_cast<double>(positions.size());
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& p : positions) covariance += (p - mean) * (p - mean).transpose();
+  // Ascending eigenvalues of a symmetric matrix.
+  const Eigen::Vector3d lambda =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance, Eigen::EigenvaluesOnly)
+          .eigenvalues();
+  if (!(lambda(2) > 0.0)) return 1.0;  // one point repeated: nothing to align by anyway
+  return std::sqrt(std::max(0.0, lambda(1)) / lambda(2));
 }
 
 }  // namespace visim::eval

@@ -40,6 +40,12 @@ absl::StatusOr<SimilarityTransform> AlignPositions(absl::Span<const Eigen::Vecto
                                                    absl::Span<const Eigen::Vector3d> gt,
                                                    AlignmentMethod method);
 
+// How well `positions` fix a rotation: the RMS extent across their main direction over that along
+// it (the square root of the positions' covariance's second eigenvalue over its first; 0 for
+// collinear points, 1 for a round cloud, and 1 for fewer than two points). An SE(3) or Sim(3)
+// alignment leaves its rotation about the main direction poorly fixed when this is small.
+double AcrossOverAlong(absl::Span<const Eigen::Vector3d> positions);
+
 }  // namespace visim::eval
 
 #endif  // VISIM_EVAL_ALIGNMENT_H_

@@ -1,6 +1,7 @@
 #include "eval/evaluation.h"
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "base/status_macros.h"
 #include "eval/association.h"
 
@@ -88,6 +89,24 @@ absl::StatusOr<RunEvaluation> EvaluateRun(const EvalTrajectory& ground_truth,
   }
 
   VISIM_ASSIGN_OR_RETURN(run.alignment, Align(matched, options.alignment));
+  if (options.alignment == AlignmentMethod::kSE3 || options.alignment == AlignmentMethod::kSim3) {
+    // Below this the rotation about the main direction rests on a sliver of the positions: a
+    // 1 cm error across a 1 m stretch already turns the alignment by about half a degree.
+    constexpr double kPoorlyFixed = 0.02;
+    std::vector<Eigen::Vector3d> gt_positions;
+    gt_positions.reserve(matched.gt.size());
+    for (const StampedPose& pose : matched.gt) gt_positions.push_back(pose.p_GI);
+    const double ratio = AcrossOverAlong(gt_positions);
+    if (ratio < kPoorlyFixed) {
+      run.warnings.push_back(absl::StrCat(
+          "the matched ground-truth positions lie close to a line (their extent across it is ",
+          absl::StrFormat("%.2g", 100.0 * ratio), " % of that along it): the ",
+          AlignmentMethodName(options.alignment),
+          " alignment's rotation about that line is poorly fixed, so the orientation errors "
+          "after it may be mostly the alignment's; a longer estimate, or --align=posyaw, fixes "
+          "it"));
+    }
+  }
   run.has_nees = matched.has_covariance();
   // The NEES alignment, when it differs, from the estimate before the ATE alignment.
   const bool own_nees_alignment = run.has_nees && options.nees_alignment != options.alignment;

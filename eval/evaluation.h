@@ -49,6 +49,9 @@ struct RunEvaluation {
   std::vector<RpeResult> rpe;
   bool has_nees = false;
   NeesResult nees;
+  // What makes the figures above less telling than they look (a poorly fixed alignment), one
+  // sentence each, for the user.
+  std::vector<std::string> warnings;
 };
 
 // Maps an estimate into the ground-truth frame: p -> s R p + t, R_GI -> R R_GI. The position

@@ -198,6 +198,7 @@ nlohmann::json SummaryJson(absl::Span<const std::string> names,
     j["ground_truth_poses"] = run.ground_truth_poses;
     j["matched"] = run.matched.gt.size();
     j["alignment"] = TransformToJson(run.alignment);
+    if (!run.warnings.empty()) j["warnings"] = run.warnings;
     j["ate"] = {{"position_rmse_m", run.ate.position_rmse_m},
                 {"orientation_rmse_deg", run.ate.orientation_rmse_deg},
                 {"position_m", SummaryToJson(run.ate.position_m)},

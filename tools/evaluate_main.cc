@@ -189,6 +189,10 @@ absl::StatusOr<std::vector<eval::RunEvaluation>> EvaluateEstimates(
       return absl::Status(run.status().code(),
                           absl::StrCat(in.est_paths[k], ": ", run.status().message()));
     }
+    for (const std::string& warning : run->warnings) {
+      std::fprintf(stderr, "%s: warning: %s: %s\n", kTool, in.est_paths[k].c_str(),
+                   warning.c_str());
+    }
     runs.push_back(std::move(*run));
     progress.Advance();
   }

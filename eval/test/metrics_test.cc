@@ -401,5 +401,30 @@ TEST(EvaluateRunTest, TooFewAssociatedStampsIsAnError) {
   EXPECT_EQ(run.status().code(), absl::StatusCode::kInvalidArgument);
 }
 
+// An SE(3) alignment over a nearly straight stretch leaves its rotation about the line poorly
+// fixed: the run says so, and not for the helix, which spreads in every axis.
+TEST(EvaluateRunTest, PoorlyFixedAlignmentIsWarnedAbout) {
+  std::vector<StampedPose> straight = testing::MakeHelix(40, kDt);
+  for (size_t i = 0; i < straight.size(); ++i) {
+    straight[i].p_GI = Eigen::Vector3d(0.05 * static_cast<double>(i), 1e-4 * std::sin(0.3 * i), 0);
+  }
+  const auto line =
+      EvaluateRun(FromPoses(straight), FromPoses(straight), Options(AlignmentMethod::kSE3));
+  ASSERT_TRUE(line.ok()) << line.status();
+  ASSERT_EQ(line->warnings.size(), 1u);
+  EXPECT_NE(line->warnings[0].find("lie close to a line"), std::string::npos) << line->warnings[0];
+  EXPECT_NE(line->warnings[0].find("--align=posyaw"), std::string::npos);
+  const std::vector<StampedPose> helix = testing::MakeHelix(40, kDt);
+  const auto spread =
+      EvaluateRun(FromPoses(helix), FromPoses(helix), Options(AlignmentMethod::kSE3));
+  ASSERT_TRUE(spread.ok()) << spread.status();
+  EXPECT_TRUE(spread->warnings.empty());
+  // The yaw-only alignment does not rotate about the line: no warning.
+  const auto yaw =
+      EvaluateRun(FromPoses(straight), FromPoses(straight), Options(AlignmentMethod::kPositionYaw));
+  ASSERT_TRUE(yaw.ok()) << yaw.status();
+  EXPECT_TRUE(yaw->warnings.empty());
+}
+
 }  // namespace
 }  // namespace visim::eval

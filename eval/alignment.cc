@@ -102,19 +102,22 @@ absl::StatusOr<SimilarityTransform> AlignPositions(absl::Span<const Eigen::Vecto
   return transform;
 }
 
-double AcrossOverAlong(absl::Span<const Eigen::Vector3d> positions) {
-  if (positions.size() < 2) return 1.0;
+PositionSpread SpreadOf(absl::Span<const Eigen::Vector3d> positions) {
+  PositionSpread spread;
+  if (positions.size() < 2) return spread;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& p : positions) mean += p;
   mean /= static_cast<double>(positions.size());
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   for (const Eigen::Vector3d& p : positions) covariance += (p - mean) * (p - mean).transpose();
+  covariance /= static_cast<double>(positions.size());
   // Ascending eigenvalues of a symmetric matrix.
   const Eigen::Vector3d lambda =
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(covariance, Eigen::EigenvaluesOnly)
           .eigenvalues();
-  if (!(lambda(2) > 0.0)) return 1.0;  // one point repeated: nothing to align by anyway
-  return std::sqrt(std::max(0.0, lambda(1)) / lambda(2));
+  spread.along_m = std::sqrt(std::max(0.0, lambda(2)));
+  spread.across_m = std::sqrt(std::max(0.0, lambda(1)));
+  return spread;
 }
 
 }  // namespace visim::eval

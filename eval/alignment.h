@@ -40,11 +40,16 @@ absl::StatusOr<SimilarityTransform> AlignPositions(absl::Span<const Eigen::Vecto
                                                    absl::Span<const Eigen::Vector3d> gt,
                                                    AlignmentMethod method);
 
-// How well `positions` fix a rotation: the RMS extent across their main direction over that along
-// it (the square root of the positions' covariance's second eigenvalue over its first; 0 for
-// collinear points, 1 for a round cloud, and 1 for fewer than two points). An SE(3) or Sim(3)
-// alignment leaves its rotation about the main direction poorly fixed when this is small.
-double AcrossOverAlong(absl::Span<const Eigen::Vector3d> positions);
+// How far `positions` spread, as RMS distances from their mean: along their main direction (the
+// square root of their covariance's largest eigenvalue) and across it (of the second). A
+// rotation fitted to them (an SE(3) or Sim(3) alignment) is fixed about the main direction only
+// by the spread across it: with position residuals e over n points, to about e / (across sqrt(n))
+// radians. Zero for fewer than two points.
+struct PositionSpread {
+  double along_m = 0.0;
+  double across_m = 0.0;
+};
+PositionSpread SpreadOf(absl::Span<const Eigen::Vector3d> positions);
 
 }  // namespace visim::eval
 

@@ -1,5 +1,8 @@
 #include "eval/evaluation.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "base/status_macros.h"
@@ -89,24 +92,6 @@ absl::StatusOr<RunEvaluation> EvaluateRun(const EvalTrajectory& ground_truth,
   }
 
   VISIM_ASSIGN_OR_RETURN(run.alignment, Align(matched, options.alignment));
-  if (options.alignment == AlignmentMethod::kSE3 || options.alignment == AlignmentMethod::kSim3) {
-    // Below this the rotation about the main direction rests on a sliver of the positions: a
-    // 1 cm error across a 1 m stretch already turns the alignment by about half a degree.
-    constexpr double kPoorlyFixed = 0.02;
-    std::vector<Eigen::Vector3d> gt_positions;
-    gt_positions.reserve(matched.gt.size());
-    for (const StampedPose& pose : matched.gt) gt_positions.push_back(pose.p_GI);
-    const double ratio = AcrossOverAlong(gt_positions);
-    if (ratio < kPoorlyFixed) {
-      run.warnings.push_back(absl::StrCat(
-          "the matched ground-truth positions lie close to a line (their extent across it is ",
-          absl::StrFormat("%.2g", 100.0 * ratio), " % of that along it): the ",
-          AlignmentMethodName(options.alignment),
-          " alignment's rotation about that line is poorly fixed, so the orientation errors "
-          "after it may be mostly the alignment's; a longer estimate, or --align=posyaw, fixes "
-          "it"));
-    }
-  }
   run.has_nees = matched.has_covariance();
   // The NEES alignment, when it differs, from the estimate before the ATE alignment.
   const bool own_nees_alignment = run.has_nees && options.nees_alignment != options.alignment;
@@ -137,6 +122,30 @@ absl::StatusOr<RunEvaluation> EvaluateRun(const EvalTrajectory& ground_truth,
     run.series = ComputeErrorSeries(matched);
   }
   run.ate = ComputeAte(run.series);
+  if (options.alignment == AlignmentMethod::kSE3 || options.alignment == AlignmentMethod::kSim3) {
+    // The fitted rotation about the positions' main direction rests on their spread across it:
+    // its standard error is about the residual over that spread and sqrt(n). Above half a degree
+    // it is of the size of a good estimator's orientation error.
+    constexpr double kPoorlyFixedRad = 0.5 * M_PI / 180.0;
+    std::vector<Eigen::Vector3d> gt_positions;
+    gt_positions.reserve(matched.gt.size());
+    for (const StampedPose& pose : matched.gt) gt_positions.push_back(pose.p_GI);
+    const PositionSpread spread = SpreadOf(gt_positions);
+    const double residual_m = run.ate.position_rmse_m;
+    const double n = static_cast<double>(gt_positions.size());
+    const double uncertainty_rad = spread.across_m > 0.0
+                                       ? residual_m / (spread.across_m * std::sqrt(n))
+                                       : (residual_m > 0.0 ? M_PI : 0.0);
+    if (uncertainty_rad > kPoorlyFixedRad) {
+      run.warnings.push_back(absl::StrFormat(
+          "the %s alignment's rotation about the positions' main direction is uncertain by about "
+          "%.2g deg (position residual %.2g m, %zu poses spread %.2g m along that direction and "
+          "%.2g m across it): the orientation errors after it may be mostly the alignment's; a "
+          "longer estimate, or --align=posyaw, fixes it",
+          AlignmentMethodName(options.alignment), std::min(180.0, uncertainty_rad * 180.0 / M_PI),
+          residual_m, gt_positions.size(), spread.along_m, spread.across_m));
+    }
+  }
   run.rpe = ComputeRpe(matched, options.rpe_lengths_m, options.rpe_tolerance_m);
   if (!run.has_nees) return run;
   if (!own_nees_alignment) {

@@ -163,21 +163,22 @@ TEST(AlignmentTest, DegenerateInputsAreErrors) {
   EXPECT_EQ(*ParseAlignmentMethod("posyaw"), AlignmentMethod::kPositionYaw);
 }
 
-// The spread across the main direction over that along it: 0 on a line, 1 for a round cloud,
-// and the ratio of the axes' RMS extents in between.
-TEST(AlignmentTest, AcrossOverAlongIsTheRatioOfTheAxesExtents) {
+// The RMS spreads along and across the main direction: 0 across a line, the axes' extents for a
+// box of points, equal for a ring.
+TEST(AlignmentTest, SpreadOfIsTheRmsExtentAlongAndAcross) {
   std::vector<Eigen::Vector3d> line, box, ring;
   for (int i = 0; i < 20; ++i) line.emplace_back(i, 2.0 * i, -i);
-  EXPECT_NEAR(AcrossOverAlong(line), 0.0, 1e-7);
-  // +-10 along x, +-0.1 along y: the extents' ratio is 0.01.
+  EXPECT_NEAR(SpreadOf(line).across_m, 0.0, 1e-7);
+  // +-10 along x, +-0.1 along y.
   for (int i = 0; i < 400; ++i) box.emplace_back(i % 2 ? 10.0 : -10.0, (i / 2) % 2 ? 0.1 : -0.1, 0);
-  EXPECT_NEAR(AcrossOverAlong(box), 0.01, 1e-12);
+  EXPECT_NEAR(SpreadOf(box).along_m, 10.0, 1e-12);
+  EXPECT_NEAR(SpreadOf(box).across_m, 0.1, 1e-12);
   for (int i = 0; i < 360; ++i) {
     ring.emplace_back(std::cos(i * M_PI / 180), std::sin(i * M_PI / 180), 0.0);
   }
-  EXPECT_NEAR(AcrossOverAlong(ring), 1.0, 1e-12);
-  EXPECT_EQ(AcrossOverAlong({}), 1.0);
-  EXPECT_EQ(AcrossOverAlong(std::vector<Eigen::Vector3d>(5, Eigen::Vector3d(1, 2, 3))), 1.0);
+  EXPECT_NEAR(SpreadOf(ring).along_m, std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(SpreadOf(ring).across_m, std::sqrt(0.5), 1e-12);
+  EXPECT_EQ(SpreadOf({}).along_m, 0.0);
 }
 
 }  // namespace

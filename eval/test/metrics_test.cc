@@ -401,27 +401,37 @@ TEST(EvaluateRunTest, TooFewAssociatedStampsIsAnError) {
   EXPECT_EQ(run.status().code(), absl::StatusCode::kInvalidArgument);
 }
 
-// An SE(3) alignment over a nearly straight stretch leaves its rotation about the line poorly
-// fixed: the run says so, and not for the helix, which spreads in every axis.
+// An SE(3) alignment over a nearly straight stretch with noisy positions leaves its rotation
+// about the line poorly fixed: the run says so; not without noise (nothing to misfit), not for
+// the helix (spread in every axis), and not for the yaw-only alignment.
 TEST(EvaluateRunTest, PoorlyFixedAlignmentIsWarnedAbout) {
-  std::vector<StampedPose> straight = testing::MakeHelix(40, kDt);
+  std::vector<StampedPose> straight = testing::MakeHelix(10, kDt);
   for (size_t i = 0; i < straight.size(); ++i) {
-    straight[i].p_GI = Eigen::Vector3d(0.05 * static_cast<double>(i), 1e-4 * std::sin(0.3 * i), 0);
+    straight[i].p_GI = Eigen::Vector3d(0.05 * static_cast<double>(i), 0.005 * std::sin(0.7 * i), 0);
   }
+  testing::Gaussian noise(7);
+  std::vector<StampedPose> noisy = straight;
+  for (StampedPose& p : noisy) p.p_GI += 0.005 * noise.Next3();
   const auto line =
-      EvaluateRun(FromPoses(straight), FromPoses(straight), Options(AlignmentMethod::kSE3));
+      EvaluateRun(FromPoses(straight), FromPoses(noisy), Options(AlignmentMethod::kSE3));
   ASSERT_TRUE(line.ok()) << line.status();
   ASSERT_EQ(line->warnings.size(), 1u);
-  EXPECT_NE(line->warnings[0].find("lie close to a line"), std::string::npos) << line->warnings[0];
+  EXPECT_NE(line->warnings[0].find("rotation about the positions' main direction is uncertain"),
+            std::string::npos)
+      << line->warnings[0];
   EXPECT_NE(line->warnings[0].find("--align=posyaw"), std::string::npos);
-  const std::vector<StampedPose> helix = testing::MakeHelix(40, kDt);
+  const auto exact =
+      EvaluateRun(FromPoses(straight), FromPoses(straight), Options(AlignmentMethod::kSE3));
+  ASSERT_TRUE(exact.ok()) << exact.status();
+  EXPECT_TRUE(exact->warnings.empty());
+  std::vector<StampedPose> helix = testing::MakeHelix(200, kDt), helix_noisy = helix;
+  for (StampedPose& p : helix_noisy) p.p_GI += 0.005 * noise.Next3();
   const auto spread =
-      EvaluateRun(FromPoses(helix), FromPoses(helix), Options(AlignmentMethod::kSE3));
+      EvaluateRun(FromPoses(helix), FromPoses(helix_noisy), Options(AlignmentMethod::kSE3));
   ASSERT_TRUE(spread.ok()) << spread.status();
   EXPECT_TRUE(spread->warnings.empty());
-  // The yaw-only alignment does not rotate about the line: no warning.
   const auto yaw =
-      EvaluateRun(FromPoses(straight), FromPoses(straight), Options(AlignmentMethod::kPositionYaw));
+      EvaluateRun(FromPoses(straight), FromPoses(noisy), Options(AlignmentMethod::kPositionYaw));
   ASSERT_TRUE(yaw.ok()) << yaw.status();
   EXPECT_TRUE(yaw->warnings.empty());
 }

@@ -69,6 +69,11 @@ absl::StatusOr<RunEvaluation> EvaluateRun(const EvalTrajectory& ground_truth,
   run.ground_truth_poses = ground_truth.poses.size();
   const std::vector<StampPair> pairs = AssociateByTime(
       Stamps(estimate.poses), Stamps(ground_truth.poses), options.max_time_difference);
+  if (pairs.size() < 3 && pairs.size() == estimate.poses.size()) {
+    // Every stamp matched: the estimate is just short.
+    return absl::InvalidArgumentError(
+        absl::StrCat("the estimate has ", estimate.poses.size(), " poses; an evaluation needs 3"));
+  }
   if (pairs.size() < 3) {
     return absl::InvalidArgumentError(
         absl::StrCat("only ", pairs.size(), " of ", estimate.poses.size(),

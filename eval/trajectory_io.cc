@@ -113,8 +113,9 @@ absl::Status CheckIncreasing(const std::vector<StampedPose>& poses, const Stampe
 
 absl::Status CheckCount(const std::string& path, size_t count, size_t min_poses) {
   if (count < min_poses) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(path, ": ", count, " poses, at least ", min_poses, " are needed"));
+    return absl::InvalidArgumentError(absl::StrCat(path, ": ", count,
+                                                   count == 1 ? " pose" : " poses", ", at least ",
+                                                   min_poses, " are needed"));
   }
   return absl::OkStatus();
 }

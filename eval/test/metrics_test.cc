@@ -399,6 +399,12 @@ TEST(EvaluateRunTest, TooFewAssociatedStampsIsAnError) {
   for (StampedPose& p : est) p.t += 1'000'000'000'000;  // another time base
   const auto run = EvaluateRun(FromPoses(gt), FromPoses(est), Options(AlignmentMethod::kSE3));
   EXPECT_EQ(run.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(run.status().message().find("do the files share a time base?"), std::string::npos);
+  // Two poses that both match: the estimate is short, not on another time base.
+  const std::vector<StampedPose> two(gt.begin(), gt.begin() + 2);
+  const auto short_run = EvaluateRun(FromPoses(gt), FromPoses(two), Options(AlignmentMethod::kSE3));
+  EXPECT_EQ(short_run.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(short_run.status().message(), "the estimate has 2 poses; an evaluation needs 3");
 }
 
 // An SE(3) alignment over a nearly straight stretch with noisy positions leaves its rotation

@@ -109,7 +109,7 @@ TEST(TrajectoryIoTest, MalformedPathFilesNameTheFileAndLine) {
        "pd.txt:2: position covariance is not positive definite"},
       {"mixed.txt", "1 0 0 0 0 0 0 1 1 0 0 1 0 1 1 0 0 1 0 1\n2 0 0 0 0 0 0 1\n",
        "mixed.txt:2: 8 columns, the first line has 20"},
-      {"few.txt", good, "few.txt: 1 poses, at least 2"},
+      {"few.txt", good, "few.txt: 1 pose, at least 2"},
       {"wide.txt", "1 0 0 0 0 0 0 1 0\n", "wide.txt:1: 9 columns, expected 8 or 20"},
   };
   for (const MalformedCase& c : cases) {

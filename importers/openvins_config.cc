@@ -169,7 +169,15 @@ class YamlFile {
   }
   absl::Status Bad(const YamlNode& value, const std::string& where, const std::string& key,
                    const std::string& what) const {
-    return Error(value, absl::StrCat(where, key, ": expected ", what));
+    return Error(value, absl::StrCat(where, key, ": expected ", what, ", found ", Found(value)));
+  }
+  // What a value is, for a message: the text of a scalar (said to be a string when quoted or
+  // tagged, since "400" is then not a number), or the kind of a block.
+  static std::string Found(const YamlNode& value) {
+    if (value.is_sequence()) return "a list";
+    if (value.is_mapping()) return "a mapping of keys";
+    const std::string text = absl::StrCat("\"", EchoValue(value.text()), "\"");
+    return value.string_only() ? absl::StrCat(text, " (quoted or tagged: a string)") : text;
   }
 
   std::string path_;

@@ -139,7 +139,9 @@ TEST_F(BadConfigTest, WrongValueKindNamesKey) {
   Replace("estimator_config.yaml", "sim_freq_imu: 400", "sim_freq_imu: \"fast\"");
   auto config = ReadOpenVinsConfig(dir_ + "/estimator_config.yaml");
   ASSERT_FALSE(config.ok());
-  EXPECT_THAT(config.status().message(), HasSubstr("sim_freq_imu: expected a number"));
+  EXPECT_THAT(config.status().message(),
+              HasSubstr("sim_freq_imu: expected a number, found \"fast\" (quoted or tagged: a "
+                        "string)"));
 }
 
 // A flag is YAML's word or OpenCV's 0 / 1, quoted or not; anything else names the key.

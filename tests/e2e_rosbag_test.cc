@@ -171,13 +171,18 @@ TEST(RosbagTest, ImagesEqualThePngs) {
   EXPECT_THAT(r.output, HasSubstr("12 images equal to their PNGs"));
 }
 
-TEST(RosbagTest, ImageOfTheWrongSizeFailsTheClose) {
-  const std::string dir = MakeTempDir(TestName());
-  CameraRigParams rig;
+// What a sink is opened with for a one-camera rig (the default camera), writing into `dir`.
+OutputContext OneCameraContext(const std::string& dir, const CameraRigParams* rig) {
   OutputContext context;
   context.dir = dir;
-  context.cameras = &rig;
-  context.calibration_true = {{"cameras", {WriteParams(rig.cameras[0])}}};
+  context.cameras = rig;
+  context.calibration_true = {{"cameras", {WriteParams(rig->cameras[0])}}};
+  return context;
+}
+
+TEST(RosbagTest, ImageOfTheWrongSizeFailsTheClose) {
+  const CameraRigParams rig;
+  const OutputContext context = OneCameraContext(MakeTempDir(TestName()), &rig);
   auto sink = Registry<OutputSink>::Get().Create({{"type", "rosbag"}}, "outputs[0]");
   ASSERT_TRUE(sink.ok()) << sink.status();
   ASSERT_TRUE((*sink)->Open(context).ok());
@@ -193,12 +198,8 @@ TEST(RosbagTest, ImageOfTheWrongSizeFailsTheClose) {
 // is opened, before the run; an id past it met during the run names what to change, and the bag
 // by its name, not by the staging folder's path.
 TEST(RosbagTest, FeatureIdsPastAFloatChannelAreRefusedWithWhatToChange) {
-  const std::string dir = MakeTempDir(TestName());
   CameraRigParams rig;
-  OutputContext context;
-  context.dir = dir;
-  context.cameras = &rig;
-  context.calibration_true = {{"cameras", {WriteParams(rig.cameras[0])}}};
+  const OutputContext context = OneCameraContext(MakeTempDir(TestName()), &rig);
   rig.id_offset = uint64_t{1} << 24;
   auto early = Registry<OutputSink>::Get().Create({{"type", "rosbag"}}, "outputs[0]");
   ASSERT_TRUE(early.ok()) << early.status();

@@ -162,9 +162,9 @@ class YamlFile {
  private:
   YamlFile(std::string path, YamlNode root, std::map<std::string, std::string>* lines)
       : path_(std::move(path)), root_(std::move(root)), lines_(lines) {}
-  // The line of a value (of its key, for a block or list that starts on the next line).
+  // The line of a value's key (a block or list may start on the next line).
   void NoteLine(const YamlNode& value, const std::string& key) const {
-    const int line = value.key_line() > 0 ? value.key_line() : value.line();
+    const int line = BlockLine(value);
     if (lines_ != nullptr && line > 0) (*lines_)[key] = absl::StrCat(path_, ":", line);
   }
   absl::Status Bad(const YamlNode& value, const std::string& where, const std::string& key,

@@ -65,6 +65,15 @@ cc_library(
 )
 
 visim_cc_test(
+    name = "atomic_file_test",
+    srcs = ["test/atomic_file_test.cc"],
+    deps = [
+        ":atomic_file",
+        "@gtest//:gtest_main",
+    ],
+)
+
+visim_cc_test(
     name = "progress_test",
     srcs = ["test/progress_test.cc"],
     deps = [

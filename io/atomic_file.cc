@@ -147,6 +147,33 @@ bool HoldsWorkingFolder(const std::string& dir) {
 
 }  // namespace
 
+TreeContents ContentsOf(const std::string& path) {
+  namespace fs = std::filesystem;
+  TreeContents contents;
+  const auto count = [&contents](const fs::path& entry) {
+    std::error_code ec;
+    const fs::file_status status = fs::symlink_status(entry, ec);
+    if (fs::is_symlink(status)) {
+      ++contents.files;
+      if (!fs::exists(entry, ec) && contents.broken_link.empty()) {
+        contents.broken_link = entry.string();
+      }
+    } else if (fs::is_regular_file(status)) {
+      ++contents.files;
+      contents.bytes += static_cast<int64_t>(fs::file_size(entry, ec));
+    }
+  };
+  std::error_code ec;
+  if (!fs::is_directory(fs::symlink_status(path, ec))) {
+    count(path);
+    return contents;
+  }
+  for (fs::recursive_directory_iterator it(path, ec), end; !ec && it != end; it.increment(ec)) {
+    count(it->path());
+  }
+  return contents;
+}
+
 std::string DescribeFolderEntries(const std::string& dir, absl::string_view skip) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) return "";

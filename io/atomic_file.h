@@ -1,6 +1,7 @@
 #ifndef VISIM_IO_ATOMIC_FILE_H_
 #define VISIM_IO_ATOMIC_FILE_H_
 
+#include <cstdint>
 #include <string>
 
 #include "absl/status/status.h"
@@ -21,6 +22,16 @@ absl::Status EnsureWritableDirectory(const std::string& path);
 // e.g. a, b, c" (three of the names, sorted), leaving out an entry named `skip`; empty when the
 // folder is missing or holds nothing else.
 std::string DescribeFolderEntries(const std::string& dir, absl::string_view skip = "");
+
+// What a file or folder holds: its regular files and links, counted (a link not followed: a
+// Monte Carlo run's links lead outside its folder), with the regular files' bytes, and the first
+// link whose file is gone. A file alone is one file; anything missing, none.
+struct TreeContents {
+  int64_t files = 0;
+  int64_t bytes = 0;
+  std::string broken_link;  // its path, or empty
+};
+TreeContents ContentsOf(const std::string& path);
 
 // An output folder written as a whole: files go into a staging folder beside the target, and
 // Commit() swaps it into place. If the run fails (or Commit is never called) the staging folder

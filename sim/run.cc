@@ -45,41 +45,6 @@ std::vector<std::string> TopLevelEntries(const std::string& dir) {
   return names;
 }
 
-// What an entry of a run folder holds: its regular files and links (a link counted, not
-// followed: the shared layout's links lead outside the folder) and their bytes.
-struct EntryContents {
-  int64_t files = 0;
-  int64_t bytes = 0;
-  std::string broken_link;  // the first link whose file is gone, relative to the folder
-};
-EntryContents ContentsOf(const std::filesystem::path& folder, const std::string& entry) {
-  namespace fs = std::filesystem;
-  EntryContents contents;
-  const auto count = [&](const fs::path& path) {
-    std::error_code ec;
-    const fs::file_status status = fs::symlink_status(path, ec);
-    if (fs::is_symlink(status)) {
-      ++contents.files;
-      if (!fs::exists(path, ec) && contents.broken_link.empty()) {
-        contents.broken_link = fs::relative(path, folder, ec).string();
-      }
-    } else if (fs::is_regular_file(status)) {
-      ++contents.files;
-      contents.bytes += static_cast<int64_t>(fs::file_size(path, ec));
-    }
-  };
-  const fs::path top = folder / entry;
-  std::error_code ec;
-  if (!fs::is_directory(fs::symlink_status(top, ec))) {
-    count(top);
-    return contents;
-  }
-  for (fs::recursive_directory_iterator it(top, ec), end; !ec && it != end; it.increment(ec)) {
-    count(it->path());
-  }
-  return contents;
-}
-
 // An earlier output at `dir` is replaced as a whole, so whatever a user put in it (an
 // estimator's results beside the data) would go with it: without --overwrite it is replaced only
 // when it holds nothing but what its run wrote, which its summary.json lists as "entries". A
@@ -243,21 +208,20 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
     if (options.before_commit) {
       VISIM_RETURN_IF_ERROR(options.before_commit(out->path(), &summary.json));
     }
-    // What the folder holds at its top level once complete (CheckOnlyRunEntries).
+    // What the folder holds at its top level once complete (CheckOnlyRunEntries), and each
+    // entry's files and bytes but those of the two files written next (CheckRunFolder).
     std::vector<std::string> entries = TopLevelEntries(out->path());
+    nlohmann::json& contents = summary.json["contents"];
+    contents = nlohmann::json::object();
+    for (const std::string& entry : entries) {
+      const TreeContents held = ContentsOf(out->path() + "/" + entry);
+      contents[entry] = {{"files", held.files}, {"bytes", held.bytes}};
+    }
     for (const char* name : {StagedDirectory::kOutputMarker, "timing.json"}) {
       if (std::find(entries.begin(), entries.end(), name) == entries.end()) entries.push_back(name);
     }
     std::sort(entries.begin(), entries.end());
     summary.json["entries"] = entries;
-    // Each entry's files and bytes (but the two files written next), for CheckRunFolder.
-    nlohmann::json& contents = summary.json["contents"];
-    contents = nlohmann::json::object();
-    for (const std::string& entry : entries) {
-      if (entry == StagedDirectory::kOutputMarker || entry == "timing.json") continue;
-      const EntryContents held = ContentsOf(out->path(), entry);
-      contents[entry] = {{"files", held.files}, {"bytes", held.bytes}};
-    }
     // Stage times differ from run to run; they go to their own file so that everything else in
     // the folder is byte-identical for the same scene and seeds.
     nlohmann::json deterministic = summary.json;
@@ -285,7 +249,7 @@ absl::Status CheckRunFolder(const std::string& dir) {
     return absl::DataLossError(absl::StrCat(marker, ": \"contents\" is not an object"));
   }
   for (const auto& [entry, expected] : listed.items()) {
-    const EntryContents held = ContentsOf(dir, entry);
+    const TreeContents held = ContentsOf(dir + "/" + entry);
     const int64_t files = expected.value("files", int64_t{-1});
     const int64_t bytes = expected.value("bytes", int64_t{-1});
     if (held.files != files || held.bytes != bytes) {
@@ -303,8 +267,7 @@ absl::Status CheckRunFolder(const std::string& dir) {
       return absl::DataLossError(differs);
     }
     if (!held.broken_link.empty()) {
-      return absl::DataLossError(
-          absl::StrCat(dir, "/", held.broken_link, ": a link to a file that is gone"));
+      return absl::DataLossError(absl::StrCat(held.broken_link, ": a link to a file that is gone"));
     }
   }
   return absl::OkStatus();

@@ -182,6 +182,7 @@ cc_binary(
         "//batch:reference_report",
         "//batch:sweep",
         "//examples/custom_plugin:figure_eight",
+        "//io:atomic_file",
         "//sim:all_builtin_plugins",
         "@absl",
     ],

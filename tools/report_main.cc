@@ -8,7 +8,6 @@
 #include <climits>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -19,6 +18,7 @@
 #include "batch/fidelity_report.h"
 #include "batch/reference_report.h"
 #include "batch/sweep.h"
+#include "io/atomic_file.h"
 #include "tools/cli.h"
 #include "tools/progress_flags.h"
 
@@ -71,17 +71,6 @@ absl::StatusOr<std::vector<double>> Windows() {
     out.push_back(v);
   }
   return out;
-}
-
-// The bytes of the regular files below `dir`.
-double FolderBytes(const std::string& dir) {
-  double bytes = 0.0;
-  std::error_code ec;
-  for (std::filesystem::recursive_directory_iterator it(dir, ec), end; !ec && it != end;
-       it.increment(ec)) {
-    if (it->is_regular_file(ec)) bytes += static_cast<double>(it->file_size(ec));
-  }
-  return bytes;
 }
 
 }  // namespace
@@ -195,7 +184,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "%s: the folder holds %.3g GB, most of it each setting's dataset (<setting>/run); "
                  "--nodatasets keeps only the scores\n",
-                 kTool, FolderBytes(options.out_dir) / 1e9);
+                 kTool, static_cast<double>(visim::ContentsOf(options.out_dir).bytes) / 1e9);
   }
   if (!failed.empty()) {
     std::fprintf(stderr, "%s: %zu failed: %s (their rows say why)\n", kTool, failed.size(),

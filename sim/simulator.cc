@@ -444,6 +444,19 @@ std::vector<std::string> Simulator::Warnings() const {
                                     NanosToSeconds(std::max<TimeNs>(0, end_time_ - start_time_)),
                                     " s (the trajectory ends at the start time)"));
   }
+  // The ASL (EuRoC) format's stamps are unsigned nanoseconds: Kalibr's bag maker and readers that
+  // parse them as uint64 refuse a negative one, which a trajectory with times before 0 gives.
+  TimeNs first_stamp = start_time_;
+  for (int cam = 0; rig_ != nullptr && cam < rig_->num_cameras(); ++cam) {
+    first_stamp = std::min(first_stamp, start_time_ - rig_->camera(cam).time_offset_ns());
+  }
+  if (first_stamp < 0) {
+    warnings.push_back(absl::StrCat(
+        "the run's first stamp is ", NanosToSeconds(first_stamp),
+        " s: negative stamps are written as they are (the EuRoC folder's nanoseconds too), and "
+        "readers of the ASL format, which takes them as unsigned, refuse them; shift the "
+        "trajectory's times to start at 0 or later"));
+  }
   if (imu_ != nullptr && imu_count_ == 0) warnings.push_back("the IMU produced 0 samples");
   for (size_t cam = 0; cam < observations_per_camera_.size(); ++cam) {
     if (observations_per_camera_[cam] == 0) {

@@ -3,6 +3,7 @@
 // exit 2 with a message naming the problem, before anything large is allocated.
 
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 #include "gmock/gmock.h"
@@ -167,6 +168,28 @@ TEST_F(LimitsTest, ADurationPastTheTrajectorysEndIsWarned) {
       r.output,
       HasSubstr(
           "warning: duration_s is 1e+06 s, but the trajectory ends 292.259 s after the start"));
+}
+
+// Times before 0 are valid poses, but the EuRoC folder's unsigned-nanosecond stamps then come out
+// negative, which Kalibr's bag maker and uint64 readers refuse.
+TEST_F(LimitsTest, NegativeStampsAreWarned) {
+  std::istringstream poses(::visim::testing::ReadTextFile(TrajectoryFile()));
+  std::string shifted, line;
+  for (int i = 0; i < 200 && std::getline(poses, line); ++i) {
+    if (line.empty() || line[0] == '#') continue;
+    const size_t space = line.find(' ');
+    shifted += std::to_string(std::stod(line.substr(0, space)) - 20.0) + line.substr(space) + "\n";
+  }
+  WriteTextFile(dir_ + "/negative.txt", shifted);
+  const ToolResult r = Simulate(R"({"trajectory": {"type": "bspline_se3", "file": ")" + dir_ +
+                                R"(/negative.txt"}, "imu": {"rate_hz": 100}, "outputs": []})");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("warning: the run's first stamp is -13.1 s"));
+  EXPECT_THAT(r.output, HasSubstr("negative stamps are written as they are"));
+  const ToolResult ok =
+      Simulate(Scene(R"("imu": {"rate_hz": 100}, "duration_s": 1, "outputs": [])"));
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_THAT(ok.output, Not(HasSubstr("warning")));
 }
 
 TEST_F(LimitsTest, RunThatSimulatesNothingIsAnError) {

@@ -79,10 +79,10 @@ absl::Status ReadTrajectoryChecks(const std::string& run_dir, ReportRow* row) {
 }
 
 // The scene the report runs and reads back: `scene` without noise (NoiseFreeScene), and with an
-// `euroc` output that writes the IMU file, the features, the map and the ground truth at every
-// IMU sample with all its columns, whatever the setting's own `euroc` output asks: the truth
-// errors and the dead reckoning pair each IMU sample with its ground-truth row and biases. A
-// scene without a `euroc` output gets one.
+// `euroc` output that writes the IMU file, the features with their true pixels, the map and the
+// ground truth at every IMU sample with all its columns, whatever the setting's own `euroc` output
+// asks: the truth errors and the dead reckoning pair each IMU sample with its ground-truth row and
+// biases. A scene without a `euroc` output gets one.
 nlohmann::json ScoredScene(const nlohmann::json& scene) {
   nlohmann::json out = NoiseFreeScene(scene);
   // Absent, the outputs are the defaults, which include the whole euroc folder; not an array,
@@ -95,6 +95,7 @@ nlohmann::json ScoredScene(const nlohmann::json& scene) {
     for (const char* file : {"imu", "groundtruth", "features", "map"}) output[file] = true;
     output["groundtruth_rate_hz"] = 0;
     output["groundtruth_columns"] = "all";
+    output["true_pixels"] = true;  // the pixel errors are the true pixels' (truth_error.h)
   }
   if (!euroc) out["outputs"].push_back({{"type", "euroc"}});
   return out;

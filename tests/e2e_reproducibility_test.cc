@@ -124,6 +124,39 @@ TEST(ReproducibilityTest, InstructionSetsChangeNothing) {
   }
 }
 
+// "true_pixels": false leaves out features.csv's last two columns and changes nothing else: the
+// rows are the first four fields of the default's, the other data files byte for byte.
+TEST(ReproducibilityTest, TruePixelsOffDropsOnlyTheirColumns) {
+  nlohmann::json with = Patch(0, 0), without = Patch(0, 0);
+  with["outputs"] = {{{"type", "euroc"}}};
+  without["outputs"] = {{{"type", "euroc"}, {"true_pixels", false}}};
+  const auto a = RunFolder("true_pixels_on", with);
+  const auto b = RunFolder("true_pixels_off", without);
+  ASSERT_GE(a.size(), 10u);
+  ASSERT_EQ(a.size(), b.size());
+  int feature_files = 0;
+  for (const auto& [path, bytes] : a) {
+    ASSERT_TRUE(b.count(path)) << path;
+    if (path == "summary.json" || path == "resolved_config.json") continue;
+    if (path.find("features.csv") == std::string::npos) {
+      EXPECT_TRUE(bytes == b.at(path)) << path << " differs without the true pixels";
+      continue;
+    }
+    ++feature_files;
+    const auto rows = Fields(bytes), short_rows = Fields(b.at(path));
+    ASSERT_EQ(rows.size(), short_rows.size()) << path;
+    ASSERT_GT(rows.size(), 100u) << path;
+    EXPECT_EQ(short_rows[0],
+              (std::vector<std::string>{"#timestamp [ns]", "feature_id", "u [px]", "v [px]"}));
+    for (size_t r = 1; r < rows.size(); ++r) {
+      ASSERT_EQ(rows[r].size(), 6u) << path << " row " << r;
+      ASSERT_EQ(short_rows[r], std::vector<std::string>(rows[r].begin(), rows[r].begin() + 4))
+          << path << " row " << r;
+    }
+  }
+  EXPECT_EQ(feature_files, 2);
+}
+
 // Two summary.json texts are the same but for the files and bytes ("contents") of `entry`, which
 // follow the bytes of the files that changed.
 void ExpectSummariesDifferOnlyInContentsOf(const std::string& a, const std::string& b,

@@ -129,7 +129,7 @@ def load(folder):
         with open(os.path.join(cam_dir, "sensor.yaml")) as f:
             offset_ns = round(yaml.safe_load(f).get("time_offset_s", 0.0) * 1e9)
         stamps, _ = _csv(os.path.join(cam_dir, "data.csv"), 1)
-        obs_t, obs = _csv(os.path.join(cam_dir, "features.csv"), 6)
+        obs_t, obs = _csv(os.path.join(cam_dir, "features.csv"), 4)  # id, u, v (u_true, v_true optional)
         # features.csv rows are grouped by frame, in frame order.
         starts = np.searchsorted(obs_t, stamps, side="left")
         ends = np.searchsorted(obs_t, stamps, side="right")

@@ -12,7 +12,8 @@
 //                                            frame list; filename is <stamp>.png, present
 //                                            under data/ only when images are rendered)
 //   mav0/cam<i>/features.csv                 one row per observation: stamp, id, u, v, u_true,
-//                                            v_true; the 3D point is the id's pointcloud0 row
+//                                            v_true (u, v only with "true_pixels": false); the 3D
+//                                            point is the id's pointcloud0 row
 //   mav0/cam<i>/sensor.yaml
 //   mav0/pointcloud0/data.csv                the feature map: id, x, y, z
 // With "compression": "gzip" every .csv above is <name>.csv.gz instead (same text, gzipped).
@@ -46,6 +47,7 @@ struct EurocParams {
   bool features = true;
   bool map = true;
   bool frames = true;
+  bool true_pixels = true;
   double groundtruth_rate_hz = 0.0;
   std::string groundtruth_columns = "all";
   std::string compression = "none";
@@ -58,6 +60,9 @@ struct EurocParams {
     v("map", map, Field().Doc("write mav0/pointcloud0/data.csv"));
     v("frames", frames,
       Field().Doc("write mav0/cam<i>/data.csv, every frame stamp (also frames with nothing seen)"));
+    v("true_pixels", true_pixels,
+      Field().Doc("write each observation's noise-free pixel (u_true, v_true) in features.csv; "
+                  "false: stamp, id, u, v, 40 % fewer bytes"));
     v("groundtruth_rate_hz", groundtruth_rate_hz,
       Field().Min(0).Doc("ground-truth rows per second, at IMU samples (e.g. EuRoC's 200); 0: "
                          "every IMU sample"));
@@ -195,7 +200,8 @@ class GroundTruthFile : public EventSink {
 // mav0/cam<i>/features.csv and mav0/cam<i>/data.csv, for one camera's frames.
 class CameraFiles : public EventSink {
  public:
-  explicit CameraFiles(int camera_id) : camera_id_(camera_id) {}
+  CameraFiles(int camera_id, bool true_pixels)
+      : camera_id_(camera_id), columns_(true_pixels ? 4 : 2) {}
 
   void OnFrame(const CameraFrame& frame) override;
 
@@ -205,6 +211,7 @@ class CameraFiles : public EventSink {
 
  private:
   int camera_id_;
+  size_t columns_;  // u, v and, with true_pixels, u_true, v_true
   ShortestDoubleTexts texts_;
 };
 
@@ -226,21 +233,23 @@ void CameraFiles::OnFrame(const CameraFrame& frame) {
   // A block of rows' values at a time, their digits found together (ShortestDoubleTexts: four
   // values alone would not fill the formatter's lanes).
   const std::vector<CameraObservation>& observations = *frame.observations;
-  constexpr size_t kColumns = 4;
-  constexpr size_t kBlockRows = ShortestDoubleTexts::kCapacity / kColumns;
-  for (size_t begin = 0; begin < observations.size(); begin += kBlockRows) {
-    const size_t block_rows = std::min(kBlockRows, observations.size() - begin);
+  constexpr size_t kMaxColumns = 4;
+  const size_t block_capacity = ShortestDoubleTexts::kCapacity / columns_;
+  for (size_t begin = 0; begin < observations.size(); begin += block_capacity) {
+    const size_t block_rows = std::min(block_capacity, observations.size() - begin);
     for (size_t r = 0; r < block_rows; ++r) {
       const CameraObservation& o = observations[begin + r];
-      double* const values = texts_.values() + kColumns * r;
+      double* const values = texts_.values() + columns_ * r;
       values[0] = o.uv_noisy.x();
       values[1] = o.uv_noisy.y();
-      values[2] = o.uv_true.x();
-      values[3] = o.uv_true.y();
+      if (columns_ == kMaxColumns) {
+        values[2] = o.uv_true.x();
+        values[3] = o.uv_true.y();
+      }
     }
-    texts_.Find(kColumns * block_rows);
+    texts_.Find(columns_ * block_rows);
     constexpr size_t kMaxRowChars = TextWriter::kMaxIntChars + 1 + TextWriter::kMaxIntChars + 1 +
-                                    ShortestDoublesScratchChars(kColumns);
+                                    ShortestDoublesScratchChars(kMaxColumns);
     for (size_t r = 0; r < block_rows; ++r) {
       char* out = features.BeginLine(kMaxRowChars);
       std::memcpy(out, stamp, stamp_size);
@@ -250,7 +259,7 @@ void CameraFiles::OnFrame(const CameraFrame& frame) {
                           static_cast<int64_t>(observations[begin + r].feature_id))
                 .ptr;
       *out++ = ',';
-      features.EndLineAt(texts_.Write(kColumns * r, kColumns, ',', out));
+      features.EndLineAt(texts_.Write(columns_ * r, columns_, ',', out));
     }
   }
   feature_rows += static_cast<int64_t>(observations.size());
@@ -350,10 +359,12 @@ absl::Status EurocOutput::OpenCameras(const std::string& mav0) {
     VISIM_ASSIGN_OR_RETURN(const std::string sensor_yaml,
                            CameraSensorYaml(context_.calibration_true["cameras"][i]));
     VISIM_RETURN_IF_ERROR(WriteFileAtomically(dir + "/sensor.yaml", sensor_yaml));
-    auto camera = std::make_unique<CameraFiles>(static_cast<int>(i));
+    auto camera = std::make_unique<CameraFiles>(static_cast<int>(i), params_.true_pixels);
     if (params_.features) {
       VISIM_RETURN_IF_ERROR(OpenCsv(dir + "/features.csv", &camera->features));
-      camera->features.Append("#timestamp [ns],feature_id,u [px],v [px],u_true [px],v_true [px]");
+      camera->features.Append(
+          params_.true_pixels ? "#timestamp [ns],feature_id,u [px],v [px],u_true [px],v_true [px]"
+                              : "#timestamp [ns],feature_id,u [px],v [px]");
       camera->features.EndLine();
     }
     if (params_.frames) {

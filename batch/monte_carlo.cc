@@ -16,6 +16,8 @@
 #include <thread>
 #include <vector>
 
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
@@ -278,12 +280,23 @@ absl::StatusOr<PlanOutputEstimate> EstimatePlanOutput(const BatchPlan& plan,
   RunEstimator estimator;  // a sweep's settings mostly share the trajectory, built once
   PlanOutputEstimate estimate;
   for (const PlannedBatch& batch : plan.batches) {
-    int64_t to_do = 0;
-    for (int64_t k = 0; k < batch.runs; ++k) {
-      const std::string run_dir =
-          absl::StrCat(BatchDir(out_root, batch), "/", RunFolderName(k, batch.runs));
-      if (out_root.empty() || !CheckRunFolder(run_dir).ok()) ++to_do;
+    // The finished runs are found among the folder's entries, not by a look for each run's
+    // folder: a new batch of 1e9 runs is refused at once, not after an hour of stat calls.
+    int64_t done = 0;
+    if (!out_root.empty()) {
+      const std::string batch_dir = BatchDir(out_root, batch);
+      std::error_code ec;
+      for (const fs::directory_entry& entry : fs::directory_iterator(batch_dir, ec)) {
+        const std::string name = entry.path().filename().string();
+        int64_t k = -1;
+        if (!absl::StartsWith(name, "run_") || !absl::SimpleAtoi(name.substr(4), &k) || k < 0 ||
+            k >= batch.runs || name != RunFolderName(k, batch.runs)) {
+          continue;
+        }
+        if (CheckRunFolder(entry.path().string()).ok()) ++done;
+      }
     }
+    const int64_t to_do = batch.runs - done;
     estimate.runs_to_do += to_do;
     for (const nlohmann::json& output : batch.scene.value("outputs", nlohmann::json::array())) {
       if (output.is_object() && output.value("compression", std::string()) == "gzip") {

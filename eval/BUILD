@@ -219,6 +219,7 @@ visim_cc_test(
     deps = [
         ":evaluation_report",
         ":synthetic",
+        "@absl",
         "@bazel_tools//tools/cpp/runfiles",
         "@gtest//:gtest_main",
         "@nlohmann_json//:json",

@@ -20,8 +20,6 @@
 namespace visim::eval {
 namespace {
 
-constexpr double kQuaternionNormTolerance = 1e-3;
-
 // One data line of a text file: its 1-based number and its whitespace-separated fields.
 struct DataLine {
   int number = 0;
@@ -64,7 +62,8 @@ absl::Status ParseFinite(const std::string& text, const std::string& where, cons
 }
 
 // Parses `t x y z qx qy qz qw` from fields[0..7] of `line` with the checks of the header.
-absl::Status ParsePose(const DataLine& line, const std::string& where, StampedPose* pose) {
+absl::Status ParsePose(const DataLine& line, const std::string& where,
+                       double quaternion_norm_tolerance, StampedPose* pose) {
   if (!ParseSecondsExactly(line.fields[0], &pose->t)) {
     return absl::InvalidArgumentError(
         absl::StrCat(where, ": time '", line.fields[0], "' is not a number of seconds"));
@@ -77,9 +76,12 @@ absl::Status ParsePose(const DataLine& line, const std::string& where, StampedPo
   pose->p_GI = Eigen::Vector3d(v[0], v[1], v[2]);
   Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
   const double norm = q.norm();
-  if (std::abs(norm - 1.0) > kQuaternionNormTolerance) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(where, ": quaternion norm ", norm, " is not 1 (tolerance 1e-3)"));
+  if (!(std::abs(norm - 1.0) <= quaternion_norm_tolerance)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        where, ": quaternion norm ", norm, " is not 1 (tolerance ", quaternion_norm_tolerance,
+        std::abs(norm - 1.0) <= 0.1 ? "; quaternion_norm_tolerance accepts and normalises such rows"
+                                    : "",
+        ")"));
   }
   q.coeffs() /= norm;
   pose->q_GI = q;
@@ -113,11 +115,12 @@ absl::Status CheckIncreasing(const std::vector<StampedPose>& poses, const Stampe
   return absl::OkStatus();
 }
 
-absl::Status CheckCount(const std::string& path, size_t count, size_t min_poses) {
-  if (count < min_poses) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": ", count,
-                                                   count == 1 ? " pose" : " poses", ", at least ",
-                                                   min_poses, " are needed"));
+absl::Status CheckCount(const std::string& path, size_t count, const PoseFileOptions& options) {
+  if (count < options.min_poses) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        path, ": ", count, count == 1 ? " pose" : " poses", ", at least ", options.min_poses,
+        " are needed",
+        options.min_poses_reason.empty() ? "" : " (" + options.min_poses_reason + ")"));
   }
   return absl::OkStatus();
 }
@@ -188,7 +191,8 @@ absl::StatusOr<TrajectoryFormat> DetectTrajectoryFormat(const std::string& path)
   return absl::InvalidArgumentError(absl::StrCat(path, ": no data lines"));
 }
 
-absl::StatusOr<EvalTrajectory> ReadOpenVinsPathFile(const std::string& path, size_t min_poses) {
+absl::StatusOr<EvalTrajectory> ReadOpenVinsPathFile(const std::string& path,
+                                                    const PoseFileOptions& options) {
   VISIM_ASSIGN_OR_RETURN(const std::vector<DataLine> lines, ReadDataLines(path));
   EvalTrajectory trajectory;
   const size_t columns = lines.empty() ? 8 : lines.front().fields.size();
@@ -203,7 +207,7 @@ absl::StatusOr<EvalTrajectory> ReadOpenVinsPathFile(const std::string& path, siz
           absl::StrCat(where, ": ", line.fields.size(), " columns, the first line has ", columns));
     }
     StampedPose pose;
-    VISIM_RETURN_IF_ERROR(ParsePose(line, where, &pose));
+    VISIM_RETURN_IF_ERROR(ParsePose(line, where, options.quaternion_norm_tolerance, &pose));
     VISIM_RETURN_IF_ERROR(CheckIncreasing(trajectory.poses, pose, where));
     trajectory.poses.push_back(pose);
     if (columns == 20) {
@@ -219,13 +223,13 @@ absl::StatusOr<EvalTrajectory> ReadOpenVinsPathFile(const std::string& path, siz
       trajectory.cov_position.push_back(cov_position);
     }
   }
-  VISIM_RETURN_IF_ERROR(CheckCount(path, trajectory.poses.size(), min_poses));
+  VISIM_RETURN_IF_ERROR(CheckCount(path, trajectory.poses.size(), options));
   return trajectory;
 }
 
 absl::StatusOr<EvalTrajectory> ReadOpenVinsStateFile(const std::string& path,
                                                      const std::string& std_path,
-                                                     size_t min_poses) {
+                                                     const PoseFileOptions& options) {
   VISIM_ASSIGN_OR_RETURN(const std::vector<DataLine> lines, ReadDataLines(path));
   EvalTrajectory trajectory;
   for (const DataLine& line : lines) {
@@ -239,11 +243,11 @@ absl::StatusOr<EvalTrajectory> ReadOpenVinsStateFile(const std::string& path,
     reordered.fields = {line.fields[0], line.fields[5], line.fields[6], line.fields[7],
                         line.fields[1], line.fields[2], line.fields[3], line.fields[4]};
     StampedPose pose;
-    VISIM_RETURN_IF_ERROR(ParsePose(reordered, where, &pose));
+    VISIM_RETURN_IF_ERROR(ParsePose(reordered, where, options.quaternion_norm_tolerance, &pose));
     VISIM_RETURN_IF_ERROR(CheckIncreasing(trajectory.poses, pose, where));
     trajectory.poses.push_back(pose);
   }
-  VISIM_RETURN_IF_ERROR(CheckCount(path, trajectory.poses.size(), min_poses));
+  VISIM_RETURN_IF_ERROR(CheckCount(path, trajectory.poses.size(), options));
   if (std_path.empty()) return trajectory;
 
   VISIM_ASSIGN_OR_RETURN(const std::vector<DataLine> std_lines, ReadDataLines(std_path));
@@ -282,7 +286,8 @@ absl::StatusOr<EvalTrajectory> ReadOpenVinsStateFile(const std::string& path,
 }
 
 absl::StatusOr<EvalTrajectory> ReadTrajectory(const std::string& path, TrajectoryFormat format,
-                                              const std::string& std_path) {
+                                              const std::string& std_path,
+                                              const PoseFileOptions& options) {
   if (format == TrajectoryFormat::kAuto) {
     VISIM_ASSIGN_OR_RETURN(format, DetectTrajectoryFormat(path));
   }
@@ -294,17 +299,17 @@ absl::StatusOr<EvalTrajectory> ReadTrajectory(const std::string& path, Trajector
   EvalTrajectory trajectory;
   switch (format) {
     case TrajectoryFormat::kTum: {
-      VISIM_ASSIGN_OR_RETURN(trajectory.poses, ReadTumPoseFile(path));
+      VISIM_ASSIGN_OR_RETURN(trajectory.poses, ReadPoseFile(path, "tum", options, nullptr));
       return trajectory;
     }
     case TrajectoryFormat::kEuroc: {
-      VISIM_ASSIGN_OR_RETURN(trajectory.poses, ReadEurocPoseFile(path));
+      VISIM_ASSIGN_OR_RETURN(trajectory.poses, ReadPoseFile(path, "euroc", options, nullptr));
       return trajectory;
     }
     case TrajectoryFormat::kOpenVinsPath:
-      return ReadOpenVinsPathFile(path);
+      return ReadOpenVinsPathFile(path, options);
     case TrajectoryFormat::kOpenVinsState:
-      return ReadOpenVinsStateFile(path, std_path);
+      return ReadOpenVinsStateFile(path, std_path, options);
     case TrajectoryFormat::kAuto:
       break;
   }

@@ -55,19 +55,23 @@ absl::StatusOr<TrajectoryFormat> DetectTrajectoryFormat(const std::string& path)
 
 // Reads an OpenVINS path file (see kOpenVinsPath). Every line must have the same number of
 // columns (8 or 20). Errors name the file and line: a value that does not parse or is not finite,
-// a time that does not increase, a quaternion whose norm is off by more than 1e-3 (smaller
-// defects are normalised), a covariance that is not positive definite, fewer than `min_poses`.
-absl::StatusOr<EvalTrajectory> ReadOpenVinsPathFile(const std::string& path, size_t min_poses = 2);
+// a time that does not increase, a quaternion whose norm is off by more than
+// options.quaternion_norm_tolerance (1e-3 by default; smaller defects are normalised), a covariance
+// that is not positive definite, fewer than options.min_poses.
+absl::StatusOr<EvalTrajectory> ReadOpenVinsPathFile(const std::string& path,
+                                                    const PoseFileOptions& options = {});
 
 // Reads an OpenVINS state file and, if `std_path` is not empty, its standard-deviation file,
 // which must have the same times line by line (diagonal covariances). Same checks as above.
 absl::StatusOr<EvalTrajectory> ReadOpenVinsStateFile(const std::string& path,
                                                      const std::string& std_path,
-                                                     size_t min_poses = 2);
+                                                     const PoseFileOptions& options = {});
 
 // Reads `path` in `format` (kAuto detects it). `std_path` is only allowed with kOpenVinsState.
+// `options` bound the pose count and the quaternions' norm defect, in every format.
 absl::StatusOr<EvalTrajectory> ReadTrajectory(const std::string& path, TrajectoryFormat format,
-                                              const std::string& std_path = "");
+                                              const std::string& std_path = "",
+                                              const PoseFileOptions& options = {});
 
 // Parses a decimal number of seconds ("1403636579.763555584", "-0.5", "12") exactly to
 // nanoseconds; digits beyond the ninth decimal are rounded. Exponent notation goes through a

@@ -164,6 +164,7 @@ visim_cc_test(
     srcs = ["e2e_limits_test.cc"],
     data = E2E_SCENE_DATA + [
         "//tools:allan",
+        "//tools:monte_carlo",
         "//tools:simulate",
     ],
     deps = E2E_DEPS,

@@ -115,6 +115,23 @@ TEST_F(LimitsTest, RunTooLargeForTheBudgetIsRefusedWithTheEstimate) {
   EXPECT_THAT(tiny.output, HasSubstr("0.0008 GB (2000 IMU samples"));
 }
 
+// A batch of 1e9 runs is refused by the disk limit at once: the estimate looked for each run's
+// folder first (a stat call each), which took about an hour before the refusal. In a new folder
+// and in an empty one that exists.
+TEST_F(LimitsTest, HugeMonteCarloBatchIsRefusedAtOnce) {
+  WriteTextFile(dir_ + "/scene.json",
+                Scene(R"("imu": {"rate_hz": 100}, "duration_s": 1, "outputs": ["euroc"])"));
+  std::filesystem::create_directories(dir_ + "/empty");
+  for (const char* out : {"/new", "/empty"}) {
+    const ToolResult r =
+        RunTool("tools/monte_carlo --config=" + dir_ + "/scene.json --out=" + dir_ + out +
+                " --runs=1000000000 --progress=none");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr("over the limit of 200 GB")) << out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/new"));
+}
+
 // The images, depth and flow a render scene writes are part of the estimate (only the CSV
 // rows were: 0.12 GB for a scene that wrote 0.8 GB of PNG frames).
 TEST_F(LimitsTest, RenderedImagesCountInTheEstimate) {

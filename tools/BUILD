@@ -119,6 +119,7 @@ cc_binary(
         "//io:atomic_file",
         "//io:progress",
         "//io:subprocess",
+        "//trajectory:pose_file",
         "@absl",
     ],
 )

@@ -27,6 +27,7 @@
 #include "io/subprocess.h"
 #include "tools/cli.h"
 #include "tools/progress_flags.h"
+#include "trajectory/pose_file.h"
 
 ABSL_FLAG(std::string, gt, "", "ground-truth trajectory file (required)");
 ABSL_FLAG(std::string, est, "",
@@ -50,6 +51,9 @@ ABSL_FLAG(std::string, rpe_lengths, "8,16,24,32,40,48",
           "comma-separated RPE segment lengths [m] (travelled ground-truth distance)");
 ABSL_FLAG(double, rpe_tolerance, 0.5,
           "largest mismatch [m] between a segment's travelled distance and its length");
+ABSL_FLAG(double, quaternion_norm_tolerance, visim::PoseFileOptions::kSilentQuaternionNormError,
+          "a pose whose | |q| - 1 | exceeds this is an error naming its line; smaller defects "
+          "are normalised (e.g. 1e-2 for VINS-Mono's files); at most 0.5");
 ABSL_FLAG(double, confidence, 0.95, "two-sided probability of the NEES chi-square bounds");
 ABSL_FLAG(std::string, out, "",
           "output folder (required), replaced as a whole when the evaluation succeeds; an existing "
@@ -131,6 +135,8 @@ struct Invocation {
   eval::EvaluationOptions options;
   eval::TrajectoryFormat est_format = eval::TrajectoryFormat::kAuto;
   eval::TrajectoryFormat gt_format = eval::TrajectoryFormat::kAuto;
+  // How the files are read: the estimates need 3 poses (an evaluation does), the ground truth 2.
+  visim::PoseFileOptions est_reading, gt_reading;
   visim::ProgressOptions progress;
 };
 
@@ -163,6 +169,14 @@ absl::StatusOr<Invocation> ReadInvocation(std::vector<std::string> est_paths,
   if (!(options.rpe_tolerance_m > 0.0)) {
     return absl::InvalidArgumentError("--rpe_tolerance must be positive");
   }
+  const double tolerance = absl::GetFlag(FLAGS_quaternion_norm_tolerance);
+  if (!(tolerance > 0.0 && tolerance <= 0.5)) {
+    return absl::InvalidArgumentError("--quaternion_norm_tolerance must be in (0, 0.5]");
+  }
+  in.gt_reading.quaternion_norm_tolerance = tolerance;
+  in.est_reading.quaternion_norm_tolerance = tolerance;
+  in.est_reading.min_poses = 3;
+  in.est_reading.min_poses_reason = "an evaluation needs 3";
   options.confidence = absl::GetFlag(FLAGS_confidence);
   if (!(options.confidence > 0.0 && options.confidence < 1.0)) {
     return absl::InvalidArgumentError("--confidence must be in (0, 1)");
@@ -183,7 +197,7 @@ absl::StatusOr<std::vector<eval::RunEvaluation>> EvaluateEstimates(
         in.std_paths.empty() ? "" : visim::cli::ResolveUserPath(in.std_paths[k]);
     VISIM_ASSIGN_OR_RETURN(eval::EvalTrajectory estimate,
                            eval::ReadTrajectory(visim::cli::ResolveUserPath(in.est_paths[k]),
-                                                in.est_format, std_path));
+                                                in.est_format, std_path, in.est_reading));
     auto run = eval::EvaluateRun(ground_truth, estimate, in.options);
     if (!run.ok()) {
       return absl::Status(run.status().code(),
@@ -272,8 +286,8 @@ int Run(int argc, char** argv) {
   if (!staged.ok()) return visim::cli::Fail(kTool, staged.status());
 
   // Inputs: any problem here is the user's file (exit 2).
-  auto ground_truth =
-      eval::ReadTrajectory(visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_gt)), in->gt_format);
+  auto ground_truth = eval::ReadTrajectory(visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_gt)),
+                                           in->gt_format, "", in->gt_reading);
   if (!ground_truth.ok()) return visim::cli::Fail(kTool, ground_truth.status());
   auto runs = EvaluateEstimates(*in, *ground_truth);
   if (!runs.ok()) return visim::cli::Fail(kTool, runs.status());

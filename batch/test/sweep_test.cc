@@ -66,6 +66,24 @@ TEST(SweepTest, EveryProblemIsReportedWithItsPath) {
   EXPECT_THAT(message, HasSubstr("[4].extra"));
 }
 
+// A setting named like one of the tools' own files ran all its runs and then failed, on every
+// resume, to write that file over its folder.
+TEST(SweepTest, NamesOfTheToolsOwnFilesAreRefused) {
+  for (const char* name : {"sweep_summary.json", "batch_plan.json", ".monte_carlo.lock",
+                           "report.md", "report.csv", "error_vs_runtime.png", ".hidden"}) {
+    const nlohmann::json sweep = {{{"name", name}, {"patch", nlohmann::json::object()}}};
+    auto settings = ParseSweep(sweep, "sweep.json");
+    ASSERT_FALSE(settings.ok()) << name;
+    EXPECT_THAT(std::string(settings.status().message()),
+                HasSubstr("could collide with the tools' own files"))
+        << name;
+  }
+  for (const char* name : {"knots_0.05", "imu.400", "json", "a.jsonl"}) {
+    const nlohmann::json sweep = {{{"name", name}, {"patch", nlohmann::json::object()}}};
+    EXPECT_TRUE(ParseSweep(sweep, "sweep.json").ok()) << name;
+  }
+}
+
 TEST(SweepTest, NotAListIsAnError) {
   EXPECT_FALSE(ParseSweep(nlohmann::json::object(), "s").ok());
   EXPECT_FALSE(ParseSweep(nlohmann::json::array(), "s").ok());

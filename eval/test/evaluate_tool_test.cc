@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_split.h"
 #include "eval/evaluation.h"
 #include "eval/test/synthetic.h"
 #include "gmock/gmock.h"
@@ -221,6 +222,48 @@ TEST_F(EvaluateToolTest, BadInputFilesExitWithTwoNamingTheLine) {
   r = Run({"--gt=" + TempPath("gt.txt"), "--est=" + shifted, "--out=" + TempPath("out_shift")});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_THAT(r.err, HasSubstr("share a time base"));
+}
+
+// Quaternions 1 % off unit (as VINS-Mono writes them) are refused with the flag that accepts
+// them, and read with it, in every format; an estimate of two poses is refused as too short.
+TEST_F(EvaluateToolTest, QuaternionNormToleranceIsAFlag) {
+  std::vector<StampedPose> poses = testing::MakeHelix(400, 50'000'000);
+  const std::string exact = TempPath("exact.txt"), scaled = TempPath("scaled.txt");
+  testing::WriteTumFile(exact, poses);
+  for (StampedPose& pose : poses) pose.q_GI.coeffs() *= 1.01;
+  testing::WriteTumFile(scaled, poses);
+  EvalTrajectory scaled_path;
+  scaled_path.poses = poses;
+  testing::WriteOpenVinsPathFile(TempPath("scaled_ov.txt"), scaled_path);
+  for (const std::string& est : {scaled, TempPath("scaled_ov.txt")}) {
+    const std::string format = est == scaled ? "tum" : "ov_path";
+    Result r = Run({"--gt=" + TempPath("gt.txt"), "--est=" + est, "--format=" + format,
+                    "--plot=false", "--out=" + TempPath("out_q_strict")});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("quaternion_norm_tolerance accepts and normalises such rows"));
+    r = Run({"--gt=" + TempPath("gt.txt"), "--est=" + est, "--format=" + format, "--plot=false",
+             "--quaternion_norm_tolerance=0.02", "--out=" + TempPath("out_q_" + format)});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+  }
+  // Normalised, the scaled quaternions are the ground truth's again: orientation error at
+  // rounding level (ate_ori_deg, the sixth column), not the 0.57 degrees of a 1 % scale read raw.
+  const std::vector<std::string> lines =
+      absl::StrSplit(ReadAll(TempPath("out_q_tum/runs.csv")), '\n', absl::SkipEmpty());
+  ASSERT_EQ(lines.size(), 2u);
+  const std::vector<std::string> fields = absl::StrSplit(lines[1], ',');
+  ASSERT_GT(fields.size(), 5u);
+  EXPECT_LT(std::stod(fields[5]), 1e-12) << lines[1];
+  Result r = Run({"--gt=" + TempPath("gt.txt"), "--est=" + exact, "--plot=false",
+                  "--quaternion_norm_tolerance=0.6", "--out=" + TempPath("out_q_bad")});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("--quaternion_norm_tolerance must be in (0, 0.5]"));
+
+  const std::string two = TempPath("two.txt");
+  testing::WriteTumFile(two, testing::MakeHelix(2, 50'000'000));
+  r = Run({"--gt=" + TempPath("gt.txt"), "--est=" + two, "--plot=false",
+           "--out=" + TempPath("out_two")});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("only 2 poses, need at least 3 (an evaluation needs 3)"));
 }
 
 // As simulate's --out: a file is not replaced, nor a folder of other files (without

@@ -31,6 +31,7 @@ FeatureMap& FeatureMap::operator=(FeatureMap&& other) noexcept {
   if (this == &other) return *this;
   cell_size_ = other.cell_size_;
   inv_cell_size_ = other.inv_cell_size_;
+  origin_cell_ = other.origin_cell_;
   stamp_ = other.stamp_;
   positions_ = std::move(other.positions_);
   ids_are_indices_ = other.ids_are_indices_;
@@ -47,6 +48,7 @@ FeatureMap& FeatureMap::operator=(FeatureMap&& other) noexcept {
 }
 
 void FeatureMap::Clear() {
+  origin_cell_.setZero();
   positions_.clear();
   ids_are_indices_ = true;
   ids_.clear();
@@ -65,7 +67,7 @@ FeatureMap::Stamp FeatureMap::NewStamp() {
 }
 
 Eigen::Vector3i FeatureMap::CellOf(const Eigen::Vector3d& p_G) const {
-  return (p_G * inv_cell_size_).array().floor().cast<int>();
+  return ((p_G * inv_cell_size_).array().floor() - origin_cell_.array()).cast<int>();
 }
 
 int64_t FeatureMap::Key(const Eigen::Vector3i& cell) {
@@ -76,11 +78,30 @@ int64_t FeatureMap::Key(const Eigen::Vector3i& cell) {
 }
 
 absl::Status FeatureMap::Add(uint64_t id, const Eigen::Vector3d& p_G) {
-  const double reach = std::ldexp(1.0, kCellBits - 1) * cell_size_;
-  if (!p_G.allFinite() || p_G.cwiseAbs().maxCoeff() >= reach) {
+  if (!p_G.allFinite()) {
     return absl::OutOfRangeError(absl::StrCat("map point ", id, " at (", p_G.x(), ", ", p_G.y(),
-                                              ", ", p_G.z(), ") is not finite or beyond +-", reach,
-                                              " m"));
+                                              ", ", p_G.z(), ") is not finite"));
+  }
+  // Whole cells from the world's origin; a double holds them exactly, and an int the grid's.
+  const Eigen::Vector3d world_cell = (p_G * inv_cell_size_).array().floor();
+  constexpr double kMaxWorldCell = 1 << 30;
+  if (positions_.size() == 0) {
+    if (world_cell.cwiseAbs().maxCoeff() > kMaxWorldCell) {
+      return absl::OutOfRangeError(
+          absl::StrCat("map point ", id, " at (", p_G.x(), ", ", p_G.y(), ", ", p_G.z(),
+                       ") is beyond +-", kMaxWorldCell * cell_size_,
+                       " m from the world's origin (2^30 grid cells of ", cell_size_, " m)"));
+    }
+    origin_cell_ = world_cell;
+  }
+  const double reach = kCellReach;
+  const Eigen::Vector3d cell_from_first = world_cell - origin_cell_;
+  if (!(cell_from_first.maxCoeff() < reach && cell_from_first.minCoeff() >= -reach)) {
+    return absl::OutOfRangeError(absl::StrCat(
+        "map point ", id, " at (", p_G.x(), ", ", p_G.y(), ", ", p_G.z(), ") is more than ",
+        reach * cell_size_, " m along an axis from the map's first point (", position(0).x(), ", ",
+        position(0).y(), ", ", position(0).z(), "; 2^20 grid cells of ", cell_size_,
+        " m): a larger feature_map.cell_size reaches farther"));
   }
   if (positions_.size() >= std::numeric_limits<uint32_t>::max()) {
     return absl::ResourceExhaustedError("feature map is full (2^32 - 1 points)");

@@ -31,7 +31,9 @@ class FeatureMap {
   FeatureMap& operator=(FeatureMap&& other) noexcept;
 
   // Adds a point. AlreadyExists if `id` is taken, OutOfRange if the point is not finite or lies
-  // beyond the grid's reach (+-2^20 cells on each axis).
+  // beyond the grid's reach: +-2^20 cells on each axis around the cell of the map's first point
+  // (5243 km with 5 m cells), so a map far from the origin (UTM or Earth-centred coordinates)
+  // fits as well as one beside it.
   absl::Status Add(uint64_t id, const Eigen::Vector3d& p_G);
 
   size_t size() const { return positions_.size(); }
@@ -58,12 +60,15 @@ class FeatureMap {
   };
   Stamp stamp() const { return stamp_; }
 
-  // Grid cell of a point.
+  // Grid cell of a point. Cells are counted from the cell of the map's first point (origin_cell).
   Eigen::Vector3i CellOf(const Eigen::Vector3d& p_G) const;
   // Centre of a cell.
   Eigen::Vector3d CellCenter(const Eigen::Vector3i& cell) const {
-    return (cell.cast<double>() + Eigen::Vector3d::Constant(0.5)) * cell_size_;
+    return (cell.cast<double>() + origin_cell_ + Eigen::Vector3d::Constant(0.5)) * cell_size_;
   }
+  // The cell of the map's first point, in cells from the world's origin (whole numbers; zero for
+  // an empty map): grid cell c covers world cell c + origin_cell().
+  const Eigen::Vector3d& origin_cell() const { return origin_cell_; }
   // Up to kCapacity points of one cell, in the order they were added: the input of a query's
   // conservative first pass (cell_scan.h), which streams through the quantised offsets; only the
   // few points they let through are looked up in the map (by index) for the exact test. 10 bytes
@@ -95,6 +100,7 @@ class FeatureMap {
   }
 
   // Every cell's coordinates lie in [-kCellReach, kCellReach) (Add refuses points beyond).
+  // Cell coordinates are relative to origin_cell().
   static constexpr int kCellReach = 1 << 20;
 
  private:
@@ -108,6 +114,9 @@ class FeatureMap {
 
   double cell_size_;
   double inv_cell_size_;
+  // Set by the first Add (whole numbers of cells): the grid's 21-bit cell keys then reach 2^20
+  // cells around the map, wherever in the world it lies.
+  Eigen::Vector3d origin_cell_ = Eigen::Vector3d::Zero();
   Stamp stamp_;
   // Chunked, not vectors: a map of a long drive holds millions of points, added one at a time; a
   // vector would copy them at every doubling and keep up to twice their size.

@@ -193,11 +193,14 @@ void VisibilityQuery::VisitCells(const FeatureMap& map, const Eigen::Matrix3d& R
       }
     }
   }
-  // The box in cells, found in doubles and cut to the grid's reach, outside which no cell lies: a
-  // far depth limit puts its corners past the range of int (1e12 m is 2e11 cells of 5 m).
+  // The box in the grid's cells (counted from its origin cell), found in doubles and cut to the
+  // grid's reach, outside which no cell lies: a far depth limit puts its corners past the range of
+  // int (1e12 m is 2e11 cells of 5 m).
   const double reach = FeatureMap::kCellReach;
-  const Eigen::Vector3d cells_lo = (lo / map.cell_size()).array().floor().max(-reach).min(reach);
-  const Eigen::Vector3d cells_hi = (hi / map.cell_size()).array().floor().max(-reach).min(reach);
+  const Eigen::Vector3d cells_lo =
+      ((lo / map.cell_size()).array().floor() - map.origin_cell().array()).max(-reach).min(reach);
+  const Eigen::Vector3d cells_hi =
+      ((hi / map.cell_size()).array().floor() - map.origin_cell().array()).max(-reach).min(reach);
   const Eigen::Vector3d extent = cells_hi - cells_lo + Eigen::Vector3d::Ones();
   // A small map has fewer cells than the box: walk the map's cells instead.
   if (!(extent.prod() <= static_cast<double>(map.num_cells()))) {

@@ -5,6 +5,7 @@
 // change that puts a large coordinate through a float (the map's float visibility pass, say) or a
 // cancellation-prone formula fails here instead of shifting pixels silently.
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -17,13 +18,13 @@
 namespace visim::e2e {
 namespace {
 
-constexpr double kOffset[3] = {4.0e6, 3.0e6, 4.5e6};  // |offset| = 6.7e6 m, Earth-centred scale
+using Offset = std::array<double, 3>;
 
-// The corridor poses with `kOffset` added to every position, written with nine decimals as the
+// The corridor poses with `offset` added to every position, written with nine decimals as the
 // original is.
-std::string ShiftedCorridor() {
+std::string ShiftedCorridor(const Offset& offset, const std::string& name) {
   std::ifstream in("trajectory/testdata/tum_corridor1_t0ns_qnorm.txt");
-  const std::string path = ::testing::TempDir() + "/corridor_far.txt";
+  const std::string path = ::testing::TempDir() + "/" + name + ".txt";
   std::ofstream out(path);
   std::string line;
   while (std::getline(in, line)) {
@@ -37,7 +38,7 @@ std::string ShiftedCorridor() {
     }
     char shifted[256];
     std::snprintf(shifted, sizeof(shifted), "%s %.9f %.9f %.9f %.17g %.17g %.17g %.17g\n", t,
-                  v[1] + kOffset[0], v[2] + kOffset[1], v[3] + kOffset[2], v[4], v[5], v[6], v[7]);
+                  v[1] + offset[0], v[2] + offset[1], v[3] + offset[2], v[4], v[5], v[6], v[7]);
     out << shifted;
   }
   return path;
@@ -53,18 +54,20 @@ double MaxAbsDifference(const CsvTable& a, const CsvTable& b, size_t first_colum
   return worst;
 }
 
-TEST(LargeCoordinatesTest, FarFromTheOriginGivesTheSameMeasurements) {
+// The corridor at `offset` gives the measurements of the corridor at the origin.
+void ExpectSameMeasurementsAt(const Offset& offset, const std::string& name) {
   const nlohmann::json patch = {{"duration_s", 30}, {"outputs", {"euroc"}}};
   nlohmann::json far_patch = patch;
-  far_patch["trajectory"]["file"] = ShiftedCorridor();
+  far_patch["trajectory"]["file"] = ShiftedCorridor(offset, name);
   auto near = ExampleScene("tum_corridor_mono", patch);
   auto far = ExampleScene("tum_corridor_mono", far_patch);
   ASSERT_TRUE(near.ok()) << near.status();
   ASSERT_TRUE(far.ok()) << far.status();
-  const std::string near_dir = ::testing::TempDir() + "/near";
-  const std::string far_dir = ::testing::TempDir() + "/far";
+  const std::string near_dir = ::testing::TempDir() + "/near_" + name;
+  const std::string far_dir = ::testing::TempDir() + "/" + name;
   ASSERT_TRUE(RunInto(*near, near_dir).ok());
-  ASSERT_TRUE(RunInto(*far, far_dir).ok());
+  const absl::StatusOr<RunSummary> far_run = RunInto(*far, far_dir);
+  ASSERT_TRUE(far_run.ok()) << far_run.status();
 
   auto imu_near = ReadCsv(near_dir + "/mav0/imu0/data.csv");
   auto imu_far = ReadCsv(far_dir + "/mav0/imu0/data.csv");
@@ -94,10 +97,21 @@ TEST(LargeCoordinatesTest, FarFromTheOriginGivesTheSameMeasurements) {
   for (size_t r = 0; r < gt_near->rows(); ++r) {
     for (int k = 0; k < 3; ++k) {
       position =
-          std::max(position, std::abs(gt_far->values[r][k] - kOffset[k] - gt_near->values[r][k]));
+          std::max(position, std::abs(gt_far->values[r][k] - offset[k] - gt_near->values[r][k]));
     }
   }
   EXPECT_LT(position, 1e-8);  // the ground truth is the shifted motion, to the offset's rounding
+}
+
+TEST(LargeCoordinatesTest, EarthCentredCoordinatesGiveTheSameMeasurements) {
+  ExpectSameMeasurementsAt({4.0e6, 3.0e6, 4.5e6}, "earth_centred");  // |offset| = 6.7e6 m
+}
+
+// A UTM northing of 6.7e6 m (Helsinki, Oslo) on one axis: the map's grid reached only 2^20 cells
+// (5.24e6 m) from the world's origin, and refused these maps; it now reaches that far from the
+// map's first point.
+TEST(LargeCoordinatesTest, UtmNorthingsGiveTheSameMeasurements) {
+  ExpectSameMeasurementsAt({3.9e5, 6.7e6, 50.0}, "utm_northing");
 }
 
 }  // namespace

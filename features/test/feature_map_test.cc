@@ -7,6 +7,7 @@
 
 #include "features/test/test_scene.h"
 #include "features/visibility.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "noise/random_stream.h"
 
@@ -15,6 +16,7 @@ namespace {
 
 using testing::CircleTestTrajectory;
 using testing::ForwardCameraRotation;
+using ::testing::HasSubstr;
 
 TEST(FeatureMap, StoresPointsWithIdsAndFindsThemByCell) {
   FeatureMap map(1.0);
@@ -40,6 +42,31 @@ TEST(FeatureMap, RejectsDuplicateIdsAndNonFinitePoints) {
   EXPECT_EQ(map.Add(2, Eigen::Vector3d(NAN, 0, 0)).code(), absl::StatusCode::kOutOfRange);
   EXPECT_EQ(map.Add(3, Eigen::Vector3d(1e9, 0, 0)).code(), absl::StatusCode::kOutOfRange);
   EXPECT_EQ(map.size(), 1u);
+}
+
+// The grid reaches 2^20 cells around the first point's cell, wherever that lies: a map at a UTM
+// northing of 6.7e6 m holds points to 5.24e6 m on either side of it, and its cells' centres and
+// lookups are the world's.
+TEST(FeatureMap, ReachIsCountedFromTheFirstPoint) {
+  FeatureMap map(5.0);
+  const Eigen::Vector3d first(3.9e5, 6.7e6, 12.0);
+  ASSERT_TRUE(map.Add(0, first).ok());
+  EXPECT_EQ(map.origin_cell(), Eigen::Vector3d(78000, 1340000, 2));
+  EXPECT_EQ(map.CellOf(first), Eigen::Vector3i::Zero());
+  const Eigen::Vector3d near(3.9e5 + 7.5, 6.7e6 - 2.5, 12.0);
+  ASSERT_TRUE(map.Add(1, near).ok());
+  EXPECT_EQ(map.CellOf(near), Eigen::Vector3i(1, -1, 0));
+  EXPECT_EQ(map.CellCenter(map.CellOf(near)), Eigen::Vector3d(3.9e5 + 7.5, 6.7e6 - 2.5, 12.5));
+  EXPECT_EQ(map.PointsInCell(Eigen::Vector3i(1, -1, 0)), (std::vector<uint32_t>{1}));
+  // The last cell in reach on each side, and the first beyond.
+  const double reach_m = FeatureMap::kCellReach * 5.0;
+  EXPECT_TRUE(map.Add(2, Eigen::Vector3d(3.9e5, 6.7e6 + reach_m - 1.0, 12.0)).ok());
+  EXPECT_TRUE(map.Add(3, Eigen::Vector3d(3.9e5, 6.7e6 - reach_m, 12.0)).ok());
+  const absl::Status beyond = map.Add(4, Eigen::Vector3d(3.9e5, 6.7e6 + reach_m, 12.0));
+  EXPECT_EQ(beyond.code(), absl::StatusCode::kOutOfRange);
+  EXPECT_THAT(std::string(beyond.message()), HasSubstr("from the map's first point"));
+  EXPECT_THAT(std::string(beyond.message()), HasSubstr("feature_map.cell_size"));
+  EXPECT_EQ(map.size(), 4u);
 }
 
 // Ids are found and duplicates rejected both while ids arrive in increasing order (no hash map is

@@ -331,6 +331,11 @@ class EmbreeRenderer : public ImageRenderer {
 
   const LineOfSight* line_of_sight() const override { return scene_.get(); }
 
+  RowTiming row_timing(int cam) const override {
+    if (!cameras_[cam].renders) return {};
+    return {params_.effects.line_delay_s, StampRow(cameras_[cam].rays->height())};
+  }
+
   bool Render(int cam, TimeNs t_imu, RenderedImage* out) override {
     CameraState& state = cameras_[cam];
     VISIM_CHECK(state.renders) << "camera " << cam << " is not rendered";
@@ -339,7 +344,7 @@ class EmbreeRenderer : public ImageRenderer {
     const int w = rays.width(), h = rays.height();
     const int subframes = fx.effective_subframes();
     const bool rolling = fx.line_delay_s > 0.0;
-    const double stamp_row = fx.stamp_row == "first" ? 0.0 : 0.5 * (h - 1);
+    const double stamp_row = StampRow(h);
     // Poses per (row, sub-frame): one set shared by every row with a global shutter.
     const int pose_rows = rolling ? h : 1;
     poses_.resize(static_cast<size_t>(pose_rows) * subframes);
@@ -412,6 +417,11 @@ class EmbreeRenderer : public ImageRenderer {
   }
 
  private:
+  // The row the stamp refers to in an image `height` rows tall (CameraEffectsParams::stamp_row).
+  double StampRow(int height) const {
+    return params_.effects.stamp_row == "first" ? 0.0 : 0.5 * (height - 1);
+  }
+
   struct CameraState {
     bool renders = false;
     std::unique_ptr<CameraRays> rays;

@@ -81,6 +81,14 @@ class ImageRenderer {
   // The occlusion test of the prepared world for the cameras' observations (so that the sparse
   // features are those the images show), or null; valid while the renderer lives.
   virtual const LineOfSight* line_of_sight() const { return nullptr; }
+  // When a rendered camera's rows are exposed, after Prepare: row v (pixel centres at whole
+  // numbers) at the frame's time plus (v - stamp_row) * line_delay_s; a line delay of 0 (the
+  // default) is a global shutter.
+  struct RowTiming {
+    double line_delay_s = 0.0;
+    double stamp_row = 0.0;
+  };
+  virtual RowTiming row_timing(int cam) const { return {}; }
 };
 
 }  // namespace visim

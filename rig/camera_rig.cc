@@ -176,6 +176,9 @@ bool CameraRig::Observe(int cam, TimeNs t_cam, const Trajectory& trajectory, con
         out->clear();
       }
       lookahead->Release();
+      if (has_pose && cameras_[cam].line_delay_s > 0.0) {
+        ShiftToRowTimes(cam, t_cam, trajectory, map, out);
+      }
       return has_pose;
     }
   }
@@ -185,7 +188,59 @@ bool CameraRig::Observe(int cam, TimeNs t_cam, const Trajectory& trajectory, con
     return false;
   }
   ObserveAtPose(cam, t_cam, k.R_GI, k.p_GI, map, out);
+  if (cameras_[cam].line_delay_s > 0.0) ShiftToRowTimes(cam, t_cam, trajectory, map, out);
   return true;
+}
+
+void CameraRig::SetRowTiming(int cam, double line_delay_s, double stamp_row) {
+  cameras_[cam].line_delay_s = line_delay_s;
+  cameras_[cam].stamp_row = stamp_row;
+}
+
+void CameraRig::ShiftToRowTimes(int cam, TimeNs t_cam, const Trajectory& trajectory,
+                                const FeatureMap& map, std::vector<CameraObservation>* out) const {
+  const CameraState& state = cameras_[cam];
+  const RigCamera& c = *state.camera;
+  const TimeNs t_imu = ImuTime(cam, t_cam);
+  // The row a point lands on depends on the pose at that row's time: a fixed point, found by
+  // iterating from the frame time's pixel. Each step shrinks the change by the line delay times
+  // the image's speed in rows per second (6e-5 s x a few hundred rows/s: about 1e-2), so a few
+  // steps reach 1e-9 px.
+  constexpr int kMaxSteps = 8;
+  constexpr double kConvergedPx = 1e-9;
+  Kinematics k;
+  size_t kept = 0;
+  for (CameraObservation& o : *out) {
+    const Eigen::Vector3d& p_G = map.position(params_.PointIndex(map, o.feature_id));
+    Eigen::Vector2d uv = o.uv_true;
+    bool seen = true;
+    for (int step = 0; step < kMaxSteps && seen; ++step) {
+      const TimeNs t_row =
+          t_imu +
+          static_cast<TimeNs>(std::llround((uv.y() - state.stamp_row) * state.line_delay_s * 1e9));
+      if (!trajectory.Evaluate(t_row, Derivatives::kPose, &k)) {
+        seen = false;
+        break;
+      }
+      const Eigen::Vector3d p_C =
+          c.R_IC().transpose() * (k.R_GI.transpose() * (p_G - k.p_GI) - c.p_IC());
+      Eigen::Vector2d next = uv;
+      uint8_t valid = 0;
+      if (p_C.z() >= params_.min_depth && p_C.z() <= params_.max_depth) {
+        c.model().ProjectBatch(absl::MakeConstSpan(&p_C, 1), &next, &valid);
+      }
+      seen = valid != 0;
+      const double moved = (next - uv).norm();
+      uv = next;
+      if (moved < kConvergedPx) break;
+    }
+    if (!seen) continue;
+    const Eigen::Vector2d noise = o.uv_noisy - o.uv_true;
+    o.uv_true = uv;
+    o.uv_noisy = uv + noise;
+    (*out)[kept++] = o;
+  }
+  out->resize(kept);
 }
 
 void CameraRig::ObserveAtPose(int cam, TimeNs t_cam, const Eigen::Matrix3d& R_GI,

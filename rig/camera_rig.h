@@ -192,6 +192,12 @@ class CameraRig {
   // (null: no occlusion, the default). Call before StartLookahead; `line_of_sight` must outlive
   // the rig.
   void SetLineOfSight(const LineOfSight* line_of_sight);
+  // Camera `cam` has a rolling shutter (its rendered images': render.effects.line_delay_s): row v
+  // of a frame is exposed at ImuTime + (v - stamp_row) * line_delay_s. Observe() then reports each
+  // point it selects where that camera's rows see it, at the time of the row it lands on, so that
+  // the features are where the images show them; a point that leaves the image (or the depth
+  // limits) at its row's time is dropped. A line delay of 0 (the default) is a global shutter.
+  void SetRowTiming(int cam, double line_delay_s, double stamp_row);
 
   // Computes the visibility of camera `cam`'s frames stamped `stamps` (camera clock, in the order
   // Observe() will be called for them) on a second thread, ahead of those calls
@@ -222,6 +228,8 @@ class CameraRig {
     std::vector<uint64_t> observed_last_frame;
     std::vector<uint32_t> observed_last_frame_indices;
     size_t last_visible = 0;
+    double line_delay_s = 0.0;  // SetRowTiming
+    double stamp_row = 0.0;
     // Selection scratch, reused: the visible points sorted by slot (the lowest-id rule sorts by
     // id), each point's slot, the first position of each slot in `order`, the next free position
     // of each slot while sorting, then the next point of each bucket while taking, and the buckets
@@ -235,6 +243,11 @@ class CameraRig {
     // Last, so that it stops (and its thread lets go of the camera) before the rest is destroyed.
     std::unique_ptr<FrameLookahead> lookahead;
   };
+
+  // Moves the observations `out` of camera `cam`'s frame stamped `t_cam` to the times of the rows
+  // they land on (SetRowTiming), keeping each one's noise draw.
+  void ShiftToRowTimes(int cam, TimeNs t_cam, const Trajectory& trajectory, const FeatureMap& map,
+                       std::vector<CameraObservation>* out) const;
 
   // CameraRigParams::selection, decided once at Create.
   enum class SelectionRule { kSpread, kLowestId };

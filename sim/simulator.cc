@@ -108,8 +108,13 @@ absl::Status Simulator::Build() {
     VISIM_RETURN_IF_ERROR(BuildCameras());
     if (scene_.render.has_value()) {
       VISIM_RETURN_IF_ERROR(BuildRenderer());
-      // The features are then those the images show: none hidden behind a surface.
+      // The features are then those the images show: none hidden behind a surface, each where
+      // the row that shows it was exposed.
       rig_->SetLineOfSight(renderer_->line_of_sight());
+      for (int cam = 0; cam < rig_->num_cameras(); ++cam) {
+        const ImageRenderer::RowTiming timing = renderer_->row_timing(cam);
+        rig_->SetRowTiming(cam, timing.line_delay_s, timing.stamp_row);
+      }
     }
     StartCameraLookahead();
     nlohmann::json cameras = nlohmann::json::array();

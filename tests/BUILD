@@ -299,6 +299,7 @@ visim_cc_test(
     deps = E2E_DEPS + [
         "@opencv//:imgcodecs",
         "@opencv//:imgproc",
+        "@opencv//:video",
     ],
 )
 

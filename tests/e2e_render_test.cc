@@ -2,7 +2,8 @@
 // listed frame (read back by OpenCV's imread), byte-identical for 1 and 2 render threads and run
 // to run; the in-process stream hands out the same frames' images; the from_world map lies on
 // the world's surfaces; points hidden behind a mesh's surfaces are not observed (the features are
-// those the images show); a render block without a world is a config error.
+// those the images show, and where a rolling shutter's rows show them); a render block without a
+// world is a config error.
 
 #include <algorithm>
 #include <cmath>
@@ -18,6 +19,7 @@
 #include "gtest/gtest.h"
 #include "opencv2/imgcodecs.hpp"
 #include "opencv2/imgproc.hpp"
+#include "opencv2/video/tracking.hpp"
 #include "sim/simulator.h"
 #include "tests/e2e_util.h"
 
@@ -302,6 +304,72 @@ TEST(E2eRender, DepthAndFlowPngsAgreeWithTheFeatureTracks) {
   // smooth flow adds little (measured: median 0.004 px, p95 0.007 px).
   EXPECT_LT(median, 0.01);
   EXPECT_LT(p95, 0.02);
+}
+
+// With a rolling shutter, row v of an image is exposed (v - stamp_row) * line_delay_s after the
+// stamp: a point's true pixel is where the pose at its own row's time projects it, so that the
+// features are where the images show them. OpenCV's tracker, started from each point's true
+// pixel in the global-shutter image of the same frame, finds it in the rolling-shutter image at
+// the rolling-shutter features.csv's true pixel; the global-shutter pixels (what features.csv
+// held before) are off by about 2 px, up to 12 px in the last rows.
+TEST(E2eRender, RollingShutterFeaturesAreWhereTheImagesShowThem) {
+  // Per frame stamp: feature id -> uv_true.
+  using Tracks = std::map<int64_t, std::map<int64_t, Eigen::Vector2d>>;
+  auto run = [](const std::string& name, double line_delay_s, Tracks* tracks) {
+    nlohmann::json patch = ShortPatch(2);
+    patch["duration_s"] = 1.0;
+    patch["render"]["effects"] = {{"line_delay_s", line_delay_s}, {"stamp_row", "first"}};
+    auto scene = ExampleScene("tum_corridor_images", patch);
+    ASSERT_TRUE(scene.ok()) << scene.status().message();
+    ASSERT_TRUE(RunInto(*scene, TempDir(name)).ok());
+    auto features = ReadCsv(TempDir(name) + "/mav0/cam0/features.csv");
+    ASSERT_TRUE(features.ok()) << features.status().message();
+    for (size_t i = 0; i < features->rows(); ++i) {
+      const std::vector<double>& v = features->values[i];
+      (*tracks)[features->first[i]][static_cast<int64_t>(v[0])] = Eigen::Vector2d(v[3], v[4]);
+    }
+  };
+  Tracks global, rolling;
+  run("shutter_global", 0.0, &global);
+  run("shutter_rolling", 6e-5, &rolling);
+  ASSERT_EQ(global.size(), rolling.size());
+  std::vector<double> to_rolling, to_global;
+  for (const auto& [stamp, points] : global) {
+    const std::string png = absl::StrCat("/mav0/cam0/data/", stamp, ".png");
+    const cv::Mat before = cv::imread(TempDir("shutter_global") + png, cv::IMREAD_GRAYSCALE);
+    const cv::Mat after = cv::imread(TempDir("shutter_rolling") + png, cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(before.empty() || after.empty()) << png;
+    std::vector<int64_t> ids;
+    std::vector<cv::Point2f> start, found;
+    for (const auto& [id, uv] : points) {
+      if (rolling.at(stamp).count(id) == 0) continue;  // left the image at its row's time
+      ids.push_back(id);
+      start.emplace_back(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+    }
+    std::vector<uint8_t> status;
+    std::vector<float> error;
+    cv::calcOpticalFlowPyrLK(
+        before, after, start, found, status, error, cv::Size(21, 21), 3,
+        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-3));
+    for (size_t i = 0; i < ids.size(); ++i) {
+      if (!status[i]) continue;
+      const Eigen::Vector2d tracked(found[i].x, found[i].y);
+      to_rolling.push_back((tracked - rolling.at(stamp).at(ids[i])).norm());
+      to_global.push_back((tracked - points.at(ids[i])).norm());
+    }
+  }
+  ASSERT_GT(to_rolling.size(), 1000u);
+  std::sort(to_rolling.begin(), to_rolling.end());
+  std::sort(to_global.begin(), to_global.end());
+  const auto median = [](const std::vector<double>& v) { return v[v.size() / 2]; };
+  std::printf(
+      "tracked against rolling-shutter pixels: median %.3f px, p90 %.3f px; against "
+      "global-shutter pixels: median %.3f px\n",
+      median(to_rolling), to_rolling[to_rolling.size() * 9 / 10], median(to_global));
+  // Measured: median 0.04 px, p90 0.12 px; against the global-shutter pixels median 1.8 px.
+  EXPECT_LT(median(to_rolling), 0.1);
+  EXPECT_LT(to_rolling[to_rolling.size() * 9 / 10], 0.3);
+  EXPECT_GT(median(to_global), 1.0);
 }
 
 TEST(E2eRender, ByteIdenticalForOneAndTwoThreadsAndAcrossRuns) {

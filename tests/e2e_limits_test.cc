@@ -209,6 +209,26 @@ TEST_F(LimitsTest, NegativeStampsAreWarned) {
   EXPECT_THAT(ok.output, Not(HasSubstr("warning")));
 }
 
+// A radtan lens with k3 is legal, but EuRoC's sensor.yaml, Kalibr's and OpenVINS's chain files
+// take four coefficients: the error names the camera, the file and its output, and the way out
+// (Kalibr's camchain took all five silently).
+TEST_F(LimitsTest, FiveCoefficientRadtanNamesTheCameraAndTheOutput) {
+  const std::string cameras = R"("cameras": {"cameras": [{"model": {"type": "pinhole_radtan",
+      "width": 752, "height": 480, "fx": 458, "fy": 457, "cx": 367, "cy": 248,
+      "distortion": [-0.28, 0.07, 0.0002, 1.7e-5, 0.01]}}]}, "imu": {}, "duration_s": 1, )";
+  const ToolResult euroc = Simulate(Scene(cameras + R"("outputs": ["euroc"])"));
+  EXPECT_EQ(euroc.exit_code, 2) << euroc.output;
+  EXPECT_THAT(euroc.output,
+              HasSubstr("cameras[0].model: lens \"pinhole_radtan\" has 5 distortion coefficients, "
+                        "and EuRoC's sensor.yaml (the euroc output) takes four"));
+  EXPECT_THAT(euroc.output, HasSubstr("the rosbag output's CameraInfo takes five"));
+  const ToolResult kalibr =
+      Simulate(Scene(cameras + R"("outputs": [{"type": "calibration", "openvins": false}])"));
+  EXPECT_EQ(kalibr.exit_code, 2) << kalibr.output;
+  EXPECT_THAT(kalibr.output, HasSubstr("Kalibr's camchain-imucam.yaml"));
+  EXPECT_EQ(Simulate(Scene(cameras + R"("outputs": ["tum_groundtruth"])")).exit_code, 0);
+}
+
 TEST_F(LimitsTest, RunThatSimulatesNothingIsAnError) {
   const ToolResult r = Simulate(Scene(R"("outputs": [])"));
   EXPECT_EQ(r.exit_code, 2) << r.output;

@@ -357,7 +357,7 @@ absl::Status EurocOutput::OpenCameras(const std::string& mav0) {
     const std::string dir = absl::StrCat(mav0, "/cam", i);
     VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(dir));
     VISIM_ASSIGN_OR_RETURN(const std::string sensor_yaml,
-                           CameraSensorYaml(context_.calibration_true["cameras"][i]));
+                           CameraSensorYaml(context_.calibration_true["cameras"][i], i));
     VISIM_RETURN_IF_ERROR(WriteFileAtomically(dir + "/sensor.yaml", sensor_yaml));
     auto camera = std::make_unique<CameraFiles>(static_cast<int>(i), params_.true_pixels);
     if (params_.features) {

@@ -71,11 +71,13 @@ struct CalibratedCamera {
   LensNames names;
   Eigen::Matrix4d T_IC;
   const nlohmann::json* json = nullptr;
+  std::string path;  // "cameras[i].model", for errors
 };
 
 absl::StatusOr<CalibratedCamera> LoadCamera(const nlohmann::json& camera, size_t index) {
   const std::string path = absl::StrCat("cameras[", index, "].model");
   CalibratedCamera out;
+  out.path = path;
   VISIM_ASSIGN_OR_RETURN(out.lens, Registry<CameraModel>::Get().Create(camera["model"], path));
   out.names = out.lens->names();
   out.T_IC = FromRows(camera["T_IC"]);
@@ -99,16 +101,19 @@ absl::StatusOr<std::vector<CalibratedCamera>> LoadCameras(const nlohmann::json& 
 }
 
 // The lens's distortion coefficients in a four-coefficient format (radial-tangential or
-// equidistant): a lens without distortion (the pinhole) writes four zeros.
+// equidistant): a lens without distortion (the pinhole) writes four zeros. `format` names the file
+// and the output that writes it, for the error.
 absl::StatusOr<std::vector<double>> FourCoefficients(const CalibratedCamera& camera,
                                                      const char* format) {
   const std::vector<double> k = camera.lens->intrinsics();
   std::vector<double> d(k.begin() + 4, k.end());
   if (d.empty()) d.assign(4, 0.0);
   if (d.size() != 4) {
-    return absl::FailedPreconditionError(absl::StrCat("lens \"", camera.lens->type(), "\" has ",
-                                                      d.size(), " coefficients; ", format,
-                                                      " takes four"));
+    return absl::FailedPreconditionError(absl::StrCat(
+        camera.path, ": lens \"", camera.lens->type(), "\" has ", d.size(),
+        " distortion coefficients, and ", format,
+        " takes four: give the lens four, or leave that output out (the rosbag output's "
+        "CameraInfo takes five)"));
   }
   return d;
 }
@@ -182,13 +187,14 @@ std::string ImuSensorYaml(const ImuParams& imu) {
                       "accelerometer_random_walk: ", Number(accel.random_walk), "\n");
 }
 
-absl::StatusOr<std::string> CameraSensorYaml(const nlohmann::json& camera) {
-  VISIM_ASSIGN_OR_RETURN(const CalibratedCamera cam, LoadCamera(camera, 0));
+absl::StatusOr<std::string> CameraSensorYaml(const nlohmann::json& camera, size_t index) {
+  VISIM_ASSIGN_OR_RETURN(const CalibratedCamera cam, LoadCamera(camera, index));
   std::vector<double> intrinsics, distortion;
   KalibrIntrinsics(cam, &intrinsics, &distortion);
   const std::string& model = cam.names.euroc_distortion_model;
   if (model == "radial-tangential" || model == "equidistant") {
-    VISIM_ASSIGN_OR_RETURN(distortion, FourCoefficients(cam, "EuRoC's sensor.yaml"));
+    VISIM_ASSIGN_OR_RETURN(distortion,
+                           FourCoefficients(cam, "EuRoC's sensor.yaml (the euroc output)"));
   }
   return absl::StrCat(
       kYamlHeader,
@@ -243,6 +249,13 @@ absl::StatusOr<std::string> KalibrCamchainYaml(const nlohmann::json& cameras) {
     const CalibratedCamera& cam = cams[i];
     std::vector<double> intrinsics, distortion;
     KalibrIntrinsics(cam, &intrinsics, &distortion);
+    // Kalibr's radtan and equidistant distortions have four coefficients.
+    const std::string& kalibr_model = cam.names.kalibr_distortion_model;
+    if (kalibr_model == "radtan" || kalibr_model == "equidistant") {
+      VISIM_ASSIGN_OR_RETURN(
+          distortion,
+          FourCoefficients(cam, "Kalibr's camchain-imucam.yaml (the calibration output's kalibr)"));
+    }
     absl::StrAppend(&out, "cam", i, ":\n  T_cam_imu:\n", MatrixRows(Inverse(cam.T_IC), "    "));
     if (i > 0) {
       absl::StrAppend(&out, "  T_cn_cnm1:\n",
@@ -272,7 +285,9 @@ absl::StatusOr<std::string> OpenVinsImucamChainYaml(const nlohmann::json& camera
           "cameras[", i, "].model: OpenVINS has no model for lens \"", cam.lens->type(), "\""));
     }
     VISIM_ASSIGN_OR_RETURN(const std::vector<double> distortion,
-                           FourCoefficients(cam, "OpenVINS's kalibr_imucam_chain.yaml"));
+                           FourCoefficients(cam,
+                                            "OpenVINS's kalibr_imucam_chain.yaml (the "
+                                            "calibration output's openvins)"));
     const std::vector<double> k = cam.lens->intrinsics();
     absl::StrAppend(&out, "cam", i, ":\n  T_imu_cam:\n", MatrixRows(cam.T_IC, "    "),
                     "  cam_overlaps: ", Overlaps(cams, i), "\n  camera_model: pinhole",

@@ -24,8 +24,9 @@ inline constexpr char kYamlHeader[] = "%YAML 1.1\n---\n";
 // EuRoC mav0/imu0/sensor.yaml: noise densities from the IMU's noise chains.
 std::string ImuSensorYaml(const ImuParams& imu);
 
-// EuRoC mav0/cam<i>/sensor.yaml for one camera's calibration JSON (CameraParams as JSON).
-absl::StatusOr<std::string> CameraSensorYaml(const nlohmann::json& camera);
+// EuRoC mav0/cam<i>/sensor.yaml for one camera's calibration JSON (CameraParams as JSON), the
+// scene's camera `index` (errors name it).
+absl::StatusOr<std::string> CameraSensorYaml(const nlohmann::json& camera, size_t index);
 
 // Kalibr's imu.yaml (noise densities at the top level) for `calibration["imu"]`.
 std::string KalibrImuYaml(const nlohmann::json& imu);

@@ -190,6 +190,25 @@ TEST(ReferenceReaderTest, PythonReaderLoadsTheFolderAsTheSummaryCountsIt) {
   EXPECT_EQ(read["initial_t_ns"], read["first_imu_t_ns"]);
 }
 
+// A line the reader cannot parse is named by its file: numpy's own message gives only the row.
+// And a features.csv without the true pixels ("true_pixels": false) reads as one with them.
+TEST(ReferenceReaderTest, PythonReaderNamesTheFileOfABadLineAndReadsShortFeatures) {
+  const std::string dir =
+      RunExample("tum_corridor_stereo",
+                 {{"duration_s", 3.0}, {"outputs", {{{"type", "euroc"}, {"true_pixels", false}}}}});
+  const testing::ToolResult good =
+      RunTool("cd tools && " + ReaderPython() + " visim_reader.py " + dir + " 2>&1");
+  ASSERT_EQ(good.exit_code, 0) << good.output;
+  const nlohmann::json counts =
+      nlohmann::json::parse(ReadTextFile(dir + "/summary.json"))["counts"];
+  EXPECT_EQ(nlohmann::json::parse(good.output)["observations"], counts["observations"]);
+  std::ofstream(dir + "/mav0/cam0/data.csv", std::ios::app) << "junk\n";
+  const testing::ToolResult bad =
+      RunTool("cd tools && " + ReaderPython() + " visim_reader.py " + dir + " 2>&1");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_THAT(bad.output, HasSubstr(dir + "/mav0/cam0/data.csv: could not convert string 'junk'"));
+}
+
 TEST(ReferenceReaderTest, CppReaderReplaysTheFolderInTimeOrderWithStereoJoined) {
   const std::string dir = RunExample("tum_corridor_stereo", {{"duration_s", 3.0}});
   absl::StatusOr<VisimFolder> run = ReadVisimFolder(dir);

@@ -78,10 +78,13 @@ def _csv(path, columns):
                 raise FileNotFoundError(f"{link}: links to {os.readlink(link)}, which is missing")
         return np.zeros(0, dtype=np.int64), np.zeros((0, columns - 1))
     path = found
-    stamps = np.loadtxt(path, delimiter=",", comments="#", usecols=0, dtype=np.int64, ndmin=1)
-    if columns == 1:
-        return stamps, np.zeros((len(stamps), 0))
-    values = np.loadtxt(path, delimiter=",", comments="#", usecols=range(1, columns), ndmin=2)
+    try:
+        stamps = np.loadtxt(path, delimiter=",", comments="#", usecols=0, dtype=np.int64, ndmin=1)
+        if columns == 1:
+            return stamps, np.zeros((len(stamps), 0))
+        values = np.loadtxt(path, delimiter=",", comments="#", usecols=range(1, columns), ndmin=2)
+    except ValueError as error:  # numpy's message names the row and column, not the file
+        raise ValueError(f"{path}: {error}") from error
     return stamps, values
 
 

@@ -187,6 +187,7 @@ absl::Status MeasureSetting(const ReportOptions& options, const SweepSetting& se
   VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(dir));
   row->trajectory_type = scene.trajectory.type();
   row->knot_spacing = KnotSpacing(scene);
+  row->has_imu = scene.imu.has_value();
   row->imu_rate_hz =
       scene.imu.has_value() ? scene.imu->rate_hz : options.dynamics_rate_hz_without_imu;
   const double gravity = scene.imu.has_value() ? scene.imu->gravity : options.gravity_without_imu;
@@ -283,7 +284,7 @@ Columns NumericColumns(const ReportRow& r, const std::vector<double>& windows) {
   auto opt = [ok](bool has, double v) {
     return ok && has ? std::optional<double>(v) : std::nullopt;
   };
-  c.push_back({"imu_rate_hz", opt(true, r.imu_rate_hz)});
+  c.push_back({"imu_rate_hz", opt(r.has_imu, r.imu_rate_hz)});
   auto truth_stats = [&](const std::function<ErrorStats(const TruthErrors&)>& f) {
     return r.truth.has_value() ? std::optional<ErrorStats>(f(*r.truth)) : std::nullopt;
   };
@@ -474,7 +475,7 @@ std::string ReportCsv(const std::vector<ReportRow>& rows,
   for (const ReportRow& r : rows) {
     for (const auto& [name, value] : lead) absl::StrAppend(&csv, value, ",");
     absl::StrAppend(&csv, r.setting, ",", r.failed ? "failed" : "ok", ",", r.trajectory_type, ",",
-                    r.knot_spacing);
+                    r.knot_spacing == "-" ? "" : r.knot_spacing);
     for (const auto& [name, value] : NumericColumns(r, windows)) {
       absl::StrAppend(&csv, ",", value.has_value() ? ExactNumber(*value) : "");
     }
@@ -484,9 +485,11 @@ std::string ReportCsv(const std::vector<ReportRow>& rows,
   return csv;
 }
 
-// The configured knot spacing, and the one used where they differ ("auto", the floor).
+// The configured knot spacing, and the one used where they differ ("auto", the floor); the one
+// used alone where none was configured (the default).
 std::string KnotCell(const ReportRow& r) {
   if (!r.knot_spacing_used_s.has_value()) return r.knot_spacing;
+  if (r.knot_spacing == "-") return ShortNumber(*r.knot_spacing_used_s);
   const std::string used = ShortNumber(*r.knot_spacing_used_s);
   return used == r.knot_spacing ? used : absl::StrCat(r.knot_spacing, " → ", used);
 }
@@ -520,7 +523,7 @@ std::string ReportMarkdownTable(const std::vector<ReportRow>& rows, bool with_tr
     const ReportRow& r = rows[i];
     const Columns c = NumericColumns(r, windows);
     std::vector<std::string> cells = {absl::StrCat(i + 1), r.setting, KnotCell(r),
-                                      r.failed ? "-" : absl::StrCat(r.imu_rate_hz)};
+                                      r.failed || !r.has_imu ? "-" : absl::StrCat(r.imu_rate_hz)};
     if (with_truth) {
       cells.push_back(WithRatio(c, "gyro_error_rad_s_rmse", "gyro_error_rmse_in_noise"));
       cells.push_back(WithRatio(c, "accel_error_m_s2_rmse", "accel_error_rmse_in_noise"));

@@ -113,15 +113,16 @@ struct ReportRow {
   bool failed = false;
   std::string message;  // why it failed
   std::string trajectory_type;
-  std::string knot_spacing;  // as configured, with defaults; "-" for analytic models
+  std::string knot_spacing;  // as configured; "-" when not (analytic models, the default)
   // The spacing the spline was built with (from the run's summary.json trajectory_build: "auto"
   // and the floor resolved); nullopt for analytic models.
   std::optional<double> knot_spacing_used_s;
   // The dynamics limits the simulated trajectory exceeds (summary.json feasibility peaks with
   // samples over their limit), e.g. "acceleration"; empty when the motion is within them.
   std::vector<std::string> over_limits;
-  double imu_rate_hz = 0.0;
-  size_t fit_poses = 0;  // 0: no recorded poses, the fit columns are empty
+  bool has_imu = false;      // the setting's scene has an IMU (imu_rate_hz is its rate)
+  double imu_rate_hz = 0.0;  // the IMU's rate, or the dynamics' sampling rate without one
+  size_t fit_poses = 0;      // 0: no recorded poses, the fit columns are empty
   double fit_position_rmse_m = 0.0, fit_position_max_m = 0.0;
   double fit_rotation_rmse_deg = 0.0, fit_rotation_max_deg = 0.0;
   std::optional<SplineDynamics> dynamics;

@@ -226,6 +226,34 @@ TEST_F(ReportTest, TheSettingsGroundTruthOptionsDoNotChangeWhatIsScored) {
   EXPECT_EQ(thin.error, full.error);
 }
 
+// A setting without an IMU has no IMU rate to show (the dynamics' own sampling rate was shown as
+// one), and a knot spacing left to the default is no "-" in a numeric column: the CSV leaves both
+// empty, the table shows the spacing used.
+TEST(ReportTableTest, NoImuAndDefaultKnotsAreNotNumbers) {
+  ReportRow no_imu, with_imu;
+  no_imu.setting = "no_imu";
+  no_imu.trajectory_type = with_imu.trajectory_type = "bspline_se3";
+  no_imu.imu_rate_hz = 400.0;  // the dynamics' rate
+  no_imu.knot_spacing = "-";
+  no_imu.knot_spacing_used_s = 0.05;
+  with_imu.setting = "with_imu";
+  with_imu.has_imu = true;
+  with_imu.imu_rate_hz = 1000.0;
+  with_imu.knot_spacing = "0.1";
+  with_imu.knot_spacing_used_s = 0.1;
+  const std::string path = TestDir("report_table") + "/report.csv";
+  WriteFileOrDie(path, ReportCsv({no_imu, with_imu}));
+  const std::vector<CsvRow> table = ReadCsv(path);
+  ASSERT_EQ(table.size(), 2u);
+  EXPECT_EQ(table[0].at("imu_rate_hz"), "");
+  EXPECT_EQ(table[0].at("knot_spacing_s"), "");
+  EXPECT_EQ(Number(table[1].at("imu_rate_hz")), 1000.0);
+  EXPECT_EQ(Number(table[1].at("knot_spacing_s")), 0.1);
+  const std::string md = ReportMarkdownTable({no_imu, with_imu}, false, ReportOptions());
+  EXPECT_THAT(md, ::testing::HasSubstr("| 1 | no_imu | 0.05 | - |"));
+  EXPECT_THAT(md, ::testing::HasSubstr("| 2 | with_imu | 0.1 | 1000 |"));
+}
+
 TEST_F(ReportTest, FailingSettingsAreRowsAndTheOthersRun) {
   const ReportRow& missing = Row("no_such_file");
   EXPECT_TRUE(missing.failed);

@@ -30,17 +30,20 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
-// The fit error series at every source pose inside the valid range, and its aggregates.
-std::string FitErrors(const Trajectory& trajectory, ReportRow* row) {
+// The fit error series at every source pose inside the simulated span (and the valid range), in
+// seconds since the span's start, as the run's other series, and its aggregates.
+std::string FitErrors(const Trajectory& trajectory, const TimeRange& simulated, ReportRow* row) {
   std::string csv = "t_s,position_error_m,rotation_error_deg\n";
   const absl::Span<const StampedPose> poses = trajectory.SourcePoses();
   double sum_p2 = 0.0, sum_r2 = 0.0;
   Kinematics k;
   for (const StampedPose& pose : poses) {
-    if (!trajectory.Evaluate(pose.t, Derivatives::kPose, &k)) continue;
+    if (!simulated.Contains(pose.t) || !trajectory.Evaluate(pose.t, Derivatives::kPose, &k)) {
+      continue;
+    }
     const double ep = (k.p_GI - pose.p_GI).norm();
     const double er = kRadToDeg * RotationAngleBetween(k.R_GI, pose.q_GI.toRotationMatrix());
-    absl::StrAppend(&csv, ExactNumber(NanosToSeconds(pose.t - poses.front().t)), ",",
+    absl::StrAppend(&csv, ExactNumber(NanosToSeconds(pose.t - simulated.begin)), ",",
                     ExactNumber(ep), ",", ExactNumber(er), "\n");
     ++row->fit_poses;
     sum_p2 += ep * ep;
@@ -62,10 +65,16 @@ std::string KnotSpacing(const SceneParams& scene) {
   return k.is_number() ? ShortNumber(k.get<double>()) : k.dump();
 }
 
-// What the run's summary.json says about the trajectory it simulated: the knot spacing used and
-// the dynamics limits exceeded.
-absl::Status ReadTrajectoryChecks(const std::string& run_dir, ReportRow* row) {
+// What the run's summary.json says about the trajectory it simulated: the span, the knot spacing
+// used and the dynamics limits exceeded.
+absl::Status ReadTrajectoryChecks(const std::string& run_dir, TimeRange* simulated,
+                                  ReportRow* row) {
   VISIM_ASSIGN_OR_RETURN(const nlohmann::json summary, ReadJsonFile(run_dir + "/summary.json"));
+  if (!summary.contains("start_ns") || !summary["start_ns"].is_number_integer() ||
+      !summary.contains("end_ns") || !summary["end_ns"].is_number_integer()) {
+    return absl::InternalError(absl::StrCat(run_dir, "/summary.json: no start_ns and end_ns"));
+  }
+  *simulated = {summary["start_ns"].get<TimeNs>(), summary["end_ns"].get<TimeNs>()};
   const nlohmann::json build = summary.value("trajectory_build", nlohmann::json::object());
   if (build.contains("knot_spacing_s") && build["knot_spacing_s"].is_number()) {
     row->knot_spacing_used_s = build["knot_spacing_s"].get<double>();
@@ -194,11 +203,6 @@ absl::Status MeasureSetting(const ReportOptions& options, const SweepSetting& se
 
   VISIM_ASSIGN_OR_RETURN(std::unique_ptr<Trajectory> trajectory,
                          scene.trajectory.Create("trajectory"));
-  VISIM_RETURN_IF_ERROR(WriteFileAtomically(dir + "/fit_errors.csv", FitErrors(*trajectory, row)));
-  VISIM_ASSIGN_OR_RETURN(
-      SplineDynamics dynamics,
-      AnalyzeDynamics(*trajectory, row->imu_rate_hz, gravity, options.high_frequency_hz));
-  row->dynamics = dynamics;
 
   // Scored: the same scene without sensor noise, written and read back.
   VISIM_ASSIGN_OR_RETURN(SceneParams noise_free,
@@ -207,7 +211,16 @@ absl::Status MeasureSetting(const ReportOptions& options, const SweepSetting& se
   RunOptions run_options;
   run_options.out_dir = run_dir;
   VISIM_RETURN_IF_ERROR(RunScene(noise_free, run_options).status());
-  VISIM_RETURN_IF_ERROR(ReadTrajectoryChecks(run_dir, row));
+  TimeRange simulated;
+  VISIM_RETURN_IF_ERROR(ReadTrajectoryChecks(run_dir, &simulated, row));
+  // The fit and the dynamics over the span the run simulated (a scene cut by duration_s is
+  // scored on what it simulates, not on the whole pose file).
+  VISIM_RETURN_IF_ERROR(
+      WriteFileAtomically(dir + "/fit_errors.csv", FitErrors(*trajectory, simulated, row)));
+  VISIM_ASSIGN_OR_RETURN(SplineDynamics dynamics,
+                         AnalyzeDynamics(*trajectory, row->imu_rate_hz, gravity,
+                                         options.high_frequency_hz, simulated));
+  row->dynamics = dynamics;
   VISIM_RETURN_IF_ERROR(ScoreWrittenRun(options, scene, run_dir, dir, row));
   if (!options.write_datasets) std::filesystem::remove_all(run_dir);
 

@@ -1,5 +1,6 @@
 #include "batch/spline_dynamics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 
@@ -56,7 +57,14 @@ double PowerShareAbove(const std::vector<double>& x, double rate_hz, double cuto
 
 absl::StatusOr<SplineDynamics> AnalyzeDynamics(const Trajectory& trajectory, double rate_hz,
                                                double gravity, double high_frequency_hz) {
-  const TimeRange range = trajectory.valid_range();
+  return AnalyzeDynamics(trajectory, rate_hz, gravity, high_frequency_hz, trajectory.valid_range());
+}
+
+absl::StatusOr<SplineDynamics> AnalyzeDynamics(const Trajectory& trajectory, double rate_hz,
+                                               double gravity, double high_frequency_hz,
+                                               const TimeRange& span) {
+  const TimeRange valid = trajectory.valid_range();
+  const TimeRange range{std::max(valid.begin, span.begin), std::min(valid.end, span.end)};
   const double span_s = NanosToSeconds(range.end - range.begin);
   if (!(rate_hz > 0.0) || span_s * rate_hz < 8.0) {
     return absl::InvalidArgumentError(

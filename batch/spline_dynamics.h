@@ -24,7 +24,13 @@ struct SplineDynamics {
   double accel_power_above_share = 0.0;  // in [0, 1]
 };
 
-// InvalidArgument for a rate that gives fewer than 8 samples or a cut-off at or above Nyquist.
+// The dynamics of `trajectory` sampled at `rate_hz` over `span` (its valid range where the two
+// differ). InvalidArgument for a rate that gives fewer than 8 samples or a cut-off at or above
+// Nyquist.
+absl::StatusOr<SplineDynamics> AnalyzeDynamics(const Trajectory& trajectory, double rate_hz,
+                                               double gravity, double high_frequency_hz,
+                                               const TimeRange& span);
+// The same over the whole valid range.
 absl::StatusOr<SplineDynamics> AnalyzeDynamics(const Trajectory& trajectory, double rate_hz,
                                                double gravity, double high_frequency_hz);
 

@@ -126,7 +126,7 @@ TEST_F(ReportTest, TableNumbersAreRecomputedFromTheWrittenSeries) {
     EXPECT_EQ(Number(row.at("fit_position_max_m")), p.max);
     EXPECT_EQ(Number(row.at("fit_rotation_max_deg")), r.max);
     EXPECT_EQ(Number(row.at("error")), Number(row.at("fit_position_rmse_m")));
-    // Seconds since the first pose (the spline is valid from about 1 s after it).
+    // Seconds since the simulated span's start (the first pose inside it comes within 2 s).
     EXPECT_GE(Number(fit.front().at("t_s")), 0.0);
     EXPECT_LT(Number(fit.front().at("t_s")), 2.0);
     // Dead reckoning: 1 s windows inside the spline's ~19 s, and 10 s windows.
@@ -169,6 +169,8 @@ TEST_F(ReportTest, TableNumbersAreRecomputedFromTheWrittenSeries) {
   EXPECT_EQ(Number(table[5].at("imu_rate_hz")), 2000.0);
 }
 
+// The fit columns are the residual at the poses of the simulated span (summary.json's start_ns to
+// end_ns): a scene cut by duration_s is scored on what it simulates.
 TEST_F(ReportTest, FitErrorAgreesWithTheTrajectoryLibrarysResidual) {
   ASSERT_NE(rows_, nullptr);
   const std::vector<StampedPose> poses = SampledLissajous();
@@ -176,7 +178,16 @@ TEST_F(ReportTest, FitErrorAgreesWithTheTrajectoryLibrarysResidual) {
   options.knot_spacing_s = 0.5;
   auto spline = BsplineSe3Trajectory::FromPoses(poses, options);
   ASSERT_TRUE(spline.ok()) << spline.status();
-  const SplineFitReport reference = ComputeFitResidual(**spline, poses);
+  const nlohmann::json summary =
+      nlohmann::json::parse(ReadFileOrDie(Out() + "/knots_0.5/run/summary.json"));
+  const TimeNs begin = summary["start_ns"].get<TimeNs>(), end = summary["end_ns"].get<TimeNs>();
+  std::vector<StampedPose> simulated;
+  for (const StampedPose& pose : poses) {
+    if (pose.t >= begin && pose.t <= end) simulated.push_back(pose);
+  }
+  ASSERT_GT(simulated.size(), 300u);
+  ASSERT_LT(simulated.size(), poses.size());  // the start rule skips the first poses
+  const SplineFitReport reference = ComputeFitResidual(**spline, simulated);
   const ReportRow& row = Row("knots_0.5");
   EXPECT_EQ(row.fit_poses, reference.residual_count);
   EXPECT_NEAR(row.fit_position_rmse_m, reference.rmse_position_m, 1e-9 * reference.rmse_position_m);

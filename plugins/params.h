@@ -37,6 +37,7 @@
 #include "Eigen/Core"
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "base/echo.h"
 #include "base/input_file.h"
@@ -345,7 +346,12 @@ struct ParamCodec<T, std::enable_if_t<std::is_integral_v<T> && !std::is_same_v<T
     }
     const double as_double = j.get<double>();
     if (!FitsIn(j, as_double)) {
-      errors->Add(path, absl::StrCat("integer ", j.dump(), " does not fit (", RangeText(), ")"));
+      // A whole number past 64 bits arrives as a double: written out in digits (2^64 as
+      // 18446744073709551616, not 1.8446744073709552e+19), as far as digits stay readable.
+      const std::string text = j.is_number_float() && std::abs(as_double) < 1e30
+                                   ? absl::StrFormat("%.0f", as_double)
+                                   : j.dump();
+      errors->Add(path, absl::StrCat("integer ", text, " does not fit (", RangeText(), ")"));
       return;
     }
     const size_t before = errors->size();

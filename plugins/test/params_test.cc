@@ -127,6 +127,9 @@ TEST(ParamsTest, IntegersTakeExactlyTheirTypesRange) {
     ASSERT_FALSE(refused.ok()) << text;
     EXPECT_THAT(refused.status().message(), HasSubstr("does not fit")) << text;
   }
+  // In digits, as typed: not as the double it arrived as (1.8446744073709552e+19).
+  EXPECT_THAT(read(R"({"u64": 18446744073709551616})").status().message(),
+              HasSubstr("integer 18446744073709551616 does not fit"));
   auto as_float = read(R"({"u64": 1.8446744073709550e19, "i64": -9.223372036854775808e18})");
   ASSERT_TRUE(as_float.ok()) << as_float.status();
   EXPECT_EQ(as_float->u64, 18446744073709549568u);  // the double below 2^64

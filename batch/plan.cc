@@ -73,6 +73,28 @@ std::string RunFolderName(int64_t run_index, int64_t runs) {
   return absl::StrFormat("run_%0*d", digits, run_index);
 }
 
+std::vector<std::string> RunIndexWarnings(const nlohmann::json& scene,
+                                          const std::vector<SweepSetting>* sweep) {
+  std::vector<std::string> warnings;
+  auto check = [&](const std::string& who, const nlohmann::json& batch_scene) {
+    if (!batch_scene.is_object() || !batch_scene.contains("seeds")) return;
+    const nlohmann::json& seeds = batch_scene["seeds"];
+    if (!seeds.is_object() || !seeds.contains("run_index")) return;
+    warnings.push_back(absl::StrCat(
+        who, " sets seeds.run_index to ", seeds["run_index"].dump(),
+        ", which the batch replaces: run k uses seeds.run_index = k (a different base seed is "
+        "set with seeds.measurements, state_init or perturb)"));
+  };
+  if (sweep == nullptr) {
+    check("the scene", scene);
+  } else {
+    for (const SweepSetting& setting : *sweep) {
+      check(absl::StrCat("sweep setting ", setting.name), ApplyMergePatch(scene, setting.patch));
+    }
+  }
+  return warnings;
+}
+
 nlohmann::json SceneJsonForRun(const nlohmann::json& scene, int64_t run_index) {
   nlohmann::json out = scene;
   if (!out["seeds"].is_object()) out["seeds"] = nlohmann::json::object();

@@ -64,6 +64,12 @@ absl::StatusOr<BatchPlan> PlanFromJson(const nlohmann::json& json, const std::st
 // "run_0007": at least four digits, more when the batch has more runs, so names sort.
 std::string RunFolderName(int64_t run_index, int64_t runs);
 
+// One line per batch (of MakePlan's `scene` and `sweep`) whose scene sets `seeds.run_index` itself,
+// in the scene file or a sweep patch: SceneJsonForRun replaces it with each run's index, which the
+// user should hear of.
+std::vector<std::string> RunIndexWarnings(const nlohmann::json& scene,
+                                          const std::vector<SweepSetting>* sweep);
+
 // The scene JSON of run `run_index` of a batch (`seeds.run_index` set).
 nlohmann::json SceneJsonForRun(const nlohmann::json& scene, int64_t run_index);
 

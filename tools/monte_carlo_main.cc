@@ -327,6 +327,10 @@ int main(int argc, char** argv) {
       *scene, source, base_dir, has_sweep ? &sweep : nullptr, absl::GetFlag(FLAGS_runs),
       [&scene_lines](absl::string_view path) { return scene_lines.Describe(path); });
   if (!plan.ok()) return visim::cli::Fail(kTool, plan.status());
+  for (const std::string& warning :
+       visim::batch::RunIndexWarnings(*scene, has_sweep ? &sweep : nullptr)) {
+    std::fprintf(stderr, "%s: warning: %s\n", kTool, warning.c_str());
+  }
   auto layout = ChooseLayout(out_root);
   if (!layout.ok()) return visim::cli::Fail(kTool, layout.status());
   plan->layout = *layout;

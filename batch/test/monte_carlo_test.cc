@@ -89,6 +89,22 @@ TEST(MonteCarloTest, RunSeedsFollowTheDocumentedDerivation) {
   EXPECT_EQ(RunSeedsJson(kScene, 0)["measurements"].get<uint64_t>(), 7u);  // run 0 = the scene
 }
 
+// A run_index the scene or a sweep patch sets is replaced by each run's own: the user hears so.
+TEST(MonteCarloTest, ARunIndexInTheSceneIsWarnedAbout) {
+  nlohmann::json scene = kScene;
+  EXPECT_TRUE(RunIndexWarnings(scene, nullptr).empty());
+  scene["seeds"]["run_index"] = 7;
+  const std::vector<std::string> warnings = RunIndexWarnings(scene, nullptr);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_THAT(warnings[0], ::testing::HasSubstr("the scene sets seeds.run_index to 7, which the "
+                                                "batch replaces: run k uses seeds.run_index = k"));
+  const std::vector<SweepSetting> sweep = {{"plain", nlohmann::json::object()},
+                                           {"indexed", {{"seeds", {{"run_index", 3}}}}}};
+  const std::vector<std::string> swept = RunIndexWarnings(kScene, &sweep);
+  ASSERT_EQ(swept.size(), 1u);
+  EXPECT_THAT(swept[0], ::testing::HasSubstr("sweep setting indexed sets seeds.run_index to 3"));
+}
+
 TEST(MonteCarloTest, ResultsDoNotDependOnTheNumberOfJobsOrOnRunningAlone) {
   const BatchPlan plan = MakeTestPlan(6);
   const std::string one = TempDir("jobs1"), three = TempDir("jobs3");

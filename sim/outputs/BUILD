@@ -117,6 +117,7 @@ cc_library(
         "//imu:imu",
         "//sim:camera_frame",
         "//sim:output_sink",
+        "//trajectory:decimal_time",
         "@absl",
         "@rosbag",
     ],

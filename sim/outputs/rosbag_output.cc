@@ -64,6 +64,7 @@
 #include "sim/outputs/bag_writer.h"
 #include "sim/outputs/groundtruth_rate.h"
 #include "sim/outputs/sensor_yaml.h"
+#include "trajectory/decimal_time.h"
 
 namespace visim {
 namespace {
@@ -285,7 +286,7 @@ absl::Status RosbagOutput::Open(const OutputContext& context) {
   ros::Time unused;
   if (!ToRosTime(first, &unused) || !ToRosTime(last, &unused)) {
     return absl::InvalidArgumentError(absl::StrCat(
-        "the run's stamps span ", NanosToSeconds(first), " to ", NanosToSeconds(last),
+        "the run's stamps span ", FormatDecimalSeconds(first), " to ", FormatDecimalSeconds(last),
         " s (the simulated span, frames shifted by their cameras' time_offset_s), and a bag's "
         "stamps are ros::Time, 0 to 2^32 s: shift the trajectory's times into that range, or "
         "write the other outputs only"));

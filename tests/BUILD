@@ -259,6 +259,7 @@ visim_cc_test(
     data = ["//tools:allan"],
     deps = [
         ":tool_runner",
+        "@absl",
         "@gtest//:gtest_main",
     ],
 )

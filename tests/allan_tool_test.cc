@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/tool_runner.h"
@@ -38,14 +40,12 @@ TEST(AllanToolTest, RecoversWhiteNoiseAndWritesCsvAndPlot) {
     const double expected = name.rfind("gyro", 0) == 0 ? 1e-3 : 2e-2;
     EXPECT_NEAR(white, expected, 0.03 * expected) << name;
     // The configured values ride along (columns 6 to 8): N as given, K the flag default, and no
-    // bias instability (0: the noise chain has no Gauss-Markov bias).
-    std::vector<std::string> fields;
-    std::stringstream row(line);
-    for (std::string f; std::getline(row, f, ',');) fields.push_back(f);
+    // bias instability (empty: the noise chain has no Gauss-Markov bias).
+    const std::vector<std::string> fields = absl::StrSplit(line, ',');
     ASSERT_EQ(fields.size(), 8u) << line;
     EXPECT_EQ(std::stod(fields[5]), expected) << name;
     EXPECT_EQ(std::stod(fields[6]), name.rfind("gyro", 0) == 0 ? 1.9393e-5 : 3.0e-3) << name;
-    EXPECT_EQ(std::stod(fields[7]), 0.0) << name;
+    EXPECT_EQ(fields[7], "") << name;
     ++channels;
   }
   EXPECT_EQ(channels, 6);
@@ -90,6 +90,33 @@ TEST(AllanToolTest, PrintsTheConfiguredBiasInstabilityOfAGaussMarkovBias) {
   }
   EXPECT_EQ(channels, 6);
   EXPECT_THAT(r.output, ::testing::ContainsRegex("accel_x( +[^ ]+){5} +0.002 "));
+}
+
+// What a record cannot show is said, not printed as a fitted 0: a random walk in 1 s, and any
+// noise in a moving IMU's log (a sine of 1 rad/s), whose deviation rises with the averaging time.
+TEST(AllanToolTest, UnresolvedTermsAndAMovingLogAreWarned) {
+  const std::string dir = MakeTempDir("allan_warnings");
+  const ToolResult short_record =
+      RunTool(std::string(kAllan) + " --duration_s=1 --plot= --out_csv=" + dir + "/short.csv 2>&1");
+  ASSERT_EQ(short_record.exit_code, 0) << short_record.output;
+  EXPECT_THAT(short_record.output,
+              ::testing::ContainsRegex("warning: K of [a-z_, ]*gyro_x[a-z_, ]* is not resolved"));
+  EXPECT_THAT(short_record.output, ::testing::ContainsRegex("gyro_x +[0-9.e-]+ +[0-9.e-]+ +- "));
+  EXPECT_THAT(short_record.output, ::testing::Not(::testing::HasSubstr("rises from")));
+
+  std::string log = "#timestamp [ns],wx,wy,wz,ax,ay,az\n";
+  for (int k = 0; k < 4000; ++k) {
+    const double t = k * 0.005, s = std::sin(t);
+    log += absl::StrCat(int64_t{1000000000} + int64_t{5000000} * k, ",", s, ",", s, ",", s, ",", s,
+                        ",", s, ",", 9.81 + s, "\n");
+  }
+  WriteTextFile(dir + "/moving.csv", log);
+  const ToolResult moving =
+      RunTool(std::string(kAllan) + " --input_csv=" + dir + "/moving.csv --plot= --out_csv=" + dir +
+              "/moving_allan.csv 2>&1");
+  ASSERT_EQ(moving.exit_code, 0) << moving.output;
+  EXPECT_THAT(moving.output, ::testing::HasSubstr("rises from the shortest averaging time"));
+  EXPECT_THAT(moving.output, ::testing::HasSubstr("is not resolved"));
 }
 
 TEST(AllanToolTest, BadInputExitsTwo) {

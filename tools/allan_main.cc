@@ -225,6 +225,51 @@ absl::Status Plot(const char* argv0, const std::string& curve_csv, const std::st
   return absl::OkStatus();
 }
 
+// What the fits of the six channels cannot show, one line each for stderr: a term the record does
+// not resolve (the fit's least squares set it to 0, which is no measurement of it), and a curve
+// that rises from its shortest averaging time, as motion's does and no sensor noise's.
+std::vector<std::string> FitWarnings(const std::vector<std::vector<visim::AllanPoint>>& curves,
+                                     const std::vector<visim::AllanNoiseFit>& fits) {
+  std::vector<std::string> warnings;
+  std::vector<std::string> no_white, no_walk, rising;
+  for (int c = 0; c < 6; ++c) {
+    const std::vector<visim::AllanPoint>& curve = curves[c];
+    if (fits[c].white_density == 0.0) no_white.push_back(kChannels[c]);
+    if (fits[c].random_walk == 0.0) no_walk.push_back(kChannels[c]);
+    // The slope over the first decade of averaging times: about -1/2 for white noise, +1 for a
+    // smoothly varying signal.
+    size_t decade = 0;
+    while (decade + 1 < curve.size() && curve[decade].tau < 10.0 * curve[0].tau) ++decade;
+    if (decade > 0 && curve[0].adev > 0.0 && curve[decade].adev > 0.0 &&
+        std::log(curve[decade].adev / curve[0].adev) / std::log(curve[decade].tau / curve[0].tau) >
+            0.0) {
+      rising.push_back(kChannels[c]);
+    }
+  }
+  const double longest_tau = curves[0].empty() ? 0.0 : curves[0].back().tau;
+  if (!rising.empty()) {
+    warnings.push_back(absl::StrCat(
+        "the deviation of ", absl::StrJoin(rising, ", "),
+        " rises from the shortest averaging time, as a moving IMU's does: an Allan deviation "
+        "describes a static IMU's noise, so N, K and B here describe the motion, not the sensor"));
+  }
+  if (!no_white.empty()) {
+    warnings.push_back(absl::StrCat(
+        "N of ", absl::StrJoin(no_white, ", "),
+        " is not resolved (shown as -): the curve has no -1/2 slope to fit; a log that is not "
+        "static, or a sensor whose white noise is below its quantisation"));
+  }
+  if (!no_walk.empty()) {
+    warnings.push_back(absl::StrCat(
+        "K of ", absl::StrJoin(no_walk, ", "),
+        " is not resolved (shown as -): no +1/2 slope up to the longest averaging time, ",
+        absl::StrFormat("%.3g", longest_tau),
+        " s (half the record); a random walk shows only past the averaging time where it "
+        "overtakes the white noise, so record longer"));
+  }
+  return warnings;
+}
+
 std::string FitCsvPath(const std::string& curve_csv) {
   const std::string suffix = ".csv";
   if (curve_csv.size() > suffix.size() &&
@@ -301,10 +346,15 @@ int Run(int argc, char** argv) {
     const double b = signal->configured_bias_instability[c];
     return b > 0.0 ? absl::StrFormat("%.6g", b) : std::string("none");
   };
+  // A term the fit set to 0 is not resolved by the record, not measured as 0.
+  const auto fitted = [](double v) {
+    return v > 0.0 ? absl::StrFormat("%.6g", v) : std::string("-");
+  };
   for (int c = 0; c < 6; ++c) {
-    std::printf("%-8s %14.6g %14s %14.6g %14s %16.6g %14s %12.5g\n", kChannels[c],
-                fits[c].white_density, configured(signal->configured_white, c).c_str(),
-                fits[c].random_walk, configured(signal->configured_walk, c).c_str(),
+    std::printf("%-8s %14s %14s %14s %14s %16.6g %14s %12.5g\n", kChannels[c],
+                fitted(fits[c].white_density).c_str(),
+                configured(signal->configured_white, c).c_str(),
+                fitted(fits[c].random_walk).c_str(), configured(signal->configured_walk, c).c_str(),
                 fits[c].bias_instability, configured_b(c).c_str(), fits[c].bias_instability_tau);
   }
   std::printf(
@@ -315,6 +365,9 @@ int Run(int argc, char** argv) {
       "minimum matches only roughly (a Gauss-Markov bias gives a bump, not a floor).\n"
       "\"-\": not known for a log.\n");
   std::printf("(u = rad/s for gyro, m/s^2 for accel)\n");
+  for (const std::string& warning : FitWarnings(curves, fits)) {
+    std::fprintf(stderr, "%s: warning: %s\n", kTool, warning.c_str());
+  }
 
   const std::string curve_csv = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_out_csv));
   const std::string fit_csv = FitCsvPath(curve_csv);
@@ -331,17 +384,24 @@ int Run(int argc, char** argv) {
     std::ofstream fit(fit_csv);
     fit << "channel,white_density,random_walk,bias_instability,bias_instability_tau_s,"
            "configured_white_density,configured_random_walk,configured_bias_instability\n";
+    // Empty cells for what is unknown (a log's configuration), not resolved (a fitted 0) or
+    // absent (no bias-instability process configured): pandas reads them as NaN.
     const auto cell = [&](const double* values, int c) {
       return signal->configured_known ? visim::DoubleText(values[c]) : std::string();
     };
+    const auto positive = [](double v) { return v > 0.0 ? visim::DoubleText(v) : std::string(); };
+    const auto configured_b_cell = [&](int c) {
+      return signal->configured_known ? positive(signal->configured_bias_instability[c])
+                                      : std::string();
+    };
     for (int c = 0; c < 6; ++c) {
-      fit << absl::StrJoin({std::string(kChannels[c]), visim::DoubleText(fits[c].white_density),
-                            visim::DoubleText(fits[c].random_walk),
-                            visim::DoubleText(fits[c].bias_instability),
-                            visim::DoubleText(fits[c].bias_instability_tau),
-                            cell(signal->configured_white, c), cell(signal->configured_walk, c),
-                            cell(signal->configured_bias_instability, c)},
-                           ",")
+      fit << absl::StrJoin(
+                 {std::string(kChannels[c]), positive(fits[c].white_density),
+                  positive(fits[c].random_walk), visim::DoubleText(fits[c].bias_instability),
+                  visim::DoubleText(fits[c].bias_instability_tau),
+                  cell(signal->configured_white, c), cell(signal->configured_walk, c),
+                  configured_b_cell(c)},
+                 ",")
           << "\n";
     }
     if (!out || !fit) {

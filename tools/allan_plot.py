@@ -35,8 +35,9 @@ def main(curve_csv, fit_csv, png):
             ax.loglog(tau, adev, color=color, label=name)
             fit = fits.get(name)
             if fit:
-                n = float(fit["white_density"])
-                k = float(fit["random_walk"])
+                # An empty cell: the term is not resolved by the record.
+                n = float(fit["white_density"] or 0)
+                k = float(fit["random_walk"] or 0)
                 if n > 0:
                     ax.loglog(tau, [n / math.sqrt(t) for t in tau], "--", color=color, lw=0.8,
                               label=f"N = {n:.3g}")

@@ -104,10 +104,20 @@ double Model(const std::array<double, 3>& c, double tau) {
 AllanNoiseFit FitAllanNoise(absl::Span<const AllanPoint> curve) {
   AllanNoiseFit fit;
   if (curve.empty()) return fit;
-  // Bias instability: the flat minimum.
+  // Bias instability: the flat minimum, among the points known to about 20 % (an Allan deviation
+  // from edf degrees of freedom scatters by about 1 / sqrt(2 edf)): the last few points of a
+  // record rest on a handful of clusters, and the lowest of those is low by chance (the three
+  // axes of one IMU gave minima at 3 s and at 500 s). All points when none is that well known.
+  constexpr double kMinEdfForMinimum = 10.0;
+  const bool any_known = std::any_of(
+      curve.begin(), curve.end(), [&](const AllanPoint& p) { return p.edf >= kMinEdfForMinimum; });
   const auto min_it =
-      std::min_element(curve.begin(), curve.end(),
-                       [](const AllanPoint& a, const AllanPoint& b) { return a.adev < b.adev; });
+      std::min_element(curve.begin(), curve.end(), [&](const AllanPoint& a, const AllanPoint& b) {
+        const bool a_known = !any_known || a.edf >= kMinEdfForMinimum;
+        const bool b_known = !any_known || b.edf >= kMinEdfForMinimum;
+        if (a_known != b_known) return a_known;  // a known point before any unknown one
+        return a.adev < b.adev;
+      });
   fit.bias_instability = min_it->adev / kFlickerFactor;
   fit.bias_instability_tau = min_it->tau;
 

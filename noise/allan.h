@@ -35,7 +35,8 @@ struct AllanNoiseFit {
   double white_density = 0.0;
   // K: the slope +1/2 line at tau = 3 s [unit/s/sqrt(Hz)] (rate random walk).
   double random_walk = 0.0;
-  // B: the flat minimum divided by sqrt(2 ln 2 / pi) = 0.664 [unit], and where it lies.
+  // B: the flat minimum divided by sqrt(2 ln 2 / pi) = 0.664 [unit], and where it lies; the
+  // minimum of the points with 10 or more degrees of freedom (of all, if none has).
   double bias_instability = 0.0;
   double bias_instability_tau = 0.0;
 };

@@ -1,6 +1,7 @@
 #include "noise/allan.h"
 
 #include <cmath>
+#include <tuple>
 #include <vector>
 
 #include "gtest/gtest.h"
@@ -69,6 +70,25 @@ TEST(AllanTest, FitRecoversTheTermsOfAnExactCurve) {
   EXPECT_NEAR(fit.bias_instability_tau, std::sqrt(3.0) * n_white / k_walk, 0.3 * 6.93);
   const double min_adev = std::sqrt(2 * n_white * k_walk / std::sqrt(3.0));
   EXPECT_NEAR(fit.bias_instability * 0.6642824702679600, min_adev, 0.01 * min_adev);
+}
+
+// The last points of a record rest on a few clusters: a low one there is chance, not the floor.
+TEST(AllanTest, BiasInstabilityIgnoresPointsOfFewDegreesOfFreedom) {
+  std::vector<AllanPoint> curve;
+  for (const auto& [tau, adev, edf] : std::vector<std::tuple<double, double, double>>{
+           {1.0, 3e-4, 1000.0}, {3.0, 2e-4, 300.0}, {30.0, 2.5e-4, 30.0}, {300.0, 1e-4, 3.0}}) {
+    AllanPoint p;
+    p.tau = tau;
+    p.adev = adev;
+    p.edf = edf;
+    curve.push_back(p);
+  }
+  const AllanNoiseFit fit = FitAllanNoise(curve);
+  EXPECT_EQ(fit.bias_instability_tau, 3.0);
+  EXPECT_NEAR(fit.bias_instability * 0.6642824702679600, 2e-4, 1e-12);
+  // With no point that well known, the minimum of all.
+  for (AllanPoint& p : curve) p.edf = 5.0;
+  EXPECT_EQ(FitAllanNoise(curve).bias_instability_tau, 300.0);
 }
 
 // White noise alone: slope -1/2 everywhere, so adev(1 s) is the density.

@@ -127,7 +127,7 @@ absl::Status FeatureMap::Add(uint64_t id, const Eigen::Vector3d& p_G) {
   positions_.push_back(p_G);
   if (!ids_are_indices_) ids_.push_back(id);
   max_id_ = std::max(max_id_, id);
-  const Eigen::Vector3i cell = CellOf(p_G);
+  const Eigen::Vector3i cell = cell_from_first.cast<int>();  // CellOf(p_G)
   auto [it, inserted] = cell_of_key_.emplace(Key(cell), static_cast<uint32_t>(cells_.size()));
   if (inserted) cells_.push_back(Cell{cell, 0, 0, {}});
   Cell& c = cells_[it->second];

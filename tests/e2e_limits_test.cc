@@ -36,6 +36,12 @@ class LimitsTest : public ::testing::Test {
     return RunTool("tools/simulate --config=" + dir_ + "/scene.json --out=" + dir_ + "/out " +
                    flags);
   }
+  // The control of a warning test: the scene with `rest` runs without a warning.
+  void ExpectNoWarning(const std::string& rest) {
+    const ToolResult ok = Simulate(Scene(rest));
+    EXPECT_EQ(ok.exit_code, 0) << ok.output;
+    EXPECT_THAT(ok.output, Not(HasSubstr("warning")));
+  }
   // A bspline_se3 scene over the test trajectory with `rest` added to the top-level object.
   static std::string Scene(const std::string& rest) {
     return R"({"trajectory": {"type": "bspline_se3", "file": ")" + TrajectoryFile() + "\"}, " +
@@ -171,10 +177,7 @@ TEST_F(LimitsTest, KnotsCloserThanTheImuSamplesAreWarned) {
   EXPECT_THAT(r.output,
               HasSubstr("knots are 0.002 s apart, closer than the IMU's samples (0.005 s)"));
   EXPECT_THAT(r.output, HasSubstr("knots every 0.002 s are 25 times finer than the poses"));
-  const ToolResult ok =
-      Simulate(Scene(R"("imu": {"rate_hz": 200}, "duration_s": 1, "outputs": [])"));
-  EXPECT_EQ(ok.exit_code, 0) << ok.output;
-  EXPECT_THAT(ok.output, Not(HasSubstr("warning")));
+  ExpectNoWarning(R"("imu": {"rate_hz": 200}, "duration_s": 1, "outputs": [])");
 }
 
 TEST_F(LimitsTest, ADurationPastTheTrajectorysEndIsWarned) {
@@ -203,10 +206,7 @@ TEST_F(LimitsTest, NegativeStampsAreWarned) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("warning: the run's first stamp is -13.1 s"));
   EXPECT_THAT(r.output, HasSubstr("negative stamps are written as they are"));
-  const ToolResult ok =
-      Simulate(Scene(R"("imu": {"rate_hz": 100}, "duration_s": 1, "outputs": [])"));
-  EXPECT_EQ(ok.exit_code, 0) << ok.output;
-  EXPECT_THAT(ok.output, Not(HasSubstr("warning")));
+  ExpectNoWarning(R"("imu": {"rate_hz": 100}, "duration_s": 1, "outputs": [])");
 }
 
 // A radtan lens with k3 is legal, but EuRoC's sensor.yaml, Kalibr's and OpenVINS's chain files

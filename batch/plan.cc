@@ -121,6 +121,12 @@ absl::StatusOr<BatchPlan> MakePlan(const nlohmann::json& scene, const std::strin
                                    const std::vector<SweepSetting>* sweep, int64_t runs,
                                    const PathLocator& locate) {
   if (runs < 1) return absl::InvalidArgumentError("--runs must be at least 1");
+  if (runs > kMaxRunsPerBatch) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--runs is ", runs, ", more than the ", kMaxRunsPerBatch,
+        " run folders a batch holds in one folder (each start, resume and merge looks at every "
+        "one, and a Ctrl-C waits for that look to end); split it into batches of their own"));
+  }
   if (!scene.is_object()) {
     return absl::InvalidArgumentError(absl::StrCat(source, ": a scene is a JSON object"));
   }

@@ -48,6 +48,9 @@ struct BatchPlan {
   std::pair<size_t, int64_t> Locate(int64_t item) const;
 };
 
+// The most runs of one batch: each start, resume and merge of a batch looks at every run folder.
+inline constexpr int64_t kMaxRunsPerBatch = 1000000;
+
 // Builds the plan of `runs` runs of `scene` (one batch), or of every sweep setting applied to it
 // (one batch each). The scene is stored resolved (ResolveSceneInputs: relative input paths against
 // `base_dir`). Each batch's scene is read once here so that every config error is reported before

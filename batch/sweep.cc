@@ -22,10 +22,11 @@ bool IsFolderName(const std::string& name) {
 }
 
 // A name the tools' own files beside the settings' folders could have: monte_carlo's
-// batch_plan.json, sweep_summary.json and .monte_carlo.lock, the report's report.md, report.csv
-// and plots. A setting of that name would collide with them after its runs were made.
+// batch_plan.json, sweep_summary.json, .monte_carlo.lock, slurm/ and shared/, the report's
+// report.md, report.csv and plots. A setting of that name would collide with them after its runs
+// were made.
 bool IsReservedName(const std::string& name) {
-  if (name[0] == '.') return true;
+  if (name[0] == '.' || name == "slurm" || name == "shared") return true;
   for (const char* ending : {".json", ".csv", ".md", ".png", ".txt", ".lock"}) {
     if (absl::EndsWith(name, ending)) return true;
   }
@@ -71,11 +72,12 @@ absl::StatusOr<std::vector<SweepSetting>> ParseSweep(const nlohmann::json& sweep
           errors.Add(path + ".name",
                      "expected a string of letters, digits, '_', '-' or '.' (it names a folder)");
         } else if (IsReservedName(entry["name"].get<std::string>())) {
-          errors.Add(path + ".name",
-                     absl::StrCat("\"", entry["name"].get<std::string>(),
-                                  "\" could collide with the tools' own files beside the settings' "
-                                  "folders: a name may not start with '.' or end in .json, .csv, "
-                                  ".md, .png, .txt or .lock"));
+          errors.Add(
+              path + ".name",
+              absl::StrCat("\"", entry["name"].get<std::string>(),
+                           "\" could collide with the tools' own files beside the settings' "
+                           "folders: a name may not be slurm or shared, start with '.' or end "
+                           "in .json, .csv, .md, .png, .txt or .lock"));
         } else {
           setting.name = entry["name"].get<std::string>();
         }

@@ -77,11 +77,8 @@ absl::Status ParsePose(const DataLine& line, const std::string& where,
   Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
   const double norm = q.norm();
   if (!(std::abs(norm - 1.0) <= quaternion_norm_tolerance)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        where, ": quaternion norm ", norm, " is not 1 (tolerance ", quaternion_norm_tolerance,
-        std::abs(norm - 1.0) <= 0.1 ? "; quaternion_norm_tolerance accepts and normalises such rows"
-                                    : "",
-        ")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(where, ": ", QuaternionNormError(norm, quaternion_norm_tolerance)));
   }
   q.coeffs() /= norm;
   pose->q_GI = q;
@@ -175,7 +172,7 @@ absl::StatusOr<TrajectoryFormat> DetectTrajectoryFormat(const std::string& path)
       // commas is neither format.
       const absl::string_view first = absl::StripAsciiWhitespace(view.substr(0, view.find(',')));
       const std::string hint = CommaSeparatedHint(view);
-      if (IsWholeNumber(first) || hint.empty()) return TrajectoryFormat::kEuroc;
+      if (IsWholeNanoseconds(first) || hint.empty()) return TrajectoryFormat::kEuroc;
       return absl::InvalidArgumentError(
           absl::StrCat(Where(path, number), ": cannot tell the format", hint));
     }

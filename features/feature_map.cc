@@ -87,10 +87,10 @@ absl::Status FeatureMap::Add(uint64_t id, const Eigen::Vector3d& p_G) {
   constexpr double kMaxWorldCell = 1 << 30;
   if (positions_.size() == 0) {
     if (world_cell.cwiseAbs().maxCoeff() > kMaxWorldCell) {
-      return absl::OutOfRangeError(
-          absl::StrCat("map point ", id, " at (", p_G.x(), ", ", p_G.y(), ", ", p_G.z(),
-                       ") is beyond +-", kMaxWorldCell * cell_size_,
-                       " m from the world's origin (2^30 grid cells of ", cell_size_, " m)"));
+      return absl::OutOfRangeError(absl::StrCat(
+          "map point ", id, " at (", p_G.x(), ", ", p_G.y(), ", ", p_G.z(), ") is beyond +-",
+          kMaxWorldCell * cell_size_, " m from the world's origin (2^30 grid cells of ", cell_size_,
+          " m): a larger feature_map.cell_size reaches farther"));
     }
     origin_cell_ = world_cell;
   }

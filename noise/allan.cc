@@ -153,6 +153,16 @@ AllanNoiseFit FitAllanNoise(absl::Span<const AllanPoint> curve) {
   }
   fit.white_density = std::sqrt(best[0]);  // sigma(1 s) on the N / sqrt(tau) line
   fit.random_walk = std::sqrt(best[2]);    // sigma(3 s) on the K sqrt(tau / 3) line
+  bool known_before_minimum = false, known_after_minimum = false;
+  for (const AllanPoint& p : curve) {
+    if (p.edf < kMinEdfForMinimum) continue;
+    const double white = best[0] / p.tau, floor = best[1], walk = best[2] * p.tau / 3.0;
+    fit.white_resolved |= best[0] > 0.0 && white > floor && white > walk;
+    fit.walk_resolved |= best[2] > 0.0 && walk > floor && walk > white;
+    known_before_minimum |= p.tau < min_it->tau;
+    known_after_minimum |= p.tau > min_it->tau;
+  }
+  fit.minimum_resolved = known_before_minimum && known_after_minimum;
   return fit;
 }
 

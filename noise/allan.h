@@ -39,6 +39,14 @@ struct AllanNoiseFit {
   // minimum of the points with 10 or more degrees of freedom (of all, if none has).
   double bias_instability = 0.0;
   double bias_instability_tau = 0.0;
+  // Whether the curve shows each term: its part of the fitted model is the largest at one point
+  // with 10 or more degrees of freedom at least (N at short taus, K at long ones), and the
+  // minimum has such points on both sides (the curve turns there; a curve still falling at its
+  // last well-known point has no minimum to read B from). A short record fits some K > 0 from
+  // noise alone: that K is not resolved.
+  bool white_resolved = false;
+  bool walk_resolved = false;
+  bool minimum_resolved = false;
 };
 
 // N and K come from one weighted least-squares fit of AVAR(tau) = N^2 / tau + C + K^2 tau / 3

@@ -116,7 +116,9 @@ TEST(AllanToolTest, UnresolvedTermsAndAMovingLogAreWarned) {
               "/moving_allan.csv 2>&1");
   ASSERT_EQ(moving.exit_code, 0) << moving.output;
   EXPECT_THAT(moving.output, ::testing::HasSubstr("rises from the shortest averaging time"));
-  EXPECT_THAT(moving.output, ::testing::HasSubstr("is not resolved"));
+  EXPECT_THAT(moving.output, ::testing::HasSubstr("none of N, K, B is read from it"));
+  EXPECT_THAT(ReadTextFile(dir + "/moving_allan_fit.csv"),
+              ::testing::HasSubstr("\ngyro_x,,,,,,,\n"));  // nothing read, nothing configured
 }
 
 TEST(AllanToolTest, BadInputExitsTwo) {

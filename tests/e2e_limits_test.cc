@@ -121,9 +121,10 @@ TEST_F(LimitsTest, RunTooLargeForTheBudgetIsRefusedWithTheEstimate) {
   EXPECT_THAT(tiny.output, HasSubstr("0.0008 GB (2000 IMU samples"));
 }
 
-// A batch of 1e9 runs is refused by the disk limit at once: the estimate looked for each run's
-// folder first (a stat call each), which took about an hour before the refusal. In a new folder
-// and in an empty one that exists.
+// A batch of 1e6 runs (the most a batch takes) over the disk limit is refused at once: the
+// estimate looked for each run's folder first (a stat call each; an hour for 1e9 runs) before the
+// refusal. In a new folder and in an empty one that exists. More runs are refused before that:
+// with the limit raised, 1e9 runs spent minutes looking at their folders, deaf to Ctrl-C.
 TEST_F(LimitsTest, HugeMonteCarloBatchIsRefusedAtOnce) {
   WriteTextFile(dir_ + "/scene.json",
                 Scene(R"("imu": {"rate_hz": 100}, "duration_s": 1, "outputs": ["euroc"])"));
@@ -131,11 +132,18 @@ TEST_F(LimitsTest, HugeMonteCarloBatchIsRefusedAtOnce) {
   for (const char* out : {"/new", "/empty"}) {
     const ToolResult r =
         RunTool("tools/monte_carlo --config=" + dir_ + "/scene.json --out=" + dir_ + out +
-                " --runs=1000000000 --progress=none");
+                " --runs=1000000 --max_output_gb=1 --progress=none");
     EXPECT_EQ(r.exit_code, 2) << r.output;
-    EXPECT_THAT(r.output, HasSubstr("over the limit of 200 GB")) << out;
+    EXPECT_THAT(r.output, HasSubstr("(1000000 runs;")) << out;
+    EXPECT_THAT(r.output, HasSubstr("over the limit of 1 GB")) << out;
   }
   EXPECT_FALSE(std::filesystem::exists(dir_ + "/new"));
+  const ToolResult more =
+      RunTool("tools/monte_carlo --config=" + dir_ + "/scene.json --out=" + dir_ +
+              "/more --runs=1000000000 --max_output_gb=1e10 --progress=none");
+  EXPECT_EQ(more.exit_code, 2) << more.output;
+  EXPECT_THAT(more.output, HasSubstr("--runs is 1000000000, more than the 1000000 run folders"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/more"));
 }
 
 // The images, depth and flow a render scene writes are part of the estimate (only the CSV
@@ -219,13 +227,16 @@ TEST_F(LimitsTest, FiveCoefficientRadtanNamesTheCameraAndTheOutput) {
   const ToolResult euroc = Simulate(Scene(cameras + R"("outputs": ["euroc"])"));
   EXPECT_EQ(euroc.exit_code, 2) << euroc.output;
   EXPECT_THAT(euroc.output,
-              HasSubstr("cameras[0].model: lens \"pinhole_radtan\" has 5 distortion coefficients, "
-                        "and EuRoC's sensor.yaml (the euroc output) takes four"));
+              HasSubstr("cameras[0].model (camera \"cam0\"): lens \"pinhole_radtan\" has 5 "
+                        "distortion coefficients, and EuRoC's sensor.yaml (the euroc output) takes "
+                        "four"));
   EXPECT_THAT(euroc.output, HasSubstr("the rosbag output's CameraInfo takes five"));
   const ToolResult kalibr =
       Simulate(Scene(cameras + R"("outputs": [{"type": "calibration", "openvins": false}])"));
   EXPECT_EQ(kalibr.exit_code, 2) << kalibr.output;
-  EXPECT_THAT(kalibr.output, HasSubstr("Kalibr's camchain-imucam.yaml"));
+  EXPECT_THAT(kalibr.output, HasSubstr("calibration output: cameras[0].model (camera \"cam0\")"));
+  EXPECT_THAT(kalibr.output, HasSubstr("Kalibr's camchain-imucam.yaml takes four"));
+  EXPECT_THAT(kalibr.output, HasSubstr("(set \"kalibr\": false to skip Kalibr's files)"));
   EXPECT_EQ(Simulate(Scene(cameras + R"("outputs": ["tum_groundtruth"])")).exit_code, 0);
 }
 

@@ -225,47 +225,62 @@ absl::Status Plot(const char* argv0, const std::string& curve_csv, const std::st
   return absl::OkStatus();
 }
 
-// What the fits of the six channels cannot show, one line each for stderr: a term the record does
-// not resolve (the fit's least squares set it to 0, which is no measurement of it), and a curve
-// that rises from its shortest averaging time, as motion's does and no sensor noise's.
+// Whether a channel's curve rises over its first decade of averaging times (slope > 0; white
+// noise falls at -1/2, a smoothly varying signal rises at +1), as a moving IMU's does.
+bool RisesFromTheStart(const std::vector<visim::AllanPoint>& curve) {
+  size_t decade = 0;
+  while (decade + 1 < curve.size() && curve[decade].tau < 10.0 * curve[0].tau) ++decade;
+  return decade > 0 && curve[0].adev > 0.0 && curve[decade].adev > 0.0 &&
+         std::log(curve[decade].adev / curve[0].adev) / std::log(curve[decade].tau / curve[0].tau) >
+             0.0;
+}
+
+// What the fits of the six channels cannot show, one line each for stderr, and the fits marked so
+// (the table and the CSV show such a term as "-" / an empty cell, not as a measurement): a curve
+// that rises from its shortest averaging time (motion, not noise: nothing of it is resolved), and
+// each term the record does not resolve (AllanNoiseFit's *_resolved).
 std::vector<std::string> FitWarnings(const std::vector<std::vector<visim::AllanPoint>>& curves,
-                                     const std::vector<visim::AllanNoiseFit>& fits) {
+                                     std::vector<visim::AllanNoiseFit>* fits) {
   std::vector<std::string> warnings;
-  std::vector<std::string> no_white, no_walk, rising;
+  std::vector<std::string> no_white, no_walk, no_minimum, rising;
   for (int c = 0; c < 6; ++c) {
-    const std::vector<visim::AllanPoint>& curve = curves[c];
-    if (fits[c].white_density == 0.0) no_white.push_back(kChannels[c]);
-    if (fits[c].random_walk == 0.0) no_walk.push_back(kChannels[c]);
-    // The slope over the first decade of averaging times: about -1/2 for white noise, +1 for a
-    // smoothly varying signal.
-    size_t decade = 0;
-    while (decade + 1 < curve.size() && curve[decade].tau < 10.0 * curve[0].tau) ++decade;
-    if (decade > 0 && curve[0].adev > 0.0 && curve[decade].adev > 0.0 &&
-        std::log(curve[decade].adev / curve[0].adev) / std::log(curve[decade].tau / curve[0].tau) >
-            0.0) {
+    visim::AllanNoiseFit& fit = (*fits)[c];
+    if (RisesFromTheStart(curves[c])) {
       rising.push_back(kChannels[c]);
+      fit.white_resolved = fit.walk_resolved = fit.minimum_resolved = false;
+      continue;
     }
+    if (!fit.white_resolved) no_white.push_back(kChannels[c]);
+    if (!fit.walk_resolved) no_walk.push_back(kChannels[c]);
+    if (!fit.minimum_resolved) no_minimum.push_back(kChannels[c]);
   }
   const double longest_tau = curves[0].empty() ? 0.0 : curves[0].back().tau;
   if (!rising.empty()) {
     warnings.push_back(absl::StrCat(
         "the deviation of ", absl::StrJoin(rising, ", "),
         " rises from the shortest averaging time, as a moving IMU's does: an Allan deviation "
-        "describes a static IMU's noise, so N, K and B here describe the motion, not the sensor"));
+        "describes a static IMU's noise, so none of N, K, B is read from it (shown as -)"));
   }
   if (!no_white.empty()) {
     warnings.push_back(absl::StrCat(
         "N of ", absl::StrJoin(no_white, ", "),
-        " is not resolved (shown as -): the curve has no -1/2 slope to fit; a log that is not "
-        "static, or a sensor whose white noise is below its quantisation"));
+        " is not resolved (shown as -): the fitted white noise dominates the curve at no "
+        "well-measured averaging time (a sensor whose white noise is below its quantisation or "
+        "its bias)"));
   }
   if (!no_walk.empty()) {
     warnings.push_back(absl::StrCat(
         "K of ", absl::StrJoin(no_walk, ", "),
-        " is not resolved (shown as -): no +1/2 slope up to the longest averaging time, ",
+        " is not resolved (shown as -): the fitted random walk overtakes the white noise at no "
+        "well-measured averaging time up to ",
         absl::StrFormat("%.3g", longest_tau),
-        " s (half the record); a random walk shows only past the averaging time where it "
-        "overtakes the white noise, so record longer"));
+        " s (half the record; the last points rest on few clusters), so record longer"));
+  }
+  if (!no_minimum.empty()) {
+    warnings.push_back(
+        absl::StrCat("B of ", absl::StrJoin(no_minimum, ", "),
+                     " is not resolved (shown as -): the curve does not turn up before its last "
+                     "well-measured averaging time, so it has no minimum to read"));
   }
   return warnings;
 }
@@ -322,6 +337,8 @@ int Run(int argc, char** argv) {
     }
   }
 
+  // Before the table: the warnings mark what the table then shows as not resolved.
+  const std::vector<std::string> warnings = FitWarnings(curves, &fits);
   std::printf("Allan deviation of %s\n\n", signal->source.c_str());
   std::printf("%12s", "tau [s]");
   for (const char* name : kChannels) std::printf(" %13s", name);
@@ -346,16 +363,19 @@ int Run(int argc, char** argv) {
     const double b = signal->configured_bias_instability[c];
     return b > 0.0 ? absl::StrFormat("%.6g", b) : std::string("none");
   };
-  // A term the fit set to 0 is not resolved by the record, not measured as 0.
-  const auto fitted = [](double v) {
-    return v > 0.0 ? absl::StrFormat("%.6g", v) : std::string("-");
+  // A term the record does not resolve is no measurement of it (FitWarnings).
+  const auto fitted = [](double v, bool resolved) {
+    return resolved ? absl::StrFormat("%.6g", v) : std::string("-");
   };
   for (int c = 0; c < 6; ++c) {
-    std::printf("%-8s %14s %14s %14s %14s %16.6g %14s %12.5g\n", kChannels[c],
-                fitted(fits[c].white_density).c_str(),
+    const visim::AllanNoiseFit& f = fits[c];
+    std::printf("%-8s %14s %14s %14s %14s %16s %14s %12s\n", kChannels[c],
+                fitted(f.white_density, f.white_resolved).c_str(),
                 configured(signal->configured_white, c).c_str(),
-                fitted(fits[c].random_walk).c_str(), configured(signal->configured_walk, c).c_str(),
-                fits[c].bias_instability, configured_b(c).c_str(), fits[c].bias_instability_tau);
+                fitted(f.random_walk, f.walk_resolved).c_str(),
+                configured(signal->configured_walk, c).c_str(),
+                fitted(f.bias_instability, f.minimum_resolved).c_str(), configured_b(c).c_str(),
+                fitted(f.bias_instability_tau, f.minimum_resolved).c_str());
   }
   std::printf(
       "B derived: the flat minimum of the curve / 0.664 (read as flicker noise). With B "
@@ -365,7 +385,7 @@ int Run(int argc, char** argv) {
       "minimum matches only roughly (a Gauss-Markov bias gives a bump, not a floor).\n"
       "\"-\": not known for a log.\n");
   std::printf("(u = rad/s for gyro, m/s^2 for accel)\n");
-  for (const std::string& warning : FitWarnings(curves, fits)) {
+  for (const std::string& warning : warnings) {
     std::fprintf(stderr, "%s: warning: %s\n", kTool, warning.c_str());
   }
 
@@ -384,7 +404,7 @@ int Run(int argc, char** argv) {
     std::ofstream fit(fit_csv);
     fit << "channel,white_density,random_walk,bias_instability,bias_instability_tau_s,"
            "configured_white_density,configured_random_walk,configured_bias_instability\n";
-    // Empty cells for what is unknown (a log's configuration), not resolved (a fitted 0) or
+    // Empty cells for what is unknown (a log's configuration), not resolved (FitWarnings) or
     // absent (no bias-instability process configured): pandas reads them as NaN.
     const auto cell = [&](const double* values, int c) {
       return signal->configured_known ? visim::DoubleText(values[c]) : std::string();
@@ -394,14 +414,18 @@ int Run(int argc, char** argv) {
       return signal->configured_known ? positive(signal->configured_bias_instability[c])
                                       : std::string();
     };
+    const auto resolved = [](double v, bool known) {
+      return known ? visim::DoubleText(v) : std::string();
+    };
     for (int c = 0; c < 6; ++c) {
-      fit << absl::StrJoin(
-                 {std::string(kChannels[c]), positive(fits[c].white_density),
-                  positive(fits[c].random_walk), visim::DoubleText(fits[c].bias_instability),
-                  visim::DoubleText(fits[c].bias_instability_tau),
-                  cell(signal->configured_white, c), cell(signal->configured_walk, c),
-                  configured_b_cell(c)},
-                 ",")
+      const visim::AllanNoiseFit& f = fits[c];
+      fit << absl::StrJoin({std::string(kChannels[c]), resolved(f.white_density, f.white_resolved),
+                            resolved(f.random_walk, f.walk_resolved),
+                            resolved(f.bias_instability, f.minimum_resolved),
+                            resolved(f.bias_instability_tau, f.minimum_resolved),
+                            cell(signal->configured_white, c), cell(signal->configured_walk, c),
+                            configured_b_cell(c)},
+                           ",")
           << "\n";
     }
     if (!out || !fit) {

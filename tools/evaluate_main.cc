@@ -176,7 +176,7 @@ absl::StatusOr<Invocation> ReadInvocation(std::vector<std::string> est_paths,
   in.gt_reading.quaternion_norm_tolerance = tolerance;
   in.est_reading.quaternion_norm_tolerance = tolerance;
   in.est_reading.min_poses = 3;
-  in.est_reading.min_poses_reason = "an evaluation needs 3";
+  in.est_reading.min_poses_reason = "for an evaluation";
   options.confidence = absl::GetFlag(FLAGS_confidence);
   if (!(options.confidence > 0.0 && options.confidence < 1.0)) {
     return absl::InvalidArgumentError("--confidence must be in (0, 1)");

@@ -321,10 +321,7 @@ absl::StatusOr<std::vector<StampedPose>> ReadPoses(const std::string& path,
     const double norm = q.norm();
     const double norm_error = std::abs(norm - 1.0);
     if (!(norm_error <= options.quaternion_norm_tolerance)) {
-      return error(absl::StrCat(
-          "quaternion norm ", norm, " is off unit by more than ", options.quaternion_norm_tolerance,
-          norm_error <= 0.1 ? " (quaternion_norm_tolerance accepts and normalises such rows)"
-                            : ""));
+      return error(QuaternionNormError(norm, options.quaternion_norm_tolerance));
     }
     if (norm_error > PoseFileOptions::kSilentQuaternionNormError) ++notes->renormalised_count;
     if (norm_error > notes->worst_norm_error) {
@@ -343,8 +340,8 @@ absl::StatusOr<std::vector<StampedPose>> ReadPoses(const std::string& path,
   if (!(*file)->status().ok()) return (*file)->status();
   if (poses.size() < options.min_poses) {
     return absl::InvalidArgumentError(absl::StrCat(
-        file_path, ":", line_number, ": only ", poses.size(), " poses, need at least ",
-        options.min_poses,
+        file_path, ":", line_number, ": only ", poses.size(),
+        poses.size() == 1 ? " pose" : " poses", ", need at least ", options.min_poses,
         options.min_poses_reason.empty() ? "" : " (" + options.min_poses_reason + ")",
         cr_only_lines ? "; its lines end in a carriage return alone (CR, as old Mac editors "
                         "wrote them), which makes them one line: convert them to LF "
@@ -370,13 +367,25 @@ bool IsWholeNumber(absl::string_view token) {
          std::all_of(token.begin(), token.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
+std::string QuaternionNormError(double norm, double tolerance) {
+  const double defect = std::abs(norm - 1.0);
+  return absl::StrCat(
+      "quaternion norm ", norm, " is off unit by ", defect, ", more than the tolerance ", tolerance,
+      defect <= 0.1 ? " (quaternion_norm_tolerance accepts and normalises such rows)" : "");
+}
+
+bool IsWholeNanoseconds(absl::string_view token) {
+  absl::ConsumePrefix(&token, "-");
+  return IsWholeNumber(token);
+}
+
 // From the line's first field: whole nanoseconds make it an EuRoC file; a time in seconds makes it
 // TUM's columns with commas, which the euroc format would not take either (it wants whole
 // nanoseconds and the quaternion scalar first), so the hint is to change the separators.
 std::string CommaSeparatedHint(absl::string_view line) {
   if (std::count(line.begin(), line.end(), ',') < 7) return "";
   const absl::string_view first = absl::StripAsciiWhitespace(line.substr(0, line.find(',')));
-  if (IsWholeNumber(first)) {
+  if (IsWholeNanoseconds(first)) {
     return "; the line is comma-separated with a whole-number stamp: for an EuRoC file (ns "
            "stamps, p, q as w x y z) set the trajectory's \"format\": \"euroc\"";
   }

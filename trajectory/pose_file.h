@@ -52,9 +52,16 @@ absl::StatusOr<std::vector<StampedPose>> ReadTumPoseFile(const std::string& path
 absl::StatusOr<std::vector<StampedPose>> ReadEurocPoseFile(const std::string& path,
                                                            size_t min_poses = 2);
 
+// The error for a quaternion whose norm is off unit by more than `tolerance`: the norm, its
+// defect (visible when the norm rounds to 1) and, for a defect up to 0.1, the key that accepts it.
+std::string QuaternionNormError(double norm, double tolerance);
+
 // One or more ASCII digits and nothing else: a whole-number stamp (EuRoC's nanoseconds, or a TUM
 // time in another unit).
 bool IsWholeNumber(absl::string_view token);
+// The same with an optional leading '-': an EuRoC stamp, which a trajectory with times before 0
+// writes negative.
+bool IsWholeNanoseconds(absl::string_view token);
 
 // For a comma-separated line read as TUM: which format it looks like, as a clause to append to
 // an error ("; the line is comma-separated ..."); empty for a line with fewer than 7 commas.

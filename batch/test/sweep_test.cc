@@ -69,8 +69,9 @@ TEST(SweepTest, EveryProblemIsReportedWithItsPath) {
 // A setting named like one of the tools' own files ran all its runs and then failed, on every
 // resume, to write that file over its folder.
 TEST(SweepTest, NamesOfTheToolsOwnFilesAreRefused) {
-  for (const char* name : {"sweep_summary.json", "batch_plan.json", ".monte_carlo.lock",
-                           "report.md", "report.csv", "error_vs_runtime.png", ".hidden"}) {
+  for (const char* name :
+       {"sweep_summary.json", "batch_plan.json", ".monte_carlo.lock", "report.md", "report.csv",
+        "error_vs_runtime.png", ".hidden", "slurm", "shared"}) {
     const nlohmann::json sweep = {{{"name", name}, {"patch", nlohmann::json::object()}}};
     auto settings = ParseSweep(sweep, "sweep.json");
     ASSERT_FALSE(settings.ok()) << name;

@@ -263,7 +263,7 @@ TEST_F(EvaluateToolTest, QuaternionNormToleranceIsAFlag) {
   r = Run({"--gt=" + TempPath("gt.txt"), "--est=" + two, "--plot=false",
            "--out=" + TempPath("out_two")});
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_THAT(r.err, HasSubstr("only 2 poses, need at least 3 (an evaluation needs 3)"));
+  EXPECT_THAT(r.err, HasSubstr("only 2 poses, need at least 3 (for an evaluation)"));
 }
 
 // As simulate's --out: a file is not replaced, nor a folder of other files (without

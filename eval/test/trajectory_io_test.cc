@@ -64,6 +64,14 @@ TEST(TrajectoryIoTest, DetectsEveryFormat) {
   EXPECT_EQ(commas.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(commas.status().message(), HasSubstr("commas.txt:1: cannot tell the format"));
   EXPECT_THAT(commas.status().message(), HasSubstr("replace the commas with spaces"));
+  // A negative stamp is whole nanoseconds too: visim writes them for times before 0.
+  const std::string negative = WriteTemp(
+      "negative.csv", "#timestamp\n-13097496907,1,2,3,1,0,0,0,0,0,0\n-13095000000,1,2,3,1,0,0,0\n");
+  ASSERT_TRUE(DetectTrajectoryFormat(negative).ok());
+  EXPECT_EQ(*DetectTrajectoryFormat(negative), TrajectoryFormat::kEuroc);
+  const auto read = ReadTrajectory(negative, TrajectoryFormat::kAuto);
+  ASSERT_TRUE(read.ok()) << read.status();
+  EXPECT_EQ(read->poses.front().t, -13097496907);
 }
 
 TEST(TrajectoryIoTest, AllFormatsReadTheSamePoses) {

@@ -70,6 +70,19 @@ TEST(AllanTest, FitRecoversTheTermsOfAnExactCurve) {
   EXPECT_NEAR(fit.bias_instability_tau, std::sqrt(3.0) * n_white / k_walk, 0.3 * 6.93);
   const double min_adev = std::sqrt(2 * n_white * k_walk / std::sqrt(3.0));
   EXPECT_NEAR(fit.bias_instability * 0.6642824702679600, min_adev, 0.01 * min_adev);
+  EXPECT_TRUE(fit.white_resolved);
+  EXPECT_TRUE(fit.walk_resolved);
+  EXPECT_TRUE(fit.minimum_resolved);
+  // Cut at 1 s, well before the terms cross at 6.9 s: the random walk and the minimum are not
+  // shown, whatever K the least squares gives the falling curve.
+  std::vector<AllanPoint> short_curve;
+  for (const AllanPoint& p : curve) {
+    if (p.tau < 1.0) short_curve.push_back(p);
+  }
+  const AllanNoiseFit short_fit = FitAllanNoise(short_curve);
+  EXPECT_TRUE(short_fit.white_resolved);
+  EXPECT_FALSE(short_fit.walk_resolved);
+  EXPECT_FALSE(short_fit.minimum_resolved);
 }
 
 // The last points of a record rest on a few clusters: a low one there is chance, not the floor.

@@ -68,8 +68,13 @@ class CalibrationOutput : public OutputSink {
     if (params_.kalibr && imu)
       files_.emplace_back("imu" + suffix, KalibrImuYaml(calibration["imu"]));
     if (params_.kalibr && cameras) {
-      VISIM_ASSIGN_OR_RETURN(std::string text, KalibrCamchainYaml(calibration["cameras"]));
-      files_.emplace_back("camchain-imucam" + suffix, std::move(text));
+      absl::StatusOr<std::string> text = KalibrCamchainYaml(calibration["cameras"]);
+      if (!text.ok()) {
+        return absl::Status(text.status().code(),
+                            absl::StrCat("calibration output: ", text.status().message(),
+                                         " (set \"kalibr\": false to skip Kalibr's files)"));
+      }
+      files_.emplace_back("camchain-imucam" + suffix, *std::move(text));
     }
     if (params_.openvins && imu) {
       files_.emplace_back("kalibr_imu_chain" + suffix, OpenVinsImuChainYaml(calibration["imu"]));

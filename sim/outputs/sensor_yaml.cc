@@ -71,13 +71,13 @@ struct CalibratedCamera {
   LensNames names;
   Eigen::Matrix4d T_IC;
   const nlohmann::json* json = nullptr;
-  std::string path;  // "cameras[i].model", for errors
+  std::string path;  // "cameras[i].model (camera "name")", for errors
 };
 
 absl::StatusOr<CalibratedCamera> LoadCamera(const nlohmann::json& camera, size_t index) {
   const std::string path = absl::StrCat("cameras[", index, "].model");
   CalibratedCamera out;
-  out.path = path;
+  out.path = absl::StrCat(path, " (camera \"", camera.value("name", std::string("?")), "\")");
   VISIM_ASSIGN_OR_RETURN(out.lens, Registry<CameraModel>::Get().Create(camera["model"], path));
   out.names = out.lens->names();
   out.T_IC = FromRows(camera["T_IC"]);
@@ -112,7 +112,7 @@ absl::StatusOr<std::vector<double>> FourCoefficients(const CalibratedCamera& cam
     return absl::FailedPreconditionError(absl::StrCat(
         camera.path, ": lens \"", camera.lens->type(), "\" has ", d.size(),
         " distortion coefficients, and ", format,
-        " takes four: give the lens four, or leave that output out (the rosbag output's "
+        " takes four: give the lens four, or leave out what writes that file (the rosbag output's "
         "CameraInfo takes five)"));
   }
   return d;
@@ -252,9 +252,7 @@ absl::StatusOr<std::string> KalibrCamchainYaml(const nlohmann::json& cameras) {
     // Kalibr's radtan and equidistant distortions have four coefficients.
     const std::string& kalibr_model = cam.names.kalibr_distortion_model;
     if (kalibr_model == "radtan" || kalibr_model == "equidistant") {
-      VISIM_ASSIGN_OR_RETURN(
-          distortion,
-          FourCoefficients(cam, "Kalibr's camchain-imucam.yaml (the calibration output's kalibr)"));
+      VISIM_ASSIGN_OR_RETURN(distortion, FourCoefficients(cam, "Kalibr's camchain-imucam.yaml"));
     }
     absl::StrAppend(&out, "cam", i, ":\n  T_cam_imu:\n", MatrixRows(Inverse(cam.T_IC), "    "));
     if (i > 0) {
@@ -281,13 +279,11 @@ absl::StatusOr<std::string> OpenVinsImucamChainYaml(const nlohmann::json& camera
   for (size_t i = 0; i < cams.size(); ++i) {
     const CalibratedCamera& cam = cams[i];
     if (cam.names.openvins_distortion_model.empty()) {
-      return absl::FailedPreconditionError(absl::StrCat(
-          "cameras[", i, "].model: OpenVINS has no model for lens \"", cam.lens->type(), "\""));
+      return absl::FailedPreconditionError(
+          absl::StrCat(cam.path, ": OpenVINS has no model for lens \"", cam.lens->type(), "\""));
     }
     VISIM_ASSIGN_OR_RETURN(const std::vector<double> distortion,
-                           FourCoefficients(cam,
-                                            "OpenVINS's kalibr_imucam_chain.yaml (the "
-                                            "calibration output's openvins)"));
+                           FourCoefficients(cam, "OpenVINS's kalibr_imucam_chain.yaml"));
     const std::vector<double> k = cam.lens->intrinsics();
     absl::StrAppend(&out, "cam", i, ":\n  T_imu_cam:\n", MatrixRows(cam.T_IC, "    "),
                     "  cam_overlaps: ", Overlaps(cams, i), "\n  camera_model: pinhole",

@@ -243,7 +243,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadFileCase{"bad_quaternion_norm", false, "0.0 0 0 0 0 0 0 1\n0.1 0 0 0 0 0 0 1.002\n",
                     ":2: quaternion norm 1.002 is off unit"},
         BadFileCase{"too_few_poses", false, "# only one\n0.0 0 0 0 0 0 0 1\n",
-                    ":2: only 1 poses, need at least 2"},
+                    ":2: only 1 pose, need at least 2"},
         BadFileCase{"too_few_columns", false, "0.0 0 0 0 0 0 1\n", ":1: expected at least 8"},
         BadFileCase{"not_a_number", false, "0.0 0 0 zero 0 0 0 1\n",
                     ":1: z \"zero\" is not a number"},
@@ -255,7 +255,7 @@ INSTANTIATE_TEST_SUITE_P(
                     ":2: out-of-order timestamp 4 ns"},
         BadFileCase{"euroc_norm", true, "1,0,0,0,0.99,0,0,0\n2,0,0,0,1,0,0,0\n",
                     ":1: quaternion norm 0.99 is off unit"},
-        BadFileCase{"euroc_too_few", true, "#h\n1,0,0,0,1,0,0,0\n", ":2: only 1 poses"},
+        BadFileCase{"euroc_too_few", true, "#h\n1,0,0,0,1,0,0,0\n", ":2: only 1 pose,"},
         BadFileCase{"euroc_fractional_time", true, "1.5,0,0,0,1,0,0,0\n", ":1: time \"1.5\""}),
     [](const ::testing::TestParamInfo<BadFileCase>& info) { return info.param.name; });
 

@@ -319,7 +319,7 @@ TEST(SplineInputTest, VinsMonoLikeNormsAcceptedWithTheTolerance) {
   const std::string path = WriteTum("vins.txt", Uniform(40, 0.05), yaw, norm);
   auto strict = Make({{"type", "bspline_se3"}, {"file", path}});
   ASSERT_FALSE(strict.ok());
-  EXPECT_THAT(std::string(strict.status().message()), HasSubstr("is off unit by more than"));
+  EXPECT_THAT(std::string(strict.status().message()), HasSubstr(", more than the tolerance 0.001"));
   EXPECT_THAT(std::string(strict.status().message()), HasSubstr("quaternion_norm_tolerance"));
   for (const char* type : {"bspline_se3", "bspline_split"}) {
     auto tolerant = Make({{"type", type}, {"file", path}, {"quaternion_norm_tolerance", 1e-2}});

@@ -245,7 +245,8 @@ TEST(RosbagTest, StampsOutsideRosTimeAreRefusedBeforeTheRun) {
   ASSERT_TRUE(shifted.ok());
   const absl::Status opened = (*shifted)->Open(context);
   EXPECT_EQ(opened.code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(std::string(opened.message()), HasSubstr("the run's stamps span -1.000000000 to 5.000000000 s"));
+  EXPECT_THAT(std::string(opened.message()),
+              HasSubstr("the run's stamps span -1.000000000 to 5.000000000 s"));
   rig.cameras[0].time_offset_s = 0.0;
   context.simulated = {-3000000000, 5000000000};  // a trajectory's negative times
   auto negative =

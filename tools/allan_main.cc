@@ -255,33 +255,27 @@ std::vector<std::string> FitWarnings(const std::vector<std::vector<visim::AllanP
     if (!fit.minimum_resolved) no_minimum.push_back(kChannels[c]);
   }
   const double longest_tau = curves[0].empty() ? 0.0 : curves[0].back().tau;
-  if (!rising.empty()) {
-    warnings.push_back(absl::StrCat(
-        "the deviation of ", absl::StrJoin(rising, ", "),
-        " rises from the shortest averaging time, as a moving IMU's does: an Allan deviation "
-        "describes a static IMU's noise, so none of N, K, B is read from it (shown as -)"));
-  }
-  if (!no_white.empty()) {
-    warnings.push_back(absl::StrCat(
-        "N of ", absl::StrJoin(no_white, ", "),
-        " is not resolved (shown as -): the fitted white noise dominates the curve at no "
-        "well-measured averaging time (a sensor whose white noise is below its quantisation or "
-        "its bias)"));
-  }
-  if (!no_walk.empty()) {
-    warnings.push_back(absl::StrCat(
-        "K of ", absl::StrJoin(no_walk, ", "),
-        " is not resolved (shown as -): the fitted random walk overtakes the white noise at no "
-        "well-measured averaging time up to ",
-        absl::StrFormat("%.3g", longest_tau),
-        " s (half the record; the last points rest on few clusters), so record longer"));
-  }
-  if (!no_minimum.empty()) {
-    warnings.push_back(
-        absl::StrCat("B of ", absl::StrJoin(no_minimum, ", "),
-                     " is not resolved (shown as -): the curve does not turn up before its last "
-                     "well-measured averaging time, so it has no minimum to read"));
-  }
+  // One line per kind of problem, naming the channels that have it.
+  const auto add = [&warnings](const char* head, const std::vector<std::string>& channels,
+                               const std::string& tail) {
+    if (!channels.empty())
+      warnings.push_back(absl::StrCat(head, absl::StrJoin(channels, ", "), tail));
+  };
+  add("the deviation of ", rising,
+      " rises from the shortest averaging time, as a moving IMU's does: an Allan deviation "
+      "describes a static IMU's noise, so none of N, K, B is read from it (shown as -)");
+  add("N of ", no_white,
+      " is not resolved (shown as -): the fitted white noise dominates the curve at no "
+      "well-measured averaging time (a sensor whose white noise is below its quantisation or "
+      "its bias)");
+  add("K of ", no_walk,
+      absl::StrCat(" is not resolved (shown as -): the fitted random walk overtakes the white "
+                   "noise at no well-measured averaging time up to ",
+                   absl::StrFormat("%.3g", longest_tau),
+                   " s (half the record; the last points rest on few clusters), so record longer"));
+  add("B of ", no_minimum,
+      " is not resolved (shown as -): the curve does not turn up before its last well-measured "
+      "averaging time, so it has no minimum to read");
   return warnings;
 }
 

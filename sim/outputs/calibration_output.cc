@@ -68,26 +68,31 @@ class CalibrationOutput : public OutputSink {
     if (params_.kalibr && imu)
       files_.emplace_back("imu" + suffix, KalibrImuYaml(calibration["imu"]));
     if (params_.kalibr && cameras) {
-      absl::StatusOr<std::string> text = KalibrCamchainYaml(calibration["cameras"]);
-      if (!text.ok()) {
-        return absl::Status(text.status().code(),
-                            absl::StrCat("calibration output: ", text.status().message(),
-                                         " (set \"kalibr\": false to skip Kalibr's files)"));
-      }
-      files_.emplace_back("camchain-imucam" + suffix, *std::move(text));
+      VISIM_RETURN_IF_ERROR(AddCameraChain("camchain-imucam" + suffix,
+                                           KalibrCamchainYaml(calibration["cameras"]), "kalibr",
+                                           "Kalibr's"));
     }
     if (params_.openvins && imu) {
       files_.emplace_back("kalibr_imu_chain" + suffix, OpenVinsImuChainYaml(calibration["imu"]));
     }
     if (params_.openvins && cameras) {
-      absl::StatusOr<std::string> text = OpenVinsImucamChainYaml(calibration["cameras"]);
-      if (!text.ok()) {
-        return absl::Status(text.status().code(),
-                            absl::StrCat("calibration output: ", text.status().message(),
-                                         " (set \"openvins\": false to skip OpenVINS's files)"));
-      }
-      files_.emplace_back("kalibr_imucam_chain" + suffix, *std::move(text));
+      VISIM_RETURN_IF_ERROR(AddCameraChain("kalibr_imucam_chain" + suffix,
+                                           OpenVinsImucamChainYaml(calibration["cameras"]),
+                                           "openvins", "OpenVINS's"));
     }
+    return absl::OkStatus();
+  }
+
+  // A camera chain file of one format, or the error that stops it (a lens the format cannot
+  // name), with the switch (`key`) that leaves that format's files out.
+  absl::Status AddCameraChain(const std::string& file, absl::StatusOr<std::string> text,
+                              const char* key, const char* whose) {
+    if (!text.ok()) {
+      return absl::Status(text.status().code(),
+                          absl::StrCat("calibration output: ", text.status().message(), " (set \"",
+                                       key, "\": false to skip ", whose, " files)"));
+    }
+    files_.emplace_back(file, *std::move(text));
     return absl::OkStatus();
   }
 

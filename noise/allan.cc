@@ -156,9 +156,9 @@ AllanNoiseFit FitAllanNoise(absl::Span<const AllanPoint> curve) {
   bool known_before_minimum = false, known_after_minimum = false;
   for (const AllanPoint& p : curve) {
     if (p.edf < kMinEdfForMinimum) continue;
-    const double white = best[0] / p.tau, floor = best[1], walk = best[2] * p.tau / 3.0;
-    fit.white_resolved |= best[0] > 0.0 && white > floor && white > walk;
-    fit.walk_resolved |= best[2] > 0.0 && walk > floor && walk > white;
+    const double white = best[0] / p.tau, flat = best[1], walk = best[2] * p.tau / 3.0;
+    fit.white_resolved |= best[0] > 0.0 && white > flat && white > walk;
+    fit.walk_resolved |= best[2] > 0.0 && walk > flat && walk > white;
     known_before_minimum |= p.tau < min_it->tau;
     known_after_minimum |= p.tau > min_it->tau;
   }

@@ -102,7 +102,7 @@ absl::StatusOr<std::vector<CalibratedCamera>> LoadCameras(const nlohmann::json& 
 
 // The lens's distortion coefficients in a four-coefficient format (radial-tangential or
 // equidistant): a lens without distortion (the pinhole) writes four zeros. `format` names the file
-// and the output that writes it, for the error.
+// for the error (the calibration output adds the switch that skips its files).
 absl::StatusOr<std::vector<double>> FourCoefficients(const CalibratedCamera& camera,
                                                      const char* format) {
   const std::vector<double> k = camera.lens->intrinsics();

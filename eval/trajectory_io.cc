@@ -63,7 +63,7 @@ absl::Status ParseFinite(const std::string& text, const std::string& where, cons
 
 // Parses `t x y z qx qy qz qw` from fields[0..7] of `line` with the checks of the header.
 absl::Status ParsePose(const DataLine& line, const std::string& where,
-                       double quaternion_norm_tolerance, StampedPose* pose) {
+                       double quaternion_norm_tolerance, StampedPose* pose, PoseFileNotes* notes) {
   if (!ParseSecondsExactly(line.fields[0], &pose->t)) {
     return absl::InvalidArgumentError(
         absl::StrCat(where, ": time '", line.fields[0], "' is not a number of seconds"));
@@ -79,6 +79,12 @@ absl::Status ParsePose(const DataLine& line, const std::string& where,
   if (!(std::abs(norm - 1.0) <= quaternion_norm_tolerance)) {
     return absl::InvalidArgumentError(
         absl::StrCat(where, ": ", QuaternionNormError(norm, quaternion_norm_tolerance)));
+  }
+  const double norm_error = std::abs(norm - 1.0);
+  if (norm_error > PoseFileOptions::kSilentQuaternionNormError) ++notes->renormalised_count;
+  if (norm_error > notes->worst_norm_error) {
+    notes->worst_norm_error = norm_error;
+    notes->worst_norm_line = line.number;
   }
   q.coeffs() /= norm;
   pose->q_GI = q;
@@ -204,7 +210,8 @@ absl::StatusOr<EvalTrajectory> ReadOpenVinsPathFile(const std::string& path,
           absl::StrCat(where, ": ", line.fields.size(), " columns, the first line has ", columns));
     }
     StampedPose pose;
-    VISIM_RETURN_IF_ERROR(ParsePose(line, where, options.quaternion_norm_tolerance, &pose));
+    VISIM_RETURN_IF_ERROR(
+        ParsePose(line, where, options.quaternion_norm_tolerance, &pose, &trajectory.notes));
     VISIM_RETURN_IF_ERROR(CheckIncreasing(trajectory.poses, pose, where));
     trajectory.poses.push_back(pose);
     if (columns == 20) {
@@ -240,7 +247,9 @@ absl::StatusOr<EvalTrajectory> ReadOpenVinsStateFile(const std::string& path,
     reordered.fields = {line.fields[0], line.fields[5], line.fields[6], line.fields[7],
                         line.fields[1], line.fields[2], line.fields[3], line.fields[4]};
     StampedPose pose;
-    VISIM_RETURN_IF_ERROR(ParsePose(reordered, where, options.quaternion_norm_tolerance, &pose));
+    reordered.number = line.number;
+    VISIM_RETURN_IF_ERROR(
+        ParsePose(reordered, where, options.quaternion_norm_tolerance, &pose, &trajectory.notes));
     VISIM_RETURN_IF_ERROR(CheckIncreasing(trajectory.poses, pose, where));
     trajectory.poses.push_back(pose);
   }
@@ -296,11 +305,13 @@ absl::StatusOr<EvalTrajectory> ReadTrajectory(const std::string& path, Trajector
   EvalTrajectory trajectory;
   switch (format) {
     case TrajectoryFormat::kTum: {
-      VISIM_ASSIGN_OR_RETURN(trajectory.poses, ReadPoseFile(path, "tum", options, nullptr));
+      VISIM_ASSIGN_OR_RETURN(trajectory.poses,
+                             ReadPoseFile(path, "tum", options, &trajectory.notes));
       return trajectory;
     }
     case TrajectoryFormat::kEuroc: {
-      VISIM_ASSIGN_OR_RETURN(trajectory.poses, ReadPoseFile(path, "euroc", options, nullptr));
+      VISIM_ASSIGN_OR_RETURN(trajectory.poses,
+                             ReadPoseFile(path, "euroc", options, &trajectory.notes));
       return trajectory;
     }
     case TrajectoryFormat::kOpenVinsPath:

@@ -23,6 +23,9 @@ struct EvalTrajectory {
   // Either empty or one entry per pose.
   std::vector<Eigen::Matrix3d> cov_orientation;  // [rad^2]
   std::vector<Eigen::Matrix3d> cov_position;     // [m^2]
+  // What the reader normalised: quaternions off unit by more than the silent 1e-3 (accepted
+  // under a raised tolerance), and the worst with its line.
+  PoseFileNotes notes;
 
   bool has_covariance() const { return !cov_position.empty(); }
 };

@@ -198,6 +198,10 @@ absl::StatusOr<std::vector<eval::RunEvaluation>> EvaluateEstimates(
     VISIM_ASSIGN_OR_RETURN(eval::EvalTrajectory estimate,
                            eval::ReadTrajectory(visim::cli::ResolveUserPath(in.est_paths[k]),
                                                 in.est_format, std_path, in.est_reading));
+    if (const std::string w = visim::NormalisedQuaternionsWarning(in.est_paths[k], estimate.notes);
+        !w.empty()) {
+      std::fprintf(stderr, "%s: warning: %s\n", kTool, w.c_str());
+    }
     auto run = eval::EvaluateRun(ground_truth, estimate, in.options);
     if (!run.ok()) {
       return absl::Status(run.status().code(),
@@ -289,6 +293,11 @@ int Run(int argc, char** argv) {
   auto ground_truth = eval::ReadTrajectory(visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_gt)),
                                            in->gt_format, "", in->gt_reading);
   if (!ground_truth.ok()) return visim::cli::Fail(kTool, ground_truth.status());
+  if (const std::string w =
+          visim::NormalisedQuaternionsWarning(absl::GetFlag(FLAGS_gt), ground_truth->notes);
+      !w.empty()) {
+    std::fprintf(stderr, "%s: warning: %s\n", kTool, w.c_str());
+  }
   auto runs = EvaluateEstimates(*in, *ground_truth);
   if (!runs.ok()) return visim::cli::Fail(kTool, runs.status());
   const eval::MonteCarloResult aggregate = eval::AggregateRuns(*runs, in->options.confidence);

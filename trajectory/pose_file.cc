@@ -13,6 +13,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
 #include "base/echo.h"
@@ -365,6 +366,15 @@ absl::StatusOr<std::vector<StampedPose>> ReadPoses(const std::string& path,
 bool IsWholeNumber(absl::string_view token) {
   return !token.empty() &&
          std::all_of(token.begin(), token.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+std::string NormalisedQuaternionsWarning(const std::string& path, const PoseFileNotes& notes) {
+  if (notes.renormalised_count == 0) return "";
+  return absl::StrFormat(
+      "%s:%d: %d quaternions were off unit by more than %g and were normalised; the worst, "
+      "| |q| - 1 | = %.3g, is on this line",
+      path, notes.worst_norm_line, notes.renormalised_count,
+      PoseFileOptions::kSilentQuaternionNormError, notes.worst_norm_error);
 }
 
 std::string QuaternionNormError(double norm, double tolerance) {

@@ -39,6 +39,10 @@ struct PoseFileNotes {
   int worst_norm_line = 0;        // its line
 };
 
+// The warning for a file `path` whose reader normalised quaternions beyond the silent bound
+// (notes.renormalised_count > 0), naming the worst line; empty when it normalised none.
+std::string NormalisedQuaternionsWarning(const std::string& path, const PoseFileNotes& notes);
+
 // Reads a TUM / OpenVINS pose file: `t x y z qx qy qz qw` per line, space separated, `#`
 // comments, extra trailing columns ignored; `t` in seconds, parsed exactly to nanoseconds.
 // Errors name the file and line: a non-finite value, a time that does not increase, a quaternion

@@ -109,11 +109,7 @@ absl::StatusOr<std::vector<StampedPose>> ReadSplineInput(const SplineInputParams
   VISIM_ASSIGN_OR_RETURN(std::vector<StampedPose> poses,
                          ReadPoseFile(params.file, params.format, options, &notes->pose_file));
   if (notes->pose_file.renormalised_count > 0) {
-    notes->warnings.push_back(absl::StrFormat(
-        "%s:%d: %d quaternions were off unit by more than %g and were normalised; the worst, "
-        "| |q| - 1 | = %.3g, is on this line",
-        params.file, notes->pose_file.worst_norm_line, notes->pose_file.renormalised_count,
-        PoseFileOptions::kSilentQuaternionNormError, notes->pose_file.worst_norm_error));
+    notes->warnings.push_back(NormalisedQuaternionsWarning(params.file, notes->pose_file));
   }
   return poses;
 }

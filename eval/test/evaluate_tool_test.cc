@@ -244,6 +244,10 @@ TEST_F(EvaluateToolTest, QuaternionNormToleranceIsAFlag) {
     r = Run({"--gt=" + TempPath("gt.txt"), "--est=" + est, "--format=" + format, "--plot=false",
              "--quaternion_norm_tolerance=0.02", "--out=" + TempPath("out_q_" + format)});
     EXPECT_EQ(r.exit_code, 0) << r.err;
+    // Accepted, and said so, as simulate says it of a scene's pose file.
+    EXPECT_THAT(r.err, HasSubstr("warning: " + est + ":"));
+    EXPECT_THAT(
+        r.err, HasSubstr(": 400 quaternions were off unit by more than 0.001 and were normalised"));
   }
   // Normalised, the scaled quaternions are the ground truth's again: orientation error at
   // rounding level (ate_ori_deg, the sixth column), not the 0.57 degrees of a 1 % scale read raw.

@@ -75,18 +75,10 @@ absl::Status ParsePose(const DataLine& line, const std::string& where,
   }
   pose->p_GI = Eigen::Vector3d(v[0], v[1], v[2]);
   Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
-  const double norm = q.norm();
-  if (!(std::abs(norm - 1.0) <= quaternion_norm_tolerance)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(where, ": ", QuaternionNormError(norm, quaternion_norm_tolerance)));
+  if (absl::Status s = NormaliseQuaternion(quaternion_norm_tolerance, line.number, &q, notes);
+      !s.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat(where, ": ", s.message()));
   }
-  const double norm_error = std::abs(norm - 1.0);
-  if (norm_error > PoseFileOptions::kSilentQuaternionNormError) ++notes->renormalised_count;
-  if (norm_error > notes->worst_norm_error) {
-    notes->worst_norm_error = norm_error;
-    notes->worst_norm_line = line.number;
-  }
-  q.coeffs() /= norm;
   pose->q_GI = q;
   return absl::OkStatus();
 }

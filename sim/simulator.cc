@@ -451,10 +451,9 @@ std::vector<std::string> Simulator::Warnings() const {
   }
   // The ASL (EuRoC) format's stamps are unsigned nanoseconds: Kalibr's bag maker and readers that
   // parse them as uint64 refuse a negative one, which a trajectory with times before 0 gives.
-  TimeNs first_stamp = start_time_;
-  for (int cam = 0; rig_ != nullptr && cam < rig_->num_cameras(); ++cam) {
-    first_stamp = std::min(first_stamp, start_time_ - rig_->camera(cam).time_offset_ns());
-  }
+  const TimeNs first_stamp = scene_.cameras.has_value()
+                                 ? scene_.cameras->StampRange(context_.simulated).begin
+                                 : start_time_;
   if (first_stamp < 0) {
     warnings.push_back(absl::StrCat(
         "the run's first stamp is ", NanosToSeconds(first_stamp),

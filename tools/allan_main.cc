@@ -230,9 +230,7 @@ absl::Status Plot(const char* argv0, const std::string& curve_csv, const std::st
 bool RisesFromTheStart(const std::vector<visim::AllanPoint>& curve) {
   size_t decade = 0;
   while (decade + 1 < curve.size() && curve[decade].tau < 10.0 * curve[0].tau) ++decade;
-  return decade > 0 && curve[0].adev > 0.0 && curve[decade].adev > 0.0 &&
-         std::log(curve[decade].adev / curve[0].adev) / std::log(curve[decade].tau / curve[0].tau) >
-             0.0;
+  return decade > 0 && curve[0].adev > 0.0 && curve[decade].adev > curve[0].adev;
 }
 
 // What the fits of the six channels cannot show, one line each for stderr, and the fits marked so
@@ -377,7 +375,7 @@ int Run(int argc, char** argv) {
       "\"none\" it only marks where white noise meets the random walk, not a bias instability.\n"
       "B configured: the steady-state sigma of the noise chain's gauss_markov bias, which the\n"
       "minimum matches only roughly (a Gauss-Markov bias gives a bump, not a floor).\n"
-      "\"-\": not known for a log.\n");
+      "\"-\": not known for a log, or not resolved by the record (the warnings say why).\n");
   std::printf("(u = rad/s for gyro, m/s^2 for accel)\n");
   for (const std::string& warning : warnings) {
     std::fprintf(stderr, "%s: warning: %s\n", kTool, warning.c_str());
@@ -400,25 +398,20 @@ int Run(int argc, char** argv) {
            "configured_white_density,configured_random_walk,configured_bias_instability\n";
     // Empty cells for what is unknown (a log's configuration), not resolved (FitWarnings) or
     // absent (no bias-instability process configured): pandas reads them as NaN.
-    const auto cell = [&](const double* values, int c) {
-      return signal->configured_known ? visim::DoubleText(values[c]) : std::string();
-    };
-    const auto positive = [](double v) { return v > 0.0 ? visim::DoubleText(v) : std::string(); };
-    const auto configured_b_cell = [&](int c) {
-      return signal->configured_known ? positive(signal->configured_bias_instability[c])
-                                      : std::string();
-    };
     const auto resolved = [](double v, bool known) {
       return known ? visim::DoubleText(v) : std::string();
     };
+    const bool configured = signal->configured_known;
     for (int c = 0; c < 6; ++c) {
       const visim::AllanNoiseFit& f = fits[c];
       fit << absl::StrJoin({std::string(kChannels[c]), resolved(f.white_density, f.white_resolved),
                             resolved(f.random_walk, f.walk_resolved),
                             resolved(f.bias_instability, f.minimum_resolved),
                             resolved(f.bias_instability_tau, f.minimum_resolved),
-                            cell(signal->configured_white, c), cell(signal->configured_walk, c),
-                            configured_b_cell(c)},
+                            resolved(signal->configured_white[c], configured),
+                            resolved(signal->configured_walk[c], configured),
+                            resolved(signal->configured_bias_instability[c],
+                                     configured && signal->configured_bias_instability[c] > 0.0)},
                            ",")
           << "\n";
     }

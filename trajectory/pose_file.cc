@@ -319,17 +319,11 @@ absl::StatusOr<std::vector<StampedPose>> ReadPoses(const std::string& path,
                                 poses.back().t, " ns, line ", previous_line, ")"));
     }
     Eigen::Quaterniond q(raw.q_xyzw[3], raw.q_xyzw[0], raw.q_xyzw[1], raw.q_xyzw[2]);
-    const double norm = q.norm();
-    const double norm_error = std::abs(norm - 1.0);
-    if (!(norm_error <= options.quaternion_norm_tolerance)) {
-      return error(QuaternionNormError(norm, options.quaternion_norm_tolerance));
+    if (absl::Status s =
+            NormaliseQuaternion(options.quaternion_norm_tolerance, line_number, &q, notes);
+        !s.ok()) {
+      return error(s.message());
     }
-    if (norm_error > PoseFileOptions::kSilentQuaternionNormError) ++notes->renormalised_count;
-    if (norm_error > notes->worst_norm_error) {
-      notes->worst_norm_error = norm_error;
-      notes->worst_norm_line = line_number;
-    }
-    q.coeffs() /= norm;
     StampedPose pose;
     pose.t = raw.t;
     pose.q_GI = q;
@@ -377,11 +371,23 @@ std::string NormalisedQuaternionsWarning(const std::string& path, const PoseFile
       PoseFileOptions::kSilentQuaternionNormError, notes.worst_norm_error);
 }
 
-std::string QuaternionNormError(double norm, double tolerance) {
+absl::Status NormaliseQuaternion(double tolerance, int line, Eigen::Quaterniond* q,
+                                 PoseFileNotes* notes) {
+  const double norm = q->norm();
   const double defect = std::abs(norm - 1.0);
-  return absl::StrCat(
-      "quaternion norm ", norm, " is off unit by ", defect, ", more than the tolerance ", tolerance,
-      defect <= 0.1 ? " (quaternion_norm_tolerance accepts and normalises such rows)" : "");
+  if (!(defect <= tolerance)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "quaternion norm ", norm, " is off unit by ", defect, ", more than the tolerance ",
+        tolerance,
+        defect <= 0.1 ? " (quaternion_norm_tolerance accepts and normalises such rows)" : ""));
+  }
+  if (defect > PoseFileOptions::kSilentQuaternionNormError) ++notes->renormalised_count;
+  if (defect > notes->worst_norm_error) {
+    notes->worst_norm_error = defect;
+    notes->worst_norm_line = line;
+  }
+  q->coeffs() /= norm;
+  return absl::OkStatus();
 }
 
 bool IsWholeNanoseconds(absl::string_view token) {

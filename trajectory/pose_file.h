@@ -56,9 +56,12 @@ absl::StatusOr<std::vector<StampedPose>> ReadTumPoseFile(const std::string& path
 absl::StatusOr<std::vector<StampedPose>> ReadEurocPoseFile(const std::string& path,
                                                            size_t min_poses = 2);
 
-// The error for a quaternion whose norm is off unit by more than `tolerance`: the norm, its
-// defect (visible when the norm rounds to 1) and, for a defect up to 0.1, the key that accepts it.
-std::string QuaternionNormError(double norm, double tolerance);
+// A pose reader's quaternion check: InvalidArgument (without file and line, which the caller
+// adds) when |q|'s defect | |q| - 1 | exceeds `tolerance`, naming the norm, the defect (visible
+// when the norm rounds to 1) and, for a defect up to 0.1, the key that accepts it; else `q`
+// divided by its norm, and a defect beyond the silent bound noted against `line` in `notes`.
+absl::Status NormaliseQuaternion(double tolerance, int line, Eigen::Quaterniond* q,
+                                 PoseFileNotes* notes);
 
 // One or more ASCII digits and nothing else: a whole-number stamp (EuRoC's nanoseconds, or a TUM
 // time in another unit).

@@ -275,14 +275,10 @@ absl::Status RosbagOutput::Open(const OutputContext& context) {
   // Every stamp lies in the simulated span, frames' shifted by their camera's time offset
   // (t_cam = t_imu - offset): one outside ros::Time would fail the bag mid-run, after the run's
   // time was spent, so the span is checked first.
-  TimeNs first = context.simulated.begin, last = context.simulated.end;
-  if (context.cameras != nullptr) {
-    for (const CameraParams& camera : context.cameras->cameras) {
-      const TimeNs offset = SecondsToNanos(camera.time_offset_s);
-      first = std::min(first, context.simulated.begin - offset);
-      last = std::max(last, context.simulated.end - offset);
-    }
-  }
+  const TimeRange stamps = context.cameras != nullptr
+                               ? context.cameras->StampRange(context.simulated)
+                               : context.simulated;
+  const TimeNs first = stamps.begin, last = stamps.end;
   ros::Time unused;
   if (!ToRosTime(first, &unused) || !ToRosTime(last, &unused)) {
     return absl::InvalidArgumentError(absl::StrCat(

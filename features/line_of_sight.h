@@ -16,10 +16,11 @@ namespace visim {
 class LineOfSight {
  public:
   virtual ~LineOfSight() = default;
-  // clear[i] = 1 where no surface lies between `from` and points[i], else 0. A point on a
-  // surface does not hide itself: the segment ends a small fraction of its length short of the
-  // point. Called from several threads at once.
-  virtual void Test(const Eigen::Vector3d& from, absl::Span<const Eigen::Vector3d> points,
+  // clear[i] = 1 where no surface lies between from[i] and points[i], else 0; `from` holds one
+  // point per point, or one for them all. A point on a surface does not hide itself: the segment
+  // ends a small fraction of its length short of the point. Called from several threads at once.
+  virtual void Test(absl::Span<const Eigen::Vector3d> from,
+                    absl::Span<const Eigen::Vector3d> points,
                     std::vector<uint8_t>* clear) const = 0;
 };
 

@@ -259,7 +259,7 @@ size_t VisibilityQuery::FindInto(const FeatureMap& map, const Eigen::Matrix3d& R
 void VisibilityQuery::RemoveHidden(const FeatureMap& map, const Eigen::Vector3d& p_GC) {
   sight_points_.resize(num_visible_);
   for (size_t i = 0; i < num_visible_; ++i) sight_points_[i] = map.position(visible_[i].index);
-  limits_.line_of_sight->Test(p_GC, sight_points_, &sight_clear_);
+  limits_.line_of_sight->Test(absl::MakeConstSpan(&p_GC, 1), sight_points_, &sight_clear_);
   size_t kept = 0;
   for (size_t i = 0; i < num_visible_; ++i) {
     if (sight_clear_[i] != 0) visible_[kept++] = visible_[i];

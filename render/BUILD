@@ -57,6 +57,7 @@ cc_library(
     srcs = ["embree_scene.cc"],
     hdrs = ["embree_scene.h"],
     deps = [
+        "//base:status",
         "//features:line_of_sight",
         "//world",
         "@absl",

@@ -5,6 +5,7 @@
 
 #include "Eigen/Geometry"
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 
 namespace visim {
 
@@ -51,29 +52,33 @@ absl::StatusOr<std::unique_ptr<EmbreeScene>> EmbreeScene::Create(const World& wo
   return out;
 }
 
-void EmbreeScene::Test(const Eigen::Vector3d& from, absl::Span<const Eigen::Vector3d> points,
+void EmbreeScene::Test(absl::Span<const Eigen::Vector3d> from,
+                       absl::Span<const Eigen::Vector3d> points,
                        std::vector<uint8_t>* clear) const {
+  VISIM_CHECK(from.size() == 1 || from.size() == points.size())
+      << from.size() << " ray origins for " << points.size() << " points";
   clear->assign(points.size(), 0);
+  const bool one_origin = from.size() == 1;
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   alignas(64) RTCRay16 rays;
   alignas(64) int valid[16];
-  const Eigen::Vector3f origin = from.cast<float>();
   for (size_t begin = 0; begin < points.size(); begin += 16) {
     const size_t count = std::min<size_t>(16, points.size() - begin);
     for (size_t i = 0; i < 16; ++i) {
       valid[i] = 0;
       if (i >= count) continue;
-      const Eigen::Vector3f to = (points[begin + i] - from).cast<float>();
+      const Eigen::Vector3d& origin = from[one_origin ? 0 : begin + i];
+      const Eigen::Vector3f to = (points[begin + i] - origin).cast<float>();
       const float distance = to.norm();
       if (!(distance > 0.0f)) {
         (*clear)[begin + i] = 1;  // at the camera centre: nothing in between
         continue;
       }
       valid[i] = -1;
-      rays.org_x[i] = origin.x();
-      rays.org_y[i] = origin.y();
-      rays.org_z[i] = origin.z();
+      rays.org_x[i] = static_cast<float>(origin.x());
+      rays.org_y[i] = static_cast<float>(origin.y());
+      rays.org_z[i] = static_cast<float>(origin.z());
       rays.dir_x[i] = to.x() / distance;
       rays.dir_y[i] = to.y() / distance;
       rays.dir_z[i] = to.z() / distance;

@@ -35,7 +35,7 @@ class EmbreeScene : public LineOfSight {
     return normals_[surface][triangle];
   }
 
-  void Test(const Eigen::Vector3d& from, absl::Span<const Eigen::Vector3d> points,
+  void Test(absl::Span<const Eigen::Vector3d> from, absl::Span<const Eigen::Vector3d> points,
             std::vector<uint8_t>* clear) const override;
 
  private:

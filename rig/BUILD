@@ -35,6 +35,7 @@ cc_library(
         "//camera:camera_model",
         "//features:feature_map",
         "//features:feature_map_generator",
+        "//features:line_of_sight",
         "//features:visibility",
         "//noise:random_stream",
         "//plugins:config",

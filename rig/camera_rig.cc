@@ -138,6 +138,7 @@ std::vector<TimeNs> CameraRig::FrameStamps(int cam, TimeNs imu_begin, TimeNs imu
 }
 
 void CameraRig::SetLineOfSight(const LineOfSight* line_of_sight) {
+  line_of_sight_ = line_of_sight;
   for (CameraState& state : cameras_) {
     VISIM_CHECK(state.lookahead == nullptr) << "SetLineOfSight after StartLookahead";
     state.query->set_line_of_sight(line_of_sight);
@@ -208,8 +209,8 @@ void CameraRig::SetRowTiming(int cam, double line_delay_s, double stamp_row) {
 }
 
 void CameraRig::ShiftToRowTimes(int cam, TimeNs t_cam, const Trajectory& trajectory,
-                                const FeatureMap& map, std::vector<CameraObservation>* out) const {
-  const CameraState& state = cameras_[cam];
+                                const FeatureMap& map, std::vector<CameraObservation>* out) {
+  CameraState& state = cameras_[cam];
   const RigCamera& c = *state.camera;
   const TimeNs t_imu = ImuTime(cam, t_cam);
   // The row a point lands on depends on the pose at that row's time: a fixed point, found by
@@ -220,6 +221,8 @@ void CameraRig::ShiftToRowTimes(int cam, TimeNs t_cam, const Trajectory& traject
   constexpr double kConvergedPx = 1e-9;
   Kinematics k;
   size_t kept = 0;
+  state.row_centres.clear();
+  state.row_points.clear();
   for (CameraObservation& o : *out) {
     const Eigen::Vector3d& p_G = map.position(params_.PointIndex(map, o.feature_id));
     Eigen::Vector2d uv = o.uv_true;
@@ -249,6 +252,19 @@ void CameraRig::ShiftToRowTimes(int cam, TimeNs t_cam, const Trajectory& traject
     o.uv_true = uv;
     o.uv_noisy = uv + noise;
     (*out)[kept++] = o;
+    if (line_of_sight_ != nullptr) {
+      // k is the pose uv was projected from.
+      state.row_centres.push_back(k.p_GI + k.R_GI * c.p_IC());
+      state.row_points.push_back(p_G);
+    }
+  }
+  out->resize(kept);
+  // The selection saw the world from the stamp's camera centre; the rows see it from their own.
+  if (line_of_sight_ == nullptr || out->empty()) return;
+  line_of_sight_->Test(state.row_centres, state.row_points, &state.row_clear);
+  kept = 0;
+  for (size_t i = 0; i < out->size(); ++i) {
+    if (state.row_clear[i] != 0) (*out)[kept++] = (*out)[i];
   }
   out->resize(kept);
 }

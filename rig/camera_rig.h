@@ -36,6 +36,7 @@
 #include "camera/camera_model.h"
 #include "features/feature_map.h"
 #include "features/feature_map_generator.h"
+#include "features/line_of_sight.h"
 #include "features/visibility.h"
 #include "noise/random_stream.h"
 #include "plugins/config_errors.h"
@@ -199,7 +200,8 @@ class CameraRig {
   // of a frame is exposed at ImuTime + (v - stamp_row) * line_delay_s. Observe() then reports each
   // point it selects where that camera's rows see it, at the time of the row it lands on, so that
   // the features are where the images show them; a point that leaves the image (or the depth
-  // limits) at its row's time is dropped. A line delay of 0 (the default) is a global shutter.
+  // limits) at its row's time, or that the world hides from the camera centre of that time
+  // (SetLineOfSight), is dropped. A line delay of 0 (the default) is a global shutter.
   void SetRowTiming(int cam, double line_delay_s, double stamp_row);
 
   // Computes the visibility of camera `cam`'s frames stamped `stamps` (camera clock, in the order
@@ -233,6 +235,11 @@ class CameraRig {
     size_t last_visible = 0;
     double line_delay_s = 0.0;  // SetRowTiming
     double stamp_row = 0.0;
+    // ShiftToRowTimes' scratch: each shifted point's camera centre at its row's time, the point,
+    // and whether the world leaves the segment between them clear.
+    std::vector<Eigen::Vector3d> row_centres;
+    std::vector<Eigen::Vector3d> row_points;
+    std::vector<uint8_t> row_clear;
     // Selection scratch, reused: the visible points sorted by slot (the lowest-id rule sorts by
     // id), each point's slot, the first position of each slot in `order`, the next free position
     // of each slot while sorting, then the next point of each bucket while taking, and the buckets
@@ -250,12 +257,13 @@ class CameraRig {
   // Moves the observations `out` of camera `cam`'s frame stamped `t_cam` to the times of the rows
   // they land on (SetRowTiming), keeping each one's noise draw.
   void ShiftToRowTimes(int cam, TimeNs t_cam, const Trajectory& trajectory, const FeatureMap& map,
-                       std::vector<CameraObservation>* out) const;
+                       std::vector<CameraObservation>* out);
 
   // CameraRigParams::selection, decided once at Create.
   enum class SelectionRule { kSpread, kLowestId };
 
   double stopped_lookahead_cpu_s_ = 0.0;
+  const LineOfSight* line_of_sight_ = nullptr;  // SetLineOfSight
 
   explicit CameraRig(const CameraRigParams& params)
       : params_(params),

@@ -2,7 +2,7 @@
 // listed frame (read back by OpenCV's imread), byte-identical for 1 and 2 render threads and run
 // to run; the in-process stream hands out the same frames' images; the from_world map lies on
 // the world's surfaces; points hidden behind a mesh's surfaces are not observed (the features are
-// those the images show, and where a rolling shutter's rows show them); a render block without a
+// those the images show, and where and whether a rolling shutter's rows show them); a render block without a
 // world is a config error.
 
 #include <algorithm>
@@ -74,13 +74,21 @@ struct SightRun {
   int depth_disagrees = 0;  // observations whose rendered depth is not the point's depth
 };
 
+struct SightScene {
+  double panel_y = 3.0;
+  bool lookahead = true;
+  double period_s = 40.0;     // of the circle
+  double line_delay_s = 0.0;  // rolling shutter: row r at the stamp + r * line_delay_s
+};
+
 // 2 s on a circle of radius 0.5 m around (0, 0, 1.5), the camera looking along the heading
 // (+y at the start, towards the wall), rendering depth.
-SightRun RunWallAndPanel(double panel_y, bool lookahead) {
-  const std::string dir = TempDir(absl::StrCat("sight_", panel_y, "_", lookahead));
-  const nlohmann::json json = {
+SightRun RunWallAndPanel(const SightScene& s) {
+  const std::string dir = TempDir(
+      absl::StrCat("sight_", s.panel_y, "_", s.lookahead, "_", s.period_s, "_", s.line_delay_s));
+  nlohmann::json json = {
       {"trajectory",
-       {{"type", "circle"}, {"radius_m", 0.5}, {"period_s", 40.0}, {"duration_s", 2.0}}},
+       {{"type", "circle"}, {"radius_m", 0.5}, {"period_s", s.period_s}, {"duration_s", 2.0}}},
       {"imu", {{"rate_hz", 200}}},
       {"cameras",
        {{"cameras",
@@ -98,14 +106,17 @@ SightRun RunWallAndPanel(double panel_y, bool lookahead) {
         {"max_depth", 10.0}}},
       {"camera_rate_hz", 10},
       {"start_distance_m", 0.0},
-      {"world", {{"type", "obj_mesh"}, {"file", WriteWallAndPanel(dir, panel_y)}}},
+      {"world", {{"type", "obj_mesh"}, {"file", WriteWallAndPanel(dir, s.panel_y)}}},
       {"feature_map", {{"type", "from_world"}}},
       {"render", {{"type", "embree"}, {"depth", true}}},
       {"outputs", nlohmann::json::array()}};
+  if (s.line_delay_s > 0.0) {
+    json["render"]["effects"] = {{"line_delay_s", s.line_delay_s}, {"stamp_row", "first"}};
+  }
   auto scene = ReadScene(json, "sight test", "");
   EXPECT_TRUE(scene.ok()) << scene.status().message();
   SimulatorOptions options;
-  options.camera_lookahead = lookahead;
+  options.camera_lookahead = s.lookahead;
   auto sim = Simulator::Create(*scene, options);
   EXPECT_TRUE(sim.ok()) << sim.status().message();
   SightRun run;
@@ -113,11 +124,14 @@ SightRun RunWallAndPanel(double panel_y, bool lookahead) {
   while ((*sim)->Next(&event)) {
     if (event.frame == nullptr) continue;
     EXPECT_NE(event.image, nullptr);
-    const double angle = 2 * M_PI * 1e-9 * static_cast<double>(event.frame->t_imu) / 40.0;
-    const Eigen::Vector3d centre(0.5 * std::cos(angle), 0.5 * std::sin(angle), 1.5);
-    const Eigen::Vector3d forward(-std::sin(angle), std::cos(angle), 0.0);
     for (const CameraObservation& o : *event.frame->observations) {
       ++run.observations;
+      // The pose of the row the point lands on.
+      const double t_row =
+          1e-9 * static_cast<double>(event.frame->t_imu) + o.uv_true.y() * s.line_delay_s;
+      const double angle = 2 * M_PI * t_row / s.period_s;
+      const Eigen::Vector3d centre(0.5 * std::cos(angle), 0.5 * std::sin(angle), 1.5);
+      const Eigen::Vector3d forward(-std::sin(angle), std::cos(angle), 0.0);
       // Where the line of sight crosses y = 3, if it does before the point.
       const OutputContext& context = (*sim)->output_context();
       const int64_t point = context.cameras->PointIndex(*context.map, o.feature_id);
@@ -144,7 +158,7 @@ SightRun RunWallAndPanel(double panel_y, bool lookahead) {
 
 TEST(E2eRender, PointsHiddenBehindTheWorldAreNotObserved) {
   // The panel behind the camera: the wall's points in the panel's place are observed.
-  const SightRun open = RunWallAndPanel(-3.0, true);
+  const SightRun open = RunWallAndPanel({.panel_y = -3.0});
   EXPECT_GT(open.observations, 1000);
   EXPECT_GT(open.behind_panel, 100);
   // Every observation has the depth the image shows at its pixel, but for a few at an edge (the
@@ -155,12 +169,28 @@ TEST(E2eRender, PointsHiddenBehindTheWorldAreNotObserved) {
   // The panel in front of the wall: none of them, with and without the camera lookahead.
   for (bool lookahead : {true, false}) {
     SCOPED_TRACE(lookahead ? "lookahead" : "no lookahead");
-    const SightRun hidden = RunWallAndPanel(3.0, lookahead);
+    const SightRun hidden = RunWallAndPanel({.lookahead = lookahead});
     EXPECT_GT(hidden.observations, 500);
     EXPECT_EQ(hidden.behind_panel, 0);
     EXPECT_LE(hidden.depth_disagrees, hidden.observations / 200);
     std::printf("panel in view: %d observations, %d behind the panel, %d off depth\n",
                 hidden.observations, hidden.behind_panel, hidden.depth_disagrees);
+  }
+}
+
+// With a rolling shutter, a point is hidden or not from where the camera is at the time of its
+// row: on a fast turn (a quarter turn a second) the panel's edges sweep over the wall's points
+// within a frame, and the points its edge covers at their rows' times are not observed.
+TEST(E2eRender, RollingShutterHidesPointsFromTheCameraAtTheirRowTime) {
+  for (bool lookahead : {true, false}) {
+    SCOPED_TRACE(lookahead ? "lookahead" : "no lookahead");
+    const SightRun rolling =
+        RunWallAndPanel({.lookahead = lookahead, .period_s = 8.0, .line_delay_s = 2e-4});
+    EXPECT_GT(rolling.observations, 500);
+    EXPECT_EQ(rolling.behind_panel, 0);
+    EXPECT_LE(rolling.depth_disagrees, rolling.observations / 200);
+    std::printf("rolling shutter: %d observations, %d behind the panel, %d off depth\n",
+                rolling.observations, rolling.behind_panel, rolling.depth_disagrees);
   }
 }
 

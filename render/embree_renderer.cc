@@ -14,11 +14,13 @@
 //
 // With `depth` or `flow`, one more ray per pixel centre at the row's stamp pose gives the
 // ground-truth geometry (image_renderer.h); the flow's visibility test in the next frame is an
-// occlusion ray from the next camera centre to the surface point.
+// occlusion ray from the next camera centre to the surface point (with a rolling shutter, the
+// centre at the time of the next frame's row the point lands on).
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -91,6 +93,27 @@ inline float MipLevelOf(float x) {
 struct Pose {
   Eigen::Matrix3f R_GC;
   Eigen::Vector3f p_GC;
+};
+
+// The next frame's camera pose at a fractional row y, for the flow of a rolling shutter, whose
+// rows see a point at the time of the row it lands on. Within the image it interpolates the
+// poses of the rows on either side (one line delay apart, tens of microseconds, over which the
+// linear blend is exact to float precision); beyond it, it asks `exact` (the trajectory).
+struct NextFrameRows {
+  const Pose* rows = nullptr;  // one per image row
+  int height = 0;
+  std::function<bool(double y, Pose* pose)> exact;
+
+  bool At(double y, Pose* pose) const {
+    if (!(y >= 0.0 && y <= height - 1)) return exact(y, pose);
+    const int r = std::min(static_cast<int>(y), std::max(0, height - 2));
+    const float f = static_cast<float>(y - r);
+    const Pose& a = rows[r];
+    const Pose& b = rows[std::min(r + 1, height - 1)];
+    pose->R_GC = a.R_GC + f * (b.R_GC - a.R_GC);
+    pose->p_GC = a.p_GC + f * (b.p_GC - a.p_GC);
+    return true;
+  }
 };
 
 // Fills the rays of samples [k0, k0 + kPacket) of row `r` seen from `pose` (lanes past the row's
@@ -356,7 +379,7 @@ class EmbreeRenderer : public ImageRenderer {
       pose->p_GC = (kin.p_GI + kin.R_GI * camera.p_IC).cast<float>();
       return true;
     };
-    auto row_time = [&](int r, double offset_s) {
+    auto row_time = [&](double r, double offset_s) {
       return t_imu + static_cast<TimeNs>(
                          std::llround(((r - stamp_row) * fx.line_delay_s + offset_s) * 1e9));
     };
@@ -372,16 +395,24 @@ class EmbreeRenderer : public ImageRenderer {
     // frame past the trajectory's end has no flow (all NaN) rather than ending the camera.
     const bool geometry = params_.depth || params_.flow;
     bool has_next = params_.flow;
+    const double period_s = 1e-9 * static_cast<double>(camera.frame_period_ns);
     if (geometry) {
       stamp_poses_.resize(pose_rows);
       next_poses_.resize(params_.flow ? pose_rows : 0);
       for (int r = 0; r < pose_rows; ++r) {
         if (!camera_pose(row_time(r, 0.0), &stamp_poses_[r])) return false;
         if (has_next) {
-          has_next = camera_pose(row_time(r, 1e-9 * static_cast<double>(camera.frame_period_ns)),
-                                 &next_poses_[r]);
+          has_next = camera_pose(row_time(r, period_s), &next_poses_[r]);
         }
       }
+    }
+    NextFrameRows next_rows;
+    if (has_next && rolling) {
+      next_rows.rows = next_poses_.data();
+      next_rows.height = h;
+      next_rows.exact = [&](double y, Pose* pose) {
+        return camera_pose(row_time(y, period_s), pose);
+      };
     }
     const size_t pixels = static_cast<size_t>(w) * h;
     out->depth_m.assign(params_.depth ? pixels : 0, 0.0f);
@@ -409,7 +440,8 @@ class EmbreeRenderer : public ImageRenderer {
         if (geometry) {
           const int pose_row = rolling ? r : 0;
           GeometryRow(state.centre_rays != nullptr ? *state.centre_rays : rays, *camera.lens, r,
-                      stamp_poses_[pose_row], has_next ? &next_poses_[pose_row] : nullptr, out);
+                      stamp_poses_[pose_row], has_next ? &next_poses_[pose_row] : nullptr,
+                      next_rows.rows != nullptr ? &next_rows : nullptr, out);
         }
       }
     });
@@ -610,9 +642,10 @@ class EmbreeRenderer : public ImageRenderer {
   }
 
   // Depth and flow of row `r`'s pixel centres (`rays` has one sample per pixel) seen from
-  // `stamp`; the flow to `next` (null: no next frame, the flow stays NaN).
+  // `stamp`; the flow to `next` (null: no next frame, the flow stays NaN), or with a rolling
+  // shutter (`next_rows` not null) to where the next frame's rows see each point.
   void GeometryRow(const CameraRays& rays, const CameraModel& lens, int r, const Pose& stamp,
-                   const Pose* next, RenderedImage* out) const {
+                   const Pose* next, const NextFrameRows* next_rows, RenderedImage* out) const {
     const int w = rays.width();
     float* depth =
         out->depth_m.empty() ? nullptr : out->depth_m.data() + static_cast<size_t>(r) * w;
@@ -626,6 +659,14 @@ class EmbreeRenderer : public ImageRenderer {
     alignas(64) int valid[kPacket];
     alignas(64) int visible[kPacket];
     Eigen::Vector2d uv_next[kPacket];
+    Pose landing;  // the next frame's pose at the row a point lands on
+    // Per lane, where the last packet's point landed and how far from the one before: the flow is
+    // smooth along a row, so that extrapolated is within a small fraction of a row of this
+    // pixel's, and one projection mostly confirms it. Per lane, not from the pixel just before,
+    // so that the lanes' projections do not wait for one another.
+    double landing_row[kPacket], landing_step[kPacket];
+    std::fill(landing_row, landing_row + kPacket, static_cast<double>(r));
+    std::fill(landing_step, landing_step + kPacket, 0.0);
     for (int c0 = 0; c0 < w; c0 += kPacket) {
       const int count = FillPacket(rays, r, c0, stamp, &packet, valid);
       rtcIntersect16(valid, scene_->scene(), &context, &packet);
@@ -641,17 +682,27 @@ class EmbreeRenderer : public ImageRenderer {
         const Eigen::Vector3f p_G(packet.ray.org_x[i] + range * packet.ray.dir_x[i],
                                   packet.ray.org_y[i] + range * packet.ray.dir_y[i],
                                   packet.ray.org_z[i] + range * packet.ray.dir_z[i]);
-        const Eigen::Vector3f to_point = p_G - next->p_GC;
-        const Eigen::Vector3d p_C_next = (next->R_GC.transpose() * to_point).cast<double>();
-        if (!lens.Project(p_C_next, &uv_next[i])) continue;
+        const Pose* seen_from = next;
+        if (next_rows == nullptr) {
+          const Eigen::Vector3f to_point = p_G - next->p_GC;
+          const Eigen::Vector3d p_C_next = (next->R_GC.transpose() * to_point).cast<double>();
+          if (!lens.Project(p_C_next, &uv_next[i])) continue;
+        } else {
+          double row = landing_row[i] + landing_step[i];
+          if (!ProjectAtLandingRow(lens, *next_rows, p_G, &row, &landing, &uv_next[i])) continue;
+          landing_step[i] = row - landing_row[i];
+          landing_row[i] = row;
+          seen_from = &landing;
+        }
+        const Eigen::Vector3f to_point = p_G - seen_from->p_GC;
         // Hidden in the next frame when something lies between that camera and the point; the
         // ray stops just short of the point so that its own surface does not count.
         const float distance = to_point.norm();
         if (!(distance > 0.0f)) continue;
         visible[i] = -1;
-        occlusion.org_x[i] = next->p_GC.x();
-        occlusion.org_y[i] = next->p_GC.y();
-        occlusion.org_z[i] = next->p_GC.z();
+        occlusion.org_x[i] = seen_from->p_GC.x();
+        occlusion.org_y[i] = seen_from->p_GC.y();
+        occlusion.org_z[i] = seen_from->p_GC.z();
         occlusion.dir_x[i] = to_point.x() / distance;
         occlusion.dir_y[i] = to_point.y() / distance;
         occlusion.dir_z[i] = to_point.z() / distance;
@@ -672,6 +723,31 @@ class EmbreeRenderer : public ImageRenderer {
         flow[2 * c + 1] = static_cast<float>(uv_next[i].y() - r);
       }
     }
+  }
+
+  // Where the next frame's rows see p_G: the row y it lands on depends on the pose at y's time,
+  // a fixed point found from the guess *row (each step shrinks the change by the line delay
+  // times the image's speed in rows per second, about 1e-2), which it then holds. Converged to
+  // a hundredth of a row: the time then is within a hundredth of a line delay, which moves a
+  // point by about 1e-4 px. False where the lens cannot project it or the time is past the
+  // trajectory.
+  static bool ProjectAtLandingRow(const CameraModel& lens, const NextFrameRows& next_rows,
+                                  const Eigen::Vector3f& p_G, double* row, Pose* landing,
+                                  Eigen::Vector2d* uv) {
+    constexpr int kMaxSteps = 8;
+    constexpr double kConvergedRows = 1e-2;
+    double y = *row;
+    for (int step = 0; step < kMaxSteps; ++step) {
+      if (!next_rows.At(y, landing)) return false;
+      if (!lens.Project((landing->R_GC.transpose() * (p_G - landing->p_GC)).cast<double>(), uv)) {
+        return false;
+      }
+      const bool converged = std::abs(uv->y() - y) < kConvergedRows;
+      y = uv->y();
+      if (converged) break;
+    }
+    *row = y;
+    return true;
   }
 
   // Vignetting, gain, noise, response and quantisation of row `r` (see camera_effects.h).

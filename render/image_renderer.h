@@ -45,7 +45,8 @@ struct RenderSetup {
 // pixel's centre (uv = (c, r)) at the pose of the row's stamp (no blur, no supersampling):
 // `depth_m` the z coordinate in the camera frame of the surface it hits (0 where it hits none),
 // and `flow_px` (u, v per pixel) the displacement to where that surface point projects in the
-// camera's next frame (frame_period_ns later, with the same row timing), NaN where the point is
+// camera's next frame (frame_period_ns later; with a rolling shutter, at the time of the row it
+// lands on in that frame, where the next image shows it), NaN where the point is
 // hidden there by other geometry or the lens cannot project it. Both are row-major, width
 // values (pairs for flow) per row, and empty when not asked for.
 struct RenderedImage {

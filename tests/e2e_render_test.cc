@@ -2,8 +2,8 @@
 // listed frame (read back by OpenCV's imread), byte-identical for 1 and 2 render threads and run
 // to run; the in-process stream hands out the same frames' images; the from_world map lies on
 // the world's surfaces; points hidden behind a mesh's surfaces are not observed (the features are
-// those the images show, and where and whether a rolling shutter's rows show them); a render block without a
-// world is a config error.
+// those the images show, and where and whether a rolling shutter's rows show them); a render block
+// without a world is a config error.
 
 #include <algorithm>
 #include <cmath>
@@ -264,18 +264,20 @@ std::optional<Eigen::Vector2d> KittiFlow(const cv::Mat& flow, int c, int r) {
   return Eigen::Vector2d((p[2] - 32768.0) / 64.0, (p[1] - 32768.0) / 64.0);
 }
 
-TEST(E2eRender, DepthAndFlowPngsAgreeWithTheFeatureTracks) {
-  // Two independent paths to one geometry: the sparse features project map points through the
-  // lens; the flow casts a ray through each pixel centre and projects its hit into the next
-  // frame. A feature seen in consecutive frames at uv_true then uv_true' must find, at uv_true,
-  // the flow (interpolated between the four pixel centres around it) uv_true' - uv_true.
+// Two independent paths to one geometry: the sparse features project map points through the
+// lens; the flow casts a ray through each pixel centre and projects its hit into the next frame.
+// A feature seen in consecutive frames at uv_true then uv_true' must find, at uv_true, the flow
+// (interpolated between the four pixel centres around it) uv_true' - uv_true. With a rolling
+// shutter both follow the rows: the next frame sees a point at the time of the row it lands on.
+void ExpectFlowAlongTheFeatureTracks(const std::string& name, const nlohmann::json& effects) {
   nlohmann::json patch = ShortPatch(2);
   patch["duration_s"] = 1.5;
   patch["render"]["depth"] = true;
   patch["render"]["flow"] = true;
+  patch["render"]["effects"] = effects;
   auto scene = ExampleScene("tum_corridor_images", patch);
   ASSERT_TRUE(scene.ok()) << scene.status().message();
-  const std::string dir = TempDir("render_depth_flow");
+  const std::string dir = TempDir(name);
   auto summary = RunInto(*scene, dir);
   ASSERT_TRUE(summary.ok()) << summary.status().message();
   const int64_t frames = summary->json["counts"]["camera_frames"].get<int64_t>();
@@ -328,12 +330,23 @@ TEST(E2eRender, DepthAndFlowPngsAgreeWithTheFeatureTracks) {
   ASSERT_GT(errors.size(), 500u);
   std::sort(errors.begin(), errors.end());
   const double median = errors[errors.size() / 2], p95 = errors[errors.size() * 95 / 100];
-  std::printf("flow against feature tracks: %zu tracks, median %.4f px, p95 %.4f px\n",
-              errors.size(), median, p95);
+  std::printf("%s: flow against feature tracks: %zu tracks, median %.4f px, p95 %.4f px\n",
+              name.c_str(), errors.size(), median, p95);
   // The PNG rounds to 1/64 px (up to 0.011 px per vector); the bilinear interpolation of a
-  // smooth flow adds little (measured: median 0.004 px, p95 0.007 px).
+  // smooth flow adds little (measured: median 0.004 px, p95 0.007 px, with either shutter; a
+  // rolling shutter's flow to the same row of the next frame was off by a median 0.1 px, p95
+  // 1 px).
   EXPECT_LT(median, 0.01);
   EXPECT_LT(p95, 0.02);
+}
+
+TEST(E2eRender, DepthAndFlowPngsAgreeWithTheFeatureTracks) {
+  ExpectFlowAlongTheFeatureTracks("render_depth_flow", {{"bits", 8}});
+}
+
+TEST(E2eRender, RollingShutterFlowAgreesWithTheFeatureTracks) {
+  ExpectFlowAlongTheFeatureTracks("render_depth_flow_rolling",
+                                  {{"bits", 8}, {"line_delay_s", 3e-5}, {"stamp_row", "middle"}});
 }
 
 // With a rolling shutter, row v of an image is exposed (v - stamp_row) * line_delay_s after the

@@ -101,6 +101,7 @@ absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> BsplineSe3Trajectory::From
             knots.spacing_s(), kMinPosesReason)));
   }
   std::unique_ptr<BsplineSe3Trajectory> spline(new BsplineSe3Trajectory());
+  spline->max_rotation_step_rad_ = options.max_rotation_step_rad;
   spline->source_poses_ = std::move(poses);
   spline->Allocate(knots, num_control);
   if (coarser_default) spline->SetControl(control);
@@ -132,7 +133,9 @@ absl::StatusOr<std::unique_ptr<BsplineSe3Trajectory>> BsplineSe3Trajectory::From
   }
   VISIM_RETURN_IF_ERROR(
       CheckControlRotationSteps(control_points, knots, max_rotation_step_rad, "", {}));
-  return Build(knots, std::move(control_points));
+  std::unique_ptr<BsplineSe3Trajectory> spline = Build(knots, std::move(control_points));
+  spline->max_rotation_step_rad_ = max_rotation_step_rad;
+  return spline;
 }
 
 std::unique_ptr<BsplineSe3Trajectory> BsplineSe3Trajectory::Build(const UniformKnots& knots,

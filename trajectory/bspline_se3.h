@@ -112,6 +112,7 @@ class BsplineSe3Trajectory : public Trajectory {
 
   std::vector<StampedPose> ControlPoses() const override;
   ControlPoseWindow ControlPosesShaping(const TimeRange& range) const override;
+  std::optional<double> ControlRotationBoundRad() const override { return max_rotation_step_rad_; }
   absl::Span<const StampedPose> SourcePoses() const override { return source_poses_; }
   nlohmann::json BuildReport() const override;
 
@@ -170,6 +171,7 @@ class BsplineSe3Trajectory : public Trajectory {
   bool Segment(TimeNs t, double fraction_ns, spline_kernel::SegmentRef* ref) const;
 
   UniformKnots knots_;
+  double max_rotation_step_rad_ = kMaxRotationStepRad;  // what the construction checked against
   int64_t num_control_ = 0;
   std::unique_ptr<std::atomic<Chunk*>[]> chunks_;  // null until built; owned
   mutable std::mutex build_mutex_;

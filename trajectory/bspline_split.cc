@@ -180,17 +180,19 @@ absl::StatusOr<std::unique_ptr<BsplineSplitTrajectory>> BsplineSplitTrajectory::
   }
   VISIM_RETURN_IF_ERROR(
       CheckControlRotationSteps(control_points, knots, max_rotation_step_rad, "", {}));
+  std::unique_ptr<BsplineSplitTrajectory> spline;
   switch (order) {
     case 4:
-      return std::unique_ptr<BsplineSplitTrajectory>(
-          new SplitSpline<4>(knots, std::move(control_points)));
+      spline.reset(new SplitSpline<4>(knots, std::move(control_points)));
+      break;
     case 5:
-      return std::unique_ptr<BsplineSplitTrajectory>(
-          new SplitSpline<5>(knots, std::move(control_points)));
+      spline.reset(new SplitSpline<5>(knots, std::move(control_points)));
+      break;
     default:
-      return std::unique_ptr<BsplineSplitTrajectory>(
-          new SplitSpline<6>(knots, std::move(control_points)));
+      spline.reset(new SplitSpline<6>(knots, std::move(control_points)));
   }
+  spline->max_rotation_step_rad_ = max_rotation_step_rad;
+  return spline;
 }
 
 std::vector<StampedPose> BsplineSplitTrajectory::ControlPoses() const {

@@ -62,6 +62,7 @@ class BsplineSplitTrajectory : public Trajectory {
   TimeRange valid_range() const override { return range_; }
   absl::Span<const StampedPose> SourcePoses() const override { return source_poses_; }
   std::vector<StampedPose> ControlPoses() const override;
+  std::optional<double> ControlRotationBoundRad() const override { return max_rotation_step_rad_; }
   nlohmann::json BuildReport() const override { return notes_.ToJson(); }
 
  protected:
@@ -71,6 +72,7 @@ class BsplineSplitTrajectory : public Trajectory {
   TimeRange range_;
   std::vector<StampedPose> source_poses_;
   SplineBuildNotes notes_;
+  double max_rotation_step_rad_ = kMaxRotationStepRad;  // what the construction checked against
 };
 
 }  // namespace visim

@@ -26,10 +26,18 @@ std::string Where(const std::string& source, int line) {
 constexpr double kDegPerRad = 180.0 / M_PI;
 
 std::string AmbiguityNote(double angle, double bound) {
+  const double angle_deg = angle * kDegPerRad, bound_deg = bound * kDegPerRad;
+  // One decimal, or as many more as it takes to print the angle above the bound (a bound of
+  // 179.9 and a step of 179.96 deg).
+  int digits = 1;
+  while (digits < 6 &&
+         std::round(angle_deg * std::pow(10.0, digits)) / std::pow(10.0, digits) <= bound_deg) {
+    ++digits;
+  }
   return absl::StrFormat(
-      "%.1f deg, above the %.0f deg bound: a step this large is ambiguous (it may as well be "
-      "%.1f deg the other way) and the spline would turn the short way round",
-      angle * kDegPerRad, bound * kDegPerRad, 360.0 - angle * kDegPerRad);
+      "%.*f deg, above the %s deg bound: a step this large is ambiguous (it may as well be "
+      "%.*f deg the other way) and the spline would turn the short way round",
+      digits, angle_deg, absl::StrCat(bound_deg), digits, 360.0 - angle_deg);
 }
 
 }  // namespace

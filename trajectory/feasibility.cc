@@ -87,7 +87,8 @@ FeasibilitySampler::FeasibilitySampler(const Trajectory& trajectory,
        limits.max_angular_acceleration_rad_s2},
       {"jerk", "m/s^3", 0.0, range_.begin, limits.max_jerk_m_s3},
   };
-  CheckControlPoints(options.max_control_point_rotation_rad);
+  CheckControlPoints(
+      trajectory.ControlRotationBoundRad().value_or(options.max_control_point_rotation_rad));
 }
 
 void FeasibilitySampler::CheckControlPoints(double max_step_rad) {

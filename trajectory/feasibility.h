@@ -37,8 +37,10 @@ struct FeasibilityOptions {
   // Everything the report says is about this span, so checking a tenth of a file costs about a
   // tenth (the kinematics, the control points' rotation steps and the fit to the poses alike).
   std::optional<TimeRange> range;
-  double max_control_point_rotation_rad = kMaxRotationStepRad;  // above: error
-  DynamicsLimits limits;                                        // above: warning
+  // Above: error, for models that do not bound their control points themselves (see
+  // Trajectory::ControlRotationBoundRad; a spline's own bound is used for it).
+  double max_control_point_rotation_rad = kMaxRotationStepRad;
+  DynamicsLimits limits;  // above: warning
 };
 
 // The peak of one kinematic quantity over the sampled span.

@@ -1,6 +1,7 @@
 #ifndef VISIM_TRAJECTORY_TRAJECTORY_H_
 #define VISIM_TRAJECTORY_TRAJECTORY_H_
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -88,6 +89,10 @@ class Trajectory {
     size_t total = 0;  // the number of all control poses
   };
   virtual ControlPoseWindow ControlPosesShaping(const TimeRange& range) const;
+  // The largest rotation between neighbouring control points the model's own construction
+  // allowed (a spline's max_rotation_step_deg), for models that check it; the dynamics check
+  // then holds the control points to that bound rather than to its default.
+  virtual std::optional<double> ControlRotationBoundRad() const { return std::nullopt; }
   // What a construction from data chose and noticed, for summary.json: e.g. the knot spacing and
   // {"warnings": [...]}, one line each. Empty for models with nothing to say.
   virtual nlohmann::json BuildReport() const { return nlohmann::json::object(); }

@@ -81,6 +81,26 @@ TEST(FeasibilityTest, LargeControlPointRotationIsAnErrorAndHighAccelerationAWarn
   EXPECT_FALSE(report.ToJson()["ok"].get<bool>());
 }
 
+// A spline built with a raised rotation bound (max_rotation_step_deg) is checked against that
+// bound, not the default 120 degrees: 150 degree steps between poses 0.05 s apart pass.
+TEST(FeasibilityTest, ASplinesOwnRotationBoundIsTheOneChecked) {
+  std::vector<StampedPose> poses(40);
+  for (size_t i = 0; i < poses.size(); ++i) {
+    poses[i].t = static_cast<TimeNs>(i) * 50000000;
+    poses[i].p_GI = Eigen::Vector3d(0.05 * i, 0.0, 1.0);
+    poses[i].q_GI =
+        Eigen::Quaterniond(Eigen::AngleAxisd(i * 150.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()));
+  }
+  SplineFitOptions options;
+  options.max_rotation_step_rad = 160.0 * M_PI / 180.0;
+  auto spline = BsplineSe3Trajectory::FromPoses(poses, options);
+  ASSERT_TRUE(spline.ok()) << spline.status();
+  EXPECT_EQ((*spline)->ControlRotationBoundRad(), options.max_rotation_step_rad);
+  const FeasibilityReport report = AnalyzeFeasibility(**spline);
+  EXPECT_TRUE(report.ok()) << (report.errors.empty() ? "" : report.errors[0]);
+  EXPECT_GT(report.max_control_point_rotation_rad, 140.0 * M_PI / 180.0);
+}
+
 // Control points one second apart, a turn of 0.95 pi between those at 8 and 9 s (by default), and
 // source poses
 // every 0.5 s: the report's checks and fit see only what shapes the span it is given.

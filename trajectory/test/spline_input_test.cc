@@ -110,7 +110,15 @@ TEST(SplineInputTest, BoundEdgeAndOverride) {
   const std::string near_pi = WriteTum("spin1799.txt", Uniform(30, 0.05), yaw);
   auto at_pi = Make({{"type", "bspline_se3"}, {"file", near_pi}, {"max_rotation_step_deg", 179}});
   ASSERT_FALSE(at_pi.ok());
-  EXPECT_THAT(std::string(at_pi.status().message()), HasSubstr("179.9 deg"));
+  EXPECT_THAT(std::string(at_pi.status().message()), HasSubstr("179.9 deg, above the 179 deg"));
+  // A step that one decimal would print as the bound itself gets the digits to show it is over.
+  for (int i = 0; i < 30; ++i) yaw[i] = i * 179.92 * M_PI / 180.0;
+  const std::string over = WriteTum("spin17992.txt", Uniform(30, 0.05), yaw);
+  auto just_over =
+      Make({{"type", "bspline_se3"}, {"file", over}, {"max_rotation_step_deg", 179.9}});
+  ASSERT_FALSE(just_over.ok());
+  EXPECT_THAT(std::string(just_over.status().message()),
+              HasSubstr("179.92 deg, above the 179.9 deg bound"));
 }
 
 // CheckPoseRotationSteps screens steps with a quaternion dot product before the exact measure:

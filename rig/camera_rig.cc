@@ -50,16 +50,6 @@ int64_t CameraRigParams::PointIndex(const FeatureMap& map, uint64_t feature_id) 
   return map.IndexOf(id);
 }
 
-TimeRange CameraRigParams::StampRange(const TimeRange& simulated) const {
-  TimeRange stamps = simulated;
-  for (const CameraParams& camera : cameras) {
-    const TimeNs offset = SecondsToNanos(camera.time_offset_s);
-    stamps.begin = std::min(stamps.begin, simulated.begin - offset);
-    stamps.end = std::max(stamps.end, simulated.end - offset);
-  }
-  return stamps;
-}
-
 void CameraRigParams::Validate(const std::string& path, ConfigErrors* errors) const {
   if (!(max_depth >= min_depth)) {
     errors->Add(JoinPath(path, "max_depth"),

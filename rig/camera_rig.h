@@ -122,9 +122,6 @@ struct CameraRigParams {
   // The map index of the point an observation's `feature_id` names (the id convention above
   // undone: id_offset, and without use_stereo the camera's shift), or -1 if the map lacks it.
   int64_t PointIndex(const FeatureMap& map, uint64_t feature_id) const;
-  // The first and last stamp a run of the IMU-clock span `simulated` writes: its IMU stamps and
-  // every camera's frames, stamped t_imu - time_offset_s.
-  TimeRange StampRange(const TimeRange& simulated) const;
 };
 
 // One point seen in one frame. What the frame (CameraFrame: camera, stamps) and the map (the

@@ -41,6 +41,9 @@ struct OutputContext {
   std::string dir;  // the (staging) output folder; write only below it
   const Trajectory* trajectory = nullptr;
   TimeRange simulated;  // first to last measurement time (IMU clock)
+  // The first and last stamp any output writes: `simulated`, widened by the cameras' frames in
+  // their own clocks (t_imu - time_offset_s), the first frame one period after the start.
+  TimeRange stamps;
   const ImuParams* imu = nullptr;
   const CameraRigParams* cameras = nullptr;
   const FeatureMap* map = nullptr;       // complete before the first frame

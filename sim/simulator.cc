@@ -71,6 +71,7 @@ absl::Status Simulator::Build() {
   end_time_ = span.end;
   context_.trajectory = trajectory_.get();
   context_.simulated = {start_time_, end_time_};
+  context_.stamps = context_.simulated;  // widened by the cameras' frames once they are built
   VISIM_RETURN_IF_ERROR(
       CheckRunBudget(EstimateRun(scene_, start_time_, end_time_), options_.budget));
   const Stopwatch guard_clock;
@@ -164,9 +165,18 @@ absl::Status Simulator::BuildCameras() {
   context_.map = map_.get();
 
   for (int cam = 0; cam < rig_->num_cameras(); ++cam) {
-    frame_clocks_.emplace_back(start_time_, rig_->camera(cam).rate_hz());
+    const RigCamera& camera = rig_->camera(cam);
+    frame_clocks_.emplace_back(start_time_, camera.rate_hz());
+    // OpenVINS's first frame is one period in (next_frame_ below).
+    const SampleClock& clock = frame_clocks_.back();
+    const int64_t last = clock.FirstAfter(end_time_) - 1;
+    if (last >= 1) {
+      context_.stamps.begin =
+          std::min(context_.stamps.begin, clock.At(1) - camera.time_offset_ns());
+      context_.stamps.end = std::max(context_.stamps.end, clock.At(last) - camera.time_offset_ns());
+    }
   }
-  next_frame_.assign(rig_->num_cameras(), 1);  // OpenVINS's first frame is one period in
+  next_frame_.assign(rig_->num_cameras(), 1);
   cameras_done_.assign(rig_->num_cameras(), false);
   observations_per_camera_.assign(rig_->num_cameras(), 0);
   observations_.reserve(static_cast<size_t>(params.num_pts));
@@ -451,9 +461,7 @@ std::vector<std::string> Simulator::Warnings() const {
   }
   // The ASL (EuRoC) format's stamps are unsigned nanoseconds: Kalibr's bag maker and readers that
   // parse them as uint64 refuse a negative one, which a trajectory with times before 0 gives.
-  const TimeNs first_stamp = scene_.cameras.has_value()
-                                 ? scene_.cameras->StampRange(context_.simulated).begin
-                                 : start_time_;
+  const TimeNs first_stamp = context_.stamps.begin;
   if (first_stamp < 0) {
     warnings.push_back(absl::StrCat(
         "the run's first stamp is ", NanosToSeconds(first_stamp),

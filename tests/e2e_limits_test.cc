@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 
+#include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
@@ -215,6 +216,24 @@ TEST_F(LimitsTest, NegativeStampsAreWarned) {
   EXPECT_THAT(r.output, HasSubstr("warning: the run's first stamp is -13.1 s"));
   EXPECT_THAT(r.output, HasSubstr("negative stamps are written as they are"));
   ExpectNoWarning(R"("imu": {"rate_hz": 100}, "duration_s": 1, "outputs": [])");
+}
+
+// The first frame comes one camera period after the start: a camera clock behind the IMU's by
+// less than that stamps nothing before a trajectory's 0, so neither the warning nor the bag's
+// refusal applies; a larger offset does stamp the first frame before 0.
+TEST_F(LimitsTest, CameraOffsetsWarnOnlyWhereAFrameIsStampedBeforeZero) {
+  const auto scene = [](double offset_s) {
+    return absl::StrCat(
+        R"({"trajectory": {"type": "lissajous", "duration_s": 10}, "start_distance_m": 0,
+            "duration_s": 1, "cameras": {"cameras": [{"model": "pinhole", "time_offset_s": )",
+        offset_s, R"(}], "num_pts": 50}, "outputs": ["euroc", {"type": "rosbag"}]})");
+  };
+  const ToolResult small = Simulate(scene(0.003));
+  EXPECT_EQ(small.exit_code, 0) << small.output;
+  EXPECT_THAT(small.output, Not(HasSubstr("first stamp")));
+  const ToolResult large = Simulate(scene(0.25));
+  EXPECT_EQ(large.exit_code, 2) << large.output;
+  EXPECT_THAT(large.output, HasSubstr("the run's stamps span -0.150000000 to"));
 }
 
 // A radtan lens with k3 is legal, but EuRoC's sensor.yaml, Kalibr's and OpenVINS's chain files

@@ -231,15 +231,16 @@ TEST(RosbagTest, FeatureIdsPastAFloatChannelAreRefusedWithWhatToChange) {
 
 // A stamp before 0 (a trajectory with negative times, or a camera offset reaching before the
 // first IMU time) is refused when the bag is opened: it failed the bag only mid-run.
+// (The simulator finds the run's stamps from the frame clocks: e2e_limits_test.)
 TEST(RosbagTest, StampsOutsideRosTimeAreRefusedBeforeTheRun) {
   CameraRigParams rig;
   OutputContext context = OneCameraContext(MakeTempDir(TestName()), &rig);
   context.simulated = {1000000000, 5000000000};
-  rig.cameras[0].time_offset_s = 0.5;
+  context.stamps = {500000000, 5000000000};
   auto inside = Registry<OutputSink>::Get().Create({{"type", "rosbag"}}, "outputs[0]");
   ASSERT_TRUE(inside.ok());
   EXPECT_TRUE((*inside)->Open(context).ok());
-  rig.cameras[0].time_offset_s = 2.0;  // the first frame stamped at -1 s
+  context.stamps = {-1000000000, 5000000000};  // the first frame stamped at -1 s
   auto shifted =
       Registry<OutputSink>::Get().Create({{"type", "rosbag"}, {"filename", "b.bag"}}, "outputs[0]");
   ASSERT_TRUE(shifted.ok());
@@ -247,8 +248,7 @@ TEST(RosbagTest, StampsOutsideRosTimeAreRefusedBeforeTheRun) {
   EXPECT_EQ(opened.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(std::string(opened.message()),
               HasSubstr("the run's stamps span -1.000000000 to 5.000000000 s"));
-  rig.cameras[0].time_offset_s = 0.0;
-  context.simulated = {-3000000000, 5000000000};  // a trajectory's negative times
+  context.simulated = context.stamps = {-3000000000, 5000000000};  // a trajectory's negative times
   auto negative =
       Registry<OutputSink>::Get().Create({{"type", "rosbag"}, {"filename", "c.bag"}}, "outputs[0]");
   ASSERT_TRUE(negative.ok());

@@ -272,13 +272,9 @@ class RosbagOutput : public OutputSink {
 
 absl::Status RosbagOutput::Open(const OutputContext& context) {
   context_ = context;
-  // Every stamp lies in the simulated span, frames' shifted by their camera's time offset
-  // (t_cam = t_imu - offset): one outside ros::Time would fail the bag mid-run, after the run's
-  // time was spent, so the span is checked first.
-  const TimeRange stamps = context.cameras != nullptr
-                               ? context.cameras->StampRange(context.simulated)
-                               : context.simulated;
-  const TimeNs first = stamps.begin, last = stamps.end;
+  // A stamp outside ros::Time would fail the bag mid-run, after the run's time was spent, so
+  // the run's stamps (frames in their cameras' clocks) are checked first.
+  const TimeNs first = context.stamps.begin, last = context.stamps.end;
   ros::Time unused;
   if (!ToRosTime(first, &unused) || !ToRosTime(last, &unused)) {
     return absl::InvalidArgumentError(absl::StrCat(

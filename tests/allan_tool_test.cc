@@ -119,6 +119,17 @@ TEST(AllanToolTest, UnresolvedTermsAndAMovingLogAreWarned) {
   EXPECT_THAT(moving.output, ::testing::HasSubstr("none of N, K, B is read from it"));
   EXPECT_THAT(ReadTextFile(dir + "/moving_allan_fit.csv"),
               ::testing::HasSubstr("\ngyro_x,,,,,,,\n"));  // nothing read, nothing configured
+  // The log's configuration, given, fills the configured columns.
+  WriteTextFile(dir + "/imu.json", R"({"rate_hz": 200,
+      "gyro_noise": [{"type": "openvins", "noise_density": 2e-4, "random_walk": 3e-5}],
+      "accel_noise": [{"type": "openvins", "noise_density": 2e-3, "random_walk": 4e-3}]})");
+  const ToolResult configured =
+      RunTool(std::string(kAllan) + " --input_csv=" + dir + "/moving.csv --imu_config=" + dir +
+              "/imu.json --plot= --out_csv=" + dir + "/configured_allan.csv 2>&1");
+  ASSERT_EQ(configured.exit_code, 0) << configured.output;
+  EXPECT_THAT(ReadTextFile(dir + "/configured_allan_fit.csv"),
+              ::testing::HasSubstr("\ngyro_x,,,,,2e-04,3e-05,\n"));
+  EXPECT_THAT(configured.output, ::testing::ContainsRegex("accel_z +- +0.002 +- +0.004 "));
 }
 
 TEST(AllanToolTest, BadInputExitsTwo) {
@@ -126,6 +137,16 @@ TEST(AllanToolTest, BadInputExitsTwo) {
   const ToolResult missing = RunTool(std::string(kAllan) + " --input_csv=/nonexistent/imu.csv");
   EXPECT_EQ(missing.exit_code, 2) << missing.output;
   EXPECT_THAT(missing.output, ::testing::HasSubstr("/nonexistent/imu.csv"));
+  // A log's --imu_config is read, not ignored.
+  const std::string dir = MakeTempDir("allan_bad_config");
+  std::string log = "#timestamp [ns],wx,wy,wz,ax,ay,az\n";
+  for (int k = 0; k < 100; ++k) log += absl::StrCat(int64_t{5000000} * k, ",0,0,0,0,0,9.81\n");
+  WriteTextFile(dir + "/still.csv", log);
+  const ToolResult no_config =
+      RunTool(std::string(kAllan) + " --input_csv=" + dir +
+              "/still.csv --imu_config=/nonexistent/imu.json --plot= --out_csv=" + dir + "/a.csv");
+  EXPECT_EQ(no_config.exit_code, 2) << no_config.output;
+  EXPECT_THAT(no_config.output, ::testing::HasSubstr("/nonexistent/imu.json"));
 }
 
 }  // namespace

@@ -45,8 +45,9 @@
 ABSL_FLAG(std::string, input_csv, "",
           "IMU log in the EuRoC imu0/data.csv layout; if empty, a static IMU is simulated");
 ABSL_FLAG(std::string, imu_config, "",
-          "JSON file with the IMU params (an object, or a scene with an \"imu\" block); "
-          "overrides the noise flags below");
+          "JSON file with the IMU params (an object, or a scene with an \"imu\" block): what "
+          "is simulated, overriding the noise flags below; with --input_csv, the log's IMU, "
+          "whose configured noise the table and the fit CSV then show");
 ABSL_FLAG(double, rate_hz, 400.0, "simulated IMU rate [Hz]");
 ABSL_FLAG(double, duration_s, 3600.0, "simulated duration [s]");
 ABSL_FLAG(double, gyro_noise_density, 1.6968e-4, "gyro white noise [rad/s/sqrt(Hz)]");
@@ -130,6 +131,21 @@ absl::StatusOr<Signal> FromCsv(const std::string& path) {
   return s;
 }
 
+// The noise the signal's IMU was configured with, for the table's "configured" columns (the
+// densities are continuous-time, so a log at another rate compares as well).
+void SetConfigured(const visim::ImuParams& params, Signal* s) {
+  const nlohmann::json json = visim::WriteParams(params);
+  const visim::NoiseDensities chains[2] = {visim::ChainDensities(json["gyro_noise"]),
+                                           visim::ChainDensities(json["accel_noise"])};
+  s->configured_known = true;
+  for (int c = 0; c < 6; ++c) {
+    s->configured_white[c] = chains[c / 3].noise_density;
+    s->configured_walk[c] = chains[c / 3].random_walk;
+    s->configured_bias_instability[c] =
+        ConfiguredBiasInstability(json[c < 3 ? "gyro_noise" : "accel_noise"]);
+  }
+}
+
 absl::StatusOr<visim::ImuParams> SimulationParams() {
   const std::string config_path = absl::GetFlag(FLAGS_imu_config);
   if (!config_path.empty()) {
@@ -194,16 +210,7 @@ absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_
   progress.Finish();
   s.source = absl::StrCat("simulated static IMU, ", params.rate_hz, " Hz, ", duration_s, " s (", n,
                           " samples), seed ", absl::GetFlag(FLAGS_seed));
-  const nlohmann::json json = visim::WriteParams(params);
-  const visim::NoiseDensities chains[2] = {visim::ChainDensities(json["gyro_noise"]),
-                                           visim::ChainDensities(json["accel_noise"])};
-  s.configured_known = true;
-  for (int c = 0; c < 6; ++c) {
-    s.configured_white[c] = chains[c / 3].noise_density;
-    s.configured_walk[c] = chains[c / 3].random_walk;
-    s.configured_bias_instability[c] =
-        ConfiguredBiasInstability(json[c < 3 ? "gyro_noise" : "accel_noise"]);
-  }
+  SetConfigured(params, &s);
   return s;
 }
 
@@ -304,6 +311,12 @@ int Run(int argc, char** argv) {
   absl::StatusOr<Signal> signal;
   if (!absl::GetFlag(FLAGS_input_csv).empty()) {
     signal = FromCsv(visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_input_csv)));
+    // A log's configuration, when given, fills the "configured" columns to compare with.
+    if (signal.ok() && !absl::GetFlag(FLAGS_imu_config).empty()) {
+      auto params = SimulationParams();
+      if (!params.ok()) return visim::cli::Fail(kTool, params.status());
+      SetConfigured(*params, &*signal);
+    }
   } else {
     const double duration = absl::GetFlag(FLAGS_duration_s);
     if (!(duration > 0.0 && duration <= 1e7)) {
@@ -375,7 +388,8 @@ int Run(int argc, char** argv) {
       "\"none\" it only marks where white noise meets the random walk, not a bias instability.\n"
       "B configured: the steady-state sigma of the noise chain's gauss_markov bias, which the\n"
       "minimum matches only roughly (a Gauss-Markov bias gives a bump, not a floor).\n"
-      "\"-\": not known for a log, or not resolved by the record (the warnings say why).\n");
+      "\"-\": not known (a log without --imu_config), or not resolved by the record (the warnings\n"
+      "say why).\n");
   std::printf("(u = rad/s for gyro, m/s^2 for accel)\n");
   for (const std::string& warning : warnings) {
     std::fprintf(stderr, "%s: warning: %s\n", kTool, warning.c_str());

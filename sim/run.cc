@@ -17,6 +17,7 @@
 #include "base/stopwatch.h"
 #include "io/atomic_file.h"
 #include "io/progress.h"
+#include "sim/run_budget.h"
 #include "sim/simulator.h"
 #include "sim/sink_thread.h"
 
@@ -162,6 +163,14 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
   RunSummary summary;
   summary.json = sim->Summary();
   summary.warnings = sim->Warnings();
+  // Rendering is most of such a run's time, and `outputs` set by hand drops the default image
+  // writer.
+  if (scene.render.has_value() && ImageWriters(scene) == 0) {
+    summary.warnings.push_back(
+        "render: no output writes the rendered images (list \"euroc_images\" in outputs, or give "
+        "a rosbag output an image_topic): they were rendered only for the features' occlusion "
+        "and row times");
+  }
   const Stopwatch close_clock;
   double output_thread_cpu_s = 0.0, busiest_output_thread_cpu_s = 0.0;
   if (sink_thread.has_value()) {

@@ -42,7 +42,12 @@ RenderedFrameBytes BytesPerRenderedFrame(const nlohmann::json& render, double pi
   return bytes;
 }
 
-// The outputs that write each rendered frame: euroc_images, and a rosbag with an image topic.
+int64_t SamplesIn(double seconds, double rate_hz) {
+  return static_cast<int64_t>(std::min(9e18, std::floor(seconds * rate_hz)));
+}
+
+}  // namespace
+
 int ImageWriters(const SceneParams& scene) {
   int writers = 0;
   for (const auto& output : scene.outputs) {
@@ -53,12 +58,6 @@ int ImageWriters(const SceneParams& scene) {
   }
   return writers;
 }
-
-int64_t SamplesIn(double seconds, double rate_hz) {
-  return static_cast<int64_t>(std::min(9e18, std::floor(seconds * rate_hz)));
-}
-
-}  // namespace
 
 std::string Gigabytes(double bytes) { return absl::StrFormat("%.3g GB", bytes / 1e9); }
 

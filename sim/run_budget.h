@@ -35,6 +35,9 @@ RunEstimate EstimateRun(const SceneParams& scene, TimeNs start, TimeNs end);
 // "0.12 GB": bytes as the limits' messages give them (three significant digits).
 std::string Gigabytes(double bytes);
 
+// The outputs that write each rendered frame: euroc_images, and a rosbag with an image topic.
+int ImageWriters(const SceneParams& scene);
+
 // InvalidArgument, with the estimate in the message, when the estimate exceeds a limit.
 absl::Status CheckRunBudget(const RunEstimate& estimate, const RunBudget& budget);
 

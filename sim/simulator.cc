@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "base/status_macros.h"
 #include "base/stopwatch.h"
 #include "noise/seed_set.h"
@@ -446,6 +447,21 @@ std::vector<std::string> Simulator::Warnings() const {
   }
   if (imu_ != nullptr) {
     for (std::string& w : SaturationWarnings(imu_->Report())) warnings.push_back(std::move(w));
+  }
+  // A rolling shutter reads a frame out within its period: a longer readout has the next frame's
+  // first rows exposed before this frame's last, which no camera does.
+  for (int cam = 0; renderer_ != nullptr && cam < rig_->num_cameras(); ++cam) {
+    const RigCamera& camera = rig_->camera(cam);
+    const double rows = camera.model().height() - 1;
+    const double readout_s = renderer_->row_timing(cam).line_delay_s * rows;
+    const double period_s = 1.0 / camera.rate_hz();
+    if (renderer_->Renders(cam) && readout_s > period_s) {
+      warnings.push_back(absl::StrFormat(
+          "render.effects.line_delay_s: camera \"%s\" reads its rows out in %g s, longer than "
+          "its frame period of %g s, which a real rolling shutter cannot (at most %.3g s a row "
+          "at %g Hz)",
+          camera.name(), readout_s, period_s, period_s / rows, camera.rate_hz()));
+    }
   }
   // A duration longer than what the trajectory has left after the start is cut silently otherwise.
   if (scene_.duration_s.has_value() && end_time_ > start_time_ &&

@@ -16,6 +16,8 @@
 
 #include "Eigen/Core"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "opencv2/imgcodecs.hpp"
 #include "opencv2/imgproc.hpp"
@@ -413,6 +415,33 @@ TEST(E2eRender, RollingShutterFeaturesAreWhereTheImagesShowThem) {
   EXPECT_LT(median(to_rolling), 0.1);
   EXPECT_LT(to_rolling[to_rolling.size() * 9 / 10], 0.3);
   EXPECT_GT(median(to_global), 1.0);
+}
+
+// Settings that render in vain or as no camera can are said: outputs that write no image (a
+// hand-made list without euroc_images), and a rolling shutter slower than the frame rate.
+TEST(E2eRender, RenderingNothingWritesAndAnImpossibleReadoutAreWarned) {
+  nlohmann::json patch = ShortPatch(2);
+  patch["duration_s"] = 0.5;
+  patch["outputs"] = {"euroc"};
+  patch["render"]["effects"] = {{"line_delay_s", 1e-3}};
+  auto scene = ExampleScene("tum_corridor_images", patch);
+  ASSERT_TRUE(scene.ok()) << scene.status().message();
+  auto summary = RunInto(*scene, TempDir("render_warnings"));
+  ASSERT_TRUE(summary.ok()) << summary.status().message();
+  const std::string warnings = absl::StrJoin(summary->warnings, "\n");
+  EXPECT_THAT(warnings, ::testing::HasSubstr("render: no output writes the rendered images"));
+  EXPECT_THAT(warnings, ::testing::HasSubstr(
+                            "render.effects.line_delay_s: camera \"cam0\" reads its rows out in "
+                            "0.479 s, longer than its frame period of 0.1 s"));
+  EXPECT_THAT(warnings, ::testing::HasSubstr("at most 0.000209 s a row at 10 Hz"));
+  // The default outputs and a readout within the period: neither.
+  patch.erase("outputs");
+  patch["render"]["effects"] = {{"line_delay_s", 2e-4}};
+  auto fine = ExampleScene("tum_corridor_images", patch);
+  ASSERT_TRUE(fine.ok()) << fine.status().message();
+  auto quiet = RunInto(*fine, TempDir("render_no_warnings"));
+  ASSERT_TRUE(quiet.ok()) << quiet.status().message();
+  EXPECT_THAT(absl::StrJoin(quiet->warnings, "\n"), ::testing::Not(::testing::HasSubstr("render")));
 }
 
 TEST(E2eRender, ByteIdenticalForOneAndTwoThreadsAndAcrossRuns) {

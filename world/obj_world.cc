@@ -107,6 +107,23 @@ class ObjWorld : public World {
         std::array<Eigen::Vector2f, 3> st;
         for (int k = 0; k < 3; ++k) {
           const tinyobj::index_t index = mesh.indices[3 * f + k];
+          // tinyobjloader keeps an index past the file's lists as it is (0-based here, 1-based
+          // in the file).
+          const auto out_of = [&](int i, size_t count) {
+            return i < 0 || static_cast<size_t>(i) >= count;
+          };
+          if (out_of(index.vertex_index, attrib.vertices.size() / 3) ||
+              (index.texcoord_index >= 0 &&
+               out_of(index.texcoord_index, attrib.texcoords.size() / 2))) {
+            const bool vertex = out_of(index.vertex_index, attrib.vertices.size() / 3);
+            return absl::InvalidArgumentError(absl::StrCat(
+                p.file, ": shape \"", shape.name, "\" face ", f, " (after triangulation) uses ",
+                vertex ? "vertex " : "texture coordinate ",
+                static_cast<int64_t>(vertex ? index.vertex_index : index.texcoord_index) + 1,
+                ", and the file has ",
+                vertex ? attrib.vertices.size() / 3 : attrib.texcoords.size() / 2,
+                vertex ? " vertices (v lines)" : " texture coordinates (vt lines)"));
+          }
           const Eigen::Vector3d v(attrib.vertices[3 * index.vertex_index],
                                   attrib.vertices[3 * index.vertex_index + 1],
                                   attrib.vertices[3 * index.vertex_index + 2]);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "features/feature_map_generator.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "opencv2/imgcodecs.hpp"
 #include "opencv2/imgproc.hpp"
@@ -187,6 +188,21 @@ TEST(ObjWorld, ErrorsNameTheFile) {
   ASSERT_FALSE(no_texture.ok());
   EXPECT_NE(std::string(no_texture.status().message()).find("quad.png"), std::string::npos)
       << no_texture.status().message();
+  // Faces whose indices run past the file's vertex or texture-coordinate lists.
+  const std::string far_vertex = TempDir() + "/far_vertex.obj";
+  std::ofstream(far_vertex) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 700000\n";
+  auto vertex = Registry<World>::Get().Create({{"type", "obj_mesh"}, {"file", far_vertex}});
+  ASSERT_FALSE(vertex.ok());
+  EXPECT_THAT(std::string(vertex.status().message()),
+              ::testing::HasSubstr("far_vertex.obj: shape \"\" face 0 (after triangulation) uses "
+                                   "vertex 700000, and the file has 3 vertices (v lines)"));
+  const std::string far_texcoord = TempDir() + "/far_texcoord.obj";
+  std::ofstream(far_texcoord) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/9\n";
+  auto texcoord = Registry<World>::Get().Create({{"type", "obj_mesh"}, {"file", far_texcoord}});
+  ASSERT_FALSE(texcoord.ok());
+  EXPECT_THAT(std::string(texcoord.status().message()),
+              ::testing::HasSubstr("uses texture coordinate 9, and the file has 1 texture "
+                                   "coordinates (vt lines)"));
 }
 
 TEST(FromWorldMap, PointsOnTheSurfacesAtTextureCorners) {

@@ -23,6 +23,8 @@ namespace visim {
 // Keys every model shares. `distortion`'s length and meaning are model specific; the built-in
 // models declare fx, fy, cx, cy and every distortion entry as their perturbable intrinsics.
 struct CameraIntrinsicsParams {
+  static constexpr int kMaxImageSide = 100000;  // [px]
+  static constexpr double kMinFocalPx = 1e-2, kMaxFocalPx = 1e7;
   int width = 752;
   int height = 480;
   double fx = 458.654;
@@ -33,10 +35,13 @@ struct CameraIntrinsicsParams {
 
   template <typename V>
   void CommonFields(V& v) {
-    v("width", width, Field().Min(1).Doc("image width [px]"));
-    v("height", height, Field().Min(1).Doc("image height [px]"));
-    v("fx", fx, Field().Positive().Doc("focal length along u [px]"));
-    v("fy", fy, Field().Positive().Doc("focal length along v [px]"));
+    // Bounds no camera comes near, which keep the lens arithmetic finite: a focal length of
+    // 1e-300 px overflows the unprojection, one of 1e300 px collapses every pixel onto the
+    // principal point.
+    v("width", width, Field().Range(1, kMaxImageSide).Doc("image width [px]"));
+    v("height", height, Field().Range(1, kMaxImageSide).Doc("image height [px]"));
+    v("fx", fx, Field().Range(kMinFocalPx, kMaxFocalPx).Doc("focal length along u [px]"));
+    v("fy", fy, Field().Range(kMinFocalPx, kMaxFocalPx).Doc("focal length along v [px]"));
     v("cx", cx, Field().Doc("principal point u [px]"));
     v("cy", cy, Field().Doc("principal point v [px]"));
   }

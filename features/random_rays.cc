@@ -172,8 +172,12 @@ absl::StatusOr<FeatureMap> RandomRaysGenerator::Generate(
           for (int draws = 0;; ++draws) {
             if (draws == kMaxDrawsPerPoint) {
               return absl::FailedPreconditionError(absl::StrCat(
-                  "random_rays: camera ", c, " gave no usable ray in ", kMaxDrawsPerPoint,
-                  " random pixels (its lens cannot unproject its own image?)"));
+                  "random_rays: camera ", c, " (cameras.cameras[", c,
+                  "].model) gave no usable "
+                  "ray in ",
+                  kMaxDrawsPerPoint,
+                  " random pixels of its image: check that "
+                  "model's intrinsics and distortion (its lens cannot unproject its own image)"));
             }
             const double u = random.Uniform(0.0, width);
             const double v = random.Uniform(0.0, height);

@@ -431,5 +431,18 @@ TEST(CameraModelConfig, NonPositiveFocalLengthIsRejected) {
   EXPECT_NE(camera.status().message().find("cam.fx"), std::string::npos) << camera.status();
 }
 
+// Intrinsics no camera has, which overflow or collapse the lens arithmetic, are config errors.
+TEST(CameraModelConfig, AbsurdIntrinsicsAreRejectedWithTheirPaths) {
+  for (const auto& [key, value] : std::vector<std::pair<std::string, double>>{
+           {"fx", 1e-300}, {"fy", 1e300}, {"width", 2e9}, {"height", 200000}}) {
+    auto camera = Registry<CameraModel>::Get().Create({{"type", "pinhole"}, {key, value}}, "cam");
+    ASSERT_FALSE(camera.ok()) << key;
+    EXPECT_NE(camera.status().message().find("cam." + key), std::string::npos) << camera.status();
+  }
+  EXPECT_TRUE(Registry<CameraModel>::Get()
+                  .Create({{"type", "pinhole"}, {"fx", 1e6}, {"fy", 1e6}, {"width", 8000}}, "cam")
+                  .ok());
+}
+
 }  // namespace
 }  // namespace visim

@@ -31,6 +31,8 @@ Simulator::~Simulator() {
 }
 
 absl::StatusOr<TimeRange> SimulatedSpan(const SceneParams& scene, const Trajectory& trajectory) {
+  const std::string what = absl::StrCat("trajectory (\"", scene.trajectory.type(), "\")");
+  VISIM_RETURN_IF_ERROR(CheckTrajectoryRange(trajectory, what));
   // OpenVINS steps the start rule at the camera period.
   TimeNs start_step = kDefaultStartRuleStep;
   if (scene.cameras.has_value()) {
@@ -44,6 +46,7 @@ absl::StatusOr<TimeRange> SimulatedSpan(const SceneParams& scene, const Trajecto
   if (scene.duration_s.has_value()) {
     span.end = std::min(span.end, AddSaturating(span.begin, SecondsToNanos(*scene.duration_s)));
   }
+  VISIM_RETURN_IF_ERROR(CheckTrajectoryKinematics(trajectory, span, what));
   return span;
 }
 

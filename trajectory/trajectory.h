@@ -102,6 +102,14 @@ class Trajectory {
                                           Derivatives order = Derivatives::kAcceleration) const;
 };
 
+// What every model must give, checked before a run of any model, the built-in ones and a user's
+// plugin alike: a valid range that does not end before it begins, and, at the start, middle and
+// end of `span` (within it), an evaluation with finite values and R_GI a rotation. The error
+// names the time and the value (`what` leads it, e.g. "trajectory").
+absl::Status CheckTrajectoryRange(const Trajectory& trajectory, const std::string& what);
+absl::Status CheckTrajectoryKinematics(const Trajectory& trajectory, const TimeRange& span,
+                                       const std::string& what);
+
 // The control points that shape `range`, as indices [first, last) among `count` control points
 // stamped `stamp(j)` (non-decreasing): a time in the segment from knot i to i + 1 blends the
 // control points i - 1 to i + 2. With u(t) the index of the first stamp after t, that segment's i

@@ -278,3 +278,67 @@ TEST(DynamicsGuardTest, NonFiniteKinematicsFailTheRunWithTheCheckMessageEitherWa
 
 }  // namespace
 }  // namespace visim
+
+namespace visim {
+namespace {
+
+// Plugins that break the trajectory contract (CheckTrajectoryRange / CheckTrajectoryKinematics):
+// an orientation scaled by 2, and a valid range that ends before it begins.
+class ScaledRotationTrajectory : public testing::WalkTrajectory {
+ public:
+  using Params = testing::NoTrajectoryParams;
+  static absl::StatusOr<std::unique_ptr<ScaledRotationTrajectory>> Create(const Params&) {
+    return std::make_unique<ScaledRotationTrajectory>();
+  }
+  bool Evaluate(TimeNs t, Derivatives order, Kinematics* out) const override {
+    if (!WalkTrajectory::Evaluate(t, order, out)) return false;
+    out->R_GI *= 2.0;
+    return true;
+  }
+};
+
+class InvertedRangeTrajectory : public testing::WalkTrajectory {
+ public:
+  using Params = testing::NoTrajectoryParams;
+  static absl::StatusOr<std::unique_ptr<InvertedRangeTrajectory>> Create(const Params&) {
+    return std::make_unique<InvertedRangeTrajectory>();
+  }
+  TimeRange valid_range() const override { return {kEnd, 0}; }
+};
+
+}  // namespace
+}  // namespace visim
+
+VISIM_REGISTER_PLUGIN(visim::Trajectory, visim::ScaledRotationTrajectory, "test_scaled_rotation",
+                      "test only: R_GI = 2 R");
+VISIM_REGISTER_PLUGIN(visim::Trajectory, visim::InvertedRangeTrajectory, "test_inverted_range",
+                      "test only: valid range [10 s, 0]");
+
+namespace visim {
+namespace {
+
+TEST(DynamicsGuardTest, APluginBreakingTheTrajectoryContractIsRefusedBeforeTheRun) {
+  const auto create = [](const std::string& type) {
+    const nlohmann::json json = {{"trajectory", {{"type", type}}},
+                                 {"imu", {{"rate_hz", 100}}},
+                                 {"start_distance_m", 0.0},
+                                 {"outputs", nlohmann::json::array()}};
+    absl::StatusOr<SceneParams> scene = ReadScene(json, "contract scene", "");
+    EXPECT_TRUE(scene.ok()) << scene.status();
+    absl::StatusOr<std::unique_ptr<Simulator>> sim = Simulator::Create(*scene);
+    return sim.ok() ? absl::OkStatus() : sim.status();
+  };
+  const absl::Status scaled = create("test_scaled_rotation");
+  EXPECT_EQ(scaled.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(scaled.message()),
+              HasSubstr("trajectory (\"test_scaled_rotation\"): the model's R_GI at t = 0 ns is "
+                        "not a rotation (max |R^T R - I| = 3, det = 8)"));
+  const absl::Status inverted = create("test_inverted_range");
+  EXPECT_EQ(inverted.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(inverted.message()),
+              HasSubstr("trajectory (\"test_inverted_range\"): the model's valid range "
+                        "[10000000000, 0] ns ends before it begins"));
+}
+
+}  // namespace
+}  // namespace visim

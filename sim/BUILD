@@ -12,6 +12,7 @@ cc_library(
         ":dynamics_guard",
         ":output_sink",
         ":perturbation",
+        "//base:echo",
         "//features:feature_map_generator",
         "//noise:seed_set",
         "//plugins:registry",

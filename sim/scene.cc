@@ -1,6 +1,13 @@
 #include "sim/scene.h"
 
+#include <algorithm>
+#include <set>
+#include <string>
+#include <vector>
+
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "base/echo.h"
 #include "base/status_macros.h"
 
 namespace visim {
@@ -21,6 +28,29 @@ void SceneParams::Validate(const std::string& path, ConfigErrors* errors) const 
   }
   if (render.has_value() && !world.has_value()) {
     errors->Add(JoinPath(path, "render"), "rendering images needs a \"world\"");
+  }
+  // The cameras a renderer is told to render, by name: each one of the rig's, once.
+  const nlohmann::json* rendered =
+      render.has_value() && cameras.has_value() && render->config.contains("cameras")
+          ? &render->config["cameras"]
+          : nullptr;
+  if (rendered != nullptr && rendered->is_array()) {
+    std::vector<std::string> names;
+    for (size_t i = 0; i < cameras->cameras.size(); ++i) {
+      names.push_back(cameras->cameras[i].NameAt(i));
+    }
+    std::set<std::string> listed;
+    for (size_t k = 0; k < rendered->size(); ++k) {
+      if (!(*rendered)[k].is_string()) continue;  // the renderer's own reader says so
+      const std::string name = (*rendered)[k].get<std::string>();
+      const std::string at = IndexPath(JoinPath(JoinPath(path, "render"), "cameras"), k);
+      if (std::find(names.begin(), names.end(), name) == names.end()) {
+        errors->Add(at, absl::StrCat("no camera \"", EchoValue(name),
+                                     "\" (cameras: ", absl::StrJoin(names, ", "), ")"));
+      } else if (!listed.insert(name).second) {
+        errors->Add(at, absl::StrCat("camera \"", name, "\" is listed twice"));
+      }
+    }
   }
   // Two outputs of one type write the same files over each other (and one summary entry).
   for (size_t i = 0; i < outputs.size(); ++i) {

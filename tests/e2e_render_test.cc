@@ -3,7 +3,7 @@
 // to run; the in-process stream hands out the same frames' images; the from_world map lies on
 // the world's surfaces; points hidden behind a mesh's surfaces are not observed (the features are
 // those the images show, and where and whether a rolling shutter's rows show them); a render block
-// without a world is a config error.
+// without a world, or naming a camera the rig lacks, is a config error.
 
 #include <algorithm>
 #include <cmath>
@@ -568,6 +568,18 @@ TEST(E2eRender, RenderWithoutWorldIsAConfigError) {
   ASSERT_TRUE(sim.ok());
   EXPECT_EQ((*sim)->world(), nullptr);
   EXPECT_FALSE((*sim)->Summary()["built"]["render"].get<bool>());
+}
+
+// The cameras a render block names are the rig's, each once, checked with the scene (path and
+// line) before the world is built.
+TEST(E2eRender, RenderCamerasAreTheRigsEachOnce) {
+  auto scene =
+      ExampleScene("tum_corridor_images", {{"render", {{"cameras", {"nope", "cam0", "cam0"}}}}});
+  ASSERT_FALSE(scene.ok());
+  const std::string message(scene.status().message());
+  EXPECT_THAT(message,
+              ::testing::HasSubstr("render.cameras[0]: no camera \"nope\" (cameras: cam0)"));
+  EXPECT_THAT(message, ::testing::HasSubstr("render.cameras[2]: camera \"cam0\" is listed twice"));
 }
 
 }  // namespace

@@ -26,7 +26,9 @@ namespace visim {
 enum class SeedKind { kStateInit, kPerturb, kMeasurements };
 
 struct SeedSet {
-  uint64_t state_init = 10;   // OpenVINS's default sim_seed_state_init
+  // visim's own default since its first scenes (OpenVINS's sim_seed_state_init defaults to 0; the
+  // map streams are visim's own, so equal seeds give different maps anyway).
+  uint64_t state_init = 10;
   uint64_t perturb = 0;       // OpenVINS's default sim_seed_preturb
   uint64_t measurements = 0;  // OpenVINS's default sim_seed_measurements
   uint64_t run_index = 0;     // Monte Carlo run; 0 for a single simulation

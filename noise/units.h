@@ -57,11 +57,15 @@ struct WhiteDensityKeys {
   void Fields(V& v) {
     v("noise_density", noise_density,
       Field().NonNegative().Doc("white-noise density [rad/s/sqrt(Hz)] or [m/s^2/sqrt(Hz)]"));
-    v("gyroscope_noise_density", gyroscope_noise_density, Field().NonNegative());
-    v("accelerometer_noise_density", accelerometer_noise_density, Field().NonNegative());
-    v("angle_random_walk_deg_per_sqrt_h", angle_random_walk_deg_per_sqrt_h, Field().NonNegative());
+    // The other keys say the same in other words: one of them, or noise_density, not two.
+    v("gyroscope_noise_density", gyroscope_noise_density,
+      Field().NonNegative().Doc("or as Kalibr/OpenVINS name it for a gyro [rad/s/sqrt(Hz)]"));
+    v("accelerometer_noise_density", accelerometer_noise_density,
+      Field().NonNegative().Doc("or as Kalibr/OpenVINS name it for an accel [m/s^2/sqrt(Hz)]"));
+    v("angle_random_walk_deg_per_sqrt_h", angle_random_walk_deg_per_sqrt_h,
+      Field().NonNegative().Doc("or a datasheet's angle random walk [deg/sqrt(h)]"));
     v("velocity_random_walk_m_per_s_per_sqrt_h", velocity_random_walk_m_per_s_per_sqrt_h,
-      Field().NonNegative());
+      Field().NonNegative().Doc("or a datasheet's velocity random walk [m/s/sqrt(h)]"));
   }
   // The density in SI units; several keys given is an error (when `errors` is set).
   double Si(const std::string& path, ConfigErrors* errors) const {
@@ -88,10 +92,12 @@ struct RandomWalkKeys {
   void Fields(V& v) {
     v("random_walk", random_walk,
       Field().NonNegative().Doc("bias diffusion density [rad/s^2/sqrt(Hz)] or [m/s^3/sqrt(Hz)]"));
-    v("gyroscope_random_walk", gyroscope_random_walk, Field().NonNegative());
-    v("accelerometer_random_walk", accelerometer_random_walk, Field().NonNegative());
+    v("gyroscope_random_walk", gyroscope_random_walk,
+      Field().NonNegative().Doc("or as Kalibr/OpenVINS name it for a gyro [rad/s^2/sqrt(Hz)]"));
+    v("accelerometer_random_walk", accelerometer_random_walk,
+      Field().NonNegative().Doc("or as Kalibr/OpenVINS name it for an accel [m/s^3/sqrt(Hz)]"));
     v("rate_random_walk_deg_per_h_per_sqrt_h", rate_random_walk_deg_per_h_per_sqrt_h,
-      Field().NonNegative());
+      Field().NonNegative().Doc("or a datasheet's rate random walk [deg/h/sqrt(h)]"));
   }
   double Si(const std::string& path, ConfigErrors* errors) const {
     return ResolveAlternatives(

@@ -78,6 +78,10 @@ int64_t FeatureMap::Key(const Eigen::Vector3i& cell) {
 }
 
 absl::Status FeatureMap::Add(uint64_t id, const Eigen::Vector3d& p_G) {
+  if (id > kMaxFeatureId) {
+    return absl::OutOfRangeError(absl::StrCat("map point id ", id, " is above ", kMaxFeatureId,
+                                              " (2^63 - 1), the largest id the outputs hold"));
+  }
   if (!p_G.allFinite()) {
     return absl::OutOfRangeError(absl::StrCat("map point ", id, " at (", p_G.x(), ", ", p_G.y(),
                                               ", ", p_G.z(), ") is not finite"));

@@ -16,6 +16,10 @@
 
 namespace visim {
 
+// The largest feature id a run writes: the files hold ids as int64 (features.csv, pointcloud0),
+// as pandas, numpy and most estimators read them, so a larger one would come out negative.
+inline constexpr uint64_t kMaxFeatureId = std::numeric_limits<int64_t>::max();
+
 class FeatureMap {
  public:
   // The default edge of a grid cell [m]. A query pays per cell it visits (a hash lookup and a
@@ -30,10 +34,10 @@ class FeatureMap {
   FeatureMap(FeatureMap&& other) noexcept;
   FeatureMap& operator=(FeatureMap&& other) noexcept;
 
-  // Adds a point. AlreadyExists if `id` is taken, OutOfRange if the point is not finite or lies
-  // beyond the grid's reach: +-2^20 cells on each axis around the cell of the map's first point
-  // (5243 km with 5 m cells), so a map far from the origin (UTM or Earth-centred coordinates)
-  // fits as well as one beside it.
+  // Adds a point. AlreadyExists if `id` is taken, OutOfRange if it is above kMaxFeatureId or the
+  // point is not finite or lies beyond the grid's reach: +-2^20 cells on each axis around the
+  // cell of the map's first point (5243 km with 5 m cells), so a map far from the origin (UTM or
+  // Earth-centred coordinates) fits as well as one beside it.
   absl::Status Add(uint64_t id, const Eigen::Vector3d& p_G);
 
   size_t size() const { return positions_.size(); }

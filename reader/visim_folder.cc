@@ -16,14 +16,17 @@
 namespace visim {
 namespace {
 
-// The rows of a visim CSV ('#' header lines skipped): the integer first field and `columns - 1`
-// numbers. A file that does not exist gives no rows.
+// The rows of a visim CSV ('#' header lines skipped): the integer first field (and, with
+// `integer_second`, the second: an id, which a double holds exactly only below 2^53) and the
+// other `columns - 1` or `columns - 2` numbers. A file that does not exist gives no rows.
 struct CsvRow {
   int64_t first = 0;
+  int64_t second = 0;
   std::vector<double> values;
 };
 
-absl::StatusOr<std::vector<CsvRow>> ReadCsv(const std::string& path, size_t columns) {
+absl::StatusOr<std::vector<CsvRow>> ReadCsv(const std::string& path, size_t columns,
+                                            bool integer_second = false) {
   std::vector<CsvRow> rows;
   if (!PlainOrGzipExists(path)) {
     // A link whose file is gone (a Monte Carlo run's link into its batch's shared/) is an
@@ -42,7 +45,8 @@ absl::StatusOr<std::vector<CsvRow>> ReadCsv(const std::string& path, size_t colu
     const std::vector<absl::string_view> fields = absl::StrSplit(line, ',');
     CsvRow row;
     bool ok = fields.size() >= columns && absl::SimpleAtoi(fields[0], &row.first);
-    for (size_t k = 1; ok && k < columns; ++k) {
+    if (ok && integer_second) ok = absl::SimpleAtoi(fields[1], &row.second);
+    for (size_t k = integer_second ? 2 : 1; ok && k < columns; ++k) {
       double v = 0.0;
       ok = ParseDouble(fields[k], &v);
       row.values.push_back(v);
@@ -141,7 +145,8 @@ absl::StatusOr<VisimFolder> ReadVisimFolder(const std::string& dir) {
     if (!offset.ok()) return offset.status();
     absl::StatusOr<std::vector<CsvRow>> stamps = ReadCsv(cam_dir + "/data.csv", 1);
     if (!stamps.ok()) return stamps.status();
-    absl::StatusOr<std::vector<CsvRow>> features = ReadCsv(cam_dir + "/features.csv", 4);
+    absl::StatusOr<std::vector<CsvRow>> features =
+        ReadCsv(cam_dir + "/features.csv", 4, /*integer_second=*/true);
     if (!features.ok()) return features.status();
     // features.csv rows are grouped by frame, in frame order.
     size_t next = 0;
@@ -150,9 +155,10 @@ absl::StatusOr<VisimFolder> ReadVisimFolder(const std::string& dir) {
       frame.camera = cam;
       frame.stamp_ns = stamp.first;
       for (; next < features->size() && (*features)[next].first == stamp.first; ++next) {
-        const std::vector<double>& v = (*features)[next].values;
-        // Ids pass through a double: exact below 2^53.
-        frame.features.push_back({static_cast<uint64_t>(v[0]), Eigen::Vector2d(v[1], v[2])});
+        const CsvRow& row = (*features)[next];
+        // Ids are written as int64, at most kMaxFeatureId (2^63 - 1): never negative.
+        frame.features.push_back(
+            {static_cast<uint64_t>(row.second), Eigen::Vector2d(row.values[0], row.values[1])});
       }
       FrameEvent& event = events[stamp.first + *offset];
       event.t_imu_ns = stamp.first + *offset;

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <sstream>
 
 #include "Eigen/Geometry"
+#include "absl/numeric/int128.h"
 #include "absl/strings/str_cat.h"
 #include "base/status_macros.h"
 #include "trajectory/sample_clock.h"
@@ -43,11 +45,50 @@ void CameraParams::Validate(const std::string& path, ConfigErrors* errors) const
   }
 }
 
+namespace {
+
+constexpr char kLimit[] = " (2^63 - 1), the largest feature id the outputs hold (they write int64)";
+
+std::string Decimal(absl::uint128 v) {
+  std::ostringstream text;
+  text << v;
+  return text.str();
+}
+
+}  // namespace
+
 int64_t CameraRigParams::PointIndex(const FeatureMap& map, uint64_t feature_id) const {
   if (feature_id < id_offset) return -1;
   uint64_t id = feature_id - id_offset;
   if (!use_stereo) id %= map.max_id() + 1;  // camera i reports map id + i * (max_id + 1)
   return map.IndexOf(id);
+}
+
+absl::Status CameraRigParams::CheckFeatureIds(const FeatureMap& map,
+                                              const std::string& path) const {
+  // Ids are id_offset .. id_offset + C * (max_id + 1) - 1; 128 bits hold that sum exactly.
+  const uint64_t copies = use_stereo ? 1 : cameras.size();
+  const absl::uint128 span = absl::uint128(copies) * (absl::uint128(map.max_id()) + 1) - 1;
+  const std::string ids =
+      use_stereo ? absl::StrCat("the map's ids, up to ", map.max_id())
+                 : absl::StrCat("the ", copies,
+                                " cameras' ids without use_stereo (map id + camera index * "
+                                "(largest map id ",
+                                map.max_id(), " + 1)), up to ", Decimal(span));
+  if (span > kMaxFeatureId) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        JoinPath(path, "use_stereo"), ": ", ids, ", are above ", kMaxFeatureId, kLimit,
+        ", even with id_offset 0: set use_stereo, or use fewer cameras or a map with smaller "
+        "ids"));
+  }
+  const uint64_t max_offset = kMaxFeatureId - static_cast<uint64_t>(span);
+  if (id_offset > max_offset) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(JoinPath(path, "id_offset"), ": ", id_offset, " added to ", ids,
+                     ", makes ids up to ", Decimal(absl::uint128(id_offset) + span), ", above ",
+                     kMaxFeatureId, kLimit, ": at most ", max_offset, " with this map"));
+  }
+  return absl::OkStatus();
 }
 
 TimeRange CameraRigParams::StampRange(const TimeRange& simulated) const {
@@ -61,6 +102,11 @@ TimeRange CameraRigParams::StampRange(const TimeRange& simulated) const {
 }
 
 void CameraRigParams::Validate(const std::string& path, ConfigErrors* errors) const {
+  // The map's ids come on top (CheckFeatureIds); this much is wrong whatever the map.
+  if (id_offset > kMaxFeatureId) {
+    errors->Add(JoinPath(path, "id_offset"),
+                absl::StrCat(id_offset, " is above ", kMaxFeatureId, kLimit));
+  }
   if (!(max_depth >= min_depth)) {
     errors->Add(JoinPath(path, "max_depth"),
                 absl::StrCat("must be >= min_depth (", min_depth, "), got ", max_depth));

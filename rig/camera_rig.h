@@ -116,9 +116,13 @@ struct CameraRigParams {
     v("grid_rows", grid_rows, Field().Range(1, kMaxGridCells).Doc("spread: buckets down"));
     v("id_offset", id_offset,
       Field().Doc("added to every feature id written (OpenVINS reserves ids up to 4 x num_aruco "
-                  "for ArUco tags)"));
+                  "for ArUco tags); the ids must stay at most 2^63 - 1"));
   }
   void Validate(const std::string& path, ConfigErrors* errors) const;
+  // InvalidArgument, naming `<path>.id_offset` and the largest it may be, if an id the cameras
+  // would report for `map` (see the id convention above) is above kMaxFeatureId. The map's ids
+  // are known only once it is built: call this then, before anything is written.
+  absl::Status CheckFeatureIds(const FeatureMap& map, const std::string& path) const;
   // The map index of the point an observation's `feature_id` names (the id convention above
   // undone: id_offset, and without use_stereo the camera's shift), or -1 if the map lacks it.
   int64_t PointIndex(const FeatureMap& map, uint64_t feature_id) const;

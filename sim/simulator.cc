@@ -158,6 +158,7 @@ absl::Status Simulator::BuildCameras() {
   }
   map_context.simulated = {start_time_ - max_offset, end_time_ + max_offset};
   VISIM_ASSIGN_OR_RETURN(FeatureMap map, generator->Generate(map_context));
+  VISIM_RETURN_IF_ERROR(params.CheckFeatureIds(map, "cameras"));
   map_ = std::make_unique<FeatureMap>(std::move(map));
   time_map_ = map_clock.Elapsed();
   context_.cameras = &*scene_.cameras;

@@ -5,6 +5,7 @@
 // visim writes import back into the scene that wrote them. A lens that names itself in no format
 // cannot be written.
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -207,6 +208,36 @@ TEST(ReferenceReaderTest, PythonReaderNamesTheFileOfABadLineAndReadsShortFeature
       RunTool("cd tools && " + ReaderPython() + " visim_reader.py " + dir + " 2>&1");
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
   EXPECT_THAT(bad.output, HasSubstr(dir + "/mav0/cam0/data.csv: could not convert string 'junk'"));
+}
+
+// Ids up to 2^63 - 1 (a large cameras.id_offset) are read exactly by both readers: through a
+// double, as they were, ids above 2^53 came out rounded (to a multiple of 1024 near 2^63).
+TEST(ReferenceReaderTest, BothReadersReadIdsAbove2To53Exactly) {
+  const std::string dir =
+      RunExample("tum_corridor_stereo",
+                 {{"duration_s", 1.0}, {"cameras", {{"id_offset", 9223372036854000001u}}}});
+  uint64_t written = 0;
+  for (const char* camera : {"cam0", "cam1"}) {
+    std::ifstream features(dir + "/mav0/" + camera + "/features.csv");
+    for (std::string line; std::getline(features, line);) {
+      if (line.empty() || line[0] == '#') continue;
+      written = std::max<uint64_t>(written, std::stoull(line.substr(line.find(',') + 1)));
+    }
+  }
+  ASSERT_GT(written, uint64_t{9223372036854000001u});
+  absl::StatusOr<VisimFolder> run = ReadVisimFolder(dir);
+  ASSERT_TRUE(run.ok()) << run.status();
+  uint64_t read = 0;
+  for (const FrameEvent& event : run->frame_events) {
+    for (const FrameRecord& frame : event.frames) {
+      for (const auto& feature : frame.features) read = std::max(read, feature.id);
+    }
+  }
+  EXPECT_EQ(read, written);
+  const testing::ToolResult python =
+      RunTool("cd tools && " + ReaderPython() + " visim_reader.py " + dir + " 2>&1");
+  ASSERT_EQ(python.exit_code, 0) << python.output;
+  EXPECT_EQ(nlohmann::json::parse(python.output)["max_feature_id"].get<uint64_t>(), written);
 }
 
 TEST(ReferenceReaderTest, CppReaderReplaysTheFolderInTimeOrderWithStereoJoined) {

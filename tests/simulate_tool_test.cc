@@ -1,6 +1,7 @@
 // The `simulate` command line: exit codes, error messages, plugin listing and custom plugins.
 
 #include <filesystem>
+#include <set>
 #include <string>
 #include <utility>
 
@@ -209,6 +210,57 @@ TEST(SimulateToolTest, MissingOptionalPluginsLibraryIsNamed) {
   EXPECT_EQ(listed.exit_code, 0) << listed.output;
   EXPECT_THAT(listed.output,
               HasSubstr("(not listed: plugin library optional_plugins.so did not load"));
+}
+
+// Ids above 2^63 - 1 would come out negative in the int64 files: refused before the run, with
+// the largest id_offset the map allows.
+TEST(SimulateToolTest, FeatureIdsAboveInt64AreRefusedBeforeTheRun) {
+  const std::string dir = MakeTempDir("ids");
+  std::string map;
+  for (int i = 0; i < 200; ++i) {
+    map += std::to_string(i % 10 - 5) + " " + std::to_string(i / 10 % 10 - 5) + " " +
+           std::to_string(i / 100 + 3) + " " + std::to_string(9000000000000000000 + i) + "\n";
+  }
+  WriteTextFile(dir + "/map.txt", map);
+  const std::string scene = R"({"trajectory": {"type": "circle"}, "imu": {}, "duration_s": 1,
+                                "feature_map": {"type": "from_file", "path": "map.txt"},
+                                "cameras": {)";
+  const auto run = [&](const std::string& cameras) {
+    WriteTextFile(dir + "/scene.json", scene + cameras + "}}");
+    return RunTool(std::string(kSimulate) + " --config=" + dir + "/scene.json --out=" + dir +
+                   "/out");
+  };
+  const ToolResult two_cameras = run(R"("use_stereo": false, "cameras": [{}, {"name": "cam1"}])");
+  EXPECT_EQ(two_cameras.exit_code, 2) << two_cameras.output;
+  EXPECT_THAT(two_cameras.output, HasSubstr("cameras.use_stereo: the 2 cameras' ids without "
+                                            "use_stereo"));
+  EXPECT_THAT(two_cameras.output, HasSubstr("up to 18000000000000000399, are above "
+                                            "9223372036854775807 (2^63 - 1)"));
+  const ToolResult offset = run(R"("id_offset": 223372036854775800)");
+  EXPECT_EQ(offset.exit_code, 2) << offset.output;
+  EXPECT_THAT(offset.output,
+              HasSubstr("cameras.id_offset: 223372036854775800 added to the map's ids, up to "
+                        "9000000000000000199, makes ids up to 9223372036854775999"));
+  EXPECT_THAT(offset.output, HasSubstr("at most 223372036854775608 with this map"));
+  // The largest allowed runs, and its largest id is written as it is.
+  const ToolResult largest = run(R"("id_offset": 223372036854775608)");
+  EXPECT_EQ(largest.exit_code, 0) << largest.output;
+  const std::string pointcloud = ReadTextFile(dir + "/out/mav0/pointcloud0/data.csv");
+  EXPECT_THAT(pointcloud, HasSubstr("\n9223372036854775807,"));
+  EXPECT_THAT(pointcloud, Not(HasSubstr("\n-")));
+  // Larger than 2^64 - 1 would be: a config error naming the key, before the map is built.
+  const ToolResult huge = run(R"("id_offset": 18446744073709551000)");
+  EXPECT_EQ(huge.exit_code, 2) << huge.output;
+  EXPECT_THAT(huge.output, HasSubstr("cameras.id_offset: 18446744073709551000 is above "
+                                     "9223372036854775807 (2^63 - 1)"));
+  EXPECT_THAT(huge.output, Not(HasSubstr("check failed")));
+  EXPECT_EQ(Listing(dir), (std::set<std::string>{"map.txt", "out", "scene.json"}));
+  // A map file's id above it names the file and line.
+  WriteTextFile(dir + "/map.txt", "1 2 3 9223372036854775807\n1 2 4 9223372036854775808\n");
+  const ToolResult file = run("");
+  EXPECT_EQ(file.exit_code, 2) << file.output;
+  EXPECT_THAT(file.output, HasSubstr("map.txt:2: map point id 9223372036854775808 is above "
+                                     "9223372036854775807"));
 }
 
 }  // namespace

@@ -68,24 +68,29 @@ def _plain_or_gzip(path):
     return None
 
 
-def _csv(path, columns):
-    """Stamps (exact int64) and the other columns of a visim CSV with a '#' header, plain or
-    gzipped (numpy.loadtxt opens a .gz file itself)."""
+def _csv(path, columns, integer_columns=1):
+    """The first integer_columns columns (stamps, ids: exact int64, which a float64 holds only
+    below 2^53) and the other columns of a visim CSV with a '#' header, plain or gzipped
+    (numpy.loadtxt opens a .gz file itself)."""
     found = _plain_or_gzip(path)
     if found is None:
         for link in (path, path + ".gz"):
             if os.path.islink(link):  # a run's link into its batch's shared/ whose file is gone
                 raise FileNotFoundError(f"{link}: links to {os.readlink(link)}, which is missing")
-        return np.zeros(0, dtype=np.int64), np.zeros((0, columns - 1))
+        integers = np.zeros((0, integer_columns) if integer_columns > 1 else 0, dtype=np.int64)
+        return integers, np.zeros((0, columns - integer_columns))
     path = found
     try:
-        stamps = np.loadtxt(path, delimiter=",", comments="#", usecols=0, dtype=np.int64, ndmin=1)
-        if columns == 1:
-            return stamps, np.zeros((len(stamps), 0))
-        values = np.loadtxt(path, delimiter=",", comments="#", usecols=range(1, columns), ndmin=2)
+        integers = np.loadtxt(path, delimiter=",", comments="#", dtype=np.int64,
+                              usecols=range(integer_columns) if integer_columns > 1 else 0,
+                              ndmin=2 if integer_columns > 1 else 1)
+        if columns == integer_columns:
+            return integers, np.zeros((len(integers), 0))
+        values = np.loadtxt(path, delimiter=",", comments="#",
+                            usecols=range(integer_columns, columns), ndmin=2)
     except ValueError as error:  # numpy's message names the row and column, not the file
         raise ValueError(f"{path}: {error}") from error
-    return stamps, values
+    return integers, values
 
 
 def _header_columns(path):
@@ -132,12 +137,14 @@ def load(folder):
         with open(os.path.join(cam_dir, "sensor.yaml")) as f:
             offset_ns = round(yaml.safe_load(f).get("time_offset_s", 0.0) * 1e9)
         stamps, _ = _csv(os.path.join(cam_dir, "data.csv"), 1)
-        obs_t, obs = _csv(os.path.join(cam_dir, "features.csv"), 4)  # id, u, v (u_true, v_true optional)
+        # stamp, id, u, v (u_true, v_true optional)
+        stamp_id, obs = _csv(os.path.join(cam_dir, "features.csv"), 4, integer_columns=2)
+        obs_t = stamp_id[:, 0]
         # features.csv rows are grouped by frame, in frame order.
         starts = np.searchsorted(obs_t, stamps, side="left")
         ends = np.searchsorted(obs_t, stamps, side="right")
         for stamp, a, b in zip(stamps, starts, ends):
-            frame = Frame(cam, int(stamp), obs[a:b, 0].astype(np.int64), obs[a:b, 1:3])
+            frame = Frame(cam, int(stamp), stamp_id[a:b, 1], obs[a:b, 0:2])
             frames.setdefault(int(stamp) + offset_ns, {})[cam] = frame
         cam += 1
     return Run(imu_t, imu, gt_t, gt, frames)
@@ -166,6 +173,7 @@ def main(argv):
         "frame_events": len(run.frames),
         "joined_events": sum(1 for fs in run.frames.values() if len(fs) > 1),
         "observations": int(sum(len(f.ids) for f in frames)),
+        "max_feature_id": max((int(f.ids.max()) for f in frames if len(f.ids)), default=None),
         "time_ordered": bool(all(a <= b for a, b in zip(times, times[1:]))),
         "initial_t_ns": initial[0] if initial else None,
         "first_imu_t_ns": int(run.imu_t_ns[0]) if len(run.imu_t_ns) else None,

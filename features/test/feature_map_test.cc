@@ -47,6 +47,18 @@ TEST(FeatureMap, RejectsDuplicateIdsAndNonFinitePoints) {
 // The grid reaches 2^20 cells around the first point's cell, wherever that lies: a map at a UTM
 // northing of 6.7e6 m holds points to 5.24e6 m on either side of it, and its cells' centres and
 // lookups are the world's.
+// The files write ids as int64: a larger id would come out negative.
+TEST(FeatureMap, RejectsIdsAboveInt64) {
+  FeatureMap map;
+  ASSERT_TRUE(map.Add(kMaxFeatureId, Eigen::Vector3d::Zero()).ok());
+  EXPECT_EQ(map.max_id(), uint64_t{9223372036854775807u});
+  const absl::Status above = map.Add(kMaxFeatureId + 1, Eigen::Vector3d::Ones());
+  EXPECT_EQ(above.code(), absl::StatusCode::kOutOfRange);
+  EXPECT_EQ(above.message(),
+            "map point id 9223372036854775808 is above 9223372036854775807 (2^63 - 1), the "
+            "largest id the outputs hold");
+}
+
 TEST(FeatureMap, ReachIsCountedFromTheFirstPoint) {
   FeatureMap map(5.0);
   const Eigen::Vector3d first(3.9e5, 6.7e6, 12.0);

@@ -56,6 +56,15 @@ TEST(MapFile, ErrorsNameFileAndLine) {
   ExpectError("mix.txt", "1 2 3 5\n1 2 3\n", "2", "no id");
 }
 
+TEST(MapFile, IdAboveInt64IsAnErrorNamingFileAndLine) {
+  const std::string path =
+      WriteFile("huge_ids.txt", "1 2 3 9223372036854775807\n1 2 4 9223372036854775808\n");
+  auto map = ReadMapFile(path);
+  ASSERT_FALSE(map.ok());
+  EXPECT_THAT(map.status().message(),
+              HasSubstr(path + ":2: map point id 9223372036854775808 is above"));
+}
+
 TEST(MapFile, EmptyOrMissingFileIsAnError) {
   EXPECT_FALSE(ReadMapFile(WriteFile("empty.txt", "# nothing\n")).ok());
   EXPECT_EQ(ReadMapFile("no/such/file.txt").status().code(), absl::StatusCode::kNotFound);

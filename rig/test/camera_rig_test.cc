@@ -458,6 +458,55 @@ TEST(CameraRigConfig, ErrorsNameTheirPaths) {
               ::testing::HasSubstr("cameras[1].name: camera name \"left\" is used twice"));
 }
 
+// The ids must fit the int64 the files hold (kMaxFeatureId): an id_offset above it is a config
+// error; one that the map's ids and the camera count push past it is refused with the largest
+// that fits, once the map is built.
+TEST(CameraRigConfig, FeatureIdsAboveInt64AreRefused) {
+  nlohmann::json config = StereoRigConfig();
+  config["id_offset"] = 18446744073709551000u;
+  auto refused = ReadParams<CameraRigParams>(config, "cameras", "scene");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_THAT(std::string(refused.status().message()),
+              ::testing::HasSubstr("cameras.id_offset: 18446744073709551000 is above "
+                                   "9223372036854775807 (2^63 - 1)"));
+
+  FeatureMap map;
+  ASSERT_TRUE(map.Add(0, Eigen::Vector3d::Zero()).ok());
+  ASSERT_TRUE(map.Add(999, Eigen::Vector3d::Ones()).ok());
+  config["id_offset"] = kMaxFeatureId - 999;
+  auto params = ReadParams<CameraRigParams>(config, "cameras", "scene");
+  ASSERT_TRUE(params.ok()) << params.status();
+  EXPECT_TRUE(params->CheckFeatureIds(map, "cameras").ok());  // one id for both (use_stereo)
+  params->id_offset = kMaxFeatureId - 998;
+  absl::Status status = params->CheckFeatureIds(map, "cameras");
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(status.message(),
+            "cameras.id_offset: 9223372036854774809 added to the map's ids, up to 999, makes ids "
+            "up to 9223372036854775808, above 9223372036854775807 (2^63 - 1), the largest feature "
+            "id the outputs hold (they write int64): at most 9223372036854774808 with this map");
+  // Without use_stereo the second camera's ids go up to 2 * 1000 - 1.
+  params->use_stereo = false;
+  params->id_offset = kMaxFeatureId - 1999;
+  EXPECT_TRUE(params->CheckFeatureIds(map, "cameras").ok());
+  params->id_offset = kMaxFeatureId - 1998;
+  status = params->CheckFeatureIds(map, "cameras");
+  EXPECT_THAT(std::string(status.message()),
+              ::testing::HasSubstr("cameras.id_offset: 9223372036854773809 added to the 2 "
+                                   "cameras' ids without use_stereo"));
+  EXPECT_THAT(std::string(status.message()), ::testing::HasSubstr("at most 9223372036854773808"));
+  // Map ids alone past it: no id_offset helps.
+  FeatureMap huge;
+  ASSERT_TRUE(huge.Add(kMaxFeatureId / 2 + 1, Eigen::Vector3d::Zero()).ok());
+  params->id_offset = 0;
+  status = params->CheckFeatureIds(huge, "cameras");
+  EXPECT_THAT(std::string(status.message()),
+              ::testing::HasSubstr("cameras.use_stereo: the 2 cameras' ids without use_stereo "
+                                   "(map id + camera index * (largest map id 4611686018427387904 "
+                                   "+ 1)), up to 9223372036854775809, are above"));
+  params->use_stereo = true;
+  EXPECT_TRUE(params->CheckFeatureIds(huge, "cameras").ok());
+}
+
 TEST(CameraRigConfig, DefaultsAreOpenVinsRpngSimCam0) {
   auto params = ReadParams<CameraRigParams>(nlohmann::json::object(), "", "rig");
   ASSERT_TRUE(params.ok()) << params.status();

@@ -61,6 +61,11 @@ bool LoadOnDemandPluginLibraries() {
 
 std::string OnDemandPluginLibraryErrors() { return absl::StrJoin(OnDemandErrors(), "; "); }
 
+absl::Status LoadUserPluginLibrary(const std::string& path) {
+  LoadOnDemandPluginLibraries();  // one that fails says why when a scene names its plugins
+  return LoadPluginLibrary(path);
+}
+
 void AnnounceCategory(CategoryInfo info) {
   std::string name = info.name;
   Categories().emplace(std::move(name), std::move(info));

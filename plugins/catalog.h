@@ -42,7 +42,7 @@ std::string DescribeAllPlugins();
 // //tools:simulate keeps the renderer, the worlds and the image and ROS bag outputs there, so a
 // scene without them never loads Embree, OpenCV or the ROS libraries (start-up and memory).
 // `locate` finds the library's path when it is first needed. A binary must not link a plugin
-// that such a library also holds: loading it would register the plugin twice.
+// that such a library also holds: the library would then fail to load, naming the plugin.
 void AddOnDemandPluginLibrary(std::string name,
                               std::function<absl::StatusOr<std::string>()> locate);
 // Loads every on-demand library not tried yet (registries call this before they report an
@@ -51,6 +51,11 @@ void AddOnDemandPluginLibrary(std::string name,
 bool LoadOnDemandPluginLibraries();
 // Why an on-demand library failed to load (empty if none did), for the unknown-plugin message.
 std::string OnDemandPluginLibraryErrors();
+// Loads a user's plugin library (`--plugin=lib.so`, plugin_library.h) after the on-demand ones,
+// so that a plugin it names like one of theirs is refused now, naming both libraries, rather
+// than when a later scene or listing loads them (and a scene would otherwise get the user's
+// plugin under that name or the on-demand one depending on what else it names).
+absl::Status LoadUserPluginLibrary(const std::string& path);
 
 }  // namespace visim
 

@@ -37,6 +37,7 @@
 #include "plugins/catalog.h"
 #include "plugins/config_errors.h"
 #include "plugins/params.h"
+#include "plugins/plugin_library.h"
 
 namespace visim {
 
@@ -58,7 +59,8 @@ class Registry {
     Factory create;
     nlohmann::json default_config;  // includes "type"
     std::vector<std::pair<std::string, std::string>>
-        field_docs;  // (key, text) per documented field
+        field_docs;       // (key, text) per documented field
+    std::string library;  // the plugin library that registered it; "" if linked in (Register)
   };
 
   // The category's registry: a function-local static that is never destroyed.
@@ -72,12 +74,22 @@ class Registry {
     return *registry;
   }
 
-  // AlreadyExists if the name is taken.
+  // AlreadyExists if the name is taken; the message names the plugin library loading, if one
+  // is (plugin_library.h), and the one that has the name.
   absl::Status Register(Entry entry) {
     if (entry.name.empty()) return absl::InvalidArgumentError("plugin name is empty");
-    if (entries_.count(entry.name)) {
-      return absl::AlreadyExistsError(
-          absl::StrCat(Interface::kCategory, " plugin \"", entry.name, "\" is registered twice"));
+    entry.library = PluginLibraryBeingLoaded();
+    if (auto taken = entries_.find(entry.name); taken != entries_.end()) {
+      const std::string plugin =
+          absl::StrCat(Interface::kCategory, " \"", EchoValue(entry.name), "\"");
+      if (entry.library.empty()) {
+        return absl::AlreadyExistsError(absl::StrCat(plugin, " is registered twice"));
+      }
+      return absl::AlreadyExistsError(absl::StrCat(
+          entry.library, " registers ", plugin, ", which ",
+          taken->second.library.empty() ? std::string("visim already has")
+                                        : absl::StrCat(taken->second.library, " registered first"),
+          " (rename the plugin)"));
     }
     std::string name = entry.name;
     entries_.emplace(std::move(name), std::move(entry));
@@ -239,7 +251,12 @@ bool RegisterPlugin(const char* name, const char* description) {
   entry.default_config["type"] = name;
   entry.field_docs = FieldDocs<Params>();
   const absl::Status status = Registry<Interface>::Get().Register(std::move(entry));
-  // A duplicate name is a build mistake (two plugins linked under one name): stop at start-up.
+  // In a library's static initialisers: LoadPluginLibrary reports it, naming the library.
+  if (!status.ok() && !PluginLibraryBeingLoaded().empty()) {
+    AddPluginLibraryError(std::string(status.message()));
+    return false;
+  }
+  // A duplicate name linked in is a build mistake (two plugins under one name): stop at start-up.
   VISIM_CHECK(status.ok()) << status.message();
   return true;
 }

@@ -23,11 +23,41 @@ visim_cc_test(
     ],
 )
 
+# User plugin libraries that fail in each way a user's code can (tests/plugins/faulty_plugins.h),
+# built as a user builds one (README, "Adding a plugin").
+[cc_binary(
+    name = name + ".so",
+    testonly = 1,
+    srcs = [
+        "plugins/" + name + ".cc",
+        "plugins/faulty_plugins.h",
+    ],
+    linkopts = ["-Wl,--as-needed"],
+    linkshared = 1,
+    deps = [
+        "//noise:noise_process",
+        "//plugins:registry",
+        "//sim:output_sink",
+        "@absl",
+        "@eigen",
+    ],
+) for name in [
+    "faulty_plugins",
+    "duplicate_white_noise",
+    "euroc_images_named_output",
+]]
+
+FAULTY_PLUGIN_LIBRARIES = [
+    ":faulty_plugins.so",
+    ":duplicate_white_noise.so",
+    ":euroc_images_named_output.so",
+]
+
 visim_cc_test(
     name = "simulate_tool_test",
     tier = "e2e",
     srcs = ["simulate_tool_test.cc"],
-    data = [
+    data = FAULTY_PLUGIN_LIBRARIES + [
         "//examples/custom_plugin:figure_eight_plugin.so",
         "//examples/custom_plugin:simulate_with_figure_eight",
         "//tools:simulate",

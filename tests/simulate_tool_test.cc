@@ -212,6 +212,31 @@ TEST(SimulateToolTest, MissingOptionalPluginsLibraryIsNamed) {
               HasSubstr("(not listed: plugin library optional_plugins.so did not load"));
 }
 
+TEST(SimulateToolTest, PluginLibraryRegisteringABuiltInNameIsRefusedNamingIt) {
+  const ToolResult r =
+      RunTool(std::string(kSimulate) + " --plugin=tests/duplicate_white_noise.so --list_plugins");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("tests/duplicate_white_noise.so registers imu_noise \"white\", "
+                                  "which visim already has"));
+  EXPECT_THAT(r.output, Not(HasSubstr("check failed")));
+}
+
+// A name optional_plugins.so holds is refused when the user's library loads, not when a listing
+// or a scene with a world loads optional_plugins.so later.
+TEST(SimulateToolTest, PluginLibraryRegisteringAnOnDemandNameIsRefusedAtLoad) {
+  const std::string dir = MakeTempDir("on_demand_name");
+  WriteTextFile(dir + "/scene.json", R"({"trajectory": {"type": "circle"}, "imu": {},
+                                         "duration_s": 1, "outputs": ["euroc"]})");
+  const ToolResult r = RunTool(std::string(kSimulate) +
+                               " --plugin=tests/euroc_images_named_output.so --config=" + dir +
+                               "/scene.json --out=" + dir + "/out");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("tests/euroc_images_named_output.so registers output "
+                                  "\"euroc_images\", which "));
+  EXPECT_THAT(r.output, HasSubstr("optional_plugins.so registered first"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
+}
+
 // Ids above 2^63 - 1 would come out negative in the int64 files: refused before the run, with
 // the largest id_offset the map allows.
 TEST(SimulateToolTest, FeatureIdsAboveInt64AreRefusedBeforeTheRun) {

@@ -14,7 +14,7 @@ cc_library(
     hdrs = ["cli.h"],
     deps = [
         "//base:huge_page_heap",
-        "//plugins:plugin_library",
+        "//plugins:registry",
         "@absl",
         "@bazel_tools//tools/cpp/runfiles",
     ],

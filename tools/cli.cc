@@ -16,7 +16,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "base/huge_page_heap.h"
-#include "plugins/plugin_library.h"
+#include "plugins/catalog.h"
 #include "tools/cpp/runfiles/runfiles.h"
 
 // Every tool's: a run on a virtual machine spends a tenth of its CPU on page faults without it.
@@ -116,7 +116,7 @@ bool CheckNoPositional(const char* tool, const std::vector<std::string>& positio
 
 absl::Status LoadPlugins(const std::vector<std::string>& libraries) {
   for (const std::string& library : libraries) {
-    const absl::Status loaded = LoadPluginLibrary(ResolveUserPath(library));
+    const absl::Status loaded = LoadUserPluginLibrary(ResolveUserPath(library));
     if (!loaded.ok()) return loaded;
   }
   return absl::OkStatus();

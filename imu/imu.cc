@@ -111,8 +111,10 @@ absl::StatusOr<std::unique_ptr<Imu>> Imu::Create(const ImuParams& params, Random
   checked.Validate("", &errors);
   checked.intrinsics.Validate("intrinsics", &errors);
   if (!errors.empty()) return errors.ToStatus("imu");
-  VISIM_ASSIGN_OR_RETURN(NoiseChain gyro, NoiseChain::Create(params.gyro_noise, "gyro_noise"));
-  VISIM_ASSIGN_OR_RETURN(NoiseChain accel, NoiseChain::Create(params.accel_noise, "accel_noise"));
+  // The paths of a scene's, whose `imu` these params are.
+  VISIM_ASSIGN_OR_RETURN(NoiseChain gyro, NoiseChain::Create(params.gyro_noise, "imu.gyro_noise"));
+  VISIM_ASSIGN_OR_RETURN(NoiseChain accel,
+                         NoiseChain::Create(params.accel_noise, "imu.accel_noise"));
   return std::unique_ptr<Imu>(
       new Imu(params, std::move(stream), first_sample_time, std::move(gyro), std::move(accel)));
 }

@@ -1,5 +1,6 @@
 #include "plugins/config_errors.h"
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 
 namespace visim {
@@ -31,6 +32,17 @@ std::string IndexPath(absl::string_view parent, size_t index) {
 
 std::string DisplayPath(absl::string_view path) {
   return path.empty() ? std::string("(root)") : std::string(path);
+}
+
+}  // namespace visim
+
+namespace visim {
+
+absl::Status WithPathPrefix(absl::string_view path, const absl::Status& status,
+                            absl::string_view what) {
+  if (status.ok() || path.empty() || absl::StartsWith(status.message(), path)) return status;
+  return absl::Status(status.code(), absl::StrCat(path, what.empty() ? "" : " (", what,
+                                                  what.empty() ? "" : ")", ": ", status.message()));
 }
 
 }  // namespace visim

@@ -60,6 +60,11 @@ std::string JoinPath(absl::string_view parent, absl::string_view key);
 std::string IndexPath(absl::string_view parent, size_t index);
 // The path as shown in messages: "(root)" for the empty path.
 std::string DisplayPath(absl::string_view path);
+// `status` with "<path>: " (or "<path> (<what>): ") before its message, for an error from code
+// that does not know where its config sits (a plugin's Create, an output's Close); unchanged if
+// OK, if `path` is empty or if the message already starts with `path`.
+absl::Status WithPathPrefix(absl::string_view path, const absl::Status& status,
+                            absl::string_view what = "");
 
 }  // namespace visim
 

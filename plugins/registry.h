@@ -20,6 +20,7 @@
 // and its cc_library has `alwayslink = 1`, so linking it is what registers it.
 
 #include <algorithm>
+#include <exception>
 #include <functional>
 #include <map>
 #include <memory>
@@ -122,7 +123,8 @@ class Registry {
   }
 
   // Validates and builds (`spec` as for Resolve). NotFound for an unknown type, InvalidArgument for
-  // a bad config.
+  // a bad config; Internal, naming the plugin and `path`, for a factory that throws or returns
+  // no object.
   absl::StatusOr<std::unique_ptr<Interface>> Create(const nlohmann::json& spec,
                                                     const std::string& path = "") const {
     const nlohmann::json config = Expanded(spec);
@@ -137,7 +139,21 @@ class Registry {
     }
     nlohmann::json resolved = entry->resolve(config, path, &errors);
     if (!errors.empty()) return errors.ToStatus(Interface::kCategory);
-    return entry->create(resolved, path);
+    // A user plugin's bugs end here as errors, not as std::terminate or a null dereference.
+    const auto failed = [&](absl::string_view what) {
+      return absl::InternalError(absl::StrCat(DisplayPath(path), ": ", Interface::kCategory, " \"",
+                                              EchoValue(entry->name), "\" ", what));
+    };
+    absl::StatusOr<std::unique_ptr<Interface>> created;
+    try {
+      created = entry->create(resolved, path);
+    } catch (const std::exception& e) {
+      return failed(absl::StrCat("threw from its factory: ", e.what()));
+    } catch (...) {
+      return failed("threw from its factory (not a std::exception)");
+    }
+    if (created.ok() && *created == nullptr) return failed("was created as a null pointer");
+    return created;
   }
 
  private:
@@ -244,7 +260,8 @@ bool RegisterPlugin(const char* name, const char* description) {
     if (errors.empty()) CheckInputFiles(&params, path, &errors);
     if (!errors.empty()) return errors.ToStatus(Interface::kCategory);
     auto plugin = Plugin::Create(params);
-    if (!plugin.ok()) return plugin.status();
+    // The plugin knows its parameters, not where they are in the config.
+    if (!plugin.ok()) return WithPathPrefix(path, plugin.status());
     return std::unique_ptr<Interface>(std::move(plugin).value());
   };
   entry.default_config = WriteParams(Params());

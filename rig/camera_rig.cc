@@ -136,7 +136,7 @@ absl::StatusOr<std::unique_ptr<CameraRig>> CameraRig::Create(const CameraRigPara
   std::unique_ptr<CameraRig> rig(new CameraRig(params));
   for (size_t i = 0; i < params.cameras.size(); ++i) {
     const CameraParams& p = params.cameras[i];
-    const std::string path = IndexPath("cameras", i);
+    const std::string path = IndexPath("cameras.cameras", i);  // the scene's `cameras` is the rig
     auto camera = std::unique_ptr<RigCamera>(new RigCamera());
     camera->name_ = p.NameAt(i);
     VISIM_ASSIGN_OR_RETURN(camera->model_, p.model.Create(JoinPath(path, "model")));

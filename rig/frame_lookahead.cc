@@ -56,6 +56,7 @@ FrameLookahead::~FrameLookahead() {
 }
 
 void FrameLookahead::Compute(size_t k, VisibilityQuery* query, Frame* frame) const {
+  frame->exception = nullptr;  // the slot's previous frame's
   frame->t_cam = stamps_[k];
   Kinematics pose;
   frame->has_pose = trajectory_->Evaluate(stamps_[k] + time_offset_ns_, Derivatives::kPose, &pose);
@@ -105,7 +106,13 @@ bool FrameLookahead::ComputeUnclaimedAfter(size_t k, VisibilityQuery* helper) {
 
 void FrameLookahead::ComputeReady(size_t k, VisibilityQuery* query) {
   Slot& slot = slots_[k % kSlots];
-  Compute(k, query, &slot.frame);
+  // An exception would otherwise end the process (on the worker) or skip marking the frame ready
+  // (on the caller, which may be computing a frame ahead of its own).
+  try {
+    Compute(k, query, &slot.frame);
+  } catch (...) {
+    slot.frame.exception = std::current_exception();
+  }
   slot.ready.store(k + 1, std::memory_order_release);
 }
 
@@ -120,6 +127,8 @@ const FrameLookahead::Frame* FrameLookahead::Take(TimeNs t_cam, VisibilityQuery*
   }
   if (next_ >= stamps_.size() || stamps_[next_] != t_cam) return nullptr;
   AwaitOrClaim(next_, /*compute=*/true, helper);
+  Frame& frame = slots_[next_ % kSlots].frame;
+  if (frame.exception != nullptr) std::rethrow_exception(frame.exception);
   holding_ = true;
   // The worker wrote the frames it computed in its own core's cache: the one after this, when
   // ready, is asked for now, so that it arrives while the caller works on this one.
@@ -129,7 +138,7 @@ const FrameLookahead::Frame* FrameLookahead::Take(TimeNs t_cam, VisibilityQuery*
     const absl::Span<const VisiblePoint> visible = slots_[after % kSlots].frame.visible();
     PrefetchForReading(visible.data(), visible.size() * sizeof(VisiblePoint));
   }
-  return &slots_[next_ % kSlots].frame;
+  return &frame;
 }
 
 void FrameLookahead::Release() {

@@ -23,6 +23,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstddef>
+#include <exception>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -46,6 +47,9 @@ class FrameLookahead {
     // VisibilityQuery::FindInto).
     std::vector<VisiblePoint> buffer;
     size_t num_visible = 0;
+    // What the trajectory or the lens (a user plugin's) threw computing it on the worker, for
+    // Take() to rethrow on the caller's thread.
+    std::exception_ptr exception;
     absl::Span<const VisiblePoint> visible() const { return {buffer.data(), num_visible}; }
   };
 
@@ -65,7 +69,7 @@ class FrameLookahead {
   // The frame stamped t_cam, or null when t_cam is not among the frames still ahead. Frames
   // before t_cam are dropped. A frame the worker has not started is computed here with `helper`,
   // the caller's own query of this camera (same limits); one in progress is waited for. Valid
-  // until Release().
+  // until Release(). Rethrows what computing the frame threw.
   const Frame* Take(TimeNs t_cam, VisibilityQuery* helper);
   // Done with the frame Take() returned: its slot goes back to the worker.
   void Release();

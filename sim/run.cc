@@ -76,9 +76,13 @@ absl::Status CheckOnlyRunEntries(const std::string& dir) {
       "--overwrite"));
 }
 
-}  // namespace
+// An output's error named by its place in `outputs` and its type: a sink's message ("disk on
+// fire") does not say which of the outputs it is.
+absl::Status OutputError(const SceneParams& scene, size_t i, const absl::Status& status) {
+  return WithPathPrefix(IndexPath("outputs", i), status, scene.outputs[i].type());
+}
 
-absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& options) {
+absl::StatusOr<RunSummary> RunSceneOrThrow(const SceneParams& scene, const RunOptions& options) {
   const auto run_start = Clock::now();
   const double run_start_cpu_s = ProcessCpuSeconds();
   VISIM_ASSIGN_OR_RETURN(
@@ -99,7 +103,7 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
     for (size_t i = 0; i < scene.outputs.size(); ++i) {
       VISIM_ASSIGN_OR_RETURN(std::unique_ptr<OutputSink> sink,
                              scene.outputs[i].Create(IndexPath("outputs", i)));
-      VISIM_RETURN_IF_ERROR(sink->Open(context));
+      VISIM_RETURN_IF_ERROR(OutputError(scene, i, sink->Open(context)));
       sinks.push_back(std::move(sink));
     }
   }
@@ -169,7 +173,9 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
     output_thread_cpu_s = sink_thread->worker_cpu_s();
     busiest_output_thread_cpu_s = sink_thread->busiest_worker_cpu_s();
   }
-  for (auto& sink : sinks) VISIM_RETURN_IF_ERROR(sink->Close(&summary.json["outputs"]));
+  for (size_t i = 0; i < sinks.size(); ++i) {
+    VISIM_RETURN_IF_ERROR(OutputError(scene, i, sinks[i]->Close(&summary.json["outputs"])));
+  }
   output = close_clock.Elapsed();
   nlohmann::json& times = summary.json["time_s"];
   // The loop's time beyond what the simulator measured for its own stages is the sinks' share
@@ -243,6 +249,23 @@ absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& 
     VISIM_RETURN_IF_ERROR(out->Commit());
   }
   return summary;
+}
+
+}  // namespace
+
+absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& options) {
+  // A plugin's exception (from a noise process, a lens, an output; an output thread's comes
+  // here through SinkThread) unwinds RunSceneOrThrow, whose staging folder then goes, as on
+  // any failed run, instead of std::terminate leaving it behind.
+  try {
+    return RunSceneOrThrow(scene, options);
+  } catch (const std::exception& e) {
+    return absl::InternalError(absl::StrCat(
+        "a plugin threw an exception during the run: ", e.what(), "; no output written"));
+  } catch (...) {
+    return absl::InternalError(
+        "a plugin threw an exception (not a std::exception) during the run; no output written");
+  }
 }
 
 absl::Status CheckRunFolder(const std::string& dir) {

@@ -43,12 +43,15 @@ SinkThread::SinkThread(std::vector<EventSink*> parts, int workers)
   }
 }
 
-SinkThread::~SinkThread() { Finish(); }
+SinkThread::~SinkThread() { Stop(); }
 
 void SinkThread::OnImu(const ImuSample& sample) {
   current_->kinds.push_back(Batch::Kind::kImu);
   current_->imu.push_back(sample);
-  if (current_->Full()) Flush();
+  if (current_->Full()) {
+    Flush();
+    RethrowWorkerException();
+  }
 }
 
 void SinkThread::OnFrame(const CameraFrame& frame) {
@@ -62,7 +65,10 @@ void SinkThread::OnFrame(const CameraFrame& frame) {
   } else {
     copy.clear();
   }
-  if (b.Full()) Flush();
+  if (b.Full()) {
+    Flush();
+    RethrowWorkerException();
+  }
 }
 
 void SinkThread::OnImage(const CameraImage& image) {
@@ -93,7 +99,10 @@ void SinkThread::OnImage(const CameraImage& image) {
   copy.stride_bytes = row_bytes;
   copy.depth_m = image.depth_m != nullptr ? b.depth[n - 1].data() : nullptr;
   copy.flow_px = image.flow_px != nullptr ? b.flow[n - 1].data() : nullptr;
-  if (b.Full()) Flush();
+  if (b.Full()) {
+    Flush();
+    RethrowWorkerException();
+  }
 }
 
 void SinkThread::Flush() {
@@ -158,9 +167,19 @@ void SinkThread::Work() {
     }
     ++busy_workers_;
     Batch* batch = queue_[job.front()->next - first_queued_].get();
+    const bool failed = worker_exception_ != nullptr;
     lock.unlock();
-    Replay(*batch, job);
+    // Once one has thrown, the batches are only released, so the caller is never left waiting.
+    std::exception_ptr exception;
+    if (!failed) {
+      try {
+        Replay(*batch, job);
+      } catch (...) {
+        exception = std::current_exception();
+      }
+    }
     lock.lock();
+    if (exception != nullptr && worker_exception_ == nullptr) worker_exception_ = exception;
     --busy_workers_;
     for (Part* part : job) {
       part->busy = false;
@@ -204,7 +223,21 @@ void SinkThread::Replay(const Batch& batch, const std::vector<Part*>& parts) {
   }
 }
 
+void SinkThread::RethrowWorkerException() {
+  std::exception_ptr exception;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    exception = worker_exception_;
+  }
+  if (exception != nullptr) std::rethrow_exception(exception);
+}
+
 void SinkThread::Finish() {
+  Stop();
+  RethrowWorkerException();
+}
+
+void SinkThread::Stop() {
   if (finished_) return;
   finished_ = true;
   Flush();

@@ -15,10 +15,15 @@
 // Memory is bounded: at most kQueuedBatches batches are in flight (the caller waits when the
 // slowest part is that far behind), and batches are reused, so the steady state allocates nothing.
 // The sinks are opened before and closed after (Finish()), on the caller's thread.
+//
+// An exception a part throws on a worker is rethrown on the caller's thread, by the next call
+// that hands a batch over or by Finish(), so that the run unwinds as for an exception of its
+// own; the parts get no more events after it.
 
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <exception>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -35,7 +40,7 @@ class SinkThread {
  public:
   // `parts` must outlive this object; `workers` threads (at least 1) feed them.
   SinkThread(std::vector<EventSink*> parts, int workers);
-  // Finishes (if Finish() was not called).
+  // Stops the workers (if Finish() was not called), rethrowing nothing.
   ~SinkThread();
   SinkThread(const SinkThread&) = delete;
   SinkThread& operator=(const SinkThread&) = delete;
@@ -44,7 +49,8 @@ class SinkThread {
   void OnFrame(const CameraFrame& frame);
   void OnImage(const CameraImage& image);
 
-  // Returns once every event has reached the parts and the workers have ended.
+  // Returns once every event has reached the parts and the workers have ended; rethrows a part's
+  // exception.
   void Finish();
   // The workers' CPU seconds (their formatting and writing), summed and of the busiest one, once
   // Finish() has returned. The busiest one's is the writing's share of the wall time when each
@@ -87,6 +93,10 @@ class SinkThread {
   bool NextJob(std::vector<Part*>* job);
   // Hands the current batch to the workers (waiting while kQueuedBatches are queued).
   void Flush();
+  // Flush() and the workers joined; no exception.
+  void Stop();
+  // Rethrows the exception a worker caught from a part, if any.
+  void RethrowWorkerException();
   static void Replay(const Batch& batch, const std::vector<Part*>& parts);
 
   std::vector<Part> parts_;
@@ -99,6 +109,7 @@ class SinkThread {
   uint64_t first_queued_ = 0;
   std::vector<std::unique_ptr<Batch>> spare_;  // done, for reuse
   bool done_ = false;                          // no more batches will come
+  std::exception_ptr worker_exception_;        // the first a part threw; it then gets nothing
   size_t worker_count_ = 1;
   std::vector<std::thread> workers_;
   size_t busy_workers_ = 0;    // replaying a batch

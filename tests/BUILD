@@ -314,7 +314,10 @@ visim_cc_test(
     name = "monte_carlo_tool_test",
     tier = "e2e",
     srcs = ["monte_carlo_tool_test.cc"],
-    data = ["//tools:monte_carlo"],
+    data = [
+        ":faulty_plugins.so",
+        "//tools:monte_carlo",
+    ],
     deps = [
         ":tool_runner",
         "@gtest//:gtest_main",

@@ -148,5 +148,28 @@ TEST(MonteCarloToolTest, BatchLargerThanTheFreeDiskSpaceIsWarnedAbout) {
   EXPECT_TRUE(std::filesystem::exists(dir + "/mc/slurm/job.sbatch"));
 }
 
+// A user plugin's exception mid-run (tests/plugins/faulty_plugins.h) fails the batch with the
+// exception's message, and the run's half-written folder goes as on any failed run.
+TEST(MonteCarloToolTest, PluginExceptionDuringARunFailsItAndLeavesNoPartialFolder) {
+  const std::string dir = MakeTempDir("mc_throws");
+  WriteTextFile(dir + "/scene.json",
+                R"({"trajectory": {"type": "circle"}, "duration_s": 2,
+                    "imu": {"gyro_noise": [{"type": "faulty", "fault": "run_throws"}]},
+                    "outputs": ["euroc"]})");
+  const ToolResult r =
+      RunTool("tools/monte_carlo --plugin=tests/faulty_plugins.so --config=" + dir +
+              "/scene.json --runs=1 --jobs=1 --progress=none --out=" + dir + "/mc");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("monte_carlo: a plugin threw an exception during the run: noise "
+                                  "table index 100; no output written"));
+  EXPECT_THAT(r.output, Not(HasSubstr("terminate called")));
+  if (std::filesystem::exists(dir + "/mc")) {
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(dir + "/mc")) {
+      EXPECT_THAT(entry.path().string(), Not(HasSubstr("partial"))) << r.output;
+      EXPECT_THAT(entry.path().string(), Not(HasSubstr("imu0"))) << r.output;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace visim::testing

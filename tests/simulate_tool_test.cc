@@ -212,6 +212,87 @@ TEST(SimulateToolTest, MissingOptionalPluginsLibraryIsNamed) {
               HasSubstr("(not listed: plugin library optional_plugins.so did not load"));
 }
 
+// ---- user plugins that fail (tests/plugins/faulty_plugins.h) ----
+
+constexpr char kFaultyLibrary[] = "tests/faulty_plugins.so";
+
+// A scene with the faulty noise process as the second of the gyro chain, the faulty output as
+// the second output (`noise_fault`, `output_fault`: its `fault`s).
+std::string FaultyScene(const std::string& noise_fault, const std::string& output_fault) {
+  return R"({"trajectory": {"type": "circle"}, "duration_s": 2,
+             "imu": {"gyro_noise": ["white", {"type": "faulty", "fault": ")" +
+         noise_fault + R"("}]},
+             "outputs": ["euroc", {"type": "faulty", "fault": ")" +
+         output_fault + R"("}]})";
+}
+
+// Runs simulate with faulty_plugins.so on FaultyScene(...) into <dir>/out; the folder must hold
+// nothing afterwards but the scene (no out, no out.partial-NNN).
+ToolResult RunFaulty(const std::string& name, const std::string& noise_fault,
+                     const std::string& output_fault, const std::string& flags = "") {
+  const std::string dir = MakeTempDir(name);
+  WriteTextFile(dir + "/scene.json", FaultyScene(noise_fault, output_fault));
+  ToolResult r = RunTool(std::string(kSimulate) + " --plugin=" + kFaultyLibrary +
+                         " --config=" + dir + "/scene.json --out=" + dir + "/out " + flags);
+  EXPECT_EQ(Listing(dir), std::set<std::string>{"scene.json"}) << name << "\n" << r.output;
+  return r;
+}
+
+TEST(SimulateToolTest, FaultyPluginsRunWhenTheyDoNotFail) {
+  const std::string dir = MakeTempDir("faulty_none");
+  WriteTextFile(dir + "/scene.json", FaultyScene("none", "none"));
+  const ToolResult r = RunTool(std::string(kSimulate) + " --plugin=" + kFaultyLibrary +
+                               " --config=" + dir + "/scene.json --out=" + dir + "/out");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/summary.json"));
+}
+
+TEST(SimulateToolTest, PluginCreateErrorIsPrefixedWithItsJsonPath) {
+  const ToolResult noise = RunFaulty("create_error", "create_error", "none");
+  EXPECT_EQ(noise.exit_code, 2) << noise.output;
+  EXPECT_THAT(noise.output, HasSubstr("simulate: imu.gyro_noise[1]: amplitude too big"));
+  const ToolResult output = RunFaulty("output_create_error", "none", "create_error");
+  EXPECT_EQ(output.exit_code, 2) << output.output;
+  EXPECT_THAT(output.output, HasSubstr("simulate: outputs[1]: amplitude too big"));
+}
+
+TEST(SimulateToolTest, PluginFactoryThatThrowsIsAnErrorNamingItAndItsPath) {
+  const ToolResult r = RunFaulty("create_throws", "create_throws", "none");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("simulate: imu.gyro_noise[1]: imu_noise \"faulty\" threw from "
+                                  "its factory: bad_alloc of the user's own"));
+  EXPECT_THAT(r.output, Not(HasSubstr("terminate called")));
+}
+
+TEST(SimulateToolTest, PluginFactoryThatReturnsNullIsAnErrorNamingItAndItsPath) {
+  const ToolResult r = RunFaulty("create_null", "none", "create_null");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output,
+              HasSubstr("simulate: outputs[1]: output \"faulty\" was created as a null pointer"));
+}
+
+// Thrown mid-run: on the main thread (a noise process) and on an output thread (an output's
+// OnImu), or on the main thread with --output_threads=0. The half-written folder goes.
+TEST(SimulateToolTest, PluginExceptionDuringTheRunRemovesThePartialOutput) {
+  const ToolResult noise = RunFaulty("noise_throws", "run_throws", "none");
+  EXPECT_EQ(noise.exit_code, 1) << noise.output;
+  EXPECT_THAT(noise.output, HasSubstr("simulate: a plugin threw an exception during the run: "
+                                      "noise table index 100; no output written"));
+  for (const char* threads : {"--output_threads=1", "--output_threads=0"}) {
+    const ToolResult output = RunFaulty("output_throws", "none", "run_throws", threads);
+    EXPECT_EQ(output.exit_code, 1) << threads << "\n" << output.output;
+    EXPECT_THAT(output.output, HasSubstr("simulate: a plugin threw an exception during the run: "
+                                         "output buffer overrun; no output written"))
+        << threads;
+  }
+}
+
+TEST(SimulateToolTest, OutputCloseErrorNamesTheOutput) {
+  const ToolResult r = RunFaulty("close_error", "none", "close_error");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("simulate: outputs[1] (faulty): disk on fire"));
+}
+
 TEST(SimulateToolTest, PluginLibraryRegisteringABuiltInNameIsRefusedNamingIt) {
   const ToolResult r =
       RunTool(std::string(kSimulate) + " --plugin=tests/duplicate_white_noise.so --list_plugins");

@@ -170,4 +170,14 @@ int Fail(const char* tool, const absl::Status& status) {
   return ExitCodeFor(status);
 }
 
+int CatchExceptions(const char* tool, const std::function<int()>& main_body) {
+  try {
+    return main_body();
+  } catch (const std::exception& e) {
+    return Fail(tool, absl::InternalError(absl::StrCat("uncaught exception: ", e.what())));
+  } catch (...) {
+    return Fail(tool, absl::InternalError("uncaught exception (not a std::exception)"));
+  }
+}
+
 }  // namespace visim::cli

@@ -5,6 +5,7 @@
 // codes, and paths relative to where the user ran `bazel run`.
 
 #include <atomic>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,11 @@ absl::StatusOr<double> GigabytesFlag(const char* name, double gb);
 
 // Prints "tool: message" to stderr and returns ExitCodeFor(status).
 int Fail(const char* tool, const absl::Status& status);
+
+// Returns `main_body`'s exit code; an exception that escapes it (a user plugin's, outside a run,
+// which RunScene catches itself) is printed as "tool: ..." and exits kExitRuntimeFailure, rather
+// than std::terminate aborting.
+int CatchExceptions(const char* tool, const std::function<int()>& main_body);
 
 }  // namespace visim::cli
 

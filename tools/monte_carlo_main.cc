@@ -283,9 +283,7 @@ int RunOnSlurm(const visim::batch::BatchPlan& plan, const std::string& out_root)
   return Merge(plan, out_root);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   std::vector<std::string> positional;
   if (!visim::cli::ParseFlags(argc, argv, kUsage, &positional)) return visim::cli::kExitBadInput;
   if (!visim::cli::CheckNoPositional(kTool, positional, kUsage)) return visim::cli::kExitBadInput;
@@ -380,4 +378,10 @@ int main(int argc, char** argv) {
                  kTool, static_cast<long long>(result->damaged), result->first_damage.c_str());
   }
   return Merge(*plan, out_root);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return visim::cli::CatchExceptions(kTool, [&] { return Main(argc, argv); });
 }

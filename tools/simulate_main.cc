@@ -106,9 +106,7 @@ absl::StatusOr<visim::SceneParams> LoadScene(std::string* source) {
                           [&lines](absl::string_view path) { return lines.Describe(path); });
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Main(int argc, char** argv) {
   std::vector<std::string> positional;
   if (!visim::cli::ParseFlags(argc, argv, kUsage, &positional)) return visim::cli::kExitBadInput;
   if (!visim::cli::CheckNoPositional(kTool, positional, kUsage)) return visim::cli::kExitBadInput;
@@ -168,4 +166,10 @@ int main(int argc, char** argv) {
   }
   std::fprintf(stderr, "%s: %s -> %s\n", kTool, summary->one_line.c_str(), options.out_dir.c_str());
   return visim::cli::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return visim::cli::CatchExceptions(kTool, [&] { return Main(argc, argv); });
 }

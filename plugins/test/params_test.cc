@@ -61,6 +61,19 @@ std::string ErrorOf(const nlohmann::json& j) {
   return p.ok() ? std::string("ok") : std::string(p.status().message());
 }
 
+// For errors of code that does not know where its config is (a plugin's Create, an output's
+// Close).
+TEST(ConfigErrorsTest, WithPathPrefixNamesThePathOnce) {
+  const absl::Status disk = absl::DataLossError("disk on fire");
+  EXPECT_EQ(WithPathPrefix("outputs[1]", disk, "rosbag"),
+            absl::DataLossError("outputs[1] (rosbag): disk on fire"));
+  EXPECT_EQ(WithPathPrefix("outputs[1]", disk), absl::DataLossError("outputs[1]: disk on fire"));
+  EXPECT_EQ(WithPathPrefix("", disk), disk);
+  EXPECT_EQ(WithPathPrefix("outputs[1]", absl::OkStatus()), absl::OkStatus());
+  const absl::Status named = absl::InvalidArgumentError("outputs[1].topic: empty");
+  EXPECT_EQ(WithPathPrefix("outputs[1]", named, "rosbag"), named);
+}
+
 TEST(ParamsTest, ReadsValuesAndKeepsDefaults) {
   auto p = ReadParams<RigParams>(
       {{"cameras", {{{"name", "cam0"}, {"model", {{"fx", 300.5}, {"width", 752.0}}}}}}});

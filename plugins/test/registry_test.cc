@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "gmock/gmock.h"
@@ -138,6 +139,60 @@ TEST(RegistryTest, DuplicateNameIsRejected) {
   const absl::Status status = Registry<Shape>::Get().Register(entry);
   EXPECT_EQ(status.code(), absl::StatusCode::kAlreadyExists);
   EXPECT_THAT(status.message(), HasSubstr("square"));
+}
+
+// A category of plugins whose factories fail as `fault` says (a user's plugin's bugs).
+class Widget {
+ public:
+  static constexpr char kCategory[] = "test_widget";
+  static constexpr char kCategoryDescription[] = "widgets whose factories fail";
+  virtual ~Widget() = default;
+};
+
+struct FaultyWidgetParams {
+  std::string fault;
+  template <typename V>
+  void Fields(V& v) {
+    v("fault", fault);
+  }
+};
+
+class FaultyWidget : public Widget {
+ public:
+  using Params = FaultyWidgetParams;
+  static absl::StatusOr<std::unique_ptr<FaultyWidget>> Create(const Params& p) {
+    if (p.fault == "error") return absl::OutOfRangeError("amplitude too big");
+    if (p.fault == "error_with_path") return absl::OutOfRangeError("drawing.w.amplitude: too big");
+    if (p.fault == "throw") throw std::length_error("vector too long");
+    if (p.fault == "throw_int") throw 7;
+    if (p.fault == "null") return std::unique_ptr<FaultyWidget>();
+    return std::make_unique<FaultyWidget>();
+  }
+};
+
+VISIM_REGISTER_PLUGIN(Widget, FaultyWidget, "faulty", "fails as asked");
+
+absl::Status CreateWidget(const std::string& fault, const std::string& path = "drawing.w") {
+  return Registry<Widget>::Get().Create({{"type", "faulty"}, {"fault", fault}}, path).status();
+}
+
+TEST(RegistryTest, APluginsCreateErrorIsPrefixedWithItsPath) {
+  EXPECT_TRUE(CreateWidget("").ok());
+  EXPECT_EQ(CreateWidget("error"), absl::OutOfRangeError("drawing.w: amplitude too big"));
+  // Already there, or no path to give: as the plugin said.
+  EXPECT_EQ(CreateWidget("error_with_path"), absl::OutOfRangeError("drawing.w.amplitude: too big"));
+  EXPECT_EQ(CreateWidget("error", ""), absl::OutOfRangeError("amplitude too big"));
+}
+
+TEST(RegistryTest, AFactoryThatThrowsOrReturnsNullIsAnInternalErrorNamingThePlugin) {
+  EXPECT_EQ(CreateWidget("throw"),
+            absl::InternalError(
+                "drawing.w: test_widget \"faulty\" threw from its factory: vector too long"));
+  EXPECT_EQ(CreateWidget("throw_int"),
+            absl::InternalError("drawing.w: test_widget \"faulty\" threw from its factory (not "
+                                "a std::exception)"));
+  EXPECT_EQ(CreateWidget("null"),
+            absl::InternalError("drawing.w: test_widget \"faulty\" was created as a null pointer"));
 }
 
 TEST(RegistryTest, NamesAreSorted) {

@@ -9,6 +9,8 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "features/feature_map_generator.h"
@@ -414,6 +416,36 @@ TEST_F(CameraRigTest, LookaheadGivesIdenticalObservations) {
   auto abandoned = MakeRig(StereoRigConfig());
   abandoned->StartLookahead(0, stamps[0], trajectory_, map_);
   ASSERT_TRUE(abandoned->Observe(0, stamps[0][0], trajectory_, map_, &a));
+}
+
+// A trajectory (or lens: a user's plugin) that throws on the lookahead's worker: the exception
+// reaches the caller, at the frame it was thrown for, instead of ending the process.
+TEST_F(CameraRigTest, LookaheadRethrowsTheWorkersExceptionToTheCaller) {
+  class ThrowingTrajectory : public CircleTestTrajectory {
+   public:
+    using CircleTestTrajectory::CircleTestTrajectory;
+    bool Evaluate(TimeNs t, Derivatives order, Kinematics* out) const override {
+      if (t >= 10000000000) throw std::domain_error("spline knot out of range");
+      return CircleTestTrajectory::Evaluate(t, order, out);
+    }
+  };
+  const ThrowingTrajectory trajectory(30.0);
+  auto rig = MakeRig(StereoRigConfig());
+  const std::vector<TimeNs> stamps = rig->FrameStamps(0, 0, trajectory.valid_range().end);
+  rig->StartLookahead(0, stamps, trajectory, map_);
+  std::vector<CameraObservation> frame;
+  TimeNs reached = -1;
+  std::string caught;
+  try {
+    for (const TimeNs t : stamps) {
+      rig->Observe(0, t, trajectory, map_, &frame);
+      reached = t;
+    }
+  } catch (const std::domain_error& e) {
+    caught = e.what();
+  }
+  EXPECT_EQ(caught, "spline knot out of range");
+  EXPECT_EQ(reached, 9900000000);  // every frame before 10 s
 }
 
 TEST_F(CameraRigTest, OpenVinsSelectionKeepsLowestIds) {

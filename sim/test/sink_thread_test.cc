@@ -4,6 +4,7 @@
 #include "sim/sink_thread.h"
 
 #include <chrono>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -153,6 +154,51 @@ TEST(SinkThread, ASlowPartHoldsTheQueueWithoutLosingEvents) {
   }
   EXPECT_EQ(threaded_fast.lines, direct_fast.lines);
   EXPECT_EQ(threaded_slow.lines, direct_slow.lines);
+}
+
+// A part's exception on a worker reaches the caller (the run unwinds and removes its folder)
+// instead of ending the process; the other parts get no more events, and the destructor, which
+// may run while that exception unwinds, throws nothing.
+TEST(SinkThread, APartsExceptionIsRethrownOnTheCallersThread) {
+  class ThrowingSink : public RecordingSink {
+   public:
+    void OnImu(const ImuSample& s) override {
+      if (s.t == 3000) throw std::runtime_error("buffer overrun");
+      RecordingSink::OnImu(s);
+    }
+  };
+  for (const int workers : {1, 2}) {
+    RecordingSink fine;
+    ThrowingSink throwing;
+    std::string caught;
+    try {
+      SinkThread thread({&fine, &throwing}, workers);
+      for (int i = 0; i < 100000; ++i) {
+        ImuSample s;
+        s.t = i;
+        thread.OnImu(s);
+      }
+      thread.Finish();
+    } catch (const std::runtime_error& e) {
+      caught = e.what();
+    }
+    EXPECT_EQ(caught, "buffer overrun") << workers << " workers";
+    EXPECT_EQ(throwing.lines.size(), 3000u);
+    EXPECT_LT(fine.lines.size(), 100000u);
+  }
+  // Finish() rethrows what the last batch threw; the destructor alone does not.
+  ThrowingSink throwing;
+  ImuSample s;
+  s.t = 3000;
+  {
+    SinkThread thread({&throwing}, 1);
+    thread.OnImu(s);
+    EXPECT_THROW(thread.Finish(), std::runtime_error);
+  }
+  {
+    SinkThread thread({&throwing}, 1);
+    thread.OnImu(s);
+  }
 }
 
 TEST(SinkThread, FinishesOnDestructionAndWithNoEventsOrNoParts) {

@@ -20,6 +20,7 @@
 // and its cc_library has `alwayslink = 1`, so linking it is what registers it.
 
 #include <algorithm>
+#include <exception>
 #include <functional>
 #include <map>
 #include <memory>
@@ -37,6 +38,7 @@
 #include "plugins/catalog.h"
 #include "plugins/config_errors.h"
 #include "plugins/params.h"
+#include "plugins/plugin_library.h"
 
 namespace visim {
 
@@ -58,7 +60,8 @@ class Registry {
     Factory create;
     nlohmann::json default_config;  // includes "type"
     std::vector<std::pair<std::string, std::string>>
-        field_docs;  // (key, text) per documented field
+        field_docs;       // (key, text) per documented field
+    std::string library;  // the plugin library that registered it; "" if linked in (Register)
   };
 
   // The category's registry: a function-local static that is never destroyed.
@@ -72,12 +75,22 @@ class Registry {
     return *registry;
   }
 
-  // AlreadyExists if the name is taken.
+  // AlreadyExists if the name is taken; the message names the plugin library loading, if one
+  // is (plugin_library.h), and the one that has the name.
   absl::Status Register(Entry entry) {
     if (entry.name.empty()) return absl::InvalidArgumentError("plugin name is empty");
-    if (entries_.count(entry.name)) {
-      return absl::AlreadyExistsError(
-          absl::StrCat(Interface::kCategory, " plugin \"", entry.name, "\" is registered twice"));
+    entry.library = PluginLibraryBeingLoaded();
+    if (auto taken = entries_.find(entry.name); taken != entries_.end()) {
+      const std::string plugin =
+          absl::StrCat(Interface::kCategory, " \"", EchoValue(entry.name), "\"");
+      if (entry.library.empty()) {
+        return absl::AlreadyExistsError(absl::StrCat(plugin, " is registered twice"));
+      }
+      return absl::AlreadyExistsError(absl::StrCat(
+          entry.library, " registers ", plugin, ", which ",
+          taken->second.library.empty() ? std::string("visim already has")
+                                        : absl::StrCat(taken->second.library, " registered first"),
+          " (rename the plugin)"));
     }
     std::string name = entry.name;
     entries_.emplace(std::move(name), std::move(entry));
@@ -110,7 +123,8 @@ class Registry {
   }
 
   // Validates and builds (`spec` as for Resolve). NotFound for an unknown type, InvalidArgument for
-  // a bad config.
+  // a bad config; Internal, naming the plugin and `path`, for a factory that throws or returns
+  // no object.
   absl::StatusOr<std::unique_ptr<Interface>> Create(const nlohmann::json& spec,
                                                     const std::string& path = "") const {
     const nlohmann::json config = Expanded(spec);
@@ -125,7 +139,21 @@ class Registry {
     }
     nlohmann::json resolved = entry->resolve(config, path, &errors);
     if (!errors.empty()) return errors.ToStatus(Interface::kCategory);
-    return entry->create(resolved, path);
+    // A user plugin's bugs end here as errors, not as std::terminate or a null dereference.
+    const auto failed = [&](absl::string_view what) {
+      return absl::InternalError(absl::StrCat(DisplayPath(path), ": ", Interface::kCategory, " \"",
+                                              EchoValue(entry->name), "\" ", what));
+    };
+    absl::StatusOr<std::unique_ptr<Interface>> created;
+    try {
+      created = entry->create(resolved, path);
+    } catch (const std::exception& e) {
+      return failed(absl::StrCat("threw from its factory: ", e.what()));
+    } catch (...) {
+      return failed("threw from its factory (not a std::exception)");
+    }
+    if (created.ok() && *created == nullptr) return failed("was created as a null pointer");
+    return created;
   }
 
  private:
@@ -232,14 +260,20 @@ bool RegisterPlugin(const char* name, const char* description) {
     if (errors.empty()) CheckInputFiles(&params, path, &errors);
     if (!errors.empty()) return errors.ToStatus(Interface::kCategory);
     auto plugin = Plugin::Create(params);
-    if (!plugin.ok()) return plugin.status();
+    // The plugin knows its parameters, not where they are in the config.
+    if (!plugin.ok()) return WithPathPrefix(path, plugin.status());
     return std::unique_ptr<Interface>(std::move(plugin).value());
   };
   entry.default_config = WriteParams(Params());
   entry.default_config["type"] = name;
   entry.field_docs = FieldDocs<Params>();
   const absl::Status status = Registry<Interface>::Get().Register(std::move(entry));
-  // A duplicate name is a build mistake (two plugins linked under one name): stop at start-up.
+  // In a library's static initialisers: LoadPluginLibrary reports it, naming the library.
+  if (!status.ok() && !PluginLibraryBeingLoaded().empty()) {
+    AddPluginLibraryError(std::string(status.message()));
+    return false;
+  }
+  // A duplicate name linked in is a build mistake (two plugins under one name): stop at start-up.
   VISIM_CHECK(status.ok()) << status.message();
   return true;
 }

@@ -1,6 +1,7 @@
 // The `simulate` command line: exit codes, error messages, plugin listing and custom plugins.
 
 #include <filesystem>
+#include <set>
 #include <string>
 #include <utility>
 
@@ -209,6 +210,163 @@ TEST(SimulateToolTest, MissingOptionalPluginsLibraryIsNamed) {
   EXPECT_EQ(listed.exit_code, 0) << listed.output;
   EXPECT_THAT(listed.output,
               HasSubstr("(not listed: plugin library optional_plugins.so did not load"));
+}
+
+// ---- user plugins that fail (tests/plugins/faulty_plugins.h) ----
+
+constexpr char kFaultyLibrary[] = "tests/faulty_plugins.so";
+
+// A scene with the faulty noise process as the second of the gyro chain, the faulty output as
+// the second output (`noise_fault`, `output_fault`: its `fault`s).
+std::string FaultyScene(const std::string& noise_fault, const std::string& output_fault) {
+  return R"({"trajectory": {"type": "circle"}, "duration_s": 2,
+             "imu": {"gyro_noise": ["white", {"type": "faulty", "fault": ")" +
+         noise_fault + R"("}]},
+             "outputs": ["euroc", {"type": "faulty", "fault": ")" +
+         output_fault + R"("}]})";
+}
+
+// Runs simulate with faulty_plugins.so on FaultyScene(...) into <dir>/out; the folder must hold
+// nothing afterwards but the scene (no out, no out.partial-NNN).
+ToolResult RunFaulty(const std::string& name, const std::string& noise_fault,
+                     const std::string& output_fault, const std::string& flags = "") {
+  const std::string dir = MakeTempDir(name);
+  WriteTextFile(dir + "/scene.json", FaultyScene(noise_fault, output_fault));
+  ToolResult r = RunTool(std::string(kSimulate) + " --plugin=" + kFaultyLibrary +
+                         " --config=" + dir + "/scene.json --out=" + dir + "/out " + flags);
+  EXPECT_EQ(Listing(dir), std::set<std::string>{"scene.json"}) << name << "\n" << r.output;
+  return r;
+}
+
+TEST(SimulateToolTest, FaultyPluginsRunWhenTheyDoNotFail) {
+  const std::string dir = MakeTempDir("faulty_none");
+  WriteTextFile(dir + "/scene.json", FaultyScene("none", "none"));
+  const ToolResult r = RunTool(std::string(kSimulate) + " --plugin=" + kFaultyLibrary +
+                               " --config=" + dir + "/scene.json --out=" + dir + "/out");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/summary.json"));
+}
+
+TEST(SimulateToolTest, PluginCreateErrorIsPrefixedWithItsJsonPath) {
+  const ToolResult noise = RunFaulty("create_error", "create_error", "none");
+  EXPECT_EQ(noise.exit_code, 2) << noise.output;
+  EXPECT_THAT(noise.output, HasSubstr("simulate: imu.gyro_noise[1]: amplitude too big"));
+  const ToolResult output = RunFaulty("output_create_error", "none", "create_error");
+  EXPECT_EQ(output.exit_code, 2) << output.output;
+  EXPECT_THAT(output.output, HasSubstr("simulate: outputs[1]: amplitude too big"));
+}
+
+TEST(SimulateToolTest, PluginFactoryThatThrowsIsAnErrorNamingItAndItsPath) {
+  const ToolResult r = RunFaulty("create_throws", "create_throws", "none");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("simulate: imu.gyro_noise[1]: imu_noise \"faulty\" threw from "
+                                  "its factory: bad_alloc of the user's own"));
+  EXPECT_THAT(r.output, Not(HasSubstr("terminate called")));
+}
+
+TEST(SimulateToolTest, PluginFactoryThatReturnsNullIsAnErrorNamingItAndItsPath) {
+  const ToolResult r = RunFaulty("create_null", "none", "create_null");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output,
+              HasSubstr("simulate: outputs[1]: output \"faulty\" was created as a null pointer"));
+}
+
+// Thrown mid-run: on the main thread (a noise process) and on an output thread (an output's
+// OnImu), or on the main thread with --output_threads=0. The half-written folder goes.
+TEST(SimulateToolTest, PluginExceptionDuringTheRunRemovesThePartialOutput) {
+  const ToolResult noise = RunFaulty("noise_throws", "run_throws", "none");
+  EXPECT_EQ(noise.exit_code, 1) << noise.output;
+  EXPECT_THAT(noise.output, HasSubstr("simulate: a plugin threw an exception during the run: "
+                                      "noise table index 100; no output written"));
+  for (const char* threads : {"--output_threads=1", "--output_threads=0"}) {
+    const ToolResult output = RunFaulty("output_throws", "none", "run_throws", threads);
+    EXPECT_EQ(output.exit_code, 1) << threads << "\n" << output.output;
+    EXPECT_THAT(output.output, HasSubstr("simulate: a plugin threw an exception during the run: "
+                                         "output buffer overrun; no output written"))
+        << threads;
+  }
+}
+
+TEST(SimulateToolTest, OutputCloseErrorNamesTheOutput) {
+  const ToolResult r = RunFaulty("close_error", "none", "close_error");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("simulate: outputs[1] (faulty): disk on fire"));
+}
+
+TEST(SimulateToolTest, PluginLibraryRegisteringABuiltInNameIsRefusedNamingIt) {
+  const ToolResult r =
+      RunTool(std::string(kSimulate) + " --plugin=tests/duplicate_white_noise.so --list_plugins");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("tests/duplicate_white_noise.so registers imu_noise \"white\", "
+                                  "which visim already has"));
+  EXPECT_THAT(r.output, Not(HasSubstr("check failed")));
+}
+
+// A name optional_plugins.so holds is refused when the user's library loads, not when a listing
+// or a scene with a world loads optional_plugins.so later.
+TEST(SimulateToolTest, PluginLibraryRegisteringAnOnDemandNameIsRefusedAtLoad) {
+  const std::string dir = MakeTempDir("on_demand_name");
+  WriteTextFile(dir + "/scene.json", R"({"trajectory": {"type": "circle"}, "imu": {},
+                                         "duration_s": 1, "outputs": ["euroc"]})");
+  const ToolResult r = RunTool(std::string(kSimulate) +
+                               " --plugin=tests/euroc_images_named_output.so --config=" + dir +
+                               "/scene.json --out=" + dir + "/out");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("tests/euroc_images_named_output.so registers output "
+                                  "\"euroc_images\", which "));
+  EXPECT_THAT(r.output, HasSubstr("optional_plugins.so registered first"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
+}
+
+// Ids above 2^63 - 1 would come out negative in the int64 files: refused before the run, with
+// the largest id_offset the map allows.
+TEST(SimulateToolTest, FeatureIdsAboveInt64AreRefusedBeforeTheRun) {
+  const std::string dir = MakeTempDir("ids");
+  std::string map;
+  for (int i = 0; i < 200; ++i) {
+    map += std::to_string(i % 10 - 5) + " " + std::to_string(i / 10 % 10 - 5) + " " +
+           std::to_string(i / 100 + 3) + " " + std::to_string(9000000000000000000 + i) + "\n";
+  }
+  WriteTextFile(dir + "/map.txt", map);
+  const std::string scene = R"({"trajectory": {"type": "circle"}, "imu": {}, "duration_s": 1,
+                                "feature_map": {"type": "from_file", "path": "map.txt"},
+                                "cameras": {)";
+  const auto run = [&](const std::string& cameras) {
+    WriteTextFile(dir + "/scene.json", scene + cameras + "}}");
+    return RunTool(std::string(kSimulate) + " --config=" + dir + "/scene.json --out=" + dir +
+                   "/out");
+  };
+  const ToolResult two_cameras = run(R"("use_stereo": false, "cameras": [{}, {"name": "cam1"}])");
+  EXPECT_EQ(two_cameras.exit_code, 2) << two_cameras.output;
+  EXPECT_THAT(two_cameras.output, HasSubstr("cameras.use_stereo: the 2 cameras' ids without "
+                                            "use_stereo"));
+  EXPECT_THAT(two_cameras.output, HasSubstr("up to 18000000000000000399, are above "
+                                            "9223372036854775807 (2^63 - 1)"));
+  const ToolResult offset = run(R"("id_offset": 223372036854775800)");
+  EXPECT_EQ(offset.exit_code, 2) << offset.output;
+  EXPECT_THAT(offset.output,
+              HasSubstr("cameras.id_offset: 223372036854775800 added to the map's ids, up to "
+                        "9000000000000000199, makes ids up to 9223372036854775999"));
+  EXPECT_THAT(offset.output, HasSubstr("at most 223372036854775608 with this map"));
+  // The largest allowed runs, and its largest id is written as it is.
+  const ToolResult largest = run(R"("id_offset": 223372036854775608)");
+  EXPECT_EQ(largest.exit_code, 0) << largest.output;
+  const std::string pointcloud = ReadTextFile(dir + "/out/mav0/pointcloud0/data.csv");
+  EXPECT_THAT(pointcloud, HasSubstr("\n9223372036854775807,"));
+  EXPECT_THAT(pointcloud, Not(HasSubstr("\n-")));
+  // Larger than 2^64 - 1 would be: a config error naming the key, before the map is built.
+  const ToolResult huge = run(R"("id_offset": 18446744073709551000)");
+  EXPECT_EQ(huge.exit_code, 2) << huge.output;
+  EXPECT_THAT(huge.output, HasSubstr("cameras.id_offset: 18446744073709551000 is above "
+                                     "9223372036854775807 (2^63 - 1)"));
+  EXPECT_THAT(huge.output, Not(HasSubstr("check failed")));
+  EXPECT_EQ(Listing(dir), (std::set<std::string>{"map.txt", "out", "scene.json"}));
+  // A map file's id above it names the file and line.
+  WriteTextFile(dir + "/map.txt", "1 2 3 9223372036854775807\n1 2 4 9223372036854775808\n");
+  const ToolResult file = run("");
+  EXPECT_EQ(file.exit_code, 2) << file.output;
+  EXPECT_THAT(file.output, HasSubstr("map.txt:2: map point id 9223372036854775808 is above "
+                                     "9223372036854775807"));
 }
 
 }  // namespace

@@ -214,6 +214,20 @@ absl::Status CheckBatchFolder(const std::string& out_root) {
       "); choose another --out, or an empty folder"));
 }
 
+absl::StatusOr<std::vector<InputFileRef>> PlanInputs(const BatchPlan& plan) {
+  std::vector<InputFileRef> inputs;
+  for (const PlannedBatch& batch : plan.batches) {
+    const std::string where = batch.name.empty() ? "scene" : batch.name;
+    VISIM_ASSIGN_OR_RETURN(const SceneParams scene,
+                           ReadScene(SceneJsonForRun(batch.scene, 0), where, ""));
+    for (InputFileRef input : scene.inputs) {
+      if (!batch.name.empty()) input.given_as = absl::StrCat(batch.name, ": ", input.given_as);
+      inputs.push_back(std::move(input));
+    }
+  }
+  return inputs;
+}
+
 absl::Status WritePlan(const BatchPlan& plan, const std::string& out_root) {
   const std::string path = out_root + "/batch_plan.json";
   std::error_code ec;

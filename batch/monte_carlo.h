@@ -25,9 +25,11 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "base/input_file.h"
 #include "batch/plan.h"
 #include "io/progress.h"
 #include "nlohmann/json.hpp"
@@ -63,6 +65,10 @@ class BatchLock {
 // FailedPrecondition if `out_root` exists and holds anything but a batch (no batch_plan.json: a
 // simulate output, a folder of data), whose files a batch would mix with its own.
 absl::Status CheckBatchFolder(const std::string& out_root);
+
+// The files the runs of `plan` read (each batch's SceneParams::inputs, named with its setting's
+// name in a sweep), which its output folder must not hold (CheckOutputHoldsNoInput).
+absl::StatusOr<std::vector<InputFileRef>> PlanInputs(const BatchPlan& plan);
 
 struct ExecuteOptions {
   int jobs = 1;              // threads running runs concurrently

@@ -12,6 +12,7 @@ cc_library(
     hdrs = ["atomic_file.h"],
     deps = [
         "//base:echo",
+        "//base:input_file",
         "//base:status",
         "@absl",
     ],

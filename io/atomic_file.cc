@@ -146,6 +146,34 @@ bool HoldsWorkingFolder(const std::string& dir) {
   return !ec && IsInside(user, target);
 }
 
+// `path` made absolute and normal, without following links and without a trailing '/'.
+std::filesystem::path AbsoluteNormal(const std::string& path) {
+  std::error_code ec;
+  std::filesystem::path p = std::filesystem::absolute(path, ec).lexically_normal();
+  if (p.has_parent_path() && p.filename().empty()) p = p.parent_path();
+  return p;
+}
+
+// Whether replacing a folder at one of `folders` would take `file` with it: the path as given
+// leads through it (a link to the file, or a link on the way to it, is deleted with the folder),
+// or so does the file's own place (its folder's links followed) or, its last link followed too,
+// the file it leads to.
+bool AnyHolds(const std::vector<std::filesystem::path>& folders, const std::string& file) {
+  std::error_code ec;
+  const std::filesystem::path given = AbsoluteNormal(file);
+  std::vector<std::filesystem::path> places = {given};
+  const std::filesystem::path parent = std::filesystem::weakly_canonical(given.parent_path(), ec);
+  if (!ec) places.push_back(parent / given.filename());
+  const std::filesystem::path target = std::filesystem::weakly_canonical(given, ec);
+  if (!ec) places.push_back(target);
+  for (const std::filesystem::path& folder : folders) {
+    for (const std::filesystem::path& place : places) {
+      if (IsInside(place, folder)) return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 double FreeBytesAt(std::string path) {
@@ -202,6 +230,31 @@ std::string DescribeFolderEntries(const std::string& dir, absl::string_view skip
   std::sort(names.begin(), names.end());
   return absl::StrCat(count, count == 1 ? " entry: " : " entries, e.g. ",
                       EchoValue(absl::StrJoin(names, ", ")));
+}
+
+absl::Status CheckOutputHoldsNoInput(const std::string& out_dir,
+                                     const std::vector<InputFileRef>& inputs) {
+  if (out_dir.empty()) return absl::OkStatus();
+  // The folder as named and, a link followed, the one written through it (StagedDirectory).
+  const std::filesystem::path named = AbsoluteNormal(out_dir);
+  const std::vector<std::filesystem::path> folders = {named, FollowLinks(named.string())};
+  for (const InputFileRef& input : inputs) {
+    std::vector<std::pair<std::string, std::string>> files = {{input.file, input.given_as}};
+    if (input.companions != nullptr) {
+      for (std::string& companion : input.companions(input.file)) {
+        files.emplace_back(std::move(companion), absl::StrCat("named by ", input.given_as));
+      }
+    }
+    for (const auto& [file, given_as] : files) {
+      if (!AnyHolds(folders, file)) continue;
+      return absl::FailedPreconditionError(
+          absl::StrCat(out_dir, ": is or holds ", file, ", which this run reads (", given_as,
+                       "); an output folder must not hold its inputs (writing the output "
+                       "replaces what the folder holds, with --overwrite too): choose another "
+                       "--out, or move the input out of it"));
+    }
+  }
+  return absl::OkStatus();
 }
 
 absl::StatusOr<StagedDirectory> StagedDirectory::Create(const std::string& target, bool overwrite,

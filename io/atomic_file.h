@@ -3,10 +3,12 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "base/input_file.h"
 
 namespace visim {
 
@@ -36,6 +38,14 @@ TreeContents ContentsOf(const std::string& path);
 // The bytes free to an unprivileged writer on the disk `path` is or would be on (its nearest
 // existing folder), or -1 if that cannot be found out.
 double FreeBytesAt(std::string path);
+
+// FailedPrecondition naming the input and `out_dir` when `out_dir` is or holds one of `inputs` (or
+// a file one of them names): writing an output there replaces the folder, which would delete the
+// files the run reads and leave its resolved config naming them. Paths are compared as given and
+// with their links followed, so a link to the folder, a linked input and an input in a subfolder
+// are all caught.
+absl::Status CheckOutputHoldsNoInput(const std::string& out_dir,
+                                     const std::vector<InputFileRef>& inputs);
 
 // An output folder written as a whole: files go into a staging folder beside the target, and
 // Commit() swaps it into place. If the run fails (or Commit is never called) the staging folder

@@ -9,6 +9,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
+#include "base/input_file.h"
 
 namespace visim {
 
@@ -48,10 +49,16 @@ class ConfigErrors {
   void set_input_folder(std::string folder) { input_folder_ = std::move(folder); }
   const std::string& input_folder() const { return input_folder_; }
 
+  // Every input path read with this config (fields declared Field().InputPath()), resolved, at
+  // its JSON path: the files a run of it reads, which its output folder must not hold.
+  void AddInput(InputFileRef input) { inputs_.push_back(std::move(input)); }
+  const std::vector<InputFileRef>& inputs() const { return inputs_; }
+
  private:
   std::vector<Entry> entries_;
   std::set<std::string> mentioned_;
   std::string input_folder_;
+  std::vector<InputFileRef> inputs_;
 };
 
 // `JoinPath("cameras[1]", "model")` is "cameras[1].model"; an empty parent gives the key alone.

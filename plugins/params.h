@@ -61,6 +61,8 @@ struct Field {
   bool input_path = false;
   // The plugin reads `file.gz` in place of a missing `file` (InputPathOrGzip).
   bool gzip_fallback = false;
+  // The files the plugin also reads because the input names them (InputPathNaming).
+  std::vector<std::string> (*companions)(const std::string& file) = nullptr;
   std::string doc;
 
   Field& Required() {
@@ -119,6 +121,12 @@ struct Field {
   // truth written with "compression": "gzip", read back as poses).
   Field& InputPathOrGzip() {
     gzip_fallback = true;
+    return InputPath();
+  }
+  // An input file that names more files the plugin reads (an OBJ's .mtl and textures), listed by
+  // `companions` when an output folder is checked against the inputs (InputFileRef).
+  Field& InputPathNaming(std::vector<std::string> (*list)(const std::string& file)) {
+    companions = list;
     return InputPath();
   }
   Field& Doc(std::string text) {
@@ -406,7 +414,13 @@ struct ParamCodec<std::string> {
       return;
     }
     std::string v = j.get<std::string>();
-    if (field.input_path) v = ResolveInputPath(v, errors->input_folder());
+    if (field.input_path) {
+      v = ResolveInputPath(v, errors->input_folder());
+      if (!v.empty()) {
+        errors->AddInput({path, v, field.companions});
+        if (field.gzip_fallback) errors->AddInput({path, v + ".gz"});
+      }
+    }
     if (!field.one_of.empty() &&
         std::find(field.one_of.begin(), field.one_of.end(), v) == field.one_of.end()) {
       errors->Add(path, absl::StrCat("\"", EchoValue(v),

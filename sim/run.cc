@@ -81,6 +81,12 @@ absl::Status CheckOnlyRunEntries(const std::string& dir) {
 absl::StatusOr<RunSummary> RunScene(const SceneParams& scene, const RunOptions& options) {
   const auto run_start = Clock::now();
   const double run_start_cpu_s = ProcessCpuSeconds();
+  // Before anything is built: replacing out_dir would delete what the run reads.
+  if (!options.out_dir.empty()) {
+    std::vector<InputFileRef> inputs = options.inputs;
+    inputs.insert(inputs.end(), scene.inputs.begin(), scene.inputs.end());
+    VISIM_RETURN_IF_ERROR(CheckOutputHoldsNoInput(options.out_dir, inputs));
+  }
   VISIM_ASSIGN_OR_RETURN(
       std::unique_ptr<Simulator> sim,
       Simulator::Create(scene, SimulatorOptions{options.camera_lookahead, options.budget}));

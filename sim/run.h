@@ -26,6 +26,9 @@ struct RunOptions {
   int output_threads = kAutoOutputThreads;
   RunBudget budget;        // SimulatorOptions::budget
   bool overwrite = false;  // replace out_dir even if it is not an earlier visim output
+  // Files the run reads besides the scene's own inputs (SceneParams::inputs), such as the scene
+  // file: out_dir must hold none of them either (CheckOutputHoldsNoInput), with `overwrite` too.
+  std::vector<InputFileRef> inputs;
   // When set (by a signal handler), the run stops at the next measurement with Cancelled and
   // its staging folder is removed; nothing is swapped in.
   const std::atomic<bool>* cancel = nullptr;

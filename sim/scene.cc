@@ -52,6 +52,7 @@ absl::StatusOr<SceneParams> ReadScene(const nlohmann::json& scene, const std::st
   errors.set_input_folder(base_dir);
   ReadParamsInto(resolved, "", &params, &errors);
   if (!errors.empty()) return errors.ToStatus(source, locate);
+  params.inputs = errors.inputs();
   return params;
 }
 

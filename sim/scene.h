@@ -41,6 +41,10 @@ struct SceneParams {
   PerturbationParams perturbation;
   DynamicsGuardParams dynamics;
   std::vector<PluginSpec<OutputSink>> outputs;  // ReadScene fills DefaultOutputs() if absent
+  // Not a field: the files the scene reads (every Field().InputPath() of it and of its plugins,
+  // resolved, at its JSON path), filled by ReadScene, so that a run refuses an output folder that
+  // holds one (RunScene).
+  std::vector<InputFileRef> inputs;
 
   template <typename V>
   void Fields(V& v) {

@@ -4,6 +4,7 @@
 // space is warned about.
 
 #include <filesystem>
+#include <set>
 #include <string>
 
 #include "gmock/gmock.h"
@@ -127,6 +128,50 @@ TEST(MonteCarloToolTest, DamagedRunIsNamedByTheMergeAndMadeAgainOnResume) {
   EXPECT_THAT(kept.output, HasSubstr("run_0000/mav0 holds "));
   EXPECT_THAT(kept.output, HasSubstr("files were added there; move yours out"));
   EXPECT_EQ(ReadTextFile(batch + "/run_0000/mav0/notes.txt"), "mine");
+}
+
+// 20 s along x at 20 Hz, with a 1000 m jump at 10 s when `teleport` (over any platform's limits).
+std::string Poses(bool teleport) {
+  std::string text = "# t x y z qx qy qz qw\n";
+  for (int i = 0; i <= 400; ++i) {
+    const double t = 0.05 * i;
+    text += std::to_string(t) + " " + std::to_string(t + (teleport && i >= 200 ? 1000.0 : 0.0)) +
+            " 0 1 0 0 0 1\n";
+  }
+  return text;
+}
+
+// A scene of `poses` whose dynamics check fails the run when they teleport.
+std::string StrictScene(const std::string& poses) {
+  return R"({"trajectory": {"type": "bspline_se3", "file": ")" + poses +
+         R"("}, "imu": {"rate_hz": 200}, "start_distance_m": 0, "duration_s": 12,
+             "dynamics": {"on_violation": "error"}, "outputs": ["euroc"]})";
+}
+
+// The runs read the scene's files again and again: an --out holding one (the scene, the sweep, a
+// pose file in a subfolder) is refused before anything is written.
+TEST(MonteCarloToolTest, AnOutputFolderHoldingAnInputIsRefused) {
+  // Normal, as the resolved input paths the messages name.
+  const std::string dir =
+      std::filesystem::path(MakeTempDir("mc_out_holds_input")).lexically_normal().string();
+  std::filesystem::create_directories(dir + "/mc/poses");
+  WriteTextFile(dir + "/mc/poses/good.txt", Poses(false));
+  WriteTextFile(dir + "/scene.json", StrictScene("mc/poses/good.txt"));
+  const ToolResult pose = RunTool("tools/monte_carlo --config=" + dir +
+                                  "/scene.json --runs=1 --progress=none --out=" + dir + "/mc");
+  EXPECT_EQ(pose.exit_code, 2) << pose.output;
+  EXPECT_THAT(pose.output, HasSubstr(dir + "/mc: is or holds " + dir +
+                                     "/mc/poses/good.txt, which this run reads (trajectory.file)"));
+  std::filesystem::create_directory(dir + "/sweeps");
+  WriteTextFile(dir + "/sweeps/sweep.json", R"([{"name": "a", "patch": {}}])");
+  WriteTextFile(dir + "/plain.json", kSmallScene);
+  const ToolResult sweep =
+      RunTool("tools/monte_carlo --config=" + dir + "/plain.json --sweep=" + dir +
+              "/sweeps/sweep.json --runs=1 --progress=none --out=" + dir + "/sweeps");
+  EXPECT_EQ(sweep.exit_code, 2) << sweep.output;
+  EXPECT_THAT(sweep.output, HasSubstr("/sweeps/sweep.json, which this run reads (--sweep)"));
+  EXPECT_EQ(Listing(dir + "/sweeps"), std::set<std::string>{"sweep.json"});
+  EXPECT_EQ(Listing(dir + "/mc"), std::set<std::string>{"poses"});
 }
 
 TEST(MonteCarloToolTest, BatchLargerThanTheFreeDiskSpaceIsWarnedAbout) {

@@ -1,6 +1,7 @@
 // The `simulate` command line: exit codes, error messages, plugin listing and custom plugins.
 
 #include <filesystem>
+#include <set>
 #include <string>
 #include <utility>
 
@@ -66,6 +67,102 @@ TEST(SimulateToolTest, BadConfigExitsTwoAndListsEveryError) {
     const std::string error = r.output.substr(at, r.output.find('\n', at) - at);
     EXPECT_TRUE(absl::EndsWith(error, line)) << error;
   }
+}
+
+// 2 s of poses along x at 20 Hz, the trajectory of the scenes below.
+std::string Poses() {
+  std::string text = "# t x y z qx qy qz qw\n";
+  for (int i = 0; i <= 40; ++i)
+    text += std::to_string(0.05 * i) + " " + std::to_string(0.05 * i) + " 0 1 0 0 0 1\n";
+  return text;
+}
+
+std::string PoseScene(const std::string& poses) {
+  return R"({"trajectory": {"type": "bspline_se3", "file": ")" + poses +
+         R"("}, "imu": {"rate_hz": 200}, "start_distance_m": 0})";
+}
+
+// An --out that is or holds a file the run reads would be replaced after the run, the inputs with
+// it, and leave a resolved_config.json naming a deleted file: it is refused before anything runs,
+// with --overwrite too, naming the input and where it was given.
+TEST(SimulateToolTest, AnOutputFolderHoldingAnInputIsRefused) {
+  namespace fs = std::filesystem;
+  // Normal, as the resolved input paths the messages name.
+  const std::string dir =
+      std::filesystem::path(MakeTempDir("out_holds_input")).lexically_normal().string();
+  const std::string simulate = std::string(kSimulate) + " --progress=none";
+  fs::create_directories(dir + "/inp");
+  WriteTextFile(dir + "/inp/good.txt", Poses());
+  WriteTextFile(dir + "/inp/s.json", PoseScene("good.txt"));
+  for (const char* overwrite : {"", " --overwrite"}) {
+    const ToolResult r =
+        RunTool(simulate + " --config=" + dir + "/inp/s.json --out=" + dir + "/inp" + overwrite);
+    EXPECT_EQ(r.exit_code, 2) << overwrite << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr(dir + "/inp: is or holds " + dir +
+                                    "/inp/s.json, which this run reads (--config)"));
+    EXPECT_THAT(r.output, HasSubstr("choose another --out"));
+  }
+  EXPECT_EQ(Listing(dir + "/inp"), (std::set<std::string>{"good.txt", "s.json"}));
+
+  // The pose file alone, in a subfolder of --out; the scene file elsewhere.
+  fs::create_directories(dir + "/data/poses");
+  WriteTextFile(dir + "/data/poses/good.txt", Poses());
+  WriteTextFile(dir + "/pose_scene.json", PoseScene("data/poses/good.txt"));
+  const ToolResult pose = RunTool(simulate + " --config=" + dir + "/pose_scene.json --out=" + dir +
+                                  "/data --overwrite");
+  EXPECT_EQ(pose.exit_code, 2) << pose.output;
+  EXPECT_THAT(pose.output, HasSubstr(dir + "/data/poses/good.txt, which this run reads "
+                                           "(trajectory.file)"));
+
+  // A link to the folder: the folder it leads to would be replaced.
+  fs::create_directory_symlink("data", dir + "/data_link");
+  const ToolResult linked_out = RunTool(simulate + " --config=" + dir +
+                                        "/pose_scene.json --out=" + dir + "/data_link --overwrite");
+  EXPECT_EQ(linked_out.exit_code, 2) << linked_out.output;
+  EXPECT_THAT(linked_out.output, HasSubstr("(trajectory.file)"));
+
+  // A scene naming its poses through a link to their folder: compared where the file is.
+  fs::create_directory_symlink("data/poses", dir + "/poses_link");
+  WriteTextFile(dir + "/via_link.json", PoseScene("poses_link/good.txt"));
+  const ToolResult through_link =
+      RunTool(simulate + " --config=" + dir + "/via_link.json --out=" + dir + "/data --overwrite");
+  EXPECT_EQ(through_link.exit_code, 2) << through_link.output;
+  EXPECT_THAT(through_link.output,
+              HasSubstr(dir + "/poses_link/good.txt, which this run reads (trajectory.file)"));
+
+  // A pose file that is itself a link inside --out: replacing the folder deletes the link.
+  fs::create_directories(dir + "/links");
+  fs::create_symlink("../data/poses/good.txt", dir + "/links/good.txt");
+  WriteTextFile(dir + "/linked_file.json", PoseScene("links/good.txt"));
+  const ToolResult linked_file = RunTool(simulate + " --config=" + dir +
+                                         "/linked_file.json --out=" + dir + "/links --overwrite");
+  EXPECT_EQ(linked_file.exit_code, 2) << linked_file.output;
+  EXPECT_THAT(linked_file.output, HasSubstr("(trajectory.file)"));
+
+  // The files an OBJ world names: its material library and the textures it names.
+  fs::create_directories(dir + "/world/textures");
+  WriteTextFile(dir + "/world/room.obj", "mtllib room.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  WriteTextFile(dir + "/world/room.mtl", "newmtl wall\nKd 1 1 1\nmap_Kd textures/wall.png\n");
+  WriteTextFile(dir + "/world/textures/wall.png", "not read: the run is refused first");
+  WriteTextFile(dir + "/world_scene.json",
+                R"({"trajectory": {"type": "circle"}, "imu": {}, "duration_s": 1,
+                    "world": {"type": "obj_mesh", "file": "world/room.obj"}})");
+  const ToolResult texture =
+      RunTool(simulate + " --config=" + dir + "/world_scene.json --out=" + dir +
+              "/world/textures --overwrite");
+  EXPECT_EQ(texture.exit_code, 2) << texture.output;
+  EXPECT_THAT(texture.output, HasSubstr(dir + "/world/textures: is or holds " + dir +
+                                        "/world/textures/wall.png, which this run reads (named "
+                                        "by world.file)"));
+  EXPECT_TRUE(fs::exists(dir + "/world/textures/wall.png"));
+
+  // Beside its inputs the run writes as before, and they stay.
+  const ToolResult beside =
+      RunTool(simulate + " --config=" + dir + "/inp/s.json --out=" + dir + "/inp_out");
+  EXPECT_EQ(beside.exit_code, 0) << beside.output;
+  EXPECT_TRUE(fs::exists(dir + "/inp/good.txt"));
+  EXPECT_THAT(ReadTextFile(dir + "/inp_out/resolved_config.json"),
+              HasSubstr(dir + "/inp/good.txt"));
 }
 
 TEST(SimulateToolTest, AMissingValueIsPlacedInTheValueThatShouldHoldIt) {

@@ -14,6 +14,7 @@ cc_library(
     hdrs = ["cli.h"],
     deps = [
         "//base:huge_page_heap",
+        "//base:input_file",
         "//plugins:plugin_library",
         "@absl",
         "@bazel_tools//tools/cpp/runfiles",

@@ -129,6 +129,16 @@ std::string ResolveUserPath(const std::string& path) {
   return absl::StrCat(cwd, "/", path);
 }
 
+std::vector<InputFileRef> CommandInputs(const std::string& config,
+                                        const std::vector<std::string>& libraries) {
+  std::vector<InputFileRef> inputs;
+  if (!config.empty()) inputs.push_back({"--config", ResolveUserPath(config)});
+  for (const std::string& library : libraries) {
+    inputs.push_back({"--plugin", ResolveUserPath(library)});
+  }
+  return inputs;
+}
+
 absl::StatusOr<std::string> FindRunfile(const char* argv0, const std::string& workspace_path) {
   std::string error;
   std::unique_ptr<bazel::tools::cpp::runfiles::Runfiles> runfiles(

@@ -10,6 +10,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "base/input_file.h"
 
 namespace visim::cli {
 
@@ -33,6 +34,12 @@ absl::Status LoadPlugins(const std::vector<std::string>& libraries);
 // `bazel run` starts a tool inside its runfiles tree; a relative path the user typed is meant
 // relative to the folder they typed it in (BUILD_WORKING_DIRECTORY).
 std::string ResolveUserPath(const std::string& path);
+
+// The files a tool's command line makes it read, which its --out must not hold (InputFileRef): the
+// scene file `config` (none when empty: the embedded scene) and the --plugin `libraries`, as the
+// user typed them.
+std::vector<InputFileRef> CommandInputs(const std::string& config,
+                                        const std::vector<std::string>& libraries);
 
 // The path of a data file shipped with the tool, e.g. "tools/plot_errors.py", found through the
 // binary's Bazel runfiles (works under bazel run, bazel test and from bazel-bin).

@@ -15,6 +15,7 @@
 
 #include "absl/flags/flag.h"
 #include "absl/strings/str_cat.h"
+#include "base/input_file.h"
 #include "base/json_file.h"
 #include "base/status_macros.h"
 #include "batch/monte_carlo.h"
@@ -327,6 +328,17 @@ int main(int argc, char** argv) {
       *scene, source, base_dir, has_sweep ? &sweep : nullptr, absl::GetFlag(FLAGS_runs),
       [&scene_lines](absl::string_view path) { return scene_lines.Describe(path); });
   if (!plan.ok()) return visim::cli::Fail(kTool, plan.status());
+  // The runs read these files again and again: --out must hold none of them.
+  std::vector<visim::InputFileRef> inputs =
+      visim::cli::CommandInputs(absl::GetFlag(FLAGS_config), absl::GetFlag(FLAGS_plugin));
+  if (has_sweep) {
+    inputs.push_back({"--sweep", visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_sweep))});
+  }
+  auto scene_inputs = visim::batch::PlanInputs(*plan);
+  if (!scene_inputs.ok()) return visim::cli::Fail(kTool, scene_inputs.status());
+  inputs.insert(inputs.end(), scene_inputs->begin(), scene_inputs->end());
+  const absl::Status inputs_kept = visim::CheckOutputHoldsNoInput(out_root, inputs);
+  if (!inputs_kept.ok()) return visim::cli::Fail(kTool, inputs_kept);
   for (const std::string& warning :
        visim::batch::RunIndexWarnings(*scene, has_sweep ? &sweep : nullptr)) {
     std::fprintf(stderr, "%s: warning: %s\n", kTool, warning.c_str());

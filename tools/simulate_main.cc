@@ -142,6 +142,8 @@ int main(int argc, char** argv) {
   if (!output_threads.ok()) return visim::cli::Fail(kTool, output_threads.status());
   options.output_threads = *output_threads;
   options.overwrite = absl::GetFlag(FLAGS_overwrite);
+  options.inputs =
+      visim::cli::CommandInputs(absl::GetFlag(FLAGS_config), absl::GetFlag(FLAGS_plugin));
   options.cancel = visim::cli::InstallInterruptFlag();
   const auto max_output =
       visim::cli::GigabytesFlag("max_output_gb", absl::GetFlag(FLAGS_max_output_gb));

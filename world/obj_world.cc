@@ -5,6 +5,7 @@
 // sample the texture's centre. Polygons are triangulated.
 
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <string>
@@ -21,6 +22,43 @@
 namespace visim {
 namespace {
 
+// The files Load reads besides the .obj, found as it finds them (tinyobjloader's own `mtllib`
+// rules, without building the mesh): each material library the .obj names and each of its
+// materials' map_Kd image.
+std::vector<std::string> MaterialFiles(const std::string& obj_file) {
+  // Records what the loader asks for, and reads it as the loader would.
+  class Recorder : public tinyobj::MaterialReader {
+   public:
+    explicit Recorder(std::string dir) : dir_(std::move(dir)), reader_(dir_) {}
+    bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                    std::map<std::string, int>* names, std::string* warning,
+                    std::string* error) override {
+      files.push_back(InDir(name));
+      const size_t before = materials->size();
+      const bool read = reader_(name, materials, names, warning, error);
+      for (size_t m = before; m < materials->size(); ++m) {
+        const std::string& texture = (*materials)[m].diffuse_texname;
+        if (!texture.empty()) files.push_back(InDir(texture));
+      }
+      return read;
+    }
+    std::vector<std::string> files;
+
+   private:
+    std::string InDir(const std::string& name) const {
+      return dir_.empty() ? name : dir_ + "/" + name;
+    }
+    std::string dir_;
+    tinyobj::MaterialFileReader reader_;
+  };
+  std::ifstream obj(obj_file);
+  if (!obj) return {};
+  Recorder recorder(std::filesystem::path(obj_file).parent_path().string());
+  std::string warning, error;
+  tinyobj::LoadObjWithCallback(obj, tinyobj::callback_t(), nullptr, &recorder, &warning, &error);
+  return recorder.files;
+}
+
 struct ObjWorldParams {
   std::string file;
   Eigen::Matrix4d T_GM = Eigen::Matrix4d::Identity();
@@ -28,8 +66,11 @@ struct ObjWorldParams {
   template <typename V>
   void Fields(V& v) {
     v("file", file,
-      Field().Required().InputPath().Doc(
-          "the .obj file, its .mtl and images beside it (relative: to the scene file's folder)"));
+      Field()
+          .Required()
+          .InputPathNaming(&MaterialFiles)
+          .Doc("the .obj file, its .mtl and images beside it (relative: to the scene file's "
+               "folder)"));
     v("T_GM", T_GM, Field().Doc("pose of the mesh frame M in G, 4x4 rows"));
     v("scale", scale, Field().Positive().Doc("mesh units to metres, applied before T_GM"));
   }

@@ -190,6 +190,29 @@ TEST(RegistryTest, AnUnreadableInputFileIsNamedByItsJsonPathWhenThePluginIsCreat
   EXPECT_THAT(empty.status().message(), Not(HasSubstr("texture")));
 }
 
+// Reading a config lists its input files at their JSON paths, nested plugins' too, resolved
+// against the input folder: the files a run reads, which its output folder must not hold.
+TEST(RegistryTest, ReadingAConfigListsItsInputFilesWithTheirPaths) {
+  ConfigErrors errors;
+  errors.set_input_folder("/data/scenes");
+  DrawingParams drawing;
+  ReadParamsInto(
+      {{"shapes",
+        {{{"type", "square"}},
+         {{"type", "traced"}, {"source", {{"file", "a/outline.txt"}, {"texture", ""}}}},
+         {{"type", "traced"}, {"source", {{"file", "/abs/b.txt"}, {"texture", "../t.png"}}}}}}},
+      "", &drawing, &errors);
+  ASSERT_TRUE(errors.empty());
+  std::vector<std::pair<std::string, std::string>> inputs;
+  for (const InputFileRef& input : errors.inputs()) inputs.emplace_back(input.given_as, input.file);
+  EXPECT_THAT(inputs,
+              ::testing::ElementsAre(
+                  std::pair<std::string, std::string>{"shapes[1].source.file",
+                                                      "/data/scenes/a/outline.txt"},
+                  std::pair<std::string, std::string>{"shapes[2].source.file", "/abs/b.txt"},
+                  std::pair<std::string, std::string>{"shapes[2].source.texture", "/data/t.png"}));
+}
+
 TEST(RegistryTest, NestedPluginErrorsAreAllCollectedWithPaths) {
   nlohmann::json drawing = {
       {"shapes",

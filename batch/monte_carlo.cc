@@ -214,6 +214,70 @@ absl::Status CheckBatchFolder(const std::string& out_root) {
       "); choose another --out, or an empty folder"));
 }
 
+BatchFolderBefore NoteBatchFolder(const std::string& out_root) {
+  BatchFolderBefore before;
+  before.out_root = out_root;
+  std::error_code ec;
+  before.had_plan = fs::exists(out_root + "/batch_plan.json", ec);
+  before.had_lock = fs::exists(absl::StrCat(out_root, "/", kMonteCarloLockFile), ec);
+  fs::path folder = fs::absolute(out_root, ec).lexically_normal();
+  if (folder.filename().empty()) folder = folder.parent_path();
+  while (!folder.empty() && !fs::exists(fs::symlink_status(folder, ec)) &&
+         folder != folder.root_path()) {
+    before.missing_folders.push_back(folder.string());
+    folder = folder.parent_path();
+  }
+  return before;
+}
+
+absl::StatusOr<bool> RemoveUnfinishedNewBatch(const BatchPlan& plan,
+                                              const BatchFolderBefore& before) {
+  if (before.had_plan) return false;
+  const fs::path root(before.out_root);
+  // All that the batch writes before its first run is in place; anything else (a run folder, a
+  // file someone put there meanwhile) keeps the batch as it is.
+  std::set<fs::path> ours = {root / "batch_plan.json", root / kMonteCarloLockFile};
+  std::set<fs::path> folders = {root};
+  for (const PlannedBatch& batch : plan.batches) {
+    const fs::path dir(BatchDir(before.out_root, batch));
+    ours.insert(dir);
+    ours.insert(dir / kSharedDirName);
+    folders.insert(dir);
+  }
+  std::error_code ec;
+  for (const fs::path& folder : folders) {
+    for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
+      if (ours.count(entry.path()) == 0) return false;
+    }
+  }
+  const auto remove = [&ec](const fs::path& path, bool tree) -> absl::Status {
+    if (tree) {
+      fs::remove_all(path, ec);
+    } else {
+      fs::remove(path, ec);
+    }
+    if (ec && ec != std::errc::no_such_file_or_directory) {
+      return absl::FailedPreconditionError(
+          absl::StrCat(path.string(), ": cannot remove it: ", ec.message()));
+    }
+    return absl::OkStatus();
+  };
+  for (const PlannedBatch& batch : plan.batches) {
+    const fs::path dir(BatchDir(before.out_root, batch));
+    VISIM_RETURN_IF_ERROR(remove(dir / kSharedDirName, true));
+    if (dir != root) VISIM_RETURN_IF_ERROR(remove(dir, false));
+  }
+  VISIM_RETURN_IF_ERROR(remove(root / "batch_plan.json", false));
+  // The lock stays held until the process ends, on a file no other process finds any more.
+  if (!before.had_lock) VISIM_RETURN_IF_ERROR(remove(root / kMonteCarloLockFile, false));
+  for (const std::string& folder : before.missing_folders) {
+    // A folder that holds something else now (another process's) stays, and so do its parents.
+    if (!fs::is_empty(folder, ec) || ec) break;
+    VISIM_RETURN_IF_ERROR(remove(folder, false));
+  }
+  return true;
+}
+
 absl::StatusOr<std::vector<InputFileRef>> PlanInputs(const BatchPlan& plan) {
   std::vector<InputFileRef> inputs;
   for (const PlannedBatch& batch : plan.batches) {

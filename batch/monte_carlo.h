@@ -66,6 +66,29 @@ class BatchLock {
 // simulate output, a folder of data), whose files a batch would mix with its own.
 absl::Status CheckBatchFolder(const std::string& out_root);
 
+// What of a batch's output folder existed before the batch began, so that a new batch that fails
+// before any of its runs is in place can be removed again (RemoveUnfinishedNewBatch): the same
+// --out then takes the scene once it is fixed, instead of holding a batch of the failed scene.
+struct BatchFolderBefore {
+  std::string out_root;
+  // A batch was there: nothing of it is ever removed. Noted again once the batch's lock is held
+  // (another batch may have begun in between).
+  bool had_plan = false;
+  bool had_lock = false;  // kMonteCarloLockFile (an earlier batch's, left before its plan)
+  // `out_root` and the parents of it that did not exist (BatchLock::Acquire creates them),
+  // deepest first.
+  std::vector<std::string> missing_folders;
+};
+BatchFolderBefore NoteBatchFolder(const std::string& out_root);
+
+// Removes what the new batch of `plan` wrote into before.out_root (its plan, its lock file, the
+// settings' folders and their shared/ folders, and the folders it created) when it holds no run
+// folder, finished or not, of any batch: a batch that failed before any run is complete. Nothing
+// is removed when a batch was there before or any other entry is found. Returns whether the
+// batch was removed; an error names what could not be.
+absl::StatusOr<bool> RemoveUnfinishedNewBatch(const BatchPlan& plan,
+                                              const BatchFolderBefore& before);
+
 // The files the runs of `plan` read (each batch's SceneParams::inputs, named with its setting's
 // name in a sweep), which its output folder must not hold (CheckOutputHoldsNoInput).
 absl::StatusOr<std::vector<InputFileRef>> PlanInputs(const BatchPlan& plan);

@@ -4,6 +4,7 @@
 // space is warned about.
 
 #include <filesystem>
+#include <map>
 #include <set>
 #include <string>
 
@@ -146,6 +147,82 @@ std::string StrictScene(const std::string& poses) {
   return R"({"trajectory": {"type": "bspline_se3", "file": ")" + poses +
          R"("}, "imu": {"rate_hz": 200}, "start_distance_m": 0, "duration_s": 12,
              "dynamics": {"on_violation": "error"}, "outputs": ["euroc"]})";
+}
+
+// Every path under `dir` with its bytes (a link as where it leads).
+std::map<std::string, std::string> Tree(const std::string& dir) {
+  std::map<std::string, std::string> tree;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+    const std::string path = entry.path().string().substr(dir.size());
+    if (entry.is_symlink()) {
+      tree[path] = std::filesystem::read_symlink(entry.path()).string();
+    } else if (entry.is_regular_file()) {
+      tree[path] = ReadTextFile(entry.path().string());
+    } else {
+      tree[path] = "(folder)";
+    }
+  }
+  return tree;
+}
+
+// A new batch whose scene fails before any run is complete (the dynamics check refuses the
+// trajectory; a scene that simulates nothing) removes what it wrote (its plan, its lock file, the
+// settings' folders and shared/ folders, the folders it created), so that the fixed scene runs
+// into the same --out; a folder the user made stays.
+TEST(MonteCarloToolTest, ANewBatchThatFailsBeforeAnyRunLeavesNothingBehind) {
+  // Normal, as the resolved input paths the messages name.
+  const std::string dir =
+      std::filesystem::path(MakeTempDir("mc_failed_new")).lexically_normal().string();
+  WriteTextFile(dir + "/poses.txt", Poses(true));
+  WriteTextFile(dir + "/scene.json", StrictScene("poses.txt"));
+  // The first setting runs (its shared folder is written), the second fails.
+  WriteTextFile(dir + "/good.txt", Poses(false));
+  WriteTextFile(dir + "/sweep.json", R"([{"name": "good", "patch": {"trajectory": {"file": ")" +
+                                         dir + R"(/good.txt"}}}, {"name": "bad", "patch": {}}])");
+  WriteTextFile(dir + "/nothing.json", R"({"trajectory": {"type": "circle"}, "outputs": []})");
+  const std::string tool = "tools/monte_carlo --runs=2 --jobs=1 --progress=none ";
+  for (const std::string& args :
+       {"--config=" + dir + "/scene.json", "--config=" + dir + "/scene.json --layout=full",
+        "--config=" + dir + "/scene.json --sweep=" + dir + "/sweep.json",
+        "--config=" + dir + "/nothing.json"}) {
+    const ToolResult r = RunTool(tool + args + " --out=" + dir + "/new/mc");
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr("; no run had finished, so " + dir + "/new/mc is as it was"))
+        << args;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/new")) << args;
+  }
+  std::filesystem::create_directory(dir + "/mine");
+  const ToolResult mine = RunTool(tool + "--config=" + dir + "/scene.json --out=" + dir + "/mine");
+  EXPECT_EQ(mine.exit_code, 2) << mine.output;
+  EXPECT_TRUE(std::filesystem::is_directory(dir + "/mine"));
+  EXPECT_TRUE(std::filesystem::is_empty(dir + "/mine"));
+
+  // Fixed, the same command runs into the same folder.
+  WriteTextFile(dir + "/poses.txt", Poses(false));
+  const ToolResult fixed = RunTool(tool + "--config=" + dir + "/scene.json --out=" + dir + "/mine");
+  EXPECT_EQ(fixed.exit_code, 0) << fixed.output;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/mine/batch_summary.json"));
+}
+
+// A batch that was there before is never removed by a failing command: a scene of a different
+// batch is refused with every file of the earlier one as it was.
+TEST(MonteCarloToolTest, AFailingSceneLeavesAnEarlierBatchAsItWas) {
+  // Normal, as the resolved input paths the messages name.
+  const std::string dir =
+      std::filesystem::path(MakeTempDir("mc_failed_earlier")).lexically_normal().string();
+  WriteTextFile(dir + "/poses.txt", Poses(false));
+  WriteTextFile(dir + "/scene.json", StrictScene("poses.txt"));
+  const std::string tool =
+      "tools/monte_carlo --runs=2 --jobs=1 --progress=none --out=" + dir + "/mc";
+  ASSERT_EQ(RunTool(tool + " --config=" + dir + "/scene.json").exit_code, 0);
+  const auto before = Tree(dir + "/mc");
+  WriteTextFile(dir + "/teleport.txt", Poses(true));
+  WriteTextFile(dir + "/bad.json", StrictScene("teleport.txt"));
+  const ToolResult r = RunTool(tool + " --config=" + dir + "/bad.json");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("holds a batch of a different scene or sweep"));
+  EXPECT_THAT(r.output, Not(HasSubstr("is as it was")));
+  EXPECT_TRUE(Tree(dir + "/mc") == before);
 }
 
 // The runs read the scene's files again and again: an --out holding one (the scene, the sweep, a

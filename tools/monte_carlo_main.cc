@@ -328,7 +328,8 @@ int main(int argc, char** argv) {
       *scene, source, base_dir, has_sweep ? &sweep : nullptr, absl::GetFlag(FLAGS_runs),
       [&scene_lines](absl::string_view path) { return scene_lines.Describe(path); });
   if (!plan.ok()) return visim::cli::Fail(kTool, plan.status());
-  // The runs read these files again and again: --out must hold none of them.
+  // The runs read these files again and again, and a failed new batch removes what it wrote:
+  // --out must hold none of them.
   std::vector<visim::InputFileRef> inputs =
       visim::cli::CommandInputs(absl::GetFlag(FLAGS_config), absl::GetFlag(FLAGS_plugin));
   if (has_sweep) {
@@ -356,15 +357,34 @@ int main(int argc, char** argv) {
   // submission holds the lock only while it writes the plan: its array tasks lock their own runs.
   const absl::Status folder = visim::batch::CheckBatchFolder(out_root);
   if (!folder.ok()) return visim::cli::Fail(kTool, folder);
+  // A new batch whose scene fails before any run is in place (a dynamics check, a scene that
+  // simulates nothing) is removed again, so that the same --out takes the fixed scene.
+  visim::batch::BatchFolderBefore before = visim::batch::NoteBatchFolder(out_root);
   auto lock = visim::batch::BatchLock::Acquire(out_root, 0, plan->TotalRuns());
   if (!lock.ok()) return visim::cli::Fail(kTool, lock.status());
+  // Looked at again under the lock: a plan written since (by a batch that has released its lock)
+  // is another batch's, never removed.
+  before.had_plan = visim::batch::NoteBatchFolder(out_root).had_plan;
+  const auto fail = [&](const absl::Status& status) {
+    if (absl::IsCancelled(status)) return FailOrReraise(status);  // Ctrl-C: resumable as it is
+    const absl::StatusOr<bool> removed = visim::batch::RemoveUnfinishedNewBatch(*plan, before);
+    if (!removed.ok()) {
+      return FailOrReraise(absl::Status(
+          status.code(), absl::StrCat(status.message(), "; removing the new batch again failed: ",
+                                      removed.status().message())));
+    }
+    if (!*removed) return FailOrReraise(status);
+    return FailOrReraise(absl::Status(
+        status.code(),
+        absl::StrCat(status.message(), "; no run had finished, so ", out_root, " is as it was")));
+  };
   // From here on Ctrl-C stops the batch with its staging folders removed (the shared folder's
   // too), and says so.
   const std::atomic<bool>* cancel = visim::cli::InstallInterruptFlag();
   absl::Status written = visim::batch::WritePlan(*plan, out_root);
   // Written here, before any run or array task starts, so that the runs only read it.
   if (written.ok()) written = visim::batch::PrepareSharedFiles(*plan, out_root, cancel);
-  if (!written.ok()) return FailOrReraise(written);
+  if (!written.ok()) return fail(written);
 
   if (absl::GetFlag(FLAGS_slurm)) {
     lock->reset();
@@ -379,7 +399,7 @@ int main(int argc, char** argv) {
   options.progress = *progress;
   options.cancel = cancel;
   auto result = visim::batch::ExecuteRuns(*plan, out_root, options);
-  if (!result.ok()) return FailOrReraise(result.status());
+  if (!result.ok()) return fail(result.status());
   if (result->skipped > 0 || result->cleaned_leftovers > 0 || result->damaged > 0) {
     std::fprintf(stderr, "%s: resumed: %lld run(s) were complete, %lld interrupted run(s) redone\n",
                  kTool, static_cast<long long>(result->skipped),

@@ -14,6 +14,7 @@ cc_library(
     hdrs = ["cli.h"],
     deps = [
         "//base:huge_page_heap",
+        "//base:input_file",
         "//plugins:registry",
         "@absl",
         "@bazel_tools//tools/cpp/runfiles",

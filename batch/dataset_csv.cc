@@ -12,13 +12,16 @@ namespace {
 
 // Calls `row(line_number, integer first column, the other columns)` for every data line
 // ('#' lines are the header) of a CSV with at least `columns` columns.
+// Calls row(ints, values) for each data row: the first `integers` columns as integers (stamps
+// and ids, which a double holds exactly only below 2^53), the rest of `columns` as numbers.
 template <typename RowFn>
-absl::Status ForEachRow(const std::string& path, size_t columns, RowFn row) {
+absl::Status ForEachRow(const std::string& path, size_t columns, size_t integers, RowFn row) {
   // path, or path.gz for a run written with "compression": "gzip".
   absl::StatusOr<std::unique_ptr<TextLineReader>> in = TextLineReader::Open(path);
   if (!in.ok()) return absl::NotFoundError(absl::StrCat(path, ": cannot open"));
   std::string line;
-  std::vector<double> values;
+  std::vector<int64_t> ints(integers);
+  std::vector<double> values(columns - integers);
   for (size_t number = 1; (*in)->Next(&line); ++number) {
     const absl::string_view text = absl::StripAsciiWhitespace(line);
     if (text.empty() || text[0] == '#') continue;
@@ -27,20 +30,21 @@ absl::Status ForEachRow(const std::string& path, size_t columns, RowFn row) {
       return absl::InvalidArgumentError(absl::StrCat((*in)->path(), ":", number, ": expected ",
                                                      columns, " columns, found ", cells.size()));
     }
-    int64_t first = 0;
-    if (!absl::SimpleAtoi(absl::StripAsciiWhitespace(cells[0]), &first)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat((*in)->path(), ":", number, ": not an integer: \"", cells[0], "\""));
+    for (size_t c = 0; c < integers; ++c) {
+      if (!absl::SimpleAtoi(absl::StripAsciiWhitespace(cells[c]), &ints[c])) {
+        return absl::InvalidArgumentError(absl::StrCat((*in)->path(), ":", number, ": column ",
+                                                       c + 1, " is not an integer: \"", cells[c],
+                                                       "\""));
+      }
     }
-    values.resize(columns - 1);
-    for (size_t c = 1; c < columns; ++c) {
-      if (!ParseDouble(absl::StripAsciiWhitespace(cells[c]), &values[c - 1])) {
+    for (size_t c = integers; c < columns; ++c) {
+      if (!ParseDouble(absl::StripAsciiWhitespace(cells[c]), &values[c - integers])) {
         return absl::InvalidArgumentError(absl::StrCat((*in)->path(), ":", number, ": column ",
                                                        c + 1, " is not a number: \"", cells[c],
                                                        "\""));
       }
     }
-    row(first, values);
+    row(ints, values);
   }
   return (*in)->status();
 }
@@ -53,43 +57,46 @@ Eigen::Vector3d Vec3(const std::vector<double>& v, size_t at) {
 
 absl::StatusOr<std::vector<ImuRecord>> ReadImuCsv(const std::string& path) {
   std::vector<ImuRecord> out;
-  absl::Status status = ForEachRow(path, 7, [&](int64_t t, const std::vector<double>& v) {
-    out.push_back({t, Vec3(v, 0), Vec3(v, 3)});
-  });
+  absl::Status status =
+      ForEachRow(path, 7, 1, [&](const std::vector<int64_t>& i, const std::vector<double>& v) {
+        out.push_back({i[0], Vec3(v, 0), Vec3(v, 3)});
+      });
   if (!status.ok()) return status;
   return out;
 }
 
 absl::StatusOr<std::vector<GroundTruthRecord>> ReadGroundTruthCsv(const std::string& path) {
   std::vector<GroundTruthRecord> out;
-  absl::Status status = ForEachRow(path, 17, [&](int64_t t, const std::vector<double>& v) {
-    GroundTruthRecord r;
-    r.t = t;
-    r.p_GI = Vec3(v, 0);
-    r.q_GI = Eigen::Quaterniond(v[3], v[4], v[5], v[6]).normalized();  // w x y z
-    r.v_G = Vec3(v, 7);
-    r.bias_gyro = Vec3(v, 10);
-    r.bias_accel = Vec3(v, 13);
-    out.push_back(r);
-  });
+  absl::Status status =
+      ForEachRow(path, 17, 1, [&](const std::vector<int64_t>& i, const std::vector<double>& v) {
+        GroundTruthRecord r;
+        r.t = i[0];
+        r.p_GI = Vec3(v, 0);
+        r.q_GI = Eigen::Quaterniond(v[3], v[4], v[5], v[6]).normalized();  // w x y z
+        r.v_G = Vec3(v, 7);
+        r.bias_gyro = Vec3(v, 10);
+        r.bias_accel = Vec3(v, 13);
+        out.push_back(r);
+      });
   if (!status.ok()) return status;
   return out;
 }
 
 absl::StatusOr<std::vector<FeatureRecord>> ReadFeaturesCsv(const std::string& path) {
   std::vector<FeatureRecord> out;
-  absl::Status status = ForEachRow(path, 6, [&](int64_t t, const std::vector<double>& v) {
-    out.push_back(
-        {t, static_cast<int64_t>(v[0]), Eigen::Vector2d(v[1], v[2]), Eigen::Vector2d(v[3], v[4])});
-  });
+  absl::Status status =
+      ForEachRow(path, 6, 2, [&](const std::vector<int64_t>& i, const std::vector<double>& v) {
+        out.push_back({i[0], i[1], Eigen::Vector2d(v[0], v[1]), Eigen::Vector2d(v[2], v[3])});
+      });
   if (!status.ok()) return status;
   return out;
 }
 
 absl::StatusOr<std::map<int64_t, Eigen::Vector3d>> ReadPointCloudCsv(const std::string& path) {
   std::map<int64_t, Eigen::Vector3d> out;
-  absl::Status status =
-      ForEachRow(path, 4, [&](int64_t id, const std::vector<double>& v) { out[id] = Vec3(v, 0); });
+  absl::Status status = ForEachRow(
+      path, 4, 1,
+      [&](const std::vector<int64_t>& i, const std::vector<double>& v) { out[i[0]] = Vec3(v, 0); });
   if (!status.ok()) return status;
   return out;
 }

@@ -23,7 +23,7 @@ absl::Status PixelErrors(const std::string& run_dir, const SceneParams& scene,
   const std::string cloud = run_dir + "/mav0/pointcloud0/data.csv";
   if (!PlainOrGzipExists(cloud)) return absl::OkStatus();
   VISIM_ASSIGN_OR_RETURN(auto map, ReadPointCloudCsv(cloud));
-  const int64_t max_id = map.empty() ? 0 : map.rbegin()->first;
+  const int64_t largest_cloud_id = map.empty() ? 0 : map.rbegin()->first;
   const std::vector<CameraParams>& cameras = scene.cameras->cameras;
   for (size_t c = 0; c < cameras.size(); ++c) {
     const std::string path = absl::StrCat(run_dir, "/mav0/cam", c, "/features.csv");
@@ -34,11 +34,15 @@ absl::Status PixelErrors(const std::string& run_dir, const SceneParams& scene,
     const Eigen::Matrix3d R_IC = cameras[c].T_IC.topLeftCorner<3, 3>();
     const Eigen::Vector3d p_IC = cameras[c].T_IC.topRightCorner<3, 1>();
     const TimeNs offset = SecondsToNanos(cameras[c].time_offset_s);
-    const int64_t id_offset =
-        scene.cameras->use_stereo ? 0 : static_cast<int64_t>(c) * (max_id + 1);
+    // pointcloud0's ids are camera 0's: the map's plus cameras.id_offset. Without use_stereo,
+    // camera c reports those plus c times (the largest map id + 1) (CameraRigParams::PointIndex).
+    const int64_t largest_map_id =
+        largest_cloud_id - static_cast<int64_t>(scene.cameras->id_offset);
+    const int64_t camera_shift =
+        scene.cameras->use_stereo ? 0 : static_cast<int64_t>(c) * (largest_map_id + 1);
     Kinematics k;
     for (const FeatureRecord& f : features) {
-      const auto point = map.find(f.id - id_offset);
+      const auto point = map.find(f.id - camera_shift);
       if (point == map.end()) {
         return absl::InvalidArgumentError(
             absl::StrCat(path, ": feature id ", f.id, " is not in ", cloud));

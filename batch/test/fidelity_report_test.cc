@@ -20,10 +20,13 @@
 #include "batch/reference_suite.h"
 #include "batch/test/report_test_util.h"
 #include "batch/test/tree_compare.h"
+#include "batch/truth_error.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "io/atomic_file.h"
 #include "plugins/registry.h"
+#include "sim/run.h"
+#include "sim/scene.h"
 #include "trajectory/bspline_se3.h"
 #include "trajectory/fit_residual.h"
 
@@ -442,6 +445,37 @@ TEST_F(ReportTest, PlotsAreNonEmptyPngImages) {
   for (const char* name : {"error_vs_runtime.png", "error_over_time.png"}) {
     ExpectPng(Out() + "/" + name);
   }
+}
+
+}  // namespace
+}  // namespace visim::batch
+
+namespace visim::batch {
+namespace {
+
+// The pixel errors find each written feature's map point through the ids the run wrote: the
+// map's, shifted by cameras.id_offset and, without use_stereo, by each camera's share. Two
+// cameras with an id offset were refused as "feature id ... is not in" the point cloud.
+TEST(TruthErrorTest, PixelErrorsFollowTheIdOffsetAndTheCamerasShare) {
+  const nlohmann::json json = nlohmann::json::parse(R"({
+    "trajectory": {"type": "lissajous", "duration_s": 3},
+    "start_distance_m": 0,
+    "imu": {"rate_hz": 200, "gyro_noise": [], "accel_noise": []},
+    "cameras": {"cameras": [{"model": "pinhole", "pixel_noise_sigma": 0},
+                            {"name": "cam1", "model": "pinhole", "pixel_noise_sigma": 0}],
+                "id_offset": 1000, "use_stereo": false, "num_pts": 30}
+  })");
+  auto scene = ReadScene(json, "id offset scene", "");
+  ASSERT_TRUE(scene.ok()) << scene.status();
+  RunOptions run;
+  run.out_dir = TestDir("truth_error_id_offset") + "/run";
+  ASSERT_TRUE(RunScene(*scene, run).ok());
+  auto truth = scene->trajectory.Create("trajectory");
+  ASSERT_TRUE(truth.ok()) << truth.status();
+  auto errors = CompareRunWithTruth(run.out_dir, *scene, **truth);
+  ASSERT_TRUE(errors.ok()) << errors.status();
+  EXPECT_GT(errors->pixel_px.count, 100u);
+  EXPECT_LT(errors->pixel_px.max, 1e-9);
 }
 
 }  // namespace

@@ -39,6 +39,17 @@ TEST(SimulateToolTest, MalformedJsonExitsTwoWithLineAndColumn) {
   EXPECT_THAT(r.output, HasSubstr("scene.json:3:3: malformed JSON"));
 }
 
+// --help lists the flags every tool shares (--progress, --huge_page_heap) with the tool's own;
+// Abseil's default showed them only under --helpfull.
+TEST(SimulateToolTest, HelpListsTheSharedFlags) {
+  const ToolResult r = RunTool(std::string(kSimulate) + " --help 2>&1");
+  EXPECT_THAT(r.output, ::testing::HasSubstr("--config (scene JSON file"));
+  EXPECT_THAT(r.output, ::testing::HasSubstr("--progress (progress on stderr"));
+  EXPECT_THAT(r.output, ::testing::HasSubstr("--progress_interval_s"));
+  EXPECT_THAT(r.output, ::testing::HasSubstr("--huge_page_heap"));
+  EXPECT_THAT(r.output, ::testing::Not(::testing::HasSubstr("Flags from absl")));
+}
+
 TEST(SimulateToolTest, MissingFileExitsTwo) {
   const ToolResult r = RunTool(std::string(kSimulate) + " --config=/nonexistent/scene.json");
   EXPECT_EQ(r.exit_code, 2) << r.output;

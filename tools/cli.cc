@@ -13,6 +13,7 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/reflection.h"
 #include "absl/flags/usage.h"
+#include "absl/flags/usage_config.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "base/huge_page_heap.h"
@@ -86,8 +87,29 @@ void ReraiseCaughtSignal() {
   std::raise(signal_number);
 }
 
+// Whether --help lists the flags of `file` for the tool `program`: the tool's own
+// (simulate_main.cc for simulate, as Abseil's default), and the shared ones every tool takes
+// (--huge_page_heap here, --progress in progress_flags.cc), which Abseil's default shows only
+// under --helpfull.
+bool ToolOwnsFlagsOf(const std::string& program, absl::string_view file) {
+  if (absl::EndsWith(file, "tools/cli.cc") || absl::EndsWith(file, "tools/progress_flags.cc")) {
+    return true;
+  }
+  const absl::string_view base = file.substr(file.find_last_of('/') + 1);
+  return absl::StartsWith(base, program + ".") || absl::StartsWith(base, program + "_main.") ||
+         absl::StartsWith(base, program + "-main.");
+}
+
 bool ParseFlags(int argc, char** argv, const char* usage, std::vector<std::string>* positional) {
   absl::SetProgramUsageMessage(usage);
+  const std::string invoked = argc > 0 ? argv[0] : "";
+  const std::string program = invoked.substr(invoked.find_last_of('/') + 1);
+  absl::FlagsUsageConfig config;
+  config.contains_help_flags = [program](absl::string_view file) {
+    return ToolOwnsFlagsOf(program, file);
+  };
+  config.contains_helpshort_flags = config.contains_help_flags;
+  absl::SetFlagsUsageConfig(config);
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--") break;

@@ -34,15 +34,11 @@ std::string DisplayPath(absl::string_view path) {
   return path.empty() ? std::string("(root)") : std::string(path);
 }
 
-}  // namespace visim
-
-namespace visim {
-
 absl::Status WithPathPrefix(absl::string_view path, const absl::Status& status,
                             absl::string_view what) {
   if (status.ok() || path.empty() || absl::StartsWith(status.message(), path)) return status;
-  return absl::Status(status.code(), absl::StrCat(path, what.empty() ? "" : " (", what,
-                                                  what.empty() ? "" : ")", ": ", status.message()));
+  const std::string named = what.empty() ? std::string(path) : absl::StrCat(path, " (", what, ")");
+  return absl::Status(status.code(), absl::StrCat(named, ": ", status.message()));
 }
 
 }  // namespace visim

@@ -17,6 +17,7 @@ namespace {
 
 constexpr size_t kImuChunk = 256;
 constexpr TimeNs kDefaultStartRuleStep = 100000000;  // 0.1 s, OpenVINS's camera period
+constexpr int64_t kFirstFrame = 1;  // on the frame clock: OpenVINS's first frame is one period in
 
 }  // namespace
 
@@ -172,16 +173,15 @@ absl::Status Simulator::BuildCameras() {
   for (int cam = 0; cam < rig_->num_cameras(); ++cam) {
     const RigCamera& camera = rig_->camera(cam);
     frame_clocks_.emplace_back(start_time_, camera.rate_hz());
-    // OpenVINS's first frame is one period in (next_frame_ below).
     const SampleClock& clock = frame_clocks_.back();
     const int64_t last = clock.FirstAfter(end_time_) - 1;
-    if (last >= 1) {
+    if (last >= kFirstFrame) {
       context_.stamps.begin =
-          std::min(context_.stamps.begin, clock.At(1) - camera.time_offset_ns());
+          std::min(context_.stamps.begin, clock.At(kFirstFrame) - camera.time_offset_ns());
       context_.stamps.end = std::max(context_.stamps.end, clock.At(last) - camera.time_offset_ns());
     }
   }
-  next_frame_.assign(rig_->num_cameras(), 1);
+  next_frame_.assign(rig_->num_cameras(), kFirstFrame);
   cameras_done_.assign(rig_->num_cameras(), false);
   observations_per_camera_.assign(rig_->num_cameras(), 0);
   observations_.reserve(static_cast<size_t>(params.num_pts));

@@ -48,6 +48,7 @@ cc_library(
     alwayslink = 1,
     deps = [
         ":world",
+        "//base:status",
         "//plugins:registry",
         "@absl",
         "//io:texture_image_file",

@@ -14,6 +14,7 @@
 
 #include "Eigen/Geometry"
 #include "absl/strings/str_cat.h"
+#include "base/status_macros.h"
 #include "io/texture_image_file.h"
 #include "plugins/registry.h"
 #include "tiny_obj_loader.h"
@@ -57,6 +58,23 @@ std::vector<std::string> MaterialFiles(const std::string& obj_file) {
   std::string warning, error;
   tinyobj::LoadObjWithCallback(obj, tinyobj::callback_t(), nullptr, &recorder, &warning, &error);
   return recorder.files;
+}
+
+// A face's vertex (and texture coordinate, if it has one) must be among the file's: the message
+// counts as the file does (1-based; `f` is after triangulation).
+absl::Status CheckFaceIndex(const std::string& file, const std::string& shape, size_t f,
+                            const tinyobj::index_t& index, const tinyobj::attrib_t& attrib) {
+  const auto check = [&](int i, size_t count, const char* what, const char* lines) {
+    if (i >= 0 && static_cast<size_t>(i) < count) return absl::OkStatus();
+    return absl::InvalidArgumentError(
+        absl::StrCat(file, ": shape \"", shape, "\" face ", f, " (after triangulation) uses ", what,
+                     " ", static_cast<int64_t>(i) + 1, ", and the file has ", count, " ", lines));
+  };
+  VISIM_RETURN_IF_ERROR(
+      check(index.vertex_index, attrib.vertices.size() / 3, "vertex", "vertices (v lines)"));
+  if (index.texcoord_index < 0) return absl::OkStatus();  // none given
+  return check(index.texcoord_index, attrib.texcoords.size() / 2, "texture coordinate",
+               "texture coordinates (vt lines)");
 }
 
 struct ObjWorldParams {
@@ -148,23 +166,8 @@ class ObjWorld : public World {
         std::array<Eigen::Vector2f, 3> st;
         for (int k = 0; k < 3; ++k) {
           const tinyobj::index_t index = mesh.indices[3 * f + k];
-          // tinyobjloader keeps an index past the file's lists as it is (0-based here, 1-based
-          // in the file).
-          const auto out_of = [&](int i, size_t count) {
-            return i < 0 || static_cast<size_t>(i) >= count;
-          };
-          if (out_of(index.vertex_index, attrib.vertices.size() / 3) ||
-              (index.texcoord_index >= 0 &&
-               out_of(index.texcoord_index, attrib.texcoords.size() / 2))) {
-            const bool vertex = out_of(index.vertex_index, attrib.vertices.size() / 3);
-            return absl::InvalidArgumentError(absl::StrCat(
-                p.file, ": shape \"", shape.name, "\" face ", f, " (after triangulation) uses ",
-                vertex ? "vertex " : "texture coordinate ",
-                static_cast<int64_t>(vertex ? index.vertex_index : index.texcoord_index) + 1,
-                ", and the file has ",
-                vertex ? attrib.vertices.size() / 3 : attrib.texcoords.size() / 2,
-                vertex ? " vertices (v lines)" : " texture coordinates (vt lines)"));
-          }
+          // tinyobjloader keeps an index past the file's lists as it is.
+          VISIM_RETURN_IF_ERROR(CheckFaceIndex(p.file, shape.name, f, index, attrib));
           const Eigen::Vector3d v(attrib.vertices[3 * index.vertex_index],
                                   attrib.vertices[3 * index.vertex_index + 1],
                                   attrib.vertices[3 * index.vertex_index + 2]);

@@ -28,6 +28,12 @@ cc_library(
     deps = ["@absl"],
 )
 
+# How many decimals a message needs to show a value above its limit.
+cc_library(
+    name = "decimals_above",
+    hdrs = ["decimals_above.h"],
+)
+
 # Opening a file a user named: folders and missing files get their own messages.
 cc_library(
     name = "input_file",

@@ -138,10 +138,19 @@ bool SameBatches(const BatchPlan& a, const BatchPlan& b) {
   return true;
 }
 
+// "sweep setting \"NAME\", " for a setting of a sweep, "" for a batch without one: what a
+// message puts before the run it names.
+std::string SettingPrefix(const PlannedBatch& batch) {
+  return batch.name.empty() ? "" : absl::StrCat("sweep setting \"", batch.name, "\", ");
+}
+
 absl::Status PrepareBatchSharedFiles(const BatchPlan& plan, size_t b, const std::string& out_root,
                                      const std::atomic<bool>* cancel) {
   if (plan.layout != RunLayout::kShared) return absl::OkStatus();
-  return EnsureSharedTruth(plan.batches[b].scene, BatchDir(out_root, plan.batches[b]), cancel);
+  const PlannedBatch& batch = plan.batches[b];
+  absl::Status status = EnsureSharedTruth(batch.scene, BatchDir(out_root, batch), cancel);
+  if (status.ok() || batch.name.empty() || absl::IsCancelled(status)) return status;
+  return absl::Status(status.code(), absl::StrCat(SettingPrefix(batch), status.message()));
 }
 
 }  // namespace
@@ -482,8 +491,7 @@ absl::StatusOr<ExecuteResult> ExecuteRuns(const BatchPlan& plan, const std::stri
       if (i >= todo.size()) return;
       const Todo& t = todo[i];
       const PlannedBatch& batch = plan.batches[t.batch];
-      const std::string where =
-          absl::StrCat(batch.name.empty() ? "" : batch.name + " ", "run ", t.run);
+      const std::string where = absl::StrCat(SettingPrefix(batch), "run ", t.run);
       absl::Status status;
       absl::StatusOr<SceneParams> scene = ReadScene(SceneJsonForRun(batch.scene, t.run), where, "");
       if (!scene.ok()) {

@@ -126,14 +126,17 @@ absl::Status WriteSharedTruth(const nlohmann::json& batch_scene, const std::stri
   VISIM_RETURN_IF_ERROR(EnsureWritableDirectory(staging));
   const std::string built = absl::StrCat(staging, "/", kSharedDirName);
   absl::Status status = [&]() -> absl::Status {
-    VISIM_ASSIGN_OR_RETURN(SceneParams scene, ReadScene(SceneJsonForRun(batch_scene, 0),
-                                                        "the batch's shared files (run 0)", ""));
+    constexpr char kWhere[] = "the batch's shared files (run 0)";
+    VISIM_ASSIGN_OR_RETURN(SceneParams scene,
+                           ReadScene(SceneJsonForRun(batch_scene, 0), kWhere, ""));
     SelectOutputs(OutputShare::kShared, &scene);
     RunOptions options;
     options.out_dir = built;
     options.camera_lookahead = false;
     options.cancel = cancel;
-    VISIM_RETURN_IF_ERROR(RunScene(scene, options).status());
+    if (absl::Status ran = RunScene(scene, options).status(); !ran.ok()) {
+      return absl::Status(ran.code(), absl::StrCat(kWhere, ": ", ran.message()));
+    }
     VISIM_ASSIGN_OR_RETURN(const nlohmann::json manifest, MakeManifest(built));
     VISIM_RETURN_IF_ERROR(WriteFileAtomically(absl::StrCat(built, "/", kSharedManifestName),
                                               manifest.dump(2) + "\n"));

@@ -1,6 +1,9 @@
 #include "plugins/params.h"
 
+#include <algorithm>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 namespace visim {
 namespace {
@@ -35,7 +38,15 @@ void CheckNumberBounds(double value, const Field& field, const std::string& path
     if (bad) {
       errors->Add(path, absl::StrCat(FormatNumber(value), " is out of range: must be ",
                                      field.max_exclusive ? "< " : "<= ", FormatNumber(*field.max)));
+      return;
     }
+  }
+  if (!field.values.empty() &&
+      std::find(field.values.begin(), field.values.end(), value) == field.values.end()) {
+    std::vector<std::string> allowed;
+    for (double v : field.values) allowed.push_back(FormatNumber(v));
+    errors->Add(
+        path, absl::StrCat(FormatNumber(value), " is not one of: ", absl::StrJoin(allowed, ", ")));
   }
 }
 

@@ -57,6 +57,8 @@ struct Field {
   std::optional<size_t> min_size;
   std::optional<size_t> max_size;
   std::vector<std::string> one_of;
+  // The only numbers allowed (empty: any within the bounds), e.g. 8 or 16 bits.
+  std::vector<double> values;
   // A file the plugin reads (not one it writes): see ResolveInputPath.
   bool input_path = false;
   // The plugin reads `file.gz` in place of a missing `file` (InputPathOrGzip).
@@ -108,6 +110,12 @@ struct Field {
   }
   Field& OneOf(std::vector<std::string> names) {
     one_of = std::move(names);
+    return *this;
+  }
+  // A number that must be one of `allowed`: checked with the other field checks, so it is
+  // reported in the same pass as a bad neighbour, not after it is fixed.
+  Field& Values(std::vector<double> allowed) {
+    values = std::move(allowed);
     return *this;
   }
   // Declares a string field as an input file, so every plugin's input paths follow one rule

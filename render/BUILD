@@ -34,7 +34,6 @@ cc_library(
 
 cc_library(
     name = "camera_effects",
-    srcs = ["camera_effects.cc"],
     hdrs = ["camera_effects.h"],
     deps = [
         "//plugins:config",
@@ -113,6 +112,15 @@ visim_cc_test(
         "//world:box_worlds",
         "@gtest//:gtest_main",
         "@opencv//:imgproc",
+    ],
+)
+
+visim_cc_test(
+    name = "row_workers_test",
+    srcs = ["test/row_workers_test.cc"],
+    deps = [
+        ":row_workers",
+        "@gtest//:gtest_main",
     ],
 )
 

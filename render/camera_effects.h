@@ -49,9 +49,8 @@ struct CameraEffectsParams {
     v("full_well_electrons", full_well_electrons, Field().Positive().Doc("electrons at white"));
     v("shot_noise", shot_noise, Field().Doc("photon shot noise (Poisson, normal approximation)"));
     v("read_noise_electrons", read_noise_electrons, Field().NonNegative().Doc("read noise sigma"));
-    v("bits", bits, Field().Range(8, 16).Doc("8 or 16 bit output"));
+    v("bits", bits, Field().Values({8, 16}).Doc("8 or 16 bit output"));
   }
-  void Validate(const std::string& path, ConfigErrors* errors) const;
 
   bool has_noise() const { return shot_noise || read_noise_electrons > 0.0; }
   int effective_subframes() const { return exposure_s > 0.0 ? subframes : 1; }

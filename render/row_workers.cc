@@ -1,5 +1,7 @@
 #include "render/row_workers.h"
 
+#include <utility>
+
 namespace visim {
 
 RowWorkers::RowWorkers(int threads) {
@@ -30,6 +32,7 @@ void RowWorkers::Run(int rows, int block, const std::function<void(int, int, int
   std::unique_lock<std::mutex> lock(mutex_);
   done_.wait(lock, [this] { return busy_ == 0; });
   work_ = nullptr;
+  if (error_ != nullptr) std::rethrow_exception(std::exchange(error_, nullptr));
 }
 
 void RowWorkers::Drain(int worker) {
@@ -38,11 +41,17 @@ void RowWorkers::Drain(int worker) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       begin = next_block_ * block_;
-      if (begin >= rows_) return;
+      if (begin >= rows_ || error_ != nullptr) return;
       ++next_block_;
     }
     const int end = begin + block_ < rows_ ? begin + block_ : rows_;
-    (*work_)(worker, begin, end);
+    try {
+      (*work_)(worker, begin, end);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (error_ == nullptr) error_ = std::current_exception();
+      return;
+    }
   }
 }
 

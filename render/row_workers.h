@@ -3,9 +3,12 @@
 
 // A fixed set of threads that run a function over blocks of image rows. Each row's result may
 // depend only on the row (never on which thread ran it or in what order), so an image is
-// byte-identical for any thread count.
+// byte-identical for any thread count. An exception thrown by the function on any thread ends
+// the call and comes out of Run() on the calling thread (a user's world plugin may throw; on a
+// worker thread that would otherwise terminate the process and leave a half-written folder).
 
 #include <condition_variable>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -25,7 +28,8 @@ class RowWorkers {
 
   // Calls work(worker, row_begin, row_end) over [0, rows) in blocks of `block` rows, `worker`
   // in [0, threads()) naming the calling thread (for per-thread scratch); returns when all are
-  // done.
+  // done. If a call throws, no further block is started, and once the running ones have ended
+  // the first exception is rethrown here; the workers stay usable.
   void Run(int rows, int block, const std::function<void(int, int, int)>& work);
 
  private:
@@ -39,6 +43,7 @@ class RowWorkers {
   int rows_ = 0, block_ = 1, next_block_ = 0, busy_ = 0;
   long generation_ = 0;
   bool stop_ = false;
+  std::exception_ptr error_;  // the first exception of the current Run
 };
 
 }  // namespace visim

@@ -83,6 +83,12 @@ absl::StatusOr<SceneParams> ReadScene(const nlohmann::json& scene, const std::st
   ReadParamsInto(resolved, "", &params, &errors);
   if (!errors.empty()) return errors.ToStatus(source, locate);
   params.inputs = errors.inputs();
+  // Each camera by the name the run gives it (its files, noise stream and render list use it),
+  // so the resolved config says "cam0" rather than "".
+  if (params.cameras.has_value()) {
+    std::vector<CameraParams>& cameras = params.cameras->cameras;
+    for (size_t i = 0; i < cameras.size(); ++i) cameras[i].name = cameras[i].NameAt(i);
+  }
   return params;
 }
 

@@ -107,6 +107,18 @@ TEST_F(BadInputTest, InvalidValuesAreAllReportedWithTheirPaths) {
   ExpectEarlierOutputIntact();
 }
 
+// A value outside a field's allowed set (8 or 16 bits) is reported in the same pass as its
+// neighbour's range error, not only once that is fixed.
+TEST_F(BadInputTest, RenderEffectsErrorsComeInOnePass) {
+  const ToolResult r = FailWith(R"({"trajectory": {"type": "circle"}, "imu": {}, "cameras": {},
+      "world": {"type": "room", "min": [-10, -10, -1], "max": [10, 10, 3]},
+      "render": {"type": "embree", "effects": {"bits": 12, "gain": -1}}})");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("render.effects.bits: 12 is not one of: 8, 16"));
+  EXPECT_THAT(r.output, HasSubstr("render.effects.gain: -1 is out of range: must be > 0"));
+  ExpectEarlierOutputIntact();
+}
+
 TEST_F(BadInputTest, PixelNoiseBeyondAnyImageIsRefused) {
   const ToolResult r =
       FailWith(R"({"trajectory": {"type": "bspline_se3", "file": ")" + TrajectoryFile() +

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "base/json_file.h"
 #include "gmock/gmock.h"
@@ -92,6 +93,23 @@ TEST(RerunDefaultTest, EmbeddedDefaultSceneReruns) {
   const std::string dir = MakeTempDir("rerun_default");
   fs::create_directories(dir + "/second");
   SimulateIn(dir, "--out=first");
+  SimulateIn(dir + "/second", "--config=" + dir + "/first/resolved_config.json --out=out");
+  ExpectSameFolders(dir + "/first", dir + "/second/out");
+}
+
+// A camera without a name runs as cam<index>; the resolved config says so instead of "", and
+// still reproduces the folder.
+TEST(RerunDefaultTest, UnnamedCamerasAreNamedInTheResolvedConfig) {
+  const std::string dir = MakeTempDir("rerun_unnamed");
+  fs::create_directories(dir + "/second");
+  WriteTextFile(dir + "/scene.json", R"({"trajectory": {"type": "circle"}, "imu": {},
+      "duration_s": 2, "cameras": {"use_stereo": false, "cameras": [{}, {"name": "left"}, {}]}})");
+  SimulateIn(dir, "--config=scene.json --out=first");
+  absl::StatusOr<nlohmann::json> resolved = ReadJsonFile(dir + "/first/resolved_config.json");
+  ASSERT_TRUE(resolved.ok()) << resolved.status();
+  std::vector<std::string> names;
+  for (const auto& camera : (*resolved)["cameras"]["cameras"]) names.push_back(camera["name"]);
+  EXPECT_EQ(names, (std::vector<std::string>{"cam0", "left", "cam2"}));
   SimulateIn(dir + "/second", "--config=" + dir + "/first/resolved_config.json --out=out");
   ExpectSameFolders(dir + "/first", dir + "/second/out");
 }

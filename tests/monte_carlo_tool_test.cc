@@ -95,6 +95,26 @@ TEST(MonteCarloToolTest, OutputLimitCountsEverySweepSetting) {
   EXPECT_THAT(r.output, HasSubstr("about 0.012 GB (10 runs in 2 batches;"));
 }
 
+// A failing sweep setting is named in the message, in either layout.
+TEST(MonteCarloToolTest, AFailingSweepSettingIsNamed) {
+  const std::string dir = MakeTempDir("mc_bad_setting");
+  WriteTextFile(dir + "/scene.json", kSmallScene);
+  WriteTextFile(dir + "/sweep.json", R"([{"name": "ok", "patch": {}}, {"name": "crawl",
+      "patch": {"dynamics": {"max_speed_m_s": 0.01, "on_violation": "error"}}}])");
+  for (const std::string layout : {"shared", "full"}) {
+    const ToolResult r =
+        RunTool("tools/monte_carlo --config=" + dir + "/scene.json --sweep=" + dir +
+                "/sweep.json --runs=2 --jobs=1 --progress=none --layout=" + layout +
+                " --out=" + dir + "/mc_" + layout);
+    EXPECT_NE(r.exit_code, 0) << r.output;
+    const std::string run = layout == "shared" ? "the batch's shared files (run 0): " : "run 0: ";
+    EXPECT_THAT(r.output, HasSubstr("monte_carlo: sweep setting \"crawl\", " + run))
+        << layout << "\n"
+        << r.output;
+    EXPECT_THAT(r.output, HasSubstr("(limit 0.01; ")) << layout;
+  }
+}
+
 // A run folder changed since its run wrote it (a file deleted, a shared link broken: a partial
 // copy, a clean-up gone wrong) is not taken as complete: the merge names it, and a resume makes
 // it again, to the same bytes.
@@ -271,24 +291,32 @@ TEST(MonteCarloToolTest, BatchLargerThanTheFreeDiskSpaceIsWarnedAbout) {
 }
 
 // A user plugin's exception mid-run (tests/plugins/faulty_plugins.h) fails the batch with the
-// exception's message, and the run's half-written folder goes as on any failed run.
-TEST(MonteCarloToolTest, PluginExceptionDuringARunFailsItAndLeavesNoPartialFolder) {
-  const std::string dir = MakeTempDir("mc_throws");
-  WriteTextFile(dir + "/scene.json",
-                R"({"trajectory": {"type": "circle"}, "duration_s": 2,
-                    "imu": {"gyro_noise": [{"type": "faulty", "fault": "run_throws"}]},
-                    "outputs": ["euroc"]})");
-  const ToolResult r =
-      RunTool("tools/monte_carlo --plugin=tests/faulty_plugins.so --config=" + dir +
-              "/scene.json --runs=1 --jobs=1 --progress=none --out=" + dir + "/mc");
-  EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("monte_carlo: a plugin threw an exception during the run: noise "
-                                  "table index 100; no output written"));
-  EXPECT_THAT(r.output, Not(HasSubstr("terminate called")));
-  if (std::filesystem::exists(dir + "/mc")) {
-    for (const auto& entry : std::filesystem::recursive_directory_iterator(dir + "/mc")) {
-      EXPECT_THAT(entry.path().string(), Not(HasSubstr("partial"))) << r.output;
-      EXPECT_THAT(entry.path().string(), Not(HasSubstr("imu0"))) << r.output;
+// exception's message and the run it came from: in the shared layout the batch's shared files,
+// written first from run 0, in the full layout run 0 itself. The run's half-written folder goes
+// as on any failed run.
+TEST(MonteCarloToolTest, PluginExceptionDuringARunFailsItNamingTheRunAndLeavesNoPartialFolder) {
+  for (const std::string layout : {"shared", "full"}) {
+    const std::string dir = MakeTempDir("mc_throws_" + layout);
+    WriteTextFile(dir + "/scene.json",
+                  R"({"trajectory": {"type": "circle"}, "duration_s": 2,
+                      "imu": {"gyro_noise": [{"type": "faulty", "fault": "run_throws"}]},
+                      "outputs": ["euroc"]})");
+    const ToolResult r =
+        RunTool("tools/monte_carlo --plugin=tests/faulty_plugins.so --config=" + dir +
+                "/scene.json --runs=1 --jobs=1 --progress=none --layout=" + layout +
+                " --out=" + dir + "/mc");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    const std::string run = layout == "shared" ? "the batch's shared files (run 0)" : "run 0";
+    EXPECT_THAT(r.output, HasSubstr("monte_carlo: " + run +
+                                    ": a plugin threw an exception during the run: noise table "
+                                    "index 100; no output written"))
+        << layout;
+    EXPECT_THAT(r.output, Not(HasSubstr("terminate called")));
+    if (std::filesystem::exists(dir + "/mc")) {
+      for (const auto& entry : std::filesystem::recursive_directory_iterator(dir + "/mc")) {
+        EXPECT_THAT(entry.path().string(), Not(HasSubstr("partial"))) << r.output;
+        EXPECT_THAT(entry.path().string(), Not(HasSubstr("imu0"))) << r.output;
+      }
     }
   }
 }

@@ -160,6 +160,7 @@ cc_library(
     hdrs = ["feasibility.h"],
     deps = [
         ":control_points",
+        "//base:decimals_above",
         ":fit_residual",
         ":lie",
         ":trajectory",
@@ -214,6 +215,7 @@ cc_library(
     hdrs = ["control_points.h"],
     deps = [
         ":lie",
+        "//base:decimals_above",
         ":pose_file",
         ":uniform_knots",
         "@absl",

@@ -6,6 +6,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "base/decimals_above.h"
 
 namespace visim {
 namespace {
@@ -27,13 +28,8 @@ constexpr double kDegPerRad = 180.0 / M_PI;
 
 std::string AmbiguityNote(double angle, double bound) {
   const double angle_deg = angle * kDegPerRad, bound_deg = bound * kDegPerRad;
-  // One decimal, or as many more as it takes to print the angle above the bound (a bound of
-  // 179.9 and a step of 179.96 deg).
-  int digits = 1;
-  while (digits < 6 &&
-         std::round(angle_deg * std::pow(10.0, digits)) / std::pow(10.0, digits) <= bound_deg) {
-    ++digits;
-  }
+  // A bound of 179.9 and a step of 179.96 deg print as 179.96.
+  const int digits = DecimalsAbove(angle_deg, bound_deg);
   return absl::StrFormat(
       "%.*f deg, above the %s deg bound: a step this large is ambiguous (it may as well be "
       "%.*f deg the other way) and the spline would turn the short way round",

@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_replace.h"
+#include "base/decimals_above.h"
 #include "trajectory/control_points.h"
 #include "trajectory/lie.h"
 
@@ -197,11 +198,13 @@ FeasibilityReport FeasibilitySampler::Finish() && {
 
   for (const DynamicsPeak& p : report.peaks) {
     if (p.samples_over == 0) continue;
+    // The limit as configured, the peak with the decimals it takes to show it above.
     report.warnings.push_back(absl::StrFormat(
-        "implausible %s %.1f %s at t = %.6f s (limit %.1f; %d of %d samples over it, the first "
+        "implausible %s %.*f %s at t = %.6f s (limit %s; %d of %d samples over it, the first "
         "at t = %.6f s): %s",
-        absl::StrReplaceAll(p.name, {{"_", " "}}), p.peak, p.unit, NanosToSeconds(p.peak_t),
-        p.limit, p.samples_over, report.samples, NanosToSeconds(p.first_over_t), Advice(p.name)));
+        absl::StrReplaceAll(p.name, {{"_", " "}}), DecimalsAbove(p.peak, p.limit), p.peak, p.unit,
+        NanosToSeconds(p.peak_t), absl::StrCat(p.limit), p.samples_over, report.samples,
+        NanosToSeconds(p.first_over_t), Advice(p.name)));
   }
 
   const absl::Span<const StampedPose> source = trajectory_.SourcePoses();

@@ -16,6 +16,7 @@
 #include <condition_variable>
 #include <cstring>
 #include <deque>
+#include <exception>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -173,6 +174,20 @@ class EurocImagesOutput : public OutputSink {
     }
   }
 
+  absl::Status WriteJob(const Job& job, std::string* png) const {
+    const int level = params_.png_compression;
+    VISIM_RETURN_IF_ERROR(WritePngFile(job.path, job.image, level, png));
+    if (!job.depth_path.empty()) {
+      const PngPixels depth{job.image.width, job.image.height, 1, 16, job.depth.data()};
+      VISIM_RETURN_IF_ERROR(WritePngFile(job.depth_path, depth, level, png));
+    }
+    if (!job.flow_path.empty()) {
+      const PngPixels flow{job.image.width, job.image.height, 3, 16, job.flow.data()};
+      VISIM_RETURN_IF_ERROR(WritePngFile(job.flow_path, flow, level, png));
+    }
+    return absl::OkStatus();
+  }
+
   void WriteLoop() {
     std::string png;  // encoded bytes, reused frame after frame
     while (true) {
@@ -184,15 +199,13 @@ class EurocImagesOutput : public OutputSink {
         job = std::move(queue_.front());
         queue_.pop_front();
       }
-      const int level = params_.png_compression;
-      absl::Status written = WritePngFile(job.path, job.image, level, &png);
-      if (written.ok() && !job.depth_path.empty()) {
-        const PngPixels depth{job.image.width, job.image.height, 1, 16, job.depth.data()};
-        written = WritePngFile(job.depth_path, depth, level, &png);
-      }
-      if (written.ok() && !job.flow_path.empty()) {
-        const PngPixels flow{job.image.width, job.image.height, 3, 16, job.flow.data()};
-        written = WritePngFile(job.flow_path, flow, level, &png);
+      absl::Status written;
+      // Out of memory for the encoded bytes must fail the run with a message, not terminate
+      // the process from this thread.
+      try {
+        written = WriteJob(job, &png);
+      } catch (const std::exception& e) {
+        written = absl::ResourceExhaustedError(absl::StrCat(job.path, ": ", e.what()));
       }
       std::lock_guard<std::mutex> lock(mutex_);
       if (!written.ok() && write_error_.ok()) write_error_ = written;

@@ -81,6 +81,35 @@ TEST(FeasibilityTest, LargeControlPointRotationIsAnErrorAndHighAccelerationAWarn
   EXPECT_FALSE(report.ToJson()["ok"].get<bool>());
 }
 
+// Creeping along x at 0.0123 m/s.
+class CreepingTrajectory : public Trajectory {
+ public:
+  TimeRange valid_range() const override { return {0, 1000000000}; }
+  bool Evaluate(TimeNs t, Derivatives, Kinematics* k) const override {
+    if (!valid_range().Contains(t)) return false;
+    k->p_GI = Eigen::Vector3d(0.0123 * t * 1e-9, 0, 0);
+    k->v_G = Eigen::Vector3d(0.0123, 0, 0);
+    k->a_G = Eigen::Vector3d::Zero();
+    return true;
+  }
+};
+
+// A small limit is printed as configured and the peak with the decimals that show it above
+// (they read "0.0 m/s (limit 0.0" with one decimal each).
+TEST(FeasibilityTest, ASmallLimitAndThePeakOverItArePrintedReadably) {
+  FeasibilityOptions options;
+  options.limits.max_speed_m_s = 0.01;
+  const FeasibilityReport report = AnalyzeFeasibility(CreepingTrajectory(), options);
+  ASSERT_EQ(report.warnings.size(), 1u);
+  EXPECT_THAT(report.warnings[0], HasSubstr("implausible speed 0.012 m/s at t = "));
+  EXPECT_THAT(report.warnings[0], HasSubstr("(limit 0.01; "));
+  options.limits.max_speed_m_s = 0.012;
+  const FeasibilityReport closer = AnalyzeFeasibility(CreepingTrajectory(), options);
+  ASSERT_EQ(closer.warnings.size(), 1u);
+  EXPECT_THAT(closer.warnings[0], HasSubstr("implausible speed 0.0123 m/s at t = "));
+  EXPECT_THAT(closer.warnings[0], HasSubstr("(limit 0.012; "));
+}
+
 // A spline built with a raised rotation bound (max_rotation_step_deg) is checked against that
 // bound, not the default 120 degrees: 150 degree steps between poses 0.05 s apart pass.
 TEST(FeasibilityTest, ASplinesOwnRotationBoundIsTheOneChecked) {

@@ -690,10 +690,19 @@ absl::StatusOr<std::vector<ReportRow>> RunReport(const ReportOptions& options) {
       rows.empty() || ranked.empty() ? "error" : rows[ranked[0]].error_name, "), times within ",
       options.pareto_time_tolerance * 100,
       " % of each other, or whose repeats overlap, counting as equal.\n\n");
-  md += "![error against run time](error_vs_runtime.png)\n\n";
-  md += "![error over time](error_over_time.png)\n";
+  // The plots read the tables written above. report.md shows them only if they were drawn, and
+  // a plot that failed costs the report nothing else: it says why, as a warning does.
+  if (!options.plot_script.empty()) {
+    if (const absl::Status plots = MakeReportPlots(options); plots.ok()) {
+      md += "![error against run time](error_vs_runtime.png)\n\n";
+      md += "![error over time](error_over_time.png)\n";
+    } else {
+      md += absl::StrCat("No plots: ", plots.message(), ".\n");
+      std::fprintf(stderr, "report: warning: %s: %s\n", options.out_dir.c_str(),
+                   std::string(plots.message()).c_str());
+    }
+  }
   VISIM_RETURN_IF_ERROR(WriteFileAtomically(options.out_dir + "/report.md", md));
-  if (!options.plot_script.empty()) VISIM_RETURN_IF_ERROR(MakeReportPlots(options));
   return rows;
 }
 

@@ -156,8 +156,9 @@ std::vector<bool> ParetoFront(const std::vector<double>& time, const std::vector
                               double time_tolerance = 0.0);
 
 // Runs every setting and writes the report (also when some settings fail; see ReportRow). The
-// plots are made last; if no interpreter can make them the tables are still written and the
-// error says why. Errors only for what stops the whole report (no sweep, unwritable folder).
+// plots are made last; if they cannot be made (no interpreter with matplotlib, the script
+// failed) the tables are still written, report.md says why in place of the plots, and so does a
+// warning on stderr. Errors only for what stops the whole report (no sweep, unwritable folder).
 absl::StatusOr<std::vector<ReportRow>> RunReport(const ReportOptions& options);
 
 // Runs options.plot_script on options.out_dir (RunReport does this last).

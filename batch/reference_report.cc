@@ -1,6 +1,5 @@
 #include "batch/reference_report.h"
 
-#include <cstdio>
 #include <filesystem>
 
 #include "absl/strings/str_cat.h"
@@ -43,17 +42,7 @@ absl::StatusOr<std::vector<ReportRow>> RunCase(const ReferenceReportOptions& opt
   report.title =
       absl::StrCat(reference.name, " (", reference.description, "; poses at ",
                    options.sampling.pose_rate_hz, " Hz, ", PoseNoiseText(options.sampling), ")");
-  report.plot_script.clear();  // drawn below, so a plot failure keeps the tables
-  VISIM_ASSIGN_OR_RETURN(std::vector<ReportRow> rows, RunReport(report));
-  if (!options.report.plot_script.empty()) {
-    report.plot_script = options.report.plot_script;
-    const absl::Status plots = MakeReportPlots(report);
-    if (!plots.ok()) {
-      std::fprintf(stderr, "report: %s: %s\n", reference.name.c_str(),
-                   std::string(plots.message()).c_str());
-    }
-  }
-  return rows;
+  return RunReport(report);
 }
 
 }  // namespace

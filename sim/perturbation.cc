@@ -65,9 +65,16 @@ absl::Status PerturbCalibration(const PerturbationParams& params, RandomStream* 
   if (!params.enabled) return absl::OkStatus();
   if (calibration->contains("cameras")) {
     nlohmann::json& cameras = (*calibration)["cameras"];
+    // Drawn first either way, so a one-camera rig's draws are the same with both settings.
+    const double rig_offset_error =
+        params.time_offset_per_camera ? 0.0 : params.time_offset_s * stream->Normal();
     for (size_t i = 0; i < cameras.size(); ++i) {
       nlohmann::json& camera = cameras[i];
-      Jitter(&camera["time_offset_s"], params.time_offset_s, stream);
+      if (params.time_offset_per_camera) {
+        Jitter(&camera["time_offset_s"], params.time_offset_s, stream);
+      } else if (camera["time_offset_s"].is_number()) {
+        camera["time_offset_s"] = camera["time_offset_s"].get<double>() + rig_offset_error;
+      }
       VISIM_RETURN_IF_ERROR(
           PerturbLens(params, absl::StrCat("cameras[", i, "].model"), stream, &camera["model"]));
       // T_IC's rotation, then its translation (OpenVINS perturbs R_ItoC on the left; for T_IC

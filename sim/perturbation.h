@@ -15,6 +15,9 @@ namespace visim {
 struct PerturbationParams {
   bool enabled = false;
   double time_offset_s = 0.01;
+  // false: one error added to every camera's time offset, as OpenVINS perturbs its one
+  // calib_camimu_dt (cameras on one trigger share their clock's error); true: each camera's own.
+  bool time_offset_per_camera = false;
   double focal_center_px = 1.0;  // fx, fy, cx, cy
   double distortion = 0.005;     // every distortion coefficient
   double extrinsic_rotation_rad = 0.001;
@@ -26,6 +29,9 @@ struct PerturbationParams {
   void Fields(V& v) {
     v("enabled", enabled, Field().Doc("write a perturbed calibration next to the true one"));
     v("time_offset_s", time_offset_s, Field().NonNegative().Max(kMaxSeconds));
+    v("time_offset_per_camera", time_offset_per_camera,
+      Field().Doc("draw each camera's time offset error on its own (default: one for the rig, "
+                  "as OpenVINS's single calib_camimu_dt)"));
     v("focal_center_px", focal_center_px, Field().NonNegative());
     v("distortion", distortion, Field().NonNegative());
     v("extrinsic_rotation_rad", extrinsic_rotation_rad, Field().NonNegative());
@@ -36,11 +42,12 @@ struct PerturbationParams {
 };
 
 // Perturbs a calibration JSON ({"imu": {...}, "cameras": [{"model": {...}, "T_IC": 4x4,
-// "time_offset_s": x}, ...]}) in place, drawing from `stream` in a fixed order: per camera the
-// time offset, the intrinsics its lens declares (CameraModel::perturbable_intrinsics(): fx fy cx
-// cy, then the distortion, for the built-in lenses), rotation (3), translation (3); then the IMU.
-// The perturbed lenses and IMU are checked again by their own rules: InvalidArgument names the
-// value the perturbation pushed out of range (e.g. an EUCM alpha outside [0, 1]), and
+// "time_offset_s": x}, ...]}) in place, drawing from `stream` in a fixed order: the rig's time
+// offset error (unless time_offset_per_camera), then per camera its time offset error (with
+// time_offset_per_camera), the intrinsics its lens declares (CameraModel::perturbable_intrinsics():
+// fx fy cx cy, then the distortion, for the built-in lenses), rotation (3), translation (3); then
+// the IMU. The perturbed lenses and IMU are checked again by their own rules: InvalidArgument names
+// the value the perturbation pushed out of range (e.g. an EUCM alpha outside [0, 1]), and
 // FailedPrecondition names a lens that declares no perturbable intrinsics.
 absl::Status PerturbCalibration(const PerturbationParams& params, RandomStream* stream,
                                 nlohmann::json* calibration);

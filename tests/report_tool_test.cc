@@ -12,6 +12,7 @@ namespace visim::testing {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 TEST(ReportToolTest, ReferenceSuiteWithAFailingSettingWritesTheReportAndExits1) {
   const std::string dir = MakeTempDir("report_tool");
@@ -52,6 +53,31 @@ TEST(ReportToolTest, AllSettingsOkExits0) {
   EXPECT_THAT(result.output, HasSubstr("report: 100% (1/1 settings)"));
   EXPECT_THAT(result.output, HasSubstr("report: done, 1/1 settings in "));
   EXPECT_THAT(ReadTextFile(dir + "/rep/report.csv"), HasSubstr("handheld_walk,se3,ok,"));
+}
+
+// Without plots report.md links none; with a plot script that fails it says why instead, the
+// tables kept and the exit status theirs.
+TEST(ReportToolTest, ReportMarkdownLinksOnlyPlotsThatWereDrawn) {
+  const std::string dir = MakeTempDir("report_tool_plots");
+  WriteTextFile(dir + "/sweep.json",
+                R"([{"name": "se3", "patch": {"trajectory": {"knot_spacing_s": 0.1}}}])");
+  WriteTextFile(dir + "/broken_plot.py", "import sys\nsys.exit(3)\n");
+  const std::string command =
+      "tools/report --suite=reference --cases=handheld_walk --duration_s=3 --repeat=1 "
+      "--progress=none --sweep=" +
+      dir + "/sweep.json";
+  const ToolResult none = RunTool(command + " --noplots --out=" + dir + "/none");
+  EXPECT_EQ(none.exit_code, 0) << none.output;
+  EXPECT_THAT(ReadTextFile(dir + "/none/handheld_walk/report.md"), Not(HasSubstr(".png")));
+  const ToolResult broken =
+      RunTool(command + " --plot_script=" + dir + "/broken_plot.py --out=" + dir + "/broken");
+  EXPECT_EQ(broken.exit_code, 0) << broken.output;
+  EXPECT_THAT(broken.output, HasSubstr("warning: "));
+  const std::string md = ReadTextFile(dir + "/broken/handheld_walk/report.md");
+  EXPECT_THAT(md, Not(HasSubstr(".png")));
+  EXPECT_THAT(md, HasSubstr("No plots: "));
+  EXPECT_THAT(md, HasSubstr("plot script exited with 3"));
+  EXPECT_THAT(ReadTextFile(dir + "/broken/report.csv"), HasSubstr("handheld_walk,se3,ok,"));
 }
 
 TEST(ReportToolTest, BadUsageExits2) {

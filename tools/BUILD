@@ -15,6 +15,7 @@ cc_library(
     deps = [
         "//base:huge_page_heap",
         "//base:input_file",
+        "//io:subprocess",
         "//plugins:registry",
         "@absl",
         "@bazel_tools//tools/cpp/runfiles",

@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,7 @@ ABSL_FLAG(double, max_memory_gb, 4.0,
 ABSL_FLAG(int, points_per_decade, 10, "cluster times per decade");
 ABSL_FLAG(std::string, out_csv, "allan.csv", "Allan deviation curves (fits go to *_fit.csv)");
 ABSL_FLAG(std::string, plot, "allan.png", "log-log plot; empty for none");
+ABSL_FLAG(std::string, plot_script, "", "allan_plot.py; default: the one shipped with the tool");
 ABSL_FLAG(std::string, python, "", "python interpreter with matplotlib (default: python3)");
 
 namespace {
@@ -214,21 +216,12 @@ absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_
   return s;
 }
 
-absl::Status Plot(const char* argv0, const std::string& curve_csv, const std::string& fit_csv,
-                  const std::string& png) {
-  VISIM_ASSIGN_OR_RETURN(const std::string script,
-                         visim::cli::FindRunfile(argv0, "tools/allan_plot.py"));
-  const std::string requested = absl::GetFlag(FLAGS_python);
+absl::Status Plot(const visim::cli::Plotter& plotter, const std::string& curve_csv,
+                  const std::string& fit_csv, const std::string& png) {
   VISIM_ASSIGN_OR_RETURN(
-      const std::string python,
-      visim::FindPlottingPython(requested.empty() ? visim::DefaultPlottingPythons()
-                                                  : std::vector<std::string>{requested}));
-  VISIM_ASSIGN_OR_RETURN(const int code,
-                         visim::RunCommand({python, script, curve_csv, fit_csv, png}));
-  if (code != 0) {
-    return absl::FailedPreconditionError(
-        absl::StrCat("the plot script failed (exit ", code, "); --plot= skips the plot"));
-  }
+      const int code, visim::RunCommand({plotter.python, plotter.script, curve_csv, fit_csv, png}));
+  if (code != 0)
+    return absl::InternalError(absl::StrCat("the plot script failed (exit ", code, ")"));
   return absl::OkStatus();
 }
 
@@ -308,6 +301,16 @@ int Run(int argc, char** argv) {
   }
   const auto progress_options = visim::cli::ProgressOptionsFromFlags();
   if (!progress_options.ok()) return visim::cli::Fail(kTool, progress_options.status());
+  // The plot's interpreter and script before the long part: a binary copied without its
+  // runfiles has no script.
+  std::optional<visim::cli::Plotter> plotter;
+  if (!absl::GetFlag(FLAGS_plot).empty()) {
+    absl::StatusOr<visim::cli::Plotter> found =
+        visim::cli::FindPlotter(argv[0], "tools/allan_plot.py", absl::GetFlag(FLAGS_plot_script),
+                                absl::GetFlag(FLAGS_python), "--plot=");
+    if (!found.ok()) return visim::cli::Fail(kTool, found.status());
+    plotter = *std::move(found);
+  }
   absl::StatusOr<Signal> signal;
   if (!absl::GetFlag(FLAGS_input_csv).empty()) {
     signal = FromCsv(visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_input_csv)));
@@ -434,12 +437,16 @@ int Run(int argc, char** argv) {
     }
   }
   std::printf("\nwrote %s and %s\n", curve_csv.c_str(), fit_csv.c_str());
-  const std::string png = absl::GetFlag(FLAGS_plot);
-  if (!png.empty()) {
-    const std::string png_path = visim::cli::ResolveUserPath(png);
-    const absl::Status plotted = Plot(argv[0], curve_csv, fit_csv, png_path);
-    if (!plotted.ok()) return visim::cli::Fail(kTool, plotted);
-    std::printf("wrote %s\n", png_path.c_str());
+  // A plot that fails costs nothing written above; the warning says why.
+  if (plotter.has_value()) {
+    const std::string png_path = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_plot));
+    std::fflush(stdout);  // the table first, then any message of the script's
+    if (const absl::Status plotted = Plot(*plotter, curve_csv, fit_csv, png_path); plotted.ok()) {
+      std::printf("wrote %s\n", png_path.c_str());
+    } else {
+      std::fprintf(stderr, "%s: warning: no %s: %s\n", kTool, png_path.c_str(),
+                   std::string(plotted.message()).c_str());
+    }
   }
   return kExitOk;
 }

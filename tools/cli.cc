@@ -8,6 +8,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
@@ -17,6 +20,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "base/huge_page_heap.h"
+#include "io/subprocess.h"
 #include "plugins/catalog.h"
 #include "tools/cpp/runfiles/runfiles.h"
 
@@ -173,6 +177,40 @@ absl::StatusOr<std::string> FindRunfile(const char* argv0, const std::string& wo
     return absl::InternalError(absl::StrCat(workspace_path, " is missing from the runfiles"));
   }
   return path;
+}
+
+absl::StatusOr<std::string> FindPlotScript(const char* argv0, const std::string& workspace_path,
+                                           const std::string& given, const char* skip_flag) {
+  if (!given.empty()) {
+    const std::string path = ResolveUserPath(given);
+    if (access(path.c_str(), R_OK) != 0) {
+      return absl::NotFoundError(absl::StrCat("--plot_script=", given, ": cannot read it"));
+    }
+    return path;
+  }
+  absl::StatusOr<std::string> shipped = FindRunfile(argv0, workspace_path);
+  if (shipped.ok()) return shipped;
+  return absl::NotFoundError(absl::StrCat(
+      workspace_path, " not found with the tool (not in its runfiles: a binary copied out of ",
+      "bazel-bin has none); pass --plot_script=PATH to it, or ", skip_flag, " to draw no plot"));
+}
+
+absl::StatusOr<Plotter> FindPlotter(const char* argv0, const std::string& workspace_path,
+                                    const std::string& given_script, const std::string& python,
+                                    const char* skip_flag) {
+  Plotter plotter;
+  absl::StatusOr<std::string> script =
+      FindPlotScript(argv0, workspace_path, given_script, skip_flag);
+  if (!script.ok()) return script.status();
+  plotter.script = *std::move(script);
+  absl::StatusOr<std::string> interpreter = FindPlottingPython(
+      python.empty() ? DefaultPlottingPythons() : std::vector<std::string>{python});
+  if (!interpreter.ok()) {
+    return absl::FailedPreconditionError(
+        absl::StrCat(interpreter.status().message(), "; ", skip_flag, " draws no plot"));
+  }
+  plotter.python = *std::move(interpreter);
+  return plotter;
 }
 
 int ExitCodeFor(const absl::Status& status) {

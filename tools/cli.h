@@ -46,6 +46,25 @@ std::vector<InputFileRef> CommandInputs(const std::string& config,
 // binary's Bazel runfiles (works under bazel run, bazel test and from bazel-bin).
 absl::StatusOr<std::string> FindRunfile(const char* argv0, const std::string& workspace_path);
 
+// The plot script a tool runs, found before the tool does its work so that a missing one costs
+// nothing: `given` (a --plot_script the user typed) if not empty, else `workspace_path` from the
+// tool's runfiles. NotFound names --plot_script and `skip_flag`, the flag that draws no plot
+// (a binary copied without its runfiles finds no script of its own).
+absl::StatusOr<std::string> FindPlotScript(const char* argv0, const std::string& workspace_path,
+                                           const std::string& given, const char* skip_flag);
+
+// The interpreter and script that draw a tool's plot (FindPlotter).
+struct Plotter {
+  std::string python;
+  std::string script;
+};
+// FindPlotScript's script, and `python` if given, else the first default interpreter that has
+// matplotlib (DefaultPlottingPythons): both before the tool's work, so a plot that cannot be
+// drawn is a usage error (exit 2) rather than a run whose results are lost at the end.
+absl::StatusOr<Plotter> FindPlotter(const char* argv0, const std::string& workspace_path,
+                                    const std::string& given_script, const std::string& python,
+                                    const char* skip_flag);
+
 // The exit code for a failed status: kExitBadInput for problems in what the user gave
 // (InvalidArgument, NotFound, OutOfRange, FailedPrecondition), else kExitRuntimeFailure.
 int ExitCodeFor(const absl::Status& status);

@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,7 @@ ABSL_FLAG(std::string, out, "",
 ABSL_FLAG(bool, overwrite, false,
           "replace --out even if it is a non-empty folder that is not an earlier result");
 ABSL_FLAG(bool, plot, true, "draw errors.png (needs python3 with matplotlib)");
+ABSL_FLAG(std::string, plot_script, "", "plot_errors.py; default: the one shipped with the tool");
 ABSL_FLAG(std::string, python, "",
           "python interpreter for the plot; default: python3 on PATH if it has matplotlib, else "
           "the system /usr/bin/python3");
@@ -235,19 +237,12 @@ absl::Status WriteResults(const std::string& out, const Invocation& in,
       eval::SummaryJson(in.est_paths, runs, aggregate, in.options).dump(2) + "\n");
 }
 
-// errors.png from the written series, through the matplotlib script next to the binary.
-absl::Status Plot(const char* argv0, const std::string& out, bool has_nees,
+// errors.png from the written series, through the matplotlib script.
+absl::Status Plot(const visim::cli::Plotter& plotter, const std::string& out, bool has_nees,
                   const eval::EvaluationOptions& options,
                   const std::vector<std::string>& series_files) {
-  const std::string requested = absl::GetFlag(FLAGS_python);
-  VISIM_ASSIGN_OR_RETURN(
-      std::string python,
-      visim::FindPlottingPython(requested.empty() ? visim::DefaultPlottingPythons()
-                                                  : std::vector<std::string>{requested}));
-  VISIM_ASSIGN_OR_RETURN(std::string script,
-                         visim::cli::FindRunfile(argv0, "tools/plot_errors.py"));
   std::vector<std::string> command = {
-      python,         script,
+      plotter.python, plotter.script,
       "--out",        absl::StrCat(out, "/errors.png"),
       "--align",      eval::AlignmentMethodName(options.alignment),
       "--nees_align", eval::AlignmentMethodName(options.nees_alignment)};
@@ -279,6 +274,17 @@ int Run(int argc, char** argv) {
   if (!positional.empty()) return usage_error(absl::StrCat("unexpected argument ", positional[0]));
   absl::StatusOr<Invocation> in = ReadInvocation(std::move(est_paths), std::move(std_paths));
   if (!in.ok()) return usage_error(in.status().message());
+
+  // The plot's interpreter and script before any work: a binary copied without its runfiles
+  // has no script, and its results would otherwise be computed only to be lost.
+  std::optional<visim::cli::Plotter> plotter;
+  if (absl::GetFlag(FLAGS_plot)) {
+    absl::StatusOr<visim::cli::Plotter> found =
+        visim::cli::FindPlotter(argv[0], "tools/plot_errors.py", absl::GetFlag(FLAGS_plot_script),
+                                absl::GetFlag(FLAGS_python), "--noplot");
+    if (!found.ok()) return visim::cli::Fail(kTool, found.status());
+    plotter = *std::move(found);
+  }
 
   // The output folder is written whole or not at all, and a folder of other files is not
   // replaced (as simulate's --out).
@@ -322,11 +328,13 @@ int Run(int argc, char** argv) {
   }
   std::printf(", %zu ground-truth poses\n", ground_truth->poses.size());
   std::printf("%s", eval::FormatTable(in->est_paths, *runs, aggregate).c_str());
-  if (absl::GetFlag(FLAGS_plot)) {
+  // A plot that fails costs the results nothing: they are kept, and the warning says why.
+  if (plotter.has_value()) {
     if (absl::Status s =
-            Plot(argv[0], staged->path(), aggregate.has_nees, in->options, series_files);
+            Plot(*plotter, staged->path(), aggregate.has_nees, in->options, series_files);
         !s.ok()) {
-      return runtime_failure(s);
+      std::fprintf(stderr, "%s: warning: no errors.png: %s\n", kTool,
+                   std::string(s.message()).c_str());
     }
   }
   if (absl::Status s = staged->Commit(); !s.ok()) return runtime_failure(s);

@@ -140,15 +140,10 @@ int main(int argc, char** argv) {
   if (!progress.ok()) return visim::cli::Fail(kTool, progress.status());
   options.progress = *progress;
   if (absl::GetFlag(FLAGS_plots)) {
-    absl::StatusOr<std::string> script = visim::cli::FindRunfile(argv[0], "tools/plot_report.py");
-    options.plot_script = !absl::GetFlag(FLAGS_plot_script).empty()
-                              ? visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_plot_script))
-                              : script.value_or("");
-    if (options.plot_script.empty()) {
-      return visim::cli::Fail(
-          kTool, absl::NotFoundError("plot_report.py not found next to the binary; pass "
-                                     "--plot_script=... or --noplots"));
-    }
+    absl::StatusOr<std::string> script = visim::cli::FindPlotScript(
+        argv[0], "tools/plot_report.py", absl::GetFlag(FLAGS_plot_script), "--noplots");
+    if (!script.ok()) return visim::cli::Fail(kTool, script.status());
+    options.plot_script = *script;
     if (!absl::GetFlag(FLAGS_python).empty()) {
       options.python = {absl::GetFlag(FLAGS_python)};
     } else {

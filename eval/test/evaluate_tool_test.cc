@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -78,6 +79,10 @@ class EvaluateToolTest : public ::testing::Test {
   static Result Run(const std::vector<std::string>& args) {
     std::vector<std::string> argv = {tool_};
     argv.insert(argv.end(), args.begin(), args.end());
+    return RunArgv(argv);
+  }
+
+  static Result RunArgv(std::vector<std::string> argv) {
     std::vector<char*> c_argv;
     for (std::string& a : argv) c_argv.push_back(a.data());
     c_argv.push_back(nullptr);
@@ -171,6 +176,42 @@ TEST_F(EvaluateToolTest, PlotCanBeSkipped) {
   struct stat info;
   EXPECT_NE(stat((out + "/errors.png").c_str(), &info), 0);
   EXPECT_FALSE(ReadAll(out + "/summary.json").empty());
+}
+
+// A binary copied without its runfiles has no plot script: that is said before any work (exit
+// 2, naming the flags), and --plot_script or --noplot run it. A script that fails costs the
+// results nothing: they are written, with a warning.
+TEST_F(EvaluateToolTest, APlotThatCannotBeDrawnIsSaidUpFrontOrCostsOnlyThePlot) {
+  const std::string copy = TempPath("copied_evaluate");
+  std::filesystem::copy_file(tool_, copy, std::filesystem::copy_options::overwrite_existing);
+  const std::vector<std::string> without_runfiles = {
+      "/usr/bin/env",           "-u", "RUNFILES_DIR", "-u",
+      "RUNFILES_MANIFEST_FILE", "-u", "TEST_SRCDIR",  copy};
+  const auto run_copy = [&](const std::vector<std::string>& args) {
+    std::vector<std::string> argv = without_runfiles;
+    argv.push_back("--gt=" + TempPath("gt.txt"));
+    argv.push_back("--est=" + TempPath("est_0.txt"));
+    argv.insert(argv.end(), args.begin(), args.end());
+    return RunArgv(argv);
+  };
+  const std::string lost = TempPath("out_copied");
+  Result r = run_copy({"--out=" + lost});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("tools/plot_errors.py not found with the tool"));
+  EXPECT_THAT(r.err, HasSubstr("pass --plot_script=PATH to it, or --noplot to draw no plot"));
+  EXPECT_FALSE(std::filesystem::exists(lost));
+  r = run_copy({"--noplot", "--out=" + lost});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(lost + "/summary.json"));
+
+  const std::string failing = TempPath("failing_plot.py");
+  std::ofstream(failing) << "import sys\nsys.exit(4)\n";
+  const std::string kept = TempPath("out_failing_plot");
+  r = run_copy({"--plot_script=" + failing, "--python=/usr/bin/python3", "--out=" + kept});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("warning: no errors.png: the plot script failed (exit status 4)"));
+  EXPECT_TRUE(std::filesystem::exists(kept + "/summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(kept + "/runs.csv"));
 }
 
 TEST_F(EvaluateToolTest, BadUsageExitsWithTwo) {

@@ -3,6 +3,8 @@
 
 #include "sim/perturbation.h"
 
+#include <vector>
+
 #include "camera/camera_model.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -72,6 +74,42 @@ TEST(PerturbationTest, APerturbedEucmAlphaOutsideItsRangeIsAnError) {
     }
   }
   EXPECT_TRUE(caught);
+}
+
+// Three cameras with offsets of their own: by default one error moves them all (OpenVINS's one
+// calib_camimu_dt); with time_offset_per_camera each gets its own. One camera draws the same
+// either way.
+TEST(PerturbationTest, TheTimeOffsetErrorIsTheRigsUnlessPerCamera) {
+  nlohmann::json truth = OneCamera({{"type", "pinhole_radtan"}});
+  const std::vector<double> offsets = {0.0, 0.02, -0.013};
+  nlohmann::json rig = truth;
+  rig["cameras"] = nlohmann::json::array();
+  for (double offset : offsets) {
+    nlohmann::json camera = truth["cameras"][0];
+    camera["time_offset_s"] = offset;
+    rig["cameras"].push_back(camera);
+  }
+  const auto errors = [&](bool per_camera, const nlohmann::json& calibration) {
+    PerturbationParams params = Enabled();
+    params.time_offset_per_camera = per_camera;
+    nlohmann::json perturbed = calibration;
+    RandomStream stream(3, "calibration");
+    EXPECT_TRUE(PerturbCalibration(params, &stream, &perturbed).ok());
+    std::vector<double> e;
+    for (size_t i = 0; i < perturbed["cameras"].size(); ++i) {
+      e.push_back(perturbed["cameras"][i]["time_offset_s"].get<double>() -
+                  calibration["cameras"][i]["time_offset_s"].get<double>());
+    }
+    return e;
+  };
+  const std::vector<double> shared = errors(false, rig);
+  EXPECT_NE(shared[0], 0.0);
+  EXPECT_NEAR(shared[1], shared[0], 1e-15);
+  EXPECT_NEAR(shared[2], shared[0], 1e-15);
+  const std::vector<double> own = errors(true, rig);
+  EXPECT_NE(own[1], own[0]);
+  EXPECT_NE(own[2], own[1]);
+  EXPECT_EQ(errors(false, truth), errors(true, truth));
 }
 
 TEST(PerturbationTest, DisabledLeavesTheCalibrationAlone) {

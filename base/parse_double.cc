@@ -14,6 +14,9 @@ bool ParseDouble(absl::string_view token, double* out) {
     *out = value;
     return true;
   }
+  // SimpleAtod also reads hexadecimal ("0x10" as 16): in a data file that is a slip, not a
+  // number, so it is refused like any other malformed token.
+  if (token.find_first_of("xX") != absl::string_view::npos) return false;
   return absl::SimpleAtod(token, out);
 }
 

@@ -13,10 +13,10 @@
 
 namespace visim {
 
-// absl::SimpleAtod's answer (the same acceptance and the same double), 2.5x faster on the plain
-// decimal tokens of pose, IMU and CSV files: those go through libstdc++'s std::from_chars, which
-// rounds correctly as absl does; anything else (a '+', blanks, inf, nan, a malformed or
-// out-of-range token) goes to SimpleAtod itself.
+// absl::SimpleAtod's answer (the same acceptance, but for hexadecimal, which is refused, and the
+// same double), 2.5x faster on the plain decimal tokens of pose, IMU and CSV files: those go
+// through libstdc++'s std::from_chars, which rounds correctly as absl does; anything else (a '+',
+// blanks, inf, nan, a malformed or out-of-range token) goes to SimpleAtod itself.
 bool ParseDouble(absl::string_view token, double* out);
 
 // ParseDouble's fast path at the start of [p, end): the number std::from_chars reads there when p

@@ -62,10 +62,14 @@ void ImuIntrinsics::Validate(const std::string& path, ConfigErrors* errors) cons
     if (!(std::fabs(det) > 1e-9)) {
       errors->Add(JoinPath(path, key), absl::StrCat("is singular (det = ", det, ")"));
     } else if (UnusedTriangle(*m, lower) != 0.0) {
-      // OpenVINS silently drops that triangle; here it is an error.
-      errors->Add(JoinPath(path, key),
-                  absl::StrCat("must be ", lower ? "lower" : "upper", " triangular for model \"",
-                               model, "\" (the other triangle would be ignored)"));
+      // OpenVINS keeps only that triangle of the inverse, D = T^-1, and silently drops the
+      // other: its T is then inv(tri(inv(T))), not the one given. Here that is an error.
+      const char* triangle = lower ? "lower" : "upper";
+      errors->Add(
+          JoinPath(path, key),
+          absl::StrCat("must be ", triangle, " triangular for model \"", model,
+                       "\" (OpenVINS keeps only the ", triangle, " triangle of its inverse D",
+                       absl::string_view(key + 1, 1), " = ", key, "^-1, so it would simulate a different ", key, ")"));
     }
   }
   CheckRotation(R_IMUtoGYRO, JoinPath(path, "R_IMUtoGYRO"), errors);

@@ -52,6 +52,8 @@ class NoiseProcess {
   virtual void Propagate(RandomStream* stream) {}
 
   // Run statistics worth reporting (e.g. {"clipped_samples": 12}); empty for most processes.
+  // A "warning" string in it is passed on to the run's warnings with the process's JSON path
+  // (e.g. a white noise given no density, which adds nothing).
   virtual nlohmann::json Report() const { return nlohmann::json::object(); }
 };
 

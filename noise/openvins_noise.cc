@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 
+#include "absl/strings/str_cat.h"
 #include "noise/noise_process.h"
 #include "noise/units.h"
 
@@ -31,9 +32,19 @@ struct OpenVinsNoiseParams {
 class OpenVinsNoise : public NoiseProcess {
  public:
   using Params = OpenVinsNoiseParams;
-  OpenVinsNoise(double white, double walk) : white_(white), walk_(walk) {}
+  OpenVinsNoise(double white, double walk, bool any_given)
+      : white_(white), walk_(walk), any_given_(any_given) {}
   static absl::StatusOr<std::unique_ptr<OpenVinsNoise>> Create(const Params& p) {
-    return std::make_unique<OpenVinsNoise>(p.white.Si("", nullptr), p.walk.Si("", nullptr));
+    return std::make_unique<OpenVinsNoise>(p.white.Si("", nullptr), p.walk.Si("", nullptr),
+                                           p.white.any_given() || p.walk.any_given());
+  }
+  nlohmann::json Report() const override {
+    if (any_given_) return nlohmann::json::object();
+    return {{"warning",
+             absl::StrCat("neither a noise density nor a random walk given (e.g. "
+                          "gyroscope_noise_density and gyroscope_random_walk), so it adds no "
+                          "noise; ",
+                          kNoDensityAdvice)}};
   }
   void Start(double dt, RandomStream*) override {
     white_scale_ = white_ / std::sqrt(dt);
@@ -55,6 +66,7 @@ class OpenVinsNoise : public NoiseProcess {
  private:
   double white_;
   double walk_;
+  bool any_given_;
   double white_scale_ = 0.0;
   double walk_step_ = 0.0;
   Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();

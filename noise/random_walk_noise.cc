@@ -2,6 +2,7 @@
 #include <cmath>
 #include <memory>
 
+#include "absl/strings/str_cat.h"
 #include "noise/noise_process.h"
 #include "noise/units.h"
 
@@ -22,10 +23,17 @@ struct RandomWalkParams {
 class RandomWalkNoise : public NoiseProcess {
  public:
   using Params = RandomWalkParams;
-  RandomWalkNoise(double density, const Eigen::Vector3d& initial)
-      : density_(density), bias_(initial) {}
+  RandomWalkNoise(double density, const Eigen::Vector3d& initial, bool adds_nothing)
+      : density_(density), bias_(initial), adds_nothing_(adds_nothing) {}
   static absl::StatusOr<std::unique_ptr<RandomWalkNoise>> Create(const Params& p) {
-    return std::make_unique<RandomWalkNoise>(p.density.Si("", nullptr), p.initial);
+    return std::make_unique<RandomWalkNoise>(p.density.Si("", nullptr), p.initial,
+                                             !p.density.any_given() && p.initial.isZero());
+  }
+  nlohmann::json Report() const override {
+    if (!adds_nothing_) return nlohmann::json::object();
+    return {{"warning", absl::StrCat("no random_walk (or another of its keys) and no initial "
+                                     "bias given, so it adds nothing; ",
+                                     kNoDensityAdvice)}};
   }
   void Start(double dt, RandomStream*) override { step_ = density_ * std::sqrt(dt); }
   void AddToSample(RandomStream*, Eigen::Vector3d* value, Eigen::Vector3d* bias) override {
@@ -41,6 +49,7 @@ class RandomWalkNoise : public NoiseProcess {
  private:
   double density_;
   Eigen::Vector3d bias_;
+  bool adds_nothing_;
   double step_ = 0.0;
 };
 

@@ -67,6 +67,12 @@ struct WhiteDensityKeys {
     v("velocity_random_walk_m_per_s_per_sqrt_h", velocity_random_walk_m_per_s_per_sqrt_h,
       Field().NonNegative().Doc("or a datasheet's velocity random walk [m/s/sqrt(h)]"));
   }
+  // Whether any of the keys is given (a process without one adds nothing: NoiseProcess::Report's
+  // "warning").
+  bool any_given() const {
+    return noise_density || gyroscope_noise_density || accelerometer_noise_density ||
+           angle_random_walk_deg_per_sqrt_h || velocity_random_walk_m_per_s_per_sqrt_h;
+  }
   // The density in SI units; several keys given is an error (when `errors` is set).
   double Si(const std::string& path, ConfigErrors* errors) const {
     return ResolveAlternatives(
@@ -80,6 +86,10 @@ struct WhiteDensityKeys {
         errors);
   }
 };
+
+// What a warning about a process given no density adds: how to get OpenVINS's noise, or none.
+inline constexpr char kNoDensityAdvice[] =
+    "leave the chain out for OpenVINS's rpng_sim densities, or give 0 to mean none";
 
 // The keys under which a bias random-walk (diffusion) density may be given.
 struct RandomWalkKeys {
@@ -98,6 +108,10 @@ struct RandomWalkKeys {
       Field().NonNegative().Doc("or as Kalibr/OpenVINS name it for an accel [m/s^3/sqrt(Hz)]"));
     v("rate_random_walk_deg_per_h_per_sqrt_h", rate_random_walk_deg_per_h_per_sqrt_h,
       Field().NonNegative().Doc("or a datasheet's rate random walk [deg/h/sqrt(h)]"));
+  }
+  bool any_given() const {
+    return random_walk || gyroscope_random_walk || accelerometer_random_walk ||
+           rate_random_walk_deg_per_h_per_sqrt_h;
   }
   double Si(const std::string& path, ConfigErrors* errors) const {
     return ResolveAlternatives(

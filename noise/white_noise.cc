@@ -2,6 +2,7 @@
 #include <cmath>
 #include <memory>
 
+#include "absl/strings/str_cat.h"
 #include "noise/noise_process.h"
 #include "noise/units.h"
 
@@ -20,9 +21,16 @@ struct WhiteNoiseParams {
 class WhiteNoise : public NoiseProcess {
  public:
   using Params = WhiteNoiseParams;
-  explicit WhiteNoise(double density) : density_(density) {}
+  WhiteNoise(double density, bool density_given)
+      : density_(density), density_given_(density_given) {}
   static absl::StatusOr<std::unique_ptr<WhiteNoise>> Create(const Params& p) {
-    return std::make_unique<WhiteNoise>(p.density.Si("", nullptr));
+    return std::make_unique<WhiteNoise>(p.density.Si("", nullptr), p.density.any_given());
+  }
+  nlohmann::json Report() const override {
+    if (density_given_) return nlohmann::json::object();
+    return {{"warning", absl::StrCat("no noise_density (or another of its keys) given, so it adds "
+                                     "no noise; ",
+                                     kNoDensityAdvice)}};
   }
   void Start(double dt, RandomStream*) override { scale_ = density_ / std::sqrt(dt); }
   void AddToSample(RandomStream* stream, Eigen::Vector3d* value, Eigen::Vector3d*) override {
@@ -33,6 +41,7 @@ class WhiteNoise : public NoiseProcess {
 
  private:
   double density_;
+  bool density_given_;
   double scale_ = 0.0;
 };
 

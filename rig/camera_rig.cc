@@ -217,15 +217,14 @@ bool CameraRig::Observe(int cam, TimeNs t_cam, const Trajectory& trajectory, con
   if (lookahead != nullptr && lookahead->trajectory() == &trajectory && lookahead->map() == &map) {
     if (const FrameLookahead::Frame* frame = lookahead->Take(t_cam, cameras_[cam].query.get())) {
       const bool has_pose = frame->has_pose;
-      if (has_pose) {
-        Report(cam, t_cam, frame->visible(), map, out);
-      } else {
+      if (!has_pose) {
         out->clear();
+      } else if (cameras_[cam].line_delay_s > 0.0) {
+        ReportAtRowTimes(cam, t_cam, frame->visible(), trajectory, map, out);
+      } else {
+        Report(cam, t_cam, frame->visible(), map, out);
       }
       lookahead->Release();
-      if (has_pose && cameras_[cam].line_delay_s > 0.0) {
-        ShiftToRowTimes(cam, t_cam, trajectory, map, out);
-      }
       return has_pose;
     }
   }
@@ -234,8 +233,14 @@ bool CameraRig::Observe(int cam, TimeNs t_cam, const Trajectory& trajectory, con
     out->clear();
     return false;
   }
-  ObserveAtPose(cam, t_cam, k.R_GI, k.p_GI, map, out);
-  if (cameras_[cam].line_delay_s > 0.0) ShiftToRowTimes(cam, t_cam, trajectory, map, out);
+  if (cameras_[cam].line_delay_s > 0.0) {
+    CameraState& state = cameras_[cam];
+    const Eigen::Matrix3d R_GC = k.R_GI * state.camera->R_IC();
+    const Eigen::Vector3d p_GC = k.p_GI + k.R_GI * state.camera->p_IC();
+    ReportAtRowTimes(cam, t_cam, state.query->Find(map, R_GC, p_GC), trajectory, map, out);
+  } else {
+    ObserveAtPose(cam, t_cam, k.R_GI, k.p_GI, map, out);
+  }
   return true;
 }
 
@@ -244,59 +249,79 @@ void CameraRig::SetRowTiming(int cam, double line_delay_s, double stamp_row) {
   cameras_[cam].stamp_row = stamp_row;
 }
 
-void CameraRig::ShiftToRowTimes(int cam, TimeNs t_cam, const Trajectory& trajectory,
-                                const FeatureMap& map, std::vector<CameraObservation>* out) {
+bool CameraRig::LandOnRow(const CameraState& state, TimeNs t_imu, const Trajectory& trajectory,
+                          const Eigen::Vector3d& p_G, Eigen::Vector2d* uv, Kinematics* k) const {
+  const RigCamera& c = *state.camera;
+  // Each step shrinks the change by the line delay times the image's speed in rows per second
+  // (6e-5 s x a few hundred rows/s: about 1e-2), so a few steps reach 1e-9 px.
+  constexpr int kMaxSteps = 8;
+  constexpr double kConvergedPx = 1e-9;
+  for (int step = 0; step < kMaxSteps; ++step) {
+    const TimeNs t_row =
+        t_imu +
+        static_cast<TimeNs>(std::llround((uv->y() - state.stamp_row) * state.line_delay_s * 1e9));
+    if (!trajectory.Evaluate(t_row, Derivatives::kPose, k)) return false;
+    const Eigen::Vector3d p_C =
+        c.R_IC().transpose() * (k->R_GI.transpose() * (p_G - k->p_GI) - c.p_IC());
+    if (!(p_C.z() >= params_.min_depth && p_C.z() <= params_.max_depth)) return false;
+    Eigen::Vector2d next;
+    uint8_t valid = 0;
+    c.model().ProjectBatch(absl::MakeConstSpan(&p_C, 1), &next, &valid);
+    if (valid == 0) return false;
+    const double moved = (next - *uv).norm();
+    *uv = next;
+    if (moved < kConvergedPx) break;
+  }
+  return true;
+}
+
+void CameraRig::ReportAtRowTimes(int cam, TimeNs t_cam, absl::Span<const VisiblePoint> at_stamp,
+                                 const Trajectory& trajectory, const FeatureMap& map,
+                                 std::vector<CameraObservation>* out) {
   CameraState& state = cameras_[cam];
   const RigCamera& c = *state.camera;
   const TimeNs t_imu = ImuTime(cam, t_cam);
-  // The row a point lands on depends on the pose at that row's time: a fixed point, found by
-  // iterating from the frame time's pixel. Each step shrinks the change by the line delay times
-  // the image's speed in rows per second (6e-5 s x a few hundred rows/s: about 1e-2), so a few
-  // steps reach 1e-9 px.
-  constexpr int kMaxSteps = 8;
-  constexpr double kConvergedPx = 1e-9;
-  Kinematics k;
+  std::vector<VisiblePoint>& candidates = state.row_candidates;
+  candidates.assign(at_stamp.begin(), at_stamp.end());
+  // The rows between the first and the last see from poses between theirs: what those two see
+  // adds the points that come into view during the readout.
+  for (const double row : {0.0, static_cast<double>(c.model().height())}) {
+    Kinematics k;
+    const TimeNs t_row =
+        t_imu +
+        static_cast<TimeNs>(std::llround((row - state.stamp_row) * state.line_delay_s * 1e9));
+    if (!trajectory.Evaluate(t_row, Derivatives::kPose, &k)) continue;
+    const absl::Span<const VisiblePoint> seen =
+        state.query->Find(map, k.R_GI * c.R_IC(), k.p_GI + k.R_GI * c.p_IC());
+    candidates.insert(candidates.end(), seen.begin(), seen.end());
+  }
+  // Each point once (the stamp's pixel, the first found, starts its fixed point), in map order.
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const VisiblePoint& a, const VisiblePoint& b) { return a.index < b.index; });
+  candidates.erase(
+      std::unique(candidates.begin(), candidates.end(),
+                  [](const VisiblePoint& a, const VisiblePoint& b) { return a.index == b.index; }),
+      candidates.end());
+  // Each where its row sees it; those that land on no row of the image are not candidates.
+  state.candidate_centres.clear();
   size_t kept = 0;
+  for (const VisiblePoint& v : candidates) {
+    Eigen::Vector2d uv = v.uv;
+    Kinematics k;
+    if (!LandOnRow(state, t_imu, trajectory, map.position(v.index), &uv, &k)) continue;
+    candidates[kept++] = {v.index, uv};
+    state.candidate_centres.push_back(k.p_GI + k.R_GI * c.p_IC());
+  }
+  candidates.resize(kept);
+  Report(cam, t_cam, candidates, map, out);
+  // The queries saw the world from their poses' camera centres; the rows see it from their own.
+  if (line_of_sight_ == nullptr || out->empty()) return;
   state.row_centres.clear();
   state.row_points.clear();
-  for (CameraObservation& o : *out) {
-    const Eigen::Vector3d& p_G = map.position(params_.PointIndex(map, o.feature_id));
-    Eigen::Vector2d uv = o.uv_true;
-    bool seen = true;
-    for (int step = 0; step < kMaxSteps && seen; ++step) {
-      const TimeNs t_row =
-          t_imu +
-          static_cast<TimeNs>(std::llround((uv.y() - state.stamp_row) * state.line_delay_s * 1e9));
-      if (!trajectory.Evaluate(t_row, Derivatives::kPose, &k)) {
-        seen = false;
-        break;
-      }
-      const Eigen::Vector3d p_C =
-          c.R_IC().transpose() * (k.R_GI.transpose() * (p_G - k.p_GI) - c.p_IC());
-      Eigen::Vector2d next = uv;
-      uint8_t valid = 0;
-      if (p_C.z() >= params_.min_depth && p_C.z() <= params_.max_depth) {
-        c.model().ProjectBatch(absl::MakeConstSpan(&p_C, 1), &next, &valid);
-      }
-      seen = valid != 0;
-      const double moved = (next - uv).norm();
-      uv = next;
-      if (moved < kConvergedPx) break;
-    }
-    if (!seen) continue;
-    const Eigen::Vector2d noise = o.uv_noisy - o.uv_true;
-    o.uv_true = uv;
-    o.uv_noisy = uv + noise;
-    (*out)[kept++] = o;
-    if (line_of_sight_ != nullptr) {
-      // k is the pose uv was projected from.
-      state.row_centres.push_back(k.p_GI + k.R_GI * c.p_IC());
-      state.row_points.push_back(p_G);
-    }
+  for (const uint32_t chosen : chosen_) {
+    state.row_centres.push_back(state.candidate_centres[chosen]);
+    state.row_points.push_back(map.position(candidates[chosen].index));
   }
-  out->resize(kept);
-  // The selection saw the world from the stamp's camera centre; the rows see it from their own.
-  if (line_of_sight_ == nullptr || out->empty()) return;
   line_of_sight_->Test(state.row_centres, state.row_points, &state.row_clear);
   kept = 0;
   for (size_t i = 0; i < out->size(); ++i) {

@@ -198,11 +198,14 @@ class CameraRig {
   // the rig.
   void SetLineOfSight(const LineOfSight* line_of_sight);
   // Camera `cam` has a rolling shutter (its rendered images': render.effects.line_delay_s): row v
-  // of a frame is exposed at ImuTime + (v - stamp_row) * line_delay_s. Observe() then reports each
-  // point it selects where that camera's rows see it, at the time of the row it lands on, so that
-  // the features are where the images show them; a point that leaves the image (or the depth
-  // limits) at its row's time, or that the world hides from the camera centre of that time
-  // (SetLineOfSight), is dropped. A line delay of 0 (the default) is a global shutter.
+  // of a frame is exposed at ImuTime + (v - stamp_row) * line_delay_s. Observe() then selects
+  // among the points as that camera's rows see them: each where it lands, at the time of its row,
+  // so that the features are where the images show them. The candidates are the points visible
+  // from the poses of the stamp, the first row and the last row (a point the stamp's pose does not
+  // see, but a row's does, is found); one that lands on no row inside the image and the depth
+  // limits is not one, and one that the world hides from the camera centre of its row's time
+  // (SetLineOfSight) is dropped after the selection. A line delay of 0 (the default) is a global
+  // shutter.
   void SetRowTiming(int cam, double line_delay_s, double stamp_row);
 
   // Computes the visibility of camera `cam`'s frames stamped `stamps` (camera clock, in the order
@@ -236,8 +239,11 @@ class CameraRig {
     size_t last_visible = 0;
     double line_delay_s = 0.0;  // SetRowTiming
     double stamp_row = 0.0;
-    // ShiftToRowTimes' scratch: each shifted point's camera centre at its row's time, the point,
-    // and whether the world leaves the segment between them clear.
+    // ReportAtRowTimes' scratch: the candidates (from the stamp's, the first and the last row's
+    // poses, then where they land), each one's camera centre at its row's time, the selected
+    // points and their centres, and whether the world leaves the segment between them clear.
+    std::vector<VisiblePoint> row_candidates;
+    std::vector<Eigen::Vector3d> candidate_centres;
     std::vector<Eigen::Vector3d> row_centres;
     std::vector<Eigen::Vector3d> row_points;
     std::vector<uint8_t> row_clear;
@@ -255,10 +261,18 @@ class CameraRig {
     std::unique_ptr<FrameLookahead> lookahead;
   };
 
-  // Moves the observations `out` of camera `cam`'s frame stamped `t_cam` to the times of the rows
-  // they land on (SetRowTiming), keeping each one's noise draw.
-  void ShiftToRowTimes(int cam, TimeNs t_cam, const Trajectory& trajectory, const FeatureMap& map,
-                       std::vector<CameraObservation>* out);
+  // Report() of a rolling-shutter frame (SetRowTiming): `at_stamp` (the points visible from the
+  // stamp's pose) and the points visible from the first and the last row's poses, each moved to
+  // the row it lands on, selected there, and the selected ones the world hides at their row's
+  // time dropped.
+  void ReportAtRowTimes(int cam, TimeNs t_cam, absl::Span<const VisiblePoint> at_stamp,
+                        const Trajectory& trajectory, const FeatureMap& map,
+                        std::vector<CameraObservation>* out);
+  // Where the rows of camera `cam`'s frame at IMU time `t_imu` see p_G: the fixed point of "row
+  // v's pose projects it to v", iterated from *uv. False if an iterate leaves the trajectory, the
+  // depth limits or the image; else *uv is the pixel and *k the pose it was projected from.
+  bool LandOnRow(const CameraState& state, TimeNs t_imu, const Trajectory& trajectory,
+                 const Eigen::Vector3d& p_G, Eigen::Vector2d* uv, Kinematics* k) const;
 
   // CameraRigParams::selection, decided once at Create.
   enum class SelectionRule { kSpread, kLowestId };

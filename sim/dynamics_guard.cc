@@ -139,6 +139,17 @@ void DynamicsGuard::Clip(ImuSample* sample) {
   clipped_samples_ += gyro || accel;
 }
 
+std::string DynamicsGuard::ClipWarning(int64_t samples, double share) const {
+  if (!clip_ || samples <= 0) return "";
+  const double fraction = static_cast<double>(clipped_samples_) / static_cast<double>(samples);
+  if (fraction <= share) return "";
+  return absl::StrFormat(
+      "dynamics.on_violation \"clip\" clipped %.1f %% of the IMU samples (%d of %d) to the "
+      "range of %g rad/s and %g m/s^2 per axis: the motion exceeds it, so those measurements "
+      "are not the trajectory's",
+      100.0 * fraction, clipped_samples_, samples, gyro_range_, accel_range_);
+}
+
 nlohmann::json DynamicsGuard::ToJson() const {
   nlohmann::json j = report_.ToJson();
   // Asked for before the run has finished the check it feeds (Simulator::Summary() mid-run).
@@ -154,14 +165,21 @@ nlohmann::json DynamicsGuard::ToJson() const {
   return j;
 }
 
-std::vector<std::string> SaturationWarnings(const nlohmann::json& imu_report, double share) {
+std::vector<std::string> NoiseChainWarnings(const nlohmann::json& imu_report, double share) {
   std::vector<std::string> warnings;
   const int64_t samples = imu_report.value("samples", int64_t{0});
-  if (samples <= 0) return warnings;
   for (const char* chain : {"gyro_noise", "accel_noise"}) {
     if (!imu_report.contains(chain)) continue;
     const nlohmann::json& processes = imu_report[chain];
     for (size_t i = 0; i < processes.size(); ++i) {
+      const nlohmann::json& own =
+          processes[i].contains("warning") ? processes[i]["warning"] : nlohmann::json();
+      if (own.is_string()) {
+        warnings.push_back(absl::StrFormat("imu.%s[%d] (%s): %s", chain, i,
+                                           processes[i].value("type", std::string("?")),
+                                           own.get<std::string>()));
+      }
+      if (samples <= 0) continue;
       const int64_t clipped = processes[i].value("clipped_samples", int64_t{0});
       const double fraction = static_cast<double>(clipped) / static_cast<double>(samples);
       if (fraction <= share) continue;

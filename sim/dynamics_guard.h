@@ -103,6 +103,9 @@ class DynamicsGuard {
   void Clip(ImuSample* sample);
   // One line per quantity over its limit.
   const std::vector<std::string>& warnings() const { return report_.warnings; }
+  // With on_violation "clip", a warning if more than `share` of the run's `samples` were clipped
+  // (as NoiseChainWarnings says of a saturation process); else empty.
+  std::string ClipWarning(int64_t samples, double share = 0.01) const;
   // The "feasibility" block of summary.json.
   nlohmann::json ToJson() const;
 
@@ -117,9 +120,10 @@ class DynamicsGuard {
   int64_t clipped_samples_ = 0;
 };
 
-// Warnings for noise processes that clipped more than `share` of the samples (a saturation
-// range below the motion), from Imu::Report().
-std::vector<std::string> SaturationWarnings(const nlohmann::json& imu_report, double share = 0.01);
+// Warnings of the noise processes, from Imu::Report(): each process's own ("warning" in its
+// report, e.g. a white noise given no density), and one for a process that clipped more than
+// `share` of the samples (a saturation range below the motion); each with the process's path.
+std::vector<std::string> NoiseChainWarnings(const nlohmann::json& imu_report, double share = 0.01);
 
 }  // namespace visim
 

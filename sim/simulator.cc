@@ -450,7 +450,12 @@ std::vector<std::string> Simulator::Warnings() const {
     }
   }
   if (imu_ != nullptr) {
-    for (std::string& w : SaturationWarnings(imu_->Report())) warnings.push_back(std::move(w));
+    const nlohmann::json imu_report = imu_->Report();
+    for (std::string& w : NoiseChainWarnings(imu_report)) warnings.push_back(std::move(w));
+    if (dynamics_.has_value()) {
+      std::string clipped = dynamics_->ClipWarning(imu_report.value("samples", int64_t{0}));
+      if (!clipped.empty()) warnings.push_back(std::move(clipped));
+    }
   }
   // A rolling shutter reads a frame out within its period: a longer readout has the next frame's
   // first rows exposed before this frame's last, which no camera does.

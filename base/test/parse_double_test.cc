@@ -73,8 +73,6 @@ constexpr const char* kEdgeTokens[] = {"",
                                        "nan",
                                        "-nan",
                                        "nan(1)",
-                                       "0x10",
-                                       "0x1p3",
                                        "1.5x",
                                        "1,5",
                                        "1.2.3",
@@ -88,6 +86,14 @@ constexpr const char* kEdgeTokens[] = {"",
 TEST(ParseDouble, EdgeTokensAsSimpleAtod) {
   for (const char* token : kEdgeTokens) {
     ExpectSameAsSimpleAtod(token);
+  }
+}
+
+// SimpleAtod reads these as 16 and 8; a data file's "0x10" is a slip, and refused.
+TEST(ParseDouble, HexadecimalIsRefused) {
+  for (const char* token : {"0x10", "0X10", "0x1p3", "-0x1.8p1", "0xg"}) {
+    double value = -1;
+    EXPECT_FALSE(ParseDouble(token, &value)) << token;
   }
 }
 

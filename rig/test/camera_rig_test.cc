@@ -6,8 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -416,6 +418,120 @@ TEST_F(CameraRigTest, LookaheadGivesIdenticalObservations) {
   auto abandoned = MakeRig(StereoRigConfig());
   abandoned->StartLookahead(0, stamps[0], trajectory_, map_);
   ASSERT_TRUE(abandoned->Observe(0, stamps[0][0], trajectory_, map_, &a));
+}
+
+// Turning on the spot about z at 2 rad/s, 1 m up.
+class SpinInPlace : public Trajectory {
+ public:
+  static constexpr double kRate = 2.0;
+  TimeRange valid_range() const override { return {0, 3000000000}; }
+  bool Evaluate(TimeNs t, Derivatives, Kinematics* k) const override {
+    if (!valid_range().Contains(t)) return false;
+    k->p_GI = Eigen::Vector3d(0, 0, 1);
+    k->R_GI =
+        Eigen::AngleAxisd(kRate * NanosToSeconds(t), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    return true;
+  }
+};
+
+// With a rolling shutter of 48 ms (480 rows at 1e-4 s) on a 2 rad/s turn, the late rows see a
+// band about 30 px wide that the stamp's pose (row 0's) does not. With every point selected, the
+// frame holds exactly the points some row sees at its own time, each at the pixel of that row, as a
+// brute-force search over the rows finds them, with and without the lookahead.
+TEST(CameraRigRollingShutterTest, EveryPointARowSeesIsACandidateAtItsRowsPixel) {
+  const SpinInPlace trajectory;
+  FeatureMap map;
+  RandomStream draw(5, "cylinder");
+  for (uint64_t id = 0; id < 4000; ++id) {
+    const double angle = 2 * M_PI * draw.Uniform();
+    const Eigen::Vector3d p(4 * std::cos(angle), 4 * std::sin(angle), 4 * draw.Uniform() - 1);
+    ASSERT_TRUE(map.Add(id, p).ok());
+  }
+  const nlohmann::json config = {
+      {"cameras",
+       {{{"model",
+          {{"type", "pinhole"},
+           {"width", 640},
+           {"height", 480},
+           {"fx", 320},
+           {"fy", 320},
+           {"cx", 319.5},
+           {"cy", 239.5}}},
+         {"T_IC", ToJson(Extrinsics(ForwardCameraRotation(), Eigen::Vector3d::Zero()))},
+         {"pixel_noise_sigma", 0.0}}}},
+      {"num_pts", 100000},
+      {"max_depth", 10.0}};
+  constexpr double kLineDelay = 1e-4;
+  for (bool lookahead : {false, true}) {
+    SCOPED_TRACE(lookahead ? "lookahead" : "inline");
+    auto rig = MakeRig(config);
+    rig->SetRowTiming(0, kLineDelay, 0.0);
+    const std::vector<TimeNs> stamps = rig->FrameStamps(0, 0, 2000000000);
+    if (lookahead) rig->StartLookahead(0, stamps, trajectory, map);
+    const RigCamera& cam = rig->camera(0);
+    const CameraModel& lens = cam.model();
+    int only_later_rows_see = 0, compared = 0;
+    std::vector<CameraObservation> frame;
+    for (const TimeNs t_cam : stamps) {
+      ASSERT_TRUE(rig->Observe(0, t_cam, trajectory, map, &frame));
+      std::map<uint64_t, Eigen::Vector2d> observed;
+      for (const CameraObservation& o : frame) observed[o.feature_id] = o.uv_true;
+      const TimeNs t_imu = rig->ImuTime(0, t_cam);
+      // Row v's view of p: its pixel from the pose of v's time.
+      const auto at_row = [&](const Eigen::Vector3d& p, double v, Eigen::Vector2d* uv) {
+        Kinematics k;
+        const TimeNs t = t_imu + static_cast<TimeNs>(std::llround(v * kLineDelay * 1e9));
+        if (!trajectory.Evaluate(t, Derivatives::kPose, &k)) return false;
+        const Eigen::Vector3d p_C = (k.R_GI * cam.R_IC()).transpose() * (p - k.p_GI);
+        return p_C.z() >= 0.1 && p_C.z() <= 10.0 && lens.Project(p_C, uv);
+      };
+      for (size_t i = 0; i < map.size(); ++i) {
+        const Eigen::Vector3d& p = map.position(i);
+        // The row v where g(v) = v(row v's pixel) - v changes sign, by bisection.
+        std::optional<Eigen::Vector2d> found;
+        Eigen::Vector2d uv;
+        double v0 = 0, g0 = at_row(p, 0, &uv) ? uv.y() : NAN;
+        for (double v1 = 4; v1 <= 480 && !found; v1 += 4) {
+          const double g1 = at_row(p, v1, &uv) ? uv.y() - v1 : NAN;
+          if (std::isfinite(g0) && std::isfinite(g1) && (g0 <= 0) != (g1 <= 0)) {
+            double a = v0, b = v1, ga = g0;
+            for (int it = 0; it < 60; ++it) {
+              const double m = 0.5 * (a + b);
+              const double gm = at_row(p, m, &uv) ? uv.y() - m : NAN;
+              if ((gm <= 0) == (ga <= 0)) {
+                a = m;
+                ga = gm;
+              } else {
+                b = m;
+              }
+            }
+            if (at_row(p, 0.5 * (a + b), &uv) && lens.InImage(uv)) found = uv;
+          }
+          v0 = v1;
+          g0 = g1;
+        }
+        const auto it = observed.find(map.id(i));
+        // Within half a pixel of the image's edge either answer is right: the rig's fixed
+        // point gives up on a point whose iterates cross the edge on their way.
+        const bool at_edge = found.has_value() && (found->x() < 0.5 || found->y() < 0.5 ||
+                                                   found->x() > 639.5 || found->y() > 479.5);
+        if (at_edge) continue;
+        ASSERT_EQ(found.has_value(), it != observed.end())
+            << "point " << i << " frame " << t_cam << (found ? " seen by a row" : " seen by none");
+        if (!found.has_value()) continue;
+        ++compared;
+        // Row times are whole nanoseconds, and the image moves 640 px/s (6.4e-7 px a ns): the
+        // rig's rounding and the search's may differ by a few ns.
+        EXPECT_LT((it->second - *found).norm(), 4e-6) << "point " << i;
+        // The stamp's pose (row 0's) does not see it: selection at the stamp missed it.
+        if (!at_row(p, 0, &uv) || !lens.InImage(uv)) ++only_later_rows_see;
+      }
+    }
+    EXPECT_GT(compared, 5000);
+    EXPECT_GT(only_later_rows_see, 100);
+    std::printf("%d observations compared, %d that the stamp's pose does not see\n", compared,
+                only_later_rows_see);
+  }
 }
 
 // A trajectory (or lens: a user's plugin) that throws on the lookahead's worker: the exception

@@ -122,6 +122,39 @@ TEST(DynamicsGuardTest, TeleportWithOnViolationClipClipsToTheImuRange) {
   EXPECT_NEAR(clip["gyro_range_rad_s"].get<double>(), 2000.0 * M_PI / 180.0, 1e-12);
 }
 
+// A noise process given no density adds nothing, which the user hardly meant: warned with its
+// path; one given 0 is what the user asked for and is not.
+TEST(DynamicsGuardTest, ANoiseProcessGivenNoDensityIsWarned) {
+  const std::string poses = WritePoses("slow_noise.txt", 200.0, 0.5, 0.0);
+  const nlohmann::json bare = {{"rate_hz", 200},
+                               {"gyro_noise", {{{"type", "white"}}, {{"type", "random_walk"}}}},
+                               {"accel_noise", {{{"type", "openvins"}}}}};
+  auto run = RunScene(Scene(poses, nlohmann::json::object(), bare), RunOptions());
+  ASSERT_TRUE(run.ok()) << run.status();
+  EXPECT_TRUE(AnyContains(run->warnings, "imu.gyro_noise[0] (white): no noise_density"));
+  EXPECT_TRUE(AnyContains(run->warnings, "imu.gyro_noise[1] (random_walk): no random_walk"));
+  EXPECT_TRUE(AnyContains(run->warnings, "imu.accel_noise[0] (openvins): neither a noise density"));
+  EXPECT_TRUE(AnyContains(run->warnings, "leave the chain out for OpenVINS's rpng_sim densities"));
+  const nlohmann::json zeros = {
+      {"rate_hz", 200},
+      {"gyro_noise", {{{"type", "white"}, {"noise_density", 0.0}}}},
+      {"accel_noise", {{{"type", "openvins"}, {"accelerometer_random_walk", 0.0}}}}};
+  auto quiet = RunScene(Scene(poses, nlohmann::json::object(), zeros), RunOptions());
+  ASSERT_TRUE(quiet.ok()) << quiet.status();
+  EXPECT_FALSE(AnyContains(quiet->warnings, "imu.")) << quiet->json["warnings"].dump(2);
+}
+
+// Clipping most samples is warned, as a saturation process's is (above 1 %).
+TEST(DynamicsGuardTest, ClippingAboveOnePercentIsWarned) {
+  const std::string poses = WritePoses("spin_clip.txt", 200.0, 2000.0 * M_PI / 180.0, 0.0);
+  auto run =
+      RunScene(Scene(poses, {{"on_violation", "clip"}, {"gyro_range_rad_s", 10.0}}), RunOptions());
+  ASSERT_TRUE(run.ok()) << run.status();
+  EXPECT_TRUE(AnyContains(run->warnings, "dynamics.on_violation \"clip\" clipped "))
+      << run->json["warnings"].dump(2);
+  EXPECT_TRUE(AnyContains(run->warnings, "% of the IMU samples")) << run->json["warnings"].dump(2);
+}
+
 // 2000 deg/s: above every platform's angular-rate limit (poses at 200 Hz, 10 deg apart).
 TEST(DynamicsGuardTest, FastSpinIsOverThePlatformLimits) {
   const double rate = 2000.0 * M_PI / 180.0;

@@ -20,7 +20,9 @@ nlohmann::json Rows(const Eigen::Matrix<double, R, C>& m) {
   return rows;
 }
 
-nlohmann::json Camera(const OpenVinsCamera& cam, double pixel_sigma) {
+// `time_offset_s` is cam0's timeshift_cam_imu for every camera: OpenVINS reads that one alone
+// (its calib_camimu_dt) and uses it for all.
+nlohmann::json Camera(const OpenVinsCamera& cam, double pixel_sigma, double time_offset_s) {
   nlohmann::json model = {
       {"type", cam.distortion_model == "equidistant" ? "equidistant" : "pinhole_radtan"},
       {"width", cam.width},
@@ -33,7 +35,7 @@ nlohmann::json Camera(const OpenVinsCamera& cam, double pixel_sigma) {
   return {{"name", cam.name},
           {"model", model},
           {"T_IC", Rows(cam.T_imu_cam)},
-          {"time_offset_s", cam.timeshift_cam_imu},
+          {"time_offset_s", time_offset_s},
           {"pixel_noise_sigma", pixel_sigma}};
 }
 
@@ -66,7 +68,8 @@ nlohmann::json SceneFromOpenVins(const OpenVinsConfig& config, const std::string
                      {"accelerometer_random_walk", imu.accelerometer_random_walk}}}}};
   nlohmann::json cameras = nlohmann::json::array();
   for (const OpenVinsCamera& cam : config.cameras) {
-    cameras.push_back(Camera(cam, config.up_msckf_sigma_px));
+    cameras.push_back(
+        Camera(cam, config.up_msckf_sigma_px, config.cameras.front().timeshift_cam_imu));
   }
   scene["cameras"] = {{"cameras", cameras},
                       {"use_stereo", config.use_stereo},
@@ -131,7 +134,6 @@ const std::vector<std::pair<const char*, const char*>>& CameraKeys() {
       {"model.cy", "intrinsics"},
       {"model.distortion", "distortion_coeffs"},
       {"T_IC", "T_imu_cam"},
-      {"time_offset_s", "timeshift_cam_imu"},
   };
   return *keys;
 }
@@ -154,6 +156,7 @@ std::string ImportedKey(const OpenVinsConfig& config, const std::string& scene_p
     const std::string rest = scene_path.substr(close + 2);
     const std::string camera = absl::StrCat("cam", index, ".");
     if (Within(rest, "pixel_noise_sigma")) key = "up_msckf_sigma_px";
+    if (Within(rest, "time_offset_s")) key = "cam0.timeshift_cam_imu";  // every camera's
     for (const auto& [path, camera_key] : CameraKeys()) {
       if (!Within(rest, path)) continue;
       key = camera + camera_key;

@@ -62,6 +62,18 @@ int main(int argc, char** argv) {
   auto checked = visim::ReadScene(scene, "imported scene", "", visim::ImportedLocator(*config));
   if (!checked.ok()) return visim::cli::Fail(kTool, checked.status());
 
+  // OpenVINS takes cam0's time offset for every camera: a camera with its own is told.
+  for (size_t i = 1; i < config->cameras.size(); ++i) {
+    const double own = config->cameras[i].timeshift_cam_imu;
+    const double first = config->cameras.front().timeshift_cam_imu;
+    if (own == first) continue;
+    std::fprintf(stderr,
+                 "%s: warning: cam%zu's timeshift_cam_imu (%s s) is not cam0's (%s s): OpenVINS "
+                 "uses cam0's for every camera, and so does the scene (cameras.cameras[%zu]."
+                 "time_offset_s gives cam%zu its own)\n",
+                 kTool, i, absl::StrCat(own).c_str(), absl::StrCat(first).c_str(), i, i);
+  }
+
   // Without --trajectory the scene keeps the config's sim_traj_path, which OpenVINS resolves in
   // its ROS workspace: say so when that file is not where the scene will look for it.
   if (trajectory.empty()) {

@@ -112,6 +112,25 @@ class BadConfigTest : public ::testing::Test {
   std::string dir_;
 };
 
+// OpenVINS reads cam0's timeshift_cam_imu alone and uses it for every camera: so does the
+// imported scene, and each camera's offset traces to that line.
+TEST_F(BadConfigTest, EveryCameraTakesCam0sTimeOffsetAsOpenVinsDoes) {
+  Replace("kalibr_imucam_chain.yaml", "  rostopic: /cam0/image_raw\n",
+          "  rostopic: /cam0/image_raw\n  timeshift_cam_imu: 0.02\n");
+  Replace("kalibr_imucam_chain.yaml", "  rostopic: /cam1/image_raw\n",
+          "  rostopic: /cam1/image_raw\n  timeshift_cam_imu: -0.013\n");
+  auto config = ReadOpenVinsConfig(dir_ + "/estimator_config.yaml");
+  ASSERT_TRUE(config.ok()) << config.status();
+  ASSERT_GE(config->cameras.size(), 2u);
+  EXPECT_EQ(config->cameras[1].timeshift_cam_imu, -0.013);  // read, but not what OpenVINS uses
+  const nlohmann::json scene = SceneFromOpenVins(*config, "n", "");
+  for (const nlohmann::json& camera : scene["cameras"]["cameras"]) {
+    EXPECT_EQ(camera["time_offset_s"].get<double>(), 0.02);
+  }
+  EXPECT_THAT(ImportedFrom(*config, "cameras.cameras[1].time_offset_s"),
+              HasSubstr(": cam0.timeshift_cam_imu"));
+}
+
 TEST_F(BadConfigTest, MissingChainFileIsNotFoundAndNamesIt) {
   std::filesystem::remove(dir_ + "/kalibr_imu_chain.yaml");
   auto config = ReadOpenVinsConfig(dir_ + "/estimator_config.yaml");

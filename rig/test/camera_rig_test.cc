@@ -435,7 +435,7 @@ class SpinInPlace : public Trajectory {
 };
 
 // With a rolling shutter of 48 ms (480 rows at 1e-4 s) on a 2 rad/s turn, the late rows see a
-// band about 30 px wide that the stamp's pose (row 0's) does not. With every point selected, the
+// band about 44 px wide that the stamp's pose (row 0's) does not. With every point selected, the
 // frame holds exactly the points some row sees at its own time, each at the pixel of that row, as a
 // brute-force search over the rows finds them, with and without the lookahead.
 TEST(CameraRigRollingShutterTest, EveryPointARowSeesIsACandidateAtItsRowsPixel) {
@@ -449,14 +449,7 @@ TEST(CameraRigRollingShutterTest, EveryPointARowSeesIsACandidateAtItsRowsPixel) 
   }
   const nlohmann::json config = {
       {"cameras",
-       {{{"model",
-          {{"type", "pinhole"},
-           {"width", 640},
-           {"height", 480},
-           {"fx", 320},
-           {"fy", 320},
-           {"cx", 319.5},
-           {"cy", 239.5}}},
+       {{{"model", {{"type", "pinhole"}}},  // 752 x 480, fx 458.654
          {"T_IC", ToJson(Extrinsics(ForwardCameraRotation(), Eigen::Vector3d::Zero()))},
          {"pixel_noise_sigma", 0.0}}}},
       {"num_pts", 100000},
@@ -491,7 +484,7 @@ TEST(CameraRigRollingShutterTest, EveryPointARowSeesIsACandidateAtItsRowsPixel) 
         std::optional<Eigen::Vector2d> found;
         Eigen::Vector2d uv;
         double v0 = 0, g0 = at_row(p, 0, &uv) ? uv.y() : NAN;
-        for (double v1 = 4; v1 <= 480 && !found; v1 += 4) {
+        for (double v1 = 4; v1 <= lens.height() && !found; v1 += 4) {
           const double g1 = at_row(p, v1, &uv) ? uv.y() - v1 : NAN;
           if (std::isfinite(g0) && std::isfinite(g1) && (g0 <= 0) != (g1 <= 0)) {
             double a = v0, b = v1, ga = g0;
@@ -513,15 +506,16 @@ TEST(CameraRigRollingShutterTest, EveryPointARowSeesIsACandidateAtItsRowsPixel) 
         const auto it = observed.find(map.id(i));
         // Within half a pixel of the image's edge either answer is right: the rig's fixed
         // point gives up on a point whose iterates cross the edge on their way.
-        const bool at_edge = found.has_value() && (found->x() < 0.5 || found->y() < 0.5 ||
-                                                   found->x() > 639.5 || found->y() > 479.5);
+        const bool at_edge = found.has_value() &&
+                             (found->x() < 0.5 || found->y() < 0.5 ||
+                              found->x() > lens.width() - 0.5 || found->y() > lens.height() - 0.5);
         if (at_edge) continue;
         ASSERT_EQ(found.has_value(), it != observed.end())
             << "point " << i << " frame " << t_cam << (found ? " seen by a row" : " seen by none");
         if (!found.has_value()) continue;
         ++compared;
-        // Row times are whole nanoseconds, and the image moves 640 px/s (6.4e-7 px a ns): the
-        // rig's rounding and the search's may differ by a few ns.
+        // Row times are whole nanoseconds, and the image moves about 920 px/s (9.2e-7 px a ns):
+        // the rig's rounding and the search's may differ by a few ns.
         EXPECT_LT((it->second - *found).norm(), 4e-6) << "point " << i;
         // The stamp's pose (row 0's) does not see it: selection at the stamp missed it.
         if (!at_row(p, 0, &uv) || !lens.InImage(uv)) ++only_later_rows_see;

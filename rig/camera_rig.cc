@@ -249,6 +249,11 @@ void CameraRig::SetRowTiming(int cam, double line_delay_s, double stamp_row) {
   cameras_[cam].stamp_row = stamp_row;
 }
 
+TimeNs CameraRig::RowTime(const CameraState& state, TimeNs t_imu, double row) {
+  return t_imu +
+         static_cast<TimeNs>(std::llround((row - state.stamp_row) * state.line_delay_s * 1e9));
+}
+
 bool CameraRig::LandOnRow(const CameraState& state, TimeNs t_imu, const Trajectory& trajectory,
                           const Eigen::Vector3d& p_G, Eigen::Vector2d* uv, Kinematics* k) const {
   const RigCamera& c = *state.camera;
@@ -257,10 +262,7 @@ bool CameraRig::LandOnRow(const CameraState& state, TimeNs t_imu, const Trajecto
   constexpr int kMaxSteps = 8;
   constexpr double kConvergedPx = 1e-9;
   for (int step = 0; step < kMaxSteps; ++step) {
-    const TimeNs t_row =
-        t_imu +
-        static_cast<TimeNs>(std::llround((uv->y() - state.stamp_row) * state.line_delay_s * 1e9));
-    if (!trajectory.Evaluate(t_row, Derivatives::kPose, k)) return false;
+    if (!trajectory.Evaluate(RowTime(state, t_imu, uv->y()), Derivatives::kPose, k)) return false;
     const Eigen::Vector3d p_C =
         c.R_IC().transpose() * (k->R_GI.transpose() * (p_G - k->p_GI) - c.p_IC());
     if (!(p_C.z() >= params_.min_depth && p_C.z() <= params_.max_depth)) return false;
@@ -287,10 +289,7 @@ void CameraRig::ReportAtRowTimes(int cam, TimeNs t_cam, absl::Span<const Visible
   // adds the points that come into view during the readout.
   for (const double row : {0.0, static_cast<double>(c.model().height())}) {
     Kinematics k;
-    const TimeNs t_row =
-        t_imu +
-        static_cast<TimeNs>(std::llround((row - state.stamp_row) * state.line_delay_s * 1e9));
-    if (!trajectory.Evaluate(t_row, Derivatives::kPose, &k)) continue;
+    if (!trajectory.Evaluate(RowTime(state, t_imu, row), Derivatives::kPose, &k)) continue;
     const absl::Span<const VisiblePoint> seen =
         state.query->Find(map, k.R_GI * c.R_IC(), k.p_GI + k.R_GI * c.p_IC());
     candidates.insert(candidates.end(), seen.begin(), seen.end());

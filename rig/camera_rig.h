@@ -268,6 +268,9 @@ class CameraRig {
   void ReportAtRowTimes(int cam, TimeNs t_cam, absl::Span<const VisiblePoint> at_stamp,
                         const Trajectory& trajectory, const FeatureMap& map,
                         std::vector<CameraObservation>* out);
+  // The IMU time at which row `row` (a pixel's v, not only whole rows) of a frame at IMU time
+  // `t_imu` is exposed (SetRowTiming), to the nanosecond.
+  static TimeNs RowTime(const CameraState& state, TimeNs t_imu, double row);
   // Where the rows of camera `cam`'s frame at IMU time `t_imu` see p_G: the fixed point of "row
   // v's pose projects it to v", iterated from *uv. False if an iterate leaves the trajectory, the
   // depth limits or the image; else *uv is the pixel and *k the pose it was projected from.

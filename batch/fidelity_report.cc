@@ -30,8 +30,16 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
 
+// The time every series of every setting counts from, so that their curves line up: the input's
+// first pose (a reference case's motion starts there at t = 0), or where an analytic trajectory
+// begins. The settings' spans begin where each one's start rule puts it, tens of ms apart.
+TimeNs SeriesOrigin(const Trajectory& trajectory) {
+  const absl::Span<const StampedPose> poses = trajectory.SourcePoses();
+  return poses.empty() ? trajectory.valid_range().begin : poses.front().t;
+}
+
 // The fit error series at every source pose inside the simulated span (and the valid range), in
-// seconds since the span's start, as the run's other series, and its aggregates.
+// seconds since SeriesOrigin, as the run's other series, and its aggregates.
 std::string FitErrors(const Trajectory& trajectory, const TimeRange& simulated, ReportRow* row) {
   std::string csv = "t_s,position_error_m,rotation_error_deg\n";
   const absl::Span<const StampedPose> poses = trajectory.SourcePoses();
@@ -43,7 +51,7 @@ std::string FitErrors(const Trajectory& trajectory, const TimeRange& simulated, 
     }
     const double ep = (k.p_GI - pose.p_GI).norm();
     const double er = kRadToDeg * RotationAngleBetween(k.R_GI, pose.q_GI.toRotationMatrix());
-    absl::StrAppend(&csv, ExactNumber(NanosToSeconds(pose.t - simulated.begin)), ",",
+    absl::StrAppend(&csv, ExactNumber(NanosToSeconds(pose.t - SeriesOrigin(trajectory))), ",",
                     ExactNumber(ep), ",", ExactNumber(er), "\n");
     ++row->fit_poses;
     sum_p2 += ep * ep;
@@ -112,9 +120,11 @@ nlohmann::json ScoredScene(const nlohmann::json& scene) {
 
 // The noise-free run, read back: truth errors and dead reckoning.
 absl::Status ScoreWrittenRun(const ReportOptions& options, const SceneParams& scene,
-                             const std::string& run_dir, const std::string& dir, ReportRow* row) {
+                             const std::string& run_dir, const std::string& dir, TimeNs t0,
+                             ReportRow* row) {
   if (options.truth != nullptr) {
-    VISIM_ASSIGN_OR_RETURN(TruthErrors truth, CompareRunWithTruth(run_dir, scene, *options.truth));
+    VISIM_ASSIGN_OR_RETURN(TruthErrors truth,
+                           CompareRunWithTruth(run_dir, scene, *options.truth, t0));
     VISIM_RETURN_IF_ERROR(WriteFileAtomically(dir + "/truth_errors.csv", truth.series_csv));
     truth.series_csv.clear();
     row->truth = std::move(truth);
@@ -127,9 +137,8 @@ absl::Status ScoreWrittenRun(const ReportOptions& options, const SceneParams& sc
   for (double window_s : options.dead_reckoning_windows_s) {
     VISIM_ASSIGN_OR_RETURN(DeadReckoning reckoned,
                            DeadReckon(imu, gt, window_s, scene.imu->gravity));
-    VISIM_RETURN_IF_ERROR(
-        WriteFileAtomically(absl::StrCat(dir, "/dead_reckoning_", window_s, "s.csv"),
-                            DeadReckoningCsv(reckoned, imu.empty() ? 0 : imu.front().t)));
+    VISIM_RETURN_IF_ERROR(WriteFileAtomically(
+        absl::StrCat(dir, "/dead_reckoning_", window_s, "s.csv"), DeadReckoningCsv(reckoned, t0)));
     row->dead_reckoning.push_back(
         {window_s, reckoned.position_m, reckoned.rotation_deg, reckoned.velocity_m_s});
   }
@@ -221,7 +230,8 @@ absl::Status MeasureSetting(const ReportOptions& options, const SweepSetting& se
                          AnalyzeDynamics(*trajectory, row->imu_rate_hz, gravity,
                                          options.high_frequency_hz, simulated));
   row->dynamics = dynamics;
-  VISIM_RETURN_IF_ERROR(ScoreWrittenRun(options, scene, run_dir, dir, row));
+  VISIM_RETURN_IF_ERROR(
+      ScoreWrittenRun(options, scene, run_dir, dir, SeriesOrigin(*trajectory), row));
   if (!options.write_datasets) std::filesystem::remove_all(run_dir);
 
   return TimeRuns(options, scene, dir, row);
@@ -423,8 +433,10 @@ absl::Status MakeReportPlots(const ReportOptions& options) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<RankBy> ParseRankBy(const std::string& name) {
-  static const std::vector<std::pair<std::string, RankBy>> kNames = {
+namespace {
+
+const std::vector<std::pair<std::string, RankBy>>& RankByNames() {
+  static const auto* names = new std::vector<std::pair<std::string, RankBy>>{
       {"auto", RankBy::kAuto},
       {"accel_rmse", RankBy::kAccelRmse},
       {"gyro_rmse", RankBy::kGyroRmse},
@@ -433,8 +445,21 @@ absl::StatusOr<RankBy> ParseRankBy(const std::string& name) {
       {"fit_position_rmse", RankBy::kFitPositionRmse},
       {"jerk_p99", RankBy::kJerkP99},
       {"dead_reckoning_position", RankBy::kDeadReckoningPosition}};
+  return *names;
+}
+
+std::string RankByName(RankBy by) {
+  for (const auto& [name, value] : RankByNames()) {
+    if (value == by) return name;
+  }
+  return "?";
+}
+
+}  // namespace
+
+absl::StatusOr<RankBy> ParseRankBy(const std::string& name) {
   std::vector<std::string> names;
-  for (const auto& [n, v] : kNames) {
+  for (const auto& [n, v] : RankByNames()) {
     if (n == name) return v;
     names.push_back(n);
   }
@@ -649,11 +674,15 @@ absl::StatusOr<std::vector<ReportRow>> RunReport(const ReportOptions& options) {
   std::vector<TimeSpread> time;
   std::vector<double> error;
   std::vector<size_t> ranked;
+  std::vector<std::string> unranked;  // ok, but without the ranking error
   for (size_t i = 0; i < rows.size(); ++i) {
     ReportRow& r = rows[i];
     if (r.failed) continue;
     const auto e = RankingError(r, options.rank_by);
-    if (!e.has_value()) continue;
+    if (!e.has_value()) {
+      unranked.push_back(r.setting);
+      continue;
+    }
     r.error_name = e->first;
     r.error = e->second;
     ranked.push_back(i);
@@ -663,6 +692,18 @@ absl::StatusOr<std::vector<ReportRow>> RunReport(const ReportOptions& options) {
   }
   const std::vector<bool> front = ParetoFront(time, error, options.pareto_time_tolerance);
   for (size_t k = 0; k < ranked.size(); ++k) rows[ranked[k]].pareto = front[k];
+  // A setting without the ranking error (no truth to rank by, no dead-reckoning window as long as
+  // the run) is in the tables but not on the plot or the front: say so, or it looks like a bug.
+  std::string unranked_note;
+  if (!unranked.empty()) {
+    unranked_note = absl::StrCat(
+        "not ranked, for want of the ranking error (--rank_by=", RankByName(options.rank_by),
+        "): ", absl::StrJoin(unranked, ", "),
+        options.rank_by == RankBy::kDeadReckoningPosition
+            ? " (a run shorter than the first dead-reckoning window, --windows_s, has none)"
+            : "");
+    progress->Note(absl::StrCat("report: warning: ", unranked_note));
+  }
 
   for (const ReportRow& r : rows) {
     if (!r.failed) continue;
@@ -690,6 +731,7 @@ absl::StatusOr<std::vector<ReportRow>> RunReport(const ReportOptions& options) {
       rows.empty() || ranked.empty() ? "error" : rows[ranked[0]].error_name, "), times within ",
       options.pareto_time_tolerance * 100,
       " % of each other, or whose repeats overlap, counting as equal.\n\n");
+  if (!unranked_note.empty()) absl::StrAppend(&md, "Settings ", unranked_note, ".\n\n");
   // The plots read the tables written above. report.md shows them only if they were drawn, and
   // a plot that failed costs the report nothing else: it says why, as a warning does.
   if (!options.plot_script.empty()) {

@@ -36,17 +36,32 @@ void Fft(std::vector<std::complex<double>>& x) {
 }  // namespace
 
 double PowerShareAbove(const std::vector<double>& x, double rate_hz, double cutoff_hz) {
-  if (x.size() < 2) return 0.0;
-  double mean = 0.0;
-  for (double v : x) mean += v;
-  mean /= static_cast<double>(x.size());
+  const size_t count = x.size();
+  if (count < 2) return 0.0;
+  // The least-squares line removed and a Hann window applied: a record is not periodic, and the
+  // jump between its ends would otherwise leak power into every bin (a slow drive's 1e-3 "above
+  // 20 Hz", more for smoother splines, whose records end further apart).
+  double mean_i = 0.5 * static_cast<double>(count - 1), mean_x = 0.0;
+  for (double v : x) mean_x += v;
+  mean_x /= static_cast<double>(count);
+  double sxy = 0.0, sxx = 0.0;
+  for (size_t i = 0; i < count; ++i) {
+    const double di = static_cast<double>(i) - mean_i;
+    sxy += di * (x[i] - mean_x);
+    sxx += di * di;
+  }
+  const double slope = sxy / sxx;
   size_t n = 1;
-  while (n < x.size()) n <<= 1;
+  while (n < count) n <<= 1;
   std::vector<std::complex<double>> spectrum(n, 0.0);
-  for (size_t i = 0; i < x.size(); ++i) spectrum[i] = x[i] - mean;
+  for (size_t i = 0; i < count; ++i) {
+    const double hann =
+        0.5 - 0.5 * std::cos(2.0 * M_PI * static_cast<double>(i) / static_cast<double>(count - 1));
+    spectrum[i] = hann * (x[i] - mean_x - slope * (static_cast<double>(i) - mean_i));
+  }
   Fft(spectrum);
   double total = 0.0, above = 0.0;
-  // One-sided: bins 1 .. n/2 (the mean is removed, bin 0 carries nothing).
+  // One-sided: bins 1 .. n/2 (bin 0 holds what is left of the mean under the window).
   for (size_t k = 1; k <= n / 2; ++k) {
     const double power = std::norm(spectrum[k]);
     total += power;

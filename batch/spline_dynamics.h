@@ -8,9 +8,9 @@
 // Sampled at `rate_hz` on integer-ns stamps over the valid range:
 //   angular rate  |w_I| [rad/s];  acceleration |a_G| (no gravity) [m/s^2];
 //   jerk          |a_G(k+1) - a_G(k-1)| / (2 dt) [m/s^3] (central difference);
-//   high-frequency share: of the specific force f_I = R_GI^T (a_G + g e_z), mean removed per
-//   axis, the share of the power (periodogram, zero-padded FFT) above `high_frequency_hz`
-//   (0 when f_I is constant to within 1e-9 m/s^2).
+//   high-frequency share: of the specific force f_I = R_GI^T (a_G + g e_z), per axis its
+//   least-squares line removed and a Hann window applied, the share of the power (periodogram,
+//   zero-padded FFT) above `high_frequency_hz` (0 when f_I is constant to within 1e-9 m/s^2).
 
 #include "absl/status/statusor.h"
 #include "batch/error_stats.h"
@@ -34,7 +34,8 @@ absl::StatusOr<SplineDynamics> AnalyzeDynamics(const Trajectory& trajectory, dou
 absl::StatusOr<SplineDynamics> AnalyzeDynamics(const Trajectory& trajectory, double rate_hz,
                                                double gravity, double high_frequency_hz);
 
-// Share of the power of `x` (mean removed) above `cutoff_hz` for samples at `rate_hz`.
+// Share of the power of `x` (its least-squares line removed, Hann-windowed) above `cutoff_hz`
+// for samples at `rate_hz`.
 double PowerShareAbove(const std::vector<double>& x, double rate_hz, double cutoff_hz);
 
 }  // namespace visim::batch

@@ -82,7 +82,8 @@ double WhiteNoisePerSample(const std::vector<PluginSpec<NoiseProcess>>& chain, d
 }
 
 absl::StatusOr<TruthErrors> CompareRunWithTruth(const std::string& run_dir,
-                                                const SceneParams& scene, const Trajectory& truth) {
+                                                const SceneParams& scene, const Trajectory& truth,
+                                                TimeNs t0) {
   TruthErrors out;
   std::vector<double> gyro, accel, position, rotation, pixel;
   if (scene.imu.has_value()) {
@@ -116,7 +117,7 @@ absl::StatusOr<TruthErrors> CompareRunWithTruth(const std::string& run_dir,
       accel.push_back((imu[i].a - f_I).norm());
       position.push_back((gt[i].p_GI - k.p_GI).norm());
       rotation.push_back(kRadToDeg * RotationAngleBetween(gt[i].q_GI.toRotationMatrix(), k.R_GI));
-      absl::StrAppend(&out.series_csv, ExactNumber(NanosToSeconds(imu[i].t - imu.front().t)), ",",
+      absl::StrAppend(&out.series_csv, ExactNumber(NanosToSeconds(imu[i].t - t0)), ",",
                       ExactNumber(gyro.back()), ",", ExactNumber(accel.back()), ",",
                       ExactNumber(position.back()), ",", ExactNumber(rotation.back()), "\n");
     }

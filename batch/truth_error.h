@@ -42,10 +42,12 @@ nlohmann::json NoiseFreeScene(const nlohmann::json& scene);
 double WhiteNoisePerSample(const std::vector<PluginSpec<NoiseProcess>>& chain, double rate_hz);
 
 // `scene` is the configured scene (for the noise levels, cameras and gravity); `run_dir` the
-// folder a noise-free run of it wrote. FailedPrecondition when the IMU has non-identity
-// intrinsics (the written samples would not be w_I, f_I).
+// folder a noise-free run of it wrote. The series' times are seconds since `t0`.
+// FailedPrecondition when the IMU has non-identity intrinsics (the written samples would not be
+// w_I, f_I).
 absl::StatusOr<TruthErrors> CompareRunWithTruth(const std::string& run_dir,
-                                                const SceneParams& scene, const Trajectory& truth);
+                                                const SceneParams& scene, const Trajectory& truth,
+                                                TimeNs t0);
 
 }  // namespace visim::batch
 

@@ -80,6 +80,15 @@ absl::StatusOr<RunEvaluation> EvaluateRun(const EvalTrajectory& ground_truth,
                      " estimate stamps are within ", NanosToSeconds(options.max_time_difference),
                      " s of a ground-truth stamp (need 3); do the files share a time base?"));
   }
+  // Association drops an estimate pose silently otherwise: one past the ground truth's ends, or
+  // one that a ground-truth pose nearer another estimate pose serves.
+  if (pairs.size() < estimate.poses.size()) {
+    run.warnings.push_back(absl::StrFormat(
+        "only %zu of its %zu poses are evaluated: the others have no ground-truth pose within "
+        "%g s that is not nearer another of its poses (--max_dt; a ground-truth pose serves one "
+        "estimate pose)",
+        pairs.size(), estimate.poses.size(), NanosToSeconds(options.max_time_difference)));
+  }
   MatchedTrajectories& matched = run.matched;
   matched.gt.reserve(pairs.size());
   matched.est.reserve(pairs.size());

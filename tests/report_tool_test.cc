@@ -80,6 +80,22 @@ TEST(ReportToolTest, ReportMarkdownLinksOnlyPlotsThatWereDrawn) {
   EXPECT_THAT(ReadTextFile(dir + "/broken/report.csv"), HasSubstr("handheld_walk,se3,ok,"));
 }
 
+// A setting without the ranking error (here a 4 s run and 10 s dead-reckoning windows) is in
+// the tables but unranked: said on stderr and in report.md, not left as an empty column.
+TEST(ReportToolTest, SettingsWithoutTheRankingErrorAreSaidToBeUnranked) {
+  const std::string dir = MakeTempDir("report_tool_unranked");
+  WriteTextFile(dir + "/sweep.json",
+                R"([{"name": "se3", "patch": {"trajectory": {"knot_spacing_s": 0.1}}}])");
+  const ToolResult r = RunTool(
+      "tools/report --suite=reference --cases=helix --duration_s=4 --repeat=1 --noplots "
+      "--progress=none --rank_by=dead_reckoning_position --windows_s=10 --sweep=" +
+      dir + "/sweep.json --out=" + dir + "/rep");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("warning: not ranked, for want of the ranking error "
+                                  "(--rank_by=dead_reckoning_position): se3 (a run shorter than"));
+  EXPECT_THAT(ReadTextFile(dir + "/rep/helix/report.md"), HasSubstr("Settings not ranked"));
+}
+
 TEST(ReportToolTest, BadUsageExits2) {
   const ToolResult progress =
       RunTool("tools/report --suite=reference --progress=fancy --out=" + MakeTempDir("rep_p"));

@@ -9,7 +9,7 @@ dead_reckoning_<W>s.csv, and writes
                         Pareto front joined; settings whose error is negligible next to the
                         others (e.g. exact interpolation of the poses) are marked on the bottom
                         edge instead of stretching the axis; failed settings listed below;
-  error_over_time.png   per setting over time since the start [s]: accelerometer and gyro error
+  error_over_time.png   per setting over time since the input's first pose [s]: accelerometer and gyro error
                         against the truth (RMS per bin), the fit residual, and the
                         dead-reckoning position error per window.
 Every setting has its own colour + marker pair (10 colours, markers shifted every 10 settings)
@@ -180,7 +180,7 @@ def plot_error_over_time(rows, report_dir, out):
                              squeeze=False)
     for ax, (series, ylabel, title) in zip(axes[:, 0], panels):
         draw_series(ax, series, ylabel, title)
-    axes[-1, 0].set_xlabel("time since the start [s]")
+    axes[-1, 0].set_xlabel("time since the input's first pose [s]")
     # One legend for all panels, beside them, so it never shrinks or covers a panel.
     handles, labels = axes[0, 0].get_legend_handles_labels()
     fig.tight_layout(rect=(0, 0, 0.8, 1))

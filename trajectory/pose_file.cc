@@ -402,8 +402,9 @@ std::string CommaSeparatedHint(absl::string_view line) {
   if (std::count(line.begin(), line.end(), ',') < 7) return "";
   const absl::string_view first = absl::StripAsciiWhitespace(line.substr(0, line.find(',')));
   if (IsWholeNanoseconds(first)) {
-    return "; the line is comma-separated with a whole-number stamp: for an EuRoC file (ns "
-           "stamps, p, q as w x y z) set the trajectory's \"format\": \"euroc\"";
+    return "; the line is comma-separated with a whole-number stamp: an EuRoC file (ns stamps, "
+           "p, q as w x y z) is read as \"euroc\" (a scene's trajectory \"format\": "
+           "\"euroc\", evaluate's --format=euroc)";
   }
   return absl::StrCat(
       "; the line is comma-separated and its time \"", EchoValue(first),

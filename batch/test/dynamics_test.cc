@@ -28,8 +28,9 @@ TEST(ErrorStatsTest, RmseP99AndMax) {
 
 TEST(SplineDynamicsTest, PowerShareOfTwoSines) {
   // 5 Hz of amplitude 1 and 50 Hz of amplitude 0.5, whole periods in 4 s at 400 Hz (1600
-  // samples, zero-padded to 2048): power 1/2 and 1/8, so 0.2 of it lies above 20 Hz. Zero
-  // padding leaks a little power into neighbouring bins, none across 15 Hz.
+  // samples, zero-padded to 2048): power 1/2 and 1/8, so 0.2 of it lies above 20 Hz (the window
+  // scales both alike). The window's main lobe spreads each over a few neighbouring bins, none
+  // across 15 Hz.
   std::vector<double> x;
   for (int i = 0; i < 1600; ++i) {
     const double t = i / 400.0;
@@ -38,6 +39,17 @@ TEST(SplineDynamicsTest, PowerShareOfTwoSines) {
   EXPECT_NEAR(PowerShareAbove(x, 400.0, 20.0), 0.2, 2e-3);
   EXPECT_NEAR(PowerShareAbove(x, 400.0, 100.0), 0.0, 2e-3);
   EXPECT_NEAR(PowerShareAbove(x, 400.0, 1.0), 1.0, 2e-3);
+}
+
+// A record is not periodic: a slow drift and a slow sine whose ends do not meet have no power
+// above 20 Hz (without the window the jump between the ends leaked 7e-4 of it there).
+TEST(SplineDynamicsTest, ARecordsEndsLeakNoPowerToHighFrequencies) {
+  std::vector<double> x;
+  for (int i = 0; i < 1720; ++i) {
+    const double t = i / 400.0;
+    x.push_back(0.3 * t + std::sin(2 * M_PI * 0.37 * t));
+  }
+  EXPECT_LT(PowerShareAbove(x, 400.0, 20.0), 1e-9);
 }
 
 TEST(SplineDynamicsTest, SmoothMotionHasNoHighFrequencyPower) {

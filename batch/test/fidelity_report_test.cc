@@ -129,9 +129,15 @@ TEST_F(ReportTest, TableNumbersAreRecomputedFromTheWrittenSeries) {
     EXPECT_EQ(Number(row.at("fit_position_max_m")), p.max);
     EXPECT_EQ(Number(row.at("fit_rotation_max_deg")), r.max);
     EXPECT_EQ(Number(row.at("error")), Number(row.at("fit_position_rmse_m")));
-    // Seconds since the simulated span's start (the first pose inside it comes within 2 s).
+    // Seconds since the pose file's first pose, for every setting: the poses are 0.05 s apart
+    // from there, whichever start the span has (the span itself starts up to about 2 s in, where
+    // a 0.5 s spline's first knots and the start rule put it).
     EXPECT_GE(Number(fit.front().at("t_s")), 0.0);
-    EXPECT_LT(Number(fit.front().at("t_s")), 2.0);
+    EXPECT_LE(Number(fit.front().at("t_s")), 2.5);
+    for (const CsvRow& pose : fit) {
+      const double steps = Number(pose.at("t_s")) / 0.05;
+      EXPECT_NEAR(steps, std::round(steps), 1e-6) << pose.at("t_s");
+    }
     // Dead reckoning: 1 s windows inside the spline's ~19 s, and 10 s windows.
     for (const char* w : {"1", "10"}) {
       const std::vector<CsvRow> windows =
@@ -472,7 +478,7 @@ TEST(TruthErrorTest, PixelErrorsFollowTheIdOffsetAndTheCamerasShare) {
   ASSERT_TRUE(RunScene(*scene, run).ok());
   auto truth = scene->trajectory.Create("trajectory");
   ASSERT_TRUE(truth.ok()) << truth.status();
-  auto errors = CompareRunWithTruth(run.out_dir, *scene, **truth);
+  auto errors = CompareRunWithTruth(run.out_dir, *scene, **truth, (*truth)->valid_range().begin);
   ASSERT_TRUE(errors.ok()) << errors.status();
   EXPECT_GT(errors->pixel_px.count, 100u);
   EXPECT_LT(errors->pixel_px.max, 1e-9);

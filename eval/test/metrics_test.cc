@@ -5,6 +5,7 @@
 
 #include "eval/evaluation.h"
 #include "eval/test/synthetic.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
 namespace visim::eval {
@@ -105,6 +106,22 @@ TEST(AteTest, AlignedAteEqualsTheKnownPerturbation) {
       ASSERT_NEAR(s.orientation_error.norm(), angle, 1e-11);
     }
   }
+}
+
+// Estimate poses the association leaves out are said, with how many were evaluated.
+TEST(AteTest, EstimatePosesWithoutGroundTruthAreWarnedAbout) {
+  const std::vector<StampedPose> gt = MakeHelix(100, kDt);
+  const auto all = EvaluateRun(FromPoses(gt), FromPoses(gt), Options(AlignmentMethod::kNone));
+  ASSERT_TRUE(all.ok()) << all.status();
+  EXPECT_TRUE(all->warnings.empty());
+  std::vector<StampedPose> est = gt;
+  for (size_t i = 50; i < est.size(); ++i) est[i].t += 1000000000000;  // 1000 s later
+  const auto half = EvaluateRun(FromPoses(gt), FromPoses(est), Options(AlignmentMethod::kNone));
+  ASSERT_TRUE(half.ok()) << half.status();
+  EXPECT_EQ(half->ate.samples, 50u);
+  ASSERT_FALSE(half->warnings.empty());
+  EXPECT_THAT(half->warnings.front(),
+              ::testing::HasSubstr("only 50 of its 100 poses are evaluated"));
 }
 
 TEST(AteTest, UnalignedAteIsTheRmsOfKnownErrors) {

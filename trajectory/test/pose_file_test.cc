@@ -341,7 +341,9 @@ TEST(PoseFileHardeningTest, CommaSeparatedLinesSayWhichFormatTheyLookLike) {
   auto euroc = ReadTumPoseFile(WriteFile("euroc.csv", "1403636579763555584,0,0,0,1,0,0,0\n"));
   ASSERT_FALSE(euroc.ok());
   EXPECT_THAT(euroc.status().message(), HasSubstr("euroc.csv:1: expected at least 8"));
-  EXPECT_THAT(euroc.status().message(), HasSubstr("set the trajectory's \"format\": \"euroc\""));
+  EXPECT_THAT(euroc.status().message(),
+              HasSubstr("is read as \"euroc\" (a scene's trajectory \"format\": "
+                        "\"euroc\", evaluate's --format=euroc)"));
   // Seconds: TUM's columns with commas, which the euroc format would refuse as well.
   auto tum = ReadTumPoseFile(WriteFile("tum_commas.txt", "0.25,1,2,3,0,0,0,1\n"));
   ASSERT_FALSE(tum.ok());

@@ -147,6 +147,7 @@ cc_library(
     srcs = ["truth_error.cc"],
     hdrs = ["truth_error.h"],
     deps = [
+        "//trajectory:decimal_time",
         "//noise:chain_densities",
         "//io:text_lines",
         ":dataset_csv",
@@ -167,6 +168,7 @@ cc_library(
     srcs = ["dead_reckoning.cc"],
     hdrs = ["dead_reckoning.h"],
     deps = [
+        "//trajectory:decimal_time",
         ":dataset_csv",
         ":error_stats",
         ":number_format",
@@ -191,6 +193,7 @@ cc_library(
     srcs = ["fidelity_report.cc"],
     hdrs = ["fidelity_report.h"],
     deps = [
+        "//trajectory:decimal_time",
         "//io:subprocess",
         ":dataset_csv",
         ":dead_reckoning",

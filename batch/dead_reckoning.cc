@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "batch/number_format.h"
+#include "trajectory/decimal_time.h"
 #include "trajectory/lie.h"
 
 namespace visim::batch {
@@ -72,9 +73,9 @@ absl::StatusOr<DeadReckoning> DeadReckon(const std::vector<ImuRecord>& imu,
 std::string DeadReckoningCsv(const DeadReckoning& result, TimeNs t0) {
   std::string csv = "t_begin_s,t_end_s,position_error_m,rotation_error_deg,velocity_error_m_s\n";
   for (const DeadReckoningWindow& w : result.windows) {
-    absl::StrAppend(&csv, ExactNumber(NanosToSeconds(w.begin - t0)), ",",
-                    ExactNumber(NanosToSeconds(w.end - t0)), ",", ExactNumber(w.position_m), ",",
-                    ExactNumber(w.rotation_deg), ",", ExactNumber(w.velocity_m_s), "\n");
+    absl::StrAppend(&csv, FormatDecimalSeconds(w.begin - t0), ",", FormatDecimalSeconds(w.end - t0),
+                    ",", ExactNumber(w.position_m), ",", ExactNumber(w.rotation_deg), ",",
+                    ExactNumber(w.velocity_m_s), "\n");
   }
   return csv;
 }

@@ -23,6 +23,7 @@
 #include "sim/run_budget.h"
 #include "sim/scene.h"
 #include "sim/simulator.h"
+#include "trajectory/decimal_time.h"
 #include "trajectory/lie.h"
 
 namespace visim::batch {
@@ -51,7 +52,7 @@ std::string FitErrors(const Trajectory& trajectory, const TimeRange& simulated, 
     }
     const double ep = (k.p_GI - pose.p_GI).norm();
     const double er = kRadToDeg * RotationAngleBetween(k.R_GI, pose.q_GI.toRotationMatrix());
-    absl::StrAppend(&csv, ExactNumber(NanosToSeconds(pose.t - SeriesOrigin(trajectory))), ",",
+    absl::StrAppend(&csv, FormatDecimalSeconds(pose.t - SeriesOrigin(trajectory)), ",",
                     ExactNumber(ep), ",", ExactNumber(er), "\n");
     ++row->fit_poses;
     sum_p2 += ep * ep;

@@ -9,6 +9,7 @@
 #include "io/text_lines.h"
 #include "noise/chain_densities.h"
 #include "plugins/params.h"
+#include "trajectory/decimal_time.h"
 #include "trajectory/lie.h"
 
 namespace visim::batch {
@@ -117,7 +118,7 @@ absl::StatusOr<TruthErrors> CompareRunWithTruth(const std::string& run_dir,
       accel.push_back((imu[i].a - f_I).norm());
       position.push_back((gt[i].p_GI - k.p_GI).norm());
       rotation.push_back(kRadToDeg * RotationAngleBetween(gt[i].q_GI.toRotationMatrix(), k.R_GI));
-      absl::StrAppend(&out.series_csv, ExactNumber(NanosToSeconds(imu[i].t - t0)), ",",
+      absl::StrAppend(&out.series_csv, FormatDecimalSeconds(imu[i].t - t0), ",",
                       ExactNumber(gyro.back()), ",", ExactNumber(accel.back()), ",",
                       ExactNumber(position.back()), ",", ExactNumber(rotation.back()), "\n");
     }

@@ -21,6 +21,7 @@ import argparse
 import csv
 import glob
 import os
+import re
 import sys
 
 import matplotlib
@@ -111,8 +112,7 @@ def plot_error_vs_runtime(rows, out):
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
     if failed:
         text = "failed: " + "; ".join(
-            "%s (%s)" % (r["setting"], (r["message"][:70] + "...") if len(r["message"]) > 70
-                         else r["message"]) for r in failed)
+            "%s (%s)" % (r["setting"], short_message(r["message"])) for r in failed)
         fig.text(0.01, 0.01, text, fontsize=7, color="tab:red", wrap=True)
     fig.tight_layout(rect=(0, 0.05 if failed else 0, 1, 1))
     fig.savefig(out, dpi=110)
@@ -139,6 +139,16 @@ def draw_series(ax, series, ylabel, title):
     ax.set_title(title + ("  (values below %.0e drawn at it)" % floor if clipped else ""),
                  fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
+
+
+def short_message(message, width=110):
+    """A failure's message for the plot: its last part, which says what is wrong
+    ("trajectory.knot_spacing: unknown key ..."); the first often only names the setting and
+    counts the errors. report.csv keeps a message's lines on one line, its line breaks and
+    indents as runs of spaces."""
+    parts = [p.strip() for p in re.split(r"\n|\s{3,}", message.strip()) if p.strip()]
+    last = parts[-1] if parts else ""
+    return last if len(last) <= width else last[:width - 3] + "..."
 
 
 def plot_error_over_time(rows, report_dir, out):

@@ -40,14 +40,20 @@ TEST(ReportToolTest, ReferenceSuiteWithAFailingSettingWritesTheReportAndExits1) 
   }
 }
 
-TEST(ReportToolTest, AllSettingsOkExits0) {
-  const std::string dir = MakeTempDir("report_tool_ok");
+// A sweep of one setting (se3 with 0.1 s knots) in `dir`; its path.
+std::string OneSettingSweep(const std::string& dir) {
   WriteTextFile(dir + "/sweep.json",
                 R"([{"name": "se3", "patch": {"trajectory": {"knot_spacing_s": 0.1}}}])");
+  return dir + "/sweep.json";
+}
+
+TEST(ReportToolTest, AllSettingsOkExits0) {
+  const std::string dir = MakeTempDir("report_tool_ok");
+  const std::string sweep = OneSettingSweep(dir);
   const ToolResult result = RunTool(
       "tools/report --suite=reference --cases=handheld_walk --duration_s=3 --repeat=1 "
       "--noplots --progress=lines --progress_interval_s=0 --sweep=" +
-      dir + "/sweep.json --out=" + dir + "/rep");
+      sweep + " --out=" + dir + "/rep");
   EXPECT_EQ(result.exit_code, 0) << result.output;
   // Progress in a log: a line per setting and a closing one.
   EXPECT_THAT(result.output, HasSubstr("report: 100% (1/1 settings)"));
@@ -59,13 +65,12 @@ TEST(ReportToolTest, AllSettingsOkExits0) {
 // tables kept and the exit status theirs.
 TEST(ReportToolTest, ReportMarkdownLinksOnlyPlotsThatWereDrawn) {
   const std::string dir = MakeTempDir("report_tool_plots");
-  WriteTextFile(dir + "/sweep.json",
-                R"([{"name": "se3", "patch": {"trajectory": {"knot_spacing_s": 0.1}}}])");
+  const std::string sweep = OneSettingSweep(dir);
   WriteTextFile(dir + "/broken_plot.py", "import sys\nsys.exit(3)\n");
   const std::string command =
       "tools/report --suite=reference --cases=handheld_walk --duration_s=3 --repeat=1 "
       "--progress=none --sweep=" +
-      dir + "/sweep.json";
+      sweep;
   const ToolResult none = RunTool(command + " --noplots --out=" + dir + "/none");
   EXPECT_EQ(none.exit_code, 0) << none.output;
   EXPECT_THAT(ReadTextFile(dir + "/none/handheld_walk/report.md"), Not(HasSubstr(".png")));
@@ -84,12 +89,11 @@ TEST(ReportToolTest, ReportMarkdownLinksOnlyPlotsThatWereDrawn) {
 // the tables but unranked: said on stderr and in report.md, not left as an empty column.
 TEST(ReportToolTest, SettingsWithoutTheRankingErrorAreSaidToBeUnranked) {
   const std::string dir = MakeTempDir("report_tool_unranked");
-  WriteTextFile(dir + "/sweep.json",
-                R"([{"name": "se3", "patch": {"trajectory": {"knot_spacing_s": 0.1}}}])");
+  const std::string sweep = OneSettingSweep(dir);
   const ToolResult r = RunTool(
       "tools/report --suite=reference --cases=helix --duration_s=4 --repeat=1 --noplots "
       "--progress=none --rank_by=dead_reckoning_position --windows_s=10 --sweep=" +
-      dir + "/sweep.json --out=" + dir + "/rep");
+      sweep + " --out=" + dir + "/rep");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("warning: not ranked, for want of the ranking error "
                                   "(--rank_by=dead_reckoning_position): se3 (a run shorter than"));

@@ -44,6 +44,7 @@ TimeNs SeriesOrigin(const Trajectory& trajectory) {
 std::string FitErrors(const Trajectory& trajectory, const TimeRange& simulated, ReportRow* row) {
   std::string csv = "t_s,position_error_m,rotation_error_deg\n";
   const absl::Span<const StampedPose> poses = trajectory.SourcePoses();
+  const TimeNs t0 = SeriesOrigin(trajectory);
   double sum_p2 = 0.0, sum_r2 = 0.0;
   Kinematics k;
   for (const StampedPose& pose : poses) {
@@ -52,8 +53,8 @@ std::string FitErrors(const Trajectory& trajectory, const TimeRange& simulated, 
     }
     const double ep = (k.p_GI - pose.p_GI).norm();
     const double er = kRadToDeg * RotationAngleBetween(k.R_GI, pose.q_GI.toRotationMatrix());
-    absl::StrAppend(&csv, FormatDecimalSeconds(pose.t - SeriesOrigin(trajectory)), ",",
-                    ExactNumber(ep), ",", ExactNumber(er), "\n");
+    absl::StrAppend(&csv, FormatDecimalSeconds(pose.t - t0), ",", ExactNumber(ep), ",",
+                    ExactNumber(er), "\n");
     ++row->fit_poses;
     sum_p2 += ep * ep;
     sum_r2 += er * er;

@@ -65,11 +65,12 @@ void ImuIntrinsics::Validate(const std::string& path, ConfigErrors* errors) cons
       // OpenVINS keeps only that triangle of the inverse, D = T^-1, and silently drops the
       // other: its T is then inv(tri(inv(T))), not the one given. Here that is an error.
       const char* triangle = lower ? "lower" : "upper";
+      const std::string inverse = absl::StrCat("D", key + 1);  // Tw -> Dw, Ta -> Da
       errors->Add(
           JoinPath(path, key),
           absl::StrCat("must be ", triangle, " triangular for model \"", model,
-                       "\" (OpenVINS keeps only the ", triangle, " triangle of its inverse D",
-                       absl::string_view(key + 1, 1), " = ", key, "^-1, so it would simulate a different ", key, ")"));
+                       "\" (OpenVINS keeps only the ", triangle, " triangle of its inverse ",
+                       inverse, " = ", key, "^-1, so it would simulate a different ", key, ")"));
     }
   }
   CheckRotation(R_IMUtoGYRO, JoinPath(path, "R_IMUtoGYRO"), errors);

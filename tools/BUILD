@@ -120,7 +120,6 @@ cc_binary(
         "//base:status",
         "//io:atomic_file",
         "//io:progress",
-        "//io:subprocess",
         "//trajectory:pose_file",
         "@absl",
     ],
@@ -216,7 +215,6 @@ cc_binary(
         "//imu:imu_static_trajectory",
         "@absl",
         "//io:progress",
-        "//io:subprocess",
         "//io:text_writer",
     ],
 )

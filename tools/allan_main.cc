@@ -33,7 +33,6 @@
 #include "imu/imu_csv.h"
 #include "imu/imu_static_trajectory.h"
 #include "io/progress.h"
-#include "io/subprocess.h"
 #include "io/text_writer.h"
 #include "noise/allan.h"
 #include "noise/chain_densities.h"
@@ -214,15 +213,6 @@ absl::StatusOr<Signal> Simulate(const visim::ImuParams& params, double duration_
                           " samples), seed ", absl::GetFlag(FLAGS_seed));
   SetConfigured(params, &s);
   return s;
-}
-
-absl::Status Plot(const visim::cli::Plotter& plotter, const std::string& curve_csv,
-                  const std::string& fit_csv, const std::string& png) {
-  VISIM_ASSIGN_OR_RETURN(
-      const int code, visim::RunCommand({plotter.python, plotter.script, curve_csv, fit_csv, png}));
-  if (code != 0)
-    return absl::InternalError(absl::StrCat("the plot script failed (exit ", code, ")"));
-  return absl::OkStatus();
 }
 
 // Whether a channel's curve rises over its first decade of averaging times (slope > 0; white
@@ -441,7 +431,7 @@ int Run(int argc, char** argv) {
   if (plotter.has_value()) {
     const std::string png_path = visim::cli::ResolveUserPath(absl::GetFlag(FLAGS_plot));
     std::fflush(stdout);  // the table first, then any message of the script's
-    if (const absl::Status plotted = Plot(*plotter, curve_csv, fit_csv, png_path); plotted.ok()) {
+    if (const absl::Status plotted = plotter->Run({curve_csv, fit_csv, png_path}); plotted.ok()) {
       std::printf("wrote %s\n", png_path.c_str());
     } else {
       std::fprintf(stderr, "%s: warning: no %s: %s\n", kTool, png_path.c_str(),

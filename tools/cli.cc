@@ -213,6 +213,18 @@ absl::StatusOr<Plotter> FindPlotter(const char* argv0, const std::string& worksp
   return plotter;
 }
 
+absl::Status Plotter::Run(const std::vector<std::string>& args) const {
+  std::vector<std::string> command = {python, script};
+  command.insert(command.end(), args.begin(), args.end());
+  absl::StatusOr<int> exit_code = RunCommand(command);
+  if (!exit_code.ok()) return exit_code.status();
+  if (*exit_code != 0) {
+    return absl::InternalError(
+        absl::StrCat("the plot script failed (exit status ", *exit_code, ")"));
+  }
+  return absl::OkStatus();
+}
+
 int ExitCodeFor(const absl::Status& status) {
   switch (status.code()) {
     case absl::StatusCode::kOk:

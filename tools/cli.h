@@ -57,6 +57,8 @@ absl::StatusOr<std::string> FindPlotScript(const char* argv0, const std::string&
 struct Plotter {
   std::string python;
   std::string script;
+  // Runs the script with `args`; Internal with its exit status if that is not 0.
+  absl::Status Run(const std::vector<std::string>& args) const;
 };
 // FindPlotScript's script, and `python` if given, else the first default interpreter that has
 // matplotlib (DefaultPlottingPythons): both before the tool's work, so a plot that cannot be

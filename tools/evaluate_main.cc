@@ -25,7 +25,6 @@
 #include "eval/trajectory_io.h"
 #include "io/atomic_file.h"
 #include "io/progress.h"
-#include "io/subprocess.h"
 #include "tools/cli.h"
 #include "tools/progress_flags.h"
 #include "trajectory/pose_file.h"
@@ -241,22 +240,16 @@ absl::Status WriteResults(const std::string& out, const Invocation& in,
 absl::Status Plot(const visim::cli::Plotter& plotter, const std::string& out, bool has_nees,
                   const eval::EvaluationOptions& options,
                   const std::vector<std::string>& series_files) {
-  std::vector<std::string> command = {
-      plotter.python, plotter.script,
+  std::vector<std::string> args = {
       "--out",        absl::StrCat(out, "/errors.png"),
       "--align",      eval::AlignmentMethodName(options.alignment),
       "--nees_align", eval::AlignmentMethodName(options.nees_alignment)};
   if (has_nees) {
-    command.push_back("--anees");
-    command.push_back(absl::StrCat(out, "/anees.csv"));
+    args.push_back("--anees");
+    args.push_back(absl::StrCat(out, "/anees.csv"));
   }
-  for (const std::string& file : series_files) command.push_back(file);
-  VISIM_ASSIGN_OR_RETURN(int exit_code, visim::RunCommand(command));
-  if (exit_code != 0) {
-    return absl::InternalError(
-        absl::StrCat("the plot script failed (exit status ", exit_code, ")"));
-  }
-  return absl::OkStatus();
+  args.insert(args.end(), series_files.begin(), series_files.end());
+  return plotter.Run(args);
 }
 
 int Run(int argc, char** argv) {
